@@ -1,0 +1,24 @@
+//! Many independent runs in parallel. Each run is computed by the same sequential code on one
+//! thread, so its numbers are bit-identical whatever the thread count.
+
+use rayon::prelude::*;
+
+use crate::config::SimConfig;
+use crate::error::{Error, Result};
+use crate::sim::{simulate, RunOutput};
+
+/// Runs every configuration, on `workers` threads (`None`: one per core). The outer error is a
+/// bad worker count; each run has its own result, so a diverging run does not stop the others.
+pub fn run_batch(configs: &[SimConfig], workers: Option<usize>) -> Result<Vec<Result<RunOutput>>> {
+    if workers == Some(0) {
+        return Err(Error::invalid("workers", 0, "must be >= 1"));
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(w) = workers {
+        builder = builder.num_threads(w);
+    }
+    let pool = builder.build().map_err(|e| {
+        Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
+    })?;
+    Ok(pool.install(|| configs.par_iter().map(simulate).collect()))
+}

@@ -1,0 +1,122 @@
+//! The one error type of the core. Every message names the field, the value and what is
+//! allowed, because the Python layer shows it to the user unchanged.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in frsmc-core.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Error {
+    /// A configuration value that is not allowed.
+    #[error("{field}: {reason}, got {value}")]
+    Invalid {
+        /// Dotted path of the offending field, e.g. `plant.a[1][2]`.
+        field: String,
+        /// The offending value as text.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
+    /// An array of the wrong size.
+    #[error("{field}: expected {expected}, got {got}")]
+    Shape {
+        /// Dotted path of the offending field.
+        field: String,
+        /// The expected shape, as text.
+        expected: String,
+        /// The shape given.
+        got: String,
+    },
+    /// The run would need more memory for its records than allowed.
+    #[error(
+        "record: the run would record {samples} samples needing {bytes} bytes, more than \
+         record.max_bytes = {limit}; raise record.every (decimation) or record.max_bytes"
+    )]
+    TooLarge {
+        /// Number of samples that would be recorded.
+        samples: u64,
+        /// Bytes the records would need.
+        bytes: u64,
+        /// The configured limit.
+        limit: u64,
+    },
+    /// The closed loop left the region of finite, bounded states.
+    #[error("the run diverged at t = {t} s ({reason}); state x = {state:?}")]
+    Diverged {
+        /// Simulation time at which divergence was detected.
+        t: f64,
+        /// The state at that time.
+        state: Vec<f64>,
+        /// Why the run was stopped.
+        reason: String,
+    },
+}
+
+impl Error {
+    pub(crate) fn invalid(field: impl Into<String>, value: impl std::fmt::Display, reason: &str) -> Self {
+        Error::Invalid { field: field.into(), value: value.to_string(), reason: reason.to_string() }
+    }
+
+    pub(crate) fn shape(field: impl Into<String>, expected: impl Into<String>, got: impl Into<String>) -> Self {
+        Error::Shape { field: field.into(), expected: expected.into(), got: got.into() }
+    }
+
+    /// The field named by the error, if any (for the Python layer's exception attributes).
+    #[must_use]
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::Invalid { field, .. } | Error::Shape { field, .. } => Some(field),
+            Error::TooLarge { .. } => Some("record"),
+            Error::Diverged { .. } => None,
+        }
+    }
+}
+
+/// Result alias of the crate.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `v` is finite; names `field` otherwise.
+pub(crate) fn finite(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::invalid(field, v, "must be a finite number"))
+    }
+}
+
+/// Checks that `v` is finite and strictly positive.
+pub(crate) fn positive(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(field, v, "must be a finite number > 0"))
+    }
+}
+
+/// Checks that `v` is finite and not negative.
+pub(crate) fn non_negative(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(field, v, "must be a finite number >= 0"))
+    }
+}
+
+/// Checks a vector's length and that every entry is finite.
+pub(crate) fn finite_vec(field: &str, v: &[f64], len: usize) -> Result<()> {
+    if v.len() != len {
+        return Err(Error::shape(field, format!("length {len}"), format!("length {}", v.len())));
+    }
+    for (i, x) in v.iter().enumerate() {
+        finite(&format!("{field}[{i}]"), *x)?;
+    }
+    Ok(())
+}
+
+/// Checks that `v` is non-empty with finite entries; returns its length.
+pub(crate) fn finite_nonempty(field: &str, v: &[f64]) -> Result<usize> {
+    if v.is_empty() {
+        return Err(Error::shape(field, "at least one entry", "an empty array"));
+    }
+    finite_vec(field, v, v.len())?;
+    Ok(v.len())
+}

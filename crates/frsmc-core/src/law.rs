@@ -1,0 +1,176 @@
+//! The control law of eqs. (11)-(13) and (17)-(18): `u = u_o + u_s`, with `u_o` computed on the
+//! nominal model and the switching part `u_s = -|g^T b|^-1 k sgn(g^T b) s(sigma)`, where
+//! `s` is `sgn` (the ideal law) or `sat(sigma / Phi)` (the boundary layer).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
+use crate::tuner::{FuzzyTuner, TunerConfig};
+
+/// How the switching gain k is set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GainConfig {
+    /// A constant k (0 leaves the nominal law alone).
+    Fixed {
+        /// The gain.
+        k: f64,
+    },
+    /// eq. (13): `k = sum_i alpha_i |x_i| + alpha_w + alpha_0`.
+    Bound {
+        /// alpha_i >= sup |(g^T delta A)_i| (n).
+        alpha: Vec<f64>,
+        /// alpha_w >= sup |g^T w|.
+        alpha_w: f64,
+        /// alpha_0 >= 0, the reaching margin.
+        alpha_0: f64,
+    },
+    /// eq. (17): `k(mT) = clamp(k((m-1)T) + delta k(mT), k_min, k_max)`, delta k from the tuner.
+    Fuzzy {
+        /// The tuner (the paper's by default).
+        #[serde(default)]
+        tuner: TunerConfig,
+        /// k at t = 0.
+        #[serde(default)]
+        k0: f64,
+        /// Lower clamp; the paper sets none, but a negative gain would push away from the surface.
+        #[serde(default)]
+        k_min: f64,
+        /// Upper clamp; the paper sets none, but an unbounded gain is a defect.
+        #[serde(default = "default_k_max")]
+        k_max: f64,
+    },
+}
+
+fn default_k_max() -> f64 {
+    50.0
+}
+
+/// The switching function s(sigma).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Switching {
+    /// `sgn(sigma)` of eqs. (13) and (18), with sgn(0) = 0.
+    Sign,
+    /// `sat(sigma / boundary_layer)`, the boundary layer against chattering.
+    Saturation {
+        /// Phi > 0.
+        boundary_layer: f64,
+    },
+}
+
+/// Actuator limits on the total u, applied after the law (rudder or stern-plane travel).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActuatorConfig {
+    /// |u| <= max_abs.
+    pub max_abs: Option<f64>,
+    /// |du/dt| <= max_rate (per second).
+    pub max_rate: Option<f64>,
+}
+
+/// The control law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawConfig {
+    /// The switching gain.
+    pub gain: GainConfig,
+    /// The switching function.
+    pub switching: Switching,
+    /// Sample period T (s) of the fuzzy update (17) and of the sampled-data mode.
+    #[serde(default = "default_sample_time")]
+    pub sample_time: f64,
+    /// `true`: u computed every T and held (zero-order hold); `false`: the law is evaluated at
+    /// every integrator stage (continuous law).
+    #[serde(default)]
+    pub sampled: bool,
+    /// Actuator limits.
+    #[serde(default)]
+    pub actuator: ActuatorConfig,
+}
+
+fn default_sample_time() -> f64 {
+    0.01
+}
+
+impl LawConfig {
+    /// Validates against a plant of order n.
+    pub fn validate(&self, n: usize) -> Result<()> {
+        match &self.gain {
+            GainConfig::Fixed { k } => {
+                non_negative("law.gain.k", *k)?;
+            }
+            GainConfig::Bound { alpha, alpha_w, alpha_0 } => {
+                finite_vec("law.gain.alpha", alpha, n)?;
+                for (i, a) in alpha.iter().enumerate() {
+                    non_negative(&format!("law.gain.alpha[{i}]"), *a)?;
+                }
+                non_negative("law.gain.alpha_w", *alpha_w)?;
+                non_negative("law.gain.alpha_0", *alpha_0)?;
+            }
+            GainConfig::Fuzzy { tuner, k0, k_min, k_max } => {
+                FuzzyTuner::with_prefix(tuner, "law.gain.tuner")?;
+                non_negative("law.gain.k_min", *k_min)?;
+                finite("law.gain.k_max", *k_max)?;
+                if k_max < k_min {
+                    return Err(Error::invalid(
+                        "law.gain.k_max",
+                        k_max,
+                        &format!("must be >= law.gain.k_min = {k_min}"),
+                    ));
+                }
+                finite("law.gain.k0", *k0)?;
+                if k0 < k_min || k0 > k_max {
+                    return Err(Error::invalid(
+                        "law.gain.k0",
+                        k0,
+                        &format!("must lie in [k_min, k_max] = [{k_min}, {k_max}]"),
+                    ));
+                }
+            }
+        }
+        if let Switching::Saturation { boundary_layer } = self.switching {
+            positive("law.switching.boundary_layer", boundary_layer)?;
+        }
+        positive("law.sample_time", self.sample_time)?;
+        if let Some(m) = self.actuator.max_abs {
+            positive("law.actuator.max_abs", m)?;
+        }
+        if let Some(r) = self.actuator.max_rate {
+            positive("law.actuator.max_rate", r)?;
+        }
+        Ok(())
+    }
+}
+
+/// `s(sigma)`: sgn or sat(sigma / Phi), with 1/Phi precomputed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum SwitchFn {
+    Sign,
+    Sat { inv_phi: f64 },
+}
+
+impl SwitchFn {
+    pub(crate) fn new(s: Switching) -> Self {
+        match s {
+            Switching::Sign => SwitchFn::Sign,
+            Switching::Saturation { boundary_layer } => SwitchFn::Sat { inv_phi: 1.0 / boundary_layer },
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn eval(self, sigma: f64) -> f64 {
+        match self {
+            SwitchFn::Sign => {
+                if sigma > 0.0 {
+                    1.0
+                } else if sigma < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
+            SwitchFn::Sat { inv_phi } => (sigma * inv_phi).clamp(-1.0, 1.0),
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! Performance metrics of a run, accumulated on the fly at every integration step (so they do
+//! not depend on the recording's decimation and need no stored trajectory). Integrals use the
+//! trapezoidal rule on the step grid.
+
+use serde::{Deserialize, Serialize};
+
+/// Metrics of one run. Errors are `e = y - y_d`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Integral of |e|.
+    pub iae: f64,
+    /// Integral of e^2.
+    pub ise: f64,
+    /// max |e|.
+    pub max_abs_error: f64,
+    /// Peak excursion of y beyond the final reference y_d(t_final), in the direction of travel
+    /// from y(0) (output units; 0 when y never passes it).
+    pub overshoot: f64,
+    /// Time after which |y - y_d(t_final)| stays within the settling band; infinite when the
+    /// output is still outside the band at the end.
+    pub settling_time: f64,
+    /// e at t_final.
+    pub final_error: f64,
+    /// Integral of u^2.
+    pub control_energy: f64,
+    /// Sum over steps of |u_k - u_{k-1}| (chattering measure).
+    pub total_variation: f64,
+    /// max |u|.
+    pub max_abs_u: f64,
+    /// max |sigma|.
+    pub max_abs_sigma: f64,
+    /// Time during which an actuator limit was active.
+    pub saturation_time: f64,
+}
+
+impl Metrics {
+    /// Metric names, in the order of [`Metrics::values`].
+    pub const NAMES: [&'static str; 11] = [
+        "iae",
+        "ise",
+        "max_abs_error",
+        "overshoot",
+        "settling_time",
+        "final_error",
+        "control_energy",
+        "total_variation",
+        "max_abs_u",
+        "max_abs_sigma",
+        "saturation_time",
+    ];
+
+    /// Values in the order of [`Metrics::NAMES`].
+    #[must_use]
+    pub fn values(&self) -> [f64; 11] {
+        [
+            self.iae,
+            self.ise,
+            self.max_abs_error,
+            self.overshoot,
+            self.settling_time,
+            self.final_error,
+            self.control_energy,
+            self.total_variation,
+            self.max_abs_u,
+            self.max_abs_sigma,
+            self.saturation_time,
+        ]
+    }
+}
+
+/// On-line accumulator.
+#[derive(Debug, Clone)]
+pub(crate) struct Accumulator {
+    h: f64,
+    r_final: f64,
+    direction: f64,
+    band: f64,
+    first: bool,
+    prev_abs_e: f64,
+    prev_e2: f64,
+    prev_u: f64,
+    last_outside: Option<f64>,
+    m: Metrics,
+}
+
+impl Accumulator {
+    pub(crate) fn new(h: f64, r_final: f64, y0: f64, band_fraction: f64) -> Self {
+        let travel = r_final - y0;
+        let band = if travel != 0.0 { band_fraction * travel.abs() } else { band_fraction };
+        Accumulator {
+            h,
+            r_final,
+            direction: if travel >= 0.0 { 1.0 } else { -1.0 },
+            band,
+            first: true,
+            prev_abs_e: 0.0,
+            prev_e2: 0.0,
+            prev_u: 0.0,
+            last_outside: None,
+            m: Metrics {
+                iae: 0.0,
+                ise: 0.0,
+                max_abs_error: 0.0,
+                overshoot: 0.0,
+                settling_time: 0.0,
+                final_error: 0.0,
+                control_energy: 0.0,
+                total_variation: 0.0,
+                max_abs_u: 0.0,
+                max_abs_sigma: 0.0,
+                saturation_time: 0.0,
+            },
+        }
+    }
+
+    /// Adds the grid point at time t.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn push(&mut self, t: f64, y: f64, yd: f64, u: f64, sigma: f64, limited: bool, last: bool) {
+        let e = y - yd;
+        let (ae, e2) = (e.abs(), e * e);
+        let m = &mut self.m;
+        if self.first {
+            self.first = false;
+        } else {
+            let hh = 0.5 * self.h;
+            m.iae += hh * (self.prev_abs_e + ae);
+            m.ise += hh * (self.prev_e2 + e2);
+            m.control_energy += hh * (self.prev_u * self.prev_u + u * u);
+            m.total_variation += (u - self.prev_u).abs();
+        }
+        if limited && !last {
+            m.saturation_time += self.h;
+        }
+        self.prev_abs_e = ae;
+        self.prev_e2 = e2;
+        self.prev_u = u;
+        m.max_abs_error = m.max_abs_error.max(ae);
+        m.max_abs_u = m.max_abs_u.max(u.abs());
+        m.max_abs_sigma = m.max_abs_sigma.max(sigma.abs());
+        m.overshoot = m.overshoot.max(self.direction * (y - self.r_final));
+        if (y - self.r_final).abs() > self.band {
+            self.last_outside = Some(t);
+        }
+        if last {
+            m.final_error = e;
+        }
+    }
+
+    pub(crate) fn finish(mut self, t_final: f64) -> Metrics {
+        self.m.settling_time = match self.last_outside {
+            None => 0.0,
+            Some(t) if t >= t_final => f64::INFINITY,
+            Some(t) => t + self.h,
+        };
+        self.m
+    }
+}

@@ -1,0 +1,55 @@
+//! The sliding function. FRSMC's eq. (5), `sigma = g^T (x - x0) + lambda * int_0^t (y - y_d)`,
+//! is zero at t = 0 so the loop starts in the sliding mode, and its equivalent dynamics (eq. 8)
+//! place all n poles. The classic surface of eq. (4), here in its tracking form
+//! `sigma = g^T x - (g^T c) y_d`, keeps one pole at the origin and is kept for comparison.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{finite, finite_vec, Error, Result};
+use crate::plant::PlantConfig;
+
+/// Which sliding function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceKind {
+    /// eq. (5), with the running integral of the tracking error.
+    #[default]
+    Integral,
+    /// eq. (4), `sigma = g^T x` (tracking form `g^T x - (g^T c) y_d`).
+    Classic,
+}
+
+/// Coefficients of the sliding function.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceConfig {
+    /// g (n).
+    pub g: Vec<f64>,
+    /// lambda of eq. (5); must be 0 for the classic surface.
+    #[serde(default)]
+    pub lambda: f64,
+    /// Which sliding function.
+    #[serde(default)]
+    pub kind: SurfaceKind,
+}
+
+impl SurfaceConfig {
+    /// Validates against the plant; the law divides by `g^T b`, which must not vanish.
+    pub fn validate(&self, n: usize, plant: &PlantConfig) -> Result<()> {
+        finite_vec("surface.g", &self.g, n)?;
+        finite("surface.lambda", self.lambda)?;
+        if self.kind == SurfaceKind::Classic && self.lambda != 0.0 {
+            return Err(Error::invalid("surface.lambda", self.lambda, "must be 0 for the classic surface (eq. 4)"));
+        }
+        let gb: f64 = self.g.iter().zip(&plant.b).map(|(g, b)| g * b).sum();
+        let scale: f64 = self.g.iter().map(|v| v.abs()).sum::<f64>() * plant.b.iter().map(|v| v.abs()).sum::<f64>();
+        if gb.abs() <= 1e-12 * scale || gb == 0.0 {
+            return Err(Error::invalid(
+                "surface.g",
+                format!("{:?} (g^T b = {gb:e})", self.g),
+                "g^T b must be non-zero: the control law (eqs. 12-13) divides by it",
+            ));
+        }
+        Ok(())
+    }
+}
