@@ -195,9 +195,7 @@ class SurfaceDesign:
             return self.a_eq.copy()
         Am = _as_real_array(A, "A")
         if Am.shape != (self.n, self.n):
-            raise DesignError(
-                f"A: must have shape ({self.n}, {self.n}), got {Am.shape}"
-            )
+            raise _error(f"A: must have shape ({self.n}, {self.n}), got {Am.shape}")
         row = self.g @ Am
         if self.c is not None:
             row = row + self.lam * self.c
@@ -219,7 +217,7 @@ class SurfaceDesign:
             For the classic surface, which has no integral term (eq. 4).
         """
         if self.kind != "integral":
-            raise DesignError(
+            raise _error(
                 "kind: G(s) of eq. (9) needs the integral surface of eq. (5), "
                 f"got kind={self.kind!r}"
             )
@@ -239,22 +237,18 @@ class SurfaceDesign:
         rows = [("step", "quantity", "value", "note")]
         for st in self.steps:
             rows.append((str(st.step), st.name, _fmt_value(st.value), st.note))
-        widths = [max(len(r[i]) for r in rows) for i in range(3)]
+        widths = [max(len(r[i]) for r in rows) for i in range(4)]
         lines = []
         for i, r in enumerate(rows):
             lines.append(
-                f"{r[0]:>{widths[0]}}  {r[1]:<{widths[1]}}  "
-                f"{r[2]:<{widths[2]}}  {r[3]}".rstrip()
+                f"{r[0]:>{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:<{widths[2]}}  {r[3]}".rstrip()
             )
             if i == 0:
-                lines.append("-" * (sum(widths) + 4 + max(len(r[3]) for r in rows) + 2))
+                lines.append("-" * (sum(widths) + 6))
         return "\n".join(lines)
 
     def __str__(self) -> str:
-        head = (
-            f"SurfaceDesign(method={self.method!r}, kind={self.kind!r}, "
-            f"n={self.n})"
-        )
+        head = f"SurfaceDesign(method={self.method!r}, kind={self.kind!r}, n={self.n})"
         return head + "\n" + self.table()
 
     def to_dict(self) -> dict:
@@ -370,17 +364,17 @@ def root_locus_design(
     wn = _scalar(wn, "wn")
     far_factor = _scalar(far_factor, "far_factor")
     if not 0.0 < zeta < 1.0:
-        raise DesignError(f"zeta: must lie in (0, 1), got {zeta!r}")
+        raise _error(f"zeta: must lie in (0, 1), got {zeta!r}")
     if not wn > 0.0:
-        raise DesignError(f"wn: must be > 0, got {wn!r}")
+        raise _error(f"wn: must be > 0, got {wn!r}")
     if not far_factor >= 1.0:
-        raise DesignError(f"far_factor: must be >= 1, got {far_factor!r}")
+        raise _error(f"far_factor: must be >= 1, got {far_factor!r}")
 
     ctrb = _controllability(A, b, names)
     z_poly, rel_deg = _zero_poly(A, b, c, ctrb, names)
     n_zeros = n - rel_deg  # l of eq. (9)
     if rel_deg < 2:
-        raise DesignError(
+        raise _error(
             f"{names['plant']}: relative degree n - l = {rel_deg} < 2 "
             f"(n = {n}, l = {n_zeros} finite zeros); Steps 1-6 assume "
             "n - 1 > l. Use the paper's prefiltering remedy [8] to raise the "
@@ -398,10 +392,10 @@ def root_locus_design(
     # loop then keeps a pole at every zero, so each must be strictly stable.
     for z in zeros:
         if z.real >= -_ZERO_RTOL * max(abs(z), zeta * wn):
-            raise DesignError(
-                f"{names['plant']}: G_p(s) has a zero at {_fmt_num(z)} that is "
-                "not strictly in the left half-plane; Step 1 cancels it with a "
-                "pole of G(s), so the sliding mode would have a pole at "
+            raise _error(
+                f"{names['plant']}: G_p(s) has a zero at {_fmt_num(z)} in the "
+                "closed right half-plane (Re >= 0 up to rounding); Step 1 cancels "
+                "it with a pole of G(s), so the sliding mode would have a pole at "
                 f"{_fmt_num(z)} (not asymptotically stable). Refused: use "
                 "place_surface with stable poles instead"
             )
@@ -414,13 +408,11 @@ def root_locus_design(
     p_far = far_factor * zeta * wn * (1.0 + _FAR_SPREAD * np.arange(n_far))
 
     # Step 3: angle condition, closed form (see Notes).
-    known = math.atan2(s_d.imag, s_d.real) + float(
-        np.sum(np.angle(s_d + p_far)) if n_far else 0.0
-    )
+    known = math.atan2(s_d.imag, s_d.real) + float(np.sum(np.angle(s_d + p_far)) if n_far else 0.0)
     theta = float(np.mod(-known, math.pi))
     if math.sin(theta) <= 1e-9:
-        raise DesignError(
-            f"zeta: the angle condition of Step 3 has no finite p1 for "
+        raise _error(
+            "zeta, far_factor: the angle condition of Step 3 has no finite p1 for "
             f"zeta={zeta!r}, wn={wn!r}, far_factor={far_factor!r} (needed angle "
             f"of (s_d1 + p1) is {theta:.3g} rad); change zeta or far_factor"
         )
@@ -433,7 +425,7 @@ def root_locus_design(
         d_poly = np.polymul(d_poly, [1.0, p])
     d_at = complex(np.polyval(d_poly, s_d))
     if abs(d_at.imag) > 1e-8 * abs(d_at):
-        raise DesignError(  # pragma: no cover - guarded by construction
+        raise _error(  # pragma: no cover - guarded by construction
             f"zeta: angle condition not met numerically (D(s_d1) = {d_at})"
         )
     k = -d_at.real
@@ -446,7 +438,7 @@ def root_locus_design(
     quot, _rem = np.polydiv(r_poly, quad)
     others = np.roots(quot).astype(complex) if n_far else _empty_c()
     if np.any(others.real >= 0.0):
-        raise DesignError(
+        raise _error(
             f"far_factor: Steps 1-4 give unstable sliding poles "
             f"{_fmt_value(others)} (roots of s(s+p1)prod(s+p_far) + k with "
             f"p1 = {p1:.6g}, p_far = {_fmt_value(p_far)}); got "
@@ -491,11 +483,7 @@ def root_locus_design(
             2,
             "far poles p_2..p_(n-l)",
             p_far.copy(),
-            (
-                f"{far_factor:g} * zeta wn * (1, 1.1, ...)"
-                if n_far
-                else "none (n - l = 2)"
-            ),
+            (f"{far_factor:g} * zeta wn * (1, 1.1, ...)" if n_far else "none (n - l = 2)"),
         ),
         DesignStep(
             3,
@@ -510,9 +498,7 @@ def root_locus_design(
             "k = -s(s+p1)prod(s+p_i) at s_d1 (|k| = 1/|G1(s_d1)/k|)",
         ),
         DesignStep(4, "k_hat", float(k_hat), f"k / {lead:.6g} (leading coef of z(s))"),
-        DesignStep(
-            5, "p_bar", p_bar.copy(), "[a_hat_1 ... a_hat_(n-1) 1] of p_hat(s)"
-        ),
+        DesignStep(5, "p_bar", p_bar.copy(), "[a_hat_1 ... a_hat_(n-1) 1] of p_hat(s)"),
         DesignStep(5, "g", g.copy(), "g^T = p_bar^T D_bar^-1 C_bar^-1"),
         DesignStep(6, "lambda", lam, f"k_hat (g^T b), g^T b = {gb:.6g}"),
         DesignStep(6, "sliding poles eig(A_eq)", poles.copy(), "eq. (8)"),
@@ -535,9 +521,7 @@ def root_locus_design(
     )
 
 
-def place_surface(
-    A: Any, b: Any = None, c: Any = None, poles: Any = None
-) -> SurfaceDesign:
+def place_surface(A: Any, b: Any = None, c: Any = None, poles: Any = None) -> SurfaceDesign:
     """Integral sliding surface placing any ``n`` sliding poles.
 
     The general route of the reading notes (section 3): Ackermann's gain
@@ -590,8 +574,8 @@ def place_surface(
     m[n, :n] = b / bn
     cond = float(np.linalg.cond(m))
     if not np.isfinite(cond) or cond > _COND_MAX:
-        z0 = float(z_poly[-1]) if z_poly.size == n - _rel + 1 else 0.0
-        raise DesignError(
+        z0 = float(z_poly[-1])  # z(0)
+        raise _error(
             f"{names['plant']}: the system [A^T c; b^T 0][g; lambda] = [K^T; 1] "
             f"is singular (condition number {cond:.3g}); this happens when "
             f"G_p(s) has a zero at the origin (z(0) = {z0:.3g}), and then no "
@@ -610,14 +594,10 @@ def place_surface(
     z_pad = np.concatenate([np.zeros(n + 1 - z_poly.size), z_poly])
     p_hat = phi - k_hat * z_pad
     p_hat[-1] = 0.0  # char. poly of A_hat_eq (eq. 4) has a root at 0
-    zeros = (
-        _sort_poles(np.roots(z_poly).astype(complex)) if z_poly.size > 1 else _empty_c()
-    )
+    zeros = _sort_poles(np.roots(z_poly).astype(complex)) if z_poly.size > 1 else _empty_c()
     steps = (
         DesignStep(1, "requested poles", poles_sorted.copy(), "notes section 3"),
-        DesignStep(
-            2, "K (Ackermann)", K.copy(), "K = e_n^T C_bar^-1 phi(A), eig(A - bK)"
-        ),
+        DesignStep(2, "K (Ackermann)", K.copy(), "K = e_n^T C_bar^-1 phi(A), eig(A - bK)"),
         DesignStep(3, "g", g.copy(), "[A^T c; b^T 0][g; lambda] = [K^T; 1]"),
         DesignStep(3, "lambda", lam, f"g^T b = {gb:.6g}"),
         DesignStep(4, "k_hat", float(k_hat), "lambda / (g^T b), eq. (9)"),
@@ -678,10 +658,7 @@ def classic_surface(A: Any, b: Any = None, poles: Any = None) -> SurfaceDesign:
     state-feedback gain for the poles ``{poles, 0}``, which is not a sliding
     surface with those poles in general.
     """
-    if _is_state_space(A):
-        A, b, _c, names = _plant(A, b, None, need_c=False)
-    else:
-        A, b, _c, names = _plant(A, b, None, need_c=False)
+    A, b, _c, names = _plant(A, b, None, need_c=False)
     n = A.shape[0]
     req = _poles(poles, "poles", n - 1)
     ctrb = _controllability(A, b, names)
@@ -698,9 +675,7 @@ def classic_surface(A: Any, b: Any = None, poles: Any = None) -> SurfaceDesign:
         DesignStep(1, "requested poles", _sort_poles(req), "n - 1 poles of eq. (4)"),
         DesignStep(2, "g", g.copy(), "g^T = e_n^T C_bar^-1 q(A), g^T b = 1"),
         DesignStep(3, "p_hat", p_hat.copy(), "s q(s): char. poly of A_hat_eq"),
-        DesignStep(
-            3, "sliding poles eig(A_hat_eq)", poles_all.copy(), "eq. (4), one at 0"
-        ),
+        DesignStep(3, "sliding poles eig(A_hat_eq)", poles_all.copy(), "eq. (4), one at 0"),
     )
     return _make(
         g=g,
@@ -754,10 +729,18 @@ def ackermann_gain(A: Any, b: Any, poles: Any) -> np.ndarray:
 # ---------------------------------------------------------------------------
 
 
+def _error(message: str) -> DesignError:
+    """DesignError whose ``field`` is the message's prefix before ``": "``.
+
+    Every message here starts with the offending argument or field, e.g.
+    ``"zeta: must lie in (0, 1), got 1.2"``.
+    """
+    field = message.split(": ", 1)[0] if ": " in message else None
+    return DesignError(message, field=field)
+
+
 def _is_state_space(obj: Any) -> bool:
-    return all(hasattr(obj, name) for name in ("A", "B", "C")) and not isinstance(
-        obj, np.ndarray
-    )
+    return all(hasattr(obj, name) for name in ("A", "B", "C")) and not isinstance(obj, np.ndarray)
 
 
 def _as_real_array(x: Any, field: str) -> np.ndarray:
@@ -765,45 +748,40 @@ def _as_real_array(x: Any, field: str) -> np.ndarray:
     try:
         arr = np.asarray(x)
     except Exception as exc:  # pragma: no cover - exotic objects
-        raise DesignError(f"{field}: cannot be read as an array ({exc})") from None
-    if arr.dtype.kind in "USVOc" or arr.dtype.kind not in "biuf":
-        if arr.dtype.kind == "c":
-            raise DesignError(f"{field}: must be real, got complex values {arr!r}")
-        if arr.dtype.kind in "USV":
-            raise DesignError(f"{field}: must be numeric, got dtype {arr.dtype}")
-        try:
-            arr = arr.astype(float)
-        except (TypeError, ValueError):
-            raise DesignError(
-                f"{field}: must be numeric, got {x!r} (dtype {arr.dtype})"
-            ) from None
-    arr = arr.astype(float)
+        raise _error(f"{field}: cannot be read as an array ({exc})") from None
+    kind = arr.dtype.kind
+    if kind == "c":
+        raise _error(f"{field}: must be real, got complex values {arr!r}")
+    if kind not in "biufO":  # strings, bytes, datetimes, ...
+        raise _error(f"{field}: must be numeric, got dtype {arr.dtype}")
+    try:
+        arr = arr.astype(float)
+    except (TypeError, ValueError):
+        raise _error(f"{field}: must be numeric, got {x!r} (dtype {arr.dtype})") from None
     if not np.all(np.isfinite(arr)):
-        raise DesignError(f"{field}: must be finite (no NaN/inf), got {arr!r}")
+        raise _error(f"{field}: must be finite (no NaN/inf), got {arr!r}")
     return arr
 
 
 def _scalar(x: Any, field: str) -> float:
     if isinstance(x, (bool, np.bool_)):
-        raise DesignError(f"{field}: must be a real number, got {x!r}")
+        raise _error(f"{field}: must be a real number, got {x!r}")
     try:
         arr = np.asarray(x)
     except Exception:  # pragma: no cover
-        raise DesignError(f"{field}: must be a real number, got {x!r}") from None
+        raise _error(f"{field}: must be a real number, got {x!r}") from None
     if arr.shape != () or arr.dtype.kind not in "iuf":
-        raise DesignError(f"{field}: must be a real number, got {x!r}")
+        raise _error(f"{field}: must be a real number, got {x!r}")
     val = float(arr)
     if not math.isfinite(val):
-        raise DesignError(f"{field}: must be finite, got {val!r}")
+        raise _error(f"{field}: must be finite, got {val!r}")
     return val
 
 
 def _vector(x: Any, field: str, n: int) -> np.ndarray:
     arr = _as_real_array(x, field)
     if arr.shape not in ((n,), (n, 1), (1, n)):
-        raise DesignError(
-            f"{field}: must have shape ({n},), ({n}, 1) or (1, {n}), got {arr.shape}"
-        )
+        raise _error(f"{field}: must have shape ({n},), ({n}, 1) or (1, {n}), got {arr.shape}")
     return arr.reshape(n).copy()
 
 
@@ -817,51 +795,41 @@ def _plant(
     if _is_state_space(A):
         sys = A
         if b is not None:
-            raise DesignError(
-                f"b: must be None when A is a state-space object, got {b!r}"
-            )
+            raise _error(f"b: must be None when A is a state-space object, got {b!r}")
         if c is not None:
-            raise DesignError(
-                f"c: must be None when A is a state-space object, got {c!r}"
-            )
+            raise _error(f"c: must be None when A is a state-space object, got {c!r}")
         names = {"A": "A.A", "b": "A.B", "c": "A.C", "plant": "plant A (state space)"}
         A = _as_real_array(sys.A, "A.A")
         B = _as_real_array(sys.B, "A.B")
         C = _as_real_array(sys.C, "A.C")
         if B.ndim != 2 or B.shape[1] != 1:
-            raise DesignError(
-                f"A.B: must have exactly one column (single input), got shape {B.shape}"
-            )
+            raise _error(f"A.B: must have exactly one column (single input), got shape {B.shape}")
         if C.ndim != 2 or C.shape[0] != 1:
-            raise DesignError(
-                f"A.C: must have exactly one row (single output), got shape {C.shape}"
-            )
+            raise _error(f"A.C: must have exactly one row (single output), got shape {C.shape}")
         if hasattr(sys, "D") and need_c:
             D = _as_real_array(sys.D, "A.D")
             if D.size and np.any(D != 0.0):
-                raise DesignError(
-                    f"A.D: must be zero (y = c^T x, eq. 3b), got {D.tolist()!r}"
-                )
+                raise _error(f"A.D: must be zero (y = c^T x, eq. 3b), got {D.tolist()!r}")
         b = B[:, 0]
         c = C[0, :]
     else:
         A = _as_real_array(A, "A")
     if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] < 1:
-        raise DesignError(f"{names['A']}: must be a square (n, n) matrix, got {A.shape}")
+        raise _error(f"{names['A']}: must be a square (n, n) matrix, got {A.shape}")
     n = A.shape[0]
     if b is None:
-        raise DesignError(f"{names['b']}: required, got None")
+        raise _error(f"{names['b']}: required, got None")
     b = _vector(b, names["b"], n)
     if need_c:
         if c is None:
-            raise DesignError(f"{names['c']}: required, got None")
+            raise _error(f"{names['c']}: required, got None")
         c = _vector(c, names["c"], n)
     else:
         c = None
     if not np.any(b):
-        raise DesignError(f"{names['b']}: must not be zero, got {b.tolist()!r}")
+        raise _error(f"{names['b']}: must not be zero, got {b.tolist()!r}")
     if c is not None and not np.any(c):
-        raise DesignError(f"{names['c']}: must not be zero, got {c.tolist()!r}")
+        raise _error(f"{names['c']}: must not be zero, got {c.tolist()!r}")
     return A.copy(), b, c, names
 
 
@@ -872,24 +840,24 @@ def _poles(poles: Any, field: str, count: int) -> np.ndarray:
     (near-)real poles made exactly real.
     """
     if poles is None:
-        raise DesignError(f"{field}: required, got None")
+        raise _error(f"{field}: required, got None")
     try:
         arr = np.asarray(poles)
     except Exception:  # pragma: no cover
-        raise DesignError(f"{field}: must be an array of numbers, got {poles!r}") from None
+        raise _error(f"{field}: must be an array of numbers, got {poles!r}") from None
     if arr.dtype.kind in "USV":
-        raise DesignError(f"{field}: must be numeric, got dtype {arr.dtype}")
+        raise _error(f"{field}: must be numeric, got dtype {arr.dtype}")
     try:
         arr = arr.astype(complex)
     except (TypeError, ValueError):
-        raise DesignError(f"{field}: must be numeric, got {poles!r}") from None
+        raise _error(f"{field}: must be numeric, got {poles!r}") from None
     arr = arr.reshape(-1) if arr.ndim <= 1 else arr
     if arr.ndim != 1:
-        raise DesignError(f"{field}: must be 1-D, got shape {arr.shape}")
+        raise _error(f"{field}: must be 1-D, got shape {arr.shape}")
     if arr.size != count:
-        raise DesignError(f"{field}: need exactly {count} poles, got {arr.size}")
+        raise _error(f"{field}: need exactly {count} poles, got {arr.size}")
     if not np.all(np.isfinite(arr)):
-        raise DesignError(f"{field}: must be finite, got {_fmt_value(arr)}")
+        raise _error(f"{field}: must be finite, got {_fmt_value(arr)}")
     out = arr.copy()
     free = list(range(arr.size))
     while free:
@@ -900,14 +868,14 @@ def _poles(poles: Any, field: str, count: int) -> np.ndarray:
             out[i] = p.real
             continue
         if not free:
-            raise DesignError(
+            raise _error(
                 f"{field}: complex poles must come in conjugate pairs; "
                 f"{_fmt_num(p)} has no partner in {_fmt_value(arr)}"
             )
         dist = [abs(arr[j] - p.conjugate()) for j in free]
         jj = int(np.argmin(dist))
         if dist[jj] > tol:
-            raise DesignError(
+            raise _error(
                 f"{field}: complex poles must come in conjugate pairs; "
                 f"{_fmt_num(p)} has no partner in {_fmt_value(arr)}"
             )
@@ -946,7 +914,7 @@ def _controllability(A: np.ndarray, b: np.ndarray, names: dict) -> np.ndarray:
         rank = int(np.sum(sv > _RANK_RTOL * sv[0]))
     if rank < n or sv_ratio <= _RANK_RTOL:
         pair = "(A, b)" if names["A"] == "A" else "(A.A, A.B)"
-        raise DesignError(
+        raise _error(
             f"{pair}: not controllable: numerical rank of the controllability "
             f"matrix C_bar is {rank} < n = {n} (sigma_min/sigma_max = "
             f"{sv_ratio:.3g} of the column-normalised C_bar, limit {_RANK_RTOL:g})"
@@ -971,7 +939,7 @@ def _zero_poly(
     markov = np.where(np.abs(markov) <= _MARKOV_RTOL * scale, 0.0, markov)
     nz = np.flatnonzero(markov)
     if nz.size == 0:
-        raise DesignError(
+        raise _error(
             f"{names['c']}: G_p(s) = c^T (sI - A)^-1 b is identically zero "
             f"(c is orthogonal to the controllable subspace), got "
             f"c = {_fmt_value(c)}"
@@ -1014,10 +982,8 @@ def _acker(A: np.ndarray, ctrb: np.ndarray, phi: np.ndarray) -> np.ndarray:
 
 def _check_gb(g: np.ndarray, b: np.ndarray) -> float:
     gb = float(g @ b)
-    if not np.isfinite(gb) or abs(gb) <= _GB_RTOL * np.linalg.norm(g) * np.linalg.norm(
-        b
-    ):
-        raise DesignError(
+    if not np.isfinite(gb) or abs(gb) <= _GB_RTOL * np.linalg.norm(g) * np.linalg.norm(b):
+        raise _error(
             f"g: g^T b = {gb:.3g} is zero relative to |g||b|; the equivalent "
             "control of eq. (6) needs (g^T b)^-1"
         )
@@ -1038,16 +1004,14 @@ def _check_placement(a_eq: np.ndarray, poles: np.ndarray, field: str) -> None:
     coefficients rather than sorted eigenvalues is robust for repeated poles.
     """
     eig = np.linalg.eigvals(a_eq)
-    rho = max(float(np.max(np.abs(eig), initial=0.0)), float(
-        np.max(np.abs(poles), initial=0.0)
-    ))
+    rho = max(float(np.max(np.abs(eig), initial=0.0)), float(np.max(np.abs(poles), initial=0.0)))
     if rho == 0.0:
         rho = 1.0
     have = np.real(np.poly(eig / rho))
     want = np.real(np.poly(poles / rho))
     err = float(np.max(np.abs(have - want)))
     if not np.isfinite(err) or err > _PLACE_ATOL:
-        raise DesignError(
+        raise _error(
             f"{field}: placement check failed, eig(A_eq) = {_fmt_value(eig)} "
             f"differs from the designed poles {_fmt_value(poles)} "
             f"(normalised char. poly error {err:.3g}); the problem is "
@@ -1058,7 +1022,7 @@ def _check_placement(a_eq: np.ndarray, poles: np.ndarray, field: str) -> None:
 def _check_stable(a_eq: np.ndarray, names: dict) -> None:
     eig = np.linalg.eigvals(a_eq)
     if np.any(eig.real >= 0.0):
-        raise DesignError(
+        raise _error(
             f"{names['plant']}: designed sliding poles eig(A_eq) = "
             f"{_fmt_value(eig)} are not all in the open left half-plane"
         )
@@ -1124,9 +1088,9 @@ def _fmt_value(v: Any) -> str:
 def _plain(v: Any) -> Any:
     """Convert numpy / complex values to JSON-ready Python objects."""
     if isinstance(v, np.ndarray):
-        if v.dtype.kind == "c":
-            return [_plain(complex(x)) if x.ndim == 0 else _plain(x) for x in v]
-        return [_plain(x) for x in v.tolist()] if v.ndim else _plain(v.item())
+        if v.ndim == 0:
+            return _plain(v[()])
+        return [_plain(x) for x in v]
     if isinstance(v, (list, tuple)):
         return [_plain(x) for x in v]
     if isinstance(v, (complex, np.complexfloating)):

@@ -1,0 +1,68 @@
+"""frsmc: FRSMC heading and depth autopilots for underwater vehicles.
+
+Sliding-mode control whose integral sliding surface is placed by root locus so that all
+closed-loop poles are assigned, with a fuzzy-tuned switching gain and a boundary layer
+(Kuo, Huang & Yu, J. Marine Science and Technology 17(1), 2009). The simulator is a Rust
+core; this package designs surfaces, builds scenarios and shows results.
+"""
+
+from __future__ import annotations
+
+from . import errors, scenarios
+from ._frsmc import __version__
+from .design import DesignStep, SurfaceDesign, classic_surface, place_surface, root_locus_design
+from .errors import ConfigError, DesignError, DivergenceError, FrsmcError
+from .plant import Plant
+from .result import SimulationResult
+from .scenario import BoundGain, Scenario
+from .signals import (
+    ConstantDisturbance,
+    ConstantProfile,
+    ConstantReference,
+    OceanCurrent,
+    ProfileDisturbance,
+    Pulse,
+    RaisedSine,
+    Sine,
+    StepProfile,
+    StepReference,
+    SumOfSines,
+    TableProfile,
+    TableReference,
+)
+from .simulate import simulate
+from .tuner import FuzzyTuner
+
+__all__ = [
+    "__version__",
+    "errors",
+    "scenarios",
+    "FrsmcError",
+    "ConfigError",
+    "DesignError",
+    "DivergenceError",
+    "root_locus_design",
+    "place_surface",
+    "classic_surface",
+    "SurfaceDesign",
+    "DesignStep",
+    "Plant",
+    "Scenario",
+    "BoundGain",
+    "FuzzyTuner",
+    "simulate",
+    "SimulationResult",
+    "RaisedSine",
+    "StepReference",
+    "ConstantReference",
+    "TableReference",
+    "ConstantProfile",
+    "StepProfile",
+    "Pulse",
+    "Sine",
+    "SumOfSines",
+    "TableProfile",
+    "ProfileDisturbance",
+    "OceanCurrent",
+    "ConstantDisturbance",
+]

@@ -1,0 +1,54 @@
+"""Exceptions of frsmc.
+
+Every bad input raises a subclass of :class:`ConfigError`, which is both a
+:class:`FrsmcError` and a :class:`ValueError`; its message names the field and the value,
+and its ``field`` attribute holds the field's path. A closed loop that leaves the region of
+finite, bounded states raises :class:`DivergenceError` with the time and the state.
+"""
+
+from __future__ import annotations
+
+__all__ = ["FrsmcError", "ConfigError", "DesignError", "DivergenceError"]
+
+
+class FrsmcError(Exception):
+    """Base class of every frsmc error."""
+
+
+class ConfigError(FrsmcError, ValueError):
+    """A configuration value that is not allowed.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, naming the field and the value.
+    field : str, optional
+        Dotted path of the offending field (``"plant.a[1][2]"``, ``"dt"``).
+    """
+
+    def __init__(self, message: str, *, field: str | None = None) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+class DesignError(ConfigError):
+    """A sliding-surface design that cannot be made (root locus, placement)."""
+
+
+class DivergenceError(FrsmcError, ArithmeticError):
+    """The closed loop diverged.
+
+    Attributes
+    ----------
+    t : float
+        Time (s) at which the run was stopped.
+    state : list of float
+        The state at that time.
+    """
+
+    def __init__(
+        self, message: str, *, t: float = float("nan"), state: list[float] | None = None
+    ) -> None:
+        super().__init__(message)
+        self.t = t
+        self.state = list(state) if state is not None else []

@@ -1,0 +1,39 @@
+"""``simulate``: scenario -> validated configuration -> core run -> result."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from . import _frsmc
+from .result import SimulationResult
+from .scenario import Scenario, apply_overrides, to_config
+
+__all__ = ["simulate"]
+
+
+def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
+    """Run one closed-loop simulation in the Rust core (the GIL is released while it runs).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        What to run, e.g. ``frsmc.scenarios.paper_steering(eta=3)``.
+    **overrides
+        Any :class:`Scenario` field, e.g. ``dt``, ``t_final``, ``gain`` (a fixed switching
+        gain, which turns the tuner off; ``gain=0.0`` leaves the nominal law alone),
+        ``tuner``, ``boundary_layer``, ``record_every``.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ConfigError
+        A bad value or an unknown keyword (the message names it).
+    DivergenceError
+        The closed loop diverged (with the time and the state).
+    """
+    s = apply_overrides(scenario, overrides)
+    out = _frsmc.simulate(to_config(s))
+    return SimulationResult._from_native(out, s)

@@ -1,0 +1,132 @@
+"""The fuzzy switching-gain tuner (paper Tables 1-2, Fig. 5, eqs. 14-17).
+
+The rule base, sets and defuzzifiers are computed in the Rust core; this class holds a
+configuration, validates it there, and evaluates it on numbers or numpy arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from . import _frsmc
+from ._arrays import as_array
+
+__all__ = ["FuzzyTuner", "PAPER_SET_NAMES"]
+
+_DEFAULT = _frsmc.default_tuner_config()
+
+#: Linguistic names of the paper's sets (Table 1), in the order of the default configuration.
+PAPER_SET_NAMES = {
+    "g": ("Z", "S", "M", "B"),
+    "dg": ("FA", "SA", "ZM", "SL", "FL"),
+    "dk": ("NB", "NM", "NS", "ZE", "PS", "PM", "PB"),
+}
+
+
+def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
+    arr = as_array(v, f"tuner.{name}", ndim=2)
+    if arr.shape[1] != 3:
+        from .errors import ConfigError
+
+        raise ConfigError(
+            f"tuner.{name}: expected triangles of shape (m, 3), got {arr.shape}",
+            field=f"tuner.{name}",
+        )
+    return tuple(tuple(float(x) for x in row) for row in arr)  # type: ignore[misc]
+
+
+@dataclass(frozen=True)
+class FuzzyTuner:
+    """Fuzzy tuner of the switching gain k.
+
+    Every parameter defaults to the paper's tuner: G sets Z, S, M, B on [0, 1]; DG sets FA,
+    SA, ZM, SL, FL on [-1, 1]; DK sets NB..PB on [-1, 1]; Table 2 as ``rules``; and the
+    scaling gains of the reference run in the paper notes (``sigma_scale = 1``,
+    ``dsigma_scale = 0.05``, ``dk_scale = 0.5``), which the paper does not give.
+
+    Parameters
+    ----------
+    defuzzifier : {"center_average", "centroid"}
+        ``"center_average"`` is eq. (16) as intended; ``"centroid"`` is the exact centroid of
+        the max-aggregated, product-scaled output triangles (closed form).
+    g_sets, dg_sets, dk_sets : sequence of (left, centre, right)
+        Triangles of each variable.
+    g_universe, dg_universe, dk_universe : (lo, hi)
+        Universes; inputs outside saturate.
+    rules : sequence of sequences of int
+        ``rules[i][j]`` indexes the DK set concluded by (G is set i AND DG is set j).
+    sigma_scale, dsigma_scale, dk_scale : float
+        ``G = |sigma| / sigma_scale``, ``DG = delta|sigma| / dsigma_scale``,
+        ``delta k = dk_scale * DK``.
+    """
+
+    defuzzifier: Literal["center_average", "centroid"] = "center_average"
+    g_sets: Sequence[Sequence[float]] = field(default=tuple(map(tuple, _DEFAULT["g_sets"])))
+    dg_sets: Sequence[Sequence[float]] = field(default=tuple(map(tuple, _DEFAULT["dg_sets"])))
+    dk_sets: Sequence[Sequence[float]] = field(default=tuple(map(tuple, _DEFAULT["dk_sets"])))
+    g_universe: tuple[float, float] = tuple(_DEFAULT["g_universe"])  # type: ignore[assignment]
+    dg_universe: tuple[float, float] = tuple(_DEFAULT["dg_universe"])  # type: ignore[assignment]
+    dk_universe: tuple[float, float] = tuple(_DEFAULT["dk_universe"])  # type: ignore[assignment]
+    rules: Sequence[Sequence[int]] = field(default=tuple(map(tuple, _DEFAULT["rules"])))
+    sigma_scale: float = _DEFAULT["sigma_scale"]
+    dsigma_scale: float = _DEFAULT["dsigma_scale"]
+    dk_scale: float = _DEFAULT["dk_scale"]
+
+    def __post_init__(self) -> None:
+        for name in ("g_sets", "dg_sets", "dk_sets"):
+            object.__setattr__(self, name, _sets(getattr(self, name), name))
+        for name in ("g_universe", "dg_universe", "dk_universe"):
+            u = as_array(getattr(self, name), f"tuner.{name}", ndim=1)
+            object.__setattr__(self, name, tuple(float(x) for x in u))
+        try:
+            rules = tuple(tuple(int(r) for r in row) for row in self.rules)
+        except (TypeError, ValueError):
+            from .errors import ConfigError
+
+            raise ConfigError(
+                f"tuner.rules: expected rows of set indices, got {self.rules!r}",
+                field="tuner.rules",
+            ) from None
+        object.__setattr__(self, "rules", rules)
+        # The core validates everything and names the field.
+        object.__setattr__(self, "_native", _frsmc.NativeTuner(self.to_config()))
+
+    def to_config(self) -> dict[str, Any]:
+        """The core's tuner schema."""
+        return {
+            "g_sets": [list(t) for t in self.g_sets],
+            "g_universe": list(self.g_universe),
+            "dg_sets": [list(t) for t in self.dg_sets],
+            "dg_universe": list(self.dg_universe),
+            "dk_sets": [list(t) for t in self.dk_sets],
+            "dk_universe": list(self.dk_universe),
+            "rules": [list(r) for r in self.rules],
+            "defuzzifier": self.defuzzifier,
+            "sigma_scale": self.sigma_scale,
+            "dsigma_scale": self.dsigma_scale,
+            "dk_scale": self.dk_scale,
+        }
+
+    def evaluate(self, g: Any, dg: Any) -> Any:
+        """Normalised ``DK`` for normalised inputs ``G`` and ``DG`` (saturated outside).
+
+        Scalars give a float; arrays broadcast and give an ndarray of their shape.
+        """
+        g_arr, dg_arr = np.broadcast_arrays(
+            np.asarray(g, dtype=float), np.asarray(dg, dtype=float)
+        )
+        shape = g_arr.shape
+        out = self._native.evaluate(  # type: ignore[attr-defined]
+            np.ascontiguousarray(g_arr.reshape(-1)), np.ascontiguousarray(dg_arr.reshape(-1))
+        )
+        if shape == ():
+            return float(out[0])
+        return out.reshape(shape)
+
+    def delta_k(self, abs_sigma: float, delta_abs_sigma: float) -> float:
+        """The increment of eq. (17) in physical units."""
+        return float(self._native.delta_k(float(abs_sigma), float(delta_abs_sigma)))  # type: ignore[attr-defined]

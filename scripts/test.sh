@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Sets up everything and runs every check and test: Rust format, lints and tests, the Python
+# package built and installed from this tree into .venv, ruff, the stub check, pytest.
+# Usage: bash scripts/test.sh        (the README's test command; .ci/run calls it)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+
+echo "== rust: fmt, clippy, tests"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+cargo test -p frsmc-core --release
+
+echo "== python: lint"
+"$PY" -m ruff check python tests benches
+"$PY" -m ruff format --check python tests benches
+
+echo "== python: stubs of the native module"
+"$PY" -m mypy.stubtest frsmc._frsmc --allowlist .ci/stubtest-allowlist.txt
+
+echo "== python: tests"
+set +e
+"$PY" -m pytest -q -p no:cacheprovider "$@"
+rc=$?
+set -e
+if [ "$rc" -eq 5 ]; then
+    echo "pytest collected no tests: that is a failure here" >&2
+    exit 1
+fi
+exit "$rc"
