@@ -39,6 +39,36 @@ def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
     return tuple(tuple(float(x) for x in row) for row in arr)  # type: ignore[misc]
 
 
+def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
+    """Rule table as whole numbers >= 0; a fractional or negative index names its cell
+    (``int()`` would truncate 1.5 to 1 silently, and the core cannot name a negative one)."""
+    from .errors import ConfigError
+
+    try:
+        rows = [list(row) for row in v]
+    except TypeError:
+        raise ConfigError(
+            f"tuner.rules: expected rows of set indices, got {v!r}", field="tuner.rules"
+        ) from None
+    out = []
+    for i, row in enumerate(rows):
+        cells = []
+        for j, r in enumerate(row):
+            field = f"tuner.rules[{i}][{j}]"
+            try:
+                ok = not isinstance(r, bool) and float(r) == int(r) and int(r) >= 0
+            except (TypeError, ValueError, OverflowError):
+                ok = False
+            if not ok:
+                raise ConfigError(
+                    f"{field}: must be the index (a whole number >= 0) of a DK set, got {r!r}",
+                    field=field,
+                )
+            cells.append(int(r))
+        out.append(tuple(cells))
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class FuzzyTuner:
     """Fuzzy tuner of the switching gain k.
@@ -82,16 +112,7 @@ class FuzzyTuner:
         for name in ("g_universe", "dg_universe", "dk_universe"):
             u = as_array(getattr(self, name), f"tuner.{name}", ndim=1)
             object.__setattr__(self, name, tuple(float(x) for x in u))
-        try:
-            rules = tuple(tuple(int(r) for r in row) for row in self.rules)
-        except (TypeError, ValueError):
-            from .errors import ConfigError
-
-            raise ConfigError(
-                f"tuner.rules: expected rows of set indices, got {self.rules!r}",
-                field="tuner.rules",
-            ) from None
-        object.__setattr__(self, "rules", rules)
+        object.__setattr__(self, "rules", _rules(self.rules))
         # The core validates everything and names the field.
         object.__setattr__(self, "_native", _frsmc.NativeTuner(self.to_config()))
 
@@ -116,9 +137,7 @@ class FuzzyTuner:
 
         Scalars give a float; arrays broadcast and give an ndarray of their shape.
         """
-        g_arr, dg_arr = np.broadcast_arrays(
-            np.asarray(g, dtype=float), np.asarray(dg, dtype=float)
-        )
+        g_arr, dg_arr = np.broadcast_arrays(np.asarray(g, dtype=float), np.asarray(dg, dtype=float))
         shape = g_arr.shape
         out = self._native.evaluate(  # type: ignore[attr-defined]
             np.ascontiguousarray(g_arr.reshape(-1)), np.ascontiguousarray(dg_arr.reshape(-1))
