@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from . import errors, scenarios
 from ._frsmc import __version__
+from .batch import BatchResult, monte_carlo, simulate_batch
 from .design import DesignStep, SurfaceDesign, classic_surface, place_surface, root_locus_design
 from .errors import ConfigError, DesignError, DivergenceError, FrsmcError
 from .plant import Plant
@@ -52,6 +53,9 @@ __all__ = [
     "FuzzyTuner",
     "simulate",
     "SimulationResult",
+    "simulate_batch",
+    "monte_carlo",
+    "BatchResult",
     "RaisedSine",
     "StepReference",
     "ConstantReference",
