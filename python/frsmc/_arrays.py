@@ -24,11 +24,11 @@ def as_array(value: Any, field: str, *, ndim: int | None = None) -> np.ndarray:
     if ndim == 1 and arr.ndim == 2 and 1 in arr.shape:
         arr = arr.reshape(-1)
     if ndim is not None and arr.ndim != ndim:
-        raise ConfigError(
-            f"{field}: expected a {ndim}-D array, got shape {arr.shape}", field=field
-        )
+        raise ConfigError(f"{field}: expected a {ndim}-D array, got shape {arr.shape}", field=field)
     if arr.size == 0:
-        raise ConfigError(f"{field}: expected a non-empty array, got shape {arr.shape}", field=field)
+        raise ConfigError(
+            f"{field}: expected a non-empty array, got shape {arr.shape}", field=field
+        )
     return arr
 
 
@@ -53,5 +53,9 @@ def state_space_parts(obj: Any) -> tuple[Any, Any, Any] | None:
                 f"C {C.shape}",
                 field="A",
             )
+        D = np.asarray(getattr(obj, "D", 0.0), dtype=float)
+        if np.any(D != 0.0):
+            # eq. (3b) is y = c^T x; a feed-through would be dropped silently.
+            raise ConfigError(f"A: the system's D must be zero, got {D.tolist()!r}", field="A")
         return obj.A, B[:, 0], C[0, :]
     return None

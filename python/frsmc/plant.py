@@ -32,9 +32,9 @@ class Plant:
     """
 
     A: np.ndarray
-    b: np.ndarray = field(default=None)  # type: ignore[assignment]
-    c: np.ndarray = field(default=None)  # type: ignore[assignment]
-    A_nominal: np.ndarray = field(default=None, kw_only=True)  # type: ignore[assignment]
+    b: np.ndarray = field(default=None)  # type: ignore[arg-type]
+    c: np.ndarray = field(default=None)  # type: ignore[arg-type]
+    A_nominal: np.ndarray = field(default=None, kw_only=True)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         A, b, c = self.A, self.b, self.c
@@ -43,8 +43,9 @@ class Plant:
             if b is not None or c is not None:
                 raise ConfigError("b: leave b and c out when A is a StateSpace", field="b")
             A, b, c = parts
-        if b is None or c is None:
-            raise ConfigError("b: b and c are required with a matrix A", field="b" if b is None else "c")
+        for name, vec in (("b", b), ("c", c)):
+            if vec is None:
+                raise ConfigError(f"{name}: required with a matrix A, got None", field=name)
         A = as_array(A, "A", ndim=2)
         n = A.shape[0]
         if A.shape != (n, n):
@@ -56,7 +57,9 @@ class Plant:
                 raise ConfigError(f"{name}: expected shape ({n},), got {vec.shape}", field=name)
         An = A.copy() if self.A_nominal is None else as_array(self.A_nominal, "A_nominal", ndim=2)
         if An.shape != (n, n):
-            raise ConfigError(f"A_nominal: expected shape ({n}, {n}), got {An.shape}", field="A_nominal")
+            raise ConfigError(
+                f"A_nominal: expected shape ({n}, {n}), got {An.shape}", field="A_nominal"
+            )
         for arr in (A, b, c, An):
             arr.setflags(write=False)
         object.__setattr__(self, "A", A)

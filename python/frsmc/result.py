@@ -58,7 +58,9 @@ class SimulationResult:
         arrays = {name: out[name] for name in ("t", "x", *SIGNALS)}
         for a in arrays.values():
             a.setflags(write=False)
-        return cls(**arrays, scenario=scenario, steps=int(out["steps"]), _metrics=dict(out["metrics"]))
+        return cls(
+            **arrays, scenario=scenario, steps=int(out["steps"]), _metrics=dict(out["metrics"])
+        )
 
     def metrics(self) -> dict[str, float]:
         """Metrics computed by the core on every integration step (not only the recorded ones):

@@ -4,6 +4,7 @@ into the core's validated configuration (:func:`to_config`)."""
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -16,7 +17,14 @@ from .plant import Plant
 from .signals import Disturbance, Reference
 from .tuner import FuzzyTuner
 
-__all__ = ["Scenario", "BoundGain", "to_config", "apply_overrides"]
+__all__ = [
+    "Scenario",
+    "BoundGain",
+    "to_config",
+    "apply_overrides",
+    "scenario_field",
+    "in_scenario_terms",
+]
 
 
 @dataclass(frozen=True)
@@ -118,7 +126,17 @@ class Scenario:
             raise ConfigError(
                 f"plant: expected a frsmc.Plant, got {type(self.plant).__name__}", field="plant"
             )
-        object.__setattr__(self, "disturbances", tuple(self.disturbances))
+        dist: Any = self.disturbances
+        if hasattr(dist, "to_config"):  # a single term
+            dist = (dist,)
+        try:
+            dist = tuple(dist)
+        except TypeError:
+            raise ConfigError(
+                f"disturbances: expected a tuple of disturbance terms, got {dist!r}",
+                field="disturbances",
+            ) from None
+        object.__setattr__(self, "disturbances", dist)
         if self.state_names is None:
             object.__setattr__(self, "state_names", tuple(f"x{i + 1}" for i in range(self.plant.n)))
 
@@ -179,6 +197,17 @@ def _optional(v: Any, name: str) -> float | None:
     return None if v is None else as_float(v, name)
 
 
+def _signal(v: Any, field: str) -> dict[str, Any]:
+    """The core schema of a reference or disturbance term (anything with ``to_config()``)."""
+    if not callable(getattr(v, "to_config", None)):
+        raise ConfigError(
+            f"{field}: expected a frsmc reference or disturbance object (with to_config()), "
+            f"got {v!r}",
+            field=field,
+        )
+    return v.to_config()
+
+
 def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
     """The core's configuration of ``scenario`` (validated by the core when it runs).
 
@@ -205,7 +234,9 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
         }
     every = s.record_every
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)):
-        raise ConfigError(f"record_every: expected a whole number >= 1, got {every!r}", field="record_every")
+        raise ConfigError(
+            f"record_every: expected a whole number >= 1, got {every!r}", field="record_every"
+        )
     if every < 1:
         raise ConfigError(f"record_every: must be >= 1, got {every}", field="record_every")
     return {
@@ -221,8 +252,8 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
                 "max_rate": _optional(s.max_rate_u, "max_rate_u"),
             },
         },
-        "reference": s.reference.to_config(),
-        "disturbances": [d.to_config() for d in s.disturbances],
+        "reference": _signal(s.reference, "reference"),
+        "disturbances": [_signal(d, f"disturbances[{i}]") for i, d in enumerate(s.disturbances)],
         "solver": {
             "dt": as_float(s.dt, "dt"),
             "t_final": as_float(s.t_final, "t_final"),
@@ -232,3 +263,60 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
         "record": {"every": int(every), "trajectory": bool(trajectory)},
         "metrics": {"settling_band": as_float(s.settling_band, "settling_band")},
     }
+
+
+# Core configuration paths (as in the core's error messages) and the Scenario fields they come
+# from, most specific first; the inverse of to_config() for error reporting.
+_CORE_TO_SCENARIO = (
+    ("solver.dt", "dt"),
+    ("solver.t_final", "t_final"),
+    ("solver.divergence_bound", "divergence_bound"),
+    ("law.sample_time", "sample_time"),
+    ("law.switching.boundary_layer", "boundary_layer"),
+    ("law.gain.tuner", "tuner"),
+    ("law.gain.k0", "k0"),
+    ("law.gain.k_min", "k_min"),
+    ("law.gain.k_max", "k_max"),
+    ("law.gain.k", "gain"),
+    ("law.gain", "gain"),
+    ("law.actuator.max_abs", "max_abs_u"),
+    ("law.actuator.max_rate", "max_rate_u"),
+    ("metrics.settling_band", "settling_band"),
+    ("record.every", "record_every"),
+    ("record", "record_every"),
+    ("surface.lambda", "design.lam"),
+    ("surface", "design"),
+)
+
+
+_CORE_PATH = re.compile(
+    r"\b(?:solver|law|metrics|record|surface)(?:\.[A-Za-z_]\w*)+(?:\[\d+\])*(?:\.[A-Za-z_]\w*)*"
+)
+
+
+def scenario_field(core_field: str) -> str:
+    """The :class:`Scenario` field behind a path of the core's schema (``"solver.dt"`` ->
+    ``"dt"``, ``"law.gain.tuner.rules[0][1]"`` -> ``"tuner.rules[0][1]"``); paths that are
+    already the scenario's (``plant.a[1][2]``, ``x0[2]``, ``reference.amplitude``) unchanged."""
+    for core, name in _CORE_TO_SCENARIO:
+        if core_field == core or core_field.startswith((core + ".", core + "[")):
+            return name + core_field[len(core) :]
+    return core_field
+
+
+def in_scenario_terms(exc: ConfigError) -> ConfigError:
+    """``exc`` (raised by the core on a configuration from :func:`to_config`) re-worded to name
+    the :class:`Scenario` field the user set; the core's path is kept in the message."""
+    core = exc.field
+    if not core:
+        return exc
+    name = scenario_field(core)
+    if name == core:
+        return exc
+    msg = str(exc)
+    body = msg[len(core) + 1 :].lstrip() if msg.startswith(core + ":") else msg
+    # Core paths mentioned in the text ("must be a whole multiple of solver.dt") as well.
+    body = _CORE_PATH.sub(lambda m: scenario_field(m.group(0)), body)
+    new = type(exc)(f"{name}: {body} (core field {core})", field=name)
+    new.__cause__ = exc
+    return new

@@ -14,13 +14,24 @@ import numpy as np
 from .design import root_locus_design
 from .plant import Plant
 from .scenario import Scenario
-from .signals import OceanCurrent, ProfileDisturbance, Pulse, RaisedSine
+from .signals import Disturbance, OceanCurrent, ProfileDisturbance, Pulse, RaisedSine
 from .tuner import FuzzyTuner
 
-__all__ = ["paper_steering", "paper_diving", "steering_matrix", "diving_matrix", "NO_DISTURBANCE"]
+__all__ = [
+    "paper_steering",
+    "paper_diving",
+    "steering_matrix",
+    "diving_matrix",
+    "NO_DISTURBANCE",
+    "FIG14_PULSE",
+]
 
 #: Pass as ``disturbance=`` to leave the diving plant undisturbed.
 NO_DISTURBANCE = None
+
+#: The default bounded disturbance of the diving scenario (ours: Fig. 14's shape is not given),
+#: d = 1 for 100 s <= t <= 120 s, after the dive.
+FIG14_PULSE = Pulse(100.0, 120.0, 1.0)
 
 _COMMON_SOURCES = {
     "tuner": "paper Table 2 and Fig. 5 (sets and rules); scaling gains sigma_scale=1, "
@@ -36,7 +47,9 @@ _COMMON_SOURCES = {
 
 def steering_matrix(eta: float) -> np.ndarray:
     """A(eta) of eq. (1)."""
-    return np.array([[-0.27 * eta, 0.40 * eta, 0.0], [-0.05 * eta, -0.54 * eta, 0.0], [0.0, 1.0, 0.0]])
+    return np.array(
+        [[-0.27 * eta, 0.40 * eta, 0.0], [-0.05 * eta, -0.54 * eta, 0.0], [0.0, 1.0, 0.0]]
+    )
 
 
 def diving_matrix(eta: float, da11: float = 0.0) -> np.ndarray:
@@ -74,7 +87,7 @@ def paper_steering(
     A_nominal = steering_matrix(2.0)
     plant = Plant(steering_matrix(eta), b, c, A_nominal=A_nominal)
     design = root_locus_design(A_nominal, b, c, zeta=zeta, wn=wn)
-    disturbances = ()
+    disturbances: tuple[Disturbance, ...] = ()
     if current:
         # eq. (1): w = -[-0.27 eta, -0.05 eta, 0]^T Vc sin(pi/2 - psi)
         disturbances = (OceanCurrent([0.27 * eta, 0.05 * eta, 0.0], current, math.pi / 2, 2),)
@@ -111,7 +124,7 @@ def paper_steering(
 def paper_diving(
     eta: float = 2.0,
     da11: float = 0.0,
-    disturbance: Any = Pulse(100.0, 120.0, 1.0),
+    disturbance: Any = FIG14_PULSE,
     *,
     literal_reference: bool = False,
     zeta: float = 0.9,
@@ -143,7 +156,7 @@ def paper_diving(
     A_nominal = diving_matrix(2.0, 0.0)
     plant = Plant(diving_matrix(eta, da11), b, c, A_nominal=A_nominal)
     design = root_locus_design(A_nominal, b, c, zeta=zeta, wn=wn)
-    disturbances = ()
+    disturbances: tuple[Disturbance, ...] = ()
     if disturbance is not None:
         disturbances = (ProfileDisturbance([0.05, 0.0, 0.0], disturbance),)
     sources = dict(_COMMON_SOURCES)

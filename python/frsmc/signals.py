@@ -9,9 +9,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Union
+from typing import Any
+
+import numpy as np
 
 from ._arrays import as_array, as_float
+from .errors import ConfigError
 
 __all__ = [
     "RaisedSine",
@@ -35,6 +38,15 @@ __all__ = [
 
 def _vec(v: Any, field: str) -> list[float]:
     return as_array(v, field, ndim=1).tolist()
+
+
+def _index(v: Any, field: str) -> int:
+    """A state index: a whole number (``int()`` would truncate 1.5 silently)."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise ConfigError(
+            f"{field}: expected a whole number (a state index), got {v!r}", field=field
+        )
+    return int(v)
 
 
 # ---------------------------------------------------------------- references
@@ -128,7 +140,7 @@ class TableReference:
         return {"type": "table", "t": _vec(self.t, "reference.t"), "y": _vec(self.y, "reference.y")}
 
 
-Reference = Union[RaisedSine, StepReference, ConstantReference, TableReference]
+Reference = RaisedSine | StepReference | ConstantReference | TableReference
 
 # ---------------------------------------------------------------- time profiles
 
@@ -220,7 +232,7 @@ class TableProfile:
         return {"type": "table", "t": _vec(self.t, "profile.t"), "y": _vec(self.y, "profile.y")}
 
 
-Profile = Union[ConstantProfile, StepProfile, Pulse, Sine, SumOfSines, TableProfile]
+Profile = ConstantProfile | StepProfile | Pulse | Sine | SumOfSines | TableProfile
 
 # ---------------------------------------------------------------- disturbance terms
 
@@ -259,7 +271,7 @@ class OceanCurrent:
             "vector": _vec(self.vector, "disturbance.vector"),
             "amplitude": as_float(self.amplitude, "disturbance.amplitude"),
             "phase": as_float(self.phase, "disturbance.phase"),
-            "state": int(self.state),
+            "state": _index(self.state, "disturbance.state"),
         }
 
 
@@ -273,4 +285,4 @@ class ConstantDisturbance:
         return {"type": "constant", "vector": _vec(self.vector, "disturbance.vector")}
 
 
-Disturbance = Union[ProfileDisturbance, OceanCurrent, ConstantDisturbance]
+Disturbance = ProfileDisturbance | OceanCurrent | ConstantDisturbance

@@ -5,8 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from . import _frsmc
+from .errors import ConfigError
 from .result import SimulationResult
-from .scenario import Scenario, apply_overrides, to_config
+from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
 __all__ = ["simulate"]
 
@@ -35,5 +36,9 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
         The closed loop diverged (with the time and the state).
     """
     s = apply_overrides(scenario, overrides)
-    out = _frsmc.simulate(to_config(s))
+    try:
+        out = _frsmc.simulate(to_config(s))
+    except ConfigError as exc:
+        # The core names its own paths (solver.dt); say which scenario field that is (dt).
+        raise in_scenario_terms(exc) from exc
     return SimulationResult._from_native(out, s)

@@ -13,7 +13,8 @@ from typing import Any, Literal
 import numpy as np
 
 from . import _frsmc
-from ._arrays import as_array
+from ._arrays import as_array, as_float
+from .errors import ConfigError
 
 __all__ = ["FuzzyTuner", "PAPER_SET_NAMES"]
 
@@ -30,8 +31,6 @@ PAPER_SET_NAMES = {
 def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
     arr = as_array(v, f"tuner.{name}", ndim=2)
     if arr.shape[1] != 3:
-        from .errors import ConfigError
-
         raise ConfigError(
             f"tuner.{name}: expected triangles of shape (m, 3), got {arr.shape}",
             field=f"tuner.{name}",
@@ -42,8 +41,6 @@ def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
 def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
     """Rule table as whole numbers >= 0; a fractional or negative index names its cell
     (``int()`` would truncate 1.5 to 1 silently, and the core cannot name a negative one)."""
-    from .errors import ConfigError
-
     try:
         rows = [list(row) for row in v]
     except TypeError:
@@ -67,6 +64,13 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
             cells.append(int(r))
         out.append(tuple(cells))
     return tuple(out)
+
+
+def _input(v: Any, field: str) -> np.ndarray:
+    try:
+        return np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{field}: expected numbers, got {v!r}", field=field) from None
 
 
 @dataclass(frozen=True)
@@ -137,7 +141,14 @@ class FuzzyTuner:
 
         Scalars give a float; arrays broadcast and give an ndarray of their shape.
         """
-        g_arr, dg_arr = np.broadcast_arrays(np.asarray(g, dtype=float), np.asarray(dg, dtype=float))
+        g_arr = _input(g, "g")
+        try:
+            g_arr, dg_arr = np.broadcast_arrays(g_arr, _input(dg, "dg"))
+        except ValueError:
+            raise ConfigError(
+                f"dg: shape {np.shape(dg)} does not broadcast with g's shape {np.shape(g)}",
+                field="dg",
+            ) from None
         shape = g_arr.shape
         out = self._native.evaluate(  # type: ignore[attr-defined]
             np.ascontiguousarray(g_arr.reshape(-1)), np.ascontiguousarray(dg_arr.reshape(-1))
@@ -148,4 +159,6 @@ class FuzzyTuner:
 
     def delta_k(self, abs_sigma: float, delta_abs_sigma: float) -> float:
         """The increment of eq. (17) in physical units."""
-        return float(self._native.delta_k(float(abs_sigma), float(delta_abs_sigma)))  # type: ignore[attr-defined]
+        a = as_float(abs_sigma, "abs_sigma")
+        d = as_float(delta_abs_sigma, "delta_abs_sigma")
+        return float(self._native.delta_k(a, d))  # type: ignore[attr-defined]
