@@ -105,11 +105,15 @@ pub struct RunPlan {
     pub samples: usize,
 }
 
+/// A run must take fewer integration steps than this (beyond it, `t_final / dt` is not exact
+/// in f64 to the tolerance [`whole_ratio`] uses).
+const MAX_STEPS: f64 = 1e15;
+
 /// `x / y` as a whole number, if it is one to within round-off.
 fn whole_ratio(x: f64, y: f64) -> Option<usize> {
     let r = x / y;
     let k = r.round();
-    if k >= 1.0 && (r - k).abs() <= 1e-9 * k.max(1.0) && k < 1e15 {
+    if k >= 1.0 && (r - k).abs() <= 1e-9 * k.max(1.0) && k < MAX_STEPS {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         Some(k as usize)
     } else {
@@ -133,6 +137,16 @@ impl SimConfig {
         let dt = positive("solver.dt", self.solver.dt)?;
         let tf = positive("solver.t_final", self.solver.t_final)?;
         positive("solver.divergence_bound", self.solver.divergence_bound)?;
+        if tf / dt >= MAX_STEPS {
+            return Err(Error::invalid(
+                "solver.t_final",
+                tf,
+                &format!(
+                    "would need t_final / dt = {:e} steps with solver.dt = {dt}; a run must have fewer than {MAX_STEPS:e}",
+                    tf / dt
+                ),
+            ));
+        }
         let steps = whole_ratio(tf, dt).ok_or_else(|| {
             Error::invalid("solver.t_final", tf, &format!("must be a whole multiple of solver.dt = {dt}"))
         })?;

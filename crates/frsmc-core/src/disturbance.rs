@@ -152,6 +152,7 @@ pub enum Disturbance {
         /// Phase (rad).
         phase: f64,
         /// Index of the state in the sine.
+        #[serde(deserialize_with = "state_index")]
         state: usize,
     },
     /// A constant vector.
@@ -159,6 +160,28 @@ pub enum Disturbance {
         /// The vector, length n.
         vector: Vec<f64>,
     },
+}
+
+/// A state index. Inside an internally tagged enum serde loses the field's path, so the message
+/// names the field itself and shows the value.
+fn state_index<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<usize, D::Error> {
+    struct V;
+    impl serde::de::Visitor<'_> for V {
+        type Value = usize;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("state: a state index (a whole number >= 0)")
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<usize, E> {
+            usize::try_from(v).map_err(|_| E::custom(format!("state: must be a state index, got {v}")))
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<usize, E> {
+            usize::try_from(v).map_err(|_| E::custom(format!("state: must be a state index (>= 0), got {v}")))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<usize, E> {
+            Err(E::custom(format!("state: must be a state index (a whole number >= 0), got {v}")))
+        }
+    }
+    d.deserialize_any(V)
 }
 
 impl Disturbance {

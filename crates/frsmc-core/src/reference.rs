@@ -60,6 +60,14 @@ impl Reference {
             Reference::RaisedSine { amplitude, duration, switch_time, hold, offset } => {
                 finite(&format!("{field}.amplitude"), *amplitude)?;
                 positive(&format!("{field}.duration"), *duration)?;
+                if !(std::f64::consts::PI / duration).is_finite() {
+                    // pi / duration overflows: y_d would be NaN from t = 0.
+                    return Err(Error::invalid(
+                        format!("{field}.duration"),
+                        format!("{duration:e}"),
+                        "is too small (pi / duration overflows)",
+                    ));
+                }
                 if let Some(ts) = switch_time {
                     if !(ts.is_finite() && *ts >= 0.0) {
                         return Err(Error::invalid(format!("{field}.switch_time"), ts, "must be a finite number >= 0"));
