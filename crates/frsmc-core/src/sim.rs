@@ -82,8 +82,10 @@ pub struct RunOutput {
     pub steps: usize,
 }
 
-/// How the switching gain is computed inside the loop.
+/// How the switching gain is computed inside the loop. (Kept unboxed: it is read in every
+/// stage, and the fuzzy tuner's fixed-size tables are what make the variants unequal.)
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 enum Gain<const N: usize> {
     Fixed(f64),
     Bound { alpha: SVector<f64, N>, offset: f64 },
@@ -177,6 +179,7 @@ impl<'a, const N: usize> Model<'a, N> {
     /// The law `u = u_o + u_s` (eqs. 11-13, 18), then the actuator limits. `k_held` is the
     /// fuzzy gain in effect; the rate limit keeps u within `anchor +- max_rate * span`.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn law(
         &self,
         x: &SVector<f64, N>,

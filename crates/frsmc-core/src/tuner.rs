@@ -230,6 +230,7 @@ impl FuzzyTuner {
     /// The normalised output DK for normalised inputs G and DG (saturated to their universes).
     /// Returns 0 when no rule fires (possible only with sets that leave gaps). NaN inputs give 0.
     #[must_use]
+    #[allow(clippy::needless_range_loop)] // parallel fixed-size tables indexed together
     pub fn evaluate(&self, g: f64, dg: f64) -> f64 {
         if g.is_nan() || dg.is_nan() {
             return 0.0;
@@ -296,6 +297,7 @@ impl FuzzyTuner {
     /// `mu` is piecewise linear; its kinks lie at the triangles' vertices and where two edge
     /// lines cross. Between consecutive kinks it is one straight line, found exactly from two
     /// interior points (so vertical edges are handled), and integrated in closed form.
+    #[allow(clippy::needless_range_loop)]
     fn centroid(&self, s: &[f64; MAX_SETS]) -> f64 {
         let [lo, hi] = self.dk_u;
         // Edge lines (slope, intercept) of the active sets.
@@ -385,6 +387,7 @@ impl FuzzyTuner {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
