@@ -16,8 +16,8 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use frsmc_core::{
-    ActuatorConfig, Disturbance, GainConfig, LawConfig, MetricsConfig, PlantConfig, Profile, RecordConfig,
-    Reference, SimConfig, SolverConfig, SurfaceConfig, SurfaceKind, Switching, TunerConfig,
+    ActuatorConfig, Disturbance, GainConfig, LawConfig, MetricsConfig, PlantConfig, Profile, RecordConfig, Reference,
+    SimConfig, SolverConfig, SurfaceConfig, SurfaceKind, Switching, TunerConfig,
 };
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
@@ -66,10 +66,21 @@ pub fn fixed_law(k: f64) -> LawConfig {
 /// continuous raised sine of eq. (19) (amplitude pi/4), h = 1 ms, 60 s.
 pub fn steering(eta: f64) -> SimConfig {
     SimConfig {
-        plant: PlantConfig { a: steer_a(eta), a_nominal: Some(steer_a(2.0)), b: vec![0.12, -0.15, 0.0], c: vec![0.0, 0.0, 1.0] },
+        plant: PlantConfig {
+            a: steer_a(eta),
+            a_nominal: Some(steer_a(2.0)),
+            b: vec![0.12, -0.15, 0.0],
+            c: vec![0.0, 0.0, 1.0],
+        },
         surface: SurfaceConfig { g: STEER_G.to_vec(), lambda: STEER_LAMBDA, kind: SurfaceKind::Integral },
         law: fuzzy_law(),
-        reference: Reference::RaisedSine { amplitude: FRAC_PI_4, duration: 35.0, switch_time: None, hold: None, offset: 0.0 },
+        reference: Reference::RaisedSine {
+            amplitude: FRAC_PI_4,
+            duration: 35.0,
+            switch_time: None,
+            hold: None,
+            offset: 0.0,
+        },
         disturbances: vec![current(eta, 0.5)],
         solver: SolverConfig { dt: 0.001, t_final: 60.0, divergence_bound: 1e6 },
         x0: None,
