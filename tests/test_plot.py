@@ -1,0 +1,255 @@
+"""Tests for frsmc.plot: plot functions take ax=, return what they drew, need no display."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import frsmc  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from frsmc import plot  # noqa: E402
+from frsmc.errors import ConfigError  # noqa: E402
+from frsmc.scenario_file import ExplicitSurface  # noqa: E402
+from frsmc.signals import (  # noqa: E402
+    ConstantProfile,
+    ProfileDisturbance,
+    Pulse,
+    Sine,
+    StepProfile,
+    SumOfSines,
+    TableProfile,
+)
+from matplotlib.figure import Figure  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def steer() -> frsmc.SimulationResult:
+    return frsmc.simulate(frsmc.scenarios.paper_steering(t_final=5.0))
+
+
+@pytest.fixture(scope="module")
+def steer_etas() -> list[frsmc.SimulationResult]:
+    return [frsmc.simulate(frsmc.scenarios.paper_steering(eta=e, t_final=5.0)) for e in (1, 2, 3)]
+
+
+def _ax():
+    return Figure().subplots()
+
+
+# ---------------------------------------------------------------- signals and labels
+
+
+def test_signal_values(steer) -> None:
+    np.testing.assert_array_equal(plot.signal_values(steer, "psi"), steer.x[2])
+    np.testing.assert_array_equal(plot.signal_values(steer, "x1"), steer.x[0])
+    np.testing.assert_array_equal(plot.signal_values(steer, "error"), steer.y - steer.y_ref)
+    np.testing.assert_array_equal(plot.signal_values(steer, "k"), steer.k)
+    with pytest.raises(ConfigError) as info:
+        plot.signal_values(steer, "yaw")
+    assert info.value.field == "signal" and "'yaw'" in str(info.value)
+
+
+def test_signal_labels_carry_units(steer) -> None:
+    sc = steer.scenario
+    assert plot.signal_label(sc, "psi") == "psi (rad)"
+    assert plot.signal_label(sc, "v") == "v (m/s)"
+    assert plot.signal_label(sc, "u") == "delta_r (rad)"
+    assert plot.signal_label(sc, "error") == "psi - psi_d (rad)"
+    assert plot.signal_label(sc, "k") == "switching gain k"
+
+
+# ---------------------------------------------------------------- time series
+
+
+def test_plot_response_keeps_its_signature(steer) -> None:
+    ax = _ax()
+    lines = plot.plot_response(steer, ax, label="heading")
+    assert len(lines) == 2
+    y = lines[0].get_ydata()
+    assert len(y) <= 4001 and y[0] == steer.y[0] and y[-1] == steer.y[-1]
+    assert ax.get_xlabel() == "time t (s)" and ax.get_ylabel() == "psi (rad)"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["heading", "psi_d"]
+    assert len(plot.plot_response(steer, _ax(), reference=False)) == 1
+
+
+def test_result_plot_uses_plot_response(steer) -> None:
+    import matplotlib.pyplot as plt
+
+    ax = plt.figure().subplots()
+    try:
+        lines = steer.plot(ax=ax)
+        assert len(lines) == 2
+    finally:
+        plt.close("all")
+
+
+def test_plot_family(steer_etas) -> None:
+    ax = _ax()
+    lines = plot.plot_family(
+        steer_etas, "r", ax, labels=["eta = 1", "eta = 2", "eta = 3"], title="Fig. 8"
+    )
+    assert len(lines) == 3
+    assert ax.get_title() == "Fig. 8"
+    assert ax.get_ylabel() == "r (rad/s)"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["eta = 1", "eta = 2", "eta = 3"]
+    with_ref = plot.plot_family(steer_etas, "psi", _ax(), reference=True)
+    assert len(with_ref) == 4 and with_ref[-1].get_label() == "psi_d"
+    with pytest.raises(ConfigError):
+        plot.plot_family(steer_etas, "r", _ax(), labels=["one"])
+    with pytest.raises(ConfigError):
+        plot.plot_family([], "r", _ax())
+
+
+def test_plot_signal_thins_long_series_keeping_extremes() -> None:
+    r = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=20.0))
+    (line,) = plot.plot_signal(r, "u", _ax(), max_points=500)
+    y = line.get_ydata()
+    assert len(y) <= 501
+    assert y.max() == r.u.max() and y.min() == r.u.min()
+    (full,) = plot.plot_signal(r, "u", _ax(), max_points=None)
+    assert len(full.get_ydata()) == len(r)
+
+
+def test_decimate() -> None:
+    t = np.linspace(0.0, 1.0, 10001)
+    y = np.sin(40 * t) + (np.arange(t.size) % 2)  # a chattering band
+    td, yd = plot.decimate(t, y, 400)
+    assert td.size <= 401
+    assert np.all(np.diff(td) >= 0)
+    assert (td[0], td[-1]) == (t[0], t[-1])
+    assert yd.max() == y.max() and yd.min() == y.min()
+    # the band survives: within each bucket both the low and the high side are kept
+    assert np.ptp(yd[:20]) > 0.9
+    t2, y2 = plot.decimate(t[:100], y[:100], 400)
+    np.testing.assert_array_equal(y2, y[:100])
+
+
+# ---------------------------------------------------------------- profiles
+
+
+def test_profile_values_semantics() -> None:
+    t = np.array([0.0, 1.0, 1.5, 2.0, 2.5, 3.0])
+    np.testing.assert_array_equal(plot.profile_values(Pulse(1.0, 2.0, 3.0), t), [0, 3, 3, 3, 0, 0])
+    np.testing.assert_array_equal(plot.profile_values(StepProfile(1.5, 2.0), t), [0, 0, 2, 2, 2, 2])
+    np.testing.assert_array_equal(plot.profile_values(ConstantProfile(0.5), t), [0.5] * 6)
+    np.testing.assert_allclose(
+        plot.profile_values(TableProfile([1.0, 2.0], [0.0, 4.0]), t), [0, 0, 2, 4, 4, 4]
+    )
+    np.testing.assert_allclose(
+        plot.profile_values(SumOfSines([1.0, 2.0], [1.0, 3.0], [0.0, 0.5]), t),
+        np.sin(t) + 2 * np.sin(3 * t + 0.5),
+    )
+
+
+@pytest.mark.parametrize(
+    "profile", [Sine(0.7, 2.3, 0.4), Pulse(0.2505, 0.6005, 2.0), TableProfile([0, 1], [1, -1])]
+)
+def test_profile_values_mirror_the_core(profile) -> None:
+    """x' = d(t) on a one-state plant: the core's integral of d equals ours."""
+    A = np.zeros((1, 1))
+    b = c = np.array([1.0])
+    surface = ExplicitSurface(g=np.array([1.0]), lam=0.0, kind="integral", A=A, b=b, c=c)
+    sc = frsmc.Scenario(
+        plant=frsmc.Plant(A, b, c),
+        design=surface,
+        reference=frsmc.ConstantReference(0.0),
+        disturbances=(ProfileDisturbance([1.0], profile),),
+        gain=0.0,
+        tuner=None,
+        t_final=1.0,
+    )
+    r = frsmc.simulate(sc)
+    fine = np.linspace(0.0, 1.0, 100001)
+    d = plot.profile_values(profile, fine)
+    ours = float(np.sum(0.5 * (d[1:] + d[:-1]) * np.diff(fine)))
+    tol = 1e-6 if isinstance(profile, (Sine, TableProfile)) else 3 * 2.0 * 1e-3
+    assert r.x[0][-1] == pytest.approx(ours, abs=tol)
+
+
+def test_plot_profile() -> None:
+    ax = _ax()
+    t = np.linspace(0, 160, 1601)
+    (line,) = plot.plot_profile(Pulse(100.0, 120.0), t, ax)
+    assert line.get_ydata().max() == 1.0 and ax.get_ylabel() == "d(t)"
+
+
+# ---------------------------------------------------------------- root locus
+
+
+@pytest.fixture(scope="module", params=["steering", "diving"])
+def design(request):
+    factory = getattr(frsmc.scenarios, f"paper_{request.param}")
+    return factory().design
+
+
+def test_root_locus_at_the_design_gain_gives_the_sliding_poles(design) -> None:
+    rl = plot.root_locus(design)
+    assert rl.design_gain > 0 and design.k_hat < 0  # K = k_hat * lead(z) > 0
+    z = np.asarray(design.z_poly)
+    cl = np.roots(np.polyadd(design.p_hat, rl.design_gain * z / z[0]))
+    np.testing.assert_allclose(np.sort_complex(cl), np.sort_complex(design.poles), atol=1e-8)
+    np.testing.assert_allclose(
+        np.sort_complex(rl.roots[0]), np.sort_complex(rl.open_loop_poles), atol=1e-9
+    )
+    assert rl.gains[0] == 0.0 and rl.gains[-1] == pytest.approx(4.0 * rl.design_gain)
+    assert np.all(np.diff(rl.gains) >= 0)
+
+
+def test_root_locus_branches_are_continuous(design) -> None:
+    rl = plot.root_locus(design)
+    jumps = np.abs(np.diff(rl.roots, axis=0))
+    scale = np.max(np.abs(rl.roots))
+    assert jumps.max() < 0.05 * scale
+
+
+def test_steering_locus_keeps_the_cancelled_pole() -> None:
+    d = frsmc.scenarios.paper_steering().design
+    rl = plot.root_locus(d)
+    at_zero = np.min(np.abs(rl.roots + 0.62), axis=1)
+    assert at_zero.max() < 1e-9  # Step 1: a root sits on the zero at every gain
+
+
+def test_plot_root_locus_marks_the_steps() -> None:
+    dv = frsmc.scenarios.paper_diving().design
+    ax = _ax()
+    art = plot.plot_root_locus(dv, ax, title="diving")
+    assert {"branches", "open_loop_poles", "far", "p1", "dominant", "closed_loop_poles"} <= set(art)
+    assert "cancelling" not in art and "zeros" not in art  # no zeros in diving
+    assert len(art["branches"]) == 3
+    np.testing.assert_allclose(
+        np.sort(art["far"].get_offsets()[:, 0]), [-4.5], atol=1e-12
+    )  # Step 2's far pole
+    assert ax.get_title() == "diving"
+    assert "real part" in ax.get_xlabel() and "imaginary part" in ax.get_ylabel()
+    st = frsmc.scenarios.paper_steering().design
+    art = plot.plot_root_locus(st, _ax())
+    assert {"cancelling", "zeros"} <= set(art)
+    assert art["cancelling"].get_offsets()[0, 0] == pytest.approx(-0.62)
+
+
+def test_root_locus_refuses_surfaces_without_g_of_s() -> None:
+    sc = frsmc.scenarios.paper_steering()
+    classic = frsmc.classic_surface(sc.plant.A_nominal, sc.plant.b, poles=[-2.0, -3.0])
+    with pytest.raises(ConfigError) as info:
+        plot.root_locus(classic)
+    assert info.value.field == "design"
+    with pytest.raises(ConfigError):
+        plot.root_locus(sc.design, gain_factor=-1.0)
+
+
+def test_plot_bars() -> None:
+    ax = _ax()
+    bars = plot.plot_bars({"a": 1.0, "b": 100.0}, ax, ylabel="TV (rad)")
+    assert [b.get_height() for b in bars] == [1.0, 100.0]
+    assert ax.get_yscale() == "log" and ax.get_ylabel() == "TV (rad)"
+
+
+def test_no_pyplot_figure_is_left_open(steer) -> None:
+    import matplotlib.pyplot as plt
+
+    before = plt.get_fignums()
+    plot.plot_family([steer], "psi", _ax())
+    plot.plot_root_locus(steer.scenario.design, _ax())
+    assert plt.get_fignums() == before
