@@ -16,6 +16,13 @@ def as_array(value: Any, field: str, *, ndim: int | None = None) -> np.ndarray:
     Column and row vectors ``(n, 1)`` / ``(1, n)`` are accepted where ``ndim == 1``.
     """
     try:
+        is_complex = np.iscomplexobj(value)
+    except (TypeError, ValueError):  # ragged: reported below
+        is_complex = False
+    if is_complex:
+        # np.array(..., dtype=float) would drop the imaginary part (with only a warning).
+        raise ConfigError(f"{field}: expected real numbers, got complex {value!r}", field=field)
+    try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ConfigError(

@@ -117,6 +117,8 @@ class FuzzyTuner:
             u = as_array(getattr(self, name), f"tuner.{name}", ndim=1)
             object.__setattr__(self, name, tuple(float(x) for x in u))
         object.__setattr__(self, "rules", _rules(self.rules))
+        for name in ("sigma_scale", "dsigma_scale", "dk_scale"):
+            object.__setattr__(self, name, as_float(getattr(self, name), f"tuner.{name}"))
         # The core validates everything and names the field.
         object.__setattr__(self, "_native", _frsmc.NativeTuner(self.to_config()))
 

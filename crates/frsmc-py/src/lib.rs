@@ -15,14 +15,36 @@ mod errors;
 use errors::{config_error, core_error};
 
 /// Deserialises a plain Python structure (dicts, lists, floats) into a core type, naming the
-/// path of the first bad field.
+/// path of the first bad field and, when the deserialiser's message does not show it (Python's
+/// "can't convert negative int to unsigned"), the value found there.
 fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
     let mut de = pythonize::Depythonizer::from_object(obj);
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let field = if path == "." { what.to_string() } else { format!("{what}.{path}") };
-        config_error(obj.py(), &format!("{field}: {}", e.inner()), &field)
+        let mut message = format!("{field}: {}", e.inner());
+        if let Some(value) = value_at(obj, e.path()) {
+            if !message.contains(&value) {
+                message.push_str(&format!(", got {value}"));
+            }
+        }
+        config_error(obj.py(), &message, &field)
     })
+}
+
+/// The short `repr` of the value at `path` inside `obj`, if it can be reached.
+fn value_at(obj: &Bound<'_, PyAny>, path: &serde_path_to_error::Path) -> Option<String> {
+    use serde_path_to_error::Segment;
+    let mut cur = obj.clone();
+    for seg in path {
+        cur = match seg {
+            Segment::Seq { index } => cur.get_item(*index).ok()?,
+            Segment::Map { key } => cur.get_item(key.as_str()).ok()?,
+            Segment::Enum { .. } | Segment::Unknown => return None,
+        };
+    }
+    let repr = cur.repr().ok()?.to_string();
+    (repr.chars().count() <= 80).then_some(repr)
 }
 
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
