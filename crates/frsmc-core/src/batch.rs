@@ -15,7 +15,9 @@ pub fn run_batch(configs: &[SimConfig], workers: Option<usize>) -> Result<Vec<Re
     }
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(w) = workers {
-        builder = builder.num_threads(w);
+        // More threads than runs would do nothing but cost their start-up (a huge count would
+        // take minutes to spawn); every run's numbers are the same on any thread.
+        builder = builder.num_threads(w.min(configs.len().max(1)));
     }
     let pool = builder.build().map_err(|e| {
         Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
