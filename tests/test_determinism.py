@@ -93,7 +93,8 @@ def test_concurrent_simulate_from_python_threads_equals_serial(family, serial):
 def test_concurrent_batches_from_python_threads_equal_serial(family, serial):
     with ThreadPoolExecutor(max_workers=4) as pool:
         futures = [
-            pool.submit(frsmc.simulate_batch, family, workers=w, record="full") for w in (1, 2, 3, 4)
+            pool.submit(frsmc.simulate_batch, family, workers=w, record="full")
+            for w in (1, 2, 3, 4)
         ]
         outs = [f.result() for f in futures]
     for out in outs:
