@@ -67,8 +67,9 @@ def test_plot_response_keeps_its_signature(steer) -> None:
     ax = _ax()
     lines = plot.plot_response(steer, ax, label="heading")
     assert len(lines) == 2
-    y = lines[0].get_ydata()
-    assert len(y) <= 4001 and y[0] == steer.y[0] and y[-1] == steer.y[-1]
+    np.testing.assert_array_equal(lines[0].get_ydata(), steer.y)  # every sample by default
+    thin = plot.plot_response(steer, _ax(), max_points=1000)
+    assert len(thin[0].get_ydata()) <= 1001
     assert ax.get_xlabel() == "time t (s)" and ax.get_ylabel() == "psi (rad)"
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["heading", "psi_d"]
     assert len(plot.plot_response(steer, _ax(), reference=False)) == 1

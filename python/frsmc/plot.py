@@ -154,7 +154,12 @@ def decimate(t: Any, y: Any, max_points: int | None = 4000) -> tuple[np.ndarray,
 
 
 def plot_response(
-    result: Any, ax: Any = None, *, label: str | None = None, reference: bool = True
+    result: Any,
+    ax: Any = None,
+    *,
+    label: str | None = None,
+    reference: bool = True,
+    max_points: int | None = None,
 ) -> list[Any]:
     """Output ``y`` (and the reference ``y_ref``) against time.
 
@@ -168,6 +173,9 @@ def plot_response(
         Legend entry of the output (default: output name and scenario name).
     reference : bool
         Draw the reference as a dashed black line.
+    max_points : int or None
+        Thin long series to this many points keeping their envelope (:func:`decimate`);
+        None (the default) draws every sample.
 
     Returns
     -------
@@ -175,10 +183,15 @@ def plot_response(
     """
     ax = _axes(ax)
     sc = result.scenario
-    lines = ax.plot(*decimate(result.t, result.y), label=label or f"{sc.output_name} ({sc.name})")
+    lines = ax.plot(
+        *decimate(result.t, result.y, max_points), label=label or f"{sc.output_name} ({sc.name})"
+    )
     if reference:
         lines += ax.plot(
-            *decimate(result.t, result.y_ref), "k--", linewidth=1.0, label=f"{sc.output_name}_d"
+            *decimate(result.t, result.y_ref, max_points),
+            "k--",
+            linewidth=1.0,
+            label=f"{sc.output_name}_d",
         )
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(sc, "y"))

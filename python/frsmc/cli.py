@@ -1,0 +1,441 @@
+"""The ``frsmc`` command line.
+
+Subcommands:
+
+``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
+    The paper's Figures 6-14, the root loci, a comparison figure and ``report.json`` /
+    ``report.md`` with every claim checked (see :mod:`frsmc.reproduce`).
+``frsmc run SCENARIO.toml [--out DIR] [--format png|pdf] [--quiet]``
+    Simulate a scenario file; write the time series (CSV and NPZ), ``metrics.json``, the
+    design table, the standard plots and a copy of the scenario file.
+``frsmc design SCENARIO.toml``
+    Print the design table (Steps 1-6) and the resulting surface and control law.
+``frsmc sweep ...``
+    Monte Carlo robustness sweep (:mod:`frsmc.sweep`), when that module is installed.
+
+Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are reported),
+2 on a bad input or an unwritable output, 3 when a run diverges.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import json
+import shutil
+import sys
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ["main", "build_parser", "make_progress", "write_run"]
+
+
+# ---------------------------------------------------------------- progress
+
+
+def _label(item: Any) -> str:
+    if isinstance(item, tuple) and len(item) == 4:  # a claims task
+        return str(item[2])
+    if isinstance(item, tuple) and item and isinstance(item[0], str):
+        return item[0]
+    return ""
+
+
+def make_progress(quiet: bool = False) -> Callable[..., Iterable[Any]]:
+    """A ``progress(iterable, total=None, desc="")`` wrapper for long commands.
+
+    Uses ``tqdm`` (the ``progress`` extra) on standard error when it is installed, plain
+    lines ``desc: [i/n] label`` otherwise, and nothing with ``quiet``.
+
+    Parameters
+    ----------
+    quiet : bool
+        Show nothing.
+
+    Returns
+    -------
+    callable
+        With ``tqdm.tqdm``'s ``(iterable, total=, desc=)`` signature; yields the items.
+    """
+    have_tqdm = importlib.util.find_spec("tqdm") is not None
+
+    def progress(
+        iterable: Iterable[Any], total: int | None = None, desc: str = ""
+    ) -> Iterator[Any]:
+        items = list(iterable)
+        n = total if total is not None else len(items)
+        if quiet:
+            yield from items
+            return
+        if have_tqdm:
+            tqdm = importlib.import_module("tqdm").tqdm
+            bar = tqdm(items, total=n, desc=desc, file=sys.stderr, unit="step", leave=False)
+            try:
+                for item in bar:
+                    bar.set_postfix_str(_label(item), refresh=False)
+                    yield item
+            finally:
+                bar.close()
+            print(f"{desc}: {n} done", file=sys.stderr, flush=True)
+            return
+        for i, item in enumerate(items, 1):
+            print(f"{desc}: [{i}/{n}] {_label(item)}", file=sys.stderr, flush=True)
+            yield item
+
+    return progress
+
+
+# ---------------------------------------------------------------- reproduce
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce
+
+    report = reproduce(
+        args.out,
+        fmt=args.format,
+        dpi=args.dpi,
+        progress=make_progress(args.quiet),
+        figures=args.figures,
+    )
+    claims = report["claims"]
+    passed = sum(1 for c in claims if c["passed"])
+    failed = len(claims) - passed
+    for c in claims:
+        if not c["passed"]:
+            print(f"FAILED {c['name']}: {c['criterion']}", file=sys.stderr)
+    print(f"wrote {len(report['figures'])} figures, report.json and report.md to {args.out}")
+    print(f"{passed} claims passed, {failed} failed")
+    return 0
+
+
+# ---------------------------------------------------------------- run
+
+
+def _columns(result: Any) -> list[tuple[str, Any]]:
+    from .result import SIGNALS
+
+    cols: list[tuple[str, Any]] = [("t", result.t)]
+    names = result.scenario.state_names or ()
+    for i in range(result.x.shape[0]):
+        name = names[i] if i < len(names) else f"x{i + 1}"
+        if name in SIGNALS or name == "t":
+            name = f"x_{name}"
+        cols.append((name, result.x[i]))
+    cols += [(name, getattr(result, name)) for name in SIGNALS]
+    return cols
+
+
+def write_run(result: Any, out: str | Path, *, fmt: str = "png", dpi: int = 110) -> list[Path]:
+    """Write one run: ``timeseries.csv``, ``timeseries.npz``, ``metrics.json``,
+    ``design.txt`` and the plots ``response``, ``states`` and ``control``.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    out : str or Path
+        Output folder (created if needed).
+    fmt : {"png", "pdf"}
+        Plot format.
+    dpi : int
+        PNG resolution.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Notes
+    -----
+    The CSV has a header row (``t``, the state names, ``y``, ``y_ref``, ``u``,
+    ``u_nominal``, ``u_switch``, ``sigma``, ``k``) and every value with 17 significant
+    digits, so it reads back to the same floats. The NPZ holds the same arrays with ``x``
+    as one (n, N) array and the state names.
+    """
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from .plot import plot_family, plot_response, plot_signal
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    sc = result.scenario
+
+    cols = _columns(result)
+    csv = out / "timeseries.csv"
+    np.savetxt(
+        csv,
+        np.column_stack([c for _, c in cols]),
+        delimiter=",",
+        header=",".join(n for n, _ in cols),
+        comments="",
+        fmt="%.17g",
+    )
+    written.append(csv)
+    npz = out / "timeseries.npz"
+    arrays = {"t": result.t, "x": result.x}
+    for name in ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"):
+        arrays[name] = getattr(result, name)
+    np.savez(npz, **arrays, state_names=np.array(list(sc.state_names or ())))
+    written.append(npz)
+    metrics = out / "metrics.json"
+    metrics.write_text(
+        json.dumps(
+            {
+                "scenario": sc.name,
+                "steps": result.steps,
+                "metrics": {
+                    k: (v if np.isfinite(v) else None) for k, v in result.metrics().items()
+                },
+            },
+            indent=2,
+        )
+        + "\n",
+        encoding="utf-8",
+    )
+    written.append(metrics)
+    design_txt = out / "design.txt"
+    design_txt.write_text(_design_text(sc) + "\n", encoding="utf-8")
+    written.append(design_txt)
+
+    fig = Figure(figsize=(8, 7), layout="constrained")
+    ax1, ax2 = fig.subplots(2, 1)
+    plot_response(result, ax1, label=sc.output_name, max_points=4000)
+    ax1.set_title(f"{sc.name}: output and reference")
+    ax1.grid(True, alpha=0.3)
+    plot_signal(result, "error", ax2)
+    ax2.set_title("tracking error")
+    ax2.grid(True, alpha=0.3)
+    written.append(_save(fig, out / f"response.{fmt}", dpi))
+
+    n = result.x.shape[0]
+    fig = Figure(figsize=(8, 2.4 * n), layout="constrained")
+    axes = fig.subplots(n, 1, squeeze=False)
+    names = sc.state_names or tuple(f"x{i + 1}" for i in range(n))
+    for i in range(n):
+        plot_signal(result, names[i], axes[i, 0])
+        axes[i, 0].grid(True, alpha=0.3)
+    axes[0, 0].set_title(f"{sc.name}: states")
+    written.append(_save(fig, out / f"states.{fmt}", dpi))
+
+    fig = Figure(figsize=(8, 8), layout="constrained")
+    a1, a2, a3 = fig.subplots(3, 1)
+    for name in ("u", "u_nominal", "u_switch"):
+        plot_signal(result, name, a1, label=name)
+    a1.set_ylabel(f"{sc.input_name} ({sc.input_unit})" if sc.input_unit else sc.input_name)
+    a1.set_title(f"{sc.name}: control u = u_o + u_s (eqs. 11-13)")
+    a1.legend()
+    a1.grid(True, alpha=0.3)
+    plot_family([result], "sigma", a2, labels=["sigma"], title="sliding function (eq. 5)")
+    plot_family([result], "k", a3, labels=["k"], title="switching gain")
+    written.append(_save(fig, out / f"control.{fmt}", dpi))
+    return written
+
+
+def _save(fig: Any, path: Path, dpi: int) -> Path:
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .scenario_file import load_scenario
+    from .simulate import simulate
+
+    scenario = load_scenario(args.scenario)
+    out = Path(args.out) if args.out else Path(f"{Path(args.scenario).stem}-run")
+    progress = make_progress(args.quiet)
+    steps = [("simulating", None), ("writing", None)]
+    result = None
+    for name, _ in progress(steps, total=len(steps), desc="frsmc run"):
+        if name == "simulating":
+            result = simulate(scenario)
+        else:
+            files = write_run(result, out, fmt=args.format, dpi=args.dpi)
+            copy = out / "scenario.toml"
+            if not copy.exists() or not copy.samefile(args.scenario):
+                shutil.copyfile(args.scenario, copy)  # what was run, beside its results
+            files.append(copy)
+    m = result.metrics()  # type: ignore[union-attr]
+    print(
+        f"{scenario.name}: max |e| = {m['max_abs_error']:.4g}, final e = {m['final_error']:.3g}, "
+        f"max |u| = {m['max_abs_u']:.4g}, total variation = {m['total_variation']:.4g}"
+    )
+    print(f"wrote {len(files)} files to {out}")
+    return 0
+
+
+# ---------------------------------------------------------------- design
+
+
+def _design_text(scenario: Any) -> str:
+    import numpy as np
+
+    d = scenario.design
+    lines = [f"{scenario.name}: design by {getattr(d, 'method', 'given')}", ""]
+    if hasattr(d, "table"):
+        lines += [d.table(), ""]
+    g = np.asarray(d.g, dtype=float)
+    gs = "[" + ", ".join(f"{v:.6g}" for v in g) + "]"
+    kind = getattr(d, "kind", "integral")
+    y, yd = scenario.output_name, f"{scenario.output_name}_d"
+    if kind == "integral":
+        lines.append(
+            f"surface (eq. 5): sigma = {gs} (x - x0) + ({d.lam:.6g}) * int_0^t ({y} - {yd}) dt"
+        )
+        gb = float(g @ scenario.plant.b)
+        ux = -(g @ scenario.plant.A_nominal) / gb + 0.0  # + 0.0: no "-0" in the print
+        lines.append(
+            "nominal control (eq. 12): u_o = ["
+            + ", ".join(f"{v:.6g}" for v in ux)
+            + f"] x + ({-d.lam / gb:.6g}) ({y} - {yd})"
+        )
+    else:
+        gc = float(g @ scenario.plant.c)
+        lines.append(f"surface (eq. 4, tracking form): sigma = {gs} x - ({gc:.6g}) {yd}")
+    lines.append(
+        "switching control (eqs. 13, 18): u_s = -|g^T b|^-1 k sgn(g^T b) "
+        + (
+            "sgn(sigma)"
+            if scenario.boundary_layer is None
+            else f"sat(sigma / {scenario.boundary_layer:g})"
+        )
+    )
+    poles = np.asarray(d.poles, dtype=complex)
+    lines.append(
+        "sliding poles eig(A_eq), eq. (8): ["
+        + ", ".join(
+            f"{p.real:.6g}"
+            if p.imag == 0
+            else f"{p.real:.6g}{'+' if p.imag > 0 else '-'}{abs(p.imag):.6g}j"
+            for p in poles
+        )
+        + "]"
+    )
+    return "\n".join(lines)
+
+
+def _cmd_design(args: argparse.Namespace) -> int:
+    from .scenario_file import load_scenario
+
+    print(_design_text(load_scenario(args.scenario)))
+    return 0
+
+
+# ---------------------------------------------------------------- parser
+
+
+def _sweep_available() -> bool:
+    return importlib.util.find_spec("frsmc.sweep") is not None
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``frsmc`` argument parser.
+
+    Parameters
+    ----------
+    command : str, optional
+        The subcommand about to run. ``frsmc.sweep`` is imported (and builds its own
+        parser) only when it is ``"sweep"``; otherwise ``sweep`` is listed by name.
+    """
+    from . import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="frsmc",
+        description="FRSMC heading and depth autopilots (Kuo, Huang & Yu 2009): reproduce "
+        "the paper, run and design scenario files.",
+    )
+    parser.add_argument("--version", action="version", version=f"frsmc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser(
+        "reproduce",
+        help="the paper's Figures 6-14, root loci, a comparison and report.json/report.md",
+        description="Run the paper's experiments, draw Figures 6-14, the root loci and a "
+        "comparison figure, and check every claim (report.json, report.md). Exits 0 even "
+        "when claims fail; they are reported.",
+    )
+    p.add_argument("--out", default="frsmc-reproduce", help="output folder (default: %(default)s)")
+    p.add_argument("--format", choices=("png", "pdf"), default="png", help="figure format")
+    p.add_argument("--dpi", type=int, default=110, help="PNG resolution (default: %(default)s)")
+    p.add_argument(
+        "--figures",
+        nargs="+",
+        metavar="NAME",
+        default=None,
+        help="draw only these figures (e.g. fig06_steering_heading root_locus_diving); the "
+        "report is always complete",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_cmd_reproduce)
+
+    p = sub.add_parser(
+        "run",
+        help="simulate a scenario file: CSV/NPZ time series, metrics.json, plots",
+        description="Simulate SCENARIO.toml (schema: docs/scenario-files.md) and write "
+        "timeseries.csv, timeseries.npz, metrics.json, design.txt and the plots.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.toml")
+    p.add_argument("--out", default=None, help="output folder (default: <scenario name>-run)")
+    p.add_argument("--format", choices=("png", "pdf"), default="png", help="plot format")
+    p.add_argument("--dpi", type=int, default=110, help="PNG resolution (default: %(default)s)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser(
+        "design",
+        help="print the Steps 1-6 design table and the surface of a scenario file",
+        description="Print the design table (Steps 1-6 for method = root_locus) and the "
+        "resulting sliding surface, nominal control and sliding poles.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.toml")
+    p.set_defaults(func=_cmd_design)
+
+    if _sweep_available():
+        if command == "sweep":
+            importlib.import_module("frsmc.sweep").add_parser(sub)
+        else:
+            sub.add_parser("sweep", help="Monte Carlo robustness sweep (frsmc sweep --help)")
+    return parser
+
+
+def _command(argv: Sequence[str]) -> str | None:
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``frsmc`` console script.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name (``sys.argv[1:]`` when omitted).
+
+    Returns
+    -------
+    int
+        Exit status: 0 success, 2 bad input or unwritable output, 3 divergence.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")  # no display needed; figures are written to files
+    from .errors import DivergenceError, FrsmcError
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(_command(argv))
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except DivergenceError as exc:
+        print(f"frsmc {args.command}: diverged: {exc}", file=sys.stderr)
+        return 3
+    except FrsmcError as exc:
+        print(f"frsmc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"frsmc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
