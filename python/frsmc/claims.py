@@ -321,12 +321,6 @@ def steering_claims(results: Mapping[float, SimulationResult]) -> list[Claim]:
 # ---------------------------------------------------------------- diving
 
 
-def _dive_end(result: SimulationResult) -> float:
-    ref = result.scenario.reference
-    switch = getattr(ref, "switch_time", None) or getattr(ref, "duration", 0.0)
-    return float(switch)
-
-
 def _disturbance_start(result: SimulationResult) -> float:
     starts = []
     for d in result.scenario.disturbances:

@@ -140,7 +140,7 @@ def decimate(t: Any, y: Any, max_points: int | None = 4000) -> tuple[np.ndarray,
         return t, y
     buckets = max(1, int(max_points) // 2)
     edges = np.linspace(0, t.size, buckets + 1).astype(int)
-    idx = []
+    idx: list[int] = []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         if b <= a:
             continue

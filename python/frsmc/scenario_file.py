@@ -325,9 +325,9 @@ def _plant(t: Mapping[str, Any]) -> Plant:
     A = _matrix(t["A"], "plant.A")
     b = _vector(t["b"], "plant.b")
     c = _vector(t["c"], "plant.c")
-    An = _matrix(t["A_nominal"], "plant.A_nominal") if "A_nominal" in t else None
+    nominal = {"A_nominal": _matrix(t["A_nominal"], "plant.A_nominal")} if "A_nominal" in t else {}
     with _prefix("plant"):
-        return Plant(A, b, c, A_nominal=An)
+        return Plant(A, b, c, **nominal)
 
 
 def _labels(t: Mapping[str, Any], n: int) -> dict[str, Any]:
@@ -356,6 +356,7 @@ _METHOD_BY_KEY = (
 
 
 def _design(t: Mapping[str, Any], plant: Plant) -> Any:
+    method: str | None
     if "method" in t:
         method = _choice(
             t["method"], "design.method", ("root_locus", "place", "classic", "explicit")
@@ -508,7 +509,7 @@ def _disturbances(value: Any, labels: Mapping[str, Any]) -> tuple[Any, ...]:
             f"disturbances: expected an array of tables ([[disturbances]]), got {value!r}",
             field="disturbances",
         )
-    out = []
+    out: list[Any] = []
     for i, item in enumerate(value):
         path = f"disturbances[{i}]"
         t = _table(item, path, "disturbances")
@@ -747,11 +748,11 @@ class _prefix:
     def __enter__(self) -> None:
         return None
 
-    def __exit__(self, tp: Any, exc: Any, tb: Any) -> bool:
+    def __exit__(self, tp: Any, exc: Any, tb: Any) -> None:
         if isinstance(exc, ConfigError):
             field = exc.field or ""
             if field.startswith(self.section + ".") or field == self.section:
-                return False
+                return
             new = f"{self.section}.{field}" if field else self.section
             message = str(exc)
             if field and message.startswith(field):
@@ -759,7 +760,6 @@ class _prefix:
             else:
                 message = f"{self.section}: {message}"
             raise type(exc)(message, field=new) from None
-        return False
 
 
 # ---------------------------------------------------------------- core field names -> file
