@@ -9,10 +9,8 @@ use pyo3::types::PyDict;
 /// Builds an instance of `frsmc.errors.<class>(message, **attrs)`. If the Python package
 /// cannot be imported (the native module used on its own), falls back to `ValueError`.
 fn make(py: Python<'_>, class: &str, message: &str, attrs: &Bound<'_, PyDict>) -> PyErr {
-    let built = py
-        .import("frsmc.errors")
-        .and_then(|m| m.getattr(class))
-        .and_then(|cls| cls.call((message,), Some(attrs)));
+    let built =
+        py.import("frsmc.errors").and_then(|m| m.getattr(class)).and_then(|cls| cls.call((message,), Some(attrs)));
     match built {
         Ok(inst) => PyErr::from_value(inst),
         Err(_) => PyValueError::new_err(message.to_string()),
