@@ -101,6 +101,7 @@ DESIGN_CASES = [
     ("wn zero", lambda: rld(A2, B, C, zeta=0.9, wn=0.0), "wn", ["0.0"]),
     ("wn negative", lambda: rld(A2, B, C, zeta=0.9, wn=-3.5), "wn", ["-3.5"]),
     ("wn inf", lambda: rld(A2, B, C, zeta=0.9, wn=INF), "wn", ["inf"]),
+    ("wn absurdly large", lambda: rld(A2, B, C, zeta=0.9, wn=1e12), "wn", ["1e+12"]),
     (
         "far_factor below 1",
         lambda: rld(A2, B, C, zeta=0.9, wn=7, far_factor=0.5),
@@ -136,6 +137,12 @@ DESIGN_CASES = [
         lambda: frsmc.place_surface(A2, B, C, poles=[-1.0, -2.0]),
         "poles",
         ["exactly 3", "got 2"],
+    ),
+    (
+        "place: poles absurdly far",
+        lambda: frsmc.place_surface(A2, B, C, poles=[-1e12, -1.0, -2.0]),
+        "poles",
+        ["1e+12"],
     ),
     ("place: no poles", lambda: frsmc.place_surface(A2, B, C, poles=[]), "poles", ["got 0"]),
     (
@@ -225,6 +232,8 @@ PLANT_VALUE_CASES = [
     ("inf in b", dict(b=with_item(B, 0, INF)), "b[0]", ["inf"]),
     ("NaN in c", dict(c=with_item(C, 2, NAN)), "c[2]", ["nan"]),
     ("b all zero", dict(b=np.zeros(3)), "b", ["0.0, 0.0, 0.0"]),
+    # 1/(g^T b) ~ 1e186: u ~ 1e188 would overflow u^2 in the metrics while b u stays moderate.
+    ("b badly scaled", dict(b=[0.0, 0.0, 1.7e-188]), "g", ["badly scaled", "e-186"]),
 ]
 
 

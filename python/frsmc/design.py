@@ -61,6 +61,7 @@ _GB_RTOL = 1e-12  # |g^T b| <= rtol * |g| |b|  ->  g^T b treated as 0
 _COND_MAX = 1e12  # condition number limit of the [A^T c; b^T 0] system
 _ZERO_RTOL = 1e-9  # zero with Re >= -rtol * max(|z|, zeta wn): not in the LHP
 _FAR_SPREAD = 0.1  # far poles at far_factor*zeta*wn*(1, 1.1, 1.2, ...)
+_SCALE_MAX = 1e8  # |pole| / max(1, ||A||): beyond, the designs lose every digit
 
 
 # ---------------------------------------------------------------------------
@@ -369,6 +370,7 @@ def root_locus_design(
         raise _error(f"wn: must be > 0, got {wn!r}")
     if not far_factor >= 1.0:
         raise _error(f"far_factor: must be >= 1, got {far_factor!r}")
+    _check_scale(wn, "wn", A)
 
     ctrb = _controllability(A, b, names)
     z_poly, rel_deg = _zero_poly(A, b, c, ctrb, names)
@@ -406,6 +408,7 @@ def root_locus_design(
     # _FAR_SPREAD so that they are distinct.
     n_far = rel_deg - 2
     p_far = far_factor * zeta * wn * (1.0 + _FAR_SPREAD * np.arange(n_far))
+    _check_scale(p_far, "far_factor", A)
 
     # Step 3: angle condition, closed form (see Notes).
     known = math.atan2(s_d.imag, s_d.real) + float(np.sum(np.angle(s_d + p_far)) if n_far else 0.0)
@@ -557,6 +560,7 @@ def place_surface(A: Any, b: Any = None, c: Any = None, poles: Any = None) -> Su
     A, b, c, names = _plant(A, b, c, need_c=True)
     n = A.shape[0]
     req = _poles(poles, "poles", n)
+    _check_scale(req, "poles", A)
     ctrb = _controllability(A, b, names)
     z_poly, _rel = _zero_poly(A, b, c, ctrb, names)
     phi = np.real(np.poly(req)) if n else np.array([1.0])
@@ -661,6 +665,7 @@ def classic_surface(A: Any, b: Any = None, poles: Any = None) -> SurfaceDesign:
     A, b, _c, names = _plant(A, b, None, need_c=False)
     n = A.shape[0]
     req = _poles(poles, "poles", n - 1)
+    _check_scale(req, "poles", A)
     ctrb = _controllability(A, b, names)
     q = np.real(np.poly(req)) if n > 1 else np.array([1.0])
     g = _acker(A, ctrb, q)
@@ -720,6 +725,7 @@ def ackermann_gain(A: Any, b: Any, poles: Any) -> np.ndarray:
     A, b, _c, names = _plant(A, b, None, need_c=False)
     n = A.shape[0]
     req = _poles(poles, "poles", n)
+    _check_scale(req, "poles", A)
     ctrb = _controllability(A, b, names)
     return _acker(A, ctrb, np.real(np.poly(req)))
 
@@ -978,6 +984,20 @@ def _acker(A: np.ndarray, ctrb: np.ndarray, phi: np.ndarray) -> np.ndarray:
     for coef in phi[1:]:
         row = row @ A + coef * t
     return row
+
+
+def _check_scale(values: Any, field: str, A: np.ndarray) -> None:
+    """Refuse pole magnitudes beyond ``_SCALE_MAX`` times the plant's scale ``max(1, ||A||)``:
+    there Ackermann's formula and the root-locus steps lose every digit, and their own checks
+    would fail with messages about ``g`` or the plant's zeros instead of the cause."""
+    limit = _SCALE_MAX * max(1.0, float(np.linalg.norm(A, 2)))
+    big = float(np.max(np.abs(np.atleast_1d(np.asarray(values, dtype=complex))), initial=0.0))
+    if not big <= limit:
+        raise _error(
+            f"{field}: pole magnitude {big:.3g} is beyond {limit:.3g} ({_SCALE_MAX:g} times the "
+            "plant's scale max(1, ||A||)); no design can be computed in floating point so far "
+            f"out, got {_fmt_value(values)}"
+        )
 
 
 def _check_gb(g: np.ndarray, b: np.ndarray) -> float:

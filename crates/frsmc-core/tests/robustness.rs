@@ -639,3 +639,19 @@ fn a_vanishing_reference_duration_is_refused() {
     assert_eq!(e.field(), Some("reference.duration"));
     assert!(e.to_string().contains("5e-324"), "{e}");
 }
+
+/// A badly scaled input vector (b ~ 1e-188, wrong units) makes 1/(g^T b) ~ 1e186: u would be
+/// ~1e186 while b u stays moderate, so the run would "succeed" with control_energy = inf. The
+/// surface's validation refuses it, naming g and the coefficient.
+#[test]
+fn a_badly_scaled_law_is_refused() {
+    let mut cfg = paper_steering_short();
+    cfg.plant.b = vec![0.0, 0.0, 1.7e-188];
+    let e = cfg.validate().unwrap_err();
+    assert_eq!(e.field(), Some("surface.g"));
+    let msg = e.to_string();
+    assert!(msg.contains("badly scaled") && msg.contains("e-186"), "{msg}");
+    // The same plant with a sensible scale is fine.
+    cfg.plant.b = vec![0.0, 0.0, 1.7];
+    assert!(simulate(&cfg).is_ok());
+}
