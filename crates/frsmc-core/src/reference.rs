@@ -91,6 +91,24 @@ impl Reference {
         Ok(())
     }
 
+    /// y_d(t) alone, as [`Reference::eval`] computes it but without the slope (the integral
+    /// surface of eq. 5 needs none, and the raised sine's cosine is then not evaluated).
+    #[inline]
+    #[must_use]
+    pub fn value(&self, t: f64) -> f64 {
+        match self {
+            Reference::RaisedSine { amplitude, duration, switch_time, hold, offset } => {
+                if t <= switch_time.unwrap_or(*duration) {
+                    let w = std::f64::consts::PI / duration;
+                    offset + amplitude * (w * t + 1.5 * std::f64::consts::PI).sin() + amplitude
+                } else {
+                    hold.unwrap_or(offset + 2.0 * amplitude)
+                }
+            }
+            _ => self.eval(t).0,
+        }
+    }
+
     /// y_d(t) and dy_d/dt(t). At a switching instant the left value is used for `t <= switch`.
     #[inline]
     #[must_use]

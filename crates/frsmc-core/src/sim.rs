@@ -124,7 +124,27 @@ struct Model<'a, const N: usize> {
     max_abs: Option<f64>,
     max_rate: Option<f64>,
     reference: &'a Reference,
-    disturbances: Vec<(SVector<f64, N>, &'a Disturbance)>,
+    disturbances: Vec<Term<'a, N>>,
+}
+
+/// A disturbance term of w(t, x) in the loop's form: the ocean current of eq. (1) with its
+/// numbers inline (it is evaluated in every stage), the other terms through their config.
+#[derive(Debug, Clone, Copy)]
+enum Term<'a, const N: usize> {
+    /// `v * amplitude * sin(phase - x[state])`.
+    StateSine { v: SVector<f64, N>, amplitude: f64, phase: f64, state: usize },
+    /// `v * d.scale(t, x)`.
+    Other { v: SVector<f64, N>, d: &'a Disturbance },
+}
+
+impl<'a, const N: usize> Term<'a, N> {
+    fn new(d: &'a Disturbance) -> Self {
+        let v = vector::<N>(d.vector());
+        match *d {
+            Disturbance::StateSine { amplitude, phase, state, .. } => Term::StateSine { v, amplitude, phase, state },
+            _ => Term::Other { v, d },
+        }
+    }
 }
 
 impl<'a, const N: usize> Model<'a, N> {
@@ -162,8 +182,18 @@ impl<'a, const N: usize> Model<'a, N> {
             max_abs: cfg.law.actuator.max_abs,
             max_rate: cfg.law.actuator.max_rate,
             reference: &cfg.reference,
-            disturbances: cfg.disturbances.iter().map(|d| (vector::<N>(d.vector()), d)).collect(),
+            disturbances: cfg.disturbances.iter().map(Term::new).collect(),
         })
+    }
+
+    /// y_d(t) and, for the classic surface's feed-forward only, dy_d/dt(t).
+    #[inline(always)]
+    fn reference_at(&self, t: f64) -> (f64, f64) {
+        if self.classic {
+            self.reference.eval(t)
+        } else {
+            (self.reference.value(t), 0.0)
+        }
     }
 
     /// Sliding function: eq. (5), or the classic eq. (4) in tracking form.
@@ -222,8 +252,12 @@ impl<'a, const N: usize> Model<'a, N> {
     #[inline(always)]
     fn plant(&self, t: f64, x: &SVector<f64, N>, u: f64, y: f64, yd: f64) -> Deriv<N> {
         let mut dx = self.a * x + self.b * u;
-        for (v, d) in &self.disturbances {
-            dx += v * d.scale(t, x.as_slice());
+        for term in &self.disturbances {
+            match term {
+                // The same expression as `Disturbance::scale`, so the sums are bit-identical.
+                Term::StateSine { v, amplitude, phase, state } => dx += v * (amplitude * (phase - x[*state]).sin()),
+                Term::Other { v, d } => dx += v * d.scale(t, x.as_slice()),
+            }
         }
         (dx, y - yd)
     }
@@ -251,7 +285,7 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
 
     let mut x = m.x0;
     let mut z = 0.0;
-    let (mut yd, mut yd_dot) = m.reference.eval(0.0);
+    let (mut yd, mut yd_dot) = m.reference_at(0.0);
     let mut acc = Accumulator::new(h, m.reference.eval(t_final).0, m.c.dot(&x), cfg.metrics.settling_band);
 
     let (mut k_fuzzy, fuzzy) = match m.gain {
@@ -315,21 +349,30 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
         let k1 = m.plant(t, &x, s1.u, s1.y, yd);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
-        let (yd_mid, yd_dot_mid) = m.reference.eval(t_mid);
-        let (yd_end, yd_dot_end) = m.reference.eval(t_end);
+        let (yd_mid, yd_dot_mid) = m.reference_at(t_mid);
+        let (yd_end, yd_dot_end) = m.reference_at(t_end);
         let anchor = s1.u;
-        rk4_step(h, &mut x, &mut z, k1, |at, xs, zs| {
-            let (ts, r, rd, span) = match at {
-                StageAt::Mid => (t_mid, yd_mid, yd_dot_mid, 0.5 * h),
-                StageAt::End => (t_end, yd_end, yd_dot_end, h),
-            };
-            let u = match held {
-                Some(s) if cfg.law.sampled => s.u,
-                _ => m.law(xs, zs, r, rd, k_fuzzy, Some(anchor), span).u,
-            };
-            let y = m.c.dot(xs);
-            m.plant(ts, xs, u, y, r)
-        });
+        rk4_step(
+            h,
+            &mut x,
+            &mut z,
+            k1,
+            // Inlined: called out of line (three times a step), the stage returned its
+            // derivative through memory and the next stage stalled reloading it.
+            #[inline(always)]
+            |at, xs, zs| {
+                let (ts, r, rd, span) = match at {
+                    StageAt::Mid => (t_mid, yd_mid, yd_dot_mid, 0.5 * h),
+                    StageAt::End => (t_end, yd_end, yd_dot_end, h),
+                };
+                let u = match held {
+                    Some(s) if cfg.law.sampled => s.u,
+                    _ => m.law(xs, zs, r, rd, k_fuzzy, Some(anchor), span).u,
+                };
+                let y = m.c.dot(xs);
+                m.plant(ts, xs, u, y, r)
+            },
+        );
         // A limit only binds once there is a previous value; the first grid point is free.
         if m.max_rate.is_some() {
             u_prev_grid = Some(anchor);
