@@ -288,3 +288,64 @@ fn batch_with_one_diverging_run_reports_it_alone() {
         }
     }
 }
+
+#[test]
+fn reference_value_is_evals_value() {
+    // The loop uses `Reference::value` (no slope) for the integral surface; it must be the
+    // same number as `eval`'s first component, branches and switching instants included.
+    use frsmc_core::Reference;
+    let refs = [
+        Reference::RaisedSine {
+            amplitude: std::f64::consts::FRAC_PI_4,
+            duration: 35.0,
+            switch_time: None,
+            hold: None,
+            offset: 0.0,
+        },
+        Reference::RaisedSine { amplitude: 0.785, duration: 35.0, switch_time: None, hold: Some(1.6), offset: 0.1 },
+        Reference::RaisedSine {
+            amplitude: 5.3,
+            duration: 55.0,
+            switch_time: Some(85.0),
+            hold: Some(10.6),
+            offset: 0.0,
+        },
+        Reference::Step { time: 1.0, value: 2.0, initial: -1.0 },
+        Reference::Constant { value: 0.3 },
+        Reference::Table { t: vec![0.0, 1.0, 3.0], y: vec![0.0, 2.0, -1.0] },
+    ];
+    for r in &refs {
+        for i in -10..=1000 {
+            let t = f64::from(i) * 0.0875;
+            assert_eq!(r.value(t).to_bits(), r.eval(t).0.to_bits(), "{r:?} at t = {t}");
+        }
+        for t in [35.0, 85.0, 1.0, 3.0] {
+            assert_eq!(r.value(t).to_bits(), r.eval(t).0.to_bits(), "{r:?} at t = {t}");
+        }
+    }
+}
+
+#[test]
+fn classic_surface_runs_with_its_feed_forward() {
+    // eq. (4) in tracking form, sigma = g^T x - (g^T c) y_d: one pole of A_eq at the origin, so
+    // it still tracks the ramp with the dy_d/dt feed-forward but has no integral action.
+    let mut cfg = steering(2.0);
+    cfg.disturbances.clear();
+    cfg.surface.kind = frsmc_core::SurfaceKind::Classic;
+    cfg.surface.lambda = 0.0;
+    cfg.law = fixed_law(0.0);
+    let out = run(&cfg);
+    let tr = out.trajectory.as_ref().unwrap();
+    // Nominal plant, u = u_o: sigma stays where it starts (zero) to round-off.
+    let max_sigma = tr.sigma.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+    assert!(max_sigma < 1e-9, "classic sigma {max_sigma:e}");
+    assert!(out.metrics.max_abs_error < 0.05, "max |e| = {}", out.metrics.max_abs_error);
+    // With the current the classic surface keeps a steady-state error, the integral one not.
+    let mut with_current = cfg.clone();
+    with_current.disturbances = vec![common::current(2.0, 0.5)];
+    let classic = run(&with_current).metrics.final_error.abs();
+    let mut integral = steering(2.0);
+    integral.law = fixed_law(0.0);
+    let frsmc = run(&integral).metrics.final_error.abs();
+    assert!(classic > 100.0 * frsmc.max(1e-12), "classic final error {classic:e} vs integral {frsmc:e}");
+}
