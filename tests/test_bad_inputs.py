@@ -12,6 +12,7 @@ The cases are grouped by entry point: surface designs, ``Plant``, ``FuzzyTuner``
 from __future__ import annotations
 
 import math
+import re
 import types
 from collections.abc import Callable
 from pathlib import Path
@@ -709,3 +710,183 @@ def test_nan_metrics_are_never_returned_for_a_finite_scenario(short):
     numbers (settling_time may be inf, never NaN)."""
     m = frsmc.simulate(short).metrics()
     assert all(not math.isnan(v) for v in m.values()), m
+
+
+# ------------------------------------------------------------------ diverging runs
+
+
+def unstable(short: frsmc.Scenario) -> frsmc.Scenario:
+    """The steering plant made unstable (A + 5 I) under the nominal law alone (gain 0, a weak
+    design for it): with u = u_o, x' = (A_eq + 5 I) x + ..., which grows."""
+    plant = Plant(A2 + 5.0 * np.eye(3), B, C, A_nominal=A2)
+    return short.replace(plant=plant, gain=0.0, t_final=20.0)
+
+
+def test_a_diverging_run_stops_with_the_time_and_the_state(short):
+    s = unstable(short)
+    with pytest.raises(frsmc.DivergenceError) as info:
+        no_panic(lambda: frsmc.simulate(s))
+    exc = info.value
+    assert isinstance(exc, frsmc.FrsmcError) and not isinstance(exc, ValueError)
+    assert math.isfinite(exc.t) and 0.0 < exc.t <= s.t_final
+    assert isinstance(exc.state, list) and len(exc.state) == 3
+    assert all(isinstance(v, float) for v in exc.state)
+    assert max(abs(v) for v in exc.state) > s.divergence_bound
+    assert f"t = {exc.t}" in str(exc)
+
+
+def test_divergence_is_reported_at_the_first_step_beyond_the_bound(short):
+    """With a bound the healthy run crosses (|psi| > 0.5 rad), the run stops at exactly the
+    first grid point where a state is beyond it, with exactly that state."""
+    s = short.replace(t_final=30.0)
+    full = frsmc.simulate(s)
+    with pytest.raises(frsmc.DivergenceError) as info:
+        no_panic(lambda: frsmc.simulate(s, divergence_bound=0.5))
+    beyond = np.flatnonzero((np.abs(full.x) > 0.5).any(axis=0))
+    first = int(beyond[0])
+    assert info.value.t == full.t[first]
+    assert info.value.state == full.x[:, first].tolist()
+
+
+def test_a_batch_with_diverging_runs_finishes_the_others_and_marks_those(short):
+    good = [short, short.replace(x0=[0.0, 0.01, 0.0])]
+    bad = unstable(short)
+    runs = [good[0], bad, good[1], bad]
+    for record in ("metrics", "full"):
+        out = no_panic(lambda record=record: frsmc.simulate_batch(runs, workers=2, record=record))
+        assert out.ok.tolist() == [True, False, True, False]
+        assert out.n_failed == 2
+        for i in (1, 3):
+            err = out.errors[i]
+            assert isinstance(err, frsmc.DivergenceError)
+            assert math.isfinite(err.t) and len(err.state) == 3
+            assert all(math.isnan(v[i]) for v in out.metrics.values())
+            if record == "full":
+                assert out.results[i] is None
+        for i, s in ((0, good[0]), (2, good[1])):
+            assert out.errors[i] is None
+            want = frsmc.simulate(s).metrics()
+            assert {k: v[i] for k, v in out.metrics.items()} == want
+            if record == "full":
+                assert np.array_equal(out.results[i].x, frsmc.simulate(s).x)
+
+
+# ------------------------------------------------------------------ simulate_batch
+
+BATCH_CASES = [
+    ("workers zero", dict(workers=0), "workers", ["0"]),
+    ("workers negative", dict(workers=-2), "workers", ["-2"]),
+    ("workers fractional", dict(workers=2.5), "workers", ["2.5"]),
+    ("workers a bool", dict(workers=True), "workers", ["True"]),
+    ("record unknown", dict(record="everything"), "record", ["'everything'"]),
+    ("chunk_size zero", dict(chunk_size=0), "chunk_size", ["0"]),
+    ("unknown override", dict(t_finale=1.0), "t_finale", ["unknown"]),
+    ("bad override value", dict(dt=-0.0025), "scenarios[0]", ["dt", "-0.0025"]),
+    ("override NaN", dict(boundary_layer=NAN), "scenarios[0]", ["boundary_layer", "nan"]),
+    ("a run too long to hold", dict(record="full", t_final=1e7), "scenarios[0]", ["880000000088"]),
+]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field", "values"), [pytest.param(k, fld, v, id=i) for i, k, fld, v in BATCH_CASES]
+)
+def test_bad_batch_arguments(short, kwargs, field, values):
+    refused(lambda: frsmc.simulate_batch([short, short], **kwargs), field, *values)
+
+
+def test_a_bad_run_in_a_batch_is_named_by_its_index_before_anything_runs(short):
+    runs = [short, short, short.replace(x0=[0.0, NAN, 0.0])]
+    refused(lambda: frsmc.simulate_batch(runs), "scenarios[2]", "x0[1]", "nan")
+    refused(lambda: frsmc.simulate_batch([short, 3]), "scenarios[1]", "int")
+    refused(lambda: frsmc.simulate_batch(short), "scenarios", "one Scenario")
+    refused(
+        lambda: frsmc.simulate_batch([short, short.replace(design=ORTHOGONAL)]),
+        "scenarios[1]",
+        "g^T b",
+    )
+
+
+# ------------------------------------------------------------------ the command line
+
+
+def cli(*args: str, cwd: Path) -> tuple[int, str]:
+    """Run ``python -m frsmc ARGS`` in a subprocess (a crash would show as a signal)."""
+    import subprocess
+    import sys
+
+    p = subprocess.run(
+        [sys.executable, "-m", "frsmc", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    return p.returncode, p.stderr
+
+
+# The steering plant made unstable (a11 = -0.54 + 5) under the nominal law alone (k = 0).
+DIVERGING_TOML = re.sub(
+    r"\[tuner\].*?(?=\[reference\])",
+    "",
+    toml_edit("A = [[-0.54, 0.8, 0.0]", "A = [[4.46, 0.8, 0.0]").replace(
+        'type = "fuzzy"          # eq. (17), clamped to [k_min, k_max]\nk0 = 0.0\nk_min = 0.0\n'
+        "k_max = 50.0\n",
+        'type = "fixed"\nk = 0.0\n',
+    ),
+    flags=re.DOTALL,
+)
+
+CLI_CASES = [
+    ("unknown key", 'colour = "yellow"\n' + STEERING_TOML, "run", 2, ["colour"]),
+    ("dt nan", toml_edit("dt = 0.001\n", "dt = nan\n"), "run", 2, ["dt", "nan"]),
+    ("zeta above 1", toml_edit("zeta = 0.95", "zeta = 1.2"), "design", 2, ["zeta", "1.2"]),
+    (
+        "malformed rule table",
+        toml_edit("[tuner]\n", "[tuner]\nrules = [[1, 2, 3], [4]]\n"),
+        "run",
+        2,
+        ["rules"],
+    ),
+    ("diverging run", DIVERGING_TOML, "run", 3, ["diverged", "t = "]),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "command", "status", "shown"),
+    [pytest.param(t, c, s, v, id=i) for i, t, c, s, v in CLI_CASES],
+)
+def test_bad_scenario_files_on_the_command_line(tmp_path, text, command, status, shown):
+    path = tmp_path / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    args = [command, str(path)] + (
+        ["--out", str(tmp_path / "out"), "--quiet"] if command == "run" else []
+    )
+    code, err = cli(*args, cwd=tmp_path)
+    assert code == status, (code, err)
+    assert "Traceback" not in err and "PanicException" not in err, err
+    for v in shown:
+        assert v.lower() in err.lower(), (v, err)
+
+
+def test_a_missing_scenario_file_on_the_command_line(tmp_path):
+    code, err = cli("run", str(tmp_path / "nope.toml"), "--quiet", cwd=tmp_path)
+    assert code == 2 and "nope.toml" in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize(
+    ("args", "shown"),
+    [
+        (["-n", "0"], ["0"]),
+        (["--eta", "3", "1"], ["eta", "3"]),
+        (["--eta", "nan", "2"], ["eta", "nan"]),
+        (["--workers", "0"], ["workers", "0"]),
+        (["--t-final", "-5"], ["t_final", "-5"]),
+    ],
+)
+def test_bad_sweep_arguments_on_the_command_line(tmp_path, args, shown):
+    code, err = cli("sweep", *args, "--out", str(tmp_path / "out"), "--quiet", cwd=tmp_path)
+    assert code == 2, (code, err)
+    assert "Traceback" not in err and "PanicException" not in err, err
+    for v in shown:
+        assert v.lower() in err.lower(), (v, err)
