@@ -454,13 +454,29 @@ def median_times(fn: Callable[[], Any], repeats: int) -> tuple[float, float, Any
     return statistics.median(walls), statistics.median(cpus), out
 
 
+def _busy_cores(seconds: float) -> float:
+    """Cores busy (all processes) over ``seconds``, from /proc/stat (the load average lags)."""
+
+    def sample() -> tuple[int, int]:
+        with open("/proc/stat", encoding="utf-8") as fh:
+            v = [int(x) for x in fh.readline().split()[1:]]
+        return sum(v), v[3] + v[4]  # total, idle + iowait
+
+    t0, i0 = sample()
+    time.sleep(seconds)
+    t1, i1 = sample()
+    cores = os.cpu_count() or 1
+    return cores * (1.0 - (i1 - i0) / max(t1 - t0, 1))
+
+
 def wait_quiet(limit: float, timeout: float) -> float:
-    """Wait (up to ``timeout`` s) until the 1-minute load average is below ``limit``;
-    returns the load average then."""
+    """Wait (up to ``timeout`` s) until the other processes keep fewer than ``limit`` cores
+    busy (measured over 5 s windows); returns the last measurement."""
     end = time.monotonic() + timeout
-    while os.getloadavg()[0] >= limit and time.monotonic() < end:
-        time.sleep(5.0)
-    return os.getloadavg()[0]
+    busy = _busy_cores(5.0)
+    while busy >= limit and time.monotonic() < end:
+        busy = _busy_cores(5.0)
+    return busy
 
 
 def machine() -> dict[str, str]:
@@ -520,6 +536,18 @@ def compare(
     # frsmc itself (recording every step, as the competitors do)
     t_fr, ref = median_time(lambda: frsmc.simulate(full), max(repeats, 5))
     row("frsmc.simulate", "Rust core, full trajectory", t_fr, steps_full, "reference")
+    cfg = to_config(full, trajectory=False)
+    t_core, out = median_time(lambda: frsmc._frsmc.simulate(cfg), max(repeats, 5))
+    same = out["metrics"] == ref.metrics()
+    if not same:
+        failures.append("frsmc without a trajectory gives other metrics")
+    row(
+        "frsmc core, metrics only",
+        'as `simulate_batch(record="metrics")`: no trajectory kept',
+        t_core,
+        steps_full,
+        "metrics identical" if same else "metrics differ",
+    )
 
     # numpy: same algorithm -> near-identical numbers
     loop = loop_from_scenario(full)
@@ -606,7 +634,7 @@ def batch(repeats: int, n: int = 1000, t_final: float = 100.0) -> list[dict[str,
     rows = []
     reference = None
     for workers in (1, 2):
-        load0 = os.getloadavg()[0]
+        busy0 = _busy_cores(3.0)  # other processes' use, this one idle
         secs, cpu, out = median_times(
             lambda w=workers: frsmc.simulate_batch(scenarios, workers=w), repeats
         )
@@ -625,8 +653,7 @@ def batch(repeats: int, n: int = 1000, t_final: float = 100.0) -> list[dict[str,
                 "identical_to_1_worker": same,
                 "cpu_s": cpu,
                 "parallelism": cpu / secs,
-                "load_before": load0,
-                "load_after": os.getloadavg()[0],
+                "others_busy_cores": busy0,
             }
         )
     rows[1]["speedup"] = rows[0]["median_s"] / rows[1]["median_s"]
@@ -660,6 +687,10 @@ def markdown(
     return "\n".join(lines) + "\n"
 
 
+def _ratio(x: float) -> str:
+    return f"{x:,.0f}" if x >= 10 else f"{x:.2f}"
+
+
 def _compare_section(info: dict[str, str], rows: list[dict[str, Any]], cmd: str) -> list[str]:
     lines = [
         "## frsmc against other tools",
@@ -682,7 +713,7 @@ def _compare_section(info: dict[str, str], rows: list[dict[str, Any]], cmd: str)
             continue
         lines.append(
             f"| {r['name']} | {r['how']} | {r['median_s']:.4g} | {r['ns_per_step']:,.0f} | "
-            f"{r['scaled_60s']:.4g} | {r['ratio']:,.0f} | {r['agreement']} |"
+            f"{r['scaled_60s']:.4g} | {_ratio(r['ratio'])} | {r['agreement']} |"
         )
     return [*lines, ""]
 
@@ -699,14 +730,14 @@ def _batch_section(info: dict[str, str], brows: list[dict[str, Any]], cmd: str) 
         'record="metrics")` on pre-built scenarios (median of the repeats).',
         "",
         "| workers | median wall (s) | runs/s | ns/step per worker | CPU (s) | CPU / wall "
-        "| load avg before, after | failed | same numbers as 1 worker |",
+        "| cores busy before (others) | failed | same numbers as 1 worker |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in (b1, b2):
         lines.append(
             f"| {r['workers']} | {r['median_s']:.3f} | {r['runs_per_s']:.1f} | "
             f"{r['ns_per_step']:.0f} | {r['cpu_s']:.2f} | {r['parallelism']:.2f} | "
-            f"{r['load_before']:.2f}, {r['load_after']:.2f} | {r['failed']} | "
+            f"{r['others_busy_cores']:.2f} | {r['failed']} | "
             f"{r['identical_to_1_worker']} |"
         )
     lines += [
@@ -716,7 +747,19 @@ def _batch_section(info: dict[str, str], brows: list[dict[str, Any]], cmd: str) 
         f"(`paper_steering(...)`, which runs the root-locus design each time) took "
         f"{extra['build_s']:.2f} s; `frsmc.monte_carlo` end to end on 2 workers "
         f"(drawing, building, running): {extra['monte_carlo_2w_s']:.2f} s.",
+        "",
+        "CPU / wall below the worker count means the cores were shared with other processes "
+        f"during the run. The 2-worker batch used {b2['cpu_s']:.1f} CPU-seconds: on two free "
+        f"cores that would be about {b2['cpu_s'] / 2:.1f} s of wall time (derived from the CPU "
+        "time, not measured).",
     ]
+    if "busy_before_batch" in info:
+        lines += [
+            "",
+            f"Other processes kept {info['busy_before_batch']} cores busy when the batch "
+            f"measurement started (it waited up to {info['waited_up_to']} s for them to fall "
+            "below 0.2).",
+        ]
     return lines
 
 
@@ -735,7 +778,7 @@ def main(argv: list[str] | None = None) -> int:
         type=float,
         default=0.0,
         metavar="S",
-        help="before the batch, wait up to S s for the load average to fall below 0.5",
+        help="before the batch, wait up to S s until other processes use < 0.2 cores",
     )
     p.add_argument("--json", help="also write the numbers here")
     args = p.parse_args(argv)
@@ -751,7 +794,9 @@ def main(argv: list[str] | None = None) -> int:
     brows = None
     if not args.skip_batch:
         if args.wait_quiet:
-            wait_quiet(0.5, args.wait_quiet)
+            busy = wait_quiet(0.2, args.wait_quiet)
+            info["busy_before_batch"] = f"{busy:.2f}"
+            info["waited_up_to"] = f"{args.wait_quiet:g}"
         brows = batch(args.batch_repeats, n=args.batch_runs)
     print(markdown(info, rows, brows, argv))
     if args.json:
