@@ -99,6 +99,7 @@ def test_same_numbers_whatever_workers_and_chunking(mixed, reference, spy, worke
 
 
 def test_progress_bar_chunks_and_same_numbers(mixed, reference, spy):
+    pytest.importorskip("tqdm")
     out = frsmc.simulate_batch(mixed, workers=1, progress=True)
     assert len(spy.calls) >= 2  # max(4 * 1, 1%) = 4 runs per call for 9 runs
     assert np.array_equal(
