@@ -192,10 +192,11 @@ def simulate_batch(
     record : {"metrics", "full"}
         ``"metrics"`` keeps only the metrics of each run (the core records no trajectory, so
         memory is O(runs), not O(steps)); ``"full"`` also returns every run's
-        :class:`SimulationResult` in :attr:`BatchResult.results`.
+        :class:`SimulationResult` in :attr:`BatchResult.results`, all held in memory at once
+        (``(n + 8) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
     chunk_size : int, optional
         Runs per call into the core (default: all at once, or about 1% of them with a
-        progress bar). The numbers do not depend on it.
+        progress bar). The numbers do not depend on it. Ctrl-C is honoured between chunks.
     **overrides
         :class:`Scenario` fields applied to every run (``t_final``, ``dt``, ...).
 
