@@ -164,7 +164,11 @@ def plot_robustness(
         xs = result.parameters.get(pname, np.arange(len(result), dtype=float))
         for r, mname in enumerate(metrics):
             ax = axes[r, c]
-            ax.plot(xs[ok], result.metrics[mname][ok], ".", ms=3, alpha=0.6, label="ok")
+            ys = result.metrics[mname][ok]
+            ax.plot(xs[ok], ys, ".", ms=3, alpha=0.6, label="ok")
+            finite = ys[np.isfinite(ys)]
+            if finite.size and finite.min() > 0 and finite.max() > 1e3 * finite.min():
+                ax.set_yscale("log")  # a metric spanning decades (a nearly unstable run)
             if (~ok).any():
                 for xf in xs[~ok]:
                     ax.axvline(xf, color="tab:red", lw=0.6, alpha=0.5)
