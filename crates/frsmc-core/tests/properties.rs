@@ -80,6 +80,7 @@ fn run_checked(cfg: &SimConfig, k_bounds: (f64, f64)) -> Result<Option<RunOutput
 #[derive(Debug, Clone)]
 struct LawParams {
     k0_frac: f64,
+    k_min_frac: f64,
     k_max: f64,
     phi: f64,
     sigma_scale: f64,
@@ -94,20 +95,21 @@ struct LawParams {
 
 fn law_params() -> impl Strategy<Value = LawParams> {
     (
-        (0.0..1.0f64, 1.0..100.0f64, 0.01..0.2f64),
+        (0.0..1.0f64, 1.0..100.0f64, 0.01..0.2f64, prop_oneof![Just(0.0), 0.0..0.5f64]),
         (0.1..10.0f64, 0.005..0.5f64, 0.05..5.0f64),
         (any::<bool>(), prop::bool::weighted(0.2), prop::bool::weighted(0.1)),
         (prop::option::weighted(0.2, 0.2..2.0f64), prop::option::weighted(0.2, 0.5..20.0f64)),
     )
         .prop_map(
             |(
-                (k0_frac, k_max, phi),
+                (k0_frac, k_max, phi, k_min_frac),
                 (sigma_scale, dsigma_scale, dk_scale),
                 (centroid, sampled, sign),
                 (max_abs, max_rate),
             )| {
                 LawParams {
                     k0_frac,
+                    k_min_frac,
                     k_max,
                     phi,
                     sigma_scale,
@@ -131,8 +133,9 @@ fn apply_law(cfg: &mut SimConfig, p: &LawParams) -> (f64, f64) {
         defuzzifier: if p.centroid { Defuzzifier::Centroid } else { Defuzzifier::CenterAverage },
         ..TunerConfig::default()
     };
-    let k_min = 0.0;
-    cfg.law.gain = GainConfig::Fuzzy { tuner, k0: p.k0_frac * p.k_max, k_min, k_max: p.k_max };
+    let k_min = p.k_min_frac * p.k_max;
+    let k0 = k_min + p.k0_frac * (p.k_max - k_min);
+    cfg.law.gain = GainConfig::Fuzzy { tuner, k0, k_min, k_max: p.k_max };
     cfg.law.switching = if p.sign { Switching::Sign } else { Switching::Saturation { boundary_layer: p.phi } };
     cfg.law.sampled = p.sampled;
     cfg.law.actuator.max_abs = p.max_abs;
