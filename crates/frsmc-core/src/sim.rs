@@ -288,9 +288,9 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
     let (mut yd, mut yd_dot) = m.reference_at(0.0);
     let mut acc = Accumulator::new(h, m.reference.eval(t_final).0, m.c.dot(&x), cfg.metrics.settling_band);
 
-    let (mut k_fuzzy, fuzzy) = match m.gain {
-        Gain::Fuzzy { k0, .. } => (k0, true),
-        _ => (0.0, false),
+    let mut k_fuzzy = match m.gain {
+        Gain::Fuzzy { k0, .. } => k0,
+        _ => 0.0,
     };
     let mut abs_sigma_prev = 0.0;
     // Rate-limit anchors: u at the previous grid point (continuous) or sample (sampled).
@@ -323,7 +323,6 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
             Some(s) if cfg.law.sampled => Signals { y: m.c.dot(&x), sigma: m.sigma(&x, z, yd), ..s },
             _ => m.law(&x, z, yd, yd_dot, k_fuzzy, u_prev_grid, h),
         };
-        let _ = fuzzy;
         acc.push(t, s1.y, yd, s1.u, s1.sigma, s1.limited, last);
         if let Some(tr) = traj.as_mut() {
             if step % every == 0 {
@@ -393,7 +392,21 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
         }
     }
 
-    Ok(RunOutput { metrics: acc.finish(t_final), trajectory: traj, steps: plan.steps })
+    let metrics = acc.finish(t_final);
+    // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
+    // run did not succeed either (settling_time alone is infinite by definition when unsettled).
+    if let Some((name, value)) = Metrics::NAMES
+        .iter()
+        .zip(metrics.values())
+        .find(|(name, v)| **name != "settling_time" && !v.is_finite())
+    {
+        return Err(Error::Diverged {
+            t: t_final,
+            state: x.iter().copied().collect(),
+            reason: format!("metric {name} = {value} overflowed; lower solver.divergence_bound"),
+        });
+    }
+    Ok(RunOutput { metrics, trajectory: traj, steps: plan.steps })
 }
 
 /// Validates a configuration and runs it.

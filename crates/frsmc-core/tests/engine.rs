@@ -132,6 +132,25 @@ fn divergence_is_reported_with_time_and_state() {
 }
 
 #[test]
+fn a_metric_that_overflows_is_divergence_not_success() {
+    // The state stays under a huge bound (~1e170 at the end), but u^2 overflows in the control
+    // energy: the run must not come back as a success with an infinite metric.
+    let mut cfg = steering(2.0);
+    cfg.plant.a[0][0] = 20.0;
+    cfg.law = fixed_law(0.0);
+    cfg.solver.divergence_bound = 1e300;
+    cfg.solver.t_final = 19.5;
+    match simulate(&cfg) {
+        Err(Error::Diverged { t, state, reason }) => {
+            assert!((t - 19.5).abs() < 1e-9, "t = {t}");
+            assert!(state.iter().all(|v| v.is_finite()), "state {state:?}");
+            assert!(reason.contains("overflowed"), "{reason}");
+        }
+        other => panic!("expected Error::Diverged, got {other:?}"),
+    }
+}
+
+#[test]
 fn sampled_data_mode_holds_u_over_each_period_and_tracks() {
     for eta in [1.0, 2.0, 3.0] {
         let mut cfg = steering(eta);
