@@ -395,10 +395,8 @@ fn run_n<const N: usize>(cfg: &SimConfig, plan: RunPlan) -> Result<RunOutput> {
     let metrics = acc.finish(t_final);
     // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
     // run did not succeed either (settling_time alone is infinite by definition when unsettled).
-    if let Some((name, value)) = Metrics::NAMES
-        .iter()
-        .zip(metrics.values())
-        .find(|(name, v)| **name != "settling_time" && !v.is_finite())
+    if let Some((name, value)) =
+        Metrics::NAMES.iter().zip(metrics.values()).find(|(name, v)| **name != "settling_time" && !v.is_finite())
     {
         return Err(Error::Diverged {
             t: t_final,
