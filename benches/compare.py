@@ -687,6 +687,57 @@ def markdown(
     return "\n".join(lines) + "\n"
 
 
+def batch_sampled(n_sub: int = 100, k: int = 15, t_final: float = 100.0) -> dict[str, Any]:
+    """``k`` rounds of an ``n_sub``-run batch (the first ``n_sub`` scenarios of :func:`batch`),
+    1 and 2 workers alternating within each round so both see the same neighbours. On a shared
+    machine the best round is the one least disturbed by other processes."""
+    rng = np.random.default_rng(2009)
+    etas = rng.uniform(1.0, 3.0, n_sub)
+    currents = rng.uniform(0.0, 1.0, n_sub)
+    scenarios = [
+        paper_steering(eta=float(e), current=float(c), t_final=t_final)
+        for e, c in zip(etas, currents, strict=True)
+    ]
+    walls: dict[int, list[float]] = {1: [], 2: []}
+    cpus: dict[int, list[float]] = {1: [], 2: []}
+    for _ in range(k):
+        for w in (1, 2):
+            secs, cpu, _ = median_times(lambda w=w: frsmc.simulate_batch(scenarios, workers=w), 1)
+            walls[w].append(secs)
+            cpus[w].append(cpu)
+    best = {w: min(walls[w]) for w in walls}
+    return {
+        "runs": n_sub,
+        "rounds": k,
+        "best_s": best,
+        "median_s": {w: statistics.median(walls[w]) for w in walls},
+        "cpu_at_best_s": {w: cpus[w][walls[w].index(best[w])] for w in walls},
+        "best_speedup": best[1] / best[2],
+        "paired_speedups": sorted(a / b for a, b in zip(walls[1], walls[2], strict=True)),
+        "scaled_1000_2w_s": best[2] * 1000 / n_sub,
+    }
+
+
+def _sampled_section(info: dict[str, str], r: dict[str, Any], cmd: str) -> list[str]:
+    b, m, c = r["best_s"], r["median_s"], r["cpu_at_best_s"]
+    ps = r["paired_speedups"]
+    return [
+        "",
+        f"Best of {r['rounds']} rounds of {r['runs']}-run batches (same scenarios, 1 and 2 "
+        f"workers alternating), `{cmd.strip()}` on {info['date']}:",
+        "",
+        "| workers | best wall (s) | median wall (s) | CPU at best (s) | CPU / wall at best |",
+        "|---|---|---|---|---|",
+        f"| 1 | {b[1]:.3f} | {m[1]:.3f} | {c[1]:.3f} | {c[1] / b[1]:.2f} |",
+        f"| 2 | {b[2]:.3f} | {m[2]:.3f} | {c[2]:.3f} | {c[2] / b[2]:.2f} |",
+        "",
+        f"Best-round speed-up {r['best_speedup']:.2f}x; the speed-ups of the rounds (1-worker "
+        f"time / 2-worker time of the same round) ranged {ps[0]:.2f}-{ps[-1]:.2f}x, median "
+        f"{statistics.median(ps):.2f}x. Scaled to 1000 runs, the best 2-worker round is "
+        f"{r['scaled_1000_2w_s']:.1f} s.",
+    ]
+
+
 def _ratio(x: float) -> str:
     return f"{x:,.0f}" if x >= 10 else f"{x:.2f}"
 
@@ -774,6 +825,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--batch-runs", type=int, default=1000)
     p.add_argument("--only-batch", action="store_true", help="skip the tool comparison")
     p.add_argument(
+        "--sampled-rounds",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also K alternating rounds of 100-run batches on 1 and 2 workers (best reported)",
+    )
+    p.add_argument(
         "--wait-quiet",
         type=float,
         default=0.0,
@@ -798,10 +856,23 @@ def main(argv: list[str] | None = None) -> int:
             info["busy_before_batch"] = f"{busy:.2f}"
             info["waited_up_to"] = f"{args.wait_quiet:g}"
         brows = batch(args.batch_repeats, n=args.batch_runs)
-    print(markdown(info, rows, brows, argv))
+    sampled = batch_sampled(k=args.sampled_rounds) if args.sampled_rounds else None
+    text = markdown(info, rows, brows, argv)
+    if sampled:
+        text += (
+            "\n".join(
+                _sampled_section(info, sampled, "python3 benches/compare.py " + " ".join(argv))
+            )
+            + "\n"
+        )
+    print(text)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"machine": info, "compare": rows, "batch": brows}, fh, indent=2)
+            json.dump(
+                {"machine": info, "compare": rows, "batch": brows, "sampled": sampled},
+                fh,
+                indent=2,
+            )
     if brows and not all(r.get("identical_to_1_worker", True) for r in brows):
         print("DISAGREEMENT: the batch numbers depend on the worker count", file=sys.stderr)
         return 1
