@@ -9,7 +9,7 @@ source scripts/env.sh
 echo "== rust: fmt, clippy, tests"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
-cargo test -p frsmc-core --release
+cargo test -p frsmc-core --profile fasttest
 
 echo "== python: lint"
 "$PY" -m ruff check python tests benches
