@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ._json import json_value
 from .result import SimulationResult
 from .scenario import Scenario
 from .scenarios import paper_diving, paper_steering
@@ -664,20 +665,4 @@ def check_claims(runs: PaperRuns, *, with_design: bool = True) -> list[Claim]:
 
 
 def _plain(v: Any) -> Any:
-    if isinstance(v, Mapping):
-        return {str(k): _plain(x) for k, x in v.items()}
-    if isinstance(v, np.ndarray):
-        return [_plain(x) for x in v.tolist()]
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    if isinstance(v, (complex, np.complexfloating)):
-        c = complex(v)
-        return [_plain(c.real), _plain(c.imag)] if c.imag != 0 else _plain(c.real)
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        f = float(v)
-        return f if math.isfinite(f) else None
-    return v
+    return json_value(v, real_if_real=True)

@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from ._json import json_value
 from .errors import DesignError
 
 __all__ = [
@@ -1107,19 +1108,4 @@ def _fmt_value(v: Any) -> str:
 
 def _plain(v: Any) -> Any:
     """Convert numpy / complex values to JSON-ready Python objects."""
-    if isinstance(v, np.ndarray):
-        if v.ndim == 0:
-            return _plain(v[()])
-        return [_plain(x) for x in v]
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    if isinstance(v, (complex, np.complexfloating)):
-        return [_plain(float(v.real)), _plain(float(v.imag))]
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        f = float(v)
-        return f if math.isfinite(f) else None
-    return v
+    return json_value(v)
