@@ -227,37 +227,46 @@ impl FuzzyTuner {
         })
     }
 
-    /// The normalised output DK for normalised inputs G and DG (saturated to their universes).
-    /// Returns 0 when no rule fires (possible only with sets that leave gaps). NaN inputs give 0.
-    #[must_use]
+    /// Calls `f(w_j, consequent_j)` for every fired rule j at the (saturated) inputs, with the
+    /// firing strength `w_j = min(mu_G, mu_DG)` of eq. (14).
+    #[inline]
     #[allow(clippy::needless_range_loop)] // parallel fixed-size tables indexed together
-    pub fn evaluate(&self, g: f64, dg: f64) -> f64 {
-        if g.is_nan() || dg.is_nan() {
-            return 0.0;
-        }
+    fn fire(&self, g: f64, dg: f64, mut f: impl FnMut(f64, usize)) {
         let g = g.clamp(self.g_u[0], self.g_u[1]);
         let dg = dg.clamp(self.dg_u[0], self.dg_u[1]);
         let mut mu_dg = [0.0; MAX_SETS];
         for j in 0..self.ndg {
             mu_dg[j] = membership(dg, &self.dg[j]);
         }
+        for i in 0..self.ng {
+            let mg = membership(g, &self.g[i]);
+            if mg == 0.0 {
+                continue;
+            }
+            for j in 0..self.ndg {
+                let w = mg.min(mu_dg[j]);
+                if w > 0.0 {
+                    f(w, self.rules[i][j] as usize);
+                }
+            }
+        }
+    }
+
+    /// The normalised output DK for normalised inputs G and DG (saturated to their universes).
+    /// Returns 0 when no rule fires (possible only with sets that leave gaps). NaN inputs give 0.
+    #[must_use]
+    pub fn evaluate(&self, g: f64, dg: f64) -> f64 {
+        if g.is_nan() || dg.is_nan() {
+            return 0.0;
+        }
         match self.defuzzifier {
             Defuzzifier::CenterAverage => {
+                // eq. (16) as intended: sum w_j c_j / sum w_j
                 let (mut num, mut den) = (0.0, 0.0);
-                for i in 0..self.ng {
-                    let mg = membership(g, &self.g[i]);
-                    if mg == 0.0 {
-                        continue;
-                    }
-                    for j in 0..self.ndg {
-                        // eq. (14): min AND
-                        let w = mg.min(mu_dg[j]);
-                        if w > 0.0 {
-                            num += w * self.dk[self.rules[i][j] as usize][1];
-                            den += w;
-                        }
-                    }
-                }
+                self.fire(g, dg, |w, m| {
+                    num += w * self.dk[m][1];
+                    den += w;
+                });
                 if den > 0.0 {
                     num / den
                 } else {
@@ -267,19 +276,7 @@ impl FuzzyTuner {
             Defuzzifier::Centroid => {
                 // Strength of each output set: max over the rules that conclude it.
                 let mut s = [0.0f64; MAX_SETS];
-                for i in 0..self.ng {
-                    let mg = membership(g, &self.g[i]);
-                    if mg == 0.0 {
-                        continue;
-                    }
-                    for j in 0..self.ndg {
-                        let w = mg.min(mu_dg[j]);
-                        let m = self.rules[i][j] as usize;
-                        if w > s[m] {
-                            s[m] = w;
-                        }
-                    }
-                }
+                self.fire(g, dg, |w, m| s[m] = s[m].max(w));
                 self.centroid(&s)
             }
         }
