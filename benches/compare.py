@@ -534,10 +534,10 @@ def compare(
         )
 
     # frsmc itself (recording every step, as the competitors do)
-    t_fr, ref = median_time(lambda: frsmc.simulate(full), max(repeats, 5))
+    t_fr, ref = median_time(lambda: frsmc.simulate(full), max(8 * repeats, 40))
     row("frsmc.simulate", "Rust core, full trajectory", t_fr, steps_full, "reference")
     cfg = to_config(full, trajectory=False)
-    t_core, out = median_time(lambda: frsmc._frsmc.simulate(cfg), max(repeats, 5))
+    t_core, out = median_time(lambda: frsmc._frsmc.simulate(cfg), max(8 * repeats, 40))
     same = out["metrics"] == ref.metrics()
     if not same:
         failures.append("frsmc without a trajectory gives other metrics")
