@@ -6,12 +6,13 @@ The design is always made on the nominal model (``eta = 2``, ``da11 = 0``); ``et
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
 import numpy as np
 
-from .design import root_locus_design
+from .design import SurfaceDesign, root_locus_design
 from .plant import Plant
 from .scenario import Scenario
 from .signals import Disturbance, OceanCurrent, ProfileDisturbance, Pulse, RaisedSine
@@ -43,6 +44,32 @@ _COMMON_SOURCES = {
     "sample_time": "ours: T = 10 ms (the paper's T is not given)",
     "dt": "ours: RK4 with h = 1 ms, law evaluated in every stage",
 }
+
+
+_STEERING_B = (0.12, -0.15, 0.0)
+_DIVING_B = (0.035, 0.0, 0.0)
+_OUTPUT_C = (0.0, 0.0, 1.0)  # y = the last state: heading psi, depth z
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_design(which: str, zeta: float, wn: float) -> SurfaceDesign:
+    A = steering_matrix(2.0) if which == "steering" else diving_matrix(2.0, 0.0)
+    b = _STEERING_B if which == "steering" else _DIVING_B
+    return root_locus_design(A, b, _OUTPUT_C, zeta=zeta, wn=wn)
+
+
+def _nominal_design(which: str, zeta: Any, wn: Any) -> SurfaceDesign:
+    """The Steps 1-6 design on the nominal model (eta = 2, da11 = 0).
+
+    Made once per specification: a sweep builds thousands of scenarios that share it, and the
+    design is frozen (read-only arrays), so one object can serve them all. Anything but plain
+    numbers goes to ``root_locus_design`` uncached, which names what is wrong with it.
+    """
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (zeta, wn)):
+        return _cached_design(which, float(zeta), float(wn))
+    A = steering_matrix(2.0) if which == "steering" else diving_matrix(2.0, 0.0)
+    b = _STEERING_B if which == "steering" else _DIVING_B
+    return root_locus_design(A, b, _OUTPUT_C, zeta=zeta, wn=wn)
 
 
 def steering_matrix(eta: float) -> np.ndarray:
@@ -82,11 +109,8 @@ def paper_steering(
     **changes
         Any other :class:`Scenario` field.
     """
-    b = np.array([0.12, -0.15, 0.0])
-    c = np.array([0.0, 0.0, 1.0])
-    A_nominal = steering_matrix(2.0)
-    plant = Plant(steering_matrix(eta), b, c, A_nominal=A_nominal)
-    design = root_locus_design(A_nominal, b, c, zeta=zeta, wn=wn)
+    plant = Plant(steering_matrix(eta), _STEERING_B, _OUTPUT_C, A_nominal=steering_matrix(2.0))
+    design = _nominal_design("steering", zeta, wn)
     disturbances: tuple[Disturbance, ...] = ()
     if current:
         # eq. (1): w = -[-0.27 eta, -0.05 eta, 0]^T Vc sin(pi/2 - psi)
@@ -151,11 +175,8 @@ def paper_diving(
     **changes
         Any other :class:`Scenario` field.
     """
-    b = np.array([0.035, 0.0, 0.0])
-    c = np.array([0.0, 0.0, 1.0])
-    A_nominal = diving_matrix(2.0, 0.0)
-    plant = Plant(diving_matrix(eta, da11), b, c, A_nominal=A_nominal)
-    design = root_locus_design(A_nominal, b, c, zeta=zeta, wn=wn)
+    plant = Plant(diving_matrix(eta, da11), _DIVING_B, _OUTPUT_C, A_nominal=diving_matrix(2.0, 0.0))
+    design = _nominal_design("diving", zeta, wn)
     disturbances: tuple[Disturbance, ...] = ()
     if disturbance is not None:
         disturbances = (ProfileDisturbance([0.05, 0.0, 0.0], disturbance),)
