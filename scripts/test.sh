@@ -10,6 +10,8 @@ echo "== rust: fmt, clippy, tests"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test -p frsmc-core --profile fasttest
+# the criterion benches once each, as a smoke run (no timing in CI)
+cargo test -p frsmc-core --profile fasttest --benches
 
 echo "== python: lint"
 "$PY" -m ruff check python tests benches
