@@ -209,3 +209,29 @@ def test_divergence_is_a_divergence_error_with_time_and_state():
         frsmc.simulate(s, gain=0.0, divergence_bound=1e3)
     assert tight.value.t < err.t
     assert max(abs(v) for v in tight.value.state) > 1e3
+
+
+# --- memory limit and batch errors in the scenario's terms ----------------------------------
+
+
+def test_record_memory_limit_names_the_scenario_fields():
+    s = paper_steering()
+    with pytest.raises(ConfigError) as info:
+        frsmc.simulate(s, max_record_bytes=1000)
+    msg = str(info.value)
+    assert info.value.field == "record_every"
+    # 60001 samples of 3 states + 8 signals, 8 bytes each.
+    assert "5280088 bytes" in msg and "max_record_bytes = 1000" in msg
+    assert "record.max_bytes" not in msg.split("(core field")[0]
+    # The same run, decimated, fits.
+    assert frsmc.simulate(s, max_record_bytes=10**6, record_every=100).t.shape == (601,)
+    with pytest.raises(ConfigError, match="max_record_bytes"):
+        frsmc.simulate(s, max_record_bytes=0)
+
+
+def test_batch_error_names_the_run_and_the_scenario_field():
+    s = paper_steering()
+    with pytest.raises(ConfigError) as info:
+        frsmc.simulate_batch([s, s.replace(dt=-1.0)])
+    assert info.value.field == "scenarios[1].dt"
+    assert str(info.value).startswith("scenarios[1]: dt:") and "-1" in str(info.value)

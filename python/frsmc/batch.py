@@ -22,7 +22,7 @@ import numpy as np
 from . import _frsmc
 from .errors import ConfigError
 from .result import SimulationResult
-from .scenario import Scenario, apply_overrides, to_config
+from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
 if TYPE_CHECKING:
     import pandas
@@ -139,7 +139,7 @@ def _configs(runs: Sequence[Scenario], trajectory: bool) -> list[dict[str, Any]]
             cfg = to_config(s, trajectory=trajectory)
             _frsmc.validate(cfg)
         except ConfigError as exc:
-            raise _indexed(i, exc) from exc
+            raise _indexed(i, in_scenario_terms(exc)) from exc
         configs.append(cfg)
     return configs
 

@@ -81,6 +81,9 @@ class Scenario:
         Actuator magnitude and rate limits.
     record_every : int
         Decimation of the recorded series (metrics use every step).
+    max_record_bytes : int
+        A run whose recorded series would need more memory than this is refused before it
+        starts (4 GiB).
     divergence_bound : float
         A state beyond this magnitude stops the run with :class:`DivergenceError`.
     settling_band : float
@@ -111,6 +114,7 @@ class Scenario:
     max_abs_u: float | None = None
     max_rate_u: float | None = None
     record_every: int = 1
+    max_record_bytes: int = 4 * 2**30
     divergence_bound: float = 1e6
     settling_band: float = 0.02
     name: str = "scenario"
@@ -193,6 +197,12 @@ def _gain_config(s: Scenario) -> dict[str, Any]:
     return {"type": "fixed", "k": as_float(s.gain, "gain")}
 
 
+def _whole(v: Any, name: str) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+        raise ConfigError(f"{name}: expected a whole number >= 1, got {v!r}", field=name)
+    return int(v)
+
+
 def _optional(v: Any, name: str) -> float | None:
     return None if v is None else as_float(v, name)
 
@@ -260,7 +270,11 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
             "divergence_bound": as_float(s.divergence_bound, "divergence_bound"),
         },
         "x0": None if s.x0 is None else as_array(s.x0, "x0", ndim=1).tolist(),
-        "record": {"every": int(every), "trajectory": bool(trajectory)},
+        "record": {
+            "every": int(every),
+            "trajectory": bool(trajectory),
+            "max_bytes": _whole(s.max_record_bytes, "max_record_bytes"),
+        },
         "metrics": {"settling_band": as_float(s.settling_band, "settling_band")},
     }
 
@@ -282,6 +296,7 @@ _CORE_TO_SCENARIO = (
     ("law.actuator.max_abs", "max_abs_u"),
     ("law.actuator.max_rate", "max_rate_u"),
     ("metrics.settling_band", "settling_band"),
+    ("record.max_bytes", "max_record_bytes"),
     ("record.every", "record_every"),
     ("record", "record_every"),
     ("surface.lambda", "design.lam"),
