@@ -156,6 +156,15 @@ def test_keys_of_another_method_are_unknown() -> None:
     assert "method = 'place'" in str(info.value)
 
 
+def test_max_record_bytes_reaches_the_core() -> None:
+    # 1 s at 1 ms: 1001 samples of 3 states + 8 signals, 8 bytes each = 88088 bytes.
+    assert loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 88088"))
+    with pytest.raises(ConfigError) as info:
+        loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 88087"))
+    assert "88088 bytes" in str(info.value)
+    assert "simulation.max_record_bytes = 88087" in str(info.value)
+
+
 @pytest.mark.parametrize(
     ("old", "new", "field"),
     [
@@ -164,6 +173,7 @@ def test_keys_of_another_method_are_unknown() -> None:
         ("dt = 0.001", "dt = -0.001", "simulation.dt"),
         ("t_final = 1.0", "t_final = 1.0\nx0 = [1.0, 2.0]", "simulation.x0"),
         ("t_final = 1.0", "t_final = 1.0\nrecord_every = 0", "simulation.record_every"),
+        ("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 0", "simulation.max_record_bytes"),
         ("b = [0.12, -0.15, 0.0]", "b = [0.12, -0.15]", "plant.b"),
         ("b = [0.12, -0.15, 0.0]", "b = 0.12", "plant.b"),
         ("[0.0, 1.0, 0.0]]", "[0.0, 1.0]]", "plant.A[2]"),

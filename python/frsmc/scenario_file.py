@@ -132,7 +132,15 @@ SCHEMA: dict[str, frozenset[str]] = {
     "profile.table": frozenset({"type", "t", "y"}),
     "actuator": frozenset({"max_abs", "max_rate"}),
     "simulation": frozenset(
-        {"dt", "t_final", "x0", "record_every", "divergence_bound", "settling_band"}
+        {
+            "dt",
+            "t_final",
+            "x0",
+            "record_every",
+            "max_record_bytes",
+            "divergence_bound",
+            "settling_band",
+        }
     ),
 }
 
@@ -575,14 +583,15 @@ def _simulation(t: Mapping[str, Any]) -> dict[str, Any]:
             out[key] = _number(t[key], f"simulation.{key}")
     if "x0" in t:
         out["x0"] = tuple(_vector(t["x0"], "simulation.x0"))
-    if "record_every" in t:
-        v = t["record_every"]
-        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-            raise ConfigError(
-                f"simulation.record_every: expected a whole number >= 1, got {v!r}",
-                field="simulation.record_every",
-            )
-        out["record_every"] = v
+    for key in ("record_every", "max_record_bytes"):
+        if key in t:
+            v = t[key]
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ConfigError(
+                    f"simulation.{key}: expected a whole number >= 1, got {v!r}",
+                    field=f"simulation.{key}",
+                )
+            out[key] = v
     return out
 
 
@@ -778,6 +787,7 @@ _CORE_TO_FILE = (
     (r"law\.", "controller."),
     (r"solver\.", "simulation."),
     (r"record\.every\b", "simulation.record_every"),
+    (r"record\.max_bytes\b", "simulation.max_record_bytes"),
     (r"metrics\.settling_band\b", "simulation.settling_band"),
     (r"x0\b", "simulation.x0"),
 )
