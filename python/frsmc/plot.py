@@ -511,6 +511,15 @@ def _step_value(design: Any, prefix: str) -> Any:
     return None
 
 
+_STEP_MARK = {"marker": "x", "s": 140, "linewidths": 2.5, "zorder": 5}
+
+
+def _scatter_poles(ax: Any, points: Any, **style: Any) -> Any:
+    """Complex points drawn at (real, imaginary)."""
+    p = np.atleast_1d(np.asarray(points, dtype=complex))
+    return ax.scatter(p.real, p.imag, **style)
+
+
 def plot_root_locus(
     design: Any, ax: Any = None, *, gain_factor: float = 4.0, title: str | None = None
 ) -> dict[str, Any]:
@@ -553,9 +562,9 @@ def plot_root_locus(
             label=f"locus, {sign} up to {gain_factor:g} k" if j == 0 else None,
         )
         out["branches"].append(line)
-    out["open_loop_poles"] = ax.scatter(
-        rl.open_loop_poles.real,
-        rl.open_loop_poles.imag,
+    out["open_loop_poles"] = _scatter_poles(
+        ax,
+        rl.open_loop_poles,
         marker="x",
         s=70,
         color="black",
@@ -564,9 +573,9 @@ def plot_root_locus(
         zorder=4,
     )
     if rl.zeros.size:
-        out["zeros"] = ax.scatter(
-            rl.zeros.real,
-            rl.zeros.imag,
+        out["zeros"] = _scatter_poles(
+            ax,
+            rl.zeros,
             marker="o",
             s=110,
             facecolors="none",
@@ -575,50 +584,24 @@ def plot_root_locus(
             label="zeros of z(s)",
             zorder=4,
         )
-    cancel = _step_value(design, "poles cancelling zeros")
-    if cancel is not None and np.size(cancel):
-        c = -np.asarray(cancel, dtype=complex)
-        out["cancelling"] = ax.scatter(
-            c.real,
-            c.imag,
-            marker="x",
-            s=140,
-            color="tab:green",
-            linewidths=2.5,
-            label="cancelling pole(s), Step 1",
-            zorder=5,
-        )
-    far = _step_value(design, "far poles")
-    if far is not None and np.size(far):
-        f = -np.asarray(far, dtype=complex)
-        out["far"] = ax.scatter(
-            f.real,
-            f.imag,
-            marker="x",
-            s=140,
-            color="tab:red",
-            linewidths=2.5,
-            label="far pole(s), Step 2",
-            zorder=5,
-        )
-    p1 = _step_value(design, "p1")
-    if p1 is not None:
-        out["p1"] = ax.scatter(
-            [-float(p1)],
-            [0.0],
-            marker="x",
-            s=140,
-            color="tab:purple",
-            linewidths=2.5,
-            label=f"-p1 = {-float(p1):.4g}, Step 3",
-            zorder=5,
-        )
+    # The choices of Steps 1-3, each a cross at -p_i.
+    for key, step, color, label in (
+        ("cancelling", "poles cancelling zeros", "tab:green", "cancelling pole(s), Step 1"),
+        ("far", "far poles", "tab:red", "far pole(s), Step 2"),
+        ("p1", "p1", "tab:purple", None),
+    ):
+        p = _step_value(design, step)
+        if p is None or not np.size(p):
+            continue
+        at = -np.asarray(p, dtype=complex)
+        if label is None:
+            label = f"-p1 = {-float(p):.4g}, Step 3"
+        out[key] = _scatter_poles(ax, at, label=label, color=color, **_STEP_MARK)
     dom = _step_value(design, "dominant poles")
     if dom is not None:
-        d = np.asarray(dom, dtype=complex)
-        out["dominant"] = ax.scatter(
-            d.real,
-            d.imag,
+        out["dominant"] = _scatter_poles(
+            ax,
+            dom,
             marker="D",
             s=150,
             facecolors="none",
@@ -627,10 +610,9 @@ def plot_root_locus(
             label="dominant poles s_d1, s_d2, Step 2",
             zorder=6,
         )
-    cl = rl.closed_loop_poles
-    out["closed_loop_poles"] = ax.scatter(
-        cl.real,
-        cl.imag,
+    out["closed_loop_poles"] = _scatter_poles(
+        ax,
+        rl.closed_loop_poles,
         marker="s",
         s=45,
         color="tab:orange",
