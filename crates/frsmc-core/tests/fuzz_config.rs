@@ -20,6 +20,8 @@
 //! PROPTEST_CASES=100000 cargo test --release -p frsmc-core --test fuzz_config
 //! ```
 
+mod common;
+
 use std::f64::consts::FRAC_PI_2;
 
 use frsmc_core::{simulate, Error, SimConfig};
@@ -166,29 +168,10 @@ fn interesting() -> impl Strategy<Value = Value> {
         Just(Value::Null),
         any::<bool>().prop_map(Value::Bool),
         any::<f64>().prop_map(Value::from),
-        prop::sample::select(vec![
-            "",
-            "fixed",
-            "bound",
-            "fuzzy",
-            "sign",
-            "saturation",
-            "raised_sine",
-            "step",
-            "constant",
-            "table",
-            "pulse",
-            "sine",
-            "sum_of_sines",
-            "profile",
-            "state_sine",
-            "integral",
-            "classic",
-            "centroid",
-            "NaN",
-            "inf",
-            "1e999",
-        ])
+        // The schema's tags, plus strings that must not parse as numbers.
+        prop::sample::select(
+            common::SCHEMA_TAGS.iter().copied().chain(["", "NaN", "inf", "1e999"]).collect::<Vec<_>>()
+        )
         .prop_map(Value::from),
         Just(json!([])),
         Just(json!({})),

@@ -16,6 +16,8 @@
 //! Case counts follow proptest's `PROPTEST_CASES` (default 256); each run is a few seconds of
 //! simulated time, so the whole file takes well under a minute in release mode.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use frsmc_core::{
@@ -528,26 +530,6 @@ fn json_value() -> impl Strategy<Value = serde_json::Value> {
         "dk_scale",
         "unknown_key",
     ];
-    const TAGS: &[&str] = &[
-        "fixed",
-        "bound",
-        "fuzzy",
-        "sign",
-        "saturation",
-        "raised_sine",
-        "step",
-        "constant",
-        "table",
-        "pulse",
-        "sine",
-        "sum_of_sines",
-        "profile",
-        "state_sine",
-        "integral",
-        "classic",
-        "center_average",
-        "centroid",
-    ];
     let leaf = prop_oneof![
         Just(Value::Null),
         any::<bool>().prop_map(Value::Bool),
@@ -555,7 +537,7 @@ fn json_value() -> impl Strategy<Value = serde_json::Value> {
         any::<u64>().prop_map(Value::from),
         any::<f64>().prop_map(Value::from), // NaN and infinities become null
         prop::sample::select(vec![0.0, -0.0, 1.0, -1.0, 1e-3, 1e300, -1e300, 5e-324, 0.5]).prop_map(Value::from),
-        prop::sample::select(TAGS).prop_map(Value::from),
+        prop::sample::select(common::SCHEMA_TAGS).prop_map(Value::from),
         "[a-z_]{0,8}".prop_map(Value::String),
     ];
     leaf.prop_recursive(6, 200, 8, |inner| {

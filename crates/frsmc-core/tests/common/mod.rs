@@ -21,6 +21,29 @@ use frsmc_core::{
 };
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
+/// Every `type` tag and enum word of the configuration schema: the fuzzers' vocabulary, so
+/// that a tag added to the schema reaches both of them.
+pub const SCHEMA_TAGS: &[&str] = &[
+    "fixed",
+    "bound",
+    "fuzzy",
+    "sign",
+    "saturation",
+    "raised_sine",
+    "step",
+    "constant",
+    "table",
+    "pulse",
+    "sine",
+    "sum_of_sines",
+    "profile",
+    "state_sine",
+    "integral",
+    "classic",
+    "center_average",
+    "centroid",
+];
+
 /// Exact steering surface g (notes section 3).
 pub const STEER_G: [f64; 3] = [0.0, -20.0 / 3.0, -266.0 / 3.0];
 /// Exact steering lambda.
