@@ -11,6 +11,7 @@
 pub mod batch;
 pub mod config;
 pub mod disturbance;
+pub mod dynamics;
 pub mod error;
 mod integrator;
 pub mod law;
@@ -24,6 +25,7 @@ pub mod tuner;
 pub use batch::run_batch;
 pub use config::{MetricsConfig, RecordConfig, RunPlan, SimConfig, SolverConfig, MAX_ORDER};
 pub use disturbance::{Disturbance, Profile};
+pub use dynamics::Dynamics;
 pub use error::{Error, Result};
 pub use law::{ActuatorConfig, GainConfig, LawConfig, Switching};
 pub use metrics::Metrics;

@@ -1,0 +1,23 @@
+//! The seam between a plant and the simulator: any system `x' = f(t, x, u)` with `N` states and
+//! `M` inputs. The paper's LTI plant of eq. (3) is one implementation; the REMUS 100 vehicle
+//! (Fossen 2021, section 8.4.2) is another. The controller never calls this: it works on its
+//! own nominal model; the simulator integrates the true plant through this trait.
+
+use nalgebra::SVector;
+
+/// A continuous-time plant `x' = f(t, x, u)`.
+///
+/// Implementations must be cheap to call (it runs four times per RK4 step), allocate
+/// nothing, and be pure: the same `(t, x, u)` gives the same bits.
+pub trait Dynamics<const N: usize, const M: usize>: Sync {
+    /// The state derivative at time `t`, state `x` and plant input `u`.
+    fn deriv(&self, t: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, N>;
+
+    /// A reason why `x` lies outside the model's domain (for example a pitch angle at +-90 deg,
+    /// where the Euler-angle kinematics are singular), or `None` inside it. The simulator
+    /// stops a run whose state leaves the domain with [`crate::Error::Diverged`] carrying this
+    /// reason, instead of integrating into NaN.
+    fn domain_error(&self, _x: &SVector<f64, N>) -> Option<String> {
+        None
+    }
+}
