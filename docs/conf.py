@@ -1,0 +1,166 @@
+"""Sphinx configuration of the frsmc documentation site.
+
+Built by ``bash scripts/docs.sh`` (and by ``scripts/test.sh`` in CI) with ``-W --keep-going``
+and ``nitpicky``: every warning, including a reference to a name that does not exist, fails
+the build. The API reference is generated from the installed package at build time
+(autosummary over ``frsmc.__all__``), so names added to ``__all__`` appear by themselves.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import frsmc
+from sphinx.util.nodes import make_refnode
+
+HERE = Path(__file__).resolve().parent
+
+project = "frsmc"
+author = "the frsmc developers"
+copyright = "the frsmc developers, MIT licence"  # noqa: A001 (Sphinx's name)
+release = frsmc.__version__
+version = ".".join(release.split(".")[:2])
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_parser",
+    "sphinx_gallery.gen_gallery",
+]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+templates_path = ["api/_templates"]
+html_static_path = ["_static"]
+html_css_files = ["frsmc.css"]
+
+# Pages that Markdown files in docs/ provide. The first three are maintained elsewhere in the
+# repository and may not exist yet on every branch: each is put into the toctree of the user
+# guide only when its file exists (see `_optional_pages`), so the build neither fails while
+# one is missing nor needs this file edited when it lands.
+OPTIONAL_PAGES = ("paper", "vehicles", "distributed")
+# Stand-in for docs/paper.md until it exists; dropped from the build once it does.
+PAPER_STUB = "guide/paper-pending"
+
+exclude_patterns = [
+    "_build",
+    "api/_templates",
+    "Thumbs.db",
+    ".DS_Store",
+    # A README fragment kept in docs/ for the README, not a page of the site.
+    "README-*.md",
+    # sphinx-gallery's own copies of the example scripts' outputs.
+    "gallery/*.ipynb",
+    "gallery/*.py",
+    "gallery/*.zip",
+]
+if (HERE / "paper.md").exists():
+    exclude_patterns.append(PAPER_STUB + ".md")
+
+# -- warnings as errors, references checked ------------------------------------------------
+nitpicky = True
+# Types written in numpydoc sections and docstrings that name other libraries (no
+# intersphinx: the build runs without network access) or plain-English type words.
+nitpick_ignore_regex = [
+    (r"py:.*", r"(numpy|np|matplotlib|mpl|pandas|pd|control|scipy|tqdm|os|pathlib)(\..*)?"),
+    (r"py:.*", r"(ndarray|array_like|array-like|optional|default|shape|of|or|and|None)"),
+    (r"py:.*", r"(Any|Callable|Iterable|Iterator|Mapping|Sequence|Literal|Path)(\[.*\])?"),
+    # The standard library (no intersphinx either).
+    (r"py:.*", r"(dataclasses|functools|tomllib|argparse|typing|collections)\..*"),
+]
+
+# -- autodoc / autosummary / numpydoc ------------------------------------------------------
+autosummary_generate = True
+autosummary_ignore_module_all = False  # follow __all__: the public names, nothing else
+autosummary_imported_members = True
+autodoc_typehints = "none"  # numpydoc's Parameters section carries the types
+autodoc_member_order = "bysource"
+autodoc_default_options = {"members": True, "inherited-members": False}
+numpydoc_show_class_members = False  # the class template lists members itself
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+numpydoc_validation_checks: set[str] = set()  # content is checked by tests/test_docs.py
+
+# -- MyST (the Markdown pages) -------------------------------------------------------------
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
+myst_heading_anchors = 3
+myst_dmath_double_inline = True
+
+# -- sphinx-gallery ------------------------------------------------------------------------
+os.environ.setdefault("MPLBACKEND", "Agg")
+sphinx_gallery_conf = {
+    "examples_dirs": str(HERE.parent / "examples" / "gallery"),
+    "gallery_dirs": "gallery",
+    "filename_pattern": r"/plot_",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "image_scrapers": ("matplotlib",),
+    "within_subsection_order": "FileNameSortKey",
+    "min_reported_time": 3600,  # no per-example timings on the pages (they vary by machine)
+    "show_memory": False,
+    "show_signature": False,
+    "write_computation_times": False,
+}
+
+# -- HTML ----------------------------------------------------------------------------------
+html_theme = "pydata_sphinx_theme"
+html_title = f"frsmc {release}"
+html_theme_options = {
+    "navigation_with_keys": False,
+    "show_toc_level": 2,
+    "secondary_sidebar_items": ["page-toc"],
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version"],
+}
+html_show_sourcelink = False
+
+
+def _optional_pages() -> list[str]:
+    """Toctree lines for the optional Markdown pages that exist on this branch."""
+    lines = [name for name in OPTIONAL_PAGES if (HERE / f"{name}.md").exists()]
+    if "paper" not in lines:
+        lines.insert(0, PAPER_STUB)
+    return [f"/{name}" for name in lines]
+
+
+def _source_read(app, docname, source):  # noqa: ANN001 (Sphinx's signature)
+    if docname == "guide/index":
+        marker = "frsmc-optional-pages"
+        body = "\n".join(_optional_pages())
+        source[0] = source[0].replace(marker, body)
+
+
+def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signature)
+    """Resolve a Python reference that Sphinx did not find as a name of ``frsmc``.
+
+    The docstrings name things as a user reaches them (``Scenario``, ``BatchResult.errors``,
+    ``frsmc.scenarios.paper_steering``) from inside the submodule that defines them
+    (``frsmc.scenarios``, ``frsmc.batch``), where Sphinx looks first. Everything public is
+    re-exported from ``frsmc`` and documented there, so look there, and in the class or
+    module that the reference is written in. A name found nowhere stays a warning (an error
+    with -W): nothing is silenced here.
+    """
+    if node.get("refdomain") != "py":
+        return None
+    target = node["reftarget"].lstrip("~.")
+    domain = env.get_domain("py")
+    here = [node.get("py:module"), node.get("py:class")]
+    prefixes = ["frsmc"]
+    if here[0] and here[1]:
+        prefixes.insert(0, f"frsmc.{here[1].split('.')[-1]}")
+    for prefix in prefixes:
+        name = target if target.startswith("frsmc.") else f"{prefix}.{target}"
+        if name in domain.objects:
+            obj = domain.objects[name]
+            return make_refnode(app.builder, node["refdoc"], obj.docname, obj.node_id,
+                                contnode, name)
+    return None
+
+
+def setup(app):  # noqa: ANN001
+    app.connect("source-read", _source_read)
+    app.connect("missing-reference", _resolve_in_frsmc)
+    return {"parallel_read_safe": True}
