@@ -8,7 +8,11 @@ the build. The API reference is generated from the installed package at build ti
 
 from __future__ import annotations
 
+import inspect
 import os
+import re
+import subprocess
+import sys
 from pathlib import Path
 
 import frsmc
@@ -76,6 +80,14 @@ nitpick_ignore_regex = [
 autosummary_generate = True
 autosummary_ignore_module_all = False  # follow __all__: the public names, nothing else
 autosummary_imported_members = True
+# The public submodules (those named in frsmc.__all__) for the package page's template,
+# listed here rather than by autosummary's :recursive: scan, which imports every submodule,
+# frsmc.__main__ included (that one runs the CLI on import).
+autosummary_context = {
+    "public_modules": sorted(
+        name for name in frsmc.__all__ if inspect.ismodule(getattr(frsmc, name))
+    )
+}
 autodoc_typehints = "none"  # numpydoc's Parameters section carries the types
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "inherited-members": False}
@@ -126,11 +138,36 @@ def _optional_pages() -> list[str]:
     return [f"/{name}" for name in lines]
 
 
+def _cli_help() -> str:
+    """``frsmc --help`` and each command's ``--help``, as MyST literal blocks.
+
+    Run as a subprocess of the installed console entry point's module, so the page shows
+    what a user's ``frsmc`` prints; a command that fails to print its help fails the build.
+    """
+    env = {**os.environ, "COLUMNS": "92"}
+
+    def helptext(*args: str) -> str:
+        cmd = [sys.executable, "-m", "frsmc", *args, "--help"]
+        return subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout
+
+    top = helptext()
+    # The command list of argparse's help: "  COMMAND" then one indented line per command.
+    section = top.split("COMMAND\n", 2)[-1].split("\n\n", 1)[0]
+    commands = re.findall(r"^    ([a-z][a-z0-9-]*)", section, flags=re.M)
+    if not commands:
+        raise RuntimeError(f"no commands found in frsmc --help:\n{top}")
+    parts = [f"### `frsmc`\n\n```text\n{top.rstrip()}\n```\n"]
+    parts += [
+        f"### `frsmc {c}`\n\n```text\n{helptext(c).rstrip()}\n```\n" for c in commands
+    ]
+    return "\n".join(parts)
+
+
 def _source_read(app, docname, source):  # noqa: ANN001 (Sphinx's signature)
     if docname == "guide/index":
-        marker = "frsmc-optional-pages"
-        body = "\n".join(_optional_pages())
-        source[0] = source[0].replace(marker, body)
+        source[0] = source[0].replace("frsmc-optional-pages", "\n".join(_optional_pages()))
+    if docname == "guide/cli":
+        source[0] = source[0].replace("frsmc-cli-help", _cli_help())
 
 
 def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signature)
