@@ -157,9 +157,7 @@ def _cli_help() -> str:
     if not commands:
         raise RuntimeError(f"no commands found in frsmc --help:\n{top}")
     parts = [f"### `frsmc`\n\n```text\n{top.rstrip()}\n```\n"]
-    parts += [
-        f"### `frsmc {c}`\n\n```text\n{helptext(c).rstrip()}\n```\n" for c in commands
-    ]
+    parts += [f"### `frsmc {c}`\n\n```text\n{helptext(c).rstrip()}\n```\n" for c in commands]
     return "\n".join(parts)
 
 
@@ -192,8 +190,9 @@ def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signa
         name = target if target.startswith("frsmc.") else f"{prefix}.{target}"
         if name in domain.objects:
             obj = domain.objects[name]
-            return make_refnode(app.builder, node["refdoc"], obj.docname, obj.node_id,
-                                contnode, name)
+            return make_refnode(
+                app.builder, node["refdoc"], obj.docname, obj.node_id, contnode, name
+            )
     return None
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up everything and runs every check and test: Rust format, lints and tests, the Python
-# package built and installed from this tree into .venv, ruff, the stub check, pytest.
+# package's wheel built from this tree and installed into .venv, ruff, the stub check,
+# pytest against the installed wheel, and the documentation site (warnings as errors).
 # Usage: bash scripts/test.sh        (the README's test command; .ci/run calls it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,8 +15,8 @@ cargo test -p frsmc-core --profile fasttest
 cargo test -p frsmc-core --profile fasttest --benches
 
 echo "== python: lint"
-"$PY" -m ruff check python tests benches
-"$PY" -m ruff format --check python tests benches
+"$PY" -m ruff check python tests benches docs/conf.py examples/gallery
+"$PY" -m ruff format --check python tests benches docs/conf.py examples/gallery
 
 echo "== python: stubs of the native module"
 "$PY" -m mypy.stubtest frsmc._frsmc --allowlist .ci/stubtest-allowlist.txt
@@ -28,5 +29,12 @@ set -e
 if [ "$rc" -eq 5 ]; then
     echo "pytest collected no tests: that is a failure here" >&2
     exit 1
+fi
+
+# after the tests, so that a docs failure does not hide a test failure (or the reverse)
+docs_rc=0
+bash scripts/docs.sh || docs_rc=$?
+if [ "$rc" -eq 0 ] && [ "$docs_rc" -ne 0 ]; then
+    rc=$docs_rc
 fi
 exit "$rc"

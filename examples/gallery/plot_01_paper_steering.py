@@ -8,9 +8,8 @@ speed ratio eta = 1, 2, 3. The surface is designed once, by root locus on the no
 (eta = 2, zeta = 0.95, wn = 7 rad/s); at eta = 1 and 3 the true plant differs from it.
 """
 
-import matplotlib.pyplot as plt
-
 import frsmc
+import matplotlib.pyplot as plt
 
 runs = {eta: frsmc.simulate(frsmc.scenarios.paper_steering(eta=eta)) for eta in (1.0, 2.0, 3.0)}
 

@@ -8,10 +8,9 @@ eq. (9). This script computes that locus independently with NumPy, from the plan
 designed g alone, and checks that it passes through the designed poles at K = k_hat.
 """
 
+import frsmc
 import matplotlib.pyplot as plt
 import numpy as np
-
-import frsmc
 
 A = np.array([[-0.54, 0.80, 0.0], [-0.10, -1.08, 0.0], [0.0, 1.0, 0.0]])  # eta = 2
 b = np.array([0.12, -0.15, 0.0])
@@ -38,12 +37,31 @@ fig, (ax, zoom) = plt.subplots(1, 2, figsize=(9, 4.2))
 for axis in (ax, zoom):
     for i in range(branches.shape[1]):
         axis.plot(branches[:, i].real, branches[:, i].imag, ".", markersize=1.5, color="C0")
-    axis.plot(np.roots(p_hat).real, np.roots(p_hat).imag, "x", color="k", markersize=9,
-              label="open-loop poles (roots of p_hat)")
-    axis.plot(np.roots(z).real, np.roots(z).imag, "o", mfc="none", color="k", markersize=9,
-              label="zero of G_p(s)")
-    axis.plot(design.poles.real, design.poles.imag, "*", color="C3", markersize=12,
-              label="designed sliding poles (K = k_hat)")
+    axis.plot(
+        np.roots(p_hat).real,
+        np.roots(p_hat).imag,
+        "x",
+        color="k",
+        markersize=9,
+        label="open-loop poles (roots of p_hat)",
+    )
+    axis.plot(
+        np.roots(z).real,
+        np.roots(z).imag,
+        "o",
+        mfc="none",
+        color="k",
+        markersize=9,
+        label="zero of G_p(s)",
+    )
+    axis.plot(
+        design.poles.real,
+        design.poles.imag,
+        "*",
+        color="C3",
+        markersize=12,
+        label="designed sliding poles (K = k_hat)",
+    )
     axis.axhline(0.0, color="0.6", linewidth=0.8)
     axis.axvline(0.0, color="0.6", linewidth=0.8)
     axis.set_xlabel("real part (1/s)")

@@ -7,17 +7,16 @@ current it meets? 200 runs with the speed ratio eta drawn uniformly in [1, 3] an
 current Vc in [0, 1], run in parallel in the Rust core, metrics only.
 """
 
+import frsmc
 import matplotlib.pyplot as plt
 import numpy as np
-
-import frsmc
 
 rng = np.random.default_rng(2009)
 n = 200
 eta = rng.uniform(1.0, 3.0, n)
 current = rng.uniform(0.0, 1.0, n)
 batch = frsmc.simulate_batch(
-    [frsmc.scenarios.paper_steering(eta=e, current=v) for e, v in zip(eta, current)],
+    [frsmc.scenarios.paper_steering(eta=e, current=v) for e, v in zip(eta, current, strict=True)],
     workers=2,
 )
 print(f"{len(batch)} runs, {batch.n_failed} failed")
@@ -38,7 +37,7 @@ ax_s.axhline(0.05, color="k", linestyle=":", linewidth=1.0)
 ax_s.annotate("boundary layer Phi = 0.05", (0.02, 0.051), fontsize=8, va="bottom")
 ax_s.set_xlabel("ocean current Vc")
 ax_s.set_ylabel("max |sigma|")
-ax_s.set_title("how far the current pushes the loop off the surface")
+ax_s.set_title("distance from the sliding surface")
 for ax in (ax_u, ax_s):
     ax.grid(True, alpha=0.3)
 fig.tight_layout()
