@@ -96,6 +96,23 @@ numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 numpydoc_validation_checks: set[str] = set()  # content is checked by tests/test_docs.py
 
+# -- math ---------------------------------------------------------------------------------
+# MathJax is loaded by the reader's browser from its CDN (Sphinx's default). For reading the
+# site offline, point FRSMC_DOCS_MATHJAX2 at a local MathJax 2 (Debian's libjs-mathjax:
+# file:///usr/share/javascript/mathjax/MathJax.js).
+if os.environ.get("FRSMC_DOCS_MATHJAX2"):
+    mathjax_path = os.environ["FRSMC_DOCS_MATHJAX2"] + "?config=TeX-AMS-MML_HTMLorMML"
+    mathjax2_config = {
+        "tex2jax": {
+            "inlineMath": [["\\(", "\\)"]],
+            "displayMath": [["\\[", "\\]"]],
+            "processRefs": False,
+            "processEnvironments": False,
+            # MyST marks its pages "ignore" and the math "math" (MathJax 3's option names)
+            "processClass": "tex2jax_process|mathjax_process|math|output_area",
+        }
+    }
+
 # -- MyST (the Markdown pages) -------------------------------------------------------------
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
