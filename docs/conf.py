@@ -161,7 +161,7 @@ def _cli_help() -> str:
     Run as a subprocess of the installed console entry point's module, so the page shows
     what a user's ``frsmc`` prints; a command that fails to print its help fails the build.
     """
-    env = {**os.environ, "COLUMNS": "92"}
+    env = {**os.environ, "COLUMNS": "78"}
 
     def helptext(*args: str) -> str:
         cmd = [sys.executable, "-m", "frsmc", *args, "--help"]
