@@ -15,6 +15,11 @@ fi
 PY="$VENV/bin/python"
 WHEELS="target/wheels-env"
 stamp="$VENV/.frsmc-build-stamp"
+# An editable install (`maturin develop`) imports from the tree: replace it with the wheel.
+case "$("$PY" -c 'import frsmc; print(frsmc.__file__)' 2>/dev/null || true)" in
+    */site-packages/frsmc/__init__.py) ;;
+    *) rm -f "$stamp" ;;
+esac
 tree_hash=$(cat pyproject.toml Cargo.toml Cargo.lock $(git ls-files -co --exclude-standard crates python) 2>/dev/null | sha1sum | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(head -n1 "$stamp")" != "$tree_hash" ] || ! ls "$WHEELS"/frsmc-*.whl >/dev/null 2>&1; then
     echo "== building the frsmc wheel (maturin build --release) and installing it into $VENV"
