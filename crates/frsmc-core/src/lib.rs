@@ -21,6 +21,7 @@ pub mod reference;
 pub mod sim;
 pub mod surface;
 pub mod tuner;
+pub mod vehicle;
 
 pub use batch::run_batch;
 pub use config::{MetricsConfig, RecordConfig, RunPlan, SimConfig, SolverConfig, MAX_ORDER};
@@ -34,3 +35,4 @@ pub use reference::Reference;
 pub use sim::{simulate, RunOutput, Trajectory};
 pub use surface::{SurfaceConfig, SurfaceKind};
 pub use tuner::{Defuzzifier, FuzzyTuner, TunerConfig, MAX_SETS};
+pub use vehicle::{CommandProfile, OpenLoopConfig, Remus100, VehicleConfig};

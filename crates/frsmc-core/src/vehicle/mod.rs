@@ -1,0 +1,14 @@
+//! Vehicles as plants behind [`crate::Dynamics`]: the REMUS 100 6-DOF model (Fossen 2021,
+//! section 8.4.2; Allen et al. 2000) with its actuators ([`Remus100`]), its parameters
+//! ([`VehicleConfig`]), time-profile commands ([`CommandProfile`]) and open-loop runs
+//! ([`run_open_loop`], [`run_open_loop_batch`]).
+
+pub mod command;
+pub mod params;
+pub mod remus100;
+pub mod run;
+
+pub use command::CommandProfile;
+pub use params::{hoerner, Derived, VehicleConfig};
+pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
+pub use run::{run_open_loop, run_open_loop_batch, Commands, OpenLoopConfig, OpenLoopOutput, Zigzag};

@@ -1,0 +1,287 @@
+//! The 15-state REMUS 100 model: Fossen (2021), section 8.4.2, eq. (8.1)-(8.2) in the form
+//! `M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau` with a constant ocean current, plus
+//! first-order fin and propeller actuators. Term by term it is the model of Fossen's Python
+//! Vehicle Simulator (`remus100.py`), quirks included, because that is the public model users
+//! compare against; each quirk is marked where it is reproduced.
+
+use nalgebra::{SVector, Vector3, Vector6};
+
+use super::params::{Derived, VehicleConfig};
+use crate::dynamics::Dynamics;
+use crate::error::Result;
+
+/// Number of states: x, y, z, phi, theta, psi, u, v, w, p, q, r, delta_r, delta_s, n.
+pub const STATES: usize = 15;
+/// Number of commands: delta_r_c, delta_s_c, n_c.
+pub const COMMANDS: usize = 3;
+
+/// State names, in order.
+pub const STATE_NAMES: [&str; STATES] =
+    ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "delta_r", "delta_s", "n"];
+/// Command names, in order.
+pub const COMMAND_NAMES: [&str; COMMANDS] = ["delta_r_c", "delta_s_c", "n_c"];
+
+/// A validated vehicle: the configuration and its derived constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Remus100 {
+    cfg: VehicleConfig,
+    d: Derived,
+    // Precomputed so that the derivative does no redundant work.
+    m_rb_sym: nalgebra::Matrix6<f64>,
+    half_rho_s: f64,
+    crossflow_k: f64,
+    dx: f64,
+    x_first: f64,
+    rudder_k: f64,
+    stern_k: f64,
+    thrust_k: f64,
+    torque_k: f64,
+    current_n: f64,
+    current_e: f64,
+}
+
+impl Remus100 {
+    /// Validates `cfg`; errors name the field as `vehicle.<field>`.
+    pub fn new(cfg: &VehicleConfig) -> Result<Self> {
+        Self::with_prefix(cfg, "vehicle")
+    }
+
+    /// As [`Remus100::new`], errors naming `prefix.<field>` (`<field>` for an empty prefix).
+    pub fn with_prefix(cfg: &VehicleConfig, prefix: &str) -> Result<Self> {
+        let d = cfg.derive(prefix)?;
+        let m_rb_sym = (d.m_rb + d.m_rb.transpose()) * 0.5;
+        let strips = f64::from(cfg.crossflow_strips);
+        let dprop = cfg.propeller_diameter;
+        Ok(Remus100 {
+            half_rho_s: 0.5 * cfg.rho * d.hull_area,
+            crossflow_k: 0.5 * cfg.rho * cfg.diameter * d.cd_2d,
+            dx: cfg.length / strips,
+            x_first: -cfg.length / 2.0,
+            rudder_k: 0.5 * cfg.rho * cfg.rudder_area * cfg.rudder_lift,
+            stern_k: 0.5 * cfg.rho * cfg.stern_area * cfg.stern_lift,
+            thrust_k: cfg.rho * dprop.powi(4),
+            torque_k: cfg.rho * dprop.powi(5),
+            current_n: cfg.current_speed * cfg.current_direction.cos(),
+            current_e: cfg.current_speed * cfg.current_direction.sin(),
+            m_rb_sym,
+            d,
+            cfg: cfg.clone(),
+        })
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &VehicleConfig {
+        &self.cfg
+    }
+
+    /// The derived constants (mass matrix, damping, ...).
+    #[must_use]
+    pub fn derived(&self) -> &Derived {
+        &self.d
+    }
+
+    /// Limits of the three actuators [rudder (rad), stern plane (rad), propeller (rpm)].
+    #[must_use]
+    pub fn limits(&self) -> [f64; 3] {
+        [self.cfg.rudder_max, self.cfg.stern_max, self.cfg.rpm_max]
+    }
+
+    /// Propeller thrust X and roll moment K (before the roll-moment scale) at `n` rpm and
+    /// speed `speed` (Allen et al. 2000: KT, KQ linear in the advance number up to ja_max).
+    #[inline]
+    fn propeller(&self, n: f64, speed: f64) -> (f64, f64) {
+        let c = &self.cfg;
+        let n_rps = n / 60.0;
+        let quad = n_rps.abs() * n_rps;
+        if n_rps > 0.0 {
+            let j_term = c.advance_ratio * speed / c.propeller_diameter * n_rps.abs() / c.ja_max;
+            (
+                self.thrust_k * (c.kt_0 * quad + (c.kt_max - c.kt_0) * j_term),
+                self.torque_k * (c.kq_0 * quad + (c.kq_max - c.kq_0) * j_term),
+            )
+        } else {
+            // Reverse thrust: the bollard-pull coefficients only, as in the reference.
+            (self.thrust_k * c.kt_0 * quad, self.torque_k * c.kq_0 * quad)
+        }
+    }
+
+    /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, eq. 6.146-6.147).
+    #[inline]
+    fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
+        let (mut y, mut n) = (0.0, 0.0);
+        // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
+        for i in 0..=self.cfg.crossflow_strips {
+            let x = self.x_first + f64::from(i) * self.dx;
+            let s = v_r + x * r;
+            let ucf = s.abs() * s;
+            y -= ucf;
+            n -= x * ucf;
+        }
+        let k = self.crossflow_k * self.dx;
+        (k * y, k * n)
+    }
+}
+
+#[inline]
+fn clamp_sym(v: f64, max: f64) -> f64 {
+    // The reference's `if |v| >= max: v = sign(v) max`.
+    if v.abs() >= max {
+        max.copysign(v)
+    } else {
+        v
+    }
+}
+
+impl Dynamics<STATES, COMMANDS> for Remus100 {
+    fn deriv(&self, _t: f64, x: &SVector<f64, STATES>, u: &SVector<f64, COMMANDS>) -> SVector<f64, STATES> {
+        let c = &self.cfg;
+        let d = &self.d;
+        let (phi, theta, psi) = (x[3], x[4], x[5]);
+        let nu = Vector6::new(x[6], x[7], x[8], x[9], x[10], x[11]);
+
+        // Current in body axes (the current is irrotational and constant in NED).
+        let (spsi, cpsi) = psi.sin_cos();
+        let u_c = self.current_n * cpsi + self.current_e * spsi;
+        let v_c = -self.current_n * spsi + self.current_e * cpsi;
+        let r = nu[5];
+        let nu_r = Vector6::new(nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]);
+        let (ur, vr, wr) = (nu_r[0], nu_r[1], nu_r[2]);
+        let alpha = wr.atan2(ur);
+        let speed = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
+        let u_r2 = ur * ur + vr * vr + wr * wr;
+        let speed_r = u_r2.sqrt();
+
+        // Actuators: the force model sees the states clamped to their limits.
+        let delta_r = clamp_sym(x[12], c.rudder_max);
+        let delta_s = clamp_sym(x[13], c.stern_max);
+        let n = clamp_sym(x[14], c.rpm_max);
+
+        let (x_prop, k_prop) = self.propeller(n, speed);
+
+        // Coriolis and centripetal forces C(nu_r) nu_r (Fossen 2021, eq. 3.56 and 6.43), the
+        // rigid-body part from the symmetrised MRB about the CO.
+        let m = &self.m_rb_sym;
+        let v1 = Vector3::new(ur, vr, wr);
+        let v2 = Vector3::new(nu_r[3], nu_r[4], nu_r[5]);
+        let a1 = m.fixed_view::<3, 3>(0, 0) * v1 + m.fixed_view::<3, 3>(0, 3) * v2;
+        let a2 = m.fixed_view::<3, 3>(3, 0) * v1 + m.fixed_view::<3, 3>(3, 3) * v2;
+        let top = v2.cross(&a1);
+        let bottom = v1.cross(&a1) + v2.cross(&a2);
+        // Added-mass part with the reference's zeroed entries [0][4], [0][5], [1][5], [2][4],
+        // [4][0], [4][2], [5][0], [5][1] (no Munk moments: only linear damping counters them).
+        let am = &d.added_mass;
+        let (p, q) = (nu_r[3], nu_r[4]);
+        let ca = Vector6::new(
+            0.0,
+            -am[2] * wr * p,
+            am[1] * vr * p,
+            am[2] * wr * vr - am[1] * vr * wr + am[5] * r * q - am[4] * q * r,
+            -am[5] * r * p + am[3] * p * r,
+            am[4] * q * p - am[3] * p * q,
+        );
+
+        // Linear damping; surge and sway fade with speed (quirk: exp(-3 U_r)).
+        let fade = (-c.damping_fade * speed_r).exp();
+        let dd = &d.damping;
+        let damp = Vector6::new(
+            dd[0] * fade * nu_r[0],
+            dd[1] * fade * nu_r[1],
+            dd[2] * nu_r[2],
+            dd[3] * nu_r[3],
+            dd[4] * nu_r[4],
+            dd[5] * nu_r[5],
+        );
+
+        // Hull lift and drag, the hull seen as a low-aspect-ratio wing.
+        let cl = d.cl_alpha * alpha;
+        let cd = d.cd_0 + cl * cl * d.induced_drag;
+        let q_dyn = self.half_rho_s * u_r2;
+        let (f_drag, f_lift) = (q_dyn * cd, q_dyn * cl);
+        let (sa, ca_) = alpha.sin_cos();
+        let x_ld = ca_ * (-f_drag) - sa * (-f_lift);
+        let z_ld = sa * (-f_drag) + ca_ * (-f_lift);
+
+        let (y_cf, n_cf) = self.crossflow(vr, nu_r[5]);
+
+        // Restoring forces g(eta) (Fossen 2021, eq. 4.6).
+        let (sphi, cphi) = phi.sin_cos();
+        let (sth, cth) = theta.sin_cos();
+        let (w, b) = (d.weight, d.buoyancy);
+        let (rg, rb) = (&c.r_g, &c.r_b);
+        let wb = w - b;
+        let gx = rg[0] * w - rb[0] * b;
+        let gy = rg[1] * w - rb[1] * b;
+        let gz = rg[2] * w - rb[2] * b;
+        let g = Vector6::new(
+            wb * sth,
+            -wb * cth * sphi,
+            -wb * cth * cphi,
+            -gy * cth * cphi + gz * cth * sphi,
+            gz * sth + gx * cth * cphi,
+            -gx * cth * sphi - gy * sth,
+        );
+
+        // Fins: lift on the fin pair, drag quadratic in the angle.
+        let u_rh2 = ur * ur + vr * vr;
+        let u_rv2 = ur * ur + wr * wr;
+        let x_r = -self.rudder_k * u_rh2 * delta_r * delta_r;
+        let x_s = -self.stern_k * u_rv2 * delta_s * delta_s;
+        let y_r = -self.rudder_k * u_rh2 * delta_r;
+        let z_s = -self.stern_k * u_rv2 * delta_s;
+
+        let tau = Vector6::new(
+            (1.0 - c.thrust_deduction) * x_prop + x_r + x_s + x_ld,
+            y_r + y_cf,
+            z_s + z_ld,
+            // Quirk: the propeller's roll moment scaled (by 1/10 "to match experiments").
+            c.roll_moment_scale * k_prop,
+            -d.x_stern * z_s,
+            d.x_rudder * y_r + n_cf,
+        );
+        let coriolis = Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2]) + ca;
+        let nu_dot =
+            Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + d.m_inv * (tau - coriolis - damp - g);
+
+        // Kinematics (Fossen 2021, eq. 2.18 and 2.29): R_zyx nu_1 over ground, T_zyx nu_2.
+        let (uu, vv, ww) = (nu[0], nu[1], nu[2]);
+        let pos = Vector3::new(
+            cpsi * cth * uu + (-spsi * cphi + cpsi * sth * sphi) * vv + (spsi * sphi + cpsi * cphi * sth) * ww,
+            spsi * cth * uu + (cpsi * cphi + sphi * sth * spsi) * vv + (-cpsi * sphi + sth * spsi * cphi) * ww,
+            -sth * uu + cth * sphi * vv + cth * cphi * ww,
+        );
+        let (pp, qq, rr) = (nu[3], nu[4], nu[5]);
+        let ang = Vector3::new(
+            pp + sphi * sth / cth * qq + cphi * sth / cth * rr,
+            cphi * qq - sphi * rr,
+            sphi / cth * qq + cphi / cth * rr,
+        );
+
+        let mut out = SVector::<f64, STATES>::zeros();
+        out.fixed_rows_mut::<3>(0).copy_from(&pos);
+        out.fixed_rows_mut::<3>(3).copy_from(&ang);
+        out.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
+        out[12] = (u[0] - delta_r) / c.t_fin;
+        out[13] = (u[1] - delta_s) / c.t_fin;
+        out[14] = (u[2] - n) / c.t_propeller;
+        out
+    }
+
+    fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Some(format!("state {} = {} is not finite", STATE_NAMES[i], x[i]));
+        }
+        // The zyx Euler kinematics T_zyx divide by cos(theta).
+        if x[4].cos() < PITCH_COS_MIN {
+            return Some(format!(
+                "pitch theta = {} rad ({:.3} deg) reached +-90 deg, where the Euler-angle kinematics are singular",
+                x[4],
+                x[4].to_degrees()
+            ));
+        }
+        None
+    }
+}
+
+/// cos(theta) below this is "at +-90 deg" (|theta| within 1e-6 rad of it, or beyond).
+pub const PITCH_COS_MIN: f64 = 1e-6;
