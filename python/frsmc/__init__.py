@@ -8,11 +8,11 @@ core; this package designs surfaces, builds scenarios and shows results.
 
 from __future__ import annotations
 
-from . import errors, scenarios
+from . import errors, scenarios, vehicles
 from ._frsmc import __version__
 from .batch import BatchResult, monte_carlo, simulate_batch
 from .design import DesignStep, SurfaceDesign, classic_surface, place_surface, root_locus_design
-from .errors import ConfigError, DesignError, DivergenceError, FrsmcError
+from .errors import ConfigError, DesignError, DivergenceError, FrsmcError, FrsmcWarning
 from .plant import Plant
 from .result import SimulationResult
 from .scenario import BoundGain, Scenario
@@ -38,10 +38,12 @@ __all__ = [
     "__version__",
     "errors",
     "scenarios",
+    "vehicles",
     "FrsmcError",
     "ConfigError",
     "DesignError",
     "DivergenceError",
+    "FrsmcWarning",
     "root_locus_design",
     "place_surface",
     "classic_surface",

@@ -13,6 +13,12 @@ __all__ = [
     "default_tuner_config",
     "metric_names",
     "NativeTuner",
+    "NativeVehicle",
+    "default_vehicle_config",
+    "run_vehicle",
+    "run_vehicle_batch",
+    "VEHICLE_STATE_NAMES",
+    "VEHICLE_COMMAND_NAMES",
     "MAX_ORDER",
     "__version__",
 ]
@@ -51,3 +57,42 @@ class NativeTuner:
         """Normalised DK for normalised inputs; 1-D arrays of one length."""
     def delta_k(self, abs_sigma: float, delta_abs_sigma: float) -> float:
         """delta k (physical units) from |sigma| and delta|sigma|."""
+
+#: Vehicle state names, in the core's order.
+VEHICLE_STATE_NAMES: list[str]
+#: Vehicle command names, in the core's order.
+VEHICLE_COMMAND_NAMES: list[str]
+
+def default_vehicle_config() -> dict[str, Any]:
+    """The REMUS 100 parameters (the core's defaults) as a plain dict."""
+
+def run_vehicle(config: Any) -> dict[str, Any]:
+    """One open-loop vehicle run (RK4), the GIL released: ``t`` (S,), ``x`` (15, S), ``u``
+    (3, S), ``steps``, ``switches`` (the zigzag's rudder switch times)."""
+
+def run_vehicle_batch(
+    configs: list[Any], workers: int | None = None
+) -> list[dict[str, Any] | Exception]:
+    """Many open-loop runs in parallel; one result dict or exception instance each."""
+
+@final
+class NativeVehicle:
+    """A validated vehicle (REMUS 100 by default); parameter errors name the field as given."""
+
+    def __new__(cls, config: Any) -> NativeVehicle: ...
+    def deriv(
+        self, state: NDArray[np.float64], command: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """The state derivative (15,) at one state (15,) and command (3,)."""
+    def deriv_many(
+        self, states: NDArray[np.float64], commands: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Derivatives (N, 15) at N states (N, 15) and commands (N, 3)."""
+    def domain_error(self, state: NDArray[np.float64]) -> str | None:
+        """Why `state` lies outside the model's domain (pitch at +-90 deg, a non-finite
+        entry), or None."""
+    def config(self) -> Any:
+        """The full configuration (defaults filled in) as a dict."""
+    def derived(self) -> dict[str, Any]:
+        """The derived constants: mass, inertia, added_mass, M, M_inv, M_rb, damping, omega_roll,
+        omega_pitch, weight, buoyancy, hull_area, cd_0, cl_alpha, cd_2d, limits."""

@@ -8,7 +8,7 @@ finite, bounded states raises :class:`DivergenceError` with the time and the sta
 
 from __future__ import annotations
 
-__all__ = ["FrsmcError", "ConfigError", "DesignError", "DivergenceError"]
+__all__ = ["FrsmcError", "ConfigError", "DesignError", "DivergenceError", "FrsmcWarning"]
 
 
 class FrsmcError(Exception):
@@ -52,3 +52,8 @@ class DivergenceError(FrsmcError, ArithmeticError):
         super().__init__(message)
         self.t = t
         self.state = list(state) if state is not None else []
+
+
+class FrsmcWarning(UserWarning):
+    """Something legal but probably not what was meant (e.g. a design that cancels a zero so
+    slow that its sliding pole is nearly marginal)."""

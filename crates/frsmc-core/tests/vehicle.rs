@@ -64,8 +64,8 @@ fn spec_numbers() {
     let d = v.derived();
     assert!((d.mass - 31.029385).abs() < 5e-7, "mass {}", d.mass);
     let ma = [0.838909, 29.437637, 29.437637, 0.033605, 3.426210, 3.426210];
-    for i in 0..6 {
-        assert!((d.added_mass[i] - ma[i]).abs() < 5e-7, "MA[{i}] = {}", d.added_mass[i]);
+    for (i, want) in ma.iter().enumerate() {
+        assert!((d.added_mass[i] - want).abs() < 5e-7, "MA[{i}] = {}", d.added_mass[i]);
     }
     assert!((d.omega_roll - 6.206727).abs() < 5e-7, "omega_roll {}", d.omega_roll);
     assert!((d.omega_pitch - 0.902985).abs() < 5e-7, "omega_pitch {}", d.omega_pitch);
@@ -239,7 +239,10 @@ fn batch_is_bit_identical_on_one_and_two_workers() {
     let two = run_open_loop_batch(&cfgs, Some(2)).unwrap();
     for (a, b) in one.iter().zip(&two) {
         let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
-        assert_eq!(a.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            a.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            b.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        );
     }
     assert!(one[0].as_ref().unwrap().x != one[1].as_ref().unwrap().x, "different currents, different runs");
     assert!(matches!(run_open_loop_batch(&cfgs, Some(0)), Err(Error::Invalid { .. })));

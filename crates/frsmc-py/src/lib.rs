@@ -11,6 +11,7 @@ use pyo3::types::{PyDict, PyList};
 use serde::de::DeserializeOwned;
 
 mod errors;
+mod vehicle;
 
 use errors::{config_error, core_error};
 
@@ -185,6 +186,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(metric_names, m)?)?;
     m.add_class::<PyTuner>()?;
+    vehicle::register(m)?;
     m.add("MAX_ORDER", frsmc_core::MAX_ORDER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

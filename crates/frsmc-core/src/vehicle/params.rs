@@ -213,12 +213,12 @@ pub struct Derived {
 #[must_use]
 pub fn hoerner(b_over_2t: f64) -> f64 {
     const X: [f64; 20] = [
-        0.0109, 0.1766, 0.3530, 0.4519, 0.4728, 0.4929, 0.4933, 0.5585, 0.6464, 0.8336, 0.9880, 1.3081, 1.6392,
-        1.8600, 2.3129, 2.6000, 3.0088, 3.4508, 3.7379, 4.0031,
+        0.0109, 0.1766, 0.3530, 0.4519, 0.4728, 0.4929, 0.4933, 0.5585, 0.6464, 0.8336, 0.9880, 1.3081, 1.6392, 1.8600,
+        2.3129, 2.6000, 3.0088, 3.4508, 3.7379, 4.0031,
     ];
     const Y: [f64; 20] = [
-        1.9661, 1.9657, 1.8976, 1.7872, 1.5837, 1.2786, 1.2108, 1.0836, 0.9986, 0.8796, 0.8284, 0.7599, 0.6914,
-        0.6571, 0.6307, 0.5962, 0.5868, 0.5859, 0.5599, 0.5593,
+        1.9661, 1.9657, 1.8976, 1.7872, 1.5837, 1.2786, 1.2108, 1.0836, 0.9986, 0.8796, 0.8284, 0.7599, 0.6914, 0.6571,
+        0.6307, 0.5962, 0.5868, 0.5859, 0.5599, 0.5593,
     ];
     if b_over_2t <= X[0] {
         return Y[0];
@@ -372,9 +372,7 @@ impl VehicleConfig {
         if m_total.cholesky().is_none() {
             return Err(c.bad("mass", mass, "the mass matrix MRB + MA is not positive definite"));
         }
-        let m_inv = m_total
-            .try_inverse()
-            .ok_or_else(|| c.bad("mass", mass, "the mass matrix MRB + MA is singular"))?;
+        let m_inv = m_total.try_inverse().ok_or_else(|| c.bad("mass", mass, "the mass matrix MRB + MA is singular"))?;
 
         let bg = weight * r_g[2] - buoyancy * r_b[2];
         if bg <= 0.0 {

@@ -240,8 +240,7 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
             d.x_rudder * y_r + n_cf,
         );
         let coriolis = Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2]) + ca;
-        let nu_dot =
-            Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + d.m_inv * (tau - coriolis - damp - g);
+        let nu_dot = Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + d.m_inv * (tau - coriolis - damp - g);
 
         // Kinematics (Fossen 2021, eq. 2.18 and 2.29): R_zyx nu_1 over ground, T_zyx nu_2.
         let (uu, vv, ww) = (nu[0], nu[1], nu[2]);

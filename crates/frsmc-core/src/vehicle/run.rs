@@ -171,7 +171,11 @@ impl OpenLoopConfig {
         }
         let ratio = self.t_final / self.dt;
         if ratio > 1e12 {
-            return Err(Error::invalid("t_final", self.t_final, &format!("needs more than 1e12 steps of dt = {}", self.dt)));
+            return Err(Error::invalid(
+                "t_final",
+                self.t_final,
+                &format!("needs more than 1e12 steps of dt = {}", self.dt),
+            ));
         }
         let steps = ratio.round();
         if steps < 1.0 || (steps - ratio).abs() > 1e-9 * ratio.max(1.0) {
@@ -192,8 +196,8 @@ impl OpenLoopConfig {
         if bytes > self.max_record_bytes {
             return Err(Error::TooLarge { samples, bytes, limit: self.max_record_bytes });
         }
-        let samples = usize::try_from(samples)
-            .map_err(|_| Error::TooLarge { samples, bytes, limit: self.max_record_bytes })?;
+        let samples =
+            usize::try_from(samples).map_err(|_| Error::TooLarge { samples, bytes, limit: self.max_record_bytes })?;
         Ok(Plan { vehicle, x0, profiles, steps, samples })
     }
 }

@@ -1,0 +1,191 @@
+//! The vehicle half of `frsmc._frsmc`: the REMUS 100 derivative (one state, or many at once)
+//! and open-loop runs, the GIL released around every loop.
+
+use frsmc_core::vehicle::{
+    run_open_loop, run_open_loop_batch, OpenLoopConfig, OpenLoopOutput, Remus100, VehicleConfig, COMMANDS,
+    COMMAND_NAMES, STATES, STATE_NAMES,
+};
+use frsmc_core::Dynamics;
+use nalgebra::SVector;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::errors::{config_error, core_error};
+use crate::from_py;
+
+fn internal(e: impl std::fmt::Display) -> PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err(format!("internal: {e}"))
+}
+
+fn vector<const N: usize>(py: Python<'_>, a: &PyReadonlyArray1<'_, f64>, field: &str) -> PyResult<SVector<f64, N>> {
+    let view = a.as_array();
+    if view.len() != N {
+        return Err(config_error(py, &format!("{field}: expected shape ({N},), got ({},)", view.len()), field));
+    }
+    Ok(SVector::<f64, N>::from_iterator(view.iter().copied()))
+}
+
+/// A validated vehicle (REMUS 100 by default); parameter errors name the field as given.
+#[pyclass(frozen, module = "frsmc._frsmc", name = "NativeVehicle")]
+struct PyVehicle {
+    inner: Remus100,
+}
+
+#[pymethods]
+impl PyVehicle {
+    #[new]
+    fn new(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let cfg: VehicleConfig = from_py(config, "vehicle")?;
+        let inner = Remus100::with_prefix(&cfg, "").map_err(|e| core_error(py, &e))?;
+        Ok(PyVehicle { inner })
+    }
+
+    /// The state derivative (15,) at one state (15,) and command (3,).
+    fn deriv<'py>(
+        &self,
+        py: Python<'py>,
+        state: PyReadonlyArray1<'py, f64>,
+        command: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let x = vector::<STATES>(py, &state, "state")?;
+        let u = vector::<COMMANDS>(py, &command, "command")?;
+        let d = self.inner.deriv(0.0, &x, &u);
+        Ok(d.as_slice().to_vec().into_pyarray(py))
+    }
+
+    /// Derivatives (N, 15) at N states (N, 15) and commands (N, 3).
+    fn deriv_many<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        commands: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (s, c) = (states.shape(), commands.shape());
+        if s[1] != STATES {
+            return Err(config_error(py, &format!("states: expected shape (N, {STATES}), got {s:?}"), "states"));
+        }
+        if c[1] != COMMANDS || c[0] != s[0] {
+            return Err(config_error(
+                py,
+                &format!("commands: expected shape ({}, {COMMANDS}), got {c:?}", s[0]),
+                "commands",
+            ));
+        }
+        let xs = states.as_array().to_owned();
+        let us = commands.as_array().to_owned();
+        let n = s[0];
+        let vehicle = &self.inner;
+        let out: Vec<f64> = py.detach(|| {
+            let mut out = Vec::with_capacity(n * STATES);
+            for k in 0..n {
+                let x = SVector::<f64, STATES>::from_iterator(xs.row(k).iter().copied());
+                let u = SVector::<f64, COMMANDS>::from_iterator(us.row(k).iter().copied());
+                out.extend_from_slice(vehicle.deriv(0.0, &x, &u).as_slice());
+            }
+            out
+        });
+        Ok(Array2::from_shape_vec((n, STATES), out).map_err(internal)?.into_pyarray(py))
+    }
+
+    /// Why `state` lies outside the model's domain (pitch at +-90 deg, a non-finite entry), or None.
+    fn domain_error(&self, py: Python<'_>, state: PyReadonlyArray1<'_, f64>) -> PyResult<Option<String>> {
+        let x = vector::<STATES>(py, &state, "state")?;
+        Ok(self.inner.domain_error(&x))
+    }
+
+    /// The full configuration (defaults filled in) as a dict.
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        pythonize::pythonize(py, self.inner.config()).map_err(internal)
+    }
+
+    /// The derived constants: mass, inertia, added_mass, M, M_inv, M_rb, damping, omega_roll,
+    /// omega_pitch, weight, buoyancy, hull_area, cd_0, cl_alpha, cd_2d, limits.
+    fn derived<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = self.inner.derived();
+        let out = PyDict::new(py);
+        let mat = |m: &nalgebra::Matrix6<f64>| -> Vec<Vec<f64>> {
+            (0..6).map(|i| (0..6).map(|j| m[(i, j)]).collect()).collect()
+        };
+        out.set_item("mass", d.mass)?;
+        out.set_item("inertia", d.inertia.to_vec())?;
+        out.set_item("added_mass", d.added_mass.as_slice().to_vec())?;
+        out.set_item("M", mat(&d.m_total))?;
+        out.set_item("M_inv", mat(&d.m_inv))?;
+        out.set_item("M_rb", mat(&d.m_rb))?;
+        out.set_item("damping", d.damping.as_slice().to_vec())?;
+        out.set_item("omega_roll", d.omega_roll)?;
+        out.set_item("omega_pitch", d.omega_pitch)?;
+        out.set_item("weight", d.weight)?;
+        out.set_item("buoyancy", d.buoyancy)?;
+        out.set_item("hull_area", d.hull_area)?;
+        out.set_item("cd_0", d.cd_0)?;
+        out.set_item("cl_alpha", d.cl_alpha)?;
+        out.set_item("cd_2d", d.cd_2d)?;
+        out.set_item("x_rudder", d.x_rudder)?;
+        out.set_item("x_stern", d.x_stern)?;
+        out.set_item("limits", self.inner.limits().to_vec())?;
+        Ok(out)
+    }
+}
+
+fn run_dict<'py>(py: Python<'py>, out: OpenLoopOutput) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let s = out.t.len();
+    d.set_item("t", out.t.into_pyarray(py))?;
+    d.set_item("x", Array2::from_shape_vec((STATES, s), out.x).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("u", Array2::from_shape_vec((COMMANDS, s), out.u).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("steps", out.steps)?;
+    d.set_item("switches", out.switches.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// The REMUS 100 parameters (the core's defaults) as a plain dict.
+#[pyfunction]
+fn default_vehicle_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    pythonize::pythonize(py, &VehicleConfig::default()).map_err(internal)
+}
+
+/// One open-loop vehicle run (RK4), the GIL released: ``t`` (S,), ``x`` (15, S), ``u`` (3, S),
+/// ``steps``, ``switches`` (the zigzag's rudder switch times).
+#[pyfunction]
+fn run_vehicle<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let cfg: OpenLoopConfig = from_py(config, "config")?;
+    let out = py.detach(|| run_open_loop(&cfg)).map_err(|e| core_error(py, &e))?;
+    run_dict(py, out)
+}
+
+/// Many open-loop runs in parallel; one result dict or exception instance each.
+#[pyfunction]
+#[pyo3(signature = (configs, workers=None))]
+fn run_vehicle_batch<'py>(
+    py: Python<'py>,
+    configs: &Bound<'py, PyList>,
+    workers: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
+    let mut cfgs: Vec<OpenLoopConfig> = Vec::with_capacity(configs.len());
+    for (i, c) in configs.iter().enumerate() {
+        cfgs.push(from_py(&c, &format!("configs[{i}]"))?);
+    }
+    let results = py.detach(|| run_open_loop_batch(&cfgs, workers)).map_err(|e| core_error(py, &e))?;
+    let out = PyList::empty(py);
+    for r in results {
+        match r {
+            Ok(o) => out.append(run_dict(py, o)?)?,
+            Err(e) => out.append(core_error(py, &e).value(py))?,
+        }
+    }
+    Ok(out)
+}
+
+/// Adds the vehicle functions and class to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyVehicle>()?;
+    m.add_function(wrap_pyfunction!(default_vehicle_config, m)?)?;
+    m.add_function(wrap_pyfunction!(run_vehicle, m)?)?;
+    m.add_function(wrap_pyfunction!(run_vehicle_batch, m)?)?;
+    m.add("VEHICLE_STATE_NAMES", STATE_NAMES.to_vec())?;
+    m.add("VEHICLE_COMMAND_NAMES", COMMAND_NAMES.to_vec())?;
+    Ok(())
+}

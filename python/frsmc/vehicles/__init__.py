@@ -1,0 +1,54 @@
+"""Vehicles for frsmc: the REMUS 100 6-DOF AUV (Fossen 2021, section 8.4.2; Allen et al.
+2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
+blocks, open-loop runs and the standard manoeuvres.
+
+>>> import frsmc.vehicles as fv
+>>> auv = fv.Remus100()
+>>> trim = auv.trim(rpm=1525)              # 2.5536 m/s, a small steady roll
+>>> steering = fv.linearize(auv, trim).steering(warn=False)   # (v, r, psi; delta_r)
+"""
+
+from __future__ import annotations
+
+from .linearize import SLOW_TIME_CONSTANT, Linearization, design_check, linearize, slow_zeros
+from .manoeuvres import (
+    TurningCircle,
+    ZigzagTest,
+    turning_circle,
+    turning_metrics,
+    zigzag,
+    zigzag_metrics,
+)
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
+from .plot import plot_heading_rudder, plot_path
+from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
+from .trim import Trim, trim
+
+__all__ = [
+    "Remus100",
+    "STATE_NAMES",
+    "COMMAND_NAMES",
+    "STATE_UNITS",
+    "COMMAND_UNITS",
+    "Trim",
+    "trim",
+    "Linearization",
+    "linearize",
+    "slow_zeros",
+    "design_check",
+    "SLOW_TIME_CONSTANT",
+    "Steps",
+    "Table",
+    "VehicleRun",
+    "run_config",
+    "run_open_loop",
+    "run_open_loop_batch",
+    "TurningCircle",
+    "ZigzagTest",
+    "turning_circle",
+    "zigzag",
+    "turning_metrics",
+    "zigzag_metrics",
+    "plot_path",
+    "plot_heading_rudder",
+]
