@@ -52,7 +52,7 @@ def _parameter(name: str, value: Any) -> Any:
         if isinstance(value, (int, np.integer)) and value >= 0:
             return int(value)
         raise ConfigError(f"{name}: must be a whole number >= 1, got {value!r}", field=name)
-    if isinstance(default, list) or name in ("inertia", "added_mass"):
+    if isinstance(default, (list, tuple)) or name in ("inertia", "added_mass"):
         size = {"inertia": 3, "added_mass": 6}.get(name, 3)
         try:
             arr = np.asarray(value, dtype=float)
