@@ -146,7 +146,9 @@ def test_diving_block_matches_the_spec(lin):
 
 
 def test_steering_block_matches_the_spec(lin):
-    with pytest.warns(frsmc.FrsmcWarning, match=r"zero at s = -2.453e-05 \(time constant 40763 s\)"):
+    with pytest.warns(
+        frsmc.FrsmcWarning, match=r"zero at s = -2.453e-05 \(time constant 40763 s\)"
+    ):
         plant = lin.steering()
     np.testing.assert_allclose(plant.b, SPEC_STEERING_B, atol=1e-4)
     mask = np.ones((3, 3), bool)

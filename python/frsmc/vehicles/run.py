@@ -230,7 +230,21 @@ def run_open_loop(vehicle: Remus100, t_final: float, **kwargs: Any) -> VehicleRu
         The state left the model's domain (pitch at +-90 deg), with the time and state.
     """
     cfg = run_config(vehicle, t_final, **kwargs)
-    return VehicleRun._from_native(_frsmc.run_vehicle(cfg), cfg)
+    try:
+        out = _frsmc.run_vehicle(cfg)
+    except ConfigError as exc:
+        raise _as_caller_wrote_it(exc) from None
+    return VehicleRun._from_native(out, cfg)
+
+
+def _as_caller_wrote_it(exc: ConfigError) -> ConfigError:
+    """The core names a command ``commands.n.value``; the caller wrote ``n=``."""
+    field = exc.field or ""
+    if not field.startswith("commands."):
+        return exc
+    name, _, rest = field[len("commands.") :].partition(".")
+    new = name if rest in ("", "value") else f"{name}.{rest}"
+    return type(exc)(new + str(exc)[len(field) :], field=new)
 
 
 def run_open_loop_batch(
