@@ -4,7 +4,7 @@
 //! Vehicle Simulator (`remus100.py`), quirks included, because that is the public model users
 //! compare against; each quirk is marked where it is reproduced.
 
-use nalgebra::{SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
 use crate::dynamics::Dynamics;
@@ -27,7 +27,7 @@ pub struct Remus100 {
     cfg: VehicleConfig,
     d: Derived,
     // Precomputed so that the derivative does no redundant work.
-    m_rb_sym: nalgebra::Matrix6<f64>,
+    m_rb_blocks: [Matrix3<f64>; 4],
     half_rho_s: f64,
     crossflow_k: f64,
     dx: f64,
@@ -38,6 +38,9 @@ pub struct Remus100 {
     torque_k: f64,
     current_n: f64,
     current_e: f64,
+    inv_t_fin: f64,
+    inv_t_propeller: f64,
+    advance_k: f64,
 }
 
 impl Remus100 {
@@ -49,7 +52,9 @@ impl Remus100 {
     /// As [`Remus100::new`], errors naming `prefix.<field>` (`<field>` for an empty prefix).
     pub fn with_prefix(cfg: &VehicleConfig, prefix: &str) -> Result<Self> {
         let d = cfg.derive(prefix)?;
-        let m_rb_sym = (d.m_rb + d.m_rb.transpose()) * 0.5;
+        let sym = (d.m_rb + d.m_rb.transpose()) * 0.5;
+        let block = |i: usize, j: usize| -> Matrix3<f64> { sym.fixed_view::<3, 3>(i, j).into_owned() };
+        let m_rb_blocks = [block(0, 0), block(0, 3), block(3, 0), block(3, 3)];
         let strips = f64::from(cfg.crossflow_strips);
         let dprop = cfg.propeller_diameter;
         Ok(Remus100 {
@@ -63,7 +68,10 @@ impl Remus100 {
             torque_k: cfg.rho * dprop.powi(5),
             current_n: cfg.current_speed * cfg.current_direction.cos(),
             current_e: cfg.current_speed * cfg.current_direction.sin(),
-            m_rb_sym,
+            inv_t_fin: 1.0 / cfg.t_fin,
+            inv_t_propeller: 1.0 / cfg.t_propeller,
+            advance_k: cfg.advance_ratio / (cfg.propeller_diameter * cfg.ja_max),
+            m_rb_blocks,
             d,
             cfg: cfg.clone(),
         })
@@ -92,10 +100,10 @@ impl Remus100 {
     #[inline]
     fn propeller(&self, n: f64, speed: f64) -> (f64, f64) {
         let c = &self.cfg;
-        let n_rps = n / 60.0;
+        let n_rps = n * (1.0 / 60.0);
         let quad = n_rps.abs() * n_rps;
         if n_rps > 0.0 {
-            let j_term = c.advance_ratio * speed / c.propeller_diameter * n_rps.abs() / c.ja_max;
+            let j_term = self.advance_k * speed * n_rps.abs();
             (
                 self.thrust_k * (c.kt_0 * quad + (c.kt_max - c.kt_0) * j_term),
                 self.torque_k * (c.kq_0 * quad + (c.kq_max - c.kq_0) * j_term),
@@ -109,17 +117,34 @@ impl Remus100 {
     /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, eq. 6.146-6.147).
     #[inline]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
-        let (mut y, mut n) = (0.0, 0.0);
-        // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
-        for i in 0..=self.cfg.crossflow_strips {
+        // Two interleaved partial sums: the strips are independent, and one running sum would
+        // chain every addition's latency.
+        let (mut y0, mut n0, mut y1, mut n1) = (0.0, 0.0, 0.0, 0.0);
+        let strip = |i: u32| {
             let x = self.x_first + f64::from(i) * self.dx;
             let s = v_r + x * r;
             let ucf = s.abs() * s;
-            y -= ucf;
-            n -= x * ucf;
+            (ucf, x * ucf)
+        };
+        // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
+        let last = self.cfg.crossflow_strips;
+        let mut i = 0;
+        while i < last {
+            let (a, b) = strip(i);
+            let (c, d) = strip(i + 1);
+            y0 += a;
+            n0 += b;
+            y1 += c;
+            n1 += d;
+            i += 2;
+        }
+        if i == last {
+            let (a, b) = strip(i);
+            y0 += a;
+            n0 += b;
         }
         let k = self.crossflow_k * self.dx;
-        (k * y, k * n)
+        (-k * (y0 + y1), -k * (n0 + n1))
     }
 }
 
@@ -161,11 +186,11 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
 
         // Coriolis and centripetal forces C(nu_r) nu_r (Fossen 2021, eq. 3.56 and 6.43), the
         // rigid-body part from the symmetrised MRB about the CO.
-        let m = &self.m_rb_sym;
+        let [m11, m12, m21, m22] = &self.m_rb_blocks;
         let v1 = Vector3::new(ur, vr, wr);
         let v2 = Vector3::new(nu_r[3], nu_r[4], nu_r[5]);
-        let a1 = m.fixed_view::<3, 3>(0, 0) * v1 + m.fixed_view::<3, 3>(0, 3) * v2;
-        let a2 = m.fixed_view::<3, 3>(3, 0) * v1 + m.fixed_view::<3, 3>(3, 3) * v2;
+        let a1 = m11 * v1 + m12 * v2;
+        let a2 = m21 * v1 + m22 * v2;
         let top = v2.cross(&a1);
         let bottom = v1.cross(&a1) + v2.cross(&a2);
         // Added-mass part with the reference's zeroed entries [0][4], [0][5], [1][5], [2][4],
@@ -198,7 +223,14 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let cd = d.cd_0 + cl * cl * d.induced_drag;
         let q_dyn = self.half_rho_s * u_r2;
         let (f_drag, f_lift) = (q_dyn * cd, q_dyn * cl);
-        let (sa, ca_) = alpha.sin_cos();
+        // sin and cos of alpha = atan2(w_r, u_r) without evaluating them (atan2(0, 0) = 0).
+        let u_rv2 = ur * ur + wr * wr;
+        let (sa, ca_) = if u_rv2 > 0.0 {
+            let inv = 1.0 / u_rv2.sqrt();
+            (wr * inv, ur * inv)
+        } else {
+            (0.0, 1.0)
+        };
         let x_ld = ca_ * (-f_drag) - sa * (-f_lift);
         let z_ld = sa * (-f_drag) + ca_ * (-f_lift);
 
@@ -224,7 +256,6 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
 
         // Fins: lift on the fin pair, drag quadratic in the angle.
         let u_rh2 = ur * ur + vr * vr;
-        let u_rv2 = ur * ur + wr * wr;
         let x_r = -self.rudder_k * u_rh2 * delta_r * delta_r;
         let x_s = -self.stern_k * u_rv2 * delta_s * delta_s;
         let y_r = -self.rudder_k * u_rh2 * delta_r;
@@ -250,19 +281,20 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
             -sth * uu + cth * sphi * vv + cth * cphi * ww,
         );
         let (pp, qq, rr) = (nu[3], nu[4], nu[5]);
+        let inv_cth = 1.0 / cth;
         let ang = Vector3::new(
-            pp + sphi * sth / cth * qq + cphi * sth / cth * rr,
+            pp + sphi * sth * inv_cth * qq + cphi * sth * inv_cth * rr,
             cphi * qq - sphi * rr,
-            sphi / cth * qq + cphi / cth * rr,
+            sphi * inv_cth * qq + cphi * inv_cth * rr,
         );
 
         let mut out = SVector::<f64, STATES>::zeros();
         out.fixed_rows_mut::<3>(0).copy_from(&pos);
         out.fixed_rows_mut::<3>(3).copy_from(&ang);
         out.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
-        out[12] = (u[0] - delta_r) / c.t_fin;
-        out[13] = (u[1] - delta_s) / c.t_fin;
-        out[14] = (u[2] - n) / c.t_propeller;
+        out[12] = (u[0] - delta_r) * self.inv_t_fin;
+        out[13] = (u[1] - delta_s) * self.inv_t_fin;
+        out[14] = (u[2] - n) * self.inv_t_propeller;
         out
     }
 

@@ -1,0 +1,76 @@
+//! Criterion benchmarks of the REMUS 100 vehicle (run with `cargo bench -p frsmc-core --bench
+//! vehicle`): one derivative evaluation, one RK4 step (four evaluations), and a 200 s
+//! open-loop run at h = 0.01 s (20 000 steps, every state recorded) in a current with a zigzag
+//! rudder, and the same 20 000 dependent RK4 steps without recording (what the chain of steps
+//! costs; the single-step figure lets the CPU overlap independent iterations). Figures and the
+//! comparison with NumPy (`benches/compare_vehicle.py`) are in `benches/README.md`.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use frsmc_core::vehicle::run::rk4_step;
+use frsmc_core::vehicle::{run_open_loop, CommandProfile, Commands, OpenLoopConfig, Remus100, VehicleConfig, Zigzag};
+use frsmc_core::Dynamics;
+use nalgebra::{SVector, Vector3};
+
+fn vehicle() -> Remus100 {
+    Remus100::new(&VehicleConfig { current_speed: 0.5, current_direction: 170f64.to_radians(), ..Default::default() })
+        .unwrap()
+}
+
+fn state() -> SVector<f64, 15> {
+    SVector::<f64, 15>::from_column_slice(&[
+        3.0, -1.0, 20.0, 0.02, -0.05, 0.6, 2.3, 0.1, -0.05, 0.01, 0.02, 0.08, 0.05, -0.03, 1450.0,
+    ])
+}
+
+fn derivative_and_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("remus100");
+    group.sample_size(50).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    let v = vehicle();
+    let x = state();
+    let u = Vector3::new(0.1, -0.05, 1500.0);
+    group.bench_function("derivative", |b| b.iter(|| v.deriv(0.0, black_box(&x), black_box(&u))));
+    group.bench_function("rk4_step", |b| b.iter(|| rk4_step(&v, 0.0, 0.01, black_box(&x), |_| u)));
+    group.finish();
+}
+
+fn run_200s(c: &mut Criterion) {
+    let mut group = c.benchmark_group("remus100_200s");
+    group.sample_size(20).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    let cfg = OpenLoopConfig {
+        vehicle: VehicleConfig { current_speed: 0.5, current_direction: 170f64.to_radians(), ..Default::default() },
+        x0: Some(state().iter().copied().collect()),
+        commands: Commands {
+            delta_r: None,
+            delta_s: Some(CommandProfile::Constant { value: 0.0 }),
+            n: Some(CommandProfile::Constant { value: 1525.0 }),
+        },
+        zigzag: Some(Zigzag { rudder: 10f64.to_radians(), check: 10f64.to_radians() }),
+        dt: 0.01,
+        t_final: 200.0,
+        record_every: 1,
+        max_record_bytes: 1 << 30,
+    };
+    assert_eq!(run_open_loop(&cfg).unwrap().steps, 20_000);
+    group.throughput(Throughput::Elements(20_000));
+    group.bench_function("rk4_h0.01_recorded", |b| b.iter(|| run_open_loop(black_box(&cfg)).unwrap()));
+    let v = vehicle();
+    group.bench_function("rk4_h0.01_unrecorded", |b| {
+        b.iter(|| {
+            let mut x = state();
+            let u = Vector3::new(0.17, 0.0, 1525.0);
+            for k in 0..20_000 {
+                x = rk4_step(&v, f64::from(k) * 0.01, 0.01, &x, |_| u);
+            }
+            x
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, derivative_and_step, run_200s);
+criterion_main!(benches);
