@@ -174,7 +174,7 @@ pub struct Derived {
     pub mass: f64,
     /// Inertia about the CG [Ix, Iy, Iz].
     pub inertia: [f64; 3],
-    /// Rigid-body mass matrix about the body origin, H(r_g)^T MRB_CG H(r_g) (Fossen eq. 3.42).
+    /// Rigid-body mass matrix about the body origin, H(r_g)^T MRB_CG H(r_g).
     pub m_rb: Matrix6<f64>,
     /// Added-mass diagonal.
     pub added_mass: Vector6<f64>,
@@ -362,7 +362,7 @@ impl VehicleConfig {
         };
         let added_mass = Vector6::from_column_slice(&added);
 
-        // Fossen (2021) eq. (3.42): MRB about the CO from MRB about the CG.
+        // MRB about the CO from MRB about the CG, H(r_g)^T MRB_CG H(r_g) (Fossen 2021, ch. 3).
         let mrb_cg = Matrix6::from_diagonal(&Vector6::new(mass, mass, mass, inertia[0], inertia[1], inertia[2]));
         let mut h = Matrix6::identity();
         h.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&r_g).transpose());

@@ -1,4 +1,4 @@
-//! The 15-state REMUS 100 model: Fossen (2021), section 8.4.2, eq. (8.1)-(8.2) in the form
+//! The 15-state REMUS 100 model of Fossen (2021), section 8.4.2: the 6-DOF equations of motion
 //! `M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau` with a constant ocean current, plus
 //! first-order fin and propeller actuators. Term by term it is the model of Fossen's Python
 //! Vehicle Simulator (`remus100.py`), quirks included, because that is the public model users
@@ -114,7 +114,8 @@ impl Remus100 {
         }
     }
 
-    /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, eq. 6.146-6.147).
+    /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, ch. 6: the cross-flow
+    /// drag integrals, evaluated as a sum over hull strips).
     #[inline]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
         // Two interleaved partial sums: the strips are independent, and one running sum would
@@ -184,8 +185,9 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
 
         let (x_prop, k_prop) = self.propeller(n, speed);
 
-        // Coriolis and centripetal forces C(nu_r) nu_r (Fossen 2021, eq. 3.56 and 6.43), the
-        // rigid-body part from the symmetrised MRB about the CO.
+        // Coriolis and centripetal forces C(nu_r) nu_r, each C from its mass matrix in the
+        // velocity-independent form of Fossen (2021, ch. 3 and 6); the rigid-body part from the
+        // symmetrised MRB about the CO.
         let [m11, m12, m21, m22] = &self.m_rb_blocks;
         let v1 = Vector3::new(ur, vr, wr);
         let v2 = Vector3::new(nu_r[3], nu_r[4], nu_r[5]);
@@ -236,7 +238,7 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
 
         let (y_cf, n_cf) = self.crossflow(vr, nu_r[5]);
 
-        // Restoring forces g(eta) (Fossen 2021, eq. 4.6).
+        // Restoring forces g(eta) of a submerged body (Fossen 2021, ch. 4).
         let (sphi, cphi) = phi.sin_cos();
         let (sth, cth) = theta.sin_cos();
         let (w, b) = (d.weight, d.buoyancy);
@@ -273,7 +275,7 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let coriolis = Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2]) + ca;
         let nu_dot = Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + d.m_inv * (tau - coriolis - damp - g);
 
-        // Kinematics (Fossen 2021, eq. 2.18 and 2.29): R_zyx nu_1 over ground, T_zyx nu_2.
+        // Kinematics with zyx Euler angles (Fossen 2021, ch. 2): R_zyx nu_1 over ground, T_zyx nu_2.
         let (uu, vv, ww) = (nu[0], nu[1], nu[2]);
         let pos = Vector3::new(
             cpsi * cth * uu + (-spsi * cphi + cpsi * sth * sphi) * vv + (spsi * sphi + cpsi * cphi * sth) * ww,
