@@ -180,7 +180,10 @@ def test_spec_steering_entries_are_a_point_with_residual_sway(auv, trim1525):
 
 def test_steering_plant_goes_into_root_locus_design(lin):
     plant = lin.steering(warn=False)
-    design = frsmc.root_locus_design(plant.A, plant.b, plant.c, zeta=0.9, wn=0.5)
+    design = frsmc.root_locus_design(plant, zeta=0.9, wn=0.5)  # the plant itself is accepted
+    same = frsmc.root_locus_design(plant.A, plant.b, plant.c, zeta=0.9, wn=0.5)
+    np.testing.assert_array_equal(design.g, same.g)
+    assert plant.states == ("v", "r", "psi") and plant.input == "delta_r"
     slow = design.poles[np.abs(design.poles.real) < 1e-2]
     assert slow.size == 1 and slow[0].real == pytest.approx(plant.A[0, 0], rel=1e-6)
     with pytest.warns(frsmc.FrsmcWarning, match="cancelled the plant zero"):

@@ -10,7 +10,14 @@ blocks, open-loop runs and the standard manoeuvres.
 
 from __future__ import annotations
 
-from .linearize import SLOW_TIME_CONSTANT, Linearization, design_check, linearize, slow_zeros
+from .linearize import (
+    SLOW_TIME_CONSTANT,
+    Linearization,
+    VehiclePlant,
+    design_check,
+    linearize,
+    slow_zeros,
+)
 from .manoeuvres import (
     TurningCircle,
     ZigzagTest,
@@ -33,6 +40,7 @@ __all__ = [
     "Trim",
     "trim",
     "Linearization",
+    "VehiclePlant",
     "linearize",
     "slow_zeros",
     "design_check",

@@ -15,7 +15,7 @@ from ..plant import Plant
 from .model import COMMAND_NAMES, STATE_NAMES, Remus100
 from .trim import Trim
 
-__all__ = ["Linearization", "linearize", "slow_zeros", "design_check"]
+__all__ = ["Linearization", "VehiclePlant", "linearize", "slow_zeros", "design_check"]
 
 # Step scales of the differences: the size of a "small" change of each state and command.
 _STATE_SCALE = np.array([1, 1, 1, 0.1, 0.1, 0.1, 1, 1, 1, 0.1, 0.1, 0.1, 0.1, 0.1, 100.0])
@@ -47,6 +47,42 @@ def _extrapolate(d: np.ndarray, ratio: float = 2.0) -> tuple[np.ndarray, np.ndar
             err = np.where(better, e, err)
         table = row
     return best, err
+
+
+@dataclass(frozen=True, eq=False)
+class VehiclePlant(Plant):
+    """A :class:`frsmc.Plant` cut from a vehicle's linearisation, with the names of its
+    states, input and output, and the state-space view ``B`` (n, 1), ``C`` (1, n), ``D`` = 0
+    so that ``root_locus_design(plant, ...)`` and python-control take it directly.
+
+    Parameters
+    ----------
+    A, b, c : ndarray
+        As :class:`frsmc.Plant`.
+    states : tuple of str
+        State names of the block.
+    input, output : str
+        Input and output names.
+    """
+
+    states: tuple = ()
+    input: str = ""  # noqa: A003
+    output: str = ""
+
+    @property
+    def B(self) -> np.ndarray:  # noqa: N802 (state-space name)
+        """``b`` as a column."""
+        return self.b.reshape(-1, 1)
+
+    @property
+    def C(self) -> np.ndarray:  # noqa: N802
+        """``c`` as a row."""
+        return self.c.reshape(1, -1)
+
+    @property
+    def D(self) -> np.ndarray:  # noqa: N802
+        """Zero feed-through."""
+        return np.zeros((1, 1))
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,7 +120,7 @@ class Linearization:
         output: str = "psi",
         *,
         warn: bool = True,
-    ) -> Plant:
+    ) -> VehiclePlant:
         """A single-input single-output block as a :class:`frsmc.Plant`.
 
         Parameters
@@ -103,9 +139,9 @@ class Linearization:
 
         Returns
         -------
-        Plant
-            ``A[states, states]``, ``b`` the input's column on those rows, ``c`` selecting
-            the output.
+        VehiclePlant
+            A :class:`frsmc.Plant`: ``A[states, states]``, ``b`` the input's column on those
+            rows, ``c`` selecting the output.
 
         Raises
         ------
@@ -154,9 +190,9 @@ class Linearization:
                     FrsmcWarning,
                     stacklevel=3 if _caller_is_self() else 2,
                 )
-        return Plant(a, b, c)
+        return VehiclePlant(a, b, c, states=tuple(states), input=input, output=output)
 
-    def steering(self, *, warn: bool = True) -> Plant:
+    def steering(self, *, warn: bool = True) -> VehiclePlant:
         """The steering block: states (v, r, psi), input delta_r, output psi.
 
         Parameters
@@ -166,13 +202,13 @@ class Linearization:
 
         Returns
         -------
-        Plant
+        VehiclePlant
             The paper's steering form (with this model's sign: a positive rudder angle
             gives a positive yaw rate).
         """
         return self.subsystem(("v", "r", "psi"), "delta_r", "psi", warn=warn)
 
-    def diving(self, *, warn: bool = True) -> Plant:
+    def diving(self, *, warn: bool = True) -> VehiclePlant:
         """The diving block: states (q, theta, z), input delta_s, output z.
 
         Parameters
@@ -182,7 +218,7 @@ class Linearization:
 
         Returns
         -------
-        Plant
+        VehiclePlant
             The paper's diving form (eq. 2's structure at 1525 rpm).
         """
         return self.subsystem(("q", "theta", "z"), "delta_s", "z", warn=warn)

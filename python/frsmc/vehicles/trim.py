@@ -181,23 +181,27 @@ def trim(
         z = z + step
         f = residual(z)
     x, u = _assemble(z, unknowns, base)
-    deriv = vehicle.rhs(x, u)
-    res = float(np.max(np.abs(deriv[2:])))
     field = "rpm" if rpm is not None else "speed"
     value = rpm if rpm is not None else speed
+    for k, name in enumerate(("delta_r", "delta_s", "n")):
+        i = _IDX[name]
+        if abs(x[i]) > limits[k] * (1.0 + 1e-9):
+            raise ConfigError(
+                f"{field}: the trim at {value} needs {name} = {x[i]:.6g}, beyond its "
+                f"limit {limits[k]}",
+                field=field,
+            )
+        # Newton may land a rounding error beyond a limit that the trim just reaches.
+        x[i] = float(np.clip(x[i], -limits[k], limits[k]))
+    u = x[[_IDX["delta_r"], _IDX["delta_s"], _IDX["n"]]].copy()
+    deriv = vehicle.rhs(x, u)
+    res = float(np.max(np.abs(deriv[2:])))
     if not np.isfinite(res) or res > 1e-9:
         raise ConfigError(
             f"{field}: no straight-and-level trim found at {value} (residual {res:.3g} after "
             f"{it} Newton iterations)",
             field=field,
         )
-    for k, name in enumerate(("delta_r", "delta_s", "n")):
-        if abs(x[_IDX[name]]) > limits[k]:
-            raise ConfigError(
-                f"{field}: the trim at {value} needs {name} = {x[_IDX[name]]:.6g}, beyond its "
-                f"limit {limits[k]}",
-                field=field,
-            )
     x.setflags(write=False)
     u.setflags(write=False)
     return Trim(state=x, command=u, residual=res, iterations=it)
