@@ -28,6 +28,8 @@ pub struct Remus100 {
     d: Derived,
     // Precomputed so that the derivative does no redundant work.
     m_rb_blocks: [Matrix3<f64>; 4],
+    // Prefix sums of [1, x, x^2, x^3] over the cross-flow strips (length strips + 2).
+    moments: Vec<[f64; 4]>,
     half_rho_s: f64,
     crossflow_k: f64,
     dx: f64,
@@ -57,11 +59,21 @@ impl Remus100 {
         let m_rb_blocks = [block(0, 0), block(0, 3), block(3, 0), block(3, 3)];
         let strips = f64::from(cfg.crossflow_strips);
         let dprop = cfg.propeller_diameter;
+        let x_first = -cfg.length / 2.0;
+        let dx = cfg.length / strips;
+        let mut moments = vec![[0.0; 4]];
+        // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
+        for i in 0..=cfg.crossflow_strips {
+            let x = x_first + f64::from(i) * dx;
+            let p = moments[moments.len() - 1];
+            moments.push([p[0] + 1.0, p[1] + x, p[2] + x * x, p[3] + x * x * x]);
+        }
         Ok(Remus100 {
+            moments,
             half_rho_s: 0.5 * cfg.rho * d.hull_area,
             crossflow_k: 0.5 * cfg.rho * cfg.diameter * d.cd_2d,
-            dx: cfg.length / strips,
-            x_first: -cfg.length / 2.0,
+            dx,
+            x_first,
             rudder_k: 0.5 * cfg.rho * cfg.rudder_area * cfg.rudder_lift,
             stern_k: 0.5 * cfg.rho * cfg.stern_area * cfg.stern_lift,
             thrust_k: cfg.rho * dprop.powi(4),
@@ -116,36 +128,53 @@ impl Remus100 {
 
     /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, ch. 6: the cross-flow
     /// drag integrals, evaluated as a sum over hull strips).
+    ///
+    /// The strip velocity `s_i = v_r + x_i r` is linear in `x_i`, so it changes sign at most
+    /// once along the hull. On each side `|s| s = +-s^2`, and the sums of `s^2` and `x s^2`
+    /// follow from prefix sums of `1, x, x^2, x^3` over the strips: O(1) instead of a loop.
     #[inline]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
-        // Two interleaved partial sums: the strips are independent, and one running sum would
-        // chain every addition's latency.
-        let (mut y0, mut n0, mut y1, mut n1) = (0.0, 0.0, 0.0, 0.0);
-        let strip = |i: u32| {
-            let x = self.x_first + f64::from(i) * self.dx;
-            let s = v_r + x * r;
-            let ucf = s.abs() * s;
-            (ucf, x * ucf)
+        let last = self.moments.len() - 1; // = number of strips summed
+                                           // Strips [0, split) have s < 0 when r > 0 (the other way round when r < 0).
+        let split = if r == 0.0 {
+            if v_r < 0.0 {
+                last
+            } else {
+                0
+            }
+        } else {
+            let k = (-v_r / r - self.x_first) / self.dx;
+            // Only a strip within round-off of the root can land on the wrong side, and its
+            // s^2 is then at round-off level itself.
+            if k.is_nan() || k <= 0.0 {
+                0
+            } else if k >= last as f64 {
+                last
+            } else {
+                // 0 < k < last here, so the conversion is exact after ceil.
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let i = k.ceil() as usize;
+                i
+            }
         };
-        // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
-        let last = self.cfg.crossflow_strips;
-        let mut i = 0;
-        while i < last {
-            let (a, b) = strip(i);
-            let (c, d) = strip(i + 1);
-            y0 += a;
-            n0 += b;
-            y1 += c;
-            n1 += d;
-            i += 2;
-        }
-        if i == last {
-            let (a, b) = strip(i);
-            y0 += a;
-            n0 += b;
-        }
+        let range = |a: usize, b: usize| -> (f64, f64) {
+            let (m0, m1, m2, m3) = (
+                self.moments[b][0] - self.moments[a][0],
+                self.moments[b][1] - self.moments[a][1],
+                self.moments[b][2] - self.moments[a][2],
+                self.moments[b][3] - self.moments[a][3],
+            );
+            let (vv, vr2, rr) = (v_r * v_r, 2.0 * v_r * r, r * r);
+            (vv * m0 + vr2 * m1 + rr * m2, vv * m1 + vr2 * m2 + rr * m3)
+        };
+        let (lo_y, lo_n) = range(0, split);
+        let (hi_y, hi_n) = range(split, last);
+        // s < 0 below the split when r > 0; above it when r < 0; with r = 0 the split puts
+        // every strip on the side of the sign of v_r.
+        let lower_negative = r >= 0.0;
+        let (y, n) = if lower_negative { (hi_y - lo_y, hi_n - lo_n) } else { (lo_y - hi_y, lo_n - hi_n) };
         let k = self.crossflow_k * self.dx;
-        (-k * (y0 + y1), -k * (n0 + n1))
+        (-k * y, -k * n)
     }
 }
 
@@ -318,3 +347,44 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
 
 /// cos(theta) below this is "at +-90 deg" (|theta| within 1e-6 rad of it, or beyond).
 pub const PITCH_COS_MIN: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The strip sum written out, as the reference implementation loops over it.
+    fn crossflow_loop(v: &Remus100, v_r: f64, r: f64) -> (f64, f64) {
+        let (mut y, mut n) = (0.0, 0.0);
+        for i in 0..=v.cfg.crossflow_strips {
+            let x = v.x_first + f64::from(i) * v.dx;
+            let s = v_r + x * r;
+            y -= s.abs() * s;
+            n -= x * s.abs() * s;
+        }
+        (v.crossflow_k * v.dx * y, v.crossflow_k * v.dx * n)
+    }
+
+    #[test]
+    fn closed_form_crossflow_is_the_strip_sum() {
+        for strips in [1, 2, 7, 20] {
+            let v = Remus100::new(&VehicleConfig { crossflow_strips: strips, ..VehicleConfig::default() })
+                .unwrap_or_else(|e| panic!("{e}"));
+            let dx = 1.6 / f64::from(strips);
+            let mut cases = vec![(0.0, 0.0), (0.3, 0.0), (-0.3, 0.0), (0.0, 0.4), (0.0, -0.4)];
+            // roots on a strip, between strips, beyond both ends
+            for i in -3..(strips as i32 + 4) {
+                let x_root = -0.8 + f64::from(i) * dx * 0.5;
+                for r in [0.37, -0.21, 1e-9] {
+                    cases.push((-x_root * r, r));
+                }
+            }
+            for (vr, r) in cases {
+                let (y1, n1) = v.crossflow(vr, r);
+                let (y2, n2) = crossflow_loop(&v, vr, r);
+                let scale = v.crossflow_k * (vr.abs() + 0.8 * r.abs()).powi(2) * 2.0;
+                assert!((y1 - y2).abs() <= 1e-14 * scale + 1e-300, "Y at v {vr} r {r}: {y1} vs {y2}");
+                assert!((n1 - n2).abs() <= 1e-14 * scale + 1e-300, "N at v {vr} r {r}: {n1} vs {n2}");
+            }
+        }
+    }
+}
