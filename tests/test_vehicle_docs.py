@@ -51,8 +51,8 @@ def test_vehicles_md_runs_and_its_numbers_hold():
     assert ns["run"].x.shape == (15, 6001)
     # the own-vehicle example: its comment's spheroid mass, and the measured mass it sets
     own = frsmc.vehicles.Remus100(length=2.0, diameter=0.25)
-    assert round(own.derived["mass"], 1) == 67.1
-    assert "spheroid mass 67.1 kg" in (DOCS / "vehicles.md").read_text(encoding="utf-8")
+    assert round(own.derived["mass"], 1) == 67.2
+    assert "spheroid mass 67.2 kg" in (DOCS / "vehicles.md").read_text(encoding="utf-8")
 
 
 def test_readme_section_runs():
