@@ -120,6 +120,7 @@ class Linearization:
         output: str = "psi",
         *,
         warn: bool = True,
+        _stacklevel: int = 2,
     ) -> VehiclePlant:
         """A single-input single-output block as a :class:`frsmc.Plant`.
 
@@ -180,17 +181,20 @@ class Linearization:
         c = np.zeros(len(idx))
         c[list(states).index(output)] = 1.0
         if warn:
-            for z in slow_zeros(a, b, c):
-                warnings.warn(
-                    f"the block ({', '.join(states)}; {input}) -> {output} has a zero at "
-                    f"s = {z.real:.4g} (time constant {1.0 / abs(z.real):.0f} s): "
-                    "root_locus_design's Step 1 cancels it with a sliding pole of the same "
-                    f"{1.0 / abs(z.real):.0f} s, a nearly marginal mode (see docs/vehicles.md; "
-                    "place_surface puts every pole where you want it)",
-                    FrsmcWarning,
-                    stacklevel=3 if _caller_is_self() else 2,
-                )
+            self._warn_slow(a, b, c, states, input, output, stacklevel=_stacklevel)
         return VehiclePlant(a, b, c, states=tuple(states), input=input, output=output)
+
+    def _warn_slow(self, a, b, c, states, input, output, *, stacklevel):  # noqa: A002
+        for z in slow_zeros(a, b, c):
+            warnings.warn(
+                f"the block ({', '.join(states)}; {input}) -> {output} has a zero at "
+                f"s = {z.real:.4g} (time constant {1.0 / abs(z.real):.0f} s): "
+                "root_locus_design's Step 1 cancels it with a sliding pole of the same "
+                f"{1.0 / abs(z.real):.0f} s, a nearly marginal mode (see docs/vehicles.md; "
+                "place_surface puts every pole where you want it)",
+                FrsmcWarning,
+                stacklevel=stacklevel + 1,
+            )
 
     def steering(self, *, warn: bool = True) -> VehiclePlant:
         """The steering block: states (v, r, psi), input delta_r, output psi.
@@ -206,7 +210,7 @@ class Linearization:
             The paper's steering form (with this model's sign: a positive rudder angle
             gives a positive yaw rate).
         """
-        return self.subsystem(("v", "r", "psi"), "delta_r", "psi", warn=warn)
+        return self.subsystem(("v", "r", "psi"), "delta_r", "psi", warn=warn, _stacklevel=3)
 
     def diving(self, *, warn: bool = True) -> VehiclePlant:
         """The diving block: states (q, theta, z), input delta_s, output z.
@@ -221,18 +225,7 @@ class Linearization:
         VehiclePlant
             The paper's diving form (eq. 2's structure at 1525 rpm).
         """
-        return self.subsystem(("q", "theta", "z"), "delta_s", "z", warn=warn)
-
-
-def _caller_is_self() -> bool:
-    import inspect
-
-    frame = inspect.currentframe()
-    try:
-        outer = frame.f_back.f_back if frame and frame.f_back else None
-        return bool(outer and outer.f_code.co_name in ("steering", "diving"))
-    finally:
-        del frame
+        return self.subsystem(("q", "theta", "z"), "delta_s", "z", warn=warn, _stacklevel=3)
 
 
 def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Linearization:
