@@ -17,10 +17,12 @@ matplotlib.use("Agg")
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 
 
-def _run(name: str) -> tuple[dict, list]:
+def _run(name: str, *, section: str | None = None) -> tuple[dict, list]:
     import matplotlib.pyplot as plt
 
-    text = (DOCS / name).read_text(encoding="utf-8")
+    text = (DOCS.parent / name if section else DOCS / name).read_text(encoding="utf-8")
+    if section:
+        text = text.split(section, 1)[1].split("\n## ", 1)[0]
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     assert blocks, name
     ns: dict = {"__name__": "docs_example"}
@@ -56,13 +58,13 @@ def test_vehicles_md_runs_and_its_numbers_hold():
 
 
 def test_readme_section_runs():
-    ns, _ = _run("README-vehicle-section.md")
+    ns, _ = _run("README.md", section="## A real vehicle: REMUS 100")
     assert ns["trim"].speed == pytest.approx(2.5536, abs=1e-4)
     assert round(ns["circle"].metrics["tactical_diameter"], 1) == 36.8
 
 
 def test_vehicle_figures_exist():
-    for name in ("vehicles.md", "README-vehicle-section.md"):
-        for rel in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", (DOCS / name).read_text(encoding="utf-8")):
+    for doc in (DOCS / "vehicles.md", DOCS.parent / "README.md"):
+        for rel in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", doc.read_text(encoding="utf-8")):
             path = (DOCS / rel) if not rel.startswith("docs/") else DOCS.parent / rel
             assert path.is_file() and path.stat().st_size > 10_000, rel
