@@ -8,14 +8,22 @@ core; this package designs surfaces, builds scenarios and shows results.
 
 from __future__ import annotations
 
-from . import errors, scenarios
+from . import errors
 from ._frsmc import __version__
 from .batch import BatchResult, monte_carlo, simulate_batch
-from .design import DesignStep, SurfaceDesign, classic_surface, place_surface, root_locus_design
+from .design import (
+    DesignStep,
+    SurfaceDesign,
+    classic_surface,
+    explicit_surface,
+    place_surface,
+    root_locus_design,
+)
 from .errors import ConfigError, DesignError, DivergenceError, FrsmcError
+from .law import BoundaryLayer, BoundGain, FixedGain, FuzzyGain, Sign
 from .plant import Plant
 from .result import SimulationResult
-from .scenario import BoundGain, Scenario
+from .scenario import Scenario
 from .signals import (
     ConstantDisturbance,
     ConstantProfile,
@@ -34,9 +42,12 @@ from .signals import (
 from .simulate import simulate
 from .tuner import FuzzyTuner
 
+from . import paper, scenarios  # noqa: E402, I001 - the application, on top of the library
+
 __all__ = [
     "__version__",
     "errors",
+    "paper",
     "scenarios",
     "FrsmcError",
     "ConfigError",
@@ -45,11 +56,16 @@ __all__ = [
     "root_locus_design",
     "place_surface",
     "classic_surface",
+    "explicit_surface",
     "SurfaceDesign",
     "DesignStep",
     "Plant",
     "Scenario",
+    "FixedGain",
     "BoundGain",
+    "FuzzyGain",
+    "Sign",
+    "BoundaryLayer",
     "FuzzyTuner",
     "simulate",
     "SimulationResult",

@@ -16,12 +16,18 @@ Three ways of choosing ``(g, lambda)`` are provided:
     angle and magnitude conditions on the equivalent open loop G(s) of
     eq. (9), then ``g`` from Step 5 and ``lambda`` from Step 6).
 ``place_surface``
-    The general route of the reading notes (section 3): any ``n`` poles,
-    Ackermann's state-feedback gain ``K``, then ``(g, lambda)`` from
+    The general route (``docs/paper.md``, "Placing any poles"): any ``n``
+    poles, Ackermann's state-feedback gain ``K``, then ``(g, lambda)`` from
     ``[A^T c; b^T 0] [g; lambda] = [K^T; 1]``.
 ``classic_surface``
     The conventional surface ``sigma = g^T x`` of eq. (4), which keeps one
     sliding pole at the origin.
+``explicit_surface``
+    A surface given by its coefficients ``(g, lambda)``.
+
+Every design records its intermediate values as typed fields of
+``design.steps`` (:class:`RootLocusSteps`: ``p1``, ``k``, ``k_hat``,
+``dominant_poles``, ...), which also iterate as the rows of :meth:`table`.
 
 Every design is checked before it is returned: ``eig(A_eq)`` must equal the
 poles that were designed, and ``root_locus_design`` refuses any design with
@@ -36,19 +42,28 @@ Only numpy is used.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 
+from . import _coerce
+from ._format import fmt_number, fmt_value
 from ._json import json_value
 from .errors import DesignError
 
 __all__ = [
     "DesignStep",
     "SurfaceDesign",
+    "RootLocusSteps",
+    "PlaceSteps",
+    "ClassicSteps",
+    "ExplicitSteps",
+    "a_eq_matrix",
     "ackermann_gain",
     "classic_surface",
+    "explicit_surface",
     "place_surface",
     "root_locus_design",
 ]
@@ -58,7 +73,7 @@ _RANK_RTOL = 1e-10  # controllability: sigma_min / sigma_max of column-scaled C_
 _MARKOV_RTOL = 1e-10  # |c^T A^k b| <= rtol * |c| |A^k b|  ->  treated as 0
 _CONJ_RTOL = 1e-9  # conjugate-pair matching of requested poles
 _PLACE_ATOL = 1e-6  # char. poly check on root-normalised coefficients
-_GB_RTOL = 1e-12  # |g^T b| <= rtol * |g| |b|  ->  g^T b treated as 0
+_GB_ULPS = 16.0  # |g^T b| <= ulps * n * eps * sum|g_i b_i|  ->  g^T b treated as 0
 _COND_MAX = 1e12  # condition number limit of the [A^T c; b^T 0] system
 _ZERO_RTOL = 1e-9  # zero with Re >= -rtol * max(|z|, zeta wn): not in the LHP
 _FAR_SPREAD = 0.1  # far poles at far_factor*zeta*wn*(1, 1.1, 1.2, ...)
@@ -93,6 +108,285 @@ class DesignStep:
     note: str
 
 
+def _row(step: int, name: str, value: Any, note: str) -> DesignStep:
+    if isinstance(value, np.ndarray):
+        value = value.copy()
+        value.setflags(write=False)
+    return DesignStep(step, name, value, note)
+
+
+class _Steps:
+    """Typed intermediates of a design that also iterate as the rows of its table."""
+
+    def rows(self) -> tuple[DesignStep, ...]:
+        """The recorded steps as table rows.
+
+        Returns
+        -------
+        tuple of DesignStep
+        """
+        raise NotImplementedError
+
+    def __iter__(self) -> Iterator[DesignStep]:
+        return iter(self.rows())
+
+    def __len__(self) -> int:
+        return len(self.rows())
+
+    def __getitem__(self, i: int) -> DesignStep:
+        return self.rows()[i]
+
+    def _freeze(self) -> None:
+        for f in fields(self):  # type: ignore[arg-type]
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray):
+                v = v.copy()
+                v.setflags(write=False)
+                object.__setattr__(self, f.name, v)
+
+
+@dataclass(frozen=True, eq=False)
+class RootLocusSteps(_Steps):
+    """The paper's Steps 1-6 (section III.1), as computed by :func:`root_locus_design`.
+
+    Parameters
+    ----------
+    zeta, wn, far_factor : float
+        The specification.
+    p_cancel : ndarray
+        Step 1: the poles ``p_i`` of G(s) that cancel the plant zeros (at ``-p_i``).
+    dominant_poles : ndarray of complex (2,)
+        Step 2: ``s_d1, s_d2 = -zeta wn +- j wn sqrt(1 - zeta^2)``.
+    far_poles : ndarray
+        Step 2: the extra poles ``p_2 .. p_(n-l)`` of G(s) (at ``-p_i``).
+    p1 : float
+        Step 3: the pole from the angle condition.
+    theta : float
+        Step 3: ``angle(s_d1 + p1)`` (rad).
+    branch : str
+        Step 3: which locus the design is on (``k > 0`` or ``k < 0``).
+    k : float
+        Step 4: the magnitude condition's gain.
+    lead : float
+        Step 4: the leading coefficient of ``z(s)``.
+    k_hat : float
+        Step 4: ``k / lead``, the gain of eq. (9).
+    p_bar : ndarray
+        Step 5: ``[a_hat_1 ... a_hat_(n-1) 1]`` of ``p_hat(s)``.
+    g : ndarray
+        Step 5: ``g^T = p_bar^T D_bar^-1 C_bar^-1``.
+    lam : float
+        Step 6: ``lambda = k_hat (g^T b)``.
+    gb : float
+        ``g^T b``.
+    poles : ndarray of complex
+        Step 6: the sliding poles ``eig(A_eq)`` of eq. (8).
+    """
+
+    zeta: float
+    wn: float
+    far_factor: float
+    p_cancel: np.ndarray
+    dominant_poles: np.ndarray
+    far_poles: np.ndarray
+    p1: float
+    theta: float
+    branch: str
+    k: float
+    lead: float
+    k_hat: float
+    p_bar: np.ndarray
+    g: np.ndarray
+    lam: float
+    gb: float
+    poles: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._freeze()
+
+    def rows(self) -> tuple[DesignStep, ...]:
+        """The Steps 1-6 as table rows.
+
+        Returns
+        -------
+        tuple of DesignStep
+        """
+        n_far = self.far_poles.size
+        return (
+            _row(
+                1,
+                "poles cancelling zeros p_i",
+                self.p_cancel,
+                "p_i = z_i; zeros of G_p(s) at -p_i"
+                + ("" if self.p_cancel.size else " (none: G_p has no finite zeros)"),
+            ),
+            _row(
+                2,
+                "dominant poles s_d1, s_d2",
+                self.dominant_poles,
+                f"-zeta wn +- j wn sqrt(1-zeta^2), zeta={self.zeta:g}, wn={self.wn:g}",
+            ),
+            _row(
+                2,
+                "far poles p_2..p_(n-l)",
+                self.far_poles,
+                f"{self.far_factor:g} * zeta wn * (1, 1.1, ...)" if n_far else "none (n - l = 2)",
+            ),
+            _row(
+                3,
+                "p1 (angle condition)",
+                self.p1,
+                f"angle(s_d1 + p1) = {self.theta:.6g} rad; branch {self.branch}",
+            ),
+            _row(
+                4,
+                "k (magnitude condition)",
+                self.k,
+                "k = -s(s+p1)prod(s+p_i) at s_d1 (|k| = 1/|G1(s_d1)/k|)",
+            ),
+            _row(4, "k_hat", self.k_hat, f"k / {self.lead:.6g} (leading coef of z(s))"),
+            _row(5, "p_bar", self.p_bar, "[a_hat_1 ... a_hat_(n-1) 1] of p_hat(s)"),
+            _row(5, "g", self.g, "g^T = p_bar^T D_bar^-1 C_bar^-1"),
+            _row(6, "lambda", self.lam, f"k_hat (g^T b), g^T b = {self.gb:.6g}"),
+            _row(6, "sliding poles eig(A_eq)", self.poles, "eq. (8)"),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class PlaceSteps(_Steps):
+    """The general route of :func:`place_surface` (``docs/paper.md``, "Placing any poles").
+
+    Parameters
+    ----------
+    requested_poles : ndarray of complex
+        The poles asked for, sorted.
+    K : ndarray
+        Ackermann's state-feedback gain, ``eig(A - b K)`` = the poles.
+    g : ndarray
+        From ``[A^T c; b^T 0][g; lambda] = [K^T; 1]``.
+    lam : float
+        ``lambda`` from the same system.
+    gb : float
+        ``g^T b``.
+    k_hat : float
+        ``lambda / (g^T b)``, the gain of eq. (9).
+    p_hat : ndarray
+        ``phi(s) - k_hat z(s)``, eq. (9).
+    poles : ndarray of complex
+        The sliding poles ``eig(A_eq)``.
+    """
+
+    requested_poles: np.ndarray
+    K: np.ndarray
+    g: np.ndarray
+    lam: float
+    gb: float
+    k_hat: float
+    p_hat: np.ndarray
+    poles: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._freeze()
+
+    def rows(self) -> tuple[DesignStep, ...]:
+        """The steps as table rows.
+
+        Returns
+        -------
+        tuple of DesignStep
+        """
+        return (
+            _row(1, "requested poles", self.requested_poles, "docs/paper.md, placing any poles"),
+            _row(2, "K (Ackermann)", self.K, "K = e_n^T C_bar^-1 phi(A), eig(A - bK)"),
+            _row(3, "g", self.g, "[A^T c; b^T 0][g; lambda] = [K^T; 1]"),
+            _row(3, "lambda", self.lam, f"g^T b = {self.gb:.6g}"),
+            _row(4, "k_hat", self.k_hat, "lambda / (g^T b), eq. (9)"),
+            _row(4, "p_hat", self.p_hat, "phi(s) - k_hat z(s), eq. (9)"),
+            _row(5, "sliding poles eig(A_eq)", self.poles, "eq. (8)"),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class ClassicSteps(_Steps):
+    """The classic surface of :func:`classic_surface` (eq. 4).
+
+    Parameters
+    ----------
+    requested_poles : ndarray of complex
+        The ``n - 1`` poles asked for, sorted.
+    g : ndarray
+        ``g^T = e_n^T C_bar^-1 q(A)``, ``g^T b = 1``.
+    p_hat : ndarray
+        ``s q(s)``, the characteristic polynomial of ``A_hat_eq``.
+    poles : ndarray of complex
+        ``eig(A_hat_eq)``, one at the origin.
+    """
+
+    requested_poles: np.ndarray
+    g: np.ndarray
+    p_hat: np.ndarray
+    poles: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._freeze()
+
+    def rows(self) -> tuple[DesignStep, ...]:
+        """The steps as table rows.
+
+        Returns
+        -------
+        tuple of DesignStep
+        """
+        return (
+            _row(1, "requested poles", self.requested_poles, "n - 1 poles of eq. (4)"),
+            _row(2, "g", self.g, "g^T = e_n^T C_bar^-1 q(A), g^T b = 1"),
+            _row(3, "p_hat", self.p_hat, "s q(s): char. poly of A_hat_eq"),
+            _row(3, "sliding poles eig(A_hat_eq)", self.poles, "eq. (4), one at 0"),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class ExplicitSteps(_Steps):
+    """A surface given by its coefficients (:func:`explicit_surface`).
+
+    Parameters
+    ----------
+    g : ndarray
+        As given.
+    lam : float
+        As given.
+    gb : float
+        ``g^T b``.
+    poles : ndarray of complex
+        The sliding poles ``eig(A_eq)``.
+    """
+
+    g: np.ndarray
+    lam: float
+    gb: float
+    poles: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._freeze()
+
+    def rows(self) -> tuple[DesignStep, ...]:
+        """The given surface and its poles as table rows.
+
+        Returns
+        -------
+        tuple of DesignStep
+        """
+        return (
+            _row(1, "g (given)", self.g, "coefficients of the sliding function"),
+            _row(1, "lambda (given)", self.lam, "integral gain of eq. (5)"),
+            _row(2, "g^T b", self.gb, "must not vanish (eq. 6)"),
+            _row(2, "sliding poles eig(A_eq)", self.poles, "eq. (8)"),
+        )
+
+
+Steps = RootLocusSteps | PlaceSteps | ClassicSteps | ExplicitSteps
+
+
 @dataclass(frozen=True, eq=False)
 class SurfaceDesign:
     """A designed sliding surface and the data that produced it.
@@ -122,9 +416,10 @@ class SurfaceDesign:
     kind : str
         ``"integral"`` (eq. 5) or ``"classic"`` (eq. 4).
     method : str
-        ``"root_locus"``, ``"place"`` or ``"classic"``.
-    steps : tuple of DesignStep
-        The recorded design steps (see :meth:`table`).
+        ``"root_locus"``, ``"place"``, ``"classic"`` or ``"explicit"``.
+    steps : RootLocusSteps, PlaceSteps, ClassicSteps or ExplicitSteps
+        The design's intermediate values as typed fields (``steps.p1``, ``steps.k``,
+        ``steps.dominant_poles``, ...); iterating gives the rows of :meth:`table`.
     a_eq : ndarray, shape (n, n)
         ``A_eq`` of eq. (8) (``A_hat_eq`` of eq. (4) for the classic surface)
         computed with the nominal ``A``.
@@ -145,7 +440,7 @@ class SurfaceDesign:
     zeros: np.ndarray
     kind: str
     method: str
-    steps: tuple
+    steps: Steps
     a_eq: np.ndarray
     A: np.ndarray
     b: np.ndarray
@@ -195,13 +490,10 @@ class SurfaceDesign:
         """
         if A is None:
             return self.a_eq.copy()
-        Am = _as_real_array(A, "A")
+        Am = _coerce.array(A, "A", error=DesignError, finite=True)
         if Am.shape != (self.n, self.n):
             raise _error(f"A: must have shape ({self.n}, {self.n}), got {Am.shape}")
-        row = self.g @ Am
-        if self.c is not None:
-            row = row + self.lam * self.c
-        return Am - np.outer(self.b, row) / self.gb
+        return a_eq_matrix(Am, self.b, self.c, self.g, self.lam)
 
     def G_open_loop(self) -> tuple[np.ndarray, np.ndarray]:  # noqa: N802
         """Equivalent open loop of eq. (9), for root-locus plots.
@@ -218,7 +510,7 @@ class SurfaceDesign:
         DesignError
             For the classic surface, which has no integral term (eq. 4).
         """
-        if self.kind != "integral":
+        if self.kind != "integral" or self.z_poly.size == 0:
             raise _error(
                 "kind: G(s) of eq. (9) needs the integral surface of eq. (5), "
                 f"got kind={self.kind!r}"
@@ -238,7 +530,7 @@ class SurfaceDesign:
         """
         rows = [("step", "quantity", "value", "note")]
         for st in self.steps:
-            rows.append((str(st.step), st.name, _fmt_value(st.value), st.note))
+            rows.append((str(st.step), st.name, fmt_value(st.value), st.note))
         widths = [max(len(r[i]) for r in rows) for i in range(4)]
         lines = []
         for i, r in enumerate(rows):
@@ -396,10 +688,10 @@ def root_locus_design(
     for z in zeros:
         if z.real >= -_ZERO_RTOL * max(abs(z), zeta * wn):
             raise _error(
-                f"{names['plant']}: G_p(s) has a zero at {_fmt_num(z)} in the "
+                f"{names['plant']}: G_p(s) has a zero at {fmt_number(z)} in the "
                 "closed right half-plane (Re >= 0 up to rounding); Step 1 cancels "
                 "it with a pole of G(s), so the sliding mode would have a pole at "
-                f"{_fmt_num(z)} (not asymptotically stable). Refused: use "
+                f"{fmt_number(z)} (not asymptotically stable). Refused: use "
                 "place_surface with stable poles instead"
             )
     p_cancel = -zeros  # the paper's p_{n-l}, ..., p_{n-1} (poles at -p_i)
@@ -444,8 +736,8 @@ def root_locus_design(
     if np.any(others.real >= 0.0):
         raise _error(
             f"far_factor: Steps 1-4 give unstable sliding poles "
-            f"{_fmt_value(others)} (roots of s(s+p1)prod(s+p_far) + k with "
-            f"p1 = {p1:.6g}, p_far = {_fmt_value(p_far)}); got "
+            f"{fmt_value(others)} (roots of s(s+p1)prod(s+p_far) + k with "
+            f"p1 = {p1:.6g}, p_far = {fmt_value(p_far)}); got "
             f"far_factor={far_factor!r}, try a larger one or place_surface"
         )
     poles = _sort_poles(np.concatenate([zeros, [s_d, s_d.conjugate()], others]))
@@ -465,47 +757,28 @@ def root_locus_design(
     # "h = k_hat (g^T b)^-1" agrees because g^T b = 1 here).  Then the
     # characteristic polynomial of A_eq (eq. 8) is p_hat(s) + k_hat z(s).
     lam = float(k_hat * gb)
-    a_eq = _a_eq(A, b, c, g, lam)
+    a_eq = a_eq_matrix(A, b, c, g, lam)
     _check_placement(a_eq, poles, "zeta, wn")
     _check_stable(a_eq, names)
 
-    steps = (
-        DesignStep(
-            1,
-            "poles cancelling zeros p_i",
-            p_cancel.copy(),
-            "p_i = z_i; zeros of G_p(s) at -p_i"
-            + ("" if n_zeros else " (none: G_p has no finite zeros)"),
-        ),
-        DesignStep(
-            2,
-            "dominant poles s_d1, s_d2",
-            np.array([s_d, s_d.conjugate()]),
-            f"-zeta wn +- j wn sqrt(1-zeta^2), zeta={zeta:g}, wn={wn:g}",
-        ),
-        DesignStep(
-            2,
-            "far poles p_2..p_(n-l)",
-            p_far.copy(),
-            (f"{far_factor:g} * zeta wn * (1, 1.1, ...)" if n_far else "none (n - l = 2)"),
-        ),
-        DesignStep(
-            3,
-            "p1 (angle condition)",
-            float(p1),
-            f"angle(s_d1 + p1) = {theta:.6g} rad; branch {branch}",
-        ),
-        DesignStep(
-            4,
-            "k (magnitude condition)",
-            float(k),
-            "k = -s(s+p1)prod(s+p_i) at s_d1 (|k| = 1/|G1(s_d1)/k|)",
-        ),
-        DesignStep(4, "k_hat", float(k_hat), f"k / {lead:.6g} (leading coef of z(s))"),
-        DesignStep(5, "p_bar", p_bar.copy(), "[a_hat_1 ... a_hat_(n-1) 1] of p_hat(s)"),
-        DesignStep(5, "g", g.copy(), "g^T = p_bar^T D_bar^-1 C_bar^-1"),
-        DesignStep(6, "lambda", lam, f"k_hat (g^T b), g^T b = {gb:.6g}"),
-        DesignStep(6, "sliding poles eig(A_eq)", poles.copy(), "eq. (8)"),
+    steps = RootLocusSteps(
+        zeta=zeta,
+        wn=wn,
+        far_factor=far_factor,
+        p_cancel=p_cancel,
+        dominant_poles=np.array([s_d, s_d.conjugate()]),
+        far_poles=p_far,
+        p1=float(p1),
+        theta=theta,
+        branch=branch,
+        k=float(k),
+        lead=lead,
+        k_hat=float(k_hat),
+        p_bar=p_bar,
+        g=g,
+        lam=lam,
+        gb=gb,
+        poles=poles,
     )
     return _make(
         g=g,
@@ -528,7 +801,7 @@ def root_locus_design(
 def place_surface(A: Any, b: Any = None, c: Any = None, poles: Any = None) -> SurfaceDesign:
     """Integral sliding surface placing any ``n`` sliding poles.
 
-    The general route of the reading notes (section 3): Ackermann's gain
+    The general route (``docs/paper.md``, "Placing any poles"): Ackermann's gain
     ``K = e_n^T C_bar^-1 phi(A)`` for ``phi(s) = prod(s - poles)``, then
     ``[A^T c; b^T 0] [g; lambda] = [K^T; 1]``, so that ``g^T b = 1`` and
     ``g^T A + lambda c^T = K`` and hence ``A_eq = A - b K`` (eq. 8).
@@ -591,7 +864,7 @@ def place_surface(A: Any, b: Any = None, c: Any = None, poles: Any = None) -> Su
     g = sol[:n]
     lam = float(sol[n] * alpha / cn)
     gb = _check_gb(g, b)
-    a_eq = _a_eq(A, b, c, g, lam)
+    a_eq = a_eq_matrix(A, b, c, g, lam)
     poles_sorted = _sort_poles(req)
     _check_placement(a_eq, poles_sorted, "poles")
 
@@ -600,14 +873,15 @@ def place_surface(A: Any, b: Any = None, c: Any = None, poles: Any = None) -> Su
     p_hat = phi - k_hat * z_pad
     p_hat[-1] = 0.0  # char. poly of A_hat_eq (eq. 4) has a root at 0
     zeros = _sort_poles(np.roots(z_poly).astype(complex)) if z_poly.size > 1 else _empty_c()
-    steps = (
-        DesignStep(1, "requested poles", poles_sorted.copy(), "notes section 3"),
-        DesignStep(2, "K (Ackermann)", K.copy(), "K = e_n^T C_bar^-1 phi(A), eig(A - bK)"),
-        DesignStep(3, "g", g.copy(), "[A^T c; b^T 0][g; lambda] = [K^T; 1]"),
-        DesignStep(3, "lambda", lam, f"g^T b = {gb:.6g}"),
-        DesignStep(4, "k_hat", float(k_hat), "lambda / (g^T b), eq. (9)"),
-        DesignStep(4, "p_hat", p_hat.copy(), "phi(s) - k_hat z(s), eq. (9)"),
-        DesignStep(5, "sliding poles eig(A_eq)", poles_sorted.copy(), "eq. (8)"),
+    steps = PlaceSteps(
+        requested_poles=poles_sorted,
+        K=K,
+        g=g,
+        lam=lam,
+        gb=gb,
+        k_hat=float(k_hat),
+        p_hat=p_hat,
+        poles=poles_sorted,
     )
     return _make(
         g=g,
@@ -673,16 +947,11 @@ def classic_surface(A: Any, b: Any = None, poles: Any = None) -> SurfaceDesign:
     gb = _check_gb(g, b)
     g = g / gb  # normalise g^T b = 1 (already 1 up to rounding)
     gb = float(g @ b)
-    a_eq = A - np.outer(b, g @ A) / gb
+    a_eq = a_eq_matrix(A, b, None, g, 0.0)
     poles_all = _sort_poles(np.concatenate([req, [0.0]]))
     _check_placement(a_eq, poles_all, "poles")
     p_hat = np.polymul(q, [1.0, 0.0])
-    steps = (
-        DesignStep(1, "requested poles", _sort_poles(req), "n - 1 poles of eq. (4)"),
-        DesignStep(2, "g", g.copy(), "g^T = e_n^T C_bar^-1 q(A), g^T b = 1"),
-        DesignStep(3, "p_hat", p_hat.copy(), "s q(s): char. poly of A_hat_eq"),
-        DesignStep(3, "sliding poles eig(A_hat_eq)", poles_all.copy(), "eq. (4), one at 0"),
-    )
+    steps = ClassicSteps(requested_poles=_sort_poles(req), g=g, p_hat=p_hat, poles=poles_all)
     return _make(
         g=g,
         lam=0.0,
@@ -697,6 +966,63 @@ def classic_surface(A: Any, b: Any = None, poles: Any = None) -> SurfaceDesign:
         A=A,
         b=b,
         c=None,
+        z_poly=np.zeros(0),
+    )
+
+
+def explicit_surface(
+    A: Any, b: Any = None, c: Any = None, *, g: Any, lam: Any = 0.0, kind: str = "integral"
+) -> SurfaceDesign:
+    """A sliding surface given by its coefficients.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n), or state-space object
+        Nominal plant matrix (see :func:`root_locus_design`).
+    b, c : array_like, shape (n,)
+        Input and output vectors.
+    g : array_like, shape (n,)
+        Coefficients of eq. (5) (or eq. (4) for ``kind = "classic"``).
+    lam : float
+        ``lambda`` of eq. (5); must be 0 for the classic surface.
+    kind : {"integral", "classic"}
+        Which sliding function.
+
+    Returns
+    -------
+    SurfaceDesign
+        ``method="explicit"``, its sliding poles ``eig(A_eq)`` computed on the nominal plant.
+
+    Raises
+    ------
+    DesignError
+        Bad shapes or values, ``lam != 0`` for the classic surface, or ``g^T b = 0``.
+    """
+    A, b, c, _names = _plant(A, b, c, need_c=True)
+    n = A.shape[0]
+    if kind not in ("integral", "classic"):
+        raise _error(f"kind: expected 'integral' or 'classic', got {kind!r}")
+    gv = _coerce.vector(g, "g", n, error=DesignError, finite=True)
+    lam = _scalar(lam, "lambda")
+    if kind == "classic" and lam != 0.0:
+        raise _error(f"lambda: must be 0 for kind = 'classic' (eq. 4), got {lam!r}")
+    gb = _check_gb(gv, b)
+    a_eq = a_eq_matrix(A, b, c if kind == "integral" else None, gv, lam)
+    poles = _sort_poles(np.linalg.eigvals(a_eq).astype(complex))
+    return _make(
+        g=gv,
+        lam=lam,
+        poles=poles,
+        k_hat=lam / gb if kind == "integral" else float("nan"),
+        p_hat=np.real(np.poly(a_eq)),
+        zeros=_empty_c(),
+        kind=kind,
+        method="explicit",
+        steps=ExplicitSteps(g=gv, lam=lam, gb=gb, poles=poles),
+        a_eq=a_eq,
+        A=A,
+        b=b,
+        c=c if kind == "integral" else None,
         z_poly=np.zeros(0),
     )
 
@@ -746,50 +1072,8 @@ def _error(message: str) -> DesignError:
     return DesignError(message, field=field)
 
 
-def _is_state_space(obj: Any) -> bool:
-    return all(hasattr(obj, name) for name in ("A", "B", "C")) and not isinstance(obj, np.ndarray)
-
-
-def _as_real_array(x: Any, field: str) -> np.ndarray:
-    """Coerce to a finite float ndarray or raise DesignError naming ``field``."""
-    try:
-        arr = np.asarray(x)
-    except Exception as exc:  # pragma: no cover - exotic objects
-        raise _error(f"{field}: cannot be read as an array ({exc})") from None
-    kind = arr.dtype.kind
-    if kind == "c":
-        raise _error(f"{field}: must be real, got complex values {arr!r}")
-    if kind not in "biufO":  # strings, bytes, datetimes, ...
-        raise _error(f"{field}: must be numeric, got dtype {arr.dtype}")
-    try:
-        arr = arr.astype(float)
-    except (TypeError, ValueError):
-        raise _error(f"{field}: must be numeric, got {x!r} (dtype {arr.dtype})") from None
-    if not np.all(np.isfinite(arr)):
-        raise _error(f"{field}: must be finite (no NaN/inf), got {arr!r}")
-    return arr
-
-
 def _scalar(x: Any, field: str) -> float:
-    if isinstance(x, (bool, np.bool_)):
-        raise _error(f"{field}: must be a real number, got {x!r}")
-    try:
-        arr = np.asarray(x)
-    except Exception:  # pragma: no cover
-        raise _error(f"{field}: must be a real number, got {x!r}") from None
-    if arr.shape != () or arr.dtype.kind not in "iuf":
-        raise _error(f"{field}: must be a real number, got {x!r}")
-    val = float(arr)
-    if not math.isfinite(val):
-        raise _error(f"{field}: must be finite, got {val!r}")
-    return val
-
-
-def _vector(x: Any, field: str, n: int) -> np.ndarray:
-    arr = _as_real_array(x, field)
-    if arr.shape not in ((n,), (n, 1), (1, n)):
-        raise _error(f"{field}: must have shape ({n},), ({n}, 1) or (1, {n}), got {arr.shape}")
-    return arr.reshape(n).copy()
+    return _coerce.real(x, field, error=DesignError, finite=True)
 
 
 def _plant(
@@ -799,38 +1083,24 @@ def _plant(
     names = {"A": "A", "b": "b", "c": "c", "plant": "plant (A, b, c)"}
     if not need_c:
         names["plant"] = "plant (A, b)"
-    if _is_state_space(A):
-        sys = A
-        if b is not None:
-            raise _error(f"b: must be None when A is a state-space object, got {b!r}")
-        if c is not None:
-            raise _error(f"c: must be None when A is a state-space object, got {c!r}")
+    if _coerce.is_state_space(A):
+        for name, v in (("b", b), ("c", c)):
+            if v is not None:
+                raise _error(f"{name}: must be None when A is a state-space object, got {v!r}")
         names = {"A": "A.A", "b": "A.B", "c": "A.C", "plant": "plant A (state space)"}
-        A = _as_real_array(sys.A, "A.A")
-        B = _as_real_array(sys.B, "A.B")
-        C = _as_real_array(sys.C, "A.C")
-        if B.ndim != 2 or B.shape[1] != 1:
-            raise _error(f"A.B: must have exactly one column (single input), got shape {B.shape}")
-        if C.ndim != 2 or C.shape[0] != 1:
-            raise _error(f"A.C: must have exactly one row (single output), got shape {C.shape}")
-        if hasattr(sys, "D") and need_c:
-            D = _as_real_array(sys.D, "A.D")
-            if D.size and np.any(D != 0.0):
-                raise _error(f"A.D: must be zero (y = c^T x, eq. 3b), got {D.tolist()!r}")
-        b = B[:, 0]
-        c = C[0, :]
-    else:
-        A = _as_real_array(A, "A")
-    if A.ndim != 2 or A.shape[0] != A.shape[1] or A.shape[0] < 1:
-        raise _error(f"{names['A']}: must be a square (n, n) matrix, got {A.shape}")
+        A, b, c = _coerce.state_space_parts(A, error=DesignError)
+    A = _coerce.array(A, names["A"], error=DesignError, finite=True) if A is not None else A
+    if A is None or A.ndim != 2 or A.shape[0] != A.shape[1]:
+        shape = None if A is None else A.shape
+        raise _error(f"{names['A']}: must be a square (n, n) matrix, got {shape}")
     n = A.shape[0]
     if b is None:
         raise _error(f"{names['b']}: required, got None")
-    b = _vector(b, names["b"], n)
+    b = _coerce.vector(b, names["b"], n, error=DesignError, finite=True)
     if need_c:
         if c is None:
             raise _error(f"{names['c']}: required, got None")
-        c = _vector(c, names["c"], n)
+        c = _coerce.vector(c, names["c"], n, error=DesignError, finite=True)
     else:
         c = None
     if not np.any(b):
@@ -864,7 +1134,7 @@ def _poles(poles: Any, field: str, count: int) -> np.ndarray:
     if arr.size != count:
         raise _error(f"{field}: need exactly {count} poles, got {arr.size}")
     if not np.all(np.isfinite(arr)):
-        raise _error(f"{field}: must be finite, got {_fmt_value(arr)}")
+        raise _error(f"{field}: must be finite, got {fmt_value(arr)}")
     out = arr.copy()
     free = list(range(arr.size))
     while free:
@@ -877,14 +1147,14 @@ def _poles(poles: Any, field: str, count: int) -> np.ndarray:
         if not free:
             raise _error(
                 f"{field}: complex poles must come in conjugate pairs; "
-                f"{_fmt_num(p)} has no partner in {_fmt_value(arr)}"
+                f"{fmt_number(p)} has no partner in {fmt_value(arr)}"
             )
         dist = [abs(arr[j] - p.conjugate()) for j in free]
         jj = int(np.argmin(dist))
         if dist[jj] > tol:
             raise _error(
                 f"{field}: complex poles must come in conjugate pairs; "
-                f"{_fmt_num(p)} has no partner in {_fmt_value(arr)}"
+                f"{fmt_number(p)} has no partner in {fmt_value(arr)}"
             )
         j = free.pop(jj)
         mid = 0.5 * (p + arr[j].conjugate())
@@ -949,7 +1219,7 @@ def _zero_poly(
         raise _error(
             f"{names['c']}: G_p(s) = c^T (sI - A)^-1 b is identically zero "
             f"(c is orthogonal to the controllable subspace), got "
-            f"c = {_fmt_value(c)}"
+            f"c = {fmt_value(c)}"
         )
     rel_deg = int(nz[0]) + 1
     alpha = np.real(np.poly(A))
@@ -997,23 +1267,55 @@ def _check_scale(values: Any, field: str, A: np.ndarray) -> None:
         raise _error(
             f"{field}: pole magnitude {big:.3g} is beyond {limit:.3g} ({_SCALE_MAX:g} times the "
             "plant's scale max(1, ||A||)); no design can be computed in floating point so far "
-            f"out, got {_fmt_value(values)}"
+            f"out, got {fmt_value(values)}"
         )
 
 
 def _check_gb(g: np.ndarray, b: np.ndarray) -> float:
+    """``g^T b``, refused when it is zero to within the rounding of the dot product itself.
+
+    The bound scales with the terms summed, ``n eps sum |g_i b_i|``: a norm-based
+    ``|g| |b|`` would refuse valid designs whose ``g`` has large entries orthogonal to ``b``
+    (a fast 4th-order design has ``|g|`` ~ 1e12 with ``g^T b = 1``).
+    """
     gb = float(g @ b)
-    if not np.isfinite(gb) or abs(gb) <= _GB_RTOL * np.linalg.norm(g) * np.linalg.norm(b):
+    terms = float(np.sum(np.abs(g * b)))
+    if not np.isfinite(gb) or abs(gb) <= _GB_ULPS * g.size * np.finfo(float).eps * terms:
         raise _error(
-            f"g: g^T b = {gb:.3g} is zero relative to |g||b|; the equivalent "
-            "control of eq. (6) needs (g^T b)^-1"
+            f"g: g^T b = {gb:.3g} is zero to within rounding (sum |g_i b_i| = {terms:.3g}); "
+            "the equivalent control of eq. (6) needs (g^T b)^-1"
         )
     return gb
 
 
-def _a_eq(A, b, c, g, lam) -> np.ndarray:
-    """Eq. (8): ``A - b (g^T b)^-1 (g^T A + lambda c^T)``."""
-    return A - np.outer(b, g @ A + lam * c) / float(g @ b)
+def a_eq_matrix(
+    A: np.ndarray, b: np.ndarray, c: np.ndarray | None, g: np.ndarray, lam: float
+) -> np.ndarray:
+    """``A_eq`` of eq. (8), the sliding dynamics: ``A - b (g^T b)^-1 (g^T A + lambda c^T)``.
+
+    The one computation of it in frsmc.
+
+    Parameters
+    ----------
+    A : ndarray (n, n)
+        Plant matrix.
+    b : ndarray (n,)
+        Input vector.
+    c : ndarray (n,) or None
+        Output vector; None for the classic surface of eq. (4) (``A_hat_eq``, no integral).
+    g : ndarray (n,)
+        Surface coefficients.
+    lam : float
+        ``lambda`` of eq. (5).
+
+    Returns
+    -------
+    ndarray (n, n)
+    """
+    row = g @ A
+    if c is not None:
+        row = row + lam * c
+    return A - np.outer(b, row) / float(g @ b)
 
 
 def _check_placement(a_eq: np.ndarray, poles: np.ndarray, field: str) -> None:
@@ -1033,8 +1335,8 @@ def _check_placement(a_eq: np.ndarray, poles: np.ndarray, field: str) -> None:
     err = float(np.max(np.abs(have - want)))
     if not np.isfinite(err) or err > _PLACE_ATOL:
         raise _error(
-            f"{field}: placement check failed, eig(A_eq) = {_fmt_value(eig)} "
-            f"differs from the designed poles {_fmt_value(poles)} "
+            f"{field}: placement check failed, eig(A_eq) = {fmt_value(eig)} "
+            f"differs from the designed poles {fmt_value(poles)} "
             f"(normalised char. poly error {err:.3g}); the problem is "
             "numerically ill-conditioned"
         )
@@ -1045,7 +1347,7 @@ def _check_stable(a_eq: np.ndarray, names: dict) -> None:
     if np.any(eig.real >= 0.0):
         raise _error(
             f"{names['plant']}: designed sliding poles eig(A_eq) = "
-            f"{_fmt_value(eig)} are not all in the open left half-plane"
+            f"{fmt_value(eig)} are not all in the open left half-plane"
         )
 
 
@@ -1067,43 +1369,12 @@ def _make(**kw: Any) -> SurfaceDesign:
             val = val.copy()
             val.setflags(write=False)
             kw[key] = val
-    kw["steps"] = tuple(_freeze_step(s) for s in kw["steps"])
     return SurfaceDesign(**kw)
-
-
-def _freeze_step(s: DesignStep) -> DesignStep:
-    if isinstance(s.value, np.ndarray):
-        v = s.value.copy()
-        v.setflags(write=False)
-        return DesignStep(s.step, s.name, v, s.note)
-    return s
 
 
 # ---------------------------------------------------------------------------
 # formatting
 # ---------------------------------------------------------------------------
-
-
-def _fmt_num(x: Any) -> str:
-    if isinstance(x, (complex, np.complexfloating)):
-        x = complex(x)
-        if x.imag == 0.0:
-            return f"{x.real:.6g}"
-        sign = "+" if x.imag > 0 else "-"
-        return f"{x.real:.6g}{sign}{abs(x.imag):.6g}j"
-    return f"{float(x):.6g}"
-
-
-def _fmt_value(v: Any) -> str:
-    if isinstance(v, np.ndarray):
-        if v.size == 0:
-            return "[]"
-        return "[" + ", ".join(_fmt_num(x) for x in v.reshape(-1)) + "]"
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_fmt_value(x) for x in v) + "]"
-    if isinstance(v, (int, float, complex, np.number)):
-        return _fmt_num(v)
-    return str(v)
 
 
 def _plain(v: Any) -> Any:

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ._arrays import as_array, state_space_parts
+from ._coerce import array, is_state_space, state_space_parts
 from .errors import ConfigError
 
 __all__ = ["Plant"]
@@ -38,24 +38,23 @@ class Plant:
 
     def __post_init__(self) -> None:
         A, b, c = self.A, self.b, self.c
-        parts = state_space_parts(A)
-        if parts is not None:
+        if is_state_space(A):
             if b is not None or c is not None:
                 raise ConfigError("b: leave b and c out when A is a StateSpace", field="b")
-            A, b, c = parts
+            A, b, c = state_space_parts(A)
         for name, vec in (("b", b), ("c", c)):
             if vec is None:
                 raise ConfigError(f"{name}: required with a matrix A, got None", field=name)
-        A = as_array(A, "A", ndim=2)
+        A = array(A, "A", ndim=2)
         n = A.shape[0]
         if A.shape != (n, n):
             raise ConfigError(f"A: expected a square matrix, got shape {A.shape}", field="A")
-        b = as_array(b, "b", ndim=1)
-        c = as_array(c, "c", ndim=1)
+        b = array(b, "b", ndim=1)
+        c = array(c, "c", ndim=1)
         for name, vec in (("b", b), ("c", c)):
             if vec.shape != (n,):
                 raise ConfigError(f"{name}: expected shape ({n},), got {vec.shape}", field=name)
-        An = A.copy() if self.A_nominal is None else as_array(self.A_nominal, "A_nominal", ndim=2)
+        An = A.copy() if self.A_nominal is None else array(self.A_nominal, "A_nominal", ndim=2)
         if An.shape != (n, n):
             raise ConfigError(
                 f"A_nominal: expected shape ({n}, {n}), got {An.shape}", field="A_nominal"
@@ -73,7 +72,13 @@ class Plant:
         return int(self.A.shape[0])
 
     def to_config(self) -> dict[str, Any]:
-        """The core's ``plant`` section."""
+        """The core's ``plant`` section.
+
+        Returns
+        -------
+        dict
+            ``a``, ``a_nominal`` (rows), ``b``, ``c``.
+        """
         return {
             "a": self.A.tolist(),
             "a_nominal": self.A_nominal.tolist(),

@@ -13,7 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from .design import RootLocusSteps
 from .errors import ConfigError
+from .result import SIGNALS
 
 __all__ = [
     "plot_response",
@@ -31,7 +33,7 @@ __all__ = [
 ]
 
 #: Signals of a result besides its states (``SimulationResult`` attributes, and ``error``).
-_SIGNALS = ("y", "y_ref", "error", "u", "u_nominal", "u_switch", "sigma", "k")
+_SIGNALS = (*SIGNALS[:2], "error", *SIGNALS[2:])
 
 
 def _axes(ax: Any) -> Any:
@@ -504,13 +506,6 @@ def root_locus(design: Any, *, gain_factor: float = 4.0, points: int = 1500) -> 
     )
 
 
-def _step_value(design: Any, prefix: str) -> Any:
-    for st in getattr(design, "steps", ()):
-        if st.name.startswith(prefix):
-            return st.value
-    return None
-
-
 _STEP_MARK = {"marker": "x", "s": 140, "linewidths": 2.5, "zorder": 5}
 
 
@@ -584,24 +579,20 @@ def plot_root_locus(
             label="zeros of z(s)",
             zorder=4,
         )
-    # The choices of Steps 1-3, each a cross at -p_i.
-    for key, step, color, label in (
-        ("cancelling", "poles cancelling zeros", "tab:green", "cancelling pole(s), Step 1"),
-        ("far", "far poles", "tab:red", "far pole(s), Step 2"),
-        ("p1", "p1", "tab:purple", None),
-    ):
-        p = _step_value(design, step)
-        if p is None or not np.size(p):
-            continue
-        at = -np.asarray(p, dtype=complex)
-        if label is None:
-            label = f"-p1 = {-float(p):.4g}, Step 3"
-        out[key] = _scatter_poles(ax, at, label=label, color=color, **_STEP_MARK)
-    dom = _step_value(design, "dominant poles")
-    if dom is not None:
+    steps = getattr(design, "steps", None)
+    if isinstance(steps, RootLocusSteps):
+        # The choices of Steps 1-3, each a cross at -p_i.
+        for key, p, color, label in (
+            ("cancelling", steps.p_cancel, "tab:green", "cancelling pole(s), Step 1"),
+            ("far", steps.far_poles, "tab:red", "far pole(s), Step 2"),
+            ("p1", np.array([steps.p1]), "tab:purple", f"-p1 = {-steps.p1:.4g}, Step 3"),
+        ):
+            if np.size(p):
+                at = -np.asarray(p, dtype=complex)
+                out[key] = _scatter_poles(ax, at, label=label, color=color, **_STEP_MARK)
         out["dominant"] = _scatter_poles(
             ax,
-            dom,
+            steps.dominant_poles,
             marker="D",
             s=150,
             facecolors="none",

@@ -1,52 +1,63 @@
 """A scenario: everything one closed-loop run needs, and the single function that turns it
-into the core's validated configuration (:func:`to_config`)."""
+into the core's configuration (:func:`to_config`).
+
+The scenario's plain settings (``dt``, ``sample_time``, ``max_abs_u``, ...) are declared once,
+as its fields made with :func:`frsmc.schema.setting`: the core path, the TOML key, the default
+and one line of documentation. :func:`to_config`, the TOML files, this class's documentation
+and the naming of errors (:func:`in_scenario_terms`) all read those declarations.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import re
+import functools
+import inspect
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
-from ._arrays import as_array, as_float
+from . import _coerce
+from ._format import show
+from ._parts import Part, config_of
 from .errors import ConfigError
+from .law import (
+    FUZZY_KEYWORDS,
+    BoundaryLayer,
+    BoundGain,
+    FixedGain,
+    FuzzyGain,
+    Gain,
+    Sign,
+    Switching,
+    as_gain,
+    as_switching,
+    with_fuzzy_keywords,
+)
 from .plant import Plant
+from .schema import Vocabulary, setting, settings_of, user_field, user_message
 from .signals import Disturbance, Reference
 from .tuner import FuzzyTuner
 
 __all__ = [
     "Scenario",
     "BoundGain",
+    "FixedGain",
+    "FuzzyGain",
+    "Sign",
+    "BoundaryLayer",
     "to_config",
     "apply_overrides",
-    "scenario_field",
     "in_scenario_terms",
 ]
 
+#: The old keywords of the gain and the switching function, still accepted everywhere a
+#: scenario is built or changed (``Scenario(k_max=10)``, ``simulate(s, boundary_layer=None)``).
+OLD_KEYWORDS = (*FUZZY_KEYWORDS, "boundary_layer")
 
-@dataclass(frozen=True)
-class BoundGain:
-    """The bound-based switching gain of eq. (13): ``k = sum_i alpha_i |x_i| + alpha_w + alpha_0``.
-
-    Parameters
-    ----------
-    alpha : sequence of float (n,)
-        ``alpha_i >= sup |(g^T delta A)_i|``.
-    alpha_w : float
-        ``alpha_w >= sup |g^T w|``.
-    alpha_0 : float
-        Reaching margin, ``>= 0``.
-    """
-
-    alpha: Sequence[float]
-    alpha_w: float = 0.0
-    alpha_0: float = 0.0
+_SETTINGS_MARK = "    <settings>\n"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=True)
 class Scenario:
     """One closed-loop experiment.
 
@@ -60,63 +71,83 @@ class Scenario:
         Desired output y_d(t).
     disturbances : tuple of Disturbance
         Additive terms of w(t, x).
-    tuner : FuzzyTuner or None
-        Fuzzy tuner of the switching gain (eq. 17), used when ``gain`` is None.
-    gain : float, BoundGain or None
-        A fixed switching gain (``0.0`` leaves the nominal law alone), the bound-based gain
-        of eq. (13), or None for the fuzzy-tuned gain.
-    k0, k_min, k_max : float
-        Initial fuzzy gain and its clamp (the paper sets no bounds).
-    boundary_layer : float or None
-        ``Phi`` of ``sat(sigma / Phi)``; None for the ideal ``sgn(sigma)``.
-    sample_time : float
-        ``T`` of the fuzzy update (and of the sampled-data law), a multiple of ``dt``.
-    sampled : bool
-        Zero-order-hold the law every ``T`` instead of evaluating it at every RK4 stage.
-    dt, t_final : float
-        RK4 step and run length (s); ``t_final`` a multiple of ``dt``.
-    x0 : sequence of float, optional
-        Initial state (zeros).
-    max_abs_u, max_rate_u : float, optional
-        Actuator magnitude and rate limits.
-    record_every : int
-        Decimation of the recorded series (metrics use every step).
-    max_record_bytes : int
-        A run whose recorded series would need more memory than this is refused before it
-        starts (4 GiB).
-    divergence_bound : float
-        A state beyond this magnitude stops the run with :class:`DivergenceError`.
-    settling_band : float
-        Settling band as a fraction of the output's travel.
+    gain : FixedGain, BoundGain, FuzzyGain or float
+        How the switching gain k is set: fixed (a number is a :class:`FixedGain`; ``0.0``
+        leaves the nominal law alone), by the bounds of eq. (13), or tuned by fuzzy rules
+        (eq. 17, the default).
+    switching : Sign or BoundaryLayer
+        The switching function: the ideal ``sgn(sigma)`` or ``sat(sigma / phi)``.
+    <settings>
     name : str
         Label for plots and reports.
-    state_names, state_units, input_name, input_unit, output_name : str
+    state_names, state_units : tuple of str, optional
+        One label per state (``x1``, ``x2``, ... when omitted).
+    input_name, input_unit, output_name : str
         Labels for plots and tables.
     sources : mapping of str to str
         Where each default came from (the paper, or our choice and why).
+    tuner, k0, k_min, k_max : optional
+        The old spellings of ``gain=FuzzyGain(tuner=..., k0=..., k_min=..., k_max=...)``;
+        refused when the gain is not fuzzy (they would be ignored).
+    boundary_layer : float or None, optional
+        The old spelling of ``switching=BoundaryLayer(phi)`` (None for :class:`Sign`).
     """
 
     plant: Plant
     design: Any
     reference: Reference
     disturbances: tuple[Disturbance, ...] = ()
-    tuner: FuzzyTuner | None = field(default_factory=FuzzyTuner)
-    gain: float | BoundGain | None = None
-    k0: float = 0.0
-    k_min: float = 0.0
-    k_max: float = 50.0
-    boundary_layer: float | None = 0.05
-    sample_time: float = 0.01
-    sampled: bool = False
-    dt: float = 1e-3
-    t_final: float = 60.0
-    x0: Sequence[float] | None = None
-    max_abs_u: float | None = None
-    max_rate_u: float | None = None
-    record_every: int = 1
-    max_record_bytes: int = 4 * 2**30
-    divergence_bound: float = 1e6
-    settling_band: float = 0.02
+    gain: Gain = field(default_factory=FuzzyGain)
+    switching: Switching = BoundaryLayer(0.05)
+    sample_time: float = setting(
+        "law.sample_time",
+        "controller.sample_time",
+        0.01,
+        "``T`` of the fuzzy update (and of the sampled-data law), a multiple of ``dt``.",
+    )
+    sampled: bool = setting(
+        "law.sampled",
+        "controller.sampled",
+        False,
+        "Zero-order-hold the law every ``T`` instead of evaluating it at every RK4 stage.",
+    )
+    max_abs_u: float | None = setting(
+        "law.actuator.max_abs", "actuator.max_abs", None, "Actuator magnitude limit |u|."
+    )
+    max_rate_u: float | None = setting(
+        "law.actuator.max_rate", "actuator.max_rate", None, "Actuator rate limit |du/dt| (1/s)."
+    )
+    dt: float = setting("solver.dt", "simulation.dt", 1e-3, "RK4 step (s).")
+    t_final: float = setting(
+        "solver.t_final", "simulation.t_final", 60.0, "Run length (s), a multiple of ``dt``."
+    )
+    divergence_bound: float = setting(
+        "solver.divergence_bound",
+        "simulation.divergence_bound",
+        1e6,
+        "A state beyond this magnitude stops the run with :class:`DivergenceError`.",
+    )
+    x0: Sequence[float] | None = setting(
+        "x0", "simulation.x0", None, "Initial state (zeros when omitted)."
+    )
+    record_every: int = setting(
+        "record.every",
+        "simulation.record_every",
+        1,
+        "Decimation of the recorded series (metrics use every step).",
+    )
+    max_record_bytes: int = setting(
+        "record.max_bytes",
+        "simulation.max_record_bytes",
+        4 * 2**30,
+        "A run whose records would need more memory than this is refused before it starts.",
+    )
+    settling_band: float = setting(
+        "metrics.settling_band",
+        "simulation.settling_band",
+        0.02,
+        "Settling band as a fraction of the output's travel.",
+    )
     name: str = "scenario"
     state_names: tuple[str, ...] | None = None
     state_units: tuple[str, ...] | None = None
@@ -131,207 +162,305 @@ class Scenario:
                 f"plant: expected a frsmc.Plant, got {type(self.plant).__name__}", field="plant"
             )
         dist: Any = self.disturbances
-        if hasattr(dist, "to_config"):  # a single term
+        if isinstance(dist, Part) or hasattr(dist, "to_config"):  # a single term
             dist = (dist,)
-        try:
-            dist = tuple(dist)
-        except TypeError:
+        if isinstance(dist, (str, bytes, Mapping)) or not hasattr(dist, "__iter__"):
             raise ConfigError(
-                f"disturbances: expected a tuple of disturbance terms, got {dist!r}",
+                f"disturbances: expected a tuple of disturbance terms, got {show(dist)}",
                 field="disturbances",
-            ) from None
-        object.__setattr__(self, "disturbances", dist)
+            )
+        object.__setattr__(self, "disturbances", tuple(dist))
+        object.__setattr__(self, "gain", as_gain(self.gain))
+        object.__setattr__(self, "switching", as_switching(self.switching))
+        n = self.plant.n
+        for name in ("state_names", "state_units"):
+            labels = getattr(self, name)
+            if labels is None:
+                continue
+            if isinstance(labels, str) or not all(isinstance(x, str) for x in labels):
+                raise ConfigError(
+                    f"{name}: expected {n} strings (one per state), got {show(labels)}",
+                    field=name,
+                )
+            labels = tuple(labels)
+            if len(labels) != n:
+                raise ConfigError(
+                    f"{name}: expected {n} names (one per state), got {len(labels)}: "
+                    f"{show(labels)}",
+                    field=name,
+                )
+            object.__setattr__(self, name, labels)
         if self.state_names is None:
-            object.__setattr__(self, "state_names", tuple(f"x{i + 1}" for i in range(self.plant.n)))
+            object.__setattr__(self, "state_names", tuple(f"x{i + 1}" for i in range(n)))
+        for name in ("name", "input_name", "input_unit", "output_name"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(
+                    f"{name}: expected a string, got {show(getattr(self, name))}", field=name
+                )
+
+    # The old flat spellings, read-only.
+    @property
+    def tuner(self) -> FuzzyTuner | None:
+        """The fuzzy gain's tuner (None for another gain)."""
+        return self.gain.tuner if isinstance(self.gain, FuzzyGain) else None
+
+    @property
+    def k0(self) -> float | None:
+        """The fuzzy gain's initial value (None for another gain)."""
+        return self.gain.k0 if isinstance(self.gain, FuzzyGain) else None
+
+    @property
+    def k_min(self) -> float | None:
+        """The fuzzy gain's lower clamp (None for another gain)."""
+        return self.gain.k_min if isinstance(self.gain, FuzzyGain) else None
+
+    @property
+    def k_max(self) -> float | None:
+        """The fuzzy gain's upper clamp (None for another gain)."""
+        return self.gain.k_max if isinstance(self.gain, FuzzyGain) else None
+
+    @property
+    def boundary_layer(self) -> float | None:
+        """The boundary layer's width phi (None for the ideal sgn)."""
+        return self.switching.phi if isinstance(self.switching, BoundaryLayer) else None
 
     def replace(self, **changes: Any) -> Scenario:
-        """A copy with some fields changed (as :func:`dataclasses.replace`)."""
+        """A copy with some fields changed (as :func:`dataclasses.replace`, old keywords too).
+
+        Parameters
+        ----------
+        **changes
+            Scenario fields, or the old ``tuner``, ``k0``, ``k_min``, ``k_max``,
+            ``boundary_layer``.
+
+        Returns
+        -------
+        Scenario
+        """
+        changes = _fold_old_keywords(dict(changes), self.gain)
         return dataclasses.replace(self, **changes)
 
 
+#: The rows of the vocabulary that are plain settings of a scenario.
+SETTINGS = settings_of(Scenario)
 _FIELDS = frozenset(f.name for f in dataclasses.fields(Scenario))
+
+
+def _fold_old_keywords(kwargs: dict[str, Any], gain: Gain | None = None) -> dict[str, Any]:
+    """``kwargs`` with the old gain and switching keywords folded into ``gain`` and
+    ``switching`` (``gain`` is the one they change when ``kwargs`` gives none)."""
+    fuzzy = {k: kwargs.pop(k) for k in FUZZY_KEYWORDS if k in kwargs}
+    if "boundary_layer" in kwargs:
+        if "switching" in kwargs:
+            raise ConfigError(
+                "boundary_layer: give either switching= or the old boundary_layer=, not both",
+                field="boundary_layer",
+            )
+        kwargs["switching"] = as_switching(kwargs.pop("boundary_layer"))
+    if fuzzy:
+        base = kwargs["gain"] if "gain" in kwargs else gain
+        kwargs["gain"] = with_fuzzy_keywords(as_gain(base), fuzzy)
+    return kwargs
+
+
+def _document_settings(cls: type) -> None:
+    types = {
+        "real": "float",
+        "optional_real": "float, optional",
+        "count": "int",
+        "flag": "bool",
+        "optional_vector": "sequence of float, optional",
+    }
+    lines = "".join(
+        f"    {row.python} : {types[row.kind]}\n        {row.doc}\n" for row in settings_of(cls)
+    )
+    cls.__doc__ = (cls.__doc__ or "").replace(_SETTINGS_MARK, lines)
+
+
+def _accept_old_keywords(cls: type) -> None:
+    generated = cls.__init__  # type: ignore[misc]
+
+    @functools.wraps(generated)
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:  # noqa: N807
+        generated(self, *args, **_fold_old_keywords(kwargs))
+
+    sig = inspect.signature(generated)
+    old = [inspect.Parameter(k, inspect.Parameter.KEYWORD_ONLY, default=None) for k in OLD_KEYWORDS]
+    __init__.__signature__ = sig.replace(parameters=[*sig.parameters.values(), *old])  # type: ignore[attr-defined]
+    cls.__init__ = __init__  # type: ignore[misc]
+
+
+_document_settings(Scenario)
+_accept_old_keywords(Scenario)
 
 
 def apply_overrides(scenario: Scenario, overrides: Mapping[str, Any]) -> Scenario:
     """``scenario`` with keyword overrides; an unknown keyword is a :class:`ConfigError`.
 
-    ``gain=`` (a number or :class:`BoundGain`) replaces the fuzzy tuner.
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario.
+    overrides : mapping
+        Scenario fields (``dt=``, ``gain=`` ...) or the old keywords (``boundary_layer=``,
+        ``k_max=``, ``tuner=``).
+
+    Returns
+    -------
+    Scenario
     """
     if not isinstance(scenario, Scenario):
         raise ConfigError(
             f"scenario: expected a frsmc.Scenario, got {type(scenario).__name__}", field="scenario"
         )
-    unknown = sorted(set(overrides) - _FIELDS)
+    allowed = _FIELDS | set(OLD_KEYWORDS)
+    unknown = sorted(set(overrides) - allowed)
     if unknown:
         raise ConfigError(
-            f"{unknown[0]}: unknown override {unknown!r}; allowed: {sorted(_FIELDS)}",
+            f"{unknown[0]}: unknown override {unknown!r}; allowed: {sorted(allowed)}",
             field=unknown[0],
         )
-    return dataclasses.replace(scenario, **overrides) if overrides else scenario
+    return scenario.replace(**overrides) if overrides else scenario
 
 
-def _gain_config(s: Scenario) -> dict[str, Any]:
-    if s.gain is None:
-        if s.tuner is None:
-            raise ConfigError(
-                "tuner: a fuzzy-tuned gain needs a tuner (or give gain=)", field="tuner"
-            )
-        if not isinstance(s.tuner, FuzzyTuner):
-            raise ConfigError(
-                f"tuner: expected a frsmc.FuzzyTuner, got {type(s.tuner).__name__}", field="tuner"
-            )
-        return {
-            "type": "fuzzy",
-            "tuner": s.tuner.to_config(),
-            "k0": as_float(s.k0, "k0"),
-            "k_min": as_float(s.k_min, "k_min"),
-            "k_max": as_float(s.k_max, "k_max"),
-        }
-    if isinstance(s.gain, BoundGain):
-        return {
-            "type": "bound",
-            "alpha": as_array(s.gain.alpha, "gain.alpha", ndim=1).tolist(),
-            "alpha_w": as_float(s.gain.alpha_w, "gain.alpha_w"),
-            "alpha_0": as_float(s.gain.alpha_0, "gain.alpha_0"),
-        }
-    return {"type": "fixed", "k": as_float(s.gain, "gain")}
+def _value(kind: str, value: Any, name: str) -> Any:
+    if kind == "real":
+        return _coerce.real(value, name)
+    if kind == "optional_real":
+        return None if value is None else _coerce.real(value, name)
+    if kind == "count":
+        n = _coerce.count(value, name)
+        if n >= 2**63:  # the core's counters are machine integers
+            raise ConfigError(f"{name}: must be below 2**63, got {show(n)}", field=name)
+        return n
+    if kind == "flag":
+        return _coerce.flag(value, name)
+    if kind == "optional_vector":
+        return None if value is None else _coerce.array(value, name, ndim=1).tolist()
+    raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 
-def _whole(v: Any, name: str) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-        raise ConfigError(f"{name}: expected a whole number >= 1, got {v!r}", field=name)
-    return int(v)
+def _put(config: dict[str, Any], path: str, value: Any) -> None:
+    *tables, key = path.split(".")
+    for t in tables:
+        config = config.setdefault(t, {})
+    config[key] = value
 
 
-def _optional(v: Any, name: str) -> float | None:
-    return None if v is None else as_float(v, name)
+#: Deepest nesting of a user-defined signal's configuration (frsmc's own reach 3).
+_MAX_DEPTH = 8
 
 
-def _signal(v: Any, field: str) -> dict[str, Any]:
-    """The core schema of a reference or disturbance term (anything with ``to_config()``)."""
-    if not callable(getattr(v, "to_config", None)):
+def _depth(v: Any, limit: int) -> int:
+    if limit < 0:
+        return 0
+    if isinstance(v, Mapping):
+        return 1 + max((_depth(x, limit - 1) for x in v.values()), default=0)
+    if isinstance(v, (list, tuple)):
+        return 1 + max((_depth(x, limit - 1) for x in v), default=0)
+    return 0
+
+
+def _signal(v: Any, path: str) -> dict[str, Any]:
+    """The core configuration of a reference or disturbance term."""
+    if isinstance(v, Part):
+        return config_of(v, path)
+    to_config = getattr(v, "to_config", None)
+    if not callable(to_config):
         raise ConfigError(
-            f"{field}: expected a frsmc reference or disturbance object (with to_config()), "
-            f"got {v!r}",
-            field=field,
+            f"{path}: expected a frsmc reference or disturbance object (with to_config()), "
+            f"got {show(v)}",
+            field=path,
         )
-    return v.to_config()
+    cfg = to_config()
+    # A configuration nested without bound would exhaust the native reader's stack.
+    if _depth(cfg, _MAX_DEPTH) > _MAX_DEPTH:
+        raise ConfigError(
+            f"{path}: its to_config() nests deeper than {_MAX_DEPTH} levels", field=path
+        )
+    if not isinstance(cfg, dict):
+        raise ConfigError(f"{path}: to_config() must return a dict, got {show(cfg)}", field=path)
+    return cfg
 
 
-def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
-    """The core's configuration of ``scenario`` (validated by the core when it runs).
-
-    This is the one place where a scenario becomes the core's schema.
-    """
-    s = scenario
-    design = s.design
+def _surface(design: Any) -> dict[str, Any]:
     try:
-        g = as_array(design.g, "design.g", ndim=1).tolist()
-        lam = as_float(design.lam, "design.lam")
+        g, lam = design.g, design.lam
     except AttributeError:
         raise ConfigError(
             f"design: expected a SurfaceDesign with g and lam, got {type(design).__name__}",
             field="design",
         ) from None
     kind = getattr(design, "kind", "integral")
-    switching: dict[str, Any]
-    if s.boundary_layer is None:
-        switching = {"type": "sign"}
-    else:
-        switching = {
-            "type": "saturation",
-            "boundary_layer": as_float(s.boundary_layer, "boundary_layer"),
-        }
-    every = s.record_every
-    if isinstance(every, bool) or not isinstance(every, (int, np.integer)):
-        raise ConfigError(
-            f"record_every: expected a whole number >= 1, got {every!r}", field="record_every"
-        )
-    if every < 1:
-        raise ConfigError(f"record_every: must be >= 1, got {every}", field="record_every")
+    if not isinstance(kind, str):
+        raise ConfigError(f"design.kind: expected a string, got {show(kind)}", field="design.kind")
     return {
-        "plant": s.plant.to_config(),
-        "surface": {"g": g, "lambda": lam, "kind": kind},
-        "law": {
-            "gain": _gain_config(s),
-            "switching": switching,
-            "sample_time": as_float(s.sample_time, "sample_time"),
-            "sampled": bool(s.sampled),
-            "actuator": {
-                "max_abs": _optional(s.max_abs_u, "max_abs_u"),
-                "max_rate": _optional(s.max_rate_u, "max_rate_u"),
-            },
-        },
-        "reference": _signal(s.reference, "reference"),
-        "disturbances": [_signal(d, f"disturbances[{i}]") for i, d in enumerate(s.disturbances)],
-        "solver": {
-            "dt": as_float(s.dt, "dt"),
-            "t_final": as_float(s.t_final, "t_final"),
-            "divergence_bound": as_float(s.divergence_bound, "divergence_bound"),
-        },
-        "x0": None if s.x0 is None else as_array(s.x0, "x0", ndim=1).tolist(),
-        "record": {
-            "every": int(every),
-            "trajectory": bool(trajectory),
-            "max_bytes": _whole(s.max_record_bytes, "max_record_bytes"),
-        },
-        "metrics": {"settling_band": as_float(s.settling_band, "settling_band")},
+        "g": _coerce.array(g, "design.g", ndim=1).tolist(),
+        "lambda": _coerce.real(lam, "design.lam"),
+        "kind": kind,
     }
 
 
-# Core configuration paths (as in the core's error messages) and the Scenario fields they come
-# from, most specific first; the inverse of to_config() for error reporting.
-_CORE_TO_SCENARIO = (
-    ("solver.dt", "dt"),
-    ("solver.t_final", "t_final"),
-    ("solver.divergence_bound", "divergence_bound"),
-    ("law.sample_time", "sample_time"),
-    ("law.switching.boundary_layer", "boundary_layer"),
-    ("law.gain.tuner", "tuner"),
-    ("law.gain.k0", "k0"),
-    ("law.gain.k_min", "k_min"),
-    ("law.gain.k_max", "k_max"),
-    ("law.gain.k", "gain"),
-    ("law.gain", "gain"),
-    ("law.actuator.max_abs", "max_abs_u"),
-    ("law.actuator.max_rate", "max_rate_u"),
-    ("metrics.settling_band", "settling_band"),
-    ("record.max_bytes", "max_record_bytes"),
-    ("record.every", "record_every"),
-    ("record", "record_every"),
-    ("surface.lambda", "design.lam"),
-    ("surface", "design"),
-)
+def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
+    """The core's configuration of ``scenario`` (validated by the core when it runs).
+
+    This is the one place where a scenario becomes the core's schema.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario.
+    trajectory : bool
+        Record the time series (False keeps only the metrics).
+
+    Returns
+    -------
+    dict
+        Plain dicts, lists, floats and strings.
+    """
+    s = scenario
+    config: dict[str, Any] = {
+        "plant": s.plant.to_config(),
+        "surface": _surface(s.design),
+        "law": {
+            "gain": config_of(s.gain, "gain"),
+            "switching": config_of(s.switching, "switching"),
+        },
+        "reference": _signal(s.reference, "reference"),
+        "disturbances": [_signal(d, f"disturbances[{i}]") for i, d in enumerate(s.disturbances)],
+        "record": {"trajectory": bool(trajectory)},
+    }
+    for row in SETTINGS:
+        _put(config, row.core, _value(row.kind, getattr(s, row.python), row.python))
+    return config
 
 
-_CORE_PATH = re.compile(
-    r"\b(?:solver|law|metrics|record|surface)(?:\.[A-Za-z_]\w*)+(?:\[\d+\])*(?:\.[A-Za-z_]\w*)*"
-)
+def in_scenario_terms(exc: ConfigError, vocabulary: Vocabulary = "python") -> ConfigError:
+    """``exc`` (raised by the core on a configuration from :func:`to_config`) re-worded to
+    name the field as the user wrote it.
 
+    Parameters
+    ----------
+    exc : ConfigError
+        The core's error, naming core paths (``law.gain.k_max``).
+    vocabulary : {"python", "toml"}
+        Whose words: a :class:`Scenario`'s (``gain.k_max``) or a scenario file's
+        (``controller.gain.k_max``).
 
-def scenario_field(core_field: str) -> str:
-    """The :class:`Scenario` field behind a path of the core's schema (``"solver.dt"`` ->
-    ``"dt"``, ``"law.gain.tuner.rules[0][1]"`` -> ``"tuner.rules[0][1]"``); paths that are
-    already the scenario's (``plant.a[1][2]``, ``x0[2]``, ``reference.amplitude``) unchanged."""
-    for core, name in _CORE_TO_SCENARIO:
-        if core_field == core or core_field.startswith((core + ".", core + "[")):
-            return name + core_field[len(core) :]
-    return core_field
-
-
-def in_scenario_terms(exc: ConfigError) -> ConfigError:
-    """``exc`` (raised by the core on a configuration from :func:`to_config`) re-worded to name
-    the :class:`Scenario` field the user set; the core's path is kept in the message."""
+    Returns
+    -------
+    ConfigError
+        Of the same class, with ``field`` and the message in the user's words.
+    """
     core = exc.field
     if not core:
         return exc
-    name = scenario_field(core)
-    if name == core:
-        return exc
+    name = user_field(core, vocabulary)
     msg = str(exc)
-    body = msg[len(core) + 1 :].lstrip() if msg.startswith(core + ":") else msg
-    # Core paths mentioned in the text ("must be a whole multiple of solver.dt") as well.
-    body = _CORE_PATH.sub(lambda m: scenario_field(m.group(0)), body)
-    new = type(exc)(f"{name}: {body} (core field {core})", field=name)
+    if msg.startswith(core + ":"):
+        msg = name + ":" + user_message(msg[len(core) + 1 :], vocabulary)
+    else:
+        msg = user_message(msg, vocabulary)
+    new = type(exc)(msg, field=name)
     new.__cause__ = exc
     return new

@@ -1,4 +1,4 @@
-"""``simulate``: scenario -> validated configuration -> core run -> result."""
+"""``simulate``: scenario -> core configuration -> core run -> result."""
 
 from __future__ import annotations
 
@@ -18,11 +18,12 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     Parameters
     ----------
     scenario : Scenario
-        What to run, e.g. ``frsmc.scenarios.paper_steering(eta=3)``.
+        What to run, e.g. ``frsmc.paper.paper_steering(eta=3)``.
     **overrides
-        Any :class:`Scenario` field, e.g. ``dt``, ``t_final``, ``gain`` (a fixed switching
-        gain, which turns the tuner off; ``gain=0.0`` leaves the nominal law alone),
-        ``tuner``, ``boundary_layer``, ``record_every``.
+        Any :class:`Scenario` field, e.g. ``dt``, ``t_final``, ``gain`` (a number is a fixed
+        switching gain, which turns the tuner off; ``gain=0.0`` leaves the nominal law alone),
+        ``switching``, ``record_every``; and the old keywords ``tuner``, ``k0``, ``k_min``,
+        ``k_max``, ``boundary_layer``.
 
     Returns
     -------
@@ -31,7 +32,8 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     Raises
     ------
     ConfigError
-        A bad value or an unknown keyword (the message names it).
+        A bad value or an unknown keyword (the message names it as the scenario does:
+        ``dt``, ``gain.k_max``, ``Plant.A[1][2]``).
     DivergenceError
         The closed loop diverged (with the time and the state).
     """
@@ -39,6 +41,5 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     try:
         out = _frsmc.simulate(to_config(s))
     except ConfigError as exc:
-        # The core names its own paths (solver.dt); say which scenario field that is (dt).
         raise in_scenario_terms(exc) from exc
     return SimulationResult._from_native(out, s)

@@ -13,7 +13,8 @@ from typing import Any, Literal
 import numpy as np
 
 from . import _frsmc
-from ._arrays import as_array, as_float
+from . import _coerce
+from ._format import show
 from .errors import ConfigError
 
 __all__ = ["FuzzyTuner", "PAPER_SET_NAMES"]
@@ -29,7 +30,7 @@ PAPER_SET_NAMES = {
 
 
 def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
-    arr = as_array(v, f"tuner.{name}", ndim=2)
+    arr = _coerce.array(v, f"tuner.{name}", ndim=2)
     if arr.shape[1] != 3:
         raise ConfigError(
             f"tuner.{name}: expected triangles of shape (m, 3), got {arr.shape}",
@@ -41,24 +42,32 @@ def _sets(v: Any, name: str) -> tuple[tuple[float, float, float], ...]:
 def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
     """Rule table as whole numbers >= 0; a fractional or negative index names its cell
     (``int()`` would truncate 1.5 to 1 silently, and the core cannot name a negative one)."""
+    if isinstance(v, (str, bytes)):
+        raise ConfigError(
+            f"tuner.rules: expected rows of set indices, got {show(v)}", field="tuner.rules"
+        )
     try:
         rows = [list(row) for row in v]
     except TypeError:
         raise ConfigError(
-            f"tuner.rules: expected rows of set indices, got {v!r}", field="tuner.rules"
+            f"tuner.rules: expected rows of set indices, got {show(v)}", field="tuner.rules"
         ) from None
     out = []
     for i, row in enumerate(rows):
         cells = []
         for j, r in enumerate(row):
             field = f"tuner.rules[{i}][{j}]"
-            try:
-                ok = not isinstance(r, bool) and float(r) == int(r) and int(r) >= 0
-            except (TypeError, ValueError, OverflowError):
-                ok = False
+            ok = (
+                isinstance(r, (int, float, np.integer, np.floating))
+                and not isinstance(r, (bool, np.bool_))
+                and np.isfinite(r)
+                and float(r) == int(r)
+                and 0 <= int(r) < 2**31
+            )
             if not ok:
                 raise ConfigError(
-                    f"{field}: must be the index (a whole number >= 0) of a DK set, got {r!r}",
+                    f"{field}: must be the index (a whole number >= 0) of a DK set, "
+                    f"got {show(r)}",
                     field=field,
                 )
             cells.append(int(r))
@@ -67,10 +76,17 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
 
 
 def _input(v: Any, field: str) -> np.ndarray:
-    try:
-        return np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{field}: expected numbers, got {v!r}", field=field) from None
+    """Numbers or an array of them; NaN refused (the rule base would read it as "no rule
+    fires" and answer 0, a number for no input)."""
+    if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(
+        v, (bool, np.bool_)
+    ):
+        arr = np.asarray(float(v))
+    else:
+        arr = _coerce.array(v, field)
+    if np.isnan(arr).any():
+        raise ConfigError(f"{field}: must not be NaN, got {show(v)}", field=field)
+    return arr
 
 
 @dataclass(frozen=True)
@@ -79,8 +95,9 @@ class FuzzyTuner:
 
     Every parameter defaults to the paper's tuner: G sets Z, S, M, B on [0, 1]; DG sets FA,
     SA, ZM, SL, FL on [-1, 1]; DK sets NB..PB on [-1, 1]; Table 2 as ``rules``; and the
-    scaling gains of the reference run in the paper notes (``sigma_scale = 1``,
-    ``dsigma_scale = 0.05``, ``dk_scale = 0.5``), which the paper does not give.
+    scaling gains ``sigma_scale = 1``, ``dsigma_scale = 0.05``, ``dk_scale = 0.5``, which the
+    paper does not give (``docs/paper.md``, "Open parameters"). The defaults are the core's
+    (``frsmc._frsmc.default_tuner_config()``).
 
     Parameters
     ----------
@@ -114,16 +131,22 @@ class FuzzyTuner:
         for name in ("g_sets", "dg_sets", "dk_sets"):
             object.__setattr__(self, name, _sets(getattr(self, name), name))
         for name in ("g_universe", "dg_universe", "dk_universe"):
-            u = as_array(getattr(self, name), f"tuner.{name}", ndim=1)
+            u = _coerce.array(getattr(self, name), f"tuner.{name}", ndim=1)
             object.__setattr__(self, name, tuple(float(x) for x in u))
         object.__setattr__(self, "rules", _rules(self.rules))
         for name in ("sigma_scale", "dsigma_scale", "dk_scale"):
-            object.__setattr__(self, name, as_float(getattr(self, name), f"tuner.{name}"))
+            object.__setattr__(self, name, _coerce.real(getattr(self, name), f"tuner.{name}"))
         # The core validates everything and names the field.
         object.__setattr__(self, "_native", _frsmc.NativeTuner(self.to_config()))
 
     def to_config(self) -> dict[str, Any]:
-        """The core's tuner schema."""
+        """The core's tuner schema.
+
+        Returns
+        -------
+        dict
+            Every field as plain lists and floats.
+        """
         return {
             "g_sets": [list(t) for t in self.g_sets],
             "g_universe": list(self.g_universe),
@@ -141,7 +164,20 @@ class FuzzyTuner:
     def evaluate(self, g: Any, dg: Any) -> Any:
         """Normalised ``DK`` for normalised inputs ``G`` and ``DG`` (saturated outside).
 
-        Scalars give a float; arrays broadcast and give an ndarray of their shape.
+        Parameters
+        ----------
+        g, dg : float or array_like
+            Normalised inputs; arrays broadcast. NaN is refused.
+
+        Returns
+        -------
+        float or ndarray
+            A float for scalars, else an ndarray of the broadcast shape.
+
+        Raises
+        ------
+        ConfigError
+            Not numbers, NaN, or shapes that do not broadcast.
         """
         g_arr = _input(g, "g")
         try:
@@ -160,7 +196,19 @@ class FuzzyTuner:
         return out.reshape(shape)
 
     def delta_k(self, abs_sigma: float, delta_abs_sigma: float) -> float:
-        """The increment of eq. (17) in physical units."""
-        a = as_float(abs_sigma, "abs_sigma")
-        d = as_float(delta_abs_sigma, "delta_abs_sigma")
+        """The increment of eq. (17) in physical units.
+
+        Parameters
+        ----------
+        abs_sigma : float
+            ``|sigma(mT)|``.
+        delta_abs_sigma : float
+            ``|sigma(mT)| - |sigma((m-1)T)|``.
+
+        Returns
+        -------
+        float
+        """
+        a = _coerce.real(abs_sigma, "abs_sigma", finite=True)
+        d = _coerce.real(delta_abs_sigma, "delta_abs_sigma", finite=True)
         return float(self._native.delta_k(a, d))  # type: ignore[attr-defined]

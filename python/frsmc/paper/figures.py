@@ -1,0 +1,358 @@
+"""The figures of the reproduction: the paper's Figures 6-14, the root loci of both designs and
+the comparison with classic SMC, each drawn on its own :class:`matplotlib.figure.Figure` (no
+pyplot, no global state, no display needed) from the runs of :mod:`frsmc.paper.claims`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from ..design import RootLocusSteps
+from ..plot import decimate, plot_bars, plot_family, plot_profile, plot_root_locus, signal_values
+from .claims import PaperRuns
+from .scenarios import paper_diving, paper_steering
+
+__all__ = ["FIGURES", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
+
+#: Figure stems written by :func:`frsmc.paper.reproduce`, in order.
+FIGURES = (
+    "fig06_steering_heading",
+    "fig07_steering_sway_velocity",
+    "fig08_steering_yaw_rate",
+    "fig09_steering_rudder",
+    "fig10_diving_depth",
+    "fig11_diving_pitch",
+    "fig12_diving_pitch_rate",
+    "fig13_diving_stern_plane",
+    "fig14_diving_disturbance",
+    "root_locus_steering",
+    "root_locus_diving",
+    "comparison_steering",
+)
+
+#: The fixed switching gain of the sign-switching SMC in the comparison. With the integral
+#: surface g = [0, -6.67, -88.7], |g^T (dA x + w)| stays below about 0.9 over eta in [1, 3]
+#: and Vc = 0.5 along the paper's turn, so k = 1 dominates it (eq. 13's condition).
+SIGN_GAIN = 1.0
+
+_ETA_STYLES = (
+    {"color": "tab:blue"},
+    {"color": "tab:orange", "linestyle": "--"},
+    {"color": "tab:green", "linestyle": "-."},
+)
+#: The controllers of the comparison, in the order of its runs.
+CONTROLLERS = ("FRSMC", "classic surface (eq. 4)", "fixed-gain sgn SMC")
+_CONTROLLER_COLORS = ("tab:blue", "tab:red", "tab:gray")
+
+
+
+# ---------------------------------------------------------------- figure helpers
+
+
+def _figure(rows: int = 1, cols: int = 1, *, height: float = 4.2, width: float = 8.0) -> Any:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
+    return fig, axes
+
+
+def _eta_labels(results: Mapping[float, Any], what: str = "") -> list[str]:
+    return [f"eta = {e:g}{what}" for e in sorted(results)]
+
+
+def _family(results: Mapping[float, Any]) -> list[Any]:
+    return [results[e] for e in sorted(results)]
+
+
+def _fig_family(
+    results: Mapping[float, Any], signal: str, title: str, *, reference: bool = False
+) -> Any:
+    fig, axes = _figure()
+    plot_family(
+        _family(results),
+        signal,
+        axes[0, 0],
+        labels=_eta_labels(results),
+        reference=reference,
+        title=title,
+        styles=_ETA_STYLES,
+    )
+    return fig
+
+
+def _steering_title(fig_no: int, what: str) -> str:
+    return f"Fig. {fig_no}: {what} in steering (eta = 1, 2, 3; current Vc = 0.5)"
+
+
+def _diving_title(fig_no: int, what: str) -> str:
+    return f"Fig. {fig_no}: {what} in diving (eta = 1, 2, 3; d(t) on 100-120 s)"
+
+
+def _fig06(runs: PaperRuns) -> Any:
+    fig, axes = _figure(2, 1, height=3.6)
+    res = runs.steering
+    plot_family(
+        _family(res),
+        "psi",
+        axes[0, 0],
+        labels=_eta_labels(res),
+        reference=True,
+        title=_steering_title(6, "heading angle psi"),
+        styles=_ETA_STYLES,
+    )
+    plot_family(
+        _family(res),
+        "error",
+        axes[1, 0],
+        labels=_eta_labels(res),
+        title="tracking error psi - psi_d (the curves above are indistinguishable)",
+        styles=_ETA_STYLES,
+    )
+    return fig
+
+
+def _fig10(runs: PaperRuns) -> Any:
+    fig, axes = _figure(2, 1, height=3.6)
+    res = runs.diving
+    plot_family(
+        _family(res),
+        "z",
+        axes[0, 0],
+        labels=_eta_labels(res),
+        reference=True,
+        title=_diving_title(10, "heave position (depth) z"),
+        styles=_ETA_STYLES,
+    )
+    axes[0, 0].invert_yaxis()
+    axes[0, 0].set_ylabel("z (m), positive down")
+    plot_family(
+        _family(res),
+        "error",
+        axes[1, 0],
+        labels=_eta_labels(res),
+        title="depth tracking error z - z_d",
+        styles=_ETA_STYLES,
+    )
+    return fig
+
+
+def _fig11(runs: PaperRuns) -> Any:
+    fig, axes = _figure()
+    ax = axes[0, 0]
+    res = runs.diving
+    plot_family(
+        _family(res),
+        "theta",
+        ax,
+        labels=_eta_labels(res),
+        title=_diving_title(11, "pitch angle theta"),
+        styles=_ETA_STYLES,
+    )
+    for bound, eta, color in ((0.035, 3, "tab:green"), (0.105, 1, "tab:blue")):
+        ax.axhline(-bound, color=color, linewidth=0.8, linestyle=":")
+        ax.axhline(bound, color=color, linewidth=0.8, linestyle=":")
+        ax.annotate(
+            f"paper: |theta| <= {bound} rad (eta = {eta})",
+            (ax.get_xlim()[1], -bound),
+            ha="right",
+            va="bottom",
+            fontsize="small",
+            color=color,
+        )
+    ax.legend()
+    return fig
+
+
+def _fig14(runs: PaperRuns) -> Any:
+    fig, axes = _figure(4, 1, height=2.6)
+    res = runs.diving
+    first = res[sorted(res)[0]]
+    profile = next(d.profile for d in first.scenario.disturbances if hasattr(d, "profile"))
+    ax = axes[0, 0]
+    plot_profile(profile, first.t, ax, label="d(t)", color="black")
+    ax.set_title("Fig. 14: the bounded external disturbance d(t) (entering as [0.05, 0, 0] d)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    etas = sorted(res)
+    ax = axes[1, 0]
+    for e, st in zip(etas, _ETA_STYLES, strict=False):
+        ax.plot(*decimate(res[e].t, res[e].u), label=f"eta = {e:g}, with d(t)", **st)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("delta_s (rad)")
+    ax.set_title("stern plane delta_s: the disturbance-rejection effort")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    for ax, signal, unit, name in (
+        (axes[2, 0], "z", "m", "depth change z(with d) - z(without d)"),
+        (axes[3, 0], "theta", "rad", "pitch change theta(with d) - theta(without d)"),
+    ):
+        for e, st in zip(etas, _ETA_STYLES, strict=False):
+            if e not in runs.diving_undisturbed:
+                continue
+            diff = signal_values(res[e], signal) - signal_values(runs.diving_undisturbed[e], signal)
+            ax.plot(*decimate(res[e].t, diff), label=f"eta = {e:g}", **st)
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel(f"change ({unit})")
+        ax.set_title(name)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+    return fig
+
+
+def _zoom_window(design: Any) -> tuple[str, complex, float] | None:
+    """A zoomed second panel on the dominant poles when other poles lie far away (diving's
+    far pole at -4.5 against |s_d| = 0.5); None when one panel shows everything."""
+    if not isinstance(design.steps, RootLocusSteps):
+        return None
+    sd = complex(design.steps.dominant_poles[0])
+    radius = abs(sd)
+    extent = float(np.max(np.abs(np.roots(design.p_hat))))
+    if extent > 4.0 * radius:
+        return "zoom on the dominant poles s_d1, s_d2", complex(sd.real, 0.0), 2.2 * radius
+    return None
+
+
+def _fig_root_locus(design: Any, label: str, eq: str) -> Any:
+    zoom = _zoom_window(design)
+    fig, axes = _figure(1, 2 if zoom else 1, height=5.2, width=13.0 if zoom else 8.0)
+    fig.suptitle(f"Root locus of G(s) = k_hat z(s) / p_hat(s), {eq}: the {label} design (eta = 2)")
+    plot_root_locus(design, axes[0, 0], title="0 <= K <= 4 k, with the design's choices marked")
+    if zoom:
+        title, centre, half = zoom
+        ax = axes[0, 1]
+        plot_root_locus(design, ax, title=title)
+        ax.set_xlim(centre.real - half, centre.real + half)
+        ax.set_ylim(-half, half)
+        legend = ax.get_legend()
+        if legend is not None:
+            legend.remove()
+    return fig
+
+
+def _comparison_figure(runs: PaperRuns, eta: float) -> Any:
+    fig, axes = _figure(3, 2, height=3.5, width=13.0)
+    with_c = [runs.extra[n] for n in CONTROLLERS]
+    without = [runs.extra[f"{n}, no current"] for n in CONTROLLERS]
+    for ax, group, tag in (
+        (axes[0, 0], with_c, "with the current"),
+        (axes[0, 1], without, "no current"),
+    ):
+        for res, color, name in zip(group, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
+            ax.semilogy(
+                *decimate(res.t, np.abs(res.error) + 1e-12), color=color, label=name, linewidth=1.2
+            )
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel("|psi - psi_d| (rad)")
+        ax.set_title(f"tracking error, steering eta = {eta:g}, {tag}")
+        ax.grid(True, alpha=0.3, which="both")
+        ax.legend(fontsize="small")
+    ax = axes[1, 0]
+    lim = 0.0
+    for res, color, name in zip(with_c, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
+        peak = float(np.max(np.abs(res.u)))
+        label = name
+        if name.startswith("classic"):
+            label = f"{name} (peak {peak:.3g} rad, leaves the axes)"
+        else:
+            lim = max(lim, peak)
+        ax.plot(*decimate(res.t, res.u), color=color, label=label, linewidth=0.8, alpha=0.9)
+    ax.set_ylim(-1.3 * lim, 1.3 * lim)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("delta_r (rad)")
+    ax.set_title("rudder delta_r, with the current")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="lower right")
+    ax = axes[1, 1]
+    for res, color, name in zip(with_c, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
+        if name.startswith("classic"):
+            continue
+        m = (res.t >= 20.0) & (res.t <= 20.5)
+        ax.plot(res.t[m], res.u[m], color=color, label=name, linewidth=1.0, marker=".", ms=2)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("delta_r (rad)")
+    ax.set_title("rudder zoom 20-20.5 s: boundary layer vs ideal sgn (chattering)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    tv = {
+        n.replace(" (eq. 4)", "\n(eq. 4)"): r.metrics()["total_variation"]
+        for n, r in zip(CONTROLLERS, with_c, strict=True)
+    }
+    plot_bars(
+        tv,
+        axes[2, 0],
+        ylabel="total variation of delta_r (rad)",
+        colors=_CONTROLLER_COLORS,
+        title="chattering: total variation sum |delta_r(t_i) - delta_r(t_i-1)|, with current",
+    )
+    err = {
+        n.replace(" (eq. 4)", "\n(eq. 4)"): r.metrics()["max_abs_error"]
+        for n, r in zip(CONTROLLERS, with_c, strict=True)
+    }
+    plot_bars(
+        err,
+        axes[2, 1],
+        ylabel="max |psi - psi_d| (rad)",
+        colors=_CONTROLLER_COLORS,
+        title="tracking: peak heading error, with current",
+    )
+    fig.suptitle(
+        f"Not in the paper: FRSMC vs the classic surface of eq. (4) vs a fixed-gain "
+        f"(k = {SIGN_GAIN:g}) sign-switching SMC, steering at eta = {eta:g}"
+    )
+    return fig
+
+
+def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], Any]]]:
+    """Every figure of :data:`FIGURES` as ``(stem, make)``, ``make()`` drawing it.
+
+    Parameters
+    ----------
+    runs : PaperRuns
+        The runs of :func:`frsmc.paper.claims.paper_tasks` and the comparison.
+    eta : float
+        The comparison's speed ratio.
+
+    Returns
+    -------
+    list of (str, callable)
+    """
+    st = paper_steering().design
+    dv = paper_diving().design
+    return [
+        ("fig06_steering_heading", lambda: _fig06(runs)),
+        (
+            "fig07_steering_sway_velocity",
+            lambda: _fig_family(runs.steering, "v", _steering_title(7, "sway velocity v")),
+        ),
+        (
+            "fig08_steering_yaw_rate",
+            lambda: _fig_family(runs.steering, "r", _steering_title(8, "yaw angular velocity r")),
+        ),
+        (
+            "fig09_steering_rudder",
+            lambda: _fig_family(runs.steering, "u", _steering_title(9, "control input delta_r")),
+        ),
+        ("fig10_diving_depth", lambda: _fig10(runs)),
+        ("fig11_diving_pitch", lambda: _fig11(runs)),
+        (
+            "fig12_diving_pitch_rate",
+            lambda: _fig_family(runs.diving, "q", _diving_title(12, "pitch angular velocity q")),
+        ),
+        (
+            "fig13_diving_stern_plane",
+            lambda: _fig_family(runs.diving, "u", _diving_title(13, "control input delta_s")),
+        ),
+        ("fig14_diving_disturbance", lambda: _fig14(runs)),
+        ("root_locus_steering", lambda: _fig_root_locus(st, "steering", "eq. (20)")),
+        (
+            "root_locus_diving",
+            lambda: _fig_root_locus(dv, "diving", "eq. (9) for the diving plant"),
+        ),
+        ("comparison_steering", lambda: _comparison_figure(runs, eta)),
+    ]
+
+
