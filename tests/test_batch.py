@@ -23,6 +23,18 @@ from frsmc.result import SIGNALS
 from frsmc.scenarios import paper_diving, paper_steering, steering_matrix
 
 NAMES = list(frsmc._frsmc.metric_names())
+
+
+def steering_any_eta(eta: float, **changes):
+    """paper_steering with the true plant and current of eq. (1) at any eta, also eta < 0,
+    which paper_steering refuses (outside the model): eta < 0 flips the sign of the damping
+    terms, an unstable true plant, used here to make runs that diverge."""
+    s = paper_steering(**changes)
+    plant = frsmc.Plant(steering_matrix(eta), s.plant.b, s.plant.c, A_nominal=s.plant.A_nominal)
+    current = frsmc.OceanCurrent([0.27 * eta, 0.05 * eta, 0.0], 0.5, math.pi / 2, 2)
+    return s.replace(plant=plant, disturbances=(current,))
+
+
 T = 3.0  # simulated seconds per run
 
 
@@ -139,7 +151,7 @@ def test_overrides_apply_to_every_run(mixed):
 def test_diverging_runs_are_marked_and_the_others_finish():
     # eta < 0 flips the sign of the damping terms of eq. (1): an unstable true plant.
     etas = [2.0, -20.0, 1.0, -20.0, 3.0]
-    runs = [paper_steering(eta=e, t_final=4.0) for e in etas]
+    runs = [steering_any_eta(e, t_final=4.0) for e in etas]
     for record in ("metrics", "full"):
         out = frsmc.simulate_batch(runs, workers=2, record=record, chunk_size=2)
         assert out.ok.tolist() == [True, False, True, False, True]
@@ -162,7 +174,7 @@ def test_diverging_runs_are_marked_and_the_others_finish():
 
 def test_to_pandas_and_csv(tmp_path):
     pd = pytest.importorskip("pandas")
-    runs = [paper_steering(eta=e, t_final=3.0) for e in (2.0, -20.0, 1.0)]
+    runs = [steering_any_eta(e, t_final=3.0) for e in (2.0, -20.0, 1.0)]
     out = frsmc.simulate_batch(runs)
     df = out.to_pandas()
     assert isinstance(df, pd.DataFrame)
@@ -282,7 +294,7 @@ def test_monte_carlo_scenario_base_keeps_its_other_fields():
 
 
 def test_monte_carlo_failed_runs_marked():
-    out = frsmc.monte_carlo(paper_steering, n=10, seed=4, eta=(-40.0, 3.0), t_final=3.0)
+    out = frsmc.monte_carlo(steering_any_eta, n=10, seed=4, eta=(-40.0, 3.0), t_final=3.0)
     eta = out.parameters["eta"]
     # eta = -20 diverges at t = 2.45 s, faster for larger |eta|; eta > 0 is stable
     assert (eta < -20.0).any() and (eta > 0.0).any()
@@ -400,7 +412,7 @@ def test_sweep_bad_input_exit_2(tmp_path, capsys, argv, message):
 def test_plot_robustness_marks_failed_runs():
     from matplotlib.figure import Figure
 
-    out = frsmc.monte_carlo(paper_steering, n=5, seed=2, eta=(-30.0, 3.0), t_final=3.0)
+    out = frsmc.monte_carlo(steering_any_eta, n=5, seed=2, eta=(-30.0, 3.0), t_final=3.0)
     fig = Figure()
     axes = sweep.plot_robustness(out, fig=fig, title="t")
     assert axes.shape == (len(sweep.METRICS_OF_INTEREST), 1)

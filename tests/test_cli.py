@@ -202,7 +202,10 @@ def test_run_progress_plain_lines_without_tqdm(tmp_path, monkeypatch, capsys) ->
     assert cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o")]) == 0
     err = capsys.readouterr().err
     assert "frsmc run: [1/2] simulating" in err and "frsmc run: [2/2] writing" in err
-    assert cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert (
+        cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o"), "--quiet", "--force"])
+        == 0
+    )
     assert capsys.readouterr().err == ""
 
 

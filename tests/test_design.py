@@ -1,7 +1,8 @@
 """Tests for frsmc.design (paper section III.1, Steps 1-6, and section IV).
 
-Reference values: /work/shared/docs/paper-notes.md, section 3 table
-("independent" columns to ~1e-3 relative, "paper" columns to 0.5 %).
+Reference values: an independent computation of Steps 1-6 in exact arithmetic (to ~1e-3
+relative; ``docs/paper.md``, "The design of section IV") and the paper's printed values (to
+0.5 %).
 python-control (``control``) is used only as an independent oracle.
 """
 
@@ -42,12 +43,6 @@ def dive() -> SurfaceDesign:
     return root_locus_design(A_DIVE, B_DIVE, C_OUT, zeta=0.9, wn=0.5)
 
 
-def step_value(design: SurfaceDesign, name: str):
-    hits = [s.value for s in design.steps if s.name.startswith(name)]
-    assert len(hits) == 1, f"step {name!r} not unique in {design.table()}"
-    return hits[0]
-
-
 def match_poles(actual, expected, rtol: float) -> None:
     """Assert the two multisets of poles agree (greedy nearest matching)."""
     actual = list(np.asarray(actual, dtype=complex))
@@ -72,15 +67,15 @@ def test_steering_against_independent_values(steer):
     assert d.method == "root_locus" and d.kind == "integral"
     np.testing.assert_allclose(d.z_poly, [-0.15, -0.093], rtol=1e-12)
     np.testing.assert_allclose(d.zeros, [-0.62], rtol=1e-12)
-    np.testing.assert_allclose(step_value(d, "poles cancelling"), [0.62], rtol=1e-12)
-    assert step_value(d, "far poles").size == 0  # n - l = 2
-    sd = step_value(d, "dominant poles")
+    np.testing.assert_allclose(d.steps.p_cancel, [0.62], rtol=1e-12)
+    assert d.steps.far_poles.size == 0  # n - l = 2
+    sd = d.steps.dominant_poles
     np.testing.assert_allclose(sd, [-6.65 + 2.18575j, -6.65 - 2.18575j], rtol=1e-5)
-    assert step_value(d, "p1") == pytest.approx(13.3, rel=1e-3)
-    assert step_value(d, "k (magnitude") == pytest.approx(49.0, rel=1e-3)
+    assert d.steps.p1 == pytest.approx(13.3, rel=1e-3)
+    assert d.steps.k == pytest.approx(49.0, rel=1e-3)
     assert d.k_hat == pytest.approx(-326.667, rel=1e-3)
-    assert step_value(d, "k_hat") == pytest.approx(-326.667, rel=1e-3)
-    np.testing.assert_allclose(step_value(d, "p_bar"), [8.246, 13.92, 1], rtol=1e-3)
+    assert d.steps.k_hat == pytest.approx(-326.667, rel=1e-3)
+    np.testing.assert_allclose(d.steps.p_bar, [8.246, 13.92, 1], rtol=1e-3)
     np.testing.assert_allclose(d.p_hat, [1, 13.92, 8.246, 0], rtol=1e-3, atol=1e-12)
     np.testing.assert_allclose(d.g, [0, -6.6667, -88.667], rtol=1e-3, atol=1e-9)
     assert d.lam == pytest.approx(-326.667, rel=1e-3)
@@ -94,14 +89,14 @@ def test_diving_against_independent_values(dive):
     d = dive
     np.testing.assert_allclose(d.z_poly, [-0.12824], rtol=1e-12)
     assert d.zeros.size == 0
-    assert step_value(d, "poles cancelling").size == 0
-    np.testing.assert_allclose(step_value(d, "far poles"), [4.5], rtol=1e-12)
-    sd = step_value(d, "dominant poles")
+    assert d.steps.p_cancel.size == 0
+    np.testing.assert_allclose(d.steps.far_poles, [4.5], rtol=1e-12)
+    sd = d.steps.dominant_poles
     np.testing.assert_allclose(sd, [-0.45 + 0.2179j, -0.45 - 0.2179j], rtol=1e-4)
-    assert step_value(d, "p1") == pytest.approx(0.96944, rel=1e-4)
-    assert step_value(d, "k (magnitude") == pytest.approx(1.1424, rel=1e-3)
+    assert d.steps.p1 == pytest.approx(0.96944, rel=1e-4)
+    assert d.steps.k == pytest.approx(1.1424, rel=1e-3)
     assert d.k_hat == pytest.approx(-8.9080, rel=1e-3)
-    np.testing.assert_allclose(step_value(d, "p_bar"), [4.3625, 5.4694, 1], rtol=1e-4)
+    np.testing.assert_allclose(d.steps.p_bar, [4.3625, 5.4694, 1], rtol=1e-4)
     np.testing.assert_allclose(d.g, [28.571, 156.27, -34.018], rtol=1e-3)
     assert d.lam == pytest.approx(-8.9080, rel=1e-3)
     assert d.gb == pytest.approx(1.0, rel=1e-12)
@@ -112,13 +107,13 @@ def test_diving_against_independent_values(dive):
 
 def test_steering_against_paper_printed_values(steer):
     d = steer
-    sd = step_value(d, "dominant poles")[0]
+    sd = d.steps.dominant_poles[0]
     assert paper_close(sd.real, -6.65) and paper_close(sd.imag, 2.18)
-    assert paper_close(step_value(d, "poles cancelling")[0].real, 0.62)  # p2 = 0.62
-    assert paper_close(step_value(d, "p1"), 13.3)
-    assert paper_close(step_value(d, "k (magnitude"), 48.9)
+    assert paper_close(d.steps.p_cancel[0].real, 0.62)  # p2 = 0.62
+    assert paper_close(d.steps.p1, 13.3)
+    assert paper_close(d.steps.k, 48.9)
     assert paper_close(d.k_hat, -326)
-    for ours, printed in zip(step_value(d, "p_bar"), [8.25, 13.9, 1], strict=True):
+    for ours, printed in zip(d.steps.p_bar, [8.25, 13.9, 1], strict=True):
         assert paper_close(ours, printed)
     for ours, printed in zip(d.g[1:], [-6.66, -88.7], strict=True):
         assert paper_close(ours, printed)
@@ -134,13 +129,13 @@ def test_steering_against_paper_printed_values(steer):
 
 def test_diving_against_paper_printed_values(dive):
     d = dive
-    sd = step_value(d, "dominant poles")[0]
+    sd = d.steps.dominant_poles[0]
     assert paper_close(sd.real, -0.45) and paper_close(sd.imag, 0.217)
-    assert paper_close(step_value(d, "far poles")[0], 4.5)
-    p1 = step_value(d, "p1")
+    assert paper_close(d.steps.far_poles[0], 4.5)
+    p1 = d.steps.p1
     # Step 3 prints 0.96: 0.96944 truncated (1 % off as a rounding).
     assert math.trunc(p1 * 100) / 100 == 0.96
-    k = step_value(d, "k (magnitude")
+    k = d.steps.k
     assert paper_close(k, 1.14)
     # Step 4's "(s + 0.92)" is a typo: it would give k = 1.05, not 1.14.
     sd1 = complex(-0.45, 0.5 * math.sqrt(1 - 0.81))
@@ -149,7 +144,7 @@ def test_diving_against_paper_printed_values(dive):
     assert paper_close(d.k_hat, -8.89)
     # Step 5 prints p_bar = [4.32, 5.46, 1]: 4.32 = 4.5 * 0.96 carries the
     # truncated p1; 5.46 is within 0.5 %.
-    p_bar = step_value(d, "p_bar")
+    p_bar = d.steps.p_bar
     assert 4.5 * (math.trunc(p1 * 100) / 100) == pytest.approx(4.32, abs=1e-12)
     assert paper_close(p_bar[1], 5.46) and p_bar[2] == 1.0
     for ours, printed in zip(d.g, [28.6, 156, -34.0], strict=True):
@@ -240,12 +235,12 @@ def test_far_poles_spread_for_high_relative_degree():
     c = np.zeros(n)
     c[0] = 1.0
     d = root_locus_design(A, b, c, zeta=0.7, wn=1.0, far_factor=10.0)
-    np.testing.assert_allclose(step_value(d, "far poles"), 7.0 * np.array([1, 1.1, 1.2]))
+    np.testing.assert_allclose(d.steps.far_poles, 7.0 * np.array([1, 1.1, 1.2]))
     match_poles(np.linalg.eigvals(d.a_eq), d.poles, 1e-8)
     assert np.all(d.poles.real < 0)
     sd = complex(-0.7, math.sqrt(1 - 0.49))
     match_poles(d.poles[np.abs(d.poles.imag) > 0][:2], [sd, sd.conjugate()], 1e-9)
-    assert d.k_hat == pytest.approx(step_value(d, "k (magnitude") / 2.0)
+    assert d.k_hat == pytest.approx(d.steps.k / 2.0)
 
 
 def test_stored_steps_and_table(steer):
@@ -438,7 +433,7 @@ def test_random_plants_place_and_acker_oracle(n, seed):
     np.testing.assert_allclose(
         d.g @ A + d.lam * c, k_ours, rtol=1e-7, atol=1e-7 * np.abs(k_ours).max()
     )
-    np.testing.assert_allclose(step_value(d, "K (Ackermann)"), k_ours, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(d.steps.K, k_ours, rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 6])

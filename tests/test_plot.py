@@ -11,7 +11,6 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from frsmc import plot  # noqa: E402
 from frsmc.errors import ConfigError  # noqa: E402
-from frsmc.scenario_file import ExplicitSurface  # noqa: E402
 from frsmc.signals import (  # noqa: E402
     ConstantProfile,
     ProfileDisturbance,
@@ -151,7 +150,7 @@ def test_profile_values_mirror_the_core(profile) -> None:
     """x' = d(t) on a one-state plant: the core's integral of d equals ours."""
     A = np.zeros((1, 1))
     b = c = np.array([1.0])
-    surface = ExplicitSurface(g=np.array([1.0]), lam=0.0, kind="integral", A=A, b=b, c=c)
+    surface = frsmc.explicit_surface(A, b, c, g=np.array([1.0]), lam=0.0)
     sc = frsmc.Scenario(
         plant=frsmc.Plant(A, b, c),
         design=surface,

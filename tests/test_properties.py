@@ -260,11 +260,22 @@ FLOAT_ARRAYS = st.lists(ANY_FLOAT, min_size=1, max_size=20)
 def test_tuner_output_is_in_its_universe_for_any_input(g, dg, centroid):
     tuner = FuzzyTuner(defuzzifier="centroid" if centroid else "center_average")
     n = min(len(g), len(dg))
-    out = tuner.evaluate(np.array(g[:n]), np.array(dg[:n]))
-    assert out.shape == (n,)
-    assert np.isfinite(out).all()
-    assert ((out >= -1.0) & (out <= 1.0)).all(), out
+    if np.isnan(g[:n]).any() or np.isnan(dg[:n]).any():
+        # NaN is no input: refused, never answered with a number.
+        with pytest.raises(ConfigError):
+            tuner.evaluate(np.array(g[:n]), np.array(dg[:n]))
+    else:
+        out = tuner.evaluate(np.array(g[:n]), np.array(dg[:n]))
+        assert out.shape == (n,)
+        assert np.isfinite(out).all()
+        assert ((out >= -1.0) & (out <= 1.0)).all(), out
     for a, b in zip(g[:n], dg[:n], strict=True):
+        if math.isnan(a) or math.isnan(b):
+            with pytest.raises(ConfigError):
+                tuner.evaluate(a, b)
+            with pytest.raises(ConfigError):
+                tuner.delta_k(a, b)
+            continue
         assert -1.0 <= tuner.evaluate(a, b) <= 1.0
         assert abs(tuner.delta_k(a, b)) <= tuner.dk_scale
 
@@ -291,6 +302,6 @@ def test_random_tuners_are_built_or_refused_by_name(parts):
 
     if outcome(build) == "ok":
         t = build()
-        x = np.array([-math.inf, -1.0, 0.0, 0.3, 1.0, math.inf, math.nan])
+        x = np.array([-math.inf, -1.0, 0.0, 0.3, 1.0, math.inf])
         out = t.evaluate(x, x[::-1])
         assert np.isfinite(out).all() and ((out >= -1.0) & (out <= 1.0)).all()

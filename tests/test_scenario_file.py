@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from frsmc.errors import ConfigError, DesignError
 from frsmc.scenario import to_config
-from frsmc.scenario_file import SCHEMA, ExplicitSurface, load_scenario, loads_scenario
-from frsmc.signals import RaisedSine
+from frsmc.paper.scenarios import eq19_reference
+from frsmc.scenario_file import SCHEMA, dumps_scenario, load_scenario, loads_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -80,8 +80,7 @@ def test_own_vehicle_example_designs_and_runs() -> None:
     assert sc.plant.n == 4
     d = sc.design
     assert d.method == "root_locus"
-    far = next(s.value for s in d.steps if s.name.startswith("far poles"))
-    assert np.size(far) == 1  # relative degree 3: one far pole (Step 2)
+    assert d.steps.far_poles.size == 1  # relative degree 3: one far pole (Step 2)
     assert np.all(np.real(d.poles) < 0)
     assert not np.allclose(sc.plant.A, sc.plant.A_nominal)  # runs off its design speed
     r = frsmc.simulate(sc)
@@ -282,7 +281,7 @@ def test_explicit_surface_runs_like_the_designed_one() -> None:
         "zeta = 0.95\nwn = 7.0", f"method = 'explicit'\ng = [{g}]\nlambda = {designed.design.lam!r}"
     )
     explicit = loads_scenario(text)
-    assert isinstance(explicit.design, ExplicitSurface)
+    assert explicit.design.method == "explicit"
     np.testing.assert_allclose(explicit.design.poles, designed.design.poles, atol=1e-8)
     a, b = frsmc.simulate(explicit), frsmc.simulate(designed)
     np.testing.assert_array_equal(a.x, b.x)
@@ -305,7 +304,8 @@ def test_gain_types_and_switching() -> None:
     fixed = loads_scenario(
         SMALL + "\n[controller]\nswitching = 'sign'\n[controller.gain]\ntype = 'fixed'\nk = 0.3\n"
     )
-    assert fixed.gain == 0.3 and fixed.boundary_layer is None and fixed.tuner is None
+    assert fixed.gain == frsmc.FixedGain(0.3) and fixed.switching == frsmc.Sign()
+    assert fixed.boundary_layer is None and fixed.tuner is None
     cfg = to_config(fixed)["law"]
     assert cfg["gain"] == {"type": "fixed", "k": 0.3}
     assert cfg["switching"] == {"type": "sign"}
@@ -340,7 +340,7 @@ def test_literal_reference_and_disturbances() -> None:
         "[[disturbances]]\ntype = 'constant'\nvector = [0.0, 0.001, 0.0]\n"
     )
     sc = loads_scenario(text)
-    assert sc.reference.to_config() == RaisedSine.eq19(literal=True).to_config()
+    assert sc.reference.to_config() == eq19_reference(literal=True).to_config()
     cfg = to_config(sc)["disturbances"]
     assert [d["type"] for d in cfg] == ["state_sine", "profile", "constant"]
     assert cfg[0]["phase"] == pytest.approx(math.pi / 2)  # the default of eq. (1)

@@ -8,7 +8,7 @@ core; this package designs surfaces, builds scenarios and shows results.
 
 from __future__ import annotations
 
-from . import errors
+from . import errors, paper, scenarios  # noqa: E402, I001 - the application, on top of the library
 from ._frsmc import __version__
 from .batch import BatchResult, monte_carlo, simulate_batch
 from .design import (
@@ -41,8 +41,6 @@ from .signals import (
 )
 from .simulate import simulate
 from .tuner import FuzzyTuner
-
-from . import paper, scenarios  # noqa: E402, I001 - the application, on top of the library
 
 __all__ = [
     "__version__",

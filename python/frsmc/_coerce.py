@@ -111,7 +111,9 @@ def count(
     int
     """
     if isinstance(value, _BOOL_TYPES) or not isinstance(value, (int, np.integer)):
-        raise error(f"{field}: expected a whole number >= {minimum}, got {show(value)}", field=field)
+        raise error(
+            f"{field}: expected a whole number >= {minimum}, got {show(value)}", field=field
+        )
     if value < minimum:
         raise error(f"{field}: must be >= {minimum}, got {show(int(value))}", field=field)
     return int(value)
@@ -271,5 +273,7 @@ def state_space_parts(
         Dm = np.asarray(array(D, "A.D", error=error) if np.size(D) else np.zeros(1))
         if np.any(Dm != 0.0):
             # eq. (3b) is y = c^T x; a feed-through would be dropped silently.
-            raise error(f"A.D: must be zero (y = c^T x, eq. 3b), got {show(Dm.tolist())}", field="A.D")
+            raise error(
+                f"A.D: must be zero (y = c^T x, eq. 3b), got {show(Dm.tolist())}", field="A.D"
+            )
     return A, B[:, 0], C[0, :]

@@ -5,29 +5,33 @@ Subcommands:
 ``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
     The paper's Figures 6-14, the root loci, a comparison figure and ``report.json`` /
     ``report.md`` with every claim checked (see :mod:`frsmc.reproduce`).
-``frsmc run SCENARIO.toml [--out DIR] [--format png|pdf] [--quiet]``
+``frsmc run SCENARIO.toml [--out DIR] [--format png|pdf] [--force] [--quiet]``
     Simulate a scenario file; write the time series (CSV and NPZ), ``metrics.json``, the
-    design table, the standard plots and a copy of the scenario file.
+    design table, the standard plots and a copy of the scenario file. Files are created new,
+    never through a link; existing ones are replaced only with ``--force``.
 ``frsmc design SCENARIO.toml``
     Print the design table (Steps 1-6) and the resulting surface and control law.
 ``frsmc sweep ...``
     Monte Carlo robustness sweep (:mod:`frsmc.sweep`), when that module is installed.
 
 Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are reported),
-2 on a bad input or an unwritable output, 3 when a run diverges.
+2 on a bad input or an unwritable output, 3 when a run diverges, 130 on Ctrl-C.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import csv
 import importlib
 import importlib.util
+import io
 import json
-import shutil
+import os
 import sys
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 __all__ = ["main", "build_parser", "make_progress", "write_run"]
 
@@ -91,8 +95,9 @@ def make_progress(quiet: bool = False) -> Callable[..., Iterable[Any]]:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from .reproduce import reproduce
+    from .paper.reproduce import check_dpi, reproduce
 
+    check_dpi(args.dpi)
     report = reproduce(
         args.out,
         fmt=args.format,
@@ -118,17 +123,65 @@ def _columns(result: Any) -> list[tuple[str, Any]]:
     from .result import SIGNALS
 
     cols: list[tuple[str, Any]] = [("t", result.t)]
-    names = result.scenario.state_names or ()
-    for i in range(result.x.shape[0]):
-        name = names[i] if i < len(names) else f"x{i + 1}"
+    for name, row in zip(result.scenario.state_names, result.x, strict=True):
         if name in SIGNALS or name == "t":
             name = f"x_{name}"
-        cols.append((name, result.x[i]))
+        cols.append((name, row))
     cols += [(name, getattr(result, name)) for name in SIGNALS]
     return cols
 
 
-def write_run(result: Any, out: str | Path, *, fmt: str = "png", dpi: int = 110) -> list[Path]:
+#: The files :func:`write_run` writes, ``{fmt}`` the plot format.
+RUN_FILES = (
+    "timeseries.csv",
+    "timeseries.npz",
+    "metrics.json",
+    "design.txt",
+    "response.{fmt}",
+    "states.{fmt}",
+    "control.{fmt}",
+)
+
+
+def _csv_header(names: Sequence[str]) -> str:
+    """The header row, quoted as CSV needs (a state name may hold a comma, a quote or a
+    line break)."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="").writerow(names)
+    return buf.getvalue()
+
+
+def _refuse_existing(paths: Sequence[Path], force: bool) -> None:
+    from .errors import ConfigError
+
+    if force:
+        return
+    there = [p for p in paths if p.exists() or p.is_symlink()]
+    if there:
+        raise ConfigError(
+            f"out: {there[0]} already exists ({len(there)} of the output files do); "
+            "give --force to replace them",
+            field="out",
+        )
+
+
+@contextlib.contextmanager
+def _new_file(path: Path, *, binary: bool = False, force: bool = False) -> Iterator[IO[Any]]:
+    """Create ``path`` as a new file, never following a link planted there: a link (or, with
+    ``force``, any file) in the way is removed first, and the file is opened with
+    ``O_EXCL | O_NOFOLLOW``, so the write cannot land anywhere else."""
+    if force and (path.is_symlink() or path.is_file()):
+        path.unlink()
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+    flags |= getattr(os, "O_BINARY", 0)
+    fd = os.open(path, flags, 0o666)
+    with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as fh:
+        yield fh
+
+
+def write_run(
+    result: Any, out: str | Path, *, fmt: str = "png", dpi: int = 110, force: bool = False
+) -> list[Path]:
     """Write one run: ``timeseries.csv``, ``timeseries.npz``, ``metrics.json``,
     ``design.txt`` and the plots ``response``, ``states`` and ``control``.
 
@@ -142,111 +195,128 @@ def write_run(result: Any, out: str | Path, *, fmt: str = "png", dpi: int = 110)
         Plot format.
     dpi : int
         PNG resolution.
+    force : bool
+        Replace files that exist; without it an existing file is an error and nothing is
+        written. Either way a file is created new, never written through a link.
 
     Returns
     -------
     list of Path
         The files written.
 
+    Raises
+    ------
+    ConfigError
+        An output file exists and ``force`` is not given.
+
     Notes
     -----
     The CSV has a header row (``t``, the state names, ``y``, ``y_ref``, ``u``,
-    ``u_nominal``, ``u_switch``, ``sigma``, ``k``) and every value with 17 significant
-    digits, so it reads back to the same floats. The NPZ holds the same arrays with ``x``
-    as one (n, N) array and the state names.
+    ``u_nominal``, ``u_switch``, ``sigma``, ``k``; quoted where CSV needs it) and every value
+    with 17 significant digits, so it reads back to the same floats. The NPZ holds the same
+    arrays with ``x`` as one (n, N) array and the state names.
     """
     import numpy as np
     from matplotlib.figure import Figure
 
-    from .plot import plot_family, plot_response, plot_signal
+    from .plot import plot_family, plot_response, plot_signal, tex_safe
+    from .result import SIGNALS
 
     out = Path(out)
+    paths = [out / name.format(fmt=fmt) for name in RUN_FILES]
+    _refuse_existing(paths, force)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     sc = result.scenario
 
     cols = _columns(result)
-    csv = out / "timeseries.csv"
-    np.savetxt(
-        csv,
-        np.column_stack([c for _, c in cols]),
-        delimiter=",",
-        header=",".join(n for n, _ in cols),
-        comments="",
-        fmt="%.17g",
-    )
-    written.append(csv)
-    npz = out / "timeseries.npz"
-    arrays = {"t": result.t, "x": result.x}
-    for name in ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"):
-        arrays[name] = getattr(result, name)
-    np.savez(npz, **arrays, state_names=np.array(list(sc.state_names or ())))
-    written.append(npz)
-    metrics = out / "metrics.json"
-    metrics.write_text(
-        json.dumps(
-            {
-                "scenario": sc.name,
-                "steps": result.steps,
-                "metrics": {
-                    k: (v if np.isfinite(v) else None) for k, v in result.metrics().items()
-                },
-            },
-            indent=2,
+    csv_path, npz, metrics, design_txt, response, states, control = paths
+    with _new_file(csv_path, force=force) as fh:
+        np.savetxt(
+            fh,
+            np.column_stack([c for _, c in cols]),
+            delimiter=",",
+            header=_csv_header([n for n, _ in cols]),
+            comments="",
+            fmt="%.17g",
         )
-        + "\n",
-        encoding="utf-8",
-    )
+    written.append(csv_path)
+    arrays = {"t": result.t, "x": result.x, **{name: getattr(result, name) for name in SIGNALS}}
+    with _new_file(npz, binary=True, force=force) as fh:
+        np.savez(fh, **arrays, state_names=np.array(list(sc.state_names)))
+    written.append(npz)
+    with _new_file(metrics, force=force) as fh:
+        fh.write(
+            json.dumps(
+                {
+                    "scenario": sc.name,
+                    "steps": result.steps,
+                    "metrics": {
+                        k: (v if np.isfinite(v) else None) for k, v in result.metrics().items()
+                    },
+                },
+                indent=2,
+            )
+            + "\n"
+        )
     written.append(metrics)
-    design_txt = out / "design.txt"
-    design_txt.write_text(_design_text(sc) + "\n", encoding="utf-8")
+    with _new_file(design_txt, force=force) as fh:
+        fh.write(_design_text(sc) + "\n")
     written.append(design_txt)
 
+    name = tex_safe(sc.name)
     fig = Figure(figsize=(8, 7), layout="constrained")
     ax1, ax2 = fig.subplots(2, 1)
-    plot_response(result, ax1, label=sc.output_name, max_points=4000)
-    ax1.set_title(f"{sc.name}: output and reference")
+    plot_response(result, ax1, label=tex_safe(sc.output_name), max_points=4000)
+    ax1.set_title(f"{name}: output and reference")
     ax1.grid(True, alpha=0.3)
     plot_signal(result, "error", ax2)
     ax2.set_title("tracking error")
     ax2.grid(True, alpha=0.3)
-    written.append(_save(fig, out / f"response.{fmt}", dpi))
+    written.append(_save(fig, response, fmt, dpi, force))
 
     n = result.x.shape[0]
     fig = Figure(figsize=(8, 2.4 * n), layout="constrained")
     axes = fig.subplots(n, 1, squeeze=False)
-    names = sc.state_names or tuple(f"x{i + 1}" for i in range(n))
-    for i in range(n):
-        plot_signal(result, names[i], axes[i, 0])
+    for i, state in enumerate(sc.state_names):
+        plot_signal(result, state, axes[i, 0])
         axes[i, 0].grid(True, alpha=0.3)
-    axes[0, 0].set_title(f"{sc.name}: states")
-    written.append(_save(fig, out / f"states.{fmt}", dpi))
+    axes[0, 0].set_title(f"{name}: states")
+    written.append(_save(fig, states, fmt, dpi, force))
 
     fig = Figure(figsize=(8, 8), layout="constrained")
     a1, a2, a3 = fig.subplots(3, 1)
-    for name in ("u", "u_nominal", "u_switch"):
-        plot_signal(result, name, a1, label=name)
-    a1.set_ylabel(f"{sc.input_name} ({sc.input_unit})" if sc.input_unit else sc.input_name)
-    a1.set_title(f"{sc.name}: control u = u_o + u_s (eqs. 11-13)")
+    for signal in ("u", "u_nominal", "u_switch"):
+        plot_signal(result, signal, a1, label=signal)
+    a1.set_ylabel(
+        tex_safe(f"{sc.input_name} ({sc.input_unit})" if sc.input_unit else sc.input_name)
+    )
+    a1.set_title(f"{name}: control u = u_o + u_s (eqs. 11-13)")
     a1.legend()
     a1.grid(True, alpha=0.3)
     plot_family([result], "sigma", a2, labels=["sigma"], title="sliding function (eq. 5)")
     plot_family([result], "k", a3, labels=["k"], title="switching gain")
-    written.append(_save(fig, out / f"control.{fmt}", dpi))
+    written.append(_save(fig, control, fmt, dpi, force))
     return written
 
 
-def _save(fig: Any, path: Path, dpi: int) -> Path:
-    fig.savefig(path, dpi=dpi)
+def _save(fig: Any, path: Path, fmt: str, dpi: int, force: bool) -> Path:
+    with _new_file(path, binary=True, force=force) as fh:
+        fig.savefig(fh, format=fmt, dpi=dpi)
     return path
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    from .paper.reproduce import check_dpi
     from .scenario_file import load_scenario
     from .simulate import simulate
 
+    check_dpi(args.dpi)
     scenario = load_scenario(args.scenario)
+    source = Path(args.scenario).read_bytes()  # before anything in --out is replaced
     out = Path(args.out) if args.out else Path(f"{Path(args.scenario).stem}-run")
+    copy = out / "scenario.toml"
+    _refuse_existing([copy], args.force)
     progress = make_progress(args.quiet)
     steps = [("simulating", None), ("writing", None)]
     result = None
@@ -254,10 +324,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if name == "simulating":
             result = simulate(scenario)
         else:
-            files = write_run(result, out, fmt=args.format, dpi=args.dpi)
-            copy = out / "scenario.toml"
-            if not copy.exists() or not copy.samefile(args.scenario):
-                shutil.copyfile(args.scenario, copy)  # what was run, beside its results
+            files = write_run(result, out, fmt=args.format, dpi=args.dpi, force=args.force)
+            with _new_file(copy, binary=True, force=args.force) as fh:
+                fh.write(source)  # what was run, beside its results
             files.append(copy)
     m = result.metrics()  # type: ignore[union-attr]
     print(
@@ -272,49 +341,29 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _design_text(scenario: Any) -> str:
-    import numpy as np
+    from ._format import fmt_value
 
     d = scenario.design
-    lines = [f"{scenario.name}: design by {getattr(d, 'method', 'given')}", ""]
-    if hasattr(d, "table"):
-        lines += [d.table(), ""]
-    g = np.asarray(d.g, dtype=float)
-    gs = "[" + ", ".join(f"{v:.6g}" for v in g) + "]"
-    kind = getattr(d, "kind", "integral")
+    lines = [f"{scenario.name}: design by {d.method}", "", d.table(), ""]
+    gs = fmt_value(d.g)
     y, yd = scenario.output_name, f"{scenario.output_name}_d"
-    if kind == "integral":
+    if d.kind == "integral":
         lines.append(
             f"surface (eq. 5): sigma = {gs} (x - x0) + ({d.lam:.6g}) * int_0^t ({y} - {yd}) dt"
         )
-        gb = float(g @ scenario.plant.b)
-        ux = -(g @ scenario.plant.A_nominal) / gb + 0.0  # + 0.0: no "-0" in the print
         lines.append(
-            "nominal control (eq. 12): u_o = ["
-            + ", ".join(f"{v:.6g}" for v in ux)
-            + f"] x + ({-d.lam / gb:.6g}) ({y} - {yd})"
+            f"nominal control (eq. 12): u_o = {fmt_value(d.u_gains + 0.0)} x "  # + 0.0: no -0
+            f"+ ({d.u_error_gain:.6g}) ({y} - {yd})"
         )
     else:
-        gc = float(g @ scenario.plant.c)
+        gc = float(d.g @ scenario.plant.c)
         lines.append(f"surface (eq. 4, tracking form): sigma = {gs} x - ({gc:.6g}) {yd}")
+    phi = scenario.boundary_layer
     lines.append(
         "switching control (eqs. 13, 18): u_s = -|g^T b|^-1 k sgn(g^T b) "
-        + (
-            "sgn(sigma)"
-            if scenario.boundary_layer is None
-            else f"sat(sigma / {scenario.boundary_layer:g})"
-        )
+        + ("sgn(sigma)" if phi is None else f"sat(sigma / {phi:g})")
     )
-    poles = np.asarray(d.poles, dtype=complex)
-    lines.append(
-        "sliding poles eig(A_eq), eq. (8): ["
-        + ", ".join(
-            f"{p.real:.6g}"
-            if p.imag == 0
-            else f"{p.real:.6g}{'+' if p.imag > 0 else '-'}{abs(p.imag):.6g}j"
-            for p in poles
-        )
-        + "]"
-    )
+    lines.append(f"sliding poles eig(A_eq), eq. (8): {fmt_value(d.poles)}")
     return "\n".join(lines)
 
 
@@ -383,6 +432,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="output folder (default: <scenario name>-run)")
     p.add_argument("--format", choices=("png", "pdf"), default="png", help="plot format")
     p.add_argument("--dpi", type=int, default=110, help="PNG resolution (default: %(default)s)")
+    p.add_argument(
+        "--force", action="store_true", help="replace output files that exist (never via links)"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_cmd_run)
 
@@ -430,6 +482,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
+    except KeyboardInterrupt:
+        print(f"frsmc {args.command}: interrupted", file=sys.stderr)
+        return 130
     except DivergenceError as exc:
         print(f"frsmc {args.command}: diverged: {exc}", file=sys.stderr)
         return 3

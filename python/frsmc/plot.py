@@ -30,10 +30,28 @@ __all__ = [
     "profile_values",
     "root_locus",
     "RootLocus",
+    "tex_safe",
 ]
 
 #: Signals of a result besides its states (``SimulationResult`` attributes, and ``error``).
 _SIGNALS = (*SIGNALS[:2], "error", *SIGNALS[2:])
+
+
+def tex_safe(text: str) -> str:
+    """``text`` with its dollar signs escaped, so that matplotlib draws a user's name as it is
+    written instead of parsing it as mathtext (an unbalanced ``$`` or ``$\\frac$`` in a
+    scenario or state name would otherwise fail when the figure is saved).
+
+    Parameters
+    ----------
+    text : str
+        A name from a scenario (its name, state names, units).
+
+    Returns
+    -------
+    str
+    """
+    return str(text).replace("$", r"\$")
 
 
 def _axes(ax: Any) -> Any:
@@ -115,7 +133,7 @@ def signal_label(scenario: Any, name: str) -> str:
         unit, text = "", "switching gain k"
     else:
         unit, text = "", name
-    return f"{text} ({unit})" if unit else text
+    return tex_safe(f"{text} ({unit})" if unit else text)
 
 
 def decimate(t: Any, y: Any, max_points: int | None = 4000) -> tuple[np.ndarray, np.ndarray]:
@@ -186,14 +204,15 @@ def plot_response(
     ax = _axes(ax)
     sc = result.scenario
     lines = ax.plot(
-        *decimate(result.t, result.y, max_points), label=label or f"{sc.output_name} ({sc.name})"
+        *decimate(result.t, result.y, max_points),
+        label=label or tex_safe(f"{sc.output_name} ({sc.name})"),
     )
     if reference:
         lines += ax.plot(
             *decimate(result.t, result.y_ref, max_points),
             "k--",
             linewidth=1.0,
-            label=f"{sc.output_name}_d",
+            label=tex_safe(f"{sc.output_name}_d"),
         )
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(sc, "y"))
@@ -234,7 +253,7 @@ def plot_signal(
     """
     ax = _axes(ax)
     t, y = decimate(result.t, signal_values(result, name), max_points)
-    lines = ax.plot(t, y, label=label or result.scenario.name, **line_kwargs)
+    lines = ax.plot(t, y, label=label or tex_safe(result.scenario.name), **line_kwargs)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(result.scenario, name))
     return lines
@@ -277,7 +296,7 @@ def plot_family(
     ax = _axes(ax)
     if not results:
         raise ConfigError("results: expected at least one result, got none", field="results")
-    labels = list(labels) if labels is not None else [r.scenario.name for r in results]
+    labels = list(labels) if labels is not None else [tex_safe(r.scenario.name) for r in results]
     if len(labels) != len(results):
         raise ConfigError(
             f"labels: expected {len(results)} labels, got {len(labels)}", field="labels"
@@ -293,7 +312,7 @@ def plot_family(
             *decimate(results[0].t, results[0].y_ref),
             "k--",
             linewidth=1.0,
-            label=f"{sc.output_name}_d",
+            label=tex_safe(f"{sc.output_name}_d"),
         )
     if title:
         ax.set_title(title)

@@ -1,11 +1,13 @@
-"""Scenarios as TOML files: a documented schema (``docs/scenario-files.md``) read into a
-:class:`frsmc.Scenario`.
+"""Scenarios as TOML files (schema: ``docs/scenario-files.md``): read into a
+:class:`frsmc.Scenario` and written back.
 
-Every table's keys are checked against the schema; an unknown key is a
-:class:`frsmc.ConfigError` naming it with its table path (``"tuner.rulez"``,
-``"disturbances[1].vectr"``). Values are checked for their type here and for their range by
-the core (its field names are translated back to the file's, e.g. ``solver.dt`` becomes
-``simulation.dt``), so a file that loads also runs.
+The file's keys come from the same declarations as the Python API: the scenario's settings
+(:mod:`frsmc.schema`: ``simulation.dt``, ``controller.sample_time``, ``actuator.max_abs``, ...)
+and the fields of each variant class (references, disturbances, profiles, gains). Every table's
+keys are checked; an unknown key is a :class:`frsmc.ConfigError` naming it with its table path
+(``"tuner.rulez"``, ``"disturbances[1].vectr"``). Values are checked for their type here and
+for their range by the core, whose errors name the file's keys (``simulation.dt``,
+``plant.A[1][2]``), so a file that loads also runs.
 
 Example
 -------
@@ -16,36 +18,33 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
-import re
 import sys
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import _frsmc
-from .design import classic_surface, place_surface, root_locus_design
-from .errors import ConfigError, DesignError
-from .plant import Plant
-from .scenario import BoundGain, Scenario, to_config
-from .signals import (
-    ConstantDisturbance,
-    ConstantProfile,
-    ConstantReference,
-    OceanCurrent,
-    ProfileDisturbance,
-    Pulse,
-    RaisedSine,
-    Sine,
-    StepProfile,
-    StepReference,
-    SumOfSines,
-    TableProfile,
-    TableReference,
+from ._format import show
+from ._parts import Part, by_toml_type, field_kind, toml_type
+from .design import (
+    ClassicSteps,
+    PlaceSteps,
+    RootLocusSteps,
+    classic_surface,
+    explicit_surface,
+    place_surface,
+    root_locus_design,
 )
+from .errors import ConfigError
+from .law import GAINS, BoundaryLayer, FuzzyGain, Sign
+from .plant import Plant
+from .scenario import SETTINGS, Scenario, in_scenario_terms, to_config
+from .signals import DISTURBANCES, PROFILES, REFERENCES
 from .tuner import FuzzyTuner
 
 if sys.version_info >= (3, 11):
@@ -57,12 +56,34 @@ __all__ = [
     "load_scenario",
     "loads_scenario",
     "scenario_from_dict",
-    "ExplicitSurface",
+    "dumps_scenario",
+    "save_scenario",
     "SCHEMA",
 ]
 
+_MISSING: Any = object()
+_LABELS = ("state_names", "state_units", "input_name", "input_unit", "output_name")
+_DESIGN_KEYS = {
+    "root_locus": ("method", "zeta", "wn", "far_factor"),
+    "place": ("method", "poles"),
+    "classic": ("method", "poles"),
+    "explicit": ("method", "g", "lambda", "kind"),
+}
+
+
+def _setting_keys(table: str) -> set[str]:
+    return {row.toml.split(".", 1)[1] for row in SETTINGS if row.toml.startswith(table + ".")}
+
+
+def _variant_keys(cls: type[Part]) -> frozenset[str]:
+    return frozenset(
+        {"type"} | {f.name for f in dataclasses.fields(cls) if field_kind(f) != "tuner"}  # type: ignore[arg-type]
+    )
+
+
 #: Allowed keys of every table, by table path (``[]`` marks an element of an array of tables,
-#: ``<type>`` the keys that depend on the ``type`` key). docs/scenario-files.md documents them.
+#: ``.<type>`` the keys that depend on the ``type`` key), from the scenario's settings and the
+#: variant classes. docs/scenario-files.md documents them.
 SCHEMA: dict[str, frozenset[str]] = {
     "": frozenset(
         {
@@ -79,136 +100,17 @@ SCHEMA: dict[str, frozenset[str]] = {
             "sources",
         }
     ),
-    "plant": frozenset(
-        {
-            "A",
-            "b",
-            "c",
-            "A_nominal",
-            "state_names",
-            "state_units",
-            "input_name",
-            "input_unit",
-            "output_name",
-        }
-    ),
-    "design.root_locus": frozenset({"method", "zeta", "wn", "far_factor"}),
-    "design.place": frozenset({"method", "poles"}),
-    "design.classic": frozenset({"method", "poles"}),
-    "design.explicit": frozenset({"method", "g", "lambda", "kind"}),
-    "controller": frozenset({"gain", "boundary_layer", "switching", "sample_time", "sampled"}),
-    "controller.gain.fuzzy": frozenset({"type", "k0", "k_min", "k_max"}),
-    "controller.gain.fixed": frozenset({"type", "k"}),
-    "controller.gain.bound": frozenset({"type", "alpha", "alpha_w", "alpha_0"}),
-    "tuner": frozenset(
-        {
-            "defuzzifier",
-            "g_sets",
-            "dg_sets",
-            "dk_sets",
-            "g_universe",
-            "dg_universe",
-            "dk_universe",
-            "rules",
-            "sigma_scale",
-            "dsigma_scale",
-            "dk_scale",
-        }
-    ),
-    "reference.raised_sine": frozenset(
-        {"type", "amplitude", "duration", "switch_time", "hold", "offset"}
-    ),
-    "reference.step": frozenset({"type", "value", "time", "initial"}),
-    "reference.constant": frozenset({"type", "value"}),
-    "reference.table": frozenset({"type", "t", "y"}),
-    "disturbances[].ocean_current": frozenset({"type", "vector", "amplitude", "phase", "state"}),
-    "disturbances[].profile": frozenset({"type", "vector", "profile"}),
-    "disturbances[].constant": frozenset({"type", "vector"}),
-    "profile.constant": frozenset({"type", "value"}),
-    "profile.step": frozenset({"type", "time", "value"}),
-    "profile.pulse": frozenset({"type", "start", "end", "value"}),
-    "profile.sine": frozenset({"type", "amplitude", "omega", "phase"}),
-    "profile.sum_of_sines": frozenset({"type", "amplitudes", "omegas", "phases"}),
-    "profile.table": frozenset({"type", "t", "y"}),
-    "actuator": frozenset({"max_abs", "max_rate"}),
-    "simulation": frozenset(
-        {
-            "dt",
-            "t_final",
-            "x0",
-            "record_every",
-            "max_record_bytes",
-            "divergence_bound",
-            "settling_band",
-        }
-    ),
+    "plant": frozenset({"A", "b", "c", "A_nominal", *_LABELS}),
+    **{f"design.{m}": frozenset(keys) for m, keys in _DESIGN_KEYS.items()},
+    "controller": frozenset({"gain", "switching", "boundary_layer", *_setting_keys("controller")}),
+    **{f"controller.gain.{toml_type(c)}": _variant_keys(c) for c in GAINS},
+    "tuner": frozenset(f.name for f in dataclasses.fields(FuzzyTuner)),
+    **{f"reference.{toml_type(c)}": _variant_keys(c) for c in REFERENCES},
+    **{f"disturbances[].{toml_type(c)}": _variant_keys(c) for c in DISTURBANCES},
+    **{f"profile.{toml_type(c)}": _variant_keys(c) for c in PROFILES},
+    "actuator": frozenset(_setting_keys("actuator")),
+    "simulation": frozenset(_setting_keys("simulation")),
 }
-
-_MISSING: Any = object()
-
-
-# ---------------------------------------------------------------- the explicit surface
-
-
-@dataclass(frozen=True, eq=False)
-class ExplicitSurface:
-    """A sliding surface given by its coefficients (``[design] method = "explicit"``).
-
-    Parameters
-    ----------
-    g : ndarray (n,)
-        Coefficients of eq. (5) (or eq. (4) for ``kind = "classic"``).
-    lam : float
-        ``lambda`` of eq. (5); 0 for the classic surface.
-    kind : {"integral", "classic"}
-        Which sliding function.
-    A, b, c : ndarray
-        The nominal plant, for :attr:`poles` and :meth:`table`.
-    """
-
-    g: np.ndarray
-    lam: float
-    kind: str
-    A: np.ndarray
-    b: np.ndarray
-    c: np.ndarray
-
-    method = "explicit"
-
-    @property
-    def a_eq(self) -> np.ndarray:
-        """``A_eq`` of eq. (8) on the nominal plant (eq. 4's ``A_hat_eq`` for the classic)."""
-        row = self.g @ self.A
-        if self.kind == "integral":
-            row = row + self.lam * self.c
-        return self.A - np.outer(self.b, row) / float(self.g @ self.b)
-
-    @property
-    def poles(self) -> np.ndarray:
-        """Sliding poles ``eig(A_eq)``, sorted by real part descending."""
-        eig = np.linalg.eigvals(self.a_eq).astype(complex)
-        return eig[np.lexsort((-eig.imag, -eig.real))]
-
-    def table(self) -> str:
-        """The surface and its sliding poles, as :meth:`SurfaceDesign.table` prints a design."""
-        poles = ", ".join(_fmt_complex(p) for p in self.poles)
-        g = ", ".join(f"{v:.6g}" for v in self.g)
-        return "\n".join(
-            [
-                "step  quantity                 value",
-                "-" * 60,
-                f"   -  g (given)                [{g}]",
-                f"   -  lambda (given)           {self.lam:.6g}",
-                f"   -  g^T b                    {float(self.g @ self.b):.6g}",
-                f"   -  sliding poles eig(A_eq)  [{poles}]",
-            ]
-        )
-
-
-def _fmt_complex(p: complex) -> str:
-    if p.imag == 0.0:
-        return f"{p.real:.6g}"
-    return f"{p.real:.6g}{'+' if p.imag > 0 else '-'}{abs(p.imag):.6g}j"
 
 
 # ---------------------------------------------------------------- public loaders
@@ -229,16 +131,24 @@ def load_scenario(path: str | Path) -> Scenario:
     Raises
     ------
     ConfigError
-        The file is missing, is not TOML, has an unknown key or a bad value (the message
-        names the key with its table path, and the file).
+        The file is missing, is not UTF-8 or not TOML, has an unknown key or a bad value (the
+        message names the key with its table path, and the file).
     DesignError
         The ``[design]`` cannot be made (a ``ConfigError`` too).
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        raw = p.read_bytes()
     except OSError as exc:
         raise ConfigError(f"scenario file: cannot read {str(p)!r} ({exc})", field="file") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{p}: not a UTF-8 text file (byte {exc.start}: {raw[exc.start : exc.start + 1]!r}); "
+            "TOML files are UTF-8",
+            field="file",
+        ) from None
     return loads_scenario(text, source=str(p))
 
 
@@ -251,11 +161,20 @@ def loads_scenario(text: str, *, source: str = "<string>") -> Scenario:
         TOML text.
     source : str
         Where it came from, for error messages.
+
+    Returns
+    -------
+    Scenario
     """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{source}: not valid TOML ({exc})", field="file") from None
+    except RecursionError:
+        raise ConfigError(
+            f"{source}: not a scenario file (its arrays or tables nest too deeply to read)",
+            field="file",
+        ) from None
     return scenario_from_dict(data, source=source)
 
 
@@ -279,9 +198,7 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
         try:
             _frsmc.validate(to_config(scenario))
         except ConfigError as exc:
-            field = _translate(exc.field or "")
-            message = _translate_message(str(exc))
-            raise type(exc)(message, field=field or None) from None
+            raise in_scenario_terms(exc, "toml") from None
     except ConfigError as exc:
         raise type(exc)(f"{exc} (in {source})", field=exc.field) from None
     return scenario
@@ -291,39 +208,62 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
 
 
 def _build(data: Mapping[str, Any]) -> Scenario:
-    root = _table(data, "", "")
+    root = _table(data, "")
     _check_keys(root, "", SCHEMA[""])
     for required in ("plant", "design", "reference"):
         if required not in root:
             raise ConfigError(f"{required}: the [{required}] table is required", field=required)
 
-    plant_t = _table(root["plant"], "plant", "plant")
+    plant_t = _table(root["plant"], "plant")
     _check_keys(plant_t, "plant", SCHEMA["plant"])
     plant = _plant(plant_t)
     labels = _labels(plant_t, plant.n)
 
-    design = _design(_table(root["design"], "design", "design"), plant)
-
-    fields: dict[str, Any] = {"plant": plant, "design": design, **labels}
-    fields["reference"] = _reference(_table(root["reference"], "reference", "reference"))
-    fields["disturbances"] = _disturbances(root.get("disturbances", []), labels)
+    fields: dict[str, Any] = {"plant": plant, **labels}
+    fields["design"] = _design(_table(root["design"], "design"), plant)
+    fields["reference"] = _variant(root["reference"], "reference", "reference", labels)
+    dist = root.get("disturbances", [])
+    if not isinstance(dist, list):
+        raise ConfigError(
+            f"disturbances: expected an array of tables ([[disturbances]]), got {show(dist)}",
+            field="disturbances",
+        )
+    fields["disturbances"] = tuple(
+        _variant(item, f"disturbances[{i}]", "disturbances[]", labels)
+        for i, item in enumerate(dist)
+    )
     fields.update(_controller(root))
-    if "actuator" in root:
-        act = _table(root["actuator"], "actuator", "actuator")
-        _check_keys(act, "actuator", SCHEMA["actuator"])
-        for key, name in (("max_abs", "max_abs_u"), ("max_rate", "max_rate_u")):
-            if key in act:
-                fields[name] = _number(act[key], f"actuator.{key}")
-    if "simulation" in root:
-        fields.update(_simulation(_table(root["simulation"], "simulation", "simulation")))
+    for table in ("actuator", "simulation"):
+        if table in root:
+            _check_keys(_table(root[table], table), table, SCHEMA[table])
+    for row in SETTINGS:
+        table, key = row.toml.split(".", 1)
+        if table in root and key in root[table]:
+            fields[row.python] = _setting(row.kind, root[table][key], row.toml)
     if "name" in root:
         fields["name"] = _string(root["name"], "name")
     if "description" in root:
         _string(root["description"], "description")
     if "sources" in root:
-        src = _table(root["sources"], "sources", "sources")
+        src = _table(root["sources"], "sources")
         fields["sources"] = {str(k): _string(v, f"sources.{k}") for k, v in src.items()}
     return Scenario(**fields)
+
+
+def _setting(kind: str, v: Any, path: str) -> Any:
+    if kind in ("real", "optional_real"):
+        return _number(v, path)
+    if kind == "count":
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise ConfigError(f"{path}: expected a whole number >= 1, got {show(v)}", field=path)
+        return v
+    if kind == "flag":
+        if not isinstance(v, bool):
+            raise ConfigError(f"{path}: expected true or false, got {show(v)}", field=path)
+        return v
+    if kind == "optional_vector":
+        return tuple(_vector(v, path))
+    raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 
 def _plant(t: Mapping[str, Any]) -> Plant:
@@ -345,7 +285,8 @@ def _labels(t: Mapping[str, Any], n: int) -> dict[str, Any]:
             names = _string_list(t[key], f"plant.{key}")
             if len(names) != n:
                 raise ConfigError(
-                    f"plant.{key}: expected {n} names (one per state), got {len(names)}: {names!r}",
+                    f"plant.{key}: expected {n} names (one per state), got {len(names)}: "
+                    f"{show(names)}",
                     field=f"plant.{key}",
                 )
             out[key] = tuple(names)
@@ -366,9 +307,7 @@ _METHOD_BY_KEY = (
 def _design(t: Mapping[str, Any], plant: Plant) -> Any:
     method: str | None
     if "method" in t:
-        method = _choice(
-            t["method"], "design.method", ("root_locus", "place", "classic", "explicit")
-        )
+        method = _choice(t["method"], "design.method", tuple(_DESIGN_KEYS))
     else:
         method = next((m for key, m in _METHOD_BY_KEY if key in t), None)
         if method is None:
@@ -397,57 +336,26 @@ def _design(t: Mapping[str, Any], plant: Plant) -> Any:
                 f"design.g: expected {plant.n} values (one per state), got {g.size}",
                 field="design.g",
             )
-        if kind == "classic" and lam != 0.0:
-            raise ConfigError(
-                f"design.lambda: must be 0 for kind = 'classic' (eq. 4), got {lam!r}",
-                field="design.lambda",
-            )
-        if abs(float(g @ b)) <= 1e-12 * np.linalg.norm(g) * np.linalg.norm(b):
-            raise DesignError(
-                f"design.g: g^T b = {float(g @ b):.3g} is zero; eq. (6) needs (g^T b)^-1",
-                field="design.g",
-            )
-        for arr in (g,):
-            arr.setflags(write=False)
-        return ExplicitSurface(g=g, lam=lam, kind=kind, A=A, b=b, c=c)
+        return explicit_surface(A, b, c, g=g, lam=lam, kind=kind)
 
 
 def _controller(root: Mapping[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {}
-    ctl = _table(root.get("controller", {}), "controller", "controller")
+    ctl = _table(root.get("controller", {}), "controller")
     _check_keys(ctl, "controller", SCHEMA["controller"])
-    gain_t = _table(ctl.get("gain", {"type": "fuzzy"}), "controller.gain", "controller.gain")
-    gtype = _choice(
-        gain_t.get("type", "fuzzy"), "controller.gain.type", ("fuzzy", "fixed", "bound")
-    )
-    _check_keys(
-        gain_t, "controller.gain", SCHEMA[f"controller.gain.{gtype}"], note=f"type = {gtype!r}"
-    )
-    if gtype == "fuzzy":
-        out["gain"] = None
-        for key in ("k0", "k_min", "k_max"):
-            if key in gain_t:
-                out[key] = _number(gain_t[key], f"controller.gain.{key}")
-        tuner_t = _table(root.get("tuner", {}), "tuner", "tuner")
+    gain_t = dict(_table(ctl.get("gain", {"type": "fuzzy"}), "controller.gain"))
+    gain_t.setdefault("type", "fuzzy")
+    gain = _variant(gain_t, "controller.gain", "controller.gain", {})
+    if isinstance(gain, FuzzyGain):
+        tuner_t = _table(root.get("tuner", {}), "tuner")
         _check_keys(tuner_t, "tuner", SCHEMA["tuner"])
-        out["tuner"] = _tuner(tuner_t)
-    else:
-        if "tuner" in root:
-            raise ConfigError(
-                f"tuner: only used with controller.gain.type = 'fuzzy', got type = {gtype!r}",
-                field="tuner",
-            )
-        out["tuner"] = None
-        if gtype == "fixed":
-            out["gain"] = _number(_need(gain_t, "k", "controller.gain"), "controller.gain.k")
-        else:
-            out["gain"] = BoundGain(
-                alpha=tuple(
-                    _vector(_need(gain_t, "alpha", "controller.gain"), "controller.gain.alpha")
-                ),
-                alpha_w=_number(gain_t.get("alpha_w", 0.0), "controller.gain.alpha_w"),
-                alpha_0=_number(gain_t.get("alpha_0", 0.0), "controller.gain.alpha_0"),
-            )
+        gain = dataclasses.replace(gain, tuner=_tuner(tuner_t))
+    elif "tuner" in root:
+        raise ConfigError(
+            f"tuner: only used with controller.gain.type = 'fuzzy', got type = {gain_t['type']!r}",
+            field="tuner",
+        )
+    out["gain"] = gain
     switching = _choice(
         ctl.get("switching", "saturation"), "controller.switching", ("saturation", "sign")
     )
@@ -455,16 +363,14 @@ def _controller(root: Mapping[str, Any]) -> dict[str, Any]:
         if "boundary_layer" in ctl:
             raise ConfigError(
                 "controller.boundary_layer: not used with switching = 'sign' (the ideal sgn of "
-                f"eq. 18), got {ctl['boundary_layer']!r}",
+                f"eq. 18), got {show(ctl['boundary_layer'])}",
                 field="controller.boundary_layer",
             )
-        out["boundary_layer"] = None
+        out["switching"] = Sign()
     elif "boundary_layer" in ctl:
-        out["boundary_layer"] = _number(ctl["boundary_layer"], "controller.boundary_layer")
-    if "sample_time" in ctl:
-        out["sample_time"] = _number(ctl["sample_time"], "controller.sample_time")
-    if "sampled" in ctl:
-        out["sampled"] = _bool(ctl["sampled"], "controller.sampled")
+        out["switching"] = BoundaryLayer(
+            _number(ctl["boundary_layer"], "controller.boundary_layer")
+        )
     return out
 
 
@@ -485,123 +391,223 @@ def _tuner(t: Mapping[str, Any]) -> FuzzyTuner:
     return FuzzyTuner(**kw)
 
 
-def _reference(t: Mapping[str, Any]) -> Any:
-    rtype = _choice(
-        _need(t, "type", "reference"),
-        "reference.type",
-        ("raised_sine", "step", "constant", "table"),
-    )
-    _check_keys(t, "reference", SCHEMA[f"reference.{rtype}"], note=f"type = {rtype!r}")
-    num = _number_getter(t, "reference")
-    if rtype == "raised_sine":
-        return RaisedSine(
-            amplitude=num("amplitude"),
-            duration=num("duration"),
-            switch_time=num("switch_time", None),
-            hold=num("hold", None),
-            offset=num("offset", 0.0),
-        )
-    if rtype == "step":
-        return StepReference(value=num("value"), time=num("time", 0.0), initial=num("initial", 0.0))
-    if rtype == "constant":
-        return ConstantReference(value=num("value"))
-    return TableReference(
-        t=_vector(_need(t, "t", "reference"), "reference.t").tolist(),
-        y=_vector(_need(t, "y", "reference"), "reference.y").tolist(),
-    )
+_VARIANTS: dict[str, tuple[type[Part], ...]] = {
+    "reference": REFERENCES,
+    "disturbances[]": DISTURBANCES,
+    "profile": PROFILES,
+    "controller.gain": GAINS,
+}
 
 
-def _disturbances(value: Any, labels: Mapping[str, Any]) -> tuple[Any, ...]:
-    if not isinstance(value, list):
+def _variant(value: Any, path: str, schema: str, labels: Mapping[str, Any]) -> Any:
+    """One variant of a tagged enum (a reference, disturbance, profile or gain) from its table:
+    the ``type`` key picks the class (among ``_VARIANTS[schema]``), whose fields are the other
+    keys."""
+    t = _table(value, path)
+    tags = by_toml_type(_VARIANTS[schema])
+    cls = tags[_choice(_need(t, "type", path), f"{path}.type", tuple(tags))]
+    _check_keys(t, path, SCHEMA[f"{schema}.{toml_type(cls)}"], note=f"type = {t['type']!r}")
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):  # type: ignore[arg-type]
+        kind = field_kind(f)
+        if kind == "tuner":
+            continue
+        key = f"{path}.{f.name}"
+        if f.name not in t:
+            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+                raise ConfigError(f"{key}: required", field=key)
+            continue
+        v = t[f.name]
+        if kind in ("real", "optional_real"):
+            kwargs[f.name] = _number(v, key)
+        elif kind in ("vector", "optional_vector"):
+            kwargs[f.name] = _vector(v, key).tolist()
+        elif kind == "index":
+            kwargs[f.name] = _state_index(v, key, labels)
+        elif kind == "profile":
+            kwargs[f.name] = _variant(v, key, "profile", labels)
+    return cls(**kwargs)
+
+
+# ---------------------------------------------------------------- writing
+
+
+def dumps_scenario(scenario: Scenario) -> str:
+    """A scenario as the text of a TOML scenario file (:func:`loads_scenario` reads it back
+    to the same core configuration).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario. Its design is written as its method and specification (root locus:
+        ``zeta``, ``wn``, ``far_factor``; placement: the poles); any other design as its
+        coefficients (``method = "explicit"``).
+
+    Returns
+    -------
+    str
+    """
+    s = scenario
+    top: dict[str, Any] = {"name": s.name}
+    plant: dict[str, Any] = {
+        "A": s.plant.A.tolist(),
+        "b": s.plant.b.tolist(),
+        "c": s.plant.c.tolist(),
+    }
+    if not np.array_equal(s.plant.A_nominal, s.plant.A):
+        plant["A_nominal"] = s.plant.A_nominal.tolist()
+    for key in _LABELS:
+        v = getattr(s, key)
+        if isinstance(v, tuple):
+            v = list(v)
+        plant[key] = v
+    tables: list[tuple[str, dict[str, Any]]] = [("plant", plant), ("design", _design_table(s))]
+    controller: dict[str, Any] = {}
+    if isinstance(s.switching, Sign):
+        controller["switching"] = "sign"
+    else:
+        controller["boundary_layer"] = s.switching.phi
+    gain = {"type": toml_type(type(s.gain))}
+    for f in dataclasses.fields(s.gain):
+        if field_kind(f) != "tuner":
+            gain[f.name] = _plain(getattr(s.gain, f.name))
+    settings: dict[str, dict[str, Any]] = {
+        "controller": controller,
+        "actuator": {},
+        "simulation": {},
+    }
+    for row in SETTINGS:
+        v = getattr(s, row.python)
+        if v is not None and not (type(v) is type(row.default) and v == row.default):
+            table, key = row.toml.split(".", 1)
+            settings[table][key] = _plain(v)
+    tables.append(("controller", settings["controller"]))
+    tables.append(("controller.gain", gain))
+    if isinstance(s.gain, FuzzyGain):
+        tuner = _plain(s.gain.tuner.to_config())
+        default = FuzzyTuner().to_config()
+        changed = {k: v for k, v in tuner.items() if v != default[k]}
+        if changed:
+            tables.append(("tuner", changed))
+    tables.append(("reference", _part_table(s.reference)))
+    for table in ("actuator", "simulation"):
+        if settings[table]:
+            tables.append((table, settings[table]))
+    if s.sources:
+        tables.append(("sources", {str(k): str(v) for k, v in s.sources.items()}))
+    lines = ["# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md)."]
+    lines += [f"{k} = {_toml(v)}" for k, v in top.items()]
+    for name, body in tables:
+        lines += ["", f"[{name}]"] + [f"{_key(k)} = {_toml(v)}" for k, v in body.items()]
+    for d in s.disturbances:
+        lines += ["", "[[disturbances]]"]
+        lines += [f"{_key(k)} = {_toml(v)}" for k, v in _part_table(d).items()]
+    return "\n".join(lines) + "\n"
+
+
+def save_scenario(scenario: Scenario, path: str | Path) -> Path:
+    """Write :func:`dumps_scenario` of ``scenario`` to ``path`` (UTF-8).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario.
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    Path
+    """
+    p = Path(path)
+    p.write_text(dumps_scenario(scenario), encoding="utf-8")
+    return p
+
+
+def _design_table(s: Scenario) -> dict[str, Any]:
+    d = s.design
+    steps = getattr(d, "steps", None)
+    if isinstance(steps, RootLocusSteps):
+        return {
+            "method": "root_locus",
+            "zeta": steps.zeta,
+            "wn": steps.wn,
+            "far_factor": steps.far_factor,
+        }
+    if isinstance(steps, PlaceSteps):
+        return {"method": "place", "poles": _plain(steps.requested_poles)}
+    if isinstance(steps, ClassicSteps):
+        return {"method": "classic", "poles": _plain(steps.requested_poles)}
+    cfg = to_config(s)["surface"]
+    return {"method": "explicit", "g": cfg["g"], "lambda": cfg["lambda"], "kind": cfg["kind"]}
+
+
+def _part_table(part: Any) -> dict[str, Any]:
+    if not isinstance(part, Part):
         raise ConfigError(
-            f"disturbances: expected an array of tables ([[disturbances]]), got {value!r}",
-            field="disturbances",
+            f"scenario: only frsmc's own references and disturbances can be written to a "
+            f"file, got {type(part).__name__}",
+            field="scenario",
         )
-    out: list[Any] = []
-    for i, item in enumerate(value):
-        path = f"disturbances[{i}]"
-        t = _table(item, path, "disturbances")
-        dtype = _choice(
-            _need(t, "type", path), f"{path}.type", ("ocean_current", "profile", "constant")
-        )
-        _check_keys(t, path, SCHEMA[f"disturbances[].{dtype}"], note=f"type = {dtype!r}")
-        vector = _vector(_need(t, "vector", path), f"{path}.vector").tolist()
-        if dtype == "constant":
-            out.append(ConstantDisturbance(vector))
-        elif dtype == "profile":
-            out.append(
-                ProfileDisturbance(vector, _profile(_need(t, "profile", path), f"{path}.profile"))
-            )
-        else:
-            num = _number_getter(t, path)
-            out.append(
-                OceanCurrent(
-                    vector,
-                    num("amplitude"),
-                    num("phase", math.pi / 2),
-                    _state_index(t.get("state", 2), f"{path}.state", labels),
-                )
-            )
-    return tuple(out)
-
-
-def _profile(value: Any, path: str) -> Any:
-    t = _table(value, path, "profile")
-    ptype = _choice(
-        _need(t, "type", path),
-        f"{path}.type",
-        ("constant", "step", "pulse", "sine", "sum_of_sines", "table"),
-    )
-    _check_keys(t, path, SCHEMA[f"profile.{ptype}"], note=f"type = {ptype!r}")
-    num = _number_getter(t, path)
-    if ptype == "constant":
-        return ConstantProfile(num("value"))
-    if ptype == "step":
-        return StepProfile(num("time"), num("value"))
-    if ptype == "pulse":
-        return Pulse(num("start"), num("end"), num("value", 1.0))
-    if ptype == "sine":
-        return Sine(num("amplitude"), num("omega"), num("phase", 0.0))
-    if ptype == "sum_of_sines":
-        phases = t.get("phases")
-        return SumOfSines(
-            _vector(_need(t, "amplitudes", path), f"{path}.amplitudes").tolist(),
-            _vector(_need(t, "omegas", path), f"{path}.omegas").tolist(),
-            None if phases is None else _vector(phases, f"{path}.phases").tolist(),
-        )
-    return TableProfile(
-        _vector(_need(t, "t", path), f"{path}.t").tolist(),
-        _vector(_need(t, "y", path), f"{path}.y").tolist(),
-    )
-
-
-def _simulation(t: Mapping[str, Any]) -> dict[str, Any]:
-    _check_keys(t, "simulation", SCHEMA["simulation"])
-    out: dict[str, Any] = {}
-    for key in ("dt", "t_final", "divergence_bound", "settling_band"):
-        if key in t:
-            out[key] = _number(t[key], f"simulation.{key}")
-    if "x0" in t:
-        out["x0"] = tuple(_vector(t["x0"], "simulation.x0"))
-    for key in ("record_every", "max_record_bytes"):
-        if key in t:
-            v = t[key]
-            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                raise ConfigError(
-                    f"simulation.{key}: expected a whole number >= 1, got {v!r}",
-                    field=f"simulation.{key}",
-                )
-            out[key] = v
+    out: dict[str, Any] = {"type": toml_type(type(part))}
+    for f in dataclasses.fields(part):  # type: ignore[arg-type]
+        v = getattr(part, f.name)
+        if v is None:
+            continue
+        out[f.name] = _part_table(v) if isinstance(v, Part) else _plain(v)
     return out
+
+
+def _plain(v: Any) -> Any:
+    if isinstance(v, np.ndarray):
+        return [_plain(x) for x in v.tolist()] if v.dtype.kind != "c" else [_plain(x) for x in v]
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, Mapping):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (complex, np.complexfloating)):
+        z = complex(v)
+        return [z.real, z.imag] if z.imag else z.real
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
+    return v
+
+
+def _key(k: str) -> str:
+    return k if k and all(ch.isalnum() or ch in "_-" for ch in k) else json.dumps(k)
+
+
+def _toml(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, Mapping):
+        return "{ " + ", ".join(f"{_key(k)} = {_toml(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")  # pragma: no cover
 
 
 # ---------------------------------------------------------------- typed getters
 
 
-def _table(value: Any, path: str, what: str) -> Mapping[str, Any]:
+def _table(value: Any, path: str) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
         where = path or "the file"
-        raise ConfigError(f"{where}: expected a table, got {value!r}", field=path or what)
+        raise ConfigError(f"{where}: expected a table, got {show(value)}", field=path or "file")
     return value
 
 
@@ -626,54 +632,39 @@ def _need(t: Mapping[str, Any], key: str, path: str) -> Any:
 
 def _number(v: Any, path: str) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ConfigError(f"{path}: expected a number, got {v!r}", field=path)
+        raise ConfigError(f"{path}: expected a number, got {show(v)}", field=path)
     return float(v)
-
-
-def _number_getter(t: Mapping[str, Any], path: str) -> Any:
-    def num(key: str, default: Any = _MISSING) -> Any:
-        if key not in t:
-            if default is _MISSING:
-                raise ConfigError(f"{path}.{key}: required", field=f"{path}.{key}")
-            return default
-        return _number(t[key], f"{path}.{key}")
-
-    return num
-
-
-def _bool(v: Any, path: str) -> bool:
-    if not isinstance(v, bool):
-        raise ConfigError(f"{path}: expected true or false, got {v!r}", field=path)
-    return v
 
 
 def _string(v: Any, path: str) -> str:
     if not isinstance(v, str):
-        raise ConfigError(f"{path}: expected a string, got {v!r}", field=path)
+        raise ConfigError(f"{path}: expected a string, got {show(v)}", field=path)
     return v
 
 
 def _string_list(v: Any, path: str) -> list[str]:
     if not isinstance(v, list) or not all(isinstance(s, str) for s in v):
-        raise ConfigError(f"{path}: expected an array of strings, got {v!r}", field=path)
+        raise ConfigError(f"{path}: expected an array of strings, got {show(v)}", field=path)
     return list(v)
 
 
 def _choice(v: Any, path: str, options: tuple[str, ...]) -> str:
-    if v not in options or not isinstance(v, str):
+    if not isinstance(v, str) or v not in options:
         raise ConfigError(
-            f"{path}: expected one of {', '.join(map(repr, options))}, got {v!r}", field=path
+            f"{path}: expected one of {', '.join(map(repr, options))}, got {show(v)}", field=path
         )
     return v
 
 
 def _vector(v: Any, path: str) -> np.ndarray:
     if not isinstance(v, list) or not v:
-        raise ConfigError(f"{path}: expected a non-empty array of numbers, got {v!r}", field=path)
+        raise ConfigError(
+            f"{path}: expected a non-empty array of numbers, got {show(v)}", field=path
+        )
     for i, x in enumerate(v):
         if not math.isfinite(_number(x, f"{path}[{i}]")):
             raise ConfigError(
-                f"{path}[{i}]: must be a finite number, got {x!r}", field=f"{path}[{i}]"
+                f"{path}[{i}]: must be a finite number, got {show(x)}", field=f"{path}[{i}]"
             )
     return np.array(v, dtype=float)
 
@@ -681,7 +672,7 @@ def _vector(v: Any, path: str) -> np.ndarray:
 def _matrix(v: Any, path: str) -> np.ndarray:
     if not isinstance(v, list) or not v or not all(isinstance(row, list) for row in v):
         raise ConfigError(
-            f"{path}: expected an array of rows (arrays of numbers), got {v!r}", field=path
+            f"{path}: expected an array of rows (arrays of numbers), got {show(v)}", field=path
         )
     rows = [_vector(row, f"{path}[{i}]") for i, row in enumerate(v)]
     width = rows[0].size
@@ -696,13 +687,15 @@ def _matrix(v: Any, path: str) -> np.ndarray:
 
 def _int_matrix(v: Any, path: str) -> tuple[tuple[int, ...], ...]:
     if not isinstance(v, list) or not all(isinstance(row, list) for row in v):
-        raise ConfigError(f"{path}: expected an array of rows of integers, got {v!r}", field=path)
+        raise ConfigError(
+            f"{path}: expected an array of rows of integers, got {show(v)}", field=path
+        )
     out = []
     for i, row in enumerate(v):
         for j, x in enumerate(row):
             if isinstance(x, bool) or not isinstance(x, int):
                 raise ConfigError(
-                    f"{path}[{i}][{j}]: expected an integer (a set index), got {x!r}",
+                    f"{path}[{i}][{j}]: expected an integer (a set index), got {show(x)}",
                     field=f"{path}[{i}][{j}]",
                 )
         out.append(tuple(row))
@@ -712,7 +705,7 @@ def _int_matrix(v: Any, path: str) -> tuple[tuple[int, ...], ...]:
 def _poles(v: Any, path: str) -> np.ndarray:
     """Poles as numbers, ``[re, im]`` pairs or strings such as ``"-0.45+0.2179j"``."""
     if not isinstance(v, list) or not v:
-        raise ConfigError(f"{path}: expected a non-empty array of poles, got {v!r}", field=path)
+        raise ConfigError(f"{path}: expected a non-empty array of poles, got {show(v)}", field=path)
     out = []
     for i, p in enumerate(v):
         item = f"{path}[{i}]"
@@ -721,11 +714,12 @@ def _poles(v: Any, path: str) -> np.ndarray:
                 out.append(complex(p.replace(" ", "")))
             except ValueError:
                 raise ConfigError(
-                    f"{item}: expected a complex number such as '-1+2j', got {p!r}", field=item
+                    f"{item}: expected a complex number such as '-1+2j', got {show(p)}",
+                    field=item,
                 ) from None
         elif isinstance(p, list):
             if len(p) != 2:
-                raise ConfigError(f"{item}: expected [re, im], got {p!r}", field=item)
+                raise ConfigError(f"{item}: expected [re, im], got {show(p)}", field=item)
             out.append(complex(_number(p[0], f"{item}[0]"), _number(p[1], f"{item}[1]")))
         else:
             out.append(complex(_number(p, item)))
@@ -739,17 +733,18 @@ def _state_index(v: Any, path: str, labels: Mapping[str, Any]) -> int:
             raise ConfigError(
                 f"{path}: {v!r} is not one of plant.state_names {list(names)!r}", field=path
             )
-        return names.index(v)
+        return int(names.index(v))
     if isinstance(v, bool) or not isinstance(v, int):
         raise ConfigError(
-            f"{path}: expected a state index (0-based) or a state name, got {v!r}", field=path
+            f"{path}: expected a state index (0-based) or a state name, got {show(v)}",
+            field=path,
         )
     return v
 
 
 class _prefix:
     """Prefix a section to the field of the ConfigErrors raised inside (``zeta`` ->
-    ``design.zeta``)."""
+    ``design.zeta``): the design functions and :class:`Plant` name their own arguments."""
 
     def __init__(self, section: str) -> None:
         self.section = section
@@ -769,49 +764,3 @@ class _prefix:
             else:
                 message = f"{self.section}: {message}"
             raise type(exc)(message, field=new) from None
-
-
-# ---------------------------------------------------------------- core field names -> file
-
-
-_CORE_TO_FILE = (
-    (r"plant\.a_nominal\b", "plant.A_nominal"),
-    (r"plant\.a\b", "plant.A"),
-    (r"surface\.lambda\b", "design.lambda"),
-    (r"surface\.", "design."),
-    (r"law\.gain\.tuner\.", "tuner."),
-    (r"law\.gain\.", "controller.gain."),
-    (r"law\.switching\.boundary_layer\b", "controller.boundary_layer"),
-    (r"law\.switching\b", "controller.switching"),
-    (r"law\.actuator\.", "actuator."),
-    (r"law\.", "controller."),
-    (r"solver\.", "simulation."),
-    (r"record\.every\b", "simulation.record_every"),
-    (r"record\.max_bytes\b", "simulation.max_record_bytes"),
-    (r"metrics\.settling_band\b", "simulation.settling_band"),
-    (r"x0\b", "simulation.x0"),
-)
-
-
-def _translate(field: str) -> str:
-    """A core field path (``solver.dt``) as the file's (``simulation.dt``)."""
-    for pattern, repl in _CORE_TO_FILE:
-        new, count = re.subn("^" + pattern, repl, field)
-        if count:
-            return new
-    return field
-
-
-def _translate_message(message: str) -> str:
-    """Every core field path in ``message`` as the file's."""
-    out = []
-    # Translate each word that starts a path once (so "law.x" does not become
-    # "controller.x" and then be translated again).
-    for token in re.split(r"(\s+)", message):
-        for pattern, repl in _CORE_TO_FILE:
-            new, count = re.subn(r"^([(\[']?)" + pattern, r"\g<1>" + repl, token)
-            if count:
-                token = new
-                break
-        out.append(token)
-    return "".join(out)

@@ -148,7 +148,9 @@ def settings_of(cls: type) -> tuple[Row, ...]:
         if not f.metadata.get("setting"):
             continue
         kind = _KINDS[str(f.type)]
-        out.append(Row(f.name, f.metadata["core"], f.metadata["toml"], kind, f.default, f.metadata["doc"]))
+        out.append(
+            Row(f.name, f.metadata["core"], f.metadata["toml"], kind, f.default, f.metadata["doc"])
+        )
     return tuple(out)
 
 

@@ -6,14 +6,14 @@ configuration, validates it there, and evaluates it on numbers or numpy arrays.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
-from . import _frsmc
-from . import _coerce
+from . import _coerce, _frsmc
 from ._format import show
 from .errors import ConfigError
 
@@ -66,8 +66,7 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
             )
             if not ok:
                 raise ConfigError(
-                    f"{field}: must be the index (a whole number >= 0) of a DK set, "
-                    f"got {show(r)}",
+                    f"{field}: must be the index (a whole number >= 0) of a DK set, got {show(r)}",
                     field=field,
                 )
             cells.append(int(r))
@@ -78,9 +77,7 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
 def _input(v: Any, field: str) -> np.ndarray:
     """Numbers or an array of them; NaN refused (the rule base would read it as "no rule
     fires" and answer 0, a number for no input)."""
-    if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(
-        v, (bool, np.bool_)
-    ):
+    if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_)):
         arr = np.asarray(float(v))
     else:
         arr = _coerce.array(v, field)
@@ -209,6 +206,9 @@ class FuzzyTuner:
         -------
         float
         """
-        a = _coerce.real(abs_sigma, "abs_sigma", finite=True)
-        d = _coerce.real(delta_abs_sigma, "delta_abs_sigma", finite=True)
+        a = _coerce.real(abs_sigma, "abs_sigma")
+        d = _coerce.real(delta_abs_sigma, "delta_abs_sigma")
+        for name, v in (("abs_sigma", a), ("delta_abs_sigma", d)):
+            if math.isnan(v):
+                raise ConfigError(f"{name}: must not be NaN, got {v!r}", field=name)
         return float(self._native.delta_k(a, d))  # type: ignore[attr-defined]

@@ -48,7 +48,6 @@ CONTROLLERS = ("FRSMC", "classic surface (eq. 4)", "fixed-gain sgn SMC")
 _CONTROLLER_COLORS = ("tab:blue", "tab:red", "tab:gray")
 
 
-
 # ---------------------------------------------------------------- figure helpers
 
 
@@ -354,5 +353,3 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
         ),
         ("comparison_steering", lambda: _comparison_figure(runs, eta)),
     ]
-
-

@@ -10,7 +10,6 @@ from typing import Any
 
 import numpy as np
 
-from .._format import fmt_number
 from .claims import PaperRuns, chattering_index
 from .figures import CONTROLLERS, SIGN_GAIN
 
@@ -171,5 +170,3 @@ def report_markdown(report: Mapping[str, Any], fmt: str) -> str:
         lines.append(f"![{stem}]({file})" if fmt == "png" else f"- [{stem}]({file})")
         lines.append("")
     return "\n".join(lines) + "\n"
-
-

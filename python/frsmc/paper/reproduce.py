@@ -11,8 +11,8 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from .._frsmc import __version__
 from .._coerce import count
+from .._frsmc import __version__
 from ..design import classic_surface
 from ..errors import ConfigError
 from .claims import ETAS, Claim, check_claims, design_table, paper_tasks, run_tasks
@@ -20,13 +20,22 @@ from .figures import CONTROLLERS, FIGURES, SIGN_GAIN, figure_tasks
 from .report import comparison_description, comparison_table, report_markdown
 from .scenarios import paper_diving, paper_steering
 
-__all__ = ["reproduce", "comparison_tasks", "FIGURES", "COMPARISON_ETA", "SIGN_GAIN", "DPI_RANGE", "check_dpi"]
+__all__ = [
+    "reproduce",
+    "comparison_tasks",
+    "FIGURES",
+    "COMPARISON_ETA",
+    "SIGN_GAIN",
+    "DPI_RANGE",
+    "check_dpi",
+]
 
 #: Speed ratio of the comparison (the largest model error, eta = 3 against the nominal 2).
 COMPARISON_ETA = 3.0
 
 #: The resolutions accepted for PNG figures (beyond 1200 dpi a figure needs gigabytes).
 DPI_RANGE = (10, 1200)
+
 
 def check_dpi(dpi: Any) -> int:
     """``dpi`` if it is a whole number in :data:`DPI_RANGE`.
@@ -177,4 +186,3 @@ def reproduce(
     (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
     (out / "report.md").write_text(report_markdown(report, fmt), encoding="utf-8")
     return report
-
