@@ -10,8 +10,8 @@ import frsmc
 import numpy as np
 import pytest
 from frsmc.errors import ConfigError, DesignError
-from frsmc.scenario import to_config
 from frsmc.paper.scenarios import eq19_reference
+from frsmc.scenario import to_config
 from frsmc.scenario_file import SCHEMA, dumps_scenario, load_scenario, loads_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -369,3 +369,50 @@ def test_short_paper_runs_match() -> None:
     a = frsmc.simulate(loads_scenario(_short(DIVING)))
     b = frsmc.simulate(frsmc.scenarios.paper_diving(t_final=2.0))
     np.testing.assert_array_equal(a.y, b.y)
+
+
+# ---------------------------------------------------------------- writing
+
+
+@pytest.mark.parametrize("name", ["paper_steering", "paper_diving", "auv_yaw_with_rudder_servo"])
+def test_written_file_reads_back_to_the_same_configuration(name, tmp_path) -> None:
+    sc = load_scenario(EXAMPLES / f"{name}.toml")
+    text = dumps_scenario(sc)
+    again = loads_scenario(text)
+    assert to_config(again) == to_config(sc)
+    assert again.state_names == sc.state_names and again.sources == sc.sources
+    assert dumps_scenario(again) == text
+
+
+def test_every_kind_of_part_is_written_and_read_back() -> None:
+    base = frsmc.scenarios.paper_steering(t_final=1.0)
+    variants = [
+        base.replace(gain=frsmc.FixedGain(0.7), switching=frsmc.Sign(), sampled=True),
+        base.replace(gain=frsmc.BoundGain([0.1, 0.2, 0.0], alpha_w=0.3), max_abs_u=0.4),
+        base.replace(
+            gain=frsmc.FuzzyGain(frsmc.FuzzyTuner(defuzzifier="centroid"), k0=1.0, k_max=9.0),
+            x0=(0.0, 0.01, 0.0),
+            record_every=7,
+        ),
+        base.replace(
+            design=frsmc.place_surface(
+                base.plant.A_nominal, base.plant.b, base.plant.c, [-1.0, -2.0 + 1.0j, -2.0 - 1.0j]
+            ),
+            reference=frsmc.TableReference([0.0, 1.0], [0.0, 0.2]),
+            disturbances=(
+                frsmc.ProfileDisturbance([0.0, 0.01, 0.0], frsmc.SumOfSines([1.0], [2.0])),
+                frsmc.ConstantDisturbance([0.0, 0.0, 0.001]),
+            ),
+        ),
+        base.replace(
+            design=frsmc.explicit_surface(
+                base.plant.A_nominal,
+                base.plant.b,
+                base.plant.c,
+                g=base.design.g,
+                lam=base.design.lam,
+            )
+        ),
+    ]
+    for sc in variants:
+        assert to_config(loads_scenario(dumps_scenario(sc))) == to_config(sc), dumps_scenario(sc)

@@ -147,8 +147,9 @@ def _csv_header(names: Sequence[str]) -> str:
     """The header row, quoted as CSV needs (a state name may hold a comma, a quote or a
     line break)."""
     buf = io.StringIO()
-    csv.writer(buf, lineterminator="").writerow(names)
-    return buf.getvalue()
+    # The terminator must be "\n" for csv to quote a name holding one; it is cut off after.
+    csv.writer(buf, lineterminator="\n").writerow(names)
+    return buf.getvalue()[:-1]
 
 
 def _refuse_existing(paths: Sequence[Path], force: bool) -> None:

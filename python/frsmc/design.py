@@ -759,7 +759,16 @@ def root_locus_design(
     lam = float(k_hat * gb)
     a_eq = a_eq_matrix(A, b, c, g, lam)
     _check_placement(a_eq, poles, "zeta, wn")
-    _check_stable(a_eq, names)
+    eig = np.linalg.eigvals(a_eq)
+    if np.any(eig.real >= 0.0):
+        # The zeros and the far poles were checked stable above, and -zeta wn < 0: only the
+        # specification, too close to the imaginary axis for the plant's scale, is left.
+        raise _error(
+            f"zeta, wn: the designed sliding poles eig(A_eq) = {fmt_value(eig)} are not all in "
+            f"the open left half-plane: the dominant pair's real part -zeta wn = "
+            f"{-zeta * wn:.3g} is lost to rounding at the plant's scale ||A|| = "
+            f"{float(np.linalg.norm(A, 2)):.3g}; got zeta={zeta!r}, wn={wn!r}"
+        )
 
     steps = RootLocusSteps(
         zeta=zeta,
@@ -1339,15 +1348,6 @@ def _check_placement(a_eq: np.ndarray, poles: np.ndarray, field: str) -> None:
             f"differs from the designed poles {fmt_value(poles)} "
             f"(normalised char. poly error {err:.3g}); the problem is "
             "numerically ill-conditioned"
-        )
-
-
-def _check_stable(a_eq: np.ndarray, names: dict) -> None:
-    eig = np.linalg.eigvals(a_eq)
-    if np.any(eig.real >= 0.0):
-        raise _error(
-            f"{names['plant']}: designed sliding poles eig(A_eq) = "
-            f"{fmt_value(eig)} are not all in the open left half-plane"
         )
 
 

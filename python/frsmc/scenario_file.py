@@ -140,13 +140,14 @@ def load_scenario(path: str | Path) -> Scenario:
     try:
         raw = p.read_bytes()
     except OSError as exc:
-        raise ConfigError(f"scenario file: cannot read {str(p)!r} ({exc})", field="file") from None
+        reason = exc.strerror or type(exc).__name__
+        raise ConfigError(f"file: cannot read {str(p)!r} ({reason})", field="file") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError(
-            f"{p}: not a UTF-8 text file (byte {exc.start}: {raw[exc.start : exc.start + 1]!r}); "
-            "TOML files are UTF-8",
+            f"file: {str(p)!r} is not UTF-8 text (byte {exc.start} is "
+            f"{raw[exc.start : exc.start + 1]!r}); TOML files are UTF-8",
             field="file",
         ) from None
     return loads_scenario(text, source=str(p))

@@ -57,13 +57,14 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
         cells = []
         for j, r in enumerate(row):
             field = f"tuner.rules[{i}][{j}]"
-            ok = (
-                isinstance(r, (int, float, np.integer, np.floating))
-                and not isinstance(r, (bool, np.bool_))
-                and np.isfinite(r)
-                and float(r) == int(r)
-                and 0 <= int(r) < 2**31
-            )
+            if isinstance(r, (bool, np.bool_)):
+                ok = False
+            elif isinstance(r, (int, np.integer)):
+                ok = 0 <= r < 2**31
+            elif isinstance(r, (float, np.floating)):
+                ok = math.isfinite(r) and r == int(r) and 0 <= r < 2**31
+            else:
+                ok = False
             if not ok:
                 raise ConfigError(
                     f"{field}: must be the index (a whole number >= 0) of a DK set, got {show(r)}",
@@ -177,8 +178,9 @@ class FuzzyTuner:
             Not numbers, NaN, or shapes that do not broadcast.
         """
         g_arr = _input(g, "g")
+        dg_arr = _input(dg, "dg")
         try:
-            g_arr, dg_arr = np.broadcast_arrays(g_arr, _input(dg, "dg"))
+            g_arr, dg_arr = np.broadcast_arrays(g_arr, dg_arr)
         except ValueError:
             raise ConfigError(
                 f"dg: shape {np.shape(dg)} does not broadcast with g's shape {np.shape(g)}",
