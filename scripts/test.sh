@@ -16,6 +16,7 @@ cargo test -p frsmc-core --profile fasttest --benches
 echo "== python: lint"
 "$PY" -m ruff check python tests benches
 "$PY" -m ruff format --check python tests benches
+"$PY" -m mypy  # the package, configured in pyproject.toml [tool.mypy]
 
 echo "== python: stubs of the native module"
 "$PY" -m mypy.stubtest frsmc._frsmc --allowlist .ci/stubtest-allowlist.txt

@@ -23,7 +23,8 @@ class ConfigError(FrsmcError, ValueError):
     message : str
         What is wrong, naming the field and the value.
     field : str, optional
-        Dotted path of the offending field (``"plant.a[1][2]"``, ``"dt"``).
+        The field as the caller wrote it (``"Plant.A[1][2]"``, ``"dt"``; from a scenario file
+        ``"plant.A[1][2]"``, ``"simulation.dt"``).
     """
 
     def __init__(self, message: str, *, field: str | None = None) -> None:
@@ -32,14 +33,24 @@ class ConfigError(FrsmcError, ValueError):
 
 
 class DesignError(ConfigError):
-    """A sliding-surface design that cannot be made (root locus, placement)."""
+    """A sliding-surface design that cannot be made (root locus, placement).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, naming the argument (``"zeta: must lie in (0, 1), got 1.5"``).
+    field : str, optional
+        The argument or field at fault.
+    """
 
 
 class DivergenceError(FrsmcError, ArithmeticError):
     """The closed loop diverged.
 
-    Attributes
+    Parameters
     ----------
+    message : str
+        When and why the run was stopped.
     t : float
         Time (s) at which the run was stopped.
     state : list of float

@@ -57,14 +57,13 @@ def _rules(v: Any) -> tuple[tuple[int, ...], ...]:
         cells = []
         for j, r in enumerate(row):
             field = f"tuner.rules[{i}][{j}]"
+            ok = False
             if isinstance(r, (bool, np.bool_)):
                 ok = False
             elif isinstance(r, (int, np.integer)):
-                ok = 0 <= r < 2**31
+                ok = bool(0 <= r < 2**31)
             elif isinstance(r, (float, np.floating)):
-                ok = math.isfinite(r) and r == int(r) and 0 <= r < 2**31
-            else:
-                ok = False
+                ok = bool(math.isfinite(r) and r == int(r) and 0 <= r < 2**31)
             if not ok:
                 raise ConfigError(
                     f"{field}: must be the index (a whole number >= 0) of a DK set, got {show(r)}",

@@ -121,6 +121,15 @@ def paper_tasks(etas: Sequence[float] = ETAS) -> list[Task]:
     """The runs the claims need, as ``(group, key, label, scenario)``.
 
     ``group`` is a :class:`PaperRuns` attribute and ``key`` the entry in it.
+
+    Parameters
+    ----------
+    etas : sequence of float
+        Speed ratios (the paper's 1, 2, 3).
+
+    Returns
+    -------
+    list of tuple
     """
     tasks: list[Task] = []
     for eta in etas:

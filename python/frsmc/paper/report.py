@@ -17,6 +17,17 @@ __all__ = ["comparison_table", "comparison_description", "report_markdown"]
 
 
 def comparison_table(runs: PaperRuns) -> list[dict[str, Any]]:
+    """The comparison's metrics, one row per controller and case.
+
+    Parameters
+    ----------
+    runs : PaperRuns
+        With the comparison runs in ``extra``.
+
+    Returns
+    -------
+    list of dict
+    """
     rows = []
     for tag, suffix in (("with current", ""), ("no current", ", no current")):
         for name in CONTROLLERS:
@@ -38,7 +49,17 @@ def comparison_table(runs: PaperRuns) -> list[dict[str, Any]]:
 
 
 def comparison_description(runs: PaperRuns) -> str:
-    """What the comparison compares, with the projections that explain its outcome."""
+    """What the comparison compares, with the projections that explain its outcome.
+
+    Parameters
+    ----------
+    runs : PaperRuns
+        With the comparison runs in ``extra``.
+
+    Returns
+    -------
+    str
+    """
     frsmc_sc = runs.extra[CONTROLLERS[0]].scenario
     classic_sc = runs.extra[CONTROLLERS[1]].scenario
     current = next(d for d in frsmc_sc.disturbances if hasattr(d, "amplitude"))
@@ -102,6 +123,19 @@ def _md_escape(text: str) -> str:
 
 
 def report_markdown(report: Mapping[str, Any], fmt: str) -> str:
+    """``report.md`` from the report's JSON.
+
+    Parameters
+    ----------
+    report : mapping
+        As :func:`frsmc.paper.reproduce` returns it.
+    fmt : {"png", "pdf"}
+        The figures' format (PNG figures are shown inline).
+
+    Returns
+    -------
+    str
+    """
     claims = report["claims"]
     passed = sum(c["passed"] for c in claims)
     lines = [

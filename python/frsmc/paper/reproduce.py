@@ -78,6 +78,16 @@ def comparison_tasks(eta: float = COMPARISON_ETA) -> list[tuple[str, Any, str, A
     the dominant pair (its third pole is at the origin) and keeps the same fuzzy tuner,
     boundary layer and gain clamp. The fixed-gain SMC keeps FRSMC's integral surface with
     ``k = SIGN_GAIN`` and the ideal ``sgn`` (no boundary layer).
+
+    Parameters
+    ----------
+    eta : float
+        The speed ratio of the true plant.
+
+    Returns
+    -------
+    list of tuple
+        ``(group, key, label, scenario)`` as :func:`frsmc.paper.claims.paper_tasks`.
     """
     tasks = []
     for current, tag in ((0.5, ""), (0.0, ", no current")):

@@ -204,7 +204,12 @@ def paper_steering(
             f"current: the current's amplitude Vc must be >= 0, got {show(current)}",
             field="current",
         )
-    plant = Plant(steering_matrix(eta), _STEERING_B, _OUTPUT_C, A_nominal=steering_matrix(2.0))
+    plant = Plant(
+        steering_matrix(eta),
+        np.array(_STEERING_B),
+        np.array(_OUTPUT_C),
+        A_nominal=steering_matrix(2.0),
+    )
     design = _nominal_design("steering", zeta, wn)
     disturbances: tuple[Disturbance, ...] = ()
     if current:
@@ -281,7 +286,12 @@ def paper_diving(
     """
     eta = _speed_ratio(eta)
     da11 = _coerce.real(da11, "da11", finite=True)
-    plant = Plant(diving_matrix(eta, da11), _DIVING_B, _OUTPUT_C, A_nominal=diving_matrix(2.0, 0.0))
+    plant = Plant(
+        diving_matrix(eta, da11),
+        np.array(_DIVING_B),
+        np.array(_OUTPUT_C),
+        A_nominal=diving_matrix(2.0, 0.0),
+    )
     design = _nominal_design("diving", zeta, wn)
     disturbances: tuple[Disturbance, ...] = ()
     if disturbance is not None:
