@@ -1,5 +1,5 @@
-"""Tests for frsmc.claims: the paper's claims (paper-notes section 6) as checks, and the
-design table (notes section 3). Each check is also shown to fail on results that break it."""
+"""Tests for frsmc.claims: the paper's claims (docs/paper.md, "Claims") as checks, and the
+design table (docs/paper.md, "The design of section IV"). Each check is also shown to fail on results that break it."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ def test_claims_are_json_with_the_four_fields(checked) -> None:
 
 
 def test_measured_values_are_the_reference_numbers(checked) -> None:
-    """Paper-notes section 6's reference run: pitch peaks 0.107 / 0.035 rad."""
+    """The reference run of docs/paper.md ("Claims"): pitch peaks 0.107 / 0.035 rad."""
     assert checked["diving.pitch_low_speed"].measured["peak_theta"] == pytest.approx(
         0.107, abs=2e-3
     )

@@ -1,8 +1,8 @@
-"""The paper's two experiments (section IV) and what it claims about them (paper-notes
-section 6), at eta = 1, 2, 3 with the scenarios' documented defaults.
+"""The paper's two experiments (section IV) and what it claims about them (docs/paper.md,
+"Claims"), at eta = 1, 2, 3 with the scenarios' documented defaults.
 
-Reference numbers are those of the notes' independent reference run (RK4, h = 1 ms, T = 10 ms,
-Phi = 0.05, Vc = 0.5, the same tuner scalings): steering max |y - y_d| about 0.019 rad; diving
+Reference numbers are those of an independent reference run (docs/paper.md, "Claims"; RK4,
+h = 1 ms, T = 10 ms, Phi = 0.05, Vc = 0.5, the same tuner scalings): steering max |y - y_d| about 0.019 rad; diving
 peak |theta| 0.107 / 0.053 / 0.035 rad at eta = 1 / 2 / 3.
 """
 
@@ -110,7 +110,7 @@ def test_steering_needs_more_rudder_at_higher_speed(paper_run):
 
 # --- diving (section IV.2, Figs. 10-15) -----------------------------------------------------------
 
-PITCH_REFERENCE = {1.0: 0.107, 2.0: 0.053, 3.0: 0.035}  # rad, notes section 6
+PITCH_REFERENCE = {1.0: 0.107, 2.0: 0.053, 3.0: 0.035}  # rad, docs/paper.md "Claims"
 
 
 @pytest.mark.parametrize("eta", ETAS)

@@ -1,6 +1,6 @@
 """frsmc.FuzzyTuner against an independent pure-numpy implementation of the paper's tuner.
 
-The oracle follows paper-notes section 4 from first principles: triangular sets written out
+The oracle follows docs/paper.md ("The fuzzy tuner") from first principles: triangular sets written out
 here (not read from the package), inputs saturated to their universes, the min AND of
 eq. (14), then either the centre average (eq. 16 as intended) or the centroid of the
 max-aggregated, product-scaled (eq. 15) output triangles, integrated numerically on a fine
@@ -15,7 +15,7 @@ from frsmc import ConfigError, FuzzyTuner
 
 trapezoid = getattr(np, "trapezoid", None) or np.trapz  # noqa: NPY201 (numpy < 2)
 
-# --- the paper's tuner, written out independently (notes section 4) ---------------------------
+# --- the paper's tuner, written out independently (docs/paper.md, "The fuzzy tuner") ------------
 
 G_NAMES = ("Z", "S", "M", "B")
 DG_NAMES = ("FA", "SA", "ZM", "SL", "FL")
