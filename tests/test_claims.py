@@ -1,5 +1,6 @@
 """Tests for frsmc.claims: the paper's claims (docs/paper.md, "Claims") as checks, and the
-design table (docs/paper.md, "The design of section IV"). Each check is also shown to fail on results that break it."""
+design table (docs/paper.md, "The design of section IV"). Each check is also shown to fail on
+results that break it."""
 
 from __future__ import annotations
 

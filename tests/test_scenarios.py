@@ -2,8 +2,8 @@
 "Claims"), at eta = 1, 2, 3 with the scenarios' documented defaults.
 
 Reference numbers are those of an independent reference run (docs/paper.md, "Claims"; RK4,
-h = 1 ms, T = 10 ms, Phi = 0.05, Vc = 0.5, the same tuner scalings): steering max |y - y_d| about 0.019 rad; diving
-peak |theta| 0.107 / 0.053 / 0.035 rad at eta = 1 / 2 / 3.
+h = 1 ms, T = 10 ms, Phi = 0.05, Vc = 0.5, the same tuner scalings): steering max |y - y_d|
+about 0.019 rad; diving peak |theta| 0.107 / 0.053 / 0.035 rad at eta = 1 / 2 / 3.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """frsmc.FuzzyTuner against an independent pure-numpy implementation of the paper's tuner.
 
-The oracle follows docs/paper.md ("The fuzzy tuner") from first principles: triangular sets written out
-here (not read from the package), inputs saturated to their universes, the min AND of
+The oracle follows docs/paper.md ("The fuzzy tuner") from first principles: triangular sets
+written out here (not read from the package), inputs saturated to their universes, the min AND of
 eq. (14), then either the centre average (eq. 16 as intended) or the centroid of the
 max-aggregated, product-scaled (eq. 15) output triangles, integrated numerically on a fine
 grid. Table 2 is transcribed as printed (rows B..Z, columns FL..FA) and reordered here.
