@@ -265,10 +265,6 @@ def test_parser_lists_the_commands(capsys) -> None:
 
 
 def test_sweep_is_registered_through_its_module() -> None:
-    import importlib.util
-
-    if importlib.util.find_spec("frsmc.sweep") is None:
-        pytest.skip("frsmc.sweep is not part of this tree")
     import frsmc.sweep
 
     args = cli.build_parser("sweep").parse_args(["sweep", "-n", "3", "--out", "x"])

@@ -297,7 +297,8 @@ def test_vector_shapes_and_lists_accepted(shape, steer):
 
 
 def test_python_control_statespace_accepted(steer):
-    control = pytest.importorskip("control")
+    import control
+
     sys = control.ss(A_STEER, B_STEER.reshape(-1, 1), C_OUT.reshape(1, -1), 0)
     d = root_locus_design(sys, zeta=0.95, wn=7.0)
     np.testing.assert_allclose(d.g, steer.g, rtol=1e-12, atol=1e-12)
@@ -411,7 +412,8 @@ def test_random_plants_root_locus(n, seed):
 
 @pytest.mark.parametrize(("n", "seed"), CASES)
 def test_random_plants_place_and_acker_oracle(n, seed):
-    control = pytest.importorskip("control")
+    import control
+
     rng = np.random.default_rng(2000 * n + seed)
     A, b, c, _zeros = _random_plant(rng, n)
     poles = []

@@ -162,3 +162,13 @@ def test_no_regex_maps_are_left():
     for mod in (scenario_mod, file_mod, schema):
         assert not hasattr(mod, "_CORE_TO_SCENARIO") and not hasattr(mod, "_CORE_TO_FILE")
         assert "import re\n" not in Path(mod.__file__).read_text(encoding="utf-8")
+
+
+def test_the_one_signal_list_is_the_cores_output():
+    from frsmc.result import SIGNALS
+
+    out = frsmc._frsmc.simulate(to_config(frsmc.scenarios.paper_steering(t_final=0.1)))
+    assert set(out) - {"t", "x", "steps", "metrics"} == set(SIGNALS)
+    names = getattr(frsmc._frsmc, "signal_names", None)
+    if names is not None:  # once the binding exports the list, it is the same one
+        assert {n for n in names() if n not in ("t", "x")} == set(SIGNALS)

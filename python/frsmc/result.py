@@ -15,6 +15,9 @@ if TYPE_CHECKING:
 
 __all__ = ["SimulationResult"]
 
+#: The recorded signals besides ``t`` and ``x``, in the core's order: the one list of them on
+#: the Python side (the core's output keys; ``tests/test_schema.py`` holds the two together
+#: until the binding exports its own list).
 SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k")
 
 
