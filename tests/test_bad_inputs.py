@@ -1351,3 +1351,25 @@ def test_ctrl_c_in_the_cli_is_exit_130_with_one_line(tmp_path, small_toml, capsy
     assert run_cli("run", str(small_toml), "--out", str(tmp_path / "o"), "--quiet") == 130
     err = capsys.readouterr().err
     assert err == "frsmc run: interrupted\n"
+
+
+def test_a_tuner_beside_a_fixed_gain_is_refused_not_ignored():
+    """issue 9: Scenario(tuner=..., gain=2.0) silently ran the fixed gain."""
+    s = paper_steering(t_final=1.0)
+    exc = refused(
+        lambda: frsmc.Scenario(
+            plant=s.plant, design=s.design, reference=s.reference, tuner=FuzzyTuner(), gain=2.0
+        ),
+        "tuner",
+        "FixedGain",
+    )
+    assert "FuzzyGain(tuner=...)" in str(exc)
+    # the new spelling, and the old one without a conflict, both work
+    assert (
+        frsmc.Scenario(
+            plant=s.plant, design=s.design, reference=s.reference, gain=frsmc.FixedGain(2.0)
+        ).tuner
+        is None
+    )
+    old = frsmc.Scenario(plant=s.plant, design=s.design, reference=s.reference, k_max=7.0)
+    assert old.gain == frsmc.FuzzyGain(k_max=7.0) and old.k_max == 7.0

@@ -172,3 +172,18 @@ def test_the_one_signal_list_is_the_cores_output():
     names = getattr(frsmc._frsmc, "signal_names", None)
     if names is not None:  # once the binding exports the list, it is the same one
         assert {n for n in names() if n not in ("t", "x")} == set(SIGNALS)
+
+
+@pytest.mark.parametrize(
+    ("python", "toml"),
+    [
+        ("record_every", "simulation.record_every"),
+        ("Plant.A[0][1]", "plant.A[0][1]"),
+        ("gain.k_max", "controller.gain.k_max"),
+        ("gain.tuner.rules[2]", "tuner.rules[2]"),
+        ("design.lam", "design.lambda"),
+        ("unknown", "unknown"),
+    ],
+)
+def test_rename_from_python_to_toml(python, toml):
+    assert schema.rename(python, "python", "toml") == toml

@@ -44,6 +44,7 @@ from .errors import ConfigError
 from .law import GAINS, BoundaryLayer, FuzzyGain, Sign
 from .plant import Plant
 from .scenario import SETTINGS, Scenario, in_scenario_terms, to_config
+from .schema import rename
 from .signals import DISTURBANCES, PROFILES, REFERENCES
 from .tuner import FuzzyTuner
 
@@ -197,7 +198,13 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
     try:
         scenario = _build(data)
         try:
-            _frsmc.validate(to_config(scenario))
+            config = to_config(scenario)
+        except ConfigError as exc:  # a Python-side check, in the scenario's words
+            field = rename(exc.field or "", "python", "toml")
+            body = str(exc).removeprefix(f"{exc.field}:")
+            raise type(exc)(f"{field}:{body}", field=field) from None
+        try:
+            _frsmc.validate(config)
         except ConfigError as exc:
             raise in_scenario_terms(exc, "toml") from None
     except ConfigError as exc:
@@ -254,9 +261,9 @@ def _build(data: Mapping[str, Any]) -> Scenario:
 def _setting(kind: str, v: Any, path: str) -> Any:
     if kind in ("real", "optional_real"):
         return _number(v, path)
-    if kind == "count":
-        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-            raise ConfigError(f"{path}: expected a whole number >= 1, got {show(v)}", field=path)
+    if kind == "count":  # its range is checked once, where every scenario is (to_config)
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ConfigError(f"{path}: expected a whole number, got {show(v)}", field=path)
         return v
     if kind == "flag":
         if not isinstance(v, bool):

@@ -27,7 +27,16 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Literal
 
-__all__ = ["Row", "PARTS", "setting", "settings_of", "rows", "user_field", "user_message"]
+__all__ = [
+    "Row",
+    "PARTS",
+    "setting",
+    "settings_of",
+    "rows",
+    "user_field",
+    "user_message",
+    "rename",
+]
 
 Vocabulary = Literal["python", "toml"]
 
@@ -170,12 +179,41 @@ def _matches(path: str, prefix: str) -> bool:
     return path == prefix or path.startswith((prefix + ".", prefix + "["))
 
 
-def _lookup(path: str, table: Iterable[Row]) -> Row | None:
+def _lookup(path: str, table: Iterable[Row], source: str = "core") -> Row | None:
     best: Row | None = None
     for row in table:
-        if _matches(path, row.core) and (best is None or len(row.core) > len(best.core)):
+        key = row.core if source == "core" else row.name(source)  # type: ignore[arg-type]
+        if _matches(path, key) and (best is None or len(key) > len(_key(best, source))):
             best = row
     return best
+
+
+def _key(row: Row, source: str) -> str:
+    return row.core if source == "core" else row.name(source)  # type: ignore[arg-type]
+
+
+def rename(path: str, source: Literal["python"], target: Vocabulary) -> str:
+    """A Python field path in another vocabulary (``"record_every"`` ->
+    ``"simulation.record_every"``, ``"Plant.A[0][1]"`` -> ``"plant.A[0][1]"``).
+
+    Parameters
+    ----------
+    path : str
+        The path in the ``source`` vocabulary.
+    source : {"python"}
+        Whose words ``path`` is in.
+    target : {"python", "toml"}
+        Whose words to give it in.
+
+    Returns
+    -------
+    str
+        The path unchanged when no row covers it.
+    """
+    row = _lookup(path, rows(), source)
+    if row is None:
+        return path
+    return row.name(target) + path[len(row.name(source)) :]
 
 
 def user_field(core_path: str, vocabulary: Vocabulary) -> str:
