@@ -202,7 +202,10 @@ def test_run_progress_plain_lines_without_tqdm(tmp_path, monkeypatch, capsys) ->
     assert cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o")]) == 0
     err = capsys.readouterr().err
     assert "frsmc run: [1/2] simulating" in err and "frsmc run: [2/2] writing" in err
-    assert cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert (
+        cli.main(["run", str(scenario_path), "--out", str(tmp_path / "o"), "--quiet", "--force"])
+        == 0
+    )
     assert capsys.readouterr().err == ""
 
 
@@ -262,10 +265,6 @@ def test_parser_lists_the_commands(capsys) -> None:
 
 
 def test_sweep_is_registered_through_its_module() -> None:
-    import importlib.util
-
-    if importlib.util.find_spec("frsmc.sweep") is None:
-        pytest.skip("frsmc.sweep is not part of this tree")
     import frsmc.sweep
 
     args = cli.build_parser("sweep").parse_args(["sweep", "-n", "3", "--out", "x"])
