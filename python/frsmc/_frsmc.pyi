@@ -12,6 +12,8 @@ __all__ = [
     "simulate_batch",
     "default_tuner_config",
     "metric_names",
+    "signal_names",
+    "channel_signal_names",
     "NativeTuner",
     "MAX_ORDER",
     "__version__",
@@ -23,24 +25,34 @@ MAX_ORDER: Final[int]
 __version__: Final[str]
 
 def validate(config: Any) -> dict[str, int]:
-    """Checks a configuration without running it; returns the run's sizes
-    (``n``, ``steps``, ``steps_per_sample``, ``samples``)."""
+    """Checks a configuration (the single-loop form, or the general form with ``channels``)
+    without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
+    ``samples``)."""
 
 def simulate(config: Any) -> dict[str, Any]:
     """Runs one configuration with the GIL released: arrays ``t`` (N,), ``x`` (n, N), ``y``,
-    ``y_ref``, ``u``, ``u_nominal``, ``u_switch``, ``sigma``, ``k`` (N,), plus ``steps`` (int)
-    and ``metrics`` (dict of float)."""
+    ``y_ref``, ``u``, ``u_nominal``, ``u_switch``, ``sigma``, ``k`` (N,) (``(channels, N)`` and
+    a ``channel_metrics`` list for a general-form run with several channels), plus ``steps``
+    (int) and ``metrics`` (dict of float). Ctrl-C raises ``KeyboardInterrupt``."""
 
 def simulate_batch(
     configs: list[Any], workers: int | None = None
 ) -> list[dict[str, Any] | Exception]:
-    """Runs many configurations in parallel; one result dict or exception instance each."""
+    """Runs many single-loop configurations in parallel; one result dict or exception
+    instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
 
 def default_tuner_config() -> dict[str, Any]:
     """The paper's tuner configuration (Table 2) as a plain dict."""
 
 def metric_names() -> list[str]:
     """Metric names, in the core's order."""
+
+def signal_names() -> list[str]:
+    """Names of the recorded series, in the core's order: ``t``, ``x``, then the channel
+    signals."""
+
+def channel_signal_names() -> list[str]:
+    """Names of the signals each channel records."""
 
 @final
 class NativeTuner:

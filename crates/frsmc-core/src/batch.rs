@@ -5,11 +5,21 @@ use rayon::prelude::*;
 
 use crate::config::SimConfig;
 use crate::error::{Error, Result};
-use crate::sim::{simulate, RunOutput};
+use crate::sim::{simulate_with, RunContext, RunOutput};
 
 /// Runs every configuration, on `workers` threads (`None`: one per core). The outer error is a
 /// bad worker count; each run has its own result, so a diverging run does not stop the others.
 pub fn run_batch(configs: &[SimConfig], workers: Option<usize>) -> Result<Vec<Result<RunOutput>>> {
+    run_batch_with(configs, workers, &RunContext::default())
+}
+
+/// As [`run_batch`], with an interrupt hook shared by every run: once it returns `true`, the
+/// running runs stop within [`crate::POLL_STEPS`] steps and the others end at their first.
+pub fn run_batch_with(
+    configs: &[SimConfig],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+) -> Result<Vec<Result<RunOutput>>> {
     if workers == Some(0) {
         return Err(Error::invalid("workers", 0, "must be >= 1"));
     }
@@ -22,5 +32,5 @@ pub fn run_batch(configs: &[SimConfig], workers: Option<usize>) -> Result<Vec<Re
     let pool = builder.build().map_err(|e| {
         Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
     })?;
-    Ok(pool.install(|| configs.par_iter().map(simulate).collect()))
+    Ok(pool.install(|| configs.par_iter().map(|c| simulate_with(c, ctx)).collect()))
 }

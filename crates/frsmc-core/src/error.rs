@@ -39,6 +39,21 @@ pub enum Error {
         /// The configured limit.
         limit: u64,
     },
+    /// The memory for the run's records could not be reserved.
+    #[error(
+        "record: could not reserve {bytes} bytes for the run's records; raise record.every \
+         (decimation), lower record.max_bytes or keep only the metrics"
+    )]
+    OutOfMemory {
+        /// Bytes the records would need.
+        bytes: u64,
+    },
+    /// The run was stopped by its interrupt hook (Ctrl-C).
+    #[error("the run was interrupted at t = {t} s")]
+    Interrupted {
+        /// Simulation time at which the interrupt was seen.
+        t: f64,
+    },
     /// The closed loop left the region of finite, bounded states.
     #[error("the run diverged at t = {t} s ({reason}); state x = {state:?}")]
     Diverged {
@@ -65,8 +80,8 @@ impl Error {
     pub fn field(&self) -> Option<&str> {
         match self {
             Error::Invalid { field, .. } | Error::Shape { field, .. } => Some(field),
-            Error::TooLarge { .. } => Some("record"),
-            Error::Diverged { .. } => None,
+            Error::TooLarge { .. } | Error::OutOfMemory { .. } => Some("record"),
+            Error::Diverged { .. } | Error::Interrupted { .. } => None,
         }
     }
 }

@@ -4,33 +4,31 @@
 //! for the steering and diving loops of underwater vehicles. Pure Rust on nalgebra; the Python
 //! bindings live in another crate.
 //!
-//! Data flows one way: a [`SimConfig`] (deserialised from Python or a scenario file) is
-//! validated ([`SimConfig::validate`]), run ([`simulate`], [`run_batch`]) and returned as a
-//! [`RunOutput`] with [`Metrics`] and an optional [`Trajectory`].
+//! Data flows one way, through three layers:
+//! - [`config`]: the serde schema, a [`SimConfig`] (the paper's single loop) or a
+//!   [`SystemConfig`] (a tagged plant with m inputs and one or more control channels);
+//! - [`model`]: validated construction, once ([`Model::try_new`]): the plant behind the
+//!   [`Dynamics`] trait, each channel's surface, gain, law and limits in fixed-size form;
+//! - [`sim`]: the RK4 stepper, the recorder and the on-line metrics, returning a [`RunOutput`]
+//!   ([`simulate`], [`simulate_system`], [`simulate_dynamics`], [`run_batch`]).
 
 pub mod batch;
 pub mod config;
-pub mod disturbance;
 pub mod dynamics;
 pub mod error;
-mod integrator;
-pub mod law;
-pub mod metrics;
-pub mod plant;
-pub mod reference;
+pub mod model;
 pub mod sim;
-pub mod surface;
-pub mod tuner;
 
-pub use batch::run_batch;
-pub use config::{MetricsConfig, RecordConfig, RunPlan, SimConfig, SolverConfig, MAX_ORDER};
-pub use disturbance::{Disturbance, Profile};
+pub use batch::{run_batch, run_batch_with};
+pub use config::{
+    ActuatorConfig, ChannelConfig, Defuzzifier, Disturbance, GainConfig, LawConfig, MetricsConfig, NominalConfig,
+    PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SimConfig, SolverConfig, SurfaceConfig, SurfaceKind,
+    Switching, SystemConfig, TunerConfig, MAX_SETS,
+};
 pub use dynamics::Dynamics;
 pub use error::{Error, Result};
-pub use law::{ActuatorConfig, GainConfig, LawConfig, Switching};
-pub use metrics::Metrics;
-pub use plant::PlantConfig;
-pub use reference::Reference;
-pub use sim::{simulate, RunOutput, Trajectory};
-pub use surface::{SurfaceConfig, SurfaceKind};
-pub use tuner::{Defuzzifier, FuzzyTuner, TunerConfig, MAX_SETS};
+pub use model::{FuzzyTuner, LtiPlant, Model, RunPlan, MAX_ORDER};
+pub use sim::{
+    simulate, simulate_dynamics, simulate_system, simulate_with, Metrics, RunContext, RunOutput, Trajectory,
+    CHANNEL_SIGNAL_NAMES, POLL_STEPS, SIGNAL_NAMES,
+};

@@ -116,11 +116,15 @@ fn record_golden_core() {
             let m = simulate(&cfg).unwrap_or_else(|e| panic!("{name}: {e}")).metrics;
             let metrics: serde_json::Map<String, Value> =
                 Metrics::NAMES.iter().zip(m.values()).map(|(k, v)| ((*k).to_string(), json!(bits(v)))).collect();
-            let decimal: serde_json::Map<String, Value> =
-                Metrics::NAMES.iter().zip(m.values()).map(|(k, v)| ((*k).to_string(), json!(format!("{v:e}")))).collect();
+            let decimal: serde_json::Map<String, Value> = Metrics::NAMES
+                .iter()
+                .zip(m.values())
+                .map(|(k, v)| ((*k).to_string(), json!(format!("{v:e}"))))
+                .collect();
             json!({"name": name, "config": serde_json::to_value(&cfg).unwrap(), "metrics": metrics, "decimal": decimal})
         })
         .collect();
-    let doc = json!({"about": "core runs of each law mode; written by tests/golden.rs record_golden_core", "runs": runs});
+    let doc =
+        json!({"about": "core runs of each law mode; written by tests/golden.rs record_golden_core", "runs": runs});
     std::fs::write(data("golden_core.json"), serde_json::to_string_pretty(&doc).unwrap() + "\n").unwrap();
 }

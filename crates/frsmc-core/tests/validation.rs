@@ -27,8 +27,10 @@ fn refused_from(mut cfg: SimConfig, what: &str, field: &str, mutate: impl FnOnce
         Error::Invalid { .. } | Error::Shape { .. } => {
             assert_eq!(e.field(), Some(field), "{what}: field() of {msg:?}");
         }
-        Error::TooLarge { .. } => assert_eq!(e.field(), Some("record")),
-        Error::Diverged { .. } => panic!("{what}: validate cannot diverge"),
+        Error::TooLarge { .. } | Error::OutOfMemory { .. } => assert_eq!(e.field(), Some("record")),
+        Error::Diverged { .. } | Error::Interrupted { .. } => {
+            panic!("{what}: validate cannot diverge or be interrupted")
+        }
     }
     assert_eq!(simulate(&cfg).err(), Some(e), "{what}: simulate must refuse the same way");
 }

@@ -2,7 +2,7 @@
 //! so that users catch `frsmc.ConfigError` (a `ValueError`) and `frsmc.DivergenceError`.
 
 use frsmc_core::Error;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -31,7 +31,10 @@ pub(crate) fn core_error(py: Python<'_>, err: &Error) -> PyErr {
     let message = err.to_string();
     let attrs = PyDict::new(py);
     let class = match err {
-        Error::Invalid { .. } | Error::Shape { .. } | Error::TooLarge { .. } => {
+        // Raised only when the hook saw no Python signal (the binding raises the signal's own
+        // exception otherwise): still the user's interrupt.
+        Error::Interrupted { .. } => return PyKeyboardInterrupt::new_err(message),
+        Error::Invalid { .. } | Error::Shape { .. } | Error::TooLarge { .. } | Error::OutOfMemory { .. } => {
             if let Err(e) = attrs.set_item("field", err.field()) {
                 return e;
             }

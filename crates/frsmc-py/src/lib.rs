@@ -1,18 +1,93 @@
 //! The native module `frsmc._frsmc`: a thin layer over frsmc-core. Python values are turned
 //! into owned core configurations first (serde, with the path of any bad field), the GIL is
 //! released around every run, and core errors become the exception classes of `frsmc.errors`
-//! in one place ([`errors`]).
+//! in one place ([`errors`]). Ctrl-C reaches a run through the core's interrupt hook
+//! ([`interrupt`]).
 
-use frsmc_core::{FuzzyTuner, Metrics, RunOutput, SimConfig, TunerConfig};
+use frsmc_core::{
+    FuzzyTuner, Metrics, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig, CHANNEL_SIGNAL_NAMES,
+    SIGNAL_NAMES,
+};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use serde::de::DeserializeOwned;
 
 mod errors;
+mod interrupt;
 
 use errors::{config_error, core_error};
+
+/// Deepest nesting of lists and dicts a configuration may have. The schema's deepest path
+/// (`law.gain.tuner.rules[i][j]`) is 6 levels; the limit keeps the recursive deserialiser
+/// far from the interpreter's C stack.
+const MAX_DEPTH: usize = 64;
+
+/// Refuses a structure nested deeper than [`MAX_DEPTH`] before anything recurses into it
+/// (iteratively: this walk itself cannot overflow a stack).
+fn check_depth(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<()> {
+    let mut stack: Vec<(Bound<'_, PyAny>, usize)> = vec![(obj.clone(), 1)];
+    while let Some((o, depth)) = stack.pop() {
+        let children: Vec<Bound<'_, PyAny>> = if let Ok(d) = o.cast::<PyDict>() {
+            d.values().iter().collect()
+        } else if let Ok(l) = o.cast::<PyList>() {
+            l.iter().collect()
+        } else if let Ok(t) = o.cast::<PyTuple>() {
+            t.iter().collect()
+        } else {
+            continue;
+        };
+        if depth >= MAX_DEPTH {
+            return Err(config_error(
+                obj.py(),
+                &format!(
+                    "{what}: nested more than {MAX_DEPTH} levels deep (lists and dicts); no field of the schema is"
+                ),
+                what,
+            ));
+        }
+        for c in children {
+            if c.is_instance_of::<PyDict>() || c.is_instance_of::<PyList>() || c.is_instance_of::<PyTuple>() {
+                stack.push((c, depth + 1));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A run in either form of the schema: the single loop, or the general form (recognised by
+/// its `channels` key).
+enum AnyConfig {
+    Single(Box<SimConfig>),
+    System(SystemConfig),
+}
+
+impl AnyConfig {
+    fn parse(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Self> {
+        check_depth(obj, what)?;
+        let general = obj.cast::<PyDict>().is_ok_and(|d| d.contains("channels").unwrap_or(false));
+        if general {
+            from_py(obj, what).map(AnyConfig::System)
+        } else {
+            from_py(obj, what).map(|c| AnyConfig::Single(Box::new(c)))
+        }
+    }
+
+    fn validate(&self) -> frsmc_core::Result<RunPlan> {
+        match self {
+            AnyConfig::Single(c) => c.validate(),
+            AnyConfig::System(c) => c.validate(),
+        }
+    }
+
+    fn simulate(&self, ctx: &RunContext<'_>) -> frsmc_core::Result<RunOutput> {
+        match self {
+            AnyConfig::Single(c) => frsmc_core::simulate_with(c, ctx),
+            AnyConfig::System(c) => frsmc_core::simulate_system(c, ctx),
+        }
+    }
+}
 
 /// Deserialises a plain Python structure (dicts, lists, floats) into a core type, naming the
 /// path of the first bad field and, when the deserialiser's message does not show it (Python's
@@ -55,23 +130,40 @@ fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
+fn shape_error(e: impl std::fmt::Display) -> PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err(format!("internal: signal buffer shape: {e}"))
+}
+
+/// The result dict: `metrics`, `steps` and the series named by the core's `SIGNAL_NAMES`
+/// (`x` of shape (n, N); each channel signal (N,) for one channel, (channels, N) for several,
+/// with `channel_metrics` then listing every channel's metrics).
 fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("metrics", metrics_dict(py, &out.metrics)?)?;
     d.set_item("steps", out.steps)?;
-    if let Some(tr) = out.trajectory {
+    if out.channel_metrics.len() > 1 {
+        let all = PyList::empty(py);
+        for m in &out.channel_metrics {
+            all.append(metrics_dict(py, m)?)?;
+        }
+        d.set_item("channel_metrics", all)?;
+    }
+    if let Some(mut tr) = out.trajectory {
         let len = tr.t.len();
-        let x = Array2::from_shape_vec((tr.n, len), tr.x)
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("internal: state buffer shape: {e}")))?;
-        d.set_item("t", tr.t.into_pyarray(py))?;
-        d.set_item("x", x.into_pyarray(py))?;
-        d.set_item("y", tr.y.into_pyarray(py))?;
-        d.set_item("y_ref", tr.y_ref.into_pyarray(py))?;
-        d.set_item("u", tr.u.into_pyarray(py))?;
-        d.set_item("u_nominal", tr.u_nominal.into_pyarray(py))?;
-        d.set_item("u_switch", tr.u_switch.into_pyarray(py))?;
-        d.set_item("sigma", tr.sigma.into_pyarray(py))?;
-        d.set_item("k", tr.k.into_pyarray(py))?;
+        let (n, channels) = (tr.n, tr.channels);
+        let x = Array2::from_shape_vec((n, len), std::mem::take(&mut tr.x)).map_err(shape_error)?;
+        let t = std::mem::take(&mut tr.t);
+        let (t_name, x_name) = (SIGNAL_NAMES[0], SIGNAL_NAMES[1]);
+        d.set_item(t_name, t.into_pyarray(py))?;
+        d.set_item(x_name, x.into_pyarray(py))?;
+        for (name, series) in tr.into_channel_signals() {
+            if channels == 1 {
+                d.set_item(name, series.into_pyarray(py))?;
+            } else {
+                let a = Array2::from_shape_vec((channels, len), series).map_err(shape_error)?;
+                d.set_item(name, a.into_pyarray(py))?;
+            }
+        }
     }
     Ok(d)
 }
@@ -79,7 +171,7 @@ fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDi
 /// Checks a configuration without running it; returns the run's sizes.
 #[pyfunction]
 fn validate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let cfg: SimConfig = from_py(config, "config")?;
+    let cfg = AnyConfig::parse(config, "config")?;
     let plan = cfg.validate().map_err(|e| core_error(py, &e))?;
     let d = PyDict::new(py);
     d.set_item("n", plan.n)?;
@@ -89,12 +181,13 @@ fn validate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<
     Ok(d)
 }
 
-/// Runs one configuration with the GIL released; returns a dict of arrays and metrics.
+/// Runs one configuration with the GIL released; returns a dict of arrays and metrics. Ctrl-C
+/// stops the run and raises `KeyboardInterrupt`.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let cfg: SimConfig = from_py(config, "config")?;
-    let out = py.detach(|| frsmc_core::simulate(&cfg)).map_err(|e| core_error(py, &e))?;
-    output_dict(py, out)
+    let cfg = AnyConfig::parse(config, "config")?;
+    let out = interrupt::run_polling(py, |ctx| cfg.simulate(ctx))?;
+    output_dict(py, out.map_err(|e| core_error(py, &e))?)
 }
 
 /// Runs many configurations in parallel with the GIL released. Returns one entry per
@@ -109,9 +202,12 @@ fn simulate_batch<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let mut cfgs: Vec<SimConfig> = Vec::with_capacity(configs.len());
     for (i, c) in configs.iter().enumerate() {
-        cfgs.push(from_py(&c, &format!("configs[{i}]"))?);
+        let what = format!("configs[{i}]");
+        check_depth(&c, &what)?;
+        cfgs.push(from_py(&c, &what)?);
     }
-    let results = py.detach(|| frsmc_core::run_batch(&cfgs, workers)).map_err(|e| core_error(py, &e))?;
+    let results = interrupt::run_watched(py, |ctx| frsmc_core::run_batch_with(&cfgs, workers, ctx))?
+        .map_err(|e| core_error(py, &e))?;
     let out = PyList::empty(py);
     for r in results {
         match r {
@@ -133,6 +229,18 @@ fn default_tuner_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 #[pyfunction]
 fn metric_names() -> Vec<&'static str> {
     Metrics::NAMES.to_vec()
+}
+
+/// Names of the recorded series, in the core's order: `t`, `x`, then the channel signals.
+#[pyfunction]
+fn signal_names() -> Vec<&'static str> {
+    SIGNAL_NAMES.to_vec()
+}
+
+/// Names of the signals each channel records (a subset of [`signal_names`]).
+#[pyfunction]
+fn channel_signal_names() -> Vec<&'static str> {
+    CHANNEL_SIGNAL_NAMES.to_vec()
 }
 
 /// A validated fuzzy tuner (eqs. 14-16).
@@ -179,11 +287,16 @@ impl PyTuner {
 
 #[pymodule]
 fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // NumPy's C API capsule, loaded now: loaded lazily, it ran Python code after the first
+    // GIL-released run, where a pending Ctrl-C fired inside it and the binding panicked.
+    drop(Vec::<f64>::new().into_pyarray(m.py()));
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(metric_names, m)?)?;
+    m.add_function(wrap_pyfunction!(signal_names, m)?)?;
+    m.add_function(wrap_pyfunction!(channel_signal_names, m)?)?;
     m.add_class::<PyTuner>()?;
     m.add("MAX_ORDER", frsmc_core::MAX_ORDER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -4,8 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
-use crate::tuner::{FuzzyTuner, TunerConfig};
+use crate::config::TunerConfig;
 
 /// How the switching gain k is set.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -91,86 +90,4 @@ pub struct LawConfig {
 
 fn default_sample_time() -> f64 {
     0.01
-}
-
-impl LawConfig {
-    /// Validates against a plant of order n.
-    pub fn validate(&self, n: usize) -> Result<()> {
-        match &self.gain {
-            GainConfig::Fixed { k } => {
-                non_negative("law.gain.k", *k)?;
-            }
-            GainConfig::Bound { alpha, alpha_w, alpha_0 } => {
-                finite_vec("law.gain.alpha", alpha, n)?;
-                for (i, a) in alpha.iter().enumerate() {
-                    non_negative(&format!("law.gain.alpha[{i}]"), *a)?;
-                }
-                non_negative("law.gain.alpha_w", *alpha_w)?;
-                non_negative("law.gain.alpha_0", *alpha_0)?;
-            }
-            GainConfig::Fuzzy { tuner, k0, k_min, k_max } => {
-                FuzzyTuner::with_prefix(tuner, "law.gain.tuner")?;
-                non_negative("law.gain.k_min", *k_min)?;
-                finite("law.gain.k_max", *k_max)?;
-                if k_max < k_min {
-                    return Err(Error::invalid(
-                        "law.gain.k_max",
-                        k_max,
-                        &format!("must be >= law.gain.k_min = {k_min}"),
-                    ));
-                }
-                finite("law.gain.k0", *k0)?;
-                if k0 < k_min || k0 > k_max {
-                    return Err(Error::invalid(
-                        "law.gain.k0",
-                        k0,
-                        &format!("must lie in [k_min, k_max] = [{k_min}, {k_max}]"),
-                    ));
-                }
-            }
-        }
-        if let Switching::Saturation { boundary_layer } = self.switching {
-            positive("law.switching.boundary_layer", boundary_layer)?;
-        }
-        positive("law.sample_time", self.sample_time)?;
-        if let Some(m) = self.actuator.max_abs {
-            positive("law.actuator.max_abs", m)?;
-        }
-        if let Some(r) = self.actuator.max_rate {
-            positive("law.actuator.max_rate", r)?;
-        }
-        Ok(())
-    }
-}
-
-/// `s(sigma)`: sgn or sat(sigma / Phi), with 1/Phi precomputed.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum SwitchFn {
-    Sign,
-    Sat { inv_phi: f64 },
-}
-
-impl SwitchFn {
-    pub(crate) fn new(s: Switching) -> Self {
-        match s {
-            Switching::Sign => SwitchFn::Sign,
-            Switching::Saturation { boundary_layer } => SwitchFn::Sat { inv_phi: 1.0 / boundary_layer },
-        }
-    }
-
-    #[inline(always)]
-    pub(crate) fn eval(self, sigma: f64) -> f64 {
-        match self {
-            SwitchFn::Sign => {
-                if sigma > 0.0 {
-                    1.0
-                } else if sigma < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-            SwitchFn::Sat { inv_phi } => (sigma * inv_phi).clamp(-1.0, 1.0),
-        }
-    }
 }

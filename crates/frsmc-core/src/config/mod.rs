@@ -1,15 +1,30 @@
-//! The configuration of one run, as the Python layer and scenario files hand it over. Every
-//! struct denies unknown fields, and [`SimConfig::validate`] checks every value, so a run never
-//! starts on input it cannot honour.
+//! The configuration schema: what the Python layer and scenario files hand over, and nothing
+//! else (no checks, no arithmetic: [`crate::model`] turns a configuration into a validated
+//! model, once). Every struct denies unknown fields.
+//!
+//! Two forms describe a run:
+//! - [`SimConfig`], the single loop of the paper: one LTI plant `{a, a_nominal, b, c}` with one
+//!   control channel (`surface`, `law`, `reference`) on its only input;
+//! - [`SystemConfig`], the general form: a tagged plant ([`PlantSpec`]) with m inputs and one or
+//!   more [`ChannelConfig`]s, each driving one input from chosen measured states.
+//!
+//! Both are built into the same model; the single loop is the one-channel case.
 
 use serde::{Deserialize, Serialize};
 
-use crate::disturbance::Disturbance;
-use crate::error::{finite_vec, positive, Error, Result};
-use crate::law::LawConfig;
-use crate::plant::PlantConfig;
-use crate::reference::Reference;
-use crate::surface::SurfaceConfig;
+mod disturbance;
+mod law;
+mod plant;
+mod reference;
+mod surface;
+mod tuner;
+
+pub use disturbance::{Disturbance, Profile};
+pub use law::{ActuatorConfig, GainConfig, LawConfig, Switching};
+pub use plant::PlantConfig;
+pub use reference::Reference;
+pub use surface::{SurfaceConfig, SurfaceKind};
+pub use tuner::{Defuzzifier, TunerConfig, MAX_SETS};
 
 /// Largest plant order the engine is compiled for.
 pub const MAX_ORDER: usize = 12;
@@ -92,84 +107,78 @@ pub struct SimConfig {
     pub metrics: MetricsConfig,
 }
 
-/// Sizes of a validated run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RunPlan {
-    /// Plant order n.
-    pub n: usize,
-    /// Integration steps.
-    pub steps: usize,
-    /// Integration steps per controller sample period T.
-    pub steps_per_sample: usize,
-    /// Samples recorded (0 when the trajectory is not kept).
-    pub samples: usize,
+/// The general form of a run: a plant with m inputs and its control channels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemConfig {
+    /// The true plant.
+    pub plant: PlantSpec,
+    /// The control channels, each driving one plant input (no two the same).
+    pub channels: Vec<ChannelConfig>,
+    /// Values of the inputs no channel drives, held constant over the run (length m; zeros when
+    /// omitted; the entries of driven inputs are ignored).
+    #[serde(default)]
+    pub inputs: Option<Vec<f64>>,
+    /// Integration settings.
+    pub solver: SolverConfig,
+    /// Initial plant state (zeros when omitted).
+    #[serde(default)]
+    pub x0: Option<Vec<f64>>,
+    /// Recording.
+    #[serde(default)]
+    pub record: RecordConfig,
+    /// Metric settings (for every channel).
+    #[serde(default)]
+    pub metrics: MetricsConfig,
 }
 
-/// A run must take fewer integration steps than this (beyond it, `t_final / dt` is not exact
-/// in f64 to the tolerance [`whole_ratio`] uses).
-const MAX_STEPS: f64 = 1e15;
-
-/// `x / y` as a whole number, if it is one to within round-off.
-fn whole_ratio(x: f64, y: f64) -> Option<usize> {
-    let r = x / y;
-    let k = r.round();
-    if k >= 1.0 && (r - k).abs() <= 1e-9 * k.max(1.0) && k < MAX_STEPS {
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        Some(k as usize)
-    } else {
-        None
-    }
+/// Which plant, by its `type` tag. A new plant is one variant here and one arm of
+/// `crate::sim::simulate_system`'s dispatch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PlantSpec {
+    /// `x' = A x + B u + w(t, x)` with an n x m input matrix (eq. 3 with m inputs).
+    Lti {
+        /// A (n x n), rows first.
+        a: Vec<Vec<f64>>,
+        /// B (n x m), rows first.
+        b: Vec<Vec<f64>>,
+        /// Additive terms of w(t, x).
+        #[serde(default)]
+        disturbances: Vec<Disturbance>,
+    },
+    /// A plant supplied in Rust by the caller of `crate::sim::simulate_dynamics` (any
+    /// [`crate::Dynamics`]); refused from a configuration, which cannot carry code.
+    Custom,
 }
 
-impl SimConfig {
-    /// Validates every field and returns the sizes of the run.
-    pub fn validate(&self) -> Result<RunPlan> {
-        let n = self.plant.validate()?;
-        self.surface.validate(n, &self.plant)?;
-        self.law.validate(n)?;
-        self.reference.validate("reference")?;
-        for (i, d) in self.disturbances.iter().enumerate() {
-            d.validate(&format!("disturbances[{i}]"), n)?;
-        }
-        if let Some(x0) = &self.x0 {
-            finite_vec("x0", x0, n)?;
-        }
-        let dt = positive("solver.dt", self.solver.dt)?;
-        let tf = positive("solver.t_final", self.solver.t_final)?;
-        positive("solver.divergence_bound", self.solver.divergence_bound)?;
-        if tf / dt >= MAX_STEPS {
-            return Err(Error::invalid(
-                "solver.t_final",
-                tf,
-                &format!(
-                    "would need t_final / dt = {:e} steps with solver.dt = {dt}; a run must have fewer than {MAX_STEPS:e}",
-                    tf / dt
-                ),
-            ));
-        }
-        let steps = whole_ratio(tf, dt).ok_or_else(|| {
-            Error::invalid("solver.t_final", tf, &format!("must be a whole multiple of solver.dt = {dt}"))
-        })?;
-        let steps_per_sample = whole_ratio(self.law.sample_time, dt).ok_or_else(|| {
-            Error::invalid(
-                "law.sample_time",
-                self.law.sample_time,
-                &format!("must be a whole multiple (>= 1) of solver.dt = {dt}"),
-            )
-        })?;
-        if self.record.every == 0 {
-            return Err(Error::invalid("record.every", 0, "must be >= 1"));
-        }
-        let positive_band = self.metrics.settling_band;
-        if !(positive_band.is_finite() && positive_band > 0.0) {
-            return Err(Error::invalid("metrics.settling_band", positive_band, "must be a finite number > 0"));
-        }
-        let samples = if self.record.trajectory { steps / self.record.every + 1 } else { 0 };
-        // t, y, y_ref, u, u_nominal, u_switch, sigma, k and n states, 8 bytes each.
-        let bytes = (samples as u64).saturating_mul((n as u64 + 8) * 8);
-        if bytes > self.record.max_bytes {
-            return Err(Error::TooLarge { samples: samples as u64, bytes, limit: self.record.max_bytes });
-        }
-        Ok(RunPlan { n, steps, steps_per_sample, samples })
-    }
+/// One control channel: an FRSMC loop from measured states to one plant input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelConfig {
+    /// The plant input this channel drives (0-based).
+    pub input: usize,
+    /// Indices into the plant state x of the states the channel measures, in the order of its
+    /// nominal model.
+    pub states: Vec<usize>,
+    /// The channel's nominal model, over the measured states.
+    pub nominal: NominalConfig,
+    /// The sliding function over the measured states.
+    pub surface: SurfaceConfig,
+    /// The control law.
+    pub law: LawConfig,
+    /// The channel's desired output y_d(t).
+    pub reference: Reference,
+}
+
+/// The nominal single-input model `(A_o, b, c)` a channel's law is designed on (eq. 12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NominalConfig {
+    /// A_o (nc x nc), rows first.
+    pub a: Vec<Vec<f64>>,
+    /// b (nc).
+    pub b: Vec<f64>,
+    /// Output vector c (nc): y = c^T x_measured.
+    pub c: Vec<f64>,
 }

@@ -5,12 +5,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{finite, finite_vec, Error, Result};
-use crate::plant::PlantConfig;
-
-/// Largest magnitude allowed for a coefficient of the control law (eqs. 12-13).
-pub const MAX_LAW_GAIN: f64 = 1e100;
-
 /// Which sliding function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -34,49 +28,4 @@ pub struct SurfaceConfig {
     /// Which sliding function.
     #[serde(default)]
     pub kind: SurfaceKind,
-}
-
-impl SurfaceConfig {
-    /// Validates against the plant; the law divides by `g^T b`, which must not vanish.
-    pub fn validate(&self, n: usize, plant: &PlantConfig) -> Result<()> {
-        finite_vec("surface.g", &self.g, n)?;
-        finite("surface.lambda", self.lambda)?;
-        if self.kind == SurfaceKind::Classic && self.lambda != 0.0 {
-            return Err(Error::invalid("surface.lambda", self.lambda, "must be 0 for the classic surface (eq. 4)"));
-        }
-        let gb: f64 = self.g.iter().zip(&plant.b).map(|(g, b)| g * b).sum();
-        let scale: f64 = self.g.iter().map(|v| v.abs()).sum::<f64>() * plant.b.iter().map(|v| v.abs()).sum::<f64>();
-        if gb.abs() <= 1e-12 * scale || gb == 0.0 {
-            return Err(Error::invalid(
-                "surface.g",
-                format!("{:?} (g^T b = {gb:e})", self.g),
-                "g^T b must be non-zero: the control law (eqs. 12-13) divides by it",
-            ));
-        }
-        // eq. (12)-(13): u_o = -(g^T A_o x + lambda (y - y_d)) / (g^T b), u_s = -k s(sigma) / (g^T b).
-        // Coefficients beyond MAX_LAW_GAIN are a badly scaled b or g (wrong units): u would
-        // overflow (u^2 in the metrics first) while b u stays moderate.
-        let inv = 1.0 / gb;
-        let nominal = plant.nominal();
-        let coefficients: Vec<f64> = (0..n)
-            .map(|j| (0..n).map(|i| self.g[i] * nominal[i][j]).sum::<f64>() * inv)
-            .chain([self.lambda * inv, inv])
-            .collect();
-        if coefficients.iter().any(|v| v.is_nan() || v.abs() > MAX_LAW_GAIN) {
-            let worst = if coefficients.iter().any(|v| v.is_nan()) {
-                f64::NAN
-            } else {
-                coefficients.iter().map(|v| v.abs()).fold(0.0, f64::max)
-            };
-            return Err(Error::invalid(
-                "surface.g",
-                format!("{:?} (g^T b = {gb:e})", self.g),
-                &format!(
-                    "the control law's coefficients (g^T A_o, lambda and 1 over g^T b) reach {worst:e}, more \
-                     than {MAX_LAW_GAIN:e}: b or g is badly scaled"
-                ),
-            ));
-        }
-        Ok(())
-    }
 }

@@ -1,100 +1,8 @@
-//! The fuzzy switching-gain tuner of section III.2: Tables 1-2, Fig. 5, eqs. (14)-(17).
-//!
-//! Inputs are G = |sigma| and DG = delta|sigma| (positive = leaving the surface), output
-//! DK = delta k. Firing strength is the min AND of eq. (14); implication is the product of
-//! eq. (15). Eq. (16) as printed weights twice; with equal symmetric output triangles the
-//! centre of gravity of the summed consequents is the centre average
-//! `sum w_j c_j / sum w_j`, the default. The second defuzzifier is the exact centroid of the
-//! max-aggregated, product-scaled output triangles over the output universe, in closed form.
-//!
-//! Everything is stored in fixed-size arrays so that an evaluation allocates nothing.
+//! The fuzzy switching-gain tuner of section III.2 (Tables 1-2, Fig. 5, eqs. 14-17), built from
+//! a [`crate::config::TunerConfig`]; see that module for the rules and the defuzzifiers.
 
-use serde::{Deserialize, Serialize};
-
+use crate::config::{Defuzzifier, TunerConfig, MAX_SETS};
 use crate::error::{positive, Error, Result};
-
-/// Most fuzzy sets a variable may have.
-pub const MAX_SETS: usize = 9;
-
-/// How the fired rules become one crisp number.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Defuzzifier {
-    /// `sum_j w_j c_j / sum_j w_j` over the fired rules (eq. 16 as intended).
-    #[default]
-    CenterAverage,
-    /// Exact centroid of `max_j w_j mu_{Y_j}(y)` over the output universe.
-    Centroid,
-}
-
-/// Configuration of a tuner. Every field defaults to the paper's tuner (notes section 4) with
-/// the scaling gains of the notes' reference run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct TunerConfig {
-    /// Triangles `[left, centre, right]` of G (`|sigma|` normalised), in increasing order.
-    pub g_sets: Vec<[f64; 3]>,
-    /// Universe `[lo, hi]` of G; inputs outside saturate.
-    pub g_universe: [f64; 2],
-    /// Triangles of DG (`delta|sigma|` normalised).
-    pub dg_sets: Vec<[f64; 3]>,
-    /// Universe of DG.
-    pub dg_universe: [f64; 2],
-    /// Triangles of DK (delta k normalised).
-    pub dk_sets: Vec<[f64; 3]>,
-    /// Universe of DK, over which the centroid is taken.
-    pub dk_universe: [f64; 2],
-    /// `rules[i][j]` = index into `dk_sets` of the consequent of (G is set i AND DG is set j).
-    pub rules: Vec<Vec<usize>>,
-    /// Defuzzification method.
-    pub defuzzifier: Defuzzifier,
-    /// G = |sigma| / sigma_scale.
-    pub sigma_scale: f64,
-    /// DG = (|sigma(mT)| - |sigma((m-1)T)|) / dsigma_scale.
-    pub dsigma_scale: f64,
-    /// delta k = dk_scale * DK.
-    pub dk_scale: f64,
-}
-
-fn grid(lo: f64, hi: f64, n: usize) -> Vec<[f64; 3]> {
-    #[allow(clippy::cast_precision_loss)]
-    let step = (hi - lo) / (n - 1) as f64;
-    (0..n)
-        .map(|i| {
-            #[allow(clippy::cast_precision_loss)]
-            let c = lo + step * i as f64;
-            [c - step, c, c + step]
-        })
-        .collect()
-}
-
-impl Default for TunerConfig {
-    /// The paper's tuner: G sets Z, S, M, B on [0, 1]; DG sets FA, SA, ZM, SL, FL on [-1, 1];
-    /// DK sets NB, NM, NS, ZE, PS, PM, PB on [-1, 1] (NB unused); Table 2 as the rules.
-    fn default() -> Self {
-        // Table 2 reordered to rows G = Z, S, M, B and columns DG = FA, SA, ZM, SL, FL;
-        // DK indices NB=0 NM=1 NS=2 ZE=3 PS=4 PM=5 PB=6.
-        let rules = vec![
-            vec![1, 2, 3, 4, 4], // Z: NM NS ZE PS PS
-            vec![2, 3, 4, 4, 5], // S: NS ZE PS PS PM
-            vec![3, 4, 5, 5, 6], // M: ZE PS PM PM PB
-            vec![4, 5, 5, 5, 6], // B: PS PM PM PM PB
-        ];
-        TunerConfig {
-            g_sets: grid(0.0, 1.0, 4),
-            g_universe: [0.0, 1.0],
-            dg_sets: grid(-1.0, 1.0, 5),
-            dg_universe: [-1.0, 1.0],
-            dk_sets: grid(-1.0, 1.0, 7),
-            dk_universe: [-1.0, 1.0],
-            rules,
-            defuzzifier: Defuzzifier::CenterAverage,
-            sigma_scale: 1.0,
-            dsigma_scale: 0.05,
-            dk_scale: 0.5,
-        }
-    }
-}
 
 /// Triangular membership; `a == c` or `c == b` give a vertical edge (a shoulder).
 #[inline]
@@ -109,6 +17,14 @@ fn membership(x: f64, t: &[f64; 3]) -> f64 {
     } else {
         1.0
     }
+}
+
+/// The largest power of two not above `x` (> 0, finite), found exactly from the exponent bits.
+fn power_of_two_below(x: f64) -> f64 {
+    if !(x.is_finite() && x >= f64::MIN_POSITIVE) {
+        return 1.0;
+    }
+    f64::from_bits(x.to_bits() & 0x7ff0_0000_0000_0000)
 }
 
 /// A validated tuner, ready to evaluate without allocating.
@@ -128,6 +44,10 @@ pub struct FuzzyTuner {
     sigma_scale: f64,
     dsigma_scale: f64,
     dk_scale: f64,
+    /// The DK sets and universe are stored divided by this power of two, so that the
+    /// defuzzifiers' sums and moments stay finite for universes up to the largest float (an
+    /// exact rescaling: 1 for the paper's [-1, 1]).
+    dk_unit: f64,
 }
 
 fn load_sets(field: &str, sets: &[[f64; 3]], universe: [f64; 2]) -> Result<([[f64; 3]; MAX_SETS], usize)> {
@@ -178,7 +98,24 @@ impl FuzzyTuner {
     pub fn with_prefix(cfg: &TunerConfig, prefix: &str) -> Result<Self> {
         let (g, ng) = load_sets(&format!("{prefix}.g"), &cfg.g_sets, cfg.g_universe)?;
         let (dg, ndg) = load_sets(&format!("{prefix}.dg"), &cfg.dg_sets, cfg.dg_universe)?;
-        let (dk, ndk) = load_sets(&format!("{prefix}.dk"), &cfg.dk_sets, cfg.dk_universe)?;
+        let (mut dk, ndk) = load_sets(&format!("{prefix}.dk"), &cfg.dk_sets, cfg.dk_universe)?;
+        let largest = dk[..ndk].iter().flatten().chain(&cfg.dk_universe).fold(0.0f64, |m, v| m.max(v.abs()));
+        let dk_unit = power_of_two_below(largest);
+        for t in &mut dk[..ndk] {
+            for v in t.iter_mut() {
+                *v /= dk_unit;
+            }
+        }
+        let dk_u = [cfg.dk_universe[0] / dk_unit, cfg.dk_universe[1] / dk_unit];
+        let dk_scale = positive(&format!("{prefix}.dk_scale"), cfg.dk_scale)?;
+        let reach = dk_scale * cfg.dk_universe[0].abs().max(cfg.dk_universe[1].abs());
+        if !reach.is_finite() {
+            return Err(Error::invalid(
+                format!("{prefix}.dk_scale"),
+                format!("{dk_scale:e}"),
+                &format!("dk_scale times the DK universe overflows ({reach:e})"),
+            ));
+        }
         if cfg.rules.len() != ng {
             return Err(Error::shape(
                 format!("{prefix}.rules"),
@@ -218,12 +155,13 @@ impl FuzzyTuner {
             ndk,
             g_u: cfg.g_universe,
             dg_u: cfg.dg_universe,
-            dk_u: cfg.dk_universe,
+            dk_u,
             rules,
             defuzzifier: cfg.defuzzifier,
             sigma_scale: positive(&format!("{prefix}.sigma_scale"), cfg.sigma_scale)?,
             dsigma_scale: positive(&format!("{prefix}.dsigma_scale"), cfg.dsigma_scale)?,
-            dk_scale: positive(&format!("{prefix}.dk_scale"), cfg.dk_scale)?,
+            dk_scale,
+            dk_unit,
         })
     }
 
@@ -268,7 +206,7 @@ impl FuzzyTuner {
                     den += w;
                 });
                 if den > 0.0 {
-                    num / den
+                    num / den * self.dk_unit
                 } else {
                     0.0
                 }
@@ -277,7 +215,7 @@ impl FuzzyTuner {
                 // Strength of each output set: max over the rules that conclude it.
                 let mut s = [0.0f64; MAX_SETS];
                 self.fire(g, dg, |w, m| s[m] = s[m].max(w));
-                self.centroid(&s)
+                self.centroid(&s) * self.dk_unit
             }
         }
     }
@@ -379,7 +317,7 @@ impl FuzzyTuner {
     /// Centres of the DK sets (for reporting).
     #[must_use]
     pub fn dk_centres(&self) -> Vec<f64> {
-        self.dk[..self.ndk].iter().map(|t| t[1]).collect()
+        self.dk[..self.ndk].iter().map(|t| t[1] * self.dk_unit).collect()
     }
 }
 

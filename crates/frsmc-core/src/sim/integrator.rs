@@ -1,10 +1,11 @@
-//! Fixed-step classic Runge-Kutta (RK4) on the augmented state `(x, z)`, where `z` is the
-//! running integral of the tracking error carried for eq. (5).
+//! Fixed-step classic Runge-Kutta (RK4) on the augmented state `(x, z)`: the plant state x and
+//! the channels' own states z (each channel's running integral of its tracking error, eq. 5),
+//! advanced together because the law couples them.
 
 use nalgebra::SVector;
 
 /// The augmented state's derivative at one stage.
-pub(crate) type Deriv<const N: usize> = (SVector<f64, N>, f64);
+pub(crate) type Deriv<const N: usize, const C: usize> = (SVector<f64, N>, SVector<f64, C>);
 
 /// Where an RK4 stage is taken inside the step `[t, t + h]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,18 +20,18 @@ pub(crate) enum StageAt {
 /// (which records the signals of that evaluation); `f` evaluates the other three stages, told
 /// where each one lies so that it can reuse time-only terms (the reference) between stages.
 #[inline(always)]
-pub(crate) fn rk4_step<const N: usize>(
+pub(crate) fn rk4_step<const N: usize, const C: usize>(
     h: f64,
     x: &mut SVector<f64, N>,
-    z: &mut f64,
-    k1: Deriv<N>,
-    mut f: impl FnMut(StageAt, &SVector<f64, N>, f64) -> Deriv<N>,
+    z: &mut SVector<f64, C>,
+    k1: Deriv<N, C>,
+    mut f: impl FnMut(StageAt, &SVector<f64, N>, &SVector<f64, C>) -> Deriv<N, C>,
 ) {
     let hh = 0.5 * h;
     let (d1, e1) = k1;
-    let (d2, e2) = f(StageAt::Mid, &(*x + d1 * hh), *z + e1 * hh);
-    let (d3, e3) = f(StageAt::Mid, &(*x + d2 * hh), *z + e2 * hh);
-    let (d4, e4) = f(StageAt::End, &(*x + d3 * h), *z + e3 * h);
+    let (d2, e2) = f(StageAt::Mid, &(*x + d1 * hh), &(*z + e1 * hh));
+    let (d3, e3) = f(StageAt::Mid, &(*x + d2 * hh), &(*z + e2 * hh));
+    let (d4, e4) = f(StageAt::End, &(*x + d3 * h), &(*z + e3 * h));
     let h6 = h / 6.0;
     *x += (d1 + (d2 + d3) * 2.0 + d4) * h6;
     *z += (e1 + (e2 + e3) * 2.0 + e4) * h6;
@@ -39,21 +40,21 @@ pub(crate) fn rk4_step<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
+    use nalgebra::{Vector1, Vector2};
 
     /// Harmonic oscillator x'' = -x over [0, 1]; returns the error at t = 1.
     fn oscillator_error(steps: u32) -> f64 {
         let h = 1.0 / f64::from(steps);
         let mut x = Vector2::new(1.0, 0.0);
-        let mut z = 0.0;
-        let f = |x: &Vector2<f64>, _z: f64| (Vector2::new(x[1], -x[0]), x[0]);
+        let mut z = Vector1::new(0.0);
+        let f = |x: &Vector2<f64>, _z: &Vector1<f64>| (Vector2::new(x[1], -x[0]), Vector1::new(x[0]));
         for _ in 0..steps {
-            let k1 = f(&x, z);
+            let k1 = f(&x, &z);
             rk4_step(h, &mut x, &mut z, k1, |_, x, z| f(x, z));
         }
         let exact = Vector2::new(1f64.cos(), -1f64.sin());
         // z = int cos = sin(1)
-        (x - exact).norm() + (z - 1f64.sin()).abs()
+        (x - exact).norm() + (z[0] - 1f64.sin()).abs()
     }
 
     #[test]

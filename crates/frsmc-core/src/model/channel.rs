@@ -1,0 +1,500 @@
+//! One control channel: an FRSMC loop from NC measured plant states to one plant input. It
+//! carries its nominal model `(A_o, b, c)` (eq. 12), its sliding function (eq. 5, or the
+//! classic eq. 4) whose integral of the tracking error is the channel's own state, its gain
+//! (fixed, the bound of eq. 13 or the fuzzy gain of eq. 17), its switching function and its
+//! actuator limits. Everything the law multiplies by is computed and checked here, once.
+
+use nalgebra::SVector;
+
+use crate::config::{GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching};
+use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
+use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
+
+/// Where the configuration of a channel sits, for error messages: the single loop's fields
+/// (`surface.g`, `plant.a_nominal`) or the general form's (`channels[1].surface.g`).
+#[derive(Debug, Clone)]
+pub(crate) struct ChannelNames {
+    pub nominal_a: String,
+    pub nominal_b: String,
+    pub nominal_c: String,
+    pub states: String,
+    pub input: String,
+    pub surface: String,
+    pub law: String,
+    pub reference: String,
+}
+
+impl ChannelNames {
+    /// The single-loop schema's names (the nominal model is the plant's `a_nominal` or `a`).
+    pub(crate) fn single_loop(has_nominal: bool) -> Self {
+        ChannelNames {
+            nominal_a: if has_nominal { "plant.a_nominal" } else { "plant.a" }.into(),
+            nominal_b: "plant.b".into(),
+            nominal_c: "plant.c".into(),
+            states: "plant.a".into(),
+            input: "plant.b".into(),
+            surface: "surface".into(),
+            law: "law".into(),
+            reference: "reference".into(),
+        }
+    }
+
+    /// The general form's names for `channels[i]`.
+    pub(crate) fn channel(i: usize) -> Self {
+        let p = format!("channels[{i}]");
+        ChannelNames {
+            nominal_a: format!("{p}.nominal.a"),
+            nominal_b: format!("{p}.nominal.b"),
+            nominal_c: format!("{p}.nominal.c"),
+            states: format!("{p}.states"),
+            input: format!("{p}.input"),
+            surface: format!("{p}.surface"),
+            law: format!("{p}.law"),
+            reference: format!("{p}.reference"),
+        }
+    }
+}
+
+/// A channel's configuration, borrowed from either form.
+pub(crate) struct ChannelSpec<'a, 's> {
+    pub input: usize,
+    pub states: &'s [usize],
+    pub a: &'a [Vec<f64>],
+    pub b: &'a [f64],
+    pub c: &'a [f64],
+    pub surface: &'a SurfaceConfig,
+    pub law: &'a LawConfig,
+    pub reference: &'a Reference,
+    pub names: ChannelNames,
+}
+
+/// How the switching gain is computed inside the loop. (Kept unboxed: it is read in every
+/// stage, and the fuzzy tuner's fixed-size tables are what make the variants unequal.)
+#[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Gain<const NC: usize> {
+    Fixed(f64),
+    Bound { alpha: SVector<f64, NC>, offset: f64 },
+    Fuzzy { tuner: FuzzyTuner, k0: f64, k_min: f64, k_max: f64 },
+}
+
+/// `s(sigma)`: sgn or sat(sigma / Phi), with 1/Phi precomputed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum SwitchFn {
+    Sign,
+    Sat { inv_phi: f64 },
+}
+
+impl SwitchFn {
+    #[inline(always)]
+    pub(crate) fn eval(self, sigma: f64) -> f64 {
+        match self {
+            SwitchFn::Sign => {
+                if sigma > 0.0 {
+                    1.0
+                } else if sigma < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
+            SwitchFn::Sat { inv_phi } => (sigma * inv_phi).clamp(-1.0, 1.0),
+        }
+    }
+}
+
+/// The span a rate limit covers: a grid step h, half a step (RK4's middle stages) or a
+/// sample period T (the sampled-data mode).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Span {
+    Step,
+    Half,
+    Sample,
+}
+
+/// `max_rate * span` for each span, computed once.
+#[derive(Debug, Clone, Copy)]
+struct RateSteps {
+    step: f64,
+    half: f64,
+    sample: f64,
+}
+
+/// Signals of one law evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Signals {
+    pub y: f64,
+    pub sigma: f64,
+    pub u: f64,
+    pub u_nominal: f64,
+    pub u_switch: f64,
+    pub k: f64,
+    pub limited: bool,
+}
+
+impl Signals {
+    /// The first non-finite signal, by name, if any.
+    #[inline(always)]
+    pub(crate) fn non_finite(&self) -> Option<(&'static str, f64)> {
+        let all = self.u.is_finite()
+            & self.u_nominal.is_finite()
+            & self.u_switch.is_finite()
+            & self.sigma.is_finite()
+            & self.k.is_finite()
+            & self.y.is_finite();
+        if all {
+            return None;
+        }
+        [
+            ("u", self.u),
+            ("u_nominal", self.u_nominal),
+            ("u_switch", self.u_switch),
+            ("sigma", self.sigma),
+            ("k", self.k),
+            ("y", self.y),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+    }
+}
+
+/// `u` kept within `[lo, hi]`. Unlike `f64::clamp` it cannot panic: a NaN bound lets `u`
+/// through (and a non-finite `u` is then reported as divergence).
+#[inline(always)]
+fn limit(u: f64, lo: f64, hi: f64) -> f64 {
+    if u < lo {
+        lo
+    } else if u > hi {
+        hi
+    } else {
+        u
+    }
+}
+
+/// A validated channel in fixed-size form.
+#[derive(Debug, Clone)]
+pub(crate) struct Channel<'a, const NC: usize> {
+    /// The plant input it drives.
+    pub input: usize,
+    /// The plant states it measures, in its nominal model's order.
+    pub states: [usize; NC],
+    /// Whether `states` is `0..NC` (the single loop): measuring is then a plain copy the
+    /// compiler can keep in registers.
+    identity: bool,
+    c: SVector<f64, NC>,
+    g: SVector<f64, NC>,
+    /// (g^T A_o)^T, for u_o.
+    g_a_nominal: SVector<f64, NC>,
+    /// 1 / (g^T b): eq. (13)'s `|g^T b|^-1 sgn(g^T b)` is the same number.
+    inv_gb: f64,
+    /// g^T c, the classic surface's weight on y_d.
+    gc: f64,
+    lambda: f64,
+    pub classic: bool,
+    /// The measured part of the initial state (eq. 5 is zero there).
+    x0: SVector<f64, NC>,
+    switching: SwitchFn,
+    pub gain: Gain<NC>,
+    max_abs: Option<f64>,
+    max_rate: Option<f64>,
+    rate: Option<RateSteps>,
+    pub sampled: bool,
+    pub sample_time: f64,
+    pub steps_per_sample: usize,
+    pub reference: &'a Reference,
+    names: ChannelNames,
+}
+
+impl<'a, const NC: usize> Channel<'a, NC> {
+    /// Checks a channel against a plant of n states and m inputs and builds it: nominal model,
+    /// then surface, law and reference, in that order.
+    pub(crate) fn try_new(spec: &ChannelSpec<'a, '_>, n: usize, m: usize) -> Result<Self> {
+        let names = &spec.names;
+        if spec.input >= m {
+            return Err(Error::invalid(&names.input, spec.input, &format!("must be a plant input index in 0..{m}")));
+        }
+        if spec.states.len() != NC {
+            return Err(Error::shape(&names.states, format!("length {NC}"), format!("length {}", spec.states.len())));
+        }
+        let mut states = [0usize; NC];
+        for (i, &s) in spec.states.iter().enumerate() {
+            if s >= n || spec.states[..i].contains(&s) {
+                return Err(Error::invalid(
+                    format!("{}[{i}]", names.states),
+                    s,
+                    &format!("must be a state index in 0..{n}, each once"),
+                ));
+            }
+            states[i] = s;
+        }
+        check_square(&names.nominal_a, spec.a, NC)?;
+        finite_vec(&names.nominal_b, spec.b, NC)?;
+        finite_vec(&names.nominal_c, spec.c, NC)?;
+
+        let s = spec.surface;
+        let sf = &names.surface;
+        finite_vec(&format!("{sf}.g"), &s.g, NC)?;
+        finite(&format!("{sf}.lambda"), s.lambda)?;
+        if s.kind == SurfaceKind::Classic && s.lambda != 0.0 {
+            return Err(Error::invalid(format!("{sf}.lambda"), s.lambda, "must be 0 for the classic surface (eq. 4)"));
+        }
+        let g = vector::<NC>(&s.g);
+        let b = vector::<NC>(spec.b);
+        let gb = g.dot(&b);
+        let scale: f64 = s.g.iter().map(|v| v.abs()).sum::<f64>() * spec.b.iter().map(|v| v.abs()).sum::<f64>();
+        if gb.abs() <= 1e-12 * scale || gb == 0.0 {
+            return Err(Error::invalid(
+                format!("{sf}.g"),
+                format!("{:?} (g^T b = {gb:e})", s.g),
+                "g^T b must be non-zero: the control law (eqs. 12-13) divides by it",
+            ));
+        }
+        // eq. (12)-(13): u_o = -(g^T A_o x + lambda (y - y_d)) / (g^T b), u_s = -k s(sigma) / (g^T b).
+        // Coefficients beyond MAX_LAW_GAIN are a badly scaled b or g (wrong units): u would
+        // overflow (u^2 in the metrics first) while b u stays moderate.
+        let ao = nalgebra::SMatrix::<f64, NC, NC>::from_fn(|i, j| spec.a[i][j]);
+        let g_a_nominal = ao.transpose() * g;
+        let inv_gb = 1.0 / gb;
+        let coefficients = g_a_nominal.iter().map(|v| v * inv_gb).chain([s.lambda * inv_gb, inv_gb]);
+        let worst = coefficients.fold(0.0f64, |w, v| if v.is_nan() || w.is_nan() { f64::NAN } else { w.max(v.abs()) });
+        if worst.is_nan() || worst > MAX_LAW_GAIN {
+            return Err(Error::invalid(
+                format!("{sf}.g"),
+                format!("{:?} (g^T b = {gb:e})", s.g),
+                &format!(
+                    "the control law's coefficients (g^T A_o, lambda and 1 over g^T b) reach {worst:e}, more \
+                     than {MAX_LAW_GAIN:e}: b or g is badly scaled"
+                ),
+            ));
+        }
+
+        let law = spec.law;
+        let lf = &names.law;
+        let gain = match &law.gain {
+            GainConfig::Fixed { k } => {
+                non_negative(&format!("{lf}.gain.k"), *k)?;
+                switching_coefficient(&format!("{lf}.gain.k"), *k, inv_gb)?;
+                Gain::Fixed(*k)
+            }
+            GainConfig::Bound { alpha, alpha_w, alpha_0 } => {
+                finite_vec(&format!("{lf}.gain.alpha"), alpha, NC)?;
+                for (i, a) in alpha.iter().enumerate() {
+                    non_negative(&format!("{lf}.gain.alpha[{i}]"), *a)?;
+                }
+                non_negative(&format!("{lf}.gain.alpha_w"), *alpha_w)?;
+                non_negative(&format!("{lf}.gain.alpha_0"), *alpha_0)?;
+                // eq. (13)'s constant part; its sum must exist before any state enters it.
+                let offset = alpha_w + alpha_0;
+                if !offset.is_finite() {
+                    return Err(Error::invalid(
+                        format!("{lf}.gain.alpha_0"),
+                        alpha_0,
+                        &format!("alpha_w + alpha_0 overflows (alpha_w = {alpha_w:e})"),
+                    ));
+                }
+                switching_coefficient(&format!("{lf}.gain.alpha_0"), offset, inv_gb)?;
+                Gain::Bound { alpha: vector::<NC>(alpha), offset }
+            }
+            GainConfig::Fuzzy { tuner, k0, k_min, k_max } => {
+                let tuner = FuzzyTuner::with_prefix(tuner, &format!("{lf}.gain.tuner"))?;
+                non_negative(&format!("{lf}.gain.k_min"), *k_min)?;
+                finite(&format!("{lf}.gain.k_max"), *k_max)?;
+                if k_max < k_min {
+                    return Err(Error::invalid(
+                        format!("{lf}.gain.k_max"),
+                        k_max,
+                        &format!("must be >= {lf}.gain.k_min = {k_min}"),
+                    ));
+                }
+                finite(&format!("{lf}.gain.k0"), *k0)?;
+                if k0 < k_min || k0 > k_max {
+                    return Err(Error::invalid(
+                        format!("{lf}.gain.k0"),
+                        k0,
+                        &format!("must lie in [k_min, k_max] = [{k_min}, {k_max}]"),
+                    ));
+                }
+                switching_coefficient(&format!("{lf}.gain.k_max"), *k_max, inv_gb)?;
+                Gain::Fuzzy { tuner, k0: *k0, k_min: *k_min, k_max: *k_max }
+            }
+        };
+        let switching = match law.switching {
+            Switching::Sign => SwitchFn::Sign,
+            Switching::Saturation { boundary_layer } => {
+                let field = format!("{lf}.switching.boundary_layer");
+                positive(&field, boundary_layer)?;
+                let inv_phi = 1.0 / boundary_layer;
+                if !inv_phi.is_finite() {
+                    return Err(Error::invalid(
+                        field,
+                        format!("{boundary_layer:e}"),
+                        "is too small (1 / boundary_layer overflows)",
+                    ));
+                }
+                SwitchFn::Sat { inv_phi }
+            }
+        };
+        positive(&format!("{lf}.sample_time"), law.sample_time)?;
+        if let Some(m) = law.actuator.max_abs {
+            positive(&format!("{lf}.actuator.max_abs"), m)?;
+        }
+        if let Some(r) = law.actuator.max_rate {
+            positive(&format!("{lf}.actuator.max_rate"), r)?;
+        }
+        spec.reference.check(&names.reference)?;
+
+        Ok(Channel {
+            input: spec.input,
+            states,
+            identity: states.iter().enumerate().all(|(i, &s)| i == s),
+            c: vector::<NC>(spec.c),
+            g,
+            g_a_nominal,
+            inv_gb,
+            gc: g.dot(&vector::<NC>(spec.c)),
+            lambda: s.lambda,
+            classic: s.kind == SurfaceKind::Classic,
+            x0: SVector::zeros(),
+            switching,
+            gain,
+            max_abs: law.actuator.max_abs,
+            max_rate: law.actuator.max_rate,
+            rate: None,
+            sampled: law.sampled,
+            sample_time: law.sample_time,
+            steps_per_sample: 1,
+            reference: spec.reference,
+            names: names.clone(),
+        })
+    }
+
+    /// Ties the channel to the integration step h: its sample period in steps, and the rate
+    /// limit's products `max_rate * span`, each checked finite.
+    pub(crate) fn bind_step(&mut self, h: f64, ratio: fn(f64, f64) -> Option<usize>) -> Result<()> {
+        let field = format!("{}.sample_time", self.names.law);
+        self.steps_per_sample = ratio(self.sample_time, h).ok_or_else(|| {
+            Error::invalid(&field, self.sample_time, &format!("must be a whole multiple (>= 1) of solver.dt = {h}"))
+        })?;
+        if let Some(r) = self.max_rate {
+            let rate = RateSteps { step: r * h, half: r * (0.5 * h), sample: r * self.sample_time };
+            if !(rate.step.is_finite() && rate.half.is_finite() && rate.sample.is_finite()) {
+                return Err(Error::invalid(
+                    format!("{}.actuator.max_rate", self.names.law),
+                    format!("{r:e}"),
+                    &format!("max_rate * {field} = {:e} overflows", rate.sample),
+                ));
+            }
+            self.rate = Some(rate);
+        }
+        Ok(())
+    }
+
+    /// Records the measured part of the plant's initial state, where eq. (5) is zero.
+    pub(crate) fn set_start<const N: usize>(&mut self, x0: &SVector<f64, N>) {
+        self.x0 = self.measure(x0);
+    }
+
+    /// Whether an actuator rate limit applies.
+    #[inline(always)]
+    pub(crate) fn rate_limited(&self) -> bool {
+        self.rate.is_some()
+    }
+
+    /// The measured states, in the nominal model's order.
+    #[inline(always)]
+    pub(crate) fn measure<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, NC> {
+        if self.identity && NC <= N {
+            SVector::from_fn(|i, _| x[i])
+        } else {
+            SVector::from_fn(|i, _| x[self.states[i]])
+        }
+    }
+
+    /// The output y = c^T x_measured.
+    #[inline(always)]
+    pub(crate) fn output(&self, xs: &SVector<f64, NC>) -> f64 {
+        self.c.dot(xs)
+    }
+
+    /// y_d(t) and, for the classic surface's feed-forward only, dy_d/dt(t).
+    #[inline(always)]
+    pub(crate) fn reference_at(&self, t: f64) -> (f64, f64) {
+        if self.classic {
+            self.reference.eval(t)
+        } else {
+            (self.reference.value(t), 0.0)
+        }
+    }
+
+    /// Sliding function: eq. (5) with the channel's integral state `z`, or the classic eq. (4)
+    /// in tracking form.
+    #[inline(always)]
+    pub(crate) fn sigma(&self, xs: &SVector<f64, NC>, z: f64, yd: f64) -> f64 {
+        if self.classic {
+            self.g.dot(xs) - self.gc * yd
+        } else {
+            self.g.dot(&(xs - self.x0)) + self.lambda * z
+        }
+    }
+
+    /// The law `u = u_o + u_s` (eqs. 11-13, 18), then the actuator limits. `k_held` is the
+    /// fuzzy gain in effect; the rate limit keeps u within `anchor +- max_rate * span`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn law(
+        &self,
+        xs: &SVector<f64, NC>,
+        z: f64,
+        yd: f64,
+        yd_dot: f64,
+        k_held: f64,
+        anchor: Option<f64>,
+        span: Span,
+    ) -> Signals {
+        let y = self.c.dot(xs);
+        let sigma = self.sigma(xs, z, yd);
+        // eq. (12) on the nominal model; the classic surface's equivalent control instead
+        // cancels g^T A_o x and feeds forward (g^T c) dy_d/dt.
+        let u_nominal = if self.classic {
+            -self.inv_gb * (self.g_a_nominal.dot(xs) - self.gc * yd_dot)
+        } else {
+            -self.inv_gb * (self.g_a_nominal.dot(xs) + self.lambda * (y - yd))
+        };
+        let k = match &self.gain {
+            Gain::Fixed(k) => *k,
+            // eq. (13)
+            Gain::Bound { alpha, offset } => alpha.dot(&xs.abs()) + offset,
+            Gain::Fuzzy { .. } => k_held,
+        };
+        // eqs. (13)/(18): -|g^T b|^-1 k sgn(g^T b) s(sigma)
+        let u_switch = -self.inv_gb * k * self.switching.eval(sigma);
+        let u_cmd = u_nominal + u_switch;
+        let mut u = u_cmd;
+        if let (Some(r), Some(a)) = (self.rate, anchor) {
+            let d = match span {
+                Span::Step => r.step,
+                Span::Half => r.half,
+                Span::Sample => r.sample,
+            };
+            u = limit(u, a - d, a + d);
+        }
+        if let Some(m) = self.max_abs {
+            u = limit(u, -m, m);
+        }
+        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd }
+    }
+}
+
+/// Checks that the switching part's coefficient `k / (g^T b)` exists for the largest gain the
+/// law can use (`field` names the gain).
+fn switching_coefficient(field: &str, k: f64, inv_gb: f64) -> Result<()> {
+    if (k * inv_gb).is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            field,
+            format!("{k:e}"),
+            &format!("k / (g^T b) = {k:e} * {inv_gb:e} overflows: the switching part of u would be infinite"),
+        ))
+    }
+}

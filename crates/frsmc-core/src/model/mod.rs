@@ -1,0 +1,264 @@
+//! Validated construction ("parse, don't validate"): a configuration of [`crate::config`]
+//! becomes a [`Model`] in fixed-size form, or an error naming the field. Every number the loop
+//! derives from the configuration (1/Phi, g^T b and the law's coefficients, gain sums, the
+//! rate limit's products with the step) is computed here, once, and checked finite; the
+//! stepper of [`crate::sim`] then runs on it without re-checking anything.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::config::{MetricsConfig, RecordConfig, SimConfig, SolverConfig, SystemConfig};
+use crate::dynamics::Dynamics;
+use crate::error::{finite, finite_vec, positive, Error, Result};
+
+mod channel;
+mod disturbance;
+mod plant;
+pub(crate) mod reference;
+mod tuner;
+
+pub(crate) use channel::{Channel, ChannelNames, ChannelSpec, Gain, Signals, Span};
+pub use plant::LtiPlant;
+pub(crate) use plant::{check_disturbances, check_single_loop_plant};
+pub use tuner::FuzzyTuner;
+
+/// Largest plant order the single-loop form is compiled for.
+pub const MAX_ORDER: usize = 12;
+
+/// Largest magnitude allowed for a coefficient of the control law (eqs. 12-13).
+pub const MAX_LAW_GAIN: f64 = 1e100;
+
+/// Sizes of a validated run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunPlan {
+    /// Plant order n.
+    pub n: usize,
+    /// Integration steps.
+    pub steps: usize,
+    /// Integration steps per controller sample period T (of the first channel).
+    pub steps_per_sample: usize,
+    /// Samples recorded (0 when the trajectory is not kept).
+    pub samples: usize,
+}
+
+/// A run must take fewer integration steps than this (beyond it, `t_final / dt` is not exact
+/// in f64 to the tolerance [`whole_ratio`] uses).
+const MAX_STEPS: f64 = 1e15;
+
+/// `x / y` as a whole number, if it is one to within round-off.
+fn whole_ratio(x: f64, y: f64) -> Option<usize> {
+    let r = x / y;
+    let k = r.round();
+    if k >= 1.0 && (r - k).abs() <= 1e-9 * k.max(1.0) && k < MAX_STEPS {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        Some(k as usize)
+    } else {
+        None
+    }
+}
+
+/// Copies checked rows into a fixed-size matrix.
+pub(crate) fn matrix<const N: usize>(rows: &[Vec<f64>]) -> SMatrix<f64, N, N> {
+    SMatrix::from_fn(|i, j| rows[i][j])
+}
+
+/// Copies a checked slice into a fixed-size vector.
+pub(crate) fn vector<const N: usize>(v: &[f64]) -> SVector<f64, N> {
+    SVector::from_fn(|i, _| v[i])
+}
+
+/// Checks that `a` is n x n with finite entries.
+pub(crate) fn check_square(field: &str, a: &[Vec<f64>], n: usize) -> Result<()> {
+    if a.len() != n {
+        return Err(Error::shape(field, format!("{n}x{n}"), format!("{} rows", a.len())));
+    }
+    for (i, row) in a.iter().enumerate() {
+        if row.len() != n {
+            return Err(Error::shape(field, format!("{n}x{n}"), format!("row {i} of length {}", row.len())));
+        }
+        for (j, v) in row.iter().enumerate() {
+            finite(&format!("{field}[{i}][{j}]"), *v)?;
+        }
+    }
+    Ok(())
+}
+
+/// The run-wide settings every form shares, borrowed from the configuration.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RunSettings<'a> {
+    pub solver: &'a SolverConfig,
+    pub record: &'a RecordConfig,
+    pub metrics: &'a MetricsConfig,
+}
+
+/// A validated run: the true plant, the channels that drive its inputs and the run's settings.
+pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C: usize> {
+    pub(crate) plant: P,
+    pub(crate) channels: [Channel<'a, NC>; C],
+    /// The plant input between channel updates: held values, then each channel's own entry.
+    pub(crate) inputs: SVector<f64, M>,
+    pub(crate) x0: SVector<f64, N>,
+    pub(crate) plan: RunPlan,
+    pub(crate) h: f64,
+    pub(crate) bound: f64,
+    pub(crate) every: usize,
+    pub(crate) band: f64,
+    pub(crate) trajectory: bool,
+}
+
+/// Bytes one recorded sample takes: t, the n states and seven signals per channel.
+pub(crate) fn sample_bytes(n: usize, channels: usize) -> u64 {
+    (1 + n as u64 + 7 * channels as u64) * 8
+}
+
+impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> Model<'a, P, N, M, NC, C> {
+    /// Puts a model together from a built plant and built channels, checking the run-wide
+    /// settings (and each channel's sample period against the step).
+    pub(crate) fn assemble(
+        plant: P,
+        mut channels: [Channel<'a, NC>; C],
+        inputs: SVector<f64, M>,
+        x0: SVector<f64, N>,
+        run: RunSettings<'_>,
+    ) -> Result<Self> {
+        let dt = positive("solver.dt", run.solver.dt)?;
+        let tf = positive("solver.t_final", run.solver.t_final)?;
+        positive("solver.divergence_bound", run.solver.divergence_bound)?;
+        if tf / dt >= MAX_STEPS {
+            return Err(Error::invalid(
+                "solver.t_final",
+                tf,
+                &format!(
+                    "would need t_final / dt = {:e} steps with solver.dt = {dt}; a run must have fewer than {MAX_STEPS:e}",
+                    tf / dt
+                ),
+            ));
+        }
+        let steps = whole_ratio(tf, dt).ok_or_else(|| {
+            Error::invalid("solver.t_final", tf, &format!("must be a whole multiple of solver.dt = {dt}"))
+        })?;
+        for ch in &mut channels {
+            ch.bind_step(dt, whole_ratio)?;
+        }
+        if run.record.every == 0 {
+            return Err(Error::invalid("record.every", 0, "must be >= 1"));
+        }
+        let band = run.metrics.settling_band;
+        if !(band.is_finite() && band > 0.0) {
+            return Err(Error::invalid("metrics.settling_band", band, "must be a finite number > 0"));
+        }
+        let samples = if run.record.trajectory { steps / run.record.every + 1 } else { 0 };
+        let bytes = (samples as u64).saturating_mul(sample_bytes(N, C));
+        if bytes > run.record.max_bytes {
+            return Err(Error::TooLarge { samples: samples as u64, bytes, limit: run.record.max_bytes });
+        }
+        for ch in &mut channels {
+            ch.set_start(&x0);
+        }
+        let steps_per_sample = channels.first().map_or(1, |c| c.steps_per_sample);
+        Ok(Model {
+            plant,
+            channels,
+            inputs,
+            x0,
+            plan: RunPlan { n: N, steps, steps_per_sample, samples },
+            h: dt,
+            bound: run.solver.divergence_bound,
+            every: run.record.every,
+            band,
+            trajectory: run.record.trajectory,
+        })
+    }
+
+    /// The sizes of the run.
+    #[must_use]
+    pub fn plan(&self) -> RunPlan {
+        self.plan
+    }
+}
+
+/// Checks an optional initial state of length n (zeros when omitted).
+fn initial_state<const N: usize>(x0: Option<&[f64]>) -> Result<SVector<f64, N>> {
+    match x0 {
+        Some(x0) => {
+            finite_vec("x0", x0, N)?;
+            Ok(vector::<N>(x0))
+        }
+        None => Ok(SVector::zeros()),
+    }
+}
+
+impl<'a, const N: usize> Model<'a, LtiPlant<'a, N, 1>, N, 1, N, 1> {
+    /// The single loop of the paper (`plant {a, a_nominal, b, c}`, `surface`, `law`,
+    /// `reference`) as the one-channel model: the channel drives input 0, measures every state
+    /// in order and designs on `(a_nominal or a, b, c)`.
+    pub fn try_new(cfg: &'a SimConfig) -> Result<Self> {
+        let p = &cfg.plant;
+        check_single_loop_plant(p, N)?;
+        let states: Vec<usize> = (0..N).collect();
+        let spec = ChannelSpec {
+            input: 0,
+            states: &states,
+            a: p.nominal(),
+            b: &p.b,
+            c: &p.c,
+            surface: &cfg.surface,
+            law: &cfg.law,
+            reference: &cfg.reference,
+            names: ChannelNames::single_loop(p.a_nominal.is_some()),
+        };
+        let channel = Channel::<N>::try_new(&spec, N, 1)?;
+        check_disturbances("disturbances", &cfg.disturbances, N)?;
+        let x0 = initial_state::<N>(cfg.x0.as_deref())?;
+        let plant = LtiPlant::single_input(&p.a, &p.b, &cfg.disturbances);
+        let run = RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics };
+        Model::assemble(plant, [channel], SVector::zeros(), x0, run)
+    }
+}
+
+/// Builds the channels of the general form (`channels[i]`), checks that no two drive the same
+/// input, and the held inputs and the initial state.
+pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    cfg: &'a SystemConfig,
+) -> Result<([Channel<'a, NC>; C], SVector<f64, M>, SVector<f64, N>)> {
+    let mut built = Vec::with_capacity(C);
+    for (i, c) in cfg.channels.iter().enumerate() {
+        let names = ChannelNames::channel(i);
+        let spec = ChannelSpec {
+            input: c.input,
+            states: &c.states,
+            a: &c.nominal.a,
+            b: &c.nominal.b,
+            c: &c.nominal.c,
+            surface: &c.surface,
+            law: &c.law,
+            reference: &c.reference,
+            names,
+        };
+        let ch = Channel::<NC>::try_new(&spec, N, M)?;
+        if let Some(j) = cfg.channels[..i].iter().position(|o| o.input == c.input) {
+            return Err(Error::invalid(
+                format!("channels[{i}].input"),
+                c.input,
+                &format!("is already driven by channels[{j}]"),
+            ));
+        }
+        built.push(ch);
+    }
+    let channels: [Channel<'a, NC>; C] = built.try_into().map_err(|v: Vec<Channel<'a, NC>>| {
+        Error::shape("channels", format!("{C} channels"), format!("{} channels", v.len()))
+    })?;
+    let inputs = match &cfg.inputs {
+        Some(u) => {
+            finite_vec("inputs", u, M)?;
+            vector::<M>(u)
+        }
+        None => SVector::zeros(),
+    };
+    let x0 = initial_state::<N>(cfg.x0.as_deref())?;
+    Ok((channels, inputs, x0))
+}
+
+/// The run-wide settings of the general form.
+pub(crate) fn system_settings(cfg: &SystemConfig) -> RunSettings<'_> {
+    RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics }
+}

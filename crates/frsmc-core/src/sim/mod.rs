@@ -1,0 +1,184 @@
+//! Running a validated model: [`simulate`] for the single loop of [`SimConfig`],
+//! [`simulate_system`] for the general form of [`SystemConfig`], [`simulate_dynamics`] for a
+//! plant supplied in Rust. Each builds the model once (the sizes are dispatched to const
+//! generics here) and hands it to the stepper.
+
+use crate::config::{PlantSpec, SimConfig, SystemConfig};
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, MAX_ORDER};
+
+mod integrator;
+pub mod metrics;
+pub mod recorder;
+mod stepper;
+
+pub use metrics::Metrics;
+pub use recorder::{Trajectory, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES};
+
+/// The interrupt hook is polled every this many steps (a fraction of a millisecond of run).
+pub const POLL_STEPS: usize = 4096;
+
+/// What a run may be told while it runs.
+#[derive(Clone, Copy, Default)]
+pub struct RunContext<'a> {
+    /// Polled every [`POLL_STEPS`] steps (and at the first); `true` stops the run with
+    /// [`Error::Interrupted`]. Shared by the workers of a batch, hence `Sync`.
+    pub interrupt: Option<&'a (dyn Fn() -> bool + Sync)>,
+}
+
+impl std::fmt::Debug for RunContext<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunContext").field("interrupt", &self.interrupt.is_some()).finish()
+    }
+}
+
+impl RunContext<'_> {
+    /// Whether the run has been asked to stop.
+    #[inline]
+    #[must_use]
+    pub fn interrupted(&self) -> bool {
+        self.interrupt.is_some_and(|f| f())
+    }
+}
+
+/// What a run returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// The metrics of the first (for the single loop, the only) channel.
+    pub metrics: Metrics,
+    /// The metrics of every channel, in order.
+    pub channel_metrics: Vec<Metrics>,
+    /// The time series, when `record.trajectory` is set.
+    pub trajectory: Option<Trajectory>,
+    /// Integration steps taken.
+    pub steps: usize,
+}
+
+/// The single loop's order n, dispatched to a const generic `$n` bound in `$body`.
+macro_rules! single_loop {
+    ($cfg:expr, $n:ident => $body:expr) => {{
+        let n = $cfg.plant.a.len();
+        single_loop!(@arms n, $n => $body; 1 2 3 4 5 6 7 8 9 10 11 12)
+    }};
+    (@arms $value:ident, $n:ident => $body:expr; $($lit:literal)*) => {
+        match $value {
+            $($lit => {
+                const $n: usize = $lit;
+                $body
+            })*
+            n => Err(Error::shape("plant.a", format!("n x n with 1 <= n <= {MAX_ORDER}"), format!("{n} rows"))),
+        }
+    };
+}
+
+impl SimConfig {
+    /// Builds the run's model (every check of the configuration) and returns its sizes.
+    pub fn validate(&self) -> Result<RunPlan> {
+        single_loop!(self, N => Model::<LtiPlant<'_, N, 1>, N, 1, N, 1>::try_new(self).map(|m| m.plan()))
+    }
+}
+
+/// Builds and runs a single-loop configuration.
+pub fn simulate(cfg: &SimConfig) -> Result<RunOutput> {
+    simulate_with(cfg, &RunContext::default())
+}
+
+/// As [`simulate`], with an interrupt hook.
+pub fn simulate_with(cfg: &SimConfig, ctx: &RunContext<'_>) -> Result<RunOutput> {
+    single_loop!(cfg, N => {
+        let model = Model::<LtiPlant<'_, N, 1>, N, 1, N, 1>::try_new(cfg)?;
+        stepper::run(&model, ctx)
+    })
+}
+
+/// The sizes `(n, m, nc, channels)` of a general-form LTI configuration.
+fn lti_sizes(a: &[Vec<f64>], b: &[Vec<f64>], cfg: &SystemConfig) -> (usize, usize, usize, usize) {
+    let nc = cfg.channels.first().map_or(0, |c| c.states.len());
+    (a.len(), b.first().map_or(0, Vec::len), nc, cfg.channels.len())
+}
+
+/// The sizes the general form is compiled for, as `(n, m, nc, channels)`: the single loop's
+/// shapes (every state measured) and two three-state channels on a six-state, two-input plant
+/// (heading and depth together).
+const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, or (6, 2, 3, 2)";
+
+/// Builds a general-form model on an already built plant and runs it.
+fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    plant: P,
+    cfg: &SystemConfig,
+    ctx: Option<&RunContext<'_>>,
+) -> Result<(RunPlan, Option<RunOutput>)> {
+    let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg)?;
+    let model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?;
+    match ctx {
+        Some(ctx) => stepper::run(&model, ctx).map(|o| (model.plan(), Some(o))),
+        None => Ok((model.plan(), None)),
+    }
+}
+
+/// Builds (and, with `ctx`, runs) a general-form configuration: one arm per plant type.
+fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, Option<RunOutput>)> {
+    match &cfg.plant {
+        PlantSpec::Lti { a, b, disturbances } => {
+            macro_rules! lti {
+                ($(($n:literal, $m:literal, $nc:literal, $c:literal))*) => {
+                    match lti_sizes(a, b, cfg) {
+                        $(($n, $m, $nc, $c) => {
+                            let plant = LtiPlant::<'_, $n, $m>::try_new(a, b, disturbances)?;
+                            run_on::<_, $n, $m, $nc, $c>(plant, cfg, ctx)
+                        })*
+                        (n, m, nc, c) => Err(Error::invalid(
+                            "channels",
+                            format!("(n, m, nc, channels) = ({n}, {m}, {nc}, {c})"),
+                            &format!("is not a size the core is compiled for: {SYSTEM_SIZES} (every channel measuring nc states)"),
+                        )),
+                    }
+                };
+            }
+            lti!((1, 1, 1, 1)(2, 1, 2, 1)(3, 1, 3, 1)(4, 1, 4, 1)(5, 1, 5, 1)(6, 1, 6, 1)(7, 1, 7, 1)(8, 1, 8, 1)(
+                9, 1, 9, 1
+            )(10, 1, 10, 1)(11, 1, 11, 1)(12, 1, 12, 1)(6, 2, 3, 2))
+        }
+        PlantSpec::Custom => Err(Error::invalid(
+            "plant.type",
+            "\"custom\"",
+            "is only for Rust callers of simulate_dynamics, which supply the plant",
+        )),
+    }
+}
+
+impl SystemConfig {
+    /// Builds the run's model (every check of the configuration) and returns its sizes.
+    pub fn validate(&self) -> Result<RunPlan> {
+        system(self, None).map(|(plan, _)| plan)
+    }
+}
+
+/// Builds and runs a general-form configuration.
+pub fn simulate_system(cfg: &SystemConfig, ctx: &RunContext<'_>) -> Result<RunOutput> {
+    match system(cfg, Some(ctx))? {
+        (_, Some(out)) => Ok(out),
+        (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
+    }
+}
+
+/// Runs the channels, inputs and settings of `cfg` on a plant supplied in Rust (any
+/// [`Dynamics`]): `cfg.plant` must be `{"type": "custom"}`. `NC` is the number of states every
+/// channel measures and `C` the number of channels.
+pub fn simulate_dynamics<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    plant: P,
+    cfg: &SystemConfig,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    if cfg.plant != PlantSpec::Custom {
+        return Err(Error::invalid("plant.type", "a built-in plant", "must be \"custom\": the plant is the argument"));
+    }
+    if cfg.channels.len() != C {
+        return Err(Error::shape("channels", format!("{C} channels"), format!("{} channels", cfg.channels.len())));
+    }
+    match run_on::<P, N, M, NC, C>(plant, cfg, Some(ctx))? {
+        (_, Some(out)) => Ok(out),
+        (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
+    }
+}

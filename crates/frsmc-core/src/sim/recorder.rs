@@ -1,0 +1,161 @@
+//! The recorded time series of a run, in buffers reserved once before the first step (a
+//! reservation the machine cannot honour is an error, not an abort).
+
+use nalgebra::SVector;
+
+use crate::error::{Error, Result};
+use crate::model::Signals;
+
+/// Names of the recorded series, in the order the binding returns them: time, the plant state
+/// and then each channel's signals ([`CHANNEL_SIGNAL_NAMES`]).
+pub const SIGNAL_NAMES: [&str; 9] = ["t", "x", "y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"];
+
+/// Names of the signals every channel records, in the order of [`Trajectory::channel_signals`].
+pub const CHANNEL_SIGNAL_NAMES: [&str; 7] = ["y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"];
+
+/// The recorded time series of a run, signals by time. `x` is row-major `(n, len)`:
+/// `x[i * len + j]` is state i at sample j; each channel signal is row-major `(channels, len)`
+/// (a plain series of `len` samples for the single loop).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trajectory {
+    /// Plant order n.
+    pub n: usize,
+    /// Number of control channels.
+    pub channels: usize,
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// States, `(n, len)` row-major.
+    pub x: Vec<f64>,
+    /// Output y = c^T x_measured of each channel.
+    pub y: Vec<f64>,
+    /// Reference y_d.
+    pub y_ref: Vec<f64>,
+    /// Applied input u (after actuator limits).
+    pub u: Vec<f64>,
+    /// Nominal part u_o (eq. 12).
+    pub u_nominal: Vec<f64>,
+    /// Switching part u_s (eqs. 13/18).
+    pub u_switch: Vec<f64>,
+    /// Sliding function sigma.
+    pub sigma: Vec<f64>,
+    /// Switching gain k in effect.
+    pub k: Vec<f64>,
+}
+
+impl Trajectory {
+    /// Number of recorded samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether nothing was recorded.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The channel signals by name, in the order of [`CHANNEL_SIGNAL_NAMES`].
+    #[must_use]
+    pub fn channel_signals(&self) -> [(&'static str, &[f64]); 7] {
+        let v = [&self.y, &self.y_ref, &self.u, &self.u_nominal, &self.u_switch, &self.sigma, &self.k];
+        std::array::from_fn(|i| (CHANNEL_SIGNAL_NAMES[i], v[i].as_slice()))
+    }
+
+    /// The channel signals by name, moved out (for the binding).
+    #[must_use]
+    pub fn into_channel_signals(self) -> [(&'static str, Vec<f64>); 7] {
+        let Trajectory { y, y_ref, u, u_nominal, u_switch, sigma, k, .. } = self;
+        let mut v = [y, y_ref, u, u_nominal, u_switch, sigma, k].into_iter();
+        std::array::from_fn(|i| (CHANNEL_SIGNAL_NAMES[i], v.next().unwrap_or_default()))
+    }
+}
+
+/// An empty vector with room for `len` values, or an error naming what it was for.
+fn reserve(len: usize, bytes_total: u64) -> Result<Vec<f64>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| Error::OutOfMemory { bytes: bytes_total })?;
+    Ok(v)
+}
+
+/// One channel's series.
+struct ChannelRecord {
+    series: [Vec<f64>; 7],
+}
+
+/// Fills a [`Trajectory`] sample by sample.
+pub(crate) struct Recorder {
+    len: usize,
+    j: usize,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    channels: Vec<ChannelRecord>,
+}
+
+impl Recorder {
+    /// Reserves room for `len` samples of n states and `channels` channels.
+    pub(crate) fn try_new(n: usize, channels: usize, len: usize, bytes_total: u64) -> Result<Self> {
+        let t = reserve(len, bytes_total)?;
+        let mut x = reserve(n.saturating_mul(len), bytes_total)?;
+        x.resize(n * len, 0.0);
+        let mut recs = Vec::with_capacity(channels);
+        for _ in 0..channels {
+            let mut series: [Vec<f64>; 7] = Default::default();
+            for s in &mut series {
+                *s = reserve(len, bytes_total)?;
+            }
+            recs.push(ChannelRecord { series });
+        }
+        Ok(Recorder { len, j: 0, t, x, channels: recs })
+    }
+
+    /// Appends the sample at time t.
+    #[inline(always)]
+    pub(crate) fn push<const N: usize, const C: usize>(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, N>,
+        s: &[Signals; C],
+        yd: &[f64; C],
+    ) {
+        if self.j >= self.len {
+            return;
+        }
+        self.t.push(t);
+        for i in 0..N {
+            self.x[i * self.len + self.j] = x[i];
+        }
+        for (rec, (s, yd)) in self.channels.iter_mut().zip(s.iter().zip(yd)) {
+            let [y, y_ref, u, u_nominal, u_switch, sigma, k] = &mut rec.series;
+            y.push(s.y);
+            y_ref.push(*yd);
+            u.push(s.u);
+            u_nominal.push(s.u_nominal);
+            u_switch.push(s.u_switch);
+            sigma.push(s.sigma);
+            k.push(s.k);
+        }
+        self.j += 1;
+    }
+
+    /// The finished trajectory: for several channels each signal is their series end to end.
+    pub(crate) fn finish(self, n: usize, bytes_total: u64) -> Result<Trajectory> {
+        let channels = self.channels.len();
+        let mut series: [Vec<f64>; 7] = Default::default();
+        let mut recs = self.channels.into_iter();
+        if channels == 1 {
+            if let Some(r) = recs.next() {
+                series = r.series;
+            }
+        } else {
+            for r in recs {
+                for (dst, src) in series.iter_mut().zip(r.series) {
+                    dst.try_reserve_exact(src.len()).map_err(|_| Error::OutOfMemory { bytes: bytes_total })?;
+                    dst.extend(src);
+                }
+            }
+        }
+        let [y, y_ref, u, u_nominal, u_switch, sigma, k] = series;
+        Ok(Trajectory { n, channels, t: self.t, x: self.x, y, y_ref, u, u_nominal, u_switch, sigma, k })
+    }
+}
