@@ -1,7 +1,8 @@
 //! Criterion benchmarks of frsmc-core (run with `cargo bench -p frsmc-core --bench core`):
 //!
 //! - one paper steering run (eta = 2, ocean current, fuzzy tuner, h = 1 ms, 60 s = 60 000
-//!   steps), metrics only and with the full trajectory recorded;
+//!   steps), metrics only, metrics only with an interrupt hook polled (the binding's Ctrl-C
+//!   path: an atomic load every `POLL_STEPS` steps), and with the full trajectory recorded;
 //! - one fuzzy-tuner evaluation for each defuzzifier (a sweep over 16 input points per
 //!   iteration);
 //! - a batch of 100 steering runs of 10 s (eta spread over [1, 3]) on 1 and 2 worker threads.
@@ -19,7 +20,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use frsmc_core::{run_batch, simulate, Defuzzifier, FuzzyTuner, SimConfig, TunerConfig};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use frsmc_core::{run_batch, simulate, simulate_with, Defuzzifier, FuzzyTuner, RunContext, SimConfig, TunerConfig};
 
 fn steering_run(c: &mut Criterion) {
     let mut group = c.benchmark_group("steering_60s");
@@ -30,6 +33,10 @@ fn steering_run(c: &mut Criterion) {
     assert_eq!(steps, 60_000);
     group.throughput(Throughput::Elements(steps));
     group.bench_function("metrics_only", |b| b.iter(|| simulate(black_box(&cfg)).unwrap()));
+    let flag = AtomicBool::new(false);
+    let hook = || flag.load(Ordering::Relaxed);
+    let ctx = RunContext { interrupt: Some(&hook) };
+    group.bench_function("metrics_only_polled", |b| b.iter(|| simulate_with(black_box(&cfg), &ctx).unwrap()));
     let mut rec = cfg.clone();
     rec.record.trajectory = true;
     group.bench_function("with_trajectory", |b| b.iter(|| simulate(black_box(&rec)).unwrap()));

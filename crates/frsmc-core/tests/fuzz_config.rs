@@ -17,8 +17,11 @@
 //! `PROPTEST_CASES`, 256 cases). A long run:
 //!
 //! ```text
-//! PROPTEST_CASES=100000 cargo test --release -p frsmc-core --test fuzz_config
+//! PROPTEST_CASES=100000 cargo test --profile fasttest -p frsmc-core --test fuzz_config
 //! ```
+//!
+//! Scale factors include subnormals and the largest float, so mutated seeds reach the extreme
+//! valid values of issue 15 (1/Phi overflowing, gain sums past the largest float).
 
 mod common;
 
@@ -351,7 +354,24 @@ fn check_refusal(e: &Error) -> Result<(), TestCaseError> {
 }
 
 fn mutation() -> impl Strategy<Value = (usize, u8, Value, f64)> {
-    (any::<usize>(), any::<u8>(), interesting(), prop::sample::select(vec![0.0, -1.0, 1e-12, 1e12, 1e300, 0.5, 3.0]))
+    (
+        any::<usize>(),
+        any::<u8>(),
+        interesting(),
+        prop::sample::select(vec![
+            0.0,
+            -1.0,
+            1e-12,
+            1e12,
+            1e300,
+            0.5,
+            3.0,
+            5e-324,
+            1e-310,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]),
+    )
 }
 
 proptest! {

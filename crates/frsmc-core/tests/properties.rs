@@ -268,3 +268,84 @@ fn companion_form_has_the_requested_poles() {
         assert!((got[i] - p[i]).abs() < 1e-12);
     }
 }
+
+/// Extreme values that are valid input: subnormals, scales near the largest float, limits at
+/// their edges (issue 15).
+fn extreme() -> impl Strategy<Value = f64> {
+    prop::sample::select(vec![
+        5e-324,
+        1e-310,
+        f64::MIN_POSITIVE,
+        1e-300,
+        1e-12,
+        1.0,
+        1e12,
+        1e155,
+        1e300,
+        1e308,
+        f64::MAX,
+    ])
+}
+
+/// A steering run of 1 s with every law number drawn from [`extreme`]. Whatever is drawn, the
+/// core either refuses it naming a field, runs it to finite results, or stops it as a
+/// divergence with a finite time and a reason; it never panics and never returns a non-finite
+/// signal or metric (the settling time aside).
+fn extreme_config(v: &[f64; 12], picks: (u8, bool, bool, bool)) -> SimConfig {
+    let (gain, sampled, limit_abs, limit_rate) = picks;
+    let mut cfg = steering(2.0);
+    cfg.solver.t_final = 1.0;
+    cfg.solver.divergence_bound = v[0];
+    let tuner = TunerConfig {
+        sigma_scale: v[1],
+        dsigma_scale: v[2],
+        dk_scale: v[3],
+        dk_universe: [-v[4], v[4]],
+        dk_sets: TunerConfig::default().dk_sets.iter().map(|t| t.map(|c| c * v[4] / 1.34)).collect(),
+        defuzzifier: if v[5] > 1.0 { Defuzzifier::Centroid } else { Defuzzifier::CenterAverage },
+        ..TunerConfig::default()
+    };
+    cfg.law.gain = match gain % 3 {
+        0 => GainConfig::Fixed { k: v[6] },
+        1 => GainConfig::Bound { alpha: vec![v[6], v[7], v[8]], alpha_w: v[9], alpha_0: v[10] },
+        _ => GainConfig::Fuzzy { tuner, k0: 0.0, k_min: 0.0, k_max: v[6] },
+    };
+    cfg.law.switching = Switching::Saturation { boundary_layer: v[11] };
+    cfg.law.sampled = sampled;
+    cfg.law.actuator.max_abs = limit_abs.then_some(v[7]);
+    cfg.law.actuator.max_rate = limit_rate.then_some(v[8]);
+    cfg.x0 = Some(vec![v[9].min(1e3), 0.0, -v[10].min(1e3)]);
+    cfg
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn extreme_valid_values_never_panic_nor_return_non_finite(
+        v in prop::array::uniform12(extreme()),
+        picks in (any::<u8>(), any::<bool>(), any::<bool>(), any::<bool>()),
+    ) {
+        let cfg = extreme_config(&v, picks);
+        let Err(refusal) = cfg.validate() else {
+            match simulate(&cfg) {
+                Ok(out) => {
+                    for (name, x) in frsmc_core::Metrics::NAMES.iter().zip(out.metrics.values()) {
+                        prop_assert!(*name == "settling_time" || x.is_finite(), "{} = {}", name, x);
+                    }
+                    let tr = out.trajectory.as_ref().unwrap();
+                    for (name, s) in tr.channel_signals() {
+                        prop_assert!(s.iter().all(|x| x.is_finite()), "{} has a non-finite sample", name);
+                    }
+                }
+                Err(Error::Diverged { t, reason, .. }) => {
+                    prop_assert!(t.is_finite() && t >= 0.0 && !reason.is_empty());
+                }
+                Err(e) => prop_assert!(false, "validate accepted what simulate refused: {}", e),
+            }
+            return Ok(());
+        };
+        prop_assert!(refusal.field().is_some_and(|f| !f.is_empty()), "a refusal without a field: {}", refusal);
+        prop_assert_eq!(simulate(&cfg).unwrap_err(), refusal);
+    }
+}

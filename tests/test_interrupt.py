@@ -1,0 +1,78 @@
+"""Ctrl-C during a run: ``simulate`` and ``simulate_batch`` release the GIL for the whole run,
+so the binding polls for signals on Python's behalf (issue 15). Each test starts a child
+interpreter on a run that would take many minutes, sends it SIGINT once the run is under way,
+and checks that the child sees ``KeyboardInterrupt`` (not a panic, not a finished run, not a
+``ValueError``). The generous timeout only guards against a hang; it is not a speed claim.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+pytestmark = pytest.mark.skipif(os.name != "posix", reason="sends SIGINT")
+
+CHILD = r"""
+import sys
+
+from frsmc import _frsmc
+from frsmc.scenario import to_config
+from frsmc.scenarios import paper_steering
+
+mode = sys.argv[1]
+cfg = to_config(paper_steering(), trajectory=False)
+cfg["solver"]["t_final"] = 1e7  # 1e10 steps: far longer than the test waits
+diverging = to_config(paper_steering(), trajectory=False)
+diverging["solver"]["divergence_bound"] = 1e-9  # diverges at the first step
+print("ready", flush=True)
+try:
+    if mode == "simulate":
+        _frsmc.simulate(cfg)
+    elif mode == "batch":
+        _frsmc.simulate_batch([cfg, diverging, cfg], workers=2)
+    else:
+        raise SystemExit(f"unknown mode {mode}")
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    sys.exit(0)
+except BaseException as e:  # a PanicException or a ValueError would be the bug
+    print(f"{type(e).__name__}: {e}", flush=True)
+    sys.exit(3)
+print("finished", flush=True)
+sys.exit(4)
+"""
+
+
+def _interrupt(mode: str) -> str:
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, mode],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert child.stdout is not None
+        assert child.stdout.readline().strip() == "ready"
+        time.sleep(0.5)  # the run is under way (its first call in this process, too)
+        assert child.poll() is None, "the child ended before the interrupt"
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.communicate()
+    assert child.returncode == 0, f"exit {child.returncode}: {out!r} {err!r}"
+    return out
+
+
+def test_ctrl_c_stops_the_first_simulate_of_a_process_with_keyboard_interrupt() -> None:
+    assert _interrupt("simulate").strip() == "KeyboardInterrupt"
+
+
+def test_ctrl_c_stops_a_batch_with_a_diverged_run_in_it() -> None:
+    assert _interrupt("batch").strip() == "KeyboardInterrupt"
