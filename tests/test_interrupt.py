@@ -18,7 +18,12 @@ import pytest
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="sends SIGINT")
 
 CHILD = r"""
+import signal
 import sys
+
+# As in an interactive session, even when the test runs in a background job (whose children
+# start with SIGINT ignored).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 from frsmc import _frsmc
 from frsmc.scenario import to_config

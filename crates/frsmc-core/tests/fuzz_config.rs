@@ -338,7 +338,9 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             }
         }
         Err(Error::Diverged { t, state, .. }) => {
-            prop_assert!(t.is_finite() && t > 0.0, "divergence at t = {t}");
+            // t = 0 when a signal of the law is already non-finite at the start (a gain that
+            // overflows at x0): reported as divergence naming the signal, not run into NaN.
+            prop_assert!(t.is_finite() && t >= 0.0, "divergence at t = {t}");
             prop_assert_eq!(state.len(), plan.n);
         }
         Err(e) => prop_assert!(false, "validate accepted a configuration that simulate refused: {e}\n{text}"),

@@ -136,15 +136,18 @@ impl Signals {
     /// The first non-finite signal, by name, if any.
     #[inline(always)]
     pub(crate) fn non_finite(&self) -> Option<(&'static str, f64)> {
-        let all = self.u.is_finite()
-            & self.u_nominal.is_finite()
-            & self.u_switch.is_finite()
-            & self.sigma.is_finite()
-            & self.k.is_finite()
-            & self.y.is_finite();
-        if all {
+        // 0 x is 0 for a finite x and NaN otherwise: one NaN test for all six signals.
+        let probe =
+            self.u * 0.0 + self.u_nominal * 0.0 + self.u_switch * 0.0 + self.sigma * 0.0 + self.k * 0.0 + self.y * 0.0;
+        if !probe.is_nan() {
             return None;
         }
+        self.first_non_finite()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_non_finite(&self) -> Option<(&'static str, f64)> {
         [
             ("u", self.u),
             ("u_nominal", self.u_nominal),
@@ -391,7 +394,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
 
     /// Records the measured part of the plant's initial state, where eq. (5) is zero.
     pub(crate) fn set_start<const N: usize>(&mut self, x0: &SVector<f64, N>) {
-        self.x0 = self.measure(x0);
+        self.x0 = self.measure::<N, false>(x0);
     }
 
     /// Whether an actuator rate limit applies.
@@ -400,14 +403,20 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         self.rate.is_some()
     }
 
-    /// The measured states, in the nominal model's order.
+    /// The measured states, in the nominal model's order. `ID` says that every channel of the run measures `0..NC` (decided once per run, so that
+    /// the single loop's measuring is a plain copy with no branch).
     #[inline(always)]
-    pub(crate) fn measure<const N: usize>(&self, x: &SVector<f64, N>) -> SVector<f64, NC> {
-        if self.identity && NC <= N {
+    pub(crate) fn measure<const N: usize, const ID: bool>(&self, x: &SVector<f64, N>) -> SVector<f64, NC> {
+        if ID {
             SVector::from_fn(|i, _| x[i])
         } else {
             SVector::from_fn(|i, _| x[self.states[i]])
         }
+    }
+
+    /// Whether the channel measures `0..NC` in order.
+    pub(crate) fn is_identity(&self) -> bool {
+        self.identity
     }
 
     /// The output y = c^T x_measured.

@@ -88,7 +88,8 @@ pub fn simulate(cfg: &SimConfig) -> Result<RunOutput> {
 pub fn simulate_with(cfg: &SimConfig, ctx: &RunContext<'_>) -> Result<RunOutput> {
     single_loop!(cfg, N => {
         let model = Model::<LtiPlant<'_, N, 1>, N, 1, N, 1>::try_new(cfg)?;
-        stepper::run(&model, ctx)
+        // The single loop's channel measures every state in order, by construction.
+        stepper::run_identity(&model, ctx)
     })
 }
 

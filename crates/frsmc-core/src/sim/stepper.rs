@@ -24,6 +24,17 @@ fn grid_time(i: usize, h: f64) -> f64 {
     i as f64 * h
 }
 
+/// Sets plant input `i` (checked `< M` when the channel was built; with one input the index
+/// is known at compile time).
+#[inline(always)]
+fn set_input<const M: usize>(u: &mut SVector<f64, M>, i: usize, v: f64) {
+    if M == 1 {
+        u[0] = v;
+    } else if let Some(slot) = u.get_mut(i) {
+        *slot = v;
+    }
+}
+
 /// A channel's state between steps, apart from its integral (which RK4 advances with x).
 #[derive(Debug, Clone, Copy)]
 struct LoopState {
@@ -89,8 +100,28 @@ fn grid_signals<const NC: usize>(
 }
 
 /// Runs a validated model.
-#[allow(clippy::too_many_lines)]
 pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    m: &Model<'_, P, N, M, NC, C>,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    if m.channels.iter().all(Channel::is_identity) {
+        run_as::<P, N, M, NC, C, true>(m, ctx)
+    } else {
+        run_as::<P, N, M, NC, C, false>(m, ctx)
+    }
+}
+
+/// Runs a model whose channels all measure `0..NC` (the single loop's case: no branch).
+pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    m: &Model<'_, P, N, M, NC, C>,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    run_as::<P, N, M, NC, C, true>(m, ctx)
+}
+
+/// The loop, with `ID` telling whether every channel measures `0..NC`.
+#[allow(clippy::too_many_lines)]
+fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize, const ID: bool>(
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
@@ -109,11 +140,13 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
         let ch = &m.channels[j];
-        Accumulator::new(h, ch.reference.eval(t_final).0, ch.output(&ch.measure(&x)), m.band)
+        Accumulator::new(h, ch.reference.eval(t_final).0, ch.output(&ch.measure::<N, false>(&x)), m.band)
     });
     let mut s1 = [Signals::default(); C];
 
-    for step in 0..=steps {
+    // An exclusive range: `0..=steps` iterates with an extra exhaustion flag (~10 instructions
+    // a step); steps < 1e15, so `steps + 1` cannot overflow.
+    for step in 0..steps + 1 {
         let t = grid_time(step, h);
         let last = step == steps;
         // check: the interrupt hook, every POLL_STEPS steps (a mask and a branch otherwise).
@@ -125,7 +158,7 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
         let mut u = m.inputs;
         for j in 0..C {
             let ch = &m.channels[j];
-            let xs = ch.measure(&x);
+            let xs = ch.measure::<N, ID>(&x);
             sample(ch, &mut st[j], &xs, z[j], yd[j], step);
             let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
             if let Some((name, value)) = s.non_finite() {
@@ -137,12 +170,16 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
                 });
             }
             acc[j].push(t, s.y, yd[j].0, s.u, s.sigma, s.limited, last);
-            u[ch.input] = s.u;
+            set_input(&mut u, ch.input, s.u);
             s1[j] = s;
         }
         if let Some(r) = rec.as_mut() {
             if step % every == 0 {
-                r.push(t, &x, &s1, &std::array::from_fn(|j| yd[j].0));
+                let mut y_ref = [0.0; C];
+                for j in 0..C {
+                    y_ref[j] = yd[j].0;
+                }
+                r.push(t, &x, &s1, &y_ref);
             }
         }
         if last {
@@ -157,8 +194,14 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
         let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
-        let yd_mid: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(t_mid));
-        let yd_end: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(t_end));
+        // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
+        // away for one channel and cost ~15 instructions a step.
+        let mut yd_mid = [(0.0, 0.0); C];
+        let mut yd_end = [(0.0, 0.0); C];
+        for j in 0..C {
+            yd_mid[j] = m.channels[j].reference_at(t_mid);
+            yd_end[j] = m.channels[j].reference_at(t_end);
+        }
         rk4_step(
             h,
             &mut x,
@@ -176,11 +219,12 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
                 let mut dz = SVector::<f64, C>::zeros();
                 for j in 0..C {
                     let ch = &m.channels[j];
-                    let xm = ch.measure(xs);
-                    us[ch.input] = match st[j].held {
+                    let xm = ch.measure::<N, ID>(xs);
+                    let uj = match st[j].held {
                         Some(s) if ch.sampled => s.u,
                         _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span).u,
                     };
+                    set_input(&mut us, ch.input, uj);
                     dz[j] = ch.output(&xm) - r[j].0;
                 }
                 (m.plant.deriv(ts, xs, &us), dz)
@@ -196,8 +240,8 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
 
         // check: the state within bounds and inside the plant's domain.
         let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
-        let bad_z = z.iter().position(|v| !v.is_finite());
-        if bad.is_some() || bad_z.is_some() {
+        if bad.is_some() || !z.iter().all(|v| v.is_finite()) {
+            let bad_z = z.iter().position(|v| !v.is_finite());
             let reason = match (bad, bad_z) {
                 (Some(i), _) if x[i].is_finite() => {
                     format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
