@@ -17,8 +17,11 @@
 //! `PROPTEST_CASES`, 256 cases). A long run:
 //!
 //! ```text
-//! PROPTEST_CASES=100000 cargo test --release -p frsmc-core --test fuzz_config
+//! PROPTEST_CASES=100000 cargo test --profile fasttest -p frsmc-core --test fuzz_config
 //! ```
+//!
+//! Scale factors include subnormals and the largest float, so mutated seeds reach the extreme
+//! valid values of issue 15 (1/Phi overflowing, gain sums past the largest float).
 
 mod common;
 
@@ -335,7 +338,9 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
             }
         }
         Err(Error::Diverged { t, state, .. }) => {
-            prop_assert!(t.is_finite() && t > 0.0, "divergence at t = {t}");
+            // t = 0 when a signal of the law is already non-finite at the start (a gain that
+            // overflows at x0): reported as divergence naming the signal, not run into NaN.
+            prop_assert!(t.is_finite() && t >= 0.0, "divergence at t = {t}");
             prop_assert_eq!(state.len(), plan.n);
         }
         Err(e) => prop_assert!(false, "validate accepted a configuration that simulate refused: {e}\n{text}"),
@@ -351,7 +356,24 @@ fn check_refusal(e: &Error) -> Result<(), TestCaseError> {
 }
 
 fn mutation() -> impl Strategy<Value = (usize, u8, Value, f64)> {
-    (any::<usize>(), any::<u8>(), interesting(), prop::sample::select(vec![0.0, -1.0, 1e-12, 1e12, 1e300, 0.5, 3.0]))
+    (
+        any::<usize>(),
+        any::<u8>(),
+        interesting(),
+        prop::sample::select(vec![
+            0.0,
+            -1.0,
+            1e-12,
+            1e12,
+            1e300,
+            0.5,
+            3.0,
+            5e-324,
+            1e-310,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ]),
+    )
 }
 
 proptest! {
