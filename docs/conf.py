@@ -9,6 +9,7 @@ the build. The API reference is generated from the installed package at build ti
 from __future__ import annotations
 
 import inspect
+from typing import Any
 import os
 import re
 import subprocess
@@ -74,6 +75,8 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(Any|Callable|Iterable|Iterator|Mapping|Sequence|Literal|Path)(\[.*\])?"),
     # The standard library (no intersphinx either).
     (r"py:.*", r"(dataclasses|functools|tomllib|argparse|typing|collections)\..*"),
+    # Private base classes (``frsmc._parts.Part``): an implementation detail, not documented.
+    (r"py:class", r"frsmc\._[a-z_]+\..*"),
 ]
 
 # -- autodoc / autosummary / numpydoc ------------------------------------------------------
@@ -83,11 +86,16 @@ autosummary_imported_members = True
 # The public submodules (those named in frsmc.__all__) for the package page's template,
 # listed here rather than by autosummary's :recursive: scan, which imports every submodule,
 # frsmc.__main__ included (that one runs the CLI on import).
-autosummary_context = {
-    "public_modules": sorted(
-        name for name in frsmc.__all__ if inspect.ismodule(getattr(frsmc, name))
-    )
-}
+def _public_modules(package: Any) -> dict[str, list[str]]:
+    """Module name -> the public submodules its ``__all__`` names, for every level."""
+    subs = sorted(n for n in package.__all__ if inspect.ismodule(getattr(package, n)))
+    out = {package.__name__: subs}
+    for name in subs:
+        out.update(_public_modules(getattr(package, name)))
+    return out
+
+
+autosummary_context = {"public_modules": _public_modules(frsmc)}
 autodoc_typehints = "none"  # numpydoc's Parameters section carries the types
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "inherited-members": False}

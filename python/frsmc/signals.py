@@ -2,7 +2,7 @@
 
 Each is a small frozen dataclass mirroring one variant of the core's tagged enums: its fields
 are the variant's keys, and its ``to_config()`` (computed from the fields,
-:mod:`frsmc._parts`) gives the core's configuration. The core validates the values (and names
+``frsmc._parts``) gives the core's configuration. The core validates the values (and names
 the field) when a run is configured.
 """
 

@@ -59,6 +59,8 @@ class VehiclePlant(Plant):
     ----------
     A, b, c : ndarray
         As :class:`frsmc.Plant`.
+    A_nominal : ndarray, optional
+        As :class:`frsmc.Plant`: the model the law is designed on, when it is not ``A``.
     states : tuple of str
         State names of the block.
     input, output : str
