@@ -11,9 +11,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = (ROOT / "docs" / "paper.md").read_text(encoding="utf-8")
 SECTIONS = {m.group(1).strip() for m in re.finditer(r"^#+ (.+)$", PAPER, flags=re.M)}
-# The Rust crates are kept by the core's own work; these are the files of the Python side.
-AREAS = ("python", "tests", "docs", "examples", "scripts", "README.md")
-OUTSIDE = ("../shared", "/work/shared", "paper-notes", "notes section", "reading notes")
+AREAS = ("python", "tests", "docs", "examples", "scripts", "crates", "benches", "README.md")
+OUTSIDE = ("../shared", "/work/shared", "paper-notes", "notes section", "reading notes", "notes' ")
 
 
 def _files() -> list[Path]:
@@ -28,7 +27,7 @@ def _files() -> list[Path]:
     return [
         ROOT / f
         for f in out
-        if (ROOT / f).suffix in (".py", ".md", ".toml", ".sh", ".pyi")
+        if (ROOT / f).suffix in (".py", ".md", ".toml", ".sh", ".pyi", ".rs", ".c")
         and (ROOT / f).resolve() != me
     ]
 

@@ -1,4 +1,4 @@
-//! The paper's claims (Kuo, Huang & Yu 2009, section IV; paper-notes section 6) reproduced on
+//! The paper's claims (Kuo, Huang & Yu 2009, section IV; docs/paper.md, "Claims") reproduced on
 //! the exact Step 1-6 designs: steering tracks eq. (19) at every speed with the ocean current,
 //! diving tracks eq. (25) with the pitch of Fig. 11, and the diving loop is invariant to the
 //! matched perturbations (da11 and the disturbance d along b).
@@ -32,7 +32,7 @@ fn assert_close(got: f64, want: f64, tol: f64, what: &str) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The design (Steps 1-6, notes section 3)
+// The design (Steps 1-6, docs/paper.md "The design of section IV")
 // ---------------------------------------------------------------------------------------
 
 #[test]

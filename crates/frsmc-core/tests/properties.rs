@@ -1,6 +1,6 @@
 //! Property tests (proptest) around the paper's scenarios: random perturbations of the two
 //! plants, the law's parameters and the solver settings; and random stable third-order plants
-//! in companion form with surfaces placed by the notes' general route.
+//! in companion form with surfaces placed by the general route (docs/paper.md, "Placing any poles").
 //!
 //! Properties: nothing panics; a valid configuration either runs or stops as
 //! `Error::Diverged` with a finite time and the state; the gain stays within

@@ -2,7 +2,7 @@
 //! Property tests of the engine's robustness (issue 6).
 //!
 //! - Random stable third-order plants (companion form with random stable poles, moved to random
-//!   coordinates) with integral surfaces placed by Ackermann's formula and the notes' general
+//!   coordinates) with integral surfaces placed by Ackermann's formula and the general
 //!   route (`[A^T c; b^T 0] [g; lambda] = [K^T; 1]`), random laws, references and disturbances:
 //!   no panic, no divergence, finite signals, finite metrics (settling time may be `+inf`),
 //!   the fuzzy gain within `[k_min, k_max]` along the trajectory.

@@ -219,7 +219,7 @@ fn simulate_batch<'py>(
     Ok(out)
 }
 
-/// The paper's tuner configuration (Table 2, notes section 4) as a plain dict.
+/// The paper's tuner configuration (Table 2, docs/paper.md "The fuzzy tuner") as a plain dict.
 #[pyfunction]
 fn default_tuner_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     pythonize::pythonize(py, &TunerConfig::default())

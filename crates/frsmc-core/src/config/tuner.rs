@@ -25,8 +25,8 @@ pub enum Defuzzifier {
     Centroid,
 }
 
-/// Configuration of a tuner. Every field defaults to the paper's tuner (notes section 4) with
-/// the scaling gains of the notes' reference run.
+/// Configuration of a tuner. Every field defaults to the paper's tuner with the scaling gains
+/// frsmc chose for the gains the paper leaves open (docs/paper.md, "The fuzzy tuner").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TunerConfig {

@@ -1,7 +1,7 @@
 //! Builders of the paper's two scenarios (Kuo, Huang & Yu 2009, section IV) as `SimConfig`,
 //! shared by the integration tests and the benchmark.
 //!
-//! Sliding surfaces are the exact values of Steps 1-6 (paper-notes section 3), without the
+//! Sliding surfaces are the exact values of Steps 1-6 (docs/paper.md, "The design of section IV"), without the
 //! paper's rounding:
 //! - steering (zeta 0.95, wn 7, eta = 2): g = [0, -20/3, -266/3], lambda = -980/3;
 //! - diving (zeta 0.9, wn 0.5, eta = 2): g = [200/7, 9845/63, -218125/6412],
@@ -44,7 +44,7 @@ pub const SCHEMA_TAGS: &[&str] = &[
     "centroid",
 ];
 
-/// Exact steering surface g (notes section 3).
+/// Exact steering surface g (docs/paper.md, "The design of section IV").
 pub const STEER_G: [f64; 3] = [0.0, -20.0 / 3.0, -266.0 / 3.0];
 /// Exact steering lambda.
 pub const STEER_LAMBDA: f64 = -980.0 / 3.0;
@@ -68,7 +68,7 @@ pub fn current(eta: f64, vc: f64) -> Disturbance {
     Disturbance::StateSine { vector: vec![0.27 * eta, 0.05 * eta, 0.0], amplitude: vc, phase: FRAC_PI_2, state: 2 }
 }
 
-/// The fuzzy-tuned law of the notes' reference run: default tuner, k0 = 0, k in [0, 50],
+/// The fuzzy-tuned law of frsmc's paper runs (docs/paper.md, "Open parameters"): default tuner, k0 = 0, k in [0, 50],
 /// T = 10 ms, boundary layer Phi = 0.05.
 pub fn fuzzy_law() -> LawConfig {
     LawConfig {
