@@ -9,12 +9,12 @@ the build. The API reference is generated from the installed package at build ti
 from __future__ import annotations
 
 import inspect
-from typing import Any
 import os
 import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import frsmc
 from sphinx.util.nodes import make_refnode
@@ -83,6 +83,8 @@ nitpick_ignore_regex = [
 autosummary_generate = True
 autosummary_ignore_module_all = False  # follow __all__: the public names, nothing else
 autosummary_imported_members = True
+
+
 # The public submodules (those named in frsmc.__all__) for the package page's template,
 # listed here rather than by autosummary's :recursive: scan, which imports every submodule,
 # frsmc.__main__ included (that one runs the CLI on import).
