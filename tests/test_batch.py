@@ -7,8 +7,10 @@ simulated time so that the suite stays fast; no wall-clock thresholds.
 
 from __future__ import annotations
 
+import _thread
 import argparse
 import csv
+import functools
 import math
 import sys
 from pathlib import Path
@@ -92,16 +94,20 @@ def test_same_numbers_whatever_workers_and_chunking(mixed, reference, spy, worke
     want = np.array([[r.metrics()[n] for r in reference] for n in NAMES])
     assert np.array_equal(_table(out), want)
     # the chunking really happened as asked, and no trajectory was recorded
-    step = chunk_size or len(mixed)
-    expected = [min(step, len(mixed) - k) for k in range(0, len(mixed), step)]
-    assert spy.calls == expected
+    if chunk_size is not None:
+        expected = [min(chunk_size, len(mixed) - k) for k in range(0, len(mixed), chunk_size)]
+        assert spy.calls == expected
+    else:
+        # sized by the measured rate: every run once, the first chunk one run per thread
+        assert sum(spy.calls) == len(mixed) and min(spy.calls) >= 1
+        assert spy.calls[0] == min(workers or __import__("os").cpu_count(), len(mixed))
     assert spy.trajectory == [False] * len(mixed)
 
 
 def test_progress_bar_chunks_and_same_numbers(mixed, reference, spy):
     pytest.importorskip("tqdm")
-    out = frsmc.simulate_batch(mixed, workers=1, progress=True)
-    assert len(spy.calls) >= 2  # max(4 * 1, 1%) = 4 runs per call for 9 runs
+    out = frsmc.simulate_batch(mixed, workers=1, progress=True, chunk_size=4)
+    assert spy.calls == [4, 4, 1]
     assert np.array_equal(
         _table(out), np.array([[r.metrics()[n] for r in reference] for n in NAMES])
     )
@@ -109,9 +115,38 @@ def test_progress_bar_chunks_and_same_numbers(mixed, reference, spy):
 
 def test_progress_without_tqdm_falls_back(mixed, reference, monkeypatch, spy):
     monkeypatch.setitem(sys.modules, "tqdm.auto", None)  # import tqdm.auto -> ImportError
-    out = frsmc.simulate_batch(mixed[:3], progress=True)
-    assert spy.calls == [3]  # no bar: one call
+    out = frsmc.simulate_batch(mixed[:3], progress=True, chunk_size=3)
+    assert spy.calls == [3]
     assert out.metrics["iae"][0] == reference[0].metrics()["iae"]
+
+
+def test_progress_callback_sees_every_chunk(mixed, spy):
+    seen: list[tuple[int, int]] = []
+    frsmc.simulate_batch(mixed, workers=1, chunk_size=4, progress=lambda d, t: seen.append((d, t)))
+    assert seen == [(4, 9), (8, 9), (9, 9)]
+
+
+def test_ctrl_c_between_local_chunks_stops_the_batch(mixed, spy):
+    # A real SIGINT lands in the main thread at its next bytecode, which is after the call
+    # into the core returns: the batch must stop there, not run the remaining chunks.
+    def interrupt(done, total):
+        _thread.interrupt_main()
+
+    with pytest.raises(KeyboardInterrupt):
+        frsmc.simulate_batch(mixed, workers=1, chunk_size=2, progress=interrupt)
+    assert spy.calls == [2]
+    with pytest.raises(KeyboardInterrupt):
+        frsmc.monte_carlo(
+            paper_steering, 9, ranges={"eta": (1, 3)}, seed=0, t_final=1.0, progress=interrupt
+        )
+    assert len(spy.calls) == 2  # one more chunk, then stopped
+
+
+def test_local_chunks_are_short_for_ctrl_c(spy):
+    # 0.1 s of work per chunk by default: many chunks for a batch of a few seconds' work.
+    out = frsmc.monte_carlo(paper_steering, 150, ranges={"eta": (1, 3)}, seed=0, t_final=30.0)
+    assert out.ok.all() and sum(spy.calls) == 150
+    assert len(spy.calls) >= 4, spy.calls
 
 
 def test_record_full_equals_simulate(mixed, reference, spy):
@@ -222,7 +257,7 @@ def test_bad_scenario_raises_before_running_naming_the_run(spy):
 
 
 def test_monte_carlo_reproducible_and_within_ranges():
-    kw = {"n": 12, "eta": (1.0, 3.0), "current": (0.0, 1.0), "t_final": 2.0}
+    kw = {"n": 12, "ranges": {"eta": (1.0, 3.0), "current": (0.0, 1.0)}, "t_final": 2.0}
     a = frsmc.monte_carlo(paper_steering, seed=7, workers=2, **kw)
     b = frsmc.monte_carlo(paper_steering, seed=7, workers=1, chunk_size=5, **kw)
     c = frsmc.monte_carlo(paper_steering, seed=8, **kw)
@@ -244,8 +279,14 @@ def test_monte_carlo_reproducible_and_within_ranges():
 
 def test_monte_carlo_runs_are_the_factory_at_the_drawn_parameters():
     out = frsmc.monte_carlo(
-        paper_steering, n=4, seed=3, eta=(1.0, 3.0), current=(0.2, 0.9), t_final=2.0
+        paper_steering,
+        n=4,
+        seed=3,
+        ranges={"eta": (1.0, 3.0), "current": (0.2, 0.9)},
+        t_final=2.0,
+        keep_scenarios=True,
     )
+    assert out.scenarios is not None
     for i in range(4):
         e, c = out.parameters["eta"][i], out.parameters["current"][i]
         s = out.scenarios[i]
@@ -260,29 +301,88 @@ def test_monte_carlo_runs_are_the_factory_at_the_drawn_parameters():
 
 def test_monte_carlo_diving_eta_and_da11():
     out = frsmc.monte_carlo(
-        paper_diving, n=3, seed=1, eta=(1.0, 3.0), da11=(-0.1, 0.1), t_final=2.0
+        paper_diving,
+        n=3,
+        seed=1,
+        ranges={"eta": (1.0, 3.0), "da11": (-0.1, 0.1)},
+        t_final=2.0,
+        keep_scenarios=True,
     )
+    assert out.scenarios is not None
     for i, s in enumerate(out.scenarios):
         assert s.plant.A[0, 0] == pytest.approx(-0.7 + out.parameters["da11"][i])
         assert s.plant.A[2, 1] == pytest.approx(-1.832 * out.parameters["eta"][i])
 
 
-def test_monte_carlo_scenario_base_keeps_its_other_fields():
-    base = paper_steering(eta=3.0, boundary_layer=0.2, k_max=10.0, t_final=2.0)
-    out = frsmc.monte_carlo(base, factory=paper_steering, n=3, seed=5, eta=(1.0, 1.5))
+CALLS: list[dict[str, float]] = []
+
+
+def counting_steering(**kw: float) -> frsmc.Scenario:
+    CALLS.append(kw)
+    return paper_steering(**kw)
+
+
+def test_monte_carlo_builds_each_draw_once_and_keeps_no_scenario():
+    CALLS.clear()
+    out = frsmc.monte_carlo(counting_steering, 7, ranges={"eta": (1.0, 1.5)}, seed=5, t_final=1.0)
+    assert [c["eta"] for c in CALLS] == out.parameters["eta"].tolist()  # no probing builds
+    assert out.scenarios is None and out.results is None
+
+
+def test_monte_carlo_partial_fixes_other_factory_arguments():
+    base = functools.partial(paper_steering, boundary_layer=0.2, k_max=10.0)
+    out = frsmc.monte_carlo(
+        base, n=3, seed=5, ranges={"eta": (1.0, 1.5)}, t_final=2.0, keep_scenarios=True
+    )
+    assert out.scenarios is not None
     for i, s in enumerate(out.scenarios):
         assert s.boundary_layer == 0.2 and s.k_max == 10.0 and s.t_final == 2.0
-        assert s.design is base.design
         np.testing.assert_array_equal(s.plant.A, steering_matrix(out.parameters["eta"][i]))
-        assert s.name != base.name  # the label follows the drawn eta
-    # and with a constant range the varied field still comes from the factory
-    const = frsmc.monte_carlo(base, factory=paper_steering, n=2, seed=0, eta=(1.25, 1.25))
-    np.testing.assert_array_equal(const.scenarios[0].plant.A, steering_matrix(1.25))
-    assert const.scenarios[0].boundary_layer == 0.2
+        ref = frsmc.simulate(base(eta=float(out.parameters["eta"][i])), t_final=2.0)
+        assert {n: out.metrics[n][i] for n in NAMES} == ref.metrics()
+
+
+def test_monte_carlo_record_full_equals_simulate():
+    out = frsmc.monte_carlo(
+        paper_steering, 3, ranges={"eta": (1.0, 3.0)}, seed=2, t_final=1.0, record="full"
+    )
+    assert out.results is not None and out.scenarios is None
+    for i, r in enumerate(out.results):
+        assert r is not None
+        ref = frsmc.simulate(paper_steering(eta=float(out.parameters["eta"][i])), t_final=1.0)
+        assert np.array_equal(r.x, ref.x) and r.metrics() == ref.metrics()
+        assert r.scenario.name == ref.scenario.name
+
+
+def test_monte_carlo_a_draw_the_factory_refuses_names_the_run(spy):
+    # wn < 0 is no dominant-pole specification: root_locus_design refuses it
+    with pytest.raises(ConfigError) as info:
+        frsmc.monte_carlo(paper_steering, 4, ranges={"wn": (-5.0, -4.0)}, seed=0, t_final=1.0)
+    assert str(info.value).startswith("run 0 (paper_steering at {'wn': -")
+    assert "wn" in str(info.value)
+    assert spy.calls == []  # refused while building the first chunk, before it ran
+
+
+def test_monte_carlo_refuses_what_cannot_fit(monkeypatch, spy):
+    with pytest.raises(ConfigError) as info:
+        frsmc.monte_carlo(paper_steering, 10**13, ranges={"eta": (1, 3)}, seed=0)
+    assert info.value.field == "n" and "MiB" in str(info.value)
+    monkeypatch.setattr(batch_mod, "_available_memory", lambda: 10_000)
+    with pytest.raises(ConfigError, match="n: the metrics and draws of 1000 runs"):
+        frsmc.monte_carlo(paper_steering, 1000, ranges={"eta": (1, 3)}, seed=0)
+    with pytest.raises(ConfigError) as info:
+        frsmc.simulate_batch([paper_steering(t_final=1.0)] * 30, record="full")
+    assert info.value.field == "record"
+    monkeypatch.setattr(batch_mod, "_available_memory", lambda: 2**20)
+    with pytest.raises(ConfigError, match="record: keeping the series of 100 runs"):
+        frsmc.monte_carlo(
+            paper_steering, 100, ranges={"eta": (1, 3)}, seed=0, t_final=1.0, record="full"
+        )
+    assert sum(spy.calls) < 100  # refused after the first chunk measured the series
 
 
 def test_monte_carlo_failed_runs_marked():
-    out = frsmc.monte_carlo(paper_steering, n=10, seed=4, eta=(-40.0, 3.0), t_final=3.0)
+    out = frsmc.monte_carlo(paper_steering, n=10, seed=4, ranges={"eta": (-40.0, 3.0)}, t_final=3.0)
     eta = out.parameters["eta"]
     # eta = -20 diverges at t = 2.45 s, faster for larger |eta|; eta > 0 is stable
     assert (eta < -20.0).any() and (eta > 0.0).any()
@@ -293,32 +393,50 @@ def test_monte_carlo_failed_runs_marked():
 
 
 @pytest.mark.parametrize(
-    ("base", "kwargs", "field"),
+    ("factory", "kwargs", "field"),
     [
-        (paper_diving, {"current": (0.0, 1.0)}, "current"),
-        (paper_steering, {"da11": (0.0, 0.1)}, "da11"),
-        (paper_steering, {"eta": (3.0, 1.0)}, "eta"),
-        (paper_steering, {"eta": (1.0, math.nan)}, "eta"),
-        (paper_steering, {"eta": 2.0}, "eta"),
+        (paper_diving, {"ranges": {"current": (0.0, 1.0)}}, "factory"),  # via **changes
+        (paper_steering, {"ranges": {"da11": (0.0, 0.1)}}, "factory"),
+        (paper_steering, {"ranges": {"eta": (3.0, 1.0)}}, "ranges.eta"),
+        (paper_steering, {"ranges": {"eta": (1.0, math.nan)}}, "ranges.eta"),
+        (paper_steering, {"ranges": {"eta": 2.0}}, "ranges.eta"),
         (paper_steering, {"ranges": {"wn": "fast"}}, "ranges.wn"),
-        (paper_steering, {"ranges": {"eta": (1, 2)}, "eta": (1, 2)}, "ranges.eta"),
+        (paper_steering, {"ranges": [("eta", (1, 2))]}, "ranges"),
+        (paper_steering, {"eta": (1.0, 2.0)}, "eta"),  # the former keyword: says ranges=
         (paper_steering, {"n": 0}, "n"),
         (paper_steering, {"seed": -1}, "seed"),
         (paper_steering, {"seed": 1.5}, "seed"),
-        (paper_steering(), {"eta": (1.0, 2.0)}, "factory"),
-        (paper_steering, {"factory": paper_diving}, "factory"),
-        ("steering", {}, "base"),
+        (paper_steering, {"executor": "dask"}, "executor"),
+        (paper_steering, {"workers": 0}, "workers"),
+        (paper_steering, {"record": "all"}, "record"),
+        ("steering", {}, "factory"),
     ],
 )
-def test_monte_carlo_bad_input(base, kwargs, field):
+def test_monte_carlo_bad_input(factory, kwargs, field, spy):
     args = {"n": 2, "seed": 0, **kwargs}
     with pytest.raises(ConfigError) as info:
-        frsmc.monte_carlo(base, **args)
+        frsmc.monte_carlo(factory, **args)
     assert info.value.field == field
+    assert spy.calls == []
+    if field == "eta":
+        assert "ranges=" in str(info.value)
+
+
+def test_monte_carlo_unpicklable_factory_with_a_process_pool():
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(1) as pool, pytest.raises(ConfigError) as info:
+        frsmc.monte_carlo(
+            lambda eta: paper_steering(eta=eta), 2, ranges={"eta": (1, 2)}, seed=0, executor=pool
+        )
+    assert info.value.field == "factory" and "pickle" in str(info.value)
 
 
 def test_monte_carlo_other_factory_keyword_via_ranges():
-    out = frsmc.monte_carlo(paper_steering, n=3, seed=0, ranges={"wn": (5.0, 8.0)}, t_final=1.0)
+    out = frsmc.monte_carlo(
+        paper_steering, n=3, seed=0, ranges={"wn": (5.0, 8.0)}, t_final=1.0, keep_scenarios=True
+    )
+    assert out.scenarios is not None
     assert ((out.parameters["wn"] >= 5.0) & (out.parameters["wn"] <= 8.0)).all()
     g = [s.design.g[2] for s in out.scenarios]
     assert len(set(g)) == 3  # the design follows wn
@@ -363,7 +481,9 @@ def test_sweep_writes_csv_and_png(tmp_path, capsys):
         rows = list(csv.DictReader(fh))
     assert len(rows) == 6
     assert {"run", "eta", "current", "max_abs_error", "total_variation", "ok"} <= set(rows[0])
-    want = frsmc.monte_carlo(paper_steering, n=6, seed=4, eta=(1, 3), current=(0, 1), t_final=2.0)
+    want = frsmc.monte_carlo(
+        paper_steering, n=6, seed=4, ranges={"eta": (1, 3), "current": (0, 1)}, t_final=2.0
+    )
     assert [float(r["eta"]) for r in rows] == want.parameters["eta"].tolist()
     assert [float(r["max_abs_u"]) for r in rows] == want.metrics["max_abs_u"].tolist()
     png = (out_dir / "sweep.png").read_bytes()
@@ -400,7 +520,7 @@ def test_sweep_bad_input_exit_2(tmp_path, capsys, argv, message):
 def test_plot_robustness_marks_failed_runs():
     from matplotlib.figure import Figure
 
-    out = frsmc.monte_carlo(paper_steering, n=5, seed=2, eta=(-30.0, 3.0), t_final=3.0)
+    out = frsmc.monte_carlo(paper_steering, n=5, seed=2, ranges={"eta": (-30.0, 3.0)}, t_final=3.0)
     fig = Figure()
     axes = sweep.plot_robustness(out, fig=fig, title="t")
     assert axes.shape == (len(sweep.METRICS_OF_INTEREST), 1)
@@ -411,26 +531,111 @@ def test_plot_robustness_marks_failed_runs():
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-def test_sweep_scenario_file_keeps_its_settings(tmp_path):
-    pytest.importorskip("frsmc.scenario_file")
+def test_sweep_scenario_file_ranges_by_toml_keys(tmp_path):
+    # The true plant's a11 of eq. (1) (A[0][0] = -0.27 eta) varied in the file: the same runs
+    # as the paper's factory at eta = -A[0][0] / 0.27 with the nominal kept at eta = 2.
     path = EXAMPLES / "paper_steering.toml"
-    if not path.is_file():
-        pytest.skip("examples/paper_steering.toml not present")
     args = _parse(
-        ["--scenario", str(path), "-n", "3", "--t-final", "2", "--out", str(tmp_path), "--quiet"]
+        [
+            "--scenario",
+            str(path),
+            "--range",
+            "plant.A[0][0]=-0.8:-0.3",
+            "--range",
+            "disturbances[0].amplitude=0:1",
+            "-n",
+            "3",
+            "--t-final",
+            "2",
+            "--out",
+            str(tmp_path),
+            "--quiet",
+        ]
     )
     assert sweep.run(args) == 0
     with open(tmp_path / "sweep.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    want = frsmc.monte_carlo(paper_steering, n=3, seed=0, eta=(1, 3), current=(0, 1), t_final=2.0)
-    assert [float(r["iae"]) for r in rows] == want.metrics["iae"].tolist()
+    rng = np.random.default_rng(0)
+    a11, amp = rng.uniform(-0.8, -0.3, 3), rng.uniform(0.0, 1.0, 3)
+    assert [float(r["plant.A[0][0]"]) for r in rows] == a11.tolist()
+    for row, a, v in zip(rows, a11, amp, strict=True):
+        s = frsmc.scenario_file.load_scenario(path)
+        A = np.array(s.plant.A)
+        A[0, 0] = a
+        (cur,) = s.disturbances
+        s = s.replace(
+            plant=frsmc.Plant(A, s.plant.b, s.plant.c, A_nominal=s.plant.A_nominal),
+            disturbances=(cur.__class__(cur.vector, v, cur.phase, cur.state),),
+        )
+        assert float(row["iae"]) == frsmc.simulate(s, t_final=2.0).metrics()["iae"]
 
 
-def test_sweep_refuses_a_scenario_file_of_another_plant(tmp_path, capsys):
-    pytest.importorskip("frsmc.scenario_file")
-    others = [p for p in EXAMPLES.glob("*.toml") if not p.name.startswith("paper_")]
-    if not others:
-        pytest.skip("no non-paper example scenario")
-    args = _parse(["--scenario", str(others[0]), "-n", "2", "--out", str(tmp_path / "x")])
+def test_sweep_any_scenario_file(tmp_path, capsys):
+    path = EXAMPLES / "auv_yaw_with_rudder_servo.toml"
+    args = _parse(
+        [
+            "--scenario",
+            str(path),
+            "--range",
+            "controller.boundary_layer=0.02:0.1",
+            "-n",
+            "3",
+            "--t-final",
+            "1",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    assert sweep.run(args) == 0
+    assert "3 auv_yaw_with_rudder_servo runs" in capsys.readouterr().out
+    with open(tmp_path / "sweep.csv", newline="") as fh:
+        assert next(csv.reader(fh))[:2] == ["run", "controller.boundary_layer"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        ([], "--range: a scenario file needs at least one range"),
+        (["--range", "plant.A[7][0]=0:1"], "plant.A[7][0]: no index [7]"),
+        (["--range", "plant.Q[0]=0:1"], "plant.Q[0]: the file has no plant.Q"),
+        (["--range", "name=0:1"], "name: not a number in the file"),
+        (["--range", "plant.A[0]=0:1"], "plant.A[0]: not a number"),
+        (["--range", "plant..A=0:1"], "expected a TOML key"),
+        (["--range", "plant.A[0][0]=1"], "expected KEY=LO:HI"),
+        (["--range", "plant.A[0][0]=2:1"], "LO <= HI"),
+        (["--range", "simulation.dt=-1:-0.5"], "simulation.dt"),
+        (["--eta", "1", "2"], "--eta: applies to the paper's presets"),
+    ],
+)
+def test_sweep_scenario_file_bad_ranges_exit_2(tmp_path, capsys, argv, message):
+    path = EXAMPLES / "paper_steering.toml"
+    args = _parse(
+        [
+            "--scenario",
+            str(path),
+            *argv,
+            "-n",
+            "2",
+            "--t-final",
+            "1",
+            "--quiet",
+            "--out",
+            str(tmp_path / "x"),
+        ]
+    )
     assert sweep.run(args) == 2
-    assert "not a variant of the paper" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith("frsmc sweep: error:") and message in err, err
+    assert not (tmp_path / "x").exists()
+
+
+def test_scenario_file_factory_is_the_file_with_the_values_written_in():
+    text = (EXAMPLES / "paper_diving.toml").read_text(encoding="utf-8")
+    f = sweep.ScenarioFileFactory.from_file(EXAMPLES / "paper_diving.toml")
+    s = f(**{"plant.A[0][0]": -0.65, "simulation.t_final": 2.0})
+    edited = text.replace("t_final = 160.0", "t_final = 2.0")
+    assert edited != text
+    want = frsmc.scenario_file.loads_scenario(edited)
+    assert s.plant.A[0, 0] == -0.65 and s.t_final == 2.0
+    assert np.array_equal(s.plant.A[1:], want.plant.A[1:])
+    assert f.data["simulation"]["t_final"] == 160.0  # the factory's data is not changed

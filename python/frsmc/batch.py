@@ -1,35 +1,55 @@
-"""Many runs at once: :func:`simulate_batch` runs a list of scenarios in the Rust core across
-threads (the GIL released), and :func:`monte_carlo` draws the uncertain parameters of a
-scenario family (the speed ratio ``eta``, the ``delta a11`` of eq. (2), the current ``Vc`` of
-eq. (1)) and runs them, returning the parameters beside the metrics.
+"""Many runs at once: :func:`simulate_batch` runs a list of scenarios, and :func:`monte_carlo`
+draws parameters of any scenario factory uniformly from ranges and runs every draw.
 
-Every run is computed by the same sequential code on one thread, so its numbers are
-bit-for-bit those of :func:`frsmc.simulate`, whatever the worker count and the chunking.
+Both run in the Rust core with the GIL released: in this process across threads, or in chunks
+of many runs on any :class:`concurrent.futures.Executor` or a Dask cluster
+(:mod:`frsmc.executors`, ``docs/distributed.md``). Every run is computed by the same
+sequential code on one thread, so its numbers are bit-for-bit those of
+:func:`frsmc.simulate`, whatever the executor, the worker count and the chunking.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 import math
 import os
+import pickle
+import queue
+import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import Executor, Future
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import _frsmc
+from ._pickle import reduce_frozen
 from .errors import ConfigError
+from .executors import as_executor, slots
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
 if TYPE_CHECKING:
     import pandas
 
-__all__ = ["BatchResult", "simulate_batch", "monte_carlo"]
+__all__ = ["BatchResult", "simulate_batch", "monte_carlo", "DEFAULT_CHUNK_SIZE"]
 
 _RECORDS = ("metrics", "full")
+
+#: Runs per chunk shipped to an executor. A run of the paper's steering scenario is ~10 ms
+#: and a Dask task costs ~1-3 ms of scheduling plus the transfer; at 32 runs per chunk that
+#: is ~1 % of the work, and a 10 000-run sweep is still ~300 chunks to balance over the
+#: workers (benches/distributed.py measures it; docs/distributed.md has the figures).
+DEFAULT_CHUNK_SIZE = 32
+
+# In-process chunks are sized to last about this long, so that Ctrl-C (seen between two
+# calls into the core) stops a batch within ~0.2 s whatever the length of the runs.
+_LOCAL_CHUNK_SECONDS = 0.1
+
+# Chunks kept in flight per executor slot: enough to hide the round trip, few enough that
+# Ctrl-C has little to cancel and the client holds O(slots), not O(n), shipped work.
+_IN_FLIGHT_PER_SLOT = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,8 +66,9 @@ class BatchResult:
     errors : tuple of (Exception or None)
         One entry per run: None for an ok run, else the exception that stopped it (a
         :class:`frsmc.DivergenceError` with the time and the state).
-    scenarios : tuple of Scenario
-        What was run (overrides applied), one per run.
+    scenarios : tuple of Scenario, or None
+        What was run (overrides applied), one per run. :func:`monte_carlo` keeps them only
+        with ``keep_scenarios=True`` (None otherwise: a sweep holds O(metrics) per run).
     results : tuple of (SimulationResult or None), or None
         With ``record="full"``: the full result of each ok run (equal to
         :func:`frsmc.simulate` of the same scenario) and None for a failed run (its exception
@@ -58,9 +79,13 @@ class BatchResult:
 
     metrics: dict[str, np.ndarray]
     errors: tuple[BaseException | None, ...]
-    scenarios: tuple[Scenario, ...]
+    scenarios: tuple[Scenario, ...] | None
     results: tuple[SimulationResult | None, ...] | None = None
     parameters: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def __len__(self) -> int:
         return len(self.errors)
@@ -68,7 +93,7 @@ class BatchResult:
     @property
     def ok(self) -> np.ndarray:
         """Boolean mask over runs: True where the run finished."""
-        return np.array([e is None for e in self.errors], dtype=bool)
+        return np.fromiter((e is None for e in self.errors), dtype=bool, count=len(self.errors))
 
     @property
     def n_failed(self) -> int:
@@ -77,7 +102,13 @@ class BatchResult:
 
     def to_pandas(self) -> pandas.DataFrame:
         """One row per run: the parameters, the metrics, ``ok`` and ``error`` (the failed
-        run's message, missing for an ok run). pandas is imported lazily."""
+        run's message, missing for an ok run). pandas is imported lazily.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by ``run``.
+        """
         import pandas as pd
 
         cols: dict[str, Any] = {}
@@ -88,9 +119,14 @@ class BatchResult:
         return pd.DataFrame(cols, index=pd.RangeIndex(len(self), name="run"))
 
     def to_csv(self, path: str | os.PathLike[str]) -> None:
-        """Write the table of :meth:`to_pandas` as CSV (no pandas needed): a ``run`` column,
-        the parameters, the metrics (``repr`` precision, so the file round-trips exactly;
-        empty for a failed run's NaN), ``ok`` and ``error``."""
+        """Write the table of :meth:`to_pandas` as CSV (no pandas needed).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The file: a ``run`` column, the parameters, the metrics (``repr`` precision, so
+            the file round-trips exactly; empty for a failed run's NaN), ``ok`` and ``error``.
+        """
         import csv
 
         names = [*self.parameters, *self.metrics]
@@ -130,23 +166,34 @@ def _indexed(i: int, exc: ConfigError) -> ConfigError:
     return new
 
 
-def _configs(runs: Sequence[Scenario], trajectory: bool) -> list[dict[str, Any]]:
-    """Core configurations of every run, each checked by the core before anything runs, so that
-    a bad value raises (naming the run) instead of being reported as a failed run."""
-    configs = []
-    for i, s in enumerate(runs):
-        try:
-            cfg = to_config(s, trajectory=trajectory)
-            _frsmc.validate(cfg)
-        except ConfigError as exc:
-            raise _indexed(i, in_scenario_terms(exc)) from exc
-        configs.append(cfg)
-    return configs
+def _available_memory() -> int | None:
+    """Bytes this process could still allocate without swapping (None when unknown)."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return None
 
 
-def _progress_bar(total: int, enabled: bool) -> Any:
+def _check_fits(need: float, what: str, field: str, hint: str) -> None:
+    avail = _available_memory()
+    if avail is not None and need > avail:
+        raise ConfigError(
+            f"{field}: {what} needs {need / 2**20:,.0f} MiB, and {avail / 2**20:,.0f} MiB is "
+            f"available; {hint}",
+            field=field,
+        )
+
+
+def _progress_bar(total: int, enabled: Any) -> Any:
     """A tqdm bar, or None when disabled or tqdm is not installed (an optional dependency)."""
-    if not enabled:
+    if not enabled or callable(enabled):
         return None
     try:
         from tqdm.auto import tqdm  # type: ignore[import-untyped]
@@ -155,15 +202,252 @@ def _progress_bar(total: int, enabled: bool) -> Any:
     return tqdm(total=total, unit="run", desc="frsmc", leave=False)
 
 
-def _chunk(n: int, workers: int | None, bar: bool, chunk_size: int | None) -> int:
+# ------------------------------------------------------------------------- one chunk
+
+
+@dataclass(frozen=True)
+class _Task:
+    """Runs ``start .. start + count - 1`` as shipped to a worker: either their core
+    configurations (:func:`simulate_batch`) or the factory and the drawn parameters, so that
+    the worker builds the scenarios itself (:func:`monte_carlo`; a few bytes per run)."""
+
+    start: int
+    count: int
+    workers: int | None
+    full: bool
+    configs: list[dict[str, Any]] | None = None
+    factory: Callable[..., Any] | None = None
+    params: dict[str, np.ndarray] | None = None
+    overrides: dict[str, Any] | None = None
+    keep_scenarios: bool = False
+
+
+@dataclass(frozen=True)
+class _ChunkOut:
+    start: int
+    values: np.ndarray  # (metrics, count); NaN for a failed run
+    errors: list[tuple[int, BaseException]]
+    outputs: list[dict[str, Any] | None] | None  # the core's full outputs (record="full")
+    scenarios: list[Scenario] | None
+    config_error: tuple[int, ConfigError] | None = None
+
+
+def _draw(params: Mapping[str, np.ndarray], j: int) -> dict[str, float]:
+    return {k: float(v[j]) for k, v in params.items()}
+
+
+def _build(task: _Task, j: int) -> Scenario:
+    assert task.factory is not None and task.params is not None
+    draw = _draw(task.params, j)
+    try:
+        s = task.factory(**draw)
+    except TypeError as exc:
+        # Most often a name of ranges= that a **kwargs factory passes on and does not take.
+        raise ConfigError(
+            f"factory: {_label(task.factory)}(**{draw}) raised TypeError: {exc}", field="factory"
+        ) from exc
+    if not isinstance(s, Scenario):
+        raise ConfigError(
+            f"factory: expected a callable returning a frsmc.Scenario, got {type(s).__name__}",
+            field="factory",
+        )
+    return apply_overrides(s, task.overrides or {})
+
+
+def _run_chunk(task: _Task) -> _ChunkOut:
+    """Build (if needed) and run one chunk in the core's batch, the GIL released.
+
+    Module-level so that process pools and Dask workers import it by name.
+    """
+    names = _frsmc.metric_names()
+    values = np.full((len(names), task.count), np.nan)
+    built: list[Scenario] | None = None
+    if task.configs is not None:
+        configs = task.configs
+    else:
+        built, configs = [], []
+        for j in range(task.count):
+            try:
+                s = _build(task, j)
+                configs.append(to_config(s, trajectory=task.full))
+            except ConfigError as exc:
+                return _ChunkOut(task.start, values, [], None, None, config_error=(j, exc))
+            built.append(s)
+    outs = _frsmc.simulate_batch(configs, task.workers)
+    errors: list[tuple[int, BaseException]] = []
+    outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
+    for j, out in enumerate(outs):
+        if isinstance(out, KeyboardInterrupt):
+            raise out
+        if isinstance(out, ConfigError):
+            return _ChunkOut(
+                task.start, values, [], None, None, config_error=(j, in_scenario_terms(out))
+            )
+        if isinstance(out, BaseException):
+            errors.append((j, out))
+            continue
+        m = out["metrics"]
+        for r, name in enumerate(names):
+            values[r, j] = m[name]
+        if outputs is not None:
+            outputs[j] = out
+    keep = built if (task.keep_scenarios or task.full) else None
+    return _ChunkOut(task.start, values, errors, outputs, keep)
+
+
+# ------------------------------------------------------------------------- the driver
+
+
+class _Collector:
+    """Streams chunk results into arrays preallocated for all runs."""
+
+    def __init__(self, n: int, full: bool, keep: bool, progress: Any) -> None:
+        self.names = list(_frsmc.metric_names())
+        try:
+            self.values = np.full((len(self.names), n), np.nan)
+        except MemoryError:  # what _check_fits could not foresee
+            raise ConfigError(f"n: no memory for the metrics of {n} runs", field="n") from None
+        self.errors: list[BaseException | None] = [None] * n
+        self.results: list[SimulationResult | None] | None = [None] * n if full else None
+        self.scenarios: list[Scenario | None] | None = [None] * n if keep else None
+        self.n, self.done = n, 0
+        self.bar = _progress_bar(n, progress)
+        self.callback = progress if callable(progress) else None
+
+    def add(self, out: _ChunkOut, runs: Sequence[Scenario] | None) -> None:
+        s, k = out.start, out.values.shape[1]
+        self.values[:, s : s + k] = out.values
+        for j, err in out.errors:
+            self.errors[s + j] = err
+        for j in range(k):
+            scenario = runs[s + j] if runs is not None else None
+            if out.scenarios is not None:
+                scenario = out.scenarios[j]
+            if self.scenarios is not None:
+                self.scenarios[s + j] = scenario
+            if self.results is not None and out.outputs is not None:
+                o = out.outputs[j]
+                if o is not None:
+                    assert scenario is not None
+                    self.results[s + j] = SimulationResult._from_native(o, scenario)
+        self.done += k
+        if self.bar is not None:
+            self.bar.update(k)
+        if self.callback is not None:
+            self.callback(self.done, self.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+    def result(self, runs: Sequence[Scenario] | None, params: dict[str, np.ndarray]) -> BatchResult:
+        metrics = {name: self.values[r] for r, name in enumerate(self.names)}
+        for a in metrics.values():
+            a.setflags(write=False)
+        scenarios: tuple[Scenario, ...] | None = None
+        if runs is not None:
+            scenarios = tuple(runs)
+        elif self.scenarios is not None:
+            scenarios = tuple(self.scenarios)  # type: ignore[arg-type]  # all filled
+        return BatchResult(
+            metrics=metrics,
+            errors=tuple(self.errors),
+            scenarios=scenarios,
+            results=None if self.results is None else tuple(self.results),
+            parameters=params,
+        )
+
+
+def _raise_config_error(out: _ChunkOut, describe: Callable[[int], tuple[str, str]]) -> None:
+    """Raise the chunk's configuration error, if any, naming the run (``describe(i)`` gives
+    the message's prefix and the field's)."""
+    if out.config_error is None:
+        return
+    j, exc = out.config_error
+    what, prefix = describe(out.start + j)
+    name = f"{prefix}.{exc.field}" if prefix and exc.field else (prefix or exc.field)
+    raise type(exc)(f"{what}: {exc}", field=name) from exc
+
+
+def _chunk_plan(n: int, chunk_size: int | None, n_slots: int) -> int:
     if chunk_size is not None:
         return chunk_size
-    if not bar:
-        return max(n, 1)
-    w = workers or os.cpu_count() or 1
-    # Small enough for the bar to move about once per 1% of the runs, large enough to keep
-    # every worker busy between updates.
-    return max(4 * w, math.ceil(n / 100))
+    # At least ~4 chunks per slot when n is small, so that the last chunks balance.
+    return max(1, min(DEFAULT_CHUNK_SIZE, math.ceil(n / (4 * n_slots))))
+
+
+def _drive(
+    n: int,
+    make_task: Callable[[int, int], _Task],
+    executor: Executor | None,
+    workers: int | None,
+    chunk_size: int | None,
+    collector: _Collector,
+    runs: Sequence[Scenario] | None,
+    describe: Callable[[int], tuple[str, str]],
+    after_first: Callable[[_ChunkOut], None] | None = None,
+) -> None:
+    """Run every chunk and stream it into ``collector``; Ctrl-C stops cleanly."""
+    first = True
+
+    def take(out: _ChunkOut) -> None:
+        nonlocal first
+        _raise_config_error(out, describe)
+        if first and after_first is not None:
+            after_first(out)
+        first = False
+        collector.add(out, runs)
+
+    if executor is None:
+        threads = slots(None, workers)
+        size = chunk_size or threads
+        start = 0
+        while start < n:
+            k = min(size, n - start)
+            t0 = time.perf_counter()
+            take(_run_chunk(make_task(start, k)))
+            elapsed = time.perf_counter() - t0
+            start += k
+            if chunk_size is None:
+                # Sized by the measured rate (the numbers do not depend on it); growth is
+                # bounded so that one slow run cannot make the next chunk last seconds.
+                rate = k / max(elapsed, 1e-6)
+                size = int(min(max(threads, rate * _LOCAL_CHUNK_SECONDS), 4 * size))
+        return
+
+    n_slots = slots(executor, workers)
+    size = _chunk_plan(n, chunk_size, n_slots)
+    plan = iter(range(0, n, size))
+    done: queue.Queue[Future[Any]] = queue.Queue()
+    pending: set[Future[Any]] = set()
+
+    def submit() -> None:
+        start = next(plan, None)
+        if start is None:
+            return
+        f = executor.submit(_run_chunk, make_task(start, min(size, n - start)))
+        pending.add(f)
+        f.add_done_callback(done.put)
+
+    try:
+        for _ in range(_IN_FLIGHT_PER_SLOT * n_slots):
+            submit()
+        while pending:
+            try:
+                f = done.get(timeout=0.1)  # a short wait keeps Ctrl-C responsive
+            except queue.Empty:
+                continue
+            pending.discard(f)
+            out = f.result()  # a worker's exception (or a broken pool) is raised here
+            take(out)
+            submit()
+    except BaseException:
+        # Ctrl-C, a bad run or a lost pool: nothing of this batch may keep running.
+        # Cancelling a Dask future releases its task (a chunk already computing finishes
+        # its runs, its result discarded); a process pool cancels what has not started.
+        for f in pending:
+            f.cancel()
+        raise
 
 
 # ------------------------------------------------------------------------- simulate_batch
@@ -173,9 +457,10 @@ def simulate_batch(
     scenarios: Iterable[Scenario],
     *,
     workers: int | None = None,
-    progress: bool = False,
+    progress: bool | Callable[[int, int], None] = False,
     record: str = "metrics",
     chunk_size: int | None = None,
+    executor: Any = None,
     **overrides: Any,
 ) -> BatchResult:
     """Run many scenarios in the Rust core, in parallel, with the GIL released.
@@ -185,36 +470,43 @@ def simulate_batch(
     scenarios : iterable of Scenario
         The runs.
     workers : int, optional
-        Threads (default: one per core).
-    progress : bool
-        Show a tqdm progress bar (if tqdm is installed; otherwise nothing is shown). The runs
-        are then handed to the core in chunks, the bar moving between chunks.
+        In-process: threads (default: one per core). With an executor: the core's threads
+        inside each chunk (default 1; the executor's workers give the parallelism).
+    progress : bool or callable
+        Show a tqdm progress bar across chunks (if tqdm is installed; otherwise nothing), or
+        call ``progress(done, total)`` after each chunk.
     record : {"metrics", "full"}
         ``"metrics"`` keeps only the metrics of each run (the core records no trajectory, so
         memory is O(runs), not O(steps)); ``"full"`` also returns every run's
         :class:`SimulationResult` in :attr:`BatchResult.results`, all held in memory at once
         (``(n + 8) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
     chunk_size : int, optional
-        Runs per call into the core (default: all at once, or about 1% of them with a
-        progress bar). The numbers do not depend on it. Ctrl-C is honoured between chunks.
+        Runs per chunk. Default: in-process, chunks of about 0.1 s of work (so Ctrl-C is seen
+        within ~0.2 s); with an executor, :data:`DEFAULT_CHUNK_SIZE` (fewer when there are
+        too few runs to give every worker four chunks). The numbers do not depend on it.
+    executor : None, concurrent.futures.Executor or dask.distributed.Client
+        Where the chunks run (:mod:`frsmc.executors`): None for threads in this process.
     **overrides
         :class:`Scenario` fields applied to every run (``t_final``, ``dt``, ...).
 
     Returns
     -------
     BatchResult
-        Failed runs (divergence) do not stop the others; they have NaN metrics and their
-        exception in :attr:`BatchResult.errors`.
+        In input order. Failed runs (divergence) do not stop the others; they have NaN
+        metrics and their exception in :attr:`BatchResult.errors`.
 
     Raises
     ------
     ConfigError
-        A bad argument, or a scenario the core refuses (raised before anything runs; the
-        message starts with ``scenarios[i]``).
+        A bad argument, a scenario the core refuses (raised before anything runs; the
+        message starts with ``scenarios[i]``), or results that cannot fit in memory.
+    KeyboardInterrupt
+        On Ctrl-C, after the outstanding chunks are cancelled.
     """
     full = _check_record(record) == "full"
     workers = _check_count(workers, "workers", optional=True)
     chunk_size = _check_count(chunk_size, "chunk_size", optional=True)
+    ex = as_executor(executor)
     if isinstance(scenarios, Scenario):
         raise ConfigError(
             "scenarios: expected an iterable of frsmc.Scenario, got one Scenario "
@@ -227,43 +519,45 @@ def simulate_batch(
             runs.append(apply_overrides(s, overrides))
         except ConfigError as exc:
             raise _indexed(i, exc) from exc
-    configs = _configs(runs, trajectory=full)
-
-    n = len(configs)
-    names = list(_frsmc.metric_names())
-    values = np.full((len(names), n), np.nan)
-    errors: list[BaseException | None] = [None] * n
-    results: list[SimulationResult | None] | None = [None] * n if full else None
-    bar = _progress_bar(n, progress)
-    step = _chunk(n, workers, bar is not None, chunk_size)
-    try:
-        for start in range(0, n, step):
-            outs = _frsmc.simulate_batch(configs[start : start + step], workers)
-            for j, out in enumerate(outs, start):
-                if isinstance(out, BaseException):
-                    if isinstance(out, ConfigError):  # validated above; should not happen
-                        raise _indexed(j, out)
-                    errors[j] = out
-                    continue
-                m = out["metrics"]
-                for r, name in enumerate(names):
-                    values[r, j] = m[name]
-                if results is not None:
-                    results[j] = SimulationResult._from_native(out, runs[j])
-            if bar is not None:
-                bar.update(len(outs))
-    finally:
-        if bar is not None:
-            bar.close()
-    metrics = {name: values[r] for r, name in enumerate(names)}
-    for a in metrics.values():
-        a.setflags(write=False)
-    return BatchResult(
-        metrics=metrics,
-        errors=tuple(errors),
-        scenarios=tuple(runs),
-        results=None if results is None else tuple(results),
+    # Every run is checked by the core before anything runs, so that a bad value raises
+    # (naming the run) instead of being reported as a failed run. The configurations are
+    # not kept (a few KB each): each chunk builds its own again.
+    series = 0.0
+    for i, s in enumerate(runs):
+        try:
+            sizes = _frsmc.validate(to_config(s, trajectory=full))
+        except ConfigError as exc:
+            raise _indexed(i, in_scenario_terms(exc)) from exc
+        if full:
+            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * (sizes["n"] + 8) * 8
+    n = len(runs)
+    _check_fits(
+        n * (len(_frsmc.metric_names()) + 2) * 8 + series,
+        f"keeping the {'series' if full else 'metrics'} of {n} runs",
+        "record" if full else "scenarios",
+        "use record='metrics', decimate with record_every=, or split the batch",
     )
+    threads = workers if ex is None else (workers or 1)
+
+    def make_task(start: int, count: int) -> _Task:
+        configs = [to_config(s, trajectory=full) for s in runs[start : start + count]]
+        return _Task(start, count, threads, full, configs=configs)
+
+    collector = _Collector(n, full, False, progress)
+    try:
+        _drive(
+            n,
+            make_task,
+            ex,
+            threads,
+            chunk_size,
+            collector,
+            runs,
+            lambda i: (f"scenarios[{i}]",) * 2,
+        )
+    finally:
+        collector.close()
+    return collector.result(runs, {})
 
 
 # ------------------------------------------------------------------------- monte_carlo
@@ -282,102 +576,63 @@ def _range(value: Any, name: str) -> tuple[float, float]:
 
 
 def _keywords(factory: Callable[..., Any]) -> set[str] | None:
-    """Named keyword parameters of ``factory`` (None when it cannot be inspected)."""
+    """Keyword parameters of ``factory`` (None when it cannot be inspected or takes
+    ``**kwargs``: then any name may be right)."""
     try:
         sig = inspect.signature(factory)
     except (TypeError, ValueError):
+        return None
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in sig.parameters.values()):
         return None
     kinds = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
     return {p.name for p in sig.parameters.values() if p.kind in kinds}
 
 
-def _same(a: Any, b: Any) -> bool:
-    """Value equality of scenario fields (plants, signals and tuners by their configuration,
-    arrays by value, dataclasses field by field)."""
-    if a is b:
-        return True
-    if type(a) is not type(b):
-        return False
-    if hasattr(a, "to_config"):
-        try:
-            return bool(a.to_config() == b.to_config())
-        except Exception:  # noqa: BLE001 - an object that cannot say is "different"
-            return False
-    if isinstance(a, np.ndarray):
-        return a.shape == b.shape and bool(np.array_equal(a, b))
-    if isinstance(a, (tuple, list)):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    if isinstance(a, Mapping):
-        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
-    if dataclasses.is_dataclass(a):
-        return all(_same(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
-    try:
-        return bool(a == b)
-    except Exception:  # noqa: BLE001
-        return False
-
-
-def _call(factory: Callable[..., Any], kwargs: dict[str, float], what: str) -> Scenario:
-    try:
-        s = factory(**kwargs)
-    except ConfigError as exc:
-        raise type(exc)(f"{what} {kwargs}: {exc}", field=exc.field) from exc
-    if not isinstance(s, Scenario):
-        raise ConfigError(
-            f"factory: expected a callable returning a frsmc.Scenario, got "
-            f"{type(s).__name__} from {what} {kwargs}",
-            field="factory",
-        )
-    return s
+def _label(factory: Any) -> str:
+    inner = getattr(factory, "func", factory)  # functools.partial
+    return str(getattr(inner, "__name__", type(inner).__name__))
 
 
 def monte_carlo(
-    base: Scenario | Callable[..., Scenario],
-    *,
+    factory: Callable[..., Scenario],
     n: int,
-    seed: int | None,
-    eta: tuple[float, float] | None = None,
-    da11: tuple[float, float] | None = None,
-    current: tuple[float, float] | None = None,
+    *,
     ranges: Mapping[str, tuple[float, float]] | None = None,
-    factory: Callable[..., Scenario] | None = None,
+    seed: int | None,
+    executor: Any = None,
     workers: int | None = None,
-    progress: bool = False,
+    progress: bool | Callable[[int, int], None] = False,
     record: str = "metrics",
     chunk_size: int | None = None,
+    keep_scenarios: bool = False,
     **overrides: Any,
 ) -> BatchResult:
-    """Draw uncertain parameters uniformly, run every draw, and return them beside the metrics.
-
-    A scenario family is a *factory*: a callable whose keyword arguments are the parameters,
-    returning a :class:`Scenario`, such as :func:`frsmc.scenarios.paper_steering` (``eta`` in
-    the true plant A of eq. (1) and in the current vector, ``current`` = ``Vc``) or
-    :func:`frsmc.scenarios.paper_diving` (``eta`` and ``da11`` of eq. (2)). Each range is handed
-    to the factory's keyword of the same name, so ``current=`` with ``paper_diving`` is refused.
+    """Draw parameters uniformly from ranges, build and run each draw, return them beside
+    the metrics.
 
     Parameters
     ----------
-    base : callable or Scenario
-        The factory itself, e.g. ``monte_carlo(frsmc.scenarios.paper_steering, n=1000,
-        seed=1, eta=(1, 3), current=(0, 1))``; fix other factory arguments with
-        :func:`functools.partial`. Or a :class:`Scenario` together with ``factory=``: each run
-        is then built by the factory, and every field that the varied parameters do not touch
-        is taken from ``base`` (so a changed tuner, boundary layer, step or length of ``base``
-        is kept). The touched fields are found by building the factory at two different
-        values of every parameter and comparing the fields by value; for ``paper_steering``
-        varying ``eta`` they are ``plant``, ``disturbances``, ``name`` and ``sources``.
+    factory : callable
+        Builds one run: ``factory(**draw)`` returns a :class:`Scenario`, where ``draw`` maps
+        each name of ``ranges`` to its drawn float. Any callable: a paper preset
+        (``frsmc.scenarios.paper_steering`` with ``ranges={"eta": (1, 3)}``), your own
+        function, a :func:`functools.partial` fixing other arguments, or
+        :class:`frsmc.sweep.ScenarioFileFactory` (ranges named by TOML keys). With a process
+        pool it must pickle (a module-level function or a partial of one); Dask also ships
+        lambdas and closures.
     n : int
         Number of runs.
+    ranges : mapping of str to (lo, hi), optional
+        The uniform range of each parameter (none: ``n`` runs of ``factory()``).
     seed : int or None
         Seed of :func:`numpy.random.default_rng` (None: fresh entropy, not reproducible).
-    eta, da11, current : (lo, hi), optional
-        Uniform ranges of those factory keywords.
-    ranges : mapping of str to (lo, hi), optional
-        Ranges of any other factory keywords.
-    factory : callable, optional
-        The factory, when ``base`` is a Scenario.
+    executor : None, concurrent.futures.Executor or dask.distributed.Client
+        Where the chunks run (:func:`simulate_batch`). The scenarios are built where they
+        run, from the factory and a slice of the draws: the client holds O(metrics) per run.
     workers, progress, record, chunk_size
         As :func:`simulate_batch`.
+    keep_scenarios : bool
+        Return every run's scenario in :attr:`BatchResult.scenarios` (None otherwise).
     **overrides
         :class:`Scenario` fields applied to every run after it is built (``t_final=100.0``).
 
@@ -386,42 +641,27 @@ def monte_carlo(
     BatchResult
         With :attr:`BatchResult.parameters` holding the drawn value of each parameter per run.
 
-    Notes
-    -----
-    The parameters are drawn in the order ``eta``, ``da11``, ``current``, then ``ranges`` in
-    its order, each as one ``rng.uniform(lo, hi, n)`` vector: the same seed gives the same
-    draws, and adding a parameter does not change the draws of those before it.
-
     Raises
     ------
     ConfigError
         A bad range (naming it), a parameter the factory does not take, a bad ``n`` or
-        ``seed``, or a scenario the core refuses.
+        ``seed``, a draw the factory or the core refuses (naming the run and its draw; the
+        outstanding chunks are cancelled), or ``n`` runs whose results cannot fit in memory.
+    KeyboardInterrupt
+        On Ctrl-C, after the outstanding chunks are cancelled.
+
+    Notes
+    -----
+    The parameters are drawn in the order of ``ranges``, each as one
+    ``rng.uniform(lo, hi, n)`` vector: the same seed gives the same draws, and adding a
+    parameter after the others does not change theirs. Only the draws are made here; every
+    scenario is built once, by the worker that runs it.
     """
-    template: Scenario | None = None
-    if isinstance(base, Scenario):
-        if factory is None:
-            raise ConfigError(
-                "factory: a Scenario base needs factory=, the callable that builds a scenario "
-                "from the varied parameters (e.g. frsmc.scenarios.paper_steering)",
-                field="factory",
-            )
-        template = base
-    elif callable(base):
-        if factory is not None:
-            raise ConfigError(
-                "factory: give the factory either as base or as factory=, not both",
-                field="factory",
-            )
-        factory = base
-    else:
-        raise ConfigError(
-            f"base: expected a scenario factory or a frsmc.Scenario, got {type(base).__name__}",
-            field="base",
-        )
     if not callable(factory):
         raise ConfigError(
-            f"factory: expected a callable, got {type(factory).__name__}", field="factory"
+            f"factory: expected a callable returning a frsmc.Scenario, got "
+            f"{type(factory).__name__}",
+            field="factory",
         )
     n_runs = _check_count(n, "n", optional=False)
     assert n_runs is not None
@@ -429,55 +669,99 @@ def monte_carlo(
         isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0
     ):
         raise ConfigError(f"seed: expected a whole number >= 0 or None, got {seed!r}", field="seed")
-
-    spec: dict[str, tuple[float, float]] = {}
-    for name, value in (("eta", eta), ("da11", da11), ("current", current)):
-        if value is not None:
-            spec[name] = _range(value, name)
-    for name, value in (ranges or {}).items():
-        if name in spec:
-            raise ConfigError(
-                f"ranges: {name!r} is also given as a keyword", field=f"ranges.{name}"
-            )
-        spec[str(name)] = _range(value, f"ranges.{name}")
+    full = _check_record(record) == "full"
+    workers = _check_count(workers, "workers", optional=True)
+    chunk_size = _check_count(chunk_size, "chunk_size", optional=True)
+    ex = as_executor(executor)
+    if ranges is not None and not isinstance(ranges, Mapping):
+        raise ConfigError(
+            f"ranges: expected a mapping of parameter names to (lo, hi), got {ranges!r}",
+            field="ranges",
+        )
+    spec = {str(k): _range(v, f"ranges.{k}") for k, v in (ranges or {}).items()}
     accepted = _keywords(factory)
-    label = getattr(factory, "__name__", type(factory).__name__)
+    label = _label(factory)
     if accepted is not None:
         for name in spec:
             if name not in accepted:
                 raise ConfigError(
-                    f"{name}: the factory {label} has no parameter {name!r}; "
+                    f"ranges.{name}: the factory {label} has no parameter {name!r}; "
                     f"it takes {sorted(accepted)}",
-                    field=name,
+                    field=f"ranges.{name}",
                 )
+    scenario_fields = set(Scenario.__dataclass_fields__)
+    for name in overrides:
+        if name not in scenario_fields and (accepted is None or name in accepted):
+            raise ConfigError(
+                f"{name}: not a Scenario field; if it is a parameter of the factory, vary it "
+                f"with ranges={{{name!r}: (lo, hi)}} or fix it with functools.partial",
+                field=name,
+            )
+    if ex is not None and not _is_dask_executor(ex):
+        try:
+            pickle.dumps(factory)
+        except Exception as exc:  # noqa: BLE001 - any pickling failure means the same
+            raise ConfigError(
+                f"factory: {label} cannot be pickled for {type(ex).__name__} ({exc}); use a "
+                "module-level function or a functools.partial of one (Dask ships closures)",
+                field="factory",
+            ) from None
+    m = len(_frsmc.metric_names())
+    _check_fits(
+        n_runs * (m + len(spec) + 2) * 8,
+        f"the metrics and draws of {n_runs} runs",
+        "n",
+        "run fewer draws per call (the draws of one seed can be split with ranges fixed)",
+    )
 
     rng = np.random.default_rng(seed)
     params = {name: rng.uniform(lo, hi, n_runs) for name, (lo, hi) in spec.items()}
     for a in params.values():
         a.setflags(write=False)
 
-    keep: dict[str, Any] = {}
-    if template is not None and spec:
-        probe_a = _call(factory, {k: lo for k, (lo, _) in spec.items()}, label)
-        probe_b = _call(
-            factory, {k: (hi if hi != lo else lo + 1.0) for k, (lo, hi) in spec.items()}, label
-        )
-        for f in dataclasses.fields(Scenario):
-            if _same(getattr(probe_a, f.name), getattr(probe_b, f.name)):
-                keep[f.name] = getattr(template, f.name)
-    elif template is not None:
-        keep = {f.name: getattr(template, f.name) for f in dataclasses.fields(Scenario)}
+    threads = workers if ex is None else (workers or 1)
+    extra = dict(overrides)
 
-    scenarios = []
-    for i in range(n_runs):
-        s = _call(factory, {k: float(v[i]) for k, v in params.items()}, label)
-        scenarios.append(s.replace(**keep) if keep else s)
-    result = simulate_batch(
-        scenarios,
-        workers=workers,
-        progress=progress,
-        record=record,
-        chunk_size=chunk_size,
-        **overrides,
-    )
-    return dataclasses.replace(result, parameters=params)
+    def make_task(start: int, count: int) -> _Task:
+        part = {k: v[start : start + count] for k, v in params.items()}
+        return _Task(
+            start,
+            count,
+            threads,
+            full,
+            factory=factory,
+            params=part,
+            overrides=extra,
+            keep_scenarios=keep_scenarios,
+        )
+
+    def describe(i: int) -> tuple[str, str]:
+        # the field stays the factory's or the scenario's, as the caller wrote it
+        return f"run {i} ({label} at {_draw(params, i)})", ""
+
+    def check_series(out: _ChunkOut) -> None:
+        # The series' size is known only once a run is built: refuse from the first chunk.
+        if full and out.outputs:
+            sizes = [
+                sum(a.nbytes for a in o.values() if isinstance(a, np.ndarray))
+                for o in out.outputs
+                if o is not None
+            ]
+            if sizes:
+                _check_fits(
+                    n_runs * max(sizes),
+                    f"keeping the series of {n_runs} runs",
+                    "record",
+                    "use record='metrics' or decimate with record_every=",
+                )
+
+    collector = _Collector(n_runs, full, keep_scenarios, progress)
+    try:
+        _drive(n_runs, make_task, ex, threads, chunk_size, collector, None, describe, check_series)
+    finally:
+        collector.close()
+    return collector.result(None, params)
+
+
+def _is_dask_executor(ex: Executor) -> bool:
+    return type(ex).__module__.startswith("distributed")

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ._json import json_value
+from ._pickle import reduce_frozen
 from .errors import DesignError
 
 __all__ = [
@@ -91,6 +92,10 @@ class DesignStep:
     name: str
     value: Any
     note: str
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,6 +156,10 @@ class SurfaceDesign:
     b: np.ndarray
     c: np.ndarray | None
     z_poly: np.ndarray
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     # -- derived quantities ------------------------------------------------
 

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ._arrays import as_array, state_space_parts
+from ._pickle import reduce_frozen
 from .errors import ConfigError
 
 __all__ = ["Plant"]
@@ -66,6 +67,10 @@ class Plant:
         object.__setattr__(self, "b", b)
         object.__setattr__(self, "c", c)
         object.__setattr__(self, "A_nominal", An)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: validated again, arrays read-only (frsmc._pickle)
+        return reduce_frozen(self)
 
     @property
     def n(self) -> int:

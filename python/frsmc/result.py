@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ._pickle import reduce_frozen
 from .scenario import Scenario
 
 if TYPE_CHECKING:
@@ -52,6 +53,10 @@ class SimulationResult:
     scenario: Scenario
     steps: int
     _metrics: dict[str, float] = field(repr=False)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: validated again, arrays read-only (frsmc._pickle)
+        return reduce_frozen(self)
 
     @classmethod
     def _from_native(cls, out: dict[str, Any], scenario: Scenario) -> SimulationResult:

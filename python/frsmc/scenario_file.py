@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from . import _frsmc
+from ._pickle import reduce_frozen
 from .design import classic_surface, place_surface, root_locus_design
 from .errors import ConfigError, DesignError
 from .plant import Plant
@@ -174,6 +175,10 @@ class ExplicitSurface:
     c: np.ndarray
 
     method = "explicit"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     @property
     def a_eq(self) -> np.ndarray:

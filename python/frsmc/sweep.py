@@ -1,18 +1,26 @@
-"""``frsmc sweep``: a Monte Carlo robustness sweep from the command line.
+"""``frsmc sweep``: a Monte Carlo robustness sweep from the command line, on any scenario.
 
-Draws the uncertain parameters of the paper's steering or diving scenario (``eta``, ``da11``,
-the current ``Vc``) uniformly, runs them all in the Rust core across threads, and writes
-``sweep.csv`` (one row per run: parameters, metrics, ``ok``, ``error``) and ``sweep.png``
-(each metric of interest against each varied parameter). ``cli.py`` registers the command
-with :func:`add_parser` and calls :func:`run`.
+The scenario is a TOML scenario file, its ranges named by the file's own keys
+(``--range plant.A[0][0]=-0.9:-0.7``), or one of the paper's presets (``steering``,
+``diving``: ranges of their factory's arguments, ``--range eta=1:3``). The draws run in the
+Rust core across threads, on a local Dask cluster (``--dask-local N``) or on a running one
+(``--scheduler tcp://HOST:8786``); ``sweep.csv`` (one row per run: parameters, metrics,
+``ok``, ``error``) and ``sweep.png`` (each metric of interest against each varied
+parameter) are written. ``cli.py`` registers the command with :func:`add_parser` and calls
+:func:`run`.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import copy
+import math
+import re
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,45 +28,285 @@ import numpy as np
 
 from .batch import BatchResult, monte_carlo
 from .errors import ConfigError, FrsmcError
+from .executors import MissingDaskError, connect, local_cluster
 from .scenario import Scenario
-from .scenarios import diving_matrix, paper_diving, paper_steering, steering_matrix
+from .scenarios import paper_diving, paper_steering
 
-__all__ = ["add_parser", "run", "plot_robustness", "DEFAULT_RANGES", "METRICS_OF_INTEREST"]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
-#: Ranges used when none is given on the command line: the paper's ``eta`` in [1, 3], its
+__all__ = [
+    "add_parser",
+    "run",
+    "plot_robustness",
+    "parse_range",
+    "ScenarioFileFactory",
+    "DEFAULT_RANGES",
+    "METRICS_OF_INTEREST",
+]
+
+# ---------------------------------------------------------------- the paper's presets
+
+#: The paper's presets and the ranges used when none is given: ``eta`` in [1, 3], its
 #: ``|da11| <= 0.1`` (diving), and a current ``Vc`` in [0, 1] (steering; ours, the paper
-#: gives no value).
+#: gives no value). Each name is an argument of the preset's factory.
 DEFAULT_RANGES: dict[str, dict[str, tuple[float, float]]] = {
     "steering": {"eta": (1.0, 3.0), "current": (0.0, 1.0)},
     "diving": {"eta": (1.0, 3.0), "da11": (-0.1, 0.1)},
 }
 
-#: Metrics drawn in the robustness plot: tracking, chattering, control effort.
-METRICS_OF_INTEREST = ("max_abs_error", "total_variation", "max_abs_u")
-
-_FACTORIES: dict[str, Callable[..., Scenario]] = {
+_PRESETS: dict[str, Callable[..., Scenario]] = {
     "steering": paper_steering,
     "diving": paper_diving,
 }
 
+# The preset options of the earlier command line (--eta LO HI), kept as spellings of --range.
+_PRESET_OPTIONS = {"eta": None, "da11": "diving", "current": "steering"}
+
+#: Metrics drawn in the robustness plot: tracking, chattering, control effort.
+METRICS_OF_INTEREST = ("max_abs_error", "total_variation", "max_abs_u")
+
+# ---------------------------------------------------------------- ranges of a scenario file
+
+_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*|\[(\d+)\]|\.")
+
+
+def _key_path(key: str) -> list[str | int]:
+    """``"plant.A[0][1]"`` -> ``["plant", "A", 0, 1]`` (the TOML file's dotted keys with
+    0-based indices into arrays)."""
+    parts: list[str | int] = []
+    pos, expect_name = 0, True
+    while pos < len(key):
+        m = _KEY.match(key, pos)
+        if m is None:
+            break
+        tok = m.group(0)
+        if tok == ".":
+            if expect_name:
+                break
+            expect_name = True
+        elif m.group(1) is not None:
+            if expect_name:
+                break
+            parts.append(int(m.group(1)))
+        else:
+            if not expect_name:
+                break
+            parts.append(tok)
+            expect_name = False
+        pos = m.end()
+    if pos != len(key) or expect_name or not parts:
+        raise ConfigError(
+            f"{key!r}: expected a TOML key such as plant.A[0][1], controller.boundary_layer "
+            "or disturbances[0].amplitude",
+            field=key,
+        )
+    return parts
+
+
+def _set(data: Any, key: str, value: float) -> None:
+    """Set the number at ``key`` in parsed TOML ``data``; every table and index on the way
+    must exist, the last key may be new (the loader then checks it is allowed)."""
+    path = _key_path(key)
+    node = data
+    for depth, part in enumerate(path):
+        last = depth == len(path) - 1
+        where = key if last else _spelled(path[: depth + 1])
+        if isinstance(part, int):
+            if not isinstance(node, list) or not 0 <= part < len(node):
+                size = f"has {len(node)} entries" if isinstance(node, list) else "is not an array"
+                raise ConfigError(
+                    f"{key}: no index [{part}] ({_spelled(path[:depth]) or 'it'} {size})",
+                    field=key,
+                )
+        elif not isinstance(node, dict) or (not last and part not in node):
+            raise ConfigError(f"{key}: the file has no {where}", field=key)
+        if last:
+            old = node[part] if isinstance(part, int) or part in node else None
+            if isinstance(old, bool) or not (old is None or isinstance(old, (int, float))):
+                raise ConfigError(
+                    f"{key}: not a number in the file (it is {old!r}); a range varies a number",
+                    field=key,
+                )
+            node[part] = value
+        else:
+            node = node[part]
+
+
+def _spelled(path: Sequence[str | int]) -> str:
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else p)
+    return out
+
+
+@dataclass(frozen=True)
+class ScenarioFileFactory:
+    """A scenario factory for :func:`frsmc.monte_carlo` from a TOML scenario file: each call
+    sets the given TOML keys to numbers and builds the scenario, as the file would with
+    those values written in.
+
+    Parameters
+    ----------
+    data : mapping
+        The parsed file (plain dicts and lists, as :func:`tomllib.loads` gives).
+    source : str
+        Where it came from, for error messages.
+
+    Examples
+    --------
+    >>> f = ScenarioFileFactory.from_file("examples/paper_steering.toml")  # doctest: +SKIP
+    >>> frsmc.monte_carlo(f, 1000, ranges={"plant.A[0][0]": (-0.9, -0.7)}, seed=1)  # doctest: +SKIP
+    """
+
+    data: Mapping[str, Any]
+    source: str = "<dict>"
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> ScenarioFileFactory:
+        """Read a scenario file (checked by building it once, as written).
+
+        Parameters
+        ----------
+        path : str or Path
+            The TOML file (``docs/scenario-files.md``).
+
+        Returns
+        -------
+        ScenarioFileFactory
+
+        Raises
+        ------
+        ConfigError
+            The file cannot be read or is not a valid scenario (naming the key).
+        """
+        from .scenario_file import load_scenario
+
+        load_scenario(path)  # the file's own errors, named as load_scenario names them
+        text = Path(path).read_text(encoding="utf-8")
+        return cls(tomllib.loads(text), source=str(path))
+
+    def check(self, keys: Sequence[str]) -> None:
+        """Check that every key names a number of the file (or a new key of an existing table).
+
+        Parameters
+        ----------
+        keys : sequence of str
+            TOML keys, e.g. ``"plant.A[0][1]"``.
+
+        Raises
+        ------
+        ConfigError
+            A key that is malformed, or names an index, table or value the file does not have.
+        """
+        trial = copy.deepcopy(dict(self.data))
+        for key in keys:
+            _set(trial, key, 0.0)
+
+    def __call__(self, **values: float) -> Scenario:
+        """The scenario with each key of ``values`` set to its number.
+
+        Parameters
+        ----------
+        **values : float
+            TOML keys (``**{"plant.A[0][0]": -0.8}``) and their values.
+
+        Returns
+        -------
+        Scenario
+
+        Raises
+        ------
+        ConfigError
+            A bad key, or a value the file's schema or the core refuses (naming the key).
+        """
+        from .scenario_file import scenario_from_dict
+
+        data = copy.deepcopy(dict(self.data))
+        for key, value in values.items():
+            _set(data, key, value)
+        return scenario_from_dict(data, source=self.source)
+
+
+def parse_range(text: str) -> tuple[str, tuple[float, float]]:
+    """``"KEY=LO:HI"`` -> ``(KEY, (LO, HI))``.
+
+    Parameters
+    ----------
+    text : str
+        A ``--range`` argument, e.g. ``"plant.A[0][0]=-0.9:-0.7"`` or ``"eta=1:3"``.
+
+    Returns
+    -------
+    tuple
+        The key and its range.
+
+    Raises
+    ------
+    ConfigError
+        Not of that form, or the bounds are not finite numbers with ``LO <= HI``.
+    """
+    key, sep, spec = text.partition("=")
+    lo_s, sep2, hi_s = spec.partition(":")
+    key = key.strip()
+    try:
+        if not (sep and sep2 and key):
+            raise ValueError
+        lo, hi = float(lo_s), float(hi_s)
+    except ValueError:
+        raise ConfigError(
+            f"--range: expected KEY=LO:HI (e.g. plant.A[0][0]=-0.9:-0.7), got {text!r}",
+            field="range",
+        ) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        raise ConfigError(f"--range {key}: expected finite LO <= HI, got {lo_s}:{hi_s}", field=key)
+    return key, (lo, hi)
+
+
+# ---------------------------------------------------------------- command line
+
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Add the ``sweep`` subcommand to an ``argparse`` subparsers object; returns its parser."""
+    """Add the ``sweep`` subcommand to an ``argparse`` subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse subparsers action
+        As ``ArgumentParser.add_subparsers()`` returns it.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser.
+    """
     p = subparsers.add_parser(
         "sweep",
-        help="Monte Carlo robustness sweep over eta, da11 and the current",
+        help="Monte Carlo robustness sweep of any scenario file (or a paper preset)",
         description=(
-            "Run the steering or diving scenario many times with parameters drawn uniformly "
-            "from the given ranges, in parallel, and write sweep.csv and sweep.png. With no "
-            "range given: steering eta 1..3 and current 0..1; diving eta 1..3 and "
-            "da11 -0.1..0.1."
+            "Run a scenario many times with parameters drawn uniformly from the given ranges, "
+            "in parallel (threads, a local Dask cluster or a Dask scheduler), and write "
+            "sweep.csv and sweep.png. A scenario file's ranges are named by its TOML keys "
+            "(--range plant.A[0][0]=-0.9:-0.7); a preset's by its arguments (--range "
+            "eta=1:3). With no range given: steering eta 1..3 and current 0..1; diving eta "
+            "1..3 and da11 -0.1..0.1."
         ),
     )
     p.add_argument(
         "--scenario",
         default="steering",
-        help="steering, diving, or a scenario TOML file whose nominal plant is one of the "
-        "paper's (default: steering)",
+        help="a scenario TOML file, or the paper's preset steering or diving (default: steering)",
+    )
+    p.add_argument(
+        "--range",
+        action="append",
+        default=[],
+        metavar="KEY=LO:HI",
+        dest="ranges",
+        help="a uniform range; repeat for more (KEY: a TOML key of the file, 0-based indices, "
+        "e.g. plant.A[0][0], controller.boundary_layer, disturbances[0].amplitude; or an "
+        "argument of the preset, e.g. eta)",
     )
     p.add_argument("-n", type=int, default=200, help="number of runs (default: 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
@@ -68,31 +316,83 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         ("current", "ocean current Vc of eq. (1), steering only"),
     ):
         p.add_argument(
-            f"--{name}", nargs=2, type=float, metavar=("LO", "HI"), help=f"range of {what}"
+            f"--{name}",
+            nargs=2,
+            type=float,
+            metavar=("LO", "HI"),
+            help=f"preset only: range of {what} (the same as --range {name}=LO:HI)",
         )
     p.add_argument("--t-final", type=float, default=None, help="run length (s)")
-    p.add_argument("--workers", type=int, default=None, help="threads (default: one per core)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="threads (default: one per core); with Dask, threads per chunk (default 1)",
+    )
+    p.add_argument(
+        "--chunk-size",
+        type=int,
+        default=None,
+        help="runs per chunk (default: ~0.1 s of work in-process, 32 with Dask)",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="run on a running Dask cluster, e.g. tcp://HOST:8786 (needs frsmc[dask])",
+    )
+    where.add_argument(
+        "--dask-local",
+        type=int,
+        metavar="N",
+        default=None,
+        help="start a local Dask cluster of N worker processes for the sweep (frsmc[dask])",
+    )
     p.add_argument("--out", default="frsmc-sweep", help="output folder (default: frsmc-sweep)")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(func=run)
     return p
 
 
-def _family_of(s: Scenario) -> str | None:
-    """``"steering"`` / ``"diving"`` when the scenario's nominal plant is the paper's."""
-    if s.plant.n != 3:
-        return None
-    if np.allclose(s.plant.A_nominal, steering_matrix(2.0)):
-        return "steering"
-    if np.allclose(s.plant.A_nominal, diving_matrix(2.0, 0.0)):
-        return "diving"
-    return None
+def _ranges(args: argparse.Namespace, preset: str | None) -> dict[str, tuple[float, float]]:
+    ranges: dict[str, tuple[float, float]] = {}
+    for text in args.ranges:
+        key, rng = parse_range(text)
+        if key in ranges:
+            raise ConfigError(f"--range {key}: given twice", field=key)
+        ranges[key] = rng
+    for name, only in _PRESET_OPTIONS.items():
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        if preset is None:
+            raise ConfigError(
+                f"--{name}: applies to the paper's presets; a scenario file's ranges are "
+                "named by its TOML keys, e.g. --range plant.A[0][0]=-0.9:-0.7",
+                field=name,
+            )
+        if only is not None and only != preset:
+            raise ConfigError(
+                f"--{name}: the {preset} scenario has no {name} ({only} only)", field=name
+            )
+        if name in ranges:
+            raise ConfigError(f"--{name}: also given as --range {name}=...", field=name)
+        ranges[name] = (float(value[0]), float(value[1]))
+        _range_ok(name, ranges[name])
+    return ranges
 
 
-def _load(spec: str) -> tuple[str, Scenario | None]:
-    """The family name and, for a scenario file, the loaded scenario."""
-    if spec in _FACTORIES:
-        return spec, None
+def _range_ok(name: str, rng: tuple[float, float]) -> None:
+    lo, hi = rng
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        raise ConfigError(f"--{name}: expected finite LO <= HI, got {lo:g} {hi:g}", field=name)
+
+
+def _factory(spec: str) -> tuple[str, Callable[..., Scenario], str | None]:
+    """The sweep's label, factory and preset name (None for a scenario file)."""
+    if spec in _PRESETS:
+        return spec, _PRESETS[spec], spec
     path = Path(spec)
     if not path.is_file():
         raise ConfigError(
@@ -100,32 +400,24 @@ def _load(spec: str) -> tuple[str, Scenario | None]:
             "(no such file)",
             field="scenario",
         )
-    try:
-        from . import scenario_file  # type: ignore[attr-defined]
-    except ImportError:
-        raise ConfigError(
-            f"--scenario: reading {spec!r} needs frsmc.scenario_file, which this installation "
-            "does not have",
-            field="scenario",
-        ) from None
-    loader = getattr(scenario_file, "load_scenario", None) or getattr(scenario_file, "load", None)
-    if loader is None:
-        raise ConfigError(
-            "--scenario: frsmc.scenario_file has no load_scenario()/load()", field="scenario"
-        )
-    base = loader(path)
-    if not isinstance(base, Scenario):  # a loader may return (scenario, extras)
-        base = next((b for b in base if isinstance(b, Scenario)), None)
-        if base is None:
-            raise ConfigError(f"--scenario: {spec!r} did not give a scenario", field="scenario")
-    family = _family_of(base)
-    if family is None:
-        raise ConfigError(
-            f"--scenario: {spec!r} is not a variant of the paper's steering or diving plant "
-            "(its nominal A is neither); eta, da11 and the current are defined only for those",
-            field="scenario",
-        )
-    return family, base
+    return path.stem, ScenarioFileFactory.from_file(path), None
+
+
+@contextlib.contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Any]:
+    if args.scheduler:
+        with connect(args.scheduler) as client:
+            yield client
+    elif args.dask_local is not None:
+        if args.dask_local < 1:
+            raise ConfigError(
+                f"--dask-local: expected a number of workers >= 1, got {args.dask_local}",
+                field="dask_local",
+            )
+        with local_cluster(args.dask_local) as client:
+            yield client
+    else:
+        yield None
 
 
 def plot_robustness(
@@ -160,12 +452,14 @@ def plot_robustness(
         fig = Figure(figsize=(3.6 * len(params) + 0.6, 2.6 * len(metrics) + 0.6))
     axes = np.atleast_2d(fig.subplots(len(metrics), len(params), squeeze=False))
     ok = result.ok
+    # Many points: smaller and fainter, so that 1e5 runs show their density, not a blot.
+    ms, alpha = (3, 0.6) if len(result) <= 2000 else (1, 0.15)
     for c, pname in enumerate(params):
         xs = result.parameters.get(pname, np.arange(len(result), dtype=float))
         for r, mname in enumerate(metrics):
             ax = axes[r, c]
             ys = result.metrics[mname][ok]
-            ax.plot(xs[ok], ys, ".", ms=3, alpha=0.6, label="ok")
+            ax.plot(xs[ok], ys, ".", ms=ms, alpha=alpha, label="ok", rasterized=len(ys) > 2000)
             finite = ys[np.isfinite(ys)]
             if finite.size and finite.min() > 0 and finite.max() > 1e3 * finite.min():
                 ax.set_yscale("log")  # a metric spanning decades (a nearly unstable run)
@@ -187,49 +481,58 @@ def plot_robustness(
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the sweep described by parsed arguments; returns the exit status (0 ok, 2 bad
-    input). Failed runs are reported in the table and the plot, not as an error."""
+    """Run the sweep described by parsed arguments.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        As parsed by the parser of :func:`add_parser`.
+
+    Returns
+    -------
+    int
+        Exit status: 0 ok (failed runs are reported in the table and the plot, not as an
+        error), 2 bad input (also a missing ``frsmc[dask]``).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, after the outstanding work is cancelled and a cluster started here closed.
+    """
     try:
-        family, base = _load(args.scenario)
-        given = {k: getattr(args, k) for k in ("eta", "da11", "current")}
-        ranges = {k: tuple(v) for k, v in given.items() if v is not None}
-        wrong = {"steering": "da11", "diving": "current"}[family]
-        if wrong in ranges:
-            raise ConfigError(
-                f"--{wrong}: the {family} scenario has no {wrong} "
-                f"({'diving' if wrong == 'da11' else 'steering'} only)",
-                field=wrong,
-            )
+        label, factory, preset = _factory(args.scenario)
+        ranges = _ranges(args, preset)
         if not ranges:
-            ranges = dict(DEFAULT_RANGES[family])
+            if preset is None:
+                raise ConfigError(
+                    "--range: a scenario file needs at least one range, KEY=LO:HI with a TOML "
+                    "key of the file (e.g. --range plant.A[0][0]=-0.9:-0.7)",
+                    field="range",
+                )
+            ranges = dict(DEFAULT_RANGES[preset])
+        if isinstance(factory, ScenarioFileFactory):
+            factory.check(list(ranges))
         overrides: dict[str, Any] = {}
         if args.t_final is not None:
             overrides["t_final"] = args.t_final
-        factory = _FACTORIES[family]
         t0 = time.perf_counter()
-        if base is None:
+        with _executor(args) as executor:
             result = monte_carlo(
                 factory,
-                n=args.n,
+                args.n,
+                ranges=ranges,
                 seed=args.seed,
+                executor=executor,
                 workers=args.workers,
+                chunk_size=args.chunk_size,
                 progress=not args.quiet,
-                **ranges,  # type: ignore[arg-type]
-                **overrides,
-            )
-        else:
-            result = monte_carlo(
-                base,
-                factory=factory,
-                n=args.n,
-                seed=args.seed,
-                workers=args.workers,
-                progress=not args.quiet,
-                **ranges,  # type: ignore[arg-type]
                 **overrides,
             )
         elapsed = time.perf_counter() - t0
-    except (FrsmcError, ValueError) as exc:
+    except (FrsmcError, ValueError, MissingDaskError) as exc:
+        print(f"frsmc sweep: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a scheduler that cannot be reached
         print(f"frsmc sweep: error: {exc}", file=sys.stderr)
         return 2
 
@@ -238,11 +541,18 @@ def run(args: argparse.Namespace) -> int:
     csv = out / "sweep.csv"
     png = out / "sweep.png"
     result.to_csv(csv)
-    axes = plot_robustness(result, title=f"frsmc sweep, {family} (seed {args.seed})")
+    axes = plot_robustness(result, title=f"frsmc sweep, {label} (seed {args.seed})")
     axes.flat[0].figure.savefig(png, dpi=110)
     if not args.quiet:
+        where = (
+            f"on {args.scheduler}"
+            if args.scheduler
+            else f"on {args.dask_local} Dask workers"
+            if args.dask_local
+            else "in-process"
+        )
         print(
-            f"{len(result)} {family} runs in {elapsed:.2f} s, {result.n_failed} failed; "
+            f"{len(result)} {label} runs in {elapsed:.2f} s {where}, {result.n_failed} failed; "
             f"wrote {csv} and {png}"
         )
     return 0

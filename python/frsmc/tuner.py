@@ -14,6 +14,7 @@ import numpy as np
 
 from . import _frsmc
 from ._arrays import as_array, as_float
+from ._pickle import reduce_frozen
 from .errors import ConfigError
 
 __all__ = ["FuzzyTuner", "PAPER_SET_NAMES"]
@@ -121,6 +122,10 @@ class FuzzyTuner:
             object.__setattr__(self, name, as_float(getattr(self, name), f"tuner.{name}"))
         # The core validates everything and names the field.
         object.__setattr__(self, "_native", _frsmc.NativeTuner(self.to_config()))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # The native tuner does not pickle: rebuild it from the fields (frsmc._pickle).
+        return reduce_frozen(self)
 
     def to_config(self) -> dict[str, Any]:
         """The core's tuner schema."""
