@@ -42,6 +42,11 @@ class MissingDaskError(ImportError):
             f"{what} needs dask.distributed, which is not installed; {_EXTRA_HINT}",
             name="distributed",
         )
+        self.what = what
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # args holds the whole message; the constructor takes only what needed Dask
+        return (type(self), (self.what,))
 
 
 def require_dask(what: str) -> Any:
@@ -158,14 +163,14 @@ def local_cluster(n_workers: int, *, threads_per_worker: int = 1) -> Iterator[An
         if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise ConfigError(f"{name}: expected a whole number >= 1, got {v!r}", field=name)
     distributed = require_dask("a local Dask cluster")
-    # No dashboard: it needs bokeh, and a fixed port collides (with a warning) with any other
-    # cluster on the machine; the scheduler takes a free port.
+    # The scheduler's HTTP server (the dashboard, with bokeh) and its TCP port on free ports:
+    # the defaults (8787, 8786) collide, with a warning, with any other cluster on the machine.
     with (
         distributed.LocalCluster(
             n_workers=n_workers,
             threads_per_worker=threads_per_worker,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",
             scheduler_port=0,
         ) as cluster,
         distributed.Client(cluster) as client,
