@@ -10,7 +10,7 @@ stamp="$VENV/.frsmc-build-stamp"
 tree_hash=$(cat pyproject.toml Cargo.toml Cargo.lock $(git ls-files -co --exclude-standard crates python) 2>/dev/null | sha1sum | cut -d' ' -f1)
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$tree_hash" ]; then
     echo "== building and installing frsmc into $VENV"
-    "$PY" -m pip install --quiet ".[test,progress]"
+    "$PY" -m pip install --quiet ".[test,progress,dask]"
     echo "$tree_hash" > "$stamp"
 fi
 export PY

@@ -27,7 +27,11 @@ from frsmc import executors, sweep
 from frsmc.errors import DivergenceError
 from frsmc.scenarios import paper_steering
 
-distributed = pytest.importorskip("distributed")
+# CI installs the dask extra (scripts/env.sh): there these tests must run, not skip.
+if os.environ.get("CI"):
+    import distributed
+else:
+    distributed = pytest.importorskip("distributed")
 
 NAMES = list(frsmc._frsmc.metric_names())
 # eta << 0 diverges within 1 s (eq. (1) with negative damping): failed runs among the others

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""In-process threads against a Dask LocalCluster of 2 worker processes, and the figures of
+the scaling model in ``docs/distributed.md``.
+
+The work is a Monte Carlo of the paper's steering scenario (eq. 1 with eta in [1, 3] and the
+current Vc in [0, 1], reference eq. 19, h = 1 ms, metrics only), ``frsmc.monte_carlo`` with
+``executor=None`` (2 threads) and with ``executor=client``. Every cluster result is checked
+bit for bit against the in-process one before its time is reported.
+
+Measured:
+
+``headline``
+    ``--runs`` runs (10 000) at the default chunk size: local wall time, cluster wall time
+    with the cluster already running (as with ``--scheduler``) and with its start and close
+    (as ``frsmc sweep --dask-local 2``); overhead = cluster / local - 1.
+``chunks``
+    ``--scan-runs`` runs (1 000) at each chunk size of ``--chunk-sizes``: where the
+    overhead of small chunks and the imbalance of large ones meet.
+``model``
+    Per-chunk cost on the cluster: ``--tiny`` chunks of one 10-step run (the scheduler and
+    transfer cost of a chunk, nothing to compute), and the compute time of one run on a
+    worker (from the headline: 2 workers x wall / runs).
+
+Usage::
+
+    python3 benches/distributed.py [--runs 10000] [--t-final 60] [--json out.json]
+
+Prints a Markdown report to paste into ``benches/README.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+# This file is named distributed.py, and Python puts its folder first on sys.path: without
+# this, ``import distributed`` inside Dask would import this script instead of Dask.
+_HERE = Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
+
+import frsmc  # noqa: E402
+import numpy as np  # noqa: E402
+from frsmc.executors import local_cluster  # noqa: E402
+from frsmc.scenarios import paper_steering  # noqa: E402
+
+RANGES = {"eta": (1.0, 3.0), "current": (0.0, 1.0)}
+
+
+def _same(a: frsmc.BatchResult, b: frsmc.BatchResult) -> bool:
+    return all(np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True) for k in a.metrics)
+
+
+def _mc(n: int, t_final: float, **kw: Any) -> tuple[float, frsmc.BatchResult]:
+    t0 = time.perf_counter()
+    out = frsmc.monte_carlo(paper_steering, n, ranges=RANGES, seed=2009, t_final=t_final, **kw)
+    return time.perf_counter() - t0, out
+
+
+def _load() -> str:
+    return " ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--runs", type=int, default=10_000)
+    ap.add_argument("--scan-runs", type=int, default=1000)
+    ap.add_argument("--t-final", type=float, default=60.0)
+    ap.add_argument("--chunk-sizes", type=int, nargs="+", default=[1, 4, 16, 32, 128])
+    ap.add_argument("--tiny", type=int, default=400)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args(argv)
+    w = args.workers
+    report: dict[str, Any] = {
+        "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
+        "machine": f"{os.cpu_count()} cores, {platform.processor() or platform.machine()}",
+        "python": sys.version.split()[0],
+        "command": "python3 benches/distributed.py " + " ".join(argv or sys.argv[1:]),
+        "chunk_size_default": frsmc.batch.DEFAULT_CHUNK_SIZE,
+    }
+    try:
+        cpu = subprocess.run(
+            ["sh", "-c", "grep -m1 'model name' /proc/cpuinfo | cut -d: -f2"],
+            capture_output=True,
+            text=True,
+            check=False,
+        ).stdout.strip()
+        if cpu:
+            report["machine"] = f"{os.cpu_count()} cores, {cpu}"
+    except OSError:
+        pass
+
+    report["load_before"] = _load()
+    local_s, local = _mc(args.runs, args.t_final, workers=w)
+    report["local_s"] = local_s
+    t_start = time.perf_counter()
+    with local_cluster(w) as client:
+        client.wait_for_workers(w)
+        started = time.perf_counter() - t_start
+        # one small sweep first: the workers import frsmc and build the design cache
+        _mc(4 * w, 0.01, executor=client)
+        cluster_s, remote = _mc(args.runs, args.t_final, executor=client)
+        if not _same(local, remote):
+            print("cluster results differ from the local ones", file=sys.stderr)
+            return 1
+        scan = []
+        _, ref = _mc(args.scan_runs, args.t_final, workers=w)
+        scan_local, _ = _mc(args.scan_runs, args.t_final, workers=w)
+        for k in args.chunk_sizes:
+            secs, out = _mc(args.scan_runs, args.t_final, executor=client, chunk_size=k)
+            if not _same(ref, out):
+                print(f"chunk size {k}: results differ", file=sys.stderr)
+                return 1
+            scan.append({"chunk_size": k, "s": secs, "overhead": secs / scan_local - 1})
+        # per-chunk cost: chunks with (almost) nothing to compute
+        t0 = time.perf_counter()
+        frsmc.monte_carlo(
+            paper_steering, args.tiny, seed=0, t_final=0.01, executor=client, chunk_size=1
+        )
+        tiny_s = time.perf_counter() - t0
+        t_close = time.perf_counter()
+    closed = time.perf_counter() - t_close
+    report["load_after"] = _load()
+    run_s = w * local_s / args.runs  # one run's compute time on one core
+    report.update(
+        {
+            "cluster_s": cluster_s,
+            "cluster_start_s": started,
+            "cluster_close_s": closed,
+            "overhead_running": cluster_s / local_s - 1,
+            "overhead_with_start": (cluster_s + started + closed) / local_s - 1,
+            "scan_runs": args.scan_runs,
+            "scan_local_s": scan_local,
+            "scan": scan,
+            "chunk_cost_s": tiny_s / args.tiny,
+            "chunk_cost_per_worker_s": w * tiny_s / args.tiny,
+            "run_s": run_s,
+            "chunks_per_s_per_worker": 1.0 / (frsmc.batch.DEFAULT_CHUNK_SIZE * run_s),
+        }
+    )
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump(report, fh, indent=2)
+    print(markdown(report, args))
+    return 0
+
+
+def markdown(r: dict[str, Any], args: argparse.Namespace) -> str:
+    with_start = r["cluster_s"] + r["cluster_start_s"] + r["cluster_close_s"]
+    lines = [
+        f"- date: {r['date']}; machine: {r['machine']}; Python {r['python']}",
+        f"- command: `{r['command']}`",
+        f"- load average (1, 5, 15 min) before: {r['load_before']}, after: {r['load_after']}",
+        "",
+        f"{args.runs} steering runs of {args.t_final:g} s (metrics only), "
+        f"chunk size {r['chunk_size_default']}:",
+        "",
+        "| where | wall (s) | overhead vs local |",
+        "|---|---|---|",
+        f"| in-process, {args.workers} threads | {r['local_s']:.2f} | |",
+        f"| LocalCluster, {args.workers} processes, already running | {r['cluster_s']:.2f} | "
+        f"{100 * r['overhead_running']:+.1f} % |",
+        f"| the same with its start ({r['cluster_start_s']:.2f} s) and close "
+        f"({r['cluster_close_s']:.2f} s) | {with_start:.2f} | "
+        f"{100 * r['overhead_with_start']:+.1f} % |",
+        "",
+        f"Chunk size against overhead ({r['scan_runs']} runs; in-process "
+        f"{r['scan_local_s']:.2f} s):",
+        "",
+        "| chunk size | chunks | wall (s) | overhead vs local |",
+        "|---|---|---|---|",
+    ]
+    for row in r["scan"]:
+        chunks = -(-r["scan_runs"] // row["chunk_size"])
+        lines.append(
+            f"| {row['chunk_size']} | {chunks} | {row['s']:.2f} | {100 * row['overhead']:+.1f} % |"
+        )
+    lines += [
+        "",
+        f"Scaling model: one run = {1e3 * r['run_s']:.1f} ms on one core; a chunk with nothing "
+        f"to compute = {1e3 * r['chunk_cost_s']:.2f} ms of wall time on this cluster "
+        f"({1e3 * r['chunk_cost_per_worker_s']:.2f} ms per worker slot); at chunk size "
+        f"{r['chunk_size_default']} a worker does {r['chunks_per_s_per_worker']:.2f} chunks/s.",
+    ]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
