@@ -202,6 +202,36 @@ def test_ctrl_c_cancels_a_process_pool_backlog(pool):
     assert out.ok.all()
 
 
+def test_ctrl_c_in_frsmc_sweep_exits_130_and_closes_its_cluster(tmp_path):
+    # the same as SIGINT from a terminal, through the command line on --dask-local
+    code = (
+        "import sys, frsmc.batch as b, frsmc.cli as cli\n"
+        "real = b._Collector.add\n"
+        "def add(self, out, runs):\n"
+        "    real(self, out, runs)\n"
+        "    print('started', flush=True)\n"
+        "b._Collector.add = add\n"
+        f"sys.exit(cli.main(['sweep', '-n', '400', '--t-final', '5', '--dask-local', '2',"
+        f" '--chunk-size', '1', '--quiet', '--out', {str(tmp_path / 'out')!r}]))\n"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "started"
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=HANG_GUARD)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "frsmc sweep: interrupted"
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
 SIGINT_SCRIPT = """
 import sys, frsmc
 from frsmc.scenarios import paper_steering

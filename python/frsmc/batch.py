@@ -10,6 +10,7 @@ sequential code on one thread, so its numbers are bit-for-bit those of
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import math
 import os
@@ -17,7 +18,7 @@ import pickle
 import queue
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import Executor, Future
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -220,6 +221,7 @@ class _Task:
     params: dict[str, np.ndarray] | None = None
     overrides: dict[str, Any] | None = None
     keep_scenarios: bool = False
+    built: tuple[Scenario, ...] | None = None  # set by _prepare, with configs
 
 
 @dataclass(frozen=True)
@@ -254,26 +256,30 @@ def _build(task: _Task, j: int) -> Scenario:
     return apply_overrides(s, task.overrides or {})
 
 
-def _run_chunk(task: _Task) -> _ChunkOut:
-    """Build (if needed) and run one chunk in the core's batch, the GIL released.
+def _prepare(task: _Task) -> _Task | _ChunkOut:
+    """The task with every run's core configuration (built from the factory if needed), or
+    the chunk's outcome when a run cannot be configured."""
+    if task.configs is not None:
+        return task
+    built, configs = [], []
+    for j in range(task.count):
+        try:
+            s = _build(task, j)
+            configs.append(to_config(s, trajectory=task.full))
+        except ConfigError as exc:
+            names = _frsmc.metric_names()
+            values = np.full((len(names), task.count), np.nan)
+            return _ChunkOut(task.start, values, [], None, None, config_error=(j, exc))
+        built.append(s)
+    return dataclasses.replace(task, configs=configs, built=tuple(built))
 
-    Module-level so that process pools and Dask workers import it by name.
-    """
+
+def _execute(task: _Task) -> _ChunkOut:
+    """Run a prepared chunk in the core's batch, the GIL released."""
+    assert task.configs is not None
     names = _frsmc.metric_names()
     values = np.full((len(names), task.count), np.nan)
-    built: list[Scenario] | None = None
-    if task.configs is not None:
-        configs = task.configs
-    else:
-        built, configs = [], []
-        for j in range(task.count):
-            try:
-                s = _build(task, j)
-                configs.append(to_config(s, trajectory=task.full))
-            except ConfigError as exc:
-                return _ChunkOut(task.start, values, [], None, None, config_error=(j, exc))
-            built.append(s)
-    outs = _frsmc.simulate_batch(configs, task.workers)
+    outs = _frsmc.simulate_batch(task.configs, task.workers)
     errors: list[tuple[int, BaseException]] = []
     outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
     for j, out in enumerate(outs):
@@ -291,8 +297,19 @@ def _run_chunk(task: _Task) -> _ChunkOut:
             values[r, j] = m[name]
         if outputs is not None:
             outputs[j] = out
-    keep = built if (task.keep_scenarios or task.full) else None
+    keep = (
+        list(task.built) if task.built is not None and (task.keep_scenarios or task.full) else None
+    )
     return _ChunkOut(task.start, values, errors, outputs, keep)
+
+
+def _run_chunk(task: _Task) -> _ChunkOut:
+    """Build (if needed) and run one chunk: what an executor's worker runs.
+
+    Module-level so that process pools and Dask workers import it by name.
+    """
+    prepared = _prepare(task)
+    return prepared if isinstance(prepared, _ChunkOut) else _execute(prepared)
 
 
 # ------------------------------------------------------------------------- the driver
@@ -401,18 +418,33 @@ def _drive(
     if executor is None:
         threads = slots(None, workers)
         size = chunk_size or threads
-        start = 0
-        while start < n:
-            k = min(size, n - start)
-            t0 = time.perf_counter()
-            take(_run_chunk(make_task(start, k)))
-            elapsed = time.perf_counter() - t0
-            start += k
-            if chunk_size is None:
-                # Sized by the measured rate (the numbers do not depend on it); growth is
-                # bounded so that one slow run cannot make the next chunk last seconds.
-                rate = k / max(elapsed, 1e-6)
-                size = int(min(max(threads, rate * _LOCAL_CHUNK_SECONDS), 4 * size))
+        # One thread builds the next chunk's scenarios while the core runs this one (it
+        # releases the GIL); the core is always called from this (the main) thread, so
+        # Ctrl-C is seen as soon as it returns.
+        with ThreadPoolExecutor(1, thread_name_prefix="frsmc-build") as builder:
+            nxt = builder.submit(lambda: _prepare(make_task(0, min(size, n)))) if n else None
+            while nxt is not None:
+                prepared = nxt.result()
+                k = prepared.count if isinstance(prepared, _Task) else prepared.values.shape[1]
+                start = (prepared.start if isinstance(prepared, _Task) else prepared.start) + k
+                nxt = None
+                if start < n:
+                    nk = min(size, n - start)
+                    nxt = builder.submit(lambda s=start, c=nk: _prepare(make_task(s, c)))
+                t0 = time.perf_counter()
+                try:
+                    out = prepared if isinstance(prepared, _ChunkOut) else _execute(prepared)
+                    take(out)
+                except BaseException:
+                    if nxt is not None:
+                        nxt.cancel()
+                    raise
+                elapsed = time.perf_counter() - t0
+                if chunk_size is None:
+                    # Sized by the measured rate (the numbers do not depend on it); growth is
+                    # bounded so that one slow run cannot make the next chunk last seconds.
+                    rate = k / max(elapsed, 1e-6)
+                    size = int(min(max(threads, rate * _LOCAL_CHUNK_SECONDS), 4 * size))
         return
 
     n_slots = slots(executor, workers)

@@ -492,12 +492,8 @@ def run(args: argparse.Namespace) -> int:
     -------
     int
         Exit status: 0 ok (failed runs are reported in the table and the plot, not as an
-        error), 2 bad input (also a missing ``frsmc[dask]``).
-
-    Raises
-    ------
-    KeyboardInterrupt
-        On Ctrl-C, after the outstanding work is cancelled and a cluster started here closed.
+        error), 2 bad input (also a missing ``frsmc[dask]``), 130 interrupted by Ctrl-C
+        (the outstanding work cancelled, a cluster started here closed, nothing written).
     """
     try:
         label, factory, preset = _factory(args.scenario)
@@ -535,6 +531,10 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:  # a scheduler that cannot be reached
         print(f"frsmc sweep: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # the outstanding chunks are cancelled and a cluster started here is closed by now
+        print("\nfrsmc sweep: interrupted", file=sys.stderr)
+        return 130
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
