@@ -421,16 +421,19 @@ def _drive(
         # One thread builds the next chunk's scenarios while the core runs this one (it
         # releases the GIL); the core is always called from this (the main) thread, so
         # Ctrl-C is seen as soon as it returns.
+        def prep(start: int, count: int) -> _Task | _ChunkOut:
+            return _prepare(make_task(start, count))
+
         with ThreadPoolExecutor(1, thread_name_prefix="frsmc-build") as builder:
-            nxt = builder.submit(lambda: _prepare(make_task(0, min(size, n)))) if n else None
+            nxt = builder.submit(prep, 0, min(size, n)) if n else None
             while nxt is not None:
                 prepared = nxt.result()
                 k = prepared.count if isinstance(prepared, _Task) else prepared.values.shape[1]
-                start = (prepared.start if isinstance(prepared, _Task) else prepared.start) + k
+                start = prepared.start + k
                 nxt = None
                 if start < n:
                     nk = min(size, n - start)
-                    nxt = builder.submit(lambda s=start, c=nk: _prepare(make_task(s, c)))
+                    nxt = builder.submit(prep, start, nk)
                 t0 = time.perf_counter()
                 try:
                     out = prepared if isinstance(prepared, _ChunkOut) else _execute(prepared)
