@@ -127,6 +127,16 @@ def main(argv: list[str] | None = None) -> int:
         tiny_s = time.perf_counter() - t0
         t_close = time.perf_counter()
     closed = time.perf_counter() - t_close
+    # the same chunks on one worker: if the cost halves with two, it is the workers' (and
+    # scales out), not the scheduler's (which would bound the whole cluster)
+    with local_cluster(1) as client:
+        client.wait_for_workers(1)
+        _mc(4, 0.01, executor=client)
+        t0 = time.perf_counter()
+        frsmc.monte_carlo(
+            paper_steering, args.tiny, seed=0, t_final=0.01, executor=client, chunk_size=1
+        )
+        tiny1_s = time.perf_counter() - t0
     report["load_after"] = _load()
     run_s = w * local_s / args.runs  # one run's compute time on one core
     report.update(
@@ -140,6 +150,7 @@ def main(argv: list[str] | None = None) -> int:
             "scan_local_s": scan_local,
             "scan": scan,
             "chunk_cost_s": tiny_s / args.tiny,
+            "chunk_cost_1_worker_s": tiny1_s / args.tiny,
             "chunk_cost_per_worker_s": w * tiny_s / args.tiny,
             "run_s": run_s,
             "chunks_per_s_per_worker": 1.0 / (frsmc.batch.DEFAULT_CHUNK_SIZE * run_s),
@@ -184,8 +195,10 @@ def markdown(r: dict[str, Any], args: argparse.Namespace) -> str:
         )
     lines += [
         "",
-        f"Scaling model: one run = {1e3 * r['run_s']:.1f} ms on one core; a chunk with nothing "
-        f"to compute = {1e3 * r['chunk_cost_s']:.2f} ms of wall time on this cluster "
+        f"Scaling model: one run = {1e3 * r['run_s']:.1f} ms on one core (building it "
+        "included); a chunk of one 10-step run, i.e. the cost of a chunk itself: "
+        f"{1e3 * r['chunk_cost_1_worker_s']:.2f} ms of wall time each on 1 worker, "
+        f"{1e3 * r['chunk_cost_s']:.2f} ms on {args.workers} "
         f"({1e3 * r['chunk_cost_per_worker_s']:.2f} ms per worker slot); at chunk size "
         f"{r['chunk_size_default']} a worker does {r['chunks_per_s_per_worker']:.2f} chunks/s.",
     ]

@@ -19,6 +19,7 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
 
 import frsmc
 import numpy as np
@@ -34,6 +35,7 @@ else:
     distributed = pytest.importorskip("distributed")
 
 NAMES = list(frsmc._frsmc.metric_names())
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 # eta << 0 diverges within 1 s (eq. (1) with negative damping): failed runs among the others
 MC = {"ranges": {"eta": (-80.0, 3.0), "current": (0.0, 1.0)}, "seed": 11, "t_final": 1.0}
 N = 24
@@ -139,6 +141,13 @@ def test_keep_scenarios_ships_them_back(client):
     assert out.scenarios is not None and len(out.scenarios) == 4
     for e, s in zip(out.parameters["eta"], out.scenarios, strict=True):
         assert s.name == paper_steering(eta=float(e)).name
+
+
+def test_a_scenario_file_sweep_through_dask(client):
+    f = sweep.ScenarioFileFactory.from_file(EXAMPLES / "auv_yaw_with_rudder_servo.toml")
+    kw = {"ranges": {"plant.A[0][0]": (-0.9, -0.7), "controller.boundary_layer": (0.02, 0.1)}}
+    kw.update(seed=5, t_final=0.5)
+    _same_batch(frsmc.monte_carlo(f, 6, **kw), frsmc.monte_carlo(f, 6, executor=client, **kw))
 
 
 def test_a_closure_factory_ships_through_dask(client, local):

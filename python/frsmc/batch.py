@@ -336,7 +336,7 @@ class _Collector:
         self.values[:, s : s + k] = out.values
         for j, err in out.errors:
             self.errors[s + j] = err
-        for j in range(k):
+        for j in range(k) if self.scenarios is not None or self.results is not None else ():
             scenario = runs[s + j] if runs is not None else None
             if out.scenarios is not None:
                 scenario = out.scenarios[j]
