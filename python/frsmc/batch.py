@@ -746,7 +746,7 @@ def monte_carlo(
         n_runs * (m + len(spec) + 2) * 8,
         f"the metrics and draws of {n_runs} runs",
         "n",
-        "run fewer draws per call (the draws of one seed can be split with ranges fixed)",
+        "split the sweep into calls of fewer runs, each with its own seed",
     )
 
     rng = np.random.default_rng(seed)
