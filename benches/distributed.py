@@ -24,6 +24,7 @@ Measured:
 Usage::
 
     python3 benches/distributed.py [--runs 10000] [--t-final 60] [--json out.json]
+    python3 benches/distributed.py --ctrl-c-only 5     # Ctrl-C latency of a local sweep
 
 Prints a Markdown report to paste into ``benches/README.md``.
 """
@@ -67,6 +68,41 @@ def _load() -> str:
     return " ".join(f"{v:.2f}" for v in os.getloadavg())
 
 
+_CTRL_C_CHILD = r"""
+import sys, time, frsmc
+from frsmc.scenarios import paper_steering
+def started(done, total):
+    if not getattr(started, "said", False):
+        started.said = True
+        print("started", flush=True)
+try:
+    frsmc.monte_carlo(paper_steering, 100000, ranges={"eta": (1, 3)}, seed=0, progress=started)
+except KeyboardInterrupt:
+    print(repr(time.time()), flush=True)
+"""
+
+
+def ctrl_c_latency(tries: int) -> list[float]:
+    """Seconds from SIGINT to ``KeyboardInterrupt`` in a child running a long local sweep."""
+    import signal
+
+    out = []
+    for i in range(tries):
+        p = subprocess.Popen(
+            [sys.executable, "-c", _CTRL_C_CHILD], stdout=subprocess.PIPE, text=True
+        )
+        assert p.stdout is not None
+        if p.stdout.readline().strip() != "started":
+            raise RuntimeError("the child sweep did not start")
+        time.sleep(0.5 + 0.13 * i)  # not in step with the chunks
+        sent = time.time()
+        p.send_signal(signal.SIGINT)
+        caught = float(p.stdout.readline())
+        p.wait()
+        out.append(caught - sent)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=10_000)
@@ -76,7 +112,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tiny", type=int, default=400)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", default=None)
+    ap.add_argument(
+        "--ctrl-c-only",
+        type=int,
+        metavar="TRIES",
+        default=None,
+        help="only measure the Ctrl-C latency of a local sweep, TRIES times",
+    )
     args = ap.parse_args(argv)
+    if args.ctrl_c_only is not None:
+        lat = ctrl_c_latency(args.ctrl_c_only)
+        print(
+            f"Ctrl-C to KeyboardInterrupt (s), load {_load()}: "
+            + " ".join(f"{x:.3f}" for x in lat)
+            + f"; max {max(lat):.3f}"
+        )
+        return 0
     w = args.workers
     report: dict[str, Any] = {
         "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
