@@ -419,6 +419,7 @@ def _drive(
     if executor is None:
         threads = slots(None, workers)
         size = chunk_size or threads
+
         # One thread builds the next chunk's scenarios while the core runs this one (it
         # releases the GIL); the core is always called from this (the main) thread, so
         # Ctrl-C is seen as soon as it returns.

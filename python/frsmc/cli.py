@@ -10,8 +10,9 @@ Subcommands:
     design table, the standard plots and a copy of the scenario file.
 ``frsmc design SCENARIO.toml``
     Print the design table (Steps 1-6) and the resulting surface and control law.
-``frsmc sweep ...``
-    Monte Carlo robustness sweep (:mod:`frsmc.sweep`), when that module is installed.
+``frsmc sweep [--scenario FILE.toml|steering|diving] [--range KEY=LO:HI ...] [-n N] ...``
+    Monte Carlo robustness sweep of any scenario file (:mod:`frsmc.sweep`), in process, on
+    ``--dask-local N`` processes or a Dask cluster at ``--scheduler tcp://HOST:8786``.
 
 Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are reported),
 2 on a bad input or an unwritable output, 3 when a run diverges.
@@ -399,7 +400,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         if command == "sweep":
             importlib.import_module("frsmc.sweep").add_parser(sub)
         else:
-            sub.add_parser("sweep", help="Monte Carlo robustness sweep (frsmc sweep --help)")
+            sub.add_parser(
+                "sweep", help="Monte Carlo robustness sweep of any scenario (frsmc sweep --help)"
+            )
     return parser
 
 
