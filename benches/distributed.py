@@ -58,10 +58,24 @@ def _same(a: frsmc.BatchResult, b: frsmc.BatchResult) -> bool:
     return all(np.array_equal(a.metrics[k], b.metrics[k], equal_nan=True) for k in a.metrics)
 
 
-def _mc(n: int, t_final: float, **kw: Any) -> tuple[float, frsmc.BatchResult]:
+def _mc(n: int, t_final: float, seed: int = 2009, **kw: Any) -> tuple[float, frsmc.BatchResult]:
     t0 = time.perf_counter()
-    out = frsmc.monte_carlo(paper_steering, n, ranges=RANGES, seed=2009, t_final=t_final, **kw)
+    out = frsmc.monte_carlo(paper_steering, n, ranges=RANGES, seed=seed, t_final=t_final, **kw)
     return time.perf_counter() - t0, out
+
+
+def _pair(n: int, t_final: float, seed: int, client: Any, cluster_first: bool, **kw: Any):
+    """One round: the same draws in process and on the cluster, back to back (alternating
+    which goes first), so that a load that drifts over minutes hits both alike."""
+    order = ("cluster", "local") if cluster_first else ("local", "cluster")
+    times, outs = {}, {}
+    for where in order:
+        extra = {"executor": client, **kw} if where == "cluster" else {"workers": kw.get("w")}
+        extra.pop("w", None)
+        times[where], outs[where] = _mc(n, t_final, seed, **extra)
+    if not _same(outs["local"], outs["cluster"]):
+        raise SystemExit(f"seed {seed}: cluster results differ from the local ones")
+    return times["local"], times["cluster"]
 
 
 def _load() -> str:
@@ -106,6 +120,7 @@ def ctrl_c_latency(tries: int) -> list[float]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=10_000)
+    ap.add_argument("--rounds", type=int, default=10, help="alternating local/cluster rounds")
     ap.add_argument("--scan-runs", type=int, default=1000)
     ap.add_argument("--t-final", type=float, default=60.0)
     ap.add_argument("--chunk-sizes", type=int, nargs="+", default=[1, 4, 16, 32, 128])
@@ -149,27 +164,24 @@ def main(argv: list[str] | None = None) -> int:
         pass
 
     report["load_before"] = _load()
-    local_s, local = _mc(args.runs, args.t_final, workers=w)
-    report["local_s"] = local_s
     t_start = time.perf_counter()
     with local_cluster(w) as client:
         client.wait_for_workers(w)
         started = time.perf_counter() - t_start
         # one small sweep first: the workers import frsmc and build the design cache
         _mc(4 * w, 0.01, executor=client)
-        cluster_s, remote = _mc(args.runs, args.t_final, executor=client)
-        if not _same(local, remote):
-            print("cluster results differ from the local ones", file=sys.stderr)
-            return 1
+        rounds = []
+        per = args.runs // args.rounds
+        for r in range(args.rounds):
+            rounds.append(_pair(per, args.t_final, 2009 + r, client, r % 2 == 1, w=w))
+        local_s = sum(a for a, _ in rounds)
+        cluster_s = sum(b for _, b in rounds)
+        ratios = sorted(b / a - 1 for a, b in rounds)
         scan = []
-        _, ref = _mc(args.scan_runs, args.t_final, workers=w)
-        scan_local, _ = _mc(args.scan_runs, args.t_final, workers=w)
-        for k in args.chunk_sizes:
-            secs, out = _mc(args.scan_runs, args.t_final, executor=client, chunk_size=k)
-            if not _same(ref, out):
-                print(f"chunk size {k}: results differ", file=sys.stderr)
-                return 1
-            scan.append({"chunk_size": k, "s": secs, "overhead": secs / scan_local - 1})
+        for i, k in enumerate(args.chunk_sizes):
+            a, b = _pair(args.scan_runs, args.t_final, 7 + i, client, i % 2 == 1, w=w,
+                         chunk_size=k)  # fmt: skip
+            scan.append({"chunk_size": k, "s": b, "local_s": a, "overhead": b / a - 1})
         # per-chunk cost: chunks with (almost) nothing to compute
         t0 = time.perf_counter()
         frsmc.monte_carlo(
@@ -189,16 +201,19 @@ def main(argv: list[str] | None = None) -> int:
         )
         tiny1_s = time.perf_counter() - t0
     report["load_after"] = _load()
-    run_s = w * local_s / args.runs  # one run's compute time on one core
+    run_s = w * local_s / (per * args.rounds)  # one run's compute time on one core
     report.update(
         {
+            "local_s": local_s,
             "cluster_s": cluster_s,
             "cluster_start_s": started,
             "cluster_close_s": closed,
             "overhead_running": cluster_s / local_s - 1,
+            "rounds": rounds,
+            "overhead_round_median": ratios[len(ratios) // 2],
+            "overhead_round_range": [ratios[0], ratios[-1]],
             "overhead_with_start": (cluster_s + started + closed) / local_s - 1,
             "scan_runs": args.scan_runs,
-            "scan_local_s": scan_local,
             "scan": scan,
             "chunk_cost_s": tiny_s / args.tiny,
             "chunk_cost_1_worker_s": tiny1_s / args.tiny,
@@ -222,27 +237,31 @@ def markdown(r: dict[str, Any], args: argparse.Namespace) -> str:
         f"- load average (1, 5, 15 min) before: {r['load_before']}, after: {r['load_after']}",
         "",
         f"{args.runs} steering runs of {args.t_final:g} s (metrics only), "
-        f"chunk size {r['chunk_size_default']}:",
+        f"chunk size {r['chunk_size_default']}, in {args.rounds} rounds alternating in-process "
+        "and cluster runs of the same draws:",
         "",
         "| where | wall (s) | overhead vs local |",
         "|---|---|---|",
         f"| in-process, {args.workers} threads | {r['local_s']:.2f} | |",
         f"| LocalCluster, {args.workers} processes, already running | {r['cluster_s']:.2f} | "
-        f"{100 * r['overhead_running']:+.1f} % |",
+        f"{100 * r['overhead_running']:+.1f} % (rounds: median "
+        f"{100 * r['overhead_round_median']:+.1f} %, {100 * r['overhead_round_range'][0]:+.1f} "
+        f"to {100 * r['overhead_round_range'][1]:+.1f} %) |",
         f"| the same with its start ({r['cluster_start_s']:.2f} s) and close "
         f"({r['cluster_close_s']:.2f} s) | {with_start:.2f} | "
         f"{100 * r['overhead_with_start']:+.1f} % |",
         "",
-        f"Chunk size against overhead ({r['scan_runs']} runs; in-process "
-        f"{r['scan_local_s']:.2f} s):",
+        f"Chunk size against overhead ({r['scan_runs']} runs, each size paired with an "
+        "in-process run of the same draws):",
         "",
-        "| chunk size | chunks | wall (s) | overhead vs local |",
-        "|---|---|---|---|",
+        "| chunk size | chunks | cluster (s) | in-process (s) | overhead vs local |",
+        "|---|---|---|---|---|",
     ]
     for row in r["scan"]:
         chunks = -(-r["scan_runs"] // row["chunk_size"])
         lines.append(
-            f"| {row['chunk_size']} | {chunks} | {row['s']:.2f} | {100 * row['overhead']:+.1f} % |"
+            f"| {row['chunk_size']} | {chunks} | {row['s']:.2f} | {row['local_s']:.2f} | "
+            f"{100 * row['overhead']:+.1f} % |"
         )
     lines += [
         "",

@@ -55,7 +55,7 @@ class SimulationResult:
     _metrics: dict[str, float] = field(repr=False)
 
     def __reduce__(self) -> tuple[Any, ...]:
-        # rebuilt through the constructor: validated again, arrays read-only (frsmc._pickle)
+        # rebuilt through the constructor: the series read-only again (frsmc._pickle)
         return reduce_frozen(self)
 
     @classmethod
