@@ -38,11 +38,11 @@ __all__ = ["BatchResult", "simulate_batch", "monte_carlo", "DEFAULT_CHUNK_SIZE"]
 
 _RECORDS = ("metrics", "full")
 
-#: Runs per chunk shipped to an executor. A run of the paper's steering scenario is ~8 ms
-#: and a chunk costs ~5 ms of pickling, scheduling and transfer (benches/distributed.py); at
-#: 32 runs per chunk that is under 2 % of the work, a 10 000-run sweep is still 313 chunks to
-#: balance, and a Dask scheduler (~1 ms per task) keeps up with ~250 worker slots
-#: (docs/distributed.md, "Scaling model").
+#: Runs per chunk shipped to an executor. A run of the paper's steering scenario is ~8-12 ms
+#: and a chunk costs ~5-6 ms of pickling, scheduling and transfer; at 32 runs per chunk that
+#: is ~2 % of the work (measured: +0.3 % against threads, +3.9 % at 16, +28 % at 4; see
+#: benches/distributed.py), a 10 000-run sweep is still 313 chunks to balance, and a Dask
+#: scheduler (~1 ms per task) keeps up with ~250 worker slots (docs/distributed.md).
 DEFAULT_CHUNK_SIZE = 32
 
 # In-process chunks are sized to last about this long, so that Ctrl-C (seen between two
