@@ -7,7 +7,7 @@
 #                 need; reproduce.sh asks for "plot" only)
 #   FRSMC_VENV    the environment's folder (default .venv)
 VENV="${FRSMC_VENV:-.venv}"
-EXTRAS="${FRSMC_EXTRAS:-test,progress,docs}"
+EXTRAS="${FRSMC_EXTRAS:-test,progress,docs,dask}"
 if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
     "$VENV/bin/python" -m pip install --quiet --upgrade pip

@@ -51,6 +51,7 @@ import numpy as np
 from . import _coerce
 from ._format import fmt_number, fmt_value
 from ._json import json_value
+from ._pickle import reduce_frozen
 from .errors import DesignError
 
 __all__ = [
@@ -106,6 +107,10 @@ class DesignStep:
     name: str
     value: Any
     note: str
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
 
 def _row(step: int, name: str, value: Any, note: str) -> DesignStep:
@@ -446,6 +451,10 @@ class SurfaceDesign:
     b: np.ndarray
     c: np.ndarray | None
     z_poly: np.ndarray
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     # -- derived quantities ------------------------------------------------
 

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ._coerce import array, is_state_space, state_space_parts
+from ._pickle import reduce_frozen
 from .errors import ConfigError
 
 __all__ = ["Plant"]
@@ -65,6 +66,10 @@ class Plant:
         object.__setattr__(self, "b", b)
         object.__setattr__(self, "c", c)
         object.__setattr__(self, "A_nominal", An)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: validated again, arrays read-only (frsmc._pickle)
+        return reduce_frozen(self)
 
     @property
     def n(self) -> int:
