@@ -394,7 +394,9 @@ def test_monte_carlo_refuses_what_cannot_fit(monkeypatch, spy):
 
 
 def test_monte_carlo_failed_runs_marked():
-    out = frsmc.monte_carlo(steering_any_eta, n=10, seed=4, ranges={"eta": (-40.0, 3.0)}, t_final=3.0)
+    out = frsmc.monte_carlo(
+        steering_any_eta, n=10, seed=4, ranges={"eta": (-40.0, 3.0)}, t_final=3.0
+    )
     eta = out.parameters["eta"]
     # eta = -20 diverges at t = 2.45 s, faster for larger |eta|; eta > 0 is stable
     assert (eta < -20.0).any() and (eta > 0.0).any()
@@ -532,7 +534,9 @@ def test_sweep_bad_input_exit_2(tmp_path, capsys, argv, message):
 def test_plot_robustness_marks_failed_runs():
     from matplotlib.figure import Figure
 
-    out = frsmc.monte_carlo(steering_any_eta, n=5, seed=2, ranges={"eta": (-30.0, 3.0)}, t_final=3.0)
+    out = frsmc.monte_carlo(
+        steering_any_eta, n=5, seed=2, ranges={"eta": (-30.0, 3.0)}, t_final=3.0
+    )
     fig = Figure()
     axes = sweep.plot_robustness(out, fig=fig, title="t")
     assert axes.shape == (len(sweep.METRICS_OF_INTEREST), 1)
