@@ -213,6 +213,12 @@ def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signa
     prefixes = ["frsmc"]
     if here[0] and here[1]:
         prefixes.insert(0, f"frsmc.{here[1].split('.')[-1]}")
+    # the module the reference is written in and the packages above it (frsmc.paper.claims
+    # naming paper_steering of frsmc.paper; frsmc.vehicles.run naming STATE_NAMES)
+    module = here[0] or ""
+    while module.startswith("frsmc."):
+        prefixes.insert(0, module)
+        module = module.rsplit(".", 1)[0]
     for prefix in prefixes:
         name = target if target.startswith("frsmc.") else f"{prefix}.{target}"
         if name in domain.objects:

@@ -22,19 +22,10 @@ from frsmc import batch as batch_mod
 from frsmc import sweep
 from frsmc.errors import ConfigError, DivergenceError
 from frsmc.result import SIGNALS
+from diverging import steering_any_eta
 from frsmc.scenarios import paper_diving, paper_steering, steering_matrix
 
 NAMES = list(frsmc._frsmc.metric_names())
-
-
-def steering_any_eta(eta: float, **changes):
-    """paper_steering with the true plant and current of eq. (1) at any eta, also eta < 0,
-    which paper_steering refuses (outside the model): eta < 0 flips the sign of the damping
-    terms, an unstable true plant, used here to make runs that diverge."""
-    s = paper_steering(**changes)
-    plant = frsmc.Plant(steering_matrix(eta), s.plant.b, s.plant.c, A_nominal=s.plant.A_nominal)
-    current = frsmc.OceanCurrent([0.27 * eta, 0.05 * eta, 0.0], 0.5, math.pi / 2, 2)
-    return s.replace(plant=plant, disturbances=(current,))
 
 
 T = 3.0  # simulated seconds per run

@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from frsmc import executors, sweep
 from frsmc.errors import DivergenceError
+from diverging import steering_any_eta
 from frsmc.scenarios import paper_steering
 
 # CI installs the dask extra (scripts/env.sh): there these tests must run, not skip.
@@ -66,7 +67,7 @@ def client():
 
 @pytest.fixture(scope="module")
 def local() -> frsmc.BatchResult:
-    out = frsmc.monte_carlo(paper_steering, N, **MC)
+    out = frsmc.monte_carlo(steering_any_eta, N, **MC)
     assert 0 < out.n_failed < N  # the sweep really has diverged runs inside its chunks
     return out
 
@@ -91,7 +92,7 @@ def _wait_until(predicate, what: str) -> None:
 
 @pytest.mark.parametrize("chunk_size", [None, 1, 5])
 def test_dask_client_gives_the_local_numbers(client, local, chunk_size):
-    out = frsmc.monte_carlo(paper_steering, N, executor=client, chunk_size=chunk_size, **MC)
+    out = frsmc.monte_carlo(steering_any_eta, N, executor=client, chunk_size=chunk_size, **MC)
     _same_batch(local, out)
     failed = np.flatnonzero(~out.ok)
     assert all(isinstance(out.errors[i], DivergenceError) for i in failed)
@@ -100,24 +101,24 @@ def test_dask_client_gives_the_local_numbers(client, local, chunk_size):
 
 
 def test_dask_executor_interface_gives_the_local_numbers(client, local):
-    out = frsmc.monte_carlo(paper_steering, N, executor=client.get_executor(), chunk_size=4, **MC)
+    out = frsmc.monte_carlo(steering_any_eta, N, executor=client.get_executor(), chunk_size=4, **MC)
     _same_batch(local, out)
 
 
 def test_process_pool_gives_the_local_numbers(pool, local):
     for chunk_size in (None, 7):
         _same_batch(
-            local, frsmc.monte_carlo(paper_steering, N, executor=pool, chunk_size=chunk_size, **MC)
+            local, frsmc.monte_carlo(steering_any_eta, N, executor=pool, chunk_size=chunk_size, **MC)
         )
 
 
 def test_more_core_threads_per_chunk_same_numbers(client, local):
-    out = frsmc.monte_carlo(paper_steering, N, executor=client, workers=2, chunk_size=6, **MC)
+    out = frsmc.monte_carlo(steering_any_eta, N, executor=client, workers=2, chunk_size=6, **MC)
     _same_batch(local, out)
 
 
 def test_simulate_batch_full_series_through_dask(client):
-    runs = [paper_steering(eta=e, t_final=1.0) for e in (1.0, -80.0, 2.0, 3.0, -70.0)]
+    runs = [steering_any_eta(e, t_final=1.0) for e in (1.0, -80.0, 2.0, 3.0, -70.0)]
     out = frsmc.simulate_batch(runs, executor=client, record="full", chunk_size=2)
     assert out.ok.tolist() == [True, False, True, True, False]  # diverged runs in place
     assert out.scenarios == tuple(runs)
@@ -152,7 +153,7 @@ def test_a_scenario_file_sweep_through_dask(client):
 
 def test_a_closure_factory_ships_through_dask(client, local):
     # Dask pickles with cloudpickle: a lambda is fine there (a process pool refuses it).
-    out = frsmc.monte_carlo(lambda **kw: paper_steering(**kw), N, executor=client, **MC)
+    out = frsmc.monte_carlo(lambda **kw: steering_any_eta(**kw), N, executor=client, **MC)
     _same_batch(local, out)
 
 
@@ -345,7 +346,7 @@ def test_a_lost_dask_worker_chunk_is_rerun(client, local):
                     break
 
     out = frsmc.monte_carlo(
-        paper_steering, N, executor=client, chunk_size=1, progress=kill_one, **MC
+        steering_any_eta, N, executor=client, chunk_size=1, progress=kill_one, **MC
     )
     assert killed, "no worker had a chunk to lose when the sweep ran"
     _same_batch(local, out)

@@ -27,11 +27,6 @@ def _modules() -> list[str]:
     return sorted(n for n in names if not n.endswith(("__main__", "._frsmc")))
 
 
-# frsmc.sweep is being rewritten by the batch/executor work (its numpydoc lands with it); strict,
-# so that the marker goes once it does.
-_ELSEWHERE = {("frsmc.sweep", "add_parser"), ("frsmc.sweep", "run")}
-
-
 def _public() -> list[tuple[str, str]]:
     out = []
     for mod_name in _modules():
@@ -39,10 +34,7 @@ def _public() -> list[tuple[str, str]]:
         for name in getattr(mod, "__all__", ()):
             obj = getattr(mod, name)
             if inspect.isclass(obj) or inspect.isfunction(obj):
-                marks = []
-                if (mod_name, name) in _ELSEWHERE:
-                    marks = [pytest.mark.xfail(strict=True, reason="owned by the sweep rewrite")]
-                out.append(pytest.param(mod_name, name, marks=marks, id=f"{mod_name}.{name}"))
+                out.append(pytest.param(mod_name, name, id=f"{mod_name}.{name}"))
     return out
 
 

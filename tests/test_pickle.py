@@ -22,6 +22,7 @@ from typing import Any
 import frsmc
 import numpy as np
 import pytest
+from diverging import steering_any_eta
 from frsmc.scenarios import paper_diving, paper_steering
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -79,12 +80,12 @@ def _examples() -> list[Any]:
     """One instance of each public class, as users make them."""
     steering = paper_steering(eta=2.5, current=0.3, t_final=2.0)
     result = frsmc.simulate(steering)
-    diverged = frsmc.simulate_batch([paper_steering(eta=-20.0, t_final=4.0)]).errors[0]
+    diverged = frsmc.simulate_batch([steering_any_eta(-20.0, t_final=4.0)]).errors[0]
     assert isinstance(diverged, frsmc.DivergenceError)
     mc = frsmc.monte_carlo(
         paper_steering, 3, ranges={"eta": (1, 3)}, seed=0, t_final=1.0, keep_scenarios=True
     )
-    full = frsmc.simulate_batch([steering, paper_steering(eta=-20.0, t_final=4.0)], record="full")
+    full = frsmc.simulate_batch([steering, steering_any_eta(-20.0, t_final=4.0)], record="full")
     design = steering.design
     out: list[Any] = [
         steering,
@@ -182,7 +183,7 @@ def test_unpickled_objects_work():
 
 
 def test_divergence_error_keeps_time_and_state():
-    err = frsmc.simulate_batch([paper_steering(eta=-20.0, t_final=4.0)]).errors[0]
+    err = frsmc.simulate_batch([steering_any_eta(-20.0, t_final=4.0)]).errors[0]
     back = roundtrip(err)
     assert isinstance(back, frsmc.DivergenceError) and isinstance(back, ArithmeticError)
     assert back.t == err.t and 0.0 < back.t < 4.0 and back.state == err.state

@@ -519,7 +519,7 @@ def simulate_batch(
         (``(n + 8) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
     chunk_size : int, optional
         Runs per chunk. Default: in-process, chunks of about 0.1 s of work (so Ctrl-C is seen
-        within ~0.2 s); with an executor, :data:`DEFAULT_CHUNK_SIZE` (fewer when there are
+        within ~0.2 s); with an executor, ``DEFAULT_CHUNK_SIZE`` (fewer when there are
         too few runs to give every worker four chunks). The numbers do not depend on it.
     executor : None, concurrent.futures.Executor or dask.distributed.Client
         Where the chunks run (:mod:`frsmc.executors`): None for threads in this process.

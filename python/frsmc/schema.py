@@ -7,7 +7,7 @@ Two kinds of rows:
 * **settings**: plain values of the scenario (``dt``, ``sample_time``, ``max_abs_u``, ...).
   Each is declared *once*, as a field of :class:`frsmc.Scenario` made with :func:`setting`
   (core path, TOML key, default, one line of documentation). That line drives
-  :func:`frsmc.scenario.to_config`, the TOML loader and writer, the scenario's documentation
+  ``frsmc.scenario.to_config``, the TOML loader and writer, the scenario's documentation
   and the naming of errors; adding a law option is that line plus the core's field.
 * **parts**: the structured members (the plant's matrices, the surface, the gain and the
   switching function, the reference and the disturbances), whose names differ between the

@@ -103,7 +103,7 @@ class PaperRuns:
     diving_sign : dict of float to SimulationResult
         Diving with the ideal sgn (no boundary layer), by eta.
     extra : dict of str to SimulationResult
-        Any further runs (the comparison of :mod:`frsmc.reproduce`).
+        Any further runs (the comparison of :mod:`frsmc.paper.reproduce`).
     """
 
     steering: dict[float, SimulationResult] = field(default_factory=dict)
