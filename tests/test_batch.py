@@ -18,11 +18,11 @@ from pathlib import Path
 import frsmc
 import numpy as np
 import pytest
+from diverging import steering_any_eta
 from frsmc import batch as batch_mod
 from frsmc import sweep
 from frsmc.errors import ConfigError, DivergenceError
 from frsmc.result import SIGNALS
-from diverging import steering_any_eta
 from frsmc.scenarios import paper_diving, paper_steering, steering_matrix
 
 NAMES = list(frsmc._frsmc.metric_names())

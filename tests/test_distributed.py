@@ -24,9 +24,9 @@ from pathlib import Path
 import frsmc
 import numpy as np
 import pytest
+from diverging import steering_any_eta
 from frsmc import executors, sweep
 from frsmc.errors import DivergenceError
-from diverging import steering_any_eta
 from frsmc.scenarios import paper_steering
 
 # CI installs the dask extra (scripts/env.sh): there these tests must run, not skip.
@@ -108,7 +108,8 @@ def test_dask_executor_interface_gives_the_local_numbers(client, local):
 def test_process_pool_gives_the_local_numbers(pool, local):
     for chunk_size in (None, 7):
         _same_batch(
-            local, frsmc.monte_carlo(steering_any_eta, N, executor=pool, chunk_size=chunk_size, **MC)
+            local,
+            frsmc.monte_carlo(steering_any_eta, N, executor=pool, chunk_size=chunk_size, **MC),
         )
 
 
