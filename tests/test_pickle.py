@@ -135,7 +135,7 @@ def _examples() -> list[Any]:
         ('method = "explicit"\ng = [0.5, -2.0, 10.0]\nlambda = 20.0'),
     )
     explicit = scenario_file.loads_scenario(text)
-    assert isinstance(explicit.design, scenario_file.ExplicitSurface)
+    assert isinstance(explicit.design, frsmc.SurfaceDesign) and explicit.design.method == "explicit"
     out.append(explicit.design)
     out.append(sweep.ScenarioFileFactory.from_file(EXAMPLES / "paper_steering.toml"))
     return out

@@ -15,6 +15,7 @@ is started here (:func:`local_cluster`, :func:`connect`); without it those raise
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import sys
 from collections.abc import Iterator
@@ -175,7 +176,15 @@ def local_cluster(n_workers: int, *, threads_per_worker: int = 1) -> Iterator[An
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        yield client
+        try:
+            yield client
+        except KeyboardInterrupt:
+            # Closing a cluster whose work was just cancelled: Dask and tornado log the
+            # cancelled callbacks as errors with tracebacks. The user asked to stop and is
+            # told so once by the caller; nothing else is news.
+            for name in ("distributed", "tornado", "asyncio"):
+                logging.getLogger(name).setLevel(logging.CRITICAL)
+            raise
 
 
 @contextlib.contextmanager
