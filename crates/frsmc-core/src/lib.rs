@@ -8,6 +8,7 @@
 //! validated ([`SimConfig::validate`]), run ([`simulate`], [`run_batch`]) and returned as a
 //! [`RunOutput`] with [`Metrics`] and an optional [`Trajectory`].
 
+pub mod autopilot;
 pub mod batch;
 pub mod config;
 pub mod disturbance;

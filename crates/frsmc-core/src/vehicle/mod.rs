@@ -11,4 +11,7 @@ pub mod run;
 pub use command::CommandProfile;
 pub use params::{hoerner, Derived, VehicleConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
-pub use run::{run_open_loop, run_open_loop_batch, Commands, OpenLoopConfig, OpenLoopOutput, Zigzag};
+pub use run::{
+    run_closed_loop, run_open_loop, run_open_loop_batch, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,
+    OpenLoopOutput, SampledController, Stepping, Zigzag,
+};

@@ -1,6 +1,10 @@
-//! Open-loop runs of the vehicle: RK4 at a fixed step with a command profile per input, or the
-//! zigzag manoeuvre's state-dependent rudder, recording every state and command. A run whose
-//! state leaves the model's domain stops with [`Error::Diverged`].
+//! Runs of the vehicle. Open loop: RK4 at a fixed step with a command profile per input, or the
+//! zigzag manoeuvre's state-dependent rudder. Closed loop: a discrete controller
+//! ([`SampledController`]) sampled every T with its commands held in between (zero-order
+//! hold) drives some inputs, command profiles the others, and the vehicle is integrated by RK4
+//! at h (T a whole multiple of h), or stepped exactly as the reference implementation does
+//! ([`Stepping::Reference`]). Every state and command is recorded; a run whose state leaves
+//! the model's domain stops with [`Error::Diverged`].
 
 use nalgebra::SVector;
 use rayon::prelude::*;
@@ -9,8 +13,9 @@ use serde::{Deserialize, Serialize};
 use super::command::CommandProfile;
 use super::params::VehicleConfig;
 use super::remus100::{Remus100, COMMANDS, STATES};
+use crate::autopilot::metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
 use crate::dynamics::Dynamics;
-use crate::error::{Error, Result};
+use crate::error::{positive, Error, Result};
 
 /// One classic RK4 step of `x' = f(t, x, u(t))` with the input evaluated at each stage's time.
 #[inline]
@@ -116,34 +121,87 @@ struct Plan {
     samples: usize,
 }
 
+/// The vehicle and the initial state (zeros when omitted), validated.
+fn vehicle_and_x0(cfg: &VehicleConfig, x0: Option<&Vec<f64>>) -> Result<(Remus100, SVector<f64, STATES>)> {
+    let vehicle = Remus100::new(cfg)?;
+    let mut x = SVector::<f64, STATES>::zeros();
+    if let Some(v) = x0 {
+        if v.len() != STATES {
+            return Err(Error::shape("x0", format!("length {STATES}"), format!("length {}", v.len())));
+        }
+        for (i, xi) in v.iter().enumerate() {
+            if !xi.is_finite() {
+                return Err(Error::invalid(format!("x0[{i}]"), xi, "must be a finite number"));
+            }
+            x[i] = *xi;
+        }
+    }
+    if let Some(reason) = vehicle.domain_error(&x) {
+        return Err(Error::invalid("x0[4]", x[4], &reason));
+    }
+    Ok((vehicle, x))
+}
+
+const PROFILE_NAMES: [&str; COMMANDS] = ["commands.delta_r", "commands.delta_s", "commands.n"];
+
+fn given_profiles(commands: &Commands) -> [&Option<CommandProfile>; COMMANDS] {
+    [&commands.delta_r, &commands.delta_s, &commands.n]
+}
+
+/// The three profiles, validated against the actuator limits; omitted ones are zero.
+fn command_profiles(commands: &Commands, limits: [f64; COMMANDS]) -> Result<[CommandProfile; COMMANDS]> {
+    let given = given_profiles(commands);
+    let mut profiles: [CommandProfile; COMMANDS] = Default::default();
+    for k in 0..COMMANDS {
+        if let Some(p) = given[k] {
+            p.validate(PROFILE_NAMES[k], limits[k])?;
+            profiles[k] = p.clone();
+        }
+    }
+    Ok(profiles)
+}
+
+/// `t_final` as a whole number of steps of `step` (named `step_name` in the message).
+fn whole_steps(t_final: f64, step: f64, step_name: &str) -> Result<u64> {
+    if !(t_final.is_finite() && t_final > 0.0) {
+        return Err(Error::invalid("t_final", t_final, "must be a finite number > 0"));
+    }
+    let ratio = t_final / step;
+    if ratio > 1e12 {
+        return Err(Error::invalid("t_final", t_final, &format!("needs more than 1e12 steps of {step_name} = {step}")));
+    }
+    let steps = ratio.round();
+    if steps < 1.0 || (steps - ratio).abs() > 1e-9 * ratio.max(1.0) {
+        return Err(Error::invalid(
+            "t_final",
+            t_final,
+            &format!("must be a whole number of steps {step_name} = {step}"),
+        ));
+    }
+    // The float was range-checked above, so the conversion is exact.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    Ok(steps as u64)
+}
+
+/// Samples recorded when every `every`-th of `steps` steps and the last are kept, checked
+/// against the memory bound (`row_bytes` per sample).
+fn record_plan(steps: u64, every: u64, row_bytes: u64, max_bytes: u64) -> Result<usize> {
+    if every == 0 {
+        return Err(Error::invalid("record_every", 0, "must be >= 1"));
+    }
+    let samples = steps / every + 1 + u64::from(steps % every != 0);
+    let bytes = samples.saturating_mul(row_bytes);
+    if bytes > max_bytes {
+        return Err(Error::TooLarge { samples, bytes, limit: max_bytes });
+    }
+    usize::try_from(samples).map_err(|_| Error::TooLarge { samples, bytes, limit: max_bytes })
+}
+
 impl OpenLoopConfig {
     fn plan(&self) -> Result<Plan> {
-        let vehicle = Remus100::new(&self.vehicle)?;
-        let mut x0 = SVector::<f64, STATES>::zeros();
-        if let Some(v) = &self.x0 {
-            if v.len() != STATES {
-                return Err(Error::shape("x0", format!("length {STATES}"), format!("length {}", v.len())));
-            }
-            for (i, xi) in v.iter().enumerate() {
-                if !xi.is_finite() {
-                    return Err(Error::invalid(format!("x0[{i}]"), xi, "must be a finite number"));
-                }
-                x0[i] = *xi;
-            }
-        }
-        if let Some(reason) = vehicle.domain_error(&x0) {
-            return Err(Error::invalid("x0[4]", x0[4], &reason));
-        }
+        let (vehicle, x0) = vehicle_and_x0(&self.vehicle, self.x0.as_ref())?;
         let limits = vehicle.limits();
-        let names = ["commands.delta_r", "commands.delta_s", "commands.n"];
-        let given = [&self.commands.delta_r, &self.commands.delta_s, &self.commands.n];
-        let mut profiles: [CommandProfile; COMMANDS] = Default::default();
-        for k in 0..COMMANDS {
-            if let Some(p) = given[k] {
-                p.validate(names[k], limits[k])?;
-                profiles[k] = p.clone();
-            }
-        }
+        let profiles = command_profiles(&self.commands, limits)?;
         if let Some(z) = &self.zigzag {
             if self.commands.delta_r.is_some() {
                 return Err(Error::invalid(
@@ -166,38 +224,9 @@ impl OpenLoopConfig {
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return Err(Error::invalid("dt", self.dt, "must be a finite number > 0"));
         }
-        if !(self.t_final.is_finite() && self.t_final > 0.0) {
-            return Err(Error::invalid("t_final", self.t_final, "must be a finite number > 0"));
-        }
-        let ratio = self.t_final / self.dt;
-        if ratio > 1e12 {
-            return Err(Error::invalid(
-                "t_final",
-                self.t_final,
-                &format!("needs more than 1e12 steps of dt = {}", self.dt),
-            ));
-        }
-        let steps = ratio.round();
-        if steps < 1.0 || (steps - ratio).abs() > 1e-9 * ratio.max(1.0) {
-            return Err(Error::invalid(
-                "t_final",
-                self.t_final,
-                &format!("must be a whole number of steps dt = {}", self.dt),
-            ));
-        }
-        // The float was range-checked above, so the conversion is exact.
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let steps = steps as u64;
-        if self.record_every == 0 {
-            return Err(Error::invalid("record_every", 0, "must be >= 1"));
-        }
-        let samples = steps / self.record_every + 1 + u64::from(steps % self.record_every != 0);
-        let bytes = samples.saturating_mul(8 * (1 + STATES + COMMANDS) as u64);
-        if bytes > self.max_record_bytes {
-            return Err(Error::TooLarge { samples, bytes, limit: self.max_record_bytes });
-        }
-        let samples =
-            usize::try_from(samples).map_err(|_| Error::TooLarge { samples, bytes, limit: self.max_record_bytes })?;
+        let steps = whole_steps(self.t_final, self.dt, "dt")?;
+        let row = 8 * (1 + STATES + COMMANDS) as u64;
+        let samples = record_plan(steps, self.record_every, row, self.max_record_bytes)?;
         Ok(Plan { vehicle, x0, profiles, steps, samples })
     }
 }
@@ -274,4 +303,290 @@ pub fn run_open_loop_batch(configs: &[OpenLoopConfig], workers: Option<usize>) -
         Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
     })?;
     Ok(pool.install(|| configs.par_iter().map(run_open_loop).collect()))
+}
+
+/// A discrete controller of the vehicle: sampled every T from the measured state, its commands
+/// held until the next sample. It drives the inputs `drives()` marks; the run takes the others
+/// from command profiles.
+pub trait SampledController {
+    /// Which of the commands [delta_r_c, delta_s_c, n_c] it drives.
+    fn drives(&self) -> [bool; COMMANDS];
+    /// The channels whose metrics the run reports.
+    fn channels(&self) -> &[ChannelSpec];
+    /// One sample: the commands from the measured state `x`, sample time `dt` (s). Entries
+    /// of inputs it does not drive are ignored.
+    fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> SVector<f64, COMMANDS>;
+    /// Names of internal signals to record at each sample.
+    fn signal_names(&self) -> &[&'static str] {
+        &[]
+    }
+    /// The internal signals of the last sample, in the order of `signal_names`.
+    fn signals(&self, _out: &mut [f64]) {}
+}
+
+/// How a closed-loop run integrates the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stepping {
+    /// Classic RK4 at `dt`, the profiles evaluated at each stage's time.
+    #[default]
+    Rk4,
+    /// Forward Euler at the sample time, in the reference implementation's order: the
+    /// controller from the state at t_k, then the velocities and actuators advanced (each
+    /// actuator from its value clamped to the limit), then the positions and angles with the
+    /// new velocities. For checking against that implementation to round-off.
+    Reference,
+}
+
+fn default_sample_time() -> f64 {
+    0.02
+}
+
+/// A closed-loop run. Commands for the inputs the controller drives are clamped to the
+/// actuator limits before they reach the vehicle (the servo's travel).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClosedLoopConfig {
+    /// The vehicle (REMUS 100 when omitted).
+    #[serde(default)]
+    pub vehicle: VehicleConfig,
+    /// Initial state, 15 values in the state order; zeros when omitted.
+    #[serde(default)]
+    pub x0: Option<Vec<f64>>,
+    /// Profiles of the inputs the controller does not drive (zero when omitted).
+    #[serde(default)]
+    pub commands: Commands,
+    /// Controller sample time T (s).
+    #[serde(default = "default_sample_time")]
+    pub sample_time: f64,
+    /// Integration step h (s), T a whole multiple of it; `None`: T/2 for RK4, T for the
+    /// reference stepping (which needs h = T).
+    #[serde(default)]
+    pub dt: Option<f64>,
+    /// Run length (s), a whole number of samples.
+    pub t_final: f64,
+    /// RK4 or the reference's forward Euler.
+    #[serde(default)]
+    pub stepping: Stepping,
+    /// Record every this many samples (and the last).
+    #[serde(default = "default_every")]
+    pub record_every: u64,
+    /// Upper bound on the memory of the records (bytes).
+    #[serde(default = "default_max_bytes")]
+    pub max_record_bytes: u64,
+}
+
+/// What a closed-loop run recorded, at the controller's samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedLoopOutput {
+    /// Sample times (s), length S.
+    pub t: Vec<f64>,
+    /// States, row-major (15, S).
+    pub x: Vec<f64>,
+    /// Commands sent to the vehicle (after the clamp), row-major (3, S): at each sample the
+    /// command held from then on (at the end, the controller's last output).
+    pub u: Vec<f64>,
+    /// The controller's internal signals, row-major (signal_names.len(), S).
+    pub signals: Vec<f64>,
+    /// Their names.
+    pub signal_names: Vec<&'static str>,
+    /// Integration steps taken.
+    pub steps: u64,
+    /// Integration step h (s).
+    pub dt: f64,
+    /// Metrics of each channel, accumulated at every integration step.
+    pub metrics: Vec<(&'static str, ChannelMetrics)>,
+}
+
+#[inline]
+fn clamp_to(v: f64, max: f64) -> f64 {
+    // The vehicle model's rule: at or beyond the limit, the limit.
+    if v.abs() >= max {
+        max.copysign(v)
+    } else {
+        v
+    }
+}
+
+/// One step of the reference implementation's integrator (forward Euler, velocities first).
+fn reference_step(
+    vehicle: &Remus100,
+    t: f64,
+    h: f64,
+    x: &SVector<f64, STATES>,
+    u: &SVector<f64, COMMANDS>,
+) -> SVector<f64, STATES> {
+    let d = vehicle.deriv(t, x, u);
+    let limits = vehicle.limits();
+    let mut next = *x;
+    for i in 6..12 {
+        next[i] = x[i] + h * d[i];
+    }
+    for k in 0..COMMANDS {
+        // The reference adds the step to the clamped actuator value, not to the state.
+        next[12 + k] = clamp_to(x[12 + k], limits[k]) + h * d[12 + k];
+    }
+    // The kinematic rows of the derivative depend on the angles and the velocities only, so
+    // evaluated at (old angles, new velocities) they are the reference's R(eta) nu[k+1] and
+    // T(eta) nu[k+1].
+    let k = vehicle.deriv(t, &next, u);
+    for i in 0..6 {
+        next[i] = x[i] + h * k[i];
+    }
+    next
+}
+
+struct ClosedLoopPlan {
+    vehicle: Remus100,
+    x0: SVector<f64, STATES>,
+    profiles: [CommandProfile; COMMANDS],
+    h: f64,
+    per_sample: u64,
+    samples: u64,
+    records: usize,
+}
+
+impl ClosedLoopConfig {
+    fn plan(&self, drives: [bool; COMMANDS], signals: usize) -> Result<ClosedLoopPlan> {
+        let (vehicle, x0) = vehicle_and_x0(&self.vehicle, self.x0.as_ref())?;
+        let given = given_profiles(&self.commands);
+        for k in 0..COMMANDS {
+            if drives[k] && given[k].is_some() {
+                return Err(Error::invalid(
+                    PROFILE_NAMES[k],
+                    "a profile",
+                    "leave it out: the controller drives this input",
+                ));
+            }
+        }
+        let profiles = command_profiles(&self.commands, vehicle.limits())?;
+        let t_s = positive("sample_time", self.sample_time)?;
+        let h = match (self.dt, self.stepping) {
+            (Some(dt), _) => positive("dt", dt)?,
+            (None, Stepping::Rk4) => 0.5 * t_s,
+            (None, Stepping::Reference) => t_s,
+        };
+        if self.stepping == Stepping::Reference && h != t_s {
+            return Err(Error::invalid(
+                "dt",
+                h,
+                &format!("must equal sample_time = {t_s} with the reference stepping (Euler at the sample time)"),
+            ));
+        }
+        let ratio = t_s / h;
+        let per = ratio.round();
+        if !(1.0..=1e6).contains(&per) || (per - ratio).abs() > 1e-9 * ratio {
+            return Err(Error::invalid("dt", h, &format!("must divide sample_time = {t_s} a whole number of times")));
+        }
+        // Range-checked above.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let per_sample = per as u64;
+        let samples = whole_steps(self.t_final, t_s, "sample_time")?;
+        if samples.saturating_mul(per_sample) > 1_000_000_000_000 {
+            return Err(Error::invalid("t_final", self.t_final, &format!("needs more than 1e12 steps of dt = {h}")));
+        }
+        let row = 8 * (1 + STATES + COMMANDS + signals) as u64;
+        let records = record_plan(samples, self.record_every, row, self.max_record_bytes)?;
+        Ok(ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records })
+    }
+}
+
+/// Runs the vehicle under `controller` (which it updates in place).
+pub fn run_closed_loop<C: SampledController>(cfg: &ClosedLoopConfig, controller: &mut C) -> Result<ClosedLoopOutput> {
+    let drives = controller.drives();
+    let signal_names: Vec<&'static str> = controller.signal_names().to_vec();
+    let n_sig = signal_names.len();
+    let ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records } = cfg.plan(drives, n_sig)?;
+    let limits = vehicle.limits();
+    let t_s = cfg.sample_time;
+    let mut out = ClosedLoopOutput {
+        t: Vec::with_capacity(records),
+        x: vec![0.0; STATES * records],
+        u: vec![0.0; COMMANDS * records],
+        signals: vec![0.0; n_sig * records],
+        signal_names,
+        steps: samples * per_sample,
+        dt: h,
+        metrics: Vec::new(),
+    };
+    let mut acc: Vec<ChannelAccumulator> =
+        controller.channels().iter().map(|s| ChannelAccumulator::new(*s, h, x0[s.output])).collect();
+    let mut sig = vec![0.0; n_sig];
+    let command = |held: &SVector<f64, COMMANDS>, t: f64| -> SVector<f64, COMMANDS> {
+        let mut u = *held;
+        for k in 0..COMMANDS {
+            if !drives[k] {
+                u[k] = profiles[k].eval(t);
+            }
+        }
+        u
+    };
+    let mut x = x0;
+    let mut held = SVector::<f64, COMMANDS>::zeros();
+    let mut limited = [false; COMMANDS];
+    for k in 0..=samples {
+        // Times from the counts, so that long runs do not accumulate round-off in t.
+        #[allow(clippy::cast_precision_loss)]
+        let t_k = k as f64 * t_s;
+        let raw = controller.update(&x, t_s);
+        for i in 0..COMMANDS {
+            if drives[i] {
+                if !raw[i].is_finite() {
+                    return Err(Error::Diverged {
+                        t: t_k,
+                        state: x.iter().copied().collect(),
+                        reason: format!("the controller's command {} is {}", super::COMMAND_NAMES[i], raw[i]),
+                    });
+                }
+                held[i] = clamp_to(raw[i], limits[i]);
+                limited[i] = raw[i].abs() >= limits[i];
+            }
+        }
+        let u_k = command(&held, t_k);
+        let last = k == samples;
+        if k % cfg.record_every == 0 || last {
+            let s = out.t.len();
+            out.t.push(t_k);
+            for i in 0..STATES {
+                out.x[i * records + s] = x[i];
+            }
+            for i in 0..COMMANDS {
+                out.u[i * records + s] = u_k[i];
+            }
+            controller.signals(&mut sig);
+            for (i, v) in sig.iter().enumerate() {
+                out.signals[i * records + s] = *v;
+            }
+        }
+        for a in &mut acc {
+            let c = *a.spec();
+            a.push(t_k, x[c.output], x[c.actuator], u_k[c.input], limited[c.input], last);
+        }
+        if last {
+            break;
+        }
+        for j in 0..per_sample {
+            let step = k * per_sample + j;
+            #[allow(clippy::cast_precision_loss)]
+            let (t0, t1) = (step as f64 * h, (step + 1) as f64 * h);
+            x = match cfg.stepping {
+                Stepping::Rk4 => rk4_step(&vehicle, t0, h, &x, |t| command(&held, t)),
+                Stepping::Reference => reference_step(&vehicle, t0, h, &x, &command(&held, t0)),
+            };
+            if let Some(reason) = vehicle.domain_error(&x) {
+                return Err(Error::Diverged { t: t1, state: x.iter().copied().collect(), reason });
+            }
+            if j + 1 < per_sample {
+                let u = command(&held, t1);
+                for a in &mut acc {
+                    let c = *a.spec();
+                    a.push(t1, x[c.output], x[c.actuator], u[c.input], limited[c.input], false);
+                }
+            }
+        }
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let t_end = samples as f64 * t_s;
+    out.metrics = acc.iter().map(|a| (a.spec().name, a.finish(t_end))).collect();
+    Ok(out)
 }

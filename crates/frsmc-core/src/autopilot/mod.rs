@@ -1,0 +1,140 @@
+//! Conventional autopilots for the vehicle, as pure discrete controllers: a gains config
+//! (serde, the published values as `Default`, validated at construction), a state struct and
+//! `update(&mut self, measured, T) -> command`, with no dependency on any simulator and nothing
+//! allocated per sample.
+//!
+//! [`BaselineAutopilot`] is the REMUS 100 autopilot pair of Fossen (2021) as published in his
+//! Python Vehicle Simulator (`remus100.depthHeadingAutopilot`): depth by successive loop
+//! closure ([`DepthPid`]) on the stern plane, heading by the integral SMC of eq. (16.479)
+//! ([`HeadingSmc`]) on the rudder, the propeller on a command profile. It is the baseline
+//! that FRSMC autopilots are compared with.
+
+pub mod depth_pid;
+pub mod heading_smc;
+pub mod metrics;
+pub mod reference_model;
+
+use std::f64::consts::PI;
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+pub use depth_pid::{DepthPid, DepthPidConfig};
+pub use heading_smc::{HeadingSmc, HeadingSmcConfig};
+pub use metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
+pub use reference_model::ReferenceModel3;
+
+use crate::error::Result;
+use crate::vehicle::run::{run_closed_loop, ClosedLoopConfig, ClosedLoopOutput, SampledController};
+use crate::vehicle::{COMMANDS, STATES};
+
+/// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021, ch. 2; the `ssa` of
+/// his toolboxes, with the same floor-modulo arithmetic, so that the bits agree).
+#[inline]
+#[must_use]
+pub fn ssa(angle: f64) -> f64 {
+    (angle + PI).rem_euclid(2.0 * PI) - PI
+}
+
+/// Gains of the two baseline channels.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BaselineConfig {
+    /// The depth autopilot (stern plane).
+    pub depth: DepthPidConfig,
+    /// The heading autopilot (rudder).
+    pub heading: HeadingSmcConfig,
+}
+
+/// The depth and heading autopilots together, driving the rudder and the stern plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineAutopilot {
+    /// Depth channel.
+    pub depth: DepthPid,
+    /// Heading channel.
+    pub heading: HeadingSmc,
+    channels: [ChannelSpec; 2],
+}
+
+/// Names of the internal signals the baseline records, in order (units m, rad, rad, rad/s,
+/// rad/s): the filtered depth demand, the pitch command, the heading reference and its yaw
+/// rate, and the heading channel's sliding variable.
+pub const BASELINE_SIGNALS: [&str; 5] = ["z_d", "theta_d", "psi_d", "r_d", "sigma_psi"];
+
+impl BaselineAutopilot {
+    /// Validated autopilots for the depth `z_ref` (m) and heading `psi_ref` (rad); gain errors
+    /// name `depth.<gain>` or `heading.<gain>`.
+    pub fn new(cfg: &BaselineConfig, z_ref: f64, psi_ref: f64) -> Result<Self> {
+        let depth = DepthPid::new(&cfg.depth, z_ref, "depth")?;
+        let heading = HeadingSmc::new(&cfg.heading, psi_ref, "heading")?;
+        let channels = [
+            ChannelSpec { name: "heading", output: 5, input: 0, actuator: 12, reference: psi_ref },
+            ChannelSpec { name: "depth", output: 2, input: 1, actuator: 13, reference: z_ref },
+        ];
+        Ok(BaselineAutopilot { depth, heading, channels })
+    }
+}
+
+impl SampledController for BaselineAutopilot {
+    fn drives(&self) -> [bool; COMMANDS] {
+        [true, true, false]
+    }
+
+    fn channels(&self) -> &[ChannelSpec] {
+        &self.channels
+    }
+
+    #[inline]
+    fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> SVector<f64, COMMANDS> {
+        let delta_s = self.depth.update(x, dt);
+        let delta_r = self.heading.update(x, dt);
+        SVector::<f64, COMMANDS>::new(delta_r, delta_s, 0.0)
+    }
+
+    fn signal_names(&self) -> &[&'static str] {
+        &BASELINE_SIGNALS
+    }
+
+    fn signals(&self, out: &mut [f64]) {
+        let values =
+            [self.depth.z_filtered, self.depth.theta_d, self.heading.psi_d, self.heading.r_d, self.heading.sigma];
+        for (o, v) in out.iter_mut().zip(values) {
+            *o = v;
+        }
+    }
+}
+
+/// A closed-loop run of the vehicle with the baseline autopilot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselineRunConfig {
+    /// The run: vehicle, initial state, the propeller profile, sampling and stepping.
+    pub run: ClosedLoopConfig,
+    /// The gains (the published ones when omitted).
+    #[serde(default)]
+    pub autopilot: BaselineConfig,
+    /// Depth set point (m, positive down).
+    pub z_ref: f64,
+    /// Heading set point (rad).
+    pub psi_ref: f64,
+}
+
+/// Runs the vehicle with the baseline autopilot.
+pub fn run_baseline(cfg: &BaselineRunConfig) -> Result<ClosedLoopOutput> {
+    let mut autopilot = BaselineAutopilot::new(&cfg.autopilot, cfg.z_ref, cfg.psi_ref)?;
+    run_closed_loop(&cfg.run, &mut autopilot)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ssa_wraps_to_the_half_open_interval() {
+        assert_eq!(ssa(0.0), 0.0);
+        assert!((ssa(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((ssa(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-15);
+        assert!((ssa(PI) + PI).abs() < 1e-15, "pi maps to -pi");
+        assert!((ssa(0.3 + 8.0 * PI) - 0.3).abs() < 1e-14);
+    }
+}
