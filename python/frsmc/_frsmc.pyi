@@ -75,6 +75,18 @@ def run_vehicle_batch(
 ) -> list[dict[str, Any] | Exception]:
     """Many open-loop runs in parallel; one result dict or exception instance each."""
 
+def default_baseline_config() -> dict[str, Any]:
+    """The baseline autopilot's published gains as a plain dict ``{"depth": {...},
+    "heading": {...}}``."""
+
+def check_baseline_config(config: Any) -> None:
+    """Validates baseline gains; the `ConfigError` names `depth.<gain>` or `heading.<gain>`."""
+
+def fly_baseline(config: Any) -> dict[str, Any]:
+    """One closed-loop run with the baseline autopilot, the GIL released: ``t`` (S,), ``x``
+    (15, S), ``u`` (3, S), ``signals`` (K, S), ``signal_names``, ``steps``, ``dt``,
+    ``metrics`` (``{channel: {metric: value}}``)."""
+
 @final
 class NativeVehicle:
     """A validated vehicle (REMUS 100 by default); parameter errors name the field as given."""

@@ -78,3 +78,144 @@ fn reference_stepping_matches_the_reference_series_to_round_off() {
         assert_eq!(mm.saturation_time, 0.0, "{name}");
     }
 }
+
+#[test]
+fn end_values_overshoot_and_fin_peak_are_those_published() {
+    let data = reference();
+    let fin = &data["autopilot_manoeuvre"]["final"];
+    let out = run_baseline(&manoeuvre(Stepping::Reference, None, 1)).unwrap();
+    let (depth, heading) = (metric(&out, "depth"), metric(&out, "heading"));
+    // 29.73 m and 49.999 deg, as published, and the data's end values to round-off.
+    assert!((depth.final_value - 29.73).abs() < 5e-3, "{}", depth.final_value);
+    assert!((heading.final_value.to_degrees() - 49.999).abs() < 5e-4, "{}", heading.final_value.to_degrees());
+    assert!((depth.final_value - fin["z"].as_f64().unwrap()).abs() < 1e-12);
+    assert!((heading.final_value - fin["psi"].as_f64().unwrap()).abs() < 1e-12);
+    assert_eq!(depth.overshoot, 0.0);
+    assert_eq!(heading.overshoot, 0.0);
+    eprintln!("depth {depth:?}\nheading {heading:?}");
+    // At most 9.2 deg of stern plane (the actual fin; the peak is at the start of the dive).
+    assert!(depth.max_abs_fin.to_degrees() <= 9.2, "{}", depth.max_abs_fin.to_degrees());
+    assert!(depth.max_abs_fin.to_degrees() > 9.0, "{}", depth.max_abs_fin.to_degrees());
+    // The metrics are those of the recorded series.
+    let z = series(&out, "z");
+    assert_eq!(depth.final_value, z[z.len() - 1]);
+    let ds = series(&out, "delta_s");
+    assert_eq!(depth.max_abs_fin, ds.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+    let iae: f64 = z.windows(2).map(|w| 0.01 * ((w[0] - 30.0).abs() + (w[1] - 30.0).abs())).sum();
+    assert!((depth.iae - iae).abs() < 1e-9 * iae);
+    let tv: f64 = series(&out, "delta_s_c").windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    assert!((depth.fin_total_variation - tv).abs() < 1e-12);
+    // Both settle within the band of 2 % of the travel before the end.
+    let band_z = 0.02 * 30.0;
+    let settled = z.iter().rposition(|v| (v - 30.0).abs() > band_z).unwrap();
+    assert!((depth.settling_time - out.t[settled + 1]).abs() < 1e-9, "{}", depth.settling_time);
+    assert!(heading.settling_time.is_finite() && heading.settling_time < 200.0);
+}
+
+#[test]
+fn rk4_at_100_hz_ends_near_the_reference_euler_run() {
+    let data = reference();
+    let fin = &data["autopilot_manoeuvre"]["final"];
+    let out = run_baseline(&manoeuvre(Stepping::Rk4, Some(0.01), 50)).unwrap();
+    assert_eq!(out.steps, 20_000);
+    let (depth, heading) = (metric(&out, "depth"), metric(&out, "heading"));
+    let dz = depth.final_value - fin["z"].as_f64().unwrap();
+    let dpsi = heading.final_value - fin["psi"].as_f64().unwrap();
+    eprintln!("RK4 100 Hz - Euler 50 Hz at t = 200 s: depth {dz:e} m, heading {:e} deg", dpsi.to_degrees());
+    // Measured: 5.5e-5 m and -1.5e-6 deg (Euler's error at 50 Hz, mostly decayed by t = 200 s
+    // where the vehicle is nearly steady); the bounds leave a factor of about 20 and 70.
+    assert!(dz.abs() < 1e-3, "{dz}");
+    assert!(dpsi.to_degrees().abs() < 1e-4, "{dpsi}");
+    // And the RK4 run is converged in its own step: halving it moves the end by far less.
+    let fine = run_baseline(&manoeuvre(Stepping::Rk4, Some(0.005), 100)).unwrap();
+    let dz_fine = metric(&fine, "depth").final_value - depth.final_value;
+    eprintln!("RK4 200 Hz - RK4 100 Hz: depth {dz_fine:e} m");
+    assert!(dz_fine.abs() < 1e-3 * dz.abs().max(1e-6), "{dz_fine}");
+    assert_eq!(depth.overshoot, 0.0);
+    assert!(depth.max_abs_fin.to_degrees() <= 9.3);
+}
+
+#[test]
+fn runs_are_deterministic() {
+    let cfg = manoeuvre(Stepping::Rk4, None, 10);
+    let a = run_baseline(&cfg).unwrap();
+    let b = run_baseline(&cfg).unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.dt, 0.01, "RK4 defaults to half the sample time");
+}
+
+fn invalid_field(r: Result<ClosedLoopOutput, Error>) -> String {
+    match r {
+        Err(Error::Invalid { field, .. }) => field,
+        other => panic!("expected an Invalid error, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_gains_and_settings_are_errors_naming_the_field() {
+    let mut cfg = manoeuvre(Stepping::Rk4, None, 10);
+    cfg.run.t_final = 1.0;
+    let mut c = cfg.clone();
+    c.autopilot.depth = DepthPidConfig { kp_theta: -1.0, ..DepthPidConfig::default() };
+    assert_eq!(invalid_field(run_baseline(&c)), "depth.kp_theta");
+    let mut c = cfg.clone();
+    c.autopilot.depth.t_z = 0.0;
+    assert_eq!(invalid_field(run_baseline(&c)), "depth.t_z");
+    let mut c = cfg.clone();
+    c.autopilot.heading = HeadingSmcConfig { phi_b: 0.0, ..HeadingSmcConfig::default() };
+    assert_eq!(invalid_field(run_baseline(&c)), "heading.phi_b");
+    let mut c = cfg.clone();
+    c.autopilot.heading.k_sigma = f64::NAN;
+    assert_eq!(invalid_field(run_baseline(&c)), "heading.k_sigma");
+    let mut c = cfg.clone();
+    c.z_ref = -1.0;
+    assert_eq!(invalid_field(run_baseline(&c)), "z_ref");
+    let mut c = cfg.clone();
+    c.psi_ref = f64::INFINITY;
+    assert_eq!(invalid_field(run_baseline(&c)), "psi_ref");
+    let mut c = cfg.clone();
+    c.run.commands.delta_r = Some(CommandProfile::Constant { value: 0.1 });
+    assert_eq!(invalid_field(run_baseline(&c)), "commands.delta_r");
+    let mut c = cfg.clone();
+    c.run.dt = Some(0.015);
+    assert_eq!(invalid_field(run_baseline(&c)), "dt");
+    let mut c = cfg.clone();
+    c.run.stepping = Stepping::Reference;
+    c.run.dt = Some(0.01);
+    assert_eq!(invalid_field(run_baseline(&c)), "dt");
+    let mut c = cfg.clone();
+    c.run.t_final = 1.01;
+    assert_eq!(invalid_field(run_baseline(&c)), "t_final");
+    let mut c = cfg.clone();
+    c.run.sample_time = -0.02;
+    assert_eq!(invalid_field(run_baseline(&c)), "sample_time");
+    let mut c = cfg;
+    c.run.commands.n = Some(CommandProfile::Constant { value: 2000.0 });
+    assert_eq!(invalid_field(run_baseline(&c)), "commands.n.value");
+    // Unknown gains are refused by the schema.
+    let err = serde_json::from_str::<BaselineConfig>(r#"{"depth": {"kp": 1.0}}"#).unwrap_err();
+    assert!(err.to_string().contains("unknown field `kp`"), "{err}");
+}
+
+#[test]
+fn a_pitch_of_90_degrees_ends_the_run_as_diverged() {
+    // Without the inner pitch loop and with almost no restoring moment, a start with a large
+    // pitch rate pitches the vehicle over until the Euler kinematics are singular.
+    let mut cfg = manoeuvre(Stepping::Rk4, None, 10);
+    cfg.autopilot.depth =
+        DepthPidConfig { kp_theta: 0.0, kd_theta: 0.0, ki_theta: 0.0, k_w: 0.0, ..DepthPidConfig::default() };
+    cfg.run.x0 = Some({
+        let mut x = vec![0.0; 15];
+        x[6] = 2.0;
+        x[10] = 4.0; // a pitch rate that the unpowered pitch loop does not stop
+        x
+    });
+    cfg.run.vehicle.r_g = [0.0, 0.0, 1e-4];
+    match run_baseline(&cfg) {
+        Err(Error::Diverged { t, reason, .. }) => {
+            assert!(reason.contains("90 deg"), "{reason}");
+            assert!(t > 0.0 && t < 200.0);
+        }
+        other => panic!("expected divergence, got {:?}", other.map(|o| o.metrics)),
+    }
+}

@@ -1,6 +1,8 @@
-//! The vehicle half of `frsmc._frsmc`: the REMUS 100 derivative (one state, or many at once)
-//! and open-loop runs, the GIL released around every loop.
+//! The vehicle half of `frsmc._frsmc`: the REMUS 100 derivative (one state, or many at once),
+//! open-loop runs and closed-loop runs with the baseline autopilot, the GIL released around
+//! every loop.
 
+use frsmc_core::autopilot::{run_baseline, BaselineAutopilot, BaselineConfig, BaselineRunConfig};
 use frsmc_core::vehicle::{
     run_open_loop, run_open_loop_batch, OpenLoopConfig, OpenLoopOutput, Remus100, VehicleConfig, COMMANDS,
     COMMAND_NAMES, STATES, STATE_NAMES,
@@ -179,12 +181,53 @@ fn run_vehicle_batch<'py>(
     Ok(out)
 }
 
+/// The baseline autopilot's published gains as a plain dict ``{"depth": {...}, "heading": {...}}``.
+#[pyfunction]
+fn default_baseline_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    pythonize::pythonize(py, &BaselineConfig::default()).map_err(internal)
+}
+
+/// Validates baseline gains; the `ConfigError` names `depth.<gain>` or `heading.<gain>`.
+#[pyfunction]
+fn check_baseline_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<()> {
+    let cfg: BaselineConfig = from_py(config, "autopilot")?;
+    BaselineAutopilot::new(&cfg, 0.0, 0.0).map(|_| ()).map_err(|e| core_error(py, &e))
+}
+
+/// One closed-loop run with the baseline autopilot, the GIL released: ``t`` (S,), ``x``
+/// (15, S), ``u`` (3, S), ``signals`` (K, S), ``signal_names``, ``steps``, ``dt``, ``metrics``
+/// (``{channel: {metric: value}}``).
+#[pyfunction]
+fn fly_baseline<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let cfg: BaselineRunConfig = from_py(config, "config")?;
+    let out = py.detach(|| run_baseline(&cfg)).map_err(|e| core_error(py, &e))?;
+    let d = PyDict::new(py);
+    let s = out.t.len();
+    let k = out.signal_names.len();
+    d.set_item("t", out.t.into_pyarray(py))?;
+    d.set_item("x", Array2::from_shape_vec((STATES, s), out.x).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("u", Array2::from_shape_vec((COMMANDS, s), out.u).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("signals", Array2::from_shape_vec((k, s), out.signals).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("signal_names", out.signal_names)?;
+    d.set_item("steps", out.steps)?;
+    d.set_item("dt", out.dt)?;
+    let metrics = PyDict::new(py);
+    for (name, m) in &out.metrics {
+        metrics.set_item(*name, pythonize::pythonize(py, m).map_err(internal)?)?;
+    }
+    d.set_item("metrics", metrics)?;
+    Ok(d)
+}
+
 /// Adds the vehicle functions and class to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVehicle>()?;
     m.add_function(wrap_pyfunction!(default_vehicle_config, m)?)?;
     m.add_function(wrap_pyfunction!(run_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(run_vehicle_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(default_baseline_config, m)?)?;
+    m.add_function(wrap_pyfunction!(fly_baseline, m)?)?;
+    m.add_function(wrap_pyfunction!(check_baseline_config, m)?)?;
     m.add("VEHICLE_STATE_NAMES", STATE_NAMES.to_vec())?;
     m.add("VEHICLE_COMMAND_NAMES", COMMAND_NAMES.to_vec())?;
     Ok(())

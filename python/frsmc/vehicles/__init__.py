@@ -1,6 +1,7 @@
 """Vehicles for frsmc: the REMUS 100 6-DOF AUV (Fossen 2021, section 8.4.2; Allen et al.
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
-blocks, open-loop runs and the standard manoeuvres.
+blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
+baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -10,6 +11,14 @@ blocks, open-loop runs and the standard manoeuvres.
 
 from __future__ import annotations
 
+from .autopilot import (
+    GAIN_UNITS,
+    SIGNAL_UNITS,
+    STEPPINGS,
+    AutopilotRun,
+    BaselineAutopilot,
+    fly,
+)
 from .linearize import (
     SLOW_TIME_CONSTANT,
     Linearization,
@@ -59,4 +68,10 @@ __all__ = [
     "zigzag_metrics",
     "plot_path",
     "plot_heading_rudder",
+    "BaselineAutopilot",
+    "AutopilotRun",
+    "fly",
+    "GAIN_UNITS",
+    "SIGNAL_UNITS",
+    "STEPPINGS",
 ]
