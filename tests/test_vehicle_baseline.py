@@ -9,11 +9,10 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 import frsmc
 import frsmc.vehicles as fv
+import numpy as np
+import pytest
 
 DATA = Path(__file__).parent / "data" / "remus100_reference.json"
 
