@@ -59,6 +59,7 @@ def test_end_values_and_the_published_figures(reference_run, data):
     assert m["depth"]["overshoot"] == 0.0
     assert m["heading"]["overshoot"] == 0.0
     assert 9.0 < math.degrees(m["depth"]["max_abs_fin"]) <= 9.2
+    assert round(math.degrees(m["depth"]["max_abs_fin"]), 2) == 9.08
     assert np.max(np.abs(reference_run["delta_s"])) == m["depth"]["max_abs_fin"]
     assert m["depth"]["saturation_time"] == 0.0 and m["heading"]["saturation_time"] == 0.0
     assert 0.0 < m["heading"]["settling_time"] < m["depth"]["settling_time"] < 200.0
@@ -238,3 +239,21 @@ def test_pitching_over_is_a_divergence_error():
         fv.fly(auv, ap, z_ref=30.0, psi_ref=0.0, rpm=1525.0, t_final=200.0, x0=x0)
     assert 0.0 < info.value.t < 200.0
     assert "90 deg" in str(info.value)
+
+
+def test_the_docs_section_numbers_hold():
+    import re
+
+    text = (Path(__file__).resolve().parent.parent / "docs" / "vehicles.md").read_text()
+    section = text.split("## The conventional baseline autopilot", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    ns: dict = {"fv": fv, "math": math}
+    exec(compile(block, "vehicles.md", "exec"), ns)
+    m = ns["flight"].metrics
+    assert round(m["depth"]["final_value"], 2) == 29.73 and m["depth"]["overshoot"] == 0.0
+    assert round(m["depth"]["max_abs_fin"], 3) == 0.158
+    assert round(math.degrees(m["depth"]["max_abs_fin"]), 2) == 9.05
+    assert round(m["heading"]["final_value"], 5) == 0.87265
+    assert round(math.degrees(m["heading"]["final_value"]), 3) == 49.999
+    assert round(m["heading"]["settling_time"], 1) == 83.1
+    assert "within 4.3e-14 of each signal's peak" in section

@@ -259,7 +259,7 @@ class AutopilotRun:
         raise KeyError(name)
 
     def unit(self, name: str) -> str:
-        """The unit of a series (see :meth:`__getitem__`).
+        """The unit of a series, by the names that indexing takes.
 
         Parameters
         ----------
