@@ -84,7 +84,7 @@ class BaselineAutopilot:
     """The REMUS 100 depth and heading autopilots of Fossen (2021), the published gains as
     defaults.
 
-    Depth, by successive loop closure (Fossen 2021, ch. 15): the depth demand ``z_ref``
+    Depth, by successive loop closure (Fossen 2021, PID control): the depth demand ``z_ref``
     through the low-pass filter ``z_d[k] = exp(-T wn_d_z) z_d[k-1] + (1 - exp(-T wn_d_z))
     z_ref``, an outer PI loop commanding the pitch ``theta_d = kp_z ((z - z_d) + z_int /
     t_z)``, an inner PID loop on pitch with heave-velocity feedback ``tau = -kp_theta

@@ -28,7 +28,7 @@ use crate::error::Result;
 use crate::vehicle::run::{run_closed_loop, ClosedLoopConfig, ClosedLoopOutput, SampledController};
 use crate::vehicle::{COMMANDS, STATES};
 
-/// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021, ch. 2; the `ssa` of
+/// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021; the `ssa` of
 /// his toolboxes, with the same floor-modulo arithmetic, so that the bits agree).
 #[inline]
 #[must_use]

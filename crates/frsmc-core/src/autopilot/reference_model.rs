@@ -1,7 +1,7 @@
-//! The third-order reference model of a heading demand (Fossen 2021, ch. 12, reference models:
-//! a critically damped low-pass filter of order three with a saturated velocity), integrated by
-//! forward Euler at the controller's sample time, as in the reference implementation's
-//! `refModel3`.
+//! The third-order reference model of a heading demand (Fossen 2021, the reference models of
+//! the guidance chapter: the low-pass filter (s + wn)(s^2 + 2 zeta wn s + wn^2) with a saturated
+//! velocity), integrated by forward Euler at the controller's sample time, as in the reference
+//! implementation's `refModel3`.
 
 /// The reference model's state: desired position, velocity and acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
