@@ -13,7 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from .design import RootLocusSteps
 from .errors import ConfigError
+from .result import SIGNALS
 
 __all__ = [
     "plot_response",
@@ -28,10 +30,28 @@ __all__ = [
     "profile_values",
     "root_locus",
     "RootLocus",
+    "tex_safe",
 ]
 
 #: Signals of a result besides its states (``SimulationResult`` attributes, and ``error``).
-_SIGNALS = ("y", "y_ref", "error", "u", "u_nominal", "u_switch", "sigma", "k")
+_SIGNALS = (*SIGNALS[:2], "error", *SIGNALS[2:])
+
+
+def tex_safe(text: str) -> str:
+    """``text`` with its dollar signs escaped, so that matplotlib draws a user's name as it is
+    written instead of parsing it as mathtext (an unbalanced ``$`` or ``$\\frac$`` in a
+    scenario or state name would otherwise fail when the figure is saved).
+
+    Parameters
+    ----------
+    text : str
+        A name from a scenario (its name, state names, units).
+
+    Returns
+    -------
+    str
+    """
+    return str(text).replace("$", r"\$")
 
 
 def _axes(ax: Any) -> Any:
@@ -113,7 +133,7 @@ def signal_label(scenario: Any, name: str) -> str:
         unit, text = "", "switching gain k"
     else:
         unit, text = "", name
-    return f"{text} ({unit})" if unit else text
+    return tex_safe(f"{text} ({unit})" if unit else text)
 
 
 def decimate(t: Any, y: Any, max_points: int | None = 4000) -> tuple[np.ndarray, np.ndarray]:
@@ -184,14 +204,15 @@ def plot_response(
     ax = _axes(ax)
     sc = result.scenario
     lines = ax.plot(
-        *decimate(result.t, result.y, max_points), label=label or f"{sc.output_name} ({sc.name})"
+        *decimate(result.t, result.y, max_points),
+        label=label or tex_safe(f"{sc.output_name} ({sc.name})"),
     )
     if reference:
         lines += ax.plot(
             *decimate(result.t, result.y_ref, max_points),
             "k--",
             linewidth=1.0,
-            label=f"{sc.output_name}_d",
+            label=tex_safe(f"{sc.output_name}_d"),
         )
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(sc, "y"))
@@ -232,7 +253,7 @@ def plot_signal(
     """
     ax = _axes(ax)
     t, y = decimate(result.t, signal_values(result, name), max_points)
-    lines = ax.plot(t, y, label=label or result.scenario.name, **line_kwargs)
+    lines = ax.plot(t, y, label=label or tex_safe(result.scenario.name), **line_kwargs)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(result.scenario, name))
     return lines
@@ -275,7 +296,7 @@ def plot_family(
     ax = _axes(ax)
     if not results:
         raise ConfigError("results: expected at least one result, got none", field="results")
-    labels = list(labels) if labels is not None else [r.scenario.name for r in results]
+    labels = list(labels) if labels is not None else [tex_safe(r.scenario.name) for r in results]
     if len(labels) != len(results):
         raise ConfigError(
             f"labels: expected {len(results)} labels, got {len(labels)}", field="labels"
@@ -291,7 +312,7 @@ def plot_family(
             *decimate(results[0].t, results[0].y_ref),
             "k--",
             linewidth=1.0,
-            label=f"{sc.output_name}_d",
+            label=tex_safe(f"{sc.output_name}_d"),
         )
     if title:
         ax.set_title(title)
@@ -504,13 +525,6 @@ def root_locus(design: Any, *, gain_factor: float = 4.0, points: int = 1500) -> 
     )
 
 
-def _step_value(design: Any, prefix: str) -> Any:
-    for st in getattr(design, "steps", ()):
-        if st.name.startswith(prefix):
-            return st.value
-    return None
-
-
 _STEP_MARK = {"marker": "x", "s": 140, "linewidths": 2.5, "zorder": 5}
 
 
@@ -584,24 +598,20 @@ def plot_root_locus(
             label="zeros of z(s)",
             zorder=4,
         )
-    # The choices of Steps 1-3, each a cross at -p_i.
-    for key, step, color, label in (
-        ("cancelling", "poles cancelling zeros", "tab:green", "cancelling pole(s), Step 1"),
-        ("far", "far poles", "tab:red", "far pole(s), Step 2"),
-        ("p1", "p1", "tab:purple", None),
-    ):
-        p = _step_value(design, step)
-        if p is None or not np.size(p):
-            continue
-        at = -np.asarray(p, dtype=complex)
-        if label is None:
-            label = f"-p1 = {-float(p):.4g}, Step 3"
-        out[key] = _scatter_poles(ax, at, label=label, color=color, **_STEP_MARK)
-    dom = _step_value(design, "dominant poles")
-    if dom is not None:
+    steps = getattr(design, "steps", None)
+    if isinstance(steps, RootLocusSteps):
+        # The choices of Steps 1-3, each a cross at -p_i.
+        for key, p, color, label in (
+            ("cancelling", steps.p_cancel, "tab:green", "cancelling pole(s), Step 1"),
+            ("far", steps.far_poles, "tab:red", "far pole(s), Step 2"),
+            ("p1", np.array([steps.p1]), "tab:purple", f"-p1 = {-steps.p1:.4g}, Step 3"),
+        ):
+            if np.size(p):
+                at = -np.asarray(p, dtype=complex)
+                out[key] = _scatter_poles(ax, at, label=label, color=color, **_STEP_MARK)
         out["dominant"] = _scatter_poles(
             ax,
-            dom,
+            steps.dominant_poles,
             marker="D",
             s=150,
             facecolors="none",

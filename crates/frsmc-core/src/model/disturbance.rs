@@ -1,68 +1,12 @@
-//! Disturbance terms w(t, x) of eq. (3a), composable by summation: a vector times a time
-//! profile, the ocean current of eq. (1) (a vector times `Vc sin(phase - x_i)`), constants.
+//! Evaluation and checks of the disturbance terms w(t, x) of [`crate::config::Disturbance`].
 
-use serde::{Deserialize, Serialize};
-
+use crate::config::{Disturbance, Profile};
 use crate::error::{finite, finite_nonempty, finite_vec, non_negative, Error, Result};
-use crate::reference::{table_eval, validate_table};
-
-/// A scalar time profile d(t).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Profile {
-    /// d(t) = value.
-    Constant {
-        /// The value.
-        value: f64,
-    },
-    /// d(t) = 0 before `time`, `value` from `time` on.
-    Step {
-        /// Switching time (s).
-        time: f64,
-        /// Value after the step.
-        value: f64,
-    },
-    /// d(t) = `value` for `start <= t <= end`, else 0 (Fig. 14's bounded disturbance).
-    Pulse {
-        /// Start time (s).
-        start: f64,
-        /// End time (s).
-        end: f64,
-        /// Height.
-        value: f64,
-    },
-    /// d(t) = amplitude sin(omega t + phase), omega in rad/s.
-    Sine {
-        /// Amplitude.
-        amplitude: f64,
-        /// Angular frequency (rad/s).
-        omega: f64,
-        /// Phase (rad).
-        #[serde(default)]
-        phase: f64,
-    },
-    /// A sum of sines, all arrays of one length.
-    SumOfSines {
-        /// Amplitudes.
-        amplitudes: Vec<f64>,
-        /// Angular frequencies (rad/s).
-        omegas: Vec<f64>,
-        /// Phases (rad); zeros when omitted.
-        #[serde(default)]
-        phases: Option<Vec<f64>>,
-    },
-    /// Piecewise-linear table, held constant outside.
-    Table {
-        /// Strictly increasing times.
-        t: Vec<f64>,
-        /// Values.
-        y: Vec<f64>,
-    },
-}
+use crate::model::reference::{table_eval, validate_table};
 
 impl Profile {
     /// Validates every field.
-    pub fn validate(&self, field: &str) -> Result<()> {
+    pub(crate) fn check(&self, field: &str) -> Result<()> {
         match self {
             Profile::Constant { value } => {
                 finite(&format!("{field}.value"), *value)?;
@@ -130,67 +74,13 @@ impl Profile {
     }
 }
 
-/// One additive term of w(t, x).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Disturbance {
-    /// `vector * d(t)`, as the `[0.05, 0, 0]^T d` of eq. (2).
-    Profile {
-        /// Direction, length n.
-        vector: Vec<f64>,
-        /// The scalar profile d(t).
-        profile: Profile,
-    },
-    /// `vector * amplitude * sin(phase - x[state])`: the ocean current of eq. (1), where the
-    /// vector is `-[-0.27 eta, -0.05 eta, 0]`, the amplitude `Vc`, the phase `pi/2` and the
-    /// state the heading psi (index 2).
-    StateSine {
-        /// Direction, length n.
-        vector: Vec<f64>,
-        /// Amplitude (the current speed Vc).
-        amplitude: f64,
-        /// Phase (rad).
-        phase: f64,
-        /// Index of the state in the sine.
-        #[serde(deserialize_with = "state_index")]
-        state: usize,
-    },
-    /// A constant vector.
-    Constant {
-        /// The vector, length n.
-        vector: Vec<f64>,
-    },
-}
-
-/// A state index. Inside an internally tagged enum serde loses the field's path, so the message
-/// names the field itself and shows the value.
-fn state_index<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<usize, D::Error> {
-    struct V;
-    impl serde::de::Visitor<'_> for V {
-        type Value = usize;
-        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-            f.write_str("state: a state index (a whole number >= 0)")
-        }
-        fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<usize, E> {
-            usize::try_from(v).map_err(|_| E::custom(format!("state: must be a state index, got {v}")))
-        }
-        fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<usize, E> {
-            usize::try_from(v).map_err(|_| E::custom(format!("state: must be a state index (>= 0), got {v}")))
-        }
-        fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<usize, E> {
-            Err(E::custom(format!("state: must be a state index (a whole number >= 0), got {v}")))
-        }
-    }
-    d.deserialize_any(V)
-}
-
 impl Disturbance {
     /// Validates against a plant of order `n`.
-    pub fn validate(&self, field: &str, n: usize) -> Result<()> {
+    pub(crate) fn check(&self, field: &str, n: usize) -> Result<()> {
         match self {
             Disturbance::Profile { vector, profile } => {
                 finite_vec(&format!("{field}.vector"), vector, n)?;
-                profile.validate(&format!("{field}.profile"))?;
+                profile.check(&format!("{field}.profile"))?;
             }
             Disturbance::StateSine { vector, amplitude, phase, state } => {
                 finite_vec(&format!("{field}.vector"), vector, n)?;
@@ -244,7 +134,7 @@ mod tests {
         assert_eq!(p.eval(120.1), 0.0);
         let s = Profile::SumOfSines { amplitudes: vec![1.0, 2.0], omegas: vec![1.0, 0.5], phases: None };
         assert!((s.eval(1.0) - (1f64.sin() + 2.0 * 0.5f64.sin())).abs() < 1e-15);
-        assert!(Profile::Pulse { start: 2.0, end: 1.0, value: 1.0 }.validate("d").is_err());
+        assert!(Profile::Pulse { start: 2.0, end: 1.0, value: 1.0 }.check("d").is_err());
     }
 
     #[test]
@@ -257,7 +147,7 @@ mod tests {
         };
         let x = [0.0, 0.0, 0.3];
         assert!((d.scale(0.0, &x) - 0.5 * 0.3f64.cos()).abs() < 1e-15);
-        assert!(d.validate("w", 2).is_err());
-        assert!(d.validate("w", 3).is_ok());
+        assert!(d.check("w", 2).is_err());
+        assert!(d.check("w", 3).is_ok());
     }
 }

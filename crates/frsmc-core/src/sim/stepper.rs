@@ -1,0 +1,280 @@
+//! The closed-loop stepper: the true plant (any [`Dynamics`]) stepped by RK4 with every
+//! channel's law evaluated in every stage. One step is four small parts: **sample** (the fuzzy
+//! gain update of eq. 17 and the sampled-data hold, once per T), **stage** (the law and the
+//! plant at a point of the step), **record** (metrics always, the trajectory when kept) and
+//! **check** (divergence, domain, non-finite signals, the interrupt hook). The sizes are const
+//! generics, so every vector of the loop is a fixed-size nalgebra type on the stack and the
+//! loop allocates nothing.
+
+use nalgebra::SVector;
+
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::model::{Channel, Gain, Model, Signals, Span};
+use crate::sim::integrator::{rk4_step, Deriv, StageAt};
+use crate::sim::metrics::{Accumulator, Metrics};
+use crate::sim::recorder::Recorder;
+use crate::sim::{RunContext, RunOutput, POLL_STEPS};
+
+/// The grid time of step i (computed the same way everywhere, so the end of one step is
+/// bit-for-bit the start of the next).
+#[inline(always)]
+#[allow(clippy::cast_precision_loss)]
+fn grid_time(i: usize, h: f64) -> f64 {
+    i as f64 * h
+}
+
+/// Sets plant input `i` (checked `< M` when the channel was built; with one input the index
+/// is known at compile time).
+#[inline(always)]
+fn set_input<const M: usize>(u: &mut SVector<f64, M>, i: usize, v: f64) {
+    if M == 1 {
+        u[0] = v;
+    } else if let Some(slot) = u.get_mut(i) {
+        *slot = v;
+    }
+}
+
+/// A channel's state between steps, apart from its integral (which RK4 advances with x).
+#[derive(Debug, Clone, Copy)]
+struct LoopState {
+    /// The fuzzy gain in effect (eq. 17).
+    k: f64,
+    /// |sigma| at the previous sample, for DG.
+    abs_sigma_prev: f64,
+    /// Rate-limit anchor of the continuous law: u at the previous grid point.
+    u_prev_grid: Option<f64>,
+    /// The held signals of the sampled-data mode.
+    held: Option<Signals>,
+}
+
+impl LoopState {
+    fn new<const NC: usize>(ch: &Channel<'_, NC>) -> Self {
+        let k = if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 };
+        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None }
+    }
+}
+
+/// Sample: at the channel's sample instants, the fuzzy gain update of eq. (17) from
+/// G = |sigma(mT)|, DG = |sigma(mT)| - |sigma((m-1)T)|, and the sampled-data law's new value.
+#[inline(always)]
+fn sample<const NC: usize>(
+    ch: &Channel<'_, NC>,
+    st: &mut LoopState,
+    xs: &SVector<f64, NC>,
+    z: f64,
+    yd: (f64, f64),
+    step: usize,
+) {
+    if step % ch.steps_per_sample != 0 {
+        return;
+    }
+    let sigma = ch.sigma(xs, z, yd.0);
+    if let Gain::Fuzzy { tuner, k_min, k_max, .. } = &ch.gain {
+        if step > 0 {
+            let dk = tuner.delta_k(sigma.abs(), sigma.abs() - st.abs_sigma_prev);
+            // k_min <= k_max, both finite (checked at construction): this clamp cannot panic.
+            st.k = (st.k + dk).clamp(*k_min, *k_max);
+        }
+        st.abs_sigma_prev = sigma.abs();
+    }
+    if ch.sampled {
+        let anchor = st.held.map(|s| s.u);
+        st.held = Some(ch.law(xs, z, yd.0, yd.1, st.k, anchor, Span::Sample));
+    }
+}
+
+/// The signals at the grid point (RK4's first stage): these are what is recorded at t.
+#[inline(always)]
+fn grid_signals<const NC: usize>(
+    ch: &Channel<'_, NC>,
+    st: &LoopState,
+    xs: &SVector<f64, NC>,
+    z: f64,
+    yd: (f64, f64),
+) -> Signals {
+    match st.held {
+        Some(s) if ch.sampled => Signals { y: ch.output(xs), sigma: ch.sigma(xs, z, yd.0), ..s },
+        _ => ch.law(xs, z, yd.0, yd.1, st.k, st.u_prev_grid, Span::Step),
+    }
+}
+
+/// Runs a validated model.
+pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    m: &Model<'_, P, N, M, NC, C>,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    if m.channels.iter().all(Channel::is_identity) {
+        run_as::<P, N, M, NC, C, true>(m, ctx)
+    } else {
+        run_as::<P, N, M, NC, C, false>(m, ctx)
+    }
+}
+
+/// Runs a model whose channels all measure `0..NC` (the single loop's case: no branch).
+pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    m: &Model<'_, P, N, M, NC, C>,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    run_as::<P, N, M, NC, C, true>(m, ctx)
+}
+
+/// The loop, with `ID` telling whether every channel measures `0..NC`.
+#[allow(clippy::too_many_lines)]
+fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize, const ID: bool>(
+    m: &Model<'_, P, N, M, NC, C>,
+    ctx: &RunContext<'_>,
+) -> Result<RunOutput> {
+    let h = m.h;
+    let steps = m.plan.steps;
+    let bound = m.bound;
+    let every = m.every;
+    let t_final = grid_time(steps, h);
+    let bytes = (m.plan.samples as u64).saturating_mul(crate::model::sample_bytes(N, C));
+    let mut rec = if m.trajectory { Some(Recorder::try_new(N, C, m.plan.samples, bytes)?) } else { None };
+
+    let mut x = m.x0;
+    // The channels' integral states of eq. (5), one per channel.
+    let mut z = SVector::<f64, C>::zeros();
+    let mut st: [LoopState; C] = std::array::from_fn(|j| LoopState::new(&m.channels[j]));
+    let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
+    let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
+        let ch = &m.channels[j];
+        Accumulator::new(h, ch.reference.eval(t_final).0, ch.output(&ch.measure::<N, false>(&x)), m.band)
+    });
+    let mut s1 = [Signals::default(); C];
+
+    // An exclusive range: `0..=steps` iterates with an extra exhaustion flag (~10 instructions
+    // a step); steps < 1e15, so `steps + 1` cannot overflow.
+    for step in 0..steps + 1 {
+        let t = grid_time(step, h);
+        let last = step == steps;
+        // check: the interrupt hook, every POLL_STEPS steps (a mask and a branch otherwise).
+        if step % POLL_STEPS == 0 && ctx.interrupted() {
+            return Err(Error::Interrupted { t });
+        }
+
+        // sample, then the grid point's signals, checked and recorded.
+        let mut u = m.inputs;
+        for j in 0..C {
+            let ch = &m.channels[j];
+            let xs = ch.measure::<N, ID>(&x);
+            sample(ch, &mut st[j], &xs, z[j], yd[j], step);
+            let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
+            if let Some((name, value)) = s.non_finite() {
+                let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
+                return Err(Error::Diverged {
+                    t,
+                    state: x.iter().copied().collect(),
+                    reason: format!("{name} = {value} is not finite{at}"),
+                });
+            }
+            acc[j].push(t, s.y, yd[j].0, s.u, s.sigma, s.limited, last);
+            set_input(&mut u, ch.input, s.u);
+            s1[j] = s;
+        }
+        if let Some(r) = rec.as_mut() {
+            if step % every == 0 {
+                let mut y_ref = [0.0; C];
+                for j in 0..C {
+                    y_ref[j] = yd[j].0;
+                }
+                r.push(t, &x, &s1, &y_ref);
+            }
+        }
+        if last {
+            break;
+        }
+
+        // stage: RK4 over [t, t + h], the law in every stage.
+        let mut dz1 = SVector::<f64, C>::zeros();
+        for j in 0..C {
+            dz1[j] = s1[j].y - yd[j].0;
+        }
+        let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
+        let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
+        let t_end = grid_time(step + 1, h);
+        // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
+        // away for one channel and cost ~15 instructions a step.
+        let mut yd_mid = [(0.0, 0.0); C];
+        let mut yd_end = [(0.0, 0.0); C];
+        for j in 0..C {
+            yd_mid[j] = m.channels[j].reference_at(t_mid);
+            yd_end[j] = m.channels[j].reference_at(t_end);
+        }
+        rk4_step(
+            h,
+            &mut x,
+            &mut z,
+            k1,
+            // Inlined: called out of line (three times a step), the stage returned its
+            // derivative through memory and the next stage stalled reloading it.
+            #[inline(always)]
+            |at, xs, zs| {
+                let (ts, r, span) = match at {
+                    StageAt::Mid => (t_mid, &yd_mid, Span::Half),
+                    StageAt::End => (t_end, &yd_end, Span::Step),
+                };
+                let mut us = m.inputs;
+                let mut dz = SVector::<f64, C>::zeros();
+                for j in 0..C {
+                    let ch = &m.channels[j];
+                    let xm = ch.measure::<N, ID>(xs);
+                    let uj = match st[j].held {
+                        Some(s) if ch.sampled => s.u,
+                        _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span).u,
+                    };
+                    set_input(&mut us, ch.input, uj);
+                    dz[j] = ch.output(&xm) - r[j].0;
+                }
+                (m.plant.deriv(ts, xs, &us), dz)
+            },
+        );
+        for j in 0..C {
+            // A limit only binds once there is a previous value; the first grid point is free.
+            if m.channels[j].rate_limited() {
+                st[j].u_prev_grid = Some(s1[j].u);
+            }
+        }
+        yd = yd_end;
+
+        // check: the state within bounds and inside the plant's domain.
+        let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
+        if bad.is_some() || !z.iter().all(|v| v.is_finite()) {
+            let bad_z = z.iter().position(|v| !v.is_finite());
+            let reason = match (bad, bad_z) {
+                (Some(i), _) if x[i].is_finite() => {
+                    format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
+                }
+                (Some(i), _) => format!("x[{i}] is not finite"),
+                (None, Some(j)) if C > 1 => format!("the tracking-error integral of channels[{j}] is not finite"),
+                _ => "the tracking-error integral is not finite".to_string(),
+            };
+            return Err(Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason });
+        }
+        if let Some(reason) = m.plant.domain_error(&x) {
+            return Err(Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason });
+        }
+    }
+
+    let metrics: Vec<Metrics> = acc.into_iter().map(|a| a.finish(t_final)).collect();
+    // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
+    // run did not succeed either (settling_time alone is infinite by definition when unsettled).
+    for (j, mj) in metrics.iter().enumerate() {
+        if let Some((name, value)) =
+            Metrics::NAMES.iter().zip(mj.values()).find(|(name, v)| **name != "settling_time" && !v.is_finite())
+        {
+            let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
+            return Err(Error::Diverged {
+                t: t_final,
+                state: x.iter().copied().collect(),
+                reason: format!("metric {name}{at} = {value} overflowed; lower solver.divergence_bound"),
+            });
+        }
+    }
+    let trajectory = match rec {
+        Some(r) => Some(r.finish(N, bytes)?),
+        None => None,
+    };
+    Ok(RunOutput { metrics: metrics[0], channel_metrics: metrics, trajectory, steps })
+}
