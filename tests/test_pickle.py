@@ -137,6 +137,10 @@ def _examples() -> list[Any]:
     assert isinstance(explicit.design, scenario_file.ExplicitSurface)
     out.append(explicit.design)
     out.append(sweep.ScenarioFileFactory.from_file(EXAMPLES / "paper_steering.toml"))
+    from frsmc import vehicles
+
+    out.append(vehicles.BaselineAutopilot(kp_z=0.2))
+    out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 
 

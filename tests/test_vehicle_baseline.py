@@ -257,3 +257,14 @@ def test_the_docs_section_numbers_hold():
     assert round(math.degrees(m["heading"]["final_value"]), 3) == 49.999
     assert round(m["heading"]["settling_time"], 1) == 83.1
     assert "within 4.3e-14 of each signal's peak" in section
+
+
+def test_autopilots_compare_and_pickle_by_their_gains():
+    import pickle
+
+    a = fv.BaselineAutopilot(kp_z=0.2)
+    back = pickle.loads(pickle.dumps(a))
+    assert back == a and hash(back) == hash(a) and back.gains == a.gains
+    assert a != fv.BaselineAutopilot() and a != "kp_z=0.2"
+    run = pickle.loads(pickle.dumps(_fly(t_final=1.0)))
+    assert run.metrics["depth"]["final_value"] == _fly(t_final=1.0).metrics["depth"]["final_value"]

@@ -167,13 +167,13 @@ class BaselineAutopilot:
         Returns
         -------
         dict
-            Gain name to value (units in :data:`GAIN_UNITS`).
+            Gain name to value (units in ``frsmc.vehicles.GAIN_UNITS``).
         """
         return {g: v for gains in _DEFAULTS.values() for g, v in gains.items()}
 
     @property
     def gains(self) -> dict[str, float]:
-        """Every gain, by name (units in :data:`GAIN_UNITS`)."""
+        """Every gain, by name (units in ``frsmc.vehicles.GAIN_UNITS``)."""
         return {g: v for gains in self._config.values() for g, v in gains.items()}
 
     def to_config(self) -> dict[str, dict[str, float]]:
@@ -185,6 +185,16 @@ class BaselineAutopilot:
             A copy of the nested gains.
         """
         return {ch: dict(values) for ch, values in self._config.items()}
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when every gain is."""
+        if not isinstance(other, BaselineAutopilot):
+            return NotImplemented
+        return self._config == other._config
+
+    def __hash__(self) -> int:
+        """A hash of the gains."""
+        return hash(tuple(sorted(self.gains.items())))
 
     def __repr__(self) -> str:
         changed = {g: v for g, v in self.gains.items() if v != self.defaults()[g]}
@@ -201,14 +211,14 @@ class AutopilotRun:
     t : ndarray, shape (S,)
         Sample times (s).
     x : ndarray, shape (15, S)
-        States in :data:`STATE_NAMES` order (the fins' actual angles are ``delta_r`` and
-        ``delta_s``).
+        States in ``frsmc.vehicles.STATE_NAMES`` order (the fins' actual angles are
+        ``delta_r`` and ``delta_s``).
     u : ndarray, shape (3, S)
-        Commands sent to the vehicle in :data:`COMMAND_NAMES` order, after the clamp to the
-        actuator limits: at each sample the command held from then on.
+        Commands sent to the vehicle in ``frsmc.vehicles.COMMAND_NAMES`` order, after the
+        clamp to the actuator limits: at each sample the command held from then on.
     signals : ndarray, shape (K, S)
         The autopilot's internal signals, named by ``signal_names`` (units in
-        :data:`SIGNAL_UNITS`): the filtered depth demand ``z_d``, the pitch command
+        ``frsmc.vehicles.SIGNAL_UNITS``): the filtered depth demand ``z_d``, the pitch command
         ``theta_d``, the heading reference ``psi_d`` and ``r_d``, the sliding variable
         ``sigma_psi``.
     signal_names : tuple of str
