@@ -12,6 +12,7 @@
 //! - [`sim`]: the RK4 stepper, the recorder and the on-line metrics, returning a [`RunOutput`]
 //!   ([`simulate`], [`simulate_system`], [`simulate_dynamics`], [`run_batch`]).
 
+pub mod autopilot;
 pub mod batch;
 pub mod config;
 pub mod dynamics;
