@@ -74,7 +74,7 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(ndarray|array_like|array-like|optional|default|shape|of|or|and|None)"),
     (r"py:.*", r"(Any|Callable|Iterable|Iterator|Mapping|Sequence|Literal|Path)(\[.*\])?"),
     # The standard library (no intersphinx either).
-    (r"py:.*", r"(dataclasses|functools|tomllib|argparse|typing|collections)\..*"),
+    (r"py:.*", r"(dataclasses|functools|tomllib|argparse|typing|collections|concurrent)\..*"),
     # Private base classes (``frsmc._parts.Part``): an implementation detail, not documented.
     (r"py:class", r"frsmc\._[a-z_]+\..*"),
 ]

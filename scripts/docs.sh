@@ -11,7 +11,7 @@ out=target/docs
 # Generated sources are made anew, so a name removed from __all__ cannot leave a stale page.
 rm -rf docs/api/generated docs/gallery docs/sg_execution_times.rst
 echo "== docs: sphinx-build -W --keep-going (html into $out/html)"
-MPLBACKEND=Agg "$PY" -m sphinx -W --keep-going -q -b html -d "$out/doctrees" "$@" docs "$out/html"
+MPLBACKEND=Agg "$PY" -m sphinx -E -W --keep-going -q -b html -d "$out/doctrees" "$@" docs "$out/html"
 
 "$PY" - "$out/html" <<'PY'
 import inspect

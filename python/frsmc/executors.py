@@ -139,7 +139,9 @@ def slots(executor: Executor | None, workers: int | None) -> int:
 
 
 @contextlib.contextmanager
-def local_cluster(n_workers: int, *, threads_per_worker: int = 1) -> Iterator[Any]:
+def local_cluster(
+    n_workers: int, *, threads_per_worker: int = 1, log_level: int = logging.WARNING
+) -> Iterator[Any]:
     """A Dask ``LocalCluster`` of ``n_workers`` processes and a client to it, closed on exit.
 
     Parameters
@@ -148,6 +150,10 @@ def local_cluster(n_workers: int, *, threads_per_worker: int = 1) -> Iterator[An
         Worker processes.
     threads_per_worker : int
         Threads of each (1: one chunk per process at a time, one core each).
+    log_level : int
+        The level below which Dask's own log lines (scheduler, nannies, workers) are not
+        shown (its ``silence_logs``); ``frsmc sweep`` passes ``logging.CRITICAL``, since it
+        reports failed runs itself and a worker closed by Ctrl-C logs its cancelled tasks.
 
     Yields
     ------
@@ -173,6 +179,7 @@ def local_cluster(n_workers: int, *, threads_per_worker: int = 1) -> Iterator[An
             processes=True,
             dashboard_address=":0",
             scheduler_port=0,
+            silence_logs=log_level,
         ) as cluster,
         distributed.Client(cluster) as client,
     ):

@@ -13,6 +13,7 @@ parameter) are written. ``cli.py`` registers the command with :func:`add_parser`
 from __future__ import annotations
 
 import argparse
+import logging
 import contextlib
 import copy
 import math
@@ -414,7 +415,7 @@ def _executor(args: argparse.Namespace) -> Iterator[Any]:
                 f"--dask-local: expected a number of workers >= 1, got {args.dask_local}",
                 field="dask_local",
             )
-        with local_cluster(args.dask_local) as client:
+        with local_cluster(args.dask_local, log_level=logging.CRITICAL) as client:
             yield client
     else:
         yield None

@@ -127,7 +127,7 @@ def reproduce(
         ``progress(iterable, total=..., desc=...)`` (``tqdm.tqdm``'s signature), wrapped
         around the simulations and around the figures.
     figures : sequence of str, optional
-        Only these figure stems (of :data:`FIGURES`); all by default. The report and its
+        Only these figure stems (of ``frsmc.paper.FIGURES``); all by default. The report and its
         claims are always complete.
 
     Returns

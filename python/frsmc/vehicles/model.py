@@ -257,10 +257,27 @@ class Remus100:
 
         return trim(self, rpm=rpm, speed=speed, heading=heading, depth=depth)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # The native vehicle does not pickle: rebuild it from the parameters (for process
+        # pools and Dask workers).
+        return (_rebuild, (self.parameters(),))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Remus100):
+            return NotImplemented
+        return self._config == other._config
+
+    def __hash__(self) -> int:
+        return hash(repr(sorted(self._config.items())))
+
     def __repr__(self) -> str:
         changed = {k: v for k, v in self._config.items() if k in _DEFAULTS and v != _DEFAULTS[k]}
         args = ", ".join(f"{k}={v!r}" for k, v in changed.items())
         return f"Remus100({args})"
+
+
+def _rebuild(parameters: dict[str, Any]) -> Remus100:
+    return Remus100(**parameters)
 
 
 def _is_finite(name: str, value: Any) -> float:
