@@ -115,7 +115,10 @@ class Scenario:
         "law.actuator.max_abs", "actuator.max_abs", None, "Actuator magnitude limit on ``|u|``."
     )
     max_rate_u: float | None = setting(
-        "law.actuator.max_rate", "actuator.max_rate", None, "Actuator rate limit on ``|du/dt|`` (1/s)."
+        "law.actuator.max_rate",
+        "actuator.max_rate",
+        None,
+        "Actuator rate limit on ``|du/dt|`` (1/s).",
     )
     dt: float = setting("solver.dt", "simulation.dt", 1e-3, "RK4 step (s).")
     t_final: float = setting(

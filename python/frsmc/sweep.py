@@ -13,9 +13,9 @@ parameter) are written. ``cli.py`` registers the command with :func:`add_parser`
 from __future__ import annotations
 
 import argparse
-import logging
 import contextlib
 import copy
+import logging
 import math
 import re
 import sys
