@@ -8,6 +8,7 @@ the build. The API reference is generated from the installed package at build ti
 
 from __future__ import annotations
 
+import importlib
 import inspect
 import os
 import re
@@ -97,7 +98,26 @@ def _public_modules(package: Any) -> dict[str, list[str]]:
     return out
 
 
-autosummary_context = {"public_modules": _public_modules(frsmc)}
+def _public_data(modules: dict[str, list[str]]) -> dict[str, list[str]]:
+    """Module name -> the constants its ``__all__`` names (not modules, classes, functions).
+
+    autosummary lists a module's constants only when they carry a doc comment in that
+    module's own source, which a re-exported constant (``frsmc.vehicles.STATE_NAMES``,
+    defined in ``frsmc.vehicles.model``) does not: list them from ``__all__`` instead.
+    """
+    out = {}
+    for name in modules:
+        mod = importlib.import_module(name)
+        out[name] = [
+            n
+            for n in getattr(mod, "__all__", ())
+            if not callable(getattr(mod, n)) and not inspect.ismodule(getattr(mod, n))
+        ]
+    return out
+
+
+_MODULES = _public_modules(frsmc)
+autosummary_context = {"public_modules": _MODULES, "public_data": _public_data(_MODULES)}
 autodoc_typehints = "none"  # numpydoc's Parameters section carries the types
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "inherited-members": False}

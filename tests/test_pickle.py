@@ -141,6 +141,27 @@ def _examples() -> list[Any]:
     from frsmc import vehicles
 
     out.append(vehicles.BaselineAutopilot(kp_z=0.2))
+    auv = vehicles.Remus100(current_speed=0.2)
+    trim = auv.trim(rpm=1200.0)
+    lin = vehicles.linearize(auv, trim)
+    out += [auv, trim, lin]
+    with pytest.warns(frsmc.FrsmcWarning):  # the REMUS's slow sway zero
+        out.append(lin.steering())
+    out += [vehicles.Steps([1.0], [0.1]), vehicles.Table([0.0, 1.0], [0.0, 0.1])]
+    out.append(vehicles.run_open_loop(auv, 1.0, x0=trim.state, n=1200.0))
+    out.append(vehicles.turning_circle(auv, t_final=20.0))
+    out.append(vehicles.zigzag(auv, t_final=20.0))
+    out += [frsmc.FixedGain(2.0), frsmc.BoundaryLayer(0.05), frsmc.Sign()]
+    out += [
+        design.steps,
+        frsmc.place_surface(design.A, design.b, design.c, poles=design.poles).steps,
+        frsmc.classic_surface(design.A, design.b, poles=[-1.0, -2.0]).steps,
+        explicit.design.steps,
+    ]
+    from frsmc import schema
+    from frsmc.paper import presets
+
+    out += [presets.SWEEP_PRESETS["steering"], schema.rows()[0]]
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["reduce_frozen"]
+__all__ = ["reduce_frozen", "freeze_arrays"]
 
 
 def reduce_frozen(obj: Any) -> tuple[Any, ...]:
@@ -46,11 +46,23 @@ def _freeze(value: Any) -> None:
             _freeze(v)
 
 
+def freeze_arrays(obj: Any) -> None:
+    """Make every array ``obj`` holds (in its fields, and in their tuples, lists and dicts)
+    read-only: the contract of frsmc's value objects.
+
+    Parameters
+    ----------
+    obj : object
+        An object with a ``__dict__``.
+    """
+    for v in vars(obj).values():
+        _freeze(v)
+
+
 def _rebuild(cls: type, fields: dict[str, Any]) -> Any:
     obj = cls(**fields)
     # Every array of these objects is read-only by contract (a design shared by thousands of
     # scenarios, a result's series); unpickled arrays are fresh copies, so freezing them
     # touches nothing the caller holds.
-    for v in vars(obj).values():
-        _freeze(v)
+    freeze_arrays(obj)
     return obj

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import _frsmc
+from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
 from .run import Steps, Table, _profile
@@ -256,6 +257,14 @@ class AutopilotRun:
     state_units = STATE_UNITS
     command_units = COMMAND_UNITS
     signal_units = SIGNAL_UNITS
+
+    def __post_init__(self) -> None:
+        # a run's series are read-only, as a SimulationResult's
+        freeze_arrays(self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state, command or signal series by name (``run["z"]``, ``run["delta_s_c"]``,

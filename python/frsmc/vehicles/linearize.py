@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from .._pickle import reduce_frozen
 from ..errors import ConfigError, FrsmcWarning
 from ..plant import Plant
 from .model import COMMAND_NAMES, STATE_NAMES, Remus100
@@ -114,6 +115,10 @@ class Linearization:
 
     state_names = STATE_NAMES
     command_names = COMMAND_NAMES
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def subsystem(
         self,
@@ -303,12 +308,10 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
             else:
                 quotients.append((fm - fp) / (one_sided * h))
         jac[:, j], err[:, j] = _extrapolate(np.array(quotients))
-    A, B = jac[:, :nx], jac[:, nx:]
-    for arr in (A, B):
+    A, B, A_error, B_error = jac[:, :nx], jac[:, nx:], err[:, :nx], err[:, nx:]
+    for arr in (A, B, A_error, B_error):
         arr.setflags(write=False)
-    return Linearization(
-        A=A, B=B, A_error=err[:, :nx], B_error=err[:, nx:], trim=trim, vehicle=vehicle
-    )
+    return Linearization(A=A, B=B, A_error=A_error, B_error=B_error, trim=trim, vehicle=vehicle)
 
 
 def slow_zeros(A: Any, b: Any, c: Any, *, time_constant: float = SLOW_TIME_CONSTANT) -> np.ndarray:

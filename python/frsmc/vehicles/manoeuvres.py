@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from .._pickle import reduce_frozen
 from ..errors import ConfigError
 from .model import STATE_NAMES, Remus100, _is_finite
 from .run import VehicleRun, run_open_loop
@@ -52,6 +54,10 @@ class TurningCircle:
     rudder: float
     metrics: dict = field(default_factory=dict)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
+
 
 @dataclass(frozen=True, eq=False)
 class ZigzagTest:
@@ -77,6 +83,10 @@ class ZigzagTest:
     rudder: float
     check: float
     metrics: dict = field(default_factory=dict)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
 
 def _crossing(t, value, target, *series):

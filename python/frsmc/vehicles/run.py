@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from .. import _frsmc
+from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
 
@@ -33,6 +34,10 @@ class Steps:
     times: Sequence[float]
     values: Sequence[float]
     initial: float = 0.0
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def to_config(self) -> dict[str, Any]:
         """The core's ``steps`` profile."""
@@ -58,6 +63,10 @@ class Table:
 
     t: Sequence[float]
     y: Sequence[float]
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def to_config(self) -> dict[str, Any]:
         """The core's ``table`` profile."""
@@ -101,6 +110,14 @@ class VehicleRun:
     command_names = COMMAND_NAMES
     state_units = STATE_UNITS
     command_units = COMMAND_UNITS
+
+    def __post_init__(self) -> None:
+        # a run's series are read-only, as a SimulationResult's
+        freeze_arrays(self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``run["psi"]``, ``run["delta_r_c"]``)."""

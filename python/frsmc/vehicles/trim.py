@@ -4,9 +4,11 @@ derivative of the core."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from .._pickle import reduce_frozen
 from ..errors import ConfigError
 from .model import COMMAND_NAMES, STATE_NAMES, Remus100, _is_finite
 
@@ -42,6 +44,10 @@ class Trim:
     command: np.ndarray
     residual: float
     iterations: int
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     @property
     def speed(self) -> float:
