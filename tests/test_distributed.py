@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import _thread
 import argparse
+import gc
 import multiprocessing
 import os
 import signal
@@ -176,6 +177,9 @@ def test_a_bad_draw_on_a_worker_raises_naming_the_run(client):
 
 
 def _cluster_idle(client) -> bool:
+    # Futures of an earlier test can still be held by a traceback in a reference cycle (a
+    # test that expected an exception); the scheduler keeps their tasks until they are freed.
+    gc.collect()
     tasks = client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks))
     busy = client.run(lambda dask_worker: dask_worker.state.executing_count)
     return tasks == 0 and not any(busy.values())
