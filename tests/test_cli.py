@@ -149,25 +149,30 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
 
     expected = frsmc.simulate(load_scenario(scenario_path))
     header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    # the units from the scenario file, in brackets; sigma in [u]*s and k in [u] (g^T b = 1)
     assert header == [
-        "t",
-        "v",
-        "r",
-        "psi",
-        "y",
-        "y_ref",
-        "u",
-        "u_nominal",
-        "u_switch",
-        "sigma",
-        "k",
+        "t [s]",
+        "v [m/s]",
+        "r [rad/s]",
+        "psi [rad]",
+        "y [rad]",
+        "y_ref [rad]",
+        "u [rad]",
+        "u_nominal [rad]",
+        "u_switch [rad]",
+        "sigma [rad*s]",
+        "k [rad]",
     ]
     data = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
-    assert data.shape == (len(expected), 11)
-    np.testing.assert_array_equal(data[:, 0], expected.t)  # exact: 17 significant digits
-    np.testing.assert_array_equal(data[:, 1:4].T, expected.x)
+    # decimated by default: every CSV_EVERY-th sample, and the last one
+    rows = list(range(0, len(expected), cli.CSV_EVERY))
+    if rows[-1] != len(expected) - 1:
+        rows.append(len(expected) - 1)
+    assert data.shape == (len(rows), 11)
+    np.testing.assert_array_equal(data[:, 0], expected.t[rows])  # exact: 17 significant digits
+    np.testing.assert_array_equal(data[:, 1:4].T, expected.x[:, rows])
     for j, name in enumerate(header[4:], start=4):
-        np.testing.assert_array_equal(data[:, j], getattr(expected, name))
+        np.testing.assert_array_equal(data[:, j], getattr(expected, name.split(" [")[0])[rows])
 
     with np.load(out / "timeseries.npz") as npz:
         np.testing.assert_array_equal(npz["x"], expected.x)
@@ -178,6 +183,15 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
     for key, value in expected.metrics().items():  # inf (not settled) is written as null
         assert metrics["metrics"][key] == (value if np.isfinite(value) else None), key
     assert metrics["steps"] == expected.steps
+    assert metrics["units"] == {
+        **{k: "rad*s" for k in ("iae", "max_abs_sigma")},
+        "ise": "rad^2*s",
+        "control_energy": "rad^2*s",
+        **{k: "rad" for k in ("max_abs_error", "overshoot", "final_error")},
+        **{k: "rad" for k in ("total_variation", "max_abs_u")},
+        **{k: "s" for k in ("settling_time", "saturation_time")},
+    }
+    assert set(metrics["definitions"]) == set(expected.metrics())
     assert "sigma =" in (out / "design.txt").read_text()
     # the copy of the scenario file loads to the same scenario
     assert load_scenario(out / "scenario.toml").t_final == expected.scenario.t_final
@@ -190,7 +204,7 @@ def test_run_default_out_dir_and_own_vehicle(tmp_path, monkeypatch, capsys) -> N
     out = tmp_path / "auv_yaw_with_rudder_servo_short-run"
     assert (out / "states.pdf").read_bytes()[:5] == b"%PDF-"
     header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
-    assert header[:5] == ["t", "v", "r", "psi", "delta"]
+    assert header[:5] == ["t [s]", "v [m/s]", "r [rad/s]", "psi [rad]", "delta [rad]"]
 
 
 def test_run_progress_plain_lines_without_tqdm(tmp_path, monkeypatch, capsys) -> None:
@@ -309,3 +323,31 @@ def test_python_dash_m_frsmc(tmp_path) -> None:
         check=False,
     )
     assert proc.returncode == 0 and proc.stdout.strip() == f"frsmc {frsmc.__version__}"
+
+
+def test_run_csv_every_sample_on_request_and_help_names_the_real_default(
+    tmp_path, monkeypatch, capsys
+) -> None:
+    scenario_path = _short_scenario(tmp_path, t_final=1.0)
+    out = tmp_path / "every"
+    assert (
+        cli.main(["run", str(scenario_path), "--out", str(out), "--quiet", "--csv-every", "1"]) == 0
+    )
+    expected = frsmc.simulate(load_scenario(scenario_path))
+    data = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(data[:, 0], expected.t)
+    assert (
+        cli.main(["run", str(scenario_path), "--out", str(tmp_path / "z"), "--csv-every", "0"]) == 2
+    )
+    assert "csv_every" in capsys.readouterr().err
+    # the default folder that --help names is the one run writes
+    with pytest.raises(SystemExit):
+        cli.main(["run", "--help"])
+    helptext = " ".join(capsys.readouterr().out.split())
+    assert "heading.toml -> ./heading-run" in helptext
+    assert f"default: {cli.CSV_EVERY}" in helptext
+    monkeypatch.chdir(tmp_path)
+    heading = tmp_path / "heading.toml"
+    heading.write_text(scenario_path.read_text())
+    assert cli.main(["run", "heading.toml", "--quiet"]) == 0
+    assert (tmp_path / "heading-run" / "timeseries.csv").is_file()

@@ -22,7 +22,17 @@ import numpy as np
 from ._format import show
 from .errors import ConfigError
 
-__all__ = ["real", "flag", "count", "array", "vector", "state_space_parts", "is_state_space"]
+__all__ = [
+    "real",
+    "flag",
+    "count",
+    "array",
+    "vector",
+    "state_space_parts",
+    "transfer_function_parts",
+    "is_state_space",
+    "is_transfer_function",
+]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
 _BOOL_TYPES = (bool, np.bool_)
@@ -220,8 +230,8 @@ def vector(
     return arr.reshape(n)
 
 
-def is_state_space(obj: Any) -> bool:
-    """Whether ``obj`` looks like a python-control ``StateSpace`` (``A``, ``B``, ``C``).
+def is_transfer_function(obj: Any) -> bool:
+    """Whether ``obj`` looks like a python-control ``TransferFunction`` (``num``, ``den``).
 
     Parameters
     ----------
@@ -232,21 +242,84 @@ def is_state_space(obj: Any) -> bool:
     -------
     bool
     """
-    return not isinstance(obj, np.ndarray) and all(hasattr(obj, a) for a in ("A", "B", "C"))
+    return not isinstance(obj, np.ndarray) and all(hasattr(obj, a) for a in ("num", "den"))
 
 
-def state_space_parts(
-    obj: Any, *, error: type[ConfigError] = ConfigError
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(A, b, c)`` of a single-input single-output state-space object with ``D = 0``.
-
-    The one reader of python-control ``StateSpace`` objects (duck-typed); its parts are named
-    ``A.A``, ``A.B``, ``A.C``, ``A.D`` in messages (the object is passed as ``A``).
+def is_state_space(obj: Any) -> bool:
+    """Whether ``obj`` is a python-control system: a ``StateSpace`` (``A``, ``B``, ``C``) or a
+    ``TransferFunction`` (``num``, ``den``), duck-typed so that python-control is not imported.
 
     Parameters
     ----------
-    obj : StateSpace-like
-        Has ``A``, ``B``, ``C`` and optionally ``D``.
+    obj : object
+        Anything.
+
+    Returns
+    -------
+    bool
+    """
+    if isinstance(obj, np.ndarray):
+        return False
+    return all(hasattr(obj, a) for a in ("A", "B", "C")) or is_transfer_function(obj)
+
+
+def _check_continuous(obj: Any, field: str, error: type[ConfigError]) -> None:
+    # python-control's dt: 0 continuous, True or a positive period discrete, None unspecified
+    # (taken as continuous, python-control's own default for a system built without dt).
+    dt = getattr(obj, "dt", None)
+    if dt is None or (not isinstance(dt, _BOOL_TYPES) and dt == 0):
+        return
+    raise error(
+        f"{field}.dt: frsmc simulates continuous-time plants (x' = A x + b u, eq. 3); "
+        f"got a discrete-time system with dt = {show(dt)}. Give the continuous-time model "
+        "(dt = 0).",
+        field=f"{field}.dt",
+    )
+
+
+def _siso_coefficients(value: Any, field: str, error: type[ConfigError]) -> np.ndarray:
+    """The one polynomial of a SISO ``num`` / ``den`` (python-control nests them as
+    ``[[array]]``, one per output and input)."""
+    v = value
+    for _ in range(2):
+        if isinstance(v, (list, tuple)) and v and isinstance(v[0], (list, tuple, np.ndarray)):
+            if len(v) != 1:
+                raise error(
+                    f"{field}: a single-input single-output system is required, got "
+                    f"{len(v)} rows of polynomials",
+                    field=field,
+                )
+            v = v[0]
+    p = array(v, field, ndim=1, error=error, finite=True)
+    nz = np.flatnonzero(p)
+    if nz.size == 0:
+        raise error(
+            f"{field}: must not be the zero polynomial, got {show(p.tolist())}", field=field
+        )
+    return p[nz[0] :]
+
+
+def transfer_function_parts(
+    obj: Any, *, field: str = "A", error: type[ConfigError] = ConfigError
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, b, c)`` of a strictly proper SISO transfer function, in controllable canonical
+    (phase-variable) form.
+
+    ``G(s) = (n_{m} s^m + ... + n_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0)`` (denominator
+    made monic) becomes ``x = (z, z', ..., z^{(n-1)})`` with ``A`` the companion matrix whose
+    last row is ``(-a_0, ..., -a_{n-1})``, ``b = e_n`` and the output ``y = c^T x`` with
+    ``c = (n_0, ..., n_{n-1})``. The realisation is minimal (controllable and observable)
+    exactly when numerator and denominator have no common root, which is required: a
+    cancelled pole would be an unobservable state the design cannot see (call
+    ``control.minreal`` first).
+
+    Parameters
+    ----------
+    obj : TransferFunction-like
+        Has ``num`` and ``den`` (python-control's nesting or plain coefficient lists, highest
+        power first) and optionally ``dt``.
+    field : str
+        How the caller named the object, for messages (``A``, ``plant``, ``A_nominal``).
     error : type
         The exception class raised.
 
@@ -254,26 +327,102 @@ def state_space_parts(
     -------
     A, b, c : ndarray
         ``(n, n)``, ``(n,)``, ``(n,)``.
+
+    Raises
+    ------
+    ConfigError
+        A discrete-time, MIMO, improper or non-strictly-proper system, or a common root of
+        numerator and denominator.
     """
-    A = array(obj.A, "A.A", ndim=2, error=error)
-    B = array(obj.B, "A.B", ndim=2, error=error)
-    C = array(obj.C, "A.C", ndim=2, error=error)
+    _check_continuous(obj, field, error)
+    num = _siso_coefficients(obj.num, f"{field}.num", error)
+    den = _siso_coefficients(obj.den, f"{field}.den", error)
+    n = den.size - 1
+    if n < 1:
+        raise error(
+            f"{field}.den: must have degree >= 1, got {show(den.tolist())}", field=f"{field}.den"
+        )
+    if num.size > n:
+        # eq. (3b) is y = c^T x: no feed-through, so G must be strictly proper.
+        raise error(
+            f"{field}: the transfer function must be strictly proper (deg num < deg den, "
+            f"y = c^T x, eq. 3b), got deg num = {num.size - 1}, deg den = {n}",
+            field=field,
+        )
+    lead = den[0]
+    a = den[1:] / lead
+    nm = num / lead
+    zeros, poles = np.roots(nm), np.roots(den)
+    scale = max(1.0, float(np.max(np.abs(poles))))
+    for z in zeros:
+        if np.min(np.abs(poles - z)) <= 1e-8 * scale:
+            raise error(
+                f"{field}: numerator and denominator share the root {show(complex(z))}, so "
+                "the realisation would not be minimal; cancel it first (control.minreal)",
+                field=field,
+            )
+    A = np.zeros((n, n))
+    A[:-1, 1:] = np.eye(n - 1)
+    A[-1, :] = -a[::-1]
+    b = np.zeros(n)
+    b[-1] = 1.0
+    c = np.zeros(n)
+    c[: nm.size] = nm[::-1]
+    return A, b, c
+
+
+def state_space_parts(
+    obj: Any, *, error: type[ConfigError] = ConfigError, field: str = "A"
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, b, c)`` of a continuous-time single-input single-output system with ``D = 0``.
+
+    The one reader of python-control systems (duck-typed): a ``StateSpace``, whose parts are
+    named ``A.A``, ``A.B``, ``A.C``, ``A.D`` in messages (the object is passed as ``A``; the
+    prefix is ``field``), or a ``TransferFunction`` (:func:`transfer_function_parts`).
+
+    Parameters
+    ----------
+    obj : StateSpace-like or TransferFunction-like
+        Has ``A``, ``B``, ``C`` and optionally ``D`` and ``dt``; or ``num`` and ``den``.
+    error : type
+        The exception class raised.
+    field : str
+        How the caller named the object.
+
+    Returns
+    -------
+    A, b, c : ndarray
+        ``(n, n)``, ``(n,)``, ``(n,)``.
+
+    Raises
+    ------
+    ConfigError
+        A discrete-time system (``dt`` not 0 or None), more than one input or output, or a
+        feed-through ``D``.
+    """
+    if not all(hasattr(obj, a) for a in ("A", "B", "C")):
+        return transfer_function_parts(obj, field=field, error=error)
+    _check_continuous(obj, field, error)
+    A = array(obj.A, f"{field}.A", ndim=2, error=error)
+    B = array(obj.B, f"{field}.B", ndim=2, error=error)
+    C = array(obj.C, f"{field}.C", ndim=2, error=error)
     if B.shape[1] != 1:
         raise error(
-            f"A.B: a single-input system is required (one column), got shape {B.shape}",
-            field="A.B",
+            f"{field}.B: a single-input system is required (one column), got shape {B.shape}",
+            field=f"{field}.B",
         )
     if C.shape[0] != 1:
         raise error(
-            f"A.C: a single-output system is required (one row), got shape {C.shape}",
-            field="A.C",
+            f"{field}.C: a single-output system is required (one row), got shape {C.shape}",
+            field=f"{field}.C",
         )
     D = getattr(obj, "D", None)
     if D is not None:
-        Dm = np.asarray(array(D, "A.D", error=error) if np.size(D) else np.zeros(1))
+        Dm = np.asarray(array(D, f"{field}.D", error=error) if np.size(D) else np.zeros(1))
         if np.any(Dm != 0.0):
             # eq. (3b) is y = c^T x; a feed-through would be dropped silently.
             raise error(
-                f"A.D: must be zero (y = c^T x, eq. 3b), got {show(Dm.tolist())}", field="A.D"
+                f"{field}.D: must be zero (y = c^T x, eq. 3b), got {show(Dm.tolist())}",
+                field=f"{field}.D",
             )
     return A, B[:, 0], C[0, :]

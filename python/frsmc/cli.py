@@ -5,8 +5,9 @@ Subcommands:
 ``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
     The paper's Figures 6-14, the root loci, a comparison figure and ``report.json`` /
     ``report.md`` with every claim checked (see :mod:`frsmc.reproduce`).
-``frsmc run SCENARIO.toml [--out DIR] [--format png|pdf] [--force] [--quiet]``
-    Simulate a scenario file; write the time series (CSV and NPZ), ``metrics.json``, the
+``frsmc run SCENARIO.toml [--out DIR] [--csv-every N] [--format png|pdf] [--force] [--quiet]``
+    Simulate a scenario file; write the time series (CSV every 10th sample by default, NPZ
+    every sample), ``metrics.json`` with units, the
     design table, the standard plots and a copy of the scenario file. Files are created new,
     never through a link; existing ones are replaced only with ``--force``.
 ``frsmc design SCENARIO.toml``
@@ -120,15 +121,36 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _columns(result: Any) -> list[tuple[str, Any]]:
+    from .plot import signal_unit
     from .result import SIGNALS
 
-    cols: list[tuple[str, Any]] = [("t", result.t)]
-    for name, row in zip(result.scenario.state_names, result.x, strict=True):
-        if name in SIGNALS or name == "t":
-            name = f"x_{name}"
-        cols.append((name, row))
-    cols += [(name, getattr(result, name)) for name in SIGNALS]
+    sc = result.scenario
+
+    def head(name: str, signal: str) -> str:
+        unit = signal_unit(sc, signal)
+        return f"{name} [{unit}]" if unit else name
+
+    cols: list[tuple[str, Any]] = [(head("t", "t"), result.t)]
+    for name, row in zip(sc.state_names, result.x, strict=True):
+        col = f"x_{name}" if name in SIGNALS or name == "t" else name
+        cols.append((head(col, name), row))
+    cols += [(head(name, name), getattr(result, name)) for name in SIGNALS]
     return cols
+
+
+#: ``frsmc run``'s default decimation of ``timeseries.csv``: every 10th recorded sample (with
+#: the default dt = 1e-3 s, 100 samples per second; 60 s of a 3-state plant is about 1.3 MB
+#: instead of 13 MB). ``--csv-every 1`` writes every sample; the NPZ always has all of them.
+CSV_EVERY = 10
+
+
+def _rows(n: int, every: int) -> Any:
+    import numpy as np
+
+    idx = np.arange(0, n, every)
+    if idx[-1] != n - 1:  # the final sample always: it is where the run ended
+        idx = np.append(idx, n - 1)
+    return idx
 
 
 #: The files :func:`write_run` writes, ``{fmt}`` the plot format.
@@ -182,7 +204,13 @@ def _new_file(path: Path, *, binary: bool = False, force: bool = False) -> Itera
 
 
 def write_run(
-    result: Any, out: str | Path, *, fmt: str = "png", dpi: int = 110, force: bool = False
+    result: Any,
+    out: str | Path,
+    *,
+    fmt: str = "png",
+    dpi: int = 110,
+    force: bool = False,
+    csv_every: int = CSV_EVERY,
 ) -> list[Path]:
     """Write one run: ``timeseries.csv``, ``timeseries.npz``, ``metrics.json``,
     ``design.txt`` and the plots ``response``, ``states`` and ``control``.
@@ -200,6 +228,9 @@ def write_run(
     force : bool
         Replace files that exist; without it an existing file is an error and nothing is
         written. Either way a file is created new, never written through a link.
+    csv_every : int
+        Write every ``csv_every``-th recorded sample (and the last) to the CSV
+        (:data:`CSV_EVERY` by default; 1 for every sample). The NPZ has every sample.
 
     Returns
     -------
@@ -214,14 +245,17 @@ def write_run(
     Notes
     -----
     The CSV has a header row (``t``, the state names, ``y``, ``y_ref``, ``u``,
-    ``u_nominal``, ``u_switch``, ``sigma``, ``k``; quoted where CSV needs it) and every value
-    with 17 significant digits, so it reads back to the same floats. The NPZ holds the same
-    arrays with ``x`` as one (n, N) array and the state names.
+    ``u_nominal``, ``u_switch``, ``sigma``, ``k``, each followed by its unit in brackets
+    where the scenario gives one, e.g. ``psi [rad]``; quoted where CSV needs it) and every
+    value with 17 significant digits, so it reads back to the same floats. The NPZ holds
+    every recorded sample, with ``x`` as one (n, N) array and the state names.
+    ``metrics.json`` has the metrics, their ``units`` and ``definitions``
+    (:data:`frsmc.metrics.METRICS`).
     """
     import numpy as np
     from matplotlib.figure import Figure
 
-    from .plot import plot_family, plot_response, plot_signal, tex_safe
+    from .plot import no_offset, plot_control, plot_response, plot_signal, tex_safe
     from .result import SIGNALS
 
     out = Path(out)
@@ -231,12 +265,17 @@ def write_run(
     written: list[Path] = []
     sc = result.scenario
 
+    from ._coerce import count
+    from .metrics import METRICS, metric_units
+
+    csv_every = count(csv_every, "csv_every")
     cols = _columns(result)
+    rows = _rows(len(result), csv_every)
     csv_path, npz, metrics, design_txt, response, states, control = paths
     with _new_file(csv_path, force=force) as fh:
         np.savetxt(
             fh,
-            np.column_stack([c for _, c in cols]),
+            np.column_stack([c for _, c in cols])[rows],
             delimiter=",",
             header=_csv_header([n for n, _ in cols]),
             comments="",
@@ -256,6 +295,9 @@ def write_run(
                     "metrics": {
                         k: (v if np.isfinite(v) else None) for k, v in result.metrics().items()
                     },
+                    "units": metric_units(sc),
+                    "definitions": {k: m.definition for k, m in METRICS.items()},
+                    "csv_every": csv_every,
                 },
                 indent=2,
             )
@@ -275,6 +317,7 @@ def write_run(
     plot_signal(result, "error", ax2)
     ax2.set_title("tracking error")
     ax2.grid(True, alpha=0.3)
+    no_offset(ax2)
     written.append(_save(fig, response, fmt, dpi, force))
 
     n = result.x.shape[0]
@@ -286,18 +329,8 @@ def write_run(
     axes[0, 0].set_title(f"{name}: states")
     written.append(_save(fig, states, fmt, dpi, force))
 
-    fig = Figure(figsize=(8, 8), layout="constrained")
-    a1, a2, a3 = fig.subplots(3, 1)
-    for signal in ("u", "u_nominal", "u_switch"):
-        plot_signal(result, signal, a1, label=signal)
-    a1.set_ylabel(
-        tex_safe(f"{sc.input_name} ({sc.input_unit})" if sc.input_unit else sc.input_name)
-    )
-    a1.set_title(f"{name}: control u = u_o + u_s (eqs. 11-13)")
-    a1.legend()
-    a1.grid(True, alpha=0.3)
-    plot_family([result], "sigma", a2, labels=["sigma"], title="sliding function (eq. 5)")
-    plot_family([result], "k", a3, labels=["k"], title="switching gain")
+    fig = Figure(figsize=(8, 10), layout="constrained")
+    plot_control(result, fig.subplots(4, 1, sharex=True))
     written.append(_save(fig, control, fmt, dpi, force))
     return written
 
@@ -326,7 +359,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if name == "simulating":
             result = simulate(scenario)
         else:
-            files = write_run(result, out, fmt=args.format, dpi=args.dpi, force=args.force)
+            files = write_run(
+                result,
+                out,
+                fmt=args.format,
+                dpi=args.dpi,
+                force=args.force,
+                csv_every=args.csv_every,
+            )
             with _new_file(copy, binary=True, force=args.force) as fh:
                 fh.write(source)  # what was run, beside its results
             files.append(copy)
@@ -431,7 +471,20 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "timeseries.csv, timeseries.npz, metrics.json, design.txt and the plots.",
     )
     p.add_argument("scenario", metavar="SCENARIO.toml")
-    p.add_argument("--out", default=None, help="output folder (default: <scenario name>-run)")
+    p.add_argument(
+        "--out",
+        default=None,
+        help="output folder (default: the scenario file's name without .toml and with -run, "
+        "in the current folder: heading.toml -> ./heading-run)",
+    )
+    p.add_argument(
+        "--csv-every",
+        type=int,
+        default=CSV_EVERY,
+        metavar="N",
+        help="write every Nth recorded sample (and the last) to timeseries.csv (default: "
+        "%(default)s; 1 writes every sample; timeseries.npz always has every sample)",
+    )
     p.add_argument("--format", choices=("png", "pdf"), default="png", help="plot format")
     p.add_argument("--dpi", type=int, default=110, help="PNG resolution (default: %(default)s)")
     p.add_argument(

@@ -541,9 +541,82 @@ class SurfaceDesign:
                 lines.append("-" * (sum(widths) + 6))
         return "\n".join(lines)
 
+    def sliding_system(self, A: Any = None) -> Any:
+        """The closed loop on the sliding surface as a python-control ``StateSpace``: input
+        ``y_d``, output ``y``.
+
+        On the surface of eq. (5), ``sigma' = g^T x' + lambda (c^T x - y_d) = 0``; with
+        ``x' = A x + b u`` this gives the equivalent control
+        ``u_eq = -(g^T b)^-1 (g^T A x + lambda (c^T x - y_d))`` (the nominal law of eq. 12)
+        and so ``x' = A_eq x + b lambda (g^T b)^-1 y_d`` with ``A_eq`` of eq. (8), and
+        ``y = c^T x``. Its poles are the design's sliding poles; its DC gain is 1 (the
+        integral term drives ``y`` to a constant ``y_d``).
+
+        Parameters
+        ----------
+        A : array_like (n, n), optional
+            Plant matrix (another eta); the nominal ``A`` when omitted (see :meth:`A_eq`).
+
+        Returns
+        -------
+        control.StateSpace
+            ``(A_eq, b lambda / (g^T b), c^T, 0)``, continuous time, with the input named
+            ``y_d`` and the output ``y``.
+
+        Raises
+        ------
+        DesignError
+            The classic surface of eq. (4) (its sliding motion depends on ``y_d'``, not
+            ``y_d``), or a bad ``A``.
+        ModuleNotFoundError
+            python-control is not installed (``pip install 'frsmc[control]'``).
+        """
+        if self.kind != "integral" or self.c is None:
+            raise _error(
+                "kind: sliding_system() needs the integral surface of eq. (5), "
+                f"got kind={self.kind!r}"
+            )
+        from ._optional import require
+
+        control = require("control", "SurfaceDesign.sliding_system()")
+        a_eq = self.A_eq(A)
+        b_eq = (self.b * (self.lam / self.gb)).reshape(-1, 1)
+        return control.ss(
+            a_eq,
+            b_eq,
+            self.c.reshape(1, -1),
+            np.zeros((1, 1)),
+            inputs=["y_d"],
+            outputs=["y"],
+            states=[f"x{i + 1}" for i in range(self.n)],
+            name=f"sliding_{self.method}",
+        )
+
     def __str__(self) -> str:
         head = f"SurfaceDesign(method={self.method!r}, kind={self.kind!r}, n={self.n})"
         return head + "\n" + self.table()
+
+    def __repr__(self) -> str:
+        return (
+            f"<SurfaceDesign method={self.method!r} kind={self.kind!r} n={self.n} "
+            f"g={fmt_value(self.g)} lam={fmt_number(self.lam)} "
+            f"poles={fmt_value(self.poles)}>\n{self.table()}"
+        )
+
+    def _repr_html_(self) -> str:
+        from ._html import table
+
+        rows = [(str(st.step), st.name, fmt_value(st.value), st.note) for st in self.steps]
+        rows += [
+            ("", "g (eq. 5)" if self.kind == "integral" else "g (eq. 4)", fmt_value(self.g), ""),
+            ("", "lambda", fmt_number(self.lam), ""),
+            ("", "sliding poles eig(A_eq), eq. (8)", fmt_value(self.poles), ""),
+        ]
+        return table(
+            f"SurfaceDesign: method {self.method}, kind {self.kind}, n = {self.n}",
+            ("step", "quantity", "value", "note"),
+            rows,
+        )
 
     def to_dict(self) -> dict:
         """Plain-Python (JSON-ready) representation.

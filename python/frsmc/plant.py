@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ._coerce import array, is_state_space, state_space_parts
+from ._format import show
 from .errors import ConfigError
 
 __all__ = ["Plant"]
@@ -19,16 +20,26 @@ class Plant:
 
     Parameters
     ----------
-    A : array_like (n, n) or StateSpace
-        True system matrix. A python-control ``StateSpace`` (or anything with ``A``, ``B``,
-        ``C`` attributes) may be given instead, with ``b`` and ``c`` left out.
+    A : array_like (n, n), StateSpace or TransferFunction
+        True system matrix. A continuous-time single-input single-output python-control
+        ``StateSpace`` (``D = 0``) or strictly proper ``TransferFunction`` may be given
+        instead, with ``b`` and ``c`` left out. A transfer function is realised in
+        controllable canonical form (``x = (z, z', ...)``, ``b = e_n``, output ``c^T x`` with
+        ``c`` the numerator's coefficients; see
+        :func:`frsmc._coerce.transfer_function_parts`), so its states are not the vehicle's.
     b : array_like (n,)
         Input vector.
     c : array_like (n,)
         Output vector.
     A_nominal : array_like (n, n), optional
         The nominal ``A_o`` that the controller is designed on (``A = A_o + delta A``);
-        ``A`` when omitted.
+        ``A`` when omitted. A system (as for ``A``) is accepted when its ``b`` and ``c`` are
+        those of the plant (the model of eq. 3 has one ``b`` and one ``c``).
+
+    Raises
+    ------
+    ConfigError
+        A bad shape or value; a discrete-time, MIMO or feed-through system.
     """
 
     A: np.ndarray
@@ -42,6 +53,11 @@ class Plant:
             if b is not None or c is not None:
                 raise ConfigError("b: leave b and c out when A is a StateSpace", field="b")
             A, b, c = state_space_parts(A)
+        elif b is None and c is None and _is_control_object(A):
+            raise ConfigError(
+                f"A: expected a matrix, a StateSpace or a TransferFunction, got {type(A).__name__}",
+                field="A",
+            )
         for name, vec in (("b", b), ("c", c)):
             if vec is None:
                 raise ConfigError(f"{name}: required with a matrix A, got None", field=name)
@@ -54,7 +70,7 @@ class Plant:
         for name, vec in (("b", b), ("c", c)):
             if vec.shape != (n,):
                 raise ConfigError(f"{name}: expected shape ({n},), got {vec.shape}", field=name)
-        An = A.copy() if self.A_nominal is None else array(self.A_nominal, "A_nominal", ndim=2)
+        An = A.copy() if self.A_nominal is None else _nominal(self.A_nominal, b, c)
         if An.shape != (n, n):
             raise ConfigError(
                 f"A_nominal: expected shape ({n}, {n}), got {An.shape}", field="A_nominal"
@@ -85,3 +101,24 @@ class Plant:
             "b": self.b.tolist(),
             "c": self.c.tolist(),
         }
+
+
+def _is_control_object(obj: Any) -> bool:
+    return type(obj).__module__.split(".")[0] == "control"
+
+
+def _nominal(value: Any, b: np.ndarray, c: Any) -> np.ndarray:
+    """``A_nominal`` as a matrix; a system's ``b`` and ``c`` must be the plant's."""
+    if not is_state_space(value):
+        return array(value, "A_nominal", ndim=2)
+    An, bn, cn = state_space_parts(value, field="A_nominal")
+    b = array(b, "b", ndim=1)
+    c = array(c, "c", ndim=1)
+    for name, mine, theirs in (("B", b, bn), ("C", c, cn)):
+        if mine.shape != theirs.shape or not np.array_equal(mine, theirs):
+            raise ConfigError(
+                f"A_nominal: its {name} {show(theirs.tolist())} differs from the plant's "
+                f"{show(mine.tolist())}; only A may differ (A = A_o + delta A, eq. 3)",
+                field="A_nominal",
+            )
+    return An

@@ -26,6 +26,9 @@ __all__ = [
     "plot_bars",
     "signal_values",
     "signal_label",
+    "signal_unit",
+    "no_offset",
+    "plot_control",
     "decimate",
     "profile_values",
     "root_locus",
@@ -99,6 +102,57 @@ def signal_values(result: Any, name: str) -> np.ndarray:
     )
 
 
+def signal_unit(scenario: Any, name: str) -> str:
+    """The unit of a signal in a scenario's units (``""`` where the scenario gives none).
+
+    ``sigma`` is in ``[u]*s`` and ``k`` in ``[u]``: ``sigma' = g^T b u + ...`` and
+    ``u_s = -(g^T b)^-1 k sat(sigma / phi)`` (eqs. 5, 13, 18), and every frsmc design has
+    ``g^T b = 1``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies the names and units.
+    name : str
+        As for :func:`signal_values`, or ``"t"``.
+
+    Returns
+    -------
+    str
+    """
+    from .metrics import output_unit
+
+    names = tuple(scenario.state_names or ())
+    units = tuple(scenario.state_units or ())
+    u = str(scenario.input_unit)
+    if name == "t":
+        return "s"
+    if name in names:
+        return units[names.index(name)] if len(units) == len(names) else ""
+    if name in ("y", "y_ref", "error"):
+        return output_unit(scenario)
+    if name in ("u", "u_nominal", "u_switch", "k"):
+        return u
+    if name == "sigma":
+        return f"{u}*s" if u else ""
+    return ""
+
+
+def no_offset(ax: Any) -> None:
+    """Plain tick labels on both axes: no offset (``+1.0e-6`` over a variation that small
+    blows it up to the full axis) and no scientific factor hidden in a corner.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes.
+    """
+    for axis in (ax.xaxis, ax.yaxis):
+        fmt = axis.get_major_formatter()
+        if hasattr(fmt, "set_useOffset"):
+            fmt.set_useOffset(False)
+
+
 def signal_label(scenario: Any, name: str) -> str:
     """Axis label with units, e.g. ``"psi (rad)"`` or ``"delta_r (rad)"``.
 
@@ -110,17 +164,13 @@ def signal_label(scenario: Any, name: str) -> str:
         As for :func:`signal_values`.
     """
     names = tuple(scenario.state_names or ())
-    units = tuple(scenario.state_units or ())
-    out_unit = units[names.index(scenario.output_name)] if scenario.output_name in names else ""
+    unit = signal_unit(scenario, name)
     if name in names:
-        unit = units[names.index(name)] if len(units) == len(names) else ""
         text = name
     elif name in ("y", "y_ref", "error"):
-        unit = out_unit
         y = scenario.output_name
         text = {"y": y, "y_ref": f"{y}_d", "error": f"{y} - {y}_d"}[name]
     elif name in ("u", "u_nominal", "u_switch"):
-        unit = scenario.input_unit
         u = scenario.input_name
         text = {
             "u": u,
@@ -128,11 +178,11 @@ def signal_label(scenario: Any, name: str) -> str:
             "u_switch": f"{u} switching part u_s",
         }[name]
     elif name == "sigma":
-        unit, text = "", "sliding function sigma"
+        text = "sliding function sigma"
     elif name == "k":
-        unit, text = "", "switching gain k"
+        text = "switching gain k"
     else:
-        unit, text = "", name
+        text = name
     return tex_safe(f"{text} ({unit})" if unit else text)
 
 
@@ -216,6 +266,7 @@ def plot_response(
         )
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(sc, "y"))
+    no_offset(ax)
     ax.legend()
     return lines
 
@@ -256,6 +307,7 @@ def plot_signal(
     lines = ax.plot(t, y, label=label or tex_safe(result.scenario.name), **line_kwargs)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(signal_label(result.scenario, name))
+    no_offset(ax)
     return lines
 
 
@@ -694,3 +746,96 @@ def plot_bars(
     if title:
         ax.set_title(title)
     return bars
+
+
+# ---------------------------------------------------------------- the control law of a run
+
+
+def plot_control(result: Any, axes: Sequence[Any], *, max_points: int | None = 4000) -> None:
+    """The control of a run on four axes: the *applied* input with the actuator limits drawn,
+    the nominal and switching parts on their own axis, the sliding function and the gain.
+
+    The applied ``u`` is what the actuator delivered (after ``max_abs_u`` / ``max_rate_u``);
+    ``u_o + u_s`` is what the law asked for. Under saturation they differ, so they are never
+    drawn on one axis (a switching part of -50 would flatten a +-0.4 rudder to a line).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run.
+    axes : sequence of 4 matplotlib.axes.Axes
+        Where to draw, top to bottom.
+    max_points : int or None
+        As for :func:`plot_signal`.
+    """
+    if len(axes) != 4:
+        raise ConfigError(f"axes: expected 4 axes, got {len(axes)}", field="axes")
+    sc = result.scenario
+    a_u, a_parts, a_sigma, a_k = axes
+    plot_signal(
+        result,
+        "u",
+        a_u,
+        label=f"applied {tex_safe(sc.input_name)}",
+        color="black",
+        max_points=max_points,
+        linewidth=1.0,
+    )
+    limit = sc.max_abs_u
+    if limit is not None:
+        for sign in (-1.0, 1.0):
+            a_u.axhline(
+                sign * limit,
+                color="tab:red",
+                linestyle="--",
+                linewidth=1.0,
+                label=f"actuator limit +-{limit:g}" if sign > 0 else None,
+            )
+        a_u.set_ylim(-1.15 * limit, 1.15 * limit)
+    sat = result.metrics().get("saturation_time", 0.0)
+    a_u.set_title(
+        f"{tex_safe(sc.name)}: applied input (after actuator limits); at a limit for {sat:.3g} s"
+    )
+    a_u.legend(fontsize="small", loc="upper right")
+    for name, color in (("u_nominal", "tab:blue"), ("u_switch", "tab:orange")):
+        plot_signal(
+            result,
+            name,
+            a_parts,
+            label=signal_label(sc, name).split(" (")[0],
+            color=color,
+            max_points=max_points,
+            linewidth=1.0,
+        )
+    unit = signal_unit(sc, "u")
+    a_parts.set_ylabel(tex_safe(f"commanded ({unit})" if unit else "commanded"))
+    a_parts.set_title("the law's parts: u_o (eq. 12) and u_s (eqs. 13, 18); u = sat(u_o + u_s)")
+    a_parts.legend(fontsize="small", loc="upper right")
+    plot_signal(
+        result,
+        "sigma",
+        a_sigma,
+        label="sigma",
+        color="tab:green",
+        max_points=max_points,
+        linewidth=1.0,
+    )
+    phi = getattr(sc.switching, "phi", None)
+    if phi is not None:
+        for sign in (-1.0, 1.0):
+            a_sigma.axhline(
+                sign * phi,
+                color="0.4",
+                linestyle=":",
+                linewidth=1.0,
+                label=f"boundary layer +-phi = +-{phi:g}" if sign > 0 else None,
+            )
+        a_sigma.legend(fontsize="small", loc="upper right")
+    a_sigma.set_title("sliding function sigma (eq. 5)")
+    plot_signal(
+        result, "k", a_k, label="k", color="tab:purple", max_points=max_points, linewidth=1.2
+    )
+    a_k.set_title("switching gain k in effect (fuzzy-tuned, eq. 17, or fixed)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        no_offset(ax)

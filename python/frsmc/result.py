@@ -85,8 +85,21 @@ class SimulationResult:
         return int(self.t.shape[0])
 
     def to_pandas(self) -> pandas.DataFrame:
-        """The time series as a DataFrame indexed by time (pandas imported lazily)."""
-        import pandas as pd
+        """The time series as a DataFrame indexed by time (pandas imported lazily).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One column per state (named as the scenario's states) and per signal.
+
+        Raises
+        ------
+        ModuleNotFoundError
+            pandas is not installed (the message names the ``frsmc[pandas]`` extra).
+        """
+        from ._optional import require
+
+        pd = require("pandas", "SimulationResult.to_pandas()")
 
         cols: dict[str, np.ndarray] = {}
         names = self.scenario.state_names or ()
@@ -101,3 +114,85 @@ class SimulationResult:
         from .plot import plot_response
 
         return plot_response(self, ax=ax, **kwargs)
+
+    # -- python-control, metrics with units, notebook views (additive) -----------------------
+
+    def to_control(self, outputs: tuple[str, ...] = ("y",)) -> Any:
+        """The run as a python-control ``TimeResponseData``: the closed loop's input ``y_d``,
+        its output(s) and the plant's states, labelled with the scenario's names.
+
+        Parameters
+        ----------
+        outputs : tuple of str
+            Signals to give as outputs (any name of :func:`frsmc.plot.signal_values`, e.g.
+            ``("y", "u")``); ``y`` alone by default, the output of
+            :meth:`frsmc.SurfaceDesign.sliding_system`.
+
+        Returns
+        -------
+        control.TimeResponseData
+            ``time``, ``outputs`` (m, N) or (N,) for one, ``states`` (n, N), ``inputs`` (N,)
+            the reference.
+
+        Raises
+        ------
+        ModuleNotFoundError
+            python-control is not installed (``pip install 'frsmc[control]'``).
+        """
+        from ._optional import require
+        from .plot import signal_values
+
+        control = require("control", "SimulationResult.to_control()")
+        sc = self.scenario
+        names = [sc.output_name if o == "y" else o for o in outputs]
+        ys = np.array([signal_values(self, o) for o in outputs])
+        return control.TimeResponseData(
+            self.t,
+            ys[0] if len(outputs) == 1 else ys,
+            states=self.x,
+            inputs=self.y_ref,
+            output_labels=names,
+            state_labels=list(sc.state_names or ()),
+            input_labels=[f"{sc.output_name}_d"],
+            title=f"frsmc: {sc.name}",
+            sysname=sc.name,
+            issiso=len(outputs) == 1,
+        )
+
+    def metrics_table(self) -> list[tuple[str, float, str, str]]:
+        """The metrics with their units and definitions (:data:`frsmc.metrics.METRICS`).
+
+        Returns
+        -------
+        list of (name, value, unit, definition)
+            In the core's order; units in the scenario's (``rad*s``, ``m``, ...).
+        """
+        from .metrics import METRICS, metric_units
+
+        units = metric_units(self.scenario)
+        m = self._metrics
+        return [(k, float(m[k]), units[k], METRICS[k].definition) for k in METRICS if k in m]
+
+    def __repr__(self) -> str:
+        from ._format import fmt_number
+
+        rows = self.metrics_table()
+        w = max(len(r[0]) for r in rows) if rows else 0
+        lines = [
+            f"<SimulationResult {self.scenario.name!r}: {len(self)} samples, "
+            f"t = {fmt_number(self.t[0])}..{fmt_number(self.t[-1])} s, {self.steps} steps>"
+        ]
+        lines += [f"  {n:<{w}}  {fmt_number(v, 6):>12} {u}" for n, v, u, _ in rows]
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        from ._format import fmt_number
+        from ._html import table
+
+        rows = [(n, fmt_number(v, 6), u, d) for n, v, u, d in self.metrics_table()]
+        return table(
+            f"SimulationResult {self.scenario.name}: {len(self)} samples, "
+            f"t_final = {fmt_number(self.t[-1])} s, {self.steps} steps",
+            ("metric", "value", "unit", "definition"),
+            rows,
+        )

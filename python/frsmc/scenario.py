@@ -63,8 +63,9 @@ class Scenario:
 
     Parameters
     ----------
-    plant : Plant
-        True plant and nominal model.
+    plant : Plant, StateSpace or TransferFunction
+        True plant and nominal model; a python-control system is made a :class:`Plant`
+        (its own nominal model).
     design : SurfaceDesign
         The sliding surface (anything with ``g``, ``lam`` and optionally ``kind``).
     reference : Reference
@@ -157,6 +158,9 @@ class Scenario:
     sources: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.plant, Plant) and _coerce.is_state_space(self.plant):
+            # A python-control StateSpace or TransferFunction, as the design functions take.
+            object.__setattr__(self, "plant", Plant(self.plant))
         if not isinstance(self.plant, Plant):
             raise ConfigError(
                 f"plant: expected a frsmc.Plant, got {type(self.plant).__name__}", field="plant"
@@ -197,6 +201,40 @@ class Scenario:
                 raise ConfigError(
                     f"{name}: expected a string, got {show(getattr(self, name))}", field=name
                 )
+        _check_angle_reference(self)
+
+    def _summary(self) -> list[tuple[str, str]]:
+        from ._format import fmt_value
+
+        d = self.design
+        names = self.state_names or ()
+        units = self.state_units or ("",) * len(names)
+        rows = [
+            ("plant", f"n = {self.plant.n}, states {', '.join(names)}"),
+            ("state units", ", ".join(u or "-" for u in units)),
+            ("output, input", f"{self.output_name}, {self.input_name} ({self.input_unit or '-'})"),
+            (
+                "design",
+                f"{getattr(d, 'method', type(d).__name__)}, sliding poles "
+                f"{fmt_value(getattr(d, 'poles', []))}",
+            ),
+            ("reference", show(self.reference)),
+            ("disturbances", "; ".join(show(x) for x in self.disturbances) or "none"),
+            ("gain", show(self.gain)),
+            ("switching", show(self.switching)),
+        ]
+        rows += [(row.python, show(getattr(self, row.python))) for row in SETTINGS]
+        return rows
+
+    def __repr__(self) -> str:
+        rows = self._summary()
+        w = max(len(k) for k, _ in rows)
+        return "\n".join([f"<Scenario {self.name!r}>"] + [f"  {k:<{w}}  {v}" for k, v in rows])
+
+    def _repr_html_(self) -> str:
+        from ._html import table
+
+        return table(f"Scenario {self.name}", ("field", "value"), self._summary())
 
     # The old flat spellings, read-only.
     @property
@@ -239,6 +277,47 @@ class Scenario:
         """
         changes = _fold_old_keywords(dict(changes), self.gain)
         return dataclasses.replace(self, **changes)
+
+
+def _reference_peak(reference: Any) -> float:
+    """The largest |y_d| a frsmc reference reaches (0 for another kind)."""
+    import math
+
+    import numpy as np
+
+    def num(name: str) -> float:
+        v = getattr(reference, name, 0.0)
+        try:
+            x = float(np.max(np.abs(np.asarray(v, dtype=float))))
+        except (TypeError, ValueError):
+            return 0.0
+        return x if math.isfinite(x) else 0.0
+
+    if hasattr(reference, "amplitude") and hasattr(reference, "offset"):  # RaisedSine
+        return num("offset") + num("amplitude")
+    return max(num("value"), num("initial"), num("y"))
+
+
+def _check_angle_reference(s: Scenario) -> None:
+    """Warn when a reference on an output in radians goes beyond 2 pi: ``StepReference(30.0)``
+    for a heading is almost always 30 degrees written where radians are read."""
+    import math
+    import warnings
+
+    from .errors import FrsmcWarning
+    from .metrics import output_unit
+
+    if output_unit(s).strip().lower() not in ("rad", "radian", "radians"):
+        return
+    peak = _reference_peak(s.reference)
+    if peak > 2.0 * math.pi:
+        warnings.warn(
+            f"reference: {s.output_name} is in rad but the reference reaches {peak:g} "
+            f"(more than 2 pi = 6.283 rad, {math.degrees(peak):.4g} degrees); if degrees were "
+            f"meant, give {math.radians(peak):.6g} rad (math.radians)",
+            FrsmcWarning,
+            stacklevel=5,
+        )
 
 
 #: The rows of the vocabulary that are plain settings of a scenario.

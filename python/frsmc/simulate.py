@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 from . import _frsmc
-from .errors import ConfigError
+from .errors import ConfigError, DivergenceError
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
+from .schema import user_message
 
 __all__ = ["simulate"]
 
@@ -42,4 +43,7 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
         out = _frsmc.simulate(to_config(s))
     except ConfigError as exc:
         raise in_scenario_terms(exc) from exc
+    except DivergenceError as exc:
+        # The core names its own path (solver.divergence_bound); say it as the Scenario does.
+        raise DivergenceError(user_message(str(exc), "python"), t=exc.t, state=exc.state) from exc
     return SimulationResult._from_native(out, s)
