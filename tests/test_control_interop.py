@@ -4,10 +4,9 @@ python-control is the oracle here (its forced_response integrates the sliding sy
 from __future__ import annotations
 
 import control
+import frsmc
 import numpy as np
 import pytest
-
-import frsmc
 from frsmc.errors import ConfigError, DesignError
 
 # A stable strictly proper plant, G(s) = (2 s + 1) / (s^3 + 3 s^2 + 2 s + 0.5), and its

@@ -5,9 +5,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import pytest
-
 import frsmc
+import pytest
 from frsmc.errors import ConfigError, DivergenceError, FrsmcWarning
 from frsmc.scenario_file import load_scenario
 

@@ -8,7 +8,7 @@ core; this package designs surfaces, builds scenarios and shows results.
 
 from __future__ import annotations
 
-from . import errors, paper, scenarios, vehicles  # noqa: I001 - applications on the library
+from . import errors, metrics, paper, scenarios, vehicles  # noqa: I001 - applications on the library
 from ._frsmc import __version__
 from .batch import BatchResult, monte_carlo, simulate_batch
 from .design import (

@@ -329,7 +329,7 @@ def write_run(
     axes[0, 0].set_title(f"{name}: states")
     written.append(_save(fig, states, fmt, dpi, force))
 
-    fig = Figure(figsize=(8, 10), layout="constrained")
+    fig = Figure(figsize=(10, 10), layout="constrained")
     plot_control(result, fig.subplots(4, 1, sharex=True))
     written.append(_save(fig, control, fmt, dpi, force))
     return written

@@ -751,6 +751,10 @@ def plot_bars(
 # ---------------------------------------------------------------- the control law of a run
 
 
+#: Legends beside the axes, never over the data.
+_OUTSIDE = {"fontsize": "small", "loc": "upper left", "bbox_to_anchor": (1.01, 1.0)}
+
+
 def plot_control(result: Any, axes: Sequence[Any], *, max_points: int | None = 4000) -> None:
     """The control of a run on four axes: the *applied* input with the actuator limits drawn,
     the nominal and switching parts on their own axis, the sliding function and the gain.
@@ -796,7 +800,7 @@ def plot_control(result: Any, axes: Sequence[Any], *, max_points: int | None = 4
     a_u.set_title(
         f"{tex_safe(sc.name)}: applied input (after actuator limits); at a limit for {sat:.3g} s"
     )
-    a_u.legend(fontsize="small", loc="upper right")
+    a_u.legend(**_OUTSIDE)
     for name, color in (("u_nominal", "tab:blue"), ("u_switch", "tab:orange")):
         plot_signal(
             result,
@@ -810,7 +814,7 @@ def plot_control(result: Any, axes: Sequence[Any], *, max_points: int | None = 4
     unit = signal_unit(sc, "u")
     a_parts.set_ylabel(tex_safe(f"commanded ({unit})" if unit else "commanded"))
     a_parts.set_title("the law's parts: u_o (eq. 12) and u_s (eqs. 13, 18); u = sat(u_o + u_s)")
-    a_parts.legend(fontsize="small", loc="upper right")
+    a_parts.legend(**_OUTSIDE)
     plot_signal(
         result,
         "sigma",
@@ -830,12 +834,15 @@ def plot_control(result: Any, axes: Sequence[Any], *, max_points: int | None = 4
                 linewidth=1.0,
                 label=f"boundary layer +-phi = +-{phi:g}" if sign > 0 else None,
             )
-        a_sigma.legend(fontsize="small", loc="upper right")
+        a_sigma.legend(**_OUTSIDE)
     a_sigma.set_title("sliding function sigma (eq. 5)")
     plot_signal(
         result, "k", a_k, label="k", color="tab:purple", max_points=max_points, linewidth=1.2
     )
     a_k.set_title("switching gain k in effect (fuzzy-tuned, eq. 17, or fixed)")
+    a_k.legend(**_OUTSIDE)
     for ax in axes:
         ax.grid(True, alpha=0.3)
         no_offset(ax)
+    for ax in axes[:-1]:
+        ax.set_xlabel("")

@@ -11,11 +11,18 @@ from typing import Any
 import numpy as np
 
 from ..design import RootLocusSteps
-from ..plot import decimate, plot_bars, plot_family, plot_profile, plot_root_locus, signal_values
+from ..plot import (
+    decimate,
+    no_offset,
+    plot_family,
+    plot_profile,
+    plot_root_locus,
+    signal_values,
+)
 from .claims import PaperRuns
 from .scenarios import paper_diving, paper_steering
 
-__all__ = ["FIGURES", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
+__all__ = ["FIGURES", "CAPTIONS", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
 
 #: Figure stems written by :func:`frsmc.paper.reproduce`, in order.
 FIGURES = (
@@ -31,6 +38,37 @@ FIGURES = (
     "root_locus_steering",
     "root_locus_diving",
     "comparison_steering",
+)
+
+#: One caption per figure of :data:`FIGURES`, written under it in ``report.md``.
+CAPTIONS = {
+    "fig06_steering_heading": "Fig. 6: heading psi following the raised-sine turn of eq. (19) "
+    "for eta = 1, 2, 3 with the current Vc = 0.5; below, the tracking error that tells the "
+    "three curves apart.",
+    "fig07_steering_sway_velocity": "Fig. 7: sway velocity v of the three steering runs.",
+    "fig08_steering_yaw_rate": "Fig. 8: yaw rate r of the three steering runs; the three "
+    "curves coincide to the line width (the loop on the surface does not depend on eta).",
+    "fig09_steering_rudder": "Fig. 9: rudder delta_r applied in the three steering runs.",
+    "fig10_diving_depth": "Fig. 10: depth z following the depth command, and its tracking "
+    "error; d(t) acts on 100-120 s.",
+    "fig11_diving_pitch": "Fig. 11: pitch theta of the diving runs with the paper's bounds.",
+    "fig12_diving_pitch_rate": "Fig. 12: pitch rate q of the diving runs; the spike of eta = 2 "
+    "at t = 100 s is the nominal plant's: its fuzzy gain k is still 0 when d(t) starts.",
+    "fig13_diving_stern_plane": "Fig. 13: stern plane delta_s of the diving runs (the same "
+    "eta = 2 spike at t = 100 s).",
+    "fig14_diving_disturbance": "Fig. 14: the disturbance d(t), the stern plane's effort and "
+    "the change it causes in depth and pitch (disturbed minus undisturbed run).",
+    "root_locus_steering": "Root locus of the steering design (eq. 20) with Steps 1-4 marked; "
+    "right, a zoom on the cluster of poles and zeros near the origin.",
+    "root_locus_diving": "Root locus of the diving design with Steps 1-4 marked; right, a "
+    "zoom on the dominant poles.",
+    "comparison_steering": "Not in the paper: FRSMC against the classic surface of eq. (4) "
+    "and a fixed-gain sgn SMC, steering with the current; linear bars, values written on them.",
+}
+
+_ETA2_SPIKE = (
+    "eta = 2 is the nominal plant: the fuzzy gain k has stayed 0 until d(t) starts at "
+    "t = 100 s, so only that run shows the spike"
 )
 
 #: The fixed switching gain of the sign-switching SMC in the comparison. With the integral
@@ -67,8 +105,27 @@ def _family(results: Mapping[float, Any]) -> list[Any]:
     return [results[e] for e in sorted(results)]
 
 
+def _note(ax: Any, text: str, *, top: bool = False) -> None:
+    """A note on the figure itself, in the axes' lower (or upper) left corner."""
+    ax.text(
+        0.01,
+        0.98 if top else 0.02,
+        text,
+        transform=ax.transAxes,
+        fontsize="small",
+        va="top" if top else "bottom",
+        ha="left",
+        bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.85, "edgecolor": "0.7"},
+    )
+
+
 def _fig_family(
-    results: Mapping[float, Any], signal: str, title: str, *, reference: bool = False
+    results: Mapping[float, Any],
+    signal: str,
+    title: str,
+    *,
+    reference: bool = False,
+    note: str | None = None,
 ) -> Any:
     fig, axes = _figure()
     plot_family(
@@ -80,7 +137,21 @@ def _fig_family(
         title=title,
         styles=_ETA_STYLES,
     )
+    if note:
+        _note(axes[0, 0], note)
     return fig
+
+
+def _same_curves(results: Mapping[float, Any], signal: str) -> str:
+    """The note of a figure whose curves coincide, with the largest difference measured."""
+    runs = _family(results)
+    ref = signal_values(runs[0], signal)
+    diff = max(float(np.max(np.abs(signal_values(r, signal) - ref))) for r in runs[1:])
+    peak = float(np.max(np.abs(ref)))
+    return (
+        f"the {len(runs)} curves coincide: they differ by at most {diff:.2g} "
+        f"({100 * diff / peak:.2g} % of the peak)"
+    )
 
 
 def _steering_title(fig_no: int, what: str) -> str:
@@ -183,6 +254,7 @@ def _fig14(runs: PaperRuns) -> Any:
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("delta_s (rad)")
     ax.set_title("stern plane delta_s: the disturbance-rejection effort")
+    _note(ax, _ETA2_SPIKE)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     for ax, signal, unit, name in (
@@ -212,6 +284,12 @@ def _zoom_window(design: Any) -> tuple[str, complex, float] | None:
     extent = float(np.max(np.abs(np.roots(design.p_hat))))
     if extent > 4.0 * radius:
         return "zoom on the dominant poles s_d1, s_d2", complex(sd.real, 0.0), 2.2 * radius
+    # Poles and zeros crowded near the origin (steering: the origin pole, the cancelled
+    # plant pole and the zero within 0.6 of it, against |s_d| = 7).
+    near = [p for p in (*np.roots(design.p_hat), *design.zeros) if abs(p) < 0.2 * radius]
+    if len(near) >= 2:
+        half = 1.3 * max(float(np.max(np.abs(near))), 0.05 * radius)
+        return "zoom on the cluster at the origin (Step 1's cancellation)", 0j, half
     return None
 
 
@@ -229,74 +307,131 @@ def _fig_root_locus(design: Any, label: str, eq: str) -> Any:
         legend = ax.get_legend()
         if legend is not None:
             legend.remove()
+        if centre == 0j:
+            _note(ax, _origin_cluster(design, half), top=True)
     return fig
+
+
+def _origin_cluster(design: Any, half: float) -> str:
+    """What sits on top of each other near the origin (Step 1 cancels a plant pole with a
+    zero, so one closed-loop pole stays there)."""
+    zeros = [complex(z) for z in design.zeros if abs(z) < half]
+    poles = [complex(p) for p in design.poles if abs(p) < half]
+    parts = ["open-loop pole at 0 (the integral of eq. 5)"]
+    parts += [f"zero of z(s) at {z.real:.4g}" for z in zeros]
+    parts += [f"closed-loop pole at {p.real:.4g}" for p in poles]
+    steps = design.steps
+    if isinstance(steps, RootLocusSteps):
+        parts += [f"cancelling pole (Step 1) at {-complex(p).real:.4g}" for p in steps.p_cancel]
+    return "on top of each other here:\n" + "\n".join(parts)
+
+
+def _bars(ax: Any, values: Mapping[str, float], unit: str, title: str) -> None:
+    """Horizontal bars on a linear scale from 0, each labelled with its value and its ratio to
+    FRSMC's (the first), so that a short bar is read as a number, not as zero."""
+    names = list(values)
+    vals = [float(values[n]) for n in names]
+    y = np.arange(len(names))[::-1]
+    ax.barh(y, vals, color=_CONTROLLER_COLORS[: len(names)], height=0.6)
+    top = max(vals)
+    for yi, v in zip(y, vals, strict=True):
+        ratio = "" if v is vals[0] or vals[0] == 0 else f"  ({v / vals[0]:.3g} x FRSMC)"
+        ax.text(v + 0.01 * top, yi, f"{v:.3g} {unit}{ratio}", va="center", fontsize="small")
+    ax.set_yticks(y)
+    ax.set_yticklabels(names, fontsize="small")
+    ax.set_xlim(0.0, 1.6 * top)
+    ax.set_xlabel(f"({unit}), linear scale from 0")
+    ax.set_title(title)
+    ax.grid(True, axis="x", alpha=0.3)
+    no_offset(ax)
 
 
 def _comparison_figure(runs: PaperRuns, eta: float) -> Any:
     fig, axes = _figure(3, 2, height=3.5, width=13.0)
     with_c = [runs.extra[n] for n in CONTROLLERS]
     without = [runs.extra[f"{n}, no current"] for n in CONTROLLERS]
+    # FRSMC drawn last and thicker, so that the sgn SMC's chattering band does not hide it.
+    order = (2, 1, 0)
+    widths = {0: 1.6, 1: 1.0, 2: 0.8}
     for ax, group, tag in (
         (axes[0, 0], with_c, "with the current"),
         (axes[0, 1], without, "no current"),
     ):
-        for res, color, name in zip(group, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
+        for i in order:
+            res = group[i]
             ax.semilogy(
-                *decimate(res.t, np.abs(res.error) + 1e-12), color=color, label=name, linewidth=1.2
+                *decimate(res.t, np.abs(res.error) + 1e-12),
+                color=_CONTROLLER_COLORS[i],
+                label=CONTROLLERS[i],
+                linewidth=widths[i],
+                zorder=3 - i,
             )
         ax.set_xlabel("time t (s)")
-        ax.set_ylabel("|psi - psi_d| (rad)")
+        ax.set_ylabel("|psi - psi_d| (rad), log scale, floor 1e-12")
         ax.set_title(f"tracking error, steering eta = {eta:g}, {tag}")
         ax.grid(True, alpha=0.3, which="both")
-        ax.legend(fontsize="small")
     ax = axes[1, 0]
     lim = 0.0
-    for res, color, name in zip(with_c, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
+    for i in order:
+        res, name = with_c[i], CONTROLLERS[i]
         peak = float(np.max(np.abs(res.u)))
-        label = name
         if name.startswith("classic"):
-            label = f"{name} (peak {peak:.3g} rad, leaves the axes)"
+            ax.annotate(
+                f"classic surface: peak {peak:.3g} rad, beyond the axes",
+                (0.99, 0.03),
+                xycoords="axes fraction",
+                ha="right",
+                fontsize="small",
+                color=_CONTROLLER_COLORS[i],
+            )
         else:
             lim = max(lim, peak)
-        ax.plot(*decimate(res.t, res.u), color=color, label=label, linewidth=0.8, alpha=0.9)
+        alpha = 0.45 if i == 2 else 1.0
+        ax.plot(
+            *decimate(res.t, res.u),
+            color=_CONTROLLER_COLORS[i],
+            linewidth=widths[i],
+            alpha=alpha,
+            zorder=3 - i,
+        )
     ax.set_ylim(-1.3 * lim, 1.3 * lim)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("delta_r (rad)")
-    ax.set_title("rudder delta_r, with the current")
+    ax.set_title("rudder delta_r, with the current (sgn SMC: the grey band)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="lower right")
+    no_offset(ax)
     ax = axes[1, 1]
-    for res, color, name in zip(with_c, _CONTROLLER_COLORS, CONTROLLERS, strict=True):
-        if name.startswith("classic"):
+    for i in order:
+        res = with_c[i]
+        if CONTROLLERS[i].startswith("classic"):
             continue
         m = (res.t >= 20.0) & (res.t <= 20.5)
-        ax.plot(res.t[m], res.u[m], color=color, label=name, linewidth=1.0, marker=".", ms=2)
+        ax.plot(res.t[m], res.u[m], color=_CONTROLLER_COLORS[i], linewidth=1.0, marker=".", ms=2)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("delta_r (rad)")
-    ax.set_title("rudder zoom 20-20.5 s: boundary layer vs ideal sgn (chattering)")
+    ax.set_title("rudder zoom 20-20.5 s: boundary layer vs sgn")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
-    tv = {
-        n.replace(" (eq. 4)", "\n(eq. 4)"): r.metrics()["total_variation"]
-        for n, r in zip(CONTROLLERS, with_c, strict=True)
-    }
-    plot_bars(
-        tv,
+    no_offset(ax)
+    short = [n.replace(" (eq. 4)", "\n(eq. 4)") for n in CONTROLLERS]
+    _bars(
         axes[2, 0],
-        ylabel="total variation of delta_r (rad)",
-        colors=_CONTROLLER_COLORS,
-        title="chattering: total variation sum |delta_r(t_i) - delta_r(t_i-1)|, with current",
+        {n: r.metrics()["total_variation"] for n, r in zip(short, with_c, strict=True)},
+        "rad",
+        "chattering: total variation sum |delta_r(t_i) - delta_r(t_i-1)|",
     )
-    err = {
-        n.replace(" (eq. 4)", "\n(eq. 4)"): r.metrics()["max_abs_error"]
-        for n, r in zip(CONTROLLERS, with_c, strict=True)
-    }
-    plot_bars(
-        err,
+    _bars(
         axes[2, 1],
-        ylabel="max |psi - psi_d| (rad)",
-        colors=_CONTROLLER_COLORS,
-        title="tracking: peak heading error, with current",
+        {n: r.metrics()["max_abs_error"] for n, r in zip(short, with_c, strict=True)},
+        "rad",
+        "tracking: peak heading error max |psi - psi_d|",
+    )
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    keep = sorted(range(len(labels)), key=lambda j: CONTROLLERS.index(labels[j]))
+    fig.legend(
+        [handles[j] for j in keep],
+        [labels[j] for j in keep],
+        loc="outside lower center",
+        ncol=3,
     )
     fig.suptitle(
         f"Not in the paper: FRSMC vs the classic surface of eq. (4) vs a fixed-gain "
@@ -329,7 +464,12 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
         ),
         (
             "fig08_steering_yaw_rate",
-            lambda: _fig_family(runs.steering, "r", _steering_title(8, "yaw angular velocity r")),
+            lambda: _fig_family(
+                runs.steering,
+                "r",
+                _steering_title(8, "yaw angular velocity r"),
+                note=_same_curves(runs.steering, "r"),
+            ),
         ),
         (
             "fig09_steering_rudder",
@@ -339,11 +479,18 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
         ("fig11_diving_pitch", lambda: _fig11(runs)),
         (
             "fig12_diving_pitch_rate",
-            lambda: _fig_family(runs.diving, "q", _diving_title(12, "pitch angular velocity q")),
+            lambda: _fig_family(
+                runs.diving,
+                "q",
+                _diving_title(12, "pitch angular velocity q"),
+                note=_ETA2_SPIKE,
+            ),
         ),
         (
             "fig13_diving_stern_plane",
-            lambda: _fig_family(runs.diving, "u", _diving_title(13, "control input delta_s")),
+            lambda: _fig_family(
+                runs.diving, "u", _diving_title(13, "control input delta_s"), note=_ETA2_SPIKE
+            ),
         ),
         ("fig14_diving_disturbance", lambda: _fig14(runs)),
         ("root_locus_steering", lambda: _fig_root_locus(st, "steering", "eq. (20)")),

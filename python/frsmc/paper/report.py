@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from .claims import PaperRuns, chattering_index
-from .figures import CONTROLLERS, SIGN_GAIN
+from .figures import CAPTIONS, CONTROLLERS, SIGN_GAIN
 
 __all__ = ["comparison_table", "comparison_description", "report_markdown"]
 
@@ -202,5 +202,7 @@ def report_markdown(report: Mapping[str, Any], fmt: str) -> str:
     for stem in report["figures"]:
         file = f"{stem}.{fmt}"
         lines.append(f"![{stem}]({file})" if fmt == "png" else f"- [{stem}]({file})")
+        if stem in CAPTIONS:
+            lines += ["", f"*{_md_escape(CAPTIONS[stem])}*"]
         lines.append("")
     return "\n".join(lines) + "\n"
