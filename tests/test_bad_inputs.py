@@ -1335,7 +1335,8 @@ def test_csv_header_quotes_names_with_commas_quotes_and_line_breaks(tmp_path, sm
     assert run_cli("run", str(small_toml), "--out", str(tmp_path / "o"), "--quiet") == 0
     with open(tmp_path / "o" / "timeseries.csv", newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0][:4] == ["t", *names]
+    units = ["m/s", "rad/s", "rad"]  # the header carries each column's unit in brackets
+    assert rows[0][:4] == ["t [s]", *(f"{n} [{u}]" for n, u in zip(names, units, strict=True))]
     assert all(len(r) == len(rows[0]) for r in rows)
 
 

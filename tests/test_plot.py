@@ -56,7 +56,9 @@ def test_signal_labels_carry_units(steer) -> None:
     assert plot.signal_label(sc, "v") == "v (m/s)"
     assert plot.signal_label(sc, "u") == "delta_r (rad)"
     assert plot.signal_label(sc, "error") == "psi - psi_d (rad)"
-    assert plot.signal_label(sc, "k") == "switching gain k"
+    # k in [u] and sigma in [u]*s: every frsmc design has g^T b = 1 (eqs. 5, 13, 18)
+    assert plot.signal_label(sc, "k") == "switching gain k (rad)"
+    assert plot.signal_label(sc, "sigma") == "sliding function sigma (rad*s)"
 
 
 # ---------------------------------------------------------------- time series

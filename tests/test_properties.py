@@ -175,7 +175,11 @@ def signals(draw: st.DrawFn) -> dict[str, Any]:
 @SETTINGS
 @given(overrides=signals())
 def test_references_and_disturbances_give_a_result_or_a_named_error(overrides):
-    outcome(lambda: frsmc.simulate(paper_steering(current=0.0, t_final=2.0), **overrides))
+    import warnings
+
+    with warnings.catch_warnings():  # a heading beyond 2 pi rad warns (degrees?): legal here
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        outcome(lambda: frsmc.simulate(paper_steering(current=0.0, t_final=2.0), **overrides))
 
 
 # ------------------------------------------------------------------ Plant

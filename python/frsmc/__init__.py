@@ -45,6 +45,7 @@ from .tuner import FuzzyTuner
 __all__ = [
     "__version__",
     "errors",
+    "metrics",
     "paper",
     "scenarios",
     "vehicles",

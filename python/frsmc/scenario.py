@@ -294,7 +294,13 @@ def _reference_peak(reference: Any) -> float:
         return x if math.isfinite(x) else 0.0
 
     if hasattr(reference, "amplitude") and hasattr(reference, "offset"):  # RaisedSine
-        return num("offset") + num("amplitude")
+        # offset + A sin(...) + A runs from offset to offset + 2 A, then holds
+        try:
+            a, off = (float(getattr(reference, k)) for k in ("amplitude", "offset"))
+        except (TypeError, ValueError, OverflowError):  # refused later, by the core's checks
+            return 0.0
+        end = abs(off + 2.0 * a) if math.isfinite(a + off) else 0.0
+        return max(num("offset"), end, num("hold"))
     return max(num("value"), num("initial"), num("y"))
 
 

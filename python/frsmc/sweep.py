@@ -128,6 +128,16 @@ def _load(spec: str) -> tuple[str, Scenario | None]:
     return family, base
 
 
+#: Axis labels of the swept parameters, with units: eta is the paper's dimensionless speed
+#: ratio, the current Vc of eq. (1) has no unit there, da11 is a rate of eq. (2).
+_PARAMETER_LABELS = {
+    "eta": "eta (speed ratio, -)",
+    "current": "current Vc (eq. 1; the paper gives no unit)",
+    "da11": "delta a11 (1/s)",
+    "run": "run index",
+}
+
+
 def plot_robustness(
     result: BatchResult,
     metrics: Sequence[str] = METRICS_OF_INTEREST,
@@ -155,6 +165,10 @@ def plot_robustness(
     """
     from matplotlib.figure import Figure
 
+    from .metrics import metric_units
+    from .plot import no_offset
+
+    units = metric_units(result.scenarios[0]) if result.scenarios else {}
     params = list(result.parameters) or ["run"]
     if fig is None:
         fig = Figure(figsize=(3.6 * len(params) + 0.6, 2.6 * len(metrics) + 0.6))
@@ -173,10 +187,12 @@ def plot_robustness(
                 for xf in xs[~ok]:
                     ax.axvline(xf, color="tab:red", lw=0.6, alpha=0.5)
             if r == len(metrics) - 1:
-                ax.set_xlabel(pname)
+                ax.set_xlabel(_PARAMETER_LABELS.get(pname, pname))
             if c == 0:
-                ax.set_ylabel(mname)
+                unit = units.get(mname, "")
+                ax.set_ylabel(f"{mname} ({unit})" if unit else mname)
             ax.grid(True, alpha=0.3)
+            no_offset(ax)  # an offset label blows a 1e-6 spread up to the full axis
     failed = result.n_failed
     text = f"{len(result)} runs"
     if failed:

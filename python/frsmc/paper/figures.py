@@ -67,8 +67,8 @@ CAPTIONS = {
 }
 
 _ETA2_SPIKE = (
-    "eta = 2 is the nominal plant: the fuzzy gain k has stayed 0 until d(t) starts at "
-    "t = 100 s, so only that run shows the spike"
+    "the spike at t = 100 s, eta = 2 only: the nominal plant,\n"
+    "whose fuzzy gain k is still 0 when d(t) starts"
 )
 
 #: The fixed switching gain of the sign-switching SMC in the comparison. With the integral
@@ -105,16 +105,16 @@ def _family(results: Mapping[float, Any]) -> list[Any]:
     return [results[e] for e in sorted(results)]
 
 
-def _note(ax: Any, text: str, *, top: bool = False) -> None:
-    """A note on the figure itself, in the axes' lower (or upper) left corner."""
+def _note(ax: Any, text: str, *, top: bool = False, right: bool = False) -> None:
+    """A note on the figure itself, in a corner of the axes (lower left by default)."""
     ax.text(
-        0.01,
+        0.99 if right else 0.01,
         0.98 if top else 0.02,
         text,
         transform=ax.transAxes,
         fontsize="small",
         va="top" if top else "bottom",
-        ha="left",
+        ha="right" if right else "left",
         bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.85, "edgecolor": "0.7"},
     )
 
@@ -126,6 +126,7 @@ def _fig_family(
     *,
     reference: bool = False,
     note: str | None = None,
+    note_right: bool = False,
 ) -> Any:
     fig, axes = _figure()
     plot_family(
@@ -138,7 +139,7 @@ def _fig_family(
         styles=_ETA_STYLES,
     )
     if note:
-        _note(axes[0, 0], note)
+        _note(axes[0, 0], note, right=note_right)
     return fig
 
 
@@ -254,7 +255,7 @@ def _fig14(runs: PaperRuns) -> Any:
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("delta_s (rad)")
     ax.set_title("stern plane delta_s: the disturbance-rejection effort")
-    _note(ax, _ETA2_SPIKE)
+    _note(ax, _ETA2_SPIKE, right=True)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     for ax, signal, unit, name in (
@@ -484,12 +485,17 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
                 "q",
                 _diving_title(12, "pitch angular velocity q"),
                 note=_ETA2_SPIKE,
+                note_right=True,
             ),
         ),
         (
             "fig13_diving_stern_plane",
             lambda: _fig_family(
-                runs.diving, "u", _diving_title(13, "control input delta_s"), note=_ETA2_SPIKE
+                runs.diving,
+                "u",
+                _diving_title(13, "control input delta_s"),
+                note=_ETA2_SPIKE,
+                note_right=True,
             ),
         ),
         ("fig14_diving_disturbance", lambda: _fig14(runs)),
