@@ -255,3 +255,45 @@ def test_no_pyplot_figure_is_left_open(steer) -> None:
     plot.plot_family([steer], "psi", _ax())
     plot.plot_root_locus(steer.scenario.design, _ax())
     assert plt.get_fignums() == before
+
+
+def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
+    """Under saturation the applied u (clipped at +-0.4) has its own axis scaled to the
+    limits, the law's parts another; sigma and k have units; no offset label anywhere."""
+    run = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=20.0), max_abs_u=0.4)
+    assert run.metrics()["saturation_time"] > 1.0
+    assert np.max(np.abs(run.u_switch)) > 10 * 0.4  # the parts leave the actuator's range
+    axes = Figure().subplots(4, 1)
+    plot.plot_control(run, axes)
+    a_u, a_parts, a_sigma, a_k = axes
+    applied = a_u.get_lines()[0]
+    np.testing.assert_array_equal(applied.get_ydata(), plot.decimate(run.t, run.u)[1])
+    limits = sorted(ln.get_ydata()[0] for ln in a_u.get_lines()[1:])
+    assert limits == [-0.4, 0.4]
+    assert a_u.get_ylim() == pytest.approx((-0.46, 0.46))
+    assert [ln.get_label() for ln in a_parts.get_lines()] == [
+        "delta_r nominal part u_o",
+        "delta_r switching part u_s",
+    ]
+    assert a_sigma.get_ylabel() == "sliding function sigma (rad*s)"
+    assert a_k.get_ylabel() == "switching gain k (rad)"
+    for ax in axes:
+        ax.figure.canvas.draw()
+        assert ax.yaxis.get_offset_text().get_text() == ""
+        assert ax.get_ylabel()
+    with pytest.raises(ConfigError, match="axes: expected 4"):
+        plot.plot_control(run, axes[:3])
+
+
+def test_tiny_variation_has_no_offset_label() -> None:
+    run = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=1.0))
+    ax = _ax()
+    ax.plot([0.0, 1.0], [0.0191333, 0.0191338])
+    plot.no_offset(ax)
+    ax.figure.canvas.draw()
+    assert ax.yaxis.get_offset_text().get_text() == ""
+    ax2 = _ax()
+    plot.plot_signal(run, "psi", ax2)
+    ax2.set_ylim(1.0, 1.0 + 1e-6)
+    ax2.figure.canvas.draw()
+    assert ax2.yaxis.get_offset_text().get_text() == ""

@@ -59,3 +59,10 @@ def test_wrong_length_state_names_are_refused() -> None:
     sc = frsmc.scenarios.paper_steering()
     with pytest.raises(ConfigError, match=r"^state_names: expected 3 names"):
         sc.replace(state_names=("v", "r"))
+
+
+def test_a_raised_sine_reference_warns_on_its_travel() -> None:
+    sc = frsmc.scenarios.paper_steering()
+    with pytest.warns(FrsmcWarning, match="reaches 10"):
+        sc.replace(reference=frsmc.RaisedSine(5.0, 10.0))  # 0 -> 2 A = 10 rad
+    sc.replace(reference=frsmc.RaisedSine(3.0, 10.0))  # 0 -> 6 rad: within a turn
