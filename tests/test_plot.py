@@ -257,6 +257,12 @@ def test_no_pyplot_figure_is_left_open(steer) -> None:
     assert plt.get_fignums() == before
 
 
+def _draw(ax) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(ax.figure).draw()  # a bare Figure's canvas does not lay out tick labels
+
+
 def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
     """Under saturation the applied u (clipped at +-0.4) has its own axis scaled to the
     limits, the law's parts another; sigma and k have units; no offset label anywhere."""
@@ -278,7 +284,7 @@ def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
     assert a_sigma.get_ylabel() == "sliding function sigma (rad*s)"
     assert a_k.get_ylabel() == "switching gain k (rad)"
     for ax in axes:
-        ax.figure.canvas.draw()
+        _draw(ax)
         assert ax.yaxis.get_offset_text().get_text() == ""
         assert ax.get_ylabel()
     with pytest.raises(ConfigError, match="axes: expected 4"):
@@ -289,11 +295,13 @@ def test_tiny_variation_has_no_offset_label() -> None:
     run = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=1.0))
     ax = _ax()
     ax.plot([0.0, 1.0], [0.0191333, 0.0191338])
+    _draw(ax)
+    assert ax.yaxis.get_offset_text().get_text() != ""  # matplotlib's default: an offset
     plot.no_offset(ax)
-    ax.figure.canvas.draw()
+    _draw(ax)
     assert ax.yaxis.get_offset_text().get_text() == ""
     ax2 = _ax()
     plot.plot_signal(run, "psi", ax2)
     ax2.set_ylim(1.0, 1.0 + 1e-6)
-    ax2.figure.canvas.draw()
+    _draw(ax2)
     assert ax2.yaxis.get_offset_text().get_text() == ""
