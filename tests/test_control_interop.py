@@ -67,7 +67,7 @@ def test_discrete_time_systems_are_refused(dt) -> None:
     ss = control.ss(A_CCF, B_CCF.reshape(-1, 1), C_CCF.reshape(1, -1), 0, dt)
     with pytest.raises(ConfigError, match=r"^A\.dt: .*continuous-time"):
         frsmc.Plant(ss)
-    with pytest.raises(ConfigError, match=r"A\.dt"):
+    with pytest.raises(ConfigError, match=r"^plant\.dt: "):
         frsmc.Scenario(plant=control.tf(NUM, DEN, dt), design=None, reference=None)
     with pytest.raises(DesignError, match=r"A\.dt"):
         frsmc.place_surface(control.tf(NUM, DEN, dt), poles=[-1.0, -1.5, -2.0])

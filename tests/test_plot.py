@@ -305,3 +305,11 @@ def test_tiny_variation_has_no_offset_label() -> None:
     ax2.set_ylim(1.0, 1.0 + 1e-6)
     _draw(ax2)
     assert ax2.yaxis.get_offset_text().get_text() == ""
+
+
+def test_every_reproduction_figure_has_a_caption() -> None:
+    from frsmc.paper.figures import CAPTIONS, FIGURES
+
+    assert set(CAPTIONS) == set(FIGURES)
+    assert "k is still 0" in CAPTIONS["fig12_diving_pitch_rate"]
+    assert "coincide" in CAPTIONS["fig08_steering_yaw_rate"]

@@ -160,7 +160,8 @@ class Scenario:
     def __post_init__(self) -> None:
         if not isinstance(self.plant, Plant) and _coerce.is_state_space(self.plant):
             # A python-control StateSpace or TransferFunction, as the design functions take.
-            object.__setattr__(self, "plant", Plant(self.plant))
+            A, b, c = _coerce.state_space_parts(self.plant, field="plant")
+            object.__setattr__(self, "plant", Plant(A, b, c))
         if not isinstance(self.plant, Plant):
             raise ConfigError(
                 f"plant: expected a frsmc.Plant, got {type(self.plant).__name__}", field="plant"
