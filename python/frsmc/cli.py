@@ -230,7 +230,7 @@ def write_run(
         written. Either way a file is created new, never written through a link.
     csv_every : int
         Write every ``csv_every``-th recorded sample (and the last) to the CSV
-        (:data:`CSV_EVERY` by default; 1 for every sample). The NPZ has every sample.
+        (``CSV_EVERY`` = 10 by default; 1 for every sample). The NPZ has every sample.
 
     Returns
     -------

@@ -25,8 +25,8 @@ class Plant:
         ``StateSpace`` (``D = 0``) or strictly proper ``TransferFunction`` may be given
         instead, with ``b`` and ``c`` left out. A transfer function is realised in
         controllable canonical form (``x = (z, z', ...)``, ``b = e_n``, output ``c^T x`` with
-        ``c`` the numerator's coefficients; see
-        :func:`frsmc._coerce.transfer_function_parts`), so its states are not the vehicle's.
+        ``c`` the numerator's coefficients, ascending; a common root of numerator and
+        denominator is refused), so its states are not the vehicle's.
     b : array_like (n,)
         Input vector.
     c : array_like (n,)
