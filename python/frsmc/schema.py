@@ -5,15 +5,15 @@ the Rust core reads and names in its errors) and the TOML key (what a scenario f
 Two kinds of rows:
 
 * **settings**: plain values of the scenario (``dt``, ``sample_time``, ``max_abs_u``, ...).
-  Each is declared *once*, as a field of :class:`frsmc.Scenario` made with :func:`setting`
+  Each is declared *once*, as a field of :class:`frsmc.Scenario` made with ``setting()``
   (core path, TOML key, default, one line of documentation). That line drives
-  :func:`frsmc.scenario.to_config`, the TOML loader and writer, the scenario's documentation
+  ``frsmc.scenario.to_config``, the TOML loader and writer, the scenario's documentation
   and the naming of errors; adding a law option is that line plus the core's field.
 * **parts**: the structured members (the plant's matrices, the surface, the gain and the
   switching function, the reference and the disturbances), whose names differ between the
-  three vocabularies only at their root (:data:`PARTS`).
+  three vocabularies only at their root (``PARTS``).
 
-:func:`user_field` and :func:`user_message` put a core error in the user's words by looking
+``user_field()`` and ``user_message()`` put a core error in the user's words by looking
 the core path up in this table (longest prefix wins), not by pattern matching.
 
 The defaults of the settings are stated here and sent explicitly with every run, so the core's

@@ -103,7 +103,7 @@ class PaperRuns:
     diving_sign : dict of float to SimulationResult
         Diving with the ideal sgn (no boundary layer), by eta.
     extra : dict of str to SimulationResult
-        Any further runs (the comparison of :mod:`frsmc.reproduce`).
+        Any further runs (the comparison of :mod:`frsmc.paper.reproduce`).
     """
 
     steering: dict[float, SimulationResult] = field(default_factory=dict)
@@ -574,7 +574,8 @@ def design_table(steering_design: Any = None, diving_design: Any = None) -> dict
     Parameters
     ----------
     steering_design, diving_design : SurfaceDesign, optional
-        Defaults: the designs of :func:`paper_steering` and :func:`paper_diving`.
+        Defaults: the designs of :func:`frsmc.paper.paper_steering` and
+        :func:`frsmc.paper.paper_diving`.
 
     Returns
     -------

@@ -127,8 +127,8 @@ def reproduce(
         ``progress(iterable, total=..., desc=...)`` (``tqdm.tqdm``'s signature), wrapped
         around the simulations and around the figures.
     figures : sequence of str, optional
-        Only these figure stems (of :data:`FIGURES`); all by default. The report and its
-        claims are always complete.
+        Only these figure stems (of :data:`frsmc.paper.figures.FIGURES`); all by default.
+        The report and its claims are always complete.
 
     Returns
     -------

@@ -41,7 +41,7 @@ class TurningCircle:
     metrics : dict
         ``advance`` (m, along the approach course at 90 deg heading change), ``transfer``
         (m, across it at 90 deg), ``tactical_diameter`` (m, across it at 180 deg),
-        ``steady_diameter`` (m, twice the steady radius U / |r| at the end),
+        ``steady_diameter`` (m, twice the steady radius ``U / |r|`` at the end),
         ``steady_yaw_rate`` (rad/s), ``steady_speed`` (m/s), ``speed_loss`` (fraction),
         ``time_to_90``, ``time_to_180`` (s), ``depth_change`` (m over the run), ``max_roll``
         (rad). NaN where the run did not get there.

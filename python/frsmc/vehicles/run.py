@@ -79,9 +79,9 @@ class VehicleRun:
     t : ndarray, shape (S,)
         Sample times (s).
     x : ndarray, shape (15, S)
-        States in :data:`frsmc.vehicles.STATE_NAMES` order.
+        States in ``frsmc.vehicles.STATE_NAMES`` order.
     u : ndarray, shape (3, S)
-        Commands in :data:`frsmc.vehicles.COMMAND_NAMES` order.
+        Commands in ``frsmc.vehicles.COMMAND_NAMES`` order.
     steps : int
         RK4 steps taken.
     switches : ndarray
