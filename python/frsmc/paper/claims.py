@@ -574,7 +574,8 @@ def design_table(steering_design: Any = None, diving_design: Any = None) -> dict
     Parameters
     ----------
     steering_design, diving_design : SurfaceDesign, optional
-        Defaults: the designs of :func:`paper_steering` and :func:`paper_diving`.
+        Defaults: the designs of :func:`frsmc.paper.paper_steering` and
+        :func:`frsmc.paper.paper_diving`.
 
     Returns
     -------
