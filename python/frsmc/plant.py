@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 
 from ._coerce import array, is_state_space, state_space_parts
-from ._pickle import reduce_frozen
 from ._format import show
+from ._pickle import reduce_frozen
 from .errors import ConfigError
 
 __all__ = ["Plant"]
