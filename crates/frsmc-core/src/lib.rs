@@ -22,7 +22,7 @@ pub mod vehicle;
 
 pub use batch::{run_batch, run_batch_with};
 pub use config::{
-    ActuatorConfig, ChannelConfig, Defuzzifier, Disturbance, GainConfig, LawConfig, MetricsConfig, NominalConfig,
+    ActuatorConfig, AntiWindup, ChannelConfig, Discretization, Defuzzifier, Disturbance, GainConfig, LawConfig, MetricsConfig, NominalConfig,
     PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SimConfig, SolverConfig, SurfaceConfig, SurfaceKind,
     Switching, SystemConfig, TunerConfig, MAX_SETS,
 };

@@ -15,7 +15,7 @@ mod common;
 use std::path::PathBuf;
 
 use common::{diving, fixed_law, steering};
-use frsmc_core::{simulate, Defuzzifier, GainConfig, Metrics, SimConfig, SurfaceKind, Switching, TunerConfig};
+use frsmc_core::{simulate, AntiWindup, Defuzzifier, Discretization, GainConfig, Metrics, SimConfig, SurfaceKind, Switching, TunerConfig};
 use serde_json::{json, Value};
 
 fn data(name: &str) -> PathBuf {
@@ -39,15 +39,20 @@ fn core_runs() -> Vec<(String, SimConfig)> {
     }
     let mut c = steering(2.0);
     c.law.sampled = true;
+    // Recorded before the digital law and anti-windup existed: the law of that time.
+    c.law.discretization = Discretization::Held;
     runs.push(("steering sampled".into(), c));
     let mut c = steering(3.0);
     c.solver.t_final = 40.0;
     c.law.actuator.max_rate = Some(0.5);
+    c.law.anti_windup = Some(AntiWindup::None);
     runs.push(("steering rate limit".into(), c.clone()));
     c.law.sampled = true;
+    c.law.discretization = Discretization::Held;
     runs.push(("steering sampled rate limit".into(), c));
     let mut c = steering(3.0);
     c.law.actuator.max_abs = Some(0.3);
+    c.law.anti_windup = Some(AntiWindup::None);
     runs.push(("steering magnitude limit".into(), c));
     let mut c = steering(3.0);
     c.law.gain = GainConfig::Bound { alpha: vec![0.3, 0.4, 0.0], alpha_w: 0.05, alpha_0: 0.1 };
@@ -76,6 +81,9 @@ fn core_runs() -> Vec<(String, SimConfig)> {
     runs
 }
 
+/// The metrics the fixtures were recorded with (later ones are newer than the fixtures).
+const RECORDED: usize = 11;
+
 fn check(file: &str) -> usize {
     let text = std::fs::read_to_string(data(file)).unwrap();
     let doc: Value = serde_json::from_str(&text).unwrap();
@@ -86,7 +94,7 @@ fn check(file: &str) -> usize {
         let name = run["name"].as_str().unwrap();
         let cfg: SimConfig = serde_json::from_value(run["config"].clone()).unwrap();
         let out = simulate(&cfg).unwrap_or_else(|e| panic!("{file} {name}: {e}"));
-        for (metric, value) in Metrics::NAMES.iter().zip(out.metrics.values()) {
+        for (metric, value) in Metrics::NAMES.iter().zip(out.metrics.values()).take(RECORDED) {
             let want = run["metrics"][metric].as_str().unwrap_or_else(|| panic!("{name}: no {metric}"));
             if bits(value) != want {
                 failures.push(format!("{name} {metric}: {value:e} ({}) vs {want}", bits(value)));

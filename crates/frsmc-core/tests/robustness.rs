@@ -161,6 +161,8 @@ fn law() -> impl Strategy<Value = LawConfig> {
             sample_time: steps_per_sample as f64 * DT,
             sampled,
             actuator: ActuatorConfig { max_abs, max_rate },
+            discretization: frsmc_core::Discretization::Digital,
+            anti_windup: None,
         })
 }
 
@@ -366,6 +368,8 @@ proptest! {
             sample_time: 0.01,
             sampled: false,
             actuator: ActuatorConfig::default(),
+        discretization: frsmc_core::Discretization::Digital,
+        anti_windup: None,
         };
         let cfg = sim_config(plant, d.g, d.lambda, law, Reference::Constant { value: 0.0 }, vec![], Some(x0.to_vec()), 10_000, 1);
         match simulate(&cfg) {
@@ -559,6 +563,8 @@ fn paper_steering_short() -> SimConfig {
         sample_time: 0.01,
         sampled: false,
         actuator: ActuatorConfig::default(),
+        discretization: frsmc_core::Discretization::Digital,
+        anti_windup: None,
     };
     let plant = PlantConfig { a, a_nominal: None, b: vec![0.12, -0.15, 0.0], c: vec![0.0, 0.0, 1.0] };
     let reference =

@@ -86,6 +86,46 @@ pub struct LawConfig {
     /// Actuator limits.
     #[serde(default)]
     pub actuator: ActuatorConfig,
+    /// Which sampled law `sampled = true` runs (ignored by the continuous law).
+    #[serde(default)]
+    pub discretization: Discretization,
+    /// Anti-windup of the surface's integral; `None` picks [`AntiWindup::Conditional`] when
+    /// an actuator limit is set and [`AntiWindup::None`] otherwise.
+    #[serde(default)]
+    pub anti_windup: Option<AntiWindup>,
+}
+
+/// The sampled-data law (`sampled = true`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Discretization {
+    /// The digital FRSMC law: equivalent control on the nominal model discretised over T
+    /// (`Phi = e^{A_o T}`, `Gamma = int_0^T e^{A_o s} ds b`), a discrete reaching law that is
+    /// the exact T-sample of the continuous reaching dynamics, and the error integral
+    /// accumulated at the samples (docs/digital.md).
+    #[default]
+    Digital,
+    /// The continuous law evaluated at the samples and held (the law before the digital one;
+    /// unstable once `k T / Phi` grows, kept for comparison).
+    Held,
+}
+
+/// Anti-windup of the integral of eq. (5) while the actuator is limited.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum AntiWindup {
+    /// The integral always runs (the paper's law).
+    None,
+    /// Integration stopped while the actuator is limited and integrating would push u further
+    /// into the limit (conditional integration, Astrom & Rundqwist 1989); the fuzzy gain held.
+    Conditional,
+    /// The integral driven back by the saturation excess `u_cmd - u` with a tracking time
+    /// constant (back-calculation, Astrom & Rundqwist 1989; Hanus et al. 1987); the fuzzy
+    /// gain held.
+    BackCalculation {
+        /// Tracking time constant T_t (s), > 0.
+        tracking_time: f64,
+    },
 }
 
 fn default_sample_time() -> f64 {

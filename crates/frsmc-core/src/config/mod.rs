@@ -20,7 +20,7 @@ mod surface;
 mod tuner;
 
 pub use disturbance::{Disturbance, Profile};
-pub use law::{ActuatorConfig, GainConfig, LawConfig, Switching};
+pub use law::{ActuatorConfig, AntiWindup, Discretization, GainConfig, LawConfig, Switching};
 pub use plant::PlantConfig;
 pub use reference::Reference;
 pub use surface::{SurfaceConfig, SurfaceKind};

@@ -6,7 +6,8 @@
 
 use nalgebra::SVector;
 
-use crate::config::{GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching};
+use crate::config::{AntiWindup, Discretization, GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching};
+use crate::model::digital::{reaching_target, zoh, DigitalLaw};
 use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
 use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
 
@@ -120,6 +121,16 @@ struct RateSteps {
     sample: f64,
 }
 
+/// The anti-windup in effect, resolved from the configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Windup {
+    None,
+    Conditional,
+    /// `g^T b / (lambda T_t)`: the integral rate that removes the excess `u_cmd - u` from
+    /// sigma's rate `g^T b u` within T_t.
+    Back { gain: f64 },
+}
+
 /// Signals of one law evaluation.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Signals {
@@ -130,6 +141,14 @@ pub(crate) struct Signals {
     pub u_switch: f64,
     pub k: f64,
     pub limited: bool,
+}
+
+impl Signals {
+    /// The commanded u before the actuator limits.
+    #[inline(always)]
+    pub(crate) fn u_cmd(&self) -> f64 {
+        self.u_nominal + self.u_switch
+    }
 }
 
 impl Signals {
@@ -206,6 +225,11 @@ pub(crate) struct Channel<'a, const NC: usize> {
     pub steps_per_sample: usize,
     pub reference: &'a Reference,
     names: ChannelNames,
+    /// The digital law's coefficients (`sampled` with `discretization = "digital"`).
+    pub digital: Option<DigitalLaw<NC>>,
+    pub windup: Windup,
+    /// `-lambda / (g^T b)`: the sign of the integral's pull on u (eqs. 12-13).
+    windup_direction: f64,
 }
 
 impl<'a, const NC: usize> Channel<'a, NC> {
@@ -346,6 +370,41 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         }
         spec.reference.check(&names.reference)?;
 
+        let classic = s.kind == SurfaceKind::Classic;
+        let digital = if law.sampled && law.discretization == Discretization::Digital {
+            let (phi, gamma) = zoh(&ao, &b, law.sample_time);
+            let g_gamma = g.dot(&gamma);
+            let inv_g_gamma = 1.0 / g_gamma;
+            let g_phi_i = (phi - nalgebra::SMatrix::<f64, NC, NC>::identity()).transpose() * g;
+            if !(inv_g_gamma.is_finite() && g_phi_i.iter().all(|v| v.is_finite())) || g_gamma.abs() <= 1e-12 * scale * law.sample_time {
+                return Err(Error::invalid(
+                    format!("{lf}.sample_time"),
+                    law.sample_time,
+                    &format!("the digital law needs g^T Gamma != 0 over T (got {g_gamma:e}); choose another T or discretization = \"held\""),
+                ));
+            }
+            Some(DigitalLaw { g_phi_i, inv_g_gamma, t: law.sample_time })
+        } else {
+            None
+        };
+        let limited = law.actuator.max_abs.is_some() || law.actuator.max_rate.is_some();
+        let chosen = law.anti_windup.unwrap_or(if limited { AntiWindup::Conditional } else { AntiWindup::None });
+        let windup = match chosen {
+            // The classic surface carries no integral to wind up.
+            _ if classic || s.lambda == 0.0 => Windup::None,
+            AntiWindup::None => Windup::None,
+            AntiWindup::Conditional => Windup::Conditional,
+            AntiWindup::BackCalculation { tracking_time } => {
+                let field = format!("{lf}.anti_windup.tracking_time");
+                positive(&field, tracking_time)?;
+                let gain = gb / (s.lambda * tracking_time);
+                if !gain.is_finite() {
+                    return Err(Error::invalid(field, format!("{tracking_time:e}"), "is too small (g^T b / (lambda T_t) overflows)"));
+                }
+                Windup::Back { gain }
+            }
+        };
+
         Ok(Channel {
             input: spec.input,
             states,
@@ -356,7 +415,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             inv_gb,
             gc: g.dot(&vector::<NC>(spec.c)),
             lambda: s.lambda,
-            classic: s.kind == SurfaceKind::Classic,
+            classic,
             x0: SVector::zeros(),
             switching,
             gain,
@@ -368,6 +427,9 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             steps_per_sample: 1,
             reference: spec.reference,
             names: names.clone(),
+            digital,
+            windup,
+            windup_direction: -s.lambda * inv_gb,
         })
     }
 
@@ -486,6 +548,72 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 Span::Sample => r.sample,
             };
             u = limit(u, a - d, a + d);
+        }
+        if let Some(m) = self.max_abs {
+            u = limit(u, -m, m);
+        }
+        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd }
+    }
+}
+
+impl<const NC: usize> Channel<'_, NC> {
+    /// The integrand of eq. (5)'s integral, `e = y - y_d`, with the anti-windup: stopped
+    /// while the actuator is limited and integrating would pull u further past the limit
+    /// (conditional), or driven back by the excess `u_cmd - u` (back-calculation).
+    #[inline(always)]
+    pub(crate) fn integrand(&self, e: f64, s: &Signals) -> f64 {
+        match self.windup {
+            Windup::None => e,
+            Windup::Conditional => {
+                if s.limited && (s.u_cmd() - s.u) * self.windup_direction * e > 0.0 {
+                    0.0
+                } else {
+                    e
+                }
+            }
+            Windup::Back { gain } => e + gain * (s.u_cmd() - s.u),
+        }
+    }
+
+    /// Whether the fuzzy gain is held while the actuator is limited (any anti-windup).
+    #[inline(always)]
+    pub(crate) fn holds_gain_when_limited(&self) -> bool {
+        self.windup != Windup::None
+    }
+
+    /// The digital law at a sample (module [`crate::model::digital`]): u_k such that the
+    /// nominal sigma_{k+1} is the reaching law's target, then the actuator limits. `z` is the
+    /// integral accumulated at the samples.
+    #[inline]
+    pub(crate) fn digital_law(
+        &self,
+        d: &DigitalLaw<NC>,
+        xs: &SVector<f64, NC>,
+        z: f64,
+        yd: (f64, f64),
+        k_held: f64,
+        anchor: Option<f64>,
+    ) -> Signals {
+        let y = self.c.dot(xs);
+        let sigma = self.sigma(xs, z, yd.0);
+        // sigma_{k+1} - sigma_k without u: g^T (Phi - I) x_k plus the integral's increment
+        // lambda T e_k (eq. 5), or the classic surface's -g^T c (y_d,{k+1} - y_d,k).
+        let drift = if self.classic {
+            d.g_phi_i.dot(xs) - self.gc * yd.1 * d.t
+        } else {
+            d.g_phi_i.dot(xs) + self.lambda * d.t * (y - yd.0)
+        };
+        let k = match &self.gain {
+            Gain::Fixed(k) => *k,
+            Gain::Bound { alpha, offset } => alpha.dot(&xs.abs()) + offset,
+            Gain::Fuzzy { .. } => k_held,
+        };
+        let u_nominal = -d.inv_g_gamma * drift;
+        let u_switch = d.inv_g_gamma * (reaching_target(sigma, k, d.t, self.switching) - sigma);
+        let u_cmd = u_nominal + u_switch;
+        let mut u = u_cmd;
+        if let (Some(r), Some(a)) = (self.rate, anchor) {
+            u = limit(u, a - r.sample, a + r.sample);
         }
         if let Some(m) = self.max_abs {
             u = limit(u, -m, m);

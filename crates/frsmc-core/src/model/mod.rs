@@ -11,6 +11,7 @@ use crate::dynamics::Dynamics;
 use crate::error::{finite, finite_vec, positive, Error, Result};
 
 mod channel;
+pub(crate) mod digital;
 mod disturbance;
 mod plant;
 pub(crate) mod reference;

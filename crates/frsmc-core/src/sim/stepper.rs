@@ -46,12 +46,18 @@ struct LoopState {
     u_prev_grid: Option<f64>,
     /// The held signals of the sampled-data mode.
     held: Option<Signals>,
+    /// Whether the actuator was limited at the last grid point (the fuzzy gain is then held
+    /// under anti-windup).
+    limited: bool,
+    /// The digital law's integral increment `T e_k` (with anti-windup), added at the next
+    /// sample.
+    dz_pending: f64,
 }
 
 impl LoopState {
     fn new<const NC: usize>(ch: &Channel<'_, NC>) -> Self {
         let k = if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 };
-        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None }
+        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None, limited: false, dz_pending: 0.0 }
     }
 }
 
@@ -62,16 +68,19 @@ fn sample<const NC: usize>(
     ch: &Channel<'_, NC>,
     st: &mut LoopState,
     xs: &SVector<f64, NC>,
-    z: f64,
+    z: &mut f64,
     yd: (f64, f64),
     step: usize,
 ) {
     if step % ch.steps_per_sample != 0 {
         return;
     }
-    let sigma = ch.sigma(xs, z, yd.0);
+    if ch.digital.is_some() {
+        *z += st.dz_pending;
+    }
+    let sigma = ch.sigma(xs, *z, yd.0);
     if let Gain::Fuzzy { tuner, k_min, k_max, .. } = &ch.gain {
-        if step > 0 {
+        if step > 0 && !(st.limited && ch.holds_gain_when_limited()) {
             let dk = tuner.delta_k(sigma.abs(), sigma.abs() - st.abs_sigma_prev);
             // k_min <= k_max, both finite (checked at construction): this clamp cannot panic.
             st.k = (st.k + dk).clamp(*k_min, *k_max);
@@ -80,7 +89,13 @@ fn sample<const NC: usize>(
     }
     if ch.sampled {
         let anchor = st.held.map(|s| s.u);
-        st.held = Some(ch.law(xs, z, yd.0, yd.1, st.k, anchor, Span::Sample));
+        if let Some(d) = &ch.digital {
+            let s = ch.digital_law(d, xs, *z, yd, st.k, anchor);
+            st.dz_pending = d.t * ch.integrand(s.y - yd.0, &s);
+            st.held = Some(s);
+        } else {
+            st.held = Some(ch.law(xs, *z, yd.0, yd.1, st.k, anchor, Span::Sample));
+        }
     }
 }
 
@@ -159,8 +174,9 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         for j in 0..C {
             let ch = &m.channels[j];
             let xs = ch.measure::<N, ID>(&x);
-            sample(ch, &mut st[j], &xs, z[j], yd[j], step);
+            sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
             let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
+            st[j].limited = s.limited;
             if let Some((name, value)) = s.non_finite() {
                 let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
                 return Err(Error::Diverged {
@@ -189,7 +205,8 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         // stage: RK4 over [t, t + h], the law in every stage.
         let mut dz1 = SVector::<f64, C>::zeros();
         for j in 0..C {
-            dz1[j] = s1[j].y - yd[j].0;
+            // The digital law accumulates its integral at the samples instead.
+            dz1[j] = if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
         }
         let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
@@ -220,12 +237,12 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                 for j in 0..C {
                     let ch = &m.channels[j];
                     let xm = ch.measure::<N, ID>(xs);
-                    let uj = match st[j].held {
-                        Some(s) if ch.sampled => s.u,
-                        _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span).u,
+                    let sj = match st[j].held {
+                        Some(s) if ch.sampled => s,
+                        _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span),
                     };
-                    set_input(&mut us, ch.input, uj);
-                    dz[j] = ch.output(&xm) - r[j].0;
+                    set_input(&mut us, ch.input, sj.u);
+                    dz[j] = if ch.digital.is_some() { 0.0 } else { ch.integrand(ch.output(&xm) - r[j].0, &sj) };
                 }
                 (m.plant.deriv(ts, xs, &us), dz)
             },

@@ -77,6 +77,8 @@ pub fn fuzzy_law() -> LawConfig {
         sample_time: 0.01,
         sampled: false,
         actuator: ActuatorConfig::default(),
+        discretization: frsmc_core::Discretization::Digital,
+        anti_windup: None,
     }
 }
 

@@ -1,0 +1,124 @@
+//! The digital FRSMC law (`sampled = true`, `discretization = "digital"`): the controller sees
+//! the state every T and holds u (zero-order hold). Derivation in docs/digital.md.
+//!
+//! On the nominal model discretised over T, `x_{k+1} = Phi x_k + Gamma u_k` with
+//! `Phi = e^{A_o T}` and `Gamma = int_0^T e^{A_o s} ds b`, and with the error integral of
+//! eq. (5) accumulated at the samples, `z_{k+1} = z_k + T e_k`, the sliding function moves as
+//! `sigma_{k+1} = sigma_k + g^T (Phi - I) x_k + lambda T e_k + g^T Gamma u_k`. The law picks
+//! u_k so that `sigma_{k+1}` lands on the reaching law's target: the equivalent part cancels
+//! the drift and the switching part moves sigma along the *exact* T-sample of the continuous
+//! reaching dynamics `sigma' = -k s(sigma)` (a discrete reaching law in the sense of Gao, Wang
+//! & Homaifa 1995, IEEE Trans. Ind. Electron. 42(2)). That map never crosses zero and
+//! contracts for every k T / Phi, so the quasi-sliding band is set by the model mismatch over
+//! one period, not by the gain; as T -> 0 both parts tend to eqs. (12)-(13).
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+use crate::model::channel::SwitchFn;
+
+/// The digital law's coefficients, computed once.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct DigitalLaw<const NC: usize> {
+    /// `(Phi - I)^T g`.
+    pub g_phi_i: SVector<f64, NC>,
+    /// `1 / (g^T Gamma)`.
+    pub inv_g_gamma: f64,
+    /// T.
+    pub t: f64,
+}
+
+/// `(Phi, Gamma)` of the zero-order-hold discretisation over `t`, from the exponential of the
+/// augmented matrix `[[A, b], [0, 0]] t` (whose top blocks are exactly Phi and Gamma).
+pub(crate) fn zoh<const NC: usize>(
+    a: &SMatrix<f64, NC, NC>,
+    b: &SVector<f64, NC>,
+    t: f64,
+) -> (SMatrix<f64, NC, NC>, SVector<f64, NC>) {
+    let mut m = DMatrix::<f64>::zeros(NC + 1, NC + 1);
+    for i in 0..NC {
+        for j in 0..NC {
+            m[(i, j)] = a[(i, j)] * t;
+        }
+        m[(i, NC)] = b[i] * t;
+    }
+    let e = m.exp();
+    (SMatrix::from_fn(|i, j| e[(i, j)]), SVector::from_fn(|i, _| e[(i, NC)]))
+}
+
+/// Where sigma is after T under `sigma' = -k s(sigma)`, solved exactly: with sgn, it moves
+/// k T toward zero and stops there; with sat(sigma / Phi), it moves at rate k outside the
+/// layer and decays as `e^{-k t / Phi}` inside it.
+#[inline]
+pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -> f64 {
+    if !(k > 0.0) {
+        return sigma;
+    }
+    let a = sigma.abs();
+    let s = if sigma < 0.0 { -1.0 } else { 1.0 };
+    match switching {
+        SwitchFn::Sign => s * (a - k * t).max(0.0),
+        SwitchFn::Sat { inv_phi } => {
+            // The layer is never thinner than one period's travel k T: inside it sigma then
+            // shrinks by at most e^{-1} a sample (Gao et al.'s 1 - q T >= 0 with q = k / Phi),
+            // so a disturbance between samples is not cancelled dead-beat in one period.
+            let phi = (1.0 / inv_phi).max(2.0 * k * t);
+            let inv_phi = 1.0 / phi;
+            if a > phi {
+                let t_layer = (a - phi) / k;
+                if t_layer >= t {
+                    s * (a - k * t)
+                } else {
+                    s * phi * (-(k * inv_phi) * (t - t_layer)).exp()
+                }
+            } else {
+                sigma * (-(k * inv_phi) * t).exp()
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zoh_of_a_scalar_lag_is_the_closed_form() {
+        let a = SMatrix::<f64, 1, 1>::new(-2.0);
+        let b = SVector::<f64, 1>::new(3.0);
+        let (phi, gamma) = zoh(&a, &b, 0.1);
+        assert!((phi[0] - (-0.2f64).exp()).abs() < 1e-15);
+        assert!((gamma[0] - 3.0 * (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn zoh_of_a_double_integrator() {
+        let a = SMatrix::<f64, 2, 2>::new(0.0, 1.0, 0.0, 0.0);
+        let b = SVector::<f64, 2>::new(0.0, 1.0);
+        let (phi, gamma) = zoh(&a, &b, 0.5);
+        assert!((phi[(0, 1)] - 0.5).abs() < 1e-15 && (phi[(0, 0)] - 1.0).abs() < 1e-15);
+        assert!((gamma[0] - 0.125).abs() < 1e-15 && (gamma[1] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn reaching_target_never_crosses_zero_and_matches_the_flow() {
+        let sat = SwitchFn::Sat { inv_phi: 1.0 / 0.05 };
+        for sigma in [-3.0, -0.06, -0.01, 0.0, 0.02, 0.05, 1.0] {
+            for k in [0.0, 0.1, 5.0, 50.0, 1e4] {
+                for f in [SwitchFn::Sign, sat] {
+                    let next = reaching_target(sigma, k, 0.05, f);
+                    assert!(next.abs() <= sigma.abs() && next * sigma >= 0.0, "{sigma} {k} -> {next}");
+                }
+            }
+        }
+        // Outside the layer for the whole period: a straight line at rate k.
+        assert!((reaching_target(1.0, 2.0, 0.1, sat) - 0.8).abs() < 1e-15);
+        // Inside: the exponential; and the flow integrated finely agrees across the edge.
+        let (k, t) = (2.0, 0.1);
+        let mut s = 0.1f64;
+        let n = 100_000;
+        for _ in 0..n {
+            s -= k * (s / 0.05).clamp(-1.0, 1.0) * t / f64::from(n);
+        }
+        assert!((reaching_target(0.1, k, t, sat) - s).abs() < 1e-5);
+    }
+}
