@@ -311,7 +311,7 @@ def _save(fig: Any, path: Path, fmt: str, dpi: int, force: bool) -> Path:
 def _cmd_run(args: argparse.Namespace) -> int:
     from .paper.reproduce import check_dpi
     from .scenario_file import load_scenario
-    from .simulate import simulate
+    from .simulate import run_warnings, simulate
 
     check_dpi(args.dpi)
     scenario = load_scenario(args.scenario)
@@ -335,6 +335,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"{scenario.name}: max |e| = {m['max_abs_error']:.4g}, final e = {m['final_error']:.3g}, "
         f"max |u| = {m['max_abs_u']:.4g}, total variation = {m['total_variation']:.4g}"
     )
+    for problem in run_warnings(m):
+        print(f"warning: {problem}")
     print(f"wrote {len(files)} files to {out}")
     return 0
 

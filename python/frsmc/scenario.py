@@ -56,6 +56,12 @@ OLD_KEYWORDS = (*FUZZY_KEYWORDS, "boundary_layer")
 
 _SETTINGS_MARK = "    <settings>\n"
 
+#: The settings that name a method, with the names the core knows.
+_CHOICES = {
+    "discretization": ("digital", "held"),
+    "anti_windup": ("none", "conditional", "back_calculation"),
+}
+
 
 @dataclass(frozen=True, init=True)
 class Scenario:
@@ -110,6 +116,26 @@ class Scenario:
         "controller.sampled",
         False,
         "Zero-order-hold the law every ``T`` instead of evaluating it at every RK4 stage.",
+    )
+    discretization: str = setting(
+        "law.discretization",
+        "controller.discretization",
+        "digital",
+        "The sampled law: ``\"digital\"`` (designed for T, docs/digital.md) or ``\"held\"`` "
+        "(the continuous law held).",
+    )
+    anti_windup: str | None = setting(
+        "law.anti_windup",
+        "controller.anti_windup",
+        None,
+        "``\"none\"``, ``\"conditional\"`` or ``\"back_calculation\"``; None: conditional "
+        "when an actuator limit is set, none otherwise.",
+    )
+    tracking_time: float = setting(
+        "law.tracking_time",
+        "controller.tracking_time",
+        1.0,
+        "Tracking time constant T_t (s) of the back-calculation anti-windup.",
     )
     max_abs_u: float | None = setting(
         "law.actuator.max_abs", "actuator.max_abs", None, "Actuator magnitude limit |u|."
@@ -171,6 +197,13 @@ class Scenario:
             )
         object.__setattr__(self, "disturbances", tuple(dist))
         object.__setattr__(self, "gain", as_gain(self.gain))
+        for name, allowed in _CHOICES.items():
+            value = getattr(self, name)
+            if value is not None and value not in allowed:
+                raise ConfigError(
+                    f"{name}: expected one of {', '.join(map(repr, allowed))}, got {show(value)}",
+                    field=name,
+                )
         object.__setattr__(self, "switching", as_switching(self.switching))
         n = self.plant.n
         for name in ("state_names", "state_units"):
@@ -270,6 +303,8 @@ def _document_settings(cls: type) -> None:
         "count": "int",
         "flag": "bool",
         "optional_vector": "sequence of float, optional",
+        "text": "str",
+        "optional_text": "str, optional",
     }
     lines = "".join(
         f"    {row.python} : {types[row.kind]}\n        {row.doc}\n" for row in settings_of(cls)
@@ -337,6 +372,8 @@ def _value(kind: str, value: Any, name: str) -> Any:
         return _coerce.flag(value, name)
     if kind == "optional_vector":
         return None if value is None else _coerce.array(value, name, ndim=1).tolist()
+    if kind in ("text", "optional_text"):
+        return value  # checked against its choices when the scenario was made
     raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 

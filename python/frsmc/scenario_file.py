@@ -271,6 +271,8 @@ def _setting(kind: str, v: Any, path: str) -> Any:
         return v
     if kind == "optional_vector":
         return tuple(_vector(v, path))
+    if kind in ("text", "optional_text"):
+        return _string(v, path)
     raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 

@@ -47,6 +47,8 @@ _KINDS = {
     "int": "count",
     "bool": "flag",
     "Sequence[float] | None": "optional_vector",
+    "str": "text",
+    "str | None": "optional_text",
 }
 
 

@@ -2,14 +2,42 @@
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Mapping
 from typing import Any
 
 from . import _frsmc
-from .errors import ConfigError
+from .errors import ConfigError, FrsmcWarning
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
-__all__ = ["simulate"]
+__all__ = ["simulate", "run_warnings"]
+
+# The bits of the core's ``warning_flags`` metric, with what each says.
+_WARNINGS = (
+    (1, "the actuator was at its limit for {sat:.3g} s, more than half the run"),
+    (2, "the fuzzy switching gain ended pinned at its upper clamp k_max"),
+    (4, "the output is still outside the settling band at the end of the run"),
+)
+
+
+def run_warnings(metrics: Mapping[str, float]) -> list[str]:
+    """What a run's ``warning_flags`` metric says, one sentence per problem.
+
+    Parameters
+    ----------
+    metrics : mapping of str to float
+        A run's metrics (``SimulationResult.metrics()``).
+
+    Returns
+    -------
+    list of str
+        Empty for a run with no warning.
+    """
+    flags = int(metrics.get("warning_flags", 0.0))
+    sat = metrics.get("saturation_time", 0.0)
+    return [text.format(sat=sat) for bit, text in _WARNINGS if flags & bit]
+
 
 
 def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
@@ -36,10 +64,20 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
         ``dt``, ``gain.k_max``, ``Plant.A[1][2]``).
     DivergenceError
         The closed loop diverged (with the time and the state).
+
+    Warns
+    -----
+    FrsmcWarning
+        The run ended with its actuator limited for most of the run, its fuzzy gain at its
+        clamp, or its output outside the settling band (the ``warning_flags`` metric).
     """
     s = apply_overrides(scenario, overrides)
     try:
         out = _frsmc.simulate(to_config(s))
     except ConfigError as exc:
         raise in_scenario_terms(exc) from exc
-    return SimulationResult._from_native(out, s)
+    result = SimulationResult._from_native(out, s)
+    problems = run_warnings(out["metrics"])
+    if problems:
+        warnings.warn(f"{s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2)
+    return result

@@ -163,6 +163,7 @@ fn law() -> impl Strategy<Value = LawConfig> {
             actuator: ActuatorConfig { max_abs, max_rate },
             discretization: frsmc_core::Discretization::Digital,
             anti_windup: None,
+        tracking_time: 1.0,
         })
 }
 
@@ -370,6 +371,7 @@ proptest! {
             actuator: ActuatorConfig::default(),
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
+        tracking_time: 1.0,
         };
         let cfg = sim_config(plant, d.g, d.lambda, law, Reference::Constant { value: 0.0 }, vec![], Some(x0.to_vec()), 10_000, 1);
         match simulate(&cfg) {
@@ -565,6 +567,7 @@ fn paper_steering_short() -> SimConfig {
         actuator: ActuatorConfig::default(),
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
+        tracking_time: 1.0,
     };
     let plant = PlantConfig { a, a_nominal: None, b: vec![0.12, -0.15, 0.0], c: vec![0.0, 0.0, 1.0] };
     let reference =

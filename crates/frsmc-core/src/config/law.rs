@@ -93,6 +93,13 @@ pub struct LawConfig {
     /// an actuator limit is set and [`AntiWindup::None`] otherwise.
     #[serde(default)]
     pub anti_windup: Option<AntiWindup>,
+    /// Tracking time constant T_t (s) of [`AntiWindup::BackCalculation`].
+    #[serde(default = "default_tracking_time")]
+    pub tracking_time: f64,
+}
+
+fn default_tracking_time() -> f64 {
+    1.0
 }
 
 /// The sampled-data law (`sampled = true`).
@@ -111,8 +118,8 @@ pub enum Discretization {
 }
 
 /// Anti-windup of the integral of eq. (5) while the actuator is limited.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum AntiWindup {
     /// The integral always runs (the paper's law).
     None,
@@ -121,11 +128,8 @@ pub enum AntiWindup {
     Conditional,
     /// The integral driven back by the saturation excess `u_cmd - u` with a tracking time
     /// constant (back-calculation, Astrom & Rundqwist 1989; Hanus et al. 1987); the fuzzy
-    /// gain held.
-    BackCalculation {
-        /// Tracking time constant T_t (s), > 0.
-        tracking_time: f64,
-    },
+    /// gain held. The time constant is [`LawConfig::tracking_time`].
+    BackCalculation,
 }
 
 fn default_sample_time() -> f64 {

@@ -394,8 +394,9 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             _ if classic || s.lambda == 0.0 => Windup::None,
             AntiWindup::None => Windup::None,
             AntiWindup::Conditional => Windup::Conditional,
-            AntiWindup::BackCalculation { tracking_time } => {
-                let field = format!("{lf}.anti_windup.tracking_time");
+            AntiWindup::BackCalculation => {
+                let tracking_time = law.tracking_time;
+                let field = format!("{lf}.tracking_time");
                 positive(&field, tracking_time)?;
                 let gain = gb / (s.lambda * tracking_time);
                 if !gain.is_finite() {

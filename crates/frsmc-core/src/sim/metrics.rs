@@ -31,11 +31,27 @@ pub struct Metrics {
     pub max_abs_sigma: f64,
     /// Time during which an actuator limit was active.
     pub saturation_time: f64,
+    /// Chattering index: the total variation of u per unit time (u units / s).
+    pub chattering_index: f64,
+    /// max |sigma| over the steps at which an actuator limit was active (0 when none was):
+    /// how far the integral surface was pushed while the law could not act.
+    pub max_abs_sigma_saturated: f64,
+    /// What a run that "worked" should not do, as a bit set (0: none): 1 the actuator limited
+    /// for more than half the run, 2 the fuzzy gain ending at its upper clamp `k_max`, 4 the
+    /// output still outside the settling band at the end.
+    pub warning_flags: f64,
 }
+
+/// [`Metrics::warning_flags`]: the actuator limited for more than half the run.
+pub const WARN_SATURATED: u32 = 1;
+/// [`Metrics::warning_flags`]: the fuzzy gain at its upper clamp at the end.
+pub const WARN_GAIN_AT_CLAMP: u32 = 2;
+/// [`Metrics::warning_flags`]: not settled at the end.
+pub const WARN_UNSETTLED: u32 = 4;
 
 impl Metrics {
     /// Metric names, in the order of [`Metrics::values`].
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 14] = [
         "iae",
         "ise",
         "max_abs_error",
@@ -47,11 +63,14 @@ impl Metrics {
         "max_abs_u",
         "max_abs_sigma",
         "saturation_time",
+        "chattering_index",
+        "max_abs_sigma_saturated",
+        "warning_flags",
     ];
 
     /// Values in the order of [`Metrics::NAMES`].
     #[must_use]
-    pub fn values(&self) -> [f64; 11] {
+    pub fn values(&self) -> [f64; 14] {
         [
             self.iae,
             self.ise,
@@ -64,6 +83,9 @@ impl Metrics {
             self.max_abs_u,
             self.max_abs_sigma,
             self.saturation_time,
+            self.chattering_index,
+            self.max_abs_sigma_saturated,
+            self.warning_flags,
         ]
     }
 }
@@ -109,6 +131,9 @@ impl Accumulator {
                 max_abs_u: 0.0,
                 max_abs_sigma: 0.0,
                 saturation_time: 0.0,
+                chattering_index: 0.0,
+                max_abs_sigma_saturated: 0.0,
+                warning_flags: 0.0,
             },
         }
     }
@@ -129,8 +154,11 @@ impl Accumulator {
             m.control_energy += hh * (self.prev_u * self.prev_u + u * u);
             m.total_variation += (u - self.prev_u).abs();
         }
-        if limited && !last {
-            m.saturation_time += self.h;
+        if limited {
+            if !last {
+                m.saturation_time += self.h;
+            }
+            m.max_abs_sigma_saturated = m.max_abs_sigma_saturated.max(sigma.abs());
         }
         self.prev_abs_e = ae;
         self.prev_e2 = e2;
@@ -147,12 +175,26 @@ impl Accumulator {
         }
     }
 
-    pub(crate) fn finish(mut self, t_final: f64) -> Metrics {
-        self.m.settling_time = match self.last_outside {
+    /// The metrics at the end; `gain_at_clamp` says whether the fuzzy gain ends at `k_max`.
+    pub(crate) fn finish(mut self, t_final: f64, gain_at_clamp: bool) -> Metrics {
+        let m = &mut self.m;
+        m.settling_time = match self.last_outside {
             None => 0.0,
             Some(t) if t >= t_final => f64::INFINITY,
             Some(t) => t + self.h,
         };
+        m.chattering_index = m.total_variation / t_final;
+        let mut flags = 0;
+        if m.saturation_time > 0.5 * t_final {
+            flags |= WARN_SATURATED;
+        }
+        if gain_at_clamp {
+            flags |= WARN_GAIN_AT_CLAMP;
+        }
+        if m.settling_time.is_infinite() {
+            flags |= WARN_UNSETTLED;
+        }
+        m.warning_flags = f64::from(flags);
         self.m
     }
 }

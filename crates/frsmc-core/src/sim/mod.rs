@@ -13,7 +13,7 @@ pub mod metrics;
 pub mod recorder;
 mod stepper;
 
-pub use metrics::Metrics;
+pub use metrics::{Metrics, WARN_GAIN_AT_CLAMP, WARN_SATURATED, WARN_UNSETTLED};
 pub use recorder::{Trajectory, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES};
 
 /// The interrupt hook is polled every this many steps (a fraction of a millisecond of run).

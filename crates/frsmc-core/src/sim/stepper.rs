@@ -274,7 +274,14 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         }
     }
 
-    let metrics: Vec<Metrics> = acc.into_iter().map(|a| a.finish(t_final)).collect();
+    let metrics: Vec<Metrics> = acc
+        .into_iter()
+        .enumerate()
+        .map(|(j, a)| {
+            let at_clamp = matches!(m.channels[j].gain, Gain::Fuzzy { k_max, .. } if k_max > 0.0 && st[j].k >= k_max);
+            a.finish(t_final, at_clamp)
+        })
+        .collect();
     // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
     // run did not succeed either (settling_time alone is infinite by definition when unsettled).
     for (j, mj) in metrics.iter().enumerate() {

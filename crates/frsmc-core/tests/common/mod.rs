@@ -79,6 +79,7 @@ pub fn fuzzy_law() -> LawConfig {
         actuator: ActuatorConfig::default(),
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
+        tracking_time: 1.0,
     }
 }
 
