@@ -27,5 +27,6 @@ def test_run_equals_the_recorded_one_bit_for_bit(label: str) -> None:
     r = frsmc.simulate(TASKS[label])
     want = RECORDED[label]
     assert r.steps == want["steps"]
-    assert r.metrics() == want["metrics"]
+    # The metrics newer than the fixture (issue 11's) are not in it.
+    assert {k: r.metrics()[k] for k in want["metrics"]} == want["metrics"]
     assert r.x[:, -1].tolist() == want["final_state"]

@@ -79,5 +79,7 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     result = SimulationResult._from_native(out, s)
     problems = run_warnings(out["metrics"])
     if problems:
-        warnings.warn(f"{s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2)
+        warnings.warn(
+            f"run check: {s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2
+        )
     return result
