@@ -13,6 +13,7 @@ import numpy as np
 from ..design import RootLocusSteps
 from ..plot import decimate, plot_bars, plot_family, plot_profile, plot_root_locus, signal_values
 from .claims import PaperRuns
+from .digital_figures import DIGITAL_FIGURES, digital_figure_tasks
 from .scenarios import paper_diving, paper_steering
 
 __all__ = ["FIGURES", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
@@ -31,6 +32,7 @@ FIGURES = (
     "root_locus_steering",
     "root_locus_diving",
     "comparison_steering",
+    *DIGITAL_FIGURES,
 )
 
 #: The fixed switching gain of the sign-switching SMC in the comparison. With the integral
@@ -352,4 +354,5 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
             lambda: _fig_root_locus(dv, "diving", "eq. (9) for the diving plant"),
         ),
         ("comparison_steering", lambda: _comparison_figure(runs, eta)),
+        *digital_figure_tasks(),
     ]

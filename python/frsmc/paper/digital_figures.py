@@ -1,0 +1,105 @@
+"""Figures of the digital law and the anti-windup (issue 11, ``docs/digital.md``), drawn by
+``frsmc reproduce`` and marked as not in the paper: the continuous law, the held law and the
+digital law at 20 Hz on the paper's steering and diving runs, and a saturated step with and
+without anti-windup."""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any
+
+import numpy as np
+
+from ..errors import FrsmcWarning
+from ..signals import StepReference
+from ..simulate import simulate
+from .scenarios import paper_diving, paper_steering
+
+__all__ = ["DIGITAL_FIGURES", "SAMPLE_TIME", "digital_figure_tasks"]
+
+#: The digital figures' stems, in the order ``frsmc reproduce`` draws them.
+DIGITAL_FIGURES = ("digital_vs_held_20hz", "anti_windup_step")
+
+#: The sample period of the comparison (20 Hz).
+SAMPLE_TIME = 0.05
+
+
+def _quiet(scenario: Any, **overrides: Any) -> Any:
+    # The held law and the wound-up step are shown *because* they fail the run checks.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrsmcWarning)
+        return simulate(scenario, **overrides)
+
+
+def _digital_vs_held() -> Any:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11.0, 6.8), layout="constrained")
+    axes = fig.subplots(2, 2, sharex="col")
+    for col, (name, scenario, unit) in enumerate(
+        (("steering", paper_steering(eta=2.0), "rad"), ("diving", paper_diving(eta=2.0), "m"))
+    ):
+        cont = _quiet(scenario)
+        held = _quiet(scenario, sampled=True, sample_time=SAMPLE_TIME, discretization="held")
+        dig = _quiet(scenario, sampled=True, sample_time=SAMPLE_TIME)
+        top, bottom = axes[0, col], axes[1, col]
+        top.plot(cont.t, cont.y_ref, color="0.6", linestyle=":", label="y_d")
+        top.plot(cont.t, cont.y, color="tab:blue", label="continuous (paper)")
+        top.plot(dig.t, dig.y, color="tab:green", linestyle="--", label="digital, 20 Hz")
+        top.set_ylabel(f"{scenario.output_name} ({unit})")
+        top.set_title(f"{name}, eta = 2")
+        top.legend(loc="lower right", fontsize=8)
+        bottom.plot(held.t, held.u, color="tab:red", linewidth=0.5, label="held, 20 Hz")
+        bottom.plot(cont.t, cont.u, color="tab:blue", label="continuous")
+        bottom.plot(dig.t, dig.u, color="tab:green", linestyle="--", label="digital, 20 Hz")
+        lim = 1.5 * float(np.max(np.abs(cont.u)))
+        bottom.set_ylim(-lim, lim)
+        peak = float(np.max(np.abs(held.u)))
+        bottom.set_title(f"{scenario.input_name}: the held law peaks at {peak:.0f} rad (clipped)")
+        bottom.set_ylabel(f"{scenario.input_name} (rad)")
+        bottom.set_xlabel("t (s)")
+        bottom.legend(loc="lower right", fontsize=8)
+    fig.suptitle("Not in the paper: continuous vs held vs digital FRSMC at T = 0.05 s (20 Hz)")
+    return fig
+
+
+def _anti_windup_step() -> Any:
+    from matplotlib.figure import Figure
+
+    limit = np.radians(15.0)
+    scenario = paper_steering(eta=2.0).replace(
+        reference=StepReference(1.0), disturbances=(), max_abs_u=limit, t_final=120.0
+    )
+    fig = Figure(figsize=(8.0, 6.4), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    styles = {
+        "none": {"color": "tab:red"},
+        "conditional": {"color": "tab:blue"},
+        "back_calculation": {"color": "tab:green", "linestyle": "--"},
+    }
+    for method, style in styles.items():
+        r = _quiet(scenario, anti_windup=method)
+        m = r.metrics()
+        label = f"{method}: overshoot {m['overshoot']:.3f} rad"
+        top.plot(r.t, r.y, label=label, **style)
+        bottom.plot(r.t, r.u, label=method, **style)
+    top.axhline(1.0, color="0.6", linestyle=":")
+    top.set_ylabel("psi (rad)")
+    top.legend(loc="lower right", fontsize=8)
+    bottom.axhline(limit, color="0.6", linestyle=":")
+    bottom.axhline(-limit, color="0.6", linestyle=":")
+    bottom.set_ylabel("delta_r (rad)")
+    bottom.set_xlabel("t (s)")
+    bottom.legend(loc="upper right", fontsize=8)
+    fig.suptitle("Not in the paper: 1 rad heading step, rudder limited to +-15 deg, eta = 2")
+    return fig
+
+
+def digital_figure_tasks() -> list[tuple[str, Any]]:
+    """The figures of :data:`DIGITAL_FIGURES` as ``(stem, make)``.
+
+    Returns
+    -------
+    list of (str, callable)
+    """
+    return [("digital_vs_held_20hz", _digital_vs_held), ("anti_windup_step", _anti_windup_step)]
