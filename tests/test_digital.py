@@ -41,7 +41,7 @@ def test_zoh_matrices_agree_with_the_series_definition() -> None:
     phi, gamma = zoh(a, b, T)
     grid = np.linspace(0.0, T, 2001)
     vals = np.array([expm(a * x) @ b for x in grid])
-    quad = np.trapezoid(vals, grid, axis=0) if hasattr(np, "trapezoid") else np.trapz(vals, grid, axis=0)
+    quad = ((vals[1:] + vals[:-1]) * 0.5 * np.diff(grid)[:, None]).sum(axis=0)
     np.testing.assert_allclose(gamma, quad, rtol=1e-6, atol=1e-12)
     np.testing.assert_allclose(phi, expm(a * T), rtol=1e-14)
 
@@ -49,7 +49,9 @@ def test_zoh_matrices_agree_with_the_series_definition() -> None:
 def test_first_command_is_the_numpy_digital_law() -> None:
     s = paper_steering(eta=2.0)
     x0 = np.array([0.05, -0.02, 0.1])
-    r = frsmc.simulate(s, sampled=True, sample_time=T, gain=frsmc.FixedGain(2.0), x0=x0, t_final=1.0)
+    r = frsmc.simulate(
+        s, sampled=True, sample_time=T, gain=frsmc.FixedGain(2.0), x0=x0, t_final=1.0
+    )
     a, b, c = np.asarray(s.plant.A_nominal), np.asarray(s.plant.b), np.asarray(s.plant.c)
     g, lam = np.asarray(s.design.g), float(s.design.lam)
     phi, gamma = zoh(a, b, T)

@@ -122,7 +122,8 @@ fn bad_anti_windup_and_sample_settings_name_their_field() {
     c.solver.t_final = 1.0;
     let e = simulate(&c).unwrap_err().to_string();
     assert!(e.contains("law.sample_time"), "{e}");
-    let text = serde_json::to_string(&steering(2.0)).unwrap().replace("\"anti_windup\":null", "\"anti_windup\":\"clamp\"");
+    let text =
+        serde_json::to_string(&steering(2.0)).unwrap().replace("\"anti_windup\":null", "\"anti_windup\":\"clamp\"");
     assert!(serde_json::from_str::<SimConfig>(&text).is_err());
 }
 

@@ -15,7 +15,10 @@ mod common;
 use std::path::PathBuf;
 
 use common::{diving, fixed_law, steering};
-use frsmc_core::{simulate, AntiWindup, Defuzzifier, Discretization, GainConfig, Metrics, SimConfig, SurfaceKind, Switching, TunerConfig};
+use frsmc_core::{
+    simulate, AntiWindup, Defuzzifier, Discretization, GainConfig, Metrics, SimConfig, SurfaceKind, Switching,
+    TunerConfig,
+};
 use serde_json::{json, Value};
 
 fn data(name: &str) -> PathBuf {

@@ -163,7 +163,7 @@ fn law() -> impl Strategy<Value = LawConfig> {
             actuator: ActuatorConfig { max_abs, max_rate },
             discretization: frsmc_core::Discretization::Digital,
             anti_windup: None,
-        tracking_time: 1.0,
+            tracking_time: 1.0,
         })
 }
 

@@ -6,9 +6,11 @@
 
 use nalgebra::SVector;
 
-use crate::config::{AntiWindup, Discretization, GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching};
-use crate::model::digital::{reaching_target, zoh, DigitalLaw};
+use crate::config::{
+    AntiWindup, Discretization, GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching,
+};
 use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
+use crate::model::digital::{reaching_target, zoh, DigitalLaw};
 use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
 
 /// Where the configuration of a channel sits, for error messages: the single loop's fields
@@ -128,7 +130,9 @@ pub(crate) enum Windup {
     Conditional,
     /// `g^T b / (lambda T_t)`: the integral rate that removes the excess `u_cmd - u` from
     /// sigma's rate `g^T b u` within T_t.
-    Back { gain: f64 },
+    Back {
+        gain: f64,
+    },
 }
 
 /// Signals of one law evaluation.
@@ -376,7 +380,9 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             let g_gamma = g.dot(&gamma);
             let inv_g_gamma = 1.0 / g_gamma;
             let g_phi_i = (phi - nalgebra::SMatrix::<f64, NC, NC>::identity()).transpose() * g;
-            if !(inv_g_gamma.is_finite() && g_phi_i.iter().all(|v| v.is_finite())) || g_gamma.abs() <= 1e-12 * scale * law.sample_time {
+            if !(inv_g_gamma.is_finite() && g_phi_i.iter().all(|v| v.is_finite()))
+                || g_gamma.abs() <= 1e-12 * scale * law.sample_time
+            {
                 return Err(Error::invalid(
                     format!("{lf}.sample_time"),
                     law.sample_time,
@@ -400,7 +406,11 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 positive(&field, tracking_time)?;
                 let gain = gb / (s.lambda * tracking_time);
                 if !gain.is_finite() {
-                    return Err(Error::invalid(field, format!("{tracking_time:e}"), "is too small (g^T b / (lambda T_t) overflows)"));
+                    return Err(Error::invalid(
+                        field,
+                        format!("{tracking_time:e}"),
+                        "is too small (g^T b / (lambda T_t) overflows)",
+                    ));
                 }
                 Windup::Back { gain }
             }

@@ -206,7 +206,8 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         let mut dz1 = SVector::<f64, C>::zeros();
         for j in 0..C {
             // The digital law accumulates its integral at the samples instead.
-            dz1[j] = if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
+            dz1[j] =
+                if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
         }
         let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
