@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ._parts import Part
 
@@ -19,6 +19,7 @@ __all__ = [
     "StepReference",
     "ConstantReference",
     "TableReference",
+    "ReferenceModel",
     "ConstantProfile",
     "StepProfile",
     "Pulse",
@@ -327,3 +328,135 @@ class ConstantDisturbance(Part):
 Disturbance = ProfileDisturbance | OceanCurrent | ConstantDisturbance
 #: The disturbance variants, in the core's order.
 DISTURBANCES = (ProfileDisturbance, OceanCurrent, ConstantDisturbance)
+
+
+# ---------------------------------------------------------------- shaped references
+
+
+@dataclass(frozen=True)
+class ReferenceModel:
+    """A step demand shaped by a marine reference model (Fossen 2021, ch. 12): the 3rd-order
+    low-pass ``x_d''' + (2 zeta + 1) omega x_d'' + (2 zeta + 1) omega^2 x_d' + omega^3 x_d =
+    omega^3 r`` (a mass-damper-spring cascaded with a first-order filter) with the velocity
+    and the acceleration saturated, so that y_d(t) is one the vehicle can follow.
+
+    The model is integrated once, in Python (RK4 at ``dt``), and handed to the core as a
+    table (piecewise linear, with its exact slope): eq. (5) needs y_d only.
+
+    Parameters
+    ----------
+    value : float
+        The demand r after ``time``.
+    initial : float
+        y_d before ``time`` (and the model's initial state, at rest).
+    time : float
+        When the demand steps (s).
+    omega : float
+        Bandwidth (rad/s), ``> 0``.
+    zeta : float
+        Relative damping, ``> 0``.
+    max_rate, max_accel : float, optional
+        Saturation of dy_d/dt and d^2y_d/dt^2 (None: none).
+    wrap : bool
+        Treat y as a heading angle (rad): the model turns the shortest way, so 350 deg to
+        10 deg is a 20-deg turn (the demand is ``initial`` plus the wrapped difference).
+    t_final : float
+        How long the table runs (s); held after it.
+    dt : float
+        Integration step of the model (s).
+    """
+
+    value: float
+    initial: float = 0.0
+    time: float = 0.0
+    omega: float = 0.2
+    zeta: float = 1.0
+    max_rate: float | None = None
+    max_accel: float | None = None
+    wrap: bool = False
+    t_final: float = 200.0
+    dt: float = 0.01
+
+    def __post_init__(self) -> None:
+        from ._coerce import real
+        from .errors import ConfigError
+
+        for name in ("value", "initial", "time"):
+            real(getattr(self, name), f"reference.{name}")
+        for name in ("omega", "zeta", "t_final", "dt"):
+            if not real(getattr(self, name), f"reference.{name}") > 0.0:
+                raise ConfigError(
+                    f"reference.{name}: must be > 0, got {getattr(self, name)!r}",
+                    field=f"reference.{name}",
+                )
+        for name in ("max_rate", "max_accel"):
+            v = getattr(self, name)
+            if v is not None and not real(v, f"reference.{name}") > 0.0:
+                raise ConfigError(
+                    f"reference.{name}: must be > 0 (or None), got {v!r}", field=f"reference.{name}"
+                )
+        if self.t_final / self.dt > 1e6:
+            raise ConfigError(
+                f"reference.dt: t_final / dt = {self.t_final / self.dt:.3g} rows; at most 1e6",
+                field="reference.dt",
+            )
+
+    @property
+    def target(self) -> float:
+        """The demand the model converges to (with ``wrap``, the nearest equivalent angle)."""
+        if not self.wrap:
+            return float(self.value)
+        import math
+
+        turn = math.remainder(float(self.value) - float(self.initial), 2.0 * math.pi)
+        return float(self.initial) + turn
+
+    def trajectory(self) -> tuple[Any, Any, Any, Any]:
+        """``(t, y_d, dy_d/dt, d^2y_d/dt^2)`` on the model's grid.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+        """
+        import numpy as np
+
+        w, z, r = float(self.omega), float(self.zeta), self.target
+        vmax = np.inf if self.max_rate is None else float(self.max_rate)
+        amax = np.inf if self.max_accel is None else float(self.max_accel)
+        n = int(np.ceil(self.t_final / self.dt))
+        h = float(self.dt)
+
+        def f(s: Any) -> Any:
+            x, v, a = s
+            jerk = w**3 * (r - x) - (2 * z + 1) * w**2 * v - (2 * z + 1) * w * a
+            return np.array([v, a, jerk])
+
+        def clip(s: Any) -> Any:
+            return np.array([s[0], np.clip(s[1], -vmax, vmax), np.clip(s[2], -amax, amax)])
+
+        out = np.empty((n + 1, 3))
+        s = np.array([float(self.initial), 0.0, 0.0])
+        out[0] = s
+        for i in range(n):
+            k1 = f(s)
+            k2 = f(s + 0.5 * h * k1)
+            k3 = f(s + 0.5 * h * k2)
+            k4 = f(s + h * k3)
+            s = clip(s + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4))
+            out[i + 1] = s
+        t = float(self.time) + h * np.arange(n + 1)
+        return t, out[:, 0], out[:, 1], out[:, 2]
+
+    def to_config(self) -> dict[str, Any]:
+        """The core's configuration: a table reference.
+
+        Returns
+        -------
+        dict
+        """
+        t, y, _, _ = self.trajectory()
+        if self.time > 0.0:
+            t, y = [0.0, *t.tolist()], [float(self.initial), *y.tolist()]
+        else:
+            t, y = t.tolist(), y.tolist()
+        return {"type": "table", "t": t, "y": y}
