@@ -121,14 +121,14 @@ class Scenario:
         "law.discretization",
         "controller.discretization",
         "digital",
-        "The sampled law: ``\"digital\"`` (designed for T, docs/digital.md) or ``\"held\"`` "
+        'The sampled law: ``"digital"`` (designed for T, docs/digital.md) or ``"held"`` '
         "(the continuous law held).",
     )
     anti_windup: str | None = setting(
         "law.anti_windup",
         "controller.anti_windup",
         None,
-        "``\"none\"``, ``\"conditional\"`` or ``\"back_calculation\"``; None: conditional "
+        '``"none"``, ``"conditional"`` or ``"back_calculation"``; None: conditional '
         "when an actuator limit is set, none otherwise.",
     )
     tracking_time: float = setting(

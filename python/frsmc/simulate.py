@@ -39,7 +39,6 @@ def run_warnings(metrics: Mapping[str, float]) -> list[str]:
     return [text.format(sat=sat) for bit, text in _WARNINGS if flags & bit]
 
 
-
 def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     """Run one closed-loop simulation in the Rust core (the GIL is released while it runs).
 
@@ -79,7 +78,5 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     result = SimulationResult._from_native(out, s)
     problems = run_warnings(out["metrics"])
     if problems:
-        warnings.warn(
-            f"run check: {s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2
-        )
+        warnings.warn(f"run check: {s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2)
     return result

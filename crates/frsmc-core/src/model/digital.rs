@@ -50,7 +50,7 @@ pub(crate) fn zoh<const NC: usize>(
 /// layer and decays as `e^{-k t / Phi}` inside it.
 #[inline]
 pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -> f64 {
-    if !(k > 0.0) {
+    if k.is_nan() || k <= 0.0 {
         return sigma;
     }
     let a = sigma.abs();
