@@ -112,13 +112,20 @@ mod tests {
         }
         // Outside the layer for the whole period: a straight line at rate k.
         assert!((reaching_target(1.0, 2.0, 0.1, sat) - 0.8).abs() < 1e-15);
-        // Inside: the exponential; and the flow integrated finely agrees across the edge.
+        // Across the layer's edge, the flow integrated finely agrees; the layer is
+        // max(Phi, 2 k T) = 0.4 here.
         let (k, t) = (2.0, 0.1);
-        let mut s = 0.1f64;
+        let mut s = 0.5f64;
         let n = 100_000;
         for _ in 0..n {
-            s -= k * (s / 0.05).clamp(-1.0, 1.0) * t / f64::from(n);
+            s -= k * (s / 0.4).clamp(-1.0, 1.0) * t / f64::from(n);
         }
-        assert!((reaching_target(0.1, k, t, sat) - s).abs() < 1e-5);
+        assert!((reaching_target(0.5, k, t, sat) - s).abs() < 1e-5, "{s}");
+        // With a layer wider than 2 k T it is the paper's Phi that acts.
+        let mut s = 0.06f64;
+        for _ in 0..n {
+            s -= 0.1 * (s / 0.05).clamp(-1.0, 1.0) * t / f64::from(n);
+        }
+        assert!((reaching_target(0.06, 0.1, t, sat) - s).abs() < 1e-7, "{s}");
     }
 }
