@@ -128,8 +128,8 @@ class Scenario:
         "law.anti_windup",
         "controller.anti_windup",
         None,
-        '``"none"``, ``"conditional"`` or ``"back_calculation"``; None: conditional '
-        "when an actuator limit is set, none otherwise.",
+        '``"none"``, ``"conditional"`` or ``"back_calculation"``; None: with an actuator '
+        "limit, back-calculation (continuous law) or conditional (digital law); else none.",
     )
     tracking_time: float = setting(
         "law.tracking_time",

@@ -89,8 +89,9 @@ pub struct LawConfig {
     /// Which sampled law `sampled = true` runs (ignored by the continuous law).
     #[serde(default)]
     pub discretization: Discretization,
-    /// Anti-windup of the surface's integral; `None` picks [`AntiWindup::Conditional`] when
-    /// an actuator limit is set and [`AntiWindup::None`] otherwise.
+    /// Anti-windup of the surface's integral; `None` picks, when an actuator limit is set,
+    /// [`AntiWindup::BackCalculation`] for the continuous law and [`AntiWindup::Conditional`]
+    /// for the digital one, and [`AntiWindup::None`] without a limit.
     #[serde(default)]
     pub anti_windup: Option<AntiWindup>,
     /// Tracking time constant T_t (s) of [`AntiWindup::BackCalculation`].

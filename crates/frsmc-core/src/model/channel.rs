@@ -394,7 +394,15 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             None
         };
         let limited = law.actuator.max_abs.is_some() || law.actuator.max_rate.is_some();
-        let chosen = law.anti_windup.unwrap_or(if limited { AntiWindup::Conditional } else { AntiWindup::None });
+        // The default that works in each law (docs/digital.md, measured): back-calculation in
+        // the continuous law (conditional integration there switches the fin between its
+        // stops), conditional integration in the digital law (back-calculation there
+        // overshoots).
+        let chosen = law.anti_windup.unwrap_or(match (limited, digital.is_some()) {
+            (false, _) => AntiWindup::None,
+            (true, false) => AntiWindup::BackCalculation,
+            (true, true) => AntiWindup::Conditional,
+        });
         let windup = match chosen {
             // The classic surface carries no integral to wind up.
             _ if classic || s.lambda == 0.0 => Windup::None,
