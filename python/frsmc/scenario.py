@@ -138,10 +138,10 @@ class Scenario:
         "Tracking time constant T_t (s) of the back-calculation anti-windup.",
     )
     max_abs_u: float | None = setting(
-        "law.actuator.max_abs", "actuator.max_abs", None, "Actuator magnitude limit |u|."
+        "law.actuator.max_abs", "actuator.max_abs", None, "Actuator magnitude limit ``|u|``."
     )
     max_rate_u: float | None = setting(
-        "law.actuator.max_rate", "actuator.max_rate", None, "Actuator rate limit |du/dt| (1/s)."
+        "law.actuator.max_rate", "actuator.max_rate", None, "Actuator rate limit ``|du/dt|`` (1/s)."
     )
     dt: float = setting("solver.dt", "simulation.dt", 1e-3, "RK4 step (s).")
     t_final: float = setting(

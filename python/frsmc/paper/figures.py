@@ -36,7 +36,7 @@ FIGURES = (
 )
 
 #: The fixed switching gain of the sign-switching SMC in the comparison. With the integral
-#: surface g = [0, -6.67, -88.7], |g^T (dA x + w)| stays below about 0.9 over eta in [1, 3]
+#: surface g = [0, -6.67, -88.7], ``|g^T (dA x + w)|`` stays below about 0.9 over eta in [1, 3]
 #: and Vc = 0.5 along the paper's turn, so k = 1 dominates it (eq. 13's condition).
 SIGN_GAIN = 1.0
 
