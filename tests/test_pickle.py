@@ -162,6 +162,7 @@ def _examples() -> list[Any]:
     from frsmc.paper import presets
 
     out += [presets.SWEEP_PRESETS["steering"], schema.rows()[0]]
+    out.append(frsmc.metrics.METRICS["iae"])
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

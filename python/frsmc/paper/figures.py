@@ -20,6 +20,7 @@ from ..plot import (
     signal_values,
 )
 from .claims import PaperRuns
+from .digital_figures import DIGITAL_FIGURES, digital_figure_tasks
 from .scenarios import paper_diving, paper_steering
 
 __all__ = ["FIGURES", "CAPTIONS", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
@@ -38,6 +39,7 @@ FIGURES = (
     "root_locus_steering",
     "root_locus_diving",
     "comparison_steering",
+    *DIGITAL_FIGURES,
 )
 
 #: One caption per figure of :data:`FIGURES`, written under it in ``report.md``.
@@ -505,4 +507,5 @@ def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], An
             lambda: _fig_root_locus(dv, "diving", "eq. (9) for the diving plant"),
         ),
         ("comparison_steering", lambda: _comparison_figure(runs, eta)),
+        *digital_figure_tasks(),
     ]

@@ -77,6 +77,9 @@ pub fn fuzzy_law() -> LawConfig {
         sample_time: 0.01,
         sampled: false,
         actuator: ActuatorConfig::default(),
+        discretization: frsmc_core::Discretization::Digital,
+        anti_windup: None,
+        tracking_time: 1.0,
     }
 }
 
