@@ -190,6 +190,9 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
         **{k: "rad" for k in ("max_abs_error", "overshoot", "final_error")},
         **{k: "rad" for k in ("total_variation", "max_abs_u")},
         **{k: "s" for k in ("settling_time", "saturation_time")},
+        "chattering_index": "rad/s",
+        "max_abs_sigma_saturated": "rad*s",
+        "warning_flags": "1",
     }
     assert set(metrics["definitions"]) == set(expected.metrics())
     assert "sigma =" in (out / "design.txt").read_text()

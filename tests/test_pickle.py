@@ -163,6 +163,7 @@ def _examples() -> list[Any]:
 
     out += [presets.SWEEP_PRESETS["steering"], schema.rows()[0]]
     out.append(frsmc.metrics.METRICS["iae"])
+    out.append(frsmc.ReferenceModel(0.5, omega=0.5, max_rate=0.1))
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

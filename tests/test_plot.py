@@ -266,7 +266,10 @@ def _draw(ax) -> None:
 def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
     """Under saturation the applied u (clipped at +-0.4) has its own axis scaled to the
     limits, the law's parts another; sigma and k have units; no offset label anywhere."""
-    run = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=20.0), max_abs_u=0.4)
+    # anti_windup="none": the wound-up case, where the law's parts leave the actuator's range
+    run = frsmc.simulate(
+        frsmc.scenarios.paper_steering(t_final=20.0), max_abs_u=0.4, anti_windup="none"
+    )
     assert run.metrics()["saturation_time"] > 1.0
     assert np.max(np.abs(run.u_switch)) > 10 * 0.4  # the parts leave the actuator's range
     axes = Figure().subplots(4, 1)

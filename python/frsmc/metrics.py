@@ -72,6 +72,23 @@ _ROWS = (
         "total time during which an actuator limit changed the commanded input",
         "s",
     ),
+    Metric(
+        "chattering_index",
+        "total_variation per second of run, comparable across run lengths",
+        "[u]/s",
+    ),
+    Metric(
+        "max_abs_sigma_saturated",
+        "largest |sigma| while an actuator limit binds, the wind-up measure (0 if never "
+        "limited); the unit holds for g^T b = 1",
+        "[u]*s",
+    ),
+    Metric(
+        "warning_flags",
+        "bits of the run checks: 1 actuator limited for more than half the run, 2 fuzzy gain "
+        "ended at k_max, 4 not settled at the end (frsmc.simulate warns on each)",
+        "1",
+    ),
 )
 
 #: Every metric of :meth:`frsmc.SimulationResult.metrics`, by name, in the core's order.

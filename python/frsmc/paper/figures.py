@@ -66,6 +66,13 @@ CAPTIONS = {
     "zoom on the dominant poles.",
     "comparison_steering": "Not in the paper: FRSMC against the classic surface of eq. (4) "
     "and a fixed-gain sgn SMC, steering with the current; linear bars, values written on them.",
+    "digital_vs_held_20hz": "Not in the paper: the steering and diving loops (eta = 2) with the "
+    "law sampled at 20 Hz. The continuous law held over T chatters (its rudder and stern plane "
+    "leave the plot); the digital law, designed for T (docs/digital.md), tracks as the "
+    "continuous law does.",
+    "anti_windup_step": "Not in the paper: a 1 rad heading step with the rudder limited to "
+    "+-15 deg, without anti-windup (the integral winds up, the heading overshoots and stays "
+    "off) and with conditional integration and back-calculation.",
 }
 
 _ETA2_SPIKE = (
