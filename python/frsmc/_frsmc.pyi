@@ -44,7 +44,7 @@ def simulate(config: Any) -> dict[str, Any]:
 def simulate_batch(
     configs: list[Any], workers: int | None = None
 ) -> list[dict[str, Any] | Exception]:
-    """Runs many single-loop configurations in parallel; one result dict or exception
+    """Runs many configurations (either form) in parallel; one result dict or exception
     instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
 
 def default_tuner_config() -> dict[str, Any]:

@@ -3,9 +3,9 @@
 
 use rayon::prelude::*;
 
-use crate::config::SimConfig;
+use crate::config::{SimConfig, SystemConfig};
 use crate::error::{Error, Result};
-use crate::sim::{simulate_with, RunContext, RunOutput};
+use crate::sim::{simulate_system, simulate_with, RunContext, RunOutput};
 
 /// Runs every configuration, on `workers` threads (`None`: one per core). The outer error is a
 /// bad worker count; each run has its own result, so a diverging run does not stop the others.
@@ -20,6 +20,27 @@ pub fn run_batch_with(
     workers: Option<usize>,
     ctx: &RunContext<'_>,
 ) -> Result<Vec<Result<RunOutput>>> {
+    run_each(configs, workers, ctx, simulate_with)
+}
+
+/// As [`run_batch_with`] for the general form ([`SystemConfig`]: any plant, vehicles
+/// included, with one or more channels).
+pub fn run_system_batch_with(
+    configs: &[SystemConfig],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+) -> Result<Vec<Result<RunOutput>>> {
+    run_each(configs, workers, ctx, simulate_system)
+}
+
+/// Runs `run` on every item on `workers` threads (`None`: one per core), for callers holding
+/// runs of mixed forms.
+pub fn run_each<T: Sync>(
+    items: &[T],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+    run: impl Fn(&T, &RunContext<'_>) -> Result<RunOutput> + Sync,
+) -> Result<Vec<Result<RunOutput>>> {
     if workers == Some(0) {
         return Err(Error::invalid("workers", 0, "must be >= 1"));
     }
@@ -27,10 +48,10 @@ pub fn run_batch_with(
     if let Some(w) = workers {
         // More threads than runs would do nothing but cost their start-up (a huge count would
         // take minutes to spawn); every run's numbers are the same on any thread.
-        builder = builder.num_threads(w.min(configs.len().max(1)));
+        builder = builder.num_threads(w.min(items.len().max(1)));
     }
     let pool = builder.build().map_err(|e| {
         Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
     })?;
-    Ok(pool.install(|| configs.par_iter().map(|c| simulate_with(c, ctx)).collect()))
+    Ok(pool.install(|| items.par_iter().map(|c| run(c, ctx)).collect()))
 }

@@ -21,7 +21,7 @@ pub mod model;
 pub mod sim;
 pub mod vehicle;
 
-pub use batch::{run_batch, run_batch_with};
+pub use batch::{run_batch, run_batch_with, run_each, run_system_batch_with};
 pub use config::{
     ActuatorConfig, ChannelConfig, Defuzzifier, Disturbance, GainConfig, LawConfig, MetricsConfig, NominalConfig,
     PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SimConfig, SolverConfig, SurfaceConfig, SurfaceKind,

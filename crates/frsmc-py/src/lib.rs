@@ -201,14 +201,14 @@ fn simulate_batch<'py>(
     configs: &Bound<'py, PyList>,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let mut cfgs: Vec<SimConfig> = Vec::with_capacity(configs.len());
+    // Either form, mixed freely (a batch of vehicle runs is the general form).
+    let mut cfgs: Vec<AnyConfig> = Vec::with_capacity(configs.len());
     for (i, c) in configs.iter().enumerate() {
-        let what = format!("configs[{i}]");
-        check_depth(&c, &what)?;
-        cfgs.push(from_py(&c, &what)?);
+        cfgs.push(AnyConfig::parse(&c, &format!("configs[{i}]"))?);
     }
-    let results = interrupt::run_watched(py, |ctx| frsmc_core::run_batch_with(&cfgs, workers, ctx))?
-        .map_err(|e| core_error(py, &e))?;
+    let results =
+        interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
+            .map_err(|e| core_error(py, &e))?;
     let out = PyList::empty(py);
     for r in results {
         match r {

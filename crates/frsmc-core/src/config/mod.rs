@@ -147,6 +147,9 @@ pub enum PlantSpec {
         #[serde(default)]
         disturbances: Vec<Disturbance>,
     },
+    /// The REMUS 100 6-DOF vehicle (15 states, inputs delta_r_c, delta_s_c, n_c), optionally
+    /// about an operating point (see [`crate::vehicle::VehiclePlant`]).
+    Remus100(crate::vehicle::VehiclePlantConfig),
     /// A plant supplied in Rust by the caller of `crate::sim::simulate_dynamics` (any
     /// [`crate::Dynamics`]); refused from a configuration, which cannot carry code.
     Custom,

@@ -7,8 +7,9 @@ use crate::config::{PlantSpec, SimConfig, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, MAX_ORDER};
+use crate::vehicle::{VehiclePlant, COMMANDS, STATES};
 
-mod integrator;
+pub(crate) mod integrator;
 pub mod metrics;
 pub mod recorder;
 mod stepper;
@@ -104,6 +105,10 @@ fn lti_sizes(a: &[Vec<f64>], b: &[Vec<f64>], cfg: &SystemConfig) -> (usize, usiz
 /// (heading and depth together).
 const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, or (6, 2, 3, 2)";
 
+/// The sizes the `remus100` plant is compiled for, as `(nc, channels)`: one or two channels
+/// of three measured states each (heading on (v, r, psi), depth on (q, theta, z)).
+const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1) or (3, 2) on the remus100 plant";
+
 /// Builds a general-form model on an already built plant and runs it.
 fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     plant: P,
@@ -140,6 +145,37 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
             lti!((1, 1, 1, 1)(2, 1, 2, 1)(3, 1, 3, 1)(4, 1, 4, 1)(5, 1, 5, 1)(6, 1, 6, 1)(7, 1, 7, 1)(8, 1, 8, 1)(
                 9, 1, 9, 1
             )(10, 1, 10, 1)(11, 1, 11, 1)(12, 1, 12, 1)(6, 2, 3, 2))
+        }
+        PlantSpec::Remus100(p) => {
+            let plant = VehiclePlant::try_new(p)?;
+            let mut driven = [false; COMMANDS];
+            for c in &cfg.channels {
+                if let Some(d) = driven.get_mut(c.input) {
+                    *d = true;
+                }
+            }
+            plant.check_held(cfg.inputs.as_deref(), driven)?;
+            if let Some(x0) = &cfg.x0 {
+                // The Euler kinematics are singular at +-90 deg pitch: refuse such a start here
+                // (the stepper checks the domain only after each step). Shape and finiteness
+                // are checked, with their own messages, when the model is built.
+                if x0.len() == STATES && x0.iter().all(|v| v.is_finite()) {
+                    let x = nalgebra::SVector::<f64, STATES>::from_column_slice(x0);
+                    if let Some(reason) = plant.domain_error(&x) {
+                        return Err(Error::invalid("x0[4]", x0[4], &reason));
+                    }
+                }
+            }
+            let nc = cfg.channels.first().map_or(0, |c| c.states.len());
+            match (cfg.channels.len(), nc) {
+                (2, 3) => run_on::<_, STATES, COMMANDS, 3, 2>(plant, cfg, ctx),
+                (1, 3) => run_on::<_, STATES, COMMANDS, 3, 1>(plant, cfg, ctx),
+                (c, nc) => Err(Error::invalid(
+                    "channels",
+                    format!("{c} channels of {nc} states"),
+                    &format!("is not a size the core is compiled for: {VEHICLE_SIZES} (every channel measuring nc states)"),
+                )),
+            }
         }
         PlantSpec::Custom => Err(Error::invalid(
             "plant.type",

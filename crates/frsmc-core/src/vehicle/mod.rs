@@ -1,15 +1,18 @@
 //! Vehicles as plants behind [`crate::Dynamics`]: the REMUS 100 6-DOF model (Fossen 2021,
 //! section 8.4.2; Allen et al. 2000) with its actuators ([`Remus100`]), its parameters
 //! ([`VehicleConfig`]), time-profile commands ([`CommandProfile`]) and open-loop runs
-//! ([`run_open_loop`], [`run_open_loop_batch`]).
+//! ([`run_open_loop`], [`run_open_loop_batch`]), and the vehicle as a plant of the general
+//! simulator about an operating point ([`VehiclePlant`]).
 
 pub mod command;
 pub mod params;
+pub mod plant;
 pub mod remus100;
 pub mod run;
 
 pub use command::CommandProfile;
 pub use params::{hoerner, Derived, VehicleConfig};
+pub use plant::{OperatingPoint, VehiclePlant, VehiclePlantConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
 pub use run::{
     run_closed_loop, run_open_loop, run_open_loop_batch, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,

@@ -16,8 +16,11 @@ use super::remus100::{Remus100, COMMANDS, STATES};
 use crate::autopilot::metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
 use crate::dynamics::Dynamics;
 use crate::error::{positive, Error, Result};
+use crate::sim::integrator::{self, StageAt};
 
-/// One classic RK4 step of `x' = f(t, x, u(t))` with the input evaluated at each stage's time.
+/// One classic RK4 step of `x' = f(t, x, u(t))` with the input evaluated at each stage's time:
+/// the general simulator's integrator ([`crate::sim`]) with no channel states, so that an
+/// open-loop vehicle run and the same vehicle in the general simulator take the same steps.
 #[inline]
 pub fn rk4_step<const N: usize, const M: usize, D: Dynamics<N, M>>(
     plant: &D,
@@ -28,11 +31,14 @@ pub fn rk4_step<const N: usize, const M: usize, D: Dynamics<N, M>>(
 ) -> SVector<f64, N> {
     let hh = 0.5 * h;
     let (um, ue) = (u(t + hh), u(t + h));
-    let k1 = plant.deriv(t, x, &u(t));
-    let k2 = plant.deriv(t + hh, &(x + k1 * hh), &um);
-    let k3 = plant.deriv(t + hh, &(x + k2 * hh), &um);
-    let k4 = plant.deriv(t + h, &(x + k3 * h), &ue);
-    x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+    let mut next = *x;
+    let mut none = SVector::<f64, 0>::zeros();
+    let k1 = (plant.deriv(t, x, &u(t)), none);
+    integrator::rk4_step(h, &mut next, &mut none, k1, |at, xs, _| match at {
+        StageAt::Mid => (plant.deriv(t + hh, xs, &um), SVector::zeros()),
+        StageAt::End => (plant.deriv(t + h, xs, &ue), SVector::zeros()),
+    });
+    next
 }
 
 /// The three command profiles. Omitted ones are zero.
