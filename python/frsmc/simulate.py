@@ -2,23 +2,35 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any, overload
 
 from . import _frsmc
 from .errors import ConfigError
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
+if TYPE_CHECKING:
+    from .vehicles.scenario import VehicleResult, VehicleScenario
+
 __all__ = ["simulate"]
 
 
-def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
+@overload
+def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult: ...
+
+
+@overload
+def simulate(scenario: VehicleScenario, **overrides: Any) -> VehicleResult: ...
+
+
+def simulate(scenario: Any, **overrides: Any) -> Any:
     """Run one closed-loop simulation in the Rust core (the GIL is released while it runs).
 
     Parameters
     ----------
-    scenario : Scenario
-        What to run, e.g. ``frsmc.paper.paper_steering(eta=3)``.
+    scenario : Scenario or frsmc.vehicles.VehicleScenario
+        What to run, e.g. ``frsmc.paper.paper_steering(eta=3)``; a vehicle scenario (FRSMC
+        channels on the 6-DOF model) is run by :func:`frsmc.vehicles.simulate_vehicle`.
     **overrides
         Any :class:`Scenario` field, e.g. ``dt``, ``t_final``, ``gain`` (a number is a fixed
         switching gain, which turns the tuner off; ``gain=0.0`` leaves the nominal law alone),
@@ -28,6 +40,7 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     Returns
     -------
     SimulationResult
+        Or a :class:`frsmc.vehicles.VehicleResult` for a vehicle scenario.
 
     Raises
     ------
@@ -37,6 +50,10 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     DivergenceError
         The closed loop diverged (with the time and the state).
     """
+    from .vehicles.scenario import VehicleScenario, simulate_vehicle
+
+    if isinstance(scenario, VehicleScenario):
+        return simulate_vehicle(scenario, **overrides)
     s = apply_overrides(scenario, overrides)
     try:
         out = _frsmc.simulate(to_config(s))

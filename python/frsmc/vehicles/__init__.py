@@ -1,7 +1,8 @@
 """Vehicles for frsmc: the REMUS 100 6-DOF AUV (Fossen 2021, section 8.4.2; Allen et al.
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
-baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC).
+baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
+and FRSMC channels flying the 6-DOF model (:class:`VehicleScenario`, run by ``frsmc.simulate``).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -38,6 +39,16 @@ from .manoeuvres import (
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .plot import plot_heading_rudder, plot_path
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
+from .scenario import (
+    ChannelResult,
+    VehicleBatchResult,
+    VehicleChannel,
+    VehicleResult,
+    VehicleScenario,
+    linear_prediction,
+    simulate_vehicle,
+    simulate_vehicle_batch,
+)
 from .trim import Trim, trim
 
 __all__ = [
@@ -74,4 +85,12 @@ __all__ = [
     "GAIN_UNITS",
     "SIGNAL_UNITS",
     "STEPPINGS",
+    "VehicleChannel",
+    "VehicleScenario",
+    "VehicleResult",
+    "ChannelResult",
+    "VehicleBatchResult",
+    "simulate_vehicle",
+    "simulate_vehicle_batch",
+    "linear_prediction",
 ]

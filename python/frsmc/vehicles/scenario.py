@@ -1,0 +1,854 @@
+"""FRSMC channels flying a vehicle: a :class:`VehicleScenario` (the vehicle, the trim it starts
+from, one or two :class:`VehicleChannel` s, the inputs no channel drives) that
+:func:`frsmc.simulate` runs on the 6-DOF model in the Rust core, and its
+:class:`VehicleResult`.
+
+Each channel is designed on a linear block of the vehicle about the trim (eq. 12 on that
+block's ``A_o``), so it works in deviations from the trim: its measured states are
+``x_s - x_s,trim``, its output ``y = c^T (x_s - x_s,trim)`` (the heading change
+``psi - psi_trim``, the depth change ``z - z_trim``), its reference is of that deviation, and
+the fin command the vehicle receives is the trim command plus the channel's ``u``, clamped to
+the fin's travel. The vehicle's own fin servo (its lag and its state) is inside the plant, so
+a channel's ``u`` is a fin *command*.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .. import _coerce, _frsmc
+from .._parts import config_of
+from ..errors import ConfigError
+from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
+from ..plant import Plant
+from ..result import SIGNALS, SimulationResult
+from ..scenario import Scenario
+from ..signals import Reference
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
+from .trim import Trim
+
+__all__ = [
+    "VehicleChannel",
+    "VehicleScenario",
+    "ChannelResult",
+    "VehicleResult",
+    "VehicleBatchResult",
+    "simulate_vehicle",
+    "simulate_vehicle_batch",
+    "linear_prediction",
+]
+
+# A block's input may be named by the actuator state (the linear block's view, the servo
+# left out) or by the command; either way the channel drives the command.
+_INPUTS = {
+    "delta_r": 0,
+    "delta_r_c": 0,
+    "delta_s": 1,
+    "delta_s_c": 1,
+    "n": 2,
+    "n_c": 2,
+}
+_DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
+_HELD = ("delta_r", "delta_s", "rpm")
+
+
+def _state_index(name: Any, where: str) -> int:
+    if isinstance(name, str):
+        if name not in STATE_NAMES:
+            raise ConfigError(
+                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(STATE_NAMES)})",
+                field=where,
+            )
+        return STATE_NAMES.index(name)
+    if isinstance(name, (int, np.integer)) and not isinstance(name, bool):
+        return int(name)  # the core checks the range and names the entry
+    raise ConfigError(f"{where}: expected a state name, got {name!r}", field=where)
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleChannel:
+    """One FRSMC loop on the vehicle: a fin driven from measured states.
+
+    Parameters
+    ----------
+    plant : Plant
+        The linear block the law is designed on, about the trim: a
+        :class:`frsmc.vehicles.VehiclePlant` from ``linearize(...).steering()`` or
+        ``.diving()`` carries its state, input and output names; a plain :class:`frsmc.Plant`
+        needs ``states``, ``input`` and ``output``. Its nominal ``A`` (``A_nominal`` when
+        given), ``b`` and ``c`` are the channel's nominal model (eq. 12).
+    design : SurfaceDesign
+        The sliding surface on that block (``g``, ``lam``), e.g. from
+        ``frsmc.root_locus_design(plant, zeta=..., wn=...)``. Its order must be the number
+        of states.
+    reference : Reference
+        Desired output, as a deviation from the trim (rad for psi, m for z):
+        ``frsmc.RaisedSine``, ``StepReference``, ``TableReference``, ``ConstantReference``.
+    gain : FixedGain, BoundGain, FuzzyGain or float, default FuzzyGain()
+        The switching gain.
+    switching : Sign or BoundaryLayer, default BoundaryLayer(0.05)
+        The switching function.
+    sample_time : float, default 0.02
+        T of the fuzzy update and of the sampled-data law (s), a multiple of the run's ``dt``.
+    sampled : bool, default False
+        Hold the law's output every T (zero-order hold) instead of evaluating it at every
+        RK4 stage.
+    max_abs_u : float, optional
+        Limit on the channel's ``u`` (the command's deviation from the trim command, rad).
+        Default: the fin's travel less the trim's fin command, so that the command stays
+        within the fin's stops on both sides. The vehicle clamps the total command to its
+        stops in any case.
+    max_rate_u : float, optional
+        Rate limit on the channel's ``u`` (rad/s).
+    states : sequence of str, optional
+        The measured states, in the block's order (default: the block's).
+    input : str, optional
+        The fin (``"delta_r"`` or ``"delta_s"``, or the command names ``"delta_r_c"``,
+        ``"delta_s_c"``; default: the block's input).
+    output : str, optional
+        The output, one of ``states`` (default: the block's output, as its ``c``).
+    name : str, optional
+        Label of the channel (default: ``"heading"`` for psi, ``"depth"`` for z, else the
+        output's name).
+    """
+
+    plant: Plant
+    design: Any
+    reference: Reference
+    gain: Gain = field(default_factory=FuzzyGain)
+    switching: Switching = BoundaryLayer(0.05)
+    sample_time: float = 0.02
+    sampled: bool = False
+    max_abs_u: float | None = None
+    max_rate_u: float | None = None
+    states: Sequence[str] | None = None
+    input: str | None = None  # noqa: A003 (the control engineer's word)
+    output: str | None = None
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "gain", as_gain(self.gain))
+        object.__setattr__(self, "switching", as_switching(self.switching))
+
+    def resolved(self, where: str = "channel") -> tuple[tuple[str, ...], str, str, str]:
+        """The channel's states, input, output and name, defaults filled in from the block.
+
+        Parameters
+        ----------
+        where : str
+            How errors name this channel (``channels[0]``).
+
+        Returns
+        -------
+        tuple
+            ``(states, input, output, name)``.
+
+        Raises
+        ------
+        ConfigError
+            A name missing or unknown, or an output that is not one of the states.
+        """
+        if not isinstance(self.plant, Plant):
+            raise ConfigError(
+                f"{where}.plant: expected a frsmc.Plant (the linear block), got "
+                f"{type(self.plant).__name__}",
+                field=f"{where}.plant",
+            )
+        states = self.states if self.states is not None else getattr(self.plant, "states", ())
+        if isinstance(states, str) or not states:
+            raise ConfigError(
+                f"{where}.states: give the measured states' names (a plain Plant has none), "
+                f"got {states!r}",
+                field=f"{where}.states",
+            )
+        states = tuple(states)
+        for k, s in enumerate(states):
+            _state_index(s, f"{where}.states[{k}]" if not isinstance(s, str) else f"{where}.states")
+        fin = self.input if self.input is not None else getattr(self.plant, "input", "")
+        if fin not in _INPUTS:
+            raise ConfigError(
+                f"{where}.input: expected one of {', '.join(_INPUTS)}, got {fin!r}",
+                field=f"{where}.input",
+            )
+        if self.output is not None:
+            output = self.output
+        elif getattr(self.plant, "output", ""):
+            output = self.plant.output  # type: ignore[attr-defined]
+        else:
+            nz = np.flatnonzero(self.plant.c)
+            output = str(states[int(nz[0])]) if nz.size == 1 else ""
+        if output not in states:
+            raise ConfigError(
+                f"{where}.output: must be one of the states {states}, got {output!r}",
+                field=f"{where}.output",
+            )
+        name = self.name or _DEFAULT_NAMES.get(str(output), str(output))
+        return states, fin, str(output), name
+
+    def to_config(self, where: str, trim: Trim, limits: np.ndarray) -> dict[str, Any]:
+        """The core's ``channels[i]`` entry.
+
+        Parameters
+        ----------
+        where : str
+            How errors name this channel (``channels[0]``).
+        trim : Trim
+            The operating point (for the default ``max_abs_u``).
+        limits : ndarray (3,)
+            The vehicle's actuator limits.
+
+        Returns
+        -------
+        dict
+            The configuration.
+
+        Raises
+        ------
+        ConfigError
+            As :meth:`resolved`, or a design or block of another order than the states.
+        """
+        states, fin, output, _ = self.resolved(where)
+        n = len(states)
+        if self.plant.n != n:
+            raise ConfigError(
+                f"{where}.plant: the block has {self.plant.n} states, the channel measures {n} "
+                f"({', '.join(map(str, states))})",
+                field=f"{where}.plant",
+            )
+        try:
+            g, lam = self.design.g, self.design.lam
+        except AttributeError:
+            raise ConfigError(
+                f"{where}.design: expected a SurfaceDesign with g and lam, got "
+                f"{type(self.design).__name__}",
+                field=f"{where}.design",
+            ) from None
+        g = _coerce.array(g, f"{where}.design.g", ndim=1)
+        if g.shape[0] != n:
+            raise ConfigError(
+                f"{where}.design: a design of order {g.shape[0]} for a channel on {n} states "
+                f"({', '.join(map(str, states))})",
+                field=f"{where}.design",
+            )
+        if self.output is not None:
+            c = np.zeros(n)
+            c[states.index(output)] = 1.0
+        else:
+            c = np.asarray(self.plant.c, dtype=float)
+        k = _INPUTS[fin]
+        max_abs = self.max_abs_u
+        if max_abs is None and k < 2:
+            max_abs = float(limits[k] - abs(trim.command[k]))
+        actuator: dict[str, Any] = {}
+        if max_abs is not None:
+            actuator["max_abs"] = _is_finite(f"{where}.max_abs_u", max_abs)
+        if self.max_rate_u is not None:
+            actuator["max_rate"] = _is_finite(f"{where}.max_rate_u", self.max_rate_u)
+        from ..scenario import _signal  # the scenario's one reader of references
+
+        return {
+            "input": k,
+            "states": [_state_index(s, f"{where}.states") for s in states],
+            "nominal": {
+                "a": np.asarray(self.plant.A_nominal, dtype=float).tolist(),
+                "b": np.asarray(self.plant.b, dtype=float).tolist(),
+                "c": c.tolist(),
+            },
+            "surface": {
+                "g": g.tolist(),
+                "lambda": _coerce.real(lam, f"{where}.design.lam"),
+                "kind": getattr(self.design, "kind", "integral"),
+            },
+            "law": {
+                "gain": config_of(self.gain, f"{where}.gain"),
+                "switching": config_of(self.switching, f"{where}.switching"),
+                "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
+                "sampled": bool(self.sampled),
+                "actuator": actuator,
+            },
+            "reference": _signal(self.reference, f"{where}.reference"),
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleScenario:
+    """FRSMC channels flying a vehicle from a trim, for :func:`frsmc.simulate`.
+
+    Parameters
+    ----------
+    vehicle : Remus100
+        The vehicle (its parameters and current).
+    trim : Trim
+        The operating point the channels were designed about, and the start (``x0``).
+    channels : sequence of VehicleChannel
+        One or two channels, each of three states, on different fins.
+    t_final : float, default 60.0
+        Run length (s), a whole number of steps.
+    dt : float, default 0.01
+        RK4 step (s).
+    rpm : float, optional
+        Propeller command (rpm), held; default: the trim's.
+    delta_s, delta_r : float, optional
+        Fin commands (rad) held when no channel drives that fin; default: the trim's.
+    x0 : array_like (15,), optional
+        Initial state (absolute); default: the trim state.
+    record_every : int, default 1
+        Decimation of the recorded series (the metrics use every step).
+    divergence_bound : float, default 1e6
+        A state deviation beyond this stops the run as diverged.
+    settling_band : float, default 0.02
+        Settling band of every channel, as a fraction of its travel.
+    name : str, default "vehicle"
+        Label.
+    """
+
+    vehicle: Remus100
+    trim: Trim
+    channels: Sequence[VehicleChannel]
+    t_final: float = 60.0
+    dt: float = 0.01
+    rpm: float | None = None
+    delta_s: float | None = None
+    delta_r: float | None = None
+    x0: Any = None
+    record_every: int = 1
+    divergence_bound: float = 1e6
+    settling_band: float = 0.02
+    name: str = "vehicle"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.vehicle, Remus100):
+            raise ConfigError(
+                f"vehicle: expected a frsmc.vehicles.Remus100, got {type(self.vehicle).__name__}",
+                field="vehicle",
+            )
+        if not isinstance(self.trim, Trim):
+            raise ConfigError(
+                f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(self.trim).__name__}",
+                field="trim",
+            )
+        chans = self.channels
+        if isinstance(chans, VehicleChannel):
+            chans = (chans,)
+        chans = tuple(chans)
+        if not chans:
+            raise ConfigError("channels: at least one channel, got none", field="channels")
+        for i, c in enumerate(chans):
+            if not isinstance(c, VehicleChannel):
+                raise ConfigError(
+                    f"channels[{i}]: expected a VehicleChannel, got {type(c).__name__}",
+                    field=f"channels[{i}]",
+                )
+        object.__setattr__(self, "channels", chans)
+
+    def replace(self, **changes: Any) -> VehicleScenario:
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`VehicleScenario`.
+
+        Returns
+        -------
+        VehicleScenario
+
+        Raises
+        ------
+        ConfigError
+            An unknown field.
+        """
+        known = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(changes) - known)
+        if unknown:
+            raise ConfigError(
+                f"{unknown[0]}: unknown field of a VehicleScenario; known: {sorted(known)}",
+                field=unknown[0],
+            )
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def channel_names(self) -> tuple[str, ...]:
+        """The channels' labels, in order."""
+        return tuple(c.resolved(f"channels[{i}]")[3] for i, c in enumerate(self.channels))
+
+    def to_config(self, *, trajectory: bool = True) -> dict[str, Any]:
+        """The core's general-form configuration (the ``remus100`` plant about the trim).
+
+        Parameters
+        ----------
+        trajectory : bool, default True
+            Record the time series (False keeps only the metrics).
+
+        Returns
+        -------
+        dict
+            Plain dicts, lists and floats.
+
+        Raises
+        ------
+        ConfigError
+            A bad channel or setting, named as written here (``channels[1].states``).
+        """
+        limits = self.vehicle.limits
+        trim_u = np.asarray(self.trim.command, dtype=float)
+        channels = [
+            c.to_config(f"channels[{i}]", self.trim, limits) for i, c in enumerate(self.channels)
+        ]
+        inputs = np.zeros(3)
+        for k, (name, value) in enumerate(
+            zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True)
+        ):
+            if value is not None:
+                inputs[k] = _is_finite(name, value) - trim_u[k]
+        x0 = np.asarray(self.trim.state, dtype=float)
+        if self.x0 is not None:
+            x0 = _coerce.array(self.x0, "x0", ndim=1)
+            if x0.shape != (len(STATE_NAMES),):
+                raise ConfigError(f"x0: expected shape (15,), got {x0.shape}", field="x0")
+        return {
+            "plant": {
+                "type": "remus100",
+                "vehicle": self.vehicle.to_config(),
+                "trim": {
+                    "state": np.asarray(self.trim.state, dtype=float).tolist(),
+                    "command": trim_u.tolist(),
+                },
+            },
+            "channels": channels,
+            "inputs": inputs.tolist(),
+            "solver": {
+                "dt": _is_finite("dt", self.dt),
+                "t_final": _is_finite("t_final", self.t_final),
+                "divergence_bound": _is_finite("divergence_bound", self.divergence_bound),
+            },
+            "x0": (x0 - np.asarray(self.trim.state, dtype=float)).tolist(),
+            "record": {
+                "every": _coerce.count(self.record_every, "record_every"),
+                "trajectory": trajectory,
+            },
+            "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
+        }
+
+
+#: Core paths of a run's settings and the names a VehicleScenario gives them.
+_SETTINGS = {
+    "solver.dt": "dt",
+    "solver.t_final": "t_final",
+    "solver.divergence_bound": "divergence_bound",
+    "record.every": "record_every",
+    "metrics.settling_band": "settling_band",
+    "inputs[0]": "delta_r",
+    "inputs[1]": "delta_s",
+    "inputs[2]": "rpm",
+}
+#: Core paths inside ``channels[i]`` and a VehicleChannel's names for them.
+_CHANNEL_FIELDS = (
+    ("nominal.a", "plant.A"),
+    ("nominal.b", "plant.b"),
+    ("nominal.c", "plant.c"),
+    ("surface.g", "design.g"),
+    ("surface.lambda", "design.lam"),
+    ("law.gain", "gain"),
+    ("law.switching.boundary_layer", "switching.phi"),
+    ("law.switching", "switching"),
+    ("law.sample_time", "sample_time"),
+    ("law.actuator.max_abs", "max_abs_u"),
+    ("law.actuator.max_rate", "max_rate_u"),
+)
+
+
+def _user_field(core: str) -> str:
+    """A core path of a vehicle run as a :class:`VehicleScenario` names it."""
+    if core.startswith("config."):
+        core = core[len("config.") :]
+    for path, name in _SETTINGS.items():
+        if core == path or core.startswith(path + "."):
+            return name + core[len(path) :]
+    if core.startswith("plant.vehicle."):
+        return "vehicle." + core[len("plant.vehicle.") :]
+    if core.startswith("plant.trim"):
+        return "trim" + core[len("plant.trim") :]
+    if core.startswith("x0"):
+        return core
+    if core.startswith("channels["):
+        head, _, rest = core.partition("].")
+        for path, name in _CHANNEL_FIELDS:
+            if rest == path or rest.startswith(path + ".") or rest.startswith(path + "["):
+                return f"{head}].{name}{rest[len(path) :]}"
+    return core
+
+
+def _in_user_terms(exc: ConfigError) -> ConfigError:
+    core = exc.field or ""
+    if not core:
+        return exc
+    name = _user_field(core)
+    msg = str(exc)
+    msg = name + msg[len(core) :] if msg.startswith(core) else msg
+    new = type(exc)(msg, field=name)
+    new.__cause__ = exc
+    return new
+
+
+@dataclass(frozen=True, eq=False)
+class ChannelResult:
+    """What one channel did.
+
+    Attributes
+    ----------
+    name : str
+        The channel's label.
+    input : str
+        The command it drives (``delta_r_c`` or ``delta_s_c``).
+    states : tuple of str
+        Its measured states.
+    output : str
+        Its output state.
+    y, y_ref : ndarray (S,)
+        Output and reference, as deviations from the trim (rad or m).
+    u, u_nominal, u_switch : ndarray (S,)
+        The channel's command (deviation from the trim command, after its limit), its nominal
+        part (eq. 12) and switching part (eqs. 13/18), rad.
+    sigma, k : ndarray (S,)
+        Sliding function and switching gain.
+    metrics : dict
+        The core's metrics of the channel (as :meth:`frsmc.SimulationResult.metrics`),
+        accumulated at every step.
+    """
+
+    name: str
+    input: str  # noqa: A003
+    states: tuple[str, ...]
+    output: str
+    y: np.ndarray
+    y_ref: np.ndarray
+    u: np.ndarray
+    u_nominal: np.ndarray
+    u_switch: np.ndarray
+    sigma: np.ndarray
+    k: np.ndarray
+    metrics: dict[str, float]
+
+    @property
+    def error(self) -> np.ndarray:
+        """Tracking error ``y - y_ref``."""
+        return self.y - self.y_ref
+
+    @property
+    def unit(self) -> str:
+        """The unit of ``y`` (and ``y_ref``)."""
+        return STATE_UNITS[self.output]
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleResult:
+    """A recorded closed-loop run of the vehicle.
+
+    Attributes
+    ----------
+    t : ndarray (S,)
+        Times (s).
+    x : ndarray (15, S)
+        Every state (absolute), in :data:`STATE_NAMES` order; ``delta_r``, ``delta_s`` and
+        ``n`` are the actuators' actual values.
+    u : ndarray (3, S)
+        The commands the servos receive, in :data:`COMMAND_NAMES` order: the trim command
+        plus each channel's ``u``, clamped to the stops; held inputs as given.
+    channels : dict of str to ChannelResult
+        Each channel's signals and metrics, by name, in order.
+    scenario : VehicleScenario
+        What was run.
+    steps : int
+        Integration steps taken.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    channels: dict[str, ChannelResult]
+    scenario: VehicleScenario
+    steps: int
+
+    state_names = STATE_NAMES
+    command_names = COMMAND_NAMES
+    state_units = STATE_UNITS
+    command_units = COMMAND_UNITS
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
+        if name in STATE_NAMES:
+            return self.x[STATE_NAMES.index(name)]
+        if name in COMMAND_NAMES:
+            return self.u[COMMAND_NAMES.index(name)]
+        raise KeyError(name)
+
+    def channel(self, name: str | int) -> ChannelResult:
+        """One channel's result, by name or position.
+
+        Parameters
+        ----------
+        name : str or int
+            ``"heading"``, ``"depth"``, or 0, 1.
+
+        Returns
+        -------
+        ChannelResult
+        """
+        if isinstance(name, int):
+            return list(self.channels.values())[name]
+        return self.channels[name]
+
+    def metrics(self) -> dict[str, dict[str, float]]:
+        """Every channel's metrics, by channel name.
+
+        Returns
+        -------
+        dict
+            Channel name to the core's metrics dict.
+        """
+        return {n: dict(c.metrics) for n, c in self.channels.items()}
+
+    def unit(self, name: str) -> str:
+        """The unit of a state or command.
+
+        Parameters
+        ----------
+        name : str
+            A state or command name.
+
+        Returns
+        -------
+        str
+        """
+        return {**STATE_UNITS, **COMMAND_UNITS}[name]
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+
+def _channel_metrics(out: dict[str, Any], count: int) -> list[dict[str, float]]:
+    if count == 1:
+        return [dict(out["metrics"])]
+    return [dict(m) for m in out["channel_metrics"]]
+
+
+def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
+    trim_x = np.asarray(s.trim.state, dtype=float)
+    trim_u = np.asarray(s.trim.command, dtype=float)
+    limits = s.vehicle.limits
+    x = out["x"] + trim_x[:, None]
+    n_ch = len(s.channels)
+    held = np.array(s.to_config(trajectory=False)["inputs"])
+    u = np.repeat((held + trim_u)[:, None], x.shape[1], axis=1)
+    metrics = _channel_metrics(out, n_ch)
+    channels: dict[str, ChannelResult] = {}
+    for j, c in enumerate(s.channels):
+        states, fin, output, name = c.resolved(f"channels[{j}]")
+        sig = {k: np.atleast_2d(out[k])[j] for k in SIGNALS}
+        k_in = _INPUTS[fin]
+        u[k_in] = np.clip(sig["u"] + trim_u[k_in], -limits[k_in], limits[k_in])
+        for a in sig.values():
+            a.setflags(write=False)
+        channels[name] = ChannelResult(
+            name=name,
+            input=COMMAND_NAMES[k_in],
+            states=tuple(map(str, states)),
+            output=output,
+            metrics=metrics[j],
+            **sig,
+        )
+    for a in (x, u):
+        a.setflags(write=False)
+    return VehicleResult(
+        t=out["t"], x=x, u=u, channels=channels, scenario=s, steps=int(out["steps"])
+    )
+
+
+def simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResult:
+    """Runs a vehicle scenario in the Rust core (RK4, GIL released); what
+    :func:`frsmc.simulate` does with a :class:`VehicleScenario`.
+
+    Parameters
+    ----------
+    scenario : VehicleScenario
+        What to run.
+    **overrides
+        Fields of :class:`VehicleScenario` (``t_final=``, ``dt=``, ``rpm=``...).
+
+    Returns
+    -------
+    VehicleResult
+
+    Raises
+    ------
+    ConfigError
+        A bad channel or setting, named as the scenario writes it (``channels[1].input``,
+        ``channels[0].states``, ``vehicle.mass``, ``rpm``).
+    DivergenceError
+        The run diverged or left the model's domain (pitch at +-90 deg), with the time and
+        the state (as a deviation from the trim).
+    """
+    s = scenario.replace(**overrides) if overrides else scenario
+    try:
+        out = _frsmc.simulate(s.to_config())
+    except ConfigError as exc:
+        raise _in_user_terms(exc) from exc
+    return _result(out, s)
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleBatchResult:
+    """The outcome of many vehicle runs.
+
+    Attributes
+    ----------
+    metrics : dict of str to dict of str to ndarray (runs,)
+        Per channel name, every metric over runs; NaN marks a failed run.
+    errors : tuple of (Exception or None)
+        None for an ok run, else its exception.
+    scenarios : tuple of VehicleScenario
+        What was run.
+    results : tuple of (VehicleResult or None), or None
+        With ``record="full"``, each ok run's result; None with ``record="metrics"``.
+    """
+
+    metrics: dict[str, dict[str, np.ndarray]]
+    errors: tuple[BaseException | None, ...]
+    scenarios: tuple[VehicleScenario, ...]
+    results: tuple[VehicleResult | None, ...] | None = None
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask over runs: True where the run finished."""
+        return np.array([e is None for e in self.errors], dtype=bool)
+
+
+def simulate_vehicle_batch(
+    scenarios: Sequence[VehicleScenario], *, workers: int | None = None, record: str = "metrics"
+) -> VehicleBatchResult:
+    """Runs many vehicle scenarios on threads in the core. Every run is computed by the same
+    sequential code, so its bits do not depend on ``workers``.
+
+    Parameters
+    ----------
+    scenarios : sequence of VehicleScenario
+        The runs; every one must have the same channel names.
+    workers : int, optional
+        Threads (default: one per core).
+    record : {"metrics", "full"}
+        Keep only the metrics, or every run's :class:`VehicleResult` too.
+
+    Returns
+    -------
+    VehicleBatchResult
+
+    Raises
+    ------
+    ConfigError
+        A scenario the core refuses (before anything runs; ``scenarios[i].<field>``), channel
+        names that differ between runs, or a bad ``record``.
+    """
+    if record not in ("metrics", "full"):
+        raise ConfigError(f"record: expected 'metrics' or 'full', got {record!r}", field="record")
+    runs = tuple(scenarios)
+    configs = []
+    for i, s in enumerate(runs):
+        if not isinstance(s, VehicleScenario):
+            raise ConfigError(
+                f"scenarios[{i}]: expected a VehicleScenario, got {type(s).__name__}",
+                field=f"scenarios[{i}]",
+            )
+        try:
+            cfg = s.to_config(trajectory=record == "full")
+            _frsmc.validate(cfg)
+        except ConfigError as exc:
+            e = _in_user_terms(exc)
+            raise type(e)(f"scenarios[{i}].{e}", field=f"scenarios[{i}].{e.field}") from exc
+        configs.append(cfg)
+    names = runs[0].channel_names if runs else ()
+    for i, s in enumerate(runs):
+        if s.channel_names != names:
+            raise ConfigError(
+                f"scenarios[{i}]: channels {s.channel_names}, the first run has {names}",
+                field=f"scenarios[{i}].channels",
+            )
+    outs = _frsmc.simulate_batch(configs, workers) if configs else []
+    metric_names = list(_frsmc.metric_names())
+    values = {n: {m: np.full(len(runs), np.nan) for m in metric_names} for n in names}
+    errors: list[BaseException | None] = [None] * len(runs)
+    results: list[VehicleResult | None] = [None] * len(runs)
+    for i, out in enumerate(outs):
+        if isinstance(out, BaseException):
+            errors[i] = out
+            continue
+        for name, m in zip(names, _channel_metrics(out, len(names)), strict=True):
+            for key in metric_names:
+                values[name][key][i] = m[key]
+        if record == "full":
+            results[i] = _result(out, runs[i])
+    return VehicleBatchResult(
+        metrics=values,
+        errors=tuple(errors),
+        scenarios=runs,
+        results=tuple(results) if record == "full" else None,
+    )
+
+
+def linear_prediction(
+    scenario: VehicleScenario, channel: int | str = 0, **overrides: Any
+) -> SimulationResult:
+    """What the linear design predicts for one channel: the same law, gain, limits and
+    reference on the channel's linear block alone (the paper's single loop, the servo left
+    out), run as an :class:`frsmc.Scenario`.
+
+    Parameters
+    ----------
+    scenario : VehicleScenario
+        The vehicle run.
+    channel : int or str, default 0
+        Which channel, by position or name.
+    **overrides
+        :class:`frsmc.Scenario` fields (``dt=``...).
+
+    Returns
+    -------
+    SimulationResult
+        ``y`` is the block's output, the deviation from the trim the channel would see.
+
+    Raises
+    ------
+    ConfigError
+        An unknown channel.
+    """
+    names = scenario.channel_names
+    j = names.index(channel) if isinstance(channel, str) and channel in names else channel
+    if not isinstance(j, int) or not 0 <= j < len(names):
+        raise ConfigError(
+            f"channel: expected one of {names} or 0..{len(names) - 1}, got {channel!r}",
+            field="channel",
+        )
+    c = scenario.channels[j]
+    cfg = c.to_config(f"channels[{j}]", scenario.trim, scenario.vehicle.limits)
+    base = Scenario(
+        plant=c.plant,
+        design=c.design,
+        reference=c.reference,
+        gain=c.gain,
+        switching=c.switching,
+        sample_time=c.sample_time,
+        sampled=c.sampled,
+        max_abs_u=cfg["law"]["actuator"].get("max_abs"),
+        max_rate_u=c.max_rate_u,
+        dt=scenario.dt,
+        t_final=scenario.t_final,
+        name=f"{scenario.name}: {names[j]} on its linear block",
+    )
+    from ..simulate import simulate
+
+    return simulate(base.replace(**overrides) if overrides else base)
