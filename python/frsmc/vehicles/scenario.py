@@ -66,7 +66,13 @@ def _state_index(name: Any, where: str) -> int:
             )
         return STATE_NAMES.index(name)
     if isinstance(name, (int, np.integer)) and not isinstance(name, bool):
-        return int(name)  # the core checks the range and names the entry
+        if not 0 <= name < len(STATE_NAMES):
+            raise ConfigError(
+                f"{where}: must be a state index in 0..{len(STATE_NAMES)} or a state name, "
+                f"got {name!r}",
+                field=where,
+            )
+        return int(name)
     raise ConfigError(f"{where}: expected a state name, got {name!r}", field=where)
 
 
@@ -166,9 +172,13 @@ class VehicleChannel:
                 f"got {states!r}",
                 field=f"{where}.states",
             )
-        states = tuple(states)
-        for k, s in enumerate(states):
-            _state_index(s, f"{where}.states[{k}]" if not isinstance(s, str) else f"{where}.states")
+        # Indices are accepted too; from here on the states are names.
+        states = tuple(
+            STATE_NAMES[
+                _state_index(s, f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]")
+            ]
+            for k, s in enumerate(states)
+        )
         fin = self.input if self.input is not None else getattr(self.plant, "input", "")
         if fin not in _INPUTS:
             raise ConfigError(
