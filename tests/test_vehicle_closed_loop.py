@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from pathlib import Path
 
 import frsmc
 import frsmc.vehicles as fv
@@ -198,3 +199,28 @@ def test_bad_channel_configurations_name_the_field(setup):
     with pytest.raises(frsmc.ConfigError) as err:
         fv.simulate_vehicle_batch([sc, sc.replace(rpm=2000.0)])
     assert err.value.field == "scenarios[1].rpm"
+
+
+def test_the_numbers_docs_vehicles_md_quotes_hold(setup):
+    auv, trim, heading, _ = setup
+    sc = fv.VehicleScenario(auv, trim, [heading], t_final=60.0)
+    r, lin = frsmc.simulate(sc), fv.linear_prediction(sc)
+    h = r.channel("heading")
+    deg = math.degrees
+    got = {
+        "peak tracking error 10.99 deg": round(deg(h.metrics["max_abs_error"]), 2) == 10.99,
+        "against 10.97 deg predicted": round(deg(lin.metrics()["max_abs_error"]), 2) == 10.97,
+        "within 0.24 deg": round(deg(np.max(np.abs(lin.y - h.y))), 2) == 0.24,
+        "overshoot 0.028 deg": round(deg(h.metrics["overshoot"]), 3) == 0.028,
+        "against 0.013 deg": round(deg(lin.metrics()["overshoot"]), 3) == 0.013,
+        "at 27.5 s": round(h.metrics["settling_time"], 1) == 27.5,
+        "3.9 deg\nagainst 1.3 deg": round(deg(np.max(np.abs(r["delta_r"]))), 1) == 3.9
+        and round(deg(np.max(np.abs(lin.u))), 1) == 1.3,
+        "heels 1.8 deg": round(deg(np.max(np.abs(r["phi"]))), 1) == 1.8,
+        "sinks 6 cm": round(100 * (r["z"][-1] - r["z"][0])) == 6,
+    }
+    assert all(got.values()), got
+    text = (Path(__file__).resolve().parent.parent / "docs" / "vehicles.md").read_text("utf-8")
+    flat = " ".join(text.split())
+    for phrase in got:
+        assert " ".join(phrase.split()) in flat, phrase
