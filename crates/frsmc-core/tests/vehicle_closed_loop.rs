@@ -116,10 +116,11 @@ fn a_trim_shifts_coordinates_without_changing_the_motion() {
     let b = simulate_system(&config(&shifted), &RunContext::default()).unwrap().trajectory.unwrap();
     let s = a.t.len();
     let mut worst: f64 = 0.0;
-    for i in 0..15 {
-        let scale = (0..s).map(|k| a.x[i * s + k].abs()).fold(1.0, f64::max);
-        for k in 0..s {
-            worst = worst.max((a.x[i * s + k] - (b.x[i * s + k] + x_op[i])).abs() / scale);
+    for (i, op) in x_op.iter().enumerate() {
+        let (ra, rb) = (&a.x[i * s..(i + 1) * s], &b.x[i * s..(i + 1) * s]);
+        let scale = ra.iter().fold(1.0, |m: f64, v| m.max(v.abs()));
+        for (va, vb) in ra.iter().zip(rb) {
+            worst = worst.max((va - (vb + op)).abs() / scale);
         }
     }
     // Round-off of the shift only (the deviations are added back in every stage).

@@ -148,8 +148,9 @@ pub enum PlantSpec {
         disturbances: Vec<Disturbance>,
     },
     /// The REMUS 100 6-DOF vehicle (15 states, inputs delta_r_c, delta_s_c, n_c), optionally
-    /// about an operating point (see [`crate::vehicle::VehiclePlant`]).
-    Remus100(crate::vehicle::VehiclePlantConfig),
+    /// about an operating point (see [`crate::vehicle::VehiclePlant`]). Boxed: its parameters
+    /// are many more words than the other variants'.
+    Remus100(Box<crate::vehicle::VehiclePlantConfig>),
     /// A plant supplied in Rust by the caller of `crate::sim::simulate_dynamics` (any
     /// [`crate::Dynamics`]); refused from a configuration, which cannot carry code.
     Custom,

@@ -173,7 +173,9 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
                 (c, nc) => Err(Error::invalid(
                     "channels",
                     format!("{c} channels of {nc} states"),
-                    &format!("is not a size the core is compiled for: {VEHICLE_SIZES} (every channel measuring nc states)"),
+                    &format!(
+                        "is not a size the core is compiled for: {VEHICLE_SIZES} (every channel measuring nc states)"
+                    ),
                 )),
             }
         }
