@@ -224,3 +224,18 @@ def test_the_numbers_docs_vehicles_md_quotes_hold(setup):
     flat = " ".join(text.split())
     for phrase in got:
         assert " ".join(phrase.split()) in flat, phrase
+
+
+def test_a_diverging_vehicle_run_reports_the_absolute_state(setup):
+    auv, trim, heading, _ = setup
+    sc = fv.VehicleScenario(auv, trim, [heading], t_final=5.0, divergence_bound=1.0)
+    with pytest.raises(frsmc.DivergenceError) as err:
+        frsmc.simulate(sc)
+    # The north position's deviation passes 1 m after about 0.4 s at 2.55 m/s.
+    assert 0.3 < err.value.t < 0.5
+    assert err.value.state[fv.STATE_NAMES.index("u")] == pytest.approx(trim.speed, rel=1e-3)
+    assert err.value.state[fv.STATE_NAMES.index("n")] == pytest.approx(1525.0)
+    batch = fv.simulate_vehicle_batch([sc, sc.replace(divergence_bound=1e6)], workers=2)
+    assert batch.ok.tolist() == [False, True]
+    assert batch.errors[0].state == err.value.state
+    assert np.isnan(batch.metrics["heading"]["iae"][0])

@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import _coerce, _frsmc
 from .._parts import config_of
-from ..errors import ConfigError
+from ..errors import ConfigError, DivergenceError
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..plant import Plant
 from ..result import SIGNALS, SimulationResult
@@ -310,7 +310,7 @@ class VehicleScenario:
     record_every : int, default 1
         Decimation of the recorded series (the metrics use every step).
     divergence_bound : float, default 1e6
-        A state deviation beyond this stops the run as diverged.
+        A state's deviation from the trim beyond this stops the run as diverged.
     settling_band : float, default 0.02
         Settling band of every channel, as a fraction of its travel.
     name : str, default "vehicle"
@@ -702,14 +702,23 @@ def simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResu
         ``channels[0].states``, ``vehicle.mass``, ``rpm``).
     DivergenceError
         The run diverged or left the model's domain (pitch at +-90 deg), with the time and
-        the state (as a deviation from the trim).
+        the (absolute) state.
     """
     s = scenario.replace(**overrides) if overrides else scenario
     try:
         out = _frsmc.simulate(s.to_config())
     except ConfigError as exc:
         raise _in_user_terms(exc) from exc
+    except DivergenceError as exc:
+        _absolute_state(exc, s)
+        raise
     return _result(out, s)
+
+
+def _absolute_state(exc: DivergenceError, s: VehicleScenario) -> None:
+    """The core reports the state in the plant's coordinates (deviations from the trim)."""
+    if len(exc.state) == len(STATE_NAMES):
+        exc.state = (np.asarray(exc.state) + np.asarray(s.trim.state, dtype=float)).tolist()
 
 
 @dataclass(frozen=True, eq=False)
@@ -795,6 +804,8 @@ def simulate_vehicle_batch(
     results: list[VehicleResult | None] = [None] * len(runs)
     for i, out in enumerate(outs):
         if isinstance(out, BaseException):
+            if isinstance(out, DivergenceError):
+                _absolute_state(out, runs[i])
             errors[i] = out
             continue
         for name, m in zip(names, _channel_metrics(out, len(names)), strict=True):
