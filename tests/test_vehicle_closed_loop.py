@@ -188,6 +188,9 @@ def test_bad_channel_configurations_name_the_field(setup):
     assert f.startswith("channels[0].gain.k_")
     f, _ = _field(sc, channels=[fv.VehicleChannel(**{**vars(heading), "max_abs_u": -0.1})])
     assert f == "channels[0].max_abs_u"
+    twin = fv.VehicleChannel(**{**vars(depth), "output": "z", "name": "heading"})
+    f, _ = _field(sc, channels=[heading, twin])
+    assert f == "channels[1].name"
     f, _ = _field(sc, rpm=2000.0)
     assert f == "rpm"
     f, _ = _field(sc, dt=0.3)

@@ -410,6 +410,14 @@ class VehicleScenario:
         channels = [
             c.to_config(f"channels[{i}]", self.trim, limits) for i, c in enumerate(self.channels)
         ]
+        names = self.channel_names
+        for j, name in enumerate(names):
+            if name in names[:j]:
+                raise ConfigError(
+                    f"channels[{j}].name: {name!r} is also the name of "
+                    f"channels[{names.index(name)}]; give the channels different names",
+                    field=f"channels[{j}].name",
+                )
         inputs = np.zeros(3)
         for k, (name, value) in enumerate(
             zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True)
