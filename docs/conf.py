@@ -9,12 +9,12 @@ the build. The API reference is generated from the installed package at build ti
 from __future__ import annotations
 
 import inspect
-from typing import Any
 import os
 import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import frsmc
 from sphinx.util.nodes import make_refnode
