@@ -83,6 +83,8 @@ nitpick_ignore_regex = [
 autosummary_generate = True
 autosummary_ignore_module_all = False  # follow __all__: the public names, nothing else
 autosummary_imported_members = True
+
+
 # The public submodules (those named in frsmc.__all__) for the package page's template,
 # listed here rather than by autosummary's :recursive: scan, which imports every submodule,
 # frsmc.__main__ included (that one runs the CLI on import).
