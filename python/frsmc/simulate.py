@@ -2,28 +2,17 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, overload
+from typing import Any
 
 from . import _frsmc
 from .errors import ConfigError
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 
-if TYPE_CHECKING:
-    from .vehicles.scenario import VehicleResult, VehicleScenario
-
 __all__ = ["simulate"]
 
 
-@overload
-def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult: ...
-
-
-@overload
-def simulate(scenario: VehicleScenario, **overrides: Any) -> VehicleResult: ...
-
-
-def simulate(scenario: Any, **overrides: Any) -> Any:
+def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     """Run one closed-loop simulation in the Rust core (the GIL is released while it runs).
 
     Parameters
@@ -53,7 +42,9 @@ def simulate(scenario: Any, **overrides: Any) -> Any:
     from .vehicles.scenario import VehicleScenario, simulate_vehicle
 
     if isinstance(scenario, VehicleScenario):
-        return simulate_vehicle(scenario, **overrides)
+        # Typed for the single loop, the common case; a vehicle run is a VehicleResult.
+        result: Any = simulate_vehicle(scenario, **overrides)
+        return result
     s = apply_overrides(scenario, overrides)
     try:
         out = _frsmc.simulate(to_config(s))

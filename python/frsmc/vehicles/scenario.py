@@ -573,10 +573,10 @@ class VehicleResult:
     t : ndarray (S,)
         Times (s).
     x : ndarray (15, S)
-        Every state (absolute), in :data:`STATE_NAMES` order; ``delta_r``, ``delta_s`` and
+        Every state (absolute), in ``STATE_NAMES`` order; ``delta_r``, ``delta_s`` and
         ``n`` are the actuators' actual values.
     u : ndarray (3, S)
-        The commands the servos receive, in :data:`COMMAND_NAMES` order: the trim command
+        The commands the servos receive, in ``COMMAND_NAMES`` order: the trim command
         plus each channel's ``u``, clamped to the stops; held inputs as given.
     channels : dict of str to ChannelResult
         Each channel's signals and metrics, by name, in order.
