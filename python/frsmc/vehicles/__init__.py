@@ -2,7 +2,7 @@
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
 baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
-and FRSMC channels flying the 6-DOF model (:class:`VehicleScenario`, run by ``frsmc.simulate``).
+and FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
