@@ -45,8 +45,9 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
 
     Parameters
     ----------
-    scenario : Scenario
-        What to run, e.g. ``frsmc.paper.paper_steering(eta=3)``.
+    scenario : Scenario or frsmc.vehicles.VehicleScenario
+        What to run, e.g. ``frsmc.paper.paper_steering(eta=3)``; a vehicle scenario (FRSMC
+        channels on the 6-DOF model) is run by :func:`frsmc.vehicles.simulate_vehicle`.
     **overrides
         Any :class:`Scenario` field, e.g. ``dt``, ``t_final``, ``gain`` (a number is a fixed
         switching gain, which turns the tuner off; ``gain=0.0`` leaves the nominal law alone),
@@ -56,6 +57,7 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     Returns
     -------
     SimulationResult
+        Or a :class:`frsmc.vehicles.VehicleResult` for a vehicle scenario.
 
     Raises
     ------
@@ -71,6 +73,12 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
         The run ended with its actuator limited for most of the run, its fuzzy gain at its
         clamp, or its output outside the settling band (the ``warning_flags`` metric).
     """
+    from .vehicles.scenario import VehicleScenario, simulate_vehicle
+
+    if isinstance(scenario, VehicleScenario):
+        # Typed for the single loop, the common case; a vehicle run is a VehicleResult.
+        result: Any = simulate_vehicle(scenario, **overrides)
+        return result
     s = apply_overrides(scenario, overrides)
     try:
         out = _frsmc.simulate(to_config(s))
