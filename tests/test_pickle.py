@@ -16,6 +16,7 @@ import inspect
 import math
 import pickle
 import pkgutil
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -164,6 +165,17 @@ def _examples() -> list[Any]:
     out += [presets.SWEEP_PRESETS["steering"], schema.rows()[0]]
     out.append(frsmc.metrics.METRICS["iae"])
     out.append(frsmc.ReferenceModel(0.5, omega=0.5, max_rate=0.1))
+    # a heading channel on the 6-DOF vehicle, run briefly, alone and in a batch
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        steering = vehicles.linearize(vehicles.Remus100(), vehicles.Remus100().trim(rpm=1525))
+        block = steering.steering()
+        heading = vehicles.VehicleChannel(
+            block, frsmc.root_locus_design(block, zeta=0.9, wn=0.5), frsmc.RaisedSine(0.1, 5.0)
+        )
+        vs = vehicles.VehicleScenario(steering.vehicle, steering.trim, [heading], t_final=2.0)
+        vr = frsmc.simulate(vs)
+        out += [heading, vs, vr, vr.channel(0), vehicles.simulate_vehicle_batch([vs, vs])]
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

@@ -21,6 +21,16 @@ def test_divergence_error_names_the_scenario_field() -> None:
     assert exc.value.t > 0 and len(exc.value.state) == 3
 
 
+def test_divergence_error_in_a_batch_names_the_scenario_field() -> None:
+    runs = [frsmc.scenarios.paper_steering(t_final=2.0, divergence_bound=b) for b in (1e6, 1e-3)]
+    out = frsmc.simulate_batch(runs)
+    assert out.ok.tolist() == [True, False]
+    err = out.errors[1]
+    assert isinstance(err, DivergenceError)
+    assert "divergence_bound = 1e-3" in str(err) and "solver." not in str(err)
+    assert err.t > 0 and len(err.state) == 3
+
+
 def test_to_pandas_without_pandas_names_the_extra(monkeypatch) -> None:
     run = frsmc.simulate(frsmc.scenarios.paper_steering(), t_final=1.0)
     monkeypatch.setitem(sys.modules, "pandas", None)

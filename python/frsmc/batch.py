@@ -26,10 +26,11 @@ import numpy as np
 
 from . import _frsmc
 from ._pickle import reduce_frozen
-from .errors import ConfigError
+from .errors import ConfigError, DivergenceError
 from .executors import as_executor, slots
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
+from .schema import user_message
 
 if TYPE_CHECKING:
     import pandas
@@ -290,6 +291,10 @@ def _execute(task: _Task) -> _ChunkOut:
             return _ChunkOut(
                 task.start, values, [], None, None, config_error=(j, in_scenario_terms(out))
             )
+        if isinstance(out, DivergenceError):
+            # the core names its own path (solver.divergence_bound): say it as the Scenario
+            # does, as frsmc.simulate does
+            out = DivergenceError(user_message(str(out), "python"), t=out.t, state=out.state)
         if isinstance(out, BaseException):
             errors.append((j, out))
             continue
