@@ -80,7 +80,15 @@ def _anti_windup_step() -> Any:
     for method, style in styles.items():
         r = _quiet(scenario, anti_windup=method)
         m = r.metrics()
-        label = f"{method}: overshoot {m['overshoot']:.3f} rad"
+        # The overshoot metric sees only excursions past the set point; conditional
+        # integration in the continuous law dips back below it after arriving, so the label
+        # also gives the largest deviation once the heading has first reached the set point.
+        arrived = np.flatnonzero(r.y >= 1.0)
+        after = float(np.max(np.abs(r.y[arrived[0] :] - 1.0))) if arrived.size else float("nan")
+        label = (
+            f"{method}: overshoot {m['overshoot']:.3f} rad, "
+            f"largest |psi - 1| after arrival {after:.3f} rad"
+        )
         top.plot(r.t, r.y, label=label, **style)
         bottom.plot(r.t, r.u, label=method, **style)
     top.axhline(1.0, color="0.6", linestyle=":")
