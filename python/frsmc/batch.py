@@ -1,6 +1,12 @@
 """Many runs at once: :func:`simulate_batch` runs a list of scenarios, and :func:`monte_carlo`
 draws parameters of any scenario factory uniformly from ranges and runs every draw.
 
+A batch is of linear :class:`~frsmc.Scenario` s (a :class:`BatchResult`) or of vehicle
+:class:`~frsmc.vehicles.VehicleScenario` s (a :class:`~frsmc.vehicles.VehicleBatchResult`,
+metrics per channel), never both: the two kinds differ only in how a run is configured, how
+its errors are named and how its metrics and result are read (``_Kind``), and share every
+other line of the chunking and dispatch below.
+
 Both run in the Rust core with the GIL released: in this process across threads, or in chunks
 of many runs on any :class:`concurrent.futures.Executor` or a Dask cluster
 (:mod:`frsmc.executors`, ``docs/distributed.md``). Every run is computed by the same
@@ -20,7 +26,7 @@ import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, overload
 
 import numpy as np
 
@@ -31,6 +37,8 @@ from .executors import as_executor, slots
 from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 from .schema import user_message
+from .vehicles import scenario as _vehicle
+from .vehicles.scenario import VehicleBatchResult, VehicleScenario
 
 if TYPE_CHECKING:
     import pandas
@@ -205,14 +213,137 @@ def _progress_bar(total: int, enabled: Any) -> Any:
     return tqdm(total=total, unit="run", desc="frsmc", leave=False)
 
 
+# ------------------------------------------------------------------------- the two kinds
+
+
+class _Kind:
+    """How a batch reads one kind of scenario: the linear single loop."""
+
+    name = "linear"
+    label = "frsmc.Scenario"
+
+    @staticmethod
+    def accepts(s: Any) -> bool:
+        return isinstance(s, Scenario)
+
+    @staticmethod
+    def apply(s: Any, overrides: Mapping[str, Any]) -> Any:
+        return apply_overrides(s, dict(overrides))
+
+    @staticmethod
+    def config(s: Any, full: bool) -> dict[str, Any]:
+        return to_config(s, trajectory=full)
+
+    @staticmethod
+    def channels(s: Any) -> tuple[str, ...]:
+        return ("",)
+
+    @staticmethod
+    def user_error(exc: ConfigError) -> ConfigError:
+        return in_scenario_terms(exc)
+
+    @staticmethod
+    def diverged(exc: DivergenceError, config: Mapping[str, Any]) -> DivergenceError:
+        # the core names its own path (solver.divergence_bound): say it as the Scenario
+        # does, as frsmc.simulate does
+        return DivergenceError(user_message(str(exc), "python"), t=exc.t, state=exc.state)
+
+    @staticmethod
+    def metrics(out: Mapping[str, Any], count: int) -> list[Mapping[str, float]]:
+        return [out["metrics"]]
+
+    @staticmethod
+    def result(out: dict[str, Any], s: Any) -> Any:
+        return SimulationResult._from_native(out, s)
+
+
+class _VehicleKind(_Kind):
+    """FRSMC (or baseline) channels on the 6-DOF vehicle: metrics per channel."""
+
+    name = "vehicle"
+    label = "frsmc.vehicles.VehicleScenario"
+
+    @staticmethod
+    def accepts(s: Any) -> bool:
+        return isinstance(s, _vehicle.VehicleScenario)
+
+    @staticmethod
+    def apply(s: Any, overrides: Mapping[str, Any]) -> Any:
+        return s.replace(**overrides) if overrides else s
+
+    @staticmethod
+    def config(s: Any, full: bool) -> dict[str, Any]:
+        return s.to_config(trajectory=full)  # type: ignore[no-any-return]
+
+    @staticmethod
+    def channels(s: Any) -> tuple[str, ...]:
+        return s.channel_names  # type: ignore[no-any-return]
+
+    @staticmethod
+    def user_error(exc: ConfigError) -> ConfigError:
+        return _vehicle._in_user_terms(exc)
+
+    @staticmethod
+    def diverged(exc: DivergenceError, config: Mapping[str, Any]) -> DivergenceError:
+        _vehicle._absolute_state(exc, config["plant"]["trim"]["state"])
+        return exc
+
+    @staticmethod
+    def metrics(out: Mapping[str, Any], count: int) -> list[Mapping[str, float]]:
+        return _vehicle._channel_metrics(out, count)  # type: ignore[arg-type]
+
+    @staticmethod
+    def result(out: dict[str, Any], s: Any) -> Any:
+        return _vehicle._result(out, s)
+
+
+_KINDS: dict[str, type[_Kind]] = {"linear": _Kind, "vehicle": _VehicleKind}
+
+
+def _kind_of(s: Any) -> type[_Kind] | None:
+    return next((k for k in _KINDS.values() if k.accepts(s)), None)
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """What a batch's metrics look like: its kind and its channels' names."""
+
+    kind: str
+    channels: tuple[str, ...]
+
+    @staticmethod
+    def of(s: Any) -> _Layout:
+        kind = _kind_of(s)
+        assert kind is not None
+        return _Layout(kind.name, tuple(kind.channels(s)))
+
+    def describe(self) -> str:
+        if self.kind == "linear":
+            return "a linear frsmc.Scenario"
+        return f"a VehicleScenario with channels {self.channels}"
+
+
+def _mismatch(first: _Layout, other: _Layout) -> str:
+    if first.kind != other.kind:
+        return (
+            f"{other.describe()} in a batch that starts with {first.describe()}: a batch is "
+            "of linear scenarios or of vehicle scenarios, not both; run them as two batches"
+        )
+    return (
+        f"{other.describe()}, the first run has channels {first.channels}: every run of a "
+        "vehicle batch needs the same channel names"
+    )
+
+
 # ------------------------------------------------------------------------- one chunk
 
 
 @dataclass(frozen=True)
 class _Task:
     """Runs ``start .. start + count - 1`` as shipped to a worker: either their core
-    configurations (:func:`simulate_batch`) or the factory and the drawn parameters, so that
-    the worker builds the scenarios itself (:func:`monte_carlo`; a few bytes per run)."""
+    configurations (:func:`simulate_batch`, with their layout) or the factory and the drawn
+    parameters, so that the worker builds the scenarios itself (:func:`monte_carlo`; a few
+    bytes per run)."""
 
     start: int
     count: int
@@ -223,24 +354,31 @@ class _Task:
     params: dict[str, np.ndarray] | None = None
     overrides: dict[str, Any] | None = None
     keep_scenarios: bool = False
-    built: tuple[Scenario, ...] | None = None  # set by _prepare, with configs
+    layout: _Layout | None = None  # known with configs; found by _prepare otherwise
+    built: tuple[Any, ...] | None = None  # set by _prepare, with configs
 
 
 @dataclass(frozen=True)
 class _ChunkOut:
     start: int
-    values: np.ndarray  # (metrics, count); NaN for a failed run
+    values: np.ndarray  # (channels x metrics, count); NaN for a failed run
     errors: list[tuple[int, BaseException]]
     outputs: list[dict[str, Any] | None] | None  # the core's full outputs (record="full")
-    scenarios: list[Scenario] | None
+    scenarios: list[Any] | None
     config_error: tuple[int, ConfigError] | None = None
+    layout: _Layout | None = None
+
+
+def _failed_chunk(task: _Task, j: int, exc: ConfigError) -> _ChunkOut:
+    values = np.full((len(_frsmc.metric_names()), task.count), np.nan)
+    return _ChunkOut(task.start, values, [], None, None, config_error=(j, exc))
 
 
 def _draw(params: Mapping[str, np.ndarray], j: int) -> dict[str, float]:
     return {k: float(v[j]) for k, v in params.items()}
 
 
-def _build(task: _Task, j: int) -> Scenario:
+def _build(task: _Task, j: int) -> Any:
     assert task.factory is not None and task.params is not None
     draw = _draw(task.params, j)
     try:
@@ -250,12 +388,14 @@ def _build(task: _Task, j: int) -> Scenario:
         raise ConfigError(
             f"factory: {_label(task.factory)}(**{draw}) raised TypeError: {exc}", field="factory"
         ) from exc
-    if not isinstance(s, Scenario):
+    kind = _kind_of(s)
+    if kind is None:
         raise ConfigError(
-            f"factory: expected a callable returning a frsmc.Scenario, got {type(s).__name__}",
+            "factory: expected a callable returning a frsmc.Scenario or a "
+            f"frsmc.vehicles.VehicleScenario, got {type(s).__name__}",
             field="factory",
         )
-    return apply_overrides(s, task.overrides or {})
+    return kind.apply(s, task.overrides or {})
 
 
 def _prepare(task: _Task) -> _Task | _ChunkOut:
@@ -264,23 +404,28 @@ def _prepare(task: _Task) -> _Task | _ChunkOut:
     if task.configs is not None:
         return task
     built, configs = [], []
+    layout: _Layout | None = None
     for j in range(task.count):
         try:
             s = _build(task, j)
-            configs.append(to_config(s, trajectory=task.full))
+            this = _Layout.of(s)
+            if layout is not None and this != layout:
+                raise ConfigError(f"factory: {_mismatch(layout, this)}", field="factory")
+            layout = this
+            configs.append(_KINDS[this.kind].config(s, task.full))
         except ConfigError as exc:
-            names = _frsmc.metric_names()
-            values = np.full((len(names), task.count), np.nan)
-            return _ChunkOut(task.start, values, [], None, None, config_error=(j, exc))
+            return _failed_chunk(task, j, exc)
         built.append(s)
-    return dataclasses.replace(task, configs=configs, built=tuple(built))
+    return dataclasses.replace(task, configs=configs, built=tuple(built), layout=layout)
 
 
 def _execute(task: _Task) -> _ChunkOut:
     """Run a prepared chunk in the core's batch, the GIL released."""
-    assert task.configs is not None
+    assert task.configs is not None and task.layout is not None
+    kind = _KINDS[task.layout.kind]
     names = _frsmc.metric_names()
-    values = np.full((len(names), task.count), np.nan)
+    n_ch = len(task.layout.channels)
+    values = np.full((n_ch * len(names), task.count), np.nan)
     outs = _frsmc.simulate_batch(task.configs, task.workers)
     errors: list[tuple[int, BaseException]] = []
     outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
@@ -288,25 +433,21 @@ def _execute(task: _Task) -> _ChunkOut:
         if isinstance(out, KeyboardInterrupt):
             raise out
         if isinstance(out, ConfigError):
-            return _ChunkOut(
-                task.start, values, [], None, None, config_error=(j, in_scenario_terms(out))
-            )
+            return _failed_chunk(task, j, kind.user_error(out))
         if isinstance(out, DivergenceError):
-            # the core names its own path (solver.divergence_bound): say it as the Scenario
-            # does, as frsmc.simulate does
-            out = DivergenceError(user_message(str(out), "python"), t=out.t, state=out.state)
+            out = kind.diverged(out, task.configs[j])
         if isinstance(out, BaseException):
             errors.append((j, out))
             continue
-        m = out["metrics"]
-        for r, name in enumerate(names):
-            values[r, j] = m[name]
+        for c, m in enumerate(kind.metrics(out, n_ch)):
+            for r, name in enumerate(names):
+                values[c * len(names) + r, j] = m[name]
         if outputs is not None:
             outputs[j] = out
     keep = (
         list(task.built) if task.built is not None and (task.keep_scenarios or task.full) else None
     )
-    return _ChunkOut(task.start, values, errors, outputs, keep)
+    return _ChunkOut(task.start, values, errors, outputs, keep, layout=task.layout)
 
 
 def _run_chunk(task: _Task) -> _ChunkOut:
@@ -322,26 +463,53 @@ def _run_chunk(task: _Task) -> _ChunkOut:
 
 
 class _Collector:
-    """Streams chunk results into arrays preallocated for all runs."""
+    """Streams chunk results into arrays preallocated for all runs (allocated with the first
+    chunk when only the worker knows the layout: a factory is never probed in the client)."""
 
-    def __init__(self, n: int, full: bool, keep: bool, progress: Any) -> None:
+    def __init__(
+        self, n: int, full: bool, keep: bool, progress: Any, layout: _Layout | None = None
+    ) -> None:
         self.names = list(_frsmc.metric_names())
-        try:
-            self.values = np.full((len(self.names), n), np.nan)
-        except MemoryError:  # what _check_fits could not foresee
-            raise ConfigError(f"n: no memory for the metrics of {n} runs", field="n") from None
+        self.layout: _Layout | None = None
+        self.values = np.empty((0, n))
         self.errors: list[BaseException | None] = [None] * n
-        self.results: list[SimulationResult | None] | None = [None] * n if full else None
-        self.scenarios: list[Scenario | None] | None = [None] * n if keep else None
+        self.results: list[Any] | None = [None] * n if full else None
+        self.scenarios: list[Any] | None = [None] * n if keep else None
         self.n, self.done = n, 0
         self.bar = _progress_bar(n, progress)
         self.callback = progress if callable(progress) else None
+        if layout is None and n == 0:
+            layout = _Layout("linear", ("",))  # an empty batch: nothing will say otherwise
+        self._allocate(layout)
 
-    def add(self, out: _ChunkOut, runs: Sequence[Scenario] | None) -> None:
+    def _allocate(self, layout: _Layout | None) -> None:
+        if layout is None:
+            return
+        self.layout = layout
+        try:
+            self.values = np.full((len(layout.channels) * len(self.names), self.n), np.nan)
+        except MemoryError:  # what _check_fits could not foresee
+            raise ConfigError(f"n: no memory for the metrics of {self.n} runs", field="n") from None
+
+    def check(self, out: _ChunkOut, describe: Callable[[int], tuple[str, str]]) -> None:
+        """Refuse a chunk of another layout than the batch's (a factory that returns linear
+        and vehicle scenarios, or vehicle scenarios with other channels)."""
+        if out.layout is None:
+            return
+        if self.layout is None:
+            self._allocate(out.layout)
+        elif out.layout != self.layout:
+            what, prefix = describe(out.start)
+            raise ConfigError(
+                f"{what}: {_mismatch(self.layout, out.layout)}", field=prefix or "factory"
+            )
+
+    def add(self, out: _ChunkOut, runs: Sequence[Any] | None) -> None:
         s, k = out.start, out.values.shape[1]
         self.values[:, s : s + k] = out.values
         for j, err in out.errors:
             self.errors[s + j] = err
+        kind = _KINDS[self.layout.kind if self.layout is not None else "linear"]
         for j in range(k) if self.scenarios is not None or self.results is not None else ():
             scenario = runs[s + j] if runs is not None else None
             if out.scenarios is not None:
@@ -352,7 +520,7 @@ class _Collector:
                 o = out.outputs[j]
                 if o is not None:
                     assert scenario is not None
-                    self.results[s + j] = SimulationResult._from_native(o, scenario)
+                    self.results[s + j] = kind.result(o, scenario)
         self.done += k
         if self.bar is not None:
             self.bar.update(k)
@@ -363,22 +531,29 @@ class _Collector:
         if self.bar is not None:
             self.bar.close()
 
-    def result(self, runs: Sequence[Scenario] | None, params: dict[str, np.ndarray]) -> BatchResult:
-        metrics = {name: self.values[r] for r, name in enumerate(self.names)}
-        for a in metrics.values():
-            a.setflags(write=False)
-        scenarios: tuple[Scenario, ...] | None = None
+    def result(self, runs: Sequence[Any] | None, params: dict[str, np.ndarray]) -> Any:
+        """A :class:`BatchResult`, or a :class:`frsmc.vehicles.VehicleBatchResult` (metrics per
+        channel) for vehicle scenarios."""
+        self.values.setflags(write=False)
+        m = len(self.names)
+        per_channel = {
+            ch: {name: self.values[c * m + r] for r, name in enumerate(self.names)}
+            for c, ch in enumerate(self.layout.channels if self.layout is not None else ("",))
+        }
+        scenarios: tuple[Any, ...] | None = None
         if runs is not None:
             scenarios = tuple(runs)
         elif self.scenarios is not None:
-            scenarios = tuple(self.scenarios)  # type: ignore[arg-type]  # all filled
-        return BatchResult(
-            metrics=metrics,
-            errors=tuple(self.errors),
-            scenarios=scenarios,
-            results=None if self.results is None else tuple(self.results),
-            parameters=params,
-        )
+            scenarios = tuple(self.scenarios)
+        common: dict[str, Any] = {
+            "errors": tuple(self.errors),
+            "scenarios": scenarios,
+            "results": None if self.results is None else tuple(self.results),
+            "parameters": params,
+        }
+        if self.layout is not None and self.layout.kind == "vehicle":
+            return _vehicle.VehicleBatchResult(metrics=per_channel, **common)
+        return BatchResult(metrics=per_channel[""], **common)
 
 
 def _raise_config_error(out: _ChunkOut, describe: Callable[[int], tuple[str, str]]) -> None:
@@ -416,6 +591,7 @@ def _drive(
     def take(out: _ChunkOut) -> None:
         nonlocal first
         _raise_config_error(out, describe)
+        collector.check(out, describe)
         if first and after_first is not None:
             after_first(out)
         first = False
@@ -495,8 +671,34 @@ def _drive(
 # ------------------------------------------------------------------------- simulate_batch
 
 
+@overload
 def simulate_batch(
     scenarios: Iterable[Scenario],
+    *,
+    workers: int | None = ...,
+    progress: bool | Callable[[int, int], None] = ...,
+    record: str = ...,
+    chunk_size: int | None = ...,
+    executor: Any = ...,
+    **overrides: Any,
+) -> BatchResult: ...
+
+
+@overload
+def simulate_batch(
+    scenarios: Iterable[VehicleScenario],
+    *,
+    workers: int | None = ...,
+    progress: bool | Callable[[int, int], None] = ...,
+    record: str = ...,
+    chunk_size: int | None = ...,
+    executor: Any = ...,
+    **overrides: Any,
+) -> VehicleBatchResult: ...
+
+
+def simulate_batch(
+    scenarios: Iterable[Scenario] | Iterable[VehicleScenario],
     *,
     workers: int | None = None,
     progress: bool | Callable[[int, int], None] = False,
@@ -504,13 +706,14 @@ def simulate_batch(
     chunk_size: int | None = None,
     executor: Any = None,
     **overrides: Any,
-) -> BatchResult:
+) -> BatchResult | VehicleBatchResult:
     """Run many scenarios in the Rust core, in parallel, with the GIL released.
 
     Parameters
     ----------
-    scenarios : iterable of Scenario
-        The runs.
+    scenarios : iterable of Scenario, or iterable of frsmc.vehicles.VehicleScenario
+        The runs: all linear, or all vehicle scenarios with the same channel names (a mix is
+        a ``ConfigError``).
     workers : int, optional
         In-process: threads (default: one per core). With an executor: the core's threads
         inside each chunk (default 1; the executor's workers give the parallelism).
@@ -529,13 +732,15 @@ def simulate_batch(
     executor : None, concurrent.futures.Executor or dask.distributed.Client
         Where the chunks run (:mod:`frsmc.executors`): None for threads in this process.
     **overrides
-        :class:`Scenario` fields applied to every run (``t_final``, ``dt``, ...).
+        :class:`Scenario` (or :class:`~frsmc.vehicles.VehicleScenario`) fields applied to
+        every run (``t_final``, ``dt``, ...).
 
     Returns
     -------
-    BatchResult
+    BatchResult or frsmc.vehicles.VehicleBatchResult
         In input order. Failed runs (divergence) do not stop the others; they have NaN
-        metrics and their exception in :attr:`BatchResult.errors`.
+        metrics and their exception in :attr:`BatchResult.errors`. Vehicle scenarios give a
+        :class:`~frsmc.vehicles.VehicleBatchResult`: the metrics per channel name.
 
     Raises
     ------
@@ -549,32 +754,48 @@ def simulate_batch(
     workers = _check_count(workers, "workers", optional=True)
     chunk_size = _check_count(chunk_size, "chunk_size", optional=True)
     ex = as_executor(executor)
-    if isinstance(scenarios, Scenario):
+    if _kind_of(scenarios) is not None:
         raise ConfigError(
-            "scenarios: expected an iterable of frsmc.Scenario, got one Scenario "
+            f"scenarios: expected an iterable of scenarios, got one {type(scenarios).__name__} "
             "(use frsmc.simulate, or pass [scenario])",
             field="scenarios",
         )
-    runs: list[Scenario] = []
+    runs: list[Any] = []
+    layout: _Layout | None = None
     for i, s in enumerate(scenarios):
+        kind = _kind_of(s)
+        if kind is None:
+            raise ConfigError(
+                f"scenarios[{i}]: expected a frsmc.Scenario or a "
+                f"frsmc.vehicles.VehicleScenario, got {type(s).__name__}",
+                field=f"scenarios[{i}]",
+            )
         try:
-            runs.append(apply_overrides(s, overrides))
+            runs.append(kind.apply(s, overrides))
+            this = _Layout.of(runs[-1])
         except ConfigError as exc:
             raise _indexed(i, exc) from exc
+        if layout is not None and this != layout:
+            field = f"scenarios[{i}]" + (".channels" if this.kind == layout.kind else "")
+            raise ConfigError(f"scenarios[{i}]: {_mismatch(layout, this)}", field=field)
+        layout = this
+    kind = _KINDS[layout.kind if layout is not None else "linear"]
     # Every run is checked by the core before anything runs, so that a bad value raises
     # (naming the run) instead of being reported as a failed run. The configurations are
     # not kept (a few KB each): each chunk builds its own again.
     series = 0.0
     for i, s in enumerate(runs):
         try:
-            sizes = _frsmc.validate(to_config(s, trajectory=full))
+            sizes = _frsmc.validate(kind.config(s, full))
         except ConfigError as exc:
-            raise _indexed(i, in_scenario_terms(exc)) from exc
+            raise _indexed(i, kind.user_error(exc)) from exc
         if full:
-            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * (sizes["n"] + 8) * 8
+            signals = sizes["n"] + 8 * len(layout.channels if layout is not None else "x")
+            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * signals * 8
     n = len(runs)
+    n_ch = len(layout.channels) if layout is not None else 1
     _check_fits(
-        n * (len(_frsmc.metric_names()) + 2) * 8 + series,
+        n * (n_ch * len(_frsmc.metric_names()) + 2) * 8 + series,
         f"keeping the {'series' if full else 'metrics'} of {n} runs",
         "record" if full else "scenarios",
         "use record='metrics', decimate with record_every=, or split the batch",
@@ -582,10 +803,10 @@ def simulate_batch(
     threads = workers if ex is None else (workers or 1)
 
     def make_task(start: int, count: int) -> _Task:
-        configs = [to_config(s, trajectory=full) for s in runs[start : start + count]]
-        return _Task(start, count, threads, full, configs=configs)
+        configs = [kind.config(s, full) for s in runs[start : start + count]]
+        return _Task(start, count, threads, full, configs=configs, layout=layout)
 
-    collector = _Collector(n, full, False, progress)
+    collector = _Collector(n, full, False, progress, layout)
     try:
         _drive(
             n,
@@ -635,8 +856,42 @@ def _label(factory: Any) -> str:
     return str(getattr(inner, "__name__", type(inner).__name__))
 
 
+@overload
 def monte_carlo(
     factory: Callable[..., Scenario],
+    n: int,
+    *,
+    ranges: Mapping[str, tuple[float, float]] | None = ...,
+    seed: int | None,
+    executor: Any = ...,
+    workers: int | None = ...,
+    progress: bool | Callable[[int, int], None] = ...,
+    record: str = ...,
+    chunk_size: int | None = ...,
+    keep_scenarios: bool = ...,
+    **overrides: Any,
+) -> BatchResult: ...
+
+
+@overload
+def monte_carlo(
+    factory: Callable[..., VehicleScenario],
+    n: int,
+    *,
+    ranges: Mapping[str, tuple[float, float]] | None = ...,
+    seed: int | None,
+    executor: Any = ...,
+    workers: int | None = ...,
+    progress: bool | Callable[[int, int], None] = ...,
+    record: str = ...,
+    chunk_size: int | None = ...,
+    keep_scenarios: bool = ...,
+    **overrides: Any,
+) -> VehicleBatchResult: ...
+
+
+def monte_carlo(
+    factory: Callable[..., Scenario] | Callable[..., VehicleScenario],
     n: int,
     *,
     ranges: Mapping[str, tuple[float, float]] | None = None,
@@ -648,15 +903,16 @@ def monte_carlo(
     chunk_size: int | None = None,
     keep_scenarios: bool = False,
     **overrides: Any,
-) -> BatchResult:
+) -> BatchResult | VehicleBatchResult:
     """Draw parameters uniformly from ranges, build and run each draw, return them beside
     the metrics.
 
     Parameters
     ----------
     factory : callable
-        Builds one run: ``factory(**draw)`` returns a :class:`Scenario`, where ``draw`` maps
-        each name of ``ranges`` to its drawn float. Any callable: a paper preset
+        Builds one run: ``factory(**draw)`` returns a :class:`Scenario` (or a
+        :class:`frsmc.vehicles.VehicleScenario`: then every run must be one, with the same
+        channel names), where ``draw`` maps each name of ``ranges`` to its drawn float. Any callable: a paper preset
         (``frsmc.scenarios.paper_steering`` with ``ranges={"eta": (1, 3)}``), your own
         function, a :func:`functools.partial` fixing other arguments, or
         :class:`frsmc.sweep.ScenarioFileFactory` (ranges named by TOML keys). With a process
@@ -676,12 +932,15 @@ def monte_carlo(
     keep_scenarios : bool
         Return every run's scenario in :attr:`BatchResult.scenarios` (None otherwise).
     **overrides
-        :class:`Scenario` fields applied to every run after it is built (``t_final=100.0``).
+        :class:`Scenario` (or :class:`~frsmc.vehicles.VehicleScenario`) fields applied to
+        every run after it is built (``t_final=100.0``).
 
     Returns
     -------
-    BatchResult
-        With :attr:`BatchResult.parameters` holding the drawn value of each parameter per run.
+    BatchResult or frsmc.vehicles.VehicleBatchResult
+        With :attr:`BatchResult.parameters` holding the drawn value of each parameter per
+        run; for vehicle scenarios a :class:`~frsmc.vehicles.VehicleBatchResult` (metrics
+        per channel name).
 
     Raises
     ------
@@ -731,7 +990,8 @@ def monte_carlo(
                     f"it takes {sorted(accepted)}",
                     field=f"ranges.{name}",
                 )
-    scenario_fields = set(Scenario.__dataclass_fields__)
+    # the kind is known only once the worker builds a run: either's fields may be overridden
+    scenario_fields = set(Scenario.__dataclass_fields__) | set(VehicleScenario.__dataclass_fields__)
     for name in overrides:
         if name not in scenario_fields and (accepted is None or name in accepted):
             raise ConfigError(

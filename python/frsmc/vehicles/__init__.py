@@ -2,7 +2,8 @@
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
 baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
-and FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``).
+FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), and
+robustness studies over perturbed vehicles (``VehicleUncertainty``, ``robustness``).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -49,7 +50,9 @@ from .scenario import (
     simulate_vehicle,
     simulate_vehicle_batch,
 )
+from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .trim import Trim, trim
+from .uncertainty import VehicleUncertainty, trim_at_speed
 
 __all__ = [
     "Remus100",
@@ -93,4 +96,10 @@ __all__ = [
     "simulate_vehicle",
     "simulate_vehicle_batch",
     "linear_prediction",
+    "VehicleUncertainty",
+    "trim_at_speed",
+    "robustness",
+    "RobustnessResult",
+    "PerturbedFactory",
+    "ROBUSTNESS_METRICS",
 ]

@@ -23,6 +23,7 @@ import numpy as np
 
 from .. import _coerce, _frsmc
 from .._parts import config_of
+from .._pickle import reduce_frozen
 from ..errors import ConfigError, DivergenceError
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..plant import Plant
@@ -718,49 +719,78 @@ def simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResu
     except ConfigError as exc:
         raise _in_user_terms(exc) from exc
     except DivergenceError as exc:
-        _absolute_state(exc, s)
+        _absolute_state(exc, s.trim.state)
         raise
     return _result(out, s)
 
 
-def _absolute_state(exc: DivergenceError, s: VehicleScenario) -> None:
+def _absolute_state(exc: DivergenceError, trim_state: Any) -> None:
     """The core reports the state in the plant's coordinates (deviations from the trim)."""
     if len(exc.state) == len(STATE_NAMES):
-        exc.state = (np.asarray(exc.state) + np.asarray(s.trim.state, dtype=float)).tolist()
+        exc.state = (np.asarray(exc.state) + np.asarray(trim_state, dtype=float)).tolist()
 
 
 @dataclass(frozen=True, eq=False)
 class VehicleBatchResult:
-    """The outcome of many vehicle runs.
+    """The outcome of many vehicle runs (:func:`frsmc.simulate_batch` or
+    :func:`frsmc.monte_carlo` of vehicle scenarios, :func:`simulate_vehicle_batch`).
 
     Attributes
     ----------
     metrics : dict of str to dict of str to ndarray (runs,)
-        Per channel name, every metric over runs; NaN marks a failed run.
+        Per channel name, every metric of the core (``frsmc._frsmc.metric_names()``) over
+        runs; NaN marks a failed run (``settling_time`` of an ok run may be ``inf``: not
+        settled by the end).
     errors : tuple of (Exception or None)
-        None for an ok run, else its exception.
-    scenarios : tuple of VehicleScenario
-        What was run.
+        None for an ok run, else its exception (a :class:`frsmc.DivergenceError` with the
+        time and the absolute state).
+    scenarios : tuple of VehicleScenario, or None
+        What was run; :func:`frsmc.monte_carlo` keeps them only with ``keep_scenarios=True``.
     results : tuple of (VehicleResult or None), or None
         With ``record="full"``, each ok run's result; None with ``record="metrics"``.
+    parameters : dict of str to ndarray (runs,)
+        The drawn parameters of :func:`frsmc.monte_carlo` (empty for a list of scenarios).
     """
 
     metrics: dict[str, dict[str, np.ndarray]]
     errors: tuple[BaseException | None, ...]
-    scenarios: tuple[VehicleScenario, ...]
+    scenarios: tuple[VehicleScenario, ...] | None
     results: tuple[VehicleResult | None, ...] | None = None
+    parameters: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
+        return reduce_frozen(self)
+
+    def __len__(self) -> int:
+        return len(self.errors)
+
+    @property
+    def channel_names(self) -> tuple[str, ...]:
+        """The channels' names, in order."""
+        return tuple(self.metrics)
 
     @property
     def ok(self) -> np.ndarray:
         """Boolean mask over runs: True where the run finished."""
-        return np.array([e is None for e in self.errors], dtype=bool)
+        return np.fromiter((e is None for e in self.errors), dtype=bool, count=len(self.errors))
+
+    @property
+    def n_failed(self) -> int:
+        """Number of failed runs."""
+        return sum(e is not None for e in self.errors)
 
 
 def simulate_vehicle_batch(
-    scenarios: Sequence[VehicleScenario], *, workers: int | None = None, record: str = "metrics"
+    scenarios: Sequence[VehicleScenario],
+    *,
+    workers: int | None = None,
+    record: str = "metrics",
+    **options: Any,
 ) -> VehicleBatchResult:
-    """Runs many vehicle scenarios on threads in the core. Every run is computed by the same
-    sequential code, so its bits do not depend on ``workers``.
+    """Runs many vehicle scenarios in the core: :func:`frsmc.simulate_batch` for vehicle
+    scenarios only. Every run is computed by the same sequential code, so its bits do not
+    depend on ``workers``, the executor or the chunking.
 
     Parameters
     ----------
@@ -770,6 +800,9 @@ def simulate_vehicle_batch(
         Threads (default: one per core).
     record : {"metrics", "full"}
         Keep only the metrics, or every run's :class:`VehicleResult` too.
+    **options
+        Anything else :func:`frsmc.simulate_batch` takes (``executor=``, ``chunk_size=``,
+        ``progress=``, or :class:`VehicleScenario` fields to override).
 
     Returns
     -------
@@ -778,55 +811,22 @@ def simulate_vehicle_batch(
     Raises
     ------
     ConfigError
-        A scenario the core refuses (before anything runs; ``scenarios[i].<field>``), channel
-        names that differ between runs, or a bad ``record``.
+        A scenario that is not a vehicle scenario, one the core refuses (before anything
+        runs; ``scenarios[i].<field>``), channel names that differ between runs, or a bad
+        ``record``.
     """
-    if record not in ("metrics", "full"):
-        raise ConfigError(f"record: expected 'metrics' or 'full', got {record!r}", field="record")
+    from ..batch import simulate_batch
+
     runs = tuple(scenarios)
-    configs = []
     for i, s in enumerate(runs):
         if not isinstance(s, VehicleScenario):
             raise ConfigError(
                 f"scenarios[{i}]: expected a VehicleScenario, got {type(s).__name__}",
                 field=f"scenarios[{i}]",
             )
-        try:
-            cfg = s.to_config(trajectory=record == "full")
-            _frsmc.validate(cfg)
-        except ConfigError as exc:
-            e = _in_user_terms(exc)
-            raise type(e)(f"scenarios[{i}].{e}", field=f"scenarios[{i}].{e.field}") from exc
-        configs.append(cfg)
-    names = runs[0].channel_names if runs else ()
-    for i, s in enumerate(runs):
-        if s.channel_names != names:
-            raise ConfigError(
-                f"scenarios[{i}]: channels {s.channel_names}, the first run has {names}",
-                field=f"scenarios[{i}].channels",
-            )
-    outs = _frsmc.simulate_batch(configs, workers) if configs else []
-    metric_names = list(_frsmc.metric_names())
-    values = {n: {m: np.full(len(runs), np.nan) for m in metric_names} for n in names}
-    errors: list[BaseException | None] = [None] * len(runs)
-    results: list[VehicleResult | None] = [None] * len(runs)
-    for i, out in enumerate(outs):
-        if isinstance(out, BaseException):
-            if isinstance(out, DivergenceError):
-                _absolute_state(out, runs[i])
-            errors[i] = out
-            continue
-        for name, m in zip(names, _channel_metrics(out, len(names)), strict=True):
-            for key in metric_names:
-                values[name][key][i] = m[key]
-        if record == "full":
-            results[i] = _result(out, runs[i])
-    return VehicleBatchResult(
-        metrics=values,
-        errors=tuple(errors),
-        scenarios=runs,
-        results=tuple(results) if record == "full" else None,
-    )
+    if not runs:
+        return VehicleBatchResult(metrics={}, errors=(), scenarios=())
+    return simulate_batch(runs, workers=workers, record=record, **options)
 
 
 def linear_prediction(
