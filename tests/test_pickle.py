@@ -176,6 +176,11 @@ def _examples() -> list[Any]:
         vs = vehicles.VehicleScenario(steering.vehicle, steering.trim, [heading], t_final=2.0)
         vr = frsmc.simulate(vs)
         out += [heading, vs, vr, vr.channel(0), vehicles.simulate_vehicle_batch([vs, vs])]
+    # the robustness study: a perturbed-run factory and a tiny study (2 runs, 2 s)
+    from vehicle_autopilot import frsmc_run
+
+    out.append(vehicles.PerturbedFactory(frsmc_run, vehicles.VehicleUncertainty(), auv))
+    out.append(vehicles.robustness(frsmc_run, n=2, seed=0, t_final=2.0))
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

@@ -161,6 +161,16 @@ def test_trim_at_speed_is_the_speed_through_the_water():
         with pytest.raises(frsmc.ConfigError) as err:
             fv.trim_at_speed(auv, speed)
         assert err.value.field == "speed"
+    # a study's trim: the still-water rpm of the speed, flown in the current
+    fast = fv.Remus100(current_speed=0.7, current_direction=0.5)
+    with pytest.raises(frsmc.ConfigError):
+        fv.trim_at_speed(fast, 2.3)  # the unloaded propeller cannot: beyond 1525 rpm
+    t = fv.trim_in_current(fast, 2.3)
+    still = fv.trim_at_speed(fv.Remus100(), 2.3)
+    assert t.rpm == still.rpm < 1525.0 and t.residual < 1e-9
+    with pytest.raises(frsmc.ConfigError) as err:
+        fv.trim_in_current(fast, 2.6)
+    assert err.value.field == "speed"
 
 
 @pytest.mark.parametrize(
@@ -205,7 +215,7 @@ def test_the_study_is_the_same_on_1_and_2_workers_any_chunking_and_a_process_poo
     i = 5
     draw = {k: float(v[i]) for k, v in draws.items()}
     vehicle = UNC.apply(fv.Remus100(), draw)
-    alone = frsmc.simulate(frsmc_run(vehicle, fv.trim_at_speed(vehicle, draw["speed"]), draw))
+    alone = frsmc.simulate(frsmc_run(vehicle, fv.trim_in_current(vehicle, draw["speed"]), draw))
     assert _bits(np.float64(alone.channel("depth").metrics["iae"])) == _bits(
         study.metrics["frsmc"]["depth"]["iae"][i]
     )

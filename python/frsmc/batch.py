@@ -763,13 +763,7 @@ def simulate_batch(
     runs: list[Any] = []
     layout: _Layout | None = None
     for i, s in enumerate(scenarios):
-        kind = _kind_of(s)
-        if kind is None:
-            raise ConfigError(
-                f"scenarios[{i}]: expected a frsmc.Scenario or a "
-                f"frsmc.vehicles.VehicleScenario, got {type(s).__name__}",
-                field=f"scenarios[{i}]",
-            )
+        kind = _kind_of(s) or _Kind  # not a scenario: the linear kind's check refuses it
         try:
             runs.append(kind.apply(s, overrides))
             this = _Layout.of(runs[-1])

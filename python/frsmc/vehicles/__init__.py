@@ -52,7 +52,7 @@ from .scenario import (
 )
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .trim import Trim, trim
-from .uncertainty import VehicleUncertainty, trim_at_speed
+from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
     "Remus100",
@@ -98,6 +98,7 @@ __all__ = [
     "linear_prediction",
     "VehicleUncertainty",
     "trim_at_speed",
+    "trim_in_current",
     "robustness",
     "RobustnessResult",
     "PerturbedFactory",

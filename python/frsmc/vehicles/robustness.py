@@ -5,7 +5,7 @@ per autopilot and channel, the success rate, a summary and the plots.
 
 A factory ``f(vehicle, trim, draw) -> VehicleScenario`` builds one run: ``vehicle`` is the
 perturbed vehicle, ``trim`` its trim at the draw's speed through the water, ``draw`` the drawn
-values. The design is kept at its nominal speed: the factory's channels keep their nominal
+values (the trim: :func:`trim_in_current`). The design is kept at its nominal speed: the factory's channels keep their nominal
 model and surface, and only the run is about the perturbed trim.
 """
 
@@ -27,7 +27,7 @@ from ..errors import ConfigError
 from .model import Remus100
 from .scenario import VehicleScenario
 from .trim import Trim
-from .uncertainty import VehicleUncertainty, trim_at_speed
+from .uncertainty import VehicleUncertainty, trim_in_current
 
 __all__ = ["robustness", "RobustnessResult", "PerturbedFactory", "ROBUSTNESS_METRICS"]
 
@@ -53,7 +53,8 @@ Factory = Callable[[Remus100, Trim, Mapping[str, float]], VehicleScenario]
 @dataclass(frozen=True)
 class PerturbedFactory:
     """One run of a study as a :func:`frsmc.monte_carlo` factory: ``self(**draw)`` perturbs
-    the vehicle, trims it at the draw's speed and calls ``factory(vehicle, trim, draw)``.
+    the vehicle, trims it at the rpm of the draw's speed (:func:`trim_in_current`) and calls
+    ``factory(vehicle, trim, draw)``.
     It pickles when ``factory`` does (a module-level function or a partial of one).
 
     Parameters
@@ -93,7 +94,7 @@ class PerturbedFactory:
             (``speed``), or a factory that does not return a VehicleScenario.
         """
         vehicle = self.uncertainty.apply(self.vehicle, draw)
-        trim = trim_at_speed(vehicle, draw["speed"], heading=self.heading, depth=self.depth)
+        trim = trim_in_current(vehicle, draw["speed"], heading=self.heading, depth=self.depth)
         s = self.factory(vehicle, trim, dict(draw))
         if not isinstance(s, VehicleScenario):
             raise ConfigError(
@@ -368,7 +369,7 @@ def robustness(
 
     Each run draws the current, the mass properties, the CG height, the fins' lift and the
     trim speed (``uncertainty``), perturbs the vehicle (:meth:`VehicleUncertainty.apply`),
-    trims it at the draw's speed through the water (:func:`trim_at_speed`) and runs the
+    trims it in its current at the rpm of the draw's speed (:func:`trim_in_current`) and runs the
     factory's scenario there, through :func:`frsmc.monte_carlo`: the same draws for every
     autopilot, the same bits on any executor, worker count and chunk size.
 

@@ -1,7 +1,7 @@
 """Perturbed vehicles for a robustness study: :class:`VehicleUncertainty` (ranges of the
 current, the mass properties, the CG height, the fins' lift and the trim speed), its draws and
-the :class:`Remus100` each draw describes, and :func:`trim_at_speed` (the trim at a speed
-through the water).
+the :class:`Remus100` each draw describes, :func:`trim_at_speed` (the trim at a speed
+through the water) and :func:`trim_in_current` (the trim in a current at a cruise rpm).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from ..errors import ConfigError
 from .model import Remus100, _is_finite
 from .trim import Trim, trim
 
-__all__ = ["VehicleUncertainty", "trim_at_speed"]
+__all__ = ["VehicleUncertainty", "trim_at_speed", "trim_in_current"]
 
 # Fields that are relative errors (the vehicle's value times 1 + draw): each draw must keep
 # the quantity's sign, so a range must lie above -1.
@@ -80,6 +80,43 @@ def trim_at_speed(
         ) from exc
 
 
+def trim_in_current(
+    vehicle: Remus100, speed: float, *, heading: float = 0.0, depth: float = 0.0
+) -> Trim:
+    """The trim in the vehicle's current at the propeller speed that gives ``speed`` in still
+    water: the cruise rpm an operator sets for a speed, and the run a current then makes of it.
+
+    A study cannot ask for a speed through the water in every current: this model's propeller
+    sees the speed over ground (its advance speed is a fraction of it), so a following
+    current unloads it, and 2.3 m/s through the water in a 0.7 m/s following current needs
+    more than the 1525 rpm limit. The rpm of a still-water speed is always within reach when
+    the speed is.
+
+    Parameters
+    ----------
+    vehicle : Remus100
+        The vehicle, with its current.
+    speed : float
+        Surge speed in still water (m/s), > 0, within the propeller's reach.
+    heading, depth : float, default 0.0
+        Heading psi (rad) and depth z (m) of the trim.
+
+    Returns
+    -------
+    Trim
+        ``vehicle.trim(rpm=trim_at_speed(still, speed).rpm, ...)``, ``still`` the same
+        vehicle without current.
+
+    Raises
+    ------
+    ConfigError
+        ``speed`` beyond the propeller's reach in still water (naming ``speed``).
+    """
+    still = Remus100(**{**vehicle.parameters(), "current_speed": 0.0})
+    rpm = trim_at_speed(still, speed, heading=heading, depth=depth).rpm
+    return vehicle.trim(rpm=rpm, heading=heading, depth=depth)
+
+
 def _range(name: str, value: Any) -> tuple[float, float]:
     try:
         lo, hi = (float(v) for v in value)
@@ -120,8 +157,9 @@ class VehicleUncertainty:
     rudder_lift, stern_lift : (lo, hi), default (-0.2, 0.2)
         Relative errors of the fins' lift coefficients.
     speed : (lo, hi), default (1.0, 2.5)
-        Trim speed through the water (m/s): the run starts from :func:`trim_at_speed` of the
-        perturbed vehicle at this speed, while the design stays at its nominal speed.
+        Trim speed (m/s): the run starts from :func:`trim_in_current` of the perturbed vehicle
+        (in its current, at the rpm of this speed in still water), while the design stays at
+        its nominal speed.
 
     Raises
     ------
@@ -217,7 +255,7 @@ class VehicleUncertainty:
             The nominal vehicle (its current is replaced by the draw's).
         draw : mapping of str to float
             One value of every field (``{k: v[i] for k, v in sample(...).items()}``). The
-            ``speed`` is not a vehicle parameter: give it to :func:`trim_at_speed`.
+            ``speed`` is not a vehicle parameter: give it to :func:`trim_in_current`.
 
         Returns
         -------
