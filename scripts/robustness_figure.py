@@ -6,7 +6,8 @@ height +-25 %, fin lift +-20 %, trim speed 1.0-2.5 m/s).
 
     .venv/bin/python scripts/robustness_figure.py [--n 200] [--seed 2009] [--out docs/figures]
 
-Writes ``robustness_metrics.png``, ``robustness_polar.png`` and ``robustness.json``.
+Writes ``robustness_metrics.png`` and ``robustness_polar.png`` (and the study's JSON with
+``--json PATH``).
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=200)
     ap.add_argument("--seed", type=int, default=2009)
     ap.add_argument("--out", type=Path, default=Path("docs/figures"))
+    ap.add_argument("--json", type=Path, default=None, help="also write the study as JSON")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -66,15 +68,17 @@ def main() -> None:
         for ch, metrics in channels.items():
             for m in fv.ROBUSTNESS_METRICS:
                 v = metrics[m]
-                print(f"{a:8s} {ch:8s} {m:16s} median {v['median']:.4g}  p5 {v['p5']:.4g}  "
-                      f"p95 {v['p95']:.4g}  (n {v['n']:.0f})")
+                print(
+                    f"{a:8s} {ch:8s} {m:16s} median {v['median']:.4g}  p5 {v['p5']:.4g}  "
+                    f"p95 {v['p95']:.4g}  (n {v['n']:.0f})"
+                )
     fig = res.plot_metrics()
     fig.savefig(args.out / "robustness_metrics.png", dpi=110)
     ax = res.plot_heading_polar()
     ax.figure.tight_layout()
     ax.figure.savefig(args.out / "robustness_polar.png", dpi=110)
-    res.to_json(args.out.parent / "robustness.json" if args.out.name == "figures" else
-                args.out / "robustness.json")
+    if args.json is not None:
+        res.to_json(args.json)
 
 
 if __name__ == "__main__":
