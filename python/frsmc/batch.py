@@ -249,7 +249,7 @@ class _Kind:
         return DivergenceError(user_message(str(exc), "python"), t=exc.t, state=exc.state)
 
     @staticmethod
-    def metrics(out: Mapping[str, Any], count: int) -> list[Mapping[str, float]]:
+    def metrics(out: Mapping[str, Any], count: int) -> Sequence[Mapping[str, float]]:
         return [out["metrics"]]
 
     @staticmethod
@@ -289,8 +289,8 @@ class _VehicleKind(_Kind):
         return exc
 
     @staticmethod
-    def metrics(out: Mapping[str, Any], count: int) -> list[Mapping[str, float]]:
-        return _vehicle._channel_metrics(out, count)  # type: ignore[arg-type]
+    def metrics(out: Mapping[str, Any], count: int) -> Sequence[Mapping[str, float]]:
+        return _vehicle._channel_metrics(dict(out), count)
 
     @staticmethod
     def result(out: dict[str, Any], s: Any) -> Any:
@@ -906,9 +906,10 @@ def monte_carlo(
     factory : callable
         Builds one run: ``factory(**draw)`` returns a :class:`Scenario` (or a
         :class:`frsmc.vehicles.VehicleScenario`: then every run must be one, with the same
-        channel names), where ``draw`` maps each name of ``ranges`` to its drawn float. Any callable: a paper preset
-        (``frsmc.scenarios.paper_steering`` with ``ranges={"eta": (1, 3)}``), your own
-        function, a :func:`functools.partial` fixing other arguments, or
+        channel names), where ``draw`` maps each name of ``ranges`` to its drawn float. Any
+        callable: a paper preset (``frsmc.scenarios.paper_steering`` with
+        ``ranges={"eta": (1, 3)}``), your own function, a :func:`functools.partial` fixing
+        other arguments, or
         :class:`frsmc.sweep.ScenarioFileFactory` (ranges named by TOML keys). With a process
         pool it must pickle (a module-level function or a partial of one); Dask also ships
         lambdas and closures.

@@ -39,6 +39,7 @@ from .manoeuvres import (
 )
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .plot import plot_heading_rudder, plot_path
+from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
 from .scenario import (
     ChannelResult,
@@ -50,7 +51,6 @@ from .scenario import (
     simulate_vehicle,
     simulate_vehicle_batch,
 )
-from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .trim import Trim, trim
 from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 

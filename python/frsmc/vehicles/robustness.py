@@ -4,9 +4,9 @@
 per autopilot and channel, the success rate, a summary and the plots.
 
 A factory ``f(vehicle, trim, draw) -> VehicleScenario`` builds one run: ``vehicle`` is the
-perturbed vehicle, ``trim`` its trim at the draw's speed through the water, ``draw`` the drawn
-values (the trim: :func:`trim_in_current`). The design is kept at its nominal speed: the factory's channels keep their nominal
-model and surface, and only the run is about the perturbed trim.
+perturbed vehicle, ``trim`` its trim at the draw's speed (:func:`trim_in_current`), ``draw``
+the drawn values. The design is kept at its nominal speed: the factory's channels keep their
+nominal model and surface, and only the run is about the perturbed trim.
 """
 
 from __future__ import annotations
