@@ -426,24 +426,28 @@ class ReferenceModel:
         n = int(np.ceil(self.t_final / self.dt))
         h = float(self.dt)
 
-        def f(s: Any) -> Any:
-            x, v, a = s
-            jerk = w**3 * (r - x) - (2 * z + 1) * w**2 * v - (2 * z + 1) * w * a
-            return np.array([v, a, jerk])
+        c2, c1 = (2 * z + 1) * w**2, (2 * z + 1) * w
 
-        def clip(s: Any) -> Any:
-            return np.array([s[0], np.clip(s[1], -vmax, vmax), np.clip(s[2], -amax, amax)])
+        def f(x: float, v: float, a: float) -> tuple[float, float, float]:
+            return v, a, w**3 * (r - x) - c2 * v - c1 * a
 
+        # Plain floats, not arrays: the same IEEE operations in the same order (so the same
+        # bits), ten times faster for the 10^4 steps of a 200 s manoeuvre.
         out = np.empty((n + 1, 3))
-        s = np.array([float(self.initial), 0.0, 0.0])
-        out[0] = s
+        x, v, a = float(self.initial), 0.0, 0.0
+        out[0] = (x, v, a)
+        hh, h6 = 0.5 * h, h / 6.0
         for i in range(n):
-            k1 = f(s)
-            k2 = f(s + 0.5 * h * k1)
-            k3 = f(s + 0.5 * h * k2)
-            k4 = f(s + h * k3)
-            s = clip(s + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4))
-            out[i + 1] = s
+            k1 = f(x, v, a)
+            k2 = f(x + hh * k1[0], v + hh * k1[1], a + hh * k1[2])
+            k3 = f(x + hh * k2[0], v + hh * k2[1], a + hh * k2[2])
+            k4 = f(x + h * k3[0], v + h * k3[1], a + h * k3[2])
+            x, v, a = (
+                x + h6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
+                min(max(v + h6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]), -vmax), vmax),
+                min(max(a + h6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]), -amax), amax),
+            )
+            out[i + 1] = (x, v, a)
         t = float(self.time) + h * np.arange(n + 1)
         return t, out[:, 0], out[:, 1], out[:, 2]
 
