@@ -3,8 +3,9 @@
 Subcommands:
 
 ``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
-    The paper's Figures 6-14, the root loci, a comparison figure and ``report.json`` /
-    ``report.md`` with every claim checked (see :mod:`frsmc.reproduce`).
+    The paper's Figures 6-14, the root loci, a comparison figure, the REMUS 100 autopilots
+    (FRSMC against the baseline, ``vehicle.json``) and ``report.json`` / ``report.md`` with
+    every claim checked (see :mod:`frsmc.reproduce`).
 ``frsmc run SCENARIO.toml [--out DIR] [--csv-every N] [--format png|pdf] [--force] [--quiet]``
     Simulate a scenario file; write the time series (CSV every 10th sample by default, NPZ
     every sample), ``metrics.json`` with units, the
@@ -113,7 +114,10 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     for c in claims:
         if not c["passed"]:
             print(f"FAILED {c['name']}: {c['criterion']}", file=sys.stderr)
-    print(f"wrote {len(report['figures'])} figures, report.json and report.md to {args.out}")
+    print(
+        f"wrote {len(report['figures'])} figures, report.json, report.md and vehicle.json "
+        f"to {args.out}"
+    )
     print(f"{passed} claims passed, {failed} failed")
     return 0
 

@@ -22,6 +22,7 @@ from ..plot import (
 from .claims import PaperRuns
 from .digital_figures import DIGITAL_FIGURES, digital_figure_tasks
 from .scenarios import paper_diving, paper_steering
+from .vehicle_section import VEHICLE_FIGURES
 
 __all__ = ["FIGURES", "CAPTIONS", "CONTROLLERS", "SIGN_GAIN", "figure_tasks"]
 
@@ -40,6 +41,7 @@ FIGURES = (
     "root_locus_diving",
     "comparison_steering",
     *DIGITAL_FIGURES,
+    *VEHICLE_FIGURES,
 )
 
 #: One caption per figure of :data:`FIGURES`, written under it in ``report.md``.
@@ -70,6 +72,14 @@ CAPTIONS = {
     "law sampled at 20 Hz. The continuous law held over T chatters (its rudder and stern plane "
     "leave the plot); the digital law, designed for T (docs/digital.md), tracks as the "
     "continuous law does.",
+    "vehicle_comparison": "Not in the paper: the REMUS 100 (6-DOF) diving to 30 m and turning "
+    "to 50 deg at 1525 rpm in a 0.5 m/s current towards 170 deg, from rest, under the "
+    "two-channel FRSMC autopilot (design_autopilot: digital law at 50 Hz, fins +-15 deg with "
+    "their 0.1 s lag) and the baseline (Fossen 2021, published gains): depth, heading, pitch "
+    "and roll, both fins commanded and actual, the propeller, sigma and k of each FRSMC "
+    "channel, the errors against the 2 % bands (vertical lines: settling times), surge.",
+    "vehicle_path": "Not in the paper: the 3-D paths of the two autopilots on the reference "
+    "manoeuvre (north, east, depth down), drifting with the current.",
     "anti_windup_step": "Not in the paper: a 1 rad heading step with the rudder limited to "
     "+-15 deg, without anti-windup (the integral winds up, the heading overshoots and stays "
     "off) and with conditional integration and back-calculation.",
@@ -451,7 +461,9 @@ def _comparison_figure(runs: PaperRuns, eta: float) -> Any:
 
 
 def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], Any]]]:
-    """Every figure of :data:`FIGURES` as ``(stem, make)``, ``make()`` drawing it.
+    """Every figure of :data:`FIGURES` drawn from the paper's runs as ``(stem, make)``,
+    ``make()`` drawing it (the vehicle figures come from
+    :func:`frsmc.paper.vehicle_section.vehicle_figure_tasks`).
 
     Parameters
     ----------

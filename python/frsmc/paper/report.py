@@ -12,6 +12,7 @@ import numpy as np
 
 from .claims import PaperRuns, chattering_index
 from .figures import CAPTIONS, CONTROLLERS, SIGN_GAIN
+from .vehicle_section import vehicle_markdown
 
 __all__ = ["comparison_table", "comparison_description", "report_markdown"]
 
@@ -195,6 +196,8 @@ def report_markdown(report: Mapping[str, Any], fmt: str) -> str:
             f"{_fmt(r['final_error'])} | {_fmt(r['max_abs_u'])} | {_fmt(r['total_variation'])} | "
             f"{_fmt(r['chattering_index'])} |"
         )
+    if "vehicle" in report:
+        lines += vehicle_markdown(report["vehicle"])
     lines += ["", "## Parameters the paper does not give (our choices)", ""]
     for key, text in report["meta"]["sources"].items():
         lines.append(f"- **{key}**: {text}")

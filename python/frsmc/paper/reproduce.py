@@ -1,5 +1,6 @@
 """``frsmc reproduce``: the paper's Figures 6-14, the root loci of both designs, a comparison
-the paper argues but does not draw, and the acceptance report (``report.json``,
+the paper argues but does not draw, the vehicle section (the two-channel FRSMC autopilot
+against the baseline on the REMUS 100, ``vehicle.json``), and the acceptance report (``report.json``,
 ``report.md``) with every claim of the paper checked (``docs/paper.md``, "Claims").
 """
 
@@ -19,6 +20,7 @@ from .claims import ETAS, Claim, check_claims, design_table, paper_tasks, run_ta
 from .figures import CONTROLLERS, FIGURES, SIGN_GAIN, figure_tasks
 from .report import comparison_description, comparison_table, report_markdown
 from .scenarios import paper_diving, paper_steering
+from .vehicle_section import vehicle_comparison, vehicle_figure_tasks, vehicle_report
 
 __all__ = [
     "reproduce",
@@ -134,7 +136,8 @@ def reproduce(
     -------
     dict
         The report: ``claims`` (list of ``{"name", "paper", "measured", "passed",
-        "criterion"}``), ``design``, ``comparison``, ``figures``, ``meta``.
+        "criterion"}``), ``design``, ``comparison``, ``vehicle`` (the REMUS 100 autopilots,
+        also written as ``vehicle.json``), ``figures``, ``meta``.
 
     Raises
     ------
@@ -158,8 +161,13 @@ def reproduce(
     runs = run_tasks(tasks, progress=wrap)
     claims: list[Claim] = check_claims(runs)
 
+    # The vehicle section: the reference manoeuvre by both autopilots (two runs, ~2 s).
+    vehicle = vehicle_comparison()
+    vehicle.to_json(out / "vehicle.json")
+
     drawn = []
-    jobs = [(stem, make) for stem, make in figure_tasks(runs, COMPARISON_ETA) if stem in wanted]
+    tasks_all = figure_tasks(runs, COMPARISON_ETA) + vehicle_figure_tasks(vehicle)
+    jobs = [(stem, make) for stem, make in tasks_all if stem in wanted]
     for stem, make in wrap(jobs, total=len(jobs), desc="figures"):
         fig = make()
         fig.savefig(out / f"{stem}.{fmt}", dpi=dpi)
@@ -184,6 +192,7 @@ def reproduce(
             "description": comparison_description(runs),
             "rows": comparison_table(runs),
         },
+        "vehicle": vehicle_report(vehicle),
         "figures": drawn,
         "meta": {
             "frsmc_version": __version__,

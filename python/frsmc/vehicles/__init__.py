@@ -2,7 +2,9 @@
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
 baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
-and FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``).
+FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), and
+the two-channel FRSMC autopilot (``design_autopilot``) compared with the baseline on a
+manoeuvre (``compare_autopilots``).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -19,6 +21,26 @@ from .autopilot import (
     AutopilotRun,
     BaselineAutopilot,
     fly,
+)
+from .comparison import (
+    CHANNELS,
+    METRIC_NAMES,
+    METRIC_UNITS,
+    OVERSHOOT_GOAL,
+    AutopilotComparison,
+    channel_metrics,
+    compare_autopilots,
+    fly_baseline,
+)
+from .comparison_plot import plot_comparison, plot_comparison_path
+from .design_autopilot import (
+    DEPTH_DESIGN,
+    HEADING_DESIGN,
+    REFERENCE_MANOEUVRE,
+    STARTS,
+    ChannelDesign,
+    Manoeuvre,
+    design_autopilot,
 )
 from .linearize import (
     SLOW_TIME_CONSTANT,
@@ -93,4 +115,21 @@ __all__ = [
     "simulate_vehicle",
     "simulate_vehicle_batch",
     "linear_prediction",
+    "Manoeuvre",
+    "REFERENCE_MANOEUVRE",
+    "STARTS",
+    "ChannelDesign",
+    "HEADING_DESIGN",
+    "DEPTH_DESIGN",
+    "design_autopilot",
+    "channel_metrics",
+    "fly_baseline",
+    "AutopilotComparison",
+    "compare_autopilots",
+    "METRIC_NAMES",
+    "METRIC_UNITS",
+    "CHANNELS",
+    "OVERSHOOT_GOAL",
+    "plot_comparison",
+    "plot_comparison_path",
 ]

@@ -1,0 +1,174 @@
+"""Figures of an :class:`frsmc.vehicles.AutopilotComparison`: FRSMC and the baseline on the same
+axes (depth, heading, pitch and roll, both fins commanded and actual, the propeller, sigma and
+k of each FRSMC channel), and the 3-D path. Each is drawn on its own
+:class:`matplotlib.figure.Figure` (no pyplot state)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._optional import require
+from .model import STATE_NAMES
+
+__all__ = ["plot_comparison", "plot_comparison_path"]
+
+_I = {name: i for i, name in enumerate(STATE_NAMES)}
+_FRSMC, _BASE = "C0", "C1"
+
+
+def _runs(cmp: Any) -> tuple[Any, Any]:
+    return cmp.frsmc, cmp.baseline
+
+
+def plot_comparison(comparison: Any) -> Any:
+    """FRSMC and the baseline autopilot against time, on a 4 x 3 grid.
+
+    Parameters
+    ----------
+    comparison : AutopilotComparison
+        From :func:`frsmc.vehicles.compare_autopilots`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    require("matplotlib", "plot_comparison()")
+    from matplotlib.figure import Figure
+
+    f, b = _runs(comparison)
+    m = comparison.manoeuvre
+    deg = np.degrees
+    fig = Figure(figsize=(13.0, 11.0), layout="constrained")
+    ax = fig.subplots(4, 3, sharex=True)
+    fs = dict(color=_FRSMC)
+    bs = dict(color=_BASE)
+
+    def both(a: Any, name: str, scale: Any = None, **kw: Any) -> None:
+        sc = scale or (lambda v: v)
+        a.plot(f.t, sc(f.x[_I[name]]), label="FRSMC", **fs, **kw)
+        a.plot(b.t, sc(b.x[_I[name]]), "--", label="baseline", **bs, **kw)
+
+    a = ax[0, 0]
+    both(a, "z")
+    a.axhline(m.depth, color="k", lw=0.6, ls=":", label="set point")
+    a.invert_yaxis()
+    a.set_ylabel("depth z (m, down)")
+    a.legend(fontsize="small")
+    a = ax[0, 1]
+    both(a, "psi", deg)
+    a.axhline(deg(m.heading), color="k", lw=0.6, ls=":", label="set point")
+    a.set_ylabel("heading psi (deg)")
+    a.legend(fontsize="small")
+    a = ax[0, 2]
+    both(a, "theta", deg)
+    a.plot(f.t, deg(f.x[_I["phi"]]), lw=0.8, color="C2", label="roll phi, FRSMC")
+    a.plot(b.t, deg(b.x[_I["phi"]]), "--", lw=0.8, color="C3", label="roll phi, baseline")
+    a.lines[0].set_label("pitch theta, FRSMC")
+    a.lines[1].set_label("pitch theta, baseline")
+    a.set_ylabel("pitch and roll (deg)")
+    a.legend(fontsize="small")
+
+    for col, (fin, cmd, title) in enumerate(
+        (("delta_r", 0, "rudder"), ("delta_s", 1, "stern plane"))
+    ):
+        a = ax[1, col]
+        a.plot(f.t, deg(f.u[cmd]), lw=0.8, color=_FRSMC, alpha=0.6, label="FRSMC command")
+        a.plot(f.t, deg(f.x[_I[fin]]), color=_FRSMC, label="FRSMC actual")
+        a.plot(b.t, deg(b.u[cmd]), lw=0.8, color=_BASE, alpha=0.6, label="baseline command")
+        a.plot(b.t, deg(b.x[_I[fin]]), "--", color=_BASE, label="baseline actual")
+        a.set_ylabel(f"{title} {fin} (deg)")
+        a.legend(fontsize="small")
+    a = ax[1, 2]
+    a.plot(f.t, f.u[2], lw=0.8, color="k", alpha=0.5, label="command n_c (both)")
+    both(a, "n")
+    a.lines[1].set_label("FRSMC actual n")
+    a.lines[2].set_label("baseline actual n")
+    a.set_ylabel("propeller (rpm)")
+    a.legend(fontsize="small")
+
+    h, d = f.channel("heading"), f.channel("depth")
+    ax[2, 0].plot(f.t, h.sigma, color=_FRSMC)
+    ax[2, 0].set_ylabel("FRSMC heading sigma (rad)")
+    ax[2, 1].plot(f.t, d.sigma, color=_FRSMC)
+    ax[2, 1].set_ylabel("FRSMC depth sigma (m)")
+    ax[2, 2].plot(f.t, h.k, color=_FRSMC, label="heading k (rad/s)")
+    ax[2, 2].plot(f.t, d.k, color="C2", label="depth k (m/s)")
+    ax[2, 2].set_ylabel("FRSMC switching gain k")
+    ax[2, 2].legend(fontsize="small")
+
+    # The errors to the set point, log scale: the 2 % bands and when each autopilot enters
+    # its band for good.
+    for col, (ch, name, sp, unit, scale) in enumerate(
+        (
+            ("heading", "psi", m.heading, "deg", deg),
+            ("depth", "z", m.depth, "m", lambda v: v),
+        )
+    ):
+        a = ax[3, col]
+        for run, style, label in ((f, "-", "FRSMC"), (b, "--", "baseline")):
+            err = np.abs(scale(run.x[_I[name]] - sp))
+            a.semilogy(run.t, np.maximum(err, 1e-6), style, label=label,
+                       color=_FRSMC if run is f else _BASE)
+        band = 0.02 * abs(scale(sp - f.x[_I[name], 0]))
+        a.axhline(band, color="k", lw=0.6, ls=":", label="2 % band")
+        for who, color in (("frsmc", _FRSMC), ("baseline", _BASE)):
+            ts = comparison.metrics[who][ch]["settling_time"]
+            if np.isfinite(ts):
+                a.axvline(ts, color=color, lw=0.6)
+        a.set_ylim(bottom=max(band * 1e-3, 1e-6))
+        a.set_ylabel(f"|{ch} error| ({unit})")
+        a.set_xlabel("time t (s)")
+        a.legend(fontsize="small")
+    a = ax[3, 2]
+    for run, style, label, color in ((f, "-", "FRSMC", _FRSMC), (b, "--", "baseline", _BASE)):
+        a.plot(run.t, run.x[_I["u"]], style, color=color, label=label)
+    a.set_ylabel("surge u (m/s)")
+    a.set_xlabel("time t (s)")
+    a.legend(fontsize="small")
+    for row in ax:
+        for a in row:
+            a.grid(True, alpha=0.3)
+    fig.suptitle(
+        f"FRSMC vs baseline autopilot, REMUS 100: {m.depth:g} m and "
+        f"{np.degrees(m.heading):g} deg at {m.rpm:g} rpm, current {m.current_speed:g} m/s "
+        f"towards {np.degrees(m.current_direction):g} deg, from {m.start}"
+    )
+    return fig
+
+
+def plot_comparison_path(comparison: Any) -> Any:
+    """The 3-D paths of both autopilots (north, east, depth down).
+
+    Parameters
+    ----------
+    comparison : AutopilotComparison
+        From :func:`frsmc.vehicles.compare_autopilots`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    require("matplotlib", "plot_comparison_path()")
+    from matplotlib.figure import Figure
+
+    f, b = _runs(comparison)
+    fig = Figure(figsize=(9.0, 7.0), layout="constrained")
+    a = fig.add_subplot(projection="3d")
+    for run, style, label, color in ((f, "-", "FRSMC", _FRSMC), (b, "--", "baseline", _BASE)):
+        x, y, z = run.x[_I["x"]], run.x[_I["y"]], run.x[_I["z"]]
+        a.plot(y, x, z, style, color=color, label=label)
+        a.plot(y[-1:], x[-1:], z[-1:], "o", color=color)
+    a.plot([0.0], [0.0], [0.0], "ks", label="start")
+    a.invert_zaxis()
+    a.set_xlabel("east y (m)")
+    a.set_ylabel("north x (m)")
+    a.set_zlabel("depth z (m, down)")
+    a.legend()
+    m = comparison.manoeuvre
+    a.set_title(
+        f"paths over {m.t_final:g} s in the current ({m.current_speed:g} m/s towards "
+        f"{np.degrees(m.current_direction):g} deg); dots: the ends"
+    )
+    return fig

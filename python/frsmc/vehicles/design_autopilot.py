@@ -1,0 +1,367 @@
+"""The two-channel FRSMC autopilot of a vehicle: a heading channel on the rudder and a depth
+channel on the stern plane, each designed by the paper's root-locus method on its linear block
+about the trim, flown digitally on the 6-DOF model, and the manoeuvre it flies.
+
+:func:`design_autopilot` returns a :class:`frsmc.vehicles.VehicleScenario` that
+:func:`frsmc.simulate` runs. Its defaults were chosen by measurement on the reference
+manoeuvre (docs/vehicles.md, "The two-channel autopilot").
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .. import _coerce
+from ..design import root_locus_design
+from ..errors import ConfigError, DesignError, FrsmcWarning
+from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
+from ..signals import ReferenceModel
+from .linearize import linearize
+from .model import STATE_NAMES, Remus100
+from .scenario import VehicleChannel, VehicleScenario
+from .trim import Trim
+
+__all__ = [
+    "Manoeuvre",
+    "REFERENCE_MANOEUVRE",
+    "STARTS",
+    "ChannelDesign",
+    "HEADING_DESIGN",
+    "DEPTH_DESIGN",
+    "design_autopilot",
+]
+
+#: Where a :class:`Manoeuvre` starts.
+STARTS: tuple[str, ...] = ("rest", "trim")
+
+_PSI, _Z = STATE_NAMES.index("psi"), STATE_NAMES.index("z")
+
+
+def _positive(value: Any, name: str) -> float:
+    v = _coerce.real(value, name, finite=True)
+    if not v > 0.0:
+        raise ConfigError(f"{name}: must be > 0, got {value!r}", field=name)
+    return v
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """A depth-and-heading manoeuvre: from the start, dive to ``depth`` and turn to
+    ``heading`` with the propeller at ``rpm``, in a constant current.
+
+    Parameters
+    ----------
+    depth : float
+        Depth set point (m, positive down, >= 0).
+    heading : float
+        Heading set point (rad, in [-pi, pi]; both autopilots then turn the same way from a
+        start at heading 0).
+    rpm : float
+        Propeller command (rpm), > 0.
+    t_final : float
+        Length of the run (s), > 0.
+    current_speed : float, default 0.0
+        Speed of the current (m/s), >= 0.
+    current_direction : float, default 0.0
+        Direction the water flows to, in NED (rad).
+    start : {"rest", "trim"}, default "rest"
+        ``"rest"``: at rest at the surface (every state 0, as the reference implementation
+        starts); ``"trim"``: the straight-and-level trim at ``rpm``, heading 0, depth 0.
+
+    Raises
+    ------
+    ConfigError
+        A value out of its range or not a finite number; ``field`` names it.
+    """
+
+    depth: float
+    heading: float
+    rpm: float
+    t_final: float
+    current_speed: float = 0.0
+    current_direction: float = 0.0
+    start: str = "rest"
+
+    def __post_init__(self) -> None:
+        for name in ("depth", "heading", "current_speed", "current_direction"):
+            object.__setattr__(self, name, _coerce.real(getattr(self, name), name, finite=True))
+        for name in ("rpm", "t_final"):
+            object.__setattr__(self, name, _positive(getattr(self, name), name))
+        if self.depth < 0.0:
+            raise ConfigError(f"depth: must be >= 0 (m, down), got {self.depth!r}", field="depth")
+        if abs(self.heading) > math.pi:
+            raise ConfigError(
+                f"heading: must be in [-pi, pi] rad, got {self.heading!r}", field="heading"
+            )
+        if self.current_speed < 0.0:
+            raise ConfigError(
+                f"current_speed: must be >= 0, got {self.current_speed!r}", field="current_speed"
+            )
+        if self.start not in STARTS:
+            raise ConfigError(
+                f"start: must be one of {', '.join(STARTS)}, got {self.start!r}", field="start"
+            )
+
+    def vehicle(self, vehicle: Remus100 | None = None) -> Remus100:
+        """The vehicle carrying this manoeuvre's current.
+
+        Parameters
+        ----------
+        vehicle : Remus100, optional
+            The vehicle (default: the REMUS 100); its own current is replaced.
+
+        Returns
+        -------
+        Remus100
+        """
+        params = Remus100().parameters() if vehicle is None else vehicle.parameters()
+        params["current_speed"] = self.current_speed
+        params["current_direction"] = self.current_direction
+        return Remus100(**params)
+
+    def x0(self, trim: Trim) -> np.ndarray:
+        """The initial state (absolute): zeros for ``"rest"``, the trim's state for ``"trim"``.
+
+        Parameters
+        ----------
+        trim : Trim
+            The trim at the manoeuvre's rpm.
+
+        Returns
+        -------
+        ndarray (15,)
+        """
+        if self.start == "rest":
+            return np.zeros(len(STATE_NAMES))
+        return np.array(trim.state, dtype=float)
+
+
+#: The manoeuvre of the reference implementation (Fossen's Python Vehicle Simulator,
+#: ``remus100`` with ``depthHeadingAutopilot``): dive to 30 m and turn to 50 deg at 1525 rpm
+#: in a 0.5 m/s current flowing towards 170 deg, 200 s, from rest at the surface.
+REFERENCE_MANOEUVRE = Manoeuvre(
+    depth=30.0,
+    heading=math.radians(50.0),
+    rpm=1525.0,
+    t_final=200.0,
+    current_speed=0.5,
+    current_direction=math.radians(170.0),
+    start="rest",
+)
+
+
+@dataclass(frozen=True)
+class ChannelDesign:
+    """The design parameters of one channel of :func:`design_autopilot`.
+
+    Parameters
+    ----------
+    zeta, wn : float
+        Damping ratio and natural frequency (rad/s) of the dominant sliding poles, for
+        ``frsmc.root_locus_design`` (the paper's Steps 1-6).
+    gain : FixedGain, BoundGain, FuzzyGain or float, default FuzzyGain()
+        The switching gain (the fuzzy rule of eq. 17 by default; its ``k_max`` is the gain
+        clamp).
+    switching : Sign or BoundaryLayer
+        The switching function (boundary layer ``phi`` in the channel's sigma units).
+    omega : float
+        Bandwidth of the set point's reference model (rad/s), ``frsmc.ReferenceModel``.
+    max_rate : float, optional
+        The reference model's rate limit (rad/s for heading, m/s for depth); None: none.
+    """
+
+    zeta: float
+    wn: float
+    gain: Gain = field(default_factory=FuzzyGain)
+    switching: Switching = BoundaryLayer(0.05)
+    omega: float = 0.5
+    max_rate: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "gain", as_gain(self.gain))
+        object.__setattr__(self, "switching", as_switching(self.switching))
+
+
+#: The heading channel's defaults: the turn is rate-limited to 0.02 rad/s (1.15 deg/s); that
+#: limit sets the rudder (peak about 1 deg) and so the fin travel, the bandwidth 0.5 rad/s
+#: the corners of the turn (docs/vehicles.md, "The two-channel autopilot").
+HEADING_DESIGN = ChannelDesign(
+    zeta=0.9, wn=0.5, switching=BoundaryLayer(0.05), omega=0.5, max_rate=0.02
+)
+#: The depth channel's defaults: descent limited to 0.6 m/s, a 0.2 m boundary layer (the
+#: 0.05 of the heading channel doubles the stern plane's travel for the same settling).
+DEPTH_DESIGN = ChannelDesign(zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6)
+
+
+def _channel_design(value: Any, name: str) -> ChannelDesign:
+    if isinstance(value, ChannelDesign):
+        return value
+    raise ConfigError(
+        f"{name}: expected a frsmc.vehicles.ChannelDesign, got {type(value).__name__}", field=name
+    )
+
+
+def _surface(plant: Any, d: ChannelDesign, name: str) -> Any:
+    try:
+        return root_locus_design(plant, zeta=d.zeta, wn=d.wn)
+    except DesignError as exc:
+        # root_locus_design names zeta or wn (or the plant); the caller wrote heading.zeta.
+        sub = exc.field if exc.field in ("zeta", "wn") else None
+        where = f"{name}.{sub}" if sub else name
+        message = str(exc)
+        if sub and message.startswith(sub):
+            message = message[len(sub) :].lstrip(": ")
+        raise DesignError(f"{where}: {message}", field=where) from exc
+
+
+def design_autopilot(
+    vehicle: Remus100 | None = None,
+    trim: Trim | None = None,
+    manoeuvre: Manoeuvre = REFERENCE_MANOEUVRE,
+    *,
+    heading: ChannelDesign = HEADING_DESIGN,
+    depth: ChannelDesign = DEPTH_DESIGN,
+    sample_time: float = 0.02,
+    dt: float = 0.01,
+    record_every: int = 2,
+    name: str = "frsmc autopilot",
+) -> VehicleScenario:
+    """Designs the two-channel FRSMC autopilot for a manoeuvre and returns the run.
+
+    Heading: the surface by ``root_locus_design`` on the linearised (v, r, psi) block at the
+    trim, on the rudder. Depth: on the (q, theta, z) block, on the stern plane. Each channel
+    runs the digital law (``sampled=True``: the ZOH-discretised equivalent control and the
+    discrete reaching law, docs/digital.md) every ``sample_time``, its command limited to the
+    fin's +-15 deg less the trim's command, with conditional integration against windup (the
+    core's default for the digital law with a limit); the fin's 0.1 s servo is in the plant.
+    The set points reach the channels through ``frsmc.ReferenceModel`` (the heading with
+    ``wrap=True``), as deviations from the trim. The propeller is held at the manoeuvre's
+    rpm; the vehicle carries the manoeuvre's current.
+
+    Parameters
+    ----------
+    vehicle : Remus100, optional
+        The vehicle (default: the REMUS 100). Its current is replaced by the manoeuvre's.
+    trim : Trim, optional
+        The operating point of the design. Default: the trim of the vehicle without current
+        at the manoeuvre's rpm. The blocks are linearised there without the current: that is
+        the design's nominal condition, the current the disturbance the autopilot meets.
+    manoeuvre : Manoeuvre, default REFERENCE_MANOEUVRE
+        What to fly, from where.
+    heading, depth : ChannelDesign
+        Each channel's design parameters (defaults ``HEADING_DESIGN``, ``DEPTH_DESIGN``).
+    sample_time : float, default 0.02
+        T of both digital laws (s): 50 Hz.
+    dt : float, default 0.01
+        RK4 step of the vehicle (s); ``sample_time`` a multiple of it.
+    record_every : int, default 2
+        Record every this many steps (2: at the law's samples).
+    name : str, default "frsmc autopilot"
+        Label of the scenario.
+
+    Returns
+    -------
+    VehicleScenario
+        Two channels, ``"heading"`` and ``"depth"``; ``x0`` per the manoeuvre's start.
+
+    Raises
+    ------
+    ConfigError
+        A bad parameter, named as written here (``heading.zeta``, ``depth.omega``,
+        ``sample_time``, ``manoeuvre``); a :class:`frsmc.DesignError` when a surface cannot
+        be designed.
+    """
+    if not isinstance(manoeuvre, Manoeuvre):
+        raise ConfigError(
+            f"manoeuvre: expected a frsmc.vehicles.Manoeuvre, got {type(manoeuvre).__name__}",
+            field="manoeuvre",
+        )
+    if vehicle is not None and not isinstance(vehicle, Remus100):
+        raise ConfigError(
+            f"vehicle: expected a frsmc.vehicles.Remus100, got {type(vehicle).__name__}",
+            field="vehicle",
+        )
+    hd = _channel_design(heading, "heading")
+    dd = _channel_design(depth, "depth")
+    T = _positive(sample_time, "sample_time")
+    for cname, d in (("heading", hd), ("depth", dd)):
+        _positive(d.omega, f"{cname}.omega")
+        if d.max_rate is not None:
+            _positive(d.max_rate, f"{cname}.max_rate")
+    flying = manoeuvre.vehicle(vehicle)
+    # The design is the nominal one, without the current (the disturbance it meets).
+    design_vehicle = Remus100(**{**flying.parameters(), "current_speed": 0.0})
+    if trim is None:
+        trim = design_vehicle.trim(rpm=manoeuvre.rpm)
+    elif not isinstance(trim, Trim):
+        raise ConfigError(
+            f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(trim).__name__}",
+            field="trim",
+        )
+    lin = linearize(design_vehicle, trim)
+    with warnings.catch_warnings():
+        # The steering block's slow sway zero (docs/vehicles.md): cancelled on purpose.
+        warnings.simplefilter("ignore", FrsmcWarning)
+        steering, diving = lin.steering(), lin.diving()
+        h_surface = _surface(steering, hd, "heading")
+        d_surface = _surface(diving, dd, "depth")
+    x0 = manoeuvre.x0(trim)
+    t_final = manoeuvre.t_final
+    # The channels work in deviations from the trim: the reference models start at the
+    # deviation of the start and go to the deviation of the set point.
+    psi0, z0 = x0[_PSI] - trim.state[_PSI], x0[_Z] - trim.state[_Z]
+    h_ref = ReferenceModel(
+        manoeuvre.heading - trim.state[_PSI],
+        psi0,
+        omega=hd.omega,
+        max_rate=hd.max_rate,
+        wrap=True,
+        t_final=t_final,
+        dt=T,
+    )
+    d_ref = ReferenceModel(
+        manoeuvre.depth - trim.state[_Z],
+        z0,
+        omega=dd.omega,
+        max_rate=dd.max_rate,
+        t_final=t_final,
+        dt=T,
+    )
+    channels = [
+        VehicleChannel(
+            steering,
+            h_surface,
+            h_ref,
+            gain=hd.gain,
+            switching=hd.switching,
+            sample_time=T,
+            sampled=True,
+            name="heading",
+        ),
+        VehicleChannel(
+            diving,
+            d_surface,
+            d_ref,
+            gain=dd.gain,
+            switching=dd.switching,
+            sample_time=T,
+            sampled=True,
+            name="depth",
+        ),
+    ]
+    return VehicleScenario(
+        flying,
+        trim,
+        channels,
+        t_final=t_final,
+        dt=dt,
+        rpm=manoeuvre.rpm,
+        x0=x0,
+        record_every=record_every,
+        name=name,
+    )
