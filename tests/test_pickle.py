@@ -177,6 +177,9 @@ def _examples() -> list[Any]:
         vr = frsmc.simulate(vs)
         out += [heading, vs, vr, vr.channel(0), vehicles.simulate_vehicle_batch([vs, vs])]
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
+    short = vehicles.Manoeuvre(depth=2.0, heading=0.2, rpm=1200.0, t_final=2.0, start="trim")
+    out += [short, vehicles.ChannelDesign(zeta=0.8, wn=0.4, max_rate=0.1)]
+    out.append(vehicles.compare_autopilots(short))
     return out
 
 

@@ -1,7 +1,8 @@
 """``frsmc reproduce``: the paper's Figures 6-14, the root loci of both designs, a comparison
 the paper argues but does not draw, the vehicle section (the two-channel FRSMC autopilot
-against the baseline on the REMUS 100, ``vehicle.json``), and the acceptance report (``report.json``,
-``report.md``) with every claim of the paper checked (``docs/paper.md``, "Claims").
+against the baseline on the REMUS 100, ``vehicle.json``), and the acceptance report
+(``report.json``, ``report.md``) with every claim of the paper checked (``docs/paper.md``,
+"Claims").
 """
 
 from __future__ import annotations

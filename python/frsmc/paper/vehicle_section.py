@@ -11,8 +11,13 @@ from typing import Any
 
 from .._json import json_value
 
-__all__ = ["VEHICLE_FIGURES", "vehicle_comparison", "vehicle_figure_tasks", "vehicle_report",
-           "vehicle_markdown"]
+__all__ = [
+    "VEHICLE_FIGURES",
+    "vehicle_comparison",
+    "vehicle_figure_tasks",
+    "vehicle_report",
+    "vehicle_markdown",
+]
 
 #: The vehicle figures' stems, in the order ``frsmc reproduce`` draws them.
 VEHICLE_FIGURES = ("vehicle_comparison", "vehicle_path")

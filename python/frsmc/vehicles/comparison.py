@@ -192,9 +192,7 @@ def fly_baseline(
     x0 = None
     if manoeuvre.start == "trim":
         if trim is None:
-            trim = Remus100(**{**flying.parameters(), "current_speed": 0.0}).trim(
-                rpm=manoeuvre.rpm
-            )
+            trim = Remus100(**{**flying.parameters(), "current_speed": 0.0}).trim(rpm=manoeuvre.rpm)
         x0 = manoeuvre.x0(trim)
     run = fly(
         flying,
@@ -347,7 +345,9 @@ class AutopilotComparison:
     def _repr_html_(self) -> str:
         from .._html import table
 
-        return table(self._title(), ("channel", "metric", "unit", "FRSMC", "baseline"), self.table())
+        return table(
+            self._title(), ("channel", "metric", "unit", "FRSMC", "baseline"), self.table()
+        )
 
 
 def compare_autopilots(

@@ -18,6 +18,14 @@ _I = {name: i for i, name in enumerate(STATE_NAMES)}
 _FRSMC, _BASE = "C0", "C1"
 
 
+def _degrees(v: Any) -> Any:
+    return np.degrees(v)
+
+
+def _metres(v: Any) -> Any:
+    return v
+
+
 def _runs(cmp: Any) -> tuple[Any, Any]:
     return cmp.frsmc, cmp.baseline
 
@@ -95,22 +103,27 @@ def plot_comparison(comparison: Any) -> Any:
     ax[2, 1].set_ylabel("FRSMC depth sigma (m)")
     ax[2, 2].plot(f.t, h.k, color=_FRSMC, label="heading k (rad/s)")
     ax[2, 2].plot(f.t, d.k, color="C2", label="depth k (m/s)")
-    ax[2, 2].set_ylabel("FRSMC switching gain k")
+    ax[2, 2].set_ylabel("FRSMC switching gain k (rad/s, m/s)")
     ax[2, 2].legend(fontsize="small")
 
     # The errors to the set point, log scale: the 2 % bands and when each autopilot enters
     # its band for good.
     for col, (ch, name, sp, unit, scale) in enumerate(
         (
-            ("heading", "psi", m.heading, "deg", deg),
-            ("depth", "z", m.depth, "m", lambda v: v),
+            ("heading", "psi", m.heading, "deg", _degrees),
+            ("depth", "z", m.depth, "m", _metres),
         )
     ):
         a = ax[3, col]
         for run, style, label in ((f, "-", "FRSMC"), (b, "--", "baseline")):
             err = np.abs(scale(run.x[_I[name]] - sp))
-            a.semilogy(run.t, np.maximum(err, 1e-6), style, label=label,
-                       color=_FRSMC if run is f else _BASE)
+            a.semilogy(
+                run.t,
+                np.maximum(err, 1e-6),
+                style,
+                label=label,
+                color=_FRSMC if run is f else _BASE,
+            )
         band = 0.02 * abs(scale(sp - f.x[_I[name], 0]))
         a.axhline(band, color="k", lw=0.6, ls=":", label="2 % band")
         for who, color in (("frsmc", _FRSMC), ("baseline", _BASE)):

@@ -195,7 +195,9 @@ HEADING_DESIGN = ChannelDesign(
 )
 #: The depth channel's defaults: descent limited to 0.6 m/s, a 0.2 m boundary layer (the
 #: 0.05 of the heading channel doubles the stern plane's travel for the same settling).
-DEPTH_DESIGN = ChannelDesign(zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6)
+DEPTH_DESIGN = ChannelDesign(
+    zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6
+)
 
 
 def _channel_design(value: Any, name: str) -> ChannelDesign:
@@ -315,7 +317,9 @@ def design_autopilot(
     # The channels work in deviations from the trim: the reference models start at the
     # deviation of the start and go to the deviation of the set point.
     psi0, z0 = x0[_PSI] - trim.state[_PSI], x0[_Z] - trim.state[_Z]
-    h_ref = ReferenceModel(
+    # (typed Any: a ReferenceModel goes wherever a Reference does, as the table it hands the
+    # core; the Reference alias lists the core's own kinds)
+    h_ref: Any = ReferenceModel(
         manoeuvre.heading - trim.state[_PSI],
         psi0,
         omega=hd.omega,
@@ -324,7 +328,7 @@ def design_autopilot(
         t_final=t_final,
         dt=T,
     )
-    d_ref = ReferenceModel(
+    d_ref: Any = ReferenceModel(
         manoeuvre.depth - trim.state[_Z],
         z0,
         omega=dd.omega,
