@@ -39,7 +39,9 @@ def _bits(x: float) -> str:
 
 
 def main() -> None:
-    out = Path(sys.argv[1] if len(sys.argv) > 1 else "crates/frsmc-core/tests/data/golden_reproduce.json")
+    out = Path(
+        sys.argv[1] if len(sys.argv) > 1 else "crates/frsmc-core/tests/data/golden_reproduce.json"
+    )
     runs: dict[str, dict[str, Any]] = {}
     simulate, simulate_batch = _frsmc.simulate, _frsmc.simulate_batch
 

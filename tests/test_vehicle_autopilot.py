@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import warnings
 
 import frsmc
 import frsmc.vehicles as fv
@@ -65,7 +66,10 @@ def test_design_autopilot_returns_the_digital_two_channel_run() -> None:
     assert abs(dominant) == pytest.approx(fv.HEADING_DESIGN.wn, rel=1e-9)
     assert -dominant.real / abs(dominant) == pytest.approx(fv.HEADING_DESIGN.zeta, rel=1e-9)
     # frsmc.simulate runs it, with no run-check warning.
-    r = frsmc.simulate(sc)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = frsmc.simulate(sc)
+    assert not [w for w in caught if issubclass(w.category, frsmc.FrsmcWarning)]
     assert r.t[-1] == 200.0 and r.t[1] == pytest.approx(0.02)
 
 

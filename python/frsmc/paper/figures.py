@@ -463,7 +463,7 @@ def _comparison_figure(runs: PaperRuns, eta: float) -> Any:
 def figure_tasks(runs: PaperRuns, eta: float) -> list[tuple[str, Callable[[], Any]]]:
     """Every figure of :data:`FIGURES` drawn from the paper's runs as ``(stem, make)``,
     ``make()`` drawing it (the vehicle figures come from
-    :func:`frsmc.paper.vehicle_section.vehicle_figure_tasks`).
+    ``frsmc.paper.vehicle_section.vehicle_figure_tasks``).
 
     Parameters
     ----------
