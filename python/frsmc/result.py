@@ -19,7 +19,7 @@ __all__ = ["SimulationResult"]
 #: The recorded signals besides ``t`` and ``x``, in the core's order: the one list of them on
 #: the Python side (the core's output keys; ``tests/test_schema.py`` holds the two together
 #: until the binding exports its own list).
-SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k")
+SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command")
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,9 +35,13 @@ class SimulationResult:
     y, y_ref : ndarray (N,)
         Output and reference.
     u, u_nominal, u_switch : ndarray (N,)
-        Applied input (after actuator limits), nominal part (eq. 12), switching part (13/18).
+        Applied input (after the actuator's limits and servo lag), nominal part (eq. 12),
+        switching part (13/18).
     sigma, k : ndarray (N,)
         Sliding function and the switching gain in effect.
+    u_command : ndarray (N,)
+        The command sent to the actuator (after its limits, before its servo lag); equal to
+        ``u`` without ``actuator_lag``.
     scenario : Scenario
         What was run.
     steps : int
@@ -53,6 +57,7 @@ class SimulationResult:
     u_switch: np.ndarray
     sigma: np.ndarray
     k: np.ndarray
+    u_command: np.ndarray
     scenario: Scenario
     steps: int
     _metrics: dict[str, float] = field(repr=False)

@@ -147,6 +147,40 @@ class Scenario:
         None,
         "Actuator rate limit on ``|du/dt|`` (1/s).",
     )
+    actuator_lag: float | None = setting(
+        "law.actuator.lag",
+        "actuator.lag",
+        None,
+        "Time constant (s) of a first-order servo between the limited command and the "
+        "applied ``u`` (``u' = (u_c - u) / lag``, integrated with the plant); None: no lag.",
+    )
+    noise_std: Sequence[float] | None = setting(
+        "law.sensor.noise_std",
+        "sensor.noise_std",
+        None,
+        "Standard deviation of white Gaussian noise on each state, drawn at the samples "
+        "(sampled laws only; seeded by ``seed``).",
+    )
+    quantization: Sequence[float] | None = setting(
+        "law.sensor.quantization",
+        "sensor.quantization",
+        None,
+        "Quantisation step of each state as the controller reads it (0: none; sampled laws).",
+    )
+    delay: int = setting(
+        "law.sensor.delay",
+        "sensor.delay",
+        0,
+        "Computational delay, 0 or 1 sample: the ``u`` computed at kT is applied at (k+1)T.",
+        kind="natural",
+    )
+    seed: int = setting(
+        "seed",
+        "simulation.seed",
+        0,
+        "Seed of the sensor noise (the same seed, the same noise, bit for bit).",
+        kind="natural",
+    )
     dt: float = setting("solver.dt", "simulation.dt", 1e-3, "RK4 step (s).")
     t_final: float = setting(
         "solver.t_final", "simulation.t_final", 60.0, "Run length (s), a multiple of ``dt``."
@@ -390,6 +424,7 @@ def _document_settings(cls: type) -> None:
         "real": "float",
         "optional_real": "float, optional",
         "count": "int",
+        "natural": "int",
         "flag": "bool",
         "optional_vector": "sequence of float, optional",
         "text": "str",
@@ -452,8 +487,8 @@ def _value(kind: str, value: Any, name: str) -> Any:
         return _coerce.real(value, name)
     if kind == "optional_real":
         return None if value is None else _coerce.real(value, name)
-    if kind == "count":
-        n = _coerce.count(value, name)
+    if kind in ("count", "natural"):
+        n = _coerce.count(value, name, minimum=1 if kind == "count" else 0)
         if n >= 2**63:  # the core's counters are machine integers
             raise ConfigError(f"{name}: must be below 2**63, got {show(n)}", field=name)
         return n

@@ -97,6 +97,7 @@ SCHEMA: dict[str, frozenset[str]] = {
             "reference",
             "disturbances",
             "actuator",
+            "sensor",
             "simulation",
             "sources",
         }
@@ -110,6 +111,7 @@ SCHEMA: dict[str, frozenset[str]] = {
     **{f"disturbances[].{toml_type(c)}": _variant_keys(c) for c in DISTURBANCES},
     **{f"profile.{toml_type(c)}": _variant_keys(c) for c in PROFILES},
     "actuator": frozenset(_setting_keys("actuator")),
+    "sensor": frozenset(_setting_keys("sensor")),
     "simulation": frozenset(_setting_keys("simulation")),
 }
 
@@ -241,7 +243,7 @@ def _build(data: Mapping[str, Any]) -> Scenario:
         for i, item in enumerate(dist)
     )
     fields.update(_controller(root))
-    for table in ("actuator", "simulation"):
+    for table in ("actuator", "sensor", "simulation"):
         if table in root:
             _check_keys(_table(root[table], table), table, SCHEMA[table])
     for row in SETTINGS:
@@ -261,7 +263,7 @@ def _build(data: Mapping[str, Any]) -> Scenario:
 def _setting(kind: str, v: Any, path: str) -> Any:
     if kind in ("real", "optional_real"):
         return _number(v, path)
-    if kind == "count":  # its range is checked once, where every scenario is (to_config)
+    if kind in ("count", "natural"):  # its range is checked once, where every scenario is
         if isinstance(v, bool) or not isinstance(v, int):
             raise ConfigError(f"{path}: expected a whole number, got {show(v)}", field=path)
         return v
@@ -484,6 +486,7 @@ def dumps_scenario(scenario: Scenario) -> str:
     settings: dict[str, dict[str, Any]] = {
         "controller": controller,
         "actuator": {},
+        "sensor": {},
         "simulation": {},
     }
     for row in SETTINGS:
@@ -500,7 +503,7 @@ def dumps_scenario(scenario: Scenario) -> str:
         if changed:
             tables.append(("tuner", changed))
     tables.append(("reference", _part_table(s.reference)))
-    for table in ("actuator", "simulation"):
+    for table in ("actuator", "sensor", "simulation"):
         if settings[table]:
             tables.append((table, settings[table]))
     if s.sources:

@@ -66,8 +66,8 @@ class Row:
     toml : str
         The key path in a scenario file (``simulation.dt``).
     kind : str
-        How a setting's value is coerced (``real``, ``optional_real``, ``count``, ``flag``,
-        ``optional_vector``); ``part`` for a structured member.
+        How a setting's value is coerced (``real``, ``optional_real``, ``count``,
+        ``natural``, ``flag``, ``optional_vector``); ``part`` for a structured member.
     default : object
         A setting's default (None for parts).
     doc : str
@@ -119,7 +119,7 @@ PARTS: tuple[Row, ...] = (
 )
 
 
-def setting(core: str, toml: str, default: Any, doc: str) -> Any:
+def setting(core: str, toml: str, default: Any, doc: str, kind: str | None = None) -> Any:
     """A :class:`frsmc.Scenario` field that is a row of the vocabulary.
 
     Parameters
@@ -132,13 +132,17 @@ def setting(core: str, toml: str, default: Any, doc: str) -> Any:
         The default value (immutable).
     doc : str
         One line of documentation (it goes into ``Scenario``'s docstring).
+    kind : str, optional
+        How the value is coerced when its annotation does not say (``"natural"``: a whole
+        number ``>= 0``, where an ``int`` is otherwise a count ``>= 1``).
 
     Returns
     -------
     dataclasses.Field
     """
     return dataclasses.field(
-        default=default, metadata={"core": core, "toml": toml, "doc": doc, "setting": True}
+        default=default,
+        metadata={"core": core, "toml": toml, "doc": doc, "setting": True, "kind": kind},
     )
 
 
@@ -158,7 +162,7 @@ def settings_of(cls: type) -> tuple[Row, ...]:
     for f in dataclasses.fields(cls):
         if not f.metadata.get("setting"):
             continue
-        kind = _KINDS[str(f.type)]
+        kind = f.metadata.get("kind") or _KINDS[str(f.type)]
         out.append(
             Row(f.name, f.metadata["core"], f.metadata["toml"], kind, f.default, f.metadata["doc"])
         )

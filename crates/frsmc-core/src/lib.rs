@@ -18,14 +18,15 @@ pub mod config;
 pub mod dynamics;
 pub mod error;
 pub mod model;
+pub mod rng;
 pub mod sim;
 pub mod vehicle;
 
 pub use batch::{run_batch, run_batch_with, run_each, run_system_batch_with};
 pub use config::{
     ActuatorConfig, AntiWindup, ChannelConfig, Defuzzifier, Discretization, Disturbance, GainConfig, LawConfig,
-    MetricsConfig, NominalConfig, PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SimConfig, SolverConfig,
-    SurfaceConfig, SurfaceKind, Switching, SystemConfig, TunerConfig, MAX_SETS,
+    MetricsConfig, NominalConfig, PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SensorConfig, SimConfig,
+    SolverConfig, SurfaceConfig, SurfaceKind, Switching, SystemConfig, TunerConfig, MAX_SETS,
 };
 pub use dynamics::Dynamics;
 pub use error::{Error, Result};

@@ -103,6 +103,7 @@ fn system(plant: PlantSpec, channels: Vec<ChannelConfig>, base: &SimConfig) -> S
         x0: None,
         record: RecordConfig::default(),
         metrics: MetricsConfig::default(),
+        seed: 0,
     }
 }
 

@@ -160,10 +160,11 @@ fn law() -> impl Strategy<Value = LawConfig> {
             #[allow(clippy::cast_precision_loss)]
             sample_time: steps_per_sample as f64 * DT,
             sampled,
-            actuator: ActuatorConfig { max_abs, max_rate },
+            actuator: ActuatorConfig { max_abs, max_rate, lag: None },
             discretization: frsmc_core::Discretization::Digital,
             anti_windup: None,
             tracking_time: 1.0,
+            sensor: frsmc_core::SensorConfig::default(),
         })
 }
 
@@ -245,6 +246,7 @@ fn sim_config(
         x0,
         record: RecordConfig { every, ..RecordConfig::default() },
         metrics: MetricsConfig::default(),
+        seed: 0,
     }
 }
 
@@ -372,6 +374,7 @@ proptest! {
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
         tracking_time: 1.0,
+        sensor: frsmc_core::SensorConfig::default(),
         };
         let cfg = sim_config(plant, d.g, d.lambda, law, Reference::Constant { value: 0.0 }, vec![], Some(x0.to_vec()), 10_000, 1);
         match simulate(&cfg) {
@@ -568,6 +571,7 @@ fn paper_steering_short() -> SimConfig {
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
         tracking_time: 1.0,
+        sensor: frsmc_core::SensorConfig::default(),
     };
     let plant = PlantConfig { a, a_nominal: None, b: vec![0.12, -0.15, 0.0], c: vec![0.0, 0.0, 1.0] };
     let reference =

@@ -1,10 +1,11 @@
 """Figures of the digital law and the anti-windup (issue 11, ``docs/digital.md``), drawn by
 ``frsmc reproduce`` and marked as not in the paper: the continuous law, the held law and the
-digital law at 20 Hz on the paper's steering and diving runs, and a saturated step with and
-without anti-windup."""
+digital law at 20 Hz on the paper's steering and diving runs, a saturated step with and
+without anti-windup, and the digital law at the paper's T with realistic sensor noise."""
 
 from __future__ import annotations
 
+import math
 import warnings
 from typing import Any
 
@@ -15,13 +16,22 @@ from ..signals import StepReference
 from ..simulate import simulate
 from .scenarios import paper_diving, paper_steering
 
-__all__ = ["DIGITAL_FIGURES", "SAMPLE_TIME", "digital_figure_tasks"]
+__all__ = ["DIGITAL_FIGURES", "SAMPLE_TIME", "SENSOR_NOISE", "digital_figure_tasks"]
 
 #: The digital figures' stems, in the order ``frsmc reproduce`` draws them.
-DIGITAL_FIGURES = ("digital_vs_held_20hz", "anti_windup_step")
+DIGITAL_FIGURES = ("digital_vs_held_20hz", "anti_windup_step", "sensor_noise")
 
 #: The sample period of the comparison (20 Hz).
 SAMPLE_TIME = 0.05
+
+#: Standard deviations of the measurement noise of the noise figure, per state, and what each
+#: stands for on a small AUV: steering (v, r, psi) a DVL's 1 cm/s, a MEMS gyro's 0.1 deg/s
+#: and a compass's 0.5 deg; diving (q, theta, z) the gyro's 0.1 deg/s, an attitude filter's
+#: 0.1 deg and a pressure sensor's 2 cm.
+SENSOR_NOISE = {
+    "steering": (0.01, math.radians(0.1), math.radians(0.5)),
+    "diving": (math.radians(0.1), math.radians(0.1), 0.02),
+}
 
 
 def _quiet(scenario: Any, **overrides: Any) -> Any:
@@ -103,6 +113,47 @@ def _anti_windup_step() -> Any:
     return fig
 
 
+def _sensor_noise() -> Any:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11.0, 8.4), layout="constrained")
+    axes = fig.subplots(3, 2, sharex="col")
+    for col, (name, scenario, unit) in enumerate(
+        (("steering", paper_steering(eta=2.0), "rad"), ("diving", paper_diving(eta=2.0), "m"))
+    ):
+        t_sample = scenario.sample_time
+        clean = _quiet(scenario, sampled=True)
+        noisy = _quiet(scenario, sampled=True, noise_std=SENSOR_NOISE[name], seed=1)
+        y_ax, u_ax, s_ax = axes[:, col]
+        y_ax.plot(clean.t, clean.y_ref, color="0.6", linestyle=":", label="y_d")
+        for r, label, style in (
+            (noisy, "with sensor noise", {"color": "tab:orange", "linewidth": 0.6}),
+            (clean, "no noise", {"color": "tab:blue", "linestyle": "--"}),
+        ):
+            m = r.metrics()
+            text = (
+                f"{label}: max|e| {m['max_abs_error']:.3g} {unit}, "
+                f"TV(u) {m['total_variation']:.3g}, chattering {m['chattering_index']:.3g}/s"
+            )
+            y_ax.plot(r.t, r.y, label=text, **style)
+            u_ax.plot(r.t, r.u, label=label, **style)
+            s_ax.plot(r.t, r.sigma, label=label, **style)
+        std = ", ".join(
+            f"{n} {v:.3g}" for n, v in zip(scenario.state_names or (), SENSOR_NOISE[name])
+        )
+        y_ax.set_title(f"{name}, eta = 2, digital law at T = {t_sample:g} s; noise std: {std}")
+        y_ax.title.set_fontsize(9)
+        y_ax.set_ylabel(f"{scenario.output_name} ({unit})")
+        y_ax.legend(loc="lower right", fontsize=7)
+        u_ax.set_ylabel(f"{scenario.input_name} (rad)")
+        u_ax.legend(loc="upper right", fontsize=7)
+        s_ax.set_ylabel("sigma")
+        s_ax.set_xlabel("t (s)")
+        s_ax.legend(loc="upper right", fontsize=7)
+    fig.suptitle("Not in the paper: the digital law with and without measurement noise")
+    return fig
+
+
 def digital_figure_tasks() -> list[tuple[str, Any]]:
     """The figures of :data:`DIGITAL_FIGURES` as ``(stem, make)``.
 
@@ -110,4 +161,8 @@ def digital_figure_tasks() -> list[tuple[str, Any]]:
     -------
     list of (str, callable)
     """
-    return [("digital_vs_held_20hz", _digital_vs_held), ("anti_windup_step", _anti_windup_step)]
+    return [
+        ("digital_vs_held_20hz", _digital_vs_held),
+        ("anti_windup_step", _anti_windup_step),
+        ("sensor_noise", _sensor_noise),
+    ]

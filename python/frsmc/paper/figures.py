@@ -73,6 +73,11 @@ CAPTIONS = {
     "anti_windup_step": "Not in the paper: a 1 rad heading step with the rudder limited to "
     "+-15 deg, without anti-windup (the integral winds up, the heading overshoots and stays "
     "off) and with conditional integration and back-calculation.",
+    "sensor_noise": "Not in the paper: the steering and diving loops (eta = 2) with the digital "
+    "law at the paper's T = 0.01 s, without and with white measurement noise on every state "
+    "(a compass of 0.5 deg std, a gyro of 0.1 deg/s, a DVL of 1 cm/s; an attitude of 0.1 deg "
+    "and a depth sensor of 2 cm), with each run's peak error, total variation and "
+    "chattering index of u.",
 }
 
 _ETA2_SPIKE = (

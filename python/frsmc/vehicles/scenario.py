@@ -111,6 +111,17 @@ class VehicleChannel:
         stops in any case.
     max_rate_u : float, optional
         Rate limit on the channel's ``u`` (rad/s).
+    noise_std : sequence of float, optional
+        Standard deviation of white Gaussian noise on each measured state as the sampled law
+        reads it (one per state, in ``states``' order; ``sampled=True`` only; seeded by the
+        run's seed, each channel its own stream).
+    quantization : sequence of float, optional
+        Quantisation step of each measured state as read (0: none; ``sampled=True`` only).
+    delay : int, default 0
+        Computational delay, 0 or 1 sample: the ``u`` computed at kT is applied at (k+1)T.
+    lag : float, optional
+        Refused on the vehicle: its fin servo is already a state of the vehicle (its
+        ``t_fin``, 0.1 s for REMUS 100); the field exists so that the error says so.
     states : sequence of str, optional
         The measured states, in the block's order (default: the block's).
     input : str, optional
@@ -132,6 +143,10 @@ class VehicleChannel:
     sampled: bool = False
     max_abs_u: float | None = None
     max_rate_u: float | None = None
+    noise_std: Sequence[float] | None = None
+    quantization: Sequence[float] | None = None
+    delay: int = 0
+    lag: float | None = None
     states: Sequence[str] | None = None
     input: str | None = None  # noqa: A003 (the control engineer's word)
     output: str | None = None
@@ -259,6 +274,13 @@ class VehicleChannel:
             actuator["max_abs"] = _is_finite(f"{where}.max_abs_u", max_abs)
         if self.max_rate_u is not None:
             actuator["max_rate"] = _is_finite(f"{where}.max_rate_u", self.max_rate_u)
+        if self.lag is not None:
+            actuator["lag"] = _coerce.real(self.lag, f"{where}.lag")
+        sensor: dict[str, Any] = {"delay": _coerce.count(self.delay, f"{where}.delay")}
+        for key in ("noise_std", "quantization"):
+            value = getattr(self, key)
+            if value is not None:
+                sensor[key] = _coerce.array(value, f"{where}.{key}", ndim=1).tolist()
         from ..scenario import _signal  # the scenario's one reader of references
 
         return {
@@ -280,6 +302,7 @@ class VehicleChannel:
                 "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
                 "sampled": bool(self.sampled),
                 "actuator": actuator,
+                "sensor": sensor,
             },
             "reference": _signal(self.reference, f"{where}.reference"),
         }
@@ -478,6 +501,10 @@ _CHANNEL_FIELDS = (
     ("law.sample_time", "sample_time"),
     ("law.actuator.max_abs", "max_abs_u"),
     ("law.actuator.max_rate", "max_rate_u"),
+    ("law.actuator.lag", "lag"),
+    ("law.sensor.noise_std", "noise_std"),
+    ("law.sensor.quantization", "quantization"),
+    ("law.sensor.delay", "delay"),
 )
 
 
@@ -535,6 +562,8 @@ class ChannelResult:
         part (eq. 12) and switching part (eqs. 13/18), rad.
     sigma, k : ndarray (S,)
         Sliding function and switching gain.
+    u_command : ndarray (S,)
+        The command the law sent (as ``u``: the vehicle's fin servo is its own state).
     metrics : dict
         The core's metrics of the channel (as :meth:`frsmc.SimulationResult.metrics`),
         accumulated at every step.
@@ -551,6 +580,7 @@ class ChannelResult:
     u_switch: np.ndarray
     sigma: np.ndarray
     k: np.ndarray
+    u_command: np.ndarray
     metrics: dict[str, float]
 
     @property

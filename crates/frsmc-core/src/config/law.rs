@@ -66,6 +66,22 @@ pub struct ActuatorConfig {
     pub max_abs: Option<f64>,
     /// |du/dt| <= max_rate (per second).
     pub max_rate: Option<f64>,
+    /// Time constant (s) of a first-order servo between the (limited) command and the applied
+    /// u, `u' = (u_c - u) / lag`, integrated with the plant (LTI plants; the REMUS 100's fin
+    /// servo is a state of the vehicle, its `t_fin`).
+    pub lag: Option<f64>,
+}
+
+/// The sensors of a sampled law, per measured state (module `crate::model::sensor`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct SensorConfig {
+    /// Standard deviation of white Gaussian noise on each measured state, drawn at the samples.
+    pub noise_std: Option<Vec<f64>>,
+    /// Quantisation step of each measured state (0: not quantised).
+    pub quantization: Option<Vec<f64>>,
+    /// Computational delay in samples: 0, or 1 (the u computed at kT is applied at (k+1)T).
+    pub delay: u32,
 }
 
 /// The control law.
@@ -83,9 +99,12 @@ pub struct LawConfig {
     /// every integrator stage (continuous law).
     #[serde(default)]
     pub sampled: bool,
-    /// Actuator limits.
+    /// Actuator limits and servo lag.
     #[serde(default)]
     pub actuator: ActuatorConfig,
+    /// Sensor noise, quantisation and delay (sampled laws only).
+    #[serde(default)]
+    pub sensor: SensorConfig,
     /// Which sampled law `sampled = true` runs (ignored by the continuous law).
     #[serde(default)]
     pub discretization: Discretization,

@@ -20,7 +20,7 @@ mod surface;
 mod tuner;
 
 pub use disturbance::{Disturbance, Profile};
-pub use law::{ActuatorConfig, AntiWindup, Discretization, GainConfig, LawConfig, Switching};
+pub use law::{ActuatorConfig, AntiWindup, Discretization, GainConfig, LawConfig, SensorConfig, Switching};
 pub use plant::PlantConfig;
 pub use reference::Reference;
 pub use surface::{SurfaceConfig, SurfaceKind};
@@ -105,6 +105,9 @@ pub struct SimConfig {
     /// Metric settings.
     #[serde(default)]
     pub metrics: MetricsConfig,
+    /// Seed of the sensor noise (each channel draws its own stream from it).
+    #[serde(default)]
+    pub seed: u64,
 }
 
 /// The general form of a run: a plant with m inputs and its control channels.
@@ -130,6 +133,9 @@ pub struct SystemConfig {
     /// Metric settings (for every channel).
     #[serde(default)]
     pub metrics: MetricsConfig,
+    /// Seed of the sensor noise (each channel draws its own stream from it).
+    #[serde(default)]
+    pub seed: u64,
 }
 
 /// Which plant, by its `type` tag. A new plant is one variant here and one arm of

@@ -11,6 +11,7 @@ use crate::config::{
 };
 use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
 use crate::model::digital::{reaching_target, zoh, DigitalLaw};
+use crate::model::sensor::Sensor;
 use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
 
 /// Where the configuration of a channel sits, for error messages: the single loop's fields
@@ -145,10 +146,13 @@ pub(crate) struct Signals {
     pub u_switch: f64,
     pub k: f64,
     pub limited: bool,
+    /// The command sent to the actuator (after its magnitude and rate limits, before its
+    /// servo lag); `u` is what the actuator applies, the same number without a lag.
+    pub u_command: f64,
 }
 
 impl Signals {
-    /// The commanded u before the actuator limits.
+    /// The law's demand before the actuator limits.
     #[inline(always)]
     pub(crate) fn u_cmd(&self) -> f64 {
         self.u_nominal + self.u_switch
@@ -161,7 +165,8 @@ impl Signals {
     pub(crate) fn non_finite(&self) -> Option<(&'static str, f64)> {
         // 0 x is 0 for a finite x and NaN otherwise: one NaN test for all six signals.
         let probe =
-            self.u * 0.0 + self.u_nominal * 0.0 + self.u_switch * 0.0 + self.sigma * 0.0 + self.k * 0.0 + self.y * 0.0;
+            self.u * 0.0 + self.u_nominal * 0.0 + self.u_switch * 0.0 + self.sigma * 0.0 + self.k * 0.0 + self.y * 0.0
+                + self.u_command * 0.0;
         if !probe.is_nan() {
             return None;
         }
@@ -178,6 +183,7 @@ impl Signals {
             ("sigma", self.sigma),
             ("k", self.k),
             ("y", self.y),
+            ("u_command", self.u_command),
         ]
         .into_iter()
         .find(|(_, v)| !v.is_finite())
@@ -234,6 +240,10 @@ pub(crate) struct Channel<'a, const NC: usize> {
     pub windup: Windup,
     /// `-lambda / (g^T b)`: the sign of the integral's pull on u (eqs. 12-13).
     windup_direction: f64,
+    /// `1 / lag` of the actuator's first-order servo, when it has one.
+    pub inv_lag: Option<f64>,
+    /// The sensors of a sampled law (noise, quantisation, delay), when any is on.
+    pub sensor: Option<Sensor<NC>>,
 }
 
 impl<'a, const NC: usize> Channel<'a, NC> {
@@ -372,6 +382,19 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         if let Some(r) = law.actuator.max_rate {
             positive(&format!("{lf}.actuator.max_rate"), r)?;
         }
+        let inv_lag = match law.actuator.lag {
+            Some(lag) => {
+                let field = format!("{lf}.actuator.lag");
+                positive(&field, lag)?;
+                let inv = 1.0 / lag;
+                if !inv.is_finite() {
+                    return Err(Error::invalid(field, format!("{lag:e}"), "is too small (1 / lag overflows)"));
+                }
+                Some(inv)
+            }
+            None => None,
+        };
+        let sensor = Sensor::<NC>::try_new(&law.sensor, lf, law.sampled)?;
         spec.reference.check(&names.reference)?;
 
         let classic = s.kind == SurfaceKind::Classic;
@@ -449,6 +472,8 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             digital,
             windup,
             windup_direction: -s.lambda * inv_gb,
+            inv_lag,
+            sensor,
         })
     }
 
@@ -571,7 +596,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         if let Some(m) = self.max_abs {
             u = limit(u, -m, m);
         }
-        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd }
+        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd, u_command: u }
     }
 }
 
@@ -637,7 +662,7 @@ impl<const NC: usize> Channel<'_, NC> {
         if let Some(m) = self.max_abs {
             u = limit(u, -m, m);
         }
-        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd }
+        Signals { y, sigma, u, u_nominal, u_switch, k, limited: u != u_cmd, u_command: u }
     }
 }
 

@@ -14,6 +14,7 @@ mod channel;
 pub(crate) mod digital;
 mod disturbance;
 mod plant;
+mod sensor;
 pub(crate) mod reference;
 mod tuner;
 
@@ -89,6 +90,8 @@ pub(crate) struct RunSettings<'a> {
     pub solver: &'a SolverConfig,
     pub record: &'a RecordConfig,
     pub metrics: &'a MetricsConfig,
+    /// The sensor noise's seed.
+    pub seed: u64,
 }
 
 /// A validated run: the true plant, the channels that drive its inputs and the run's settings.
@@ -104,11 +107,13 @@ pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C
     pub(crate) every: usize,
     pub(crate) band: f64,
     pub(crate) trajectory: bool,
+    /// The sensor noise's seed (channel j draws from `Rng::for_channel(seed, j)`).
+    pub(crate) seed: u64,
 }
 
-/// Bytes one recorded sample takes: t, the n states and seven signals per channel.
+/// Bytes one recorded sample takes: t, the n states and eight signals per channel.
 pub(crate) fn sample_bytes(n: usize, channels: usize) -> u64 {
-    (1 + n as u64 + 7 * channels as u64) * 8
+    (1 + n as u64 + 8 * channels as u64) * 8
 }
 
 impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> Model<'a, P, N, M, NC, C> {
@@ -167,7 +172,13 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
             every: run.record.every,
             band,
             trajectory: run.record.trajectory,
+            seed: run.seed,
         })
+    }
+
+    /// Whether a channel has an actuator servo lag (a state the stepper then integrates).
+    pub(crate) fn lagged(&self) -> bool {
+        self.channels.iter().any(|c| c.inv_lag.is_some())
     }
 
     /// The sizes of the run.
@@ -211,7 +222,7 @@ impl<'a, const N: usize> Model<'a, LtiPlant<'a, N, 1>, N, 1, N, 1> {
         check_disturbances("disturbances", &cfg.disturbances, N)?;
         let x0 = initial_state::<N>(cfg.x0.as_deref())?;
         let plant = LtiPlant::single_input(&p.a, &p.b, &cfg.disturbances);
-        let run = RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics };
+        let run = RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics, seed: cfg.seed };
         Model::assemble(plant, [channel], SVector::zeros(), x0, run)
     }
 }
@@ -261,5 +272,5 @@ pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, 
 
 /// The run-wide settings of the general form.
 pub(crate) fn system_settings(cfg: &SystemConfig) -> RunSettings<'_> {
-    RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics }
+    RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics, seed: cfg.seed }
 }

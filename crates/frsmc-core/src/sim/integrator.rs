@@ -1,11 +1,12 @@
-//! Fixed-step classic Runge-Kutta (RK4) on the augmented state `(x, z)`: the plant state x and
-//! the channels' own states z (each channel's running integral of its tracking error, eq. 5),
-//! advanced together because the law couples them.
+//! Fixed-step classic Runge-Kutta (RK4) on the augmented state `(x, z, a)`: the plant state x,
+//! the channels' own states z (each channel's running integral of its tracking error, eq. 5)
+//! and the actuators' servo states a (L = 0 when no channel has a servo lag, so that part
+//! costs nothing), advanced together because the law couples them.
 
 use nalgebra::SVector;
 
 /// The augmented state's derivative at one stage.
-pub(crate) type Deriv<const N: usize, const C: usize> = (SVector<f64, N>, SVector<f64, C>);
+pub(crate) type Deriv<const N: usize, const C: usize, const L: usize> = (SVector<f64, N>, SVector<f64, C>, SVector<f64, L>);
 
 /// Where an RK4 stage is taken inside the step `[t, t + h]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,37 +21,42 @@ pub(crate) enum StageAt {
 /// (which records the signals of that evaluation); `f` evaluates the other three stages, told
 /// where each one lies so that it can reuse time-only terms (the reference) between stages.
 #[inline(always)]
-pub(crate) fn rk4_step<const N: usize, const C: usize>(
+pub(crate) fn rk4_step<const N: usize, const C: usize, const L: usize>(
     h: f64,
     x: &mut SVector<f64, N>,
     z: &mut SVector<f64, C>,
-    k1: Deriv<N, C>,
-    mut f: impl FnMut(StageAt, &SVector<f64, N>, &SVector<f64, C>) -> Deriv<N, C>,
+    a: &mut SVector<f64, L>,
+    k1: Deriv<N, C, L>,
+    mut f: impl FnMut(StageAt, &SVector<f64, N>, &SVector<f64, C>, &SVector<f64, L>) -> Deriv<N, C, L>,
 ) {
     let hh = 0.5 * h;
-    let (d1, e1) = k1;
-    let (d2, e2) = f(StageAt::Mid, &(*x + d1 * hh), &(*z + e1 * hh));
-    let (d3, e3) = f(StageAt::Mid, &(*x + d2 * hh), &(*z + e2 * hh));
-    let (d4, e4) = f(StageAt::End, &(*x + d3 * h), &(*z + e3 * h));
+    let (d1, e1, a1) = k1;
+    let (d2, e2, a2) = f(StageAt::Mid, &(*x + d1 * hh), &(*z + e1 * hh), &(*a + a1 * hh));
+    let (d3, e3, a3) = f(StageAt::Mid, &(*x + d2 * hh), &(*z + e2 * hh), &(*a + a2 * hh));
+    let (d4, e4, a4) = f(StageAt::End, &(*x + d3 * h), &(*z + e3 * h), &(*a + a3 * h));
     let h6 = h / 6.0;
     *x += (d1 + (d2 + d3) * 2.0 + d4) * h6;
     *z += (e1 + (e2 + e3) * 2.0 + e4) * h6;
+    if L > 0 {
+        *a += (a1 + (a2 + a3) * 2.0 + a4) * h6;
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Vector1, Vector2};
+    use nalgebra::{SVector, Vector1, Vector2};
 
     /// Harmonic oscillator x'' = -x over [0, 1]; returns the error at t = 1.
     fn oscillator_error(steps: u32) -> f64 {
         let h = 1.0 / f64::from(steps);
         let mut x = Vector2::new(1.0, 0.0);
         let mut z = Vector1::new(0.0);
-        let f = |x: &Vector2<f64>, _z: &Vector1<f64>| (Vector2::new(x[1], -x[0]), Vector1::new(x[0]));
+        let mut a = SVector::<f64, 0>::zeros();
+        let f = |x: &Vector2<f64>, _z: &Vector1<f64>| (Vector2::new(x[1], -x[0]), Vector1::new(x[0]), SVector::<f64, 0>::zeros());
         for _ in 0..steps {
             let k1 = f(&x, &z);
-            rk4_step(h, &mut x, &mut z, k1, |_, x, z| f(x, z));
+            rk4_step(h, &mut x, &mut z, &mut a, k1, |_, x, z, _| f(x, z));
         }
         let exact = Vector2::new(1f64.cos(), -1f64.sin());
         // z = int cos = sin(1)

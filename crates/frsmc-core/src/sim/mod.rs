@@ -148,6 +148,19 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
         }
         PlantSpec::Remus100(p) => {
             let plant = VehiclePlant::try_new(p)?;
+            // The fins' servo is the vehicle's own first-order state: a channel lag on top would
+            // be a second servo nobody fitted.
+            if let Some(i) = cfg.channels.iter().position(|c| c.law.actuator.lag.is_some()) {
+                return Err(Error::invalid(
+                    format!("channels[{i}].law.actuator.lag"),
+                    cfg.channels[i].law.actuator.lag.unwrap_or_default(),
+                    &format!(
+                        "is not for the remus100 plant: its fin servo is already a state of the vehicle, the \
+                         vehicle's t_fin = {} s",
+                        p.vehicle.t_fin
+                    ),
+                ));
+            }
             let mut driven = [false; COMMANDS];
             for c in &cfg.channels {
                 if let Some(d) = driven.get_mut(c.input) {

@@ -8,10 +8,10 @@ use crate::model::Signals;
 
 /// Names of the recorded series, in the order the binding returns them: time, the plant state
 /// and then each channel's signals ([`CHANNEL_SIGNAL_NAMES`]).
-pub const SIGNAL_NAMES: [&str; 9] = ["t", "x", "y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"];
+pub const SIGNAL_NAMES: [&str; 10] = ["t", "x", "y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command"];
 
 /// Names of the signals every channel records, in the order of [`Trajectory::channel_signals`].
-pub const CHANNEL_SIGNAL_NAMES: [&str; 7] = ["y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k"];
+pub const CHANNEL_SIGNAL_NAMES: [&str; 8] = ["y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command"];
 
 /// The recorded time series of a run, signals by time. `x` is row-major `(n, len)`:
 /// `x[i * len + j]` is state i at sample j; each channel signal is row-major `(channels, len)`
@@ -40,6 +40,9 @@ pub struct Trajectory {
     pub sigma: Vec<f64>,
     /// Switching gain k in effect.
     pub k: Vec<f64>,
+    /// The command sent to the actuator (after its limits, before its servo lag; `u` itself
+    /// without a lag).
+    pub u_command: Vec<f64>,
 }
 
 impl Trajectory {
@@ -57,16 +60,16 @@ impl Trajectory {
 
     /// The channel signals by name, in the order of [`CHANNEL_SIGNAL_NAMES`].
     #[must_use]
-    pub fn channel_signals(&self) -> [(&'static str, &[f64]); 7] {
-        let v = [&self.y, &self.y_ref, &self.u, &self.u_nominal, &self.u_switch, &self.sigma, &self.k];
+    pub fn channel_signals(&self) -> [(&'static str, &[f64]); 8] {
+        let v = [&self.y, &self.y_ref, &self.u, &self.u_nominal, &self.u_switch, &self.sigma, &self.k, &self.u_command];
         std::array::from_fn(|i| (CHANNEL_SIGNAL_NAMES[i], v[i].as_slice()))
     }
 
     /// The channel signals by name, moved out (for the binding).
     #[must_use]
-    pub fn into_channel_signals(self) -> [(&'static str, Vec<f64>); 7] {
-        let Trajectory { y, y_ref, u, u_nominal, u_switch, sigma, k, .. } = self;
-        let mut v = [y, y_ref, u, u_nominal, u_switch, sigma, k].into_iter();
+    pub fn into_channel_signals(self) -> [(&'static str, Vec<f64>); 8] {
+        let Trajectory { y, y_ref, u, u_nominal, u_switch, sigma, k, u_command, .. } = self;
+        let mut v = [y, y_ref, u, u_nominal, u_switch, sigma, k, u_command].into_iter();
         std::array::from_fn(|i| (CHANNEL_SIGNAL_NAMES[i], v.next().unwrap_or_default()))
     }
 }
@@ -80,7 +83,7 @@ fn reserve(len: usize, bytes_total: u64) -> Result<Vec<f64>> {
 
 /// One channel's series.
 struct ChannelRecord {
-    series: [Vec<f64>; 7],
+    series: [Vec<f64>; 8],
 }
 
 /// Fills a [`Trajectory`] sample by sample.
@@ -100,7 +103,7 @@ impl Recorder {
         x.resize(n * len, 0.0);
         let mut recs = Vec::with_capacity(channels);
         for _ in 0..channels {
-            let mut series: [Vec<f64>; 7] = Default::default();
+            let mut series: [Vec<f64>; 8] = Default::default();
             for s in &mut series {
                 *s = reserve(len, bytes_total)?;
             }
@@ -126,7 +129,7 @@ impl Recorder {
             self.x[i * self.len + self.j] = x[i];
         }
         for (rec, (s, yd)) in self.channels.iter_mut().zip(s.iter().zip(yd)) {
-            let [y, y_ref, u, u_nominal, u_switch, sigma, k] = &mut rec.series;
+            let [y, y_ref, u, u_nominal, u_switch, sigma, k, u_command] = &mut rec.series;
             y.push(s.y);
             y_ref.push(*yd);
             u.push(s.u);
@@ -134,6 +137,7 @@ impl Recorder {
             u_switch.push(s.u_switch);
             sigma.push(s.sigma);
             k.push(s.k);
+            u_command.push(s.u_command);
         }
         self.j += 1;
     }
@@ -141,7 +145,7 @@ impl Recorder {
     /// The finished trajectory: for several channels each signal is their series end to end.
     pub(crate) fn finish(self, n: usize, bytes_total: u64) -> Result<Trajectory> {
         let channels = self.channels.len();
-        let mut series: [Vec<f64>; 7] = Default::default();
+        let mut series: [Vec<f64>; 8] = Default::default();
         let mut recs = self.channels.into_iter();
         if channels == 1 {
             if let Some(r) = recs.next() {
@@ -155,7 +159,7 @@ impl Recorder {
                 }
             }
         }
-        let [y, y_ref, u, u_nominal, u_switch, sigma, k] = series;
-        Ok(Trajectory { n, channels, t: self.t, x: self.x, y, y_ref, u, u_nominal, u_switch, sigma, k })
+        let [y, y_ref, u, u_nominal, u_switch, sigma, k, u_command] = series;
+        Ok(Trajectory { n, channels, t: self.t, x: self.x, y, y_ref, u, u_nominal, u_switch, sigma, k, u_command })
     }
 }

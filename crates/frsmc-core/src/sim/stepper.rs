@@ -2,7 +2,10 @@
 //! channel's law evaluated in every stage. One step is four small parts: **sample** (the fuzzy
 //! gain update of eq. 17 and the sampled-data hold, once per T), **stage** (the law and the
 //! plant at a point of the step), **record** (metrics always, the trajectory when kept) and
-//! **check** (divergence, domain, non-finite signals, the interrupt hook). The sizes are const
+//! **check** (divergence, domain, non-finite signals, the interrupt hook). Two optional stages
+//! sit at the edges: the **sensor** (noise, quantisation, delay, at the samples) and the
+//! **actuator** servo lag (a state per channel integrated with the plant; `L = 0` compiles it
+//! out when no channel has one). The sizes are const
 //! generics, so every vector of the loop is a fixed-size nalgebra type on the stack and the
 //! loop allocates nothing.
 
@@ -11,6 +14,7 @@ use nalgebra::SVector;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{Channel, Gain, Model, Signals, Span};
+use crate::rng::Rng;
 use crate::sim::integrator::{rk4_step, Deriv, StageAt};
 use crate::sim::metrics::{Accumulator, Metrics};
 use crate::sim::recorder::Recorder;
@@ -52,12 +56,25 @@ struct LoopState {
     /// The digital law's integral increment `T e_k` (with anti-windup), added at the next
     /// sample.
     dz_pending: f64,
+    /// Under a one-sample delay: the signals computed at the last sample, applied from the next.
+    computed: Option<Signals>,
+    /// The channel's sensor-noise stream.
+    rng: Rng,
 }
 
 impl LoopState {
-    fn new<const NC: usize>(ch: &Channel<'_, NC>) -> Self {
+    fn new<const NC: usize>(ch: &Channel<'_, NC>, seed: u64, j: usize) -> Self {
         let k = if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 };
-        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None, limited: false, dz_pending: 0.0 }
+        LoopState {
+            k,
+            abs_sigma_prev: 0.0,
+            u_prev_grid: None,
+            held: None,
+            limited: false,
+            dz_pending: 0.0,
+            computed: None,
+            rng: Rng::for_channel(seed, j),
+        }
     }
 }
 
@@ -78,6 +95,15 @@ fn sample<const NC: usize>(
     if ch.digital.is_some() {
         *z += st.dz_pending;
     }
+    // sensor: the controller sees the states through its sensors from here on.
+    let read;
+    let xs = match &ch.sensor {
+        Some(sensor) => {
+            read = sensor.read(xs, &mut st.rng);
+            &read
+        }
+        None => xs,
+    };
     let sigma = ch.sigma(xs, *z, yd.0);
     if let Gain::Fuzzy { tuner, k_min, k_max, .. } = &ch.gain {
         if step > 0 && !(st.limited && ch.holds_gain_when_limited()) {
@@ -88,14 +114,23 @@ fn sample<const NC: usize>(
         st.abs_sigma_prev = sigma.abs();
     }
     if ch.sampled {
-        let anchor = st.held.map(|s| s.u);
-        if let Some(d) = &ch.digital {
+        // The rate limit binds the sequence of commands, the last computed one the anchor.
+        let anchor = st.computed.or(st.held).map(|s| s.u);
+        let s = if let Some(d) = &ch.digital {
             let s = ch.digital_law(d, xs, *z, yd, st.k, anchor);
             st.dz_pending = d.t * ch.integrand(s.y - yd.0, &s);
-            st.held = Some(s);
+            s
         } else {
-            st.held = Some(ch.law(xs, *z, yd.0, yd.1, st.k, anchor, Span::Sample));
-        }
+            ch.law(xs, *z, yd.0, yd.1, st.k, anchor, Span::Sample)
+        };
+        st.held = match &ch.sensor {
+            // The computational delay: u computed at kT goes out at (k+1)T; nothing (u = 0)
+            // goes out before the first result.
+            Some(sensor) if sensor.delay => {
+                Some(st.computed.replace(s).unwrap_or(Signals { k: st.k, ..Signals::default() }))
+            }
+            _ => Some(s),
+        };
     }
 }
 
@@ -119,10 +154,11 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    if m.channels.iter().all(Channel::is_identity) {
-        run_as::<P, N, M, NC, C, true>(m, ctx)
-    } else {
-        run_as::<P, N, M, NC, C, false>(m, ctx)
+    match (m.channels.iter().all(Channel::is_identity), m.lagged()) {
+        (true, false) => run_as::<P, N, M, NC, C, true, 0>(m, ctx),
+        (false, false) => run_as::<P, N, M, NC, C, false, 0>(m, ctx),
+        (true, true) => run_as::<P, N, M, NC, C, true, C>(m, ctx),
+        (false, true) => run_as::<P, N, M, NC, C, false, C>(m, ctx),
     }
 }
 
@@ -131,12 +167,36 @@ pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, co
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    run_as::<P, N, M, NC, C, true>(m, ctx)
+    if m.lagged() {
+        run_as::<P, N, M, NC, C, true, C>(m, ctx)
+    } else {
+        run_as::<P, N, M, NC, C, true, 0>(m, ctx)
+    }
 }
 
-/// The loop, with `ID` telling whether every channel measures `0..NC`.
+/// The actuator stage: what the actuator of channel j applies, given the command `u` and the
+/// servo states `a` (with a lag, its servo's state; else the command itself), and the servo's
+/// rate `u' = (u_c - u) / lag`.
+#[inline(always)]
+fn actuator<const NC: usize, const L: usize>(ch: &Channel<'_, NC>, a: &SVector<f64, L>, j: usize, u: f64) -> (f64, f64) {
+    match ch.inv_lag {
+        Some(inv_lag) if L > 0 => (a[j], (u - a[j]) * inv_lag),
+        _ => (u, 0.0),
+    }
+}
+
+/// The loop, with `ID` telling whether every channel measures `0..NC`, and `L` (0 or C) the
+/// size of the actuators' servo state.
 #[allow(clippy::too_many_lines)]
-fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize, const ID: bool>(
+fn run_as<
+    P: Dynamics<N, M>,
+    const N: usize,
+    const M: usize,
+    const NC: usize,
+    const C: usize,
+    const ID: bool,
+    const L: usize,
+>(
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
@@ -151,7 +211,10 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     let mut x = m.x0;
     // The channels' integral states of eq. (5), one per channel.
     let mut z = SVector::<f64, C>::zeros();
-    let mut st: [LoopState; C] = std::array::from_fn(|j| LoopState::new(&m.channels[j]));
+    let mut st: [LoopState; C] = std::array::from_fn(|j| LoopState::new(&m.channels[j], m.seed, j));
+    // The servos start at rest (u = 0).
+    let mut servo = SVector::<f64, L>::zeros();
+    let mut dservo1 = SVector::<f64, L>::zeros();
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
         let ch = &m.channels[j];
@@ -171,13 +234,20 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
 
         // sample, then the grid point's signals, checked and recorded.
         let mut u = m.inputs;
+        let mut applied = [Signals::default(); C];
         for j in 0..C {
             let ch = &m.channels[j];
             let xs = ch.measure::<N, ID>(&x);
             sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
             let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
             st[j].limited = s.limited;
-            if let Some((name, value)) = s.non_finite() {
+            // actuator: what is applied (and recorded, and measured) is the servo's output.
+            let (ua, rate) = actuator(ch, &servo, j, s.u);
+            if L > 0 {
+                dservo1[j] = rate;
+            }
+            let a = Signals { u: ua, ..s };
+            if let Some((name, value)) = a.non_finite() {
                 let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
                 return Err(Error::Diverged {
                     t,
@@ -185,9 +255,10 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                     reason: format!("{name} = {value} is not finite{at}"),
                 });
             }
-            acc[j].push(t, s.y, yd[j].0, s.u, s.sigma, s.limited, last);
-            set_input(&mut u, ch.input, s.u);
+            acc[j].push(t, a.y, yd[j].0, a.u, a.sigma, a.limited, last);
+            set_input(&mut u, ch.input, a.u);
             s1[j] = s;
+            applied[j] = a;
         }
         if let Some(r) = rec.as_mut() {
             if step % every == 0 {
@@ -195,7 +266,7 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                 for j in 0..C {
                     y_ref[j] = yd[j].0;
                 }
-                r.push(t, &x, &s1, &y_ref);
+                r.push(t, &x, &applied, &y_ref);
             }
         }
         if last {
@@ -209,7 +280,7 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
             dz1[j] =
                 if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
         }
-        let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
+        let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &u), dz1, dservo1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
         // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
@@ -224,17 +295,19 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
             h,
             &mut x,
             &mut z,
+            &mut servo,
             k1,
             // Inlined: called out of line (three times a step), the stage returned its
             // derivative through memory and the next stage stalled reloading it.
             #[inline(always)]
-            |at, xs, zs| {
+            |at, xs, zs, servo_s| {
                 let (ts, r, span) = match at {
                     StageAt::Mid => (t_mid, &yd_mid, Span::Half),
                     StageAt::End => (t_end, &yd_end, Span::Step),
                 };
                 let mut us = m.inputs;
                 let mut dz = SVector::<f64, C>::zeros();
+                let mut dservo = SVector::<f64, L>::zeros();
                 for j in 0..C {
                     let ch = &m.channels[j];
                     let xm = ch.measure::<N, ID>(xs);
@@ -242,10 +315,14 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                         Some(s) if ch.sampled => s,
                         _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span),
                     };
-                    set_input(&mut us, ch.input, sj.u);
+                    let (ua, rate) = actuator(ch, servo_s, j, sj.u);
+                    if L > 0 {
+                        dservo[j] = rate;
+                    }
+                    set_input(&mut us, ch.input, ua);
                     dz[j] = if ch.digital.is_some() { 0.0 } else { ch.integrand(ch.output(&xm) - r[j].0, &sj) };
                 }
-                (m.plant.deriv(ts, xs, &us), dz)
+                (m.plant.deriv(ts, xs, &us), dz, dservo)
             },
         );
         for j in 0..C {

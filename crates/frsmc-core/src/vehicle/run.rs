@@ -33,10 +33,11 @@ pub fn rk4_step<const N: usize, const M: usize, D: Dynamics<N, M>>(
     let (um, ue) = (u(t + hh), u(t + h));
     let mut next = *x;
     let mut none = SVector::<f64, 0>::zeros();
-    let k1 = (plant.deriv(t, x, &u(t)), none);
-    integrator::rk4_step(h, &mut next, &mut none, k1, |at, xs, _| match at {
-        StageAt::Mid => (plant.deriv(t + hh, xs, &um), SVector::zeros()),
-        StageAt::End => (plant.deriv(t + h, xs, &ue), SVector::zeros()),
+    let mut no_servo = SVector::<f64, 0>::zeros();
+    let k1 = (plant.deriv(t, x, &u(t)), none, no_servo);
+    integrator::rk4_step(h, &mut next, &mut none, &mut no_servo, k1, |at, xs, _, _| match at {
+        StageAt::Mid => (plant.deriv(t + hh, xs, &um), SVector::zeros(), SVector::zeros()),
+        StageAt::End => (plant.deriv(t + h, xs, &ue), SVector::zeros(), SVector::zeros()),
     });
     next
 }

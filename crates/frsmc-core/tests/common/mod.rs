@@ -80,6 +80,7 @@ pub fn fuzzy_law() -> LawConfig {
         discretization: frsmc_core::Discretization::Digital,
         anti_windup: None,
         tracking_time: 1.0,
+        sensor: frsmc_core::SensorConfig::default(),
     }
 }
 
@@ -112,6 +113,7 @@ pub fn steering(eta: f64) -> SimConfig {
         x0: None,
         record: RecordConfig::default(),
         metrics: MetricsConfig::default(),
+        seed: 0,
     }
 }
 
@@ -142,6 +144,7 @@ pub fn diving(eta: f64, da11: f64, disturbed: bool) -> SimConfig {
         x0: None,
         record: RecordConfig::default(),
         metrics: MetricsConfig::default(),
+        seed: 0,
     }
 }
 
