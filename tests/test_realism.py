@@ -80,13 +80,19 @@ def test_noise_is_bit_identical_from_its_seed_and_differs_between_seeds() -> Non
 def test_noise_is_independent_of_workers_and_chunks() -> None:
     base = short_steering(sampled=True, sample_time=T, noise_std=[0.001, 0.002, 0.005])
     scenarios = [base.replace(seed=i, name=f"seed {i}") for i in range(6)]
-    alone = [quiet(s).metrics() for s in scenarios]
+    alone = [quiet(s) for s in scenarios]
+    assert not np.array_equal(alone[0].u, alone[1].u)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrsmcWarning)
         for workers, chunk in ((1, None), (2, None), (2, 1), (1, 4)):
-            batch = frsmc.simulate_batch(scenarios, workers=workers, chunk_size=chunk)
-            for m, r in zip(alone, batch):
-                assert r.metrics() == m
+            batch = frsmc.simulate_batch(
+                scenarios, workers=workers, chunk_size=chunk, record="full"
+            )
+            assert batch.results is not None
+            for ref, got in zip(alone, batch.results, strict=True):
+                assert got is not None
+                assert got.metrics() == ref.metrics()
+                assert np.array_equal(got.u, ref.u) and np.array_equal(got.x, ref.x)
 
 
 def test_quantisation_is_exact_on_the_samples() -> None:
@@ -151,14 +157,23 @@ def test_continuous_law_refuses_noise_and_says_why() -> None:
 
 
 def test_servo_lag_filters_the_command_and_the_metrics_see_the_applied_u() -> None:
+    # Under the digital law the command is held over each T, so within a sample the servo
+    # answers exactly u_c + (u(kT) - u_c) e^{-(t - kT) / lag}; RK4 must agree to its accuracy.
     tau = 0.1
-    r = quiet(short_steering(actuator_lag=tau))
-    # u' = (u_c - u) / tau, checked on the recorded series by the trapezoidal rule.
-    du = np.diff(r.u) / np.diff(r.t)
-    mid = 0.5 * ((r.u_command[1:] - r.u[1:]) + (r.u_command[:-1] - r.u[:-1])) / tau
-    scale = float(np.max(np.abs(du)))
-    assert float(np.max(np.abs(du - mid))) < 0.02 * scale
-    assert r.u[0] == 0.0 and r.u_command[0] != 0.0
+    r = quiet(short_steering(actuator_lag=tau, sampled=True, sample_time=T))
+    k = sample_columns(r, T)
+    every = int(k[1])
+    worst = 0.0
+    for start in k[:-1]:
+        span = slice(start, start + every)
+        uc = r.u_command[start]
+        assert np.all(r.u_command[span] == uc)
+        s_ = r.t[span] - r.t[start]
+        expect = uc + (r.u[start] - uc) * np.exp(-s_ / tau)
+        worst = max(worst, float(np.max(np.abs(r.u[span] - expect))))
+    scale = float(np.max(np.abs(r.u_command)))
+    assert 0.0 < worst < 1e-9 * scale, (worst, scale)
+    assert r.u[0] == 0.0 and float(np.max(np.abs(r.u - r.u_command))) > 1e-3 * scale
     m = r.metrics()
     assert m["max_abs_u"] == float(np.max(np.abs(r.u)))
     tv = float(np.sum(np.abs(np.diff(r.u))))
@@ -225,9 +240,7 @@ def remus_ratios(current: float) -> dict[str, dict[str, float]]:
     out = {}
     for name in ("heading", "depth"):
         c, d = cont.channel(name).metrics, dig.channel(name).metrics
-        out[name] = {
-            k: d[k] / c[k] for k in ("max_abs_error", "max_abs_u", "total_variation")
-        }
+        out[name] = {k: d[k] / c[k] for k in ("max_abs_error", "max_abs_u", "total_variation")}
     return out
 
 

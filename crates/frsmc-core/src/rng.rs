@@ -142,18 +142,24 @@ mod tests {
 
     #[test]
     fn channel_streams_are_reproducible_and_distinct() {
-        let a: Vec<u64> = (0..8).map({
-            let mut r = Rng::for_channel(7, 0);
-            move |_| r.next_u64()
-        }).collect();
-        let b: Vec<u64> = (0..8).map({
-            let mut r = Rng::for_channel(7, 0);
-            move |_| r.next_u64()
-        }).collect();
-        let c: Vec<u64> = (0..8).map({
-            let mut r = Rng::for_channel(7, 1);
-            move |_| r.next_u64()
-        }).collect();
+        let a: Vec<u64> = (0..8)
+            .map({
+                let mut r = Rng::for_channel(7, 0);
+                move |_| r.next_u64()
+            })
+            .collect();
+        let b: Vec<u64> = (0..8)
+            .map({
+                let mut r = Rng::for_channel(7, 0);
+                move |_| r.next_u64()
+            })
+            .collect();
+        let c: Vec<u64> = (0..8)
+            .map({
+                let mut r = Rng::for_channel(7, 1);
+                move |_| r.next_u64()
+            })
+            .collect();
         assert_eq!(a, b);
         assert!(a.iter().all(|v| !c.contains(v)));
         assert_ne!(Rng::for_channel(7, 0), Rng::for_channel(8, 0));

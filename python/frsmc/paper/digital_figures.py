@@ -141,7 +141,7 @@ def _sensor_noise() -> Any:
         std = ", ".join(
             f"{n} {v:.3g}" for n, v in zip(scenario.state_names or (), SENSOR_NOISE[name])
         )
-        y_ax.set_title(f"{name}, eta = 2, digital law at T = {t_sample:g} s; noise std: {std}")
+        y_ax.set_title(f"{name}, eta = 2, digital law at T = {t_sample:g} s\nnoise std: {std}")
         y_ax.title.set_fontsize(9)
         y_ax.set_ylabel(f"{scenario.output_name} ({unit})")
         y_ax.legend(loc="lower right", fontsize=7)

@@ -77,7 +77,9 @@ CAPTIONS = {
     "law at the paper's T = 0.01 s, without and with white measurement noise on every state "
     "(a compass of 0.5 deg std, a gyro of 0.1 deg/s, a DVL of 1 cm/s; an attitude of 0.1 deg "
     "and a depth sensor of 2 cm), with each run's peak error, total variation and "
-    "chattering index of u.",
+    "chattering index of u. The outputs barely move, but the paper's high-gain surfaces "
+    "(g_psi = -88.7, lambda = -327 on steering) turn the compass and depth noise into tens "
+    "of rad of fin demand: these designs need filtered measurements.",
 }
 
 _ETA2_SPIKE = (

@@ -276,7 +276,7 @@ class VehicleChannel:
             actuator["max_rate"] = _is_finite(f"{where}.max_rate_u", self.max_rate_u)
         if self.lag is not None:
             actuator["lag"] = _coerce.real(self.lag, f"{where}.lag")
-        sensor: dict[str, Any] = {"delay": _coerce.count(self.delay, f"{where}.delay")}
+        sensor: dict[str, Any] = {"delay": _coerce.count(self.delay, f"{where}.delay", minimum=0)}
         for key in ("noise_std", "quantization"):
             value = getattr(self, key)
             if value is not None:

@@ -164,9 +164,13 @@ impl Signals {
     #[inline(always)]
     pub(crate) fn non_finite(&self) -> Option<(&'static str, f64)> {
         // 0 x is 0 for a finite x and NaN otherwise: one NaN test for all six signals.
-        let probe =
-            self.u * 0.0 + self.u_nominal * 0.0 + self.u_switch * 0.0 + self.sigma * 0.0 + self.k * 0.0 + self.y * 0.0
-                + self.u_command * 0.0;
+        let probe = self.u * 0.0
+            + self.u_nominal * 0.0
+            + self.u_switch * 0.0
+            + self.sigma * 0.0
+            + self.k * 0.0
+            + self.y * 0.0
+            + self.u_command * 0.0;
         if !probe.is_nan() {
             return None;
         }

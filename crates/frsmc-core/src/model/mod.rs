@@ -14,8 +14,8 @@ mod channel;
 pub(crate) mod digital;
 mod disturbance;
 mod plant;
-mod sensor;
 pub(crate) mod reference;
+mod sensor;
 mod tuner;
 
 pub(crate) use channel::{Channel, ChannelNames, ChannelSpec, Gain, Signals, Span};

@@ -30,7 +30,11 @@ pub(crate) struct Sensor<const NC: usize> {
 fn per_state<const NC: usize>(field: &str, v: Option<&Vec<f64>>) -> Result<Option<SVector<f64, NC>>> {
     let Some(v) = v else { return Ok(None) };
     if v.len() != NC {
-        return Err(Error::shape(field, format!("length {NC} (one per measured state)"), format!("length {}", v.len())));
+        return Err(Error::shape(
+            field,
+            format!("length {NC} (one per measured state)"),
+            format!("length {}", v.len()),
+        ));
     }
     for (i, x) in v.iter().enumerate() {
         non_negative(&format!("{field}[{i}]"), *x)?;

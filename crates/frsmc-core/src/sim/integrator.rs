@@ -6,7 +6,8 @@
 use nalgebra::SVector;
 
 /// The augmented state's derivative at one stage.
-pub(crate) type Deriv<const N: usize, const C: usize, const L: usize> = (SVector<f64, N>, SVector<f64, C>, SVector<f64, L>);
+pub(crate) type Deriv<const N: usize, const C: usize, const L: usize> =
+    (SVector<f64, N>, SVector<f64, C>, SVector<f64, L>);
 
 /// Where an RK4 stage is taken inside the step `[t, t + h]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,7 +54,9 @@ mod tests {
         let mut x = Vector2::new(1.0, 0.0);
         let mut z = Vector1::new(0.0);
         let mut a = SVector::<f64, 0>::zeros();
-        let f = |x: &Vector2<f64>, _z: &Vector1<f64>| (Vector2::new(x[1], -x[0]), Vector1::new(x[0]), SVector::<f64, 0>::zeros());
+        let f = |x: &Vector2<f64>, _z: &Vector1<f64>| {
+            (Vector2::new(x[1], -x[0]), Vector1::new(x[0]), SVector::<f64, 0>::zeros())
+        };
         for _ in 0..steps {
             let k1 = f(&x, &z);
             rk4_step(h, &mut x, &mut z, &mut a, k1, |_, x, z, _| f(x, z));

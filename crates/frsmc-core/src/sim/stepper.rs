@@ -178,7 +178,12 @@ pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, co
 /// servo states `a` (with a lag, its servo's state; else the command itself), and the servo's
 /// rate `u' = (u_c - u) / lag`.
 #[inline(always)]
-fn actuator<const NC: usize, const L: usize>(ch: &Channel<'_, NC>, a: &SVector<f64, L>, j: usize, u: f64) -> (f64, f64) {
+fn actuator<const NC: usize, const L: usize>(
+    ch: &Channel<'_, NC>,
+    a: &SVector<f64, L>,
+    j: usize,
+    u: f64,
+) -> (f64, f64) {
     match ch.inv_lag {
         Some(inv_lag) if L > 0 => (a[j], (u - a[j]) * inv_lag),
         _ => (u, 0.0),
