@@ -139,7 +139,8 @@ def _sensor_noise() -> Any:
             u_ax.plot(r.t, r.u, label=label, **style)
             s_ax.plot(r.t, r.sigma, label=label, **style)
         std = ", ".join(
-            f"{n} {v:.3g}" for n, v in zip(scenario.state_names or (), SENSOR_NOISE[name])
+            f"{n} {v:.3g}"
+            for n, v in zip(scenario.state_names or (), SENSOR_NOISE[name], strict=True)
         )
         y_ax.set_title(f"{name}, eta = 2, digital law at T = {t_sample:g} s\nnoise std: {std}")
         y_ax.title.set_fontsize(9)
