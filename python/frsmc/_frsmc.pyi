@@ -40,9 +40,10 @@ def validate(config: Any) -> dict[str, int]:
 
 def simulate(config: Any) -> dict[str, Any]:
     """Runs one configuration with the GIL released: arrays ``t`` (N,), ``x`` (n, N), ``y``,
-    ``y_ref``, ``u``, ``u_nominal``, ``u_switch``, ``sigma``, ``k`` (N,) (``(channels, N)`` and
-    a ``channel_metrics`` list for a general-form run with several channels), plus ``steps``
-    (int) and ``metrics`` (dict of float). Ctrl-C raises ``KeyboardInterrupt``."""
+    ``y_ref``, ``u``, ``u_nominal``, ``u_switch``, ``sigma``, ``k``, ``u_command`` (N,)
+    (``(channels, N)`` and a ``channel_metrics`` list for a general-form run with several
+    channels), plus ``steps`` (int) and ``metrics`` (dict of float). Ctrl-C raises
+    ``KeyboardInterrupt``."""
 
 def simulate_batch(
     configs: list[Any], workers: int | None = None
