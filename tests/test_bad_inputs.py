@@ -722,11 +722,11 @@ def test_bad_simulation(short, overrides, field, values):
 
 
 def test_a_run_too_long_to_hold_is_refused_at_once_with_the_size_it_needs(short):
-    """1e7 s at 1 ms recorded at every step is 1e10 + 1 samples of 11 signals: 880 GB. The core's
+    """1e7 s at 1 ms recorded at every step is 1e10 + 1 samples of 12 values (t, 3 states, 8 signals): 960 GB. The core's
     record.max_bytes check must refuse it before allocating anything (an attempt would exhaust
     memory, or run for hours)."""
     samples = 10**10 + 1
-    need = samples * (3 + 8) * 8
+    need = samples * (1 + 3 + 8) * 8
     exc = refused(
         lambda: frsmc.simulate(short, t_final=1e7, dt=1e-3, record_every=1),
         "record_every",
@@ -734,7 +734,7 @@ def test_a_run_too_long_to_hold_is_refused_at_once_with_the_size_it_needs(short)
         str(need),
         str(4 << 30),
     )
-    assert "880000000088" in str(exc)
+    assert "960000000096" in str(exc)
     # The native check is the same one, before anything runs.
     config = frsmc.scenario.to_config(short.replace(t_final=1e7))
     native_refused(lambda: frsmc._frsmc.validate(config), "record", str(need))
@@ -1023,7 +1023,7 @@ BATCH_CASES = [
         "a run too long to hold",
         dict(record="full", t_final=1e7),
         "scenarios[0].record_every",
-        ["880000000088"],
+        ["960000000096"],
     ),
 ]
 

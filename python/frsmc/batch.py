@@ -521,7 +521,7 @@ def simulate_batch(
         ``"metrics"`` keeps only the metrics of each run (the core records no trajectory, so
         memory is O(runs), not O(steps)); ``"full"`` also returns every run's
         :class:`SimulationResult` in :attr:`BatchResult.results`, all held in memory at once
-        (``(n + 8) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
+        (``(n + 9) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
     chunk_size : int, optional
         Runs per chunk. Default: in-process, chunks of about 0.1 s of work (so Ctrl-C is seen
         within ~0.2 s); with an executor, ``DEFAULT_CHUNK_SIZE`` (fewer when there are
@@ -571,7 +571,7 @@ def simulate_batch(
         except ConfigError as exc:
             raise _indexed(i, in_scenario_terms(exc)) from exc
         if full:
-            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * (sizes["n"] + 8) * 8
+            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * (sizes["n"] + 9) * 8
     n = len(runs)
     _check_fits(
         n * (len(_frsmc.metric_names()) + 2) * 8 + series,

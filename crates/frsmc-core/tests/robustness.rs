@@ -589,9 +589,9 @@ fn a_run_too_long_to_record_is_refused_with_its_size() {
         Err(e @ Error::TooLarge { .. }) => {
             let Error::TooLarge { samples, bytes, limit } = e else { unreachable!() };
             assert_eq!(samples, 10_000_000_001);
-            assert_eq!(bytes, 10_000_000_001 * (3 + 8) * 8);
+            assert_eq!(bytes, 10_000_000_001 * (1 + 3 + 8) * 8);
             assert_eq!(limit, 4 << 30);
-            assert!(e.to_string().contains("880000000088"), "{e}");
+            assert!(e.to_string().contains("960000000096"), "{e}");
         }
         other => panic!("expected TooLarge, got {other:?}"),
     }
