@@ -2,7 +2,8 @@
 2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
 baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
-and FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``).
+FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), and
+robustness studies over perturbed vehicles (``VehicleUncertainty``, ``robustness``).
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -38,6 +39,7 @@ from .manoeuvres import (
 )
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .plot import plot_heading_rudder, plot_path
+from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
 from .scenario import (
     ChannelResult,
@@ -50,6 +52,7 @@ from .scenario import (
     simulate_vehicle_batch,
 )
 from .trim import Trim, trim
+from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
     "Remus100",
@@ -93,4 +96,11 @@ __all__ = [
     "simulate_vehicle",
     "simulate_vehicle_batch",
     "linear_prediction",
+    "VehicleUncertainty",
+    "trim_at_speed",
+    "trim_in_current",
+    "robustness",
+    "RobustnessResult",
+    "PerturbedFactory",
+    "ROBUSTNESS_METRICS",
 ]
