@@ -722,8 +722,8 @@ def test_bad_simulation(short, overrides, field, values):
 
 
 def test_a_run_too_long_to_hold_is_refused_at_once_with_the_size_it_needs(short):
-    """1e7 s at 1 ms recorded at every step is 1e10 + 1 samples of 12 values (t, 3 states, 8 signals): 960 GB. The core's
-    record.max_bytes check must refuse it before allocating anything (an attempt would exhaust
+    """1e7 s at 1 ms recorded at every step is 1e10 + 1 samples of 12 values (t, 3 states,
+    8 signals): 960 GB. The core's record.max_bytes check must refuse it before allocating anything (an attempt would exhaust
     memory, or run for hours)."""
     samples = 10**10 + 1
     need = samples * (1 + 3 + 8) * 8
@@ -1193,8 +1193,8 @@ def test_core_cross_references_are_in_the_callers_words(short):
 def test_record_memory_limit_names_the_scenario_fields(short):
     s = paper_steering()
     exc = refused(lambda: frsmc.simulate(s, max_record_bytes=1000), "record_every")
-    # 60001 samples of 3 states + 8 signals, 8 bytes each.
-    assert "5280088 bytes" in str(exc) and "max_record_bytes = 1000" in str(exc)
+    # 60001 samples of t, 3 states and 8 signals, 8 bytes each.
+    assert "5760096 bytes" in str(exc) and "max_record_bytes = 1000" in str(exc)
     assert "record.max_bytes" not in str(exc)
     # The same run, decimated, fits.
     assert frsmc.simulate(s, max_record_bytes=10**6, record_every=100).t.shape == (601,)

@@ -162,13 +162,14 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
         "u_switch [rad]",
         "sigma [rad*s]",
         "k [rad]",
+        "u_command [rad]",
     ]
     data = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
     # decimated by default: every CSV_EVERY-th sample, and the last one
     rows = list(range(0, len(expected), cli.CSV_EVERY))
     if rows[-1] != len(expected) - 1:
         rows.append(len(expected) - 1)
-    assert data.shape == (len(rows), 11)
+    assert data.shape == (len(rows), 12)
     np.testing.assert_array_equal(data[:, 0], expected.t[rows])  # exact: 17 significant digits
     np.testing.assert_array_equal(data[:, 1:4].T, expected.x[:, rows])
     for j, name in enumerate(header[4:], start=4):

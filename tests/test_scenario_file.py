@@ -156,12 +156,12 @@ def test_keys_of_another_method_are_unknown() -> None:
 
 
 def test_max_record_bytes_reaches_the_core() -> None:
-    # 1 s at 1 ms: 1001 samples of 3 states + 8 signals, 8 bytes each = 88088 bytes.
-    assert loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 88088"))
+    # 1 s at 1 ms: 1001 samples of t, 3 states and 8 signals, 8 bytes each = 96096 bytes.
+    assert loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 96096"))
     with pytest.raises(ConfigError) as info:
-        loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 88087"))
-    assert "88088 bytes" in str(info.value)
-    assert "simulation.max_record_bytes = 88087" in str(info.value)
+        loads_scenario(SMALL.replace("t_final = 1.0", "t_final = 1.0\nmax_record_bytes = 96095"))
+    assert "96096 bytes" in str(info.value)
+    assert "simulation.max_record_bytes = 96095" in str(info.value)
 
 
 @pytest.mark.parametrize(

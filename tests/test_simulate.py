@@ -221,6 +221,7 @@ def test_to_pandas(full):
         "u_switch",
         "sigma",
         "k",
+        "u_command",
     ]
     assert df.index.name == "t"
     np.testing.assert_array_equal(df.index.to_numpy(), full.t)

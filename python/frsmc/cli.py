@@ -246,8 +246,8 @@ def write_run(
     Notes
     -----
     The CSV has a header row (``t``, the state names, ``y``, ``y_ref``, ``u``,
-    ``u_nominal``, ``u_switch``, ``sigma``, ``k``, each followed by its unit in brackets
-    where the scenario gives one, e.g. ``psi [rad]``; quoted where CSV needs it) and every
+    ``u_nominal``, ``u_switch``, ``sigma``, ``k``, ``u_command``, each followed by its unit in
+    brackets where the scenario gives one, e.g. ``psi [rad]``; quoted where CSV needs it) and every
     value with 17 significant digits, so it reads back to the same floats. The NPZ holds
     every recorded sample, with ``x`` as one (n, N) array and the state names.
     ``metrics.json`` has the metrics, their ``units`` and ``definitions``

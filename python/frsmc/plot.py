@@ -79,7 +79,7 @@ def signal_values(result: Any, name: str) -> np.ndarray:
     name : str
         A state name of the scenario (``"psi"``, ``"theta"``; or ``"x1"``...), or one of
         ``"y"``, ``"y_ref"``, ``"error"`` (``y - y_ref``), ``"u"``, ``"u_nominal"``,
-        ``"u_switch"``, ``"sigma"``, ``"k"``.
+        ``"u_switch"``, ``"sigma"``, ``"k"``, ``"u_command"``.
 
     Returns
     -------
@@ -131,7 +131,7 @@ def signal_unit(scenario: Any, name: str) -> str:
         return units[names.index(name)] if len(units) == len(names) else ""
     if name in ("y", "y_ref", "error"):
         return output_unit(scenario)
-    if name in ("u", "u_nominal", "u_switch", "k"):
+    if name in ("u", "u_nominal", "u_switch", "k", "u_command"):
         return u
     if name == "sigma":
         return f"{u}*s" if u else ""
@@ -170,12 +170,13 @@ def signal_label(scenario: Any, name: str) -> str:
     elif name in ("y", "y_ref", "error"):
         y = scenario.output_name
         text = {"y": y, "y_ref": f"{y}_d", "error": f"{y} - {y}_d"}[name]
-    elif name in ("u", "u_nominal", "u_switch"):
+    elif name in ("u", "u_nominal", "u_switch", "u_command"):
         u = scenario.input_name
         text = {
             "u": u,
             "u_nominal": f"{u} nominal part u_o",
             "u_switch": f"{u} switching part u_s",
+            "u_command": f"{u} command (before the servo lag)",
         }[name]
     elif name == "sigma":
         text = "sliding function sigma"
