@@ -723,8 +723,8 @@ def test_bad_simulation(short, overrides, field, values):
 
 def test_a_run_too_long_to_hold_is_refused_at_once_with_the_size_it_needs(short):
     """1e7 s at 1 ms recorded at every step is 1e10 + 1 samples of 12 values (t, 3 states,
-    8 signals): 960 GB. The core's record.max_bytes check must refuse it before allocating anything (an attempt would exhaust
-    memory, or run for hours)."""
+    8 signals): 960 GB. The core's record.max_bytes check must refuse it before allocating
+    anything (an attempt would exhaust memory, or run for hours)."""
     samples = 10**10 + 1
     need = samples * (1 + 3 + 8) * 8
     exc = refused(
