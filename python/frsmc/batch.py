@@ -724,7 +724,7 @@ def simulate_batch(
         ``"metrics"`` keeps only the metrics of each run (the core records no trajectory, so
         memory is O(runs), not O(steps)); ``"full"`` also returns every run's
         :class:`SimulationResult` in :attr:`BatchResult.results`, all held in memory at once
-        (``(n + 8) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
+        (``(n + 9) * 8`` bytes per recorded step per run; decimate with ``record_every=``).
     chunk_size : int, optional
         Runs per chunk. Default: in-process, chunks of about 0.1 s of work (so Ctrl-C is seen
         within ~0.2 s); with an executor, ``DEFAULT_CHUNK_SIZE`` (fewer when there are
@@ -784,7 +784,7 @@ def simulate_batch(
         except ConfigError as exc:
             raise _indexed(i, kind.user_error(exc)) from exc
         if full:
-            signals = sizes["n"] + 8 * len(layout.channels if layout is not None else "x")
+            signals = sizes["n"] + 9 * len(layout.channels if layout is not None else "x")
             series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * signals * 8
     n = len(runs)
     n_ch = len(layout.channels) if layout is not None else 1
