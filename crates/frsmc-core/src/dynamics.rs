@@ -20,4 +20,18 @@ pub trait Dynamics<const N: usize, const M: usize>: Sync {
     fn domain_error(&self, _x: &SVector<f64, N>) -> Option<String> {
         None
     }
+
+    /// The absolute state at `x = 0`: a plant written about an operating point (the vehicle
+    /// about its trim) returns that point, so that metrics reporting absolute values
+    /// (`final_value`, `max_abs_fin`) can add it back. Zero by default.
+    fn state_offset(&self) -> SVector<f64, N> {
+        SVector::zeros()
+    }
+
+    /// The state holding the actual position of the actuator that input `input` drives (a
+    /// servo's output), if the plant models one; `None` (the default) when the input acts
+    /// directly, as in the paper's models.
+    fn actuator_state(&self, _input: usize) -> Option<usize> {
+        None
+    }
 }

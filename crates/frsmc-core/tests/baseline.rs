@@ -104,7 +104,8 @@ fn end_values_overshoot_and_fin_peak_are_those_published() {
     assert_eq!(depth.max_abs_fin, ds.iter().fold(0.0f64, |a, v| a.max(v.abs())));
     let iae: f64 = z.windows(2).map(|w| 0.01 * ((w[0] - 30.0).abs() + (w[1] - 30.0).abs())).sum();
     assert!((depth.iae - iae).abs() < 1e-9 * iae);
-    let tv: f64 = series(&out, "delta_s_c").windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    // The fin travel: of the actual fin angle, the servo's output.
+    let tv: f64 = ds.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
     assert!((depth.fin_total_variation - tv).abs() < 1e-12);
     // Both settle within the band of 2 % of the travel before the end.
     let band_z = 0.02 * 30.0;

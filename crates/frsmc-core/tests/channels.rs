@@ -94,10 +94,15 @@ fn paper_loops() -> (SimConfig, SimConfig) {
     (s, d)
 }
 
+/// The FRSMC channel `i` of a configuration, to change.
+fn frsmc(c: &mut SystemConfig, i: usize) -> &mut ChannelConfig {
+    c.channels[i].frsmc_mut().expect("an FRSMC channel")
+}
+
 fn system(plant: PlantSpec, channels: Vec<ChannelConfig>, base: &SimConfig) -> SystemConfig {
     SystemConfig {
         plant,
-        channels,
+        channels: channels.into_iter().map(Into::into).collect(),
         inputs: None,
         solver: base.solver.clone(),
         x0: None,
@@ -227,15 +232,15 @@ fn the_general_form_names_its_fields() {
         assert_eq!(e.field(), Some(field), "{what}: {e}");
         assert_eq!(simulate_system(&sys, &RunContext::default()).unwrap_err(), e, "{what}");
     };
-    refused("same input twice", "channels[1].input", &|c| c.channels[1].input = 0);
-    refused("input out of range", "channels[0].input", &|c| c.channels[0].input = 2);
-    refused("state out of range", "channels[1].states[2]", &|c| c.channels[1].states[2] = 6);
-    refused("state twice", "channels[0].states[1]", &|c| c.channels[0].states[1] = 0);
-    refused("surface", "channels[1].surface.g[0]", &|c| c.channels[1].surface.g[0] = f64::NAN);
-    refused("law", "channels[0].law.sample_time", &|c| c.channels[0].law.sample_time = 0.0015);
-    refused("nominal", "channels[1].nominal.a[2][1]", &|c| c.channels[1].nominal.a[2][1] = f64::INFINITY);
+    refused("same input twice", "channels[1].input", &|c| frsmc(c, 1).input = 0);
+    refused("input out of range", "channels[0].input", &|c| frsmc(c, 0).input = 2);
+    refused("state out of range", "channels[1].states[2]", &|c| frsmc(c, 1).states[2] = 6);
+    refused("state twice", "channels[0].states[1]", &|c| frsmc(c, 0).states[1] = 0);
+    refused("surface", "channels[1].surface.g[0]", &|c| frsmc(c, 1).surface.g[0] = f64::NAN);
+    refused("law", "channels[0].law.sample_time", &|c| frsmc(c, 0).law.sample_time = 0.0015);
+    refused("nominal", "channels[1].nominal.a[2][1]", &|c| frsmc(c, 1).nominal.a[2][1] = f64::INFINITY);
     refused("reference", "channels[0].reference.duration", &|c| {
-        c.channels[0].reference =
+        frsmc(c, 0).reference =
             Reference::RaisedSine { amplitude: 1.0, duration: -1.0, switch_time: None, hold: None, offset: 0.0 };
     });
     refused("plant", "plant.b[4]", &|c| {
@@ -250,6 +255,6 @@ fn the_general_form_names_its_fields() {
     });
     // The law of a channel is checked as the single loop's is.
     refused("gain", "channels[1].law.gain.k", &|c| {
-        c.channels[1].law = LawConfig { gain: frsmc_core::GainConfig::Fixed { k: -1.0 }, ..c.channels[1].law.clone() };
+        frsmc(c, 1).law = LawConfig { gain: frsmc_core::GainConfig::Fixed { k: -1.0 }, ..frsmc(c, 1).law.clone() };
     });
 }

@@ -65,7 +65,7 @@ impl DepthPidConfig {
 }
 
 /// The depth autopilot: gains, set point and its discrete state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DepthPid {
     cfg: DepthPidConfig,
     z_ref: f64,
@@ -84,8 +84,13 @@ impl DepthPid {
     /// A validated controller for the depth `z_ref` (m, positive down, >= 0: the model has no
     /// free surface to stop at); gain errors name `prefix.<field>`.
     pub fn new(cfg: &DepthPidConfig, z_ref: f64, prefix: &str) -> Result<Self> {
+        Self::named(cfg, z_ref, prefix, "z_ref")
+    }
+
+    /// As [`DepthPid::new`], the set point's errors naming `setpoint_field`.
+    pub fn named(cfg: &DepthPidConfig, z_ref: f64, prefix: &str, setpoint_field: &str) -> Result<Self> {
         cfg.validate(prefix)?;
-        non_negative("z_ref", z_ref)?;
+        non_negative(setpoint_field, z_ref)?;
         Ok(DepthPid { cfg: *cfg, z_ref, started: false, z_filtered: 0.0, z_int: 0.0, theta_int: 0.0, theta_d: 0.0 })
     }
 
@@ -104,8 +109,14 @@ impl DepthPid {
     /// One sample: the stern-plane command (rad) from the measured state, sample time `dt` (s).
     #[inline]
     pub fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> f64 {
+        self.update_from(x[2], x[4], x[8], x[10], dt)
+    }
+
+    /// One sample from the measured depth `z` (m), pitch `theta` (rad), heave velocity `w`
+    /// (m/s) and pitch rate `q` (rad/s).
+    #[inline]
+    pub fn update_from(&mut self, z: f64, theta: f64, w: f64, q: f64, dt: f64) -> f64 {
         let c = &self.cfg;
-        let (z, theta, w, q) = (x[2], x[4], x[8], x[10]);
         if !self.started {
             // The filter starts at the measured depth, so a run that does not start at the
             // surface gets no depth step (the reference starts it at 0, where its runs start).

@@ -81,7 +81,7 @@ impl HeadingSmcConfig {
 }
 
 /// The heading autopilot: gains, set point, reference model and integral state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadingSmc {
     cfg: HeadingSmcConfig,
     psi_ref: f64,
@@ -104,8 +104,13 @@ impl HeadingSmc {
     /// goes to `psi_ref` as given, without wrapping: 350 deg from 0 is a 350 deg turn to
     /// starboard (as in the reference implementation); ask for -10 deg for the short way.
     pub fn new(cfg: &HeadingSmcConfig, psi_ref: f64, prefix: &str) -> Result<Self> {
+        Self::named(cfg, psi_ref, prefix, "psi_ref")
+    }
+
+    /// As [`HeadingSmc::new`], the set point's errors naming `setpoint_field`.
+    pub fn named(cfg: &HeadingSmcConfig, psi_ref: f64, prefix: &str, setpoint_field: &str) -> Result<Self> {
         cfg.validate(prefix)?;
-        finite("psi_ref", psi_ref)?;
+        finite(setpoint_field, psi_ref)?;
         Ok(HeadingSmc {
             cfg: *cfg,
             psi_ref,
@@ -133,8 +138,13 @@ impl HeadingSmc {
     /// One sample: the rudder command (rad) from the measured state, sample time `dt` (s).
     #[inline]
     pub fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> f64 {
+        self.update_from(x[5], x[11], dt)
+    }
+
+    /// One sample from the measured heading `psi` (rad) and yaw rate `r` (rad/s).
+    #[inline]
+    pub fn update_from(&mut self, psi: f64, r: f64, dt: f64) -> f64 {
         let c = &self.cfg;
-        let (psi, r) = (x[5], x[11]);
         if !self.started {
             // The reference model starts at the measured heading and yaw rate (the reference
             // starts it at zero, where its runs start), so a run begun on another heading

@@ -12,6 +12,7 @@
 
 use serde::{Deserialize, Serialize};
 
+mod channel;
 mod disturbance;
 mod law;
 mod plant;
@@ -19,6 +20,7 @@ mod reference;
 mod surface;
 mod tuner;
 
+pub use channel::{BaselineChannelConfig, BaselineLaw, SystemChannel};
 pub use disturbance::{Disturbance, Profile};
 pub use law::{ActuatorConfig, AntiWindup, Discretization, GainConfig, LawConfig, Switching};
 pub use plant::PlantConfig;
@@ -113,8 +115,9 @@ pub struct SimConfig {
 pub struct SystemConfig {
     /// The true plant.
     pub plant: PlantSpec,
-    /// The control channels, each driving one plant input (no two the same).
-    pub channels: Vec<ChannelConfig>,
+    /// The control channels, each driving one plant input (no two the same): FRSMC loops
+    /// and, on the `remus100` plant, channels of the baseline autopilot ([`SystemChannel`]).
+    pub channels: Vec<SystemChannel>,
     /// Values of the inputs no channel drives, held constant over the run (length m; zeros when
     /// omitted; the entries of driven inputs are ignored).
     #[serde(default)]

@@ -6,18 +6,22 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::config::{MetricsConfig, RecordConfig, SimConfig, SolverConfig, SystemConfig};
+use crate::config::{MetricsConfig, RecordConfig, SimConfig, SolverConfig, SystemChannel, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{finite, finite_vec, positive, Error, Result};
 
+pub(crate) mod baseline;
 mod channel;
 pub(crate) mod digital;
 mod disturbance;
+mod loops;
 mod plant;
 pub(crate) mod reference;
 mod tuner;
 
+pub(crate) use baseline::{BaselineLoop, VehicleFrame};
 pub(crate) use channel::{Channel, ChannelNames, ChannelSpec, Gain, Signals, Span};
+pub(crate) use loops::Loop;
 pub use plant::LtiPlant;
 pub(crate) use plant::{check_disturbances, check_single_loop_plant};
 pub use tuner::FuzzyTuner;
@@ -94,7 +98,7 @@ pub(crate) struct RunSettings<'a> {
 /// A validated run: the true plant, the channels that drive its inputs and the run's settings.
 pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C: usize> {
     pub(crate) plant: P,
-    pub(crate) channels: [Channel<'a, NC>; C],
+    pub(crate) channels: [Loop<'a, NC>; C],
     /// The plant input between channel updates: held values, then each channel's own entry.
     pub(crate) inputs: SVector<f64, M>,
     pub(crate) x0: SVector<f64, N>,
@@ -116,7 +120,7 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
     /// settings (and each channel's sample period against the step).
     pub(crate) fn assemble(
         plant: P,
-        mut channels: [Channel<'a, NC>; C],
+        mut channels: [Loop<'a, NC>; C],
         inputs: SVector<f64, M>,
         x0: SVector<f64, N>,
         run: RunSettings<'_>,
@@ -155,7 +159,7 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
         for ch in &mut channels {
             ch.set_start(&x0);
         }
-        let steps_per_sample = channels.first().map_or(1, |c| c.steps_per_sample);
+        let steps_per_sample = channels.first().map_or(1, Loop::steps_per_sample);
         Ok(Model {
             plant,
             channels,
@@ -212,40 +216,56 @@ impl<'a, const N: usize> Model<'a, LtiPlant<'a, N, 1>, N, 1, N, 1> {
         let x0 = initial_state::<N>(cfg.x0.as_deref())?;
         let plant = LtiPlant::single_input(&p.a, &p.b, &cfg.disturbances);
         let run = RunSettings { solver: &cfg.solver, record: &cfg.record, metrics: &cfg.metrics };
-        Model::assemble(plant, [channel], SVector::zeros(), x0, run)
+        Model::assemble(plant, [Loop::Frsmc(channel)], SVector::zeros(), x0, run)
     }
 }
 
 /// Builds the channels of the general form (`channels[i]`), checks that no two drive the same
-/// input, and the held inputs and the initial state.
+/// input, and the held inputs and the initial state. Baseline channels need the vehicle's
+/// `frame` (`None`: the plant is not the vehicle, and they are refused).
 pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, const C: usize>(
     cfg: &'a SystemConfig,
-) -> Result<([Channel<'a, NC>; C], SVector<f64, M>, SVector<f64, N>)> {
+    frame: Option<&VehicleFrame>,
+) -> Result<([Loop<'a, NC>; C], SVector<f64, M>, SVector<f64, N>)> {
     let mut built = Vec::with_capacity(C);
-    for (i, c) in cfg.channels.iter().enumerate() {
-        let names = ChannelNames::channel(i);
-        let spec = ChannelSpec {
-            input: c.input,
-            states: &c.states,
-            a: &c.nominal.a,
-            b: &c.nominal.b,
-            c: &c.nominal.c,
-            surface: &c.surface,
-            law: &c.law,
-            reference: &c.reference,
-            names,
+    for (i, entry) in cfg.channels.iter().enumerate() {
+        let lp = match entry {
+            SystemChannel::Frsmc(c) => {
+                let names = ChannelNames::channel(i);
+                let spec = ChannelSpec {
+                    input: c.input,
+                    states: &c.states,
+                    a: &c.nominal.a,
+                    b: &c.nominal.b,
+                    c: &c.nominal.c,
+                    surface: &c.surface,
+                    law: &c.law,
+                    reference: &c.reference,
+                    names,
+                };
+                Loop::Frsmc(Channel::<NC>::try_new(&spec, N, M)?)
+            }
+            SystemChannel::Baseline(b) => match frame {
+                Some(f) => Loop::Baseline(BaselineLoop::try_new(b, i, f)?),
+                None => {
+                    return Err(Error::invalid(
+                        format!("channels[{i}].kind"),
+                        "a baseline channel",
+                        "needs the vehicle: plant.type = \"remus100\"",
+                    ))
+                }
+            },
         };
-        let ch = Channel::<NC>::try_new(&spec, N, M)?;
-        if let Some(j) = cfg.channels[..i].iter().position(|o| o.input == c.input) {
+        if let Some(j) = cfg.channels[..i].iter().position(|o| o.input() == entry.input()) {
             return Err(Error::invalid(
                 format!("channels[{i}].input"),
-                c.input,
+                entry.input(),
                 &format!("is already driven by channels[{j}]"),
             ));
         }
-        built.push(ch);
+        built.push(lp);
     }
-    let channels: [Channel<'a, NC>; C] = built.try_into().map_err(|v: Vec<Channel<'a, NC>>| {
+    let channels: [Loop<'a, NC>; C] = built.try_into().map_err(|v: Vec<Loop<'a, NC>>| {
         Error::shape("channels", format!("{C} channels"), format!("{} channels", v.len()))
     })?;
     let inputs = match &cfg.inputs {

@@ -36,6 +36,16 @@ pub struct Metrics {
     /// max |sigma| over the steps at which an actuator limit was active (0 when none was):
     /// how far the integral surface was pushed while the law could not act.
     pub max_abs_sigma_saturated: f64,
+    /// Largest |actual actuator position| (input units, absolute): the plant's actuator state
+    /// when it models one (the vehicle's fin angle after its servo, with the trim added
+    /// back), else the applied input u.
+    pub max_abs_fin: f64,
+    /// Sum over steps of |changes| of that actual actuator position (input units): the fin
+    /// travel.
+    pub fin_total_variation: f64,
+    /// y at t_final, absolute (the operating point's output added back for a plant written
+    /// about a trim).
+    pub final_value: f64,
     /// What a run that "worked" should not do, as a bit set (0: none): 1 the actuator limited
     /// for more than half the run, 2 the fuzzy gain ending at its upper clamp `k_max`, 4 the
     /// output still outside the settling band at the end.
@@ -51,7 +61,7 @@ pub const WARN_UNSETTLED: u32 = 4;
 
 impl Metrics {
     /// Metric names, in the order of [`Metrics::values`].
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 17] = [
         "iae",
         "ise",
         "max_abs_error",
@@ -66,11 +76,14 @@ impl Metrics {
         "chattering_index",
         "max_abs_sigma_saturated",
         "warning_flags",
+        "max_abs_fin",
+        "fin_total_variation",
+        "final_value",
     ];
 
     /// Values in the order of [`Metrics::NAMES`].
     #[must_use]
-    pub fn values(&self) -> [f64; 14] {
+    pub fn values(&self) -> [f64; 17] {
         [
             self.iae,
             self.ise,
@@ -86,14 +99,21 @@ impl Metrics {
             self.chattering_index,
             self.max_abs_sigma_saturated,
             self.warning_flags,
+            self.max_abs_fin,
+            self.fin_total_variation,
+            self.final_value,
         ]
     }
 }
 
-/// On-line accumulator.
+/// On-line accumulator: the one definition of every metric, for the FRSMC channels and the
+/// baseline autopilot's alike (the closed-loop vehicle runs of [`crate::vehicle::run`] use it
+/// too).
 #[derive(Debug, Clone)]
 pub(crate) struct Accumulator {
     h: f64,
+    /// Added to y for `final_value` (the operating point's output).
+    y_offset: f64,
     r_final: f64,
     direction: f64,
     band: f64,
@@ -101,16 +121,21 @@ pub(crate) struct Accumulator {
     prev_abs_e: f64,
     prev_e2: f64,
     prev_u: f64,
+    prev_fin: f64,
     last_outside: Option<f64>,
     m: Metrics,
 }
 
 impl Accumulator {
-    pub(crate) fn new(h: f64, r_final: f64, y0: f64, band_fraction: f64) -> Self {
+    /// An accumulator on a grid of step `h` for an output starting at `y0` and a final
+    /// reference `r_final` (the settling band is `band_fraction` of the travel between them,
+    /// or absolute without travel); `y_offset` makes y absolute for `final_value`.
+    pub(crate) fn new(h: f64, r_final: f64, y0: f64, band_fraction: f64, y_offset: f64) -> Self {
         let travel = r_final - y0;
         let band = if travel != 0.0 { band_fraction * travel.abs() } else { band_fraction };
         Accumulator {
             h,
+            y_offset,
             r_final,
             direction: if travel >= 0.0 { 1.0 } else { -1.0 },
             band,
@@ -118,6 +143,7 @@ impl Accumulator {
             prev_abs_e: 0.0,
             prev_e2: 0.0,
             prev_u: 0.0,
+            prev_fin: 0.0,
             last_outside: None,
             m: Metrics {
                 iae: 0.0,
@@ -134,14 +160,18 @@ impl Accumulator {
                 chattering_index: 0.0,
                 max_abs_sigma_saturated: 0.0,
                 warning_flags: 0.0,
+                max_abs_fin: 0.0,
+                fin_total_variation: 0.0,
+                final_value: y0 + y_offset,
             },
         }
     }
 
-    /// Adds the grid point at time t.
+    /// Adds the grid point at time t: output y, reference yd, applied input u (in force from
+    /// t on), the actual actuator position `fin` (absolute), sigma, whether a limit changed u.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn push(&mut self, t: f64, y: f64, yd: f64, u: f64, sigma: f64, limited: bool, last: bool) {
+    pub(crate) fn push(&mut self, t: f64, y: f64, yd: f64, u: f64, fin: f64, sigma: f64, limited: bool, last: bool) {
         let e = y - yd;
         let (ae, e2) = (e.abs(), e * e);
         let m = &mut self.m;
@@ -153,6 +183,7 @@ impl Accumulator {
             m.ise += hh * (self.prev_e2 + e2);
             m.control_energy += hh * (self.prev_u * self.prev_u + u * u);
             m.total_variation += (u - self.prev_u).abs();
+            m.fin_total_variation += (fin - self.prev_fin).abs();
         }
         if limited {
             if !last {
@@ -163,6 +194,8 @@ impl Accumulator {
         self.prev_abs_e = ae;
         self.prev_e2 = e2;
         self.prev_u = u;
+        self.prev_fin = fin;
+        m.max_abs_fin = m.max_abs_fin.max(fin.abs());
         m.max_abs_error = m.max_abs_error.max(ae);
         m.max_abs_u = m.max_abs_u.max(u.abs());
         m.max_abs_sigma = m.max_abs_sigma.max(sigma.abs());
@@ -172,6 +205,7 @@ impl Accumulator {
         }
         if last {
             m.final_error = e;
+            m.final_value = y + self.y_offset;
         }
     }
 

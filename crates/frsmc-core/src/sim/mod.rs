@@ -6,7 +6,7 @@
 use crate::config::{PlantSpec, SimConfig, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, MAX_ORDER};
+use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, VehicleFrame, MAX_ORDER};
 use crate::vehicle::{VehiclePlant, COMMANDS, STATES};
 
 pub(crate) mod integrator;
@@ -96,8 +96,25 @@ pub fn simulate_with(cfg: &SimConfig, ctx: &RunContext<'_>) -> Result<RunOutput>
 
 /// The sizes `(n, m, nc, channels)` of a general-form LTI configuration.
 fn lti_sizes(a: &[Vec<f64>], b: &[Vec<f64>], cfg: &SystemConfig) -> (usize, usize, usize, usize) {
-    let nc = cfg.channels.first().map_or(0, |c| c.states.len());
-    (a.len(), b.first().map_or(0, Vec::len), nc, cfg.channels.len())
+    (a.len(), b.first().map_or(0, Vec::len), measured(cfg, 0), cfg.channels.len())
+}
+
+/// Baseline channels fly the vehicle only: refused on any other plant, naming the first.
+fn refuse_baseline(cfg: &SystemConfig, plant: &str) -> Result<()> {
+    match cfg.channels.iter().position(|c| c.frsmc().is_none()) {
+        Some(i) => Err(Error::invalid(
+            format!("channels[{i}].kind"),
+            "a baseline channel",
+            &format!("needs the vehicle (plant.type = \"remus100\"), not plant.type = \"{plant}\""),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The number of states the FRSMC channels measure (the first one's; `none` when there is no
+/// FRSMC channel: then any compiled size serves).
+fn measured(cfg: &SystemConfig, none: usize) -> usize {
+    cfg.channels.iter().find_map(|c| c.frsmc()).map_or(none, |c| c.states.len())
 }
 
 /// The sizes the general form is compiled for, as `(n, m, nc, channels)`: the single loop's
@@ -113,9 +130,10 @@ const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1) or (3, 2) on the remus100 p
 fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     plant: P,
     cfg: &SystemConfig,
+    frame: Option<&VehicleFrame>,
     ctx: Option<&RunContext<'_>>,
 ) -> Result<(RunPlan, Option<RunOutput>)> {
-    let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg)?;
+    let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg, frame)?;
     let model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?;
     match ctx {
         Some(ctx) => stepper::run(&model, ctx).map(|o| (model.plan(), Some(o))),
@@ -127,12 +145,13 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
 fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, Option<RunOutput>)> {
     match &cfg.plant {
         PlantSpec::Lti { a, b, disturbances } => {
+            refuse_baseline(cfg, "lti")?;
             macro_rules! lti {
                 ($(($n:literal, $m:literal, $nc:literal, $c:literal))*) => {
                     match lti_sizes(a, b, cfg) {
                         $(($n, $m, $nc, $c) => {
                             let plant = LtiPlant::<'_, $n, $m>::try_new(a, b, disturbances)?;
-                            run_on::<_, $n, $m, $nc, $c>(plant, cfg, ctx)
+                            run_on::<_, $n, $m, $nc, $c>(plant, cfg, None, ctx)
                         })*
                         (n, m, nc, c) => Err(Error::invalid(
                             "channels",
@@ -150,7 +169,7 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
             let plant = VehiclePlant::try_new(p)?;
             let mut driven = [false; COMMANDS];
             for c in &cfg.channels {
-                if let Some(d) = driven.get_mut(c.input) {
+                if let Some(d) = driven.get_mut(c.input()) {
                     *d = true;
                 }
             }
@@ -166,10 +185,10 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
                     }
                 }
             }
-            let nc = cfg.channels.first().map_or(0, |c| c.states.len());
-            match (cfg.channels.len(), nc) {
-                (2, 3) => run_on::<_, STATES, COMMANDS, 3, 2>(plant, cfg, ctx),
-                (1, 3) => run_on::<_, STATES, COMMANDS, 3, 1>(plant, cfg, ctx),
+            let frame = VehicleFrame { state: plant.state_offset(), command: plant.command_offset(), limits: plant.limits() };
+            match (cfg.channels.len(), measured(cfg, 3)) {
+                (2, 3) => run_on::<_, STATES, COMMANDS, 3, 2>(plant, cfg, Some(&frame), ctx),
+                (1, 3) => run_on::<_, STATES, COMMANDS, 3, 1>(plant, cfg, Some(&frame), ctx),
                 (c, nc) => Err(Error::invalid(
                     "channels",
                     format!("{c} channels of {nc} states"),
@@ -213,10 +232,11 @@ pub fn simulate_dynamics<P: Dynamics<N, M>, const N: usize, const M: usize, cons
     if cfg.plant != PlantSpec::Custom {
         return Err(Error::invalid("plant.type", "a built-in plant", "must be \"custom\": the plant is the argument"));
     }
+    refuse_baseline(cfg, "custom")?;
     if cfg.channels.len() != C {
         return Err(Error::shape("channels", format!("{C} channels"), format!("{} channels", cfg.channels.len())));
     }
-    match run_on::<P, N, M, NC, C>(plant, cfg, Some(ctx))? {
+    match run_on::<P, N, M, NC, C>(plant, cfg, None, Some(ctx))? {
         (_, Some(out)) => Ok(out),
         (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
     }

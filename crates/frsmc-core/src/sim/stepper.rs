@@ -5,12 +5,17 @@
 //! **check** (divergence, domain, non-finite signals, the interrupt hook). The sizes are const
 //! generics, so every vector of the loop is a fixed-size nalgebra type on the stack and the
 //! loop allocates nothing.
+//!
+//! A loop is an FRSMC channel or a channel of the baseline autopilot
+//! ([`crate::model::BaselineLoop`]): the baseline's own law is sampled where an FRSMC
+//! channel's is, and everything else (the hold, RK4, recording, metrics, checks) is shared.
 
 use nalgebra::SVector;
 
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::model::{Channel, Gain, Model, Signals, Span};
+use crate::model::baseline::BaselineState;
+use crate::model::{Channel, Gain, Loop, Model, Signals, Span};
 use crate::sim::integrator::{rk4_step, Deriv, StageAt};
 use crate::sim::metrics::{Accumulator, Metrics};
 use crate::sim::recorder::Recorder;
@@ -52,12 +57,17 @@ struct LoopState {
     /// The digital law's integral increment `T e_k` (with anti-windup), added at the next
     /// sample.
     dz_pending: f64,
+    /// A baseline loop's autopilot state.
+    baseline: Option<BaselineState>,
 }
 
 impl LoopState {
-    fn new<const NC: usize>(ch: &Channel<'_, NC>) -> Self {
-        let k = if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 };
-        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None, limited: false, dz_pending: 0.0 }
+    fn new<const NC: usize>(lp: &Loop<'_, NC>) -> Self {
+        let (k, baseline) = match lp {
+            Loop::Frsmc(ch) => (if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 }, None),
+            Loop::Baseline(b) => (0.0, Some(b.initial())),
+        };
+        LoopState { k, abs_sigma_prev: 0.0, u_prev_grid: None, held: None, limited: false, dz_pending: 0.0, baseline }
     }
 }
 
@@ -119,7 +129,7 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    if m.channels.iter().all(Channel::is_identity) {
+    if m.channels.iter().all(Loop::is_identity) {
         run_as::<P, N, M, NC, C, true>(m, ctx)
     } else {
         run_as::<P, N, M, NC, C, false>(m, ctx)
@@ -153,9 +163,13 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     let mut z = SVector::<f64, C>::zeros();
     let mut st: [LoopState; C] = std::array::from_fn(|j| LoopState::new(&m.channels[j]));
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
+    // Metrics report the output and the actual actuator absolute: the plant's operating point
+    // added back, the actuator's state where the plant has one (else the input itself).
+    let x_op = m.plant.state_offset();
+    let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input()));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
-        let ch = &m.channels[j];
-        Accumulator::new(h, ch.reference.eval(t_final).0, ch.output(&ch.measure::<N, false>(&x)), m.band)
+        let lp = &m.channels[j];
+        Accumulator::new(h, lp.final_reference(t_final), lp.output_at(&x), m.band, lp.output_offset(&x_op))
     });
     let mut s1 = [Signals::default(); C];
 
@@ -172,10 +186,17 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         // sample, then the grid point's signals, checked and recorded.
         let mut u = m.inputs;
         for j in 0..C {
-            let ch = &m.channels[j];
-            let xs = ch.measure::<N, ID>(&x);
-            sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
-            let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
+            let s = match &m.channels[j] {
+                Loop::Frsmc(ch) => {
+                    let xs = ch.measure::<N, ID>(&x);
+                    sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
+                    grid_signals(ch, &st[j], &xs, z[j], yd[j])
+                }
+                Loop::Baseline(b) => {
+                    let LoopState { baseline, held, .. } = &mut st[j];
+                    b.grid(baseline.get_or_insert_with(|| b.initial()), held, &x, step)
+                }
+            };
             st[j].limited = s.limited;
             if let Some((name, value)) = s.non_finite() {
                 let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
@@ -185,8 +206,9 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                     reason: format!("{name} = {value} is not finite{at}"),
                 });
             }
-            acc[j].push(t, s.y, yd[j].0, s.u, s.sigma, s.limited, last);
-            set_input(&mut u, ch.input, s.u);
+            let fin = fin_at[j].and_then(|i| Some(x.get(i)? + x_op.get(i)?)).unwrap_or(s.u);
+            acc[j].push(t, s.y, yd[j].0, s.u, fin, s.sigma, s.limited, last);
+            set_input(&mut u, m.channels[j].input(), s.u);
             s1[j] = s;
         }
         if let Some(r) = rec.as_mut() {
@@ -206,8 +228,10 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         let mut dz1 = SVector::<f64, C>::zeros();
         for j in 0..C {
             // The digital law accumulates its integral at the samples instead.
-            dz1[j] =
-                if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
+            dz1[j] = match &m.channels[j] {
+                Loop::Frsmc(ch) if ch.digital.is_none() => ch.integrand(s1[j].y - yd[j].0, &s1[j]),
+                _ => 0.0,
+            };
         }
         let k1: Deriv<N, C> = (m.plant.deriv(t, &x, &u), dz1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
@@ -236,7 +260,14 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
                 let mut us = m.inputs;
                 let mut dz = SVector::<f64, C>::zeros();
                 for j in 0..C {
-                    let ch = &m.channels[j];
+                    let ch = match &m.channels[j] {
+                        Loop::Frsmc(ch) => ch,
+                        // Sampled and held: its command is the grid point's.
+                        Loop::Baseline(b) => {
+                            set_input(&mut us, b.input, s1[j].u);
+                            continue;
+                        }
+                    };
                     let xm = ch.measure::<N, ID>(xs);
                     let sj = match st[j].held {
                         Some(s) if ch.sampled => s,
@@ -250,7 +281,7 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         );
         for j in 0..C {
             // A limit only binds once there is a previous value; the first grid point is free.
-            if m.channels[j].rate_limited() {
+            if matches!(&m.channels[j], Loop::Frsmc(ch) if ch.rate_limited()) {
                 st[j].u_prev_grid = Some(s1[j].u);
             }
         }
@@ -279,7 +310,8 @@ fn run_as<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         .into_iter()
         .enumerate()
         .map(|(j, a)| {
-            let at_clamp = matches!(m.channels[j].gain, Gain::Fuzzy { k_max, .. } if k_max > 0.0 && st[j].k >= k_max);
+            let at_clamp = matches!(&m.channels[j], Loop::Frsmc(ch)
+                if matches!(ch.gain, Gain::Fuzzy { k_max, .. } if k_max > 0.0 && st[j].k >= k_max));
             a.finish(t_final, at_clamp)
         })
         .collect();

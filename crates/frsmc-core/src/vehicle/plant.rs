@@ -132,6 +132,12 @@ impl VehiclePlant {
         )
     }
 
+    /// The trim command (zeros without an operating point).
+    #[must_use]
+    pub fn command_offset(&self) -> SVector<f64, COMMANDS> {
+        self.trim.as_ref().map_or_else(SVector::zeros, |(_, u_op)| *u_op)
+    }
+
     /// Checks the inputs no channel drives (`driven[k]` false) against the actuator limits,
     /// naming `inputs[k]`: a held command beyond a stop is a mistake, not a saturation.
     pub(crate) fn check_held(&self, inputs: Option<&[f64]>, driven: [bool; COMMANDS]) -> Result<()> {
@@ -162,5 +168,14 @@ impl Dynamics<STATES, COMMANDS> for VehiclePlant {
 
     fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
         self.vehicle.domain_error(&self.absolute(x))
+    }
+
+    fn state_offset(&self) -> SVector<f64, STATES> {
+        self.trim.as_ref().map_or_else(SVector::zeros, |(x_op, _)| *x_op)
+    }
+
+    /// The servos' states: rudder 12, stern plane 13, propeller 14.
+    fn actuator_state(&self, input: usize) -> Option<usize> {
+        (input < COMMANDS).then_some(12 + input)
     }
 }

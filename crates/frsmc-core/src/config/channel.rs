@@ -1,0 +1,221 @@
+//! The channels of the general form, by kind: an FRSMC loop ([`ChannelConfig`], untagged or
+//! `"kind": "frsmc"`, so that every configuration written before kinds existed still reads)
+//! or a channel of the conventional baseline autopilot on the vehicle
+//! (`"kind": "baseline_depth"` on the stern plane, `"kind": "baseline_heading"` on the
+//! rudder; [`BaselineChannelConfig`]).
+//!
+//! A channel is read through one flat record of every kind's keys ([`RawChannel`]) and then
+//! sorted by its `kind`: serde's own tagged enums cannot default a missing tag, and its
+//! untagged ones would replace every message about a bad field (and its path) by "did not
+//! match any variant".
+
+use std::collections::BTreeMap;
+
+use serde::de::{value::MapDeserializer, Error as _};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::{ChannelConfig, LawConfig, NominalConfig, Reference, SurfaceConfig};
+use crate::autopilot::{DepthPidConfig, HeadingSmcConfig};
+
+/// One channel of a [`super::SystemConfig`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum SystemChannel {
+    /// An FRSMC loop.
+    Frsmc(ChannelConfig),
+    /// A channel of the baseline autopilot (the `remus100` plant only).
+    Baseline(BaselineChannelConfig),
+}
+
+impl From<ChannelConfig> for SystemChannel {
+    fn from(c: ChannelConfig) -> Self {
+        SystemChannel::Frsmc(c)
+    }
+}
+
+impl From<BaselineChannelConfig> for SystemChannel {
+    fn from(c: BaselineChannelConfig) -> Self {
+        SystemChannel::Baseline(c)
+    }
+}
+
+impl SystemChannel {
+    /// The plant input it drives: an FRSMC channel's `input`; the stern plane (1) for the
+    /// baseline depth channel, the rudder (0) for the heading channel.
+    #[must_use]
+    pub fn input(&self) -> usize {
+        match self {
+            SystemChannel::Frsmc(c) => c.input,
+            SystemChannel::Baseline(b) => b.input(),
+        }
+    }
+
+    /// The FRSMC channel, if it is one, to change.
+    pub fn frsmc_mut(&mut self) -> Option<&mut ChannelConfig> {
+        match self {
+            SystemChannel::Frsmc(c) => Some(c),
+            SystemChannel::Baseline(_) => None,
+        }
+    }
+
+    /// The FRSMC channel, if it is one.
+    #[must_use]
+    pub fn frsmc(&self) -> Option<&ChannelConfig> {
+        match self {
+            SystemChannel::Frsmc(c) => Some(c),
+            SystemChannel::Baseline(_) => None,
+        }
+    }
+}
+
+/// Which baseline autopilot, with its gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BaselineLaw {
+    /// The depth autopilot by successive loop closure (stern plane).
+    Depth(DepthPidConfig),
+    /// The heading autopilot, the integral SMC of Fossen (2021) eq. (16.479) (rudder).
+    Heading(HeadingSmcConfig),
+}
+
+/// A channel of the baseline autopilot: sampled every `sample_time`, its command held in
+/// between, driving the fin of its kind from the vehicle's absolute state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineChannelConfig {
+    /// The autopilot and its gains (the published ones for the keys left out).
+    pub law: BaselineLaw,
+    /// The set point, absolute: depth (m, positive down) or heading (rad).
+    pub setpoint: f64,
+    /// Sample time T (s), a whole multiple of `solver.dt`.
+    pub sample_time: f64,
+}
+
+impl BaselineChannelConfig {
+    /// The plant input it drives.
+    #[must_use]
+    pub fn input(&self) -> usize {
+        match self.law {
+            BaselineLaw::Depth(_) => 1,
+            BaselineLaw::Heading(_) => 0,
+        }
+    }
+}
+
+/// The `kind` tag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum Kind {
+    Frsmc,
+    BaselineDepth,
+    BaselineHeading,
+}
+
+fn default_sample_time() -> f64 {
+    0.02
+}
+
+/// Every key of every kind (the FRSMC ones as in [`ChannelConfig`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawChannel {
+    #[serde(default)]
+    kind: Option<Kind>,
+    input: Option<usize>,
+    states: Option<Vec<usize>>,
+    nominal: Option<NominalConfig>,
+    surface: Option<SurfaceConfig>,
+    law: Option<LawConfig>,
+    reference: Option<Reference>,
+    gains: Option<BTreeMap<String, f64>>,
+    setpoint: Option<f64>,
+    sample_time: Option<f64>,
+}
+
+fn required<T, E: serde::de::Error>(v: Option<T>, name: &'static str) -> Result<T, E> {
+    v.ok_or_else(|| E::missing_field(name))
+}
+
+/// The gains of one autopilot from the `gains` table, the published values for the rest.
+fn gains<'de, T: Deserialize<'de>, E: serde::de::Error>(map: Option<BTreeMap<String, f64>>) -> Result<T, E> {
+    let de = MapDeserializer::<_, serde::de::value::Error>::new(map.unwrap_or_default().into_iter());
+    T::deserialize(de).map_err(|e| E::custom(format!("gains: {e}")))
+}
+
+impl<'de> Deserialize<'de> for SystemChannel {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let r = RawChannel::deserialize(d)?;
+        match r.kind.unwrap_or(Kind::Frsmc) {
+            Kind::Frsmc => {
+                let foreign = [("gains", r.gains.is_some()), ("setpoint", r.setpoint.is_some()), ("sample_time", r.sample_time.is_some())];
+                if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
+                    return Err(D::Error::custom(format!(
+                        "`{key}` is a key of a baseline channel (kind = \"baseline_depth\" or \"baseline_heading\"); \
+                         an FRSMC channel has its sample time in law.sample_time and its set point in reference"
+                    )));
+                }
+                Ok(SystemChannel::Frsmc(ChannelConfig {
+                    input: required(r.input, "input")?,
+                    states: required(r.states, "states")?,
+                    nominal: required(r.nominal, "nominal")?,
+                    surface: required(r.surface, "surface")?,
+                    law: required(r.law, "law")?,
+                    reference: required(r.reference, "reference")?,
+                }))
+            }
+            kind => {
+                let foreign = [
+                    ("input", r.input.is_some()),
+                    ("states", r.states.is_some()),
+                    ("nominal", r.nominal.is_some()),
+                    ("surface", r.surface.is_some()),
+                    ("law", r.law.is_some()),
+                    ("reference", r.reference.is_some()),
+                ];
+                if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
+                    return Err(D::Error::custom(format!(
+                        "`{key}` is a key of an FRSMC channel; a baseline channel has gains, setpoint and \
+                         sample_time (its fin is given by its kind)"
+                    )));
+                }
+                let law = if kind == Kind::BaselineDepth {
+                    BaselineLaw::Depth(gains(r.gains)?)
+                } else {
+                    BaselineLaw::Heading(gains(r.gains)?)
+                };
+                Ok(SystemChannel::Baseline(BaselineChannelConfig {
+                    law,
+                    setpoint: required(r.setpoint, "setpoint")?,
+                    sample_time: r.sample_time.unwrap_or_else(default_sample_time),
+                }))
+            }
+        }
+    }
+}
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum GainsRef<'a> {
+    Depth(&'a DepthPidConfig),
+    Heading(&'a HeadingSmcConfig),
+}
+
+#[derive(Serialize)]
+struct BaselineWire<'a> {
+    kind: Kind,
+    gains: GainsRef<'a>,
+    setpoint: f64,
+    sample_time: f64,
+}
+
+impl Serialize for SystemChannel {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            SystemChannel::Frsmc(c) => c.serialize(s),
+            SystemChannel::Baseline(b) => {
+                let (kind, gains) = match &b.law {
+                    BaselineLaw::Depth(g) => (Kind::BaselineDepth, GainsRef::Depth(g)),
+                    BaselineLaw::Heading(g) => (Kind::BaselineHeading, GainsRef::Heading(g)),
+                };
+                BaselineWire { kind, gains, setpoint: b.setpoint, sample_time: b.sample_time }.serialize(s)
+            }
+        }
+    }
+}

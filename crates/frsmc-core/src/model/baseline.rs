@@ -1,0 +1,169 @@
+//! A channel of the conventional baseline autopilot in the general simulator: the depth
+//! autopilot ([`DepthPid`], stern plane) or the heading autopilot ([`HeadingSmc`], rudder) of
+//! [`crate::autopilot`], sampled every T with its command held in between (zero-order hold),
+//! next to FRSMC channels on the same `remus100` plant, the same RK4, recording, metrics and
+//! checks.
+//!
+//! The plant is written about the trim (deviation coordinates, [`crate::vehicle::VehiclePlant`]);
+//! the autopilots work on the absolute state and give an absolute fin command, so the channel
+//! adds the trim state back before its law and takes the trim command off after it. The
+//! command is clamped to the fin's travel first, as in [`crate::vehicle::run_closed_loop`].
+
+use nalgebra::SVector;
+
+use crate::autopilot::{DepthPid, HeadingSmc};
+use crate::config::{BaselineChannelConfig, BaselineLaw};
+use crate::error::{positive, Error, Result};
+use crate::model::Signals;
+use crate::vehicle::{COMMANDS, STATES};
+
+/// What a baseline channel needs of the vehicle plant: its operating point and fin limits.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct VehicleFrame {
+    pub state: SVector<f64, STATES>,
+    pub command: SVector<f64, COMMANDS>,
+    pub limits: [f64; COMMANDS],
+}
+
+/// The autopilot's discrete state between samples.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum BaselineState {
+    Depth(DepthPid),
+    Heading(HeadingSmc),
+}
+
+/// A validated baseline channel.
+#[derive(Debug, Clone)]
+pub(crate) struct BaselineLoop {
+    /// The plant input it drives (1 stern plane, 0 rudder).
+    pub input: usize,
+    /// The state it controls (2 depth, 5 heading).
+    output: usize,
+    initial: BaselineState,
+    /// The trim state, added to the plant's state to give the autopilot the absolute one.
+    x_trim: SVector<f64, STATES>,
+    /// The trim command of its fin.
+    u_trim: f64,
+    /// The fin's travel (rad).
+    limit: f64,
+    /// The set point in the plant's coordinates (the deviation from the trim).
+    setpoint: f64,
+    sample_time: f64,
+    pub steps_per_sample: usize,
+    /// `channels[i]`, for messages.
+    name: String,
+}
+
+/// The vehicle model's rule at a stop: at or beyond the limit, the limit.
+#[inline(always)]
+fn clamp_to(v: f64, max: f64) -> f64 {
+    if v.abs() >= max {
+        max.copysign(v)
+    } else {
+        v
+    }
+}
+
+impl BaselineLoop {
+    /// Checks `channels[i]` (gains `channels[i].gains.<gain>`, `channels[i].setpoint`,
+    /// `channels[i].sample_time`) and builds it on the vehicle `frame`.
+    pub(crate) fn try_new(cfg: &BaselineChannelConfig, i: usize, frame: &VehicleFrame) -> Result<Self> {
+        let name = format!("channels[{i}]");
+        let (gains, setpoint) = (format!("{name}.gains"), format!("{name}.setpoint"));
+        let (initial, output) = match &cfg.law {
+            BaselineLaw::Depth(g) => (BaselineState::Depth(DepthPid::named(g, cfg.setpoint, &gains, &setpoint)?), 2),
+            BaselineLaw::Heading(g) => {
+                (BaselineState::Heading(HeadingSmc::named(g, cfg.setpoint, &gains, &setpoint)?), 5)
+            }
+        };
+        let sample_time = positive(&format!("{name}.sample_time"), cfg.sample_time)?;
+        let input = cfg.input();
+        Ok(BaselineLoop {
+            input,
+            output,
+            initial,
+            x_trim: frame.state,
+            u_trim: frame.command[input],
+            limit: frame.limits[input],
+            setpoint: cfg.setpoint - frame.state[output],
+            sample_time,
+            steps_per_sample: 1,
+            name,
+        })
+    }
+
+    /// Ties the channel to the integration step h: its sample period in steps.
+    pub(crate) fn bind_step(&mut self, h: f64, ratio: fn(f64, f64) -> Option<usize>) -> Result<()> {
+        self.steps_per_sample = ratio(self.sample_time, h).ok_or_else(|| {
+            Error::invalid(
+                format!("{}.sample_time", self.name),
+                self.sample_time,
+                &format!("must be a whole multiple (>= 1) of solver.dt = {h}"),
+            )
+        })?;
+        Ok(())
+    }
+
+    /// The autopilot before its first sample.
+    pub(crate) fn initial(&self) -> BaselineState {
+        self.initial
+    }
+
+    /// The set point in the plant's coordinates.
+    #[inline(always)]
+    pub(crate) fn setpoint(&self) -> f64 {
+        self.setpoint
+    }
+
+    /// The controlled state in the plant's coordinates.
+    #[inline(always)]
+    pub(crate) fn output<const N: usize>(&self, x: &SVector<f64, N>) -> f64 {
+        x[self.output]
+    }
+
+    /// The offset that makes the output absolute.
+    pub(crate) fn output_offset(&self) -> f64 {
+        self.x_trim[self.output]
+    }
+
+    /// The grid point's signals: at the channel's sample instants the autopilot's new
+    /// command (held in `held` until the next), in between the held one with the output now.
+    /// `u` is the command's deviation from the trim command, after the fin's stop;
+    /// `u_nominal` the autopilot's command before the stop (also a deviation); `sigma` the
+    /// heading autopilot's sliding variable (0 for depth); `u_switch` and `k` are 0.
+    #[inline]
+    pub(crate) fn grid<const N: usize>(
+        &self,
+        ctl: &mut BaselineState,
+        held: &mut Option<Signals>,
+        x: &SVector<f64, N>,
+        step: usize,
+    ) -> Signals {
+        let y = x[self.output];
+        match held {
+            Some(s) if step % self.steps_per_sample != 0 => Signals { y, ..*s },
+            _ => {
+                let a = |i: usize| x[i] + self.x_trim[i];
+                let t = self.sample_time;
+                let (raw, sigma) = match ctl {
+                    BaselineState::Depth(d) => (d.update_from(a(2), a(4), a(8), a(10), t), 0.0),
+                    BaselineState::Heading(hd) => {
+                        let raw = hd.update_from(a(5), a(11), t);
+                        (raw, hd.sigma)
+                    }
+                };
+                let s = Signals {
+                    y,
+                    sigma,
+                    u: clamp_to(raw, self.limit) - self.u_trim,
+                    u_nominal: raw - self.u_trim,
+                    u_switch: 0.0,
+                    k: 0.0,
+                    limited: raw.abs() >= self.limit,
+                };
+                *held = Some(s);
+                s
+            }
+        }
+    }
+}
