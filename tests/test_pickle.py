@@ -176,6 +176,7 @@ def _examples() -> list[Any]:
         vs = vehicles.VehicleScenario(steering.vehicle, steering.trim, [heading], t_final=2.0)
         vr = frsmc.simulate(vs)
         out += [heading, vs, vr, vr.channel(0), vehicles.simulate_vehicle_batch([vs, vs])]
+        out.append(vehicles.BaselineChannel("depth", 2.0, vehicles.BaselineAutopilot(kp_z=0.2)))
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     return out
 

@@ -89,6 +89,22 @@ _ROWS = (
         "ended at k_max, 4 not settled at the end (frsmc.simulate warns on each)",
         "1",
     ),
+    Metric(
+        "max_abs_fin",
+        "largest |actual actuator position|, absolute: the plant's actuator state where it "
+        "has one (the vehicle's fin angle after its servo), else the applied input u",
+        "[u]",
+    ),
+    Metric(
+        "fin_total_variation",
+        "sum of |changes| of that actual actuator position over the steps, the fin travel",
+        "[u]",
+    ),
+    Metric(
+        "final_value",
+        "y at the end of the run, absolute (a vehicle's trim output added back)",
+        "[y]",
+    ),
 )
 
 #: Every metric of :meth:`frsmc.SimulationResult.metrics`, by name, in the core's order.

@@ -20,6 +20,7 @@ from .autopilot import (
     BaselineAutopilot,
     fly,
 )
+from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .linearize import (
     SLOW_TIME_CONSTANT,
     Linearization,
@@ -85,6 +86,9 @@ __all__ = [
     "GAIN_UNITS",
     "SIGNAL_UNITS",
     "STEPPINGS",
+    "BaselineChannel",
+    "baseline_scenario",
+    "BASELINE_KINDS",
     "VehicleChannel",
     "VehicleScenario",
     "VehicleResult",

@@ -29,6 +29,7 @@ from ..plant import Plant
 from ..result import SIGNALS, SimulationResult
 from ..scenario import Scenario
 from ..signals import Reference
+from .baseline import BaselineChannel
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
 from .trim import Trim
 
@@ -287,7 +288,8 @@ class VehicleChannel:
 
 @dataclass(frozen=True, eq=False)
 class VehicleScenario:
-    """FRSMC channels flying a vehicle from a trim, for :func:`frsmc.simulate`.
+    """FRSMC channels, and channels of the baseline autopilot, flying a vehicle from a trim,
+    for :func:`frsmc.simulate`.
 
     Parameters
     ----------
@@ -295,8 +297,10 @@ class VehicleScenario:
         The vehicle (its parameters and current).
     trim : Trim
         The operating point the channels were designed about, and the start (``x0``).
-    channels : sequence of VehicleChannel
-        One or two channels, each of three states, on different fins.
+    channels : sequence of VehicleChannel or BaselineChannel
+        One or two channels on different fins: FRSMC loops (each of three states) and the
+        baseline autopilot's depth or heading channel, mixed as wished (e.g. an FRSMC
+        heading channel with the baseline depth channel).
     t_final : float, default 60.0
         Run length (s), a whole number of steps.
     dt : float, default 0.01
@@ -319,7 +323,7 @@ class VehicleScenario:
 
     vehicle: Remus100
     trim: Trim
-    channels: Sequence[VehicleChannel]
+    channels: Sequence[VehicleChannel | BaselineChannel]
     t_final: float = 60.0
     dt: float = 0.01
     rpm: float | None = None
@@ -343,15 +347,16 @@ class VehicleScenario:
                 field="trim",
             )
         chans = self.channels
-        if isinstance(chans, VehicleChannel):
+        if isinstance(chans, (VehicleChannel, BaselineChannel)):
             chans = (chans,)
         chans = tuple(chans)
         if not chans:
             raise ConfigError("channels: at least one channel, got none", field="channels")
         for i, c in enumerate(chans):
-            if not isinstance(c, VehicleChannel):
+            if not isinstance(c, (VehicleChannel, BaselineChannel)):
                 raise ConfigError(
-                    f"channels[{i}]: expected a VehicleChannel, got {type(c).__name__}",
+                    f"channels[{i}]: expected a VehicleChannel or a BaselineChannel, got "
+                    f"{type(c).__name__}",
                     field=f"channels[{i}]",
                 )
         object.__setattr__(self, "channels", chans)
@@ -478,6 +483,7 @@ _CHANNEL_FIELDS = (
     ("law.sample_time", "sample_time"),
     ("law.actuator.max_abs", "max_abs_u"),
     ("law.actuator.max_rate", "max_rate_u"),
+    ("gains", "autopilot"),
 )
 
 
@@ -532,12 +538,18 @@ class ChannelResult:
         Output and reference, as deviations from the trim (rad or m).
     u, u_nominal, u_switch : ndarray (S,)
         The channel's command (deviation from the trim command, after its limit), its nominal
-        part (eq. 12) and switching part (eqs. 13/18), rad.
+        part (eq. 12) and switching part (eqs. 13/18), rad. For a :class:`BaselineChannel`,
+        ``u_nominal`` is the autopilot's command before the fin's stop and ``u_switch`` 0.
     sigma, k : ndarray (S,)
-        Sliding function and switching gain.
+        Sliding function and switching gain. For a :class:`BaselineChannel`: the heading
+        autopilot's sliding variable (0 for depth), and 0.
     metrics : dict
         The core's metrics of the channel (as :meth:`frsmc.SimulationResult.metrics`),
-        accumulated at every step.
+        accumulated at every step, the same for either kind of channel: among them
+        ``settling_time``, ``overshoot``, ``iae``, ``max_abs_fin`` (actual fin, absolute),
+        ``fin_total_variation``, ``saturation_time`` and ``final_value`` (absolute).
+    kind : str
+        ``"frsmc"`` or ``"baseline"``.
     """
 
     name: str
@@ -552,6 +564,7 @@ class ChannelResult:
     sigma: np.ndarray
     k: np.ndarray
     metrics: dict[str, float]
+    kind: str = "frsmc"
 
     @property
     def error(self) -> np.ndarray:
@@ -679,6 +692,7 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
             states=tuple(map(str, states)),
             output=output,
             metrics=metrics[j],
+            kind="baseline" if isinstance(c, BaselineChannel) else "frsmc",
             **sig,
         )
     for a in (x, u):
@@ -863,6 +877,11 @@ def linear_prediction(
             field="channel",
         )
     c = scenario.channels[j]
+    if not isinstance(c, VehicleChannel):
+        raise ConfigError(
+            f"channel: {names[j]!r} is a baseline channel, which has no linear design",
+            field="channel",
+        )
     cfg = c.to_config(f"channels[{j}]", scenario.trim, scenario.vehicle.limits)
     base = Scenario(
         plant=c.plant,

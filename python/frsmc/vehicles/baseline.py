@@ -1,0 +1,212 @@
+"""The conventional baseline autopilot as channels of a :class:`VehicleScenario`: the depth
+autopilot (stern plane) and the heading autopilot (rudder) of :class:`BaselineAutopilot`,
+run by :func:`frsmc.simulate` next to FRSMC :class:`VehicleChannel` s on the same vehicle, in
+the same run conditions (RK4 at the same ``dt``, sampled at ``sample_time`` with the command
+held in between, the fins' stops, the same recording, metrics and divergence checks).
+
+This is the path to compare FRSMC and the baseline in. :func:`frsmc.vehicles.fly` runs the
+same autopilots on their own, and also steps them the reference implementation's way
+(forward Euler), for checking against it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import ConfigError
+from .autopilot import BaselineAutopilot
+from .model import Remus100, _is_finite
+from .trim import Trim
+
+if TYPE_CHECKING:
+    from .scenario import VehicleScenario
+
+__all__ = ["BaselineChannel", "baseline_scenario", "BASELINE_KINDS"]
+
+#: The kinds of baseline channel: what each measures, the fin it drives and its output.
+BASELINE_KINDS: dict[str, dict[str, Any]] = {
+    "depth": {"states": ("z", "theta", "w", "q"), "input": "delta_s", "output": "z"},
+    "heading": {"states": ("psi", "r"), "input": "delta_r", "output": "psi"},
+}
+
+
+@dataclass(frozen=True, eq=False)
+class BaselineChannel:
+    """One channel of the baseline autopilot on the vehicle, for
+    :class:`frsmc.vehicles.VehicleScenario`.
+
+    Parameters
+    ----------
+    kind : {"depth", "heading"}
+        The depth autopilot (successive loop closure on the stern plane) or the heading
+        autopilot (the integral SMC of Fossen 2021, eq. 16.479, on the rudder).
+    setpoint : float
+        The set point, **absolute**: depth in m (positive down, >= 0) or heading in rad
+        (taken as given, not wrapped).
+    autopilot : BaselineAutopilot, default BaselineAutopilot()
+        Its gains (the published ones by default); a depth channel uses the depth gains, a
+        heading channel the heading gains.
+    sample_time : float, default 0.02
+        The autopilot's sample time T (s), a whole multiple of the run's ``dt``.
+    name : str, optional
+        Label of the channel (default: the kind).
+
+    Notes
+    -----
+    In the run's :class:`frsmc.vehicles.ChannelResult`, ``y`` and ``y_ref`` (the set point)
+    are deviations from the trim as for an FRSMC channel, ``u`` is the fin command's
+    deviation from the trim command after the fin's stop and ``u_nominal`` the autopilot's
+    command before it; ``sigma`` is the heading autopilot's sliding variable (0 for depth);
+    ``u_switch`` and ``k`` are 0. The metrics are the FRSMC channels' (``final_value``,
+    ``max_abs_fin`` absolute).
+    """
+
+    kind: str
+    setpoint: float
+    autopilot: BaselineAutopilot = field(default_factory=BaselineAutopilot)
+    sample_time: float = 0.02
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in BASELINE_KINDS:
+            raise ConfigError(
+                f"kind: expected one of {', '.join(map(repr, BASELINE_KINDS))}, got {self.kind!r}",
+                field="kind",
+            )
+        if not isinstance(self.autopilot, BaselineAutopilot):
+            raise ConfigError(
+                f"autopilot: expected a BaselineAutopilot, got {type(self.autopilot).__name__}",
+                field="autopilot",
+            )
+
+    def resolved(self, where: str = "channel") -> tuple[tuple[str, ...], str, str, str]:
+        """The channel's measured states, fin, output and name.
+
+        Parameters
+        ----------
+        where : str
+            How errors name this channel (``channels[0]``); unused, for the interface that
+            :class:`VehicleChannel` shares.
+
+        Returns
+        -------
+        tuple
+            ``(states, input, output, name)``.
+        """
+        k = BASELINE_KINDS[self.kind]
+        return k["states"], k["input"], k["output"], self.name or self.kind
+
+    def to_config(self, where: str, trim: Trim, limits: np.ndarray) -> dict[str, Any]:
+        """The core's ``channels[i]`` entry (``kind = "baseline_depth"`` or
+        ``"baseline_heading"``).
+
+        Parameters
+        ----------
+        where : str
+            How errors name this channel (``channels[0]``).
+        trim : Trim
+            The operating point (unused: the core adds it back itself).
+        limits : ndarray (3,)
+            The vehicle's actuator limits (unused: the core clamps to them).
+
+        Returns
+        -------
+        dict
+            The configuration.
+
+        Raises
+        ------
+        ConfigError
+            A set point or sample time that is not a finite number.
+        """
+        return {
+            "kind": f"baseline_{self.kind}",
+            "gains": self.autopilot.to_config()[self.kind],
+            "setpoint": _is_finite(f"{where}.setpoint", self.setpoint),
+            "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
+        }
+
+
+def baseline_scenario(
+    vehicle: Remus100,
+    trim: Trim,
+    *,
+    depth: float | None,
+    heading: float | None,
+    t_final: float,
+    x0: Any = None,
+    rpm: float | None = None,
+    autopilot: BaselineAutopilot | None = None,
+    sample_time: float = 0.02,
+    dt: float = 0.01,
+    **settings: Any,
+) -> VehicleScenario:
+    """A :class:`VehicleScenario` flown by the baseline autopilot: its heading channel
+    (rudder) and its depth channel (stern plane), set points absolute.
+
+    Parameters
+    ----------
+    vehicle : Remus100
+        The vehicle (with its current).
+    trim : Trim
+        The operating point the run is written about (and its start unless ``x0``).
+    depth : float or None
+        Depth set point (m, positive down); None leaves the stern plane held.
+    heading : float or None
+        Heading set point (rad, as given); None leaves the rudder held.
+    t_final : float
+        Run length (s).
+    x0 : array_like (15,), optional
+        Initial state (absolute), e.g. ``np.zeros(15)`` for at rest at the surface; default
+        the trim state.
+    rpm : float, optional
+        Propeller command (rpm), held; default the trim's.
+    autopilot : BaselineAutopilot, optional
+        The gains; the published ones when omitted.
+    sample_time : float, default 0.02
+        Autopilot sample time (s).
+    dt : float, default 0.01
+        RK4 step (s).
+    **settings
+        Other :class:`VehicleScenario` fields (``record_every=``, ``settling_band=``, ``name=``).
+
+    Returns
+    -------
+    VehicleScenario
+        Channels ``"heading"`` then ``"depth"`` (those asked for).
+
+    Raises
+    ------
+    ConfigError
+        Neither set point given, or a bad setting.
+
+    Examples
+    --------
+    The reference manoeuvre from rest (29.73 m and 49.999 deg at 200 s):
+
+    >>> import math, numpy as np, frsmc, frsmc.vehicles as fv
+    >>> auv = fv.Remus100(current_speed=0.5, current_direction=math.radians(170))
+    >>> s = fv.baseline_scenario(auv, auv.trim(rpm=1525), depth=30.0, heading=math.radians(50),
+    ...                          t_final=200.0, x0=np.zeros(15), rpm=1525)
+    >>> run = frsmc.simulate(s)
+    >>> round(run.channel("depth").metrics["final_value"], 2)
+    29.73
+    """
+    from .scenario import VehicleScenario
+
+    ap = BaselineAutopilot() if autopilot is None else autopilot
+    channels = [
+        BaselineChannel(kind, value, ap, sample_time)
+        for kind, value in (("heading", heading), ("depth", depth))
+        if value is not None
+    ]
+    if not channels:
+        raise ConfigError(
+            "depth, heading: give at least one set point, got neither", field="depth"
+        )
+    return VehicleScenario(
+        vehicle, trim, channels, t_final=t_final, dt=dt, rpm=rpm, x0=x0, **settings
+    )
