@@ -91,9 +91,7 @@ def test_the_metrics_are_those_of_the_recorded_series(channel_run):
     depth, trim_z = run.channel("depth"), run.scenario.trim.state[2]
     assert np.allclose(depth.y + trim_z, z, atol=1e-12)
     assert np.all(depth.y_ref + trim_z == pytest.approx(30.0))
-    assert np.allclose(
-        depth.u + run.scenario.trim.command[1], run["delta_s_c"], atol=1e-15
-    )
+    assert np.allclose(depth.u + run.scenario.trim.command[1], run["delta_s_c"], atol=1e-15)
     assert np.all(depth.k == 0.0) and np.all(depth.u_switch == 0.0)
 
 
@@ -152,8 +150,9 @@ def test_baseline_channel_arguments_are_checked():
         fv.BaselineChannel("depth", 1.0, autopilot={"kp_z": 1.0})  # type: ignore[arg-type]
     assert err.value.field == "autopilot"
     with pytest.raises(frsmc.ConfigError):
-        fv.baseline_scenario(_vehicle(), _vehicle().trim(rpm=1525.0), depth=None, heading=None,
-                             t_final=1.0)
+        fv.baseline_scenario(
+            _vehicle(), _vehicle().trim(rpm=1525.0), depth=None, heading=None, t_final=1.0
+        )
     s = _scenario(t_final=1.0)
     with pytest.raises(frsmc.ConfigError, match="baseline channel"):
         fv.linear_prediction(s, "depth")

@@ -111,7 +111,8 @@ fn the_channel_path_is_run_closed_loop_with_rk4_to_the_bit() {
 #[test]
 fn about_an_operating_point_the_run_is_the_same_to_round_off() {
     // Any operating point: the plant's coordinates shift by it, the autopilots add it back.
-    let x_op: Vec<f64> = (0..15).map(|i| [0.3, -0.2, 4.0, 0.01, -0.02, 0.4][i % 6] * f64::from(i as u8 + 1) / 6.0).collect();
+    let x_op: Vec<f64> =
+        (0..15).map(|i| [0.3, -0.2, 4.0, 0.01, -0.02, 0.4][i % 6] * f64::from(i as u8 + 1) / 6.0).collect();
     let u_op = [0.01, -0.02, 1400.0];
     let mut cfg = channel_run(100.0);
     cfg["plant"]["trim"] = json!({"state": x_op, "command": u_op});

@@ -228,7 +228,7 @@ class AutopilotRun:
         Per channel (``"heading"``, ``"depth"``): ``settling_time`` (s, to the band of 2 % of
         the travel; inf when not settled at the end), ``overshoot`` (beyond the set point, in
         the direction of travel; m or rad), ``iae`` (m s or rad s), ``max_abs_fin`` (peak
-        actual fin angle, rad), ``fin_total_variation`` (of the fin command, rad),
+        actual fin angle, rad), ``fin_total_variation`` (of the actual fin angle, rad),
         ``saturation_time`` (time with the fin command at its limit, s), ``final_value`` (the
         output at the end; m or rad). Accumulated at every integration step.
     steps : int
@@ -328,6 +328,11 @@ def fly(
     The autopilot is sampled every ``sample_time`` from the state and its fin commands are
     held until the next sample (zero-order hold), clamped to the fins' travel; the
     propeller follows ``rpm``.
+
+    To compare the baseline with FRSMC channels, run it as channels of a scenario instead
+    (:class:`frsmc.vehicles.BaselineChannel`, :func:`frsmc.vehicles.baseline_scenario`): the
+    same run path and metrics as the FRSMC channels; with RK4 it equals this run to
+    round-off. ``fly`` also steps the reference implementation's way, for checking against it.
 
     Parameters
     ----------

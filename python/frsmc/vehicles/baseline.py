@@ -204,9 +204,7 @@ def baseline_scenario(
         if value is not None
     ]
     if not channels:
-        raise ConfigError(
-            "depth, heading: give at least one set point, got neither", field="depth"
-        )
+        raise ConfigError("depth, heading: give at least one set point, got neither", field="depth")
     return VehicleScenario(
         vehicle, trim, channels, t_final=t_final, dt=dt, rpm=rpm, x0=x0, **settings
     )

@@ -144,7 +144,11 @@ impl<'de> Deserialize<'de> for SystemChannel {
         let r = RawChannel::deserialize(d)?;
         match r.kind.unwrap_or(Kind::Frsmc) {
             Kind::Frsmc => {
-                let foreign = [("gains", r.gains.is_some()), ("setpoint", r.setpoint.is_some()), ("sample_time", r.sample_time.is_some())];
+                let foreign = [
+                    ("gains", r.gains.is_some()),
+                    ("setpoint", r.setpoint.is_some()),
+                    ("sample_time", r.sample_time.is_some()),
+                ];
                 if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
                     return Err(D::Error::custom(format!(
                         "`{key}` is a key of a baseline channel (kind = \"baseline_depth\" or \"baseline_heading\"); \

@@ -185,7 +185,8 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
                     }
                 }
             }
-            let frame = VehicleFrame { state: plant.state_offset(), command: plant.command_offset(), limits: plant.limits() };
+            let frame =
+                VehicleFrame { state: plant.state_offset(), command: plant.command_offset(), limits: plant.limits() };
             match (cfg.channels.len(), measured(cfg, 3)) {
                 (2, 3) => run_on::<_, STATES, COMMANDS, 3, 2>(plant, cfg, Some(&frame), ctx),
                 (1, 3) => run_on::<_, STATES, COMMANDS, 3, 1>(plant, cfg, Some(&frame), ctx),

@@ -1,0 +1,36 @@
+"""Keeps ``benches/compare_autopilot.py`` honest: its NumPy baseline autopilot on the NumPy
+vehicle equals frsmc's ``fly(stepping="reference")``, and the script (timing and the batch)
+runs end to end on a tiny manoeuvre. No timing thresholds here."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[1] / "benches" / "compare_autopilot.py"
+
+
+@pytest.fixture(scope="module")
+def ca():
+    spec = importlib.util.spec_from_file_location("frsmc_bench_compare_autopilot", SCRIPT)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    yield module
+    sys.modules.pop(spec.name, None)
+
+
+def test_numpy_autopilot_is_frsmcs_baseline(ca):
+    a = ca.check(10.0)
+    assert a["numpy_vs_fly_reference"] < 1e-9
+    assert 0 < a["numpy_vs_channels_depth_m"] < 0.05
+
+
+def test_script_runs(ca, capsys):
+    assert ca.main(["--t-final", "1", "--repeats", "1", "--batch", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "two baseline channels" in out and "Batch: 4" in out
