@@ -112,16 +112,24 @@ def test_an_frsmc_heading_channel_with_the_baseline_depth_channel():
     assert run.channel("heading").kind == "frsmc" and run.channel("depth").kind == "baseline"
     for name in ("heading", "depth"):
         assert set(KEYS) <= set(run.channel(name).metrics)
-        assert run.channel(name).metrics["settling_time"] < 150.0, name
-    assert run.channel("depth").metrics["final_value"] == pytest.approx(
-        trim.state[2] + 5.0, abs=0.1
-    )
+    h = run.channel("heading").metrics
+    assert h["settling_time"] < 150.0
+    assert h["final_value"] == pytest.approx(trim.state[5] + math.radians(50.0), abs=1e-3)
+    # The baseline's slow outer loop (integral time 100 s): within 0.3 m of a 5 m step.
+    d = run.channel("depth").metrics
+    assert d["final_value"] == pytest.approx(trim.state[2] + 5.0, abs=0.3)
+    assert d["overshoot"] < 0.3
 
 
 @pytest.mark.parametrize(
     ("change", "field"),
     [
-        (lambda s: s.replace(channels=[s.channels[1], s.channels[1]]), "channels[1].input"),
+        (
+            lambda s: s.replace(
+                channels=[s.channels[1], fv.BaselineChannel("depth", 9.0, name="d")]
+            ),
+            "channels[1].input",
+        ),
         (
             lambda s: s.replace(channels=[fv.BaselineChannel("depth", -1.0)]),
             "channels[0].setpoint",
@@ -156,3 +164,17 @@ def test_baseline_channel_arguments_are_checked():
     s = _scenario(t_final=1.0)
     with pytest.raises(frsmc.ConfigError, match="baseline channel"):
         fv.linear_prediction(s, "depth")
+
+
+def test_the_docs_section_runs_and_its_numbers_hold():
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parent.parent / "docs" / "vehicles.md").read_text()
+    section = text.split("## The baseline as channels of a vehicle scenario", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    ns: dict = {}
+    exec(compile(block, "vehicles.md", "exec"), ns)
+    assert round(ns["flown"].channel("depth").metrics["final_value"], 2) == 29.73
+    assert ns["flown"].channel("heading").kind == "baseline"
