@@ -175,7 +175,7 @@ def cpu(fn: Any, repeats: int) -> float:
     return sorted(times)[len(times) // 2]
 
 
-def batch(n: int, workers: int, t_final: float) -> tuple[float, int]:
+def batch(n: int, workers: int, t_final: float) -> tuple[float, float, int]:
     rng = np.random.default_rng(12)
     runs = [
         baseline(
@@ -187,9 +187,9 @@ def batch(n: int, workers: int, t_final: float) -> tuple[float, int]:
         )
         for _ in range(n)
     ]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out = fv.simulate_vehicle_batch(runs, workers=workers)
-    return time.perf_counter() - t0, int(out.ok.sum())
+    return time.perf_counter() - t0, time.process_time() - c0, int(out.ok.sum())
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -222,10 +222,11 @@ def main(argv: list[str] | None = None) -> int:
         f"{a['numpy_vs_channels_depth_m']:.1e} m, {a['numpy_vs_channels_heading_rad']:.1e} rad.",
     ]
     if args.batch:
-        wall, ok = batch(args.batch, args.workers, tf)
+        wall, cpu_s, ok = batch(args.batch, args.workers, tf)
         lines.append(
             f"Batch: {args.batch} baseline manoeuvres ({tf:g} s, current 0-1 m/s in any "
-            f"direction) on {args.workers} workers: **{wall:.1f} s** wall, {ok} finished."
+            f"direction) on {args.workers} workers: **{wall:.1f} s** wall, {cpu_s:.1f} s CPU "
+            f"({cpu_s / args.batch * 1e3:.1f} ms a run), {ok} finished."
         )
     cmd = "python3 benches/compare_autopilot.py " + " ".join(
         argv if argv is not None else sys.argv[1:]
