@@ -4,7 +4,7 @@
 //! deviation coordinates about an operating point, mixed with an FRSMC channel, and bad
 //! channels named by their field.
 
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::needless_range_loop)]
 
 use frsmc_core::autopilot::{run_baseline, BaselineConfig, BaselineRunConfig};
 use frsmc_core::vehicle::{ClosedLoopConfig, CommandProfile, Commands, Stepping, VehicleConfig};

@@ -19,6 +19,8 @@ use crate::autopilot::{DepthPidConfig, HeadingSmcConfig};
 
 /// One channel of a [`super::SystemConfig`].
 #[derive(Debug, Clone, PartialEq)]
+// Unboxed: configurations are read once per run, and the FRSMC variant is the common one.
+#[allow(clippy::large_enum_variant)]
 pub enum SystemChannel {
     /// An FRSMC loop.
     Frsmc(ChannelConfig),
