@@ -842,7 +842,10 @@ def root_locus_design(
     a_eq = a_eq_matrix(A, b, c, g, lam)
     _check_placement(a_eq, poles, "zeta, wn")
     eig = np.linalg.eigvals(a_eq)
-    if np.any(eig.real >= 0.0):
+    # Whether rounding lands the pair on the right or a hair to the left of the axis depends
+    # on the LAPACK build; a real part below the rounding of eig at ||A|| is lost either way.
+    lost = zeta * wn <= 64.0 * np.finfo(float).eps * float(np.linalg.norm(A, 2))
+    if lost or np.any(eig.real >= 0.0):
         # The zeros and the far poles were checked stable above, and -zeta wn < 0: only the
         # specification, too close to the imaginary axis for the plant's scale, is left.
         raise _error(
