@@ -2,13 +2,13 @@
 of every run of ``frsmc reproduce`` equal those recorded from the tree before it
 (``tests/data/reproduce_metrics.json``, written with the runs' ``repr`` floats).
 
-Bit for bit on the machine that recorded them; elsewhere to 1e-7 relative (1e-12 absolute).
-The surfaces come from ``numpy.linalg`` (the root-locus steps' eigenvalues and solves), and OpenBLAS picks its
-kernels by CPU and version, so the last bits of ``g`` and ``lambda`` move between machines (seen:
-the steering runs' metrics differ from the 11th digit on a newer numpy on another CPU, and the
-fixed-gain sgn law's chattering control energy by 5e-8 relative). The core's own
-golden runs (``crates/frsmc-core/tests/golden.rs``) take the surface as given and stay bit for
-bit everywhere."""
+Bit for bit on the machine that recorded them; elsewhere to 1e-7 relative (1e-12 absolute). The
+surfaces come from ``numpy.linalg`` (the root-locus steps' eigenvalues and solves), and OpenBLAS
+picks its kernels by CPU and version, so the last bits of ``g`` and ``lambda`` move between
+machines (seen: the steering runs' metrics differ from the 11th digit on a newer numpy on
+another CPU, and the fixed-gain sgn law's chattering control energy by 5e-8 relative). The
+core's own golden runs (``crates/frsmc-core/tests/golden.rs``) take the surface as given and
+stay bit for bit everywhere."""
 
 from __future__ import annotations
 
