@@ -176,6 +176,7 @@ def _examples() -> list[Any]:
         vs = vehicles.VehicleScenario(steering.vehicle, steering.trim, [heading], t_final=2.0)
         vr = frsmc.simulate(vs)
         out += [heading, vs, vr, vr.channel(0), vehicles.simulate_vehicle_batch([vs, vs])]
+        out.append(vehicles.BaselineChannel("depth", 2.0, vehicles.BaselineAutopilot(kp_z=0.2)))
     # the robustness study: a perturbed-run factory and a tiny study (2 runs, 2 s)
     from vehicle_autopilot import frsmc_run
 

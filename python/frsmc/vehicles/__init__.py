@@ -43,6 +43,7 @@ from .design_autopilot import (
     Manoeuvre,
     design_autopilot,
 )
+from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .linearize import (
     SLOW_TIME_CONSTANT,
     Linearization,
@@ -110,6 +111,9 @@ __all__ = [
     "GAIN_UNITS",
     "SIGNAL_UNITS",
     "STEPPINGS",
+    "BaselineChannel",
+    "baseline_scenario",
+    "BASELINE_KINDS",
     "VehicleChannel",
     "VehicleScenario",
     "VehicleResult",

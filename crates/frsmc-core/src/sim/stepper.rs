@@ -8,12 +8,17 @@
 //! out when no channel has one). The sizes are const
 //! generics, so every vector of the loop is a fixed-size nalgebra type on the stack and the
 //! loop allocates nothing.
+//!
+//! A loop is an FRSMC channel or a channel of the baseline autopilot
+//! ([`crate::model::BaselineLoop`]): the baseline's own law is sampled where an FRSMC
+//! channel's is, and everything else (the hold, RK4, recording, metrics, checks) is shared.
 
 use nalgebra::SVector;
 
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::model::{Channel, Gain, Model, Signals, Span};
+use crate::model::baseline::BaselineState;
+use crate::model::{Channel, Gain, Loop, Model, Signals, Span};
 use crate::rng::Rng;
 use crate::sim::integrator::{rk4_step, Deriv, StageAt};
 use crate::sim::metrics::{Accumulator, Metrics};
@@ -60,11 +65,16 @@ struct LoopState {
     computed: Option<Signals>,
     /// The channel's sensor-noise stream.
     rng: Rng,
+    /// A baseline loop's autopilot state.
+    baseline: Option<BaselineState>,
 }
 
 impl LoopState {
-    fn new<const NC: usize>(ch: &Channel<'_, NC>, seed: u64, j: usize) -> Self {
-        let k = if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 };
+    fn new<const NC: usize>(lp: &Loop<'_, NC>, seed: u64, j: usize) -> Self {
+        let (k, baseline) = match lp {
+            Loop::Frsmc(ch) => (if let Gain::Fuzzy { k0, .. } = ch.gain { k0 } else { 0.0 }, None),
+            Loop::Baseline(b) => (0.0, Some(b.initial())),
+        };
         LoopState {
             k,
             abs_sigma_prev: 0.0,
@@ -74,6 +84,7 @@ impl LoopState {
             dz_pending: 0.0,
             computed: None,
             rng: Rng::for_channel(seed, j),
+            baseline,
         }
     }
 }
@@ -154,7 +165,7 @@ pub(crate) fn run<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: u
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    match (m.channels.iter().all(Channel::is_identity), m.lagged()) {
+    match (m.channels.iter().all(Loop::is_identity), m.lagged()) {
         (true, false) => run_as::<P, N, M, NC, C, true, 0>(m, ctx),
         (false, false) => run_as::<P, N, M, NC, C, false, 0>(m, ctx),
         (true, true) => run_as::<P, N, M, NC, C, true, C>(m, ctx),
@@ -178,13 +189,8 @@ pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, co
 /// servo states `a` (with a lag, its servo's state; else the command itself), and the servo's
 /// rate `u' = (u_c - u) / lag`.
 #[inline(always)]
-fn actuator<const NC: usize, const L: usize>(
-    ch: &Channel<'_, NC>,
-    a: &SVector<f64, L>,
-    j: usize,
-    u: f64,
-) -> (f64, f64) {
-    match ch.inv_lag {
+fn actuator<const L: usize>(inv_lag: Option<f64>, a: &SVector<f64, L>, j: usize, u: f64) -> (f64, f64) {
+    match inv_lag {
         Some(inv_lag) if L > 0 => (a[j], (u - a[j]) * inv_lag),
         _ => (u, 0.0),
     }
@@ -221,9 +227,13 @@ fn run_as<
     let mut servo = SVector::<f64, L>::zeros();
     let mut dservo1 = SVector::<f64, L>::zeros();
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
+    // Metrics report the output and the actual actuator absolute: the plant's operating point
+    // added back, the actuator's state where the plant has one (else the input itself).
+    let x_op = m.plant.state_offset();
+    let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input()));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
-        let ch = &m.channels[j];
-        Accumulator::new(h, ch.reference.eval(t_final).0, ch.output(&ch.measure::<N, false>(&x)), m.band)
+        let lp = &m.channels[j];
+        Accumulator::new(h, lp.final_reference(t_final), lp.output_at(&x), m.band, lp.output_offset(&x_op))
     });
     let mut s1 = [Signals::default(); C];
 
@@ -241,13 +251,20 @@ fn run_as<
         let mut u = m.inputs;
         let mut applied = [Signals::default(); C];
         for j in 0..C {
-            let ch = &m.channels[j];
-            let xs = ch.measure::<N, ID>(&x);
-            sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
-            let s = grid_signals(ch, &st[j], &xs, z[j], yd[j]);
+            let s = match &m.channels[j] {
+                Loop::Frsmc(ch) => {
+                    let xs = ch.measure::<N, ID>(&x);
+                    sample(ch, &mut st[j], &xs, &mut z[j], yd[j], step);
+                    grid_signals(ch, &st[j], &xs, z[j], yd[j])
+                }
+                Loop::Baseline(b) => {
+                    let LoopState { baseline, held, .. } = &mut st[j];
+                    b.grid(baseline.get_or_insert_with(|| b.initial()), held, &x, step)
+                }
+            };
             st[j].limited = s.limited;
             // actuator: what is applied (and recorded, and measured) is the servo's output.
-            let (ua, rate) = actuator(ch, &servo, j, s.u);
+            let (ua, rate) = actuator(m.channels[j].inv_lag(), &servo, j, s.u);
             if L > 0 {
                 dservo1[j] = rate;
             }
@@ -260,8 +277,9 @@ fn run_as<
                     reason: format!("{name} = {value} is not finite{at}"),
                 });
             }
-            acc[j].push(t, a.y, yd[j].0, a.u, a.sigma, a.limited, last);
-            set_input(&mut u, ch.input, a.u);
+            let fin = fin_at[j].and_then(|i| Some(x.get(i)? + x_op.get(i)?)).unwrap_or(a.u);
+            acc[j].push(t, a.y, yd[j].0, a.u, fin, a.sigma, a.limited, last);
+            set_input(&mut u, m.channels[j].input(), a.u);
             s1[j] = s;
             applied[j] = a;
         }
@@ -282,8 +300,10 @@ fn run_as<
         let mut dz1 = SVector::<f64, C>::zeros();
         for j in 0..C {
             // The digital law accumulates its integral at the samples instead.
-            dz1[j] =
-                if m.channels[j].digital.is_some() { 0.0 } else { m.channels[j].integrand(s1[j].y - yd[j].0, &s1[j]) };
+            dz1[j] = match &m.channels[j] {
+                Loop::Frsmc(ch) if ch.digital.is_none() => ch.integrand(s1[j].y - yd[j].0, &s1[j]),
+                _ => 0.0,
+            };
         }
         let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &u), dz1, dservo1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
@@ -314,13 +334,20 @@ fn run_as<
                 let mut dz = SVector::<f64, C>::zeros();
                 let mut dservo = SVector::<f64, L>::zeros();
                 for j in 0..C {
-                    let ch = &m.channels[j];
+                    let ch = match &m.channels[j] {
+                        Loop::Frsmc(ch) => ch,
+                        // Sampled and held: its command is the grid point's.
+                        Loop::Baseline(b) => {
+                            set_input(&mut us, b.input, s1[j].u);
+                            continue;
+                        }
+                    };
                     let xm = ch.measure::<N, ID>(xs);
                     let sj = match st[j].held {
                         Some(s) if ch.sampled => s,
                         _ => ch.law(&xm, zs[j], r[j].0, r[j].1, st[j].k, Some(s1[j].u), span),
                     };
-                    let (ua, rate) = actuator(ch, servo_s, j, sj.u);
+                    let (ua, rate) = actuator(ch.inv_lag, servo_s, j, sj.u);
                     if L > 0 {
                         dservo[j] = rate;
                     }
@@ -332,7 +359,7 @@ fn run_as<
         );
         for j in 0..C {
             // A limit only binds once there is a previous value; the first grid point is free.
-            if m.channels[j].rate_limited() {
+            if matches!(&m.channels[j], Loop::Frsmc(ch) if ch.rate_limited()) {
                 st[j].u_prev_grid = Some(s1[j].u);
             }
         }
@@ -361,7 +388,8 @@ fn run_as<
         .into_iter()
         .enumerate()
         .map(|(j, a)| {
-            let at_clamp = matches!(m.channels[j].gain, Gain::Fuzzy { k_max, .. } if k_max > 0.0 && st[j].k >= k_max);
+            let at_clamp = matches!(&m.channels[j], Loop::Frsmc(ch)
+                if matches!(ch.gain, Gain::Fuzzy { k_max, .. } if k_max > 0.0 && st[j].k >= k_max));
             a.finish(t_final, at_clamp)
         })
         .collect();
