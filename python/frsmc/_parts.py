@@ -54,7 +54,7 @@ def field_kind(f: dataclasses.Field[Any]) -> str:
     -------
     str
         One of ``real``, ``optional_real``, ``vector``, ``optional_vector``, ``index``,
-        ``profile``, ``tuner``.
+        ``profile``, ``tuner``, ``flag`` (a bool).
     """
     return {
         "float": "real",
@@ -64,6 +64,7 @@ def field_kind(f: dataclasses.Field[Any]) -> str:
         "int": "index",
         "Profile": "profile",
         "FuzzyTuner": "tuner",
+        "bool": "flag",
     }[str(f.type)]
 
 

@@ -7,9 +7,10 @@ Subcommands:
     (FRSMC against the baseline, ``vehicle.json``) and ``report.json`` / ``report.md`` with
     every claim checked (see :mod:`frsmc.reproduce`).
 ``frsmc run SCENARIO.toml [--out DIR] [--csv-every N] [--format png|pdf] [--force] [--quiet]``
-    Simulate a scenario file; write the time series (CSV every 10th sample by default, NPZ
-    every sample), ``metrics.json`` with units, the
-    design table, the standard plots and a copy of the scenario file. Files are created new,
+    Simulate a scenario file (linear, or a vehicle scenario); write the time series (CSV
+    every 10th sample by default, NPZ every sample), ``metrics.json`` with units (per
+    channel for a vehicle), the design table, the standard plots and a copy of the scenario
+    file. Files are created new,
     never through a link; existing ones are replaced only with ``--force``.
 ``frsmc design SCENARIO.toml``
     Print the design table (Steps 1-6) and the resulting surface and control law.
@@ -222,8 +223,10 @@ def write_run(
 
     Parameters
     ----------
-    result : SimulationResult
-        The run.
+    result : SimulationResult or frsmc.vehicles.VehicleResult
+        The run. A vehicle run is written by
+        :func:`frsmc.vehicles.run_files.write_vehicle_run` (its files:
+        ``VEHICLE_RUN_FILES``).
     out : str or Path
         Output folder (created if needed).
     fmt : {"png", "pdf"}
@@ -262,7 +265,14 @@ def write_run(
 
     from .plot import no_offset, plot_control, plot_response, plot_signal, tex_safe
     from .result import SIGNALS
+    from .vehicles.scenario import VehicleResult
 
+    if isinstance(result, VehicleResult):
+        from .vehicles.run_files import write_vehicle_run
+
+        return write_vehicle_run(
+            result, out, fmt=fmt, dpi=dpi, force=force, csv_every=csv_every
+        )
     out = Path(out)
     paths = [out / name.format(fmt=fmt) for name in RUN_FILES]
     _refuse_existing(paths, force)
@@ -375,13 +385,26 @@ def _cmd_run(args: argparse.Namespace) -> int:
             with _new_file(copy, binary=True, force=args.force) as fh:
                 fh.write(source)  # what was run, beside its results
             files.append(copy)
-    m = result.metrics()  # type: ignore[union-attr]
-    print(
-        f"{scenario.name}: max |e| = {m['max_abs_error']:.4g}, final e = {m['final_error']:.3g}, "
-        f"max |u| = {m['max_abs_u']:.4g}, total variation = {m['total_variation']:.4g}"
-    )
-    for problem in run_warnings(m):
-        print(f"warning: {problem}")
+    from .vehicles.scenario import VehicleResult
+
+    if isinstance(result, VehicleResult):
+        for name, ch in result.channels.items():
+            v = ch.metrics
+            print(
+                f"{scenario.name}, {name} ({ch.kind}): final {ch.output} = "
+                f"{v['final_value']:.6g} {ch.unit}, settling time = {v['settling_time']:.4g} s, "
+                f"overshoot = {v['overshoot']:.3g} {ch.unit}, max |fin| = "
+                f"{v['max_abs_fin']:.4g} rad"
+            )
+    else:
+        m = result.metrics()  # type: ignore[union-attr]
+        print(
+            f"{scenario.name}: max |e| = {m['max_abs_error']:.4g}, final e = "
+            f"{m['final_error']:.3g}, max |u| = {m['max_abs_u']:.4g}, total variation = "
+            f"{m['total_variation']:.4g}"
+        )
+        for problem in run_warnings(m):
+            print(f"warning: {problem}")
     print(f"wrote {len(files)} files to {out}")
     return 0
 
@@ -418,8 +441,15 @@ def _design_text(scenario: Any) -> str:
 
 def _cmd_design(args: argparse.Namespace) -> int:
     from .scenario_file import load_scenario
+    from .vehicles.scenario import VehicleScenario
 
-    print(_design_text(load_scenario(args.scenario)))
+    scenario = load_scenario(args.scenario)
+    if isinstance(scenario, VehicleScenario):
+        from .vehicles.run_files import _design_text as vehicle_design_text
+
+        print(vehicle_design_text(scenario))
+    else:
+        print(_design_text(scenario))
     return 0
 
 

@@ -24,7 +24,7 @@ import math
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -45,8 +45,11 @@ from .law import GAINS, BoundaryLayer, FuzzyGain, Sign
 from .plant import Plant
 from .scenario import SETTINGS, Scenario, in_scenario_terms, to_config
 from .schema import rename
-from .signals import DISTURBANCES, PROFILES, REFERENCES
+from .signals import DISTURBANCES, PROFILES, REFERENCES, ReferenceModel
 from .tuner import FuzzyTuner
+
+if TYPE_CHECKING:
+    from .vehicles.scenario import VehicleScenario
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -70,6 +73,10 @@ _DESIGN_KEYS = {
     "classic": ("method", "poles"),
     "explicit": ("method", "g", "lambda", "kind"),
 }
+
+
+# The references of a file: the core's kinds, and the reference model shaped in Python.
+_REFERENCE_TYPES: tuple[type[Part], ...] = (*REFERENCES, ReferenceModel)  # type: ignore[arg-type]
 
 
 def _setting_keys(table: str) -> set[str]:
@@ -107,7 +114,7 @@ SCHEMA: dict[str, frozenset[str]] = {
     "controller": frozenset({"gain", "switching", "boundary_layer", *_setting_keys("controller")}),
     **{f"controller.gain.{toml_type(c)}": _variant_keys(c) for c in GAINS},
     "tuner": frozenset(f.name for f in dataclasses.fields(FuzzyTuner)),
-    **{f"reference.{toml_type(c)}": _variant_keys(c) for c in REFERENCES},
+    **{f"reference.{toml_type(c)}": _variant_keys(c) for c in _REFERENCE_TYPES},
     **{f"disturbances[].{toml_type(c)}": _variant_keys(c) for c in DISTURBANCES},
     **{f"profile.{toml_type(c)}": _variant_keys(c) for c in PROFILES},
     "actuator": frozenset(_setting_keys("actuator")),
@@ -119,17 +126,18 @@ SCHEMA: dict[str, frozenset[str]] = {
 # ---------------------------------------------------------------- public loaders
 
 
-def load_scenario(path: str | Path) -> Scenario:
+def load_scenario(path: str | Path) -> Scenario | VehicleScenario:
     """Read a TOML scenario file.
 
     Parameters
     ----------
     path : str or Path
-        The file (schema: ``docs/scenario-files.md``).
+        The file (schema: ``docs/scenario-files.md``): a linear scenario, or a vehicle
+        scenario (a file with ``[vehicle]`` or ``[[channels]]``).
 
     Returns
     -------
-    Scenario
+    Scenario or frsmc.vehicles.VehicleScenario
 
     Raises
     ------
@@ -156,7 +164,7 @@ def load_scenario(path: str | Path) -> Scenario:
     return loads_scenario(text, source=str(p))
 
 
-def loads_scenario(text: str, *, source: str = "<string>") -> Scenario:
+def loads_scenario(text: str, *, source: str = "<string>") -> Scenario | VehicleScenario:
     """Parse a TOML scenario from a string; see :func:`load_scenario`.
 
     Parameters
@@ -168,7 +176,7 @@ def loads_scenario(text: str, *, source: str = "<string>") -> Scenario:
 
     Returns
     -------
-    Scenario
+    Scenario or frsmc.vehicles.VehicleScenario
     """
     try:
         data = tomllib.loads(text)
@@ -182,7 +190,9 @@ def loads_scenario(text: str, *, source: str = "<string>") -> Scenario:
     return scenario_from_dict(data, source=source)
 
 
-def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenario:
+def scenario_from_dict(
+    data: Mapping[str, Any], *, source: str = "<dict>"
+) -> Scenario | VehicleScenario:
     """Build a scenario from the parsed TOML tables (plain dicts and lists).
 
     Parameters
@@ -194,9 +204,15 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
 
     Returns
     -------
-    Scenario
-        Already validated by the core (``frsmc._frsmc.validate``).
+    Scenario or frsmc.vehicles.VehicleScenario
+        Already validated by the core (``frsmc._frsmc.validate``). A file with a
+        ``[vehicle]`` table or ``[[channels]]`` is a vehicle scenario
+        (:mod:`frsmc.vehicles.scenario_file`).
     """
+    from .vehicles.scenario_file import is_vehicle_file, vehicle_scenario_from_dict
+
+    if is_vehicle_file(data):
+        return vehicle_scenario_from_dict(data, source=source)
     try:
         scenario = _build(data)
         try:
@@ -316,80 +332,82 @@ _METHOD_BY_KEY = (
 )
 
 
-def _design(t: Mapping[str, Any], plant: Plant) -> Any:
+def _design(t: Mapping[str, Any], plant: Plant, path: str = "design") -> Any:
+    """The surface a ``[design]`` table asks for, on the plant's nominal model; errors name
+    ``path.<key>`` (``design.zeta``, ``channels[1].design.zeta``)."""
     method: str | None
     if "method" in t:
-        method = _choice(t["method"], "design.method", tuple(_DESIGN_KEYS))
+        method = _choice(t["method"], f"{path}.method", tuple(_DESIGN_KEYS))
     else:
         method = next((m for key, m in _METHOD_BY_KEY if key in t), None)
         if method is None:
             raise ConfigError(
-                "design: give method = 'root_locus' (zeta, wn), 'place' (poles), 'classic' "
+                f"{path}: give method = 'root_locus' (zeta, wn), 'place' (poles), 'classic' "
                 "(poles) or 'explicit' (g, lambda); got none of zeta, wn, poles, g",
-                field="design",
+                field=path,
             )
-    _check_keys(t, "design", SCHEMA[f"design.{method}"], note=f"method = {method!r}")
+    _check_keys(t, path, SCHEMA[f"design.{method}"], note=f"method = {method!r}")
     A, b, c = plant.A_nominal, plant.b, plant.c
-    with _prefix("design"):
+    with _prefix(path):
         if method == "root_locus":
-            kw = {key: _number(_need(t, key, "design"), f"design.{key}") for key in ("zeta", "wn")}
+            kw = {key: _number(_need(t, key, path), f"{path}.{key}") for key in ("zeta", "wn")}
             if "far_factor" in t:
-                kw["far_factor"] = _number(t["far_factor"], "design.far_factor")
+                kw["far_factor"] = _number(t["far_factor"], f"{path}.far_factor")
             return root_locus_design(A, b, c, **kw)
         if method == "place":
-            return place_surface(A, b, c, _poles(_need(t, "poles", "design"), "design.poles"))
+            return place_surface(A, b, c, _poles(_need(t, "poles", path), f"{path}.poles"))
         if method == "classic":
-            return classic_surface(A, b, _poles(_need(t, "poles", "design"), "design.poles"))
-        g = _vector(_need(t, "g", "design"), "design.g")
-        lam = _number(_need(t, "lambda", "design"), "design.lambda")
-        kind = _choice(t.get("kind", "integral"), "design.kind", ("integral", "classic"))
+            return classic_surface(A, b, _poles(_need(t, "poles", path), f"{path}.poles"))
+        g = _vector(_need(t, "g", path), f"{path}.g")
+        lam = _number(_need(t, "lambda", path), f"{path}.lambda")
+        kind = _choice(t.get("kind", "integral"), f"{path}.kind", ("integral", "classic"))
         if g.shape != (plant.n,):
             raise ConfigError(
-                f"design.g: expected {plant.n} values (one per state), got {g.size}",
-                field="design.g",
+                f"{path}.g: expected {plant.n} values (one per state), got {g.size}",
+                field=f"{path}.g",
             )
         return explicit_surface(A, b, c, g=g, lam=lam, kind=kind)
 
 
-def _controller(root: Mapping[str, Any]) -> dict[str, Any]:
+def _controller(root: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """The gain and switching function of ``[controller]`` (and ``[tuner]``) in ``root``;
+    ``prefix`` is the path of ``root`` with its dot (``"channels[0]."``; empty at the top)."""
     out: dict[str, Any] = {}
-    ctl = _table(root.get("controller", {}), "controller")
-    _check_keys(ctl, "controller", SCHEMA["controller"])
-    gain_t = dict(_table(ctl.get("gain", {"type": "fuzzy"}), "controller.gain"))
+    c = f"{prefix}controller"
+    ctl = _table(root.get("controller", {}), c)
+    _check_keys(ctl, c, SCHEMA["controller"])
+    gain_t = dict(_table(ctl.get("gain", {"type": "fuzzy"}), f"{c}.gain"))
     gain_t.setdefault("type", "fuzzy")
-    gain = _variant(gain_t, "controller.gain", "controller.gain", {})
+    gain = _variant(gain_t, f"{c}.gain", "controller.gain", {})
     if isinstance(gain, FuzzyGain):
-        tuner_t = _table(root.get("tuner", {}), "tuner")
-        _check_keys(tuner_t, "tuner", SCHEMA["tuner"])
-        gain = dataclasses.replace(gain, tuner=_tuner(tuner_t))
+        tuner_t = _table(root.get("tuner", {}), f"{prefix}tuner")
+        _check_keys(tuner_t, f"{prefix}tuner", SCHEMA["tuner"])
+        gain = dataclasses.replace(gain, tuner=_tuner(tuner_t, f"{prefix}tuner"))
     elif "tuner" in root:
         raise ConfigError(
-            f"tuner: only used with controller.gain.type = 'fuzzy', got type = {gain_t['type']!r}",
-            field="tuner",
+            f"{prefix}tuner: only used with {c}.gain.type = 'fuzzy', got type = "
+            f"{gain_t['type']!r}",
+            field=f"{prefix}tuner",
         )
     out["gain"] = gain
-    switching = _choice(
-        ctl.get("switching", "saturation"), "controller.switching", ("saturation", "sign")
-    )
+    switching = _choice(ctl.get("switching", "saturation"), f"{c}.switching", ("saturation", "sign"))
     if switching == "sign":
         if "boundary_layer" in ctl:
             raise ConfigError(
-                "controller.boundary_layer: not used with switching = 'sign' (the ideal sgn of "
+                f"{c}.boundary_layer: not used with switching = 'sign' (the ideal sgn of "
                 f"eq. 18), got {show(ctl['boundary_layer'])}",
-                field="controller.boundary_layer",
+                field=f"{c}.boundary_layer",
             )
         out["switching"] = Sign()
     elif "boundary_layer" in ctl:
-        out["switching"] = BoundaryLayer(
-            _number(ctl["boundary_layer"], "controller.boundary_layer")
-        )
+        out["switching"] = BoundaryLayer(_number(ctl["boundary_layer"], f"{c}.boundary_layer"))
     return out
 
 
-def _tuner(t: Mapping[str, Any]) -> FuzzyTuner:
+def _tuner(t: Mapping[str, Any], where: str = "tuner") -> FuzzyTuner:
     kw: dict[str, Any] = {}
     for key, value in t.items():
-        path = f"tuner.{key}"
+        path = f"{where}.{key}"
         if key == "defuzzifier":
             kw[key] = _choice(value, path, ("center_average", "centroid"))
         elif key in ("g_sets", "dg_sets", "dk_sets"):
@@ -404,7 +422,7 @@ def _tuner(t: Mapping[str, Any]) -> FuzzyTuner:
 
 
 _VARIANTS: dict[str, tuple[type[Part], ...]] = {
-    "reference": REFERENCES,
+    "reference": _REFERENCE_TYPES,
     "disturbances[]": DISTURBANCES,
     "profile": PROFILES,
     "controller.gain": GAINS,
@@ -436,6 +454,10 @@ def _variant(value: Any, path: str, schema: str, labels: Mapping[str, Any]) -> A
             kwargs[f.name] = _vector(v, key).tolist()
         elif kind == "index":
             kwargs[f.name] = _state_index(v, key, labels)
+        elif kind == "flag":
+            if not isinstance(v, bool):
+                raise ConfigError(f"{key}: expected true or false, got {show(v)}", field=key)
+            kwargs[f.name] = v
         elif kind == "profile":
             kwargs[f.name] = _variant(v, key, "profile", labels)
     return cls(**kwargs)
@@ -444,7 +466,7 @@ def _variant(value: Any, path: str, schema: str, labels: Mapping[str, Any]) -> A
 # ---------------------------------------------------------------- writing
 
 
-def dumps_scenario(scenario: Scenario) -> str:
+def dumps_scenario(scenario: Scenario | VehicleScenario) -> str:
     """A scenario as the text of a TOML scenario file (:func:`loads_scenario` reads it back
     to the same core configuration).
 
@@ -458,7 +480,15 @@ def dumps_scenario(scenario: Scenario) -> str:
     Returns
     -------
     str
+        For a :class:`frsmc.vehicles.VehicleScenario`, its vehicle file
+        (:func:`frsmc.vehicles.scenario_file.dumps_vehicle_scenario`).
     """
+    from .vehicles.scenario import VehicleScenario as _Vehicle
+
+    if isinstance(scenario, _Vehicle):
+        from .vehicles.scenario_file import dumps_vehicle_scenario
+
+        return dumps_vehicle_scenario(scenario)
     s = scenario
     top: dict[str, Any] = {"name": s.name}
     plant: dict[str, Any] = {
@@ -518,7 +548,7 @@ def dumps_scenario(scenario: Scenario) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save_scenario(scenario: Scenario, path: str | Path) -> Path:
+def save_scenario(scenario: Scenario | VehicleScenario, path: str | Path) -> Path:
     """Write :func:`dumps_scenario` of ``scenario`` to ``path`` (UTF-8).
 
     Parameters
@@ -556,7 +586,7 @@ def _design_table(s: Scenario) -> dict[str, Any]:
 
 
 def _part_table(part: Any) -> dict[str, Any]:
-    if not isinstance(part, Part):
+    if not isinstance(part, (Part, ReferenceModel)):
         raise ConfigError(
             f"scenario: only frsmc's own references and disturbances can be written to a "
             f"file, got {type(part).__name__}",

@@ -366,6 +366,9 @@ class ReferenceModel:
         Integration step of the model (s).
     """
 
+    #: Its ``type`` in scenario files (``[reference]`` with ``type = "reference_model"``).
+    toml_type: ClassVar[str] = "reference_model"
+
     value: float
     initial: float = 0.0
     time: float = 0.0

@@ -32,6 +32,7 @@ from .errors import ConfigError, FrsmcError
 from .executors import MissingDaskError, connect, local_cluster
 from .scenario import Scenario
 from .scenarios import paper_diving, paper_steering
+from .vehicles.scenario import VehicleBatchResult, VehicleScenario
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -46,6 +47,9 @@ __all__ = [
     "ScenarioFileFactory",
     "DEFAULT_RANGES",
     "METRICS_OF_INTEREST",
+    "VEHICLE_SWEEP_METRICS",
+    "plot_vehicle_sweep",
+    "vehicle_sweep_summary",
 ]
 
 # ---------------------------------------------------------------- the paper's presets
@@ -206,8 +210,9 @@ class ScenarioFileFactory:
         for key in keys:
             _set(trial, key, 0.0)
 
-    def __call__(self, **values: float) -> Scenario:
-        """The scenario with each key of ``values`` set to its number.
+    def __call__(self, **values: float) -> Scenario | VehicleScenario:
+        """The scenario with each key of ``values`` set to its number (a vehicle scenario
+        for a vehicle file).
 
         Parameters
         ----------
@@ -216,7 +221,7 @@ class ScenarioFileFactory:
 
         Returns
         -------
-        Scenario
+        Scenario or frsmc.vehicles.VehicleScenario
 
         Raises
         ------
@@ -308,6 +313,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="a uniform range; repeat for more (KEY: a TOML key of the file, 0-based indices, "
         "e.g. plant.A[0][0], controller.boundary_layer, disturbances[0].amplitude; or an "
         "argument of the preset, e.g. eta)",
+    )
+    p.add_argument(
+        "--uncertainty",
+        choices=("default",),
+        default=None,
+        help="vehicle files only: draw the robustness study's vehicle uncertainty "
+        "(frsmc.vehicles.VehicleUncertainty(): current 0-1 m/s in any direction, mass and "
+        "added mass +-10 %%, CG height +-25 %%, fin lift +-20 %%, trim speed 1-2.5 m/s with "
+        "the design kept at its nominal speed) instead of --range",
     )
     p.add_argument("-n", type=int, default=200, help="number of runs (default: 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
@@ -512,35 +526,42 @@ def run(args: argparse.Namespace) -> int:
         error), 2 bad input (also a missing ``frsmc[dask]``), 130 interrupted by Ctrl-C
         (the outstanding work cancelled, a cluster started here closed, nothing written).
     """
+    study = None
     try:
         label, factory, preset = _factory(args.scenario)
-        ranges = _ranges(args, preset)
-        if not ranges:
-            if preset is None:
-                raise ConfigError(
-                    "--range: a scenario file needs at least one range, KEY=LO:HI with a TOML "
-                    "key of the file (e.g. --range plant.A[0][0]=-0.9:-0.7)",
-                    field="range",
-                )
-            ranges = dict(DEFAULT_RANGES[preset])
-        if isinstance(factory, ScenarioFileFactory):
-            factory.check(list(ranges))
         overrides: dict[str, Any] = {}
         if args.t_final is not None:
             overrides["t_final"] = args.t_final
+        if getattr(args, "uncertainty", None) is not None:
+            study = _uncertainty_study(args, factory, overrides)
+        else:
+            ranges = _ranges(args, preset)
+            if not ranges:
+                if preset is None:
+                    raise ConfigError(
+                        "--range: a scenario file needs at least one range, KEY=LO:HI with a "
+                        "TOML key of the file (e.g. --range plant.A[0][0]=-0.9:-0.7)",
+                        field="range",
+                    )
+                ranges = dict(DEFAULT_RANGES[preset])
+            if isinstance(factory, ScenarioFileFactory):
+                factory.check(list(ranges))
         t0 = time.perf_counter()
         with _executor(args) as executor:
-            result = monte_carlo(
-                factory,
-                args.n,
-                ranges=ranges,
-                seed=args.seed,
-                executor=executor,
-                workers=args.workers,
-                chunk_size=args.chunk_size,
-                progress=not args.quiet,
-                **overrides,
-            )
+            if study is not None:
+                result = study(executor)
+            else:
+                result = monte_carlo(
+                    factory,
+                    args.n,
+                    ranges=ranges,
+                    seed=args.seed,
+                    executor=executor,
+                    workers=args.workers,
+                    chunk_size=args.chunk_size,
+                    progress=not args.quiet,
+                    **overrides,
+                )
         elapsed = time.perf_counter() - t0
     except (FrsmcError, ValueError, MissingDaskError) as exc:
         print(f"frsmc sweep: error: {exc}", file=sys.stderr)
@@ -553,6 +574,8 @@ def run(args: argparse.Namespace) -> int:
         print("\nfrsmc sweep: interrupted", file=sys.stderr)
         return 130
 
+    if not isinstance(result, BatchResult):
+        return _write_vehicle_sweep(result, args, label, elapsed)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     csv = out / "sweep.csv"
@@ -573,3 +596,214 @@ def run(args: argparse.Namespace) -> int:
             f"wrote {csv} and {png}"
         )
     return 0
+
+
+# ---------------------------------------------------------------- vehicle files
+
+
+@dataclass(frozen=True)
+class _FileRun:
+    """A vehicle file's scenario flown on a perturbed vehicle from its trim (the
+    ``f(vehicle, trim, draw)`` of :func:`frsmc.vehicles.robustness`): the channels keep the
+    file's nominal design; only the run is about the perturbed trim."""
+
+    scenario: VehicleScenario
+
+    def __call__(self, vehicle: Any, trim: Any, draw: Mapping[str, float]) -> VehicleScenario:
+        return self.scenario.replace(vehicle=vehicle, trim=trim)
+
+
+def _uncertainty_study(
+    args: argparse.Namespace, factory: Any, overrides: Mapping[str, Any]
+) -> Callable[[Any], Any]:
+    from .vehicles import VehicleUncertainty, robustness
+
+    if args.ranges or any(getattr(args, k, None) is not None for k in _PRESET_OPTIONS):
+        raise ConfigError(
+            "--uncertainty: draws the vehicle uncertainty itself; give it or --range, not both",
+            field="uncertainty",
+        )
+    nominal = factory() if isinstance(factory, ScenarioFileFactory) else None
+    if not isinstance(nominal, VehicleScenario):
+        raise ConfigError(
+            "--uncertainty: applies to vehicle scenario files (with [vehicle] and "
+            f"[[channels]]), got {args.scenario!r}",
+            field="uncertainty",
+        )
+    trim = nominal.trim
+    heading, depth = float(trim["psi"]), float(trim["z"])
+
+    def study(executor: Any) -> Any:
+        return robustness(
+            _FileRun(nominal),
+            n=args.n,
+            seed=args.seed,
+            uncertainty=VehicleUncertainty(),
+            vehicle=nominal.vehicle,
+            heading=heading,
+            depth=depth,
+            executor=executor,
+            workers=args.workers,
+            chunk_size=args.chunk_size,
+            progress=not args.quiet,
+            **overrides,
+        )
+
+    return study
+
+
+#: Metrics of each channel in a vehicle sweep's plot and summary.
+VEHICLE_SWEEP_METRICS = ("settling_time", "overshoot", "max_abs_fin", "fin_total_variation")
+
+
+def _vehicle_table(
+    parameters: Mapping[str, np.ndarray],
+    metrics: Mapping[str, Mapping[str, np.ndarray]],
+    errors: Sequence[BaseException | None],
+) -> tuple[list[str], list[list[Any]]]:
+    names = list(parameters)
+    cols = [f"{ch}.{m}" for ch, ms in metrics.items() for m in ms]
+    rows = []
+    for i, e in enumerate(errors):
+        row: list[Any] = [i, *(float(parameters[k][i]) for k in names)]
+        row += [float(ms[m][i]) for ms in metrics.values() for m in ms]
+        row += [e is None, "" if e is None else f"{type(e).__name__}: {e}"]
+        rows.append(row)
+    return ["run", *names, *cols, "ok", "error"], rows
+
+
+def vehicle_sweep_summary(
+    metrics: Mapping[str, Mapping[str, np.ndarray]], ok: np.ndarray
+) -> dict[str, dict[str, Any]]:
+    """Per channel: how many runs settled, and the median and extremes of each metric of
+    :data:`VEHICLE_SWEEP_METRICS` over the runs that finished.
+
+    Parameters
+    ----------
+    metrics : mapping
+        ``metrics[channel][metric]`` over runs (a :class:`frsmc.vehicles.VehicleBatchResult`'s).
+    ok : ndarray of bool
+        Which runs finished.
+
+    Returns
+    -------
+    dict
+        ``{channel: {"settled": int, "runs": int, metric: {"median", "min", "max"}}}``
+        (NaN statistics where no run has a finite value).
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for ch, ms in metrics.items():
+        settled = ok & np.isfinite(ms["settling_time"])
+        row: dict[str, Any] = {"settled": int(settled.sum()), "runs": int(ok.size)}
+        for m in VEHICLE_SWEEP_METRICS:
+            v = ms[m][ok]
+            v = v[np.isfinite(v)]
+            stats = (np.median(v), v.min(), v.max()) if v.size else (math.nan,) * 3
+            row[m] = dict(zip(("median", "min", "max"), map(float, stats), strict=True))
+        out[ch] = row
+    return out
+
+
+def _write_vehicle_sweep(result: Any, args: argparse.Namespace, label: str, elapsed: float) -> int:
+    import csv as _csv
+    import json
+
+    from .vehicles import RobustnessResult
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path, png = out / "sweep.csv", out / "sweep.png"
+    if isinstance(result, RobustnessResult):
+        params, metrics = result.draws, result.metrics["frsmc"]
+        errors = result.errors["frsmc"]
+        ok = np.fromiter((e is None for e in errors), dtype=bool, count=len(errors))
+        fig = result.plot_metrics()
+        fig = getattr(fig, "figure", fig)
+        if isinstance(fig, np.ndarray):
+            fig = fig.flat[0].figure
+        result.to_json(out / "sweep.json")
+    else:
+        assert isinstance(result, VehicleBatchResult)
+        params, metrics, errors, ok = result.parameters, result.metrics, result.errors, result.ok
+        fig = plot_vehicle_sweep(result, title=f"frsmc sweep, {label} (seed {args.seed})")
+        summary = vehicle_sweep_summary(metrics, ok)
+        (out / "sweep.json").write_text(
+            json.dumps({"runs": len(result), "failed": result.n_failed, "channels": summary},
+                       indent=2, default=lambda v: None) + "\n",
+            encoding="utf-8",
+        )
+    header, rows = _vehicle_table(params, metrics, errors)
+    with open(csv_path, "w", newline="", encoding="utf-8") as fh:
+        w = _csv.writer(fh)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([repr(v) if isinstance(v, float) else v for v in row])
+    fig.savefig(png, dpi=110)
+    if not args.quiet:
+        n_failed = int((~ok).sum())
+        print(
+            f"{len(errors)} {label} runs in {elapsed:.2f} s, {n_failed} failed; wrote "
+            f"{csv_path}, {png} and {out / 'sweep.json'}"
+        )
+        for ch, row in vehicle_sweep_summary(metrics, ok).items():
+            ts, os_, fin = row["settling_time"], row["overshoot"], row["max_abs_fin"]
+            print(
+                f"  {ch}: settled in {row['settled']}/{row['runs']}; settling time median "
+                f"{ts['median']:.4g} s (max {ts['max']:.4g}), overshoot median "
+                f"{os_['median']:.3g} (max {os_['max']:.3g}), max |fin| median "
+                f"{fin['median']:.3g} rad (max {fin['max']:.3g})"
+            )
+    return 0
+
+
+def plot_vehicle_sweep(
+    result: VehicleBatchResult,
+    metrics: Sequence[str] = VEHICLE_SWEEP_METRICS,
+    *,
+    fig: Any = None,
+    title: str | None = None,
+) -> Any:
+    """Each channel's metrics against each varied parameter (rows: channel and metric).
+
+    Parameters
+    ----------
+    result : frsmc.vehicles.VehicleBatchResult
+        A :func:`frsmc.monte_carlo` result of vehicle scenarios.
+    metrics : sequence of str
+        Metric names (the core's, per channel).
+    fig : matplotlib Figure, optional
+        Drawn into (a new one when omitted).
+    title : str, optional
+        Put before the run count in the figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    from .plot import no_offset
+
+    params = list(result.parameters) or ["run"]
+    rows = [(ch, m) for ch in result.metrics for m in metrics]
+    if fig is None:
+        fig = Figure(figsize=(3.6 * len(params) + 0.6, 2.2 * len(rows) + 0.6))
+    axes = np.atleast_2d(fig.subplots(len(rows), len(params), squeeze=False))
+    ok = result.ok
+    for c, pname in enumerate(params):
+        xs = result.parameters.get(pname, np.arange(len(result), dtype=float))
+        for r, (ch, m) in enumerate(rows):
+            ax = axes[r, c]
+            ax.plot(xs[ok], result.metrics[ch][m][ok], ".", ms=3)
+            for xf in xs[~ok]:
+                ax.axvline(xf, color="tab:red", lw=0.6, alpha=0.5)
+            if r == len(rows) - 1:
+                ax.set_xlabel(pname)
+            if c == 0:
+                ax.set_ylabel(f"{ch}\n{m}", fontsize="small")
+            ax.grid(True, alpha=0.3)
+            no_offset(ax)
+    text = f"{len(result)} runs" + (f", {result.n_failed} failed (red lines)" if result.n_failed else "")
+    fig.suptitle(f"{title}: {text}" if title else text)
+    fig.tight_layout()
+    return fig

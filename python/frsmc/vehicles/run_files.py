@@ -1,0 +1,329 @@
+"""What ``frsmc run`` writes for a vehicle scenario: the time series (CSV and NPZ; every state
+and command absolute, each channel's signals), ``metrics.json`` per channel with units, the
+channels' designs, and the plots (the vehicle's states, each channel's y, y_ref, u, sigma, k,
+and the 3-D path)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS
+
+__all__ = ["VEHICLE_RUN_FILES", "channel_units", "write_vehicle_run"]
+
+#: The files :func:`write_vehicle_run` writes, ``{fmt}`` the plot format.
+VEHICLE_RUN_FILES = (
+    "timeseries.csv",
+    "timeseries.npz",
+    "metrics.json",
+    "design.txt",
+    "states.{fmt}",
+    "channels.{fmt}",
+    "path.{fmt}",
+)
+
+# A channel's recorded signals, in the order the CSV writes them.
+_SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command")
+_I = {name: i for i, name in enumerate(STATE_NAMES)}
+
+
+def channel_units(channel: Any) -> dict[str, str]:
+    """The unit of each signal of a :class:`ChannelResult`.
+
+    Parameters
+    ----------
+    channel : ChannelResult
+        One channel of a :class:`VehicleResult`.
+
+    Returns
+    -------
+    dict of str to str
+        ``y``, ``y_ref`` in the output's unit; ``u``, ``u_nominal``, ``u_switch``,
+        ``u_command`` in rad (fin angles); ``sigma`` in the output's unit and ``k`` per
+        second for an FRSMC channel (sigma of eq. 5 with ``g^T c`` scaled to the output);
+        the baseline heading autopilot's sigma in rad/s, its k 0 (no unit).
+    """
+    y = STATE_UNITS[channel.output]
+    fin = COMMAND_UNITS[channel.input]
+    out = {"y": y, "y_ref": y, "u": fin, "u_nominal": fin, "u_switch": fin, "u_command": fin}
+    if channel.kind == "frsmc":
+        out.update(sigma=y, k=f"{y}/s")
+    else:
+        out.update(sigma="rad/s" if channel.output == "psi" else "", k="")
+    return out
+
+
+def _metric_units(channel: Any) -> dict[str, str]:
+    from ..metrics import metric_units
+
+    class _Names:  # what metric_units reads of a scenario, for this channel
+        state_names = STATE_NAMES
+        state_units = tuple(STATE_UNITS[n] for n in STATE_NAMES)
+        output_name = channel.output
+        input_unit = COMMAND_UNITS[channel.input]
+
+    return metric_units(_Names())
+
+
+def _columns(result: Any) -> list[tuple[str, Any]]:
+    cols: list[tuple[str, Any]] = [("t [s]", result.t)]
+    cols += [(f"{n} [{STATE_UNITS[n]}]", row) for n, row in zip(STATE_NAMES, result.x, strict=True)]
+    cols += [
+        (f"{n} [{COMMAND_UNITS[n]}]", row) for n, row in zip(COMMAND_NAMES, result.u, strict=True)
+    ]
+    for name, ch in result.channels.items():
+        units = channel_units(ch)
+        for sig in _SIGNALS:
+            unit = units[sig]
+            cols.append((f"{name}.{sig} [{unit}]" if unit else f"{name}.{sig}", getattr(ch, sig)))
+    return cols
+
+
+def _design_text(scenario: Any) -> str:
+    from .._format import fmt_value
+    from .scenario import VehicleChannel
+
+    lines = [f"{scenario.name}: {len(scenario.channels)} channels", ""]
+    for i, c in enumerate(scenario.channels):
+        states, fin, output, name = c.resolved(f"channels[{i}]")
+        if not isinstance(c, VehicleChannel):
+            gains = c.autopilot.to_config()[c.kind]
+            lines.append(f"{name}: baseline {c.kind} autopilot on {fin}, set point {c.setpoint:g}")
+            lines.append("  gains: " + ", ".join(f"{k} = {v:g}" for k, v in gains.items()))
+            lines.append("")
+            continue
+        d = c.design
+        lines.append(
+            f"{name}: FRSMC on ({', '.join(states)}; {fin}) -> {output}, design by "
+            f"{getattr(d, 'method', 'explicit')}"
+        )
+        table = getattr(d, "table", None)
+        if callable(table):
+            lines += ["", table(), ""]
+        lines.append(f"  surface (eq. 5): g = {fmt_value(d.g)}, lambda = {d.lam:.6g}")
+        poles = getattr(d, "poles", None)
+        if poles is not None:
+            lines.append(f"  sliding poles eig(A_eq), eq. (8): {fmt_value(poles)}")
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
+def write_vehicle_run(
+    result: Any,
+    out: str | Path,
+    *,
+    fmt: str = "png",
+    dpi: int = 110,
+    force: bool = False,
+    csv_every: int = 10,
+) -> list[Path]:
+    """Write one vehicle run: ``timeseries.csv``, ``timeseries.npz``, ``metrics.json``,
+    ``design.txt`` and the plots ``states``, ``channels`` and ``path``.
+
+    Parameters
+    ----------
+    result : VehicleResult
+        The run.
+    out : str or Path
+        Output folder (created if needed).
+    fmt : {"png", "pdf"}
+        Plot format.
+    dpi : int
+        PNG resolution.
+    force : bool
+        Replace files that exist; without it an existing file is an error and nothing is
+        written. Either way a file is created new, never written through a link.
+    csv_every : int
+        Write every ``csv_every``-th recorded sample (and the last) to the CSV.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Raises
+    ------
+    ConfigError
+        An output file exists and ``force`` is not given.
+
+    Notes
+    -----
+    The CSV's columns are ``t``, every state and every command (absolute, the unit in
+    brackets: ``z [m]``, ``delta_s_c [rad]``), then per channel ``NAME.y``, ``NAME.y_ref``,
+    ``NAME.u``, ``NAME.u_nominal``, ``NAME.u_switch``, ``NAME.sigma``, ``NAME.k``,
+    ``NAME.u_command`` (the channel's signals: deviations from the trim, as
+    :class:`ChannelResult` has them), 17 significant digits. The NPZ has every sample:
+    ``t``, ``x`` (15, N), ``u`` (3, N), ``state_names``, ``command_names`` and the channels'
+    signals as ``NAME.SIGNAL``. ``metrics.json`` has, per channel, its kind, fin, output,
+    metrics and their units.
+    """
+    from matplotlib.figure import Figure
+
+    from .. import cli
+    from .._coerce import count
+    from ..metrics import METRICS
+    from ..plot import tex_safe
+
+    out = Path(out)
+    paths = [out / name.format(fmt=fmt) for name in VEHICLE_RUN_FILES]
+    cli._refuse_existing(paths, force)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_every = count(csv_every, "csv_every")
+    csv_path, npz, metrics, design_txt, states, channels, path = paths
+    written: list[Path] = []
+    cols = _columns(result)
+    rows = cli._rows(len(result), csv_every)
+    with cli._new_file(csv_path, force=force) as fh:
+        np.savetxt(
+            fh,
+            np.column_stack([c for _, c in cols])[rows],
+            delimiter=",",
+            header=cli._csv_header([n for n, _ in cols]),
+            comments="",
+            fmt="%.17g",
+        )
+    written.append(csv_path)
+    arrays: dict[str, Any] = {
+        "t": result.t,
+        "x": result.x,
+        "u": result.u,
+        "state_names": np.array(STATE_NAMES),
+        "command_names": np.array(COMMAND_NAMES),
+    }
+    for name, ch in result.channels.items():
+        arrays.update({f"{name}.{sig}": getattr(ch, sig) for sig in _SIGNALS})
+    with cli._new_file(npz, binary=True, force=force) as fh:
+        np.savez(fh, **arrays)
+    written.append(npz)
+    report = {
+        "scenario": result.scenario.name,
+        "steps": result.steps,
+        "channels": {
+            name: {
+                "kind": ch.kind,
+                "input": ch.input,
+                "output": ch.output,
+                "states": list(ch.states),
+                "metrics": {k: (v if np.isfinite(v) else None) for k, v in ch.metrics.items()},
+                "units": _metric_units(ch),
+                "signal_units": channel_units(ch),
+            }
+            for name, ch in result.channels.items()
+        },
+        "definitions": {k: m.definition for k, m in METRICS.items()},
+        "csv_every": csv_every,
+    }
+    with cli._new_file(metrics, force=force) as fh:
+        fh.write(json.dumps(report, indent=2) + "\n")
+    written.append(metrics)
+    with cli._new_file(design_txt, force=force) as fh:
+        fh.write(_design_text(result.scenario) + "\n")
+    written.append(design_txt)
+
+    title = tex_safe(result.scenario.name)
+    written.append(cli._save(_states_figure(result, title, Figure), states, fmt, dpi, force))
+    written.append(cli._save(_channels_figure(result, title, Figure), channels, fmt, dpi, force))
+    written.append(cli._save(_path_figure(result, title, Figure), path, fmt, dpi, force))
+    return written
+
+
+def _states_figure(result: Any, title: str, Figure: Any) -> Any:
+    deg = np.degrees
+    fig = Figure(figsize=(13.0, 9.0), layout="constrained")
+    ax = fig.subplots(3, 3, sharex=True)
+    t, x, u = result.t, result.x, result.u
+    panels = (
+        (ax[0, 0], (("z", 1.0, "depth z"),), "depth (m, down)", True),
+        (ax[0, 1], (("psi", deg, "heading psi"),), "heading (deg)", False),
+        (ax[0, 2], (("theta", deg, "pitch theta"), ("phi", deg, "roll phi")), "(deg)", False),
+        (ax[1, 0], (("u", 1.0, "surge u"), ("v", 1.0, "sway v"), ("w", 1.0, "heave w")), "(m/s)",
+         False),
+        (ax[1, 1], (("p", deg, "p"), ("q", deg, "q"), ("r", deg, "r")), "rates (deg/s)", False),
+        (ax[1, 2], (("n", 1.0, "propeller n"),), "(rpm)", False),
+    )
+    for a, series, label, invert in panels:
+        for name, scale, text in series:
+            v = scale(x[_I[name]]) if callable(scale) else x[_I[name]]
+            a.plot(t, v, label=text)
+        a.set_ylabel(label)
+        if invert:
+            a.invert_yaxis()
+        a.legend(fontsize="small")
+    a = ax[1, 2]
+    a.plot(t, u[2], "--", lw=0.8, label="command n_c")
+    a.legend(fontsize="small")
+    for col, (fin, k, text) in enumerate((("delta_r", 0, "rudder"), ("delta_s", 1, "stern plane"))):
+        a = ax[2, col]
+        a.plot(t, deg(u[k]), lw=0.8, alpha=0.7, label=f"command {COMMAND_NAMES[k]}")
+        a.plot(t, deg(x[_I[fin]]), label=f"actual {fin}")
+        a.set_ylabel(f"{text} (deg)")
+        a.legend(fontsize="small")
+    a = ax[2, 2]
+    a.plot(x[_I["y"]], x[_I["x"]])
+    a.set_xlabel("east y (m)")
+    a.set_ylabel("north x (m)")
+    a.set_title("horizontal path", fontsize="small")
+    for a in ax[2, :2]:
+        a.set_xlabel("time t (s)")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"{title}: vehicle states")
+    return fig
+
+
+def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
+    chans = list(result.channels.values())
+    fig = Figure(figsize=(14.0, 3.2 * len(chans) + 0.6), layout="constrained")
+    ax = np.atleast_2d(fig.subplots(len(chans), 4, sharex=True, squeeze=False))
+    t = result.t
+    for r, ch in enumerate(chans):
+        units = channel_units(ch)
+        angle = units["y"] == "rad"
+        ys = np.degrees if angle else (lambda v: v)
+        yu = "deg" if angle else units["y"]
+        a = ax[r, 0]
+        a.plot(t, ys(ch.y), label=f"{ch.output} - trim")
+        a.plot(t, ys(ch.y_ref), "--", label="reference y_ref")
+        a.set_ylabel(f"{ch.name}: y ({yu})")
+        a.legend(fontsize="small")
+        a = ax[r, 1]
+        a.plot(t, np.degrees(ch.u_command), lw=0.8, alpha=0.7, label="u command")
+        a.plot(t, np.degrees(ch.u), label="u (limited)")
+        a.plot(t, np.degrees(ch.u_nominal), ":", lw=0.8, label="u_nominal")
+        a.set_ylabel(f"{ch.name}: fin {ch.input} - trim (deg)")
+        a.legend(fontsize="small")
+        a = ax[r, 2]
+        a.plot(t, ch.sigma)
+        a.set_ylabel(f"{ch.name}: sigma ({units['sigma'] or '-'})")
+        a = ax[r, 3]
+        a.plot(t, ch.k)
+        a.set_ylabel(f"{ch.name}: k ({units['k'] or '-'})")
+        if ch.kind != "frsmc":
+            a.set_title("baseline: no switching gain", fontsize="small")
+    for a in ax[-1]:
+        a.set_xlabel("time t (s)")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"{title}: channels (deviations from the trim)")
+    return fig
+
+
+def _path_figure(result: Any, title: str, Figure: Any) -> Any:
+    x = result.x
+    fig = Figure(figsize=(9.0, 7.0), layout="constrained")
+    a = fig.add_subplot(projection="3d")
+    north, east, down = x[_I["x"]], x[_I["y"]], x[_I["z"]]
+    a.plot(east, north, down)
+    a.plot(east[:1], north[:1], down[:1], "ks", label="start")
+    a.plot(east[-1:], north[-1:], down[-1:], "o", label="end")
+    a.invert_zaxis()
+    a.set_xlabel("east y (m)")
+    a.set_ylabel("north x (m)")
+    a.set_zlabel("depth z (m, down)")
+    a.legend()
+    a.set_title(f"{title}: path over {result.t[-1]:g} s")
+    return fig

@@ -1,0 +1,644 @@
+"""Vehicle scenarios as TOML files (schema: ``docs/scenario-files.md``, "Vehicle scenarios"):
+read into a :class:`frsmc.vehicles.VehicleScenario` and written back.
+
+A vehicle file has a ``[vehicle]`` table (any :class:`Remus100` parameter, the current among
+them), a ``[trim]`` (the operating point the channels are designed about), ``[simulation]``
+(the run: ``t_final``, ``dt``, ``start``, the held ``rpm``, ...) and ``[[channels]]``, each an
+FRSMC loop (``kind = "frsmc"``) or a channel of the baseline autopilot (``kind =
+"baseline_depth"`` / ``"baseline_heading"``). An FRSMC channel's law, reference and design
+are written as in a linear file (``[channels.controller]``, ``[channels.reference]``,
+``[channels.design]``, ...): the same readers and the same settings table
+(:mod:`frsmc.schema`) build them. :func:`frsmc.scenario_file.load_scenario` reads either kind
+of file; this module is what it calls for a vehicle file.
+
+Example
+-------
+>>> from frsmc.scenario_file import load_scenario
+>>> s = load_scenario("examples/remus100_reference_manoeuvre.toml")  # doctest: +SKIP
+>>> frsmc.simulate(s)  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from .. import scenario_file as _lin
+from .._format import show
+from .._parts import field_kind, toml_type
+from ..design import RootLocusSteps
+from ..errors import ConfigError, FrsmcWarning
+from ..law import FuzzyGain, Sign
+from ..plant import Plant
+from ..scenario import SETTINGS
+from ..tuner import FuzzyTuner
+from .autopilot import BaselineAutopilot
+from .baseline import BASELINE_KINDS, BaselineChannel
+from .design_autopilot import STARTS
+from .linearize import linearize
+from .model import STATE_NAMES, Remus100
+from .scenario import VehicleChannel, VehicleScenario
+from .trim import Trim
+
+__all__ = [
+    "VEHICLE_SCHEMA",
+    "BLOCKS",
+    "is_vehicle_file",
+    "vehicle_scenario_from_dict",
+    "dumps_vehicle_scenario",
+]
+
+#: The named linear blocks a channel may be designed on: states, input, output.
+BLOCKS: dict[str, tuple[tuple[str, ...], str, str]] = {
+    "steering": (("v", "r", "psi"), "delta_r", "psi"),
+    "diving": (("q", "theta", "z"), "delta_s", "z"),
+}
+
+# A VehicleChannel's field for a linear setting whose Python name differs.
+_CHANNEL_NAME = {"actuator_lag": "lag"}
+_CHANNEL_FIELDS = {f.name for f in dataclasses.fields(VehicleChannel)}
+# The law's settings (rows of the linear scenario's table, frsmc.schema) by TOML table; a row
+# whose field a VehicleChannel lacks is refused with a message saying so.
+_LAW_TABLES = ("controller", "actuator", "sensor")
+_LAW_ROWS = tuple(row for row in SETTINGS if row.toml.split(".", 1)[0] in _LAW_TABLES)
+# The run's settings: the linear [simulation] rows that a VehicleScenario has, and the
+# vehicle's own (the held commands, where the run starts).
+_RUN_FIELDS = {f.name for f in dataclasses.fields(VehicleScenario)}
+_RUN_ROWS = tuple(
+    row for row in SETTINGS if row.toml.startswith("simulation.") and row.python in _RUN_FIELDS
+)
+_HELD = ("rpm", "delta_r", "delta_s")
+_TRIM_KEYS = ("rpm", "speed", "heading", "depth", "in_current", "state", "command")
+_FRSMC_KEYS = (
+    "kind",
+    "name",
+    "block",
+    "states",
+    "input",
+    "output",
+    "plant",
+    "design",
+    "controller",
+    "tuner",
+    "reference",
+    "actuator",
+    "sensor",
+)
+_BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
+
+#: Allowed keys of every table of a vehicle file, by table path (``channels[].<kind>`` the
+#: keys of a channel of that kind); the FRSMC channel's law tables are the linear file's
+#: (:data:`frsmc.scenario_file.SCHEMA`).
+VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
+    "": frozenset({"name", "description", "vehicle", "trim", "simulation", "channels", "sources"}),
+    "vehicle": frozenset(Remus100.defaults()),
+    "trim": frozenset(_TRIM_KEYS),
+    "simulation": frozenset({*(row.toml.split(".", 1)[1] for row in _RUN_ROWS), *_HELD, "start"}),
+    "channels[].frsmc": frozenset(_FRSMC_KEYS),
+    "channels[].plant": frozenset({"A", "b", "c", "A_nominal"}),
+    **{
+        f"channels[].baseline_{k}": frozenset(_BASELINE_KEYS)
+        for k in BASELINE_KINDS  # the gains: those of BaselineAutopilot's channel
+    },
+    **{
+        f"channels[].gains.{k}": frozenset(g) for k, g in BaselineAutopilot().to_config().items()
+    },
+}
+
+_KINDS = ("frsmc", *(f"baseline_{k}" for k in BASELINE_KINDS))
+
+
+def is_vehicle_file(data: Mapping[str, Any]) -> bool:
+    """Whether parsed TOML is a vehicle scenario (it has ``[vehicle]`` or ``[[channels]]``).
+
+    Parameters
+    ----------
+    data : mapping
+        As :func:`tomllib.loads` returns it.
+
+    Returns
+    -------
+    bool
+    """
+    return isinstance(data, Mapping) and ("vehicle" in data or "channels" in data)
+
+
+# ---------------------------------------------------------------- reading
+
+
+def vehicle_scenario_from_dict(
+    data: Mapping[str, Any], *, source: str = "<dict>"
+) -> VehicleScenario:
+    """Build a vehicle scenario from the parsed TOML tables.
+
+    Parameters
+    ----------
+    data : mapping
+        As :func:`tomllib.loads` returns it.
+    source : str
+        Where it came from, for error messages.
+
+    Returns
+    -------
+    VehicleScenario
+        Checked by building its core configuration once.
+
+    Raises
+    ------
+    ConfigError
+        An unknown key, a wrong type, a bad value, a channel reading a state that does not
+        exist, two channels on one fin, a design for another state set: the message names
+        the key as the file writes it (``channels[1].states``) and the file.
+    """
+    try:
+        scenario = _build(data)
+        try:
+            scenario.to_config(trajectory=False)
+        except ConfigError as exc:
+            raise _in_file_terms(exc) from None
+    except ConfigError as exc:
+        raise type(exc)(f"{exc} (in {source})", field=exc.field) from None
+    return scenario
+
+
+def _in_file_terms(exc: ConfigError) -> ConfigError:
+    """A VehicleScenario's field name (``channels[0].max_abs_u``) as the file's key."""
+    field = exc.field or ""
+    renames = {
+        "max_abs_u": "actuator.max_abs",
+        "max_rate_u": "actuator.max_rate",
+        "lag": "actuator.lag",
+        "noise_std": "sensor.noise_std",
+        "quantization": "sensor.quantization",
+        "delay": "sensor.delay",
+        "sample_time": "controller.sample_time",
+    }
+    new = field
+    head, dot, rest = field.partition("].")
+    if field.startswith("channels[") and dot:
+        key = rest.split(".", 1)[0].split("[", 1)[0]
+        if key in renames:
+            new = f"{head}].{renames[key]}{rest[len(key) :]}"
+    elif field.split("[", 1)[0] in {row.python for row in _RUN_ROWS} | set(_HELD):
+        new = f"simulation.{field}"
+    msg = str(exc)
+    if new != field and msg.startswith(field):
+        msg = new + msg[len(field) :]
+    return type(exc)(msg, field=new)
+
+
+def _build(data: Mapping[str, Any]) -> VehicleScenario:
+    root = _lin._table(data, "")
+    _lin._check_keys(root, "", VEHICLE_SCHEMA[""])
+    vt = _lin._table(root.get("vehicle", {}), "vehicle")
+    _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
+    params: dict[str, Any] = {}
+    for key, value in vt.items():
+        if isinstance(value, list):
+            params[key] = _lin._vector(value, f"vehicle.{key}").tolist()
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            params[key] = value
+        else:
+            raise ConfigError(
+                f"vehicle.{key}: expected a number or an array of numbers, got "
+                f"{show(value)}",
+                field=f"vehicle.{key}",
+            )
+    with _lin._prefix("vehicle"):
+        vehicle = Remus100(**params)
+    trim, design_vehicle = _trim(_lin._table(root.get("trim", {}), "trim"), vehicle)
+    run = _run(_lin._table(root.get("simulation", {}), "simulation"), trim)
+    chans = root.get("channels")
+    if not isinstance(chans, list) or not chans:
+        raise ConfigError(
+            f"channels: expected one or two [[channels]] tables, got {show(chans)}",
+            field="channels",
+        )
+    lin = None
+    channels: list[VehicleChannel | BaselineChannel] = []
+    for i, item in enumerate(chans):
+        where = f"channels[{i}]"
+        t = _lin._table(item, where)
+        kind = _lin._choice(_lin._need(t, "kind", where), f"{where}.kind", _KINDS)
+        if kind == "frsmc":
+            if lin is None:
+                lin = linearize(design_vehicle, trim)
+            channels.append(_frsmc_channel(t, where, lin))
+        else:
+            channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
+    _one_per_fin(channels)
+    if "name" in root:
+        run["name"] = _lin._string(root["name"], "name")
+    if "description" in root:
+        _lin._string(root["description"], "description")
+    if "sources" in root:
+        for k, v in _lin._table(root["sources"], "sources").items():
+            _lin._string(v, f"sources.{k}")
+    return VehicleScenario(vehicle, trim, channels, **run)
+
+
+def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
+    """The trim and the vehicle the channels' blocks are linearised on."""
+    _lin._check_keys(t, "trim", VEHICLE_SCHEMA["trim"])
+    in_current = t.get("in_current", False)
+    if not isinstance(in_current, bool):
+        raise ConfigError(
+            f"trim.in_current: expected true or false, got {show(in_current)}",
+            field="trim.in_current",
+        )
+    # The design's nominal condition is still water (as design_autopilot takes it): the
+    # current is the disturbance the autopilot meets.
+    design_vehicle = (
+        vehicle if in_current else Remus100(**{**vehicle.parameters(), "current_speed": 0.0})
+    )
+    if "state" in t or "command" in t:
+        other = sorted(set(t) & {"rpm", "speed", "heading", "depth"})
+        if other or "state" not in t or "command" not in t:
+            raise ConfigError(
+                "trim: an explicit trim gives both state (15 numbers) and command (3), and "
+                f"none of rpm, speed, heading, depth; got {sorted(t)}",
+                field="trim",
+            )
+        x = _lin._vector(t["state"], "trim.state")
+        u = _lin._vector(t["command"], "trim.command")
+        for key, v, n in (("state", x, len(STATE_NAMES)), ("command", u, 3)):
+            if v.shape != (n,):
+                raise ConfigError(
+                    f"trim.{key}: expected {n} numbers, got {v.size}", field=f"trim.{key}"
+                )
+        x.setflags(write=False)
+        u.setflags(write=False)
+        res = float(np.max(np.abs(design_vehicle.rhs(x, u)[2:])))
+        return Trim(state=x, command=u, residual=res, iterations=0), design_vehicle
+    kw: dict[str, float] = {}
+    for key in ("rpm", "speed", "heading", "depth"):
+        if key in t:
+            kw[key] = _lin._number(t[key], f"trim.{key}")
+    if ("rpm" in kw) == ("speed" in kw):
+        raise ConfigError(
+            "trim: give exactly one of trim.rpm and trim.speed (or state and command)",
+            field="trim",
+        )
+    with _lin._prefix("trim"):
+        return design_vehicle.trim(**kw), design_vehicle
+
+
+def _run(t: Mapping[str, Any], trim: Trim) -> dict[str, Any]:
+    _lin._check_keys(t, "simulation", VEHICLE_SCHEMA["simulation"])
+    out: dict[str, Any] = {}
+    for row in _RUN_ROWS:
+        key = row.toml.split(".", 1)[1]
+        if key in t:
+            out[row.python] = _lin._setting(row.kind, t[key], row.toml)
+    for key in _HELD:
+        if key in t:
+            out[key] = _lin._number(t[key], f"simulation.{key}")
+    if "start" in t:
+        start = _lin._choice(t["start"], "simulation.start", STARTS)
+        if "x0" in t:
+            raise ConfigError(
+                f"simulation.start: give start or x0, not both (start = {start!r})",
+                field="simulation.start",
+            )
+        if start == "rest":
+            out["x0"] = np.zeros(len(STATE_NAMES))
+    if "x0" in out:
+        out["x0"] = np.asarray(out["x0"], dtype=float)
+    return out
+
+
+def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel:
+    _lin._check_keys(t, where, VEHICLE_SCHEMA["channels[].frsmc"], note="kind = 'frsmc'")
+    names: dict[str, Any] = {}
+    if "block" in t:
+        block = _lin._choice(t["block"], f"{where}.block", tuple(BLOCKS))
+        clash = sorted(set(t) & {"states", "input", "output"})
+        if clash:
+            raise ConfigError(
+                f"{where}.{clash[0]}: give block = {block!r} or states, input and output, "
+                "not both",
+                field=f"{where}.{clash[0]}",
+            )
+        states, fin, output = BLOCKS[block]
+    else:
+        for key in ("states", "input", "output"):
+            _lin._need(t, key, where)
+        states = tuple(_lin._string_list(t["states"], f"{where}.states"))
+        for k, s in enumerate(states):
+            if s not in STATE_NAMES:
+                raise ConfigError(
+                    f"{where}.states[{k}]: {s!r} is not a state of the vehicle "
+                    f"({', '.join(STATE_NAMES)})",
+                    field=f"{where}.states[{k}]",
+                )
+        fin = _lin._string(t["input"], f"{where}.input")
+        output = _lin._string(t["output"], f"{where}.output")
+    if "plant" in t:
+        plant = _explicit_plant(_lin._table(t["plant"], f"{where}.plant"), where, states)
+        names = {"states": states, "input": fin, "output": output}
+    else:
+        try:
+            with warnings.catch_warnings():
+                # A block's slow zero (the steering block's sway zero): cancelled on purpose,
+                # as design_autopilot does; docs/vehicles.md explains it.
+                warnings.simplefilter("ignore", FrsmcWarning)
+                plant = lin.subsystem(states, fin, output, warn=False)
+        except ConfigError as exc:
+            raise _under(exc, where) from None
+    design_t = _lin._table(_lin._need(t, "design", where), f"{where}.design")
+    design = _lin._design(design_t, plant, f"{where}.design")
+    if design.g.shape != (len(states),):
+        raise ConfigError(
+            f"{where}.design: a design of order {design.g.shape[0]} for a channel on "
+            f"{len(states)} states ({', '.join(states)})",
+            field=f"{where}.design",
+        )
+    kw: dict[str, Any] = _lin._controller(t, f"{where}.")
+    kw["reference"] = _lin._variant(
+        _lin._need(t, "reference", where), f"{where}.reference", "reference", {}
+    )
+    for table in _LAW_TABLES:
+        if table in t:
+            _lin._check_keys(_lin._table(t[table], f"{where}.{table}"), f"{where}.{table}",
+                             _lin.SCHEMA[table])
+    for row in _LAW_ROWS:
+        table, key = row.toml.split(".", 1)
+        if table in t and key in t[table]:
+            name = _CHANNEL_NAME.get(row.python, row.python)
+            path = f"{where}.{row.toml}"
+            if name not in _CHANNEL_FIELDS:
+                raise ConfigError(
+                    f"{path}: not available on a vehicle channel (its law runs "
+                    f"{'the digital law' if key == 'discretization' else 'the default'}); "
+                    f"got {show(t[table][key])}",
+                    field=path,
+                )
+            kw[name] = _lin._setting(row.kind, t[table][key], path)
+    if "name" in t:
+        kw["name"] = _lin._string(t["name"], f"{where}.name")
+    return VehicleChannel(plant, design, **names, **kw)
+
+
+def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -> Any:
+    _lin._check_keys(t, f"{where}.plant", VEHICLE_SCHEMA["channels[].plant"])
+    for key in ("A", "b", "c"):
+        _lin._need(t, key, f"{where}.plant")
+    A = _lin._matrix(t["A"], f"{where}.plant.A")
+    b = _lin._vector(t["b"], f"{where}.plant.b")
+    c = _lin._vector(t["c"], f"{where}.plant.c")
+    extra = {}
+    if "A_nominal" in t:
+        extra["A_nominal"] = _lin._matrix(t["A_nominal"], f"{where}.plant.A_nominal")
+    if b.shape != (len(states),):
+        raise ConfigError(
+            f"{where}.plant.b: expected {len(states)} values (one per state of "
+            f"{', '.join(states)}), got {b.size}",
+            field=f"{where}.plant.b",
+        )
+    with _lin._prefix(f"{where}.plant"):
+        return Plant(A, b, c, **extra)
+
+
+def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineChannel:
+    _lin._check_keys(
+        t, where, VEHICLE_SCHEMA[f"channels[].baseline_{kind}"], note=f"kind = 'baseline_{kind}'"
+    )
+    gains_t = _lin._table(t.get("gains", {}), f"{where}.gains")
+    _lin._check_keys(gains_t, f"{where}.gains", VEHICLE_SCHEMA[f"channels[].gains.{kind}"])
+    gains = {k: _lin._number(v, f"{where}.gains.{k}") for k, v in gains_t.items()}
+    with _lin._prefix(f"{where}.gains"):
+        autopilot = BaselineAutopilot(**gains)
+    kw: dict[str, Any] = {}
+    if "sample_time" in t:
+        kw["sample_time"] = _lin._number(t["sample_time"], f"{where}.sample_time")
+    if "name" in t:
+        kw["name"] = _lin._string(t["name"], f"{where}.name")
+    setpoint = _lin._number(_lin._need(t, "setpoint", where), f"{where}.setpoint")
+    return BaselineChannel(kind, setpoint, autopilot, **kw)
+
+
+def _one_per_fin(channels: list[VehicleChannel | BaselineChannel]) -> None:
+    fins: dict[str, int] = {}
+    for i, c in enumerate(channels):
+        _, fin, _, _ = c.resolved(f"channels[{i}]")
+        fin = fin.removesuffix("_c")
+        if fin in fins:
+            raise ConfigError(
+                f"channels[{i}].input: {fin} is already driven by channels[{fins[fin]}]; one "
+                "channel per fin",
+                field=f"channels[{i}].input",
+            )
+        fins[fin] = i
+
+
+def _under(exc: ConfigError, where: str) -> ConfigError:
+    field = exc.field or ""
+    new = f"{where}.{field}" if field else where
+    msg = str(exc)
+    msg = f"{where}.{msg}" if field and msg.startswith(field) else f"{where}: {msg}"
+    return type(exc)(msg, field=new)
+
+
+# ---------------------------------------------------------------- writing
+
+
+def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
+    """A vehicle scenario as the text of a TOML file; loading it gives the same run, bit for
+    bit.
+
+    Parameters
+    ----------
+    scenario : VehicleScenario
+        The scenario. A channel whose block is the linearisation of the file's vehicle and
+        trim is written by its states, input and output (and a root-locus design by its
+        ``zeta``, ``wn``); any other by its matrices and surface coefficients.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ConfigError
+        A part that has no file form (a reference of your own class).
+    """
+    s = scenario
+    lines = [
+        "# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md, "
+        '"Vehicle scenarios").',
+        f"name = {_lin._toml(s.name)}",
+    ]
+    defaults = Remus100.defaults()
+    vehicle = {
+        k: _lin._plain(v)
+        for k, v in s.vehicle.parameters().items()
+        if v is not None and v != defaults.get(k)
+    }
+    trim_t, lin = _trim_table(s)
+    tables: list[tuple[str, dict[str, Any]]] = [
+        ("vehicle", vehicle),
+        ("trim", trim_t),
+        ("simulation", _run_table(s)),
+    ]
+    for name, body in tables:
+        lines += ["", f"[{name}]"] + [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+    for i, c in enumerate(s.channels):
+        lines += ["", "[[channels]]"]
+        body, subs = _channel_tables(c, f"channels[{i}]", lin)
+        lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+        for sub, st in subs:
+            lines += ["", f"[channels.{sub}]"]
+            lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in st.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _same(a: Any, b: Any) -> bool:
+    return bool(np.array_equal(np.asarray(a), np.asarray(b)))
+
+
+def _trim_table(s: VehicleScenario) -> tuple[dict[str, Any], Any]:
+    """The ``[trim]`` that rebuilds the scenario's trim bit for bit, and the linearisation
+    its channels' blocks would be cut from."""
+    tr = s.trim
+    heading, depth = float(tr.state[STATE_NAMES.index("psi")]), float(tr.state[2])
+    still = Remus100(**{**s.vehicle.parameters(), "current_speed": 0.0})
+    for in_current, v in ((False, still), (True, s.vehicle)):
+        for key, value in (("rpm", tr.rpm), ("speed", tr.speed)):
+            try:
+                found = v.trim(**{key: value}, heading=heading, depth=depth)
+            except ConfigError:
+                continue
+            if _same(found.state, tr.state) and _same(found.command, tr.command):
+                t: dict[str, Any] = {key: value}
+                if heading:
+                    t["heading"] = heading
+                if depth:
+                    t["depth"] = depth
+                if in_current:
+                    t["in_current"] = True
+                return t, linearize(v, found)
+    t = {"state": _lin._plain(tr.state), "command": _lin._plain(tr.command)}
+    return t, linearize(still, tr)
+
+
+def _run_table(s: VehicleScenario) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    defaults = {f.name: f.default for f in dataclasses.fields(VehicleScenario)}
+    for row in _RUN_ROWS:
+        v = getattr(s, row.python)
+        if v is None:
+            continue
+        if row.python == "x0":
+            x0 = np.asarray(v, dtype=float)
+            if not x0.any() and not np.signbit(x0).any():
+                out["start"] = "rest"
+            elif not _same(x0, s.trim.state):
+                out["x0"] = _lin._plain(x0)
+            continue
+        if not (type(v) is type(defaults[row.python]) and v == defaults[row.python]):
+            out[row.toml.split(".", 1)[1]] = _lin._plain(v)
+    for key in _HELD:
+        v = getattr(s, key)
+        if v is not None:
+            out[key] = float(v)
+    return out
+
+
+def _channel_tables(
+    c: VehicleChannel | BaselineChannel, where: str, lin: Any
+) -> tuple[dict[str, Any], list[tuple[str, dict[str, Any]]]]:
+    if isinstance(c, BaselineChannel):
+        body: dict[str, Any] = {"kind": f"baseline_{c.kind}", "setpoint": float(c.setpoint)}
+        if c.name is not None:
+            body["name"] = c.name
+        if c.sample_time != 0.02:
+            body["sample_time"] = float(c.sample_time)
+        mine = c.autopilot.to_config()[c.kind]
+        published = BaselineAutopilot().to_config()[c.kind]
+        gains = {k: v for k, v in mine.items() if v != published[k]}
+        return body, ([("gains", gains)] if gains else [])
+    states, fin, output, _ = c.resolved(where)
+    body = {"kind": "frsmc"}
+    if c.name is not None:
+        body["name"] = c.name
+    subs: list[tuple[str, dict[str, Any]]] = []
+    block = next((b for b, spec in BLOCKS.items() if spec == (states, fin, output)), None)
+    cut = None
+    if fin in STATE_NAMES or fin.endswith("_c"):
+        try:
+            cut = lin.subsystem(states, fin, output, warn=False)
+        except ConfigError:
+            cut = None
+    from_lin = (
+        cut is not None
+        and _same(cut.A, c.plant.A)
+        and _same(cut.A_nominal, c.plant.A_nominal)
+        and _same(cut.b, c.plant.b)
+        and _same(cut.c, c.plant.c)
+        and (c.output is None or c.output == output)
+    )
+    if from_lin and block is not None:
+        body["block"] = block
+    else:
+        body.update({"states": list(states), "input": fin, "output": output})
+    if not from_lin:
+        p: dict[str, Any] = {
+            "A": _lin._plain(c.plant.A),
+            "b": _lin._plain(c.plant.b),
+            "c": _lin._plain(c.plant.c),
+        }
+        if not _same(c.plant.A_nominal, c.plant.A):
+            p["A_nominal"] = _lin._plain(c.plant.A_nominal)
+        subs.append(("plant", p))
+    steps = getattr(c.design, "steps", None)
+    if isinstance(steps, RootLocusSteps) and from_lin:
+        design = {"method": "root_locus", "zeta": steps.zeta, "wn": steps.wn}
+        design["far_factor"] = steps.far_factor
+    else:
+        g = np.asarray(c.design.g, dtype=float)
+        design = {
+            "method": "explicit",
+            "g": _lin._plain(g),
+            "lambda": float(c.design.lam),
+            "kind": getattr(c.design, "kind", "integral"),
+        }
+    subs.append(("design", design))
+    controller: dict[str, Any] = {}
+    if isinstance(c.switching, Sign):
+        controller["switching"] = "sign"
+    else:
+        controller["boundary_layer"] = float(c.switching.phi)  # type: ignore[attr-defined]
+    law: dict[str, dict[str, Any]] = {t: {} for t in _LAW_TABLES}
+    channel_defaults = {f.name: f.default for f in dataclasses.fields(VehicleChannel)}
+    for row in _LAW_ROWS:
+        name = _CHANNEL_NAME.get(row.python, row.python)
+        if name not in _CHANNEL_FIELDS:
+            continue
+        v = getattr(c, name)
+        if v is None or (type(v) is type(channel_defaults[name]) and v == channel_defaults[name]):
+            continue
+        table, key = row.toml.split(".", 1)
+        law[table][key] = _lin._plain(v)
+    controller.update(law["controller"])
+    subs.append(("controller", controller))
+    gain = {"type": toml_type(type(c.gain))}
+    for f in dataclasses.fields(c.gain):  # type: ignore[arg-type]
+        if field_kind(f) != "tuner":
+            gain[f.name] = _lin._plain(getattr(c.gain, f.name))
+    subs.append(("controller.gain", gain))
+    if isinstance(c.gain, FuzzyGain):
+        tuner = _lin._plain(c.gain.tuner.to_config())
+        default = FuzzyTuner().to_config()
+        changed = {k: v for k, v in tuner.items() if v != default[k]}
+        if changed:
+            subs.append(("tuner", changed))
+    subs.append(("reference", _lin._part_table(c.reference)))
+    for table in ("actuator", "sensor"):
+        if law[table]:
+            subs.append((table, law[table]))
+    return body, subs
+
