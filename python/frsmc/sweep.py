@@ -575,7 +575,7 @@ def run(args: argparse.Namespace) -> int:
         return 130
 
     if not isinstance(result, BatchResult):
-        return _write_vehicle_sweep(result, args, label, elapsed)
+        return _write_vehicle_sweep(result, args, label, elapsed, factory())
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     csv = out / "sweep.csv"
@@ -605,12 +605,13 @@ def run(args: argparse.Namespace) -> int:
 class _FileRun:
     """A vehicle file's scenario flown on a perturbed vehicle from its trim (the
     ``f(vehicle, trim, draw)`` of :func:`frsmc.vehicles.robustness`): the channels keep the
-    file's nominal design; only the run is about the perturbed trim."""
+    file's nominal design; only the run is about the perturbed trim, its propeller at the
+    trim's rpm (the draw's speed), not the file's held ``rpm``."""
 
     scenario: VehicleScenario
 
     def __call__(self, vehicle: Any, trim: Any, draw: Mapping[str, float]) -> VehicleScenario:
-        return self.scenario.replace(vehicle=vehicle, trim=trim)
+        return self.scenario.replace(vehicle=vehicle, trim=trim, rpm=None)
 
 
 def _uncertainty_study(
@@ -704,11 +705,19 @@ def vehicle_sweep_summary(
     return out
 
 
-def _write_vehicle_sweep(result: Any, args: argparse.Namespace, label: str, elapsed: float) -> int:
+def _write_vehicle_sweep(
+    result: Any, args: argparse.Namespace, label: str, elapsed: float, nominal: Any
+) -> int:
     import csv as _csv
     import json
 
     from .vehicles import RobustnessResult
+    from .vehicles.run_files import channel_metric_units
+
+    units: dict[str, dict[str, str]] = {}
+    for i, c in enumerate(nominal.channels):
+        _, fin, output, name = c.resolved(f"channels[{i}]")
+        units[name] = channel_metric_units(output, fin)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -725,7 +734,9 @@ def _write_vehicle_sweep(result: Any, args: argparse.Namespace, label: str, elap
     else:
         assert isinstance(result, VehicleBatchResult)
         params, metrics, errors, ok = result.parameters, result.metrics, result.errors, result.ok
-        fig = plot_vehicle_sweep(result, title=f"frsmc sweep, {label} (seed {args.seed})")
+        fig = plot_vehicle_sweep(
+            result, title=f"frsmc sweep, {label} (seed {args.seed})", units=units
+        )
         summary = vehicle_sweep_summary(metrics, ok)
         (out / "sweep.json").write_text(
             json.dumps({"runs": len(result), "failed": result.n_failed, "channels": summary},
@@ -747,10 +758,11 @@ def _write_vehicle_sweep(result: Any, args: argparse.Namespace, label: str, elap
         )
         for ch, row in vehicle_sweep_summary(metrics, ok).items():
             ts, os_, fin = row["settling_time"], row["overshoot"], row["max_abs_fin"]
+            y = units.get(ch, {}).get("overshoot", "")
             print(
                 f"  {ch}: settled in {row['settled']}/{row['runs']}; settling time median "
                 f"{ts['median']:.4g} s (max {ts['max']:.4g}), overshoot median "
-                f"{os_['median']:.3g} (max {os_['max']:.3g}), max |fin| median "
+                f"{os_['median']:.3g} {y} (max {os_['max']:.3g}), max |fin| median "
                 f"{fin['median']:.3g} rad (max {fin['max']:.3g})"
             )
     return 0
@@ -762,6 +774,7 @@ def plot_vehicle_sweep(
     *,
     fig: Any = None,
     title: str | None = None,
+    units: Mapping[str, Mapping[str, str]] | None = None,
 ) -> Any:
     """Each channel's metrics against each varied parameter (rows: channel and metric).
 
@@ -775,6 +788,9 @@ def plot_vehicle_sweep(
         Drawn into (a new one when omitted).
     title : str, optional
         Put before the run count in the figure's title.
+    units : mapping, optional
+        ``units[channel][metric]``, for the axis labels
+        (:func:`frsmc.vehicles.run_files.channel_metric_units`).
 
     Returns
     -------
@@ -787,7 +803,9 @@ def plot_vehicle_sweep(
     params = list(result.parameters) or ["run"]
     rows = [(ch, m) for ch in result.metrics for m in metrics]
     if fig is None:
-        fig = Figure(figsize=(3.6 * len(params) + 0.6, 2.2 * len(rows) + 0.6))
+        fig = Figure(
+            figsize=(3.6 * len(params) + 0.6, 2.2 * len(rows) + 0.6), layout="constrained"
+        )
     axes = np.atleast_2d(fig.subplots(len(rows), len(params), squeeze=False))
     ok = result.ok
     for c, pname in enumerate(params):
@@ -800,10 +818,10 @@ def plot_vehicle_sweep(
             if r == len(rows) - 1:
                 ax.set_xlabel(pname)
             if c == 0:
-                ax.set_ylabel(f"{ch}\n{m}", fontsize="small")
+                unit = (units or {}).get(ch, {}).get(m, "")
+                ax.set_ylabel(f"{ch}\n{m}" + (f" ({unit})" if unit else ""), fontsize="small")
             ax.grid(True, alpha=0.3)
             no_offset(ax)
     text = f"{len(result)} runs" + (f", {result.n_failed} failed (red lines)" if result.n_failed else "")
     fig.suptitle(f"{title}: {text}" if title else text)
-    fig.tight_layout()
     return fig

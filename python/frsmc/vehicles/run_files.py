@@ -13,7 +13,7 @@ import numpy as np
 
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS
 
-__all__ = ["VEHICLE_RUN_FILES", "channel_units", "write_vehicle_run"]
+__all__ = ["VEHICLE_RUN_FILES", "channel_units", "channel_metric_units", "write_vehicle_run"]
 
 #: The files :func:`write_vehicle_run` writes, ``{fmt}`` the plot format.
 VEHICLE_RUN_FILES = (
@@ -43,28 +43,43 @@ def channel_units(channel: Any) -> dict[str, str]:
     -------
     dict of str to str
         ``y``, ``y_ref`` in the output's unit; ``u``, ``u_nominal``, ``u_switch``,
-        ``u_command`` in rad (fin angles); ``sigma`` in the output's unit and ``k`` per
-        second for an FRSMC channel (sigma of eq. 5 with ``g^T c`` scaled to the output);
-        the baseline heading autopilot's sigma in rad/s, its k 0 (no unit).
+        ``u_command`` in rad (fin angles); for an FRSMC channel ``sigma`` in rad*s and ``k``
+        in rad (``sigma' = g^T b u + ...`` with ``g^T b = 1``, eqs. 5, 13, 18, as
+        :func:`frsmc.plot.signal_unit`); the baseline heading autopilot's sigma in rad/s,
+        its k 0 (no unit).
     """
     y = STATE_UNITS[channel.output]
     fin = COMMAND_UNITS[channel.input]
     out = {"y": y, "y_ref": y, "u": fin, "u_nominal": fin, "u_switch": fin, "u_command": fin}
     if channel.kind == "frsmc":
-        out.update(sigma=y, k=f"{y}/s")
+        out.update(sigma=f"{fin}*s", k=fin)
     else:
         out.update(sigma="rad/s" if channel.output == "psi" else "", k="")
     return out
 
 
-def _metric_units(channel: Any) -> dict[str, str]:
+def channel_metric_units(output: str, fin: str) -> dict[str, str]:
+    """Each metric's unit for a channel of this output and fin (the linear scenario's units,
+    :func:`frsmc.metrics.metric_units`, with the channel's).
+
+    Parameters
+    ----------
+    output : str
+        The channel's output state (``"psi"``, ``"z"``).
+    fin : str
+        The command it drives (``"delta_r_c"``, ``"delta_s_c"``) or the fin's name.
+
+    Returns
+    -------
+    dict of str to str
+    """
     from ..metrics import metric_units
 
     class _Names:  # what metric_units reads of a scenario, for this channel
         state_names = STATE_NAMES
         state_units = tuple(STATE_UNITS[n] for n in STATE_NAMES)
-        output_name = channel.output
-        input_unit = COMMAND_UNITS[channel.input]
+        output_name = output
+        input_unit = COMMAND_UNITS.get(fin, STATE_UNITS.get(fin, ""))
 
     return metric_units(_Names())
 
@@ -209,7 +224,7 @@ def write_vehicle_run(
                 "output": ch.output,
                 "states": list(ch.states),
                 "metrics": {k: (v if np.isfinite(v) else None) for k, v in ch.metrics.items()},
-                "units": _metric_units(ch),
+                "units": channel_metric_units(ch.output, ch.input),
                 "signal_units": channel_units(ch),
             }
             for name, ch in result.channels.items()
@@ -234,7 +249,9 @@ def write_vehicle_run(
 def _states_figure(result: Any, title: str, Figure: Any) -> Any:
     deg = np.degrees
     fig = Figure(figsize=(13.0, 9.0), layout="constrained")
-    ax = fig.subplots(3, 3, sharex=True)
+    ax = fig.subplots(3, 3)
+    for a in ax.flat[1:8]:  # every panel against time; the last is the path
+        a.sharex(ax[0, 0])
     t, x, u = result.t, result.x, result.u
     panels = (
         (ax[0, 0], (("z", 1.0, "depth z"),), "depth (m, down)", True),

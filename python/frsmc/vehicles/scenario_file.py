@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _frsmc
 from .. import scenario_file as _lin
 from .._format import show
 from .._parts import field_kind, toml_type
@@ -35,13 +36,14 @@ from ..errors import ConfigError, FrsmcWarning
 from ..law import FuzzyGain, Sign
 from ..plant import Plant
 from ..scenario import SETTINGS
+from ..schema import user_message
 from ..tuner import FuzzyTuner
 from .autopilot import BaselineAutopilot
 from .baseline import BASELINE_KINDS, BaselineChannel
 from .design_autopilot import STARTS
 from .linearize import linearize
 from .model import STATE_NAMES, Remus100
-from .scenario import VehicleChannel, VehicleScenario
+from .scenario import VehicleChannel, VehicleScenario, _in_user_terms
 from .trim import Trim
 
 __all__ = [
@@ -157,37 +159,53 @@ def vehicle_scenario_from_dict(
     try:
         scenario = _build(data)
         try:
-            scenario.to_config(trajectory=False)
+            try:
+                _frsmc.validate(scenario.to_config(trajectory=False))
+            except ConfigError as exc:
+                raise _in_user_terms(exc) from None  # the core's path -> the scenario's field
         except ConfigError as exc:
-            raise _in_file_terms(exc) from None
+            raise _in_file_terms(exc, scenario) from None
     except ConfigError as exc:
         raise type(exc)(f"{exc} (in {source})", field=exc.field) from None
     return scenario
 
 
-def _in_file_terms(exc: ConfigError) -> ConfigError:
-    """A VehicleScenario's field name (``channels[0].max_abs_u``) as the file's key."""
+# A VehicleChannel's field -> its key in the channel's tables: the law's settings from the
+# settings table, the parts as the linear file names them.
+_FILE_KEYS = {
+    **{_CHANNEL_NAME.get(row.python, row.python): row.toml for row in _LAW_ROWS},
+    "design.lam": "design.lambda",
+    "switching.phi": "controller.boundary_layer",
+    "switching": "controller.switching",
+    "gain": "controller.gain",
+}
+
+
+def _in_file_terms(exc: ConfigError, scenario: VehicleScenario) -> ConfigError:
+    """A VehicleScenario's field name (``channels[0].max_abs_u``) as the file's key
+    (``channels[0].actuator.max_abs``)."""
     field = exc.field or ""
-    renames = {
-        "max_abs_u": "actuator.max_abs",
-        "max_rate_u": "actuator.max_rate",
-        "lag": "actuator.lag",
-        "noise_std": "sensor.noise_std",
-        "quantization": "sensor.quantization",
-        "delay": "sensor.delay",
-        "sample_time": "controller.sample_time",
-    }
     new = field
     head, dot, rest = field.partition("].")
     if field.startswith("channels[") and dot:
-        key = rest.split(".", 1)[0].split("[", 1)[0]
-        if key in renames:
-            new = f"{head}].{renames[key]}{rest[len(key) :]}"
+        try:
+            channel = scenario.channels[int(head.removeprefix("channels["))]
+        except (ValueError, IndexError):
+            channel = None
+        if isinstance(channel, VehicleChannel):
+            key = max(
+                (k for k in _FILE_KEYS if rest == k or rest.startswith((k + ".", k + "["))),
+                key=len,
+                default=None,
+            )
+            if key is not None:
+                new = f"{head}].{_FILE_KEYS[key]}{rest[len(key) :]}"
     elif field.split("[", 1)[0] in {row.python for row in _RUN_ROWS} | set(_HELD):
         new = f"simulation.{field}"
     msg = str(exc)
-    if new != field and msg.startswith(field):
-        msg = new + msg[len(field) :]
+    if msg.startswith(field):
+        # a core path the message refers to (``solver.dt``) as the file's key too
+        msg = new + user_message(msg[len(field) :], "toml")
     return type(exc)(msg, field=new)
 
 
@@ -220,17 +238,19 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
         )
     lin = None
     channels: list[VehicleChannel | BaselineChannel] = []
+    fin_keys: list[str] = []  # the key that chose each channel's fin, for the error
     for i, item in enumerate(chans):
         where = f"channels[{i}]"
         t = _lin._table(item, where)
         kind = _lin._choice(_lin._need(t, "kind", where), f"{where}.kind", _KINDS)
+        fin_keys.append("kind" if kind != "frsmc" else "block" if "block" in t else "input")
         if kind == "frsmc":
             if lin is None:
                 lin = linearize(design_vehicle, trim)
             channels.append(_frsmc_channel(t, where, lin))
         else:
             channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
-    _one_per_fin(channels)
+    _one_per_fin(channels, fin_keys)
     if "name" in root:
         run["name"] = _lin._string(root["name"], "name")
     if "description" in root:
@@ -358,9 +378,14 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             field=f"{where}.design",
         )
     kw: dict[str, Any] = _lin._controller(t, f"{where}.")
-    kw["reference"] = _lin._variant(
-        _lin._need(t, "reference", where), f"{where}.reference", "reference", {}
-    )
+    try:
+        kw["reference"] = _lin._variant(
+            _lin._need(t, "reference", where), f"{where}.reference", "reference", {}
+        )
+    except ConfigError as exc:  # a reference model names its own fields reference.<key>
+        if not (exc.field or "").startswith("reference"):
+            raise
+        raise _under(exc, where) from None
     for table in _LAW_TABLES:
         if table in t:
             _lin._check_keys(_lin._table(t[table], f"{where}.{table}"), f"{where}.{table}",
@@ -421,16 +446,17 @@ def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineCh
     return BaselineChannel(kind, setpoint, autopilot, **kw)
 
 
-def _one_per_fin(channels: list[VehicleChannel | BaselineChannel]) -> None:
+def _one_per_fin(channels: list[VehicleChannel | BaselineChannel], keys: list[str]) -> None:
     fins: dict[str, int] = {}
     for i, c in enumerate(channels):
         _, fin, _, _ = c.resolved(f"channels[{i}]")
         fin = fin.removesuffix("_c")
         if fin in fins:
+            key = keys[i]
             raise ConfigError(
-                f"channels[{i}].input: {fin} is already driven by channels[{fins[fin]}]; one "
+                f"channels[{i}].{key}: {fin} is already driven by channels[{fins[fin]}]; one "
                 "channel per fin",
-                field=f"channels[{i}].input",
+                field=f"channels[{i}].{key}",
             )
         fins[fin] = i
 
