@@ -356,3 +356,145 @@ def test_run_csv_every_sample_on_request_and_help_names_the_real_default(
     heading.write_text(scenario_path.read_text())
     assert cli.main(["run", "heading.toml", "--quiet"]) == 0
     assert (tmp_path / "heading-run" / "timeseries.csv").is_file()
+
+
+# ---------------------------------------------------------------- vehicle scenario files
+
+
+def test_run_on_a_vehicle_file_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
+    from frsmc.vehicles import COMMAND_NAMES, STATE_NAMES, STATE_UNITS
+
+    path = _short_scenario(tmp_path, "remus100_reference_manoeuvre", t_final=6.0)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "heading (frsmc)" in printed and "depth (frsmc)" in printed
+    assert {p.name for p in out.iterdir()} == {
+        "timeseries.csv",
+        "timeseries.npz",
+        "metrics.json",
+        "design.txt",
+        "states.png",
+        "channels.png",
+        "path.png",
+        "scenario.toml",
+    }
+    for name in ("states.png", "channels.png", "path.png"):
+        _check_png(out / name)
+    expected = frsmc.simulate(load_scenario(path))
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert header[:16] == ["t [s]"] + [f"{n} [{STATE_UNITS[n]}]" for n in STATE_NAMES]
+    assert header[16:19] == ["delta_r_c [rad]", "delta_s_c [rad]", "n_c [rpm]"]
+    assert header[19:27] == [
+        "heading.y [rad]",
+        "heading.y_ref [rad]",
+        "heading.u [rad]",
+        "heading.u_nominal [rad]",
+        "heading.u_switch [rad]",
+        "heading.sigma [rad*s]",
+        "heading.k [rad]",
+        "heading.u_command [rad]",
+    ]
+    assert header[27] == "depth.y [m]" and len(header) == 35
+    data = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    rows = list(range(0, len(expected), cli.CSV_EVERY))
+    if rows[-1] != len(expected) - 1:
+        rows.append(len(expected) - 1)
+    np.testing.assert_array_equal(data[:, 0], expected.t[rows])
+    np.testing.assert_array_equal(data[:, 1:16].T, expected.x[:, rows])  # absolute states
+    np.testing.assert_array_equal(data[:, 16:19].T, expected.u[:, rows])
+    np.testing.assert_array_equal(data[:, 27], expected.channel("depth").y[rows])
+    np.testing.assert_array_equal(data[:, 34], expected.channel("depth").u_command[rows])
+    with np.load(out / "timeseries.npz") as npz:
+        np.testing.assert_array_equal(npz["x"], expected.x)
+        np.testing.assert_array_equal(npz["u"], expected.u)
+        np.testing.assert_array_equal(npz["heading.sigma"], expected.channel("heading").sigma)
+        assert tuple(npz["state_names"]) == STATE_NAMES
+        assert tuple(npz["command_names"]) == COMMAND_NAMES
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["steps"] == expected.steps
+    for name, ch in expected.channels.items():
+        got = metrics["channels"][name]
+        assert got["kind"] == "frsmc" and got["output"] == ch.output
+        for key, value in ch.metrics.items():
+            assert got["metrics"][key] == (value if np.isfinite(value) else None), key
+    depth_units = metrics["channels"]["depth"]["units"]
+    assert depth_units["settling_time"] == "s"
+    assert depth_units["overshoot"] == depth_units["final_value"] == "m"
+    assert depth_units["iae"] == "m*s" and depth_units["max_abs_fin"] == "rad"
+    assert metrics["channels"]["heading"]["units"]["overshoot"] == "rad"
+    design = (out / "design.txt").read_text()
+    assert "heading: FRSMC on (v, r, psi; delta_r) -> psi" in design
+    assert "depth: FRSMC on (q, theta, z; delta_s) -> z" in design
+    assert cli.main(["design", str(path)]) == 0
+    assert "sliding poles" in capsys.readouterr().out
+
+
+def test_run_on_the_baseline_file(tmp_path, capsys) -> None:
+    path = _short_scenario(tmp_path, "remus100_baseline", t_final=4.0)
+    out = tmp_path / "b"
+    assert cli.main(["run", str(path), "--out", str(out), "--quiet", "--csv-every", "1"]) == 0
+    assert "depth (baseline)" in capsys.readouterr().out
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["channels"]["depth"]["kind"] == "baseline"
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert "heading.sigma [rad/s]" in header and "depth.k" in header
+
+
+def test_run_on_a_bad_vehicle_file_is_exit_2_naming_the_key(tmp_path, capsys) -> None:
+    path = tmp_path / "bad.toml"
+    text = (EXAMPLES / "remus100_reference_manoeuvre.toml").read_text()
+    path.write_text(text.replace('block = "diving"', 'block = "steering"'))
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "channels[1].block" in err and str(path) in err
+
+
+def test_sweep_on_a_vehicle_file(tmp_path, capsys) -> None:
+    import csv
+
+    path = EXAMPLES / "remus100_reference_manoeuvre.toml"
+    out = tmp_path / "sweep"
+    argv = ["sweep", "--scenario", str(path), "-n", "4", "--t-final", "4", "--seed", "3"]
+    argv += ["--range", "vehicle.current_speed=0:1"]
+    argv += ["--range", "vehicle.current_direction=0:6.283", "--out", str(out)]
+    assert cli.main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "4 remus100_reference_manoeuvre runs" in printed
+    assert "  heading: settled in" in printed and "  depth: settled in" in printed
+    with open(out / "sweep.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 4 and all(r["ok"] == "True" for r in rows)
+    # the draws are monte_carlo's with the same seed, and each row is that draw's run
+    rng = np.random.default_rng(3)
+    speeds, directions = rng.uniform(0, 1, 4), rng.uniform(0, 6.283, 4)
+    assert [float(r["vehicle.current_speed"]) for r in rows] == speeds.tolist()
+    from frsmc.sweep import ScenarioFileFactory
+
+    f = ScenarioFileFactory.from_file(path)
+    one = frsmc.simulate(
+        f(**{"vehicle.current_speed": speeds[2], "vehicle.current_direction": directions[2]}),
+        t_final=4.0,
+    )
+    for ch in ("heading", "depth"):
+        for m in ("iae", "max_abs_fin", "final_value"):
+            assert float(rows[2][f"{ch}.{m}"]) == one.channel(ch).metrics[m], (ch, m)
+    summary = json.loads((out / "sweep.json").read_text())
+    assert summary["runs"] == 4 and set(summary["channels"]) == {"heading", "depth"}
+    _check_png(out / "sweep.png")
+
+
+def test_sweep_on_a_vehicle_file_with_the_vehicle_uncertainty(tmp_path, capsys) -> None:
+    path = EXAMPLES / "remus100_reference_manoeuvre.toml"
+    out = tmp_path / "u"
+    argv = ["sweep", "--scenario", str(path), "-n", "2", "--t-final", "3", "--uncertainty"]
+    assert cli.main([*argv, "default", "--out", str(out), "--quiet"]) == 0
+    header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
+    assert header[1:9] == list(frsmc.vehicles.VehicleUncertainty().ranges())
+    assert list(json.loads((out / "sweep.json").read_text())["autopilots"]) == ["frsmc"]
+    # the uncertainty is the vehicle's: not for a linear file, not with --range
+    bad = [*argv, "default", "--out", str(out), "--quiet"]
+    bad[2] = str(EXAMPLES / "paper_steering.toml")
+    assert cli.main(bad) == 2
+    assert "--uncertainty" in capsys.readouterr().err
+    assert cli.main([*argv, "default", "--range", "vehicle.mass=30:31", "--out", str(out)]) == 2

@@ -270,9 +270,7 @@ def write_run(
     if isinstance(result, VehicleResult):
         from .vehicles.run_files import write_vehicle_run
 
-        return write_vehicle_run(
-            result, out, fmt=fmt, dpi=dpi, force=force, csv_every=csv_every
-        )
+        return write_vehicle_run(result, out, fmt=fmt, dpi=dpi, force=force, csv_every=csv_every)
     out = Path(out)
     paths = [out / name.format(fmt=fmt) for name in RUN_FILES]
     _refuse_existing(paths, force)
@@ -372,7 +370,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     result = None
     for name, _ in progress(steps, total=len(steps), desc="frsmc run"):
         if name == "simulating":
-            result = simulate(scenario)
+            result = simulate(scenario)  # type: ignore[arg-type] # either kind of scenario
         else:
             files = write_run(
                 result,

@@ -76,7 +76,8 @@ _DESIGN_KEYS = {
 
 
 # The references of a file: the core's kinds, and the reference model shaped in Python.
-_REFERENCE_TYPES: tuple[type[Part], ...] = (*REFERENCES, ReferenceModel)  # type: ignore[arg-type]
+# (ReferenceModel is not a Part but has its fields and its toml_type, all the reader uses.)
+_REFERENCE_TYPES: tuple[type[Part], ...] = (*REFERENCES, ReferenceModel)  # type: ignore[assignment]
 
 
 def _setting_keys(table: str) -> set[str]:
@@ -385,12 +386,13 @@ def _controller(root: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
         gain = dataclasses.replace(gain, tuner=_tuner(tuner_t, f"{prefix}tuner"))
     elif "tuner" in root:
         raise ConfigError(
-            f"{prefix}tuner: only used with {c}.gain.type = 'fuzzy', got type = "
-            f"{gain_t['type']!r}",
+            f"{prefix}tuner: only used with {c}.gain.type = 'fuzzy', got type = {gain_t['type']!r}",
             field=f"{prefix}tuner",
         )
     out["gain"] = gain
-    switching = _choice(ctl.get("switching", "saturation"), f"{c}.switching", ("saturation", "sign"))
+    switching = _choice(
+        ctl.get("switching", "saturation"), f"{c}.switching", ("saturation", "sign")
+    )
     if switching == "sign":
         if "boundary_layer" in ctl:
             raise ConfigError(
@@ -592,7 +594,7 @@ def _part_table(part: Any) -> dict[str, Any]:
             f"file, got {type(part).__name__}",
             field="scenario",
         )
-    out: dict[str, Any] = {"type": toml_type(type(part))}
+    out: dict[str, Any] = {"type": toml_type(type(part))}  # type: ignore[arg-type]
     for f in dataclasses.fields(part):  # type: ignore[arg-type]
         v = getattr(part, f.name)
         if v is None:

@@ -404,7 +404,7 @@ def _range_ok(name: str, rng: tuple[float, float]) -> None:
         raise ConfigError(f"--{name}: expected finite LO <= HI, got {lo:g} {hi:g}", field=name)
 
 
-def _factory(spec: str) -> tuple[str, Callable[..., Scenario], str | None]:
+def _factory(spec: str) -> tuple[str, Callable[..., Any], str | None]:
     """The sweep's label, factory and preset name (None for a scenario file)."""
     if spec in _PRESETS:
         return spec, _PRESETS[spec], spec
@@ -739,8 +739,12 @@ def _write_vehicle_sweep(
         )
         summary = vehicle_sweep_summary(metrics, ok)
         (out / "sweep.json").write_text(
-            json.dumps({"runs": len(result), "failed": result.n_failed, "channels": summary},
-                       indent=2, default=lambda v: None) + "\n",
+            json.dumps(
+                {"runs": len(result), "failed": result.n_failed, "channels": summary},
+                indent=2,
+                default=lambda v: None,
+            )
+            + "\n",
             encoding="utf-8",
         )
     header, rows = _vehicle_table(params, metrics, errors)
@@ -756,11 +760,11 @@ def _write_vehicle_sweep(
             f"{len(errors)} {label} runs in {elapsed:.2f} s, {n_failed} failed; wrote "
             f"{csv_path}, {png} and {out / 'sweep.json'}"
         )
-        for ch, row in vehicle_sweep_summary(metrics, ok).items():
-            ts, os_, fin = row["settling_time"], row["overshoot"], row["max_abs_fin"]
+        for ch, stats in vehicle_sweep_summary(metrics, ok).items():
+            ts, os_, fin = stats["settling_time"], stats["overshoot"], stats["max_abs_fin"]
             y = units.get(ch, {}).get("overshoot", "")
             print(
-                f"  {ch}: settled in {row['settled']}/{row['runs']}; settling time median "
+                f"  {ch}: settled in {stats['settled']}/{stats['runs']}; settling time median "
                 f"{ts['median']:.4g} s (max {ts['max']:.4g}), overshoot median "
                 f"{os_['median']:.3g} {y} (max {os_['max']:.3g}), max |fin| median "
                 f"{fin['median']:.3g} rad (max {fin['max']:.3g})"
@@ -803,9 +807,7 @@ def plot_vehicle_sweep(
     params = list(result.parameters) or ["run"]
     rows = [(ch, m) for ch in result.metrics for m in metrics]
     if fig is None:
-        fig = Figure(
-            figsize=(3.6 * len(params) + 0.6, 2.2 * len(rows) + 0.6), layout="constrained"
-        )
+        fig = Figure(figsize=(3.6 * len(params) + 0.6, 2.2 * len(rows) + 0.6), layout="constrained")
     axes = np.atleast_2d(fig.subplots(len(rows), len(params), squeeze=False))
     ok = result.ok
     for c, pname in enumerate(params):
@@ -822,6 +824,8 @@ def plot_vehicle_sweep(
                 ax.set_ylabel(f"{ch}\n{m}" + (f" ({unit})" if unit else ""), fontsize="small")
             ax.grid(True, alpha=0.3)
             no_offset(ax)
-    text = f"{len(result)} runs" + (f", {result.n_failed} failed (red lines)" if result.n_failed else "")
+    text = f"{len(result)} runs" + (
+        f", {result.n_failed} failed (red lines)" if result.n_failed else ""
+    )
     fig.suptitle(f"{title}: {text}" if title else text)
     return fig

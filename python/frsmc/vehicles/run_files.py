@@ -257,8 +257,12 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
         (ax[0, 0], (("z", 1.0, "depth z"),), "depth (m, down)", True),
         (ax[0, 1], (("psi", deg, "heading psi"),), "heading (deg)", False),
         (ax[0, 2], (("theta", deg, "pitch theta"), ("phi", deg, "roll phi")), "(deg)", False),
-        (ax[1, 0], (("u", 1.0, "surge u"), ("v", 1.0, "sway v"), ("w", 1.0, "heave w")), "(m/s)",
-         False),
+        (
+            ax[1, 0],
+            (("u", 1.0, "surge u"), ("v", 1.0, "sway v"), ("w", 1.0, "heave w")),
+            "(m/s)",
+            False,
+        ),
         (ax[1, 1], (("p", deg, "p"), ("q", deg, "q"), ("r", deg, "r")), "rates (deg/s)", False),
         (ax[1, 2], (("n", 1.0, "propeller n"),), "(rpm)", False),
     )

@@ -106,9 +106,7 @@ VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
         f"channels[].baseline_{k}": frozenset(_BASELINE_KEYS)
         for k in BASELINE_KINDS  # the gains: those of BaselineAutopilot's channel
     },
-    **{
-        f"channels[].gains.{k}": frozenset(g) for k, g in BaselineAutopilot().to_config().items()
-    },
+    **{f"channels[].gains.{k}": frozenset(g) for k, g in BaselineAutopilot().to_config().items()},
 }
 
 _KINDS = ("frsmc", *(f"baseline_{k}" for k in BASELINE_KINDS))
@@ -222,8 +220,7 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
             params[key] = value
         else:
             raise ConfigError(
-                f"vehicle.{key}: expected a number or an array of numbers, got "
-                f"{show(value)}",
+                f"vehicle.{key}: expected a number or an array of numbers, got {show(value)}",
                 field=f"vehicle.{key}",
             )
     with _lin._prefix("vehicle"):
@@ -339,8 +336,7 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         clash = sorted(set(t) & {"states", "input", "output"})
         if clash:
             raise ConfigError(
-                f"{where}.{clash[0]}: give block = {block!r} or states, input and output, "
-                "not both",
+                f"{where}.{clash[0]}: give block = {block!r} or states, input and output, not both",
                 field=f"{where}.{clash[0]}",
             )
         states, fin, output = BLOCKS[block]
@@ -388,8 +384,9 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         raise _under(exc, where) from None
     for table in _LAW_TABLES:
         if table in t:
-            _lin._check_keys(_lin._table(t[table], f"{where}.{table}"), f"{where}.{table}",
-                             _lin.SCHEMA[table])
+            _lin._check_keys(
+                _lin._table(t[table], f"{where}.{table}"), f"{where}.{table}", _lin.SCHEMA[table]
+            )
     for row in _LAW_ROWS:
         table, key = row.toml.split(".", 1)
         if table in t and key in t[table]:
@@ -667,4 +664,3 @@ def _channel_tables(
         if law[table]:
             subs.append((table, law[table]))
     return body, subs
-
