@@ -385,3 +385,13 @@ def test_the_schema_lists_every_table_the_reader_checks() -> None:
     # the run's settings are the linear file's [simulation] keys that a VehicleScenario has
     assert {"t_final", "dt", "x0", "record_every", "start", "rpm"} <= VEHICLE_SCHEMA["simulation"]
     assert "max_record_bytes" not in VEHICLE_SCHEMA["simulation"]
+
+
+def test_every_vehicle_key_is_documented() -> None:
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "scenario-files.md").read_text()
+    section = doc[doc.index("## Vehicle scenarios") :]
+    keys = {k for name, ks in VEHICLE_SCHEMA.items() if name != "vehicle" for k in ks}
+    keys |= {"current_speed", "current_direction", "mass", "t_fin", "rudder_max"}
+    forms = ("`{}`", "`[{}]`", "`[channels.{}]`")
+    missing = sorted(k for k in keys if not any(f.format(k) in section for f in forms))
+    assert not missing, f"vehicle keys not in docs/scenario-files.md: {missing}"
