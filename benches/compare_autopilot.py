@@ -25,6 +25,7 @@ Prints a Markdown section to paste into ``benches/README.md``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
 import math
 import sys
@@ -45,6 +46,13 @@ assert _SPEC is not None and _SPEC.loader is not None
 cv = importlib.util.module_from_spec(_SPEC)
 sys.modules[_SPEC.name] = cv
 _SPEC.loader.exec_module(cv)
+_SPEC2 = importlib.util.spec_from_file_location(
+    "frsmc_bench_compare", Path(__file__).with_name("compare.py")
+)
+assert _SPEC2 is not None and _SPEC2.loader is not None
+cmp = importlib.util.module_from_spec(_SPEC2)
+sys.modules[_SPEC2.name] = cmp
+_SPEC2.loader.exec_module(cmp)
 
 CURRENT = (0.5, math.radians(170.0))
 Z_REF, PSI_REF, RPM, T = 30.0, math.radians(50.0), 1525.0, 0.02
@@ -111,6 +119,122 @@ def numpy_manoeuvre(model: Any, t_final: float) -> np.ndarray:
     return np.concatenate([eta, nu, act])
 
 
+def _expm(a: np.ndarray) -> np.ndarray:
+    """exp(a) by scaling and squaring with a Taylor series (NumPy only; small matrices)."""
+    norm = max(1.0, float(np.max(np.sum(np.abs(a), axis=1))))
+    j = max(0, int(math.ceil(math.log2(norm))) + 1)
+    b = a / 2.0**j
+    out, term = np.eye(a.shape[0]), np.eye(a.shape[0])
+    for i in range(1, 20):
+        term = term @ b / i
+        out = out + term
+    for _ in range(j):
+        out = out @ out
+    return out
+
+
+class NumpyFrsmcChannel:
+    """One digital FRSMC channel (docs/digital.md; crates/frsmc-core/src/model/digital.rs),
+    from frsmc's configuration of it, one sample at a time: sigma of eq. (5) with the error
+    integral accumulated at the samples, the fuzzy gain of eq. (17) updated from |sigma| and
+    its change (eqs. 14-16, centre average), u_k putting the nominal sigma_{k+1} on the exact
+    T-sample of sigma' = -k sat(sigma / Phi), the command limit and conditional integration
+    against windup."""
+
+    def __init__(self, ch: dict[str, Any], x0_dev: np.ndarray) -> None:
+        law = ch["law"]
+        assert law["sampled"] and law["gain"]["type"] == "fuzzy"
+        assert law["switching"]["type"] == "saturation" and "anti_windup" not in law
+        self.input, self.states = ch["input"], list(ch["states"])
+        a = np.array(ch["nominal"]["a"])
+        b = np.array(ch["nominal"]["b"])
+        self.c = np.array(ch["nominal"]["c"])
+        self.g = np.array(ch["surface"]["g"])
+        self.lam = ch["surface"]["lambda"]
+        self.T = law["sample_time"]
+        n = len(b)
+        aug = np.zeros((n + 1, n + 1))
+        aug[:n, :n], aug[:n, n] = a * self.T, b * self.T
+        e = _expm(aug)
+        phi, gamma = e[:n, :n], e[:n, n]
+        self.g_phi_i = (phi - np.eye(n)).T @ self.g
+        self.inv_g_gamma = 1.0 / float(self.g @ gamma)
+        self.windup_direction = -self.lam / float(self.g @ b)
+        self.phi_b = law["switching"]["boundary_layer"]
+        gain = law["gain"]
+        self.delta_k = cmp.python_tuner(gain["tuner"])
+        self.k, self.k_min, self.k_max = gain["k0"], gain["k_min"], gain["k_max"]
+        self.max_abs = law["actuator"].get("max_abs", math.inf)
+        self.ref = np.array(ch["reference"]["y"])
+        self.x0 = x0_dev[self.states]
+        self.z = self.dz = self.abs_prev = 0.0
+        self.limited = False
+
+    def reaching_target(self, sigma: float) -> float:
+        k, t = self.k, self.T
+        if k <= 0.0:
+            return sigma
+        a, s = abs(sigma), (-1.0 if sigma < 0.0 else 1.0)
+        phi = max(self.phi_b, 2.0 * k * t)
+        if a > phi:
+            t_layer = (a - phi) / k
+            return s * (a - k * t) if t_layer >= t else s * phi * math.exp(-k / phi * (t - t_layer))
+        return sigma * math.exp(-k / phi * t)
+
+    def sample(self, x_dev: np.ndarray, m: int) -> float:
+        """u (deviation from the trim command) at sample m from the deviation state."""
+        self.z += self.dz
+        xs = x_dev[self.states]
+        yd = self.ref[min(m, self.ref.size - 1)]
+        y = float(self.c @ xs)
+        sigma = float(self.g @ (xs - self.x0)) + self.lam * self.z
+        if m > 0 and not self.limited:
+            dk = self.delta_k(abs(sigma), abs(sigma) - self.abs_prev)
+            self.k = min(max(self.k + dk, self.k_min), self.k_max)
+        self.abs_prev = abs(sigma)
+        drift = float(self.g_phi_i @ xs) + self.lam * self.T * (y - yd)
+        u_cmd = -self.inv_g_gamma * drift + self.inv_g_gamma * (self.reaching_target(sigma) - sigma)
+        u = min(max(u_cmd, -self.max_abs), self.max_abs)
+        self.limited = u != u_cmd
+        e = y - yd
+        held = self.limited and (u_cmd - u) * self.windup_direction * e > 0.0
+        self.dz = 0.0 if held else self.T * e
+        return u
+
+
+def numpy_frsmc(model: Any, cfg: dict[str, Any], t_final: float, rk4: bool) -> np.ndarray:
+    """The design_autopilot run in NumPy: the channels at 50 Hz on the vehicle, stepped the
+    reference's way (the law from the state at t_k, forward Euler at 50 Hz) or, for the
+    check, as frsmc steps it (RK4 at 100 Hz, the command held between samples). The final
+    state (absolute)."""
+    trim_x = np.array(cfg["plant"]["trim"]["state"])
+    trim_u = np.array(cfg["plant"]["trim"]["command"])
+    x = trim_x + np.array(cfg["x0"])
+    chans = [NumpyFrsmcChannel(ch, x - trim_x) for ch in cfg["channels"]]
+    lim = math.radians(15.0)
+    u = trim_u + np.array(cfg["inputs"])
+    h = cfg["solver"]["dt"] if rk4 else chans[0].T
+    per = int(round(chans[0].T / h))
+    for step in range(int(round(t_final / h))):
+        if step % per == 0:
+            for ch in chans:
+                u[ch.input] = trim_u[ch.input] + ch.sample(x - trim_x, step // per)
+        ua = np.array([min(max(u[0], -lim), lim), min(max(u[1], -lim), lim), u[2]])
+        if rk4:
+            k1 = model.deriv(x, ua)
+            k2 = model.deriv(x + 0.5 * h * k1, ua)
+            k3 = model.deriv(x + 0.5 * h * k2, ua)
+            k4 = model.deriv(x + h * k3, ua)
+            x = x + h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
+        else:
+            eta, nu, act = x[0:6], x[6:12], x[12:15]
+            nd, sat = model.nu_dot(eta, nu, act)
+            act_dot = np.array([(ua[0] - sat[0]) / 0.1, (ua[1] - sat[1]) / 0.1, ua[2] - sat[2]])
+            nu2 = nu + h * nd
+            x = np.concatenate([eta + h * model.kinematics(eta, nu2), nu2, sat + h * act_dot])
+    return x
+
+
 def vehicle() -> fv.Remus100:
     return fv.Remus100(current_speed=CURRENT[0], current_direction=CURRENT[1])
 
@@ -166,6 +290,59 @@ def check(t_final: float) -> dict[str, float]:
     }
 
 
+def designed(t_final: float, auv: fv.Remus100 | None = None) -> fv.VehicleScenario:
+    """The two-channel FRSMC autopilot of ``fv.design_autopilot`` (digital law, T = 0.02 s)
+    on the reference manoeuvre, ``t_final`` long, in ``auv``'s current (default 0.5 m/s
+    towards 170 deg)."""
+    m = fv.REFERENCE_MANOEUVRE
+    if auv is not None:
+        m = dataclasses.replace(
+            m, current_speed=auv.current_speed, current_direction=auv.current_direction
+        )
+    return fv.design_autopilot(manoeuvre=dataclasses.replace(m, t_final=t_final))
+
+
+def check_designed(t_final: float, short: float = 20.0) -> dict[str, float]:
+    """The NumPy digital FRSMC autopilot against frsmc's: RK4 at 100 Hz over ``short`` s (the
+    same arithmetic up to the deviation coordinates: 1e-9), and Euler at 50 Hz over the
+    whole run (centimetres)."""
+    model = cv.NumpyRemus(*CURRENT)
+    short = min(short, t_final)
+    sc = designed(short)
+    x_np = numpy_frsmc(model, sc.to_config(), short, rk4=True)
+    run = frsmc.simulate(sc)
+    scale = np.maximum(np.abs(run.x).max(axis=1), 1e-3)
+    full = designed(t_final)
+    x_eu = numpy_frsmc(model, full.to_config(), t_final, rk4=False)
+    r_full = frsmc.simulate(full)
+    return {
+        "rk4_rel": float(np.max(np.abs(x_np - run.x[:, -1]) / scale)),
+        "euler_depth_m": abs(x_eu[2] - r_full["z"][-1]),
+        "euler_heading_rad": abs(x_eu[5] - r_full["psi"][-1]),
+    }
+
+
+def batch_designed(n: int, workers: int, t_final: float) -> tuple[float, float, int, float]:
+    """n design_autopilot manoeuvres in currents of 0-1 m/s in any direction, metrics only;
+    the scenarios built before the clock starts (their build time returned last)."""
+    rng = np.random.default_rng(12)
+    b0 = time.perf_counter()
+    base = designed(t_final)
+    runs = [
+        base.replace(
+            vehicle=fv.Remus100(
+                current_speed=float(rng.uniform(0, 1)),
+                current_direction=float(rng.uniform(0, 2 * math.pi)),
+            )
+        )
+        for _ in range(n)
+    ]
+    build = time.perf_counter() - b0
+    t0, c0 = time.perf_counter(), time.process_time()
+    out = fv.simulate_vehicle_batch(runs, workers=workers)
+    return time.perf_counter() - t0, time.process_time() - c0, int(out.ok.sum()), build
+
+
 def cpu(fn: Any, repeats: int) -> float:
     times = []
     for _ in range(repeats):
@@ -207,6 +384,11 @@ def main(argv: list[str] | None = None) -> int:
     cfg_f = frsmc_pair(tf).to_config(trajectory=False)
     c_b = cpu(lambda: _frsmc.simulate(cfg_b), args.repeats)
     c_f = cpu(lambda: _frsmc.simulate(cfg_f), args.repeats)
+    d = check_designed(tf)
+    sc_d = designed(tf)
+    cfg_d = sc_d.to_config(trajectory=False)
+    c_dnp = cpu(lambda: numpy_frsmc(model, sc_d.to_config(), tf, rk4=False), max(1, args.repeats // 2))
+    c_d = cpu(lambda: _frsmc.simulate(cfg_d), args.repeats)
     info = cv.machine()
     lines = [
         "| run | stepping | CPU time | NumPy / this |",
@@ -214,9 +396,16 @@ def main(argv: list[str] | None = None) -> int:
         f"| NumPy model + baseline autopilot | Euler, 50 Hz | {c_np * 1e3:.0f} ms | 1 |",
         f"| frsmc, the two baseline channels | RK4 100 Hz, autopilot 50 Hz | {c_b * 1e3:.2f} ms | "
         f"**{c_np / c_b:.0f}x** |",
-        f"| frsmc, two FRSMC channels | RK4 100 Hz, laws 50 Hz | {c_f * 1e3:.2f} ms | "
-        f"**{c_np / c_f:.0f}x** |",
+        f"| frsmc, two FRSMC channels (laws unsampled) | RK4 100 Hz, laws in every stage | "
+        f"{c_f * 1e3:.2f} ms | **{c_np / c_f:.0f}x** |",
+        f"| NumPy model + `design_autopilot`'s digital FRSMC law | Euler, 50 Hz | "
+        f"{c_dnp * 1e3:.0f} ms | 1 |",
+        f"| frsmc, `fv.design_autopilot()` (digital law, T = 0.02 s) | RK4 100 Hz, laws 50 Hz | "
+        f"{c_d * 1e3:.2f} ms | **{c_dnp / c_d:.0f}x** |",
         "",
+        f"Agreement of the digital FRSMC autopilot first: NumPy RK4 at 100 Hz vs frsmc over 20 s "
+        f"{d['rk4_rel']:.1e} of each state's peak (final state); NumPy Euler at 50 Hz vs frsmc's "
+        f"RK4 over {tf:g} s {d['euler_depth_m']:.1e} m, {d['euler_heading_rad']:.1e} rad.",
         f'Agreement first: NumPy vs `fly(stepping="reference")` {a["numpy_vs_fly_reference"]:.1e}'
         f" (depth, heading at the end); NumPy Euler vs the channel run's RK4 "
         f"{a['numpy_vs_channels_depth_m']:.1e} m, {a['numpy_vs_channels_heading_rad']:.1e} rad.",
@@ -227,6 +416,14 @@ def main(argv: list[str] | None = None) -> int:
             f"Batch: {args.batch} baseline manoeuvres ({tf:g} s, current 0-1 m/s in any "
             f"direction) on {args.workers} workers: **{wall:.1f} s** wall, {cpu_s:.1f} s CPU "
             f"({cpu_s / args.batch * 1e3:.1f} ms a run), {ok} finished."
+        )
+    if args.batch:
+        wall, cpu_s, ok, build = batch_designed(args.batch, args.workers, tf)
+        lines.append(
+            f"Batch: {args.batch} `design_autopilot` manoeuvres ({tf:g} s, current 0-1 m/s in "
+            f"any direction) on {args.workers} workers: **{wall:.1f} s** wall, {cpu_s:.1f} s "
+            f"CPU ({cpu_s / args.batch * 1e3:.1f} ms a run), {ok} finished (scenarios built "
+            f"beforehand in {build:.1f} s)."
         )
     cmd = "python3 benches/compare_autopilot.py " + " ".join(
         argv if argv is not None else sys.argv[1:]
@@ -241,8 +438,11 @@ def main(argv: list[str] | None = None) -> int:
         a["numpy_vs_fly_reference"] > 1e-9
         or a["numpy_vs_channels_depth_m"] > 0.05
         or a["numpy_vs_channels_heading_rad"] > 0.01
+        or d["rk4_rel"] > 1e-8
+        or d["euler_depth_m"] > 0.1
+        or d["euler_heading_rad"] > 0.01
     ):
-        print(f"DISAGREEMENT: {a}", file=sys.stderr)
+        print(f"DISAGREEMENT: {a} {d}", file=sys.stderr)
         return 1
     return 0
 

@@ -185,7 +185,7 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
         assert metrics["metrics"][key] == (value if np.isfinite(value) else None), key
     assert metrics["steps"] == expected.steps
     assert metrics["units"] == {
-        **{k: "rad*s" for k in ("iae", "max_abs_sigma")},
+        **{k: "rad*s" for k in ("iae", "iae_final", "max_abs_sigma")},
         "ise": "rad^2*s",
         "control_energy": "rad^2*s",
         **{k: "rad" for k in ("max_abs_error", "overshoot", "final_error", "final_value")},

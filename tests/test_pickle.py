@@ -186,6 +186,7 @@ def _examples() -> list[Any]:
     short = vehicles.Manoeuvre(depth=2.0, heading=0.2, rpm=1200.0, t_final=2.0, start="trim")
     out += [short, vehicles.ChannelDesign(zeta=0.8, wn=0.4, max_rate=0.1)]
     out.append(vehicles.compare_autopilots(short))
+    out += list(vehicles.autopilot_factories(short))  # the documented study's factory pair
     return out
 
 

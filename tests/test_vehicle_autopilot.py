@@ -103,7 +103,7 @@ def test_the_goal_holds(which, request) -> None:
 
 
 def _independent_metrics(t, y, sp, cmd, act, lo, hi):
-    """The definitions written out sample by sample."""
+    """The definitions written out sample by sample, on every RK4 step."""
     band = 0.02 * abs(sp - y[0])
     settling = 0.0
     for i in range(len(t) - 1, -1, -1):
@@ -114,8 +114,12 @@ def _independent_metrics(t, y, sp, cmd, act, lo, hi):
     iae = sum(
         (t[i + 1] - t[i]) * (abs(y[i] - sp) + abs(y[i + 1] - sp)) / 2 for i in range(len(t) - 1)
     )
-    tv = sum(abs(cmd[i + 1] - cmd[i]) for i in range(len(t) - 1))
-    sat = sum(t[i + 1] - t[i] for i in range(len(t) - 1) if cmd[i] <= lo or cmd[i] >= hi)
+    tv = sum(abs(act[i + 1] - act[i]) for i in range(len(t) - 1))
+    sat = sum(
+        t[i + 1] - t[i]
+        for i in range(len(t) - 1)
+        if cmd[i] <= lo + 1e-12 or cmd[i] >= hi - 1e-12
+    )
     return {
         "settling_time": settling,
         "overshoot": max(0.0, max(sign * (v - sp) for v in y)),
@@ -127,37 +131,68 @@ def _independent_metrics(t, y, sp, cmd, act, lo, hi):
     }
 
 
-@pytest.mark.parametrize("sp", [2.0, -3.0])
-def test_channel_metrics_against_an_independent_computation(sp) -> None:
-    t = np.linspace(0.0, 30.0, 1501)
-    # An underdamped step response with an overshoot, and a fin command that saturates.
-    y = 0.5 + (sp - 0.5) * (1.0 - np.exp(-0.3 * t) * np.cos(0.8 * t))
-    cmd = np.clip(0.4 * np.exp(-0.2 * t) * np.sin(1.5 * t) + 0.05, -0.2, 0.25)
-    act = np.clip(cmd + 0.01 * np.sin(7.0 * t), -0.3, 0.3)
-    got = fv.channel_metrics(t, y, sp, cmd, act, (-0.2, 0.25))
-    want = _independent_metrics(t, y, sp, cmd, act, -0.2, 0.25)
-    assert set(got) == set(fv.METRIC_NAMES)
-    for k in fv.METRIC_NAMES:
-        assert got[k] == pytest.approx(want[k], rel=1e-12, abs=1e-12), k
-    assert got["overshoot"] > 0.1 * abs(sp - 0.5) and got["saturation_time"] > 0.5
-    assert 5.0 < got["settling_time"] < 30.0
-    # Outside the band at the end: not settled; never outside: 0.
-    assert fv.channel_metrics(t, y, sp + 1.0, cmd, act, (-1, 1))["settling_time"] == math.inf
-    flat = np.full_like(t, sp)
-    assert fv.channel_metrics(t, flat, sp, cmd, act, (-1, 1))["settling_time"] == 0.0
+def _limits(scenario):
+    """The commands each channel can send: an FRSMC channel the trim command +- its
+    max_abs_u within the fin's stops, the baseline the stops."""
+    stops = scenario.vehicle.limits
+    out = {}
+    for name, ch in zip(scenario.channel_names, scenario.channels, strict=True):
+        k = 0 if name == "heading" else 1
+        m = getattr(ch, "max_abs_u", None)
+        if m is None:
+            out[name] = (-stops[k], stops[k])
+        else:
+            u0 = scenario.trim.command[k]
+            out[name] = (max(-stops[k], u0 - m), min(stops[k], u0 + m))
+    return out
 
 
-def test_the_metric_function_gives_the_cores_baseline_metrics(reference) -> None:
-    # The core accumulates the baseline's metrics at every RK4 step (h = 0.01 s), the
-    # function reads the 50 Hz samples: the same definitions, to the grid's resolution.
-    ours, core = reference.metrics["baseline"], reference.baseline.metrics
-    for ch in ("heading", "depth"):
-        assert ours[ch]["settling_time"] == pytest.approx(core[ch]["settling_time"], abs=0.021)
-        assert ours[ch]["fin_total_variation"] == pytest.approx(
-            core[ch]["fin_total_variation"], rel=1e-12
+@pytest.mark.parametrize("who", ["frsmc", "baseline"])
+def test_the_comparison_metrics_against_an_independent_computation(reference, who) -> None:
+    # The core's accumulator, read by comparison_metrics, against the definitions computed
+    # here from the series of the same run recorded at every step (against the set point).
+    scenario = reference.scenario if who == "frsmc" else reference.baseline.scenario
+    run = frsmc.simulate(scenario.replace(record_every=1))
+    assert run.t[1] == pytest.approx(scenario.dt)
+    got = fv.comparison_metrics(run)
+    assert got == reference.metrics[who]
+    limits = _limits(scenario)
+    sp = {"heading": reference.manoeuvre.heading, "depth": reference.manoeuvre.depth}
+    for ch, (state, command, actual) in fv.CHANNELS.items():
+        x = {n: run.x[i] for i, n in enumerate(fv.STATE_NAMES)}
+        cmd = run.u[fv.COMMAND_NAMES.index(command)]
+        want = _independent_metrics(
+            run.t.tolist(), x[state].tolist(), sp[ch], cmd.tolist(), x[actual].tolist(),
+            *limits[ch]
         )
-        for k in ("iae", "max_abs_fin", "final_value", "overshoot", "saturation_time"):
-            assert ours[ch][k] == pytest.approx(core[ch][k], rel=1e-3, abs=1e-9), (ch, k)
+        assert set(got[ch]) == set(fv.METRIC_NAMES)
+        for k in fv.METRIC_NAMES:
+            tol = 1e-9 * max(1.0, abs(want[k]))
+            assert got[ch][k] == pytest.approx(want[k], rel=1e-9, abs=tol), (who, ch, k)
+    # A channel that is off its set point at the end is not settled.
+    short = frsmc.simulate(scenario.replace(t_final=20.0, record_every=100))
+    assert fv.comparison_metrics(short)["depth"]["settling_time"] == math.inf
+
+
+def test_the_baseline_flies_as_channels_of_the_same_simulator(reference) -> None:
+    # One run path: the baseline is a VehicleScenario of BaselineChannels, on the FRSMC
+    # design's trim, step, sample time and start.
+    b, f = reference.baseline.scenario, reference.scenario
+    assert isinstance(reference.baseline, fv.VehicleResult)
+    assert [c.kind for c in b.channels] == ["heading", "depth"]
+    assert all(isinstance(c, fv.BaselineChannel) for c in b.channels)
+    assert np.array_equal(b.trim.state, f.trim.state) and b.dt == f.dt
+    assert b.vehicle.parameters() == f.vehicle.parameters() and b.record_every == f.record_every
+    assert np.array_equal(np.asarray(b.x0), np.asarray(f.x0))
+    assert b.channels[0].sample_time == f.channels[0].sample_time == 0.02
+    # It is fly()'s RK4 run to round-off (written about the trim, the deviations differ in
+    # the last bits).
+    old = fv.fly(
+        b.vehicle, z_ref=30.0, psi_ref=reference.manoeuvre.heading, rpm=1525.0, t_final=200.0,
+        dt=0.01, x0=np.zeros(15),
+    )
+    n = old.t.size
+    assert np.allclose(reference.baseline.x[:, :n], old.x, rtol=0, atol=1e-9 * np.abs(old.x).max())
 
 
 def test_vehicle_json_shape_and_keys(reference, tmp_path) -> None:

@@ -105,6 +105,13 @@ _ROWS = (
         "y at the end of the run, absolute (a vehicle's trim output added back)",
         "[y]",
     ),
+    Metric(
+        "iae_final",
+        "integral of |y - y_d(t_f)| dt over the run: the error against where the output "
+        "should end, not the shaped reference (a set point held from the start for the "
+        "vehicle's baseline autopilot, for which it equals iae)",
+        "[y]*s",
+    ),
 )
 
 #: Every metric of :meth:`frsmc.SimulationResult.metrics`, by name, in the core's order.

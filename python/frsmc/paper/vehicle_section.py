@@ -114,8 +114,9 @@ def vehicle_markdown(vehicle: Mapping[str, Any]) -> list[str]:
         f"m/s current towards {math.degrees(m['current_direction']):g} deg, {m['t_final']:g} s "
         f"from {m['start']}: the two-channel FRSMC autopilot of `frsmc.vehicles."
         "design_autopilot` against the baseline (Fossen 2021's depth PID and heading integral "
-        "SMC with the published gains). Both are scored by one function on their series at "
-        "the 50 Hz samples (`vehicle.json`).",
+        "SMC with the published gains), both channels of one simulator run, scored by the "
+        "core's one metrics accumulator at every RK4 step, against the set point "
+        "(`vehicle.json`).",
         "",
         "| channel | metric | unit | FRSMC | baseline |",
         "|---|---|---|---|---|",

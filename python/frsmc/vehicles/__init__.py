@@ -25,12 +25,13 @@ from .autopilot import (
 )
 from .comparison import (
     CHANNELS,
+    CORE_METRIC,
     METRIC_NAMES,
     METRIC_UNITS,
     OVERSHOOT_GOAL,
     AutopilotComparison,
-    channel_metrics,
     compare_autopilots,
+    comparison_metrics,
     fly_baseline,
 )
 from .comparison_plot import plot_comparison, plot_comparison_path
@@ -63,6 +64,7 @@ from .manoeuvres import (
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .plot import plot_heading_rudder, plot_path
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
+from .robustness_study import BaselineFactory, FrsmcFactory, autopilot_factories, robustness_study
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
 from .scenario import (
     ChannelResult,
@@ -129,6 +131,10 @@ __all__ = [
     "RobustnessResult",
     "PerturbedFactory",
     "ROBUSTNESS_METRICS",
+    "FrsmcFactory",
+    "BaselineFactory",
+    "autopilot_factories",
+    "robustness_study",
     "Manoeuvre",
     "REFERENCE_MANOEUVRE",
     "STARTS",
@@ -136,7 +142,8 @@ __all__ = [
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
     "design_autopilot",
-    "channel_metrics",
+    "comparison_metrics",
+    "CORE_METRIC",
     "fly_baseline",
     "AutopilotComparison",
     "compare_autopilots",

@@ -1,10 +1,13 @@
 """The two-channel FRSMC autopilot against the conventional baseline on the same manoeuvre, the
-same vehicle, current, start and integration; both scored by one metric function.
+same vehicle, current, start and integration: both are channels of a :class:`VehicleScenario`
+run by :func:`frsmc.simulate` (the baseline through :func:`frsmc.vehicles.baseline_scenario`),
+and both are scored by the core's one metrics accumulator
+(``crates/frsmc-core/src/sim/metrics.rs``), at every RK4 step.
 
-The metrics are computed here, from the recorded series at the autopilots' common samples,
-by :func:`channel_metrics` for both autopilots: the core's FRSMC channel metrics
-(``crates/frsmc-core/src/sim/metrics.rs``) measure the error against the shaped reference and
-have no actual-fin peak, so they are not the baseline's (``autopilot/metrics.rs``).
+The comparison's ``iae`` is the core's ``iae_final``, the integral of the error against the
+set point (where the output should end), not the core's ``iae`` against the channel's own
+reference: FRSMC's is the shaped reference, the baseline's its set point, and the two would
+not compare.
 """
 
 from __future__ import annotations
@@ -15,22 +18,22 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from .._json import json_value
 from ..errors import ConfigError
-from .autopilot import AutopilotRun, BaselineAutopilot, fly
+from .autopilot import BaselineAutopilot
+from .baseline import baseline_scenario
 from .design_autopilot import REFERENCE_MANOEUVRE, Manoeuvre, design_autopilot
-from .model import COMMAND_NAMES, STATE_NAMES, Remus100
+from .model import STATE_NAMES, Remus100
 from .scenario import VehicleResult, VehicleScenario, simulate_vehicle
 from .trim import Trim
 
 __all__ = [
     "METRIC_NAMES",
     "METRIC_UNITS",
+    "CORE_METRIC",
     "CHANNELS",
     "OVERSHOOT_GOAL",
-    "channel_metrics",
+    "comparison_metrics",
     "fly_baseline",
     "AutopilotComparison",
     "compare_autopilots",
@@ -46,6 +49,9 @@ METRIC_NAMES: tuple[str, ...] = (
     "saturation_time",
     "final_value",
 )
+#: The core metric (``frsmc.metrics.METRICS``) each comparison metric is: all the same name
+#: but ``iae``, which is the error against the set point (``iae_final``).
+CORE_METRIC: dict[str, str] = {name: name for name in METRIC_NAMES} | {"iae": "iae_final"}
 #: The channels (output state, fin command, actual fin).
 CHANNELS: dict[str, tuple[str, str, str]] = {
     "heading": ("psi", "delta_r_c", "delta_r"),
@@ -70,89 +76,34 @@ OVERSHOOT_GOAL = 0.02
 _I = {name: i for i, name in enumerate(STATE_NAMES)}
 
 
-def channel_metrics(
-    t: Any,
-    y: Any,
-    set_point: float,
-    fin_command: Any,
-    fin: Any,
-    limits: tuple[float, float],
-    *,
-    band: float = 0.02,
-) -> dict[str, float]:
-    """The metrics of one channel from its recorded series (the same for every autopilot).
+def comparison_metrics(result: VehicleResult) -> dict[str, dict[str, float]]:
+    """The comparison's metrics of a two-channel run, read from the core's per-channel
+    metrics (``CORE_METRIC``): the same accumulator for an FRSMC and a baseline channel.
 
     Parameters
     ----------
-    t : array_like (S,)
-        Sample times (s), increasing.
-    y : array_like (S,)
-        The output (rad or m).
-    set_point : float
-        Where it should go.
-    fin_command, fin : array_like (S,)
-        The fin command in force from each sample on, and the actual fin angle (rad).
-    limits : (float, float)
-        The lowest and highest command the autopilot can send (rad); a command within 1e-12
-        of either counts as saturated.
-    band : float, default 0.02
-        The settling band, as a fraction of the travel ``|set_point - y[0]|``.
+    result : VehicleResult
+        A run with channels named ``"heading"`` and ``"depth"``.
 
     Returns
     -------
     dict
-        ``settling_time`` (s: the sample after the last one outside the band; inf when the
-        last is outside, 0 when none is), ``overshoot`` (the largest excursion beyond the
-        set point in the direction of travel, >= 0), ``iae`` (trapezoidal integral of
-        ``|y - set_point|``), ``max_abs_fin`` (rad), ``fin_total_variation`` (sum of
-        ``|changes|`` of the command, rad), ``saturation_time`` (s, the intervals starting
-        at a saturated sample), ``final_value`` (``y`` at the end).
+        ``{"heading": {...}, "depth": {...}}`` with the keys of ``METRIC_NAMES``:
+        ``settling_time`` (s, into the band for good; inf when outside at the end),
+        ``overshoot`` (beyond the set point in the direction of travel, >= 0), ``iae``
+        (integral of ``|y - set point|``), ``max_abs_fin`` (actual fin, absolute, rad),
+        ``fin_total_variation`` (the actual fin's travel, rad), ``saturation_time`` (s, a
+        limit changing the command) and ``final_value`` (absolute).
     """
-    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
-    cmd, act = np.asarray(fin_command, dtype=float), np.asarray(fin, dtype=float)
-    travel = set_point - y[0]
-    width = band * abs(travel) if travel != 0.0 else band
-    direction = 1.0 if travel >= 0.0 else -1.0
-    e = y - set_point
-    outside = np.flatnonzero(np.abs(e) > width)
-    if outside.size == 0:
-        settling = 0.0
-    elif outside[-1] == t.size - 1:
-        settling = math.inf
-    else:
-        settling = float(t[outside[-1] + 1])
-    lo, hi = limits
-    saturated = (cmd <= lo + 1e-12) | (cmd >= hi - 1e-12)
-    ae = np.abs(e)
-    return {
-        "settling_time": settling,
-        "overshoot": max(0.0, float(np.max(direction * e))),
-        "iae": float(np.sum(0.5 * np.diff(t) * (ae[1:] + ae[:-1]))),
-        "max_abs_fin": float(np.max(np.abs(act))),
-        "fin_total_variation": float(np.sum(np.abs(np.diff(cmd)))),
-        "saturation_time": float(np.sum(np.diff(t)[saturated[:-1]])),
-        "final_value": float(y[-1]),
-    }
+    out = {}
+    for ch in CHANNELS:
+        core = result.channel(ch).metrics
+        out[ch] = {name: float(core[CORE_METRIC[name]]) for name in METRIC_NAMES}
+    return out
 
 
 def _set_points(manoeuvre: Manoeuvre) -> dict[str, float]:
     return {"heading": manoeuvre.heading, "depth": manoeuvre.depth}
-
-
-def _metrics_of(
-    t: Any, x: Any, u: Any, manoeuvre: Manoeuvre, limits: dict[str, tuple[float, float]]
-) -> dict[str, dict[str, float]]:
-    out = {}
-    for ch, (state, command, actual) in CHANNELS.items():
-        out[ch] = channel_metrics(
-            t,
-            x[_I[state]],
-            _set_points(manoeuvre)[ch],
-            u[COMMAND_NAMES.index(command)],
-            x[_I[actual]],
-            limits[ch],
-        )
-    return out
 
 
 def fly_baseline(
@@ -163,9 +114,11 @@ def fly_baseline(
     trim: Trim | None = None,
     sample_time: float = 0.02,
     dt: float = 0.01,
-) -> tuple[AutopilotRun, dict[str, dict[str, float]]]:
-    """The baseline autopilot on a manoeuvre: ``fly`` with RK4 at ``dt``, the manoeuvre's
-    start, current and rpm, and the metrics of :func:`channel_metrics`.
+    record_every: int = 2,
+) -> tuple[VehicleResult, dict[str, dict[str, float]]]:
+    """The baseline autopilot on a manoeuvre, as channels of a :class:`VehicleScenario`
+    (:func:`frsmc.vehicles.baseline_scenario`) run by :func:`frsmc.simulate`: RK4 at ``dt``,
+    the manoeuvre's start, current and rpm, about the FRSMC design's trim.
 
     Parameters
     ----------
@@ -176,52 +129,40 @@ def fly_baseline(
     autopilot : BaselineAutopilot, optional
         The gains (default: the published ones).
     trim : Trim, optional
-        The start when ``manoeuvre.start == "trim"`` (default: the trim of the vehicle
-        without current at the manoeuvre's rpm, the FRSMC design's).
+        The operating point the run is written about and, when ``manoeuvre.start ==
+        "trim"``, the start (default: the trim of the vehicle without current at the
+        manoeuvre's rpm, the FRSMC design's).
     sample_time : float, default 0.02
         The autopilot's T (s).
     dt : float, default 0.01
         RK4 step (s).
+    record_every : int, default 2
+        Recording decimation (2: at the autopilot's samples; the metrics use every step).
 
     Returns
     -------
-    (AutopilotRun, dict)
-        The run (at the autopilot's samples) and ``{"heading": {...}, "depth": {...}}``.
+    (VehicleResult, dict)
+        The run and its :func:`comparison_metrics`.
     """
     flying = manoeuvre.vehicle(vehicle)
-    x0 = None
-    if manoeuvre.start == "trim":
-        if trim is None:
-            trim = Remus100(**{**flying.parameters(), "current_speed": 0.0}).trim(rpm=manoeuvre.rpm)
-        x0 = manoeuvre.x0(trim)
-    run = fly(
+    if trim is None:
+        trim = Remus100(**{**flying.parameters(), "current_speed": 0.0}).trim(rpm=manoeuvre.rpm)
+    scenario = baseline_scenario(
         flying,
-        autopilot,
-        z_ref=manoeuvre.depth,
-        psi_ref=manoeuvre.heading,
-        rpm=manoeuvre.rpm,
+        trim,
+        depth=manoeuvre.depth,
+        heading=manoeuvre.heading,
         t_final=manoeuvre.t_final,
+        x0=manoeuvre.x0(trim),
+        rpm=manoeuvre.rpm,
+        autopilot=autopilot,
         sample_time=sample_time,
         dt=dt,
-        x0=x0,
+        record_every=record_every,
+        name="baseline",
     )
-    lim = flying.limits
-    limits = {"heading": (-lim[0], lim[0]), "depth": (-lim[1], lim[1])}
-    return run, _metrics_of(run.t, run.x, run.u, manoeuvre, limits)
-
-
-def _frsmc_limits(scenario: VehicleScenario) -> dict[str, tuple[float, float]]:
-    """The commands an FRSMC channel can send: the trim command +- its ``max_abs_u``, within
-    the fin's stops (as the scenario hands them to the core)."""
-    cfg = scenario.to_config(trajectory=False)
-    stops = scenario.vehicle.limits
-    trim_u = np.asarray(scenario.trim.command, dtype=float)
-    out: dict[str, tuple[float, float]] = {}
-    for name, ch in zip(scenario.channel_names, cfg["channels"], strict=True):
-        k = ch["input"]
-        m = ch["law"]["actuator"].get("max_abs", math.inf)
-        out[name] = (max(-stops[k], trim_u[k] - m), min(stops[k], trim_u[k] + m))
-    return out
+    result = simulate_vehicle(scenario)
+    return result, comparison_metrics(result)
 
 
 def _fmt(v: float) -> str:
@@ -242,18 +183,18 @@ class AutopilotComparison:
         The FRSMC autopilot's run (from :func:`frsmc.vehicles.design_autopilot`).
     frsmc : VehicleResult
         Its result.
-    baseline : AutopilotRun
-        The baseline's run.
+    baseline : VehicleResult
+        The baseline's run (:func:`fly_baseline`).
     metrics : dict
         ``{"frsmc": {"heading": {...}, "depth": {...}}, "baseline": {...}}``, each channel
         with the keys of ``METRIC_NAMES`` (SI units and radians, ``METRIC_UNITS``), by
-        :func:`channel_metrics` for both.
+        :func:`comparison_metrics` for both.
     """
 
     manoeuvre: Manoeuvre
     scenario: VehicleScenario
     frsmc: VehicleResult
-    baseline: AutopilotRun
+    baseline: VehicleResult
     metrics: dict[str, dict[str, dict[str, float]]]
 
     def goal(self) -> dict[str, dict[str, bool]]:
@@ -401,7 +342,7 @@ def compare_autopilots(
             field="frsmc.channels",
         )
     result = simulate_vehicle(frsmc)
-    f_metrics = _metrics_of(result.t, result.x, result.u, manoeuvre, _frsmc_limits(frsmc))
+    f_metrics = comparison_metrics(result)
     run, b_metrics = fly_baseline(
         manoeuvre,
         vehicle=frsmc.vehicle if vehicle is None else vehicle,
@@ -409,6 +350,7 @@ def compare_autopilots(
         trim=frsmc.trim,
         sample_time=frsmc.channels[0].sample_time,
         dt=frsmc.dt,
+        record_every=frsmc.record_every,
     )
     return AutopilotComparison(
         manoeuvre=manoeuvre,

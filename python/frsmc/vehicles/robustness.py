@@ -11,6 +11,7 @@ nominal model and surface, and only the run is about the perturbed trim.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -31,20 +32,38 @@ from .uncertainty import VehicleUncertainty, trim_in_current
 
 __all__ = ["robustness", "RobustnessResult", "PerturbedFactory", "ROBUSTNESS_METRICS"]
 
-#: The metrics a study plots and summarises by default, per channel (the core's names: the
-#: channel's command ``u`` is the fin command's deviation from the trim's).
+#: The metrics a study plots by default, per channel (the core's names), those of the
+#: FRSMC-baseline comparison: each is against the set point (``iae_final``, not ``iae``,
+#: which is against an FRSMC channel's shaped reference) or of the actual fin, so the two
+#: kinds of autopilot compare on them.
 ROBUSTNESS_METRICS: tuple[str, ...] = (
     "settling_time",
     "overshoot",
-    "iae",
-    "max_abs_error",
-    "max_abs_u",
-    "total_variation",
+    "iae_final",
+    "final_error",
+    "max_abs_fin",
+    "fin_total_variation",
     "saturation_time",
 )
 
-# Metrics of a heading channel that are angles (rad), shown in degrees.
-_ANGLES = ("max_abs_error", "final_error", "overshoot", "max_abs_u")
+_DEG = 180.0 / math.pi
+
+
+def _shown(metric: str, output_unit: str) -> tuple[str, float]:
+    """A metric's unit as plotted and the factor to it: radians shown in degrees (an
+    output in rad, and every fin angle)."""
+    from ..metrics import METRICS
+
+    unit = METRICS[metric].unit if metric in METRICS else "?"
+    y, u = ("deg", _DEG) if output_unit == "rad" else (output_unit or "?", 1.0)
+    scale = 1.0
+    for sym, (name, f) in (("[y]", (y, u)), ("[u]", ("deg", _DEG))):
+        if sym + "^2" in unit:
+            scale *= f * f
+        elif sym in unit:
+            scale *= f
+        unit = unit.replace(sym, name)
+    return unit.replace("*", " "), scale
 
 #: Factory signature of a study: the perturbed vehicle, its trim, the draw.
 Factory = Callable[[Remus100, Trim, Mapping[str, float]], VehicleScenario]
@@ -123,6 +142,8 @@ class RobustnessResult:
         The seed of the draws.
     uncertainty : VehicleUncertainty
         The ranges drawn from.
+    units : dict of str to str
+        Each channel's output unit (``"rad"``, ``"m"``; empty when not known), for the plots.
     """
 
     draws: dict[str, np.ndarray]
@@ -130,6 +151,7 @@ class RobustnessResult:
     errors: dict[str, tuple[BaseException | None, ...]]
     seed: int | None
     uncertainty: VehicleUncertainty
+    units: dict[str, str] = dataclasses.field(default_factory=dict)
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
@@ -234,7 +256,9 @@ class RobustnessResult:
         return text
 
     def plot_metrics(self, metrics: Sequence[str] = ROBUSTNESS_METRICS, fig: Any = None) -> Any:
-        """Box plots of each metric per channel, the autopilots side by side.
+        """Box plots of each metric per channel, the autopilots side by side, over the runs
+        that finished (an unsettled channel's infinite settling time left out), each axis in
+        its unit (radians in degrees).
 
         Parameters
         ----------
@@ -273,7 +297,10 @@ class RobustnessResult:
                 for a in names:
                     v = self.metrics[a][ch][name]
                     data.append(v[np.isfinite(v)])
+                unit, scale = _shown(name, self.units.get(ch, ""))
+                data = [d * scale for d in data]
                 box = ax.boxplot(data, patch_artist=True, widths=0.6, showfliers=True)
+                ax.set_ylabel(f"{name} ({unit})", fontsize=8)
                 ax.set_xticks(range(1, len(names) + 1), names)
                 for patch, c in zip(box["boxes"], colours, strict=False):
                     patch.set_facecolor(c)
@@ -296,8 +323,7 @@ class RobustnessResult:
         Parameters
         ----------
         metric : str, default "max_abs_error"
-            A metric of the channel (the angles ``max_abs_error``, ``final_error``,
-            ``overshoot``, ``max_abs_u`` are shown in degrees).
+            A metric of the channel (its magnitude; radians shown in degrees).
         channel : str, default "heading"
             The channel.
         ax : matplotlib polar Axes, optional
@@ -322,8 +348,8 @@ class RobustnessResult:
             ax = plt.figure(figsize=(5.5, 5.0)).add_subplot(projection="polar")
         ax.set_theta_zero_location("N")
         ax.set_theta_direction(-1)
-        # the heading channel's angles in degrees; anything else as the core gives it
-        scale = 180.0 / math.pi if metric in _ANGLES else 1.0
+        # radians in degrees
+        unit, scale = _shown(metric, self.units.get(channel, "rad"))
         markers = ("o", "^", "s")
         sc = None
         for a, mk in zip(self.autopilots, markers, strict=False):
@@ -342,8 +368,11 @@ class RobustnessResult:
             )
         if sc is not None:
             plt.colorbar(sc, ax=ax, pad=0.1, shrink=0.8, label="current speed (m/s)")
-        unit = " (deg)" if scale != 1.0 else ""
-        ax.set_title(f"{channel} {metric}{unit} against the current's direction", fontsize=10)
+        ax.set_title(
+            f"{channel} {metric} ({unit}) against the current's direction\n"
+            "(north up, clockwise; radius the metric, colour the current's speed)",
+            fontsize=9,
+        )
         if len(self.autopilots) > 1:
             ax.legend(loc="lower left", bbox_to_anchor=(-0.15, -0.12), fontsize=8)
         return ax
@@ -455,4 +484,26 @@ def robustness(
         metrics[name] = batch.metrics
         errors[name] = batch.errors
         draws = batch.parameters
-    return RobustnessResult(draws=draws, metrics=metrics, errors=errors, seed=seed, uncertainty=unc)
+    return RobustnessResult(
+        draws=draws,
+        metrics=metrics,
+        errors=errors,
+        seed=seed,
+        uncertainty=unc,
+        units=_output_units(PerturbedFactory(frsmc_factory, unc, nominal, heading, depth), unc),
+    )
+
+
+def _output_units(factory: PerturbedFactory, unc: VehicleUncertainty) -> dict[str, str]:
+    """Each channel's output unit, from the run of the middle of every range."""
+    from .model import STATE_UNITS
+
+    try:
+        s = factory(**{k: 0.5 * (lo + hi) for k, (lo, hi) in unc.ranges().items()})
+    except ConfigError:
+        return {}
+    out = {}
+    for i, c in enumerate(s.channels):
+        _, _, output, name = c.resolved(f"channels[{i}]")
+        out[name] = STATE_UNITS.get(output, "")
+    return out

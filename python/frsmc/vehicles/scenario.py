@@ -343,6 +343,9 @@ class VehicleScenario:
         Settling band of every channel, as a fraction of its travel.
     name : str, default "vehicle"
         Label.
+    seed : int, default 0
+        Seed of the channels' sensor noise (``VehicleChannel.noise_std``; each channel draws
+        its own stream from it): the same seed, the same noise, bit for bit.
     """
 
     vehicle: Remus100
@@ -358,6 +361,7 @@ class VehicleScenario:
     divergence_bound: float = 1e6
     settling_band: float = 0.02
     name: str = "vehicle"
+    seed: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.vehicle, Remus100):
@@ -480,7 +484,16 @@ class VehicleScenario:
                 "trajectory": trajectory,
             },
             "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
+            "seed": _seed(self.seed),
         }
+
+
+def _seed(value: Any) -> int:
+    """The run's noise seed: a whole number the core's u64 holds."""
+    seed = _coerce.count(value, "seed", minimum=0)
+    if seed >= 2**64:
+        raise ConfigError(f"seed: must be < 2**64, got {seed}", field="seed")
+    return int(seed)
 
 
 #: Core paths of a run's settings and the names a VehicleScenario gives them.
@@ -490,6 +503,7 @@ _SETTINGS = {
     "solver.divergence_bound": "divergence_bound",
     "record.every": "record_every",
     "metrics.settling_band": "settling_band",
+    "seed": "seed",
     "inputs[0]": "delta_r",
     "inputs[1]": "delta_s",
     "inputs[2]": "rpm",

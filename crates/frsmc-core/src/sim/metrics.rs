@@ -50,6 +50,10 @@ pub struct Metrics {
     /// for more than half the run, 2 the fuzzy gain ending at its upper clamp `k_max`, 4 the
     /// output still outside the settling band at the end.
     pub warning_flags: f64,
+    /// Integral of |y - y_d(t_final)|: the error against where the output should end, the
+    /// same for a shaped reference (FRSMC) and a set point held from the start (the baseline
+    /// autopilot), so two autopilots on one manoeuvre compare on it.
+    pub iae_final: f64,
 }
 
 /// [`Metrics::warning_flags`]: the actuator limited for more than half the run.
@@ -61,7 +65,7 @@ pub const WARN_UNSETTLED: u32 = 4;
 
 impl Metrics {
     /// Metric names, in the order of [`Metrics::values`].
-    pub const NAMES: [&'static str; 17] = [
+    pub const NAMES: [&'static str; 18] = [
         "iae",
         "ise",
         "max_abs_error",
@@ -79,11 +83,12 @@ impl Metrics {
         "max_abs_fin",
         "fin_total_variation",
         "final_value",
+        "iae_final",
     ];
 
     /// Values in the order of [`Metrics::NAMES`].
     #[must_use]
-    pub fn values(&self) -> [f64; 17] {
+    pub fn values(&self) -> [f64; 18] {
         [
             self.iae,
             self.ise,
@@ -102,6 +107,7 @@ impl Metrics {
             self.max_abs_fin,
             self.fin_total_variation,
             self.final_value,
+            self.iae_final,
         ]
     }
 }
@@ -119,6 +125,7 @@ pub(crate) struct Accumulator {
     band: f64,
     first: bool,
     prev_abs_e: f64,
+    prev_abs_ef: f64,
     prev_e2: f64,
     prev_u: f64,
     prev_fin: f64,
@@ -141,6 +148,7 @@ impl Accumulator {
             band,
             first: true,
             prev_abs_e: 0.0,
+            prev_abs_ef: 0.0,
             prev_e2: 0.0,
             prev_u: 0.0,
             prev_fin: 0.0,
@@ -163,6 +171,7 @@ impl Accumulator {
                 max_abs_fin: 0.0,
                 fin_total_variation: 0.0,
                 final_value: y0 + y_offset,
+                iae_final: 0.0,
             },
         }
     }
@@ -174,12 +183,14 @@ impl Accumulator {
     pub(crate) fn push(&mut self, t: f64, y: f64, yd: f64, u: f64, fin: f64, sigma: f64, limited: bool, last: bool) {
         let e = y - yd;
         let (ae, e2) = (e.abs(), e * e);
+        let aef = (y - self.r_final).abs();
         let m = &mut self.m;
         if self.first {
             self.first = false;
         } else {
             let hh = 0.5 * self.h;
             m.iae += hh * (self.prev_abs_e + ae);
+            m.iae_final += hh * (self.prev_abs_ef + aef);
             m.ise += hh * (self.prev_e2 + e2);
             m.control_energy += hh * (self.prev_u * self.prev_u + u * u);
             m.total_variation += (u - self.prev_u).abs();
@@ -192,6 +203,7 @@ impl Accumulator {
             m.max_abs_sigma_saturated = m.max_abs_sigma_saturated.max(sigma.abs());
         }
         self.prev_abs_e = ae;
+        self.prev_abs_ef = aef;
         self.prev_e2 = e2;
         self.prev_u = u;
         self.prev_fin = fin;
