@@ -78,6 +78,9 @@ def main() -> None:
     fig = res.plot_metrics()
     fig.savefig(args.out / "robustness_metrics.png", dpi=100)
     fig = plt.figure(figsize=(10.5, 5.2))
+    top = max(
+        float(np.nanmax(np.abs(res.metrics[a]["heading"][POLAR_METRIC]))) for a in res.autopilots
+    )
     for i, a in enumerate(res.autopilots):
         ax = fig.add_subplot(1, 2, i + 1, projection="polar")
         one = fv.RobustnessResult(
@@ -89,6 +92,7 @@ def main() -> None:
             units=res.units,
         )
         one.plot_heading_polar(POLAR_METRIC, ax=ax)
+        ax.set_rlim(0.0, 1.05 * np.degrees(top))  # one radial scale for both
         ax.set_title(f"{a}: heading {POLAR_METRIC} (deg)\nagainst the current's direction", fontsize=9)
     fig.suptitle(
         f"{len(res)} perturbed runs, the reference manoeuvre's set points; radius the "
