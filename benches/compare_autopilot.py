@@ -387,7 +387,9 @@ def main(argv: list[str] | None = None) -> int:
     d = check_designed(tf)
     sc_d = designed(tf)
     cfg_d = sc_d.to_config(trajectory=False)
-    c_dnp = cpu(lambda: numpy_frsmc(model, sc_d.to_config(), tf, rk4=False), max(1, args.repeats // 2))
+    c_dnp = cpu(
+        lambda: numpy_frsmc(model, sc_d.to_config(), tf, rk4=False), max(1, args.repeats // 2)
+    )
     c_d = cpu(lambda: _frsmc.simulate(cfg_d), args.repeats)
     info = cv.machine()
     lines = [

@@ -22,10 +22,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import frsmc.vehicles as fv  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-import frsmc.vehicles as fv  # noqa: E402
 
 #: The metric of the polar plot: the heading's overshoot beyond the set point (deg).
 POLAR_METRIC = "overshoot"
@@ -93,7 +92,9 @@ def main() -> None:
         )
         one.plot_heading_polar(POLAR_METRIC, ax=ax)
         ax.set_rlim(0.0, 1.05 * np.degrees(top))  # one radial scale for both
-        ax.set_title(f"{a}: heading {POLAR_METRIC} (deg)\nagainst the current's direction", fontsize=9)
+        ax.set_title(
+            f"{a}: heading {POLAR_METRIC} (deg)\nagainst the current's direction", fontsize=9
+        )
     fig.suptitle(
         f"{len(res)} perturbed runs, the reference manoeuvre's set points; radius the "
         f"heading {POLAR_METRIC} (deg), colour the current's speed (m/s); north up, clockwise",

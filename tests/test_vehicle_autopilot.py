@@ -116,9 +116,7 @@ def _independent_metrics(t, y, sp, cmd, act, lo, hi):
     )
     tv = sum(abs(act[i + 1] - act[i]) for i in range(len(t) - 1))
     sat = sum(
-        t[i + 1] - t[i]
-        for i in range(len(t) - 1)
-        if cmd[i] <= lo + 1e-12 or cmd[i] >= hi - 1e-12
+        t[i + 1] - t[i] for i in range(len(t) - 1) if cmd[i] <= lo + 1e-12 or cmd[i] >= hi - 1e-12
     )
     return {
         "settling_time": settling,
@@ -162,8 +160,7 @@ def test_the_comparison_metrics_against_an_independent_computation(reference, wh
         x = {n: run.x[i] for i, n in enumerate(fv.STATE_NAMES)}
         cmd = run.u[fv.COMMAND_NAMES.index(command)]
         want = _independent_metrics(
-            run.t.tolist(), x[state].tolist(), sp[ch], cmd.tolist(), x[actual].tolist(),
-            *limits[ch]
+            run.t.tolist(), x[state].tolist(), sp[ch], cmd.tolist(), x[actual].tolist(), *limits[ch]
         )
         assert set(got[ch]) == set(fv.METRIC_NAMES)
         for k in fv.METRIC_NAMES:
@@ -188,8 +185,13 @@ def test_the_baseline_flies_as_channels_of_the_same_simulator(reference) -> None
     # It is fly()'s RK4 run to round-off (written about the trim, the deviations differ in
     # the last bits).
     old = fv.fly(
-        b.vehicle, z_ref=30.0, psi_ref=reference.manoeuvre.heading, rpm=1525.0, t_final=200.0,
-        dt=0.01, x0=np.zeros(15),
+        b.vehicle,
+        z_ref=30.0,
+        psi_ref=reference.manoeuvre.heading,
+        rpm=1525.0,
+        t_final=200.0,
+        dt=0.01,
+        x0=np.zeros(15),
     )
     n = old.t.size
     assert np.allclose(reference.baseline.x[:, :n], old.x, rtol=0, atol=1e-9 * np.abs(old.x).max())

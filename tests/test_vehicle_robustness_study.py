@@ -70,9 +70,9 @@ def test_the_study_on_one_and_two_workers(tmp_path) -> None:
     f, _ = fv.autopilot_factories(SHORT)
     draw = {k: float(v[2]) for k, v in one.draws.items()}
     alone = frsmc.simulate(fv.PerturbedFactory(f, one.uncertainty, fv.Remus100())(**draw))
-    assert alone.channel("depth").metrics["iae_final"] == one.metrics["frsmc"]["depth"][
-        "iae_final"
-    ][2]
+    assert (
+        alone.channel("depth").metrics["iae_final"] == one.metrics["frsmc"]["depth"]["iae_final"][2]
+    )
     fig = one.plot_metrics()
     assert all("(" in a.get_ylabel() for a in fig.axes)  # a unit on every axis
     labels = {a.get_title(): a.get_ylabel() for a in fig.axes}

@@ -37,9 +37,7 @@ def test_same_seed_same_bits_other_seed_other_noise() -> None:
     assert not np.array_equal(a.x, c.x)
     clean = frsmc.simulate(noisy(noise=False))
     # The seed moves the noise and nothing else: without noise every seed is the same run.
-    np.testing.assert_array_equal(
-        clean.x, frsmc.simulate(noisy(seed=6, noise=False)).x
-    )
+    np.testing.assert_array_equal(clean.x, frsmc.simulate(noisy(seed=6, noise=False)).x)
     # Each seed's run differs from the clean one by about the noise's effect, not more.
     for r in (a, c):
         dpsi = np.abs(r.x[fv.STATE_NAMES.index("psi")] - clean.x[fv.STATE_NAMES.index("psi")])

@@ -518,7 +518,9 @@ def _depth(v: Any, limit: int) -> int:
     if isinstance(v, Mapping):
         return 1 + max((_depth(x, limit - 1) for x in v.values()), default=0)
     if isinstance(v, (list, tuple)):
-        return 1 + max((_depth(x, limit - 1) for x in v), default=0)
+        # only the nested containers recurse (a table's 10^4 numbers are one level)
+        nested = [x for x in v if not isinstance(x, (float, int))]
+        return 1 + max((_depth(x, limit - 1) for x in nested), default=0)
     return 0
 
 

@@ -417,7 +417,22 @@ class ReferenceModel:
         Returns
         -------
         tuple of numpy.ndarray
+            Read-only: computed once per model and kept (a Monte Carlo of a manoeuvre builds
+            the same table for every run, 10^4 Python steps each).
         """
+        cached = self.__dict__.get("_trajectory")
+        if cached is None:
+            cached = self._integrate()
+            for arr in cached:
+                arr.setflags(write=False)
+            object.__setattr__(self, "_trajectory", cached)
+        return cached
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the cached table is rebuilt on demand, not pickled
+        return {k: v for k, v in self.__dict__.items() if k != "_trajectory"}
+
+    def _integrate(self) -> tuple[Any, Any, Any, Any]:
         import numpy as np
 
         w, z, r = float(self.omega), float(self.zeta), self.target

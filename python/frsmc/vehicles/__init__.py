@@ -23,6 +23,7 @@ from .autopilot import (
     BaselineAutopilot,
     fly,
 )
+from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .comparison import (
     CHANNELS,
     CORE_METRIC,
@@ -44,7 +45,6 @@ from .design_autopilot import (
     Manoeuvre,
     design_autopilot,
 )
-from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .linearize import (
     SLOW_TIME_CONSTANT,
     Linearization,

@@ -65,6 +65,7 @@ def _shown(metric: str, output_unit: str) -> tuple[str, float]:
         unit = unit.replace(sym, name)
     return unit.replace("*", " "), scale
 
+
 #: Factory signature of a study: the perturbed vehicle, its trim, the draw.
 Factory = Callable[[Remus100, Trim, Mapping[str, float]], VehicleScenario]
 

@@ -63,9 +63,7 @@ class FrsmcFactory:
 
     design: VehicleScenario
 
-    def __call__(
-        self, vehicle: Remus100, trim: Trim, draw: Mapping[str, float]
-    ) -> VehicleScenario:
+    def __call__(self, vehicle: Remus100, trim: Trim, draw: Mapping[str, float]) -> VehicleScenario:
         """The run of one draw.
 
         Parameters
@@ -108,9 +106,7 @@ class BaselineFactory:
     dt: float = 0.01
     record_every: int = 2
 
-    def __call__(
-        self, vehicle: Remus100, trim: Trim, draw: Mapping[str, float]
-    ) -> VehicleScenario:
+    def __call__(self, vehicle: Remus100, trim: Trim, draw: Mapping[str, float]) -> VehicleScenario:
         """The run of one draw.
 
         Parameters
