@@ -171,10 +171,10 @@ def write_vehicle_run(
     brackets: ``z [m]``, ``delta_s_c [rad]``), then per channel ``NAME.y``, ``NAME.y_ref``,
     ``NAME.u``, ``NAME.u_nominal``, ``NAME.u_switch``, ``NAME.sigma``, ``NAME.k``,
     ``NAME.u_command`` (the channel's signals: deviations from the trim, as
-    :class:`frsmc.vehicles.ChannelResult` has them), 17 significant digits. The NPZ has every sample:
-    ``t``, ``x`` (15, N), ``u`` (3, N), ``state_names``, ``command_names`` and the channels'
-    signals as ``NAME.SIGNAL``. ``metrics.json`` has, per channel, its kind, fin, output,
-    metrics and their units.
+    :class:`frsmc.vehicles.ChannelResult` has them), 17 significant digits. The NPZ has
+    every sample: ``t``, ``x`` (15, N), ``u`` (3, N), ``state_names``, ``command_names``
+    and the channels' signals as ``NAME.SIGNAL``. ``metrics.json`` has, per channel, its
+    kind, fin, output, metrics and their units.
     """
     from matplotlib.figure import Figure
 

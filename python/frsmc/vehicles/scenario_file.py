@@ -1,8 +1,9 @@
 """Vehicle scenarios as TOML files (schema: ``docs/scenario-files.md``, "Vehicle scenarios"):
 read into a :class:`frsmc.vehicles.VehicleScenario` and written back.
 
-A vehicle file has a ``[vehicle]`` table (any :class:`frsmc.vehicles.Remus100` parameter, the current among
-them), a ``[trim]`` (the operating point the channels are designed about), ``[simulation]``
+A vehicle file has a ``[vehicle]`` table (any :class:`frsmc.vehicles.Remus100` parameter,
+the current among them), a ``[trim]`` (the operating point the channels are designed about),
+``[simulation]``
 (the run: ``t_final``, ``dt``, ``start``, the held ``rpm``, ...) and ``[[channels]]``, each an
 FRSMC loop (``kind = "frsmc"``) or a channel of the baseline autopilot (``kind =
 "baseline_depth"`` / ``"baseline_heading"``). An FRSMC channel's law, reference and design
