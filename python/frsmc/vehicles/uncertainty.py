@@ -118,15 +118,11 @@ def trim_in_current(
 
 
 def _range(name: str, value: Any) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ConfigError(
-            f"{name}: expected a range (lo, hi) of two numbers, got {value!r}", field=name
-        ) from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-        raise ConfigError(f"{name}: expected finite lo <= hi, got ({lo!r}, {hi!r})", field=name)
-    return lo, hi
+    # The one range check of frsmc.monte_carlo's ranges (imported here: batch imports the
+    # vehicles package).
+    from ..batch import _range as check
+
+    return check(value, name)
 
 
 @dataclass(frozen=True)
