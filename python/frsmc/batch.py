@@ -638,6 +638,11 @@ def _drive(
     plan = iter(range(0, n, size))
     done: queue.Queue[Future[Any]] = queue.Queue()
     pending: set[Future[Any]] = set()
+    # Dask's executor keeps every task it made in a weak set: a Ctrl-C that lands inside its
+    # submit (after the task was sent, before the future came back) would otherwise leave a
+    # task that nobody cancels. The set's members from before this batch are not ours.
+    tracked = getattr(executor, "_futures", None)
+    before = set(tracked) if tracked is not None else set()
 
     def submit() -> None:
         start = next(plan, None)
@@ -665,6 +670,8 @@ def _drive(
         # its runs, its result discarded); a process pool cancels what has not started.
         for f in pending:
             f.cancel()
+        for task in set(tracked or ()) - before:
+            task.cancel()
         raise
 
 
