@@ -6,6 +6,11 @@
 #   FRSMC_EXTRAS  extras to install with the wheel (default below: what test.sh and docs.sh
 #                 need; reproduce.sh asks for "plot" only)
 #   FRSMC_VENV    the environment's folder (default .venv)
+#   FRSMC_PROFILE the cargo profile of the wheel: "release" (fat LTO, what a user installs;
+#                 reproduce.sh) or "fasttest" (test.sh: optimised, no LTO, sharing the core's
+#                 compiled code with `cargo test --profile fasttest`; the same numbers to the
+#                 bit, since neither profile lets LLVM reassociate or fuse floating point).
+#                 Unset (docs.sh): any wheel of this tree will do, release if none is built.
 VENV="${FRSMC_VENV:-.venv}"
 EXTRAS="${FRSMC_EXTRAS:-test,progress,docs,dask}"
 if [ ! -x "$VENV/bin/python" ]; then
@@ -21,15 +26,18 @@ case "$("$PY" -c 'import frsmc; print(frsmc.__file__)' 2>/dev/null || true)" in
     *) rm -f "$stamp" ;;
 esac
 tree_hash=$(cat pyproject.toml Cargo.toml Cargo.lock $(git ls-files -co --exclude-standard crates python) 2>/dev/null | sha1sum | cut -d' ' -f1)
-if [ ! -f "$stamp" ] || [ "$(head -n1 "$stamp")" != "$tree_hash" ] || ! ls "$WHEELS"/frsmc-*.whl >/dev/null 2>&1; then
-    echo "== building the frsmc wheel (maturin build --release) and installing it into $VENV"
+built_profile=$(sed -n 's/^profile //p' "$stamp" 2>/dev/null || true)
+profile="${FRSMC_PROFILE:-${built_profile:-release}}"
+if [ ! -f "$stamp" ] || [ "$(head -n1 "$stamp")" != "$tree_hash" ] || [ "$built_profile" != "$profile" ] \
+    || ! ls "$WHEELS"/frsmc-*.whl >/dev/null 2>&1; then
+    echo "== building the frsmc wheel (maturin build --profile $profile) and installing it into $VENV"
     "$PY" -m pip install --quiet "maturin>=1.9,<2"
     rm -rf "$WHEELS"
-    "$VENV/bin/maturin" build --release --quiet --interpreter "$PY" --out "$WHEELS"
+    "$VENV/bin/maturin" build --profile "$profile" --quiet --interpreter "$PY" --out "$WHEELS"
     # --force-reinstall: same version number, new contents (and it replaces an editable
     # install left by `maturin develop`); --no-deps: the dependencies are installed below.
     "$PY" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/frsmc-*.whl
-    echo "$tree_hash" > "$stamp"
+    printf '%s\nprofile %s\n' "$tree_hash" "$profile" > "$stamp"
 fi
 if ! grep -qxF "extras $EXTRAS" "$stamp"; then
     echo "== installing frsmc's extras [$EXTRAS] into $VENV"

@@ -6,6 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FRSMC_EXTRAS="${FRSMC_EXTRAS:-plot}"
+export FRSMC_PROFILE="${FRSMC_PROFILE:-release}"
 source scripts/env.sh
 if [ "$#" -eq 0 ]; then
     set -- --out out/reproduce

@@ -5,6 +5,10 @@
 # Usage: bash scripts/test.sh        (the README's test command; .ci/run calls it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The wheel with the core's test profile: it shares the compiled core with the Rust tests
+# below (one optimised build instead of two, one of them fat-LTO). scripts/reproduce.sh
+# builds the release wheel a user installs.
+export FRSMC_PROFILE="${FRSMC_PROFILE:-fasttest}"
 source scripts/env.sh
 
 echo "== rust: fmt, clippy, tests"
