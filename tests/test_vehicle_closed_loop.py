@@ -166,10 +166,16 @@ def test_bad_channel_configurations_name_the_field(setup):
     assert f == "channels[0].states" and "'chi'" in msg
     f, _ = _field(sc, channels=[fv.VehicleChannel(**{**vars(heading), "states": (7, 11, 15)})])
     assert f == "channels[0].states[2]"
+    # two channels on one fin (a plain Plant: the depth block's own names would contradict)
+    plain = frsmc.Plant(depth.plant.A, depth.plant.b, depth.plant.c)
+    on_rudder = {"plant": plain, "states": ("q", "theta", "z"), "input": "delta_r"}
+    f, msg = _field(sc, channels=[heading, fv.VehicleChannel(**{**vars(depth), **on_rudder})])
+    assert f == "channels[1].input" and "channels[0]" in msg
+    # the depth block's own fin is the stern plane (issue 25, item 2)
     f, msg = _field(
         sc, channels=[heading, fv.VehicleChannel(**{**vars(depth), "input": "delta_r"})]
     )
-    assert f == "channels[1].input" and "channels[0]" in msg
+    assert f == "channels[1].input" and "'delta_s'" in msg
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", frsmc.FrsmcWarning)
         two_state = fv.linearize(auv, trim).subsystem(("r", "psi"), "delta_r", "psi")

@@ -8,6 +8,7 @@ the field) when a run is configured.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -381,36 +382,46 @@ class ReferenceModel:
     dt: float = 0.01
 
     def __post_init__(self) -> None:
-        from ._coerce import real
+        from ._coerce import flag, real
         from .errors import ConfigError
 
+        # Stored as coerced (floats, a bool): "yes" is not a flag, "30" not a number.
         for name in ("value", "initial", "time"):
-            real(getattr(self, name), f"reference.{name}")
+            # A NaN here would reach the core as an entry of the table (reference.y[1]).
+            object.__setattr__(
+                self, name, real(getattr(self, name), f"reference.{name}", finite=True)
+            )
         for name in ("omega", "zeta", "t_final", "dt"):
-            if not real(getattr(self, name), f"reference.{name}") > 0.0:
+            v = real(getattr(self, name), f"reference.{name}", finite=True)
+            if not v > 0.0:
                 raise ConfigError(
                     f"reference.{name}: must be > 0, got {getattr(self, name)!r}",
                     field=f"reference.{name}",
                 )
+            object.__setattr__(self, name, v)
         for name in ("max_rate", "max_accel"):
             v = getattr(self, name)
-            if v is not None and not real(v, f"reference.{name}") > 0.0:
-                raise ConfigError(
-                    f"reference.{name}: must be > 0 (or None), got {v!r}", field=f"reference.{name}"
-                )
+            if v is not None:
+                v = real(v, f"reference.{name}")
+                if not v > 0.0:
+                    raise ConfigError(
+                        f"reference.{name}: must be > 0 (or None), got {getattr(self, name)!r}",
+                        field=f"reference.{name}",
+                    )
+                object.__setattr__(self, name, v)
+        object.__setattr__(self, "wrap", flag(self.wrap, "reference.wrap"))
         if self.t_final / self.dt > 1e6:
             raise ConfigError(
                 f"reference.dt: t_final / dt = {self.t_final / self.dt:.3g} rows; at most 1e6",
                 field="reference.dt",
             )
+        _check_rk4_step(self.omega, self.zeta, self.dt)
 
     @property
     def target(self) -> float:
         """The demand the model converges to (with ``wrap``, the nearest equivalent angle)."""
         if not self.wrap:
             return float(self.value)
-        import math
-
         turn = math.remainder(float(self.value) - float(self.initial), 2.0 * math.pi)
         return float(self.initial) + turn
 
@@ -482,3 +493,31 @@ class ReferenceModel:
         else:
             t, y = t.tolist(), y.tolist()
         return {"type": "table", "t": t, "y": y}
+
+
+def _check_rk4_step(omega: float, zeta: float, dt: float) -> None:
+    """Refuses a ``ReferenceModel`` step that RK4 cannot follow.
+
+    The model's poles are ``-omega`` and ``omega (-zeta +- sqrt(zeta^2 - 1))`` (its
+    polynomial is ``(s + omega)(s^2 + 2 zeta omega s + omega^2)``), the fastest of magnitude
+    ``p_max = omega max(1, zeta + sqrt(zeta^2 - 1))``. RK4 is unstable on a real pole for
+    ``p dt > 2.785`` (``omega = 3, dt = 1``: a step to 1 becomes -2.2e6); just inside that,
+    at ``zeta = 1`` (a triple pole) its amplification ``|R(p dt)| = 0.99`` per step and a step
+    to 1 still swings to -6e4 first. ``p_max dt <= 1`` keeps each step's amplification near
+    the exact ``exp(-p dt)`` (``R(-1) = 0.375``, ``exp(-1) = 0.368``; the step response within
+    4 %): the bound refused beyond. The saturations only clip the rates, so they cannot
+    restore it. Refusing (rather than integrating otherwise) keeps every table within the
+    bound bit for bit.
+    """
+    from .errors import ConfigError
+
+    p_max = omega * (zeta + math.sqrt(zeta * zeta - 1.0) if zeta > 1.0 else 1.0)
+    if p_max * dt <= 1.0:
+        return
+    raise ConfigError(
+        f"reference.dt: RK4 at dt = {dt:g} s cannot follow the model's fastest pole, "
+        f"-{p_max:.4g} rad/s (omega = {omega:g} rad/s, zeta = {zeta:g}): dt * |p| = "
+        f"{p_max * dt:.4g} > 1 (beyond 2.785 y_d grows without bound); use dt <= "
+        f"{1.0 / p_max:.4g} s or a smaller reference.omega",
+        field="reference.dt",
+    )

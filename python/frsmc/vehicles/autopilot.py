@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _frsmc
+from .. import _coerce, _frsmc
 from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
@@ -391,30 +391,18 @@ def fly(
         raise ConfigError(
             f"stepping: must be one of {', '.join(STEPPINGS)}, got {stepping!r}", field="stepping"
         )
-    if isinstance(record_every, (bool, np.bool_)) or not isinstance(
-        record_every, (int, np.integer)
-    ):
-        raise ConfigError(
-            f"record_every: must be a whole number >= 1, got {record_every!r}",
-            field="record_every",
-        )
     run: dict[str, Any] = {
         "vehicle": vehicle.to_config(),
         "commands": {"n": _profile("rpm", rpm)},
         "sample_time": _is_finite("sample_time", sample_time),
         "t_final": _is_finite("t_final", t_final),
         "stepping": stepping,
-        "record_every": int(record_every),
+        "record_every": _coerce.count(record_every, "record_every"),
     }
-    if record_every < 1:
-        raise ConfigError(
-            f"record_every: must be a whole number >= 1, got {record_every!r}",
-            field="record_every",
-        )
     if dt is not None:
         run["dt"] = _is_finite("dt", dt)
     if x0 is not None:
-        arr = np.asarray(x0, dtype=float)
+        arr = _coerce.array(x0, "x0", ndim=1)
         if arr.shape != (len(STATE_NAMES),):
             raise ConfigError(f"x0: expected shape (15,), got {arr.shape}", field="x0")
         run["x0"] = arr.tolist()

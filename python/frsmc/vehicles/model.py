@@ -3,12 +3,11 @@ object: parameters, the state derivative (computed by the Rust core), names and 
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
-from .. import _frsmc
+from .. import _coerce, _frsmc
 from ..errors import ConfigError
 
 __all__ = ["Remus100", "STATE_NAMES", "COMMAND_NAMES", "STATE_UNITS", "COMMAND_UNITS"]
@@ -42,31 +41,17 @@ _DEFAULTS: dict[str, Any] = dict(_frsmc.default_vehicle_config())
 
 
 def _parameter(name: str, value: Any) -> Any:
-    """A parameter value as the core's schema wants it, or a ConfigError naming it."""
+    """A parameter value as the core's schema wants it, or a ConfigError naming it (types here,
+    by the one coercion layer; ranges in the core)."""
     default = _DEFAULTS[name]
     if value is None:
         return None
-    if isinstance(value, (bool, np.bool_)):
-        raise ConfigError(f"{name}: must be a number, got {value!r}", field=name)
     if name == "crossflow_strips":
-        if isinstance(value, (int, np.integer)) and value >= 0:
-            return int(value)
-        raise ConfigError(f"{name}: must be a whole number >= 1, got {value!r}", field=name)
+        return _coerce.count(value, name, minimum=1)
     if isinstance(default, (list, tuple)) or name in ("inertia", "added_mass"):
         size = {"inertia": 3, "added_mass": 6}.get(name, 3)
-        try:
-            arr = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise ConfigError(
-                f"{name}: must be {size} numbers, got {value!r}", field=name
-            ) from None
-        if arr.shape != (size,):
-            raise ConfigError(f"{name}: must have shape ({size},), got {arr.shape}", field=name)
-        return arr.tolist()
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name}: must be a number, got {value!r}", field=name) from None
+        return _coerce.vector(value, name, size).tolist()
+    return _coerce.real(value, name)
 
 
 class Remus100:
@@ -281,10 +266,5 @@ def _rebuild(parameters: dict[str, Any]) -> Remus100:
 
 
 def _is_finite(name: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name}: must be a number, got {value!r}", field=name) from None
-    if not math.isfinite(v):
-        raise ConfigError(f"{name}: must be finite, got {v!r}", field=name)
-    return v
+    """A finite real number, by the one coercion layer (no strings, bools or complex)."""
+    return _coerce.real(value, name, finite=True)

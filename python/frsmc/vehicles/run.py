@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _frsmc
+from .. import _coerce, _frsmc
 from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
@@ -39,13 +39,13 @@ class Steps:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
 
-    def to_config(self) -> dict[str, Any]:
-        """The core's ``steps`` profile."""
+    def to_config(self, where: str = "steps") -> dict[str, Any]:
+        """The core's ``steps`` profile (``where``: how errors name it, e.g. ``delta_r``)."""
         return {
             "type": "steps",
-            "initial": float(self.initial),
-            "times": [float(t) for t in self.times],
-            "values": [float(v) for v in self.values],
+            "initial": _coerce.real(self.initial, f"{where}.initial"),
+            "times": _coerce.array(self.times, f"{where}.times", ndim=1).tolist(),
+            "values": _coerce.array(self.values, f"{where}.values", ndim=1).tolist(),
         }
 
 
@@ -68,14 +68,18 @@ class Table:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
 
-    def to_config(self) -> dict[str, Any]:
-        """The core's ``table`` profile."""
-        return {"type": "table", "t": [float(v) for v in self.t], "y": [float(v) for v in self.y]}
+    def to_config(self, where: str = "table") -> dict[str, Any]:
+        """The core's ``table`` profile (``where``: how errors name it, e.g. ``n``)."""
+        return {
+            "type": "table",
+            "t": _coerce.array(self.t, f"{where}.t", ndim=1).tolist(),
+            "y": _coerce.array(self.y, f"{where}.y", ndim=1).tolist(),
+        }
 
 
 def _profile(name: str, value: Any) -> dict[str, Any]:
     if isinstance(value, (Steps, Table)):
-        return value.to_config()
+        return value.to_config(name)
     return {"type": "constant", "value": _is_finite(name, value)}
 
 
@@ -190,7 +194,7 @@ def run_config(
         "commands": commands,
         "dt": _is_finite("dt", dt),
         "t_final": _is_finite("t_final", t_final),
-        "record_every": int(record_every),
+        "record_every": _coerce.count(record_every, "record_every"),
     }
     if zigzag is None:
         commands["delta_r"] = _profile("delta_r", delta_r)
@@ -210,7 +214,7 @@ def run_config(
             "check": _is_finite("zigzag.check", check),
         }
     if x0 is not None:
-        arr = np.asarray(x0, dtype=float)
+        arr = _coerce.array(x0, "x0", ndim=1)
         if arr.shape != (len(STATE_NAMES),):
             raise ConfigError(f"x0: expected shape (15,), got {arr.shape}", field="x0")
         cfg["x0"] = arr.tolist()

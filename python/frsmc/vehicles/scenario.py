@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from .. import _coerce, _frsmc
+from .._format import show
 from .._parts import config_of
 from .._pickle import reduce_frozen
 from ..errors import ConfigError, DivergenceError
@@ -55,6 +56,8 @@ _INPUTS = {
     "n": 2,
     "n_c": 2,
 }
+#: The inputs an FRSMC channel may drive: the fins (the propeller holds the speed).
+_FINS = tuple(k for k, i in _INPUTS.items() if i < 2)
 _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
 _HELD = ("delta_r", "delta_s", "rpm")
 
@@ -76,6 +79,73 @@ def _state_index(name: Any, where: str) -> int:
             )
         return int(name)
     raise ConfigError(f"{where}: expected a state name, got {name!r}", field=where)
+
+
+def channel_fin(name: Any, where: str) -> str:
+    """The input of an FRSMC channel: a fin, by its actuator state or its command name; the
+    one check of it, for the Python channels and the scenario files (before a block is cut).
+
+    Parameters
+    ----------
+    name : object
+        ``"delta_r"``, ``"delta_r_c"``, ``"delta_s"`` or ``"delta_s_c"``.
+    where : str
+        How errors name it (``channels[0].input``).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ConfigError
+        Anything else; the propeller (``n``, ``n_c``) too: a heading or depth design would
+        drive the speed.
+    """
+    if name in _FINS:
+        return str(name)
+    why = " (the propeller holds the speed: give rpm)" if name in _INPUTS else ""
+    raise ConfigError(
+        f"{where}: an FRSMC channel drives a fin, one of {', '.join(_FINS)}; got {show(name)}{why}",
+        field=where,
+    )
+
+
+def _agrees_with_block(
+    plant: Plant, states: tuple[str, ...], fin: str, output: str, where: str
+) -> None:
+    """Refuses a channel whose states, input or output contradict the block it is designed on.
+
+    A block cut by ``Linearization.subsystem`` (a :class:`VehiclePlant`) names its states in
+    the order of its ``A`` and of the design's ``g``: measurements given in another order, or
+    for other states, would be fed to a design made for different ones, and another input or
+    output is another block. The scenario files cut the block from the names they give, so
+    they pass here unchanged; a plain :class:`Plant` has no names to contradict.
+    """
+    block_states = tuple(getattr(plant, "states", ()) or ())
+    if not block_states:
+        return
+    if states != block_states:
+        raise ConfigError(
+            f"{where}.states: the block (and its design) is on ({', '.join(block_states)}), in "
+            f"that order; got ({', '.join(states)}). Leave states out, or cut the block you "
+            f"mean: lin.subsystem({states!r}, ...)",
+            field=f"{where}.states",
+        )
+    block_input = getattr(plant, "input", "")
+    if block_input in _INPUTS and _INPUTS[block_input] != _INPUTS[fin]:
+        raise ConfigError(
+            f"{where}.input: the block is driven by {block_input!r}; got {fin!r}, another "
+            "actuator. Leave input out, or cut the block of that fin",
+            field=f"{where}.input",
+        )
+    block_output = getattr(plant, "output", "")
+    if block_output and output != block_output:
+        raise ConfigError(
+            f"{where}.output: the block's (and its design's) output is {block_output!r}; got "
+            f"{output!r}. Leave output out, or cut the block with that output",
+            field=f"{where}.output",
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -196,12 +266,14 @@ class VehicleChannel:
             ]
             for k, s in enumerate(states)
         )
-        fin = self.input if self.input is not None else getattr(self.plant, "input", "")
-        if fin not in _INPUTS:
+        if len(set(states)) != len(states):
             raise ConfigError(
-                f"{where}.input: expected one of {', '.join(_INPUTS)}, got {fin!r}",
-                field=f"{where}.input",
+                f"{where}.states: a state given twice, got {states}", field=f"{where}.states"
             )
+        fin = channel_fin(
+            self.input if self.input is not None else getattr(self.plant, "input", ""),
+            f"{where}.input",
+        )
         if self.output is not None:
             output = self.output
         elif getattr(self.plant, "output", ""):
@@ -214,6 +286,7 @@ class VehicleChannel:
                 f"{where}.output: must be one of the states {states}, got {output!r}",
                 field=f"{where}.output",
             )
+        _agrees_with_block(self.plant, states, fin, output, where)
         name = self.name or _DEFAULT_NAMES.get(str(output), str(output))
         return states, fin, str(output), name
 
@@ -289,8 +362,8 @@ class VehicleChannel:
             "input": k,
             "states": [_state_index(s, f"{where}.states") for s in states],
             "nominal": {
-                "a": np.asarray(self.plant.A_nominal, dtype=float).tolist(),
-                "b": np.asarray(self.plant.b, dtype=float).tolist(),
+                "a": _coerce.array(self.plant.A_nominal, f"{where}.plant.A", ndim=2).tolist(),
+                "b": _coerce.array(self.plant.b, f"{where}.plant.b", ndim=1).tolist(),
                 "c": c.tolist(),
             },
             "surface": {
@@ -302,7 +375,7 @@ class VehicleChannel:
                 "gain": config_of(self.gain, f"{where}.gain"),
                 "switching": config_of(self.switching, f"{where}.switching"),
                 "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
-                "sampled": bool(self.sampled),
+                "sampled": _coerce.flag(self.sampled, f"{where}.sampled"),
                 "actuator": actuator,
                 "sensor": sensor,
             },

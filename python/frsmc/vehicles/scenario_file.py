@@ -44,7 +44,7 @@ from .baseline import BASELINE_KINDS, BaselineChannel
 from .design_autopilot import STARTS
 from .linearize import linearize
 from .model import STATE_NAMES, Remus100
-from .scenario import VehicleChannel, VehicleScenario, _in_user_terms
+from .scenario import VehicleChannel, VehicleScenario, _in_user_terms, channel_fin
 from .trim import Trim
 
 __all__ = [
@@ -352,7 +352,7 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
                     f"({', '.join(STATE_NAMES)})",
                     field=f"{where}.states[{k}]",
                 )
-        fin = _lin._string(t["input"], f"{where}.input")
+        fin = channel_fin(_lin._string(t["input"], f"{where}.input"), f"{where}.input")
         output = _lin._string(t["output"], f"{where}.output")
     if "plant" in t:
         plant = _explicit_plant(_lin._table(t["plant"], f"{where}.plant"), where, states)

@@ -1,0 +1,245 @@
+"""Regression tests of issue 25's Python-API defects (items 2, 4, 6, 13, 14, 16, 17, 21, 22,
+23): each failed on 4e52933. One test (or a few) per item, named after what it holds."""
+
+from __future__ import annotations
+
+import copy
+import math
+import warnings
+from pathlib import Path
+from typing import Any
+
+import frsmc
+import frsmc.vehicles as fv
+import numpy as np
+import pytest
+import tomllib
+from frsmc.scenario_file import scenario_from_dict
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+MANOEUVRE = EXAMPLES / "remus100_reference_manoeuvre.toml"
+DEG = math.pi / 180.0
+
+
+@pytest.fixture(scope="module")
+def setup() -> tuple[Any, ...]:
+    auv = fv.Remus100()
+    trim = auv.trim(rpm=1525)
+    lin = fv.linearize(auv, trim)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        steering = lin.steering()
+        design = frsmc.root_locus_design(steering, zeta=0.9, wn=0.5)
+    heading = fv.VehicleChannel(steering, design, frsmc.RaisedSine(25 * DEG, 25.0))
+    return auv, trim, lin, heading
+
+
+def _refused(scenario: Any, **overrides: Any) -> frsmc.ConfigError:
+    with pytest.raises(frsmc.ConfigError) as err:
+        frsmc.simulate(scenario, **overrides)
+    return err.value
+
+
+# ---------------------------------------------------------------- item 2
+
+
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        ({"states": ("r", "v", "psi")}, "channels[0].states"),  # the design's order, swapped
+        ({"states": ("u", "q", "psi")}, "channels[0].states"),  # other states altogether
+        ({"input": "n"}, "channels[0].input"),  # the propeller
+        ({"input": "n_c"}, "channels[0].input"),
+        ({"input": "delta_s"}, "channels[0].input"),  # the other fin
+    ],
+)
+def test_item2_a_channel_contradicting_its_block_is_refused(setup, change, field) -> None:
+    auv, trim, _, heading = setup
+    sc = fv.VehicleScenario(auv, trim, [fv.VehicleChannel(**{**vars(heading), **change})])
+    err = _refused(sc, t_final=1.0)
+    assert err.field == field, str(err)
+    assert str(err).startswith(field)
+
+
+def test_item2_names_that_agree_with_the_block_are_accepted(setup) -> None:
+    auv, trim, _, heading = setup
+    same = fv.VehicleChannel(
+        **{**vars(heading), "states": ("v", "r", "psi"), "input": "delta_r_c", "output": "psi"}
+    )
+    a = frsmc.simulate(fv.VehicleScenario(auv, trim, [heading], t_final=2.0))
+    b = frsmc.simulate(fv.VehicleScenario(auv, trim, [same], t_final=2.0))
+    np.testing.assert_array_equal(a.x, b.x)
+
+
+def test_item2_the_propeller_is_no_fin_on_any_block(setup) -> None:
+    """A block cut with the propeller as its input (either front end) is refused too."""
+    auv, trim, lin, heading = setup
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        block = lin.subsystem(("u", "q", "psi"), "n", "psi", warn=False)
+    ch = fv.VehicleChannel(
+        block, frsmc.explicit_surface(block, g=[1.0, 1.0, 1.0], lam=0.1), heading.reference
+    )
+    assert _refused(fv.VehicleScenario(auv, trim, [ch], t_final=1.0)).field == "channels[0].input"
+
+
+@pytest.mark.parametrize("fin", ["n", "n_c"])
+def test_item2_the_scenario_file_refuses_the_propeller_as_the_python_api_does(fin) -> None:
+    data = tomllib.loads(MANOEUVRE.read_text())
+    ch = data["channels"][0]
+    del ch["block"]
+    ch.update(states=["u", "q", "psi"], input=fin, output="psi")
+    ch["design"] = {"method": "explicit", "g": [1.0, 1.0, 1.0], "lambda": 0.1}
+    with pytest.raises(frsmc.ConfigError) as err:
+        frsmc.simulate(scenario_from_dict(data, source="auv.toml"), t_final=1.0)
+    assert err.value.field == "channels[0].input", str(err.value)
+    assert "(in auv.toml)" in str(err.value)
+
+
+def test_item2_the_file_cuts_the_block_in_the_given_order_and_agrees_with_python(setup) -> None:
+    """A file's states in another order cut that block (the same function as lin.subsystem):
+    the Python channel on that block is the same run."""
+    auv, trim, lin, heading = setup
+    data = tomllib.loads(MANOEUVRE.read_text())
+    data["channels"] = data["channels"][:1]
+    ch = data["channels"][0]
+    del ch["block"]
+    ch.update(states=["r", "v", "psi"], input="delta_r", output="psi")
+    from_file = scenario_from_dict(copy.deepcopy(data), source="auv.toml")
+    c = from_file.channels[0]
+    assert c.plant.states == ("r", "v", "psi")
+    np.testing.assert_array_equal(
+        c.plant.A, lin.subsystem(("r", "v", "psi"), "delta_r", "psi", warn=False).A
+    )
+    assert c.resolved()[0] == ("r", "v", "psi")
+
+
+# ---------------------------------------------------------------- item 4
+
+
+def _build_channel(setup, **change):
+    auv, trim, _, heading = setup
+    return fv.VehicleScenario(auv, trim, [fv.VehicleChannel(**{**vars(heading), **change})])
+
+
+@pytest.mark.parametrize(
+    "build, field",
+    [
+        (lambda s: _build_channel(s, sampled="False"), "channels[0].sampled"),
+        (lambda s: _build_channel(s, sampled=1), "channels[0].sampled"),
+        (lambda s: _build_channel(s, sample_time="0.02"), "channels[0].sample_time"),
+        (lambda s: _build_channel(s, max_abs_u=0.3 + 0j), "channels[0].max_abs_u"),
+        (lambda s: _build_channel(s).replace(rpm=True), "rpm"),
+        (lambda s: _build_channel(s).replace(dt="0.01"), "dt"),
+        (lambda s: _build_channel(s).replace(t_final=np.complex128(1.0)), "t_final"),
+        (lambda s: _build_channel(s).replace(record_every=2.7), "record_every"),
+        (lambda s: _build_channel(s).replace(delta_s="0"), "delta_s"),
+        (
+            lambda s: fv.VehicleScenario(
+                s[0], s[1], [fv.BaselineChannel("depth", setpoint="30")], t_final=1.0
+            ),
+            "channels[0].setpoint",
+        ),
+    ],
+)
+def test_item4_vehicle_runs_take_numbers_and_flags_only(setup, build, field) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a ComplexWarning would be an error too
+        err = _refused(build(setup))
+    assert err.field == field, str(err)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"mass": "30"}, "mass"),
+        ({"mass": True}, "mass"),
+        ({"mass": 30 + 1j}, "mass"),
+        ({"r_g": ["0", 0, 0.02]}, "r_g"),
+        ({"inertia": [1, 2, 3 + 0j]}, "inertia"),
+        ({"crossflow_strips": 2.5}, "crossflow_strips"),
+        ({"current_speed": "0.5"}, "current_speed"),
+    ],
+)
+def test_item4_vehicle_parameters_are_numbers(kwargs, field) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(frsmc.ConfigError) as err:
+            fv.Remus100(**kwargs)
+    assert err.value.field == field
+
+
+def test_item4_the_vehicle_s_own_runs_and_trims_take_numbers_only() -> None:
+    auv = fv.Remus100()
+    for call, field in [
+        (lambda: fv.run_open_loop(auv, 1.0, record_every=2.7), "record_every"),
+        (lambda: fv.run_open_loop(auv, 1.0, record_every=-1), "record_every"),
+        (lambda: fv.run_open_loop(auv, "1.0"), "t_final"),
+        (lambda: fv.run_open_loop(auv, 1.0, n=fv.Steps([0.5], ["1000"])), "n.values"),
+        (lambda: auv.trim(rpm="1525"), "rpm"),
+        (lambda: auv.trim(speed=True), "speed"),
+    ]:
+        with pytest.raises(frsmc.ConfigError) as err:
+            call()
+        assert err.value.field == field, str(err.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"value": 1.0, "wrap": "yes"}, "reference.wrap"),
+        ({"value": 1.0, "wrap": 1}, "reference.wrap"),
+        ({"value": "30"}, "reference.value"),
+        ({"value": 1.0, "omega": 0.2 + 0j}, "reference.omega"),
+    ],
+)
+def test_item4_reference_model_fields_are_typed(kwargs, field) -> None:
+    with pytest.raises(frsmc.ConfigError) as err:
+        frsmc.ReferenceModel(**kwargs)
+    assert err.value.field == field
+
+
+def test_item4_reference_model_stores_what_it_checked() -> None:
+    m = frsmc.ReferenceModel(np.float32(0.5), omega=1, wrap=np.bool_(True))
+    assert type(m.value) is float and type(m.omega) is float and m.wrap is True
+
+
+# ---------------------------------------------------------------- items 6 and 13 (reference)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"omega": 3.0, "dt": 1.0},  # the issue's case: a step to 1 became -2.2e6
+        {"omega": 0.2, "zeta": 1000.0, "dt": 0.01},  # a pole near -2 zeta omega = -400
+        {"omega": 0.2, "zeta": 0.01, "dt": 14.0},
+    ],
+)
+def test_item6_an_unstable_reference_model_step_is_refused(kwargs) -> None:
+    with pytest.raises(frsmc.ConfigError, match=r"use dt <= ") as err:
+        frsmc.ReferenceModel(1.0, t_final=200.0, **kwargs)
+    assert err.value.field == "reference.dt"
+    assert "omega" in str(err.value)
+
+
+def test_item6_at_the_documented_bound_the_model_follows_the_exact_response() -> None:
+    """omega * dt = 1 at zeta = 1 (docs/digital.md): accepted, and within 5 % of the exact
+    step response (scipy.signal.step, an independent oracle); just beyond it, refused."""
+    from scipy import signal
+
+    m = frsmc.ReferenceModel(1.0, omega=1.0, zeta=1.0, dt=1.0, t_final=40.0)
+    t, y, _, _ = m.trajectory()
+    # (s + 1)(s^2 + 2 s + 1) = s^3 + 3 s^2 + 3 s + 1
+    _, exact = signal.step(signal.lti([1.0], [1.0, 3.0, 3.0, 1.0]), T=t)
+    assert np.max(np.abs(y - exact)) < 0.05  # 0.039 measured
+    with pytest.raises(frsmc.ConfigError) as err:
+        frsmc.ReferenceModel(1.0, omega=1.01, dt=1.0, t_final=40.0)
+    assert err.value.field == "reference.dt"
+
+
+@pytest.mark.parametrize("name", ["value", "initial", "time"])
+def test_item13_a_nan_reference_model_names_the_callers_field(name) -> None:
+    kwargs: dict[str, Any] = {"value": 1.0, name: math.nan}
+    with pytest.raises(frsmc.ConfigError) as err:
+        frsmc.ReferenceModel(**kwargs)
+    assert err.value.field == f"reference.{name}"
