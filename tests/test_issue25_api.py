@@ -243,3 +243,181 @@ def test_item13_a_nan_reference_model_names_the_callers_field(name) -> None:
     with pytest.raises(frsmc.ConfigError) as err:
         frsmc.ReferenceModel(**kwargs)
     assert err.value.field == f"reference.{name}"
+
+
+def test_item13_a_speed_beyond_the_propeller_says_the_top_speed() -> None:
+    auv = fv.Remus100()
+    top = auv.trim(rpm=auv.limits[2]).speed  # 2.554 m/s at 1525 rpm
+    with pytest.raises(frsmc.ConfigError) as err:
+        auv.trim(speed=2.6)
+    msg = str(err.value)
+    assert err.value.field == "speed"
+    assert "beyond the propeller" in msg and f"{top:.4g} m/s" in msg and "singular" not in msg
+    assert auv.trim(speed=0.999 * top).speed == pytest.approx(0.999 * top)
+
+
+# ---------------------------------------------------------------- item 14
+
+
+@pytest.fixture(scope="module")
+def vehicle_result(setup) -> Any:
+    auv, trim, _, heading = setup
+    return frsmc.simulate(fv.VehicleScenario(auv, trim, [heading], t_final=1.0))
+
+
+@pytest.mark.parametrize("protocol", [None, 2, 5])
+def test_item14_vehicle_results_stay_read_only_through_pickle(vehicle_result, protocol) -> None:
+    import pickle
+
+    for r in (vehicle_result, pickle.loads(pickle.dumps(vehicle_result, protocol=protocol))):
+        assert not r.t.flags.writeable
+        assert not r.x.flags.writeable and not r.u.flags.writeable
+        for ch in r.channels.values():
+            for name in ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command"):
+                assert not getattr(ch, name).flags.writeable, name
+    again = pickle.loads(pickle.dumps(vehicle_result, protocol=protocol))
+    np.testing.assert_array_equal(again.x, vehicle_result.x)
+
+
+def test_item14_trims_compare_and_hash_by_value() -> None:
+    import pickle
+
+    auv = fv.Remus100()
+    a, b = auv.trim(rpm=1525), auv.trim(rpm=1525)
+    c = auv.trim(rpm=1200)
+    assert a == b and hash(a) == hash(b) and a != c
+    assert a == pickle.loads(pickle.dumps(a))
+    assert len({a, b, c}) == 2
+    assert a != "a trim"
+
+
+# ---------------------------------------------------------------- item 16
+
+
+def _sweep_factory(mass_scale: float) -> Any:
+    return _SWEEP_BASE
+
+
+_SWEEP_BASE: Any = None
+
+
+def test_item16_the_vehicle_sweep_memory_estimate_matches_what_is_kept(setup) -> None:
+    """tracemalloc of the memory a two-channel vehicle sweep's result holds per run, against
+    the estimate its memory check uses (it counted one channel: 1.8x low)."""
+    import gc
+    import tracemalloc
+
+    from frsmc.batch import _kept_bytes
+
+    global _SWEEP_BASE
+    auv, trim, lin, heading = setup
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        diving = lin.diving()
+        depth = fv.VehicleChannel(
+            diving, frsmc.root_locus_design(diving, zeta=0.9, wn=0.3), frsmc.ConstantReference(0.0)
+        )
+    _SWEEP_BASE = fv.VehicleScenario(auv, trim, [heading, depth], t_final=0.02)
+
+    def held(n: int) -> tuple[int, Any]:
+        gc.collect()
+        tracemalloc.start()
+        try:
+            r = frsmc.monte_carlo(
+                _sweep_factory, n, ranges={"mass_scale": (0.9, 1.1)}, workers=1, seed=1
+            )
+            gc.collect()
+            return tracemalloc.get_traced_memory()[0], r
+        finally:
+            tracemalloc.stop()
+
+    small, _ = held(500)
+    large, r = held(2500)
+    assert len(r.channel_names) == 2
+    measured = (large - small) / 2000  # bytes per run, the fixed costs cancelled
+    estimate = _kept_bytes(1, 2, 1)
+    assert 0.9 * estimate <= measured <= 1.1 * estimate, (measured, estimate)
+    assert measured > 1.5 * _kept_bytes(1, 1, 1)  # what was counted before
+
+
+# ---------------------------------------------------------------- item 21
+
+
+@pytest.fixture(scope="module")
+def comparison() -> Any:
+    return fv.compare_autopilots(dataclasses_replace(fv.REFERENCE_MANOEUVRE, t_final=5.0))
+
+
+def dataclasses_replace(obj: Any, **changes: Any) -> Any:
+    import dataclasses
+
+    return dataclasses.replace(obj, **changes)
+
+
+@pytest.mark.parametrize("plot", ["plot_comparison", "plot_comparison_path"])
+def test_item21_the_comparison_figures_are_pyplot_figures(comparison, plot, tmp_path) -> None:
+    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+
+    plt.close("all")
+    fig = getattr(fv, plot)(comparison)
+    try:
+        assert plt.gcf() is fig and plt.get_fignums()  # plt.show() and plt.gcf() see it
+        plt.gcf().savefig(tmp_path / "a.png")
+        own = Figure()
+        assert getattr(fv, plot)(comparison, fig=own) is own and own.axes
+        assert plt.get_fignums() == [fig.number]  # fig= draws there, no pyplot figure
+    finally:
+        plt.close("all")
+    assert (tmp_path / "a.png").stat().st_size > 10_000  # drawn, not a blank page
+
+
+# ---------------------------------------------------------------- item 22
+
+
+def test_item22_a_vehicle_current_replaced_by_the_manoeuvre_s_is_warned() -> None:
+    auv = fv.Remus100(current_speed=0.3, current_direction=math.radians(90.0))
+    with pytest.warns(frsmc.FrsmcWarning, match=r"vehicle's own current \(0\.3 m/s"):
+        sc = fv.design_autopilot(auv)
+    assert sc.vehicle.current_speed == fv.REFERENCE_MANOEUVRE.current_speed  # documented
+    # the vehicle's current flown as documented: given in the manoeuvre, no warning
+    m = dataclasses_replace(
+        fv.REFERENCE_MANOEUVRE, current_speed=0.3, current_direction=math.radians(90.0)
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert fv.design_autopilot(auv, manoeuvre=m).vehicle.current_speed == 0.3
+        fv.design_autopilot(fv.Remus100())  # no current of its own: nothing to say
+        fv.design_autopilot()
+
+
+def test_item22_the_reference_manoeuvre_is_unchanged() -> None:
+    """docs/vehicles.md's numbers: the default run still ends at 30 m and 50 deg."""
+    sc = fv.design_autopilot()
+    assert sc.vehicle.current_speed == 0.5
+    assert sc.vehicle.current_direction == pytest.approx(math.radians(170.0))
+
+
+# ---------------------------------------------------------------- item 23
+
+
+def test_item23_prints_name_states_and_units(setup) -> None:
+    auv, trim, lin, _ = setup
+    text = repr(trim)
+    assert "array(" not in text and "phi" in text and "rad" in text and "rpm" in text
+    assert "m/s" in text and "residual" in text
+    lin_text = repr(lin)
+    assert "array(" not in lin_text and "steering block" in lin_text
+    assert "(v, r, psi; delta_r) -> psi" in lin_text and len(lin_text.splitlines()) < 15
+    turn = fv.turning_circle(auv, t_final=30.0)
+    zig = fv.zigzag(auv, t_final=30.0)
+    for m, key, unit in ((turn, "tactical_diameter", "m"), (zig, "first_overshoot", "rad")):
+        text = repr(m)
+        assert "array(" not in text and "VehicleRun(" not in text
+        line = next(x for x in text.splitlines() if x.split()[0] == key)
+        assert line.split()[2] == unit and float(line.split()[1]) == pytest.approx(
+            m.metrics[key], rel=1e-4
+        )
+    for obj in (trim, lin, turn, zig):
+        html = obj._repr_html_()
+        assert html.startswith("<div>") and "<table>" in html and "array(" not in html

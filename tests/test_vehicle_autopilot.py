@@ -227,6 +227,10 @@ def test_the_comparison_figures(reference) -> None:
     a3 = path.axes[0]
     assert a3.name == "3d" and "depth" in a3.get_zlabel()
     assert a3.get_zlim()[0] > a3.get_zlim()[1]  # depth down
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    plt.close(path)
 
 
 @pytest.mark.parametrize(

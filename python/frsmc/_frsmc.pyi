@@ -38,6 +38,10 @@ def validate(config: Any) -> dict[str, int]:
     without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
     ``samples``)."""
 
+def check_surface_gb(g: list[float], b: list[float]) -> None:
+    """Refuses a sliding surface whose ``g^T b`` is zero to within rounding, as a run does (the
+    core's one check of it, for the design functions); raises ``ConfigError`` naming ``g``."""
+
 def simulate(config: Any) -> dict[str, Any]:
     """Runs one configuration with the GIL released: arrays ``t`` (N,), ``x`` (n, N), ``y``,
     ``y_ref``, ``u``, ``u_nominal``, ``u_switch``, ``sigma``, ``k``, ``u_command`` (N,)

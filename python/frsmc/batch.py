@@ -202,6 +202,34 @@ def _check_fits(need: float, what: str, field: str, hint: str) -> None:
         )
 
 
+_SPLIT_SWEEP = "split the sweep into calls of fewer runs, each with its own seed"
+
+
+def _kept_bytes(runs: int, channels: int, columns: int) -> int:
+    """What a batch's result keeps of its metrics, in bytes: per run, a float for every
+    metric of every channel, one per drawn parameter (``columns``) and two slots for its
+    error (the list filled as chunks arrive and the result's tuple).
+
+    Measured for a two-channel vehicle sweep with one drawn parameter: 305 bytes per run
+    against 312 estimated (``tests/test_issue25_api.py``); the metrics of a channel alone
+    were counted before, 168 (issue 25, item 16).
+
+    Parameters
+    ----------
+    runs : int
+        Number of runs.
+    channels : int
+        Channels per run (1 for a linear scenario).
+    columns : int
+        Drawn parameters per run.
+
+    Returns
+    -------
+    int
+    """
+    return runs * (channels * len(_frsmc.metric_names()) + columns + 2) * 8
+
+
 def _progress_bar(total: int, enabled: Any) -> Any:
     """A tqdm bar, or None when disabled or tqdm is not installed (an optional dependency)."""
     if not enabled or callable(enabled):
@@ -467,9 +495,17 @@ class _Collector:
     chunk when only the worker knows the layout: a factory is never probed in the client)."""
 
     def __init__(
-        self, n: int, full: bool, keep: bool, progress: Any, layout: _Layout | None = None
+        self,
+        n: int,
+        full: bool,
+        keep: bool,
+        progress: Any,
+        layout: _Layout | None = None,
+        *,
+        columns: int = 0,
     ) -> None:
         self.names = list(_frsmc.metric_names())
+        self.columns = columns  # the drawn parameters, for the memory check
         self.layout: _Layout | None = None
         self.values = np.empty((0, n))
         self.errors: list[BaseException | None] = [None] * n
@@ -486,6 +522,13 @@ class _Collector:
         if layout is None:
             return
         self.layout = layout
+        if len(layout.channels) > 1:  # a vehicle sweep: the client's check counted one
+            _check_fits(
+                _kept_bytes(self.n, len(layout.channels), self.columns),
+                f"the metrics of {len(layout.channels)} channels and the draws of {self.n} runs",
+                "n",
+                _SPLIT_SWEEP,
+            )
         try:
             self.values = np.full((len(layout.channels) * len(self.names), self.n), np.nan)
         except MemoryError:  # what _check_fits could not foresee
@@ -789,7 +832,7 @@ def simulate_batch(
     n = len(runs)
     n_ch = len(layout.channels) if layout is not None else 1
     _check_fits(
-        n * (n_ch * len(_frsmc.metric_names()) + 2) * 8 + series,
+        _kept_bytes(n, n_ch, 0) + series,
         f"keeping the {'series' if full else 'metrics'} of {n} runs",
         "record" if full else "scenarios",
         "use record='metrics', decimate with record_every=, or split the batch",
@@ -1003,12 +1046,13 @@ def monte_carlo(
                 "module-level function or a functools.partial of one (Dask ships closures)",
                 field="factory",
             ) from None
-    m = len(_frsmc.metric_names())
+    # One channel here (the factory is not probed in the client); the collector checks
+    # again with the batch's channels once the first chunk tells them.
     _check_fits(
-        n_runs * (m + len(spec) + 2) * 8,
+        _kept_bytes(n_runs, 1, len(spec)),
         f"the metrics and draws of {n_runs} runs",
         "n",
-        "split the sweep into calls of fewer runs, each with its own seed",
+        _SPLIT_SWEEP,
     )
 
     rng = np.random.default_rng(seed)
@@ -1052,7 +1096,7 @@ def monte_carlo(
                     "use record='metrics' or decimate with record_every=",
                 )
 
-    collector = _Collector(n_runs, full, keep_scenarios, progress)
+    collector = _Collector(n_runs, full, keep_scenarios, progress, columns=len(spec))
     try:
         _drive(n_runs, make_task, ex, threads, chunk_size, collector, None, describe, check_series)
     finally:

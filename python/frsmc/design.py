@@ -52,7 +52,7 @@ from . import _coerce
 from ._format import fmt_number, fmt_value
 from ._json import json_value
 from ._pickle import reduce_frozen
-from .errors import DesignError
+from .errors import ConfigError, DesignError
 
 __all__ = [
     "DesignStep",
@@ -74,7 +74,6 @@ _RANK_RTOL = 1e-10  # controllability: sigma_min / sigma_max of column-scaled C_
 _MARKOV_RTOL = 1e-10  # |c^T A^k b| <= rtol * |c| |A^k b|  ->  treated as 0
 _CONJ_RTOL = 1e-9  # conjugate-pair matching of requested poles
 _PLACE_ATOL = 1e-6  # char. poly check on root-normalised coefficients
-_GB_ULPS = 16.0  # |g^T b| <= ulps * n * eps * sum|g_i b_i|  ->  g^T b treated as 0
 _COND_MAX = 1e12  # condition number limit of the [A^T c; b^T 0] system
 _ZERO_RTOL = 1e-9  # zero with Re >= -rtol * max(|z|, zeta wn): not in the LHP
 _FAR_SPREAD = 0.1  # far poles at far_factor*zeta*wn*(1, 1.1, 1.2, ...)
@@ -1366,20 +1365,17 @@ def _check_scale(values: Any, field: str, A: np.ndarray) -> None:
 
 
 def _check_gb(g: np.ndarray, b: np.ndarray) -> float:
-    """``g^T b``, refused when it is zero to within the rounding of the dot product itself.
-
-    The bound scales with the terms summed, ``n eps sum |g_i b_i|``: a norm-based
-    ``|g| |b|`` would refuse valid designs whose ``g`` has large entries orthogonal to ``b``
-    (a fast 4th-order design has ``|g|`` ~ 1e12 with ``g^T b = 1``).
+    """``g^T b``, refused by the core's own check (``frsmc._frsmc.check_surface_gb``: zero to
+    within the rounding of the dot product itself), so that a design made here is one that
+    :func:`frsmc.simulate` runs, and one it would refuse is refused here, with the same words.
     """
-    gb = float(g @ b)
-    terms = float(np.sum(np.abs(g * b)))
-    if not np.isfinite(gb) or abs(gb) <= _GB_ULPS * g.size * np.finfo(float).eps * terms:
-        raise _error(
-            f"g: g^T b = {gb:.3g} is zero to within rounding (sum |g_i b_i| = {terms:.3g}); "
-            "the equivalent control of eq. (6) needs (g^T b)^-1"
-        )
-    return gb
+    from . import _frsmc
+
+    try:
+        _frsmc.check_surface_gb(g.tolist(), b.tolist())
+    except ConfigError as exc:
+        raise DesignError(str(exc), field=exc.field) from None
+    return float(g @ b)
 
 
 def a_eq_matrix(

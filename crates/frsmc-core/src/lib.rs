@@ -31,7 +31,7 @@ pub use config::{
 };
 pub use dynamics::Dynamics;
 pub use error::{Error, Result};
-pub use model::{FuzzyTuner, LtiPlant, Model, RunPlan, MAX_ORDER};
+pub use model::{check_gb, FuzzyTuner, LtiPlant, Model, RunPlan, GB_ULPS, MAX_ORDER};
 pub use sim::{
     simulate, simulate_dynamics, simulate_system, simulate_with, Metrics, RunContext, RunOutput, Trajectory,
     CHANNEL_SIGNAL_NAMES, POLL_STEPS, SIGNAL_NAMES,

@@ -5,8 +5,8 @@
 //! ([`interrupt`]).
 
 use frsmc_core::{
-    FuzzyTuner, Metrics, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig, CHANNEL_SIGNAL_NAMES,
-    SIGNAL_NAMES,
+    check_gb, FuzzyTuner, Metrics, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
+    CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
@@ -226,6 +226,13 @@ fn default_tuner_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("internal: {e}")))
 }
 
+/// Refuses a sliding surface whose ``g^T b`` is zero to within rounding, as a run does (the
+/// core's one check of it, for the design functions); raises ``ConfigError`` naming ``g``.
+#[pyfunction]
+fn check_surface_gb(py: Python<'_>, g: Vec<f64>, b: Vec<f64>) -> PyResult<()> {
+    check_gb("g", &g, &b).map_err(|e| core_error(py, &e))
+}
+
 /// Metric names, in the core's order.
 #[pyfunction]
 fn metric_names() -> Vec<&'static str> {
@@ -295,6 +302,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
+    m.add_function(wrap_pyfunction!(check_surface_gb, m)?)?;
     m.add_function(wrap_pyfunction!(metric_names, m)?)?;
     m.add_function(wrap_pyfunction!(signal_names, m)?)?;
     m.add_function(wrap_pyfunction!(channel_signal_names, m)?)?;

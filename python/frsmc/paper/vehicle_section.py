@@ -47,11 +47,20 @@ def vehicle_figure_tasks(comparison: Any) -> list[tuple[str, Callable[[], Any]]]
     -------
     list of (str, callable)
     """
+    from matplotlib.figure import Figure
+
     from ..vehicles import plot_comparison, plot_comparison_path
 
+    # Figures outside pyplot: a batch of files leaves no open figures behind.
     return [
-        ("vehicle_comparison", lambda: plot_comparison(comparison)),
-        ("vehicle_path", lambda: plot_comparison_path(comparison)),
+        (
+            "vehicle_comparison",
+            lambda: plot_comparison(comparison, fig=Figure((13.0, 11.0), layout="constrained")),
+        ),
+        (
+            "vehicle_path",
+            lambda: plot_comparison_path(comparison, fig=Figure((9.0, 7.0), layout="constrained")),
+        ),
     ]
 
 

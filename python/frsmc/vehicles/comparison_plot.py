@@ -1,7 +1,7 @@
 """Figures of an :class:`frsmc.vehicles.AutopilotComparison`: FRSMC and the baseline on the same
 axes (depth, heading, pitch and roll, both fins commanded and actual, the propeller, sigma and
 k of each FRSMC channel), and the 3-D path. Each is drawn on its own
-:class:`matplotlib.figure.Figure` (no pyplot state)."""
+:class:`matplotlib.figure.Figure`: a new pyplot figure, or the one given as ``fig=``."""
 
 from __future__ import annotations
 
@@ -30,25 +30,34 @@ def _runs(cmp: Any) -> tuple[Any, Any]:
     return cmp.frsmc, cmp.baseline
 
 
-def plot_comparison(comparison: Any) -> Any:
+def _figure(fig: Any, size: tuple[float, float], what: str) -> Any:
+    """The figure to draw in: the caller's, or a new pyplot figure (so that ``plt.show()`` and
+    ``plt.gcf()`` see it, as every other plot of frsmc)."""
+    if fig is not None:
+        return fig
+    plt = require("matplotlib.pyplot", what)
+    return plt.figure(figsize=size, layout="constrained")
+
+
+def plot_comparison(comparison: Any, *, fig: Any = None) -> Any:
     """FRSMC and the baseline autopilot against time, on a 4 x 3 grid.
 
     Parameters
     ----------
     comparison : AutopilotComparison
         From :func:`frsmc.vehicles.compare_autopilots`.
+    fig : matplotlib.figure.Figure, optional
+        Where to draw (empty); a new pyplot figure when omitted.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     require("matplotlib", "plot_comparison()")
-    from matplotlib.figure import Figure
-
     f, b = _runs(comparison)
     m = comparison.manoeuvre
     deg = np.degrees
-    fig = Figure(figsize=(13.0, 11.0), layout="constrained")
+    fig = _figure(fig, (13.0, 11.0), "plot_comparison()")
     ax = fig.subplots(4, 3, sharex=True)
     fs = dict(color=_FRSMC)
     bs = dict(color=_BASE)
@@ -151,23 +160,23 @@ def plot_comparison(comparison: Any) -> Any:
     return fig
 
 
-def plot_comparison_path(comparison: Any) -> Any:
+def plot_comparison_path(comparison: Any, *, fig: Any = None) -> Any:
     """The 3-D paths of both autopilots (north, east, depth down).
 
     Parameters
     ----------
     comparison : AutopilotComparison
         From :func:`frsmc.vehicles.compare_autopilots`.
+    fig : matplotlib.figure.Figure, optional
+        Where to draw (empty); a new pyplot figure when omitted.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     require("matplotlib", "plot_comparison_path()")
-    from matplotlib.figure import Figure
-
     f, b = _runs(comparison)
-    fig = Figure(figsize=(9.0, 7.0), layout="constrained")
+    fig = _figure(fig, (9.0, 7.0), "plot_comparison_path()")
     a = fig.add_subplot(projection="3d")
     for run, style, label, color in ((f, "-", "FRSMC", _FRSMC), (b, "--", "baseline", _BASE)):
         x, y, z = run.x[_I["x"]], run.x[_I["y"]], run.x[_I["z"]]

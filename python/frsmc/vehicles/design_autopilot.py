@@ -221,6 +221,25 @@ def _surface(plant: Any, d: ChannelDesign, name: str) -> Any:
         raise DesignError(f"{where}: {message}", field=where) from exc
 
 
+def _warn_replaced_current(vehicle: Remus100, manoeuvre: Manoeuvre) -> None:
+    """Warns when the vehicle's own current is not the manoeuvre's, which the run flies."""
+    speed, direction = vehicle.current_speed, vehicle.current_direction
+    if speed == 0.0:
+        return  # no current of its own: nothing is lost
+    turn = math.remainder(direction - manoeuvre.current_direction, 2.0 * math.pi)
+    if speed == manoeuvre.current_speed and turn == 0.0:
+        return
+    warnings.warn(
+        f"design_autopilot: the vehicle's own current ({speed:g} m/s towards "
+        f"{math.degrees(direction):g} deg) is replaced by the manoeuvre's "
+        f"({manoeuvre.current_speed:g} m/s towards {math.degrees(manoeuvre.current_direction):g} "
+        "deg): a manoeuvre carries its current; to fly the vehicle's, give it in the "
+        "manoeuvre (dataclasses.replace(manoeuvre, current_speed=..., current_direction=...))",
+        FrsmcWarning,
+        stacklevel=3,
+    )
+
+
 def design_autopilot(
     vehicle: Remus100 | None = None,
     trim: Trim | None = None,
@@ -248,7 +267,10 @@ def design_autopilot(
     Parameters
     ----------
     vehicle : Remus100, optional
-        The vehicle (default: the REMUS 100). Its current is replaced by the manoeuvre's.
+        The vehicle (default: the REMUS 100). The run flies the manoeuvre's current (a
+        manoeuvre carries its current: the reference manoeuvre's 0.5 m/s towards 170 deg);
+        a vehicle with a current of its own that differs is warned about (a
+        :class:`frsmc.FrsmcWarning`): give that current in the :class:`Manoeuvre` to fly it.
     trim : Trim, optional
         The operating point of the design. Default: the trim of the vehicle without current
         at the manoeuvre's rpm. The blocks are linearised there without the current: that is
@@ -295,6 +317,8 @@ def design_autopilot(
         _positive(d.omega, f"{cname}.omega")
         if d.max_rate is not None:
             _positive(d.max_rate, f"{cname}.max_rate")
+    if vehicle is not None:
+        _warn_replaced_current(vehicle, manoeuvre)
     flying = manoeuvre.vehicle(vehicle)
     # The design is the nominal one, without the current (the disturbance it meets).
     design_vehicle = Remus100(**{**flying.parameters(), "current_speed": 0.0})

@@ -88,7 +88,7 @@ class VehiclePlant(Plant):
         return np.zeros((1, 1))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Linearization:
     """``dx' = A dx + B du`` of a vehicle about a trim.
 
@@ -119,6 +119,16 @@ class Linearization:
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
+
+    def __repr__(self) -> str:
+        from .summary import linearization_summary
+
+        return linearization_summary(self).text()
+
+    def _repr_html_(self) -> str:
+        from .summary import linearization_summary
+
+        return linearization_summary(self).html()
 
     def subsystem(
         self,

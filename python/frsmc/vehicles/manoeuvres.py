@@ -28,7 +28,7 @@ __all__ = [
 _I = {name: i for i, name in enumerate(STATE_NAMES)}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class TurningCircle:
     """A turning-circle manoeuvre.
 
@@ -58,8 +58,18 @@ class TurningCircle:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
 
+    def __repr__(self) -> str:
+        from .summary import manoeuvre_summary
 
-@dataclass(frozen=True, eq=False)
+        return manoeuvre_summary(self).text()
+
+    def _repr_html_(self) -> str:
+        from .summary import manoeuvre_summary
+
+        return manoeuvre_summary(self).html()
+
+
+@dataclass(frozen=True, eq=False, repr=False)
 class ZigzagTest:
     """A zigzag manoeuvre (e.g. 15/15: rudder 15 deg, check 15 deg).
 
@@ -87,6 +97,16 @@ class ZigzagTest:
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
+
+    def __repr__(self) -> str:
+        from .summary import manoeuvre_summary
+
+        return manoeuvre_summary(self).text()
+
+    def _repr_html_(self) -> str:
+        from .summary import manoeuvre_summary
+
+        return manoeuvre_summary(self).html()
 
 
 def _crossing(t, value, target, *series):

@@ -684,6 +684,10 @@ class ChannelResult:
     metrics: dict[str, float]
     kind: str = "frsmc"
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: the series read-only again (frsmc._pickle)
+        return reduce_frozen(self)
+
     @property
     def error(self) -> np.ndarray:
         """Tracking error ``y - y_ref``."""
@@ -728,6 +732,10 @@ class VehicleResult:
     command_names = COMMAND_NAMES
     state_units = STATE_UNITS
     command_units = COMMAND_UNITS
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # rebuilt through the constructor: the series read-only again (frsmc._pickle)
+        return reduce_frozen(self)
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
@@ -813,7 +821,7 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
             kind="baseline" if isinstance(c, BaselineChannel) else "frsmc",
             **sig,
         )
-    for a in (x, u):
+    for a in (out["t"], x, u):
         a.setflags(write=False)
     return VehicleResult(
         t=out["t"], x=x, u=u, channels=channels, scenario=s, steps=int(out["steps"])

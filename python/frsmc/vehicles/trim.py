@@ -24,7 +24,7 @@ _SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "phi": 0.1, "theta": 0.1, "delta_r": 0.1
 _SCALE["n"] = 100.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Trim:
     """A steady straight-and-level run.
 
@@ -48,6 +48,38 @@ class Trim:
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
+
+    def __eq__(self, other: object) -> bool:
+        # The generated __eq__ would compare arrays by truth value (an error): equal trims
+        # are equal bit for bit.
+        if not isinstance(other, Trim):
+            return NotImplemented
+        return (
+            np.array_equal(self.state, other.state)
+            and np.array_equal(self.command, other.command)
+            and self.residual == other.residual
+            and self.iterations == other.iterations
+        )
+
+    def __hash__(self) -> int:
+        return hash(
+            (
+                np.asarray(self.state, dtype=float).tobytes(),
+                np.asarray(self.command, dtype=float).tobytes(),
+                self.residual,
+                self.iterations,
+            )
+        )
+
+    def __repr__(self) -> str:
+        from .summary import trim_summary
+
+        return trim_summary(self).text()
+
+    def _repr_html_(self) -> str:
+        from .summary import trim_summary
+
+        return trim_summary(self).html()
 
     @property
     def speed(self) -> float:
@@ -175,6 +207,7 @@ def trim(
         try:
             step = np.linalg.solve(jac, -f)
         except np.linalg.LinAlgError:
+            _beyond_top_speed(vehicle, speed, heading, depth)
             raise ConfigError(
                 f"{'rpm' if rpm is not None else 'speed'}: no trim found (singular Jacobian at "
                 f"{dict(zip(unknowns, z.round(6), strict=True))})",
@@ -192,6 +225,7 @@ def trim(
     for k, name in enumerate(("delta_r", "delta_s", "n")):
         i = _IDX[name]
         if abs(x[i]) > limits[k] * (1.0 + 1e-9):
+            _beyond_top_speed(vehicle, speed, heading, depth)
             raise ConfigError(
                 f"{field}: the trim at {value} needs {name} = {x[i]:.6g}, beyond its "
                 f"limit {limits[k]}",
@@ -203,6 +237,7 @@ def trim(
     deriv = vehicle.rhs(x, u)
     res = float(np.max(np.abs(deriv[2:])))
     if not np.isfinite(res) or res > 1e-9:
+        _beyond_top_speed(vehicle, speed, heading, depth)
         raise ConfigError(
             f"{field}: no straight-and-level trim found at {value} (residual {res:.3g} after "
             f"{it} Newton iterations)",
@@ -211,3 +246,23 @@ def trim(
     x.setflags(write=False)
     u.setflags(write=False)
     return Trim(state=x, command=u, residual=res, iterations=it)
+
+
+def _beyond_top_speed(vehicle: Remus100, speed: float | None, heading: float, depth: float) -> None:
+    """When a speed trim fails: if the speed is beyond the one the propeller reaches at its
+    limit, say so (Newton's failure there is only the symptom: a singular Jacobian, a
+    propeller speed beyond ``rpm_max``)."""
+    if speed is None:
+        return
+    rpm_max = float(vehicle.limits[2])
+    try:
+        top = trim(vehicle, rpm=rpm_max, heading=heading, depth=depth)
+    except ConfigError:
+        return  # no trim even at full power: the failure is not the speed's
+    if speed > top.speed:
+        raise ConfigError(
+            f"speed: {speed:g} m/s is beyond the propeller: at its limit, rpm_max = "
+            f"{rpm_max:g} rpm, the vehicle runs at {top.speed:.4g} m/s (straight and level, "
+            "in this current); give a speed up to that",
+            field="speed",
+        )

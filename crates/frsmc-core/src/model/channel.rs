@@ -12,7 +12,7 @@ use crate::config::{
 use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
 use crate::model::digital::{reaching_target, zoh, DigitalLaw};
 use crate::model::sensor::Sensor;
-use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
+use crate::model::{check_gb, check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
 
 /// Where the configuration of a channel sits, for error messages: the single loop's fields
 /// (`surface.g`, `plant.a_nominal`) or the general form's (`channels[1].surface.g`).
@@ -283,17 +283,10 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         if s.kind == SurfaceKind::Classic && s.lambda != 0.0 {
             return Err(Error::invalid(format!("{sf}.lambda"), s.lambda, "must be 0 for the classic surface (eq. 4)"));
         }
+        check_gb(&format!("{sf}.g"), &s.g, spec.b)?;
         let g = vector::<NC>(&s.g);
         let b = vector::<NC>(spec.b);
         let gb = g.dot(&b);
-        let scale: f64 = s.g.iter().map(|v| v.abs()).sum::<f64>() * spec.b.iter().map(|v| v.abs()).sum::<f64>();
-        if gb.abs() <= 1e-12 * scale || gb == 0.0 {
-            return Err(Error::invalid(
-                format!("{sf}.g"),
-                format!("{:?} (g^T b = {gb:e})", s.g),
-                "g^T b must be non-zero: the control law (eqs. 12-13) divides by it",
-            ));
-        }
         // eq. (12)-(13): u_o = -(g^T A_o x + lambda (y - y_d)) / (g^T b), u_s = -k s(sigma) / (g^T b).
         // Coefficients beyond MAX_LAW_GAIN are a badly scaled b or g (wrong units): u would
         // overflow (u^2 in the metrics first) while b u stays moderate.
@@ -405,6 +398,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         let digital = if law.sampled && law.discretization == Discretization::Digital {
             let (phi, gamma) = zoh(&ao, &b, law.sample_time);
             let g_gamma = g.dot(&gamma);
+            let scale: f64 = s.g.iter().map(|v| v.abs()).sum::<f64>() * spec.b.iter().map(|v| v.abs()).sum::<f64>();
             let inv_g_gamma = 1.0 / g_gamma;
             let g_phi_i = (phi - nalgebra::SMatrix::<f64, NC, NC>::identity()).transpose() * g;
             if !(inv_g_gamma.is_finite() && g_phi_i.iter().all(|v| v.is_finite()))

@@ -33,6 +33,39 @@ pub const MAX_ORDER: usize = 12;
 /// Largest magnitude allowed for a coefficient of the control law (eqs. 12-13).
 pub const MAX_LAW_GAIN: f64 = 1e100;
 
+/// Margin, in units of the dot product's own rounding, within which `g^T b` counts as zero.
+pub const GB_ULPS: f64 = 16.0;
+
+/// Refuses `g^T b`, the divisor of the control law (eqs. 12-13), naming `field`, when it is
+/// zero to within the rounding of the dot product itself, `GB_ULPS n eps sum |g_i b_i|`.
+///
+/// The one check of it: the binding's `surface_gb` gives it to the design functions, so that a
+/// design is refused (or accepted) there exactly as a run refuses it. The bound scales with the
+/// terms summed: a norm-based `|g| |b|` would refuse valid designs whose `g` has large entries
+/// orthogonal to `b` (a fast 4th-order design has `|g|` ~ 6e12 with `g^T b = 1` exactly).
+///
+/// # Errors
+/// [`Error::Invalid`] on `field`: a zero or non-finite `g^T b`, or `g` and `b` of different
+/// lengths.
+pub fn check_gb(field: &str, g: &[f64], b: &[f64]) -> Result<()> {
+    if g.len() != b.len() {
+        return Err(Error::shape(field, format!("{} values (one per state)", b.len()), g.len().to_string()));
+    }
+    let gb: f64 = g.iter().zip(b).map(|(gi, bi)| gi * bi).sum();
+    let terms: f64 = g.iter().zip(b).map(|(gi, bi)| (gi * bi).abs()).sum();
+    #[allow(clippy::cast_precision_loss)] // n <= a few dozen
+    let bound = GB_ULPS * g.len() as f64 * f64::EPSILON * terms;
+    if !gb.is_finite() || gb.abs() <= bound {
+        return Err(Error::invalid(
+            field,
+            format!("{g:?} (g^T b = {gb:e}, sum |g_i b_i| = {terms:e})"),
+            "g^T b is zero to within the rounding of the dot product: the control law (eqs. 12-13) \
+             divides by it",
+        ));
+    }
+    Ok(())
+}
+
 /// Sizes of a validated run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunPlan {
