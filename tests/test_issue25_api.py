@@ -319,22 +319,29 @@ def test_item16_the_vehicle_sweep_memory_estimate_matches_what_is_kept(setup) ->
         )
     _SWEEP_BASE = fv.VehicleScenario(auv, trim, [heading, depth], t_final=0.02)
 
-    def held(n: int) -> tuple[int, Any]:
-        gc.collect()
-        tracemalloc.start()
-        try:
-            r = frsmc.monte_carlo(
-                _sweep_factory, n, ranges={"mass_scale": (0.9, 1.1)}, workers=1, seed=1
-            )
-            gc.collect()
-            return tracemalloc.get_traced_memory()[0], r
-        finally:
-            tracemalloc.stop()
+    def run(n: int) -> Any:
+        return frsmc.monte_carlo(
+            _sweep_factory, n, ranges={"mass_scale": (0.9, 1.1)}, workers=1, seed=1
+        )
 
-    small, _ = held(500)
-    large, r = held(2500)
+    def held(n: int) -> tuple[int, Any]:
+        """Bytes still allocated after the sweep, its result alive."""
+        gc.collect()
+        before = tracemalloc.get_traced_memory()[0]
+        r = run(n)
+        gc.collect()
+        return tracemalloc.get_traced_memory()[0] - before, r
+
+    run(50)  # one-time costs (caches, lazy imports) out of the measurement
+    tracemalloc.start()
+    try:
+        held(50)
+        small, _ = held(200)
+        large, r = held(1200)
+    finally:
+        tracemalloc.stop()
     assert len(r.channel_names) == 2
-    measured = (large - small) / 2000  # bytes per run, the fixed costs cancelled
+    measured = (large - small) / 1000  # bytes per run, the fixed costs cancelled (307)
     estimate = _kept_bytes(1, 2, 1)
     assert 0.9 * estimate <= measured <= 1.1 * estimate, (measured, estimate)
     assert measured > 1.5 * _kept_bytes(1, 1, 1)  # what was counted before
@@ -421,3 +428,50 @@ def test_item23_prints_name_states_and_units(setup) -> None:
     for obj in (trim, lin, turn, zig):
         html = obj._repr_html_()
         assert html.startswith("<div>") and "<table>" in html and "array(" not in html
+
+
+# ---------------------------------------------------------------- item 17
+
+
+def _fourth_order() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    A = np.diag(np.ones(3), 1)
+    A[3] = [-1.0, -4.0, -6.0, -4.0]
+    return A, np.eye(4)[3], np.eye(4)[0]
+
+
+def test_item17_a_design_place_surface_accepts_is_one_simulate_runs() -> None:
+    """Fast poles: g ~ 6e12 with g^T b = 1 exactly. simulate refused it ("g^T b must be
+    non-zero (g^T b = 1e0)"); both now use the core's one check."""
+    A, b, c = _fourth_order()
+    d = frsmc.place_surface(A, b, c, [-1e4, -1.1e4, -1.2e4, -1.3e4])
+    assert d.gb == 1.0 and np.sum(np.abs(d.g)) > 1e12
+    sc = frsmc.Scenario(
+        plant=frsmc.Plant(A, b, c),
+        design=d,
+        reference=frsmc.ConstantReference(0.0),
+        gain=frsmc.FixedGain(0.0),
+        t_final=1e-3,
+        dt=1e-6,
+        sample_time=1e-6,
+    )
+    r = frsmc.simulate(sc)
+    assert np.all(np.isfinite(r.x))
+
+
+def test_item17_a_surface_refused_is_refused_alike_by_design_and_run() -> None:
+    import types
+
+    A, b, c = _fourth_order()
+    g = np.array([1.0, 0.0, 0.0, 0.0])  # g^T b = 0
+    with pytest.raises(frsmc.DesignError) as design_err:
+        frsmc.explicit_surface(A, b, c, g=g, lam=1.0)
+    sc = frsmc.Scenario(
+        plant=frsmc.Plant(A, b, c),
+        design=types.SimpleNamespace(g=g, lam=1.0),
+        reference=frsmc.ConstantReference(0.0),
+    )
+    with pytest.raises(frsmc.ConfigError) as run_err:
+        frsmc.simulate(sc)
+    assert design_err.value.field == "g" and run_err.value.field == "design.g"
+    why = "g^T b is zero to within the rounding of the dot product"
+    assert why in str(design_err.value) and why in str(run_err.value)

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 __all__ = [
     "validate",
     "simulate",
+    "check_surface_gb",
     "simulate_batch",
     "default_tuner_config",
     "metric_names",

@@ -150,6 +150,23 @@ fn plant_and_surface() {
     assert!(e.contains("g^T b"), "{e}");
 }
 
+/// `g^T b` is zero only to within the rounding of the dot product (issue 25, item 17): a fast
+/// design's g ~ 6e12 orthogonal to b, with `g^T b = 1` exactly, is a valid surface (a
+/// norm-based bound, `1e-12 |g|_1 |b|_1`, refused it); a cancellation to rounding is not.
+#[test]
+fn g_tb_is_zero_only_to_within_rounding() {
+    let b = [0.0, 0.0, 0.0, 1.0];
+    assert!(frsmc_core::check_gb("surface.g", &[6.026e12, 7.91e8, 4.6e4, 1.0], &b).is_ok());
+    let e = frsmc_core::check_gb("surface.g", &[1.0, 0.0, 0.0, 0.0], &b).unwrap_err();
+    assert_eq!(e.field(), Some("surface.g"));
+    assert!(e.to_string().contains("zero to within the rounding"), "{e}");
+    // (0.1 + 0.2) - 0.3 is 5.6e-17, not 0: within n eps sum |g_i b_i| of it
+    let e = frsmc_core::check_gb("g", &[0.1, 0.2, -0.3], &[1.0, 1.0, 1.0]).unwrap_err();
+    assert!(e.to_string().contains("g^T b"), "{e}");
+    assert!(frsmc_core::check_gb("g", &[1.0, f64::NAN], &[1.0, 1.0]).is_err());
+    assert!(frsmc_core::check_gb("g", &[1.0], &[1.0, 1.0]).is_err());
+}
+
 #[test]
 fn solver_and_record() {
     refused("dt = 0", "solver.dt", |c| c.solver.dt = 0.0);

@@ -121,12 +121,12 @@ class Linearization:
         return reduce_frozen(self)
 
     def __repr__(self) -> str:
-        from .summary import linearization_summary
+        from ._summary import linearization_summary
 
         return linearization_summary(self).text()
 
     def _repr_html_(self) -> str:
-        from .summary import linearization_summary
+        from ._summary import linearization_summary
 
         return linearization_summary(self).html()
 

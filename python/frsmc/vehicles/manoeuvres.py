@@ -59,12 +59,12 @@ class TurningCircle:
         return reduce_frozen(self)
 
     def __repr__(self) -> str:
-        from .summary import manoeuvre_summary
+        from ._summary import manoeuvre_summary
 
         return manoeuvre_summary(self).text()
 
     def _repr_html_(self) -> str:
-        from .summary import manoeuvre_summary
+        from ._summary import manoeuvre_summary
 
         return manoeuvre_summary(self).html()
 
@@ -99,12 +99,12 @@ class ZigzagTest:
         return reduce_frozen(self)
 
     def __repr__(self) -> str:
-        from .summary import manoeuvre_summary
+        from ._summary import manoeuvre_summary
 
         return manoeuvre_summary(self).text()
 
     def _repr_html_(self) -> str:
-        from .summary import manoeuvre_summary
+        from ._summary import manoeuvre_summary
 
         return manoeuvre_summary(self).html()
 

@@ -72,12 +72,12 @@ class Trim:
         )
 
     def __repr__(self) -> str:
-        from .summary import trim_summary
+        from ._summary import trim_summary
 
         return trim_summary(self).text()
 
     def _repr_html_(self) -> str:
-        from .summary import trim_summary
+        from ._summary import trim_summary
 
         return trim_summary(self).html()
 

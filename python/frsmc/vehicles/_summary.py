@@ -45,7 +45,15 @@ _ANGLES = {"rad", "rad/s"}
 
 
 class Summary:
-    """A title and rows of ``(quantity, value, unit, note)``, as text or HTML."""
+    """A title and rows of ``(quantity, value, unit, note)``, as text or HTML.
+
+    Parameters
+    ----------
+    title : str
+        The first line (in ``<...>``) or the table's title.
+    rows : sequence of (str, str, str, str)
+        Quantity, value (as text), unit, note.
+    """
 
     header = ("quantity", "value", "unit", "note")
 
