@@ -178,6 +178,10 @@ def test_item4_the_vehicle_s_own_runs_and_trims_take_numbers_only() -> None:
         (lambda: fv.run_open_loop(auv, 1.0, n=fv.Steps([0.5], ["1000"])), "n.values"),
         (lambda: auv.trim(rpm="1525"), "rpm"),
         (lambda: auv.trim(speed=True), "speed"),
+        (lambda: fv.linearize(auv, auv.trim(rpm=1525), step=True), "step"),
+        (lambda: auv.rhs(["0"] * 15, [0.0, 0.0, 1000.0]), "state"),
+        (lambda: auv.rhs(np.zeros(15), [0.0, 0.0, 1000.0 + 1j]), "command"),
+        (lambda: auv.domain_error([True] * 15), "state"),
     ]:
         with pytest.raises(frsmc.ConfigError) as err:
             call()

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _coerce
 from .._pickle import reduce_frozen
 from ..errors import ConfigError, FrsmcWarning
 from ..plant import Plant
@@ -277,7 +278,7 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
         raise ConfigError(
             f"trim: must be a Trim (vehicle.trim(...)), got {type(trim).__name__}", field="trim"
         )
-    if not (isinstance(step, (int, float)) and 0.0 < step <= 1.0):
+    if not 0.0 < _coerce.real(step, "step") <= 1.0:  # True is no step
         raise ConfigError(f"step: must lie in (0, 1], got {step!r}", field="step")
     x0 = np.array(trim.state, dtype=float)
     u0 = np.array(trim.command, dtype=float)

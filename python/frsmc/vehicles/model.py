@@ -176,8 +176,8 @@ class Remus100:
         ConfigError
             Wrong shapes.
         """
-        x = np.ascontiguousarray(state, dtype=float)
-        u = np.ascontiguousarray(command, dtype=float)
+        x = np.ascontiguousarray(_coerce.array(state, "state"))
+        u = np.ascontiguousarray(_coerce.array(command, "command"))
         if x.ndim == 1:
             if u.ndim != 1:
                 raise ConfigError(f"command: expected shape (3,), got {u.shape}", field="command")
@@ -203,7 +203,7 @@ class Remus100:
         str or None
             The reason (pitch at +-90 deg, a non-finite entry), ``None`` inside the domain.
         """
-        return self._native.domain_error(np.ascontiguousarray(state, dtype=float))
+        return self._native.domain_error(np.ascontiguousarray(_coerce.array(state, "state")))
 
     def trim(
         self,

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _coerce
 from ..errors import ConfigError
 from .model import Remus100, _is_finite
 from .trim import Trim, trim
@@ -226,8 +227,7 @@ class VehicleUncertainty:
         ConfigError
             A bad ``n`` or seed.
         """
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-            raise ConfigError(f"n: expected a whole number >= 0, got {n!r}", field="n")
+        n = _coerce.count(n, "n", minimum=0)
         if not isinstance(rng, np.random.Generator):
             if rng is not None and (
                 isinstance(rng, bool) or not isinstance(rng, (int, np.integer)) or rng < 0
