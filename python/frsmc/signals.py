@@ -364,7 +364,9 @@ class ReferenceModel:
     t_final : float
         How long the table runs (s); held after it.
     dt : float
-        Integration step of the model (s).
+        Integration step of the model (s), within RK4's reach of the model's fastest pole:
+        ``dt * omega * max(1, zeta + sqrt(zeta^2 - 1)) <= 1`` (refused beyond, naming
+        ``reference.dt``; docs/digital.md).
     """
 
     #: Its ``type`` in scenario files (``[reference]`` with ``type = "reference_model"``).
