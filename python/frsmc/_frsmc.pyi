@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 __all__ = [
     "validate",
     "simulate",
+    "check_surface_gb",
     "simulate_batch",
     "default_tuner_config",
     "metric_names",
@@ -37,6 +38,10 @@ def validate(config: Any) -> dict[str, int]:
     """Checks a configuration (the single-loop form, or the general form with ``channels``)
     without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
     ``samples``)."""
+
+def check_surface_gb(g: list[float], b: list[float]) -> None:
+    """Refuses a sliding surface whose ``g^T b`` is zero to within rounding, as a run does (the
+    core's one check of it, for the design functions); raises ``ConfigError`` naming ``g``."""
 
 def simulate(config: Any) -> dict[str, Any]:
     """Runs one configuration with the GIL released: arrays ``t`` (N,), ``x`` (n, N), ``y``,

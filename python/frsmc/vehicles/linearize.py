@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _coerce
 from .._pickle import reduce_frozen
 from ..errors import ConfigError, FrsmcWarning
 from ..plant import Plant
@@ -88,7 +89,7 @@ class VehiclePlant(Plant):
         return np.zeros((1, 1))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Linearization:
     """``dx' = A dx + B du`` of a vehicle about a trim.
 
@@ -119,6 +120,16 @@ class Linearization:
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
         return reduce_frozen(self)
+
+    def __repr__(self) -> str:
+        from ._summary import linearization_summary
+
+        return linearization_summary(self).text()
+
+    def _repr_html_(self) -> str:
+        from ._summary import linearization_summary
+
+        return linearization_summary(self).html()
 
     def subsystem(
         self,
@@ -267,7 +278,7 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
         raise ConfigError(
             f"trim: must be a Trim (vehicle.trim(...)), got {type(trim).__name__}", field="trim"
         )
-    if not (isinstance(step, (int, float)) and 0.0 < step <= 1.0):
+    if not 0.0 < _coerce.real(step, "step") <= 1.0:  # True is no step
         raise ConfigError(f"step: must lie in (0, 1], got {step!r}", field="step")
     x0 = np.array(trim.state, dtype=float)
     u0 = np.array(trim.command, dtype=float)
