@@ -3,7 +3,7 @@
 
 The scenario is the paper's steering case (eq. 1 at eta = 2 with the ocean current
 Vc = 0.5, reference eq. 19, 60 s at h = 1 ms, fuzzy gain every T = 10 ms, boundary layer
-Phi = 0.05): ``frsmc.scenarios.paper_steering()``. Every competitor runs the same controller
+Phi = 0.05): ``frsmc.paper.paper_steering()``. Every competitor runs the same controller
 and tuner and is checked to compute the same trajectory as frsmc *before* it is timed; a
 competitor that disagrees makes the script exit with status 1.
 
@@ -56,9 +56,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import frsmc
+import frsmc.paper
 import numpy as np
+from frsmc.paper import paper_steering
 from frsmc.scenario import to_config
-from frsmc.scenarios import paper_steering
 
 __all__ = [
     "Loop",

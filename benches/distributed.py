@@ -49,7 +49,7 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 import frsmc  # noqa: E402
 import numpy as np  # noqa: E402
 from frsmc.executors import local_cluster  # noqa: E402
-from frsmc.scenarios import paper_steering  # noqa: E402
+from frsmc.paper import paper_steering  # noqa: E402
 
 RANGES = {"eta": (1.0, 3.0), "current": (0.0, 1.0)}
 
@@ -84,7 +84,7 @@ def _load() -> str:
 
 _CTRL_C_CHILD = r"""
 import sys, time, frsmc
-from frsmc.scenarios import paper_steering
+from frsmc.paper import paper_steering
 def started(done, total):
     if not getattr(started, "said", False):
         started.said = True

@@ -18,6 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import frsmc
+import frsmc.paper
+import frsmc.studies
 from sphinx.util.nodes import make_refnode
 
 HERE = Path(__file__).resolve().parent
@@ -116,7 +118,12 @@ def _public_data(modules: dict[str, list[str]]) -> dict[str, list[str]]:
     return out
 
 
-_MODULES = _public_modules(frsmc)
+# The library, and the applications on it (imported by name: the library does not import them)
+_MODULES = {
+    **_public_modules(frsmc),
+    **_public_modules(frsmc.paper),
+    **_public_modules(frsmc.studies),
+}
 autosummary_context = {"public_modules": _MODULES, "public_data": _public_data(_MODULES)}
 autodoc_typehints = "none"  # numpydoc's Parameters section carries the types
 autodoc_member_order = "bysource"
@@ -219,8 +226,8 @@ def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signa
     """Resolve a Python reference that Sphinx did not find as a name of ``frsmc``.
 
     The docstrings name things as a user reaches them (``Scenario``, ``BatchResult.errors``,
-    ``frsmc.scenarios.paper_steering``) from inside the submodule that defines them
-    (``frsmc.scenarios``, ``frsmc.batch``), where Sphinx looks first. Everything public is
+    ``frsmc.paper.paper_steering``) from inside the submodule that defines them
+    (``frsmc.paper``, ``frsmc.batch``), where Sphinx looks first. Everything public is
     re-exported from ``frsmc`` and documented there, so look there, and in the class or
     module that the reference is written in. A name found nowhere stays a warning (an error
     with -W): nothing is silenced here.
@@ -230,7 +237,9 @@ def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signa
     target = node["reftarget"].lstrip("~.")
     domain = env.get_domain("py")
     here = [node.get("py:module"), node.get("py:class")]
-    prefixes = ["frsmc"]
+    # frsmc re-exports the library; frsmc.vehicles the vehicles' names, which the studies and
+    # the paper's vehicle section name as their users reach them (``VehicleScenario``)
+    prefixes = ["frsmc", "frsmc.vehicles"]
     if here[0] and here[1]:
         prefixes.insert(0, f"frsmc.{here[1].split('.')[-1]}")
     # the module the reference is written in and the packages above it (frsmc.paper.claims

@@ -11,13 +11,14 @@ import argparse
 import dataclasses
 from pathlib import Path
 
+import frsmc.studies as studies
 import frsmc.vehicles as fv
 import matplotlib
 
 matplotlib.use("Agg")
 
 
-def table(c: fv.AutopilotComparison) -> str:
+def table(c: studies.AutopilotComparison) -> str:
     lines = ["| channel | metric | unit | FRSMC | baseline |", "|---|---|---|---|---|"]
     lines += [f"| {ch} | `{m}` | {u} | {f} | {b} |" for ch, m, u, f, b in c.table()]
     return "\n".join(lines)
@@ -27,10 +28,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("docs/figures"))
     args = ap.parse_args()
-    rest = fv.compare_autopilots()
-    fv.plot_comparison(rest).savefig(args.out / "vehicle_autopilot.png", dpi=80)
-    fv.plot_comparison_path(rest).savefig(args.out / "vehicle_autopilot_path.png", dpi=80)
-    trim = fv.compare_autopilots(dataclasses.replace(fv.REFERENCE_MANOEUVRE, start="trim"))
+    rest = studies.compare_autopilots()
+    studies.plot_comparison(rest).savefig(args.out / "vehicle_autopilot.png", dpi=80)
+    studies.plot_comparison_path(rest).savefig(args.out / "vehicle_autopilot_path.png", dpi=80)
+    trim = studies.compare_autopilots(dataclasses.replace(fv.REFERENCE_MANOEUVRE, start="trim"))
     for name, c in (("from rest", rest), ("from the trim", trim)):
         print(f"\n{name}: goal {c.goal()}\n")
         print(table(c))

@@ -4,7 +4,7 @@ Usage (from the repository root, with the package built into the venv)::
 
     .venv/bin/python scripts/record_golden.py [crates/frsmc-core/tests/data/golden_reproduce.json]
 
-Wraps the native ``simulate`` / ``simulate_batch`` while :func:`frsmc.reproduce.reproduce`
+Wraps the native ``simulate`` / ``simulate_batch`` while :func:`frsmc.paper.reproduce.reproduce`
 runs, and writes every distinct configuration the core received with the bits of each metric
 it returned. The cargo test ``golden`` replays the configurations through the core and asserts
 the metrics bit for bit, so a restructuring of the core that changes any number fails it.
@@ -20,9 +20,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import frsmc.paper.reproduce
 import numpy as np
-
-import frsmc.reproduce
 from frsmc import _frsmc
 
 
@@ -69,7 +68,7 @@ def main() -> None:
     _frsmc.simulate = simulate_rec  # type: ignore[assignment]
     _frsmc.simulate_batch = batch_rec  # type: ignore[assignment]
     with tempfile.TemporaryDirectory() as tmp:
-        frsmc.reproduce.reproduce(tmp)
+        frsmc.paper.reproduce.reproduce(tmp)
     doc = {
         "about": "metrics of every run `frsmc reproduce` makes; written by scripts/record_golden.py",
         "runs": [{"name": f"reproduce[{i}]", **r} for i, r in enumerate(runs.values())],

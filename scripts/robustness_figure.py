@@ -1,4 +1,4 @@
-"""The robustness figures of docs/vehicles.md ("Robustness"): ``fv.robustness_study``, the
+"""The robustness figures of docs/vehicles.md ("Robustness"): ``studies.robustness_study``, the
 two-channel FRSMC autopilot of ``fv.design_autopilot`` (designed once at the nominal 1525 rpm
 trim without current) and the baseline autopilot (``fv.baseline_scenario``, the published
 gains) flying the reference manoeuvre's set points (dive 30 m, turn 50 deg, 200 s) from the
@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import frsmc.studies as studies  # noqa: E402
 import frsmc.vehicles as fv  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -59,7 +60,7 @@ def main() -> None:
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    res = fv.robustness_study(args.n, args.seed, workers=args.workers)
+    res = studies.robustness_study(args.n, args.seed, workers=args.workers)
     wall = time.perf_counter() - t0
     print(
         f"{args.n} draws x 2 autopilots in {wall:.1f} s (load {os.getloadavg()[0]:.2f}); "

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 
 import frsmc  # noqa: E402
 import pytest  # noqa: E402
-from frsmc.scenarios import paper_diving, paper_steering  # noqa: E402
+from frsmc.paper import paper_diving, paper_steering  # noqa: E402
 
 _SCENARIOS = {"steering": paper_steering, "diving": paper_diving}
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 import frsmc
-from frsmc.scenarios import paper_steering, steering_matrix
+from frsmc.paper import paper_steering, steering_matrix
 
 
 def steering_any_eta(eta: float, current: float = 0.5, **changes: object) -> frsmc.Scenario:

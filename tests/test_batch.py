@@ -22,8 +22,8 @@ from diverging import steering_any_eta
 from frsmc import batch as batch_mod
 from frsmc import sweep
 from frsmc.errors import ConfigError, DivergenceError
+from frsmc.paper import paper_diving, paper_steering, steering_matrix
 from frsmc.result import SIGNALS
-from frsmc.scenarios import paper_diving, paper_steering, steering_matrix
 
 NAMES = list(frsmc._frsmc.metric_names())
 

@@ -1,4 +1,4 @@
-"""Tests for frsmc.claims: the paper's claims (docs/paper.md, "Claims") as checks, and the
+"""Tests for frsmc.paper.claims: the paper's claims (docs/paper.md, "Claims") as checks, and the
 design table (docs/paper.md, "The design of section IV"). Each check is also shown to fail on
 results that break it."""
 
@@ -7,10 +7,11 @@ from __future__ import annotations
 import json
 
 import frsmc
+import frsmc.paper
 import numpy as np
 import pytest
 from frsmc import claims
-from frsmc.claims import Claim, PaperRuns
+from frsmc.paper.claims import Claim, PaperRuns
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +82,7 @@ def test_rudder_claim_fails_when_speeds_are_swapped(runs) -> None:
 def test_steering_claims_fail_on_a_bad_controller() -> None:
     """A slow, underdamped design without the switching term: late, overshooting, unsettled."""
     bad = {
-        eta: frsmc.simulate(frsmc.scenarios.paper_steering(eta=eta, wn=0.3, zeta=0.5, gain=0.0))
+        eta: frsmc.simulate(frsmc.paper.paper_steering(eta=eta, wn=0.3, zeta=0.5, gain=0.0))
         for eta in (1.0, 3.0)
     }
     out = {c.name: c for c in claims.steering_claims(bad)}
@@ -101,11 +102,9 @@ def test_disturbance_claim_fails_without_switching(runs) -> None:
     from frsmc.signals import Pulse
 
     nominal = {
-        2.0: frsmc.simulate(
-            frsmc.scenarios.paper_diving(disturbance=Pulse(100, 120, 20.0), gain=0.0)
-        )
+        2.0: frsmc.simulate(frsmc.paper.paper_diving(disturbance=Pulse(100, 120, 20.0), gain=0.0))
     }
-    undisturbed = {2.0: frsmc.simulate(frsmc.scenarios.paper_diving(disturbance=None, gain=0.0))}
+    undisturbed = {2.0: frsmc.simulate(frsmc.paper.paper_diving(disturbance=None, gain=0.0))}
     out = {
         c.name: c
         for c in claims.diving_claims(PaperRuns(diving=nominal, diving_undisturbed=undisturbed))
@@ -133,7 +132,7 @@ def test_design_table_agrees_with_the_paper() -> None:
 
 
 def test_design_claim_fails_for_another_design() -> None:
-    other = frsmc.scenarios.paper_steering(wn=7.5).design
+    other = frsmc.paper.paper_steering(wn=7.5).design
     table = claims.design_table(steering_design=other)
     out = {c.name: c for c in claims.design_claims(table)}
     assert not out["design.steering_steps_1_6"].passed

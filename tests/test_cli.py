@@ -11,11 +11,12 @@ import sys
 from pathlib import Path
 
 import frsmc
+import frsmc.paper
 import matplotlib
 import numpy as np
 import pytest
 from frsmc import cli
-from frsmc.reproduce import FIGURES
+from frsmc.paper.reproduce import FIGURES
 from frsmc.scenario_file import load_scenario
 
 matplotlib.use("Agg")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import control
 import frsmc
+import frsmc.paper
 import numpy as np
 import pytest
 from frsmc.errors import ConfigError, DesignError
@@ -88,7 +89,7 @@ def test_improper_mimo_and_non_minimal_transfer_functions_are_refused() -> None:
 def test_sliding_system_matches_the_simulated_nominal_loop() -> None:
     """The closed loop on the surface (eq. 8, input y_d) integrated by python-control against
     the core running the nominal law alone (gain 0) on the nominal plant from x = 0."""
-    sc = frsmc.scenarios.paper_steering(eta=2.0)
+    sc = frsmc.paper.paper_steering(eta=2.0)
     design = sc.design
     sys = design.sliding_system()
     assert sys.isctime() and sys.ninputs == 1 and sys.noutputs == 1
@@ -108,14 +109,14 @@ def test_sliding_system_matches_the_simulated_nominal_loop() -> None:
 
 
 def test_sliding_system_of_the_classic_surface_is_refused() -> None:
-    sc = frsmc.scenarios.paper_steering()
+    sc = frsmc.paper.paper_steering()
     d = frsmc.classic_surface(sc.plant.A, sc.plant.b, poles=[-1.0, -2.0])
     with pytest.raises(DesignError, match="integral surface"):
         d.sliding_system()
 
 
 def test_to_control_round_trip() -> None:
-    run = frsmc.simulate(frsmc.scenarios.paper_steering(eta=3.0), t_final=5.0)
+    run = frsmc.simulate(frsmc.paper.paper_steering(eta=3.0), t_final=5.0)
     resp = run.to_control()
     assert isinstance(resp, control.TimeResponseData)
     np.testing.assert_array_equal(resp.time, run.t)
@@ -133,7 +134,7 @@ def test_missing_control_names_the_extra(monkeypatch) -> None:
     import sys
 
     monkeypatch.setitem(sys.modules, "control", None)
-    run = frsmc.simulate(frsmc.scenarios.paper_steering(), t_final=1.0)
+    run = frsmc.simulate(frsmc.paper.paper_steering(), t_final=1.0)
     with pytest.raises(ModuleNotFoundError, match=r"frsmc\[control\]"):
         run.to_control()
     with pytest.raises(ModuleNotFoundError, match=r"frsmc\[control\]"):

@@ -15,8 +15,8 @@ from concurrent.futures import ThreadPoolExecutor
 import frsmc
 import numpy as np
 import pytest
+from frsmc.paper import paper_diving, paper_steering
 from frsmc.scenario import to_config
-from frsmc.scenarios import paper_diving, paper_steering
 
 ARRAYS = ("t", "x", "y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k")
 

@@ -28,7 +28,7 @@ import pytest
 from diverging import steering_any_eta
 from frsmc import executors, sweep
 from frsmc.errors import DivergenceError
-from frsmc.scenarios import paper_steering
+from frsmc.paper import paper_steering
 
 # CI installs the dask extra (scripts/env.sh): there these tests must run, not skip.
 if os.environ.get("CI"):
@@ -249,7 +249,7 @@ def test_ctrl_c_in_frsmc_sweep_exits_130_and_closes_its_cluster(tmp_path):
 
 SIGINT_SCRIPT = """
 import sys, frsmc
-from frsmc.scenarios import paper_steering
+from frsmc.paper import paper_steering
 from frsmc.executors import local_cluster
 def started(done, total):
     if done == 1:

@@ -24,7 +24,9 @@ def _modules() -> list[str]:
     names = ["frsmc"]
     for info in pkgutil.walk_packages(frsmc.__path__, "frsmc."):
         names.append(info.name)
-    return sorted(n for n in names if not n.endswith(("__main__", "._frsmc")))
+    # the deprecated shims (frsmc.scenarios, ...) re-export documented names and warn on import
+    shims = ("frsmc.scenarios", "frsmc.claims", "frsmc.reproduce")
+    return sorted(n for n in names if not n.endswith(("__main__", "._frsmc")) and n not in shims)
 
 
 def _public() -> list[tuple[str, str]]:

@@ -27,7 +27,7 @@ signal.signal(signal.SIGINT, signal.default_int_handler)
 
 from frsmc import _frsmc
 from frsmc.scenario import to_config
-from frsmc.scenarios import paper_steering
+from frsmc.paper import paper_steering
 
 mode = sys.argv[1]
 cfg = to_config(paper_steering(), trajectory=False)

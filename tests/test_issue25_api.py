@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import frsmc
+import frsmc.studies as studies
 import frsmc.vehicles as fv
 import numpy as np
 import pytest
@@ -356,7 +357,7 @@ def test_item16_the_vehicle_sweep_memory_estimate_matches_what_is_kept(setup) ->
 
 @pytest.fixture(scope="module")
 def comparison() -> Any:
-    return fv.compare_autopilots(dataclasses_replace(fv.REFERENCE_MANOEUVRE, t_final=5.0))
+    return studies.compare_autopilots(dataclasses_replace(fv.REFERENCE_MANOEUVRE, t_final=5.0))
 
 
 def dataclasses_replace(obj: Any, **changes: Any) -> Any:

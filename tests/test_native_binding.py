@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from frsmc import _frsmc
 from frsmc.errors import ConfigError
+from frsmc.paper import paper_diving, paper_steering
 from frsmc.scenario import to_config
-from frsmc.scenarios import paper_diving, paper_steering
 
 
 def _short(cfg: dict) -> dict:

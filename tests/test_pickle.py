@@ -24,7 +24,7 @@ import frsmc
 import numpy as np
 import pytest
 from diverging import steering_any_eta
-from frsmc.scenarios import paper_diving, paper_steering
+from frsmc.paper import paper_diving, paper_steering
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 

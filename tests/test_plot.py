@@ -25,12 +25,12 @@ from matplotlib.figure import Figure  # noqa: E402
 
 @pytest.fixture(scope="module")
 def steer() -> frsmc.SimulationResult:
-    return frsmc.simulate(frsmc.scenarios.paper_steering(t_final=5.0))
+    return frsmc.simulate(frsmc.paper.paper_steering(t_final=5.0))
 
 
 @pytest.fixture(scope="module")
 def steer_etas() -> list[frsmc.SimulationResult]:
-    return [frsmc.simulate(frsmc.scenarios.paper_steering(eta=e, t_final=5.0)) for e in (1, 2, 3)]
+    return [frsmc.simulate(frsmc.paper.paper_steering(eta=e, t_final=5.0)) for e in (1, 2, 3)]
 
 
 def _ax():
@@ -105,7 +105,7 @@ def test_plot_family(steer_etas) -> None:
 
 
 def test_plot_signal_thins_long_series_keeping_extremes() -> None:
-    r = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=20.0))
+    r = frsmc.simulate(frsmc.paper.paper_steering(t_final=20.0))
     (line,) = plot.plot_signal(r, "u", _ax(), max_points=500)
     y = line.get_ydata()
     assert len(y) <= 501
@@ -182,7 +182,7 @@ def test_plot_profile() -> None:
 
 @pytest.fixture(scope="module", params=["steering", "diving"])
 def design(request):
-    factory = getattr(frsmc.scenarios, f"paper_{request.param}")
+    factory = getattr(frsmc.paper, f"paper_{request.param}")
     return factory().design
 
 
@@ -207,14 +207,14 @@ def test_root_locus_branches_are_continuous(design) -> None:
 
 
 def test_steering_locus_keeps_the_cancelled_pole() -> None:
-    d = frsmc.scenarios.paper_steering().design
+    d = frsmc.paper.paper_steering().design
     rl = plot.root_locus(d)
     at_zero = np.min(np.abs(rl.roots + 0.62), axis=1)
     assert at_zero.max() < 1e-9  # Step 1: a root sits on the zero at every gain
 
 
 def test_plot_root_locus_marks_the_steps() -> None:
-    dv = frsmc.scenarios.paper_diving().design
+    dv = frsmc.paper.paper_diving().design
     ax = _ax()
     art = plot.plot_root_locus(dv, ax, title="diving")
     assert {"branches", "open_loop_poles", "far", "p1", "dominant", "closed_loop_poles"} <= set(art)
@@ -225,14 +225,14 @@ def test_plot_root_locus_marks_the_steps() -> None:
     )  # Step 2's far pole
     assert ax.get_title() == "diving"
     assert "real part" in ax.get_xlabel() and "imaginary part" in ax.get_ylabel()
-    st = frsmc.scenarios.paper_steering().design
+    st = frsmc.paper.paper_steering().design
     art = plot.plot_root_locus(st, _ax())
     assert {"cancelling", "zeros"} <= set(art)
     assert art["cancelling"].get_offsets()[0, 0] == pytest.approx(-0.62)
 
 
 def test_root_locus_refuses_surfaces_without_g_of_s() -> None:
-    sc = frsmc.scenarios.paper_steering()
+    sc = frsmc.paper.paper_steering()
     classic = frsmc.classic_surface(sc.plant.A_nominal, sc.plant.b, poles=[-2.0, -3.0])
     with pytest.raises(ConfigError) as info:
         plot.root_locus(classic)
@@ -268,7 +268,7 @@ def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
     limits, the law's parts another; sigma and k have units; no offset label anywhere."""
     # anti_windup="none": the wound-up case, where the law's parts leave the actuator's range
     run = frsmc.simulate(
-        frsmc.scenarios.paper_steering(t_final=20.0), max_abs_u=0.4, anti_windup="none"
+        frsmc.paper.paper_steering(t_final=20.0), max_abs_u=0.4, anti_windup="none"
     )
     assert run.metrics()["saturation_time"] > 1.0
     assert np.max(np.abs(run.u_switch)) > 10 * 0.4  # the parts leave the actuator's range
@@ -295,7 +295,7 @@ def test_control_plot_shows_the_applied_input_and_the_limits() -> None:
 
 
 def test_tiny_variation_has_no_offset_label() -> None:
-    run = frsmc.simulate(frsmc.scenarios.paper_steering(t_final=1.0))
+    run = frsmc.simulate(frsmc.paper.paper_steering(t_final=1.0))
     ax = _ax()
     ax.plot([0.0, 1.0], [0.0191333, 0.0191338])
     _draw(ax)

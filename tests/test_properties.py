@@ -26,10 +26,11 @@ import tempfile
 from typing import Any
 
 import frsmc
+import frsmc.paper
 import numpy as np
 import pytest
 from frsmc import ConfigError, DivergenceError, FuzzyTuner
-from frsmc.scenarios import paper_diving, paper_steering, steering_matrix
+from frsmc.paper import paper_diving, paper_steering, steering_matrix
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.configuration import set_hypothesis_home_dir
@@ -220,7 +221,7 @@ def specs(draw: st.DrawFn) -> tuple[float, float, float]:
 @given(spec=specs(), diving=st.booleans())
 def test_root_locus_design_gives_a_surface_or_a_named_error(spec, diving):
     zeta, wn, far = spec
-    plant = (frsmc.scenarios.diving_matrix(2.0), [0.035, 0.0, 0.0], C2) if diving else (A2, B2, C2)
+    plant = (frsmc.paper.diving_matrix(2.0), [0.035, 0.0, 0.0], C2) if diving else (A2, B2, C2)
 
     def run() -> Any:
         return frsmc.root_locus_design(*plant, zeta=zeta, wn=wn, far_factor=far)

@@ -6,11 +6,12 @@ import html
 import math
 
 import frsmc
+import frsmc.paper
 from frsmc.metrics import METRICS, metric_units
 
 
 def test_design_repr_and_html_show_the_steps_table() -> None:
-    d = frsmc.scenarios.paper_steering().design
+    d = frsmc.paper.paper_steering().design
     text = repr(d)
     assert text.startswith("<SurfaceDesign method='root_locus'")
     assert d.table() in text
@@ -21,7 +22,7 @@ def test_design_repr_and_html_show_the_steps_table() -> None:
 
 
 def test_scenario_repr_is_short_and_escaped_in_html() -> None:
-    sc = frsmc.scenarios.paper_steering().replace(name="a <b> & c")
+    sc = frsmc.paper.paper_steering().replace(name="a <b> & c")
     text = repr(sc)
     assert text.splitlines()[0] == "<Scenario 'a <b> & c'>"
     assert "dt" in text and "divergence_bound" in text and "root_locus" in text
@@ -31,7 +32,7 @@ def test_scenario_repr_is_short_and_escaped_in_html() -> None:
 
 
 def test_result_repr_is_the_metrics_table_with_units() -> None:
-    run = frsmc.simulate(frsmc.scenarios.paper_steering(), t_final=2.0)
+    run = frsmc.simulate(frsmc.paper.paper_steering(), t_final=2.0)
     text = repr(run)
     lines = text.splitlines()
     assert len(lines) == 1 + len(METRICS)
@@ -47,7 +48,7 @@ def test_result_repr_is_the_metrics_table_with_units() -> None:
 
 
 def test_every_metric_is_defined_with_a_unit() -> None:
-    run = frsmc.simulate(frsmc.scenarios.paper_diving(), t_final=1.0)
+    run = frsmc.simulate(frsmc.paper.paper_diving(), t_final=1.0)
     assert set(METRICS) == set(run.metrics())
     units = metric_units(run.scenario)
     assert units["iae"] == "m*s" and units["ise"] == "m^2*s"  # the depth loop's output is z

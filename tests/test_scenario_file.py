@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import frsmc
+import frsmc.paper
 import numpy as np
 import pytest
 from frsmc.errors import ConfigError, DesignError
@@ -49,7 +50,7 @@ def _short(text: str, t_final: float = 2.0) -> str:
 
 def test_paper_steering_file_is_paper_steering() -> None:
     from_file = load_scenario(EXAMPLES / "paper_steering.toml")
-    builtin = frsmc.scenarios.paper_steering()
+    builtin = frsmc.paper.paper_steering()
     assert to_config(from_file) == to_config(builtin)
     a, b = frsmc.simulate(from_file), frsmc.simulate(builtin)
     np.testing.assert_array_equal(a.x, b.x)
@@ -62,7 +63,7 @@ def test_paper_steering_file_is_paper_steering() -> None:
 
 def test_paper_diving_file_is_paper_diving() -> None:
     from_file = load_scenario(EXAMPLES / "paper_diving.toml")
-    builtin = frsmc.scenarios.paper_diving()
+    builtin = frsmc.paper.paper_diving()
     assert to_config(from_file) == to_config(builtin)
     a, b = frsmc.simulate(from_file), frsmc.simulate(builtin)
     np.testing.assert_array_equal(a.x, b.x)
@@ -367,7 +368,7 @@ def test_actuator_and_simulation_fields() -> None:
 
 def test_short_paper_runs_match() -> None:
     a = frsmc.simulate(loads_scenario(_short(DIVING)))
-    b = frsmc.simulate(frsmc.scenarios.paper_diving(t_final=2.0))
+    b = frsmc.simulate(frsmc.paper.paper_diving(t_final=2.0))
     np.testing.assert_array_equal(a.y, b.y)
 
 
@@ -385,7 +386,7 @@ def test_written_file_reads_back_to_the_same_configuration(name, tmp_path) -> No
 
 
 def test_every_kind_of_part_is_written_and_read_back() -> None:
-    base = frsmc.scenarios.paper_steering(t_final=1.0)
+    base = frsmc.paper.paper_steering(t_final=1.0)
     variants = [
         base.replace(gain=frsmc.FixedGain(0.7), switching=frsmc.Sign(), sampled=True),
         base.replace(gain=frsmc.BoundGain([0.1, 0.2, 0.0], alpha_w=0.3), max_abs_u=0.4),

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from frsmc.scenarios import diving_matrix, paper_diving, paper_steering, steering_matrix
+from frsmc.paper import diving_matrix, paper_diving, paper_steering, steering_matrix
 
 ETAS = (1.0, 2.0, 3.0)
 DEPTH = 10.6  # m, eq. (25)

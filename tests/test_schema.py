@@ -8,6 +8,7 @@ import copy
 from pathlib import Path
 
 import frsmc
+import frsmc.paper
 import numpy as np
 import pytest
 from frsmc import schema
@@ -33,7 +34,7 @@ def _drop(config, path):
 
 @pytest.mark.parametrize("row", SETTINGS, ids=[r.python for r in SETTINGS])
 def test_each_setting_reaches_every_vocabulary(row):
-    s = frsmc.scenarios.paper_steering()
+    s = frsmc.paper.paper_steering()
     assert _get(to_config(s), row.core) == row.default or row.python == "t_final"
     table, key = row.toml.split(".", 1)
     assert key in SCHEMA[table], row
@@ -68,7 +69,7 @@ def _outputs(config):
 
 @pytest.mark.parametrize("path", list(CORE_DEFAULTS))
 def test_python_defaults_equal_the_cores(path):
-    s = frsmc.scenarios.paper_steering(
+    s = frsmc.paper.paper_steering(
         t_final=40.0, tuner=frsmc.FuzzyTuner(dk_scale=300.0), x0=(0.0, 0.05, 0.1)
     )
     config = to_config(s)
@@ -90,7 +91,7 @@ def test_python_defaults_equal_the_cores(path):
 
 def test_the_default_divergence_bound_is_the_cores():
     A = frsmc.paper.steering_matrix(2.0)
-    s = frsmc.scenarios.paper_steering(
+    s = frsmc.paper.paper_steering(
         t_final=20.0,
         gain=0.0,
         plant=frsmc.Plant(A + 5 * np.eye(3), [0.12, -0.15, 0], [0, 0, 1.0], A_nominal=A),
@@ -107,7 +108,7 @@ def test_the_default_divergence_bound_is_the_cores():
 
 
 def test_the_default_record_limit_is_the_cores():
-    config = to_config(frsmc.scenarios.paper_steering(t_final=1e5))  # 1e8 samples: 8.8 GB
+    config = to_config(frsmc.paper.paper_steering(t_final=1e5))  # 1e8 samples: 8.8 GB
     without = copy.deepcopy(config)
     _drop(without, "record.max_bytes")
     messages = []
@@ -167,7 +168,7 @@ def test_no_regex_maps_are_left():
 def test_the_one_signal_list_is_the_cores_output():
     from frsmc.result import SIGNALS
 
-    out = frsmc._frsmc.simulate(to_config(frsmc.scenarios.paper_steering(t_final=0.1)))
+    out = frsmc._frsmc.simulate(to_config(frsmc.paper.paper_steering(t_final=0.1)))
     assert set(out) - {"t", "x", "steps", "metrics"} == set(SIGNALS)
     names = getattr(frsmc._frsmc, "signal_names", None)
     if names is not None:  # once the binding exports the list, it is the same one

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from frsmc import ConfigError, FuzzyTuner, Plant, root_locus_design
 from frsmc._frsmc import metric_names
-from frsmc.scenarios import paper_diving, paper_steering
+from frsmc.paper import paper_diving, paper_steering
 from scipy.integrate import solve_ivp
 
 # --- an independent closed loop (eqs. 1, 2, 5, 12, 19, 25), solved by DOP853 --------------------

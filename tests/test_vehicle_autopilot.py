@@ -12,6 +12,7 @@ import math
 import warnings
 
 import frsmc
+import frsmc.studies as studies
 import frsmc.vehicles as fv
 import numpy as np
 import pytest
@@ -20,13 +21,13 @@ DEG = math.pi / 180.0
 
 
 @pytest.fixture(scope="module")
-def reference() -> fv.AutopilotComparison:
-    return fv.compare_autopilots()
+def reference() -> studies.AutopilotComparison:
+    return studies.compare_autopilots()
 
 
 @pytest.fixture(scope="module")
-def from_trim() -> fv.AutopilotComparison:
-    return fv.compare_autopilots(dataclasses.replace(fv.REFERENCE_MANOEUVRE, start="trim"))
+def from_trim() -> studies.AutopilotComparison:
+    return studies.compare_autopilots(dataclasses.replace(fv.REFERENCE_MANOEUVRE, start="trim"))
 
 
 def test_the_reference_manoeuvre_is_the_reference_simulators() -> None:
@@ -152,23 +153,23 @@ def test_the_comparison_metrics_against_an_independent_computation(reference, wh
     scenario = reference.scenario if who == "frsmc" else reference.baseline.scenario
     run = frsmc.simulate(scenario.replace(record_every=1))
     assert run.t[1] == pytest.approx(scenario.dt)
-    got = fv.comparison_metrics(run)
+    got = studies.comparison_metrics(run)
     assert got == reference.metrics[who]
     limits = _limits(scenario)
     sp = {"heading": reference.manoeuvre.heading, "depth": reference.manoeuvre.depth}
-    for ch, (state, command, actual) in fv.CHANNELS.items():
+    for ch, (state, command, actual) in studies.CHANNELS.items():
         x = {n: run.x[i] for i, n in enumerate(fv.STATE_NAMES)}
         cmd = run.u[fv.COMMAND_NAMES.index(command)]
         want = _independent_metrics(
             run.t.tolist(), x[state].tolist(), sp[ch], cmd.tolist(), x[actual].tolist(), *limits[ch]
         )
-        assert set(got[ch]) == set(fv.METRIC_NAMES)
-        for k in fv.METRIC_NAMES:
+        assert set(got[ch]) == set(studies.METRIC_NAMES)
+        for k in studies.METRIC_NAMES:
             tol = 1e-9 * max(1.0, abs(want[k]))
             assert got[ch][k] == pytest.approx(want[k], rel=1e-9, abs=tol), (who, ch, k)
     # A channel that is off its set point at the end is not settled.
     short = frsmc.simulate(scenario.replace(t_final=20.0, record_every=100))
-    assert fv.comparison_metrics(short)["depth"]["settling_time"] == math.inf
+    assert studies.comparison_metrics(short)["depth"]["settling_time"] == math.inf
 
 
 def test_the_baseline_flies_as_channels_of_the_same_simulator(reference) -> None:
@@ -206,7 +207,7 @@ def test_vehicle_json_shape_and_keys(reference, tmp_path) -> None:
         assert list(data["autopilots"][who]) == ["heading", "depth"]
         for ch in ("heading", "depth"):
             entry = data["autopilots"][who][ch]
-            assert list(entry) == list(fv.METRIC_NAMES)
+            assert list(entry) == list(studies.METRIC_NAMES)
             assert all(isinstance(v, float) for v in entry.values())
             assert entry == pytest.approx(reference.metrics[who][ch])
 
@@ -219,11 +220,11 @@ def test_repr_and_html(reference) -> None:
 
 
 def test_the_comparison_figures(reference) -> None:
-    fig = fv.plot_comparison(reference)
+    fig = studies.plot_comparison(reference)
     axes = fig.axes
     assert len(axes) == 12 and all(a.get_ylabel() for a in axes)
     assert all("(" in a.get_ylabel() for a in axes)  # a unit on every axis
-    path = fv.plot_comparison_path(reference)
+    path = studies.plot_comparison_path(reference)
     a3 = path.axes[0]
     assert a3.name == "3d" and "depth" in a3.get_zlabel()
     assert a3.get_zlim()[0] > a3.get_zlim()[1]  # depth down
@@ -274,8 +275,8 @@ def test_bad_design_inputs_name_the_parameter(kwargs, field) -> None:
 
 def test_bad_comparison_inputs() -> None:
     with pytest.raises(frsmc.ConfigError) as info:
-        fv.compare_autopilots(frsmc=3)  # type: ignore[arg-type]
+        studies.compare_autopilots(frsmc=3)  # type: ignore[arg-type]
     assert info.value.field == "frsmc"
     with pytest.raises(frsmc.ConfigError) as info:
-        fv.compare_autopilots("dive")  # type: ignore[arg-type]
+        studies.compare_autopilots("dive")  # type: ignore[arg-type]
     assert info.value.field == "manoeuvre"

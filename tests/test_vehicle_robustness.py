@@ -16,7 +16,7 @@ import frsmc
 import frsmc.vehicles as fv
 import numpy as np
 import pytest
-from frsmc.scenarios import paper_steering
+from frsmc.paper import paper_steering
 from vehicle_autopilot import channels, diverging_run, frsmc_run
 
 UNC = fv.VehicleUncertainty()

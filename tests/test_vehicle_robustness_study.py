@@ -1,7 +1,7 @@
-"""The documented robustness study (``fv.robustness_study``, ``fv.autopilot_factories``): the
-FRSMC design of ``design_autopilot`` kept at its nominal speed and flown about each perturbed
-trim, the baseline of ``baseline_scenario`` on the same draws; the same bits on 1 and 2
-workers; units on every plotted axis."""
+"""The documented robustness study (``studies.robustness_study``,
+``studies.autopilot_factories``): the FRSMC design of ``design_autopilot`` kept at its nominal
+speed and flown about each perturbed trim, the baseline of ``baseline_scenario`` on the same
+draws; the same bits on 1 and 2 workers; units on every plotted axis."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import dataclasses
 import math
 
 import frsmc
+import frsmc.studies as studies
 import frsmc.vehicles as fv
 import matplotlib
 import numpy as np
@@ -21,7 +22,7 @@ SHORT = fv.Manoeuvre(depth=3.0, heading=math.radians(10.0), rpm=1525.0, t_final=
 
 @pytest.fixture(scope="module")
 def pair():
-    return fv.autopilot_factories(SHORT)
+    return studies.autopilot_factories(SHORT)
 
 
 def test_the_frsmc_design_is_kept_and_the_run_is_about_the_perturbed_trim(pair) -> None:
@@ -55,8 +56,8 @@ def test_a_trim_at_another_heading_is_refused_naming_it(pair) -> None:
 
 
 def test_the_study_on_one_and_two_workers(tmp_path) -> None:
-    one = fv.robustness_study(4, 3, manoeuvre=SHORT, workers=1)
-    two = fv.robustness_study(4, 3, manoeuvre=SHORT, workers=2)
+    one = studies.robustness_study(4, 3, manoeuvre=SHORT, workers=1)
+    two = studies.robustness_study(4, 3, manoeuvre=SHORT, workers=2)
     assert one.autopilots == ("frsmc", "baseline")
     assert one.units == {"heading": "rad", "depth": "m"}
     for a in one.autopilots:
@@ -67,7 +68,7 @@ def test_the_study_on_one_and_two_workers(tmp_path) -> None:
         np.testing.assert_array_equal(v, two.draws[k])
     assert set(one.success_rate) == {"frsmc", "baseline"}
     # Each FRSMC run is the factory's scenario run alone.
-    f, _ = fv.autopilot_factories(SHORT)
+    f, _ = studies.autopilot_factories(SHORT)
     draw = {k: float(v[2]) for k, v in one.draws.items()}
     alone = frsmc.simulate(fv.PerturbedFactory(f, one.uncertainty, fv.Remus100())(**draw))
     assert (

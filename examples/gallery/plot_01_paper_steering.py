@@ -9,9 +9,10 @@ speed ratio eta = 1, 2, 3. The surface is designed once, by root locus on the no
 """
 
 import frsmc
+import frsmc.paper
 import matplotlib.pyplot as plt
 
-runs = {eta: frsmc.simulate(frsmc.scenarios.paper_steering(eta=eta)) for eta in (1.0, 2.0, 3.0)}
+runs = {eta: frsmc.simulate(frsmc.paper.paper_steering(eta=eta)) for eta in (1.0, 2.0, 3.0)}
 
 fig, (ax_psi, ax_err, ax_u) = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
 for eta, run in runs.items():

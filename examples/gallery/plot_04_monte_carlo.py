@@ -8,6 +8,7 @@ current Vc in [0, 1], run in parallel in the Rust core, metrics only.
 """
 
 import frsmc
+import frsmc.paper
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -16,7 +17,7 @@ n = 200
 eta = rng.uniform(1.0, 3.0, n)
 current = rng.uniform(0.0, 1.0, n)
 batch = frsmc.simulate_batch(
-    [frsmc.scenarios.paper_steering(eta=e, current=v) for e, v in zip(eta, current, strict=True)],
+    [frsmc.paper.paper_steering(eta=e, current=v) for e, v in zip(eta, current, strict=True)],
     workers=2,
 )
 print(f"{len(batch)} runs, {batch.n_failed} failed")

@@ -11,9 +11,10 @@ put while the stern plane takes it up.
 """
 
 import frsmc
+import frsmc.paper
 import matplotlib.pyplot as plt
 
-runs = {eta: frsmc.simulate(frsmc.scenarios.paper_diving(eta=eta)) for eta in (1.0, 2.0, 3.0)}
+runs = {eta: frsmc.simulate(frsmc.paper.paper_diving(eta=eta)) for eta in (1.0, 2.0, 3.0)}
 
 fig, (ax_z, ax_theta, ax_u) = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
 for eta, run in runs.items():
@@ -44,7 +45,7 @@ fig.tight_layout()
 # build it up first: the stern plane's spike at t = 100 s).
 
 for eta, run in runs.items():
-    calm = frsmc.simulate(frsmc.scenarios.paper_diving(eta=eta, disturbance=None))
+    calm = frsmc.simulate(frsmc.paper.paper_diving(eta=eta, disturbance=None))
     moved = abs(run.y - calm.y).max()
     print(
         f"eta = {eta:g}: peak |theta| = {abs(run.x[1]).max():.4f} rad, "

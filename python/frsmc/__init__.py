@@ -8,7 +8,7 @@ core; this package designs surfaces, builds scenarios and shows results.
 
 from __future__ import annotations
 
-from . import errors, metrics, paper, scenarios, vehicles  # noqa: I001 - applications on the library
+from . import errors, metrics, vehicles
 from ._frsmc import __version__
 from .batch import BatchResult, monte_carlo, simulate_batch
 from .design import (
@@ -47,8 +47,6 @@ __all__ = [
     "__version__",
     "errors",
     "metrics",
-    "paper",
-    "scenarios",
     "vehicles",
     "FrsmcError",
     "ConfigError",
@@ -89,3 +87,23 @@ __all__ = [
     "OceanCurrent",
     "ConstantDisturbance",
 ]
+
+
+# The applications (frsmc.paper, frsmc.studies) sit on the library and are imported by name
+# (`import frsmc.paper`); the library never imports them (tests/test_layers.py). Until the
+# next release `frsmc.paper` and `frsmc.scenarios` are still reached from here, with a
+# DeprecationWarning.
+def __getattr__(name: str) -> object:
+    if name in ("paper", "scenarios"):
+        import importlib
+        import warnings
+
+        warnings.warn(
+            f"frsmc.{name} without `import frsmc.paper` is deprecated: the library no longer "
+            "imports the paper's application; write `import frsmc.paper` (the scenarios are "
+            "frsmc.paper.paper_steering, ...)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return importlib.import_module(f"frsmc.{name}")
+    raise AttributeError(f"module 'frsmc' has no attribute {name!r}")

@@ -957,7 +957,7 @@ def monte_carlo(
         Builds one run: ``factory(**draw)`` returns a :class:`Scenario` (or a
         :class:`frsmc.vehicles.VehicleScenario`: then every run must be one, with the same
         channel names), where ``draw`` maps each name of ``ranges`` to its drawn float. Any
-        callable: a paper preset (``frsmc.scenarios.paper_steering`` with
+        callable: a paper preset (``frsmc.paper.paper_steering`` with
         ``ranges={"eta": (1, 3)}``), your own function, a :func:`functools.partial` fixing
         other arguments, or
         :class:`frsmc.sweep.ScenarioFileFactory` (ranges named by TOML keys). With a process

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 from .paper.claims import (
     DA11,
     DESIGN_ATOL,
@@ -40,3 +42,9 @@ __all__ = [
     "chattering_index",
     "PAPER_DESIGN",
 ]
+
+warnings.warn(
+    "frsmc.claims is deprecated and goes in the next release: import frsmc.paper.claims instead",
+    DeprecationWarning,
+    stacklevel=2,
+)

@@ -5,7 +5,7 @@ Subcommands:
 ``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
     The paper's Figures 6-14, the root loci, a comparison figure, the REMUS 100 autopilots
     (FRSMC against the baseline, ``vehicle.json``) and ``report.json`` / ``report.md`` with
-    every claim checked (see :mod:`frsmc.reproduce`).
+    every claim checked (see :mod:`frsmc.paper.reproduce`).
 ``frsmc run SCENARIO.toml [--out DIR] [--csv-every N] [--format png|pdf] [--force] [--quiet]``
     Simulate a scenario file (linear, or a vehicle scenario); write the time series (CSV
     every 10th sample by default, NPZ every sample), ``metrics.json`` with units (per

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 from .paper.scenarios import (
     FIG14_PULSE,
     NO_DISTURBANCE,
@@ -24,3 +26,9 @@ __all__ = [
     "NO_DISTURBANCE",
     "FIG14_PULSE",
 ]
+
+warnings.warn(
+    "frsmc.scenarios is deprecated and goes in the next release: import frsmc.paper instead",
+    DeprecationWarning,
+    stacklevel=2,
+)

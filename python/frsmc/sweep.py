@@ -30,8 +30,8 @@ import numpy as np
 from .batch import BatchResult, monte_carlo
 from .errors import ConfigError, FrsmcError
 from .executors import MissingDaskError, connect, local_cluster
+from .paper import paper_diving, paper_steering
 from .scenario import Scenario
-from .scenarios import paper_diving, paper_steering
 from .vehicles.scenario import VehicleBatchResult, VehicleScenario
 
 if sys.version_info >= (3, 11):

@@ -30,7 +30,7 @@ def vehicle_comparison() -> Any:
     -------
     AutopilotComparison
     """
-    from ..vehicles import compare_autopilots
+    from ..studies import compare_autopilots
 
     return compare_autopilots()
 
@@ -49,7 +49,7 @@ def vehicle_figure_tasks(comparison: Any) -> list[tuple[str, Callable[[], Any]]]
     """
     from matplotlib.figure import Figure
 
-    from ..vehicles import plot_comparison, plot_comparison_path
+    from ..studies import plot_comparison, plot_comparison_path
 
     # Figures outside pyplot: a batch of files leaves no open figures behind.
     return [
@@ -77,7 +77,7 @@ def vehicle_report(comparison: Any) -> dict[str, Any]:
     -------
     dict
     """
-    from ..vehicles import METRIC_UNITS
+    from ..studies import METRIC_UNITS
 
     m = comparison.manoeuvre
     return {

@@ -3,9 +3,10 @@
 blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
 baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
 FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), the
-two-channel FRSMC autopilot (``design_autopilot``) compared with the baseline on a manoeuvre
-(``compare_autopilots``), and robustness studies over perturbed vehicles
-(``VehicleUncertainty``, ``robustness``).
+two-channel FRSMC autopilot (``design_autopilot``), and robustness runs over perturbed vehicles
+(``VehicleUncertainty``, ``robustness``). The studies built on them (the FRSMC autopilot against
+the baseline on the reference manoeuvre, the robustness study) are an application, in
+:mod:`frsmc.studies`.
 
 >>> import frsmc.vehicles as fv
 >>> auv = fv.Remus100()
@@ -24,18 +25,6 @@ from .autopilot import (
     fly,
 )
 from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
-from .comparison import (
-    CHANNELS,
-    CORE_METRIC,
-    METRIC_NAMES,
-    METRIC_UNITS,
-    OVERSHOOT_GOAL,
-    AutopilotComparison,
-    compare_autopilots,
-    comparison_metrics,
-    fly_baseline,
-)
-from .comparison_plot import plot_comparison, plot_comparison_path
 from .design_autopilot import (
     DEPTH_DESIGN,
     HEADING_DESIGN,
@@ -64,7 +53,6 @@ from .manoeuvres import (
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .plot import plot_heading_rudder, plot_path
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
-from .robustness_study import BaselineFactory, FrsmcFactory, autopilot_factories, robustness_study
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
 from .scenario import (
     ChannelResult,
@@ -131,10 +119,6 @@ __all__ = [
     "RobustnessResult",
     "PerturbedFactory",
     "ROBUSTNESS_METRICS",
-    "FrsmcFactory",
-    "BaselineFactory",
-    "autopilot_factories",
-    "robustness_study",
     "Manoeuvre",
     "REFERENCE_MANOEUVRE",
     "STARTS",
@@ -142,15 +126,31 @@ __all__ = [
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
     "design_autopilot",
-    "comparison_metrics",
-    "CORE_METRIC",
-    "fly_baseline",
-    "AutopilotComparison",
-    "compare_autopilots",
-    "METRIC_NAMES",
-    "METRIC_UNITS",
-    "CHANNELS",
-    "OVERSHOOT_GOAL",
-    "plot_comparison",
-    "plot_comparison_path",
 ]
+
+
+# The studies moved to frsmc.studies (an application: the library does not import it). Their
+# old names here keep working for one release, with a DeprecationWarning.
+_MOVED_TO_STUDIES = frozenset(
+    (
+        "AutopilotComparison", "BaselineFactory", "CHANNELS", "CORE_METRIC", "FrsmcFactory",
+        "METRIC_NAMES", "METRIC_UNITS", "OVERSHOOT_GOAL", "autopilot_factories",
+        "compare_autopilots", "comparison_metrics", "fly_baseline", "plot_comparison",
+        "plot_comparison_path", "robustness_study",
+    )
+)  # fmt: skip
+
+
+def __getattr__(name: str) -> object:
+    if name in _MOVED_TO_STUDIES:
+        import importlib
+        import warnings
+
+        warnings.warn(
+            f"frsmc.vehicles.{name} moved to frsmc.studies.{name}; the old name goes in the "
+            "next release",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(importlib.import_module("frsmc.studies"), name)
+    raise AttributeError(f"module 'frsmc.vehicles' has no attribute {name!r}")

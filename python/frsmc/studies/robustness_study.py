@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import ConfigError
-from .autopilot import BaselineAutopilot
-from .baseline import baseline_scenario
-from .design_autopilot import (
+from ..vehicles.autopilot import BaselineAutopilot
+from ..vehicles.baseline import baseline_scenario
+from ..vehicles.design_autopilot import (
     DEPTH_DESIGN,
     HEADING_DESIGN,
     REFERENCE_MANOEUVRE,
@@ -27,11 +27,11 @@ from .design_autopilot import (
     Manoeuvre,
     design_autopilot,
 )
-from .model import STATE_NAMES, Remus100
-from .robustness import RobustnessResult, robustness
-from .scenario import VehicleScenario
-from .trim import Trim
-from .uncertainty import VehicleUncertainty
+from ..vehicles.model import STATE_NAMES, Remus100
+from ..vehicles.robustness import RobustnessResult, robustness
+from ..vehicles.scenario import VehicleScenario
+from ..vehicles.trim import Trim
+from ..vehicles.uncertainty import VehicleUncertainty
 
 __all__ = ["FrsmcFactory", "BaselineFactory", "autopilot_factories", "robustness_study"]
 

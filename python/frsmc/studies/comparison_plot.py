@@ -1,4 +1,4 @@
-"""Figures of an :class:`frsmc.vehicles.AutopilotComparison`: FRSMC and the baseline on the same
+"""Figures of an :class:`frsmc.studies.AutopilotComparison`: FRSMC and the baseline on the same
 axes (depth, heading, pitch and roll, both fins commanded and actual, the propeller, sigma and
 k of each FRSMC channel), and the 3-D path. Each is drawn on its own
 :class:`matplotlib.figure.Figure`: a new pyplot figure, or the one given as ``fig=``."""
@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from .._optional import require
-from .model import STATE_NAMES
+from ..vehicles.model import STATE_NAMES
 
 __all__ = ["plot_comparison", "plot_comparison_path"]
 
@@ -45,7 +45,7 @@ def plot_comparison(comparison: Any, *, fig: Any = None) -> Any:
     Parameters
     ----------
     comparison : AutopilotComparison
-        From :func:`frsmc.vehicles.compare_autopilots`.
+        From :func:`frsmc.studies.compare_autopilots`.
     fig : matplotlib.figure.Figure, optional
         Where to draw (empty); a new pyplot figure when omitted.
 
@@ -166,7 +166,7 @@ def plot_comparison_path(comparison: Any, *, fig: Any = None) -> Any:
     Parameters
     ----------
     comparison : AutopilotComparison
-        From :func:`frsmc.vehicles.compare_autopilots`.
+        From :func:`frsmc.studies.compare_autopilots`.
     fig : matplotlib.figure.Figure, optional
         Where to draw (empty); a new pyplot figure when omitted.
 

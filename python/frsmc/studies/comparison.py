@@ -20,12 +20,12 @@ from typing import Any
 
 from .._json import json_value
 from ..errors import ConfigError
-from .autopilot import BaselineAutopilot
-from .baseline import baseline_scenario
-from .design_autopilot import REFERENCE_MANOEUVRE, Manoeuvre, design_autopilot
-from .model import STATE_NAMES, Remus100
-from .scenario import VehicleResult, VehicleScenario, simulate_vehicle
-from .trim import Trim
+from ..vehicles.autopilot import BaselineAutopilot
+from ..vehicles.baseline import baseline_scenario
+from ..vehicles.design_autopilot import REFERENCE_MANOEUVRE, Manoeuvre, design_autopilot
+from ..vehicles.model import STATE_NAMES, Remus100
+from ..vehicles.scenario import VehicleResult, VehicleScenario, simulate_vehicle
+from ..vehicles.trim import Trim
 
 __all__ = [
     "METRIC_NAMES",
