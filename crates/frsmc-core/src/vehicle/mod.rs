@@ -5,12 +5,14 @@
 //! simulator about an operating point ([`VehiclePlant`]).
 
 pub mod command;
+pub mod nps_auv2;
 pub mod params;
 pub mod plant;
 pub mod remus100;
 pub mod run;
 
 pub use command::CommandProfile;
+pub use nps_auv2::{NpsAuv2, NpsAuv2Config};
 pub use params::{hoerner, Derived, VehicleConfig};
 pub use plant::{OperatingPoint, VehiclePlant, VehiclePlantConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
