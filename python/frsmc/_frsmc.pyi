@@ -16,6 +16,11 @@ __all__ = [
     "channel_signal_names",
     "NativeTuner",
     "NativeVehicle",
+    "NativeNpsAuv2",
+    "default_nps_auv2_config",
+    "NPS_AUV2_STATE_NAMES",
+    "NPS_AUV2_COMMAND_NAMES",
+    "VEHICLE_LAYOUTS",
     "default_vehicle_config",
     "run_vehicle",
     "run_vehicle_batch",
@@ -124,3 +129,35 @@ class NativeVehicle:
     def derived(self) -> dict[str, Any]:
         """The derived constants: mass, inertia, added_mass, M, M_inv, M_rb, damping, omega_roll,
         omega_pitch, weight, buoyancy, hull_area, cd_0, cl_alpha, cd_2d, limits."""
+
+#: Per vehicle (the core's name): ``state_names``, ``command_names``, ``actuators`` (the state of
+#: each command's actuator), ``trim_free``, ``state_roles`` and ``command_roles`` (indices by role).
+VEHICLE_LAYOUTS: dict[str, dict[str, Any]]
+#: NPS AUV II state names, in the core's order.
+NPS_AUV2_STATE_NAMES: list[str]
+#: NPS AUV II command names, in the core's order.
+NPS_AUV2_COMMAND_NAMES: list[str]
+
+def default_nps_auv2_config() -> dict[str, Any]:
+    """The NPS AUV II parameters (the core's defaults) as a plain dict."""
+
+@final
+class NativeNpsAuv2:
+    """A validated NPS AUV II; errors name the field as given."""
+
+    def __new__(cls, config: Any) -> NativeNpsAuv2: ...
+    def deriv(
+        self, state: NDArray[np.float64], command: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """The state derivative (17,) at one state (17,) and command (5,)."""
+    def deriv_many(
+        self, states: NDArray[np.float64], commands: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Derivatives (N, 17) at N states (N, 17) and commands (N, 5)."""
+    def domain_error(self, state: NDArray[np.float64]) -> str | None:
+        """Why `state` lies outside the model's domain (pitch at +-90 deg, a non-finite
+        entry, the propeller model's Ct + 1 < 0), or None."""
+    def config(self) -> Any:
+        """The full configuration (defaults filled in) as a dict."""
+    def derived(self) -> dict[str, Any]:
+        """The derived constants: mass, M, limits."""

@@ -117,3 +117,59 @@ fn at_rest_with_nothing_commanded_nothing_moves() {
     // Q3: at n = 0 and u = 0 the propeller's Xprop = -Cd0 still acts, times u_r^2 = 0.
     assert!(d.iter().all(|c| c.abs() < 1e-300), "{d}");
 }
+
+fn system(v: &serde_json::Value) -> frsmc_core::Result<frsmc_core::RunOutput> {
+    let cfg: frsmc_core::SystemConfig = serde_json::from_value(v.clone()).unwrap();
+    frsmc_core::simulate_system(&cfg, &frsmc_core::RunContext::default())
+}
+
+/// The baseline depth and heading channels, written for the REMUS 100, fly the NPS AUV II
+/// through the `Vehicle` trait: the plant is registered, the states are named by role.
+#[test]
+fn baseline_channels_fly_the_nps_auv2_plant() {
+    let v = serde_json::json!({
+        "plant": {"type": "nps_auv2", "vehicle": {"current_speed": 0.2, "current_direction": 1.0}},
+        "channels": [
+            {"kind": "baseline_heading", "setpoint": 30.0_f64.to_radians(), "sample_time": 0.02},
+            {"kind": "baseline_depth", "setpoint": 10.0, "sample_time": 0.02},
+        ],
+        "inputs": [0.0, 0.0, 0.0, 0.0, 1000.0],
+        "x0": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1000.0],
+        "solver": {"dt": 0.02, "t_final": 300.0},
+    });
+    let out = system(&v).unwrap();
+    let tr = out.trajectory.unwrap();
+    let last = |i: usize| tr.x[i * tr.len() + tr.len() - 1];
+    assert!((last(5) - 30.0_f64.to_radians()).abs() < 0.02, "heading {}", last(5).to_degrees());
+    assert!((last(2) - 10.0).abs() < 0.5, "depth {}", last(2));
+    assert_eq!(out.channel_metrics.len(), 2);
+}
+
+#[test]
+fn nps_auv2_plant_errors_name_the_field() {
+    let base = serde_json::json!({
+        "plant": {"type": "nps_auv2"},
+        "channels": [{"kind": "baseline_depth", "setpoint": 10.0, "sample_time": 0.02}],
+        "solver": {"dt": 0.02, "t_final": 1.0},
+    });
+    let with = |path: &str, value: serde_json::Value| {
+        let mut v = base.clone();
+        v[path] = value;
+        v
+    };
+    // Commands of the wrong length.
+    let e = system(&with("inputs", serde_json::json!([0.0, 0.0, 1000.0]))).unwrap_err();
+    assert_eq!(e.field(), Some("inputs"), "{e}");
+    // A held propeller beyond its 1500 rpm.
+    let e = system(&with("inputs", serde_json::json!([0.0, 0.0, 0.0, 0.0, 1600.0]))).unwrap_err();
+    assert_eq!(e.field(), Some("inputs[4]"), "{e}");
+    // A start at 90 deg pitch.
+    let mut x0 = vec![0.0; 17];
+    x0[4] = std::f64::consts::FRAC_PI_2;
+    let e = system(&with("x0", serde_json::json!(x0))).unwrap_err();
+    assert_eq!(e.field(), Some("x0[4]"), "{e}");
+    // A bad current.
+    let mut v = base.clone();
+    v["plant"]["vehicle"] = serde_json::json!({"current_speed": -0.1});
+    assert_eq!(system(&v).unwrap_err().field(), Some("plant.vehicle.current_speed"));
+}

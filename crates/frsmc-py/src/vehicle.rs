@@ -1,11 +1,11 @@
-//! The vehicle half of `frsmc._frsmc`: the REMUS 100 derivative (one state, or many at once),
-//! open-loop runs and closed-loop runs with the baseline autopilot, the GIL released around
-//! every loop.
+//! The vehicle half of `frsmc._frsmc`: the REMUS 100 and NPS AUV II derivatives (one state, or
+//! many at once) and layouts, open-loop runs and closed-loop runs with the baseline autopilot,
+//! the GIL released around every loop.
 
 use frsmc_core::autopilot::{run_baseline, BaselineAutopilot, BaselineConfig, BaselineRunConfig};
 use frsmc_core::vehicle::{
-    run_open_loop, run_open_loop_batch, OpenLoopConfig, OpenLoopOutput, Remus100, VehicleConfig, COMMANDS,
-    COMMAND_NAMES, STATES, STATE_NAMES,
+    nps_auv2, run_open_loop, run_open_loop_batch, NpsAuv2, NpsAuv2Config, OpenLoopConfig, OpenLoopOutput, Remus100,
+    Vehicle, VehicleConfig, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES,
 };
 use frsmc_core::Dynamics;
 use nalgebra::SVector;
@@ -51,10 +51,7 @@ impl PyVehicle {
         state: PyReadonlyArray1<'py, f64>,
         command: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x = vector::<STATES>(py, &state, "state")?;
-        let u = vector::<COMMANDS>(py, &command, "command")?;
-        let d = self.inner.deriv(0.0, &x, &u);
-        Ok(d.as_slice().to_vec().into_pyarray(py))
+        deriv_one(py, &self.inner, &state, &command)
     }
 
     /// Derivatives (N, 15) at N states (N, 15) and commands (N, 3).
@@ -64,37 +61,12 @@ impl PyVehicle {
         states: PyReadonlyArray2<'py, f64>,
         commands: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (s, c) = (states.shape(), commands.shape());
-        if s[1] != STATES {
-            return Err(config_error(py, &format!("states: expected shape (N, {STATES}), got {s:?}"), "states"));
-        }
-        if c[1] != COMMANDS || c[0] != s[0] {
-            return Err(config_error(
-                py,
-                &format!("commands: expected shape ({}, {COMMANDS}), got {c:?}", s[0]),
-                "commands",
-            ));
-        }
-        let xs = states.as_array().to_owned();
-        let us = commands.as_array().to_owned();
-        let n = s[0];
-        let vehicle = &self.inner;
-        let out: Vec<f64> = py.detach(|| {
-            let mut out = Vec::with_capacity(n * STATES);
-            for k in 0..n {
-                let x = SVector::<f64, STATES>::from_iterator(xs.row(k).iter().copied());
-                let u = SVector::<f64, COMMANDS>::from_iterator(us.row(k).iter().copied());
-                out.extend_from_slice(vehicle.deriv(0.0, &x, &u).as_slice());
-            }
-            out
-        });
-        Ok(Array2::from_shape_vec((n, STATES), out).map_err(internal)?.into_pyarray(py))
+        deriv_many(py, &self.inner, &states, &commands)
     }
 
     /// Why `state` lies outside the model's domain (pitch at +-90 deg, a non-finite entry), or None.
     fn domain_error(&self, py: Python<'_>, state: PyReadonlyArray1<'_, f64>) -> PyResult<Option<String>> {
-        let x = vector::<STATES>(py, &state, "state")?;
-        Ok(self.inner.domain_error(&x))
+        domain_error(py, &self.inner, &state)
     }
 
     /// The full configuration (defaults filled in) as a dict.
@@ -130,6 +102,120 @@ impl PyVehicle {
         out.set_item("limits", self.inner.limits().to_vec())?;
         Ok(out)
     }
+}
+
+/// The derivative of any vehicle at one state and command, shapes checked.
+fn deriv_one<'py, V: Dynamics<N, M>, const N: usize, const M: usize>(
+    py: Python<'py>,
+    vehicle: &V,
+    state: &PyReadonlyArray1<'py, f64>,
+    command: &PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let x = vector::<N>(py, state, "state")?;
+    let u = vector::<M>(py, command, "command")?;
+    Ok(vehicle.deriv(0.0, &x, &u).as_slice().to_vec().into_pyarray(py))
+}
+
+/// Derivatives (K, N) of any vehicle at K states (K, N) and commands (K, M), the GIL released.
+fn deriv_many<'py, V: Dynamics<N, M>, const N: usize, const M: usize>(
+    py: Python<'py>,
+    vehicle: &V,
+    states: &PyReadonlyArray2<'py, f64>,
+    commands: &PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (s, c) = (states.shape(), commands.shape());
+    if s[1] != N {
+        return Err(config_error(py, &format!("states: expected shape (N, {N}), got {s:?}"), "states"));
+    }
+    if c[1] != M || c[0] != s[0] {
+        return Err(config_error(py, &format!("commands: expected shape ({}, {M}), got {c:?}", s[0]), "commands"));
+    }
+    let xs = states.as_array().to_owned();
+    let us = commands.as_array().to_owned();
+    let n = s[0];
+    let out: Vec<f64> = py.detach(|| {
+        let mut out = Vec::with_capacity(n * N);
+        for k in 0..n {
+            let x = SVector::<f64, N>::from_iterator(xs.row(k).iter().copied());
+            let u = SVector::<f64, M>::from_iterator(us.row(k).iter().copied());
+            out.extend_from_slice(vehicle.deriv(0.0, &x, &u).as_slice());
+        }
+        out
+    });
+    Ok(Array2::from_shape_vec((n, N), out).map_err(internal)?.into_pyarray(py))
+}
+
+/// Why `state` lies outside any vehicle's domain, or None.
+fn domain_error<V: Dynamics<N, M>, const N: usize, const M: usize>(
+    py: Python<'_>,
+    vehicle: &V,
+    state: &PyReadonlyArray1<'_, f64>,
+) -> PyResult<Option<String>> {
+    Ok(vehicle.domain_error(&vector::<N>(py, state, "state")?))
+}
+
+/// A validated NPS AUV II; errors name the field as given.
+#[pyclass(frozen, module = "frsmc._frsmc", name = "NativeNpsAuv2")]
+struct PyNpsAuv2 {
+    inner: NpsAuv2,
+}
+
+#[pymethods]
+impl PyNpsAuv2 {
+    #[new]
+    fn new(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let cfg: NpsAuv2Config = from_py(config, "vehicle")?;
+        let inner = NpsAuv2::with_prefix(&cfg, "").map_err(|e| core_error(py, &e))?;
+        Ok(PyNpsAuv2 { inner })
+    }
+
+    /// The state derivative (17,) at one state (17,) and command (5,).
+    fn deriv<'py>(
+        &self,
+        py: Python<'py>,
+        state: PyReadonlyArray1<'py, f64>,
+        command: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        deriv_one(py, &self.inner, &state, &command)
+    }
+
+    /// Derivatives (N, 17) at N states (N, 17) and commands (N, 5).
+    fn deriv_many<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f64>,
+        commands: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        deriv_many(py, &self.inner, &states, &commands)
+    }
+
+    /// Why `state` lies outside the model's domain (pitch at +-90 deg, a non-finite entry, the
+    /// propeller model's Ct + 1 < 0), or None.
+    fn domain_error(&self, py: Python<'_>, state: PyReadonlyArray1<'_, f64>) -> PyResult<Option<String>> {
+        domain_error(py, &self.inner, &state)
+    }
+
+    /// The full configuration (defaults filled in) as a dict.
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        pythonize::pythonize(py, self.inner.config()).map_err(internal)
+    }
+
+    /// The derived constants: mass, M, limits.
+    fn derived<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        let m = self.inner.mass_matrix();
+        let rows: Vec<Vec<f64>> = (0..6).map(|i| (0..6).map(|j| m[(i, j)]).collect()).collect();
+        out.set_item("mass", self.inner.mass())?;
+        out.set_item("M", rows)?;
+        out.set_item("limits", self.inner.limits().to_vec())?;
+        Ok(out)
+    }
+}
+
+/// The NPS AUV II parameters (the core's defaults) as a plain dict.
+#[pyfunction]
+fn default_nps_auv2_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    pythonize::pythonize(py, &NpsAuv2Config::default()).map_err(internal)
 }
 
 fn run_dict<'py>(py: Python<'py>, out: OpenLoopOutput) -> PyResult<Bound<'py, PyDict>> {
@@ -219,9 +305,50 @@ fn fly_baseline<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bo
     Ok(d)
 }
 
+/// What generic Python code may know of a vehicle (from the core's [`Vehicle`] trait): names,
+/// the states and commands by role, what a trim solves for.
+fn layout<'py, V: Vehicle<N, M>, const N: usize, const M: usize>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("state_names", V::STATE_NAMES.to_vec())?;
+    d.set_item("command_names", V::COMMAND_NAMES.to_vec())?;
+    d.set_item("actuators", (0..M).filter_map(V::actuator_of).collect::<Vec<_>>())?;
+    d.set_item("trim_free", V::TRIM_FREE.to_vec())?;
+    let r = V::ROLES;
+    let roles = PyDict::new(py);
+    for (name, i) in [
+        ("depth", r.depth),
+        ("pitch", r.pitch),
+        ("heading", r.heading),
+        ("surge", r.surge),
+        ("heave", r.heave),
+        ("pitch_rate", r.pitch_rate),
+        ("yaw_rate", r.yaw_rate),
+    ] {
+        roles.set_item(name, i)?;
+    }
+    d.set_item("state_roles", roles)?;
+    let commands = PyDict::new(py);
+    for (name, i) in [("rudder", r.rudder), ("stern_plane", r.stern_plane), ("propeller", r.propeller)] {
+        commands.set_item(name, i)?;
+    }
+    d.set_item("command_roles", commands)?;
+    Ok(d)
+}
+
 /// Adds the vehicle functions and class to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVehicle>()?;
+    m.add_class::<PyNpsAuv2>()?;
+    m.add_function(wrap_pyfunction!(default_nps_auv2_config, m)?)?;
+    m.add("NPS_AUV2_STATE_NAMES", nps_auv2::STATE_NAMES.to_vec())?;
+    let layouts = PyDict::new(m.py());
+    layouts.set_item(<Remus100 as Vehicle<STATES, COMMANDS>>::NAME, layout::<Remus100, STATES, COMMANDS>(m.py())?)?;
+    layouts.set_item(
+        <NpsAuv2 as Vehicle<{ nps_auv2::STATES }, { nps_auv2::COMMANDS }>>::NAME,
+        layout::<NpsAuv2, { nps_auv2::STATES }, { nps_auv2::COMMANDS }>(m.py())?,
+    )?;
+    m.add("VEHICLE_LAYOUTS", layouts)?;
+    m.add("NPS_AUV2_COMMAND_NAMES", nps_auv2::COMMAND_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(default_vehicle_config, m)?)?;
     m.add_function(wrap_pyfunction!(run_vehicle, m)?)?;
     m.add_function(wrap_pyfunction!(run_vehicle_batch, m)?)?;

@@ -1,7 +1,8 @@
 """Vehicles for frsmc: the REMUS 100 6-DOF AUV (Fossen 2021, section 8.4.2; Allen et al.
-2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
-blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
-baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
+2000) and the NPS AUV II (Healey & Lienard 1993, as in Fossen's MSS) computed in the Rust
+core, their trim, linearisation to the paper's steering and diving blocks, open-loop runs,
+the standard manoeuvres, and closed-loop runs with the conventional baseline autopilot
+(Fossen 2021: depth PID by successive loop closure, heading integral SMC),
 FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), the
 two-channel FRSMC autopilot (``design_autopilot``) compared with the baseline on a manoeuvre
 (``compare_autopilots``), and robustness studies over perturbed vehicles
@@ -61,7 +62,8 @@ from .manoeuvres import (
     zigzag,
     zigzag_metrics,
 )
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, VehicleModel
+from .nps_auv2 import NPS_AUV2_COMMAND_NAMES, NPS_AUV2_STATE_NAMES, NpsAuv2
 from .plot import plot_heading_rudder, plot_path
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .robustness_study import BaselineFactory, FrsmcFactory, autopilot_factories, robustness_study
@@ -80,7 +82,11 @@ from .trim import Trim, trim
 from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
+    "VehicleModel",
     "Remus100",
+    "NpsAuv2",
+    "NPS_AUV2_STATE_NAMES",
+    "NPS_AUV2_COMMAND_NAMES",
     "STATE_NAMES",
     "COMMAND_NAMES",
     "STATE_UNITS",

@@ -13,16 +13,14 @@ import numpy as np
 from .._pickle import reduce_frozen
 from ..errors import ConfigError, FrsmcWarning
 from ..plant import Plant
-from .model import COMMAND_NAMES, STATE_NAMES, Remus100
-from .trim import Trim
+from .model import VehicleModel
+from .trim import Trim, _layout
 
 __all__ = ["Linearization", "VehiclePlant", "linearize", "slow_zeros", "design_check"]
 
-# Step scales of the differences: the size of a "small" change of each state and command.
-_STATE_SCALE = np.array([1, 1, 1, 0.1, 0.1, 0.1, 1, 1, 1, 0.1, 0.1, 0.1, 0.1, 0.1, 100.0])
-_COMMAND_SCALE = np.array([0.1, 0.1, 100.0])
+# Step scales of the differences by unit: the size of a "small" change of a state or command.
+_SCALE_BY_UNIT = {"m": 1.0, "m/s": 1.0, "rad": 0.1, "rad/s": 0.1, "rpm": 100.0}
 _LEVELS = 10  # step sizes h0, h0/2, ..., h0/512
-_ACTUATORS = (STATE_NAMES.index("delta_r"), STATE_NAMES.index("delta_s"), STATE_NAMES.index("n"))
 
 #: A zero (or sliding pole) with a time constant longer than this, in seconds, is "slow".
 SLOW_TIME_CONSTANT = 100.0
@@ -94,15 +92,15 @@ class Linearization:
 
     Attributes
     ----------
-    A : ndarray, shape (15, 15)
+    A : ndarray, shape (n, n)
         ``df/dx`` at the trim.
-    B : ndarray, shape (15, 3)
+    B : ndarray, shape (n, m)
         ``df/du`` at the trim.
     A_error, B_error : ndarray
         Error estimates of every entry (Richardson extrapolation).
     trim : Trim
         The operating point.
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle.
     """
 
@@ -111,10 +109,17 @@ class Linearization:
     A_error: np.ndarray
     B_error: np.ndarray
     trim: Trim
-    vehicle: Remus100
+    vehicle: VehicleModel
 
-    state_names = STATE_NAMES
-    command_names = COMMAND_NAMES
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The vehicle's state names (the rows of ``A`` and ``B``)."""
+        return self.vehicle.state_names
+
+    @property
+    def command_names(self) -> tuple[str, ...]:
+        """The vehicle's command names (the columns of ``B``)."""
+        return self.vehicle.command_names
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
@@ -156,27 +161,25 @@ class Linearization:
         ConfigError
             Unknown or repeated names, or an output not among the states.
         """
+        names, commands = self.state_names, self.command_names
         idx = []
         for s in states:
-            if s not in STATE_NAMES:
-                raise ConfigError(
-                    f"states: unknown state {s!r} (known: {STATE_NAMES})", field="states"
-                )
-            if STATE_NAMES.index(s) in idx:
+            if s not in names:
+                raise ConfigError(f"states: unknown state {s!r} (known: {names})", field="states")
+            if names.index(s) in idx:
                 raise ConfigError(f"states: {s!r} given twice", field="states")
-            idx.append(STATE_NAMES.index(s))
+            idx.append(names.index(s))
         if not idx:
             raise ConfigError("states: at least one state, got none", field="states")
-        if input in STATE_NAMES:
-            col = self.A[:, STATE_NAMES.index(input)]
-            if STATE_NAMES.index(input) in idx:
+        if input in names:
+            col = self.A[:, names.index(input)]
+            if names.index(input) in idx:
                 raise ConfigError(f"input: {input!r} is also a state of the block", field="input")
-        elif input in COMMAND_NAMES:
-            col = self.B[:, COMMAND_NAMES.index(input)]
+        elif input in commands:
+            col = self.B[:, commands.index(input)]
         else:
             raise ConfigError(
-                f"input: unknown input {input!r} (a state {STATE_NAMES} or a command "
-                f"{COMMAND_NAMES})",
+                f"input: unknown input {input!r} (a state {names} or a command {commands})",
                 field="input",
             )
         if output not in states:
@@ -235,7 +238,7 @@ class Linearization:
         return self.subsystem(("q", "theta", "z"), "delta_s", "z", warn=warn, _stacklevel=3)
 
 
-def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Linearization:
+def linearize(vehicle: VehicleModel, trim: Trim, *, step: float = 1e-2) -> Linearization:
     """The Jacobians of the vehicle's derivative at a trim.
 
     Central differences at six step sizes ``step * scale / 2**k`` (scale: 1 m, 1 m/s,
@@ -246,7 +249,7 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle.
     trim : Trim
         The operating point (from :func:`trim`; any state and command will do).
@@ -256,7 +259,7 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
     Returns
     -------
     Linearization
-        ``A`` (15, 15), ``B`` (15, 3), their error estimates, and the block helpers.
+        ``A`` (n, n), ``B`` (n, m), their error estimates, and the block helpers.
 
     Raises
     ------
@@ -271,16 +274,25 @@ def linearize(vehicle: Remus100, trim: Trim, *, step: float = 1e-2) -> Lineariza
         raise ConfigError(f"step: must lie in (0, 1], got {step!r}", field="step")
     x0 = np.array(trim.state, dtype=float)
     u0 = np.array(trim.command, dtype=float)
+    if trim.vehicle != vehicle.name or x0.shape != (len(vehicle.state_names),):
+        raise ConfigError(
+            f"trim: a trim of the {trim.vehicle} with {x0.size} states, not of the "
+            f"{vehicle.name} ({len(vehicle.state_names)} states)",
+            field="trim",
+        )
     limits = vehicle.limits
     nx, nu = x0.size, u0.size
+    state_scale = [_SCALE_BY_UNIT[vehicle.state_units[k]] for k in vehicle.state_names]
+    command_scale = [_SCALE_BY_UNIT[vehicle.command_units[k]] for k in vehicle.command_names]
+    actuators = list(_layout(vehicle.name)["actuators"])
     # One batch of derivative evaluations for every column and step size.
     xs, us, meta = [], [], []
     for j in range(nx + nu):
         is_state = j < nx
-        scale = _STATE_SCALE[j] if is_state else _COMMAND_SCALE[j - nx]
+        scale = state_scale[j] if is_state else command_scale[j - nx]
         one_sided = 0.0
-        if is_state and j in _ACTUATORS:
-            lim = limits[_ACTUATORS.index(j)]
+        if is_state and j in actuators:
+            lim = limits[actuators.index(j)]
             if abs(x0[j]) + step * scale >= lim:
                 one_sided = -np.sign(x0[j]) if x0[j] != 0 else -1.0
         for k in range(_LEVELS):

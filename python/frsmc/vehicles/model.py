@@ -11,7 +11,14 @@ import numpy as np
 from .. import _frsmc
 from ..errors import ConfigError
 
-__all__ = ["Remus100", "STATE_NAMES", "COMMAND_NAMES", "STATE_UNITS", "COMMAND_UNITS"]
+__all__ = [
+    "VehicleModel",
+    "Remus100",
+    "STATE_NAMES",
+    "COMMAND_NAMES",
+    "STATE_UNITS",
+    "COMMAND_UNITS",
+]
 
 #: State names, in the core's order.
 STATE_NAMES: tuple[str, ...] = tuple(_frsmc.VEHICLE_STATE_NAMES)
@@ -69,67 +76,26 @@ def _parameter(name: str, value: Any) -> Any:
         raise ConfigError(f"{name}: must be a number, got {value!r}", field=name) from None
 
 
-class Remus100:
-    """The REMUS 100 AUV, or your own torpedo-shaped vehicle with the same force model.
+class VehicleModel:
+    """What every vehicle model shares: a native (Rust) model behind ``rhs``, names, units,
+    limits, the current, pickling and equality by configuration. A vehicle is a subclass
+    setting the class attributes and building ``_native``; ``VEHICLES`` maps the core's
+    vehicle name to its class."""
 
-    The state (15) is ``x, y, z`` (NED position, z = depth, m), ``phi, theta, psi`` (zyx
-    Euler angles, rad), ``u, v, w`` (body velocity over ground, m/s), ``p, q, r`` (body
-    rates, rad/s), ``delta_r, delta_s`` (actual rudder and stern-plane angles, rad), ``n``
-    (actual propeller speed, rpm). The command (3) is ``delta_r_c, delta_s_c`` (rad) and
-    ``n_c`` (rpm). A positive rudder angle gives a positive yaw rate.
+    #: The core's name of the vehicle (``[vehicle] model`` in scenario files).
+    name: str = ""
+    state_names: tuple[str, ...] = ()
+    command_names: tuple[str, ...] = ()
+    state_units: dict[str, str] = {}
+    command_units: dict[str, str] = {}
+    _native: Any
+    _config: dict[str, Any]
+    _derived: dict[str, Any]
 
-    Parameters
-    ----------
-    current_speed : float, default 0.0
-        Speed of the constant ocean current (m/s), >= 0.
-    current_direction : float, default 0.0
-        Direction the current flows to, in NED (rad).
-    **parameters
-        Any field of the vehicle configuration (see ``Remus100.defaults()`` and
-        docs/vehicles.md), e.g. ``length``, ``diameter``, ``mass``, ``inertia``, ``r_g``,
-        ``rudder_area``, ``rudder_max``, ``rpm_max``, ``t_fin``. ``None`` for ``mass``,
-        ``inertia``, ``added_mass``, ``buoyancy``, ``crossflow_drag``, ``rudder_x``,
-        ``stern_x`` keeps the spheroid derivation of Fossen (2021).
-
-    Raises
-    ------
-    ConfigError
-        An unknown parameter, or a non-physical value (mass <= 0, the CG not below the CB,
-        a fin area < 0, limits or lags <= 0, ...); ``field`` names the parameter.
-    """
-
-    state_names: tuple[str, ...] = STATE_NAMES
-    command_names: tuple[str, ...] = COMMAND_NAMES
-    state_units: dict[str, str] = STATE_UNITS
-    command_units: dict[str, str] = COMMAND_UNITS
-
-    def __init__(
-        self, *, current_speed: float = 0.0, current_direction: float = 0.0, **parameters: Any
-    ) -> None:
-        config: dict[str, Any] = {}
-        parameters = dict(parameters, current_speed=current_speed)
-        parameters["current_direction"] = current_direction
-        for name, value in parameters.items():
-            if name not in _DEFAULTS:
-                known = ", ".join(sorted(_DEFAULTS))
-                raise ConfigError(
-                    f"{name}: not a vehicle parameter (known: {known}), got {value!r}", field=name
-                )
-            config[name] = _parameter(name, value)
-        self._native = _frsmc.NativeVehicle(config)
-        self._config: dict[str, Any] = dict(self._native.config())
-        self._derived: dict[str, Any] = dict(self._native.derived())
-
-    @staticmethod
-    def defaults() -> dict[str, Any]:
-        """The REMUS 100 parameters.
-
-        Returns
-        -------
-        dict
-            Every configuration field with its default (``None``: derived from the hull).
-        """
-        return dict(_DEFAULTS)
+    def _bind(self, native: Any) -> None:
+        self._native = native
+        self._config = dict(native.config())
+        self._derived = dict(native.derived())
 
     @property
     def config(self) -> dict[str, Any]:
@@ -138,13 +104,12 @@ class Remus100:
 
     @property
     def derived(self) -> dict[str, Any]:
-        """Derived constants: ``mass``, ``inertia``, ``added_mass``, ``M``, ``M_inv``,
-        ``damping``, ``omega_roll``, ``omega_pitch``, ``weight``, ``buoyancy``, ``cd_2d``, ..."""
+        """Derived constants (``mass``, ``M``, ``limits``, and more for some vehicles)."""
         return dict(self._derived)
 
     @property
     def limits(self) -> np.ndarray:
-        """Actuator limits ``[rudder_max (rad), stern_max (rad), rpm_max (rpm)]``."""
+        """Actuator limits, one per command (rad for fins, rpm for the propeller)."""
         return np.array(self._derived["limits"])
 
     @property
@@ -163,12 +128,12 @@ class Remus100:
         Returns
         -------
         dict
-            ``Remus100(**vehicle.parameters())`` is an equal vehicle.
+            ``type(vehicle)(**vehicle.parameters())`` is an equal vehicle.
         """
         return dict(self._config)
 
     def to_config(self) -> dict[str, Any]:
-        """The core's ``vehicle`` section of an open-loop run configuration."""
+        """The core's ``vehicle`` section of a run configuration."""
         return dict(self._config)
 
     def rhs(self, state: Any, command: Any) -> np.ndarray:
@@ -176,14 +141,14 @@ class Remus100:
 
         Parameters
         ----------
-        state : array_like, shape (15,) or (N, 15)
+        state : array_like, shape (n,) or (N, n)
             State(s) in :attr:`state_names` order.
-        command : array_like, shape (3,) or (N, 3)
+        command : array_like, shape (m,) or (N, m)
             Command(s) in :attr:`command_names` order.
 
         Returns
         -------
-        ndarray, shape (15,) or (N, 15)
+        ndarray, shape (n,) or (N, n)
             ``dx/dt``.
 
         Raises
@@ -191,15 +156,16 @@ class Remus100:
         ConfigError
             Wrong shapes.
         """
+        n, m = len(self.state_names), len(self.command_names)
         x = np.ascontiguousarray(state, dtype=float)
         u = np.ascontiguousarray(command, dtype=float)
         if x.ndim == 1:
             if u.ndim != 1:
-                raise ConfigError(f"command: expected shape (3,), got {u.shape}", field="command")
+                raise ConfigError(f"command: expected shape ({m},), got {u.shape}", field="command")
             return self._native.deriv(x, u)
         if x.ndim != 2:
             raise ConfigError(
-                f"state: expected shape (15,) or (N, 15), got {x.shape}", field="state"
+                f"state: expected shape ({n},) or (N, {n}), got {x.shape}", field="state"
             )
         if u.ndim == 1:
             u = np.ascontiguousarray(np.broadcast_to(u, (x.shape[0], u.shape[0])))
@@ -210,13 +176,13 @@ class Remus100:
 
         Parameters
         ----------
-        state : array_like, shape (15,)
+        state : array_like, shape (n,)
             A state.
 
         Returns
         -------
         str or None
-            The reason (pitch at +-90 deg, a non-finite entry), ``None`` inside the domain.
+            The reason (pitch at +-90 deg, a non-finite entry, ...), ``None`` inside it.
         """
         return self._native.domain_error(np.ascontiguousarray(state, dtype=float))
 
@@ -260,15 +226,78 @@ class Remus100:
     def __reduce__(self) -> tuple[Any, ...]:
         # The native vehicle does not pickle: rebuild it from the parameters (for process
         # pools and Dask workers).
-        return (_rebuild, (self.parameters(),))
+        return (_rebuild, (type(self), self.parameters()))
 
     def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Remus100):
+        if type(other) is not type(self):
             return NotImplemented
+        assert isinstance(other, VehicleModel)
         return self._config == other._config
 
     def __hash__(self) -> int:
-        return hash(repr(sorted(self._config.items())))
+        return hash((type(self).__name__, repr(sorted(self._config.items()))))
+
+
+class Remus100(VehicleModel):
+    """The REMUS 100 AUV, or your own torpedo-shaped vehicle with the same force model.
+
+    The state (15) is ``x, y, z`` (NED position, z = depth, m), ``phi, theta, psi`` (zyx
+    Euler angles, rad), ``u, v, w`` (body velocity over ground, m/s), ``p, q, r`` (body
+    rates, rad/s), ``delta_r, delta_s`` (actual rudder and stern-plane angles, rad), ``n``
+    (actual propeller speed, rpm). The command (3) is ``delta_r_c, delta_s_c`` (rad) and
+    ``n_c`` (rpm). A positive rudder angle gives a positive yaw rate.
+
+    Parameters
+    ----------
+    current_speed : float, default 0.0
+        Speed of the constant ocean current (m/s), >= 0.
+    current_direction : float, default 0.0
+        Direction the current flows to, in NED (rad).
+    **parameters
+        Any field of the vehicle configuration (see ``Remus100.defaults()`` and
+        docs/vehicles.md), e.g. ``length``, ``diameter``, ``mass``, ``inertia``, ``r_g``,
+        ``rudder_area``, ``rudder_max``, ``rpm_max``, ``t_fin``. ``None`` for ``mass``,
+        ``inertia``, ``added_mass``, ``buoyancy``, ``crossflow_drag``, ``rudder_x``,
+        ``stern_x`` keeps the spheroid derivation of Fossen (2021).
+
+    Raises
+    ------
+    ConfigError
+        An unknown parameter, or a non-physical value (mass <= 0, the CG not below the CB,
+        a fin area < 0, limits or lags <= 0, ...); ``field`` names the parameter.
+    """
+
+    name = "remus100"
+    state_names: tuple[str, ...] = STATE_NAMES
+    command_names: tuple[str, ...] = COMMAND_NAMES
+    state_units: dict[str, str] = STATE_UNITS
+    command_units: dict[str, str] = COMMAND_UNITS
+
+    def __init__(
+        self, *, current_speed: float = 0.0, current_direction: float = 0.0, **parameters: Any
+    ) -> None:
+        config: dict[str, Any] = {}
+        parameters = dict(parameters, current_speed=current_speed)
+        parameters["current_direction"] = current_direction
+        for name, value in parameters.items():
+            if name not in _DEFAULTS:
+                known = ", ".join(sorted(_DEFAULTS))
+                raise ConfigError(
+                    f"{name}: not a vehicle parameter (known: {known}), got {value!r}", field=name
+                )
+            config[name] = _parameter(name, value)
+        self._bind(_frsmc.NativeVehicle(config))
+
+    @staticmethod
+    def defaults() -> dict[str, Any]:
+        """The REMUS 100 parameters.
+
+        Returns
+        -------
+        dict
+            Every configuration field with its default (``None``: derived from the hull).
+        """
+        return dict(_DEFAULTS)
 
     def __repr__(self) -> str:
         changed = {k: v for k, v in self._config.items() if k in _DEFAULTS and v != _DEFAULTS[k]}
@@ -276,8 +305,8 @@ class Remus100:
         return f"Remus100({args})"
 
 
-def _rebuild(parameters: dict[str, Any]) -> Remus100:
-    return Remus100(**parameters)
+def _rebuild(cls: Any, parameters: dict[str, Any]) -> VehicleModel:
+    return cls(**parameters)
 
 
 def _is_finite(name: str, value: Any) -> float:

@@ -8,20 +8,24 @@ from typing import Any
 
 import numpy as np
 
+from .. import _frsmc
 from .._pickle import reduce_frozen
 from ..errors import ConfigError
-from .model import COMMAND_NAMES, STATE_NAMES, Remus100, _is_finite
+from .model import VehicleModel, _is_finite
 
 __all__ = ["Trim", "trim"]
 
-# Unknowns of the rpm trim; the speed trim swaps u for n. p = q = r = 0 in a straight run.
-_IDX = {name: i for i, name in enumerate(STATE_NAMES)}
-_RPM_UNKNOWNS = ("u", "v", "w", "phi", "theta", "delta_r", "delta_s")
-_SPEED_UNKNOWNS = ("n", "v", "w", "phi", "theta", "delta_r", "delta_s")
-# The equations: the six accelerations and the depth rate (level flight).
-_EQUATIONS = np.array([_IDX[k] for k in ("u", "v", "w", "p", "q", "r", "z")])
-_SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "phi": 0.1, "theta": 0.1, "delta_r": 0.1, "delta_s": 0.1}
-_SCALE["n"] = 100.0
+# Steps of the Newton differences by unit: a "small" change of a state.
+_SCALE_BY_UNIT = {"m/s": 1.0, "rad": 0.1, "rpm": 100.0}
+
+
+def _layout(vehicle: str) -> dict[str, Any]:
+    """The core's layout of the vehicle called ``vehicle`` (names, roles, trim unknowns)."""
+    return _frsmc.VEHICLE_LAYOUTS[vehicle]  # type: ignore[no-any-return]
+
+
+def _index(vehicle: str) -> dict[str, int]:
+    return {name: i for i, name in enumerate(_layout(vehicle)["state_names"])}
 
 
 @dataclass(frozen=True)
@@ -30,20 +34,23 @@ class Trim:
 
     Attributes
     ----------
-    state : ndarray, shape (15,)
+    state : ndarray, shape (n,)
         The trim state (actuator states equal to the commands; p = q = r = 0).
-    command : ndarray, shape (3,)
+    command : ndarray, shape (m,)
         The commands that hold it.
     residual : float
         ``max |dx/dt|`` over every state but the horizontal position (x, y).
     iterations : int
         Newton iterations used.
+    vehicle : str, default "remus100"
+        The core's name of the vehicle whose state it is (``VehicleModel.name``).
     """
 
     state: np.ndarray
     command: np.ndarray
     residual: float
     iterations: int
+    vehicle: str = "remus100"
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
@@ -52,32 +59,27 @@ class Trim:
     @property
     def speed(self) -> float:
         """Surge speed u (m/s)."""
-        return float(self.state[_IDX["u"]])
+        return float(self.state[_layout(self.vehicle)["state_roles"]["surge"]])
 
     @property
     def rpm(self) -> float:
         """Propeller speed (rpm)."""
-        return float(self.state[_IDX["n"]])
+        layout = _layout(self.vehicle)
+        return float(self.state[layout["actuators"][layout["command_roles"]["propeller"]]])
 
     def __getitem__(self, name: str) -> float:
         """A state or command by name (``trim["phi"]``, ``trim["n_c"]``)."""
-        if name in _IDX:
-            return float(self.state[_IDX[name]])
-        if name in COMMAND_NAMES:
-            return float(self.command[COMMAND_NAMES.index(name)])
+        idx = _index(self.vehicle)
+        if name in idx:
+            return float(self.state[idx[name]])
+        commands = _layout(self.vehicle)["command_names"]
+        if name in commands:
+            return float(self.command[commands.index(name)])
         raise KeyError(name)
 
 
-def _assemble(z, unknowns, base):
-    x = base.copy()
-    for value, name in zip(z, unknowns, strict=True):
-        x[_IDX[name]] = value
-    u = x[[_IDX["delta_r"], _IDX["delta_s"], _IDX["n"]]].copy()
-    return x, u
-
-
 def trim(
-    vehicle: Remus100,
+    vehicle: VehicleModel,
     *,
     rpm: float | None = None,
     speed: float | None = None,
@@ -91,12 +93,14 @@ def trim(
     Solves the six accelerations and the depth rate for zero with Newton's method
     (Jacobian by central differences of the core's derivative) in the unknowns ``u`` (or
     ``n`` when the speed is given), ``v``, ``w``, ``phi``, ``theta``, ``delta_r``,
-    ``delta_s``, with ``p = q = r = 0``. The REMUS 100 rolls a little in a straight run: the
-    propeller torque is balanced by the roll restoring moment (phi = 0.0178 rad at 1525 rpm).
+    ``delta_s``, with ``p = q = r = 0`` (the unknowns besides ``u`` are the core's
+    ``trim_free`` of the vehicle; other actuators, e.g. the NPS AUV II's bow planes, stay
+    centred). The REMUS 100 rolls a little in a straight run: the propeller torque is balanced
+    by the roll restoring moment (phi = 0.0178 rad at 1525 rpm).
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle (with its current).
     rpm : float, optional
         Propeller speed (rpm), within the limit; give exactly one of ``rpm`` and ``speed``.
@@ -129,34 +133,52 @@ def trim(
     heading = _is_finite("heading", heading)
     depth = _is_finite("depth", depth)
     limits = vehicle.limits
-    base = np.zeros(len(STATE_NAMES))
-    base[_IDX["psi"]] = heading
-    base[_IDX["z"]] = depth
+    layout = _layout(vehicle.name)
+    idx = _index(vehicle.name)
+    actuators = list(layout["actuators"])
+    propeller = layout["command_roles"]["propeller"]
+    n_name = layout["state_names"][actuators[propeller]]
+    # Unknowns of the rpm trim; the speed trim swaps u for n. p = q = r = 0 in a straight run.
+    free = tuple(layout["trim_free"])
+    # The equations: the six accelerations and the depth rate (level flight).
+    equations = np.array([idx[k] for k in ("u", "v", "w", "p", "q", "r", "z")])
+    scale = {k: _SCALE_BY_UNIT[vehicle.state_units[k]] for k in ("u", n_name, *free)}
+    base = np.zeros(len(vehicle.state_names))
+    base[idx["psi"]] = heading
+    base[idx["z"]] = depth
     # The current seen in body axes: the water the vehicle moves through.
     u_c = vehicle.current_speed * np.cos(vehicle.current_direction - heading)
     v_c = vehicle.current_speed * np.sin(vehicle.current_direction - heading)
     if rpm is not None:
         rpm = _is_finite("rpm", rpm)
-        if not 0.0 < rpm <= limits[2]:
+        if not 0.0 < rpm <= limits[propeller]:
             raise ConfigError(
-                f"rpm: must lie in (0, rpm_max = {limits[2]}], got {rpm}", field="rpm"
+                f"rpm: must lie in (0, rpm_max = {limits[propeller]}], got {rpm}", field="rpm"
             )
-        unknowns = _RPM_UNKNOWNS
-        base[_IDX["n"]] = rpm
+        unknowns = ("u", *free)
+        base[idx[n_name]] = rpm
         z = np.array([u_c + 2.5 * rpm / 1525.0, v_c, 0.0, 0.0, 0.0, 0.0, 0.0])
     else:
         speed = _is_finite("speed", speed)
         if speed <= 0.0:
             raise ConfigError(f"speed: must be > 0, got {speed}", field="speed")
-        unknowns = _SPEED_UNKNOWNS
-        base[_IDX["u"]] = speed
-        z = np.array([min(1525.0 * max(speed - u_c, 0.1) / 2.5, limits[2]), v_c, 0, 0, 0, 0, 0])
-    h = 1e-6 * np.array([_SCALE[k] for k in unknowns])
+        unknowns = (n_name, *free)
+        base[idx["u"]] = speed
+        z = np.array(
+            [min(1525.0 * max(speed - u_c, 0.1) / 2.5, limits[propeller]), v_c, 0, 0, 0, 0, 0]
+        )
+    h = 1e-6 * np.array([scale[k] for k in unknowns])
     m = len(unknowns)
+
+    def _assemble(zz, unknowns, base):
+        x = base.copy()
+        for value, name in zip(zz, unknowns, strict=True):
+            x[idx[name]] = value
+        return x, x[actuators].copy()
 
     def residual(zz):
         x, u = _assemble(zz, unknowns, base)
-        return vehicle.rhs(x, u)[_EQUATIONS]
+        return vehicle.rhs(x, u)[equations]
 
     f = residual(z)
     it = 0
@@ -170,7 +192,7 @@ def trim(
                 states.append(_assemble(zz, unknowns, base))
         xs = np.array([s[0] for s in states])
         us = np.array([s[1] for s in states])
-        d = vehicle.rhs(xs, us)[:, _EQUATIONS]
+        d = vehicle.rhs(xs, us)[:, equations]
         jac = ((d[0::2] - d[1::2]) / (2.0 * h[:, None])).T
         try:
             step = np.linalg.solve(jac, -f)
@@ -182,15 +204,15 @@ def trim(
             ) from None
         # Damped so that the first steps from a rough guess cannot leave the model's domain.
         step *= min(
-            1.0, 0.5 / max(np.max(np.abs(step) / np.array([_SCALE[k] for k in unknowns])), 1e-300)
+            1.0, 0.5 / max(np.max(np.abs(step) / np.array([scale[k] for k in unknowns])), 1e-300)
         )
         z = z + step
         f = residual(z)
     x, u = _assemble(z, unknowns, base)
     field = "rpm" if rpm is not None else "speed"
     value = rpm if rpm is not None else speed
-    for k, name in enumerate(("delta_r", "delta_s", "n")):
-        i = _IDX[name]
+    for k, i in enumerate(actuators):
+        name = vehicle.state_names[i]
         if abs(x[i]) > limits[k] * (1.0 + 1e-9):
             raise ConfigError(
                 f"{field}: the trim at {value} needs {name} = {x[i]:.6g}, beyond its "
@@ -199,9 +221,9 @@ def trim(
             )
         # Newton may land a rounding error beyond a limit that the trim just reaches.
         x[i] = float(np.clip(x[i], -limits[k], limits[k]))
-    u = x[[_IDX["delta_r"], _IDX["delta_s"], _IDX["n"]]].copy()
+    u = x[actuators].copy()
     deriv = vehicle.rhs(x, u)
-    res = float(np.max(np.abs(deriv[2:])))
+    res = float(np.max(np.abs(np.delete(deriv, [idx["x"], idx["y"]]))))
     if not np.isfinite(res) or res > 1e-9:
         raise ConfigError(
             f"{field}: no straight-and-level trim found at {value} (residual {res:.3g} after "
@@ -210,4 +232,4 @@ def trim(
         )
     x.setflags(write=False)
     u.setflags(write=False)
-    return Trim(state=x, command=u, residual=res, iterations=it)
+    return Trim(state=x, command=u, residual=res, iterations=it, vehicle=vehicle.name)

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ssa;
 use crate::error::{non_negative, positive, Result};
-use crate::vehicle::STATES;
+use crate::vehicle::Roles;
 
 /// Gains of the depth autopilot; the default is the reference implementation's published set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -106,10 +106,11 @@ impl DepthPid {
         self.z_ref
     }
 
-    /// One sample: the stern-plane command (rad) from the measured state, sample time `dt` (s).
+    /// One sample: the stern-plane command (rad) from the measured state of a vehicle whose
+    /// states have the `roles`, sample time `dt` (s).
     #[inline]
-    pub fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> f64 {
-        self.update_from(x[2], x[4], x[8], x[10], dt)
+    pub fn update<const N: usize>(&mut self, x: &SVector<f64, N>, roles: &Roles, dt: f64) -> f64 {
+        self.update_from(x[roles.depth], x[roles.pitch], x[roles.heave], x[roles.pitch_rate], dt)
     }
 
     /// One sample from the measured depth `z` (m), pitch `theta` (rad), heave velocity `w`

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::reference_model::ReferenceModel3;
 use super::ssa;
 use crate::error::{finite, non_negative, positive, Result};
-use crate::vehicle::STATES;
+use crate::vehicle::Roles;
 
 /// Gains of the heading autopilot; the default is the reference implementation's set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -135,10 +135,11 @@ impl HeadingSmc {
         self.psi_ref
     }
 
-    /// One sample: the rudder command (rad) from the measured state, sample time `dt` (s).
+    /// One sample: the rudder command (rad) from the measured state of a vehicle whose states
+    /// have the `roles`, sample time `dt` (s).
     #[inline]
-    pub fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> f64 {
-        self.update_from(x[5], x[11], dt)
+    pub fn update<const N: usize>(&mut self, x: &SVector<f64, N>, roles: &Roles, dt: f64) -> f64 {
+        self.update_from(x[roles.heading], x[roles.yaw_rate], dt)
     }
 
     /// One sample from the measured heading `psi` (rad) and yaw rate `r` (rad/s).

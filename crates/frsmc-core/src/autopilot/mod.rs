@@ -26,7 +26,10 @@ pub use reference_model::ReferenceModel3;
 
 use crate::error::Result;
 use crate::vehicle::run::{run_closed_loop, ClosedLoopConfig, ClosedLoopOutput, SampledController};
-use crate::vehicle::{COMMANDS, STATES};
+use crate::vehicle::{Remus100, Vehicle, COMMANDS, STATES};
+
+/// The REMUS 100's states and commands by role: this closed-loop runner flies it only.
+const ROLES: crate::vehicle::Roles = <Remus100 as Vehicle<STATES, COMMANDS>>::ROLES;
 
 /// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021; the `ssa` of
 /// his toolboxes, with the same floor-modulo arithmetic, so that the bits agree).
@@ -67,9 +70,23 @@ impl BaselineAutopilot {
     pub fn new(cfg: &BaselineConfig, z_ref: f64, psi_ref: f64) -> Result<Self> {
         let depth = DepthPid::new(&cfg.depth, z_ref, "depth")?;
         let heading = HeadingSmc::new(&cfg.heading, psi_ref, "heading")?;
+        let actuator = |input| <Remus100 as Vehicle<STATES, COMMANDS>>::actuator_of(input).unwrap_or(STATES);
+        let (rudder, stern) = (ROLES.rudder, ROLES.stern_plane);
         let channels = [
-            ChannelSpec { name: "heading", output: 5, input: 0, actuator: 12, reference: psi_ref },
-            ChannelSpec { name: "depth", output: 2, input: 1, actuator: 13, reference: z_ref },
+            ChannelSpec {
+                name: "heading",
+                output: ROLES.heading,
+                input: rudder,
+                actuator: actuator(rudder),
+                reference: psi_ref,
+            },
+            ChannelSpec {
+                name: "depth",
+                output: ROLES.depth,
+                input: stern,
+                actuator: actuator(stern),
+                reference: z_ref,
+            },
         ];
         Ok(BaselineAutopilot { depth, heading, channels })
     }
@@ -77,7 +94,7 @@ impl BaselineAutopilot {
 
 impl SampledController for BaselineAutopilot {
     fn drives(&self) -> [bool; COMMANDS] {
-        [true, true, false]
+        std::array::from_fn(|k| k == ROLES.rudder || k == ROLES.stern_plane)
     }
 
     fn channels(&self) -> &[ChannelSpec] {
@@ -86,9 +103,12 @@ impl SampledController for BaselineAutopilot {
 
     #[inline]
     fn update(&mut self, x: &SVector<f64, STATES>, dt: f64) -> SVector<f64, COMMANDS> {
-        let delta_s = self.depth.update(x, dt);
-        let delta_r = self.heading.update(x, dt);
-        SVector::<f64, COMMANDS>::new(delta_r, delta_s, 0.0)
+        let delta_s = self.depth.update(x, &ROLES, dt);
+        let delta_r = self.heading.update(x, &ROLES, dt);
+        let mut u = SVector::<f64, COMMANDS>::zeros();
+        u[ROLES.rudder] = delta_r;
+        u[ROLES.stern_plane] = delta_s;
+        u
     }
 
     fn signal_names(&self) -> &[&'static str] {

@@ -24,7 +24,7 @@ use crate::autopilot::{DepthPidConfig, HeadingSmcConfig};
 pub enum SystemChannel {
     /// An FRSMC loop.
     Frsmc(ChannelConfig),
-    /// A channel of the baseline autopilot (the `remus100` plant only).
+    /// A channel of the baseline autopilot (vehicle plants only).
     Baseline(BaselineChannelConfig),
 }
 

@@ -119,7 +119,7 @@ pub struct SystemConfig {
     /// The true plant.
     pub plant: PlantSpec,
     /// The control channels, each driving one plant input (no two the same): FRSMC loops
-    /// and, on the `remus100` plant, channels of the baseline autopilot ([`SystemChannel`]).
+    /// and, on a vehicle plant, channels of the baseline autopilot ([`SystemChannel`]).
     pub channels: Vec<SystemChannel>,
     /// Values of the inputs no channel drives, held constant over the run (length m; zeros when
     /// omitted; the entries of driven inputs are ignored).
@@ -160,6 +160,9 @@ pub enum PlantSpec {
     /// about an operating point (see [`crate::vehicle::VehiclePlant`]). Boxed: its parameters
     /// are many more words than the other variants'.
     Remus100(Box<crate::vehicle::VehiclePlantConfig>),
+    /// The NPS AUV II 6-DOF vehicle (17 states, inputs delta_r_c, delta_s_c, delta_bp_c,
+    /// delta_bs_c, n_c), optionally about an operating point.
+    NpsAuv2(Box<crate::vehicle::VehiclePlantConfig<crate::vehicle::NpsAuv2Config>>),
     /// A plant supplied in Rust by the caller of `crate::sim::simulate_dynamics` (any
     /// [`crate::Dynamics`]); refused from a configuration, which cannot carry code.
     Custom,

@@ -1,8 +1,8 @@
 //! A channel of the conventional baseline autopilot in the general simulator: the depth
 //! autopilot ([`DepthPid`], stern plane) or the heading autopilot ([`HeadingSmc`], rudder) of
 //! [`crate::autopilot`], sampled every T with its command held in between (zero-order hold),
-//! next to FRSMC channels on the same `remus100` plant, the same RK4, recording, metrics and
-//! checks.
+//! next to FRSMC channels on the same vehicle plant, the same RK4, recording, metrics and
+//! checks. The states it reads are named by the vehicle's [`Roles`].
 //!
 //! The plant is written about the trim (deviation coordinates, [`crate::vehicle::VehiclePlant`]);
 //! the autopilots work on the absolute state and give an absolute fin command, so the channel
@@ -15,14 +15,16 @@ use crate::autopilot::{DepthPid, HeadingSmc};
 use crate::config::{BaselineChannelConfig, BaselineLaw};
 use crate::error::{positive, Error, Result};
 use crate::model::Signals;
-use crate::vehicle::{COMMANDS, STATES};
+use crate::vehicle::Roles;
 
-/// What a baseline channel needs of the vehicle plant: its operating point and fin limits.
+/// What a baseline channel needs of the vehicle plant: its operating point, fin limits and the
+/// roles of its states.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct VehicleFrame {
-    pub state: SVector<f64, STATES>,
-    pub command: SVector<f64, COMMANDS>,
-    pub limits: [f64; COMMANDS],
+pub(crate) struct VehicleFrame<const N: usize, const M: usize> {
+    pub state: SVector<f64, N>,
+    pub command: SVector<f64, M>,
+    pub limits: [f64; M],
+    pub roles: Roles,
 }
 
 /// The autopilot's discrete state between samples.
@@ -35,13 +37,17 @@ pub(crate) enum BaselineState {
 /// A validated baseline channel.
 #[derive(Debug, Clone)]
 pub(crate) struct BaselineLoop {
-    /// The plant input it drives (1 stern plane, 0 rudder).
+    /// The plant input it drives (the stern plane or the rudder).
     pub input: usize,
-    /// The state it controls (2 depth, 5 heading).
+    /// The state it controls (depth or heading).
     output: usize,
     initial: BaselineState,
-    /// The trim state, added to the plant's state to give the autopilot the absolute one.
-    x_trim: SVector<f64, STATES>,
+    /// The states its law reads: depth (z, theta, w, q), heading (psi, r, unused, unused).
+    reads: [usize; 4],
+    /// The trim state at `reads` (and at `output`), added to the plant's state to give the
+    /// autopilot the absolute one.
+    x_trim: [f64; 4],
+    output_trim: f64,
     /// The trim command of its fin.
     u_trim: f64,
     /// The fin's travel (rad).
@@ -67,22 +73,45 @@ fn clamp_to(v: f64, max: f64) -> f64 {
 impl BaselineLoop {
     /// Checks `channels[i]` (gains `channels[i].gains.<gain>`, `channels[i].setpoint`,
     /// `channels[i].sample_time`) and builds it on the vehicle `frame`.
-    pub(crate) fn try_new(cfg: &BaselineChannelConfig, i: usize, frame: &VehicleFrame) -> Result<Self> {
+    pub(crate) fn try_new<const N: usize, const M: usize>(
+        cfg: &BaselineChannelConfig,
+        i: usize,
+        frame: &VehicleFrame<N, M>,
+    ) -> Result<Self> {
         let name = format!("channels[{i}]");
         let (gains, setpoint) = (format!("{name}.gains"), format!("{name}.setpoint"));
-        let (initial, output) = match &cfg.law {
-            BaselineLaw::Depth(g) => (BaselineState::Depth(DepthPid::named(g, cfg.setpoint, &gains, &setpoint)?), 2),
-            BaselineLaw::Heading(g) => {
-                (BaselineState::Heading(HeadingSmc::named(g, cfg.setpoint, &gains, &setpoint)?), 5)
-            }
+        let r = &frame.roles;
+        let (initial, output, input, reads) = match &cfg.law {
+            BaselineLaw::Depth(g) => (
+                BaselineState::Depth(DepthPid::named(g, cfg.setpoint, &gains, &setpoint)?),
+                r.depth,
+                r.stern_plane,
+                [r.depth, r.pitch, r.heave, r.pitch_rate],
+            ),
+            BaselineLaw::Heading(g) => (
+                BaselineState::Heading(HeadingSmc::named(g, cfg.setpoint, &gains, &setpoint)?),
+                r.heading,
+                r.rudder,
+                [r.heading, r.yaw_rate, r.heading, r.yaw_rate],
+            ),
         };
+        // The schema numbers a baseline channel's input (rudder 0, stern plane 1) for the
+        // duplicate-input check before any plant is built: the vehicle must agree.
+        if input != cfg.input() {
+            return Err(Error::invalid(
+                format!("{name}.kind"),
+                cfg.input(),
+                &format!("the vehicle's command for this channel is input {input}, not {}", cfg.input()),
+            ));
+        }
         let sample_time = positive(&format!("{name}.sample_time"), cfg.sample_time)?;
-        let input = cfg.input();
         Ok(BaselineLoop {
             input,
             output,
             initial,
-            x_trim: frame.state,
+            reads,
+            x_trim: reads.map(|k| frame.state[k]),
+            output_trim: frame.state[output],
             u_trim: frame.command[input],
             limit: frame.limits[input],
             setpoint: cfg.setpoint - frame.state[output],
@@ -123,7 +152,7 @@ impl BaselineLoop {
 
     /// The offset that makes the output absolute.
     pub(crate) fn output_offset(&self) -> f64 {
-        self.x_trim[self.output]
+        self.output_trim
     }
 
     /// The grid point's signals: at the channel's sample instants the autopilot's new
@@ -143,12 +172,12 @@ impl BaselineLoop {
         match held {
             Some(s) if step % self.steps_per_sample != 0 => Signals { y, ..*s },
             _ => {
-                let a = |i: usize| x[i] + self.x_trim[i];
+                let a = |k: usize| x[self.reads[k]] + self.x_trim[k];
                 let t = self.sample_time;
                 let (raw, sigma) = match ctl {
-                    BaselineState::Depth(d) => (d.update_from(a(2), a(4), a(8), a(10), t), 0.0),
+                    BaselineState::Depth(d) => (d.update_from(a(0), a(1), a(2), a(3), t), 0.0),
                     BaselineState::Heading(hd) => {
-                        let raw = hd.update_from(a(5), a(11), t);
+                        let raw = hd.update_from(a(0), a(1), t);
                         (raw, hd.sigma)
                     }
                 };

@@ -236,7 +236,7 @@ impl<'a, const N: usize> Model<'a, LtiPlant<'a, N, 1>, N, 1, N, 1> {
 /// `frame` (`None`: the plant is not the vehicle, and they are refused).
 pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, const C: usize>(
     cfg: &'a SystemConfig,
-    frame: Option<&VehicleFrame>,
+    frame: Option<&VehicleFrame<N, M>>,
 ) -> Result<([Loop<'a, NC>; C], SVector<f64, M>, SVector<f64, N>)> {
     let mut built = Vec::with_capacity(C);
     for (i, entry) in cfg.channels.iter().enumerate() {
@@ -262,7 +262,7 @@ pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, 
                     return Err(Error::invalid(
                         format!("channels[{i}].kind"),
                         "a baseline channel",
-                        "needs the vehicle: plant.type = \"remus100\"",
+                        "needs a vehicle: plant.type = \"remus100\" or \"nps_auv2\"",
                     ))
                 }
             },

@@ -7,7 +7,7 @@ use crate::config::{PlantSpec, SimConfig, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, VehicleFrame, MAX_ORDER};
-use crate::vehicle::{VehiclePlant, COMMANDS, STATES};
+use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
 
 pub(crate) mod integrator;
 pub mod metrics;
@@ -99,13 +99,13 @@ fn lti_sizes(a: &[Vec<f64>], b: &[Vec<f64>], cfg: &SystemConfig) -> (usize, usiz
     (a.len(), b.first().map_or(0, Vec::len), measured(cfg, 0), cfg.channels.len())
 }
 
-/// Baseline channels fly the vehicle only: refused on any other plant, naming the first.
+/// Baseline channels fly a vehicle only: refused on any other plant, naming the first.
 fn refuse_baseline(cfg: &SystemConfig, plant: &str) -> Result<()> {
     match cfg.channels.iter().position(|c| c.frsmc().is_none()) {
         Some(i) => Err(Error::invalid(
             format!("channels[{i}].kind"),
             "a baseline channel",
-            &format!("needs the vehicle (plant.type = \"remus100\"), not plant.type = \"{plant}\""),
+            &format!("needs a vehicle (plant.type = \"remus100\" or \"nps_auv2\"), not plant.type = \"{plant}\""),
         )),
         None => Ok(()),
     }
@@ -122,15 +122,15 @@ fn measured(cfg: &SystemConfig, none: usize) -> usize {
 /// (heading and depth together).
 const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, or (6, 2, 3, 2)";
 
-/// The sizes the `remus100` plant is compiled for, as `(nc, channels)`: one or two channels
-/// of three measured states each (heading on (v, r, psi), depth on (q, theta, z)).
-const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1) or (3, 2) on the remus100 plant";
+/// The sizes a vehicle plant is compiled for, as `(nc, channels)`: one or two channels of
+/// three measured states each (heading on (v, r, psi), depth on (q, theta, z)).
+const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1) or (3, 2)";
 
 /// Builds a general-form model on an already built plant and runs it.
 fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     plant: P,
     cfg: &SystemConfig,
-    frame: Option<&VehicleFrame>,
+    frame: Option<&VehicleFrame<N, M>>,
     ctx: Option<&RunContext<'_>>,
 ) -> Result<(RunPlan, Option<RunOutput>)> {
     let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg, frame)?;
@@ -165,58 +165,73 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
                 9, 1, 9, 1
             )(10, 1, 10, 1)(11, 1, 11, 1)(12, 1, 12, 1)(6, 2, 3, 2))
         }
-        PlantSpec::Remus100(p) => {
-            let plant = VehiclePlant::try_new(p)?;
-            // The fins' servo is the vehicle's own first-order state: a channel lag on top would
-            // be a second servo nobody fitted.
-            let lag_of = |c: &crate::config::SystemChannel| c.frsmc().and_then(|f| f.law.actuator.lag);
-            if let Some((i, lag)) = cfg.channels.iter().enumerate().find_map(|(i, c)| Some((i, lag_of(c)?))) {
-                return Err(Error::invalid(
-                    format!("channels[{i}].law.actuator.lag"),
-                    lag,
-                    &format!(
-                        "is not for the remus100 plant: its fin servo is already a state of the vehicle, the \
-                         vehicle's t_fin = {} s",
-                        p.vehicle.t_fin
-                    ),
-                ));
-            }
-            let mut driven = [false; COMMANDS];
-            for c in &cfg.channels {
-                if let Some(d) = driven.get_mut(c.input()) {
-                    *d = true;
-                }
-            }
-            plant.check_held(cfg.inputs.as_deref(), driven)?;
-            if let Some(x0) = &cfg.x0 {
-                // The Euler kinematics are singular at +-90 deg pitch: refuse such a start here
-                // (the stepper checks the domain only after each step). Shape and finiteness
-                // are checked, with their own messages, when the model is built.
-                if x0.len() == STATES && x0.iter().all(|v| v.is_finite()) {
-                    let x = nalgebra::SVector::<f64, STATES>::from_column_slice(x0);
-                    if let Some(reason) = plant.domain_error(&x) {
-                        return Err(Error::invalid("x0[4]", x0[4], &reason));
-                    }
-                }
-            }
-            let frame =
-                VehicleFrame { state: plant.state_offset(), command: plant.command_offset(), limits: plant.limits() };
-            match (cfg.channels.len(), measured(cfg, 3)) {
-                (2, 3) => run_on::<_, STATES, COMMANDS, 3, 2>(plant, cfg, Some(&frame), ctx),
-                (1, 3) => run_on::<_, STATES, COMMANDS, 3, 1>(plant, cfg, Some(&frame), ctx),
-                (c, nc) => Err(Error::invalid(
-                    "channels",
-                    format!("{c} channels of {nc} states"),
-                    &format!(
-                        "is not a size the core is compiled for: {VEHICLE_SIZES} (every channel measuring nc states)"
-                    ),
-                )),
-            }
-        }
+        PlantSpec::Remus100(p) => vehicle::<Remus100, { remus100::STATES }, { remus100::COMMANDS }>(p, cfg, ctx),
+        PlantSpec::NpsAuv2(p) => vehicle::<NpsAuv2, { nps_auv2::STATES }, { nps_auv2::COMMANDS }>(p, cfg, ctx),
         PlantSpec::Custom => Err(Error::invalid(
             "plant.type",
             "\"custom\"",
             "is only for Rust callers of simulate_dynamics, which supply the plant",
+        )),
+    }
+}
+
+/// Builds (and, with `ctx`, runs) a general-form configuration on a vehicle plant: the one arm
+/// every vehicle shares, naming the vehicle's states through [`Vehicle`].
+fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
+    p: &VehiclePlantConfig<V::Config>,
+    cfg: &SystemConfig,
+    ctx: Option<&RunContext<'_>>,
+) -> Result<(RunPlan, Option<RunOutput>)> {
+    let plant = VehiclePlant::<V, N, M>::try_new(p)?;
+    // The fins' servo is the vehicle's own first-order state: a channel lag on top would
+    // be a second servo nobody fitted.
+    let lag_of = |c: &crate::config::SystemChannel| c.frsmc().and_then(|f| f.law.actuator.lag);
+    if let Some((i, lag)) = cfg.channels.iter().enumerate().find_map(|(i, c)| Some((i, lag_of(c)?))) {
+        return Err(Error::invalid(
+            format!("channels[{i}].law.actuator.lag"),
+            lag,
+            &format!(
+                "is not for the {} plant: its fin servo is already a state of the vehicle, {}",
+                V::NAME,
+                plant.vehicle().servo()
+            ),
+        ));
+    }
+    let mut driven = [false; M];
+    for c in &cfg.channels {
+        if let Some(d) = driven.get_mut(c.input()) {
+            *d = true;
+        }
+    }
+    plant.check_held(cfg.inputs.as_deref(), driven)?;
+    if let Some(x0) = &cfg.x0 {
+        // The Euler kinematics are singular at +-90 deg pitch: refuse such a start here
+        // (the stepper checks the domain only after each step). Shape and finiteness
+        // are checked, with their own messages, when the model is built.
+        if x0.len() == N && x0.iter().all(|v| v.is_finite()) {
+            let x = plant.absolute(&nalgebra::SVector::<f64, N>::from_column_slice(x0));
+            if let Some((i, reason)) = plant.vehicle().domain_violation(&x) {
+                return Err(Error::invalid(format!("x0[{i}]"), x0[i], &reason));
+            }
+        }
+    }
+    let frame = VehicleFrame {
+        state: plant.state_offset(),
+        command: plant.command_offset(),
+        limits: plant.limits(),
+        roles: V::ROLES,
+    };
+    match (cfg.channels.len(), measured(cfg, 3)) {
+        (2, 3) => run_on::<_, N, M, 3, 2>(plant, cfg, Some(&frame), ctx),
+        (1, 3) => run_on::<_, N, M, 3, 1>(plant, cfg, Some(&frame), ctx),
+        (c, nc) => Err(Error::invalid(
+            "channels",
+            format!("{c} channels of {nc} states"),
+            &format!(
+                "is not a size the core is compiled for: {VEHICLE_SIZES} on the {} plant (every channel measuring \
+                 nc states)",
+                V::NAME
+            ),
         )),
     }
 }

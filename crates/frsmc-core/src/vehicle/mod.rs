@@ -10,6 +10,7 @@ pub mod params;
 pub mod plant;
 pub mod remus100;
 pub mod run;
+pub mod traits;
 
 pub use command::CommandProfile;
 pub use nps_auv2::{NpsAuv2, NpsAuv2Config};
@@ -20,3 +21,4 @@ pub use run::{
     run_closed_loop, run_open_loop, run_open_loop_batch, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,
     OpenLoopOutput, SampledController, Stepping, Zigzag,
 };
+pub use traits::{Roles, Vehicle};

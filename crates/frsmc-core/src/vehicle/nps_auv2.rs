@@ -13,6 +13,7 @@
 use nalgebra::{Matrix6, SVector, Vector6};
 use serde::{Deserialize, Serialize};
 
+use super::traits::{Roles, Vehicle};
 use crate::dynamics::Dynamics;
 use crate::error::{finite, non_negative, Error, Result};
 
@@ -445,14 +446,56 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
     }
 
     fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
+        self.domain_violation(x).map(|(_, reason)| reason)
+    }
+}
+
+impl Vehicle<STATES, COMMANDS> for NpsAuv2 {
+    const NAME: &'static str = "nps_auv2";
+    const STATE_NAMES: [&'static str; STATES] = STATE_NAMES;
+    const COMMAND_NAMES: [&'static str; COMMANDS] = COMMAND_NAMES;
+    const ROLES: Roles = Roles {
+        depth: 2,
+        pitch: 4,
+        heading: 5,
+        surge: 6,
+        heave: 8,
+        pitch_rate: 10,
+        yaw_rate: 11,
+        rudder: 0,
+        stern_plane: 1,
+        propeller: 4,
+    };
+    // No propeller torque (Kprop = 0), so the roll comes out zero; the bow planes stay centred
+    // (the stern plane alone trims the pitch).
+    const TRIM_FREE: &'static [&'static str] = &["v", "w", "phi", "theta", "delta_r", "delta_s"];
+
+    type Config = NpsAuv2Config;
+
+    fn build(cfg: &NpsAuv2Config, prefix: &str) -> Result<Self> {
+        Self::with_prefix(cfg, prefix)
+    }
+
+    fn command_limits(&self) -> [f64; COMMANDS] {
+        self.limits()
+    }
+
+    fn servo(&self) -> String {
+        format!("the vehicle's one actuator lag of {T_ACTUATOR} s")
+    }
+
+    fn domain_violation(&self, x: &SVector<f64, STATES>) -> Option<(usize, String)> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Some(format!("state {} = {} is not finite", STATE_NAMES[i], x[i]));
+            return Some((i, format!("state {} = {} is not finite", STATE_NAMES[i], x[i])));
         }
         if x[4].cos() < PITCH_COS_MIN {
-            return Some(format!(
-                "pitch theta = {} rad ({:.3} deg) reached +-90 deg, where the Euler-angle kinematics are singular",
-                x[4],
-                x[4].to_degrees()
+            return Some((
+                4,
+                format!(
+                    "pitch theta = {} rad ({:.3} deg) reached +-90 deg, where the Euler-angle kinematics are singular",
+                    x[4],
+                    x[4].to_degrees()
+                ),
             ));
         }
         // Q3: the reference's thrust model takes sqrt(Ct + 1); with the propeller turning
@@ -460,10 +503,13 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
         let n_p = sat(x[16], RPM_MAX) / 60.0 * 2.0 * std::f64::consts::PI;
         let (prop, ct_1) = Self::prop(x[6], n_p);
         if !(ct_1 >= 0.0) {
-            return Some(format!(
-                "surge u = {} m/s against propeller n = {} rpm gives the thrust model's Ct + 1 = {ct_1} < 0 \
-                 (prop = {prop}): the NPS AUV II's propeller model is undefined there",
-                x[6], x[16]
+            return Some((
+                6,
+                format!(
+                    "surge u = {} m/s against propeller n = {} rpm gives the thrust model's Ct + 1 = {ct_1} < 0 \
+                     (prop = {prop}): the NPS AUV II's propeller model is undefined there",
+                    x[6], x[16]
+                ),
             ));
         }
         None

@@ -1,5 +1,5 @@
-//! The vehicle as a plant of the general simulator (`{"type": "remus100"}` in
-//! [`crate::PlantSpec`]): the REMUS 100 of [`Remus100`] seen from an operating point.
+//! A vehicle as a plant of the general simulator (`{"type": "remus100"}` or
+//! `{"type": "nps_auv2"}` in [`crate::PlantSpec`]): any [`Vehicle`] seen from an operating point.
 //!
 //! The channels' laws are designed on a linearisation about a trim (eq. 12 on the block's
 //! `A_o`), so they must see deviations from that trim and their commands are deviations too.
@@ -8,7 +8,7 @@
 //! derivative is the vehicle's at `(x_trim + dx, u_trim + du)` (a constant shift, so the
 //! derivative itself is unchanged). Without a trim both shifts are zero and it is the vehicle.
 //!
-//! The commands reaching the vehicle are clamped to the actuators' travel (the fins' 15 deg,
+//! The commands reaching the vehicle are clamped to the actuators' travel (the fins' stops,
 //! the propeller's rpm limit), as in the closed-loop runs of [`super::run`]: the servo cannot
 //! be commanded beyond its stops whatever a channel asks for.
 
@@ -16,7 +16,8 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::params::VehicleConfig;
-use super::remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES};
+use super::remus100::{Remus100, COMMANDS, STATES};
+use super::traits::Vehicle;
 use crate::dynamics::Dynamics;
 use crate::error::{finite_vec, Error, Result};
 
@@ -24,34 +25,34 @@ use crate::error::{finite_vec, Error, Result};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OperatingPoint {
-    /// The trim state (15, the vehicle's state order).
+    /// The trim state (the vehicle's state order).
     pub state: Vec<f64>,
-    /// The trim command (3: delta_r_c, delta_s_c, n_c).
+    /// The trim command (the vehicle's command order).
     pub command: Vec<f64>,
 }
 
-/// The `remus100` plant of the general form.
+/// A vehicle plant of the general form: the vehicle's parameters `C` and an operating point.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct VehiclePlantConfig {
-    /// The vehicle (REMUS 100 when omitted).
+pub struct VehiclePlantConfig<C = VehicleConfig> {
+    /// The vehicle (its defaults when omitted).
     #[serde(default)]
-    pub vehicle: VehicleConfig,
+    pub vehicle: C,
     /// The operating point; the run's states, inputs, `x0` and the channels' measurements are
     /// then deviations from it. `None`: absolute coordinates.
     #[serde(default)]
     pub trim: Option<OperatingPoint>,
 }
 
-/// The vehicle in deviation coordinates about an operating point, commands clamped to the
-/// actuators' travel.
+/// A vehicle in deviation coordinates about an operating point, commands clamped to the
+/// actuators' travel. The REMUS 100's when `V` is not given.
 #[derive(Debug, Clone)]
-pub struct VehiclePlant {
-    vehicle: Remus100,
+pub struct VehiclePlant<V = Remus100, const N: usize = { STATES }, const M: usize = { COMMANDS }> {
+    vehicle: V,
     /// `None`: no shift (absolute coordinates), so that a run without a trim is the vehicle to
     /// the bit.
-    trim: Option<(SVector<f64, STATES>, SVector<f64, COMMANDS>)>,
-    limits: [f64; COMMANDS],
+    trim: Option<(SVector<f64, N>, SVector<f64, M>)>,
+    limits: [f64; M],
 }
 
 /// The vehicle model's rule at a stop: at or beyond the limit, the limit.
@@ -64,31 +65,31 @@ fn clamp_to(v: f64, max: f64) -> f64 {
     }
 }
 
-impl VehiclePlant {
+impl<V: Vehicle<N, M>, const N: usize, const M: usize> VehiclePlant<V, N, M> {
     /// Validates the vehicle (errors name `plant.vehicle.<field>`) and the operating point
     /// (`plant.trim.state`, `plant.trim.command`).
-    pub fn try_new(cfg: &VehiclePlantConfig) -> Result<Self> {
-        let vehicle = Remus100::with_prefix(&cfg.vehicle, "plant.vehicle")?;
-        let limits = vehicle.limits();
+    pub fn try_new(cfg: &VehiclePlantConfig<V::Config>) -> Result<Self> {
+        let vehicle = V::build(&cfg.vehicle, "plant.vehicle")?;
+        let limits = vehicle.command_limits();
         let trim = match &cfg.trim {
             None => None,
             Some(op) => {
-                finite_vec("plant.trim.state", &op.state, STATES)?;
-                finite_vec("plant.trim.command", &op.command, COMMANDS)?;
+                finite_vec("plant.trim.state", &op.state, N)?;
+                finite_vec("plant.trim.command", &op.command, M)?;
                 for (k, &v) in op.command.iter().enumerate() {
                     if v.abs() > limits[k] {
                         return Err(Error::invalid(
                             format!("plant.trim.command[{k}]"),
                             v,
-                            &format!("{} must lie within its limit +-{}", COMMAND_NAMES[k], limits[k]),
+                            &format!("{} must lie within its limit +-{}", V::COMMAND_NAMES[k], limits[k]),
                         ));
                     }
                 }
-                let x = SVector::<f64, STATES>::from_column_slice(&op.state);
-                if let Some(reason) = vehicle.domain_error(&x) {
-                    return Err(Error::invalid("plant.trim.state[4]", x[4], &reason));
+                let x = SVector::<f64, N>::from_column_slice(&op.state);
+                if let Some((i, reason)) = vehicle.domain_violation(&x) {
+                    return Err(Error::invalid(format!("plant.trim.state[{i}]"), x[i], &reason));
                 }
-                Some((x, SVector::<f64, COMMANDS>::from_column_slice(&op.command)))
+                Some((x, SVector::<f64, M>::from_column_slice(&op.command)))
             }
         };
         Ok(VehiclePlant { vehicle, trim, limits })
@@ -96,20 +97,20 @@ impl VehiclePlant {
 
     /// The vehicle.
     #[must_use]
-    pub fn vehicle(&self) -> &Remus100 {
+    pub fn vehicle(&self) -> &V {
         &self.vehicle
     }
 
-    /// Actuator limits [rudder (rad), stern plane (rad), propeller (rpm)].
+    /// Actuator limits, one per command (rad for a fin, rpm for a propeller).
     #[must_use]
-    pub fn limits(&self) -> [f64; COMMANDS] {
+    pub fn limits(&self) -> [f64; M] {
         self.limits
     }
 
     /// The absolute state of a state in the plant's coordinates.
     #[inline(always)]
     #[must_use]
-    pub fn absolute(&self, x: &SVector<f64, STATES>) -> SVector<f64, STATES> {
+    pub fn absolute(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
         match &self.trim {
             Some((x_op, _)) => x + x_op,
             None => *x,
@@ -120,30 +121,26 @@ impl VehiclePlant {
     /// trim added back, then clamped to each actuator's travel.
     #[inline(always)]
     #[must_use]
-    pub fn command(&self, u: &SVector<f64, COMMANDS>) -> SVector<f64, COMMANDS> {
+    pub fn command(&self, u: &SVector<f64, M>) -> SVector<f64, M> {
         let u = match &self.trim {
             Some((_, u_op)) => u + u_op,
             None => *u,
         };
-        SVector::<f64, COMMANDS>::new(
-            clamp_to(u[0], self.limits[0]),
-            clamp_to(u[1], self.limits[1]),
-            clamp_to(u[2], self.limits[2]),
-        )
+        SVector::<f64, M>::from_fn(|k, _| clamp_to(u[k], self.limits[k]))
     }
 
     /// The trim command (zeros without an operating point).
     #[must_use]
-    pub fn command_offset(&self) -> SVector<f64, COMMANDS> {
+    pub fn command_offset(&self) -> SVector<f64, M> {
         self.trim.as_ref().map_or_else(SVector::zeros, |(_, u_op)| *u_op)
     }
 
     /// Checks the inputs no channel drives (`driven[k]` false) against the actuator limits,
     /// naming `inputs[k]`: a held command beyond a stop is a mistake, not a saturation.
-    pub(crate) fn check_held(&self, inputs: Option<&[f64]>, driven: [bool; COMMANDS]) -> Result<()> {
+    pub(crate) fn check_held(&self, inputs: Option<&[f64]>, driven: [bool; M]) -> Result<()> {
         let Some(u) = inputs else { return Ok(()) };
-        finite_vec("inputs", u, COMMANDS)?;
-        for k in 0..COMMANDS {
+        finite_vec("inputs", u, M)?;
+        for k in 0..M {
             let abs = u[k] + self.trim.as_ref().map_or(0.0, |(_, u_op)| u_op[k]);
             if !driven[k] && abs.abs() > self.limits[k] {
                 return Err(Error::invalid(
@@ -151,7 +148,8 @@ impl VehiclePlant {
                     u[k],
                     &format!(
                         "holds {} = {abs} (with the trim's command), beyond its limit +-{}",
-                        COMMAND_NAMES[k], self.limits[k]
+                        V::COMMAND_NAMES[k],
+                        self.limits[k]
                     ),
                 ));
             }
@@ -160,22 +158,22 @@ impl VehiclePlant {
     }
 }
 
-impl Dynamics<STATES, COMMANDS> for VehiclePlant {
+impl<V: Vehicle<N, M>, const N: usize, const M: usize> Dynamics<N, M> for VehiclePlant<V, N, M> {
     #[inline]
-    fn deriv(&self, t: f64, x: &SVector<f64, STATES>, u: &SVector<f64, COMMANDS>) -> SVector<f64, STATES> {
+    fn deriv(&self, t: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, N> {
         self.vehicle.deriv(t, &self.absolute(x), &self.command(u))
     }
 
-    fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
+    fn domain_error(&self, x: &SVector<f64, N>) -> Option<String> {
         self.vehicle.domain_error(&self.absolute(x))
     }
 
-    fn state_offset(&self) -> SVector<f64, STATES> {
+    fn state_offset(&self) -> SVector<f64, N> {
         self.trim.as_ref().map_or_else(SVector::zeros, |(x_op, _)| *x_op)
     }
 
-    /// The servos' states: rudder 12, stern plane 13, propeller 14.
+    /// The servos' states, the vehicle's last M.
     fn actuator_state(&self, input: usize) -> Option<usize> {
-        (input < COMMANDS).then_some(12 + input)
+        V::actuator_of(input)
     }
 }

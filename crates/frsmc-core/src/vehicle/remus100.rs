@@ -7,6 +7,7 @@
 use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
+use super::traits::{Roles, Vehicle};
 use crate::dynamics::Dynamics;
 use crate::error::Result;
 
@@ -330,15 +331,56 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
     }
 
     fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
+        self.domain_violation(x).map(|(_, reason)| reason)
+    }
+}
+
+impl Vehicle<STATES, COMMANDS> for Remus100 {
+    const NAME: &'static str = "remus100";
+    const STATE_NAMES: [&'static str; STATES] = STATE_NAMES;
+    const COMMAND_NAMES: [&'static str; COMMANDS] = COMMAND_NAMES;
+    const ROLES: Roles = Roles {
+        depth: 2,
+        pitch: 4,
+        heading: 5,
+        surge: 6,
+        heave: 8,
+        pitch_rate: 10,
+        yaw_rate: 11,
+        rudder: 0,
+        stern_plane: 1,
+        propeller: 2,
+    };
+    // The REMUS 100 rolls a little in a straight run (the propeller's torque).
+    const TRIM_FREE: &'static [&'static str] = &["v", "w", "phi", "theta", "delta_r", "delta_s"];
+
+    type Config = VehicleConfig;
+
+    fn build(cfg: &VehicleConfig, prefix: &str) -> Result<Self> {
+        Self::with_prefix(cfg, prefix)
+    }
+
+    fn command_limits(&self) -> [f64; COMMANDS] {
+        self.limits()
+    }
+
+    fn servo(&self) -> String {
+        format!("the vehicle's t_fin = {} s", self.cfg.t_fin)
+    }
+
+    fn domain_violation(&self, x: &SVector<f64, STATES>) -> Option<(usize, String)> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Some(format!("state {} = {} is not finite", STATE_NAMES[i], x[i]));
+            return Some((i, format!("state {} = {} is not finite", STATE_NAMES[i], x[i])));
         }
         // The zyx Euler kinematics T_zyx divide by cos(theta).
         if x[4].cos() < PITCH_COS_MIN {
-            return Some(format!(
-                "pitch theta = {} rad ({:.3} deg) reached +-90 deg, where the Euler-angle kinematics are singular",
-                x[4],
-                x[4].to_degrees()
+            return Some((
+                4,
+                format!(
+                    "pitch theta = {} rad ({:.3} deg) reached +-90 deg, where the Euler-angle kinematics are singular",
+                    x[4],
+                    x[4].to_degrees()
+                ),
             ));
         }
         None
