@@ -617,7 +617,7 @@ class _FileRun:
 def _uncertainty_study(
     args: argparse.Namespace, factory: Any, overrides: Mapping[str, Any]
 ) -> Callable[[Any], Any]:
-    from .vehicles import VehicleUncertainty, robustness
+    from .vehicles import Remus100, VehicleUncertainty, robustness
 
     if args.ranges or any(getattr(args, k, None) is not None for k in _PRESET_OPTIONS):
         raise ConfigError(
@@ -631,6 +631,13 @@ def _uncertainty_study(
             f"[[channels]]), got {args.scenario!r}",
             field="uncertainty",
         )
+    if not isinstance(nominal.vehicle, Remus100):
+        raise ConfigError(
+            "--uncertainty: draws the REMUS 100's parameters; the file's vehicle is "
+            f"{nominal.vehicle.name!r}",
+            field="uncertainty",
+        )
+    vehicle = nominal.vehicle
     trim = nominal.trim
     heading, depth = float(trim["psi"]), float(trim["z"])
 
@@ -640,7 +647,7 @@ def _uncertainty_study(
             n=args.n,
             seed=args.seed,
             uncertainty=VehicleUncertainty(),
-            vehicle=nominal.vehicle,
+            vehicle=vehicle,
             heading=heading,
             depth=depth,
             executor=executor,

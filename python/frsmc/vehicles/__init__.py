@@ -62,7 +62,7 @@ from .manoeuvres import (
     zigzag,
     zigzag_metrics,
 )
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, VehicleModel
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
 from .nps_auv2 import NPS_AUV2_COMMAND_NAMES, NPS_AUV2_STATE_NAMES, NpsAuv2
 from .plot import plot_heading_rudder, plot_path
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
@@ -82,7 +82,6 @@ from .trim import Trim, trim
 from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
-    "VehicleModel",
     "Remus100",
     "NpsAuv2",
     "NPS_AUV2_STATE_NAMES",

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from .autopilot import BaselineAutopilot
-from .model import Remus100, _is_finite
+from .model import VehicleModel, _is_finite
 from .trim import Trim
 
 if TYPE_CHECKING:
@@ -82,7 +82,9 @@ class BaselineChannel:
                 field="autopilot",
             )
 
-    def resolved(self, where: str = "channel") -> tuple[tuple[str, ...], str, str, str]:
+    def resolved(
+        self, where: str = "channel", vehicle: str = "remus100"
+    ) -> tuple[tuple[str, ...], str, str, str]:
         """The channel's measured states, fin, output and name.
 
         Parameters
@@ -90,6 +92,8 @@ class BaselineChannel:
         where : str
             How errors name this channel (``channels[0]``); unused, for the interface that
             :class:`VehicleChannel` shares.
+        vehicle : str, default "remus100"
+            The vehicle's core name; unused (every vehicle has these states and fins).
 
         Returns
         -------
@@ -131,7 +135,7 @@ class BaselineChannel:
 
 
 def baseline_scenario(
-    vehicle: Remus100,
+    vehicle: VehicleModel,
     trim: Trim,
     *,
     depth: float | None,
@@ -149,7 +153,7 @@ def baseline_scenario(
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle (with its current).
     trim : Trim
         The operating point the run is written about (and its start unless ``x0``).

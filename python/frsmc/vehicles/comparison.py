@@ -343,9 +343,16 @@ def compare_autopilots(
         )
     result = simulate_vehicle(frsmc)
     f_metrics = comparison_metrics(result)
+    flying = frsmc.vehicle if vehicle is None else vehicle
+    if not isinstance(flying, Remus100):
+        raise ConfigError(
+            "vehicle: the baseline's own runner (the reference implementation's stepping) "
+            f"flies the REMUS 100 only, got {type(flying).__name__}",
+            field="vehicle",
+        )
     run, b_metrics = fly_baseline(
         manoeuvre,
-        vehicle=frsmc.vehicle if vehicle is None else vehicle,
+        vehicle=flying,
         autopilot=baseline,
         trim=frsmc.trim,
         sample_time=frsmc.channels[0].sample_time,

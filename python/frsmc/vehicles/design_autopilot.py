@@ -22,9 +22,9 @@ from ..errors import ConfigError, DesignError, FrsmcWarning
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..signals import ReferenceModel
 from .linearize import linearize
-from .model import STATE_NAMES, Remus100
+from .model import Remus100, VehicleModel
 from .scenario import VehicleChannel, VehicleScenario
-from .trim import Trim
+from .trim import Trim, _layout
 
 __all__ = [
     "Manoeuvre",
@@ -38,8 +38,6 @@ __all__ = [
 
 #: Where a :class:`Manoeuvre` starts.
 STARTS: tuple[str, ...] = ("rest", "trim")
-
-_PSI, _Z = STATE_NAMES.index("psi"), STATE_NAMES.index("z")
 
 
 def _positive(value: Any, name: str) -> float:
@@ -107,22 +105,24 @@ class Manoeuvre:
                 f"start: must be one of {', '.join(STARTS)}, got {self.start!r}", field="start"
             )
 
-    def vehicle(self, vehicle: Remus100 | None = None) -> Remus100:
+    def vehicle(self, vehicle: VehicleModel | None = None) -> VehicleModel:
         """The vehicle carrying this manoeuvre's current.
 
         Parameters
         ----------
-        vehicle : Remus100, optional
+        vehicle : Remus100 or NpsAuv2, optional
             The vehicle (default: the REMUS 100); its own current is replaced.
 
         Returns
         -------
-        Remus100
+        Remus100 or NpsAuv2
+            A vehicle of the same type.
         """
-        params = Remus100().parameters() if vehicle is None else vehicle.parameters()
+        vehicle = Remus100() if vehicle is None else vehicle
+        params = vehicle.parameters()
         params["current_speed"] = self.current_speed
         params["current_direction"] = self.current_direction
-        return Remus100(**params)
+        return type(vehicle)(**params)
 
     def x0(self, trim: Trim) -> np.ndarray:
         """The initial state (absolute): zeros for ``"rest"``, the trim's state for ``"trim"``.
@@ -134,10 +134,10 @@ class Manoeuvre:
 
         Returns
         -------
-        ndarray (15,)
+        ndarray (n,)
         """
         if self.start == "rest":
-            return np.zeros(len(STATE_NAMES))
+            return np.zeros(len(trim.state))
         return np.array(trim.state, dtype=float)
 
 
@@ -222,7 +222,7 @@ def _surface(plant: Any, d: ChannelDesign, name: str) -> Any:
 
 
 def design_autopilot(
-    vehicle: Remus100 | None = None,
+    vehicle: VehicleModel | None = None,
     trim: Trim | None = None,
     manoeuvre: Manoeuvre = REFERENCE_MANOEUVRE,
     *,
@@ -239,15 +239,16 @@ def design_autopilot(
     trim, on the rudder. Depth: on the (q, theta, z) block, on the stern plane. Each channel
     runs the digital law (``sampled=True``: the ZOH-discretised equivalent control and the
     discrete reaching law, docs/digital.md) every ``sample_time``, its command limited to the
-    fin's +-15 deg less the trim's command, with conditional integration against windup (the
-    core's default for the digital law with a limit); the fin's 0.1 s servo is in the plant.
+    fin's travel (+-15 deg on the REMUS 100, +-20 deg on the NPS AUV II) less the trim's
+    command, with conditional integration against windup (the core's default for the digital
+    law with a limit); the fin's 0.1 s servo is in the plant.
     The set points reach the channels through ``frsmc.ReferenceModel`` (the heading with
     ``wrap=True``), as deviations from the trim. The propeller is held at the manoeuvre's
     rpm; the vehicle carries the manoeuvre's current.
 
     Parameters
     ----------
-    vehicle : Remus100, optional
+    vehicle : Remus100 or NpsAuv2, optional
         The vehicle (default: the REMUS 100). Its current is replaced by the manoeuvre's.
     trim : Trim, optional
         The operating point of the design. Default: the trim of the vehicle without current
@@ -283,9 +284,9 @@ def design_autopilot(
             f"manoeuvre: expected a frsmc.vehicles.Manoeuvre, got {type(manoeuvre).__name__}",
             field="manoeuvre",
         )
-    if vehicle is not None and not isinstance(vehicle, Remus100):
+    if vehicle is not None and not isinstance(vehicle, VehicleModel):
         raise ConfigError(
-            f"vehicle: expected a frsmc.vehicles.Remus100, got {type(vehicle).__name__}",
+            f"vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got {type(vehicle).__name__}",
             field="vehicle",
         )
     hd = _channel_design(heading, "heading")
@@ -297,7 +298,7 @@ def design_autopilot(
             _positive(d.max_rate, f"{cname}.max_rate")
     flying = manoeuvre.vehicle(vehicle)
     # The design is the nominal one, without the current (the disturbance it meets).
-    design_vehicle = Remus100(**{**flying.parameters(), "current_speed": 0.0})
+    design_vehicle = type(flying)(**{**flying.parameters(), "current_speed": 0.0})
     if trim is None:
         trim = design_vehicle.trim(rpm=manoeuvre.rpm)
     elif not isinstance(trim, Trim):
@@ -314,6 +315,8 @@ def design_autopilot(
         d_surface = _surface(diving, dd, "depth")
     x0 = manoeuvre.x0(trim)
     t_final = manoeuvre.t_final
+    roles = _layout(flying.name)["state_roles"]
+    _PSI, _Z = roles["heading"], roles["depth"]  # noqa: N806 (indices, as constants read)
     # The channels work in deviations from the trim: the reference models start at the
     # deviation of the start and go to the deviation of the set point.
     psi0, z0 = x0[_PSI] - trim.state[_PSI], x0[_Z] - trim.state[_Z]

@@ -12,7 +12,6 @@ from .. import _frsmc
 from ..errors import ConfigError
 
 __all__ = [
-    "VehicleModel",
     "Remus100",
     "STATE_NAMES",
     "COMMAND_NAMES",

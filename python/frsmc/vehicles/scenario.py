@@ -31,8 +31,8 @@ from ..result import SIGNALS, SimulationResult
 from ..scenario import Scenario
 from ..signals import Reference
 from .baseline import BaselineChannel
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
-from .trim import Trim
+from .model import STATE_UNITS, VehicleModel, _is_finite
+from .trim import Trim, _layout
 
 __all__ = [
     "VehicleChannel",
@@ -45,33 +45,39 @@ __all__ = [
     "linear_prediction",
 ]
 
-# A block's input may be named by the actuator state (the linear block's view, the servo
-# left out) or by the command; either way the channel drives the command.
-_INPUTS = {
-    "delta_r": 0,
-    "delta_r_c": 0,
-    "delta_s": 1,
-    "delta_s_c": 1,
-    "n": 2,
-    "n_c": 2,
-}
 _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
-_HELD = ("delta_r", "delta_s", "rpm")
+# The held commands a VehicleScenario names, by the core's command role.
+_HELD = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
 
 
-def _state_index(name: Any, where: str) -> int:
+def _inputs(vehicle: str) -> dict[str, int]:
+    """The command index of each name a channel's input may have on the vehicle: the
+    actuator state (the linear block's view, the servo left out) or the command; either way
+    the channel drives the command."""
+    layout = _layout(vehicle)
+    names = layout["state_names"]
+    out: dict[str, int] = {}
+    for k, (state, command) in enumerate(
+        zip(layout["actuators"], layout["command_names"], strict=True)
+    ):
+        out[names[state]] = k
+        out[command] = k
+    return out
+
+
+def _state_index(name: Any, where: str, vehicle: str = "remus100") -> int:
+    names = tuple(_layout(vehicle)["state_names"])
     if isinstance(name, str):
-        if name not in STATE_NAMES:
+        if name not in names:
             raise ConfigError(
-                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(STATE_NAMES)})",
+                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(names)})",
                 field=where,
             )
-        return STATE_NAMES.index(name)
+        return names.index(name)
     if isinstance(name, (int, np.integer)) and not isinstance(name, bool):
-        if not 0 <= name < len(STATE_NAMES):
+        if not 0 <= name < len(names):
             raise ConfigError(
-                f"{where}: must be a state index in 0..{len(STATE_NAMES)} or a state name, "
-                f"got {name!r}",
+                f"{where}: must be a state index in 0..{len(names)} or a state name, got {name!r}",
                 field=where,
             )
         return int(name)
@@ -158,13 +164,17 @@ class VehicleChannel:
         object.__setattr__(self, "gain", as_gain(self.gain))
         object.__setattr__(self, "switching", as_switching(self.switching))
 
-    def resolved(self, where: str = "channel") -> tuple[tuple[str, ...], str, str, str]:
+    def resolved(
+        self, where: str = "channel", vehicle: str = "remus100"
+    ) -> tuple[tuple[str, ...], str, str, str]:
         """The channel's states, input, output and name, defaults filled in from the block.
 
         Parameters
         ----------
         where : str
             How errors name this channel (``channels[0]``).
+        vehicle : str, default "remus100"
+            The core's name of the vehicle whose states and commands the names are.
 
         Returns
         -------
@@ -190,16 +200,22 @@ class VehicleChannel:
                 field=f"{where}.states",
             )
         # Indices are accepted too; from here on the states are names.
+        names = _layout(vehicle)["state_names"]
         states = tuple(
-            STATE_NAMES[
-                _state_index(s, f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]")
+            names[
+                _state_index(
+                    s,
+                    f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]",
+                    vehicle,
+                )
             ]
             for k, s in enumerate(states)
         )
         fin = self.input if self.input is not None else getattr(self.plant, "input", "")
-        if fin not in _INPUTS:
+        inputs = _inputs(vehicle)
+        if fin not in inputs:
             raise ConfigError(
-                f"{where}.input: expected one of {', '.join(_INPUTS)}, got {fin!r}",
+                f"{where}.input: expected one of {', '.join(inputs)}, got {fin!r}",
                 field=f"{where}.input",
             )
         if self.output is not None:
@@ -239,7 +255,7 @@ class VehicleChannel:
         ConfigError
             As :meth:`resolved`, or a design or block of another order than the states.
         """
-        states, fin, output, _ = self.resolved(where)
+        states, fin, output, _ = self.resolved(where, trim.vehicle)
         n = len(states)
         if self.plant.n != n:
             raise ConfigError(
@@ -267,9 +283,9 @@ class VehicleChannel:
             c[states.index(output)] = 1.0
         else:
             c = np.asarray(self.plant.c, dtype=float)
-        k = _INPUTS[fin]
+        k = _inputs(trim.vehicle)[fin]
         max_abs = self.max_abs_u
-        if max_abs is None and k < 2:
+        if max_abs is None and k != _layout(trim.vehicle)["command_roles"]["propeller"]:
             max_abs = float(limits[k] - abs(trim.command[k]))
         actuator: dict[str, Any] = {}
         if max_abs is not None:
@@ -287,7 +303,7 @@ class VehicleChannel:
 
         return {
             "input": k,
-            "states": [_state_index(s, f"{where}.states") for s in states],
+            "states": [_state_index(s, f"{where}.states", trim.vehicle) for s in states],
             "nominal": {
                 "a": np.asarray(self.plant.A_nominal, dtype=float).tolist(),
                 "b": np.asarray(self.plant.b, dtype=float).tolist(),
@@ -317,7 +333,7 @@ class VehicleScenario:
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle (its parameters and current).
     trim : Trim
         The operating point the channels were designed about, and the start (``x0``).
@@ -333,7 +349,7 @@ class VehicleScenario:
         Propeller command (rpm), held; default: the trim's.
     delta_s, delta_r : float, optional
         Fin commands (rad) held when no channel drives that fin; default: the trim's.
-    x0 : array_like (15,), optional
+    x0 : array_like (n,), optional
         Initial state (absolute); default: the trim state.
     record_every : int, default 1
         Decimation of the recorded series (the metrics use every step).
@@ -348,7 +364,7 @@ class VehicleScenario:
         its own stream from it): the same seed, the same noise, bit for bit.
     """
 
-    vehicle: Remus100
+    vehicle: VehicleModel
     trim: Trim
     channels: Sequence[VehicleChannel | BaselineChannel]
     t_final: float = 60.0
@@ -364,14 +380,20 @@ class VehicleScenario:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.vehicle, Remus100):
+        if not isinstance(self.vehicle, VehicleModel):
             raise ConfigError(
-                f"vehicle: expected a frsmc.vehicles.Remus100, got {type(self.vehicle).__name__}",
+                "vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got "
+                f"{type(self.vehicle).__name__}",
                 field="vehicle",
             )
         if not isinstance(self.trim, Trim):
             raise ConfigError(
                 f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(self.trim).__name__}",
+                field="trim",
+            )
+        if self.trim.vehicle != self.vehicle.name:
+            raise ConfigError(
+                f"trim: a trim of the {self.trim.vehicle}, not of the {self.vehicle.name}",
                 field="trim",
             )
         chans = self.channels
@@ -418,10 +440,12 @@ class VehicleScenario:
     @property
     def channel_names(self) -> tuple[str, ...]:
         """The channels' labels, in order."""
-        return tuple(c.resolved(f"channels[{i}]")[3] for i, c in enumerate(self.channels))
+        return tuple(
+            c.resolved(f"channels[{i}]", self.vehicle.name)[3] for i, c in enumerate(self.channels)
+        )
 
     def to_config(self, *, trajectory: bool = True) -> dict[str, Any]:
-        """The core's general-form configuration (the ``remus100`` plant about the trim).
+        """The core's general-form configuration (the vehicle's plant about the trim).
 
         Parameters
         ----------
@@ -451,20 +475,21 @@ class VehicleScenario:
                     f"channels[{names.index(name)}]; give the channels different names",
                     field=f"channels[{j}].name",
                 )
-        inputs = np.zeros(3)
-        for k, (name, value) in enumerate(
-            zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True)
-        ):
+        layout = _layout(self.vehicle.name)
+        inputs = np.zeros(len(self.vehicle.command_names))
+        for (name, role), value in zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True):
             if value is not None:
+                k = layout["command_roles"][role]
                 inputs[k] = _is_finite(name, value) - trim_u[k]
         x0 = np.asarray(self.trim.state, dtype=float)
         if self.x0 is not None:
             x0 = _coerce.array(self.x0, "x0", ndim=1)
-            if x0.shape != (len(STATE_NAMES),):
-                raise ConfigError(f"x0: expected shape (15,), got {x0.shape}", field="x0")
+            n = len(self.vehicle.state_names)
+            if x0.shape != (n,):
+                raise ConfigError(f"x0: expected shape ({n},), got {x0.shape}", field="x0")
         return {
             "plant": {
-                "type": "remus100",
+                "type": self.vehicle.name,
                 "vehicle": self.vehicle.to_config(),
                 "trim": {
                     "state": np.asarray(self.trim.state, dtype=float).tolist(),
@@ -630,11 +655,11 @@ class VehicleResult:
     ----------
     t : ndarray (S,)
         Times (s).
-    x : ndarray (15, S)
-        Every state (absolute), in ``STATE_NAMES`` order; ``delta_r``, ``delta_s`` and
-        ``n`` are the actuators' actual values.
-    u : ndarray (3, S)
-        The commands the servos receive, in ``COMMAND_NAMES`` order: the trim command
+    x : ndarray (n, S)
+        Every state (absolute), in the vehicle's ``state_names`` order; the actuator states
+        (``delta_r``, ``delta_s``, ..., ``n``) are the actuators' actual values.
+    u : ndarray (m, S)
+        The commands the servos receive, in the vehicle's ``command_names`` order: the trim command
         plus each channel's ``u``, clamped to the stops; held inputs as given.
     channels : dict of str to ChannelResult
         Each channel's signals and metrics, by name, in order.
@@ -651,17 +676,32 @@ class VehicleResult:
     scenario: VehicleScenario
     steps: int
 
-    state_names = STATE_NAMES
-    command_names = COMMAND_NAMES
-    state_units = STATE_UNITS
-    command_units = COMMAND_UNITS
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The vehicle's state names (the rows of ``x``)."""
+        return self.scenario.vehicle.state_names
+
+    @property
+    def command_names(self) -> tuple[str, ...]:
+        """The vehicle's command names (the rows of ``u``)."""
+        return self.scenario.vehicle.command_names
+
+    @property
+    def state_units(self) -> dict[str, str]:
+        """Units of the states."""
+        return self.scenario.vehicle.state_units
+
+    @property
+    def command_units(self) -> dict[str, str]:
+        """Units of the commands."""
+        return self.scenario.vehicle.command_units
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
-        if name in STATE_NAMES:
-            return self.x[STATE_NAMES.index(name)]
-        if name in COMMAND_NAMES:
-            return self.u[COMMAND_NAMES.index(name)]
+        if name in self.state_names:
+            return self.x[self.state_names.index(name)]
+        if name in self.command_names:
+            return self.u[self.command_names.index(name)]
         raise KeyError(name)
 
     def channel(self, name: str | int) -> ChannelResult:
@@ -702,7 +742,7 @@ class VehicleResult:
         -------
         str
         """
-        return {**STATE_UNITS, **COMMAND_UNITS}[name]
+        return {**self.state_units, **self.command_units}[name]
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -724,16 +764,17 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
     u = np.repeat((held + trim_u)[:, None], x.shape[1], axis=1)
     metrics = _channel_metrics(out, n_ch)
     channels: dict[str, ChannelResult] = {}
+    inputs = _inputs(s.vehicle.name)
     for j, c in enumerate(s.channels):
-        states, fin, output, name = c.resolved(f"channels[{j}]")
+        states, fin, output, name = c.resolved(f"channels[{j}]", s.vehicle.name)
         sig = {k: np.atleast_2d(out[k])[j] for k in SIGNALS}
-        k_in = _INPUTS[fin]
+        k_in = inputs[fin]
         u[k_in] = np.clip(sig["u"] + trim_u[k_in], -limits[k_in], limits[k_in])
         for a in sig.values():
             a.setflags(write=False)
         channels[name] = ChannelResult(
             name=name,
-            input=COMMAND_NAMES[k_in],
+            input=s.vehicle.command_names[k_in],
             states=tuple(map(str, states)),
             output=output,
             metrics=metrics[j],
@@ -784,7 +825,7 @@ def simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResu
 
 def _absolute_state(exc: DivergenceError, trim_state: Any) -> None:
     """The core reports the state in the plant's coordinates (deviations from the trim)."""
-    if len(exc.state) == len(STATE_NAMES):
+    if len(exc.state) == len(trim_state):
         exc.state = (np.asarray(exc.state) + np.asarray(trim_state, dtype=float)).tolist()
 
 
