@@ -15,20 +15,7 @@ import pytest
 
 DATA = json.loads((Path(__file__).parent / "data" / "npsauv2_reference.json").read_text())
 
-#: The manoeuvre of docs/figures/nps_auv2_manoeuvre.png: from the trim at 1000 rpm, turn to
-#: 30 deg and dive to 10 m in a 0.2 m/s current towards 120 deg; descent limited to 0.2 m/s.
-MANOEUVRE = fv.Manoeuvre(
-    depth=10.0,
-    heading=math.radians(30.0),
-    rpm=1000.0,
-    t_final=200.0,
-    current_speed=0.2,
-    current_direction=math.radians(120.0),
-    start="trim",
-)
-DEPTH = fv.ChannelDesign(
-    zeta=0.9, wn=0.5, switching=frsmc.BoundaryLayer(0.2), omega=0.5, max_rate=0.2
-)
+MANOEUVRE, DEPTH = fv.NPS_AUV2_MANOEUVRE, fv.NPS_AUV2_DEPTH_DESIGN
 
 
 @pytest.fixture(scope="module")

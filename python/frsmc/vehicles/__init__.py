@@ -40,6 +40,8 @@ from .comparison_plot import plot_comparison, plot_comparison_path
 from .design_autopilot import (
     DEPTH_DESIGN,
     HEADING_DESIGN,
+    NPS_AUV2_DEPTH_DESIGN,
+    NPS_AUV2_MANOEUVRE,
     REFERENCE_MANOEUVRE,
     STARTS,
     ChannelDesign,
@@ -146,6 +148,8 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "NPS_AUV2_MANOEUVRE",
+    "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",
     "comparison_metrics",
     "CORE_METRIC",

@@ -33,6 +33,8 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "NPS_AUV2_MANOEUVRE",
+    "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",
 ]
 
@@ -197,6 +199,25 @@ HEADING_DESIGN = ChannelDesign(
 #: 0.05 of the heading channel doubles the stern plane's travel for the same settling).
 DEPTH_DESIGN = ChannelDesign(
     zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6
+)
+
+
+#: A heading-and-depth manoeuvre of the NPS AUV II (docs/figures/nps_auv2_manoeuvre.png):
+#: from its trim at 1000 rpm (1.26 m/s), turn to 30 deg and dive to 10 m in a 0.2 m/s current
+#: towards 120 deg, 200 s.
+NPS_AUV2_MANOEUVRE = Manoeuvre(
+    depth=10.0,
+    heading=math.radians(30.0),
+    rpm=1000.0,
+    t_final=200.0,
+    current_speed=0.2,
+    current_direction=math.radians(120.0),
+    start="trim",
+)
+#: The depth channel for it: the descent limited to 0.2 m/s (the REMUS's 0.6 m/s asks the
+#: slower NPS AUV II for a 28 deg dive, and holds its stern plane at the stop for 40 s).
+NPS_AUV2_DEPTH_DESIGN = ChannelDesign(
+    zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.2
 )
 
 
