@@ -137,3 +137,57 @@ def test_bad_input_is_named(trim1000):
     with pytest.raises(frsmc.ConfigError) as e:
         fv.VehicleScenario(auv, trim1000, [good], t_final=1.0, x0=np.zeros(15)).to_config()
     assert e.value.field == "x0" and "(17,)" in str(e.value)
+
+
+NPS_FILE = """
+name = "nps turn"
+[vehicle]
+model = "nps_auv2"
+current_speed = 0.2
+[trim]
+rpm = 1000
+[simulation]
+t_final = 20.0
+[[channels]]
+kind = "frsmc"
+block = "steering"
+[channels.design]
+zeta = 0.9
+wn = 0.5
+[channels.reference]
+type = "step"
+value = 0.3
+[[channels]]
+kind = "baseline_depth"
+setpoint = 5.0
+"""
+
+
+def test_toml_vehicle_model_nps_auv2_round_trips():
+    from frsmc.scenario_file import dumps_scenario, loads_scenario
+
+    s = loads_scenario(NPS_FILE)
+    assert isinstance(s.vehicle, fv.NpsAuv2) and s.vehicle.current_speed == 0.2
+    assert s.trim.vehicle == "nps_auv2" and s.trim.rpm == 1000.0
+    text = dumps_scenario(s)
+    assert 'model = "nps_auv2"' in text
+    r1, r2 = frsmc.simulate(s), frsmc.simulate(loads_scenario(text))
+    np.testing.assert_array_equal(r1.x, r2.x)
+    assert r1.x.shape[0] == 17
+
+
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (('model = "nps_auv2"', 'model = "nps_auv3"'), "vehicle.model"),
+        (("current_speed = 0.2", "mass = 30.0"), "vehicle.mass"),
+        (('block = "steering"', 'states = ["v", "r", "chi"]\ninput = "delta_r"\noutput = "psi"'),
+         "channels[0].states[2]"),
+    ],
+)  # fmt: skip
+def test_toml_errors_name_the_key(edit, field):
+    from frsmc.scenario_file import loads_scenario
+
+    with pytest.raises(frsmc.ConfigError) as e:
+        loads_scenario(NPS_FILE.replace(*edit))
+    assert e.value.field == field, str(e.value)

@@ -91,6 +91,11 @@ class VehicleModel:
     _config: dict[str, Any]
     _derived: dict[str, Any]
 
+    @staticmethod
+    def defaults() -> dict[str, Any]:
+        """The vehicle's parameters with their defaults (each vehicle its own)."""
+        raise NotImplementedError
+
     def _bind(self, native: Any) -> None:
         self._native = native
         self._config = dict(native.config())

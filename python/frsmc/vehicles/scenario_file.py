@@ -1,9 +1,9 @@
 """Vehicle scenarios as TOML files (schema: ``docs/scenario-files.md``, "Vehicle scenarios"):
 read into a :class:`frsmc.vehicles.VehicleScenario` and written back.
 
-A vehicle file has a ``[vehicle]`` table (any :class:`frsmc.vehicles.Remus100` parameter,
-the current among them), a ``[trim]`` (the operating point the channels are designed about),
-``[simulation]``
+A vehicle file has a ``[vehicle]`` table (``model = "remus100"``, the default, or
+``"nps_auv2"``, and any parameter of that vehicle, the current among them), a ``[trim]``
+(the operating point the channels are designed about), ``[simulation]``
 (the run: ``t_final``, ``dt``, ``start``, the held ``rpm``, ...) and ``[[channels]]``, each an
 FRSMC loop (``kind = "frsmc"``) or a channel of the baseline autopilot (``kind =
 "baseline_depth"`` / ``"baseline_heading"``). An FRSMC channel's law, reference and design
@@ -43,7 +43,8 @@ from .autopilot import BaselineAutopilot
 from .baseline import BASELINE_KINDS, BaselineChannel
 from .design_autopilot import STARTS
 from .linearize import linearize
-from .model import STATE_NAMES, Remus100
+from .model import Remus100, VehicleModel
+from .registry import VEHICLES
 from .scenario import VehicleChannel, VehicleScenario, _in_user_terms
 from .trim import Trim
 
@@ -98,7 +99,8 @@ _BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
 #: (:data:`frsmc.scenario_file.SCHEMA`).
 VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
     "": frozenset({"name", "description", "vehicle", "trim", "simulation", "channels", "sources"}),
-    "vehicle": frozenset(Remus100.defaults()),
+    # ``model`` picks the vehicle (VEHICLES); the other keys are its parameters.
+    "vehicle": frozenset({"model"}).union(*(cls.defaults() for cls in VEHICLES.values())),
     "trim": frozenset(_TRIM_KEYS),
     "simulation": frozenset({*(row.toml.split(".", 1)[1] for row in _RUN_ROWS), *_HELD, "start"}),
     "channels[].frsmc": frozenset(_FRSMC_KEYS),
@@ -211,8 +213,11 @@ def _in_file_terms(exc: ConfigError, scenario: VehicleScenario) -> ConfigError:
 def _build(data: Mapping[str, Any]) -> VehicleScenario:
     root = _lin._table(data, "")
     _lin._check_keys(root, "", VEHICLE_SCHEMA[""])
-    vt = _lin._table(root.get("vehicle", {}), "vehicle")
+    vt = dict(_lin._table(root.get("vehicle", {}), "vehicle"))
     _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
+    model = _lin._choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
+    cls = VEHICLES[model]
+    _lin._check_keys(vt, "vehicle", frozenset(cls.defaults()), note=f"model = {model!r}")
     params: dict[str, Any] = {}
     for key, value in vt.items():
         if isinstance(value, list):
@@ -225,7 +230,7 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
                 field=f"vehicle.{key}",
             )
     with _lin._prefix("vehicle"):
-        vehicle = Remus100(**params)
+        vehicle = cls(**params)
     trim, design_vehicle = _trim(_lin._table(root.get("trim", {}), "trim"), vehicle)
     run = _run(_lin._table(root.get("simulation", {}), "simulation"), trim)
     chans = root.get("channels")
@@ -259,7 +264,7 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
     return VehicleScenario(vehicle, trim, channels, **run)
 
 
-def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
+def _trim(t: Mapping[str, Any], vehicle: VehicleModel) -> tuple[Trim, VehicleModel]:
     """The trim and the vehicle the channels' blocks are linearised on."""
     _lin._check_keys(t, "trim", VEHICLE_SCHEMA["trim"])
     in_current = t.get("in_current", False)
@@ -271,19 +276,21 @@ def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
     # The design's nominal condition is still water (as design_autopilot takes it): the
     # current is the disturbance the autopilot meets.
     design_vehicle = (
-        vehicle if in_current else Remus100(**{**vehicle.parameters(), "current_speed": 0.0})
+        vehicle if in_current else type(vehicle)(**{**vehicle.parameters(), "current_speed": 0.0})
     )
     if "state" in t or "command" in t:
         other = sorted(set(t) & {"rpm", "speed", "heading", "depth"})
         if other or "state" not in t or "command" not in t:
             raise ConfigError(
-                "trim: an explicit trim gives both state (15 numbers) and command (3), and "
-                f"none of rpm, speed, heading, depth; got {sorted(t)}",
+                f"trim: an explicit trim gives both state ({len(vehicle.state_names)} numbers) "
+                f"and command ({len(vehicle.command_names)}), and none of rpm, speed, heading, "
+                f"depth; got {sorted(t)}",
                 field="trim",
             )
         x = _lin._vector(t["state"], "trim.state")
         u = _lin._vector(t["command"], "trim.command")
-        for key, v, n in (("state", x, len(STATE_NAMES)), ("command", u, 3)):
+        sizes = (("state", x, len(vehicle.state_names)), ("command", u, len(vehicle.command_names)))
+        for key, v, n in sizes:
             if v.shape != (n,):
                 raise ConfigError(
                     f"trim.{key}: expected {n} numbers, got {v.size}", field=f"trim.{key}"
@@ -291,7 +298,8 @@ def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
         x.setflags(write=False)
         u.setflags(write=False)
         res = float(np.max(np.abs(design_vehicle.rhs(x, u)[2:])))
-        return Trim(state=x, command=u, residual=res, iterations=0), design_vehicle
+        trim = Trim(state=x, command=u, residual=res, iterations=0, vehicle=vehicle.name)
+        return trim, design_vehicle
     kw: dict[str, float] = {}
     for key in ("rpm", "speed", "heading", "depth"):
         if key in t:
@@ -323,7 +331,7 @@ def _run(t: Mapping[str, Any], trim: Trim) -> dict[str, Any]:
                 field="simulation.start",
             )
         if start == "rest":
-            out["x0"] = np.zeros(len(STATE_NAMES))
+            out["x0"] = np.zeros(len(trim.state))
     if "x0" in out:
         out["x0"] = np.asarray(out["x0"], dtype=float)
     return out
@@ -345,11 +353,12 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         for key in ("states", "input", "output"):
             _lin._need(t, key, where)
         states = tuple(_lin._string_list(t["states"], f"{where}.states"))
+        names = lin.vehicle.state_names
         for k, s in enumerate(states):
-            if s not in STATE_NAMES:
+            if s not in names:
                 raise ConfigError(
                     f"{where}.states[{k}]: {s!r} is not a state of the vehicle "
-                    f"({', '.join(STATE_NAMES)})",
+                    f"({', '.join(names)})",
                     field=f"{where}.states[{k}]",
                 )
         fin = _lin._string(t["input"], f"{where}.input")
@@ -496,8 +505,9 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
         '"Vehicle scenarios").',
         f"name = {_lin._toml(s.name)}",
     ]
-    defaults = Remus100.defaults()
-    vehicle = {
+    defaults = type(s.vehicle).defaults()
+    vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
+    vehicle |= {
         k: _lin._plain(v)
         for k, v in s.vehicle.parameters().items()
         if v is not None and v != defaults.get(k)
@@ -528,8 +538,9 @@ def _trim_table(s: VehicleScenario) -> tuple[dict[str, Any], Any]:
     """The ``[trim]`` that rebuilds the scenario's trim bit for bit, and the linearisation
     its channels' blocks would be cut from."""
     tr = s.trim
-    heading, depth = float(tr.state[STATE_NAMES.index("psi")]), float(tr.state[2])
-    still = Remus100(**{**s.vehicle.parameters(), "current_speed": 0.0})
+    heading = float(tr.state[s.vehicle.state_names.index("psi")])
+    depth = float(tr.state[s.vehicle.state_names.index("z")])
+    still = type(s.vehicle)(**{**s.vehicle.parameters(), "current_speed": 0.0})
     for in_current, v in ((False, still), (True, s.vehicle)):
         for key, value in (("rpm", tr.rpm), ("speed", tr.speed)):
             try:
@@ -592,7 +603,7 @@ def _channel_tables(
     subs: list[tuple[str, dict[str, Any]]] = []
     block = next((b for b, spec in BLOCKS.items() if spec == (states, fin, output)), None)
     cut = None
-    if fin in STATE_NAMES or fin.endswith("_c"):
+    if fin in lin.vehicle.state_names or fin.endswith("_c"):
         try:
             cut = lin.subsystem(states, fin, output, warn=False)
         except ConfigError:
