@@ -378,7 +378,9 @@ def test_a_bad_file_names_itself(tmp_path) -> None:
 
 
 def test_the_schema_lists_every_table_the_reader_checks() -> None:
-    assert VEHICLE_SCHEMA["vehicle"] == frozenset(fv.Remus100.defaults())
+    assert VEHICLE_SCHEMA["vehicle"] == frozenset(
+        {"model", *fv.Remus100.defaults(), *fv.NpsAuv2.defaults()}
+    )
     defaults = fv.BaselineAutopilot().to_config()
     assert VEHICLE_SCHEMA["channels[].gains.depth"] == frozenset(defaults["depth"])
     assert VEHICLE_SCHEMA["channels[].gains.heading"] == frozenset(defaults["heading"])
@@ -391,7 +393,7 @@ def test_every_vehicle_key_is_documented() -> None:
     doc = (Path(__file__).resolve().parents[1] / "docs" / "scenario-files.md").read_text()
     section = doc[doc.index("## Vehicle scenarios") :]
     keys = {k for name, ks in VEHICLE_SCHEMA.items() if name != "vehicle" for k in ks}
-    keys |= {"current_speed", "current_direction", "mass", "t_fin", "rudder_max"}
+    keys |= {"model", "current_speed", "current_direction", "mass", "t_fin", "rudder_max"}
     forms = ("`{}`", "`[{}]`", "`[channels.{}]`")
     missing = sorted(k for k in keys if not any(f.format(k) in section for f in forms))
     assert not missing, f"vehicle keys not in docs/scenario-files.md: {missing}"

@@ -353,12 +353,12 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         for key in ("states", "input", "output"):
             _lin._need(t, key, where)
         states = tuple(_lin._string_list(t["states"], f"{where}.states"))
-        names = lin.vehicle.state_names
+        known = lin.vehicle.state_names
         for k, s in enumerate(states):
-            if s not in names:
+            if s not in known:
                 raise ConfigError(
                     f"{where}.states[{k}]: {s!r} is not a state of the vehicle "
-                    f"({', '.join(names)})",
+                    f"({', '.join(known)})",
                     field=f"{where}.states[{k}]",
                 )
         fin = _lin._string(t["input"], f"{where}.input")
