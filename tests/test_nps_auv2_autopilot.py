@@ -191,3 +191,12 @@ def test_toml_errors_name_the_key(edit, field):
     with pytest.raises(frsmc.ConfigError) as e:
         loads_scenario(NPS_FILE.replace(*edit))
     assert e.value.field == field, str(e.value)
+
+
+def test_a_held_rpm_beyond_the_limit_is_named_rpm(trim1000):
+    s = fv.baseline_scenario(
+        fv.NpsAuv2(), trim1000, depth=5.0, heading=None, t_final=1.0, rpm=1600.0
+    )
+    with pytest.raises(frsmc.ConfigError) as e:
+        frsmc.simulate(s)
+    assert e.value.field == "rpm" and "1500" in str(e.value)

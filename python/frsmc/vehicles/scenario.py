@@ -529,9 +529,13 @@ _SETTINGS = {
     "record.every": "record_every",
     "metrics.settling_band": "settling_band",
     "seed": "seed",
-    "inputs[0]": "delta_r",
-    "inputs[1]": "delta_s",
-    "inputs[2]": "rpm",
+    # The held commands by their index on each vehicle (no index names two of them: the
+    # REMUS 100's propeller is input 2, the NPS AUV II's input 2 a bow plane no field holds).
+    **{
+        f"inputs[{layout['command_roles'][role]}]": name
+        for layout in _frsmc.VEHICLE_LAYOUTS.values()
+        for name, role in _HELD
+    },
 }
 #: Core paths inside ``channels[i]`` and a VehicleChannel's names for them.
 _CHANNEL_FIELDS = (

@@ -1,10 +1,11 @@
 //! The 17-state NPS AUV II of Healey & Lienard (1993, the paper's reference [5]): the 6-DOF
-//! equations in prime-scaled hydrodynamic derivatives, `M nu' = tau_control + tau_hydrodynamic
-//! + tau_crossflow + tau_hydrostatic` with a constant ocean current, plus one first-order lag
-//! for the rudder, the stern plane, the two bow planes and the propeller. Term by term it is the
-//! model of Fossen's MSS (`CRAFT/AUV/models/npsauv.m`, rev. 2025-06-05), quirks included,
-//! because that is the public model users compare against; each quirk is marked where it is
-//! reproduced (Q1..Q8, numbered as in docs/vehicles.md).
+//! equations in prime-scaled hydrodynamic derivatives,
+//! `M nu' = tau_control + tau_hydrodynamic + tau_crossflow + tau_hydrostatic`, with a constant
+//! ocean current, plus one first-order lag for the rudder, the stern plane, the two bow planes
+//! and the propeller. Term by term it is the model of Fossen's MSS
+//! (`CRAFT/AUV/models/npsauv.m`, rev. 2025-06-05), quirks included, because that is the public
+//! model users compare against; each quirk is marked where it is reproduced (Q1..Q8, numbered
+//! as in docs/vehicles.md).
 //!
 //! frsmc's state order puts position and attitude first, as for the REMUS 100: `x y z phi theta
 //! psi u v w p q r delta_r delta_s delta_bp delta_bs n`; the reference's is `u v w p q r x y z
@@ -502,7 +503,7 @@ impl Vehicle<STATES, COMMANDS> for NpsAuv2 {
         // against a fast enough flow Ct < -1 and the reference turns complex.
         let n_p = sat(x[16], RPM_MAX) / 60.0 * 2.0 * std::f64::consts::PI;
         let (prop, ct_1) = Self::prop(x[6], n_p);
-        if !(ct_1 >= 0.0) {
+        if ct_1 < 0.0 || ct_1.is_nan() {
             return Some((
                 6,
                 format!(
