@@ -1,7 +1,8 @@
-//! Vehicles as plants behind [`crate::Dynamics`]: the REMUS 100 6-DOF model (Fossen 2021,
-//! section 8.4.2; Allen et al. 2000) with its actuators ([`Remus100`]), its parameters
-//! ([`VehicleConfig`]), time-profile commands ([`CommandProfile`]) and open-loop runs
-//! ([`run_open_loop`], [`run_open_loop_batch`]), and the vehicle as a plant of the general
+//! Vehicles as plants behind [`crate::Dynamics`] and the [`Vehicle`] trait: the REMUS 100 6-DOF
+//! model (Fossen 2021, section 8.4.2; Allen et al. 2000) with its actuators ([`Remus100`]) and
+//! parameters ([`VehicleConfig`]), the NPS AUV II of Healey & Lienard 1993 ([`NpsAuv2`]),
+//! time-profile commands ([`CommandProfile`]) and open-loop runs of the REMUS 100
+//! ([`run_open_loop`], [`run_open_loop_batch`]), and any vehicle as a plant of the general
 //! simulator about an operating point ([`VehiclePlant`]).
 
 pub mod command;
