@@ -1,7 +1,8 @@
 """Vehicles for frsmc: the REMUS 100 6-DOF AUV (Fossen 2021, section 8.4.2; Allen et al.
-2000) computed in the Rust core, its trim, linearisation to the paper's steering and diving
-blocks, open-loop runs, the standard manoeuvres, and closed-loop runs with the conventional
-baseline autopilot (Fossen 2021: depth PID by successive loop closure, heading integral SMC),
+2000) and the NPS AUV II (Healey & Lienard 1993, as in Fossen's MSS) computed in the Rust
+core, their trim, linearisation to the paper's steering and diving blocks, open-loop runs,
+the standard manoeuvres, and closed-loop runs with the conventional baseline autopilot
+(Fossen 2021: depth PID by successive loop closure, heading integral SMC),
 FRSMC channels flying the 6-DOF model (``VehicleScenario``, run by ``frsmc.simulate``), the
 two-channel FRSMC autopilot (``design_autopilot``), and robustness runs over perturbed vehicles
 (``VehicleUncertainty``, ``robustness``). The studies built on them (the FRSMC autopilot against
@@ -28,6 +29,8 @@ from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .design_autopilot import (
     DEPTH_DESIGN,
     HEADING_DESIGN,
+    NPS_AUV2_DEPTH_DESIGN,
+    NPS_AUV2_MANOEUVRE,
     REFERENCE_MANOEUVRE,
     STARTS,
     ChannelDesign,
@@ -51,6 +54,7 @@ from .manoeuvres import (
     zigzag_metrics,
 )
 from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100
+from .nps_auv2 import NPS_AUV2_COMMAND_NAMES, NPS_AUV2_STATE_NAMES, NpsAuv2
 from .plot import plot_heading_rudder, plot_path
 from .robustness import ROBUSTNESS_METRICS, PerturbedFactory, RobustnessResult, robustness
 from .run import Steps, Table, VehicleRun, run_config, run_open_loop, run_open_loop_batch
@@ -69,6 +73,9 @@ from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
     "Remus100",
+    "NpsAuv2",
+    "NPS_AUV2_STATE_NAMES",
+    "NPS_AUV2_COMMAND_NAMES",
     "STATE_NAMES",
     "COMMAND_NAMES",
     "STATE_UNITS",
@@ -125,6 +132,8 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "NPS_AUV2_MANOEUVRE",
+    "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",
 ]
 

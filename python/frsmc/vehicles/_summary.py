@@ -12,7 +12,7 @@ import numpy as np
 
 from .._format import fmt_number
 from .._html import table
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS
+from .registry import VEHICLES
 
 if TYPE_CHECKING:
     from .linearize import Linearization
@@ -102,11 +102,12 @@ def trim_summary(trim: Trim) -> Summary:
     Summary
     """
     rows = []
-    for name, value in zip(STATE_NAMES, np.asarray(trim.state, dtype=float), strict=True):
-        unit = STATE_UNITS[name]
+    cls = VEHICLES[trim.vehicle]
+    for name, value in zip(cls.state_names, np.asarray(trim.state, dtype=float), strict=True):
+        unit = cls.state_units[name]
         rows.append((name, fmt_number(value, 6), unit, _deg(float(value), unit)))
-    for name, value in zip(COMMAND_NAMES, np.asarray(trim.command, dtype=float), strict=True):
-        unit = COMMAND_UNITS[name]
+    for name, value in zip(cls.command_names, np.asarray(trim.command, dtype=float), strict=True):
+        unit = cls.command_units[name]
         rows.append((name, fmt_number(value, 6), unit, "command"))
     title = (
         f"Trim: straight and level, {_operating_point(trim)}; residual max|dx/dt| = "
@@ -133,12 +134,17 @@ def linearization_summary(lin: Linearization) -> Summary:
     # Largest first; the integrators (x, y, psi: no restoring force) are the zeros.
     poles = poles[np.lexsort((-poles.imag, -poles.real))]
     rows = [
-        ("A = df/dx", f"{A.shape[0]}x{A.shape[1]}", "", "states: " + ", ".join(STATE_NAMES)),
+        (
+            "A = df/dx",
+            f"{A.shape[0]}x{A.shape[1]}",
+            "",
+            "states: " + ", ".join(lin.vehicle.state_names),
+        ),
         (
             "B = df/du",
             f"{lin.B.shape[0]}x{lin.B.shape[1]}",
             "",
-            "commands: " + ", ".join(COMMAND_NAMES),
+            "commands: " + ", ".join(lin.vehicle.command_names),
         ),
         ("max error estimate of A", fmt_number(float(np.max(lin.A_error)), 3), "", "Richardson"),
         ("max error estimate of B", fmt_number(float(np.max(lin.B_error)), 3), "", ""),

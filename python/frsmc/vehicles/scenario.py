@@ -32,8 +32,8 @@ from ..result import SIGNALS, SimulationResult
 from ..scenario import Scenario
 from ..signals import Reference
 from .baseline import BaselineChannel
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
-from .trim import Trim
+from .model import STATE_UNITS, VehicleModel, _is_finite
+from .trim import Trim, _layout
 
 __all__ = [
     "VehicleChannel",
@@ -46,51 +46,65 @@ __all__ = [
     "linear_prediction",
 ]
 
-# A block's input may be named by the actuator state (the linear block's view, the servo
-# left out) or by the command; either way the channel drives the command.
-_INPUTS = {
-    "delta_r": 0,
-    "delta_r_c": 0,
-    "delta_s": 1,
-    "delta_s_c": 1,
-    "n": 2,
-    "n_c": 2,
-}
-#: The inputs an FRSMC channel may drive: the fins (the propeller holds the speed).
-_FINS = tuple(k for k, i in _INPUTS.items() if i < 2)
 _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
-_HELD = ("delta_r", "delta_s", "rpm")
+# The held commands a VehicleScenario names, by the core's command role.
+_HELD = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
 
 
-def _state_index(name: Any, where: str) -> int:
+def _inputs(vehicle: str) -> dict[str, int]:
+    """The command index of each name a channel's input may have on the vehicle: the
+    actuator state (the linear block's view, the servo left out) or the command; either way
+    the channel drives the command."""
+    layout = _layout(vehicle)
+    names = layout["state_names"]
+    out: dict[str, int] = {}
+    for k, (state, command) in enumerate(
+        zip(layout["actuators"], layout["command_names"], strict=True)
+    ):
+        out[names[state]] = k
+        out[command] = k
+    return out
+
+
+def _state_index(name: Any, where: str, vehicle: str = "remus100") -> int:
+    names = tuple(_layout(vehicle)["state_names"])
     if isinstance(name, str):
-        if name not in STATE_NAMES:
+        if name not in names:
             raise ConfigError(
-                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(STATE_NAMES)})",
+                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(names)})",
                 field=where,
             )
-        return STATE_NAMES.index(name)
+        return names.index(name)
     if isinstance(name, (int, np.integer)) and not isinstance(name, bool):
-        if not 0 <= name < len(STATE_NAMES):
+        if not 0 <= name < len(names):
             raise ConfigError(
-                f"{where}: must be a state index in 0..{len(STATE_NAMES)} or a state name, "
-                f"got {name!r}",
+                f"{where}: must be a state index in 0..{len(names)} or a state name, got {name!r}",
                 field=where,
             )
         return int(name)
     raise ConfigError(f"{where}: expected a state name, got {name!r}", field=where)
 
 
-def channel_fin(name: Any, where: str) -> str:
+def _fins(vehicle: str) -> tuple[str, ...]:
+    """The names an FRSMC channel's input may have on the vehicle: every command but the
+    propeller's (it holds the speed), by actuator state or command name."""
+    propeller = _layout(vehicle)["command_roles"]["propeller"]
+    return tuple(name for name, k in _inputs(vehicle).items() if k != propeller)
+
+
+def channel_fin(name: Any, where: str, vehicle: str = "remus100") -> str:
     """The input of an FRSMC channel: a fin, by its actuator state or its command name; the
     one check of it, for the Python channels and the scenario files (before a block is cut).
 
     Parameters
     ----------
     name : object
-        ``"delta_r"``, ``"delta_r_c"``, ``"delta_s"`` or ``"delta_s_c"``.
+        A fin of the vehicle: on the REMUS 100 ``"delta_r"``, ``"delta_r_c"``,
+        ``"delta_s"`` or ``"delta_s_c"``.
     where : str
         How errors name it (``channels[0].input``).
+    vehicle : str
+        The core's name of the vehicle (``"remus100"``, ``"nps_auv2"``).
 
     Returns
     -------
@@ -102,17 +116,18 @@ def channel_fin(name: Any, where: str) -> str:
         Anything else; the propeller (``n``, ``n_c``) too: a heading or depth design would
         drive the speed.
     """
-    if name in _FINS:
+    fins = _fins(vehicle)
+    if name in fins:
         return str(name)
-    why = " (the propeller holds the speed: give rpm)" if name in _INPUTS else ""
+    why = " (the propeller holds the speed: give rpm)" if name in _inputs(vehicle) else ""
     raise ConfigError(
-        f"{where}: an FRSMC channel drives a fin, one of {', '.join(_FINS)}; got {show(name)}{why}",
+        f"{where}: an FRSMC channel drives a fin, one of {', '.join(fins)}; got {show(name)}{why}",
         field=where,
     )
 
 
 def _agrees_with_block(
-    plant: Plant, states: tuple[str, ...], fin: str, output: str, where: str
+    plant: Plant, states: tuple[str, ...], fin: str, output: str, where: str, vehicle: str
 ) -> None:
     """Refuses a channel whose states, input or output contradict the block it is designed on.
 
@@ -133,7 +148,8 @@ def _agrees_with_block(
             field=f"{where}.states",
         )
     block_input = getattr(plant, "input", "")
-    if block_input in _INPUTS and _INPUTS[block_input] != _INPUTS[fin]:
+    inputs = _inputs(vehicle)
+    if block_input in inputs and inputs[block_input] != inputs[fin]:
         raise ConfigError(
             f"{where}.input: the block is driven by {block_input!r}; got {fin!r}, another "
             "actuator. Leave input out, or cut the block of that fin",
@@ -228,13 +244,17 @@ class VehicleChannel:
         object.__setattr__(self, "gain", as_gain(self.gain))
         object.__setattr__(self, "switching", as_switching(self.switching))
 
-    def resolved(self, where: str = "channel") -> tuple[tuple[str, ...], str, str, str]:
+    def resolved(
+        self, where: str = "channel", vehicle: str = "remus100"
+    ) -> tuple[tuple[str, ...], str, str, str]:
         """The channel's states, input, output and name, defaults filled in from the block.
 
         Parameters
         ----------
         where : str
             How errors name this channel (``channels[0]``).
+        vehicle : str, default "remus100"
+            The core's name of the vehicle whose states and commands the names are.
 
         Returns
         -------
@@ -260,9 +280,14 @@ class VehicleChannel:
                 field=f"{where}.states",
             )
         # Indices are accepted too; from here on the states are names.
+        names = _layout(vehicle)["state_names"]
         states = tuple(
-            STATE_NAMES[
-                _state_index(s, f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]")
+            names[
+                _state_index(
+                    s,
+                    f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]",
+                    vehicle,
+                )
             ]
             for k, s in enumerate(states)
         )
@@ -273,6 +298,7 @@ class VehicleChannel:
         fin = channel_fin(
             self.input if self.input is not None else getattr(self.plant, "input", ""),
             f"{where}.input",
+            vehicle,
         )
         if self.output is not None:
             output = self.output
@@ -286,7 +312,7 @@ class VehicleChannel:
                 f"{where}.output: must be one of the states {states}, got {output!r}",
                 field=f"{where}.output",
             )
-        _agrees_with_block(self.plant, states, fin, output, where)
+        _agrees_with_block(self.plant, states, fin, output, where, vehicle)
         name = self.name or _DEFAULT_NAMES.get(str(output), str(output))
         return states, fin, str(output), name
 
@@ -312,7 +338,7 @@ class VehicleChannel:
         ConfigError
             As :meth:`resolved`, or a design or block of another order than the states.
         """
-        states, fin, output, _ = self.resolved(where)
+        states, fin, output, _ = self.resolved(where, trim.vehicle)
         n = len(states)
         if self.plant.n != n:
             raise ConfigError(
@@ -340,9 +366,9 @@ class VehicleChannel:
             c[states.index(output)] = 1.0
         else:
             c = np.asarray(self.plant.c, dtype=float)
-        k = _INPUTS[fin]
+        k = _inputs(trim.vehicle)[fin]
         max_abs = self.max_abs_u
-        if max_abs is None and k < 2:
+        if max_abs is None and k != _layout(trim.vehicle)["command_roles"]["propeller"]:
             max_abs = float(limits[k] - abs(trim.command[k]))
         actuator: dict[str, Any] = {}
         if max_abs is not None:
@@ -360,7 +386,7 @@ class VehicleChannel:
 
         return {
             "input": k,
-            "states": [_state_index(s, f"{where}.states") for s in states],
+            "states": [_state_index(s, f"{where}.states", trim.vehicle) for s in states],
             "nominal": {
                 "a": _coerce.array(self.plant.A_nominal, f"{where}.plant.A", ndim=2).tolist(),
                 "b": _coerce.array(self.plant.b, f"{where}.plant.b", ndim=1).tolist(),
@@ -390,7 +416,7 @@ class VehicleScenario:
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : Remus100 or NpsAuv2
         The vehicle (its parameters and current).
     trim : Trim
         The operating point the channels were designed about, and the start (``x0``).
@@ -406,7 +432,7 @@ class VehicleScenario:
         Propeller command (rpm), held; default: the trim's.
     delta_s, delta_r : float, optional
         Fin commands (rad) held when no channel drives that fin; default: the trim's.
-    x0 : array_like (15,), optional
+    x0 : array_like (n,), optional
         Initial state (absolute); default: the trim state.
     record_every : int, default 1
         Decimation of the recorded series (the metrics use every step).
@@ -421,7 +447,7 @@ class VehicleScenario:
         its own stream from it): the same seed, the same noise, bit for bit.
     """
 
-    vehicle: Remus100
+    vehicle: VehicleModel
     trim: Trim
     channels: Sequence[VehicleChannel | BaselineChannel]
     t_final: float = 60.0
@@ -437,14 +463,20 @@ class VehicleScenario:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not isinstance(self.vehicle, Remus100):
+        if not isinstance(self.vehicle, VehicleModel):
             raise ConfigError(
-                f"vehicle: expected a frsmc.vehicles.Remus100, got {type(self.vehicle).__name__}",
+                "vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got "
+                f"{type(self.vehicle).__name__}",
                 field="vehicle",
             )
         if not isinstance(self.trim, Trim):
             raise ConfigError(
                 f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(self.trim).__name__}",
+                field="trim",
+            )
+        if self.trim.vehicle != self.vehicle.name:
+            raise ConfigError(
+                f"trim: a trim of the {self.trim.vehicle}, not of the {self.vehicle.name}",
                 field="trim",
             )
         chans = self.channels
@@ -491,10 +523,12 @@ class VehicleScenario:
     @property
     def channel_names(self) -> tuple[str, ...]:
         """The channels' labels, in order."""
-        return tuple(c.resolved(f"channels[{i}]")[3] for i, c in enumerate(self.channels))
+        return tuple(
+            c.resolved(f"channels[{i}]", self.vehicle.name)[3] for i, c in enumerate(self.channels)
+        )
 
     def to_config(self, *, trajectory: bool = True) -> dict[str, Any]:
-        """The core's general-form configuration (the ``remus100`` plant about the trim).
+        """The core's general-form configuration (the vehicle's plant about the trim).
 
         Parameters
         ----------
@@ -524,20 +558,21 @@ class VehicleScenario:
                     f"channels[{names.index(name)}]; give the channels different names",
                     field=f"channels[{j}].name",
                 )
-        inputs = np.zeros(3)
-        for k, (name, value) in enumerate(
-            zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True)
-        ):
+        layout = _layout(self.vehicle.name)
+        inputs = np.zeros(len(self.vehicle.command_names))
+        for (name, role), value in zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True):
             if value is not None:
+                k = layout["command_roles"][role]
                 inputs[k] = _is_finite(name, value) - trim_u[k]
         x0 = np.asarray(self.trim.state, dtype=float)
         if self.x0 is not None:
             x0 = _coerce.array(self.x0, "x0", ndim=1)
-            if x0.shape != (len(STATE_NAMES),):
-                raise ConfigError(f"x0: expected shape (15,), got {x0.shape}", field="x0")
+            n = len(self.vehicle.state_names)
+            if x0.shape != (n,):
+                raise ConfigError(f"x0: expected shape ({n},), got {x0.shape}", field="x0")
         return {
             "plant": {
-                "type": "remus100",
+                "type": self.vehicle.name,
                 "vehicle": self.vehicle.to_config(),
                 "trim": {
                     "state": np.asarray(self.trim.state, dtype=float).tolist(),
@@ -577,9 +612,13 @@ _SETTINGS = {
     "record.every": "record_every",
     "metrics.settling_band": "settling_band",
     "seed": "seed",
-    "inputs[0]": "delta_r",
-    "inputs[1]": "delta_s",
-    "inputs[2]": "rpm",
+    # The held commands by their index on each vehicle (no index names two of them: the
+    # REMUS 100's propeller is input 2, the NPS AUV II's input 2 a bow plane no field holds).
+    **{
+        f"inputs[{layout['command_roles'][role]}]": name
+        for layout in _frsmc.VEHICLE_LAYOUTS.values()
+        for name, role in _HELD
+    },
 }
 #: Core paths inside ``channels[i]`` and a VehicleChannel's names for them.
 _CHANNEL_FIELDS = (
@@ -707,11 +746,11 @@ class VehicleResult:
     ----------
     t : ndarray (S,)
         Times (s).
-    x : ndarray (15, S)
-        Every state (absolute), in ``STATE_NAMES`` order; ``delta_r``, ``delta_s`` and
-        ``n`` are the actuators' actual values.
-    u : ndarray (3, S)
-        The commands the servos receive, in ``COMMAND_NAMES`` order: the trim command
+    x : ndarray (n, S)
+        Every state (absolute), in the vehicle's ``state_names`` order; the actuator states
+        (``delta_r``, ``delta_s``, ..., ``n``) are the actuators' actual values.
+    u : ndarray (m, S)
+        The commands the servos receive, in the vehicle's ``command_names`` order: the trim command
         plus each channel's ``u``, clamped to the stops; held inputs as given.
     channels : dict of str to ChannelResult
         Each channel's signals and metrics, by name, in order.
@@ -728,10 +767,25 @@ class VehicleResult:
     scenario: VehicleScenario
     steps: int
 
-    state_names = STATE_NAMES
-    command_names = COMMAND_NAMES
-    state_units = STATE_UNITS
-    command_units = COMMAND_UNITS
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The vehicle's state names (the rows of ``x``)."""
+        return self.scenario.vehicle.state_names
+
+    @property
+    def command_names(self) -> tuple[str, ...]:
+        """The vehicle's command names (the rows of ``u``)."""
+        return self.scenario.vehicle.command_names
+
+    @property
+    def state_units(self) -> dict[str, str]:
+        """Units of the states."""
+        return self.scenario.vehicle.state_units
+
+    @property
+    def command_units(self) -> dict[str, str]:
+        """Units of the commands."""
+        return self.scenario.vehicle.command_units
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)
@@ -739,10 +793,10 @@ class VehicleResult:
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
-        if name in STATE_NAMES:
-            return self.x[STATE_NAMES.index(name)]
-        if name in COMMAND_NAMES:
-            return self.u[COMMAND_NAMES.index(name)]
+        if name in self.state_names:
+            return self.x[self.state_names.index(name)]
+        if name in self.command_names:
+            return self.u[self.command_names.index(name)]
         raise KeyError(name)
 
     def channel(self, name: str | int) -> ChannelResult:
@@ -783,7 +837,7 @@ class VehicleResult:
         -------
         str
         """
-        return {**STATE_UNITS, **COMMAND_UNITS}[name]
+        return {**self.state_units, **self.command_units}[name]
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -805,16 +859,17 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
     u = np.repeat((held + trim_u)[:, None], x.shape[1], axis=1)
     metrics = _channel_metrics(out, n_ch)
     channels: dict[str, ChannelResult] = {}
+    inputs = _inputs(s.vehicle.name)
     for j, c in enumerate(s.channels):
-        states, fin, output, name = c.resolved(f"channels[{j}]")
+        states, fin, output, name = c.resolved(f"channels[{j}]", s.vehicle.name)
         sig = {k: np.atleast_2d(out[k])[j] for k in SIGNALS}
-        k_in = _INPUTS[fin]
+        k_in = inputs[fin]
         u[k_in] = np.clip(sig["u"] + trim_u[k_in], -limits[k_in], limits[k_in])
         for a in sig.values():
             a.setflags(write=False)
         channels[name] = ChannelResult(
             name=name,
-            input=COMMAND_NAMES[k_in],
+            input=s.vehicle.command_names[k_in],
             states=tuple(map(str, states)),
             output=output,
             metrics=metrics[j],
@@ -865,7 +920,7 @@ def simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResu
 
 def _absolute_state(exc: DivergenceError, trim_state: Any) -> None:
     """The core reports the state in the plant's coordinates (deviations from the trim)."""
-    if len(exc.state) == len(STATE_NAMES):
+    if len(exc.state) == len(trim_state):
         exc.state = (np.asarray(exc.state) + np.asarray(trim_state, dtype=float)).tolist()
 
 
