@@ -113,12 +113,12 @@ def test_disturbance_claim_fails_without_switching(runs) -> None:
     assert not out["diving.disturbance_rejection"].passed
 
 
-def test_chattering_index() -> None:
+def test_chatter_amplitude() -> None:
     t = np.arange(0.0, 10.0, 1e-3)
-    assert claims.chattering_index(t, np.sin(t)) < 1e-3  # curvature bias w^2/24
+    assert claims.chatter_amplitude(t, np.sin(t)) < 1e-3  # curvature bias w^2/24
     square = np.where(np.arange(t.size) % 2 == 0, 1.0, -1.0)
-    assert claims.chattering_index(t, square) == pytest.approx(1.0, rel=0.02)
-    assert claims.chattering_index(t, 0.3 * square + np.sin(t)) == pytest.approx(0.3, rel=0.05)
+    assert claims.chatter_amplitude(t, square) == pytest.approx(1.0, rel=0.02)
+    assert claims.chatter_amplitude(t, 0.3 * square + np.sin(t)) == pytest.approx(0.3, rel=0.05)
 
 
 def test_design_table_agrees_with_the_paper() -> None:

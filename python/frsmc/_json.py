@@ -38,3 +38,12 @@ def json_value(v: Any, *, real_if_real: bool = False) -> Any:
         return x
 
     return conv(v)
+
+
+def json_text(doc: Any, *, indent: int | None = 2) -> str:
+    """``doc`` as JSON text, ending in a newline: the one writer of every JSON file frsmc
+    writes (``metrics.json``, ``sweep.json``, ``report.json``), so NaN and inf are always
+    ``null`` and never the bare ``NaN`` that JSON does not have."""
+    import json
+
+    return json.dumps(json_value(doc), indent=indent, allow_nan=False) + "\n"

@@ -26,7 +26,7 @@ import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, overload
+from typing import IO, TYPE_CHECKING, Any, overload
 
 import numpy as np
 
@@ -129,20 +129,26 @@ class BatchResult:
         cols["error"] = [None if e is None else str(e) for e in self.errors]
         return pd.DataFrame(cols, index=pd.RangeIndex(len(self), name="run"))
 
-    def to_csv(self, path: str | os.PathLike[str]) -> None:
+    def to_csv(self, path: str | os.PathLike[str] | IO[str]) -> None:
         """Write the table of :meth:`to_pandas` as CSV (no pandas needed).
 
         Parameters
         ----------
-        path : str or path-like
+        path : str, path-like or text file
             The file: a ``run`` column, the parameters, the metrics (``repr`` precision, so
             the file round-trips exactly; empty for a failed run's NaN), ``ok`` and ``error``.
+            An open text file (opened with ``newline=""``) is written to and left open.
         """
+        import contextlib
         import csv
 
         names = [*self.parameters, *self.metrics]
         columns = [*self.parameters.values(), *self.metrics.values()]
-        with open(path, "w", newline="", encoding="utf-8") as fh:
+        if hasattr(path, "write"):
+            opened: Any = contextlib.nullcontext(path)
+        else:
+            opened = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115
+        with opened as fh:
             w = csv.writer(fh)
             w.writerow(["run", *names, "ok", "error"])
             for i, err in enumerate(self.errors):

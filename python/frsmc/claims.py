@@ -11,7 +11,7 @@ from .paper.claims import (
     PAPER_DESIGN,
     Claim,
     PaperRuns,
-    chattering_index,
+    chatter_amplitude,
     check_claims,
     design_claims,
     design_table,
@@ -37,6 +37,6 @@ __all__ = [
     "diving_claims",
     "design_claims",
     "design_table",
-    "chattering_index",
+    "chatter_amplitude",
     "PAPER_DESIGN",
 ]

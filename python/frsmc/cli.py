@@ -25,17 +25,14 @@ Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are
 from __future__ import annotations
 
 import argparse
-import contextlib
 import csv
 import importlib
 import importlib.util
 import io
-import json
-import os
 import sys
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 __all__ = ["main", "build_parser", "make_progress", "write_run"]
 
@@ -180,35 +177,6 @@ def _csv_header(names: Sequence[str]) -> str:
     return buf.getvalue()[:-1]
 
 
-def _refuse_existing(paths: Sequence[Path], force: bool) -> None:
-    from .errors import ConfigError
-
-    if force:
-        return
-    there = [p for p in paths if p.exists() or p.is_symlink()]
-    if there:
-        raise ConfigError(
-            f"out: {there[0]} already exists ({len(there)} of the output files do); "
-            "give --force to replace them",
-            field="out",
-        )
-
-
-@contextlib.contextmanager
-def _new_file(path: Path, *, binary: bool = False, force: bool = False) -> Iterator[IO[Any]]:
-    """Create ``path`` as a new file, never following a link planted there: a link (or, with
-    ``force``, any file) in the way is removed first, and the file is opened with
-    ``O_EXCL | O_NOFOLLOW``, so the write cannot land anywhere else."""
-    if force and (path.is_symlink() or path.is_file()):
-        path.unlink()
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
-    flags |= getattr(os, "O_BINARY", 0)
-    fd = os.open(path, flags, 0o666)
-    fh: IO[Any] = os.fdopen(fd, "wb") if binary else os.fdopen(fd, "w", encoding="utf-8")
-    with fh:
-        yield fh
-
-
 def write_run(
     result: Any,
     out: str | Path,
@@ -263,6 +231,10 @@ def write_run(
     import numpy as np
     from matplotlib.figure import Figure
 
+    from ._coerce import count
+    from ._files import figure_bytes, refuse_existing, write_files
+    from ._json import json_text
+    from .metrics import METRICS, metric_units
     from .plot import no_offset, plot_control, plot_response, plot_signal, tex_safe
     from .result import SIGNALS
     from .vehicles.scenario import VehicleResult
@@ -273,53 +245,19 @@ def write_run(
         return write_vehicle_run(result, out, fmt=fmt, dpi=dpi, force=force, csv_every=csv_every)
     out = Path(out)
     paths = [out / name.format(fmt=fmt) for name in RUN_FILES]
-    _refuse_existing(paths, force)
-    out.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
+    refuse_existing(paths, force)
     sc = result.scenario
-
-    from ._coerce import count
-    from .metrics import METRICS, metric_units
-
     csv_every = count(csv_every, "csv_every")
     cols = _columns(result)
-    rows = _rows(len(result), csv_every)
-    csv_path, npz, metrics, design_txt, response, states, control = paths
-    with _new_file(csv_path, force=force) as fh:
-        np.savetxt(
-            fh,
-            np.column_stack([c for _, c in cols])[rows],
-            delimiter=",",
-            header=_csv_header([n for n, _ in cols]),
-            comments="",
-            fmt="%.17g",
-        )
-    written.append(csv_path)
     arrays = {"t": result.t, "x": result.x, **{name: getattr(result, name) for name in SIGNALS}}
-    with _new_file(npz, binary=True, force=force) as fh:
-        np.savez(fh, **arrays, state_names=np.array(list(sc.state_names)))
-    written.append(npz)
-    with _new_file(metrics, force=force) as fh:
-        fh.write(
-            json.dumps(
-                {
-                    "scenario": sc.name,
-                    "steps": result.steps,
-                    "metrics": {
-                        k: (v if np.isfinite(v) else None) for k, v in result.metrics().items()
-                    },
-                    "units": metric_units(sc),
-                    "definitions": {k: m.definition for k, m in METRICS.items()},
-                    "csv_every": csv_every,
-                },
-                indent=2,
-            )
-            + "\n"
-        )
-    written.append(metrics)
-    with _new_file(design_txt, force=force) as fh:
-        fh.write(_design_text(sc) + "\n")
-    written.append(design_txt)
+    report = {
+        "scenario": sc.name,
+        "steps": result.steps,
+        "metrics": result.metrics(),
+        "units": metric_units(sc),
+        "definitions": {k: m.definition for k, m in METRICS.items()},
+        "csv_every": csv_every,
+    }
 
     name = tex_safe(sc.name)
     fig = Figure(figsize=(8, 7), layout="constrained")
@@ -331,7 +269,7 @@ def write_run(
     ax2.set_title("tracking error")
     ax2.grid(True, alpha=0.3)
     no_offset(ax2)
-    written.append(_save(fig, response, fmt, dpi, force))
+    response = figure_bytes(fig, fmt, dpi)
 
     n = result.x.shape[0]
     fig = Figure(figsize=(8, 2.4 * n), layout="constrained")
@@ -340,37 +278,85 @@ def write_run(
         plot_signal(result, state, axes[i, 0])
         axes[i, 0].grid(True, alpha=0.3)
     axes[0, 0].set_title(f"{name}: states")
-    written.append(_save(fig, states, fmt, dpi, force))
+    states = figure_bytes(fig, fmt, dpi)
 
     fig = Figure(figsize=(10, 10), layout="constrained")
     plot_control(result, fig.subplots(4, 1, sharex=True))
-    written.append(_save(fig, control, fmt, dpi, force))
-    return written
+    control = figure_bytes(fig, fmt, dpi)
+
+    contents = (
+        csv_text(cols, _rows(len(result), csv_every)),
+        npz_bytes(arrays, state_names=np.array(list(sc.state_names))),
+        json_text(report),
+        _design_text(sc) + "\n",
+        response,
+        states,
+        control,
+    )
+    return write_files(list(zip(paths, contents, strict=True)), force)
 
 
-def _save(fig: Any, path: Path, fmt: str, dpi: int, force: bool) -> Path:
-    with _new_file(path, binary=True, force=force) as fh:
-        fig.savefig(fh, format=fmt, dpi=dpi)
-    return path
+def csv_text(cols: Sequence[tuple[str, Any]], rows: Any) -> str:
+    """The CSV of ``frsmc run``: a header row of the column names, then the selected
+    ``rows`` of the columns' values with 17 significant digits (they read back exactly)."""
+    import numpy as np
+
+    buf = io.StringIO()
+    np.savetxt(
+        buf,
+        np.column_stack([c for _, c in cols])[rows],
+        delimiter=",",
+        header=_csv_header([n for n, _ in cols]),
+        comments="",
+        fmt="%.17g",
+    )
+    return buf.getvalue()
+
+
+def npz_bytes(arrays: dict[str, Any], **more: Any) -> bytes:
+    """The arrays as an uncompressed ``.npz`` file's bytes."""
+    import numpy as np
+
+    buf = io.BytesIO()
+    np.savez(buf, **arrays, **more)
+    return buf.getvalue()
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import warnings
+
+    from ._files import new_file, refuse_existing
+    from .errors import FrsmcWarning
     from .paper.reproduce import check_dpi
     from .scenario_file import load_scenario
-    from .simulate import run_warnings, simulate
+    from .simulate import simulate
+    from .vehicles.run_files import VEHICLE_RUN_FILES
+    from .vehicles.scenario import VehicleResult, VehicleScenario
 
     check_dpi(args.dpi)
     scenario = load_scenario(args.scenario)
     source = Path(args.scenario).read_bytes()  # before anything in --out is replaced
     out = Path(args.out) if args.out else Path(f"{Path(args.scenario).stem}-run")
     copy = out / "scenario.toml"
-    _refuse_existing([copy], args.force)
+    names = VEHICLE_RUN_FILES if isinstance(scenario, VehicleScenario) else RUN_FILES
+    # every output checked before the run, not after minutes of it
+    refuse_existing([*(out / n.format(fmt=args.format) for n in names), copy], args.force)
     progress = make_progress(args.quiet)
     steps = [("simulating", None), ("writing", None)]
     result = None
+    checks: list[str] = []
     for name, _ in progress(steps, total=len(steps), desc="frsmc run"):
         if name == "simulating":
-            result = simulate(scenario)  # type: ignore[arg-type] # either kind of scenario
+            # The run checks are printed below as part of the summary, not as Python
+            # warnings pointing into the installed package.
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", FrsmcWarning)
+                result = simulate(scenario)  # type: ignore[arg-type] # either kind of scenario
+            for w in caught:
+                if issubclass(w.category, FrsmcWarning):
+                    checks.append(str(w.message))
+                else:
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         else:
             files = write_run(
                 result,
@@ -380,11 +366,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 force=args.force,
                 csv_every=args.csv_every,
             )
-            with _new_file(copy, binary=True, force=args.force) as fh:
+            with new_file(copy, binary=True, force=args.force) as fh:
                 fh.write(source)  # what was run, beside its results
             files.append(copy)
-    from .vehicles.scenario import VehicleResult
-
     if isinstance(result, VehicleResult):
         for name, ch in result.channels.items():
             v = ch.metrics
@@ -392,7 +376,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 f"{scenario.name}, {name} ({ch.kind}): final {ch.output} = "
                 f"{v['final_value']:.6g} {ch.unit}, settling time = {v['settling_time']:.4g} s, "
                 f"overshoot = {v['overshoot']:.3g} {ch.unit}, max |fin| = "
-                f"{v['max_abs_fin']:.4g} rad"
+                f"{v['max_abs_fin']:.4g} rad, fin travel = {v['fin_total_variation']:.4g} rad, "
+                f"fin limited for {v['saturation_time']:.4g} s"
             )
     else:
         m = result.metrics()  # type: ignore[union-attr]
@@ -401,8 +386,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             f"{m['final_error']:.3g}, max |u| = {m['max_abs_u']:.4g}, total variation = "
             f"{m['total_variation']:.4g}"
         )
-        for problem in run_warnings(m):
-            print(f"warning: {problem}")
+    for message in checks:
+        print(f"warning: {message}")
     print(f"wrote {len(files)} files to {out}")
     return 0
 

@@ -185,6 +185,7 @@ class SimulationResult:
 
     def __repr__(self) -> str:
         from ._format import fmt_number
+        from .simulate import run_warnings
 
         rows = self.metrics_table()
         w = max(len(r[0]) for r in rows) if rows else 0
@@ -193,6 +194,8 @@ class SimulationResult:
             f"t = {fmt_number(self.t[0])}..{fmt_number(self.t[-1])} s, {self.steps} steps>"
         ]
         lines += [f"  {n:<{w}}  {fmt_number(v, 6):>12} {u}" for n, v, u, _ in rows]
+        # warning_flags is a bit set; say what its bits mean (the run checks of simulate)
+        lines += [f"  run check: {p}" for p in run_warnings(self._metrics)]
         return "\n".join(lines)
 
     def _repr_html_(self) -> str:

@@ -12,7 +12,7 @@ from .result import SimulationResult
 from .scenario import Scenario, apply_overrides, in_scenario_terms, to_config
 from .schema import user_message
 
-__all__ = ["simulate", "run_warnings"]
+__all__ = ["simulate", "run_warnings", "run_check_messages"]
 
 # The bits of the core's ``warning_flags`` metric, with what each says.
 _WARNINGS = (
@@ -38,6 +38,35 @@ def run_warnings(metrics: Mapping[str, float]) -> list[str]:
     flags = int(metrics.get("warning_flags", 0.0))
     sat = metrics.get("saturation_time", 0.0)
     return [text.format(sat=sat) for bit, text in _WARNINGS if flags & bit]
+
+
+def run_check_messages(result: Any) -> list[str]:
+    """The run checks of a finished run, one line per loop that failed one: what
+    :func:`simulate` warns of, and what ``frsmc run`` prints.
+
+    Parameters
+    ----------
+    result : SimulationResult or frsmc.vehicles.VehicleResult
+        The run; a vehicle run is checked channel by channel (each channel's own
+        ``warning_flags``).
+
+    Returns
+    -------
+    list of str
+        Each ``"run check: NAME: problem; problem"``; empty when every check passed.
+    """
+    from .vehicles.scenario import VehicleResult
+
+    name = result.scenario.name
+    if isinstance(result, VehicleResult):
+        loops = [(f"{name}, channel {c}", ch.metrics) for c, ch in result.channels.items()]
+    else:
+        loops = [(name, result.metrics())]
+    return [
+        f"run check: {label}: " + "; ".join(problems)
+        for label, metrics in loops
+        if (problems := run_warnings(metrics))
+    ]
 
 
 def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
@@ -71,14 +100,23 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     -----
     FrsmcWarning
         The run ended with its actuator limited for most of the run, its fuzzy gain at its
-        clamp, or its output outside the settling band (the ``warning_flags`` metric).
+        clamp, or its output outside the settling band (the ``warning_flags`` metric); for a
+        vehicle run, one warning per channel that failed a check. The message starts with
+        ``run check:`` (:func:`run_check_messages`), so a filter can single these out.
     """
     from .vehicles.scenario import VehicleScenario, simulate_vehicle
 
     if isinstance(scenario, VehicleScenario):
         # Typed for the single loop, the common case; a vehicle run is a VehicleResult.
         result: Any = simulate_vehicle(scenario, **overrides)
-        return result
+    else:
+        result = _simulate_linear(scenario, overrides)
+    for message in run_check_messages(result):
+        warnings.warn(message, FrsmcWarning, stacklevel=2)
+    return result
+
+
+def _simulate_linear(scenario: Scenario, overrides: dict[str, Any]) -> SimulationResult:
     s = apply_overrides(scenario, overrides)
     try:
         out = _frsmc.simulate(to_config(s))
@@ -87,8 +125,4 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     except DivergenceError as exc:
         # The core names its own path (solver.divergence_bound); say it as the Scenario does.
         raise DivergenceError(user_message(str(exc), "python"), t=exc.t, state=exc.state) from exc
-    result = SimulationResult._from_native(out, s)
-    problems = run_warnings(out["metrics"])
-    if problems:
-        warnings.warn(f"run check: {s.name}: " + "; ".join(problems), FrsmcWarning, stacklevel=2)
-    return result
+    return SimulationResult._from_native(out, s)

@@ -27,17 +27,14 @@ from typing import Any
 
 import numpy as np
 
+from ._files import figure_bytes
 from .batch import BatchResult, monte_carlo
 from .errors import ConfigError, FrsmcError
 from .executors import MissingDaskError, connect, local_cluster
 from .scenario import Scenario
 from .scenarios import paper_diving, paper_steering
 from .vehicles.scenario import VehicleBatchResult, VehicleScenario
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+from .vehicles.scenario_file import is_vehicle_file
 
 __all__ = [
     "add_parser",
@@ -187,11 +184,11 @@ class ScenarioFileFactory:
         ConfigError
             The file cannot be read or is not a valid scenario (naming the key).
         """
-        from .scenario_file import load_scenario
+        from .scenario_file import load_scenario, parse_toml
 
         load_scenario(path)  # the file's own errors, named as load_scenario names them
         text = Path(path).read_text(encoding="utf-8")
-        return cls(tomllib.loads(text), source=str(path))
+        return cls(parse_toml(text, source=str(path)), source=str(path))
 
     def check(self, keys: Sequence[str]) -> None:
         """Check that every key names a number of the file (or a new key of an existing table).
@@ -300,8 +297,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         ),
     )
     p.add_argument(
+        "file",
+        nargs="?",
+        default=None,
+        metavar="FILE.toml",
+        help="the scenario file to sweep (the same as --scenario FILE.toml)",
+    )
+    p.add_argument(
         "--scenario",
-        default="steering",
+        default=None,
         help="a scenario TOML file, or the paper's preset steering or diving (default: steering)",
     )
     p.add_argument(
@@ -365,6 +369,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="start a local Dask cluster of N worker processes for the sweep (frsmc[dask])",
     )
     p.add_argument("--out", default="frsmc-sweep", help="output folder (default: frsmc-sweep)")
+    p.add_argument(
+        "--force", action="store_true", help="replace output files that exist (never via links)"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
     p.set_defaults(func=run)
     return p
@@ -402,6 +409,22 @@ def _range_ok(name: str, rng: tuple[float, float]) -> None:
     lo, hi = rng
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
         raise ConfigError(f"--{name}: expected finite LO <= HI, got {lo:g} {hi:g}", field=name)
+
+
+#: The files a sweep writes (``sweep.json`` for a vehicle scenario only).
+SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.json")
+
+
+def _spec(args: argparse.Namespace) -> str:
+    """What to sweep: the positional ``FILE.toml`` or ``--scenario`` (steering if neither)."""
+    file = getattr(args, "file", None)
+    if file is not None and args.scenario is not None:
+        raise ConfigError(
+            f"--scenario: give the scenario once, as FILE.toml or as --scenario, got {file!r} "
+            f"and --scenario {args.scenario!r}",
+            field="scenario",
+        )
+    return file or args.scenario or "steering"
 
 
 def _factory(spec: str) -> tuple[str, Callable[..., Any], str | None]:
@@ -526,9 +549,17 @@ def run(args: argparse.Namespace) -> int:
         error), 2 bad input (also a missing ``frsmc[dask]``), 130 interrupted by Ctrl-C
         (the outstanding work cancelled, a cluster started here closed, nothing written).
     """
+    from ._files import refuse_existing
+
     study = None
     try:
-        label, factory, preset = _factory(args.scenario)
+        spec = _spec(args)
+        label, factory, preset = _factory(spec)
+        out = Path(args.out)
+        vehicle = isinstance(factory, ScenarioFileFactory) and is_vehicle_file(factory.data)
+        names = SWEEP_FILES if vehicle else SWEEP_FILES[:2]
+        # every output checked before the sweep, not after it
+        refuse_existing([out / n for n in names], getattr(args, "force", False))
         overrides: dict[str, Any] = {}
         if args.t_final is not None:
             overrides["t_final"] = args.t_final
@@ -538,11 +569,7 @@ def run(args: argparse.Namespace) -> int:
             ranges = _ranges(args, preset)
             if not ranges:
                 if preset is None:
-                    raise ConfigError(
-                        "--range: a scenario file needs at least one range, KEY=LO:HI with a "
-                        "TOML key of the file (e.g. --range plant.A[0][0]=-0.9:-0.7)",
-                        field="range",
-                    )
+                    raise ConfigError(_no_range_message(factory), field="range")
                 ranges = dict(DEFAULT_RANGES[preset])
             if isinstance(factory, ScenarioFileFactory):
                 factory.check(list(ranges))
@@ -576,13 +603,17 @@ def run(args: argparse.Namespace) -> int:
 
     if not isinstance(result, BatchResult):
         return _write_vehicle_sweep(result, args, label, elapsed, factory())
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     csv = out / "sweep.csv"
     png = out / "sweep.png"
-    result.to_csv(csv)
     axes = plot_robustness(result, title=f"frsmc sweep, {label} (seed {args.seed})")
-    axes.flat[0].figure.savefig(png, dpi=110)
+    try:
+        _write(
+            [(csv, _csv_text(result.to_csv)), (png, figure_bytes(axes.flat[0].figure, "png", 110))],
+            args,
+        )
+    except (FrsmcError, OSError) as exc:
+        print(f"frsmc sweep: error: {exc}", file=sys.stderr)
+        return 2
     if not args.quiet:
         where = (
             f"on {args.scheduler}"
@@ -596,6 +627,35 @@ def run(args: argparse.Namespace) -> int:
             f"wrote {csv} and {png}"
         )
     return 0
+
+
+def _no_range_message(factory: Any) -> str:
+    nominal = factory() if isinstance(factory, ScenarioFileFactory) else None
+    if isinstance(nominal, VehicleScenario):
+        return (
+            "--range: a vehicle scenario file needs --uncertainty default (the robustness "
+            "study's vehicle uncertainty) or at least one range, KEY=LO:HI with a TOML key of "
+            "the file (e.g. --range vehicle.current_speed=0:1 or --range "
+            "channels[0].controller.boundary_layer=0.02:0.1)"
+        )
+    return (
+        "--range: a scenario file needs at least one range, KEY=LO:HI with a TOML key of "
+        "the file (e.g. --range plant.A[0][0]=-0.9:-0.7)"
+    )
+
+
+def _csv_text(write: Callable[[Any], None]) -> str:
+    import io
+
+    buf = io.StringIO(newline="")
+    write(buf)
+    return buf.getvalue()
+
+
+def _write(contents: Sequence[tuple[Path, bytes | str]], args: argparse.Namespace) -> None:
+    from ._files import write_files
+
+    write_files(contents, getattr(args, "force", False))
 
 
 # ---------------------------------------------------------------- vehicle files
@@ -628,7 +688,7 @@ def _uncertainty_study(
     if not isinstance(nominal, VehicleScenario):
         raise ConfigError(
             "--uncertainty: applies to vehicle scenario files (with [vehicle] and "
-            f"[[channels]]), got {args.scenario!r}",
+            f"[[channels]]), got {_spec(args)!r}",
             field="uncertainty",
         )
     trim = nominal.trim
@@ -709,8 +769,8 @@ def _write_vehicle_sweep(
     result: Any, args: argparse.Namespace, label: str, elapsed: float, nominal: Any
 ) -> int:
     import csv as _csv
-    import json
 
+    from ._json import json_text
     from .vehicles import RobustnessResult
     from .vehicles.run_files import channel_metric_units
 
@@ -720,8 +780,7 @@ def _write_vehicle_sweep(
         units[name] = channel_metric_units(output, fin)
 
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    csv_path, png = out / "sweep.csv", out / "sweep.png"
+    csv_path, png, json_path = (out / n for n in SWEEP_FILES)
     if isinstance(result, RobustnessResult):
         params, metrics = result.draws, result.metrics["frsmc"]
         errors = result.errors["frsmc"]
@@ -730,7 +789,7 @@ def _write_vehicle_sweep(
         fig = getattr(fig, "figure", fig)
         if isinstance(fig, np.ndarray):
             fig = fig.flat[0].figure
-        result.to_json(out / "sweep.json")
+        json_doc = result.to_json() + "\n"
     else:
         assert isinstance(result, VehicleBatchResult)
         params, metrics, errors, ok = result.parameters, result.metrics, result.errors, result.ok
@@ -738,27 +797,32 @@ def _write_vehicle_sweep(
             result, title=f"frsmc sweep, {label} (seed {args.seed})", units=units
         )
         summary = vehicle_sweep_summary(metrics, ok)
-        (out / "sweep.json").write_text(
-            json.dumps(
-                {"runs": len(result), "failed": result.n_failed, "channels": summary},
-                indent=2,
-                default=lambda v: None,
-            )
-            + "\n",
-            encoding="utf-8",
-        )
+        json_doc = json_text({"runs": len(result), "failed": result.n_failed, "channels": summary})
     header, rows = _vehicle_table(params, metrics, errors)
-    with open(csv_path, "w", newline="", encoding="utf-8") as fh:
+
+    def write_csv(fh: Any) -> None:
         w = _csv.writer(fh)
         w.writerow(header)
         for row in rows:
             w.writerow([repr(v) if isinstance(v, float) else v for v in row])
-    fig.savefig(png, dpi=110)
+
+    try:
+        _write(
+            [
+                (csv_path, _csv_text(write_csv)),
+                (png, figure_bytes(fig, "png", 110)),
+                (json_path, json_doc),
+            ],
+            args,
+        )
+    except (FrsmcError, OSError) as exc:
+        print(f"frsmc sweep: error: {exc}", file=sys.stderr)
+        return 2
     if not args.quiet:
         n_failed = int((~ok).sum())
         print(
             f"{len(errors)} {label} runs in {elapsed:.2f} s, {n_failed} failed; wrote "
-            f"{csv_path}, {png} and {out / 'sweep.json'}"
+            f"{csv_path}, {png} and {json_path}"
         )
         for ch, stats in vehicle_sweep_summary(metrics, ok).items():
             ts, os_, fin = stats["settling_time"], stats["overshoot"], stats["max_abs_fin"]

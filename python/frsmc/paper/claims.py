@@ -41,7 +41,7 @@ __all__ = [
     "diving_claims",
     "design_claims",
     "design_table",
-    "chattering_index",
+    "chatter_amplitude",
     "PAPER_DESIGN",
 ]
 
@@ -199,7 +199,7 @@ def run_paper(
 # ---------------------------------------------------------------- measures
 
 
-def chattering_index(t: Any, u: Any, window: float = 0.1) -> float:
+def chatter_amplitude(t: Any, u: Any, window: float = 0.1) -> float:
     """How much ``u`` chatters: the 95th percentile of ``|u - its moving average|``.
 
     The moving average is centred, over ``window`` seconds. A smooth control gives a value
@@ -461,12 +461,12 @@ def diving_claims(runs: PaperRuns) -> list[Claim]:
     ok = True
     for e in etas:
         r = res[e]
-        c = chattering_index(r.t, r.u)
+        c = chatter_amplitude(r.t, r.u)
         peak = float(np.max(np.abs(r.u)))
-        entry = {"chattering_index": c, "peak_delta_s": peak}
+        entry = {"chatter_amplitude": c, "peak_delta_s": peak}
         if e in runs.diving_sign:
             s = runs.diving_sign[e]
-            entry["chattering_index_sgn"] = chattering_index(s.t, s.u)
+            entry["chatter_amplitude_sgn"] = chatter_amplitude(s.t, s.u)
             entry["total_variation_sgn"] = s.metrics()["total_variation"]
         entry["total_variation"] = r.metrics()["total_variation"]
         chatter[e] = entry
@@ -476,8 +476,8 @@ def diving_claims(runs: PaperRuns) -> list[Claim]:
             "diving.no_chattering",
             "Section IV.2: 'applying the boundary layer technique, the system chattering "
             "problem is greatly eliminated'",
-            "chattering index of delta_s (95th percentile of |delta_s - its 0.1 s moving "
-            "average|) <= 1 % of peak |delta_s|, for every eta; the ideal sgn law's index "
+            "chatter amplitude of delta_s (95th percentile of |delta_s - its 0.1 s moving "
+            "average|) <= 1 % of peak |delta_s|, for every eta; the ideal sgn law's amplitude "
             "is given for comparison",
             _by_eta(chatter),
             ok,

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .claims import PaperRuns, chattering_index
+from .claims import PaperRuns, chatter_amplitude
 from .figures import CAPTIONS, CONTROLLERS, SIGN_GAIN
 from .vehicle_section import vehicle_markdown
 
@@ -43,7 +43,7 @@ def comparison_table(runs: PaperRuns) -> list[dict[str, Any]]:
                     "final_error": m["final_error"],
                     "max_abs_u": m["max_abs_u"],
                     "total_variation": m["total_variation"],
-                    "chattering_index": chattering_index(res.t, res.u),
+                    "chatter_amplitude": chatter_amplitude(res.t, res.u),
                 }
             )
     return rows
@@ -83,8 +83,9 @@ def comparison_description(runs: PaperRuns) -> str:
         "sgn: it tracks as well as FRSMC but chatters. The law is evaluated at every RK4 "
         "stage and delta_r is recorded at the grid points, so once the sgn law switches "
         "within every step its recorded delta_r can sit on one side (the flat stretches after "
-        "about 39 s): its recorded total variation understates its chattering. The chattering "
-        "index is the 95th percentile of |delta_r - its 0.1 s moving average|."
+        "about 39 s): its recorded total variation understates its chattering. The chatter "
+        "amplitude is the 95th percentile of |delta_r - its 0.1 s moving average| (not the "
+        "chattering_index metric, total variation per second)."
     )
 
 
@@ -187,14 +188,14 @@ def report_markdown(report: Mapping[str, Any], fmt: str) -> str:
         comp["description"],
         "",
         "| controller | case | max abs error (rad) | IAE (rad s) | final error (rad) | "
-        "peak abs delta_r (rad) | total variation (rad) | chattering index (rad) |",
+        "peak abs delta_r (rad) | total variation (rad) | chatter amplitude (rad) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in comp["rows"]:
         lines.append(
             f"| {r['controller']} | {r['case']} | {_fmt(r['max_abs_error'])} | {_fmt(r['iae'])} | "
             f"{_fmt(r['final_error'])} | {_fmt(r['max_abs_u'])} | {_fmt(r['total_variation'])} | "
-            f"{_fmt(r['chattering_index'])} |"
+            f"{_fmt(r['chatter_amplitude'])} |"
         )
     if "vehicle" in report:
         lines += vehicle_markdown(report["vehicle"])

@@ -7,16 +7,19 @@ against the baseline on the REMUS 100, ``vehicle.json``), and the acceptance rep
 
 from __future__ import annotations
 
-import json
 import platform
+import re
+import warnings
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 from .._coerce import count
+from .._files import figure_bytes, refuse_existing, write_bytes, write_text
 from .._frsmc import __version__
+from .._json import json_text
 from ..design import classic_surface
-from ..errors import ConfigError
+from ..errors import ConfigError, FrsmcWarning
 from .claims import ETAS, Claim, check_claims, design_table, paper_tasks, run_tasks
 from .figures import CONTROLLERS, FIGURES, SIGN_GAIN, figure_tasks
 from .report import comparison_description, comparison_table, report_markdown
@@ -115,6 +118,7 @@ def reproduce(
     dpi: int = 110,
     progress: Callable[..., Iterable[Any]] | None = None,
     figures: Sequence[str] | None = None,
+    force: bool = False,
 ) -> dict[str, Any]:
     """Run the paper's experiments, draw the figures and write the report.
 
@@ -132,6 +136,10 @@ def reproduce(
     figures : sequence of str, optional
         Only these figure stems (of :data:`frsmc.paper.figures.FIGURES`); all by default.
         The report and its claims are always complete.
+    force : bool
+        Replace files that exist; without it an existing output file is an error, raised
+        before anything runs. Either way a file is created new, never written through a
+        link (:mod:`frsmc._files`).
 
     Returns
     -------
@@ -143,7 +151,8 @@ def reproduce(
     Raises
     ------
     ConfigError
-        A bad ``fmt``, ``dpi`` or figure name.
+        A bad ``fmt``, ``dpi`` or figure name, or an output file that exists without
+        ``force``.
     """
     if fmt not in ("png", "pdf"):
         raise ConfigError(f"format: expected 'png' or 'pdf', got {fmt!r}", field="format")
@@ -155,23 +164,31 @@ def reproduce(
             f"figures: unknown figure {unknown[0]!r}; known: {', '.join(FIGURES)}", field="figures"
         )
     out = Path(out_dir)
+    # every output checked before the runs (minutes of them), not when it is written
+    names = [f"{stem}.{fmt}" for stem in wanted] + ["vehicle.json", "report.json", "report.md"]
+    refuse_existing([out / n for n in names], force)
     out.mkdir(parents=True, exist_ok=True)
     wrap = progress or _identity
 
-    tasks = paper_tasks(ETAS) + comparison_tasks(COMPARISON_ETA)
-    runs = run_tasks(tasks, progress=wrap)
+    comparison = comparison_tasks(COMPARISON_ETA)
+    with warnings.catch_warnings():
+        # The comparison's classic surface is drawn *because* it fails the run checks (its
+        # gain pinned at k_max, never settled): report.md says so; a warning would not.
+        pattern = re.escape(f"run check: {CONTROLLERS[1]}")
+        warnings.filterwarnings("ignore", message=pattern, category=FrsmcWarning)
+        runs = run_tasks(paper_tasks(ETAS) + comparison, progress=wrap)
     claims: list[Claim] = check_claims(runs)
 
     # The vehicle section: the reference manoeuvre by both autopilots (two runs, ~2 s).
     vehicle = vehicle_comparison()
-    vehicle.to_json(out / "vehicle.json")
+    write_text(out / "vehicle.json", json_text(vehicle.to_dict()), force)
 
     drawn = []
     tasks_all = figure_tasks(runs, COMPARISON_ETA) + vehicle_figure_tasks(vehicle)
     jobs = [(stem, make) for stem, make in tasks_all if stem in wanted]
     for stem, make in wrap(jobs, total=len(jobs), desc="figures"):
         fig = make()
-        fig.savefig(out / f"{stem}.{fmt}", dpi=dpi)
+        write_bytes(out / f"{stem}.{fmt}", figure_bytes(fig, fmt, dpi), force)
         drawn.append(stem)
 
     sources: dict[str, str] = {}
@@ -203,6 +220,6 @@ def reproduce(
             "sources": sources,
         },
     }
-    (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
-    (out / "report.md").write_text(report_markdown(report, fmt), encoding="utf-8")
+    write_text(out / "report.json", json_text(report), force)
+    write_text(out / "report.md", report_markdown(report, fmt), force)
     return report

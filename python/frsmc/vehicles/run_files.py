@@ -5,7 +5,6 @@ and the 3-D path)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -180,28 +179,15 @@ def write_vehicle_run(
 
     from .. import cli
     from .._coerce import count
+    from .._files import figure_bytes, refuse_existing, write_files
+    from .._json import json_text
     from ..metrics import METRICS
     from ..plot import tex_safe
 
     out = Path(out)
     paths = [out / name.format(fmt=fmt) for name in VEHICLE_RUN_FILES]
-    cli._refuse_existing(paths, force)
-    out.mkdir(parents=True, exist_ok=True)
+    refuse_existing(paths, force)
     csv_every = count(csv_every, "csv_every")
-    csv_path, npz, metrics, design_txt, states, channels, path = paths
-    written: list[Path] = []
-    cols = _columns(result)
-    rows = cli._rows(len(result), csv_every)
-    with cli._new_file(csv_path, force=force) as fh:
-        np.savetxt(
-            fh,
-            np.column_stack([c for _, c in cols])[rows],
-            delimiter=",",
-            header=cli._csv_header([n for n, _ in cols]),
-            comments="",
-            fmt="%.17g",
-        )
-    written.append(csv_path)
     arrays: dict[str, Any] = {
         "t": result.t,
         "x": result.x,
@@ -211,9 +197,6 @@ def write_vehicle_run(
     }
     for name, ch in result.channels.items():
         arrays.update({f"{name}.{sig}": getattr(ch, sig) for sig in _SIGNALS})
-    with cli._new_file(npz, binary=True, force=force) as fh:
-        np.savez(fh, **arrays)
-    written.append(npz)
     report = {
         "scenario": result.scenario.name,
         "steps": result.steps,
@@ -223,7 +206,7 @@ def write_vehicle_run(
                 "input": ch.input,
                 "output": ch.output,
                 "states": list(ch.states),
-                "metrics": {k: (v if np.isfinite(v) else None) for k, v in ch.metrics.items()},
+                "metrics": ch.metrics,
                 "units": channel_metric_units(ch.output, ch.input),
                 "signal_units": channel_units(ch),
             }
@@ -232,18 +215,21 @@ def write_vehicle_run(
         "definitions": {k: m.definition for k, m in METRICS.items()},
         "csv_every": csv_every,
     }
-    with cli._new_file(metrics, force=force) as fh:
-        fh.write(json.dumps(report, indent=2) + "\n")
-    written.append(metrics)
-    with cli._new_file(design_txt, force=force) as fh:
-        fh.write(_design_text(result.scenario) + "\n")
-    written.append(design_txt)
-
+    # Every figure is drawn before the first file is written: a name matplotlib cannot
+    # draw must not leave a half-written folder.
     title = tex_safe(result.scenario.name)
-    written.append(cli._save(_states_figure(result, title, Figure), states, fmt, dpi, force))
-    written.append(cli._save(_channels_figure(result, title, Figure), channels, fmt, dpi, force))
-    written.append(cli._save(_path_figure(result, title, Figure), path, fmt, dpi, force))
-    return written
+    figures = [
+        figure_bytes(make(result, title, Figure), fmt, dpi)
+        for make in (_states_figure, _channels_figure, _path_figure)
+    ]
+    contents: list[bytes | str] = [
+        cli.csv_text(_columns(result), cli._rows(len(result), csv_every)),
+        cli.npz_bytes(arrays),
+        json_text(report),
+        _design_text(result.scenario) + "\n",
+        *figures,
+    ]
+    return write_files(list(zip(paths, contents, strict=True)), force)
 
 
 def _states_figure(result: Any, title: str, Figure: Any) -> Any:
@@ -297,6 +283,8 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
 
 
 def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
+    from ..plot import tex_safe
+
     chans = list(result.channels.values())
     fig = Figure(figsize=(14.0, 3.2 * len(chans) + 0.6), layout="constrained")
     ax = np.atleast_2d(fig.subplots(len(chans), 4, sharex=True, squeeze=False))
@@ -309,20 +297,21 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
         a = ax[r, 0]
         a.plot(t, ys(ch.y), label=f"{ch.output} - trim")
         a.plot(t, ys(ch.y_ref), "--", label="reference y_ref")
-        a.set_ylabel(f"{ch.name}: y ({yu})")
+        label = tex_safe(ch.name)  # a user's name, drawn as written, never as mathtext
+        a.set_ylabel(f"{label}: y ({yu})")
         a.legend(fontsize="small")
         a = ax[r, 1]
         a.plot(t, np.degrees(ch.u_command), lw=0.8, alpha=0.7, label="u command")
         a.plot(t, np.degrees(ch.u), label="u (limited)")
         a.plot(t, np.degrees(ch.u_nominal), ":", lw=0.8, label="u_nominal")
-        a.set_ylabel(f"{ch.name}: fin {ch.input} - trim (deg)")
+        a.set_ylabel(f"{label}: fin {ch.input} - trim (deg)")
         a.legend(fontsize="small")
         a = ax[r, 2]
         a.plot(t, ch.sigma)
-        a.set_ylabel(f"{ch.name}: sigma ({units['sigma'] or '-'})")
+        a.set_ylabel(f"{label}: sigma ({units['sigma'] or '-'})")
         a = ax[r, 3]
         a.plot(t, ch.k)
-        a.set_ylabel(f"{ch.name}: k ({units['k'] or '-'})")
+        a.set_ylabel(f"{label}: k ({units['k'] or '-'})")
         if ch.kind != "frsmc":
             a.set_title("baseline: no switching gain", fontsize="small")
     for a in ax[-1]:
