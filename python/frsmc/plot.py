@@ -102,12 +102,39 @@ def signal_values(result: Any, name: str) -> np.ndarray:
     )
 
 
+def signal_units(input_unit: str, output_unit: str) -> dict[str, str]:
+    """The unit of every recorded signal of a loop: the one source of the units in CSV
+    headers, plots, ``metrics.json`` and the docs (linear scenarios and vehicle channels).
+
+    ``sigma`` is in ``[u]*s`` and ``k`` in ``[u]`` whatever the output:
+    ``sigma' = g^T b u + ...`` and ``u_s = -(g^T b)^-1 k sat(sigma / phi)`` (eqs. 5, 13,
+    18), and every frsmc design has ``g^T b = 1`` (a number), so a boundary layer ``phi`` is
+    in ``[u]*s`` too. A depth channel's sigma is therefore in rad*s, not m.
+
+    Parameters
+    ----------
+    input_unit : str
+        The unit of the loop's input ``u`` (``""`` when not given).
+    output_unit : str
+        The unit of its output ``y`` (``""`` when not given).
+
+    Returns
+    -------
+    dict of str to str
+        ``y``, ``y_ref``, ``error``, ``u``, ``u_nominal``, ``u_switch``, ``u_command``,
+        ``sigma``, ``k`` (``""`` where the unit is not known).
+    """
+    u, y = str(input_unit), str(output_unit)
+    out = {name: y for name in ("y", "y_ref", "error")}
+    out.update({name: u for name in ("u", "u_nominal", "u_switch", "k", "u_command")})
+    out["sigma"] = f"{u}*s" if u else ""
+    return out
+
+
 def signal_unit(scenario: Any, name: str) -> str:
     """The unit of a signal in a scenario's units (``""`` where the scenario gives none).
 
-    ``sigma`` is in ``[u]*s`` and ``k`` in ``[u]``: ``sigma' = g^T b u + ...`` and
-    ``u_s = -(g^T b)^-1 k sat(sigma / phi)`` (eqs. 5, 13, 18), and every frsmc design has
-    ``g^T b = 1``.
+    The signals' units are :func:`signal_units`'.
 
     Parameters
     ----------
@@ -124,18 +151,11 @@ def signal_unit(scenario: Any, name: str) -> str:
 
     names = tuple(scenario.state_names or ())
     units = tuple(scenario.state_units or ())
-    u = str(scenario.input_unit)
     if name == "t":
         return "s"
     if name in names:
         return units[names.index(name)] if len(units) == len(names) else ""
-    if name in ("y", "y_ref", "error"):
-        return output_unit(scenario)
-    if name in ("u", "u_nominal", "u_switch", "k", "u_command"):
-        return u
-    if name == "sigma":
-        return f"{u}*s" if u else ""
-    return ""
+    return signal_units(str(scenario.input_unit), output_unit(scenario)).get(name, "")
 
 
 def no_offset(ax: Any) -> None:

@@ -45,6 +45,8 @@ def plot_comparison(comparison: Any) -> Any:
     require("matplotlib", "plot_comparison()")
     from matplotlib.figure import Figure
 
+    from .run_files import channel_units
+
     f, b = _runs(comparison)
     m = comparison.manoeuvre
     deg = np.degrees
@@ -97,13 +99,16 @@ def plot_comparison(comparison: Any) -> Any:
     a.legend(fontsize="small")
 
     h, d = f.channel("heading"), f.channel("depth")
+    hu, du = channel_units(h), channel_units(d)  # the units of the CSV headers
     ax[2, 0].plot(f.t, h.sigma, color=_FRSMC)
-    ax[2, 0].set_ylabel("FRSMC heading sigma (rad)")
+    ax[2, 0].set_ylabel(f"FRSMC heading sigma ({hu['sigma']})")
     ax[2, 1].plot(f.t, d.sigma, color=_FRSMC)
-    ax[2, 1].set_ylabel("FRSMC depth sigma (m)")
-    ax[2, 2].plot(f.t, h.k, color=_FRSMC, label="heading k (rad/s)")
-    ax[2, 2].plot(f.t, d.k, color="C2", label="depth k (m/s)")
-    ax[2, 2].set_ylabel("FRSMC switching gain k (rad/s, m/s)")
+    ax[2, 1].set_ylabel(f"FRSMC depth sigma ({du['sigma']})")
+    ax[2, 2].plot(f.t, h.k, color=_FRSMC, label=f"heading k ({hu['k']})")
+    ax[2, 2].plot(f.t, d.k, color="C2", label=f"depth k ({du['k']})")
+    ax[2, 2].set_ylabel(
+        "FRSMC switching gain k (" + ", ".join(dict.fromkeys([hu["k"], du["k"]])) + ")"
+    )
     ax[2, 2].legend(fontsize="small")
 
     # The errors to the set point, log scale: the 2 % bands and when each autopilot enters

@@ -193,8 +193,9 @@ class ChannelDesign:
 HEADING_DESIGN = ChannelDesign(
     zeta=0.9, wn=0.5, switching=BoundaryLayer(0.05), omega=0.5, max_rate=0.02
 )
-#: The depth channel's defaults: descent limited to 0.6 m/s, a 0.2 m boundary layer (the
-#: 0.05 of the heading channel doubles the stern plane's travel for the same settling).
+#: The depth channel's defaults: descent limited to 0.6 m/s, a boundary layer of 0.2 rad*s
+#: (sigma's unit; the 0.05 of the heading channel doubles the stern plane's travel for the
+#: same settling).
 DEPTH_DESIGN = ChannelDesign(
     zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6
 )

@@ -43,16 +43,15 @@ def channel_units(channel: Any) -> dict[str, str]:
     dict of str to str
         ``y``, ``y_ref`` in the output's unit; ``u``, ``u_nominal``, ``u_switch``,
         ``u_command`` in rad (fin angles); for an FRSMC channel ``sigma`` in rad*s and ``k``
-        in rad (``sigma' = g^T b u + ...`` with ``g^T b = 1``, eqs. 5, 13, 18, as
-        :func:`frsmc.plot.signal_unit`); the baseline heading autopilot's sigma in rad/s,
-        its k 0 (no unit).
+        in rad, for depth as for heading (:func:`frsmc.plot.signal_units`, the one source);
+        the baseline heading autopilot's sigma in rad/s, its k 0 (no unit).
     """
-    y = STATE_UNITS[channel.output]
-    fin = COMMAND_UNITS[channel.input]
-    out = {"y": y, "y_ref": y, "u": fin, "u_nominal": fin, "u_switch": fin, "u_command": fin}
-    if channel.kind == "frsmc":
-        out.update(sigma=f"{fin}*s", k=fin)
-    else:
+    from ..plot import signal_units
+
+    out = signal_units(COMMAND_UNITS[channel.input], STATE_UNITS[channel.output])
+    del out["error"]
+    if channel.kind != "frsmc":
+        # Fossen's heading SMC: its sliding variable is a rate error (rad/s); no gain k
         out.update(sigma="rad/s" if channel.output == "psi" else "", k="")
     return out
 
@@ -122,8 +121,27 @@ def _design_text(scenario: Any) -> str:
         poles = getattr(d, "poles", None)
         if poles is not None:
             lines.append(f"  sliding poles eig(A_eq), eq. (8): {fmt_value(poles)}")
+            lines += [f"  note: {text}" for text in _design_notes(d)]
         lines.append("")
     return "\n".join(lines).rstrip()
+
+
+def _design_notes(design: Any) -> list[str]:
+    """What :func:`frsmc.vehicles.linearize.design_check` warns of in Python (a nearly
+    marginal sliding pole, such as the steering block's 40 000 s one), as lines of text."""
+    import warnings
+
+    from ..errors import FrsmcWarning
+    from .linearize import design_check
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", FrsmcWarning)
+        design_check(design)
+    return [
+        f"{w.message} (see docs/vehicles.md)"
+        for w in caught
+        if issubclass(w.category, FrsmcWarning)
+    ]
 
 
 def write_vehicle_run(

@@ -22,6 +22,7 @@ Example
 from __future__ import annotations
 
 import dataclasses
+import math
 import warnings
 from collections.abc import Mapping
 from typing import Any
@@ -290,7 +291,7 @@ def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
                 )
         x.setflags(write=False)
         u.setflags(write=False)
-        res = float(np.max(np.abs(design_vehicle.rhs(x, u)[2:])))
+        res = _check_equilibrium(design_vehicle, x, u, in_current)
         return Trim(state=x, command=u, residual=res, iterations=0), design_vehicle
     kw: dict[str, float] = {}
     for key in ("rpm", "speed", "heading", "depth"):
@@ -303,6 +304,32 @@ def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
         )
     with _lin._prefix("trim"):
         return design_vehicle.trim(**kw), design_vehicle
+
+
+#: The largest residual of an explicit ``[trim]``: max |d(state)/dt| over every state but
+#: the north and east positions (which a straight run changes), in the states' units per
+#: second. A trim found by ``Remus100.trim`` has at most 1e-9; the channels are designed
+#: about the trim, so one that is not an equilibrium would fly a design made elsewhere.
+TRIM_RESIDUAL_MAX = 1e-6
+
+
+def _residuals(vehicle: Remus100, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    return np.abs(np.asarray(vehicle.rhs(x, u), dtype=float)[2:])
+
+
+def _check_equilibrium(vehicle: Remus100, x: np.ndarray, u: np.ndarray, in_current: bool) -> float:
+    r = _residuals(vehicle, x, u)
+    res = float(np.max(r)) if np.all(np.isfinite(r)) else math.inf
+    if not res <= TRIM_RESIDUAL_MAX:
+        worst = STATE_NAMES[2 + int(np.nanargmax(np.where(np.isfinite(r), r, np.inf)))]
+        water = "in its current" if in_current else "in still water (trim.in_current = false)"
+        raise ConfigError(
+            f"trim.state, trim.command: not an equilibrium of the vehicle {water}: "
+            f"d{worst}/dt = {res:.3g} at it, above the {TRIM_RESIDUAL_MAX:g} an explicit trim "
+            "may have; give trim.rpm or trim.speed to have the trim found",
+            field="trim.command",
+        )
+    return res
 
 
 def _run(t: Mapping[str, Any], trim: Trim) -> dict[str, Any]:
@@ -546,6 +573,10 @@ def _trim_table(s: VehicleScenario) -> tuple[dict[str, Any], Any]:
                     t["in_current"] = True
                 return t, linearize(v, found)
     t = {"state": _lin._plain(tr.state), "command": _lin._plain(tr.command)}
+    x, u = np.asarray(tr.state, dtype=float), np.asarray(tr.command, dtype=float)
+    if np.max(_residuals(still, x, u)) > np.max(_residuals(s.vehicle, x, u)):
+        t["in_current"] = True  # a trim in the vehicle's current: checked in it when read
+        return t, linearize(s.vehicle, tr)
     return t, linearize(still, tr)
 
 
