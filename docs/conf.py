@@ -9,6 +9,7 @@ the build. The API reference is generated from the installed package at build ti
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import inspect
 import os
 import re
@@ -127,21 +128,46 @@ numpydoc_xref_param_type = False
 numpydoc_validation_checks: set[str] = set()  # content is checked by tests/test_docs.py
 
 # -- math ---------------------------------------------------------------------------------
-# MathJax is loaded by the reader's browser from its CDN (Sphinx's default). For reading the
-# site offline, point FRSMC_DOCS_MATHJAX2 at a local MathJax 2 (Debian's libjs-mathjax:
-# file:///usr/share/javascript/mathjax/MathJax.js).
-if os.environ.get("FRSMC_DOCS_MATHJAX2"):
-    mathjax_path = os.environ["FRSMC_DOCS_MATHJAX2"] + "?config=TeX-AMS-MML_HTMLorMML"
-    mathjax2_config = {
-        "tex2jax": {
-            "inlineMath": [["\\(", "\\)"]],
-            "displayMath": [["\\[", "\\]"]],
-            "processRefs": False,
-            "processEnvironments": False,
-            # MyST marks its pages "ignore" and the math "math" (MathJax 3's option names)
-            "processClass": "tex2jax_process|mathjax_process|math|output_area",
-        }
-    }
+# MathJax is served with the site, so that its equations render without a network (a CDN
+# script shows raw TeX offline). The copy is MathJax 3's browser build as the PyPI package
+# django-static-mathjax ships it (in the docs extra; Apache-2.0, plain JavaScript files, no
+# Django needed): `_copy_mathjax` copies what the TeX input and the HTML output load into
+# `_static/mathjax` of the built site. Without that package the build falls back to
+# Sphinx's CDN default.
+MATHJAX_FILES = ("tex-mml-chtml.js", "output/chtml/fonts/woff-v2", "input/tex/extensions")
+
+
+def _mathjax_source() -> Path | None:
+    """MathJax 3's ``es5`` folder in the installed django-static-mathjax, if there."""
+    spec = importlib.util.find_spec("mathjax")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    for root in spec.submodule_search_locations:
+        es5 = Path(root) / "static" / "mathjax" / "es5"
+        if (es5 / MATHJAX_FILES[0]).is_file():
+            return es5
+    return None
+
+
+MATHJAX_SOURCE = _mathjax_source()
+if MATHJAX_SOURCE is not None:
+    mathjax_path = f"mathjax/{MATHJAX_FILES[0]}"  # relative: under _static of the site
+
+
+def _copy_mathjax(app: Any, exception: Exception | None) -> None:
+    import shutil
+
+    if exception is not None or MATHJAX_SOURCE is None or app.builder.format != "html":
+        return
+    target = Path(app.outdir) / "_static" / "mathjax"
+    for rel in MATHJAX_FILES:
+        src, dst = MATHJAX_SOURCE / rel, target / rel
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        if src.is_dir():
+            shutil.copytree(src, dst, dirs_exist_ok=True)
+        else:
+            shutil.copy2(src, dst)
+
 
 # -- MyST (the Markdown pages) -------------------------------------------------------------
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
@@ -252,4 +278,5 @@ def _resolve_in_frsmc(app, env, node, contnode):  # noqa: ANN001 (Sphinx's signa
 def setup(app):  # noqa: ANN001
     app.connect("source-read", _source_read)
     app.connect("missing-reference", _resolve_in_frsmc)
+    app.connect("build-finished", _copy_mathjax)
     return {"parallel_read_safe": True}

@@ -76,10 +76,21 @@ class SimulationResult:
         )
 
     def metrics(self) -> dict[str, float]:
-        """Metrics computed by the core on every integration step (not only the recorded ones):
-        ``iae``, ``ise``, ``max_abs_error``, ``overshoot``, ``settling_time``, ``final_error``,
-        ``control_energy``, ``total_variation``, ``max_abs_u``, ``max_abs_sigma``,
-        ``saturation_time``."""
+        """Metrics computed by the core on every integration step (not only the recorded ones).
+
+        Returns
+        -------
+        dict of str to float
+            Every metric of :data:`frsmc.metrics.METRICS` (``iae``, ``ise``,
+            ``max_abs_error``, ``overshoot``, ``settling_time``, ``final_error``,
+            ``control_energy``, ``total_variation``, ``max_abs_u``, ``max_abs_sigma``,
+            ``saturation_time``, ``chattering_index``, ``max_abs_sigma_saturated``,
+            ``warning_flags``, ``max_abs_fin``, ``fin_total_variation``, ``final_value``,
+            ``iae_final``), in the core's order. Their definitions and units are
+            ``frsmc.metrics.METRICS[name].definition`` and ``.unit``, in this scenario's
+            units :meth:`metrics_table`, and on the Metrics page of the user guide
+            (``docs/guide/metrics.md``).
+        """
         return dict(self._metrics)
 
     @property
