@@ -50,10 +50,10 @@ def test_the_example_files_boundary_layers_are_in_sigmas_unit() -> None:
 
 
 def test_the_comparison_figure_labels_sigma_and_k_as_the_csv_does() -> None:
+    import dataclasses
+
     import frsmc.vehicles as fv
     from frsmc.vehicles.run_files import channel_units
-
-    import dataclasses
 
     short = dataclasses.replace(fv.REFERENCE_MANOEUVRE, t_final=4.0)
     comparison = fv.compare_autopilots(short)
