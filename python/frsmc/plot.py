@@ -27,6 +27,7 @@ __all__ = [
     "signal_values",
     "signal_label",
     "signal_unit",
+    "signal_units",
     "no_offset",
     "plot_control",
     "decimate",

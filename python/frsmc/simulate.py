@@ -102,7 +102,7 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
         The run ended with its actuator limited for most of the run, its fuzzy gain at its
         clamp, or its output outside the settling band (the ``warning_flags`` metric); for a
         vehicle run, one warning per channel that failed a check. The message starts with
-        ``run check:`` (:func:`run_check_messages`), so a filter can single these out.
+        ``run check:`` (``frsmc.simulate.run_check_messages``), so a filter can single these out.
     """
     from .vehicles.scenario import VehicleScenario, simulate_vehicle
 

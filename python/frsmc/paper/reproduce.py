@@ -139,7 +139,7 @@ def reproduce(
     force : bool
         Replace files that exist; without it an existing output file is an error, raised
         before anything runs. Either way a file is created new, never written through a
-        link (:mod:`frsmc._files`).
+        link (``frsmc._files``).
 
     Returns
     -------
