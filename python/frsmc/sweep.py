@@ -555,11 +555,6 @@ def run(args: argparse.Namespace) -> int:
     try:
         spec = _spec(args)
         label, factory, preset = _factory(spec)
-        out = Path(args.out)
-        vehicle = isinstance(factory, ScenarioFileFactory) and is_vehicle_file(factory.data)
-        names = SWEEP_FILES if vehicle else SWEEP_FILES[:2]
-        # every output checked before the sweep, not after it
-        refuse_existing([out / n for n in names], getattr(args, "force", False))
         overrides: dict[str, Any] = {}
         if args.t_final is not None:
             overrides["t_final"] = args.t_final
@@ -573,6 +568,11 @@ def run(args: argparse.Namespace) -> int:
                 ranges = dict(DEFAULT_RANGES[preset])
             if isinstance(factory, ScenarioFileFactory):
                 factory.check(list(ranges))
+        out = Path(args.out)
+        vehicle = isinstance(factory, ScenarioFileFactory) and is_vehicle_file(factory.data)
+        names = SWEEP_FILES if vehicle else SWEEP_FILES[:2]
+        # every output checked once the arguments are, before the sweep runs
+        refuse_existing([out / n for n in names], getattr(args, "force", False))
         t0 = time.perf_counter()
         with _executor(args) as executor:
             if study is not None:
