@@ -2,12 +2,14 @@
 # Sets up the package in .venv (the wheel built from this tree, with numpy and matplotlib
 # only: the "plot" extra, no test tools) and reproduces the paper: figures, root loci,
 # comparison, report.json / report.md with every claim of the paper checked.
-# Usage: bash scripts/reproduce.sh [--out DIR] [--format png|pdf]
+# Usage: bash scripts/reproduce.sh [--out DIR] [--format png|pdf] [--force]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FRSMC_EXTRAS="${FRSMC_EXTRAS:-plot}"
 source scripts/env.sh
 if [ "$#" -eq 0 ]; then
-    set -- --out out/reproduce
+    # the script's own folder, replaced on every run (frsmc reproduce itself refuses to
+    # replace files without --force)
+    set -- --out out/reproduce --force
 fi
 "$VENV/bin/frsmc" reproduce "$@"

@@ -148,6 +148,7 @@ def test_reproduce_refuses_existing_outputs_before_running(tmp_path, capsys) -> 
     assert "--force" in capsys.readouterr().err
     assert victim.read_text(encoding="utf-8") == "keep me"
     assert sorted(p.name for p in out.iterdir()) == ["report.md"]  # nothing run, nothing new
+    assert cli.build_parser("reproduce").parse_args(["reproduce", "--force"]).force
 
 
 def test_run_refuses_before_simulating(tmp_path, monkeypatch, capsys) -> None:

@@ -2,7 +2,7 @@
 
 Subcommands:
 
-``frsmc reproduce [--out DIR] [--format png|pdf] [--quiet]``
+``frsmc reproduce [--out DIR] [--format png|pdf] [--force] [--quiet]``
     The paper's Figures 6-14, the root loci, a comparison figure, the REMUS 100 autopilots
     (FRSMC against the baseline, ``vehicle.json``) and ``report.json`` / ``report.md`` with
     every claim checked (see :mod:`frsmc.reproduce`).
@@ -14,9 +14,12 @@ Subcommands:
     never through a link; existing ones are replaced only with ``--force``.
 ``frsmc design SCENARIO.toml``
     Print the design table (Steps 1-6) and the resulting surface and control law.
-``frsmc sweep [--scenario FILE.toml|steering|diving] [--range KEY=LO:HI ...] [-n N] ...``
+``frsmc sweep [FILE.toml | --scenario FILE.toml|steering|diving] [--range KEY=LO:HI ...] ...``
     Monte Carlo robustness sweep of any scenario file (:mod:`frsmc.sweep`), in process, on
     ``--dask-local N`` processes or a Dask cluster at ``--scheduler tcp://HOST:8786``.
+
+``run``, ``sweep`` and ``reproduce`` check every output file before they run, replace an
+existing one only with ``--force`` and never write through a link (``frsmc._files``).
 
 Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are reported),
 2 on a bad input or an unwritable output, 3 when a run diverges, 130 on Ctrl-C.
@@ -105,6 +108,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         dpi=args.dpi,
         progress=make_progress(args.quiet),
         figures=args.figures,
+        force=args.force,
     )
     claims = report["claims"]
     passed = sum(1 for c in claims if c["passed"])
@@ -480,6 +484,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         default=None,
         help="draw only these figures (e.g. fig06_steering_heading root_locus_diving); the "
         "report is always complete",
+    )
+    p.add_argument(
+        "--force", action="store_true", help="replace output files that exist (never via links)"
     )
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_cmd_reproduce)
