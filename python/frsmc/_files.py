@@ -56,6 +56,19 @@ def new_file(path: Path, *, binary: bool = False, force: bool = False) -> Iterat
     A link in the way (or, with ``force``, any file) is removed first, and the file is opened
     with ``O_EXCL | O_NOFOLLOW``, so the write cannot land anywhere else: a link planted
     between the check and the write makes the open fail rather than follow it.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    binary : bool
+        Open it for bytes (text, UTF-8, otherwise).
+    force : bool
+        Replace a file that exists.
+
+    Yields
+    ------
+    file object
     """
     path = Path(path)
     if path.is_symlink() or (force and path.is_file()):
@@ -73,20 +86,63 @@ def new_file(path: Path, *, binary: bool = False, force: bool = False) -> Iterat
 
 
 def write_bytes(path: Path, data: bytes, force: bool) -> Path:
-    """``data`` into a new file (:func:`new_file`)."""
+    """``data`` into a new file (:func:`new_file`).
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    data : bytes
+        Its contents.
+    force : bool
+        Replace a file that exists.
+
+    Returns
+    -------
+    Path
+    """
     with new_file(path, binary=True, force=force) as fh:
         fh.write(data)
     return path
 
 
 def write_text(path: Path, text: str, force: bool) -> Path:
-    """``text`` into a new UTF-8 file (:func:`new_file`)."""
+    """``text`` into a new UTF-8 file (:func:`new_file`).
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    text : str
+        Its contents.
+    force : bool
+        Replace a file that exists.
+
+    Returns
+    -------
+    Path
+    """
     return write_bytes(path, text.encode("utf-8"), force)
 
 
 def figure_bytes(fig: Any, fmt: str, dpi: int) -> bytes:
     """``fig`` drawn into memory: drawing is where a bad label fails (mathtext), so a
-    command draws every figure before it writes its first file."""
+    command draws every figure before it writes its first file.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+        The figure.
+    fmt : str
+        ``"png"`` or ``"pdf"``.
+    dpi : int
+        Resolution.
+
+    Returns
+    -------
+    bytes
+        The file's contents.
+    """
     import io
 
     buf = io.BytesIO()
