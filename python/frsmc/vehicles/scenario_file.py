@@ -54,6 +54,7 @@ __all__ = [
     "is_vehicle_file",
     "vehicle_scenario_from_dict",
     "dumps_vehicle_scenario",
+    "TRIM_RESIDUAL_MAX",
 ]
 
 #: The named linear blocks a channel may be designed on: states, input, output.
