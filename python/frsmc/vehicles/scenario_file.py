@@ -307,9 +307,9 @@ def _trim(t: Mapping[str, Any], vehicle: Remus100) -> tuple[Trim, Remus100]:
         return design_vehicle.trim(**kw), design_vehicle
 
 
-#: The largest residual of an explicit ``[trim]``: max |d(state)/dt| over every state but
-#: the north and east positions (which a straight run changes), in the states' units per
-#: second. A trim found by ``Remus100.trim`` has at most 1e-9; the channels are designed
+#: The largest residual of an explicit ``[trim]``: the largest ``abs(d(state)/dt)`` over every
+#: state but the north and east positions (which a straight run changes), in the states'
+#: units per second. A trim found by ``Remus100.trim`` has at most 1e-9; the channels are designed
 #: about the trim, so one that is not an equilibrium would fly a design made elsewhere.
 TRIM_RESIDUAL_MAX = 1e-6
 
