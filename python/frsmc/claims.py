@@ -13,7 +13,7 @@ from .paper.claims import (
     PAPER_DESIGN,
     Claim,
     PaperRuns,
-    chattering_index,
+    chatter_amplitude,
     check_claims,
     design_claims,
     design_table,
@@ -39,7 +39,7 @@ __all__ = [
     "diving_claims",
     "design_claims",
     "design_table",
-    "chattering_index",
+    "chatter_amplitude",
     "PAPER_DESIGN",
 ]
 

@@ -5,7 +5,6 @@ and the 3-D path)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -44,16 +43,15 @@ def channel_units(channel: Any) -> dict[str, str]:
     dict of str to str
         ``y``, ``y_ref`` in the output's unit; ``u``, ``u_nominal``, ``u_switch``,
         ``u_command`` in rad (fin angles); for an FRSMC channel ``sigma`` in rad*s and ``k``
-        in rad (``sigma' = g^T b u + ...`` with ``g^T b = 1``, eqs. 5, 13, 18, as
-        :func:`frsmc.plot.signal_unit`); the baseline heading autopilot's sigma in rad/s,
-        its k 0 (no unit).
+        in rad, for depth as for heading (:func:`frsmc.plot.signal_units`, the one source);
+        the baseline heading autopilot's sigma in rad/s, its k 0 (no unit).
     """
-    y = STATE_UNITS[channel.output]
-    fin = COMMAND_UNITS[channel.input]
-    out = {"y": y, "y_ref": y, "u": fin, "u_nominal": fin, "u_switch": fin, "u_command": fin}
-    if channel.kind == "frsmc":
-        out.update(sigma=f"{fin}*s", k=fin)
-    else:
+    from ..plot import signal_units
+
+    out = signal_units(COMMAND_UNITS[channel.input], STATE_UNITS[channel.output])
+    del out["error"]
+    if channel.kind != "frsmc":
+        # Fossen's heading SMC: its sliding variable is a rate error (rad/s); no gain k
         out.update(sigma="rad/s" if channel.output == "psi" else "", k="")
     return out
 
@@ -123,8 +121,27 @@ def _design_text(scenario: Any) -> str:
         poles = getattr(d, "poles", None)
         if poles is not None:
             lines.append(f"  sliding poles eig(A_eq), eq. (8): {fmt_value(poles)}")
+            lines += [f"  note: {text}" for text in _design_notes(d)]
         lines.append("")
     return "\n".join(lines).rstrip()
+
+
+def _design_notes(design: Any) -> list[str]:
+    """What :func:`frsmc.vehicles.linearize.design_check` warns of in Python (a nearly
+    marginal sliding pole, such as the steering block's 40 000 s one), as lines of text."""
+    import warnings
+
+    from ..errors import FrsmcWarning
+    from .linearize import design_check
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", FrsmcWarning)
+        design_check(design)
+    return [
+        f"{w.message} (see docs/vehicles.md)"
+        for w in caught
+        if issubclass(w.category, FrsmcWarning)
+    ]
 
 
 def write_vehicle_run(
@@ -180,28 +197,15 @@ def write_vehicle_run(
 
     from .. import cli
     from .._coerce import count
+    from .._files import figure_bytes, refuse_existing, write_files
+    from .._json import json_text
     from ..metrics import METRICS
     from ..plot import tex_safe
 
     out = Path(out)
     paths = [out / name.format(fmt=fmt) for name in VEHICLE_RUN_FILES]
-    cli._refuse_existing(paths, force)
-    out.mkdir(parents=True, exist_ok=True)
+    refuse_existing(paths, force)
     csv_every = count(csv_every, "csv_every")
-    csv_path, npz, metrics, design_txt, states, channels, path = paths
-    written: list[Path] = []
-    cols = _columns(result)
-    rows = cli._rows(len(result), csv_every)
-    with cli._new_file(csv_path, force=force) as fh:
-        np.savetxt(
-            fh,
-            np.column_stack([c for _, c in cols])[rows],
-            delimiter=",",
-            header=cli._csv_header([n for n, _ in cols]),
-            comments="",
-            fmt="%.17g",
-        )
-    written.append(csv_path)
     arrays: dict[str, Any] = {
         "t": result.t,
         "x": result.x,
@@ -211,9 +215,6 @@ def write_vehicle_run(
     }
     for name, ch in result.channels.items():
         arrays.update({f"{name}.{sig}": getattr(ch, sig) for sig in _SIGNALS})
-    with cli._new_file(npz, binary=True, force=force) as fh:
-        np.savez(fh, **arrays)
-    written.append(npz)
     report = {
         "scenario": result.scenario.name,
         "steps": result.steps,
@@ -223,7 +224,7 @@ def write_vehicle_run(
                 "input": ch.input,
                 "output": ch.output,
                 "states": list(ch.states),
-                "metrics": {k: (v if np.isfinite(v) else None) for k, v in ch.metrics.items()},
+                "metrics": ch.metrics,
                 "units": channel_metric_units(ch.output, ch.input),
                 "signal_units": channel_units(ch),
             }
@@ -232,18 +233,21 @@ def write_vehicle_run(
         "definitions": {k: m.definition for k, m in METRICS.items()},
         "csv_every": csv_every,
     }
-    with cli._new_file(metrics, force=force) as fh:
-        fh.write(json.dumps(report, indent=2) + "\n")
-    written.append(metrics)
-    with cli._new_file(design_txt, force=force) as fh:
-        fh.write(_design_text(result.scenario) + "\n")
-    written.append(design_txt)
-
+    # Every figure is drawn before the first file is written: a name matplotlib cannot
+    # draw must not leave a half-written folder.
     title = tex_safe(result.scenario.name)
-    written.append(cli._save(_states_figure(result, title, Figure), states, fmt, dpi, force))
-    written.append(cli._save(_channels_figure(result, title, Figure), channels, fmt, dpi, force))
-    written.append(cli._save(_path_figure(result, title, Figure), path, fmt, dpi, force))
-    return written
+    figures = [
+        figure_bytes(make(result, title, Figure), fmt, dpi)
+        for make in (_states_figure, _channels_figure, _path_figure)
+    ]
+    contents: list[bytes | str] = [
+        cli.csv_text(_columns(result), cli._rows(len(result), csv_every)),
+        cli.npz_bytes(arrays),
+        json_text(report),
+        _design_text(result.scenario) + "\n",
+        *figures,
+    ]
+    return write_files(list(zip(paths, contents, strict=True)), force)
 
 
 def _states_figure(result: Any, title: str, Figure: Any) -> Any:
@@ -297,6 +301,8 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
 
 
 def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
+    from ..plot import tex_safe
+
     chans = list(result.channels.values())
     fig = Figure(figsize=(14.0, 3.2 * len(chans) + 0.6), layout="constrained")
     ax = np.atleast_2d(fig.subplots(len(chans), 4, sharex=True, squeeze=False))
@@ -309,20 +315,21 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
         a = ax[r, 0]
         a.plot(t, ys(ch.y), label=f"{ch.output} - trim")
         a.plot(t, ys(ch.y_ref), "--", label="reference y_ref")
-        a.set_ylabel(f"{ch.name}: y ({yu})")
+        label = tex_safe(ch.name)  # a user's name, drawn as written, never as mathtext
+        a.set_ylabel(f"{label}: y ({yu})")
         a.legend(fontsize="small")
         a = ax[r, 1]
         a.plot(t, np.degrees(ch.u_command), lw=0.8, alpha=0.7, label="u command")
         a.plot(t, np.degrees(ch.u), label="u (limited)")
         a.plot(t, np.degrees(ch.u_nominal), ":", lw=0.8, label="u_nominal")
-        a.set_ylabel(f"{ch.name}: fin {ch.input} - trim (deg)")
+        a.set_ylabel(f"{label}: fin {ch.input} - trim (deg)")
         a.legend(fontsize="small")
         a = ax[r, 2]
         a.plot(t, ch.sigma)
-        a.set_ylabel(f"{ch.name}: sigma ({units['sigma'] or '-'})")
+        a.set_ylabel(f"{label}: sigma ({units['sigma'] or '-'})")
         a = ax[r, 3]
         a.plot(t, ch.k)
-        a.set_ylabel(f"{ch.name}: k ({units['k'] or '-'})")
+        a.set_ylabel(f"{label}: k ({units['k'] or '-'})")
         if ch.kind != "frsmc":
             a.set_title("baseline: no switching gain", fontsize="small")
     for a in ax[-1]:
