@@ -38,7 +38,7 @@ def test_the_vehicle_csv_and_the_linear_csv_take_their_units_from_the_one_source
     depth = SimpleNamespace(input="delta_s_c", output="z", kind="frsmc")
     units = channel_units(depth)
     assert units["sigma"] == "rad*s" and units["k"] == "rad" and units["y"] == "m"
-    sc = frsmc.scenarios.paper_diving()
+    sc = frsmc.paper.paper_diving()
     for name in ("sigma", "k", "u", "y"):
         assert signal_unit(sc, name) == signal_units(sc.input_unit, "m")[name]
 
@@ -52,12 +52,13 @@ def test_the_example_files_boundary_layers_are_in_sigmas_unit() -> None:
 def test_the_comparison_figure_labels_sigma_and_k_as_the_csv_does() -> None:
     import dataclasses
 
+    import frsmc.studies as studies
     import frsmc.vehicles as fv
     from frsmc.vehicles.run_files import channel_units
 
     short = dataclasses.replace(fv.REFERENCE_MANOEUVRE, t_final=4.0)
-    comparison = fv.compare_autopilots(short)
-    fig = fv.plot_comparison(comparison)
+    comparison = studies.compare_autopilots(short)
+    fig = studies.plot_comparison(comparison)
     labels = [ax.get_ylabel() for ax in fig.axes]
     legends = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().texts]
     run = comparison.frsmc
