@@ -11,6 +11,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import frsmc
+import frsmc.paper
 import pytest
 from frsmc.metrics import METRICS
 from frsmc.plot import signal_units
