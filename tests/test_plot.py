@@ -7,6 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 import frsmc  # noqa: E402
+import frsmc.paper  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from frsmc import plot  # noqa: E402
