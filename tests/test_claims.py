@@ -10,7 +10,7 @@ import frsmc
 import frsmc.paper
 import numpy as np
 import pytest
-from frsmc import claims
+from frsmc.paper import claims
 from frsmc.paper.claims import Claim, PaperRuns
 
 

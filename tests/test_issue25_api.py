@@ -372,12 +372,12 @@ def test_item21_the_comparison_figures_are_pyplot_figures(comparison, plot, tmp_
     from matplotlib.figure import Figure
 
     plt.close("all")
-    fig = getattr(fv, plot)(comparison)
+    fig = getattr(studies, plot)(comparison)
     try:
         assert plt.gcf() is fig and plt.get_fignums()  # plt.show() and plt.gcf() see it
         plt.gcf().savefig(tmp_path / "a.png")
         own = Figure()
-        assert getattr(fv, plot)(comparison, fig=own) is own and own.axes
+        assert getattr(studies, plot)(comparison, fig=own) is own and own.axes
         assert plt.get_fignums() == [fig.number]  # fig= draws there, no pyplot figure
     finally:
         plt.close("all")

@@ -121,10 +121,16 @@ def test_bad_input_is_named(trim1000):
     with pytest.raises(frsmc.ConfigError) as e:
         frsmc.simulate(fv.VehicleScenario(auv, trim1000, [bad], t_final=1.0))
     assert e.value.field == "channels[0].states" and "'chi'" in str(e.value)
-    # The NPS AUV II's bow plane is a valid input; a REMUS name that it lacks is not.
-    good = fv.VehicleChannel(steering, design, ref, input="delta_bp")
-    cfg = fv.VehicleScenario(auv, trim1000, [good], t_final=1.0).to_config()
-    assert cfg["channels"][0]["input"] == 2
+    # The NPS AUV II's bow plane is a fin of its own (command 2) ...
+    from frsmc.vehicles.scenario import _inputs, channel_fin
+
+    assert channel_fin("delta_bp", "channels[0].input", "nps_auv2") == "delta_bp"
+    assert _inputs("nps_auv2")["delta_bp"] == _inputs("nps_auv2")["delta_bp_c"] == 2
+    # ... but not the input of the rudder's block: the design would drive another actuator
+    other = fv.VehicleChannel(steering, design, ref, input="delta_bp")
+    with pytest.raises(frsmc.ConfigError) as e:
+        fv.VehicleScenario(auv, trim1000, [other], t_final=1.0).to_config()
+    assert e.value.field == "channels[0].input" and "'delta_r'" in str(e.value)
     # Two channels on one command.
     twice = [
         fv.VehicleChannel(steering, design, ref),
@@ -135,6 +141,7 @@ def test_bad_input_is_named(trim1000):
     assert e.value.field == "channels[1].input"
     # x0 of the REMUS 100's length.
     with pytest.raises(frsmc.ConfigError) as e:
+        good = fv.VehicleChannel(steering, design, ref)
         fv.VehicleScenario(auv, trim1000, [good], t_final=1.0, x0=np.zeros(15)).to_config()
     assert e.value.field == "x0" and "(17,)" in str(e.value)
 

@@ -67,6 +67,8 @@ def _public_classes() -> dict[type, str]:
     for info in pkgutil.walk_packages(frsmc.__path__, "frsmc."):
         if any(part.startswith("_") for part in info.name.split(".")):
             continue
+        if info.name in ("frsmc.scenarios", "frsmc.claims", "frsmc.reproduce"):
+            continue  # deprecated shims: they warn on import and re-export frsmc.paper's names
         modules.append(importlib.import_module(info.name))
     found: dict[type, str] = {}
     for mod in modules:
@@ -122,7 +124,8 @@ def _examples() -> list[Any]:
         diverged,
         frsmc.executors.MissingDaskError("a test"),
     ]
-    from frsmc import claims, plot, scenario_file, sweep
+    from frsmc import plot, scenario_file, sweep
+    from frsmc.paper import claims
 
     out.append(claims.Claim("c", "the paper", "ours", {"x": 1.0}, True))
     out.append(claims.PaperRuns(steering={2.0: result}))
@@ -185,8 +188,10 @@ def _examples() -> list[Any]:
     out.append(vehicles.fly(vehicles.Remus100(), z_ref=2.0, psi_ref=0.5, rpm=1000.0, t_final=1.0))
     short = vehicles.Manoeuvre(depth=2.0, heading=0.2, rpm=1200.0, t_final=2.0, start="trim")
     out += [short, vehicles.ChannelDesign(zeta=0.8, wn=0.4, max_rate=0.1)]
-    out.append(vehicles.compare_autopilots(short))
-    out += list(vehicles.autopilot_factories(short))  # the documented study's factory pair
+    from frsmc import studies
+
+    out.append(studies.compare_autopilots(short))
+    out += list(studies.autopilot_factories(short))  # the documented study's factory pair
     return out
 
 

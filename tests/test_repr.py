@@ -35,7 +35,10 @@ def test_result_repr_is_the_metrics_table_with_units() -> None:
     run = frsmc.simulate(frsmc.paper.paper_steering(), t_final=2.0)
     text = repr(run)
     lines = text.splitlines()
-    assert len(lines) == 1 + len(METRICS)
+    # the metrics, then the decoded warning_flags (a 2 s run has not settled: flag 4)
+    checks = [line for line in lines[1:] if line.strip().startswith("run check:")]
+    assert len(lines) == 1 + len(METRICS) + len(checks)
+    assert run.metrics()["warning_flags"] == 4 and len(checks) == 1
     assert any(line.split()[0] == "iae" and line.endswith("rad*s") for line in lines[1:])
     page = run._repr_html_()
     for name in METRICS:

@@ -21,8 +21,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import re
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -32,6 +30,7 @@ import numpy as np
 from . import _frsmc
 from ._format import show
 from ._parts import Part, by_toml_type, field_kind, toml_type
+from ._toml import MAX_FILE_BYTES, MAX_KEY_PARTS, parse_toml
 from .design import (
     ClassicSteps,
     PlaceSteps,
@@ -52,10 +51,6 @@ from .tuner import FuzzyTuner
 if TYPE_CHECKING:
     from .vehicles.scenario import VehicleScenario
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 __all__ = [
     "load_scenario",
@@ -191,89 +186,6 @@ def loads_scenario(text: str, *, source: str = "<string>") -> Scenario | Vehicle
     Scenario or frsmc.vehicles.VehicleScenario
     """
     return scenario_from_dict(parse_toml(text, source=source), source=source)
-
-
-#: The largest scenario file read (bytes): the examples are 2-3 kB, a long table of a
-#: reference a few hundred; the limit keeps the TOML parser's memory bounded.
-MAX_FILE_BYTES = 4_000_000
-
-#: The most parts of a dotted key (``a.b.c`` has 3; the schema's deepest has 4). The TOML
-#: parser's memory grows with the square of a dotted key's parts (20 000 parts, 39 kB of
-#: text: 2.3 GB), so longer ones are refused before parsing.
-MAX_KEY_PARTS = 32
-
-_KEY_PART = r"""(?:[A-Za-z0-9_-]+|"(?:[^"\\\n]|\\.)*"|'[^'\n]*')"""
-_LONG_KEY = re.compile(rf"{_KEY_PART}(?:[ \t]*\.[ \t]*{_KEY_PART}){{{MAX_KEY_PARTS},}}")
-
-# TOML's integers are 64-bit ("an integer that cannot be represented losslessly must be an
-# error", TOML 1.0); the parser returns Python's unbounded ints, so they are checked here.
-_I64 = (-(2**63), 2**63 - 1)
-
-
-def parse_toml(text: str, *, source: str = "<string>") -> dict[str, Any]:
-    """Parse a scenario file's TOML text, after the checks that keep the parser's time and
-    memory bounded, and check its integers.
-
-    Parameters
-    ----------
-    text : str
-        TOML text (a leading byte-order mark, as some editors write, is skipped).
-    source : str
-        Where it came from, for error messages.
-
-    Returns
-    -------
-    dict
-        As :func:`tomllib.loads` returns it.
-
-    Raises
-    ------
-    ConfigError
-        Text longer than :data:`MAX_FILE_BYTES`, a dotted key of more than
-        :data:`MAX_KEY_PARTS` parts, not TOML, nesting too deep, or an integer outside
-        TOML's 64-bit range (naming its key).
-    """
-    text = text.removeprefix("\ufeff")
-    if len(text) > MAX_FILE_BYTES:
-        raise ConfigError(
-            f"{source}: {len(text)} characters; a scenario file is at most {MAX_FILE_BYTES}",
-            field="file",
-        )
-    long_key = _LONG_KEY.search(text)
-    if long_key is not None:
-        line = text.count("\n", 0, long_key.start()) + 1
-        raise ConfigError(
-            f"{source}: line {line}: a dotted key of more than {MAX_KEY_PARTS} parts "
-            f"({long_key.group(0)[:40]!r}...); no scenario key has more than 4",
-            field="file",
-        )
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: not valid TOML ({exc})", field="file") from None
-    except RecursionError:
-        raise ConfigError(
-            f"{source}: not a scenario file (its arrays or tables nest too deeply to read)",
-            field="file",
-        ) from None
-    _check_integers(data, "", source)
-    return data
-
-
-def _check_integers(node: Any, where: str, source: str) -> None:
-    if isinstance(node, dict):
-        for k, v in node.items():
-            _check_integers(v, f"{where}.{k}" if where else str(k), source)
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            _check_integers(v, f"{where}[{i}]", source)
-    elif isinstance(node, int) and not isinstance(node, bool) and not _I64[0] <= node <= _I64[1]:
-        digits = len(str(abs(node)))
-        raise ConfigError(
-            f"{where}: an integer of {digits} digits ({str(node)[:12]}...) is beyond TOML's "
-            f"64-bit integers (-2**63 to 2**63 - 1) (in {source})",
-            field=where,
-        )
 
 
 def scenario_from_dict(
