@@ -81,6 +81,9 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(dataclasses|functools|tomllib|argparse|typing|collections|concurrent)\..*"),
     # Private base classes (``frsmc._parts.Part``): an implementation detail, not documented.
     (r"py:class", r"frsmc\._[a-z_]+\..*"),
+    # The vehicles' common base class (names, units, rhs, pickling): an implementation
+    # detail of Remus100 and NpsAuv2, not documented on its own.
+    (r"py:class", r"frsmc\.vehicles\.model\.VehicleModel"),
 ]
 
 # -- autodoc / autosummary / numpydoc ------------------------------------------------------

@@ -53,9 +53,9 @@ def parse_toml(text: str, *, source: str = "<string>") -> dict[str, Any]:
     Raises
     ------
     ConfigError
-        Text longer than :data:`MAX_FILE_BYTES`, a dotted key of more than
-        :data:`MAX_KEY_PARTS` parts, not TOML, nesting too deep, or an integer outside
-        TOML's 64-bit range (naming its key).
+        Text longer than :data:`~frsmc.scenario_file.MAX_FILE_BYTES`, a dotted key of more
+        than :data:`~frsmc.scenario_file.MAX_KEY_PARTS` parts, not TOML, nesting too deep, or
+        an integer outside TOML's 64-bit range (naming its key).
     """
     text = text.removeprefix("\ufeff")
     if len(text) > MAX_FILE_BYTES:

@@ -1,7 +1,8 @@
-"""Studies built on the library, as applications of it: the two-channel FRSMC autopilot against
-the conventional baseline on the REMUS 100's reference manoeuvre (:func:`compare_autopilots`,
-its figures :func:`plot_comparison` and :func:`plot_comparison_path`), and the robustness
-study of both over perturbed vehicles (:func:`robustness_study`).
+"""Studies built on the library, as applications of it: the two-channel FRSMC autopilot
+against the conventional baseline on the REMUS 100's reference manoeuvre
+(:func:`~frsmc.studies.compare_autopilots`, its figures :func:`~frsmc.studies.plot_comparison`
+and :func:`~frsmc.studies.plot_comparison_path`), and the robustness study of both over
+perturbed vehicles (:func:`~frsmc.studies.robustness_study`).
 
 The library (:mod:`frsmc`, :mod:`frsmc.vehicles`) never imports this package; it imports the
 library (``docs/architecture.md``, "Layers").

@@ -32,7 +32,7 @@ def trim_at_speed(
     """The straight-and-level trim at a surge speed through the water.
 
     What a propeller sets, and what an autopilot's design speed means, is the speed through
-    the water ``u_r = u - u_c``; :meth:`Remus100.trim` with ``speed=`` takes the surge speed
+    the water ``u_r = u - u_c``; :func:`frsmc.vehicles.trim` with ``speed=`` takes the surge speed
     over ground ``u``. In a current ``V_c`` towards ``beta_c`` the two differ by the current's
     surge component at the heading, ``u_c = V_c cos(beta_c - psi)``, so this is
     ``vehicle.trim(speed=speed + u_c, heading=heading, depth=depth)``.
