@@ -53,8 +53,8 @@ def parse_toml(text: str, *, source: str = "<string>") -> dict[str, Any]:
     Raises
     ------
     ConfigError
-        Text longer than :data:`~frsmc.scenario_file.MAX_FILE_BYTES`, a dotted key of more
-        than :data:`~frsmc.scenario_file.MAX_KEY_PARTS` parts, not TOML, nesting too deep, or
+        Text longer than ``MAX_FILE_BYTES``, a dotted key of more
+        than ``MAX_KEY_PARTS`` parts, not TOML, nesting too deep, or
         an integer outside TOML's 64-bit range (naming its key).
     """
     text = text.removeprefix("\ufeff")
