@@ -28,8 +28,9 @@ pub enum Error {
     },
     /// The run would need more memory for its records than allowed.
     #[error(
-        "record: the run would record {samples} samples needing {bytes} bytes, more than \
-         record.max_bytes = {limit}; raise record.every (decimation) or record.max_bytes"
+        "{}: the run would record {samples} samples needing {bytes} bytes, more than {} = {limit}; \
+         raise {} (decimation) or {}, or shorten the run",
+        names.field, names.max_bytes, names.every, names.max_bytes
     )]
     TooLarge {
         /// Number of samples that would be recorded.
@@ -38,15 +39,20 @@ pub enum Error {
         bytes: u64,
         /// The configured limit.
         limit: u64,
+        /// The caller's names of the recording settings.
+        names: RecordFields,
     },
     /// The memory for the run's records could not be reserved.
     #[error(
-        "record: could not reserve {bytes} bytes for the run's records; raise record.every \
-         (decimation), lower record.max_bytes or keep only the metrics"
+        "{}: could not reserve {bytes} bytes for the run's records; raise {} (decimation), lower \
+         {} or keep only the metrics",
+        names.field, names.every, names.max_bytes
     )]
     OutOfMemory {
         /// Bytes the records would need.
         bytes: u64,
+        /// The caller's names of the recording settings.
+        names: RecordFields,
     },
     /// The run was stopped by its interrupt hook (Ctrl-C).
     #[error("the run was interrupted at t = {t} s")]
@@ -80,10 +86,32 @@ impl Error {
     pub fn field(&self) -> Option<&str> {
         match self {
             Error::Invalid { field, .. } | Error::Shape { field, .. } => Some(field),
-            Error::TooLarge { .. } | Error::OutOfMemory { .. } => Some("record"),
+            Error::TooLarge { names, .. } | Error::OutOfMemory { names, .. } => Some(names.field),
             Error::Diverged { .. } | Error::Interrupted { .. } => None,
         }
     }
+}
+
+/// How the caller of a run names its recording settings, so that a refusal names fields the
+/// caller can set: the general schema's `record.every` and `record.max_bytes` (the error's field
+/// the `record` table), a vehicle run's flat `record_every` and `max_record_bytes`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RecordFields {
+    /// The field the error names.
+    pub field: &'static str,
+    /// The decimation setting.
+    pub every: &'static str,
+    /// The memory limit.
+    pub max_bytes: &'static str,
+}
+
+impl RecordFields {
+    /// The general schema's `[record]` table.
+    pub const GENERAL: RecordFields =
+        RecordFields { field: "record", every: "record.every", max_bytes: "record.max_bytes" };
+    /// An open- or closed-loop vehicle run ([`crate::vehicle::OpenLoopConfig`]).
+    pub const VEHICLE: RecordFields =
+        RecordFields { field: "record_every", every: "record_every", max_bytes: "max_record_bytes" };
 }
 
 /// Result alias of the crate.

@@ -587,7 +587,7 @@ fn a_run_too_long_to_record_is_refused_with_its_size() {
     cfg.solver.t_final = 1e7;
     match simulate(&cfg) {
         Err(e @ Error::TooLarge { .. }) => {
-            let Error::TooLarge { samples, bytes, limit } = e else { unreachable!() };
+            let Error::TooLarge { samples, bytes, limit, .. } = e else { unreachable!() };
             assert_eq!(samples, 10_000_000_001);
             assert_eq!(bytes, 10_000_000_001 * (1 + 3 + 8) * 8);
             assert_eq!(limit, 4 << 30);

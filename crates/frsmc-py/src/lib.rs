@@ -91,14 +91,24 @@ impl AnyConfig {
 }
 
 /// Deserialises a plain Python structure (dicts, lists, floats) into a core type, naming the
-/// path of the first bad field and, when the deserialiser's message does not show it (Python's
-/// "can't convert negative int to unsigned"), the value found there.
+/// path of the first bad field (under `what`; the bare path for an empty `what`) and, when the
+/// deserialiser's message does not show it, the value found there. An integer that does not
+/// fit the field's type (Python's `OverflowError`) is said so in the schema's words.
 fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
     let mut de = pythonize::Depythonizer::from_object(obj);
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        let field = if path == "." { what.to_string() } else { format!("{what}.{path}") };
-        let mut message = format!("{field}: {}", e.inner());
+        let field = match (what.is_empty(), path == ".") {
+            (_, true) => what.to_string(),
+            (true, false) => path,
+            (false, false) => format!("{what}.{path}"),
+        };
+        let inner = e.inner().to_string();
+        let mut message = match inner.strip_prefix("OverflowError: ") {
+            Some(why) if why.contains("negative") => format!("{field}: must be a whole number >= 0"),
+            Some(_) => format!("{field}: is too large a whole number for this field"),
+            None => format!("{field}: {inner}"),
+        };
         if let Some(value) = value_at(obj, e.path()) {
             if !message.contains(&value) {
                 message.push_str(&format!(", got {value}"));
@@ -121,6 +131,31 @@ fn value_at(obj: &Bound<'_, PyAny>, path: &serde_path_to_error::Path) -> Option<
     }
     let repr = cur.repr().ok()?.to_string();
     (repr.chars().count() <= 80).then_some(repr)
+}
+
+/// A batch's `workers` argument: `None` (one per core) or a whole number >= 1. Refused as a
+/// `ConfigError` naming `workers`, not Python's `OverflowError`, when it does not fit.
+pub(crate) fn workers_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let bad = || {
+        let repr = obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".to_string());
+        let shown: String = repr.chars().take(80).collect();
+        config_error(
+            obj.py(),
+            &format!("workers: must be a whole number from 1 to 2**64 - 1 (or None), got {shown}"),
+            "workers",
+        )
+    };
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(bad());
+    }
+    match obj.extract::<u64>() {
+        // A pool never starts more threads than runs, so any larger count means one per run.
+        Ok(w) if w >= 1 => Ok(Some(usize::try_from(w).unwrap_or(usize::MAX))),
+        _ => Err(bad()),
+    }
 }
 
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
@@ -199,8 +234,9 @@ fn simulate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<
 fn simulate_batch<'py>(
     py: Python<'py>,
     configs: &Bound<'py, PyList>,
-    workers: Option<usize>,
+    workers: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let workers = workers_arg(workers)?;
     // Either form, mixed freely (a batch of vehicle runs is the general form).
     let mut cfgs: Vec<AnyConfig> = Vec::with_capacity(configs.len());
     for (i, c) in configs.iter().enumerate() {

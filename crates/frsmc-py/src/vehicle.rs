@@ -2,9 +2,9 @@
 //! open-loop runs and closed-loop runs with the baseline autopilot, the GIL released around
 //! every loop.
 
-use frsmc_core::autopilot::{run_baseline, BaselineAutopilot, BaselineConfig, BaselineRunConfig};
+use frsmc_core::autopilot::{run_baseline_with, BaselineAutopilot, BaselineConfig, BaselineRunConfig};
 use frsmc_core::vehicle::{
-    run_open_loop, run_open_loop_batch, OpenLoopConfig, OpenLoopOutput, Remus100, VehicleConfig, COMMANDS,
+    run_open_loop_batch_with, run_open_loop_with, OpenLoopConfig, OpenLoopOutput, Remus100, VehicleConfig, COMMANDS,
     COMMAND_NAMES, STATES, STATE_NAMES,
 };
 use frsmc_core::Dynamics;
@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors::{config_error, core_error};
-use crate::from_py;
+use crate::{from_py, interrupt, workers_arg};
 
 fn internal(e: impl std::fmt::Display) -> PyErr {
     pyo3::exceptions::PyRuntimeError::new_err(format!("internal: {e}"))
@@ -39,7 +39,8 @@ struct PyVehicle {
 impl PyVehicle {
     #[new]
     fn new(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let cfg: VehicleConfig = from_py(config, "vehicle")?;
+        // Named as the caller wrote them, `Remus100(mass=...)`: the bare field.
+        let cfg: VehicleConfig = from_py(config, "")?;
         let inner = Remus100::with_prefix(&cfg, "").map_err(|e| core_error(py, &e))?;
         Ok(PyVehicle { inner })
     }
@@ -150,11 +151,12 @@ fn default_vehicle_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 }
 
 /// One open-loop vehicle run (RK4), the GIL released: ``t`` (S,), ``x`` (15, S), ``u`` (3, S),
-/// ``steps``, ``switches`` (the zigzag's rudder switch times).
+/// ``steps``, ``switches`` (the zigzag's rudder switch times). Ctrl-C stops the run and
+/// raises `KeyboardInterrupt`.
 #[pyfunction]
 fn run_vehicle<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let cfg: OpenLoopConfig = from_py(config, "config")?;
-    let out = py.detach(|| run_open_loop(&cfg)).map_err(|e| core_error(py, &e))?;
+    let out = interrupt::run_polling(py, |ctx| run_open_loop_with(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
     run_dict(py, out)
 }
 
@@ -164,13 +166,15 @@ fn run_vehicle<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bou
 fn run_vehicle_batch<'py>(
     py: Python<'py>,
     configs: &Bound<'py, PyList>,
-    workers: Option<usize>,
+    workers: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let workers = workers_arg(workers)?;
     let mut cfgs: Vec<OpenLoopConfig> = Vec::with_capacity(configs.len());
     for (i, c) in configs.iter().enumerate() {
         cfgs.push(from_py(&c, &format!("configs[{i}]"))?);
     }
-    let results = py.detach(|| run_open_loop_batch(&cfgs, workers)).map_err(|e| core_error(py, &e))?;
+    let results = interrupt::run_watched(py, |ctx| run_open_loop_batch_with(&cfgs, workers, ctx))?
+        .map_err(|e| core_error(py, &e))?;
     let out = PyList::empty(py);
     for r in results {
         match r {
@@ -200,7 +204,7 @@ fn check_baseline_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<
 #[pyfunction]
 fn fly_baseline<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let cfg: BaselineRunConfig = from_py(config, "config")?;
-    let out = py.detach(|| run_baseline(&cfg)).map_err(|e| core_error(py, &e))?;
+    let out = interrupt::run_polling(py, |ctx| run_baseline_with(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
     let d = PyDict::new(py);
     let s = out.t.len();
     let k = out.signal_names.len();

@@ -25,7 +25,8 @@ pub use metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
 pub use reference_model::ReferenceModel3;
 
 use crate::error::Result;
-use crate::vehicle::run::{run_closed_loop, ClosedLoopConfig, ClosedLoopOutput, SampledController};
+use crate::sim::RunContext;
+use crate::vehicle::run::{run_closed_loop_with, ClosedLoopConfig, ClosedLoopOutput, SampledController};
 use crate::vehicle::{COMMANDS, STATES};
 
 /// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021; the `ssa` of
@@ -121,8 +122,13 @@ pub struct BaselineRunConfig {
 
 /// Runs the vehicle with the baseline autopilot.
 pub fn run_baseline(cfg: &BaselineRunConfig) -> Result<ClosedLoopOutput> {
+    run_baseline_with(cfg, &RunContext::default())
+}
+
+/// As [`run_baseline`], with an interrupt hook (see [`run_closed_loop_with`]).
+pub fn run_baseline_with(cfg: &BaselineRunConfig, ctx: &RunContext<'_>) -> Result<ClosedLoopOutput> {
     let mut autopilot = BaselineAutopilot::new(&cfg.autopilot, cfg.z_ref, cfg.psi_ref)?;
-    run_closed_loop(&cfg.run, &mut autopilot)
+    run_closed_loop_with(&cfg.run, &mut autopilot, ctx)
 }
 
 #[cfg(test)]

@@ -61,12 +61,21 @@ pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -
             // The layer is never thinner than one period's travel k T: inside it sigma then
             // shrinks by at most e^{-1} a sample (Gao et al.'s 1 - q T >= 0 with q = k / Phi),
             // so a disturbance between samples is not cancelled dead-beat in one period.
-            let phi = (1.0 / inv_phi).max(2.0 * k * t);
+            // k T is formed before the factor 2 (exact), so that a gain near f64::MAX does not
+            // overflow a layer of 2 k T to inf, which read as no layer and no switching at all.
+            let kt = k * t;
+            let layer = 1.0 / inv_phi;
+            if 2.0 * kt > layer && (2.0 * kt).is_infinite() {
+                // The limit of the branch below as k T -> inf: sigma lies inside a layer of
+                // 2 k T and decays by e^{-k T / (2 k T)} = e^{-1/2} over the period.
+                return sigma * (-0.5f64).exp();
+            }
+            let phi = layer.max(2.0 * kt);
             let inv_phi = 1.0 / phi;
             if a > phi {
                 let t_layer = (a - phi) / k;
                 if t_layer >= t {
-                    s * (a - k * t)
+                    s * (a - kt)
                 } else {
                     s * phi * (-(k * inv_phi) * (t - t_layer)).exp()
                 }
@@ -97,6 +106,22 @@ mod tests {
         let (phi, gamma) = zoh(&a, &b, 0.5);
         assert!((phi[(0, 1)] - 0.5).abs() < 1e-15 && (phi[(0, 0)] - 1.0).abs() < 1e-15);
         assert!((gamma[0] - 0.125).abs() < 1e-15 && (gamma[1] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_gain_near_the_float_limit_still_switches() {
+        // Issue 25, item 5: 2 k T overflowed to inf above k ~ 9e307, the layer became infinite
+        // and the target equalled sigma (the run of gain 0). Past 2 k T > Phi and |sigma| the
+        // target no longer depends on k: sigma e^{-1/2}.
+        let sat = SwitchFn::Sat { inv_phi: 1.0 / 0.05 };
+        let expected = 0.3 * (-0.5f64).exp();
+        for k in [1e10, 1e200, 9e307, 1e308, f64::MAX] {
+            for t in [0.01, 1.0, 10.0] {
+                let got = reaching_target(0.3, k, t, sat);
+                assert!((got - expected).abs() < 1e-15, "k {k:e} T {t}: {got} (sigma unmoved: 0.3)");
+                assert_eq!(reaching_target(0.3, k, t, SwitchFn::Sign), 0.0, "k {k:e} T {t}");
+            }
+        }
     }
 
     #[test]

@@ -8,7 +8,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::config::{MetricsConfig, RecordConfig, SimConfig, SolverConfig, SystemChannel, SystemConfig};
 use crate::dynamics::Dynamics;
-use crate::error::{finite, finite_vec, positive, Error, Result};
+use crate::error::{finite, finite_vec, positive, Error, RecordFields, Result};
 
 pub(crate) mod baseline;
 mod channel;
@@ -159,7 +159,12 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
         let samples = if run.record.trajectory { steps / run.record.every + 1 } else { 0 };
         let bytes = (samples as u64).saturating_mul(sample_bytes(N, C));
         if bytes > run.record.max_bytes {
-            return Err(Error::TooLarge { samples: samples as u64, bytes, limit: run.record.max_bytes });
+            return Err(Error::TooLarge {
+                samples: samples as u64,
+                bytes,
+                limit: run.record.max_bytes,
+                names: RecordFields::GENERAL,
+            });
         }
         for ch in &mut channels {
             ch.set_start(&x0);

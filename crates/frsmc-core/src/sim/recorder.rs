@@ -3,7 +3,7 @@
 
 use nalgebra::SVector;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, RecordFields, Result};
 use crate::model::Signals;
 
 /// Names of the recorded series, in the order the binding returns them: time, the plant state
@@ -77,7 +77,7 @@ impl Trajectory {
 /// An empty vector with room for `len` values, or an error naming what it was for.
 fn reserve(len: usize, bytes_total: u64) -> Result<Vec<f64>> {
     let mut v = Vec::new();
-    v.try_reserve_exact(len).map_err(|_| Error::OutOfMemory { bytes: bytes_total })?;
+    v.try_reserve_exact(len).map_err(|_| Error::OutOfMemory { bytes: bytes_total, names: RecordFields::GENERAL })?;
     Ok(v)
 }
 
@@ -154,7 +154,8 @@ impl Recorder {
         } else {
             for r in recs {
                 for (dst, src) in series.iter_mut().zip(r.series) {
-                    dst.try_reserve_exact(src.len()).map_err(|_| Error::OutOfMemory { bytes: bytes_total })?;
+                    dst.try_reserve_exact(src.len())
+                        .map_err(|_| Error::OutOfMemory { bytes: bytes_total, names: RecordFields::GENERAL })?;
                     dst.extend(src);
                 }
             }

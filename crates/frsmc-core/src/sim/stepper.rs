@@ -374,8 +374,19 @@ fn run_as<
                     format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
                 }
                 (Some(i), _) => format!("x[{i}] is not finite"),
-                (None, Some(j)) if C > 1 => format!("the tracking-error integral of channels[{j}] is not finite"),
-                _ => "the tracking-error integral is not finite".to_string(),
+                // x is finite and bounded, so the error y - y_d is too: only the anti-windup
+                // term of the integrand can have overflowed, from a switching gain so large
+                // that the unlimited command's excess over the limit is beyond f64.
+                (None, Some(j)) => {
+                    let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
+                    format!(
+                        "the integral of eq. (5){at} is not finite: its anti-windup term (u_cmd - u) / \
+                         law.tracking_time overflowed, the unlimited command u_cmd being beyond f64 with the \
+                         switching gain k = {:e}; lower the gain or raise law.tracking_time",
+                        s1[j].k
+                    )
+                }
+                (None, None) => "the integral of eq. (5) is not finite".to_string(),
             };
             return Err(Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason });
         }

@@ -11,10 +11,11 @@ pub mod remus100;
 pub mod run;
 
 pub use command::CommandProfile;
-pub use params::{hoerner, Derived, VehicleConfig};
+pub use params::{hoerner, Derived, VehicleConfig, MASS_RATIO_BOUND, MAX_CROSSFLOW_STRIPS};
 pub use plant::{OperatingPoint, VehiclePlant, VehiclePlantConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
 pub use run::{
-    run_closed_loop, run_open_loop, run_open_loop_batch, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,
-    OpenLoopOutput, SampledController, Stepping, Zigzag,
+    run_closed_loop, run_closed_loop_with, run_open_loop, run_open_loop_batch, run_open_loop_batch_with,
+    run_open_loop_with, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig, OpenLoopOutput,
+    SampledController, Stepping, Zigzag, MAX_VEHICLE_STEPS,
 };

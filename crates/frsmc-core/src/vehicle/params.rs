@@ -52,8 +52,8 @@ pub struct VehicleConfig {
     /// 2-D cross-flow drag coefficient; `None`: Hoerner's curve at B/(2T) = 1/2.
     pub crossflow_drag: Option<f64>,
     /// Number of strip widths L/strips in the cross-flow integral (strips + 1 strips are summed,
-    /// as in the reference implementation).
-    pub crossflow_strips: u32,
+    /// as in the reference implementation), 1 to [`MAX_CROSSFLOW_STRIPS`].
+    pub crossflow_strips: u64,
     /// Linear damping time constants in surge, sway, heave, yaw (s).
     pub t_surge: f64,
     /// See `t_surge`.
@@ -166,6 +166,19 @@ impl Default for VehicleConfig {
         }
     }
 }
+
+/// The most cross-flow strips a vehicle may have. The reference implementation uses 20; the
+/// strip sum converges to the integral as O(1/strips^2), so at 1000 strips (1.6 mm on the
+/// REMUS 100) it is within 1e-6 of the integral, far below the accuracy of the cross-flow model
+/// itself (Hoerner's curve read to two digits). The derivative costs the same for any count
+/// (prefix sums), but each vehicle keeps 32 bytes a strip: the bound keeps a vehicle small.
+pub const MAX_CROSSFLOW_STRIPS: u64 = 1000;
+
+/// The mass of a vehicle within this factor of the water its hull displaces, either way. A
+/// solid steel hull is 7.8 times its water, a hollow hull rarely below a tenth: outside
+/// 1e-3 .. 1e3 the numbers cannot describe a vehicle and the model's equilibria (the trim)
+/// would fail for reasons far from the typo that caused them.
+pub const MASS_RATIO_BOUND: f64 = 1e3;
 
 /// Everything the derivative needs, computed once from a valid [`VehicleConfig`].
 #[derive(Debug, Clone, PartialEq)]
@@ -305,9 +318,24 @@ impl VehicleConfig {
         let rho = c.positive("rho", self.rho)?;
         let g = c.positive("gravity", self.gravity)?;
         let (a, b) = (length / 2.0, diameter / 2.0);
+        let displaced = 4.0 / 3.0 * PI * rho * a * b * b;
         let mass = match self.mass {
-            Some(m) => c.positive("mass", m)?,
-            None => 4.0 / 3.0 * PI * rho * a * b * b,
+            Some(m) => {
+                let m = c.positive("mass", m)?;
+                let ratio = m / displaced;
+                if !(1.0 / MASS_RATIO_BOUND..=MASS_RATIO_BOUND).contains(&ratio) {
+                    return Err(c.bad(
+                        "mass",
+                        format!("{m:e}"),
+                        &format!(
+                            "must lie within a factor {MASS_RATIO_BOUND:e} of the {displaced} kg of water the hull \
+                             displaces (4/3 pi rho (length/2) (diameter/2)^2), as any vehicle's does"
+                        ),
+                    ));
+                }
+                m
+            }
+            None => displaced,
         };
         let inertia = match self.inertia {
             Some(i) => {
@@ -411,8 +439,15 @@ impl VehicleConfig {
             // B = T = diameter: B/(2T) = 1/2.
             None => hoerner(diameter / (2.0 * diameter)),
         };
-        if self.crossflow_strips == 0 {
-            return Err(c.bad("crossflow_strips", 0, "must be >= 1"));
+        if !(1..=MAX_CROSSFLOW_STRIPS).contains(&self.crossflow_strips) {
+            return Err(c.bad(
+                "crossflow_strips",
+                self.crossflow_strips,
+                &format!(
+                    "must be a whole number from 1 to {MAX_CROSSFLOW_STRIPS} (the reference uses 20; more strips \
+                     than that cannot make the cross-flow model more accurate)"
+                ),
+            ));
         }
 
         c.non_negative("rudder_area", self.rudder_area)?;

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
 use crate::dynamics::Dynamics;
-use crate::error::Result;
+use crate::error::{Error, Result};
 
 /// Number of states: x, y, z, phi, theta, psi, u, v, w, p, q, r, delta_r, delta_s, n.
 pub const STATES: usize = 15;
@@ -57,14 +57,31 @@ impl Remus100 {
         let sym = (d.m_rb + d.m_rb.transpose()) * 0.5;
         let block = |i: usize, j: usize| -> Matrix3<f64> { sym.fixed_view::<3, 3>(i, j).into_owned() };
         let m_rb_blocks = [block(0, 0), block(0, 3), block(3, 0), block(3, 3)];
-        let strips = f64::from(cfg.crossflow_strips);
+        // Bounded by MAX_CROSSFLOW_STRIPS in `derive`: exact as a float and as a usize.
+        let strips = cfg.crossflow_strips as f64;
         let dprop = cfg.propeller_diameter;
         let x_first = -cfg.length / 2.0;
         let dx = cfg.length / strips;
-        let mut moments = vec![[0.0; 4]];
+        // Fallible: the strip count is bounded in `derive`, but a vehicle is built in every
+        // run of a batch, and an allocation failure must be an error, not an abort.
+        let mut moments: Vec<[f64; 4]> = Vec::new();
+        moments
+            .try_reserve_exact(usize::try_from(cfg.crossflow_strips).unwrap_or(usize::MAX).saturating_add(2))
+            .map_err(|_| {
+                Error::invalid(
+                    if prefix.is_empty() {
+                        "crossflow_strips".to_string()
+                    } else {
+                        format!("{prefix}.crossflow_strips")
+                    },
+                    cfg.crossflow_strips,
+                    "could not reserve the memory of the cross-flow strips",
+                )
+            })?;
+        moments.push([0.0; 4]);
         // Quirk: strips + 1 strips of width L/strips, one more than fit on the hull.
         for i in 0..=cfg.crossflow_strips {
-            let x = x_first + f64::from(i) * dx;
+            let x = x_first + i as f64 * dx;
             let p = moments[moments.len() - 1];
             moments.push([p[0] + 1.0, p[1] + x, p[2] + x * x, p[3] + x * x * x]);
         }
@@ -356,7 +373,7 @@ mod tests {
     fn crossflow_loop(v: &Remus100, v_r: f64, r: f64) -> (f64, f64) {
         let (mut y, mut n) = (0.0, 0.0);
         for i in 0..=v.cfg.crossflow_strips {
-            let x = v.x_first + f64::from(i) * v.dx;
+            let x = v.x_first + i as f64 * v.dx;
             let s = v_r + x * r;
             y -= s.abs() * s;
             n -= x * s.abs() * s;
@@ -369,7 +386,7 @@ mod tests {
         for strips in [1, 2, 7, 20] {
             let v = Remus100::new(&VehicleConfig { crossflow_strips: strips, ..VehicleConfig::default() })
                 .unwrap_or_else(|e| panic!("{e}"));
-            let dx = 1.6 / f64::from(strips);
+            let dx = 1.6 / strips as f64;
             let mut cases = vec![(0.0, 0.0), (0.3, 0.0), (-0.3, 0.0), (0.0, 0.4), (0.0, -0.4)];
             // roots on a strip, between strips, beyond both ends
             for i in -3..(strips as i32 + 4) {

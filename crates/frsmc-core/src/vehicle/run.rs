@@ -15,8 +15,32 @@ use super::params::VehicleConfig;
 use super::remus100::{Remus100, COMMANDS, STATES};
 use crate::autopilot::metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
 use crate::dynamics::Dynamics;
-use crate::error::{positive, Error, Result};
+use crate::error::{positive, Error, RecordFields, Result};
 use crate::sim::integrator::{self, StageAt};
+use crate::sim::{RunContext, POLL_STEPS};
+
+/// The most integration steps a vehicle run takes: about 20 minutes of one core (the 15-state
+/// RK4 step takes about a microsecond) and 115 days of vehicle time at dt = 0.01 s. A longer
+/// request is a typo in `t_final` or `dt`, not a run anyone waits for.
+pub const MAX_VEHICLE_STEPS: u64 = 1_000_000_000;
+
+/// A vector of `len` zeros, or [`Error::OutOfMemory`] naming the vehicle run's settings: the
+/// records are sized from the caller's numbers, so their allocation must not abort.
+fn zeros(len: usize, bytes: u64) -> Result<Vec<f64>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| Error::OutOfMemory { bytes, names: RecordFields::VEHICLE })?;
+    v.resize(len, 0.0);
+    Ok(v)
+}
+
+/// The interrupt hook's answer at `step` (polled every [`POLL_STEPS`] steps).
+#[inline]
+fn interrupted(ctx: &RunContext<'_>, step: u64, t: f64) -> Result<()> {
+    if step % POLL_STEPS as u64 == 0 && ctx.interrupted() {
+        return Err(Error::Interrupted { t });
+    }
+    Ok(())
+}
 
 /// One classic RK4 step of `x' = f(t, x, u(t))` with the input evaluated at each stage's time:
 /// the general simulator's integrator ([`crate::sim`]) with no channel states, so that an
@@ -126,6 +150,7 @@ struct Plan {
     profiles: [CommandProfile; COMMANDS],
     steps: u64,
     samples: usize,
+    bytes: u64,
 }
 
 /// The vehicle and the initial state (zeros when omitted), validated.
@@ -174,8 +199,16 @@ fn whole_steps(t_final: f64, step: f64, step_name: &str) -> Result<u64> {
         return Err(Error::invalid("t_final", t_final, "must be a finite number > 0"));
     }
     let ratio = t_final / step;
-    if ratio > 1e12 {
-        return Err(Error::invalid("t_final", t_final, &format!("needs more than 1e12 steps of {step_name} = {step}")));
+    #[allow(clippy::cast_precision_loss)]
+    if ratio > MAX_VEHICLE_STEPS as f64 {
+        return Err(Error::invalid(
+            "t_final",
+            t_final,
+            &format!(
+                "needs {ratio:e} steps of {step_name} = {step}, more than the {MAX_VEHICLE_STEPS:e} a vehicle run takes \
+                 (about 20 minutes of computing); shorten t_final or lengthen {step_name}"
+            ),
+        ));
     }
     let steps = ratio.round();
     if steps < 1.0 || (steps - ratio).abs() > 1e-9 * ratio.max(1.0) {
@@ -192,16 +225,17 @@ fn whole_steps(t_final: f64, step: f64, step_name: &str) -> Result<u64> {
 
 /// Samples recorded when every `every`-th of `steps` steps and the last are kept, checked
 /// against the memory bound (`row_bytes` per sample).
-fn record_plan(steps: u64, every: u64, row_bytes: u64, max_bytes: u64) -> Result<usize> {
+fn record_plan(steps: u64, every: u64, row_bytes: u64, max_bytes: u64) -> Result<(usize, u64)> {
     if every == 0 {
         return Err(Error::invalid("record_every", 0, "must be >= 1"));
     }
     let samples = steps / every + 1 + u64::from(steps % every != 0);
     let bytes = samples.saturating_mul(row_bytes);
+    let too_large = Error::TooLarge { samples, bytes, limit: max_bytes, names: RecordFields::VEHICLE };
     if bytes > max_bytes {
-        return Err(Error::TooLarge { samples, bytes, limit: max_bytes });
+        return Err(too_large);
     }
-    usize::try_from(samples).map_err(|_| Error::TooLarge { samples, bytes, limit: max_bytes })
+    Ok((usize::try_from(samples).map_err(|_| too_large)?, bytes))
 }
 
 impl OpenLoopConfig {
@@ -233,20 +267,27 @@ impl OpenLoopConfig {
         }
         let steps = whole_steps(self.t_final, self.dt, "dt")?;
         let row = 8 * (1 + STATES + COMMANDS) as u64;
-        let samples = record_plan(steps, self.record_every, row, self.max_record_bytes)?;
-        Ok(Plan { vehicle, x0, profiles, steps, samples })
+        let (samples, bytes) = record_plan(steps, self.record_every, row, self.max_record_bytes)?;
+        Ok(Plan { vehicle, x0, profiles, steps, samples, bytes })
     }
 }
 
 /// Runs one open-loop configuration.
 pub fn run_open_loop(cfg: &OpenLoopConfig) -> Result<OpenLoopOutput> {
+    run_open_loop_with(cfg, &RunContext::default())
+}
+
+/// As [`run_open_loop`], with an interrupt hook polled every [`POLL_STEPS`] steps.
+pub fn run_open_loop_with(cfg: &OpenLoopConfig, ctx: &RunContext<'_>) -> Result<OpenLoopOutput> {
     let plan = cfg.plan()?;
-    let Plan { vehicle, x0, profiles, steps, samples } = plan;
+    let Plan { vehicle, x0, profiles, steps, samples, bytes } = plan;
     let h = cfg.dt;
+    let mut t = zeros(samples, bytes)?;
+    t.clear();
     let mut out = OpenLoopOutput {
-        t: Vec::with_capacity(samples),
-        x: vec![0.0; STATES * samples],
-        u: vec![0.0; COMMANDS * samples],
+        t,
+        x: zeros(STATES * samples, bytes)?,
+        u: zeros(COMMANDS * samples, bytes)?,
         steps,
         switches: Vec::new(),
     };
@@ -277,6 +318,7 @@ pub fn run_open_loop(cfg: &OpenLoopConfig) -> Result<OpenLoopOutput> {
         let t0 = (step - 1) as f64 * h;
         #[allow(clippy::cast_precision_loss)]
         let t1 = step as f64 * h;
+        interrupted(ctx, step - 1, t0)?;
         let sign = rudder_sign;
         x = rk4_step(&vehicle, t0, h, &x, |t| command(t, sign));
         if let Some(reason) = vehicle.domain_error(&x) {
@@ -286,6 +328,8 @@ pub fn run_open_loop(cfg: &OpenLoopConfig) -> Result<OpenLoopOutput> {
             let change = x[5] - psi0;
             if (rudder_sign > 0.0 && change >= z.check) || (rudder_sign < 0.0 && change <= -z.check) {
                 rudder_sign = -rudder_sign;
+                // Fallible: a tiny check angle can switch at every step of a long run.
+                out.switches.try_reserve(1).map_err(|_| Error::OutOfMemory { bytes, names: RecordFields::VEHICLE })?;
                 out.switches.push(t1);
             }
         }
@@ -299,6 +343,16 @@ pub fn run_open_loop(cfg: &OpenLoopConfig) -> Result<OpenLoopOutput> {
 /// Runs every configuration on `workers` threads (`None`: one per core). Each run is the same
 /// sequential computation whatever the thread count, so its bits do not depend on it.
 pub fn run_open_loop_batch(configs: &[OpenLoopConfig], workers: Option<usize>) -> Result<Vec<Result<OpenLoopOutput>>> {
+    run_open_loop_batch_with(configs, workers, &RunContext::default())
+}
+
+/// As [`run_open_loop_batch`], with an interrupt hook shared by every run: once it returns
+/// `true`, running runs stop within [`POLL_STEPS`] steps and the others at their first.
+pub fn run_open_loop_batch_with(
+    configs: &[OpenLoopConfig],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+) -> Result<Vec<Result<OpenLoopOutput>>> {
     if workers == Some(0) {
         return Err(Error::invalid("workers", 0, "must be >= 1"));
     }
@@ -309,7 +363,7 @@ pub fn run_open_loop_batch(configs: &[OpenLoopConfig], workers: Option<usize>) -
     let pool = builder.build().map_err(|e| {
         Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
     })?;
-    Ok(pool.install(|| configs.par_iter().map(run_open_loop).collect()))
+    Ok(pool.install(|| configs.par_iter().map(|c| run_open_loop_with(c, ctx)).collect()))
 }
 
 /// A discrete controller of the vehicle: sampled every T from the measured state, its commands
@@ -451,6 +505,7 @@ struct ClosedLoopPlan {
     per_sample: u64,
     samples: u64,
     records: usize,
+    bytes: u64,
 }
 
 impl ClosedLoopConfig {
@@ -489,28 +544,47 @@ impl ClosedLoopConfig {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let per_sample = per as u64;
         let samples = whole_steps(self.t_final, t_s, "sample_time")?;
-        if samples.saturating_mul(per_sample) > 1_000_000_000_000 {
-            return Err(Error::invalid("t_final", self.t_final, &format!("needs more than 1e12 steps of dt = {h}")));
+        if samples.saturating_mul(per_sample) > MAX_VEHICLE_STEPS {
+            return Err(Error::invalid(
+                "t_final",
+                self.t_final,
+                &format!(
+                    "needs {} steps of dt = {h}, more than the {MAX_VEHICLE_STEPS:e} a vehicle run takes (about 20 \
+                     minutes of computing); shorten t_final or lengthen dt",
+                    samples.saturating_mul(per_sample)
+                ),
+            ));
         }
         let row = 8 * (1 + STATES + COMMANDS + signals) as u64;
-        let records = record_plan(samples, self.record_every, row, self.max_record_bytes)?;
-        Ok(ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records })
+        let (records, bytes) = record_plan(samples, self.record_every, row, self.max_record_bytes)?;
+        Ok(ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records, bytes })
     }
 }
 
 /// Runs the vehicle under `controller` (which it updates in place).
 pub fn run_closed_loop<C: SampledController>(cfg: &ClosedLoopConfig, controller: &mut C) -> Result<ClosedLoopOutput> {
+    run_closed_loop_with(cfg, controller, &RunContext::default())
+}
+
+/// As [`run_closed_loop`], with an interrupt hook polled every [`POLL_STEPS`] integration steps.
+pub fn run_closed_loop_with<C: SampledController>(
+    cfg: &ClosedLoopConfig,
+    controller: &mut C,
+    ctx: &RunContext<'_>,
+) -> Result<ClosedLoopOutput> {
     let drives = controller.drives();
     let signal_names: Vec<&'static str> = controller.signal_names().to_vec();
     let n_sig = signal_names.len();
-    let ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records } = cfg.plan(drives, n_sig)?;
+    let ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records, bytes } = cfg.plan(drives, n_sig)?;
     let limits = vehicle.limits();
     let t_s = cfg.sample_time;
+    let mut t = zeros(records, bytes)?;
+    t.clear();
     let mut out = ClosedLoopOutput {
-        t: Vec::with_capacity(records),
-        x: vec![0.0; STATES * records],
-        u: vec![0.0; COMMANDS * records],
-        signals: vec![0.0; n_sig * records],
+        t,
+        x: zeros(STATES * records, bytes)?,
+        u: zeros(COMMANDS * records, bytes)?,
+        signals: zeros(n_sig * records, bytes)?,
         signal_names,
         steps: samples * per_sample,
         dt: h,
@@ -576,6 +650,7 @@ pub fn run_closed_loop<C: SampledController>(cfg: &ClosedLoopConfig, controller:
             let step = k * per_sample + j;
             #[allow(clippy::cast_precision_loss)]
             let (t0, t1) = (step as f64 * h, (step + 1) as f64 * h);
+            interrupted(ctx, step, t0)?;
             x = match cfg.stepping {
                 Stepping::Rk4 => rk4_step(&vehicle, t0, h, &x, |t| command(&held, t)),
                 Stepping::Reference => reference_step(&vehicle, t0, h, &x, &command(&held, t0)),
