@@ -829,6 +829,11 @@ def _range(value: Any, name: str) -> tuple[float, float]:
         ) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
         raise ConfigError(f"{name}: expected finite lo <= hi, got ({lo!r}, {hi!r})", field=name)
+    if not math.isfinite(hi - lo):
+        # A uniform draw needs its width as a float (NumPy raises OverflowError otherwise).
+        raise ConfigError(
+            f"{name}: the width hi - lo overflows a float, got ({lo!r}, {hi!r})", field=name
+        )
     return lo, hi
 
 

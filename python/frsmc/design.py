@@ -768,6 +768,15 @@ def root_locus_design(
     # Step 1: poles of G(s) cancel the zeros, p_i = z_i (eq. 9).  The closed
     # loop then keeps a pole at every zero, so each must be strictly stable.
     for z in zeros:
+        if -_ZERO_RTOL * abs(z) > z.real >= -_ZERO_RTOL * zeta * wn:
+            # Stable by its own size, at the origin on the scale of the design: the cause is
+            # wn, so the message names it (issue 25: it blamed the zero).
+            raise _error(
+                f"wn: the sliding poles at zeta wn = {fmt_number(zeta * wn)} are so far out that "
+                f"the plant zero at {fmt_number(z)} (which Step 1 makes a sliding pole) is at the "
+                "origin to within the design's rounding; lower wn, got "
+                f"{wn!r}"
+            )
         if z.real >= -_ZERO_RTOL * max(abs(z), zeta * wn):
             raise _error(
                 f"{names['plant']}: G_p(s) has a zero at {fmt_number(z)} in the "

@@ -105,7 +105,7 @@ fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<
         };
         let inner = e.inner().to_string();
         let mut message = match inner.strip_prefix("OverflowError: ") {
-            Some(why) if why.contains("negative") => format!("{field}: must be a whole number >= 0"),
+            Some(why) if why.contains("negative") => format!("{field}: cannot be negative"),
             Some(_) => format!("{field}: is too large a whole number for this field"),
             None => format!("{field}: {inner}"),
         };

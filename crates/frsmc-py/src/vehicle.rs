@@ -155,7 +155,8 @@ fn default_vehicle_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 /// raises `KeyboardInterrupt`.
 #[pyfunction]
 fn run_vehicle<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let cfg: OpenLoopConfig = from_py(config, "config")?;
+    // Bare names, as the run's own errors name them (`record_every`, `t_final`).
+    let cfg: OpenLoopConfig = from_py(config, "")?;
     let out = interrupt::run_polling(py, |ctx| run_open_loop_with(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
     run_dict(py, out)
 }

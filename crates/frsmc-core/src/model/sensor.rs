@@ -26,7 +26,13 @@ pub(crate) struct Sensor<const NC: usize> {
     pub delay: bool,
 }
 
-/// A per-state vector of non-negative entries, named as the caller wrote it.
+/// The largest noise standard deviation or quantisation step a sensor may have, in the units of
+/// its measured state (rad, m, m/s...). A million units describes no sensor of a control loop,
+/// and far above it the law's products of the reading overflow f64: a run with such a sensor
+/// would be reported as a divergence for a typo in the sensor (docs/digital.md, "The sensors").
+pub(crate) const MAX_SENSOR_LEVEL: f64 = 1e6;
+
+/// A per-state vector of entries in [0, [`MAX_SENSOR_LEVEL`]], named as the caller wrote it.
 fn per_state<const NC: usize>(field: &str, v: Option<&Vec<f64>>) -> Result<Option<SVector<f64, NC>>> {
     let Some(v) = v else { return Ok(None) };
     if v.len() != NC {
@@ -37,7 +43,17 @@ fn per_state<const NC: usize>(field: &str, v: Option<&Vec<f64>>) -> Result<Optio
         ));
     }
     for (i, x) in v.iter().enumerate() {
-        non_negative(&format!("{field}[{i}]"), *x)?;
+        let x = non_negative(&format!("{field}[{i}]"), *x)?;
+        if x > MAX_SENSOR_LEVEL {
+            return Err(Error::invalid(
+                format!("{field}[{i}]"),
+                format!("{x:e}"),
+                &format!(
+                    "must be at most {MAX_SENSOR_LEVEL:e} (in the measured state's units): no sensor of a control \
+                     loop is that coarse"
+                ),
+            ));
+        }
     }
     // All zeros is the same as none: nothing to draw or round.
     Ok(if v.iter().all(|x| *x == 0.0) { None } else { Some(vector::<NC>(v)) })
