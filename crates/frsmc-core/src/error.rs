@@ -44,8 +44,7 @@ pub enum Error {
     },
     /// The memory for the run's records could not be reserved.
     #[error(
-        "{}: could not reserve {bytes} bytes for the run's records; raise {} (decimation), lower \
-         {} or keep only the metrics",
+        "{}: could not reserve {bytes} bytes for the run's records; raise {} (decimation) or lower {}",
         names.field, names.every, names.max_bytes
     )]
     OutOfMemory {

@@ -282,12 +282,15 @@ pub fn run_open_loop_with(cfg: &OpenLoopConfig, ctx: &RunContext<'_>) -> Result<
     let plan = cfg.plan()?;
     let Plan { vehicle, x0, profiles, steps, samples, bytes } = plan;
     let h = cfg.dt;
+    // The largest first: a request beyond the machine fails before a smaller one is filled.
+    let x = zeros(STATES * samples, bytes)?;
+    let u = zeros(COMMANDS * samples, bytes)?;
     let mut t = zeros(samples, bytes)?;
     t.clear();
     let mut out = OpenLoopOutput {
         t,
-        x: zeros(STATES * samples, bytes)?,
-        u: zeros(COMMANDS * samples, bytes)?,
+        x,
+        u,
         steps,
         switches: Vec::new(),
     };
@@ -578,13 +581,17 @@ pub fn run_closed_loop_with<C: SampledController>(
     let ClosedLoopPlan { vehicle, x0, profiles, h, per_sample, samples, records, bytes } = cfg.plan(drives, n_sig)?;
     let limits = vehicle.limits();
     let t_s = cfg.sample_time;
+    // The largest first: a request beyond the machine fails before a smaller one is filled.
+    let x = zeros(STATES * records, bytes)?;
+    let signals = zeros(n_sig * records, bytes)?;
+    let u = zeros(COMMANDS * records, bytes)?;
     let mut t = zeros(records, bytes)?;
     t.clear();
     let mut out = ClosedLoopOutput {
         t,
-        x: zeros(STATES * records, bytes)?,
-        u: zeros(COMMANDS * records, bytes)?,
-        signals: zeros(n_sig * records, bytes)?,
+        x,
+        u,
+        signals,
         signal_names,
         steps: samples * per_sample,
         dt: h,
