@@ -22,18 +22,35 @@
 //!
 //! Scale factors include subnormals and the largest float, so mutated seeds reach the extreme
 //! valid values of issue 15 (1/Phi overflowing, gain sums past the largest float).
+//!
+//! The vehicle's configurations are fuzzed the same way (issue 25): the general form on the
+//! `remus100` plant (every field of its `VehicleConfig`, the trim, FRSMC channels with their
+//! sensors and baseline channels, solver, record, seed), the open-loop run (profiles and the
+//! zigzag) and the closed-loop run of the baseline autopilot (RK4 and the reference stepping).
+//! Their seeds are `tests/data/vehicle_fuzz_seeds.json`, written by the Python layer's own
+//! `to_config`/`run_config`/`fly` (so they are what users send). The extra "interesting" values
+//! are the issue's extremes (4294967295 strips, 2^63 - 1, a mass of 1e-300, a gain of 1e308, a
+//! noise level of 1e308, 1e12 steps). Besides the properties above: a finished vehicle run has
+//! every recorded value and every metric finite (settling time aside, which is infinite when
+//! unsettled), and no allocation aborts (the records and the cross-flow strips are sized from
+//! the input; a refusal is an error naming the field).
 
 mod common;
 
 use std::f64::consts::FRAC_PI_2;
+use std::sync::OnceLock;
 
-use frsmc_core::{simulate, Error, SimConfig};
+use frsmc_core::autopilot::{run_baseline, BaselineRunConfig};
+use frsmc_core::vehicle::{run_open_loop, OpenLoopConfig, STATES};
+use frsmc_core::{simulate, simulate_system, Error, RunContext, SimConfig, SystemConfig};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 use serde_json::{json, Value};
 
 /// Longest run the harness simulates.
 const MAX_STEPS: usize = 2000;
+/// Longest vehicle run (its step costs about 100 of the linear plant's).
+const MAX_VEHICLE_STEPS: usize = 200;
 
 fn config() -> Config {
     Config { failure_persistence: None, ..Config::default() }
@@ -163,10 +180,39 @@ fn interesting() -> impl Strategy<Value = Value> {
             255.0,
             256.0,
             4_294_967_296.0,
+            // Issue 25's extremes of the vehicle path.
+            9e307,
+            1e308,
+            1.7e308,
+            1e12,
+            1e-300,
+            1e6,
+            1001.0,
         ])
         .prop_map(Value::from),
-        prop::sample::select(vec![0i64, 1, -1, 2, 3, 8, 9, 10, 12, 13, 255, 256, i64::MAX, i64::MIN])
-            .prop_map(Value::from),
+        prop::sample::select(vec![
+            0i64,
+            1,
+            -1,
+            2,
+            3,
+            8,
+            9,
+            10,
+            12,
+            13,
+            14,
+            15,
+            255,
+            256,
+            1000,
+            1001,
+            4_294_967_295,
+            1_000_000_000_000,
+            i64::MAX,
+            i64::MIN
+        ])
+        .prop_map(Value::from),
         Just(Value::from(u64::MAX)),
         Just(Value::Null),
         any::<bool>().prop_map(Value::Bool),
@@ -355,6 +401,162 @@ fn check_refusal(e: &Error) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The vehicle seeds, by kind (`system`, `open_loop`, `closed_loop`), each valid.
+fn vehicle_seeds(kind: &str) -> Vec<Value> {
+    static ALL: OnceLock<Value> = OnceLock::new();
+    let all = ALL.get_or_init(|| {
+        let all: Value = serde_json::from_str(include_str!("data/vehicle_fuzz_seeds.json")).expect("seed file");
+        for kind in ["system", "open_loop", "closed_loop"] {
+            check_vehicle_seeds(kind, &all);
+        }
+        all
+    });
+    all[kind].as_object().expect("a table of seeds").values().cloned().collect()
+}
+
+fn check_vehicle_seeds(kind: &str, all: &Value) {
+    let seeds: Vec<Value> = all[kind].as_object().expect("a table of seeds").values().cloned().collect();
+    assert!(!seeds.is_empty());
+    for s in &seeds {
+        let text = s.to_string();
+        match kind {
+            "system" => {
+                let cfg: SystemConfig = serde_json::from_str(&text).expect("seed deserialises");
+                cfg.validate().expect("seed is valid");
+            }
+            "open_loop" => {
+                let cfg: OpenLoopConfig = serde_json::from_str(&text).expect("seed deserialises");
+                run_open_loop(&cfg).expect("seed runs");
+            }
+            _ => {
+                let cfg: BaselineRunConfig = serde_json::from_str(&text).expect("seed deserialises");
+                run_baseline(&cfg).expect("seed runs");
+            }
+        }
+    }
+}
+
+/// Every value finite (a silent inf or NaN in a finished run's records is the bug).
+fn all_finite(name: &str, v: &[f64], text: &str) -> Result<(), TestCaseError> {
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        prop_assert!(false, "{name}[{i}] = {} in a finished run of {text}", v[i]);
+    }
+    Ok(())
+}
+
+/// A refusal or a divergence of a vehicle run; anything else fails the property.
+fn vehicle_error(e: &Error) -> Result<(), TestCaseError> {
+    match e {
+        Error::Diverged { t, state, .. } => {
+            prop_assert!(t.is_finite() && *t >= 0.0, "divergence at t = {t}");
+            prop_assert_eq!(state.len(), STATES);
+            Ok(())
+        }
+        Error::Interrupted { .. } => {
+            prop_assert!(false, "interrupted without a hook");
+            Ok(())
+        }
+        other => check_refusal(other),
+    }
+}
+
+/// The general form on the vehicle: parse, validate, run (shortened).
+fn exercise_system(text: &str) -> Result<(), TestCaseError> {
+    let Ok(mut cfg) = serde_json::from_str::<SystemConfig>(text) else {
+        return Ok(());
+    };
+    let plan = match cfg.validate() {
+        Ok(plan) => plan,
+        Err(e) => return check_refusal(&e),
+    };
+    if plan.steps > MAX_VEHICLE_STEPS {
+        // Shortened to whole samples of every channel (the steps per sample divide it).
+        #[allow(clippy::cast_precision_loss)]
+        let t_final = cfg.solver.dt * (MAX_VEHICLE_STEPS - MAX_VEHICLE_STEPS % plan.steps_per_sample.max(1)) as f64;
+        cfg.solver.t_final = t_final;
+        if let Err(e) = cfg.validate() {
+            return check_refusal(&e);
+        }
+    }
+    match simulate_system(&cfg, &RunContext::default()) {
+        Ok(out) => {
+            for m in &out.channel_metrics {
+                for (name, v) in frsmc_core::Metrics::NAMES.iter().zip(m.values()) {
+                    prop_assert!(
+                        v.is_finite() || (*name == "settling_time" && v == f64::INFINITY),
+                        "metric {name} = {v} for a finished run of {text}"
+                    );
+                }
+            }
+            if let Some(tr) = out.trajectory {
+                all_finite("x", &tr.x, text)?;
+                for (name, series) in tr.channel_signals() {
+                    all_finite(name, series, text)?;
+                }
+            }
+        }
+        Err(e @ Error::Diverged { .. }) => vehicle_error(&e)?,
+        Err(e) => prop_assert!(false, "validate accepted a configuration that simulate refused: {e}\n{text}"),
+    }
+    Ok(())
+}
+
+/// The open-loop run: parse, run (shortened).
+fn exercise_open_loop(text: &str) -> Result<(), TestCaseError> {
+    let Ok(mut cfg) = serde_json::from_str::<OpenLoopConfig>(text) else {
+        return Ok(());
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let longest = cfg.dt * MAX_VEHICLE_STEPS as f64;
+    if cfg.dt.is_finite() && cfg.dt > 0.0 && cfg.t_final > longest {
+        cfg.t_final = longest;
+    }
+    match run_open_loop(&cfg) {
+        Ok(out) => {
+            all_finite("t", &out.t, text)?;
+            all_finite("x", &out.x, text)?;
+            all_finite("u", &out.u, text)?;
+            all_finite("switches", &out.switches, text)?;
+            prop_assert_eq!(out.x.len(), STATES * out.t.len());
+        }
+        Err(e) => vehicle_error(&e)?,
+    }
+    Ok(())
+}
+
+/// The closed-loop run of the baseline autopilot: parse, run (shortened).
+fn exercise_closed_loop(text: &str) -> Result<(), TestCaseError> {
+    let Ok(mut cfg) = serde_json::from_str::<BaselineRunConfig>(text) else {
+        return Ok(());
+    };
+    let t_s = cfg.run.sample_time;
+    #[allow(clippy::cast_precision_loss)]
+    let longest = t_s * (MAX_VEHICLE_STEPS / 2) as f64;
+    if t_s.is_finite() && t_s > 0.0 && cfg.run.t_final > longest {
+        cfg.run.t_final = longest;
+    }
+    match run_baseline(&cfg) {
+        Ok(out) => {
+            all_finite("t", &out.t, text)?;
+            all_finite("x", &out.x, text)?;
+            all_finite("u", &out.u, text)?;
+            all_finite("signals", &out.signals, text)?;
+            for (name, m) in &out.metrics {
+                let values = serde_json::to_value(m).expect("metrics serialise");
+                for (metric, v) in values.as_object().expect("a struct") {
+                    // serde_json writes a non-finite float as null.
+                    prop_assert!(
+                        v.is_number() || metric == "settling_time",
+                        "{name}.{metric} is not finite in a finished run of {text}"
+                    );
+                }
+            }
+        }
+        Err(e) => vehicle_error(&e)?,
+    }
+    Ok(())
+}
+
 fn mutation() -> impl Strategy<Value = (usize, u8, Value, f64)> {
     (
         any::<usize>(),
@@ -412,5 +614,35 @@ proptest! {
     #[test]
     fn arbitrary_text(s in "\\PC{0,300}") {
         exercise(&s)?;
+    }
+
+    /// Structurally mutated vehicle configurations of the general form.
+    #[test]
+    fn vehicle_system_mutations(seed in any::<prop::sample::Index>(), edits in prop::collection::vec(mutation(), 1..5)) {
+        let mut seeds = vehicle_seeds("system");
+        let mut v = seeds.swap_remove(seed.index(seeds.len()));
+        for (pick, op, new, factor) in edits {
+            mutate(&mut v, pick, op, new, factor);
+        }
+        exercise_system(&v.to_string())?;
+    }
+
+    /// Structurally mutated open-loop and closed-loop (baseline autopilot) vehicle runs.
+    #[test]
+    fn vehicle_run_mutations(
+        closed in any::<bool>(),
+        seed in any::<prop::sample::Index>(),
+        edits in prop::collection::vec(mutation(), 1..5),
+    ) {
+        let mut seeds = vehicle_seeds(if closed { "closed_loop" } else { "open_loop" });
+        let mut v = seeds.swap_remove(seed.index(seeds.len()));
+        for (pick, op, new, factor) in edits {
+            mutate(&mut v, pick, op, new, factor);
+        }
+        if closed {
+            exercise_closed_loop(&v.to_string())?;
+        } else {
+            exercise_open_loop(&v.to_string())?;
+        }
     }
 }

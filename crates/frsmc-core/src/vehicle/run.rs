@@ -287,13 +287,7 @@ pub fn run_open_loop_with(cfg: &OpenLoopConfig, ctx: &RunContext<'_>) -> Result<
     let u = zeros(COMMANDS * samples, bytes)?;
     let mut t = zeros(samples, bytes)?;
     t.clear();
-    let mut out = OpenLoopOutput {
-        t,
-        x,
-        u,
-        steps,
-        switches: Vec::new(),
-    };
+    let mut out = OpenLoopOutput { t, x, u, steps, switches: Vec::new() };
     let psi0 = x0[5];
     let mut rudder_sign = 1.0;
     let command = |t: f64, sign: f64| -> SVector<f64, COMMANDS> {
@@ -587,16 +581,8 @@ pub fn run_closed_loop_with<C: SampledController>(
     let u = zeros(COMMANDS * records, bytes)?;
     let mut t = zeros(records, bytes)?;
     t.clear();
-    let mut out = ClosedLoopOutput {
-        t,
-        x,
-        u,
-        signals,
-        signal_names,
-        steps: samples * per_sample,
-        dt: h,
-        metrics: Vec::new(),
-    };
+    let mut out =
+        ClosedLoopOutput { t, x, u, signals, signal_names, steps: samples * per_sample, dt: h, metrics: Vec::new() };
     let mut acc: Vec<ChannelAccumulator> =
         controller.channels().iter().map(|s| ChannelAccumulator::new(*s, h, x0[s.output])).collect();
     let mut sig = vec![0.0; n_sig];
