@@ -767,10 +767,13 @@ def root_locus_design(
 
     # Step 1: poles of G(s) cancel the zeros, p_i = z_i (eq. 9).  The closed
     # loop then keeps a pole at every zero, so each must be strictly stable.
+    plant_scale = max(1.0, float(np.linalg.norm(A, 2)))
     for z in zeros:
-        if -_ZERO_RTOL * abs(z) > z.real >= -_ZERO_RTOL * zeta * wn:
-            # Stable by its own size, at the origin on the scale of the design: the cause is
-            # wn, so the message names it (issue 25: it blamed the zero).
+        well_defined = abs(z) > _ZERO_RTOL * plant_scale and z.real < -_ZERO_RTOL * abs(z)
+        if well_defined and z.real >= -_ZERO_RTOL * zeta * wn:
+            # Stable and clear of the origin on the plant's scale, at the origin on the scale
+            # of the design: the cause is wn, so the message names it (issue 25: it blamed
+            # the zero).
             raise _error(
                 f"wn: the sliding poles at zeta wn = {fmt_number(zeta * wn)} are so far out that "
                 f"the plant zero at {fmt_number(z)} (which Step 1 makes a sliding pole) is at the "
