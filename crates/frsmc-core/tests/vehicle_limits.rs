@@ -155,3 +155,32 @@ fn a_closed_loop_run_stops_at_its_interrupt_hook() {
         run_baseline(&BaselineRunConfig { run: ClosedLoopConfig { t_final: 1.0, ..cfg.run.clone() }, ..cfg }).is_ok()
     );
 }
+
+#[test]
+fn a_baseline_set_point_near_the_float_limit_is_refused_or_diverges_never_inf() {
+    // Found by the vehicle fuzz harness: z_ref = 9e307 finished with depth.iae = inf.
+    let cfg = |z_ref: f64, psi_ref: f64| BaselineRunConfig {
+        run: ClosedLoopConfig {
+            vehicle: VehicleConfig::default(),
+            x0: None,
+            commands: Commands { n: Some(CommandProfile::Constant { value: 1000.0 }), ..Commands::default() },
+            sample_time: 0.02,
+            dt: None,
+            t_final: 0.2,
+            stepping: Stepping::Reference,
+            record_every: 1,
+            max_record_bytes: 1 << 30,
+        },
+        autopilot: BaselineConfig::default(),
+        z_ref,
+        psi_ref,
+    };
+    let e = run_baseline(&cfg(9e307, 0.3)).unwrap_err();
+    assert_eq!(e.field(), Some("z_ref"), "{e}");
+    assert!(run_baseline(&cfg(11_000.0, 0.3)).is_ok());
+    match run_baseline(&cfg(2.0, 1e308)) {
+        Err(Error::Diverged { reason, .. }) => assert!(reason.contains("heading"), "{reason}"),
+        Err(e) => panic!("{e}"),
+        Ok(out) => panic!("finished with {:?}", out.metrics),
+    }
+}

@@ -20,7 +20,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::ssa;
-use crate::error::{non_negative, positive, Result};
+use crate::error::{non_negative, positive, Error, Result};
 use crate::vehicle::STATES;
 
 /// Gains of the depth autopilot; the default is the reference implementation's published set.
@@ -80,6 +80,11 @@ pub struct DepthPid {
     pub theta_d: f64,
 }
 
+/// The deepest set point (m): the ocean's deepest point is 10 935 m (Challenger Deep). A
+/// deeper one is a typo, and a set point near the float limit made the run's error integral
+/// overflow in a run that otherwise finished.
+pub const MAX_DEPTH: f64 = 11_000.0;
+
 impl DepthPid {
     /// A validated controller for the depth `z_ref` (m, positive down, >= 0: the model has no
     /// free surface to stop at); gain errors name `prefix.<field>`.
@@ -91,6 +96,13 @@ impl DepthPid {
     pub fn named(cfg: &DepthPidConfig, z_ref: f64, prefix: &str, setpoint_field: &str) -> Result<Self> {
         cfg.validate(prefix)?;
         non_negative(setpoint_field, z_ref)?;
+        if z_ref > MAX_DEPTH {
+            return Err(Error::invalid(
+                setpoint_field,
+                z_ref,
+                &format!("must be at most {MAX_DEPTH} m, deeper than any ocean"),
+            ));
+        }
         Ok(DepthPid { cfg: *cfg, z_ref, started: false, z_filtered: 0.0, z_int: 0.0, theta_int: 0.0, theta_d: 0.0 })
     }
 

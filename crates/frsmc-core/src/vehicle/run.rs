@@ -663,5 +663,17 @@ pub fn run_closed_loop_with<C: SampledController>(
     #[allow(clippy::cast_precision_loss)]
     let t_end = samples as f64 * t_s;
     out.metrics = acc.iter().map(|a| (a.spec().name, a.finish(t_end))).collect();
+    // A state can stay finite while an error integral overflows (a set point near the float
+    // limit): that run did not succeed either, and is not returned as if it had.
+    for (name, m) in &out.metrics {
+        let values = [m.overshoot, m.iae, m.max_abs_fin, m.fin_total_variation, m.saturation_time, m.final_value];
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Diverged {
+                t: t_end,
+                state: x.iter().copied().collect(),
+                reason: format!("a metric of the {name} channel is not finite: {m:?}"),
+            });
+        }
+    }
     Ok(out)
 }
