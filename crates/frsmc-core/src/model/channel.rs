@@ -10,7 +10,7 @@ use crate::config::{
     AntiWindup, Discretization, GainConfig, LawConfig, Reference, SurfaceConfig, SurfaceKind, Switching,
 };
 use crate::error::{finite, finite_vec, non_negative, positive, Error, Result};
-use crate::model::digital::{reaching_target, zoh, DigitalLaw};
+use crate::model::digital::{reaching_target, zoh, DigitalLaw, ZOH_MAX_NORM};
 use crate::model::sensor::Sensor;
 use crate::model::{check_square, vector, FuzzyTuner, MAX_LAW_GAIN};
 
@@ -403,7 +403,16 @@ impl<'a, const NC: usize> Channel<'a, NC> {
 
         let classic = s.kind == SurfaceKind::Classic;
         let digital = if law.sampled && law.discretization == Discretization::Digital {
-            let (phi, gamma) = zoh(&ao, &b, law.sample_time);
+            let (phi, gamma) = zoh(&ao, &b, law.sample_time).map_err(|norm| {
+                Error::invalid(
+                    format!("{lf}.sample_time"),
+                    law.sample_time,
+                    &format!(
+                        "the digital law's zero-order hold e^(A_o T) overflows: the 1-norm of [A_o b] T is {norm:e}, \
+                         beyond {ZOH_MAX_NORM}; choose a shorter T or discretization = \"held\""
+                    ),
+                )
+            })?;
             let g_gamma = g.dot(&gamma);
             let inv_g_gamma = 1.0 / g_gamma;
             let g_phi_i = (phi - nalgebra::SMatrix::<f64, NC, NC>::identity()).transpose() * g;

@@ -27,13 +27,20 @@ pub(crate) struct DigitalLaw<const NC: usize> {
     pub t: f64,
 }
 
+/// The largest 1-norm of `[[A, b], [0, 0]] T` whose exponential is computed: e^709 is the
+/// largest exponential of f64, so beyond it Phi overflows; and a norm near the float limit
+/// (or infinite) made the exponential's scaling-and-squaring loop run for ever (found by the
+/// fuzz harness).
+pub(crate) const ZOH_MAX_NORM: f64 = 700.0;
+
 /// `(Phi, Gamma)` of the zero-order-hold discretisation over `t`, from the exponential of the
-/// augmented matrix `[[A, b], [0, 0]] t` (whose top blocks are exactly Phi and Gamma).
+/// augmented matrix `[[A, b], [0, 0]] t` (whose top blocks are exactly Phi and Gamma); or the
+/// matrix's 1-norm as the error when it exceeds [`ZOH_MAX_NORM`] or is not finite.
 pub(crate) fn zoh<const NC: usize>(
     a: &SMatrix<f64, NC, NC>,
     b: &SVector<f64, NC>,
     t: f64,
-) -> (SMatrix<f64, NC, NC>, SVector<f64, NC>) {
+) -> Result<(SMatrix<f64, NC, NC>, SVector<f64, NC>), f64> {
     let mut m = DMatrix::<f64>::zeros(NC + 1, NC + 1);
     for i in 0..NC {
         for j in 0..NC {
@@ -41,8 +48,12 @@ pub(crate) fn zoh<const NC: usize>(
         }
         m[(i, NC)] = b[i] * t;
     }
+    let norm = (0..=NC).map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max);
+    if norm.is_nan() || norm > ZOH_MAX_NORM {
+        return Err(norm);
+    }
     let e = m.exp();
-    (SMatrix::from_fn(|i, j| e[(i, j)]), SVector::from_fn(|i, _| e[(i, NC)]))
+    Ok((SMatrix::from_fn(|i, j| e[(i, j)]), SVector::from_fn(|i, _| e[(i, NC)])))
 }
 
 /// Where sigma is after T under `sigma' = -k s(sigma)`, solved exactly: with sgn, it moves
@@ -94,7 +105,7 @@ mod tests {
     fn zoh_of_a_scalar_lag_is_the_closed_form() {
         let a = SMatrix::<f64, 1, 1>::new(-2.0);
         let b = SVector::<f64, 1>::new(3.0);
-        let (phi, gamma) = zoh(&a, &b, 0.1);
+        let (phi, gamma) = zoh(&a, &b, 0.1).unwrap();
         assert!((phi[0] - (-0.2f64).exp()).abs() < 1e-15);
         assert!((gamma[0] - 3.0 * (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
     }
@@ -103,9 +114,20 @@ mod tests {
     fn zoh_of_a_double_integrator() {
         let a = SMatrix::<f64, 2, 2>::new(0.0, 1.0, 0.0, 0.0);
         let b = SVector::<f64, 2>::new(0.0, 1.0);
-        let (phi, gamma) = zoh(&a, &b, 0.5);
+        let (phi, gamma) = zoh(&a, &b, 0.5).unwrap();
         assert!((phi[(0, 1)] - 0.5).abs() < 1e-15 && (phi[(0, 0)] - 1.0).abs() < 1e-15);
         assert!((gamma[0] - 0.125).abs() < 1e-15 && (gamma[1] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_zoh_beyond_the_float_range_is_refused_not_computed() {
+        // A nominal A near the float limit hung the exponential's squaring loop.
+        let b = SVector::<f64, 1>::new(1.0);
+        for a in [1e300, f64::MAX, 1e3] {
+            let err = zoh(&SMatrix::<f64, 1, 1>::new(a), &b, 1.0).unwrap_err();
+            assert!(err.is_nan() || err > ZOH_MAX_NORM, "{a}: {err}");
+        }
+        assert!(zoh(&SMatrix::<f64, 1, 1>::new(-600.0), &b, 1.0).is_ok());
     }
 
     #[test]
