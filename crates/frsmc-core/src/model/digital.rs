@@ -98,6 +98,7 @@ pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
