@@ -99,7 +99,8 @@ fn from_py<T: DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let field = match (what.is_empty(), path == ".") {
-            (_, true) => what.to_string(),
+            (true, true) => "config".to_string(),
+            (false, true) => what.to_string(),
             (true, false) => path,
             (false, false) => format!("{what}.{path}"),
         };
