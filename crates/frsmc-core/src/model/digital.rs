@@ -27,13 +27,20 @@ pub(crate) struct DigitalLaw<const NC: usize> {
     pub t: f64,
 }
 
+/// The largest 1-norm of `[[A, b], [0, 0]] T` whose exponential is computed: e^709 is the
+/// largest exponential of f64, so beyond it Phi overflows; and a norm near the float limit
+/// (or infinite) made the exponential's scaling-and-squaring loop run for ever (found by the
+/// fuzz harness).
+pub(crate) const ZOH_MAX_NORM: f64 = 700.0;
+
 /// `(Phi, Gamma)` of the zero-order-hold discretisation over `t`, from the exponential of the
-/// augmented matrix `[[A, b], [0, 0]] t` (whose top blocks are exactly Phi and Gamma).
+/// augmented matrix `[[A, b], [0, 0]] t` (whose top blocks are exactly Phi and Gamma); or the
+/// matrix's 1-norm as the error when it exceeds [`ZOH_MAX_NORM`] or is not finite.
 pub(crate) fn zoh<const NC: usize>(
     a: &SMatrix<f64, NC, NC>,
     b: &SVector<f64, NC>,
     t: f64,
-) -> (SMatrix<f64, NC, NC>, SVector<f64, NC>) {
+) -> Result<(SMatrix<f64, NC, NC>, SVector<f64, NC>), f64> {
     let mut m = DMatrix::<f64>::zeros(NC + 1, NC + 1);
     for i in 0..NC {
         for j in 0..NC {
@@ -41,8 +48,12 @@ pub(crate) fn zoh<const NC: usize>(
         }
         m[(i, NC)] = b[i] * t;
     }
+    let norm = (0..=NC).map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max);
+    if norm.is_nan() || norm > ZOH_MAX_NORM {
+        return Err(norm);
+    }
     let e = m.exp();
-    (SMatrix::from_fn(|i, j| e[(i, j)]), SVector::from_fn(|i, _| e[(i, NC)]))
+    Ok((SMatrix::from_fn(|i, j| e[(i, j)]), SVector::from_fn(|i, _| e[(i, NC)])))
 }
 
 /// Where sigma is after T under `sigma' = -k s(sigma)`, solved exactly: with sgn, it moves
@@ -61,12 +72,21 @@ pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -
             // The layer is never thinner than one period's travel k T: inside it sigma then
             // shrinks by at most e^{-1} a sample (Gao et al.'s 1 - q T >= 0 with q = k / Phi),
             // so a disturbance between samples is not cancelled dead-beat in one period.
-            let phi = (1.0 / inv_phi).max(2.0 * k * t);
+            // k T is formed before the factor 2 (exact), so that a gain near f64::MAX does not
+            // overflow a layer of 2 k T to inf, which read as no layer and no switching at all.
+            let kt = k * t;
+            let layer = 1.0 / inv_phi;
+            if 2.0 * kt > layer && (2.0 * kt).is_infinite() {
+                // The limit of the branch below as k T -> inf: sigma lies inside a layer of
+                // 2 k T and decays by e^{-k T / (2 k T)} = e^{-1/2} over the period.
+                return sigma * (-0.5f64).exp();
+            }
+            let phi = layer.max(2.0 * kt);
             let inv_phi = 1.0 / phi;
             if a > phi {
                 let t_layer = (a - phi) / k;
                 if t_layer >= t {
-                    s * (a - k * t)
+                    s * (a - kt)
                 } else {
                     s * phi * (-(k * inv_phi) * (t - t_layer)).exp()
                 }
@@ -78,6 +98,7 @@ pub(crate) fn reaching_target(sigma: f64, k: f64, t: f64, switching: SwitchFn) -
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -85,7 +106,7 @@ mod tests {
     fn zoh_of_a_scalar_lag_is_the_closed_form() {
         let a = SMatrix::<f64, 1, 1>::new(-2.0);
         let b = SVector::<f64, 1>::new(3.0);
-        let (phi, gamma) = zoh(&a, &b, 0.1);
+        let (phi, gamma) = zoh(&a, &b, 0.1).unwrap();
         assert!((phi[0] - (-0.2f64).exp()).abs() < 1e-15);
         assert!((gamma[0] - 3.0 * (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
     }
@@ -94,9 +115,36 @@ mod tests {
     fn zoh_of_a_double_integrator() {
         let a = SMatrix::<f64, 2, 2>::new(0.0, 1.0, 0.0, 0.0);
         let b = SVector::<f64, 2>::new(0.0, 1.0);
-        let (phi, gamma) = zoh(&a, &b, 0.5);
+        let (phi, gamma) = zoh(&a, &b, 0.5).unwrap();
         assert!((phi[(0, 1)] - 0.5).abs() < 1e-15 && (phi[(0, 0)] - 1.0).abs() < 1e-15);
         assert!((gamma[0] - 0.125).abs() < 1e-15 && (gamma[1] - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_zoh_beyond_the_float_range_is_refused_not_computed() {
+        // A nominal A near the float limit hung the exponential's squaring loop.
+        let b = SVector::<f64, 1>::new(1.0);
+        for a in [1e300, f64::MAX, 1e3] {
+            let err = zoh(&SMatrix::<f64, 1, 1>::new(a), &b, 1.0).unwrap_err();
+            assert!(err.is_nan() || err > ZOH_MAX_NORM, "{a}: {err}");
+        }
+        assert!(zoh(&SMatrix::<f64, 1, 1>::new(-600.0), &b, 1.0).is_ok());
+    }
+
+    #[test]
+    fn a_gain_near_the_float_limit_still_switches() {
+        // Issue 25, item 5: 2 k T overflowed to inf above k ~ 9e307, the layer became infinite
+        // and the target equalled sigma (the run of gain 0). Past 2 k T > Phi and |sigma| the
+        // target no longer depends on k: sigma e^{-1/2}.
+        let sat = SwitchFn::Sat { inv_phi: 1.0 / 0.05 };
+        let expected = 0.3 * (-0.5f64).exp();
+        for k in [1e10, 1e200, 9e307, 1e308, f64::MAX] {
+            for t in [0.01, 1.0, 10.0] {
+                let got = reaching_target(0.3, k, t, sat);
+                assert!((got - expected).abs() < 1e-15, "k {k:e} T {t}: {got} (sigma unmoved: 0.3)");
+                assert_eq!(reaching_target(0.3, k, t, SwitchFn::Sign), 0.0, "k {k:e} T {t}");
+            }
+        }
     }
 
     #[test]
