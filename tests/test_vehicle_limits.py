@@ -15,8 +15,8 @@ import frsmc.vehicles as fv
 import pytest
 import tomllib
 from frsmc import _frsmc
+from frsmc.paper import paper_steering
 from frsmc.scenario import to_config
-from frsmc.scenarios import paper_steering
 from frsmc.vehicles.scenario_file import vehicle_scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
