@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import frsmc
-import frsmc.paper
 import numpy as np
 import pytest
 from diverging import steering_any_eta
@@ -68,7 +67,7 @@ def _public_classes() -> dict[type, str]:
     for info in pkgutil.walk_packages(frsmc.__path__, "frsmc."):
         if any(part.startswith("_") for part in info.name.split(".")):
             continue
-        if info.name in ("frsmc.paper", "frsmc.paper.claims", "frsmc.paper.reproduce"):
+        if info.name in ("frsmc.scenarios", "frsmc.claims", "frsmc.reproduce"):
             continue  # deprecated shims: they warn on import and re-export frsmc.paper's names
         modules.append(importlib.import_module(info.name))
     found: dict[type, str] = {}

@@ -149,7 +149,7 @@ def test_records_beyond_the_machine_are_a_config_error_not_an_abort():
 def test_whole_numbers_that_do_not_fit_are_config_errors(heading):
     sc, channel = heading
     auv = fv.Remus100()
-    refused(lambda: fv.run_open_loop(auv, 1.0, record_every=-1), "record_every", "negative")
+    refused(lambda: fv.run_open_loop(auv, 1.0, record_every=-1), "record_every", ">= 1")
     refused(lambda: fv.run_open_loop(auv, 1.0, record_every=2**70), "record_every", "too large")
     late = dataclasses.replace(channel, sampled=True, delay=2**70)
     refused(lambda: frsmc.simulate(sc, channels=[late]), "channels[0].delay", "too large")
