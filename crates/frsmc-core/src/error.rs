@@ -121,10 +121,12 @@ pub(crate) fn finite_vec(field: &str, v: &[f64], len: usize) -> Result<()> {
     if v.len() != len {
         return Err(Error::shape(field, format!("length {len}"), format!("length {}", v.len())));
     }
-    for (i, x) in v.iter().enumerate() {
-        finite(&format!("{field}[{i}]"), *x)?;
+    // The entry's name is formatted only for the one that fails: a 10^4-entry table checked
+    // entry by entry with its name formatted each time made 2 allocations an entry.
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(Error::invalid(format!("{field}[{i}]"), v[i], "must be a finite number")),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Checks that `v` is non-empty with finite entries; returns its length.

@@ -42,6 +42,36 @@ pub enum Reference {
         /// The set point.
         value: f64,
     },
+    /// A step demand from `initial` to `value` at `time`, shaped by Fossen's (2021, sec. 12.1)
+    /// third-order reference model `x''' + (2 zeta + 1) omega x'' + (2 zeta + 1) omega^2 x' +
+    /// omega^3 x = omega^3 r` with the velocity and the acceleration saturated. The model is
+    /// integrated once when the run is built (RK4 at `dt` over `t_final` from `time`, from
+    /// rest at `initial`) and read as the piecewise-linear table of its values: `initial`
+    /// before `time`, the last value after the table. `frsmc.ReferenceModel` is this variant.
+    ReferenceModel {
+        /// The demand r reached after `time` (a heading's shortest turn is the caller's).
+        value: f64,
+        /// y_d before `time`, and the model's state at rest.
+        #[serde(default)]
+        initial: f64,
+        /// When the demand steps (s).
+        #[serde(default)]
+        time: f64,
+        /// Bandwidth (rad/s), > 0.
+        omega: f64,
+        /// Relative damping, > 0.
+        zeta: f64,
+        /// Saturation of dy_d/dt (none when absent).
+        #[serde(default)]
+        max_rate: Option<f64>,
+        /// Saturation of d^2y_d/dt^2 (none when absent).
+        #[serde(default)]
+        max_accel: Option<f64>,
+        /// How long the model runs from `time` (s).
+        t_final: f64,
+        /// The model's integration step (s).
+        dt: f64,
+    },
     /// Linear interpolation in a table, held constant outside it.
     Table {
         /// Strictly increasing times.

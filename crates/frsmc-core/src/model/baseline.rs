@@ -128,6 +128,7 @@ impl BaselineLoop {
 
     /// The grid point's signals: at the channel's sample instants the autopilot's new
     /// command (held in `held` until the next), in between the held one with the output now.
+    /// `at_sample`: whether this grid point is a sample instant (the stepper counts them).
     /// `u` is the command's deviation from the trim command, after the fin's stop;
     /// `u_nominal` the autopilot's command before the stop (also a deviation); `sigma` the
     /// heading autopilot's sliding variable (0 for depth); `u_switch` and `k` are 0.
@@ -137,11 +138,11 @@ impl BaselineLoop {
         ctl: &mut BaselineState,
         held: &mut Option<Signals>,
         x: &SVector<f64, N>,
-        step: usize,
+        at_sample: bool,
     ) -> Signals {
         let y = x[self.output];
         match held {
-            Some(s) if step % self.steps_per_sample != 0 => Signals { y, ..*s },
+            Some(s) if !at_sample => Signals { y, ..*s },
             _ => {
                 let a = |i: usize| x[i] + self.x_trim[i];
                 let t = self.sample_time;

@@ -4,6 +4,8 @@
 //! (fixed, the bound of eq. 13 or the fuzzy gain of eq. 17), its switching function and its
 //! actuator limits. Everything the law multiplies by is computed and checked here, once.
 
+use std::borrow::Cow;
+
 use nalgebra::SVector;
 
 use crate::config::{
@@ -237,7 +239,7 @@ pub(crate) struct Channel<'a, const NC: usize> {
     pub sampled: bool,
     pub sample_time: f64,
     pub steps_per_sample: usize,
-    pub reference: &'a Reference,
+    pub reference: Cow<'a, Reference>,
     names: ChannelNames,
     /// The digital law's coefficients (`sampled` with `discretization = "digital"`).
     pub digital: Option<DigitalLaw<NC>>,
@@ -392,7 +394,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             None => None,
         };
         let sensor = Sensor::<NC>::try_new(&law.sensor, lf, law.sampled)?;
-        spec.reference.check(&names.reference)?;
+        let reference = spec.reference.for_run(&names.reference)?;
 
         let classic = s.kind == SurfaceKind::Classic;
         let digital = if law.sampled && law.discretization == Discretization::Digital {
@@ -465,7 +467,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             sampled: law.sampled,
             sample_time: law.sample_time,
             steps_per_sample: 1,
-            reference: spec.reference,
+            reference,
             names: names.clone(),
             digital,
             windup,
@@ -529,14 +531,23 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         self.c.dot(xs)
     }
 
-    /// y_d(t) and, for the classic surface's feed-forward only, dy_d/dt(t).
+    /// y_d(t) and, for the classic surface's feed-forward only, dy_d/dt(t), for times read in
+    /// increasing order from `cursor` (the run's own).
     #[inline(always)]
-    pub(crate) fn reference_at(&self, t: f64) -> (f64, f64) {
+    pub(crate) fn reference_at(&self, t: f64, cursor: &mut usize) -> (f64, f64) {
         if self.classic {
-            self.reference.eval(t)
+            self.reference.eval_from(t, cursor)
         } else {
-            (self.reference.value(t), 0.0)
+            (self.reference.value_from(t, cursor), 0.0)
         }
+    }
+
+    /// Whether the law reads y_d at the samples only: the digital law (eq. 5's integral
+    /// advances at the samples, the command is held between them), so RK4's mid-step needs
+    /// no y_d.
+    #[inline(always)]
+    pub(crate) fn reads_at_samples_only(&self) -> bool {
+        self.sampled && self.digital.is_some()
     }
 
     /// Sliding function: eq. (5) with the channel's integral state `z`, or the classic eq. (4)

@@ -28,9 +28,9 @@ impl<const NC: usize> Loop<'_, NC> {
 
     /// Its reference at t (y_d and, for the classic surface, dy_d/dt).
     #[inline(always)]
-    pub(crate) fn reference_at(&self, t: f64) -> (f64, f64) {
+    pub(crate) fn reference_at(&self, t: f64, cursor: &mut usize) -> (f64, f64) {
         match self {
-            Loop::Frsmc(c) => c.reference_at(t),
+            Loop::Frsmc(c) => c.reference_at(t, cursor),
             Loop::Baseline(b) => (b.setpoint(), 0.0),
         }
     }

@@ -67,6 +67,10 @@ struct LoopState {
     rng: Rng,
     /// A baseline loop's autopilot state.
     baseline: Option<BaselineState>,
+    /// Steps to the next sample (a countdown: no division a step).
+    until_sample: usize,
+    /// Where the reference's table was last read (its reads go forward in time).
+    cursor: usize,
 }
 
 impl LoopState {
@@ -85,6 +89,8 @@ impl LoopState {
             computed: None,
             rng: Rng::for_channel(seed, j),
             baseline,
+            until_sample: 0,
+            cursor: 0,
         }
     }
 }
@@ -100,9 +106,12 @@ fn sample<const NC: usize>(
     yd: (f64, f64),
     step: usize,
 ) {
-    if step % ch.steps_per_sample != 0 {
+    // The samples fall on the steps 0, sps, 2 sps, ... (`step % sps == 0`).
+    if st.until_sample != 0 {
+        st.until_sample -= 1;
         return;
     }
+    st.until_sample = ch.steps_per_sample - 1;
     if ch.digital.is_some() {
         *z += st.dz_pending;
     }
@@ -226,7 +235,12 @@ fn run_as<
     // The servos start at rest (u = 0).
     let mut servo = SVector::<f64, L>::zeros();
     let mut dservo1 = SVector::<f64, L>::zeros();
-    let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0));
+    let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j].cursor));
+    // The mid-step y_d is read only by the channels whose law runs in every stage.
+    let mid_reads: [bool; C] =
+        std::array::from_fn(|j| matches!(&m.channels[j], Loop::Frsmc(ch) if !ch.reads_at_samples_only()));
+    // Steps to the next recorded sample (`step % every == 0`).
+    let mut until_record = 0;
     // Metrics report the output and the actual actuator absolute: the plant's operating point
     // added back, the actuator's state where the plant has one (else the input itself).
     let x_op = m.plant.state_offset();
@@ -258,8 +272,10 @@ fn run_as<
                     grid_signals(ch, &st[j], &xs, z[j], yd[j])
                 }
                 Loop::Baseline(b) => {
-                    let LoopState { baseline, held, .. } = &mut st[j];
-                    b.grid(baseline.get_or_insert_with(|| b.initial()), held, &x, step)
+                    let LoopState { baseline, held, until_sample, .. } = &mut st[j];
+                    let at_sample = *until_sample == 0;
+                    *until_sample = if at_sample { b.steps_per_sample - 1 } else { *until_sample - 1 };
+                    b.grid(baseline.get_or_insert_with(|| b.initial()), held, &x, at_sample)
                 }
             };
             st[j].limited = s.limited;
@@ -284,13 +300,15 @@ fn run_as<
             applied[j] = a;
         }
         if let Some(r) = rec.as_mut() {
-            if step % every == 0 {
+            if until_record == 0 {
+                until_record = every;
                 let mut y_ref = [0.0; C];
                 for j in 0..C {
                     y_ref[j] = yd[j].0;
                 }
                 r.push(t, &x, &applied, &y_ref);
             }
+            until_record -= 1;
         }
         if last {
             break;
@@ -313,8 +331,10 @@ fn run_as<
         let mut yd_mid = [(0.0, 0.0); C];
         let mut yd_end = [(0.0, 0.0); C];
         for j in 0..C {
-            yd_mid[j] = m.channels[j].reference_at(t_mid);
-            yd_end[j] = m.channels[j].reference_at(t_end);
+            if mid_reads[j] {
+                yd_mid[j] = m.channels[j].reference_at(t_mid, &mut st[j].cursor);
+            }
+            yd_end[j] = m.channels[j].reference_at(t_end, &mut st[j].cursor);
         }
         rk4_step(
             h,
