@@ -39,6 +39,15 @@ def validate(config: Any) -> dict[str, int]:
     without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
     ``samples``)."""
 
+def reference_model_trajectory(
+    config: dict[str, Any],
+) -> tuple[
+    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
+]:
+    """A reference model's ``(t, y_d, dy_d/dt, d^2y_d/dt^2)`` on its grid (the core's
+    integration, which a run reads as its table); raises ``ConfigError`` naming
+    ``reference.<field>``."""
+
 def check_surface_gb(g: list[float], b: list[float]) -> None:
     """Refuses a sliding surface whose ``g^T b`` is zero to within rounding, as a run does (the
     core's one check of it, for the design functions); raises ``ConfigError`` naming ``g``."""

@@ -825,12 +825,15 @@ def simulate_batch(
         layout = this
     kind = _KINDS[layout.kind if layout is not None else "linear"]
     # Every run is checked by the core before anything runs, so that a bad value raises
-    # (naming the run) instead of being reported as a failed run. The configurations are
-    # not kept (a few KB each): each chunk builds its own again.
+    # (naming the run) instead of being reported as a failed run. Each configuration is
+    # built once, here, and kept for its chunk (a few KB: a reference model travels as its
+    # parameters, not as its table).
     series = 0.0
+    configs: list[dict[str, Any]] = []
     for i, s in enumerate(runs):
         try:
-            sizes = _frsmc.validate(kind.config(s, full))
+            configs.append(kind.config(s, full))
+            sizes = _frsmc.validate(configs[-1])
         except ConfigError as exc:
             raise _indexed(i, kind.user_error(exc)) from exc
         if full:
@@ -847,8 +850,8 @@ def simulate_batch(
     threads = workers if ex is None else (workers or 1)
 
     def make_task(start: int, count: int) -> _Task:
-        configs = [kind.config(s, full) for s in runs[start : start + count]]
-        return _Task(start, count, threads, full, configs=configs, layout=layout)
+        part = configs[start : start + count]
+        return _Task(start, count, threads, full, configs=part, layout=layout)
 
     collector = _Collector(n, full, False, progress, layout)
     try:

@@ -341,8 +341,9 @@ class ReferenceModel:
     omega^3 r`` (a mass-damper-spring cascaded with a first-order filter) with the velocity
     and the acceleration saturated, so that y_d(t) is one the vehicle can follow.
 
-    The model is integrated once, in Python (RK4 at ``dt``), and handed to the core as a
-    table (piecewise linear, with its exact slope): eq. (5) needs y_d only.
+    The core integrates the model once when a run is built (RK4 at ``dt``) and reads it as a
+    table (piecewise linear, with its exact slope): eq. (5) needs y_d only. The model travels
+    to the core as these parameters, not as the table.
 
     Parameters
     ----------
@@ -449,52 +450,32 @@ class ReferenceModel:
         return {k: v for k, v in self.__dict__.items() if k != "_trajectory"}
 
     def _integrate(self) -> tuple[Any, Any, Any, Any]:
-        import numpy as np
+        from . import _frsmc
 
-        w, z, r = float(self.omega), float(self.zeta), self.target
-        vmax = np.inf if self.max_rate is None else float(self.max_rate)
-        amax = np.inf if self.max_accel is None else float(self.max_accel)
-        n = int(np.ceil(self.t_final / self.dt))
-        h = float(self.dt)
-
-        c2, c1 = (2 * z + 1) * w**2, (2 * z + 1) * w
-
-        def f(x: float, v: float, a: float) -> tuple[float, float, float]:
-            return v, a, w**3 * (r - x) - c2 * v - c1 * a
-
-        # Plain floats, not arrays: the same IEEE operations in the same order (so the same
-        # bits), ten times faster for the 10^4 steps of a 200 s manoeuvre.
-        out = np.empty((n + 1, 3))
-        x, v, a = float(self.initial), 0.0, 0.0
-        out[0] = (x, v, a)
-        hh, h6 = 0.5 * h, h / 6.0
-        for i in range(n):
-            k1 = f(x, v, a)
-            k2 = f(x + hh * k1[0], v + hh * k1[1], a + hh * k1[2])
-            k3 = f(x + hh * k2[0], v + hh * k2[1], a + hh * k2[2])
-            k4 = f(x + h * k3[0], v + h * k3[1], a + h * k3[2])
-            x, v, a = (
-                x + h6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
-                min(max(v + h6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]), -vmax), vmax),
-                min(max(a + h6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]), -amax), amax),
-            )
-            out[i + 1] = (x, v, a)
-        t = float(self.time) + h * np.arange(n + 1)
-        return t, out[:, 0], out[:, 1], out[:, 2]
+        # The core's integration, the one a run reads (this model travels to the core as
+        # its parameters, to_config()).
+        return _frsmc.reference_model_trajectory(self.to_config())
 
     def to_config(self) -> dict[str, Any]:
-        """The core's configuration: a table reference.
+        """The core's configuration: the model's parameters (``type = "reference_model"``;
+        the core integrates the table once when the run is built).
 
         Returns
         -------
         dict
         """
-        t, y, _, _ = self.trajectory()
-        if self.time > 0.0:
-            t, y = [0.0, *t.tolist()], [float(self.initial), *y.tolist()]
-        else:
-            t, y = t.tolist(), y.tolist()
-        return {"type": "table", "t": t, "y": y}
+        return {
+            "type": "reference_model",
+            "value": self.target,
+            "initial": float(self.initial),
+            "time": float(self.time),
+            "omega": float(self.omega),
+            "zeta": float(self.zeta),
+            "max_rate": self.max_rate,
+            "max_accel": self.max_accel,
+            "t_final": float(self.t_final),
+            "dt": float(self.dt),
+        }
 
 
 def _check_rk4_step(omega: float, zeta: float, dt: float) -> None:

@@ -5,7 +5,7 @@
 //! ([`interrupt`]).
 
 use frsmc_core::{
-    check_gb, FuzzyTuner, Metrics, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
+    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
     CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
@@ -233,6 +233,23 @@ fn check_surface_gb(py: Python<'_>, g: Vec<f64>, b: Vec<f64>) -> PyResult<()> {
     check_gb("g", &g, &b).map_err(|e| core_error(py, &e))
 }
 
+/// A reference model's `(t, y_d, dy_d/dt, d^2y_d/dt^2)` on its grid (the core's integration,
+/// which a run reads as its table); raises ``ConfigError`` naming ``reference.<field>``.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn reference_model_trajectory<'py>(
+    py: Python<'py>,
+    config: &Bound<'py, PyAny>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>
+{
+    let r: Reference = from_py(config, "reference")?;
+    r.check("reference").map_err(|e| core_error(py, &e))?;
+    let Some([t, y, v, a]) = py.detach(|| r.model_trajectory()) else {
+        return Err(config_error(py, "reference.type: expected \"reference_model\"", "reference.type"));
+    };
+    Ok((t.into_pyarray(py), y.into_pyarray(py), v.into_pyarray(py), a.into_pyarray(py)))
+}
+
 /// Metric names, in the core's order.
 #[pyfunction]
 fn metric_names() -> Vec<&'static str> {
@@ -303,6 +320,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(check_surface_gb, m)?)?;
+    m.add_function(wrap_pyfunction!(reference_model_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(metric_names, m)?)?;
     m.add_function(wrap_pyfunction!(signal_names, m)?)?;
     m.add_function(wrap_pyfunction!(channel_signal_names, m)?)?;

@@ -341,7 +341,7 @@ def design_autopilot(
     # The channels work in deviations from the trim: the reference models start at the
     # deviation of the start and go to the deviation of the set point.
     psi0, z0 = x0[_PSI] - trim.state[_PSI], x0[_Z] - trim.state[_Z]
-    # (typed Any: a ReferenceModel goes wherever a Reference does, as the table it hands the
+    # (typed Any: a ReferenceModel goes wherever a Reference does, as the parameters it hands the
     # core; the Reference alias lists the core's own kinds)
     h_ref: Any = ReferenceModel(
         manoeuvre.heading - trim.state[_PSI],

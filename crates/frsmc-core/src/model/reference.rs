@@ -7,8 +7,9 @@ use crate::config::Reference;
 use crate::error::{finite, finite_nonempty, positive, Error, Result};
 
 impl Reference {
-    /// Checks every field; `field` is the path of this value in the configuration.
-    pub(crate) fn check(&self, field: &str) -> Result<()> {
+    /// Checks every field; `field` is the path of this value in the configuration (named by
+    /// the error).
+    pub fn check(&self, field: &str) -> Result<()> {
         match self {
             Reference::RaisedSine { amplitude, duration, switch_time, hold, offset } => {
                 finite(&format!("{field}.amplitude"), *amplitude)?;

@@ -1,0 +1,72 @@
+"""Scaling of a batch of reference manoeuvres from 1 to 2 workers (issue 22).
+
+``n`` ``frsmc.vehicles.design_autopilot()`` manoeuvres, each in its own current (0-1 m/s in
+any direction, as ``compare_autopilot.py`` draws them), metrics only, run by
+``frsmc.simulate_batch`` on 1 and on 2 workers, alternating, ``--repeats`` rounds; and the
+same configurations run by the native batch alone (``frsmc._frsmc.simulate_batch`` on 1
+worker, the configurations built beforehand), so that what ``simulate_batch`` adds in Python
+per run (building each configuration, the pre-run check, chunking, collecting) is the
+difference. Wall-clock ratios measured in one process; no thresholds.
+
+    python3 benches/batch_scaling.py [--n 1000] [--repeats 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import time
+
+import frsmc
+import frsmc.vehicles as fv
+import numpy as np
+from frsmc import _frsmc
+
+
+def scenarios(n: int) -> list[fv.VehicleScenario]:
+    rng = np.random.default_rng(12)
+    base = fv.design_autopilot()
+    return [
+        base.replace(
+            vehicle=fv.Remus100(
+                current_speed=float(rng.uniform(0, 1)),
+                current_direction=float(rng.uniform(0, 2 * math.pi)),
+            )
+        )
+        for _ in range(n)
+    ]
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--n", type=int, default=1000)
+    p.add_argument("--repeats", type=int, default=2)
+    args = p.parse_args()
+    runs = scenarios(args.n)
+    configs = [s.to_config(trajectory=False) for s in runs]
+    best: dict[str, float] = {}
+    for r in range(args.repeats):
+        for label, fn in (
+            ("simulate_batch, 1 worker", lambda: frsmc.simulate_batch(runs, workers=1)),
+            ("simulate_batch, 2 workers", lambda: frsmc.simulate_batch(runs, workers=2)),
+            ("native batch alone, 1 worker", lambda: _frsmc.simulate_batch(configs, 1)),
+        ):
+            t0 = time.perf_counter()
+            fn()
+            wall = time.perf_counter() - t0
+            best[label] = min(best.get(label, math.inf), wall)
+            print(f"round {r + 1}: {label}: {wall:.2f} s (load {os.getloadavg()[0]:.1f})")
+    w1, w2 = best["simulate_batch, 1 worker"], best["simulate_batch, 2 workers"]
+    native = best["native batch alone, 1 worker"]
+    per_run = native / args.n
+    py = (w1 - native) / args.n
+    print(f"scaling 1 -> 2 workers: {w1:.2f} / {w2:.2f} = {w1 / w2:.2f}x (min of {args.repeats})")
+    print(
+        f"per run: native {per_run * 1e3:.2f} ms, Python side of simulate_batch "
+        f"{py * 1e3:.3f} ms = {py / per_run:.1%} of it"
+    )
+
+
+if __name__ == "__main__":
+    main()

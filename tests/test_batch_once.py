@@ -1,0 +1,51 @@
+"""Issue 22, item 1: a batch converts and checks each scenario once (it used to build every
+run's configuration twice, once for the pre-run check and once in its chunk)."""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import Any
+
+import frsmc
+import frsmc.vehicles as fv
+import pytest
+from frsmc import _frsmc
+from frsmc.paper import paper_steering
+
+
+@pytest.fixture
+def counts(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
+    seen: Counter[str] = Counter()
+
+    def counting(name: str, fn: Any) -> Any:
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            seen[name] += len(args[0]) if name == "native batch" else 1
+            return fn(*args, **kwargs)
+
+        return wrapper
+
+    monkeypatch.setattr(_frsmc, "validate", counting("validate", _frsmc.validate))
+    monkeypatch.setattr(_frsmc, "simulate_batch", counting("native batch", _frsmc.simulate_batch))
+    monkeypatch.setattr(
+        fv.VehicleScenario, "to_config", counting("config", fv.VehicleScenario.to_config)
+    )
+    monkeypatch.setattr(frsmc.batch, "to_config", counting("config", frsmc.batch.to_config))
+    return seen
+
+
+@pytest.mark.parametrize("chunk_size", [None, 2])
+def test_each_vehicle_scenario_is_converted_and_checked_once(
+    counts: Counter[str], chunk_size: int | None
+) -> None:
+    base = fv.design_autopilot().replace(t_final=2.0)
+    runs = [base.replace(vehicle=fv.Remus100(current_speed=0.1 * i)) for i in range(5)]
+    out = frsmc.simulate_batch(runs, workers=2, chunk_size=chunk_size)
+    assert out.ok.all()
+    assert counts == {"config": 5, "validate": 5, "native batch": 5}
+
+
+def test_each_linear_scenario_is_converted_and_checked_once(counts: Counter[str]) -> None:
+    runs = [paper_steering(eta=1.0 + 0.5 * i).replace(t_final=1.0) for i in range(4)]
+    out = frsmc.simulate_batch(runs, workers=1, chunk_size=3)
+    assert out.ok.all()
+    assert counts == {"config": 4, "validate": 4, "native batch": 4}
