@@ -63,7 +63,11 @@ class Spy:
 
     def __call__(self, configs, workers=None):
         self.calls.append(len(configs))
-        self.trajectory += [c["record"]["trajectory"] for c in configs]
+        # a dict, or the core's PreparedRun of one (in-process batches)
+        self.trajectory += [
+            c.trajectory if isinstance(c, frsmc._frsmc.PreparedRun) else c["record"]["trajectory"]
+            for c in configs
+        ]
         return self.inner(configs, workers)
 
 

@@ -1,5 +1,7 @@
 """Issue 22, item 1: a batch converts and checks each scenario once (it used to build every
-run's configuration twice, once for the pre-run check and once in its chunk)."""
+run's configuration twice, once for the pre-run check and once in its chunk, and the core
+read it twice). In this process the core reads each configuration once, into a PreparedRun
+that its chunk runs; the chunk reads nothing again."""
 
 from __future__ import annotations
 
@@ -19,12 +21,18 @@ def counts(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
 
     def counting(name: str, fn: Any) -> Any:
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            seen[name] += len(args[0]) if name == "native batch" else 1
+            if name == "native batch":
+                # every entry already read by the core: nothing is parsed again
+                assert all(isinstance(c, _frsmc.PreparedRun) for c in args[0])
+                seen[name] += len(args[0])
+            else:
+                seen[name] += 1
             return fn(*args, **kwargs)
 
         return wrapper
 
-    monkeypatch.setattr(_frsmc, "validate", counting("validate", _frsmc.validate))
+    monkeypatch.setattr(_frsmc, "validate", counting("check", _frsmc.validate))
+    monkeypatch.setattr(_frsmc, "prepare", counting("check", _frsmc.prepare))
     monkeypatch.setattr(_frsmc, "simulate_batch", counting("native batch", _frsmc.simulate_batch))
     monkeypatch.setattr(
         fv.VehicleScenario, "to_config", counting("config", fv.VehicleScenario.to_config)
@@ -41,11 +49,11 @@ def test_each_vehicle_scenario_is_converted_and_checked_once(
     runs = [base.replace(vehicle=fv.Remus100(current_speed=0.1 * i)) for i in range(5)]
     out = frsmc.simulate_batch(runs, workers=2, chunk_size=chunk_size)
     assert out.ok.all()
-    assert counts == {"config": 5, "validate": 5, "native batch": 5}
+    assert counts == {"config": 5, "check": 5, "native batch": 5}
 
 
 def test_each_linear_scenario_is_converted_and_checked_once(counts: Counter[str]) -> None:
     runs = [paper_steering(eta=1.0 + 0.5 * i).replace(t_final=1.0) for i in range(4)]
     out = frsmc.simulate_batch(runs, workers=1, chunk_size=3)
     assert out.ok.all()
-    assert counts == {"config": 4, "validate": 4, "native batch": 4}
+    assert counts == {"config": 4, "check": 4, "native batch": 4}

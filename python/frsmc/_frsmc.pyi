@@ -39,6 +39,22 @@ def validate(config: Any) -> dict[str, int]:
     without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
     ``samples``)."""
 
+@final
+class PreparedRun:
+    """A configuration read and checked once (``prepare``), its reference models integrated
+    into their tables, for ``simulate_batch`` to run without reading it again."""
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        """The run's sizes, as ``validate`` returns them."""
+    @property
+    def trajectory(self) -> bool:
+        """Whether the run records its trajectory (``record.trajectory``)."""
+
+def prepare(config: Any) -> PreparedRun:
+    """Reads and checks a configuration once (as ``validate``), keeping it for
+    ``simulate_batch``."""
+
 def reference_model_trajectory(
     config: dict[str, Any],
 ) -> tuple[
@@ -62,8 +78,8 @@ def simulate(config: Any) -> dict[str, Any]:
 def simulate_batch(
     configs: list[Any], workers: int | None = None
 ) -> list[dict[str, Any] | Exception]:
-    """Runs many configurations (either form) in parallel; one result dict or exception
-    instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
+    """Runs many configurations (either form, or ``PreparedRun``) in parallel; one result dict
+    or exception instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
 
 def default_tuner_config() -> dict[str, Any]:
     """The paper's tuner configuration (Table 2) as a plain dict."""

@@ -383,6 +383,7 @@ class _Task:
     overrides: dict[str, Any] | None = None
     keep_scenarios: bool = False
     layout: _Layout | None = None  # known with configs; found by _prepare otherwise
+    prepared: list[Any] | None = None  # the core's PreparedRun of each config, in-process
     built: tuple[Any, ...] | None = None  # set by _prepare, with configs
 
 
@@ -454,7 +455,7 @@ def _execute(task: _Task) -> _ChunkOut:
     names = _frsmc.metric_names()
     n_ch = len(task.layout.channels)
     values = np.full((n_ch * len(names), task.count), np.nan)
-    outs = _frsmc.simulate_batch(task.configs, task.workers)
+    outs = _frsmc.simulate_batch(task.prepared or task.configs, task.workers)
     errors: list[tuple[int, BaseException]] = []
     outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
     for j, out in enumerate(outs):
@@ -826,14 +827,20 @@ def simulate_batch(
     kind = _KINDS[layout.kind if layout is not None else "linear"]
     # Every run is checked by the core before anything runs, so that a bad value raises
     # (naming the run) instead of being reported as a failed run. Each configuration is
-    # built once, here, and kept for its chunk (a few KB: a reference model travels as its
-    # parameters, not as its table).
+    # built and read once, here, and kept for its chunk: in this process as the core's
+    # prepared run (read and checked, its reference models integrated), for an executor as
+    # the dict its worker reads (a few KB: a reference model travels as its parameters).
     series = 0.0
     configs: list[dict[str, Any]] = []
+    prepared: list[Any] = []
     for i, s in enumerate(runs):
         try:
             configs.append(kind.config(s, full))
-            sizes = _frsmc.validate(configs[-1])
+            if ex is None:
+                prepared.append(_frsmc.prepare(configs[-1]))
+                sizes = prepared[-1].sizes
+            else:
+                sizes = _frsmc.validate(configs[-1])
         except ConfigError as exc:
             raise _indexed(i, kind.user_error(exc)) from exc
         if full:
@@ -851,7 +858,8 @@ def simulate_batch(
 
     def make_task(start: int, count: int) -> _Task:
         part = configs[start : start + count]
-        return _Task(start, count, threads, full, configs=part, layout=layout)
+        ready = prepared[start : start + count] if prepared else None
+        return _Task(start, count, threads, full, configs=part, prepared=ready, layout=layout)
 
     collector = _Collector(n, full, False, progress, layout)
     try:

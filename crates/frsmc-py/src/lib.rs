@@ -5,7 +5,8 @@
 //! ([`interrupt`]).
 
 use frsmc_core::{
-    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
+    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemChannel, SystemConfig,
+    TunerConfig,
     CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
@@ -72,6 +73,21 @@ impl AnyConfig {
             from_py(obj, what).map(AnyConfig::System)
         } else {
             from_py(obj, what).map(|c| AnyConfig::Single(Box::new(c)))
+        }
+    }
+
+    /// Its reference models replaced by the tables a run reads (integrated here, once).
+    fn tabulate(&mut self) {
+        let tabulate = |r: &mut Reference| {
+            if let Some(table) = r.tabulated() {
+                *r = table;
+            }
+        };
+        match self {
+            AnyConfig::Single(c) => tabulate(&mut c.reference),
+            AnyConfig::System(c) => {
+                c.channels.iter_mut().filter_map(SystemChannel::frsmc_mut).for_each(|ch| tabulate(&mut ch.reference));
+            }
         }
     }
 
@@ -174,6 +190,45 @@ fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDi
 fn validate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let cfg = AnyConfig::parse(config, "config")?;
     let plan = cfg.validate().map_err(|e| core_error(py, &e))?;
+    plan_dict(py, &plan)
+}
+
+/// A configuration read and checked once, for a batch to run without reading it again: its
+/// reference models already integrated into their tables.
+#[pyclass(frozen, module = "frsmc._frsmc", name = "PreparedRun")]
+struct PyPrepared {
+    cfg: AnyConfig,
+    plan: RunPlan,
+}
+
+#[pymethods]
+impl PyPrepared {
+    /// The run's sizes, as `validate` returns them.
+    #[getter]
+    fn sizes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        plan_dict(py, &self.plan)
+    }
+
+    /// Whether the run records its trajectory (`record.trajectory`).
+    #[getter]
+    fn trajectory(&self) -> bool {
+        match &self.cfg {
+            AnyConfig::Single(c) => c.record.trajectory,
+            AnyConfig::System(c) => c.record.trajectory,
+        }
+    }
+}
+
+/// Reads and checks a configuration once (as `validate`), keeping it for `simulate_batch`.
+#[pyfunction]
+fn prepare(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<PyPrepared> {
+    let mut cfg = AnyConfig::parse(config, "config")?;
+    let plan = cfg.validate().map_err(|e| core_error(py, &e))?;
+    cfg.tabulate();
+    Ok(PyPrepared { cfg, plan })
+}
+
+fn plan_dict<'py>(py: Python<'py>, plan: &RunPlan) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", plan.n)?;
     d.set_item("steps", plan.steps)?;
@@ -201,11 +256,19 @@ fn simulate_batch<'py>(
     configs: &Bound<'py, PyList>,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
-    // Either form, mixed freely (a batch of vehicle runs is the general form).
-    let mut cfgs: Vec<AnyConfig> = Vec::with_capacity(configs.len());
-    for (i, c) in configs.iter().enumerate() {
-        cfgs.push(AnyConfig::parse(&c, &format!("configs[{i}]"))?);
+    // Either form, mixed freely (a batch of vehicle runs is the general form); a prepared
+    // run is read as it was prepared, not again.
+    let prepared: Vec<Option<Bound<'py, PyPrepared>>> =
+        configs.iter().map(|c| c.cast_into::<PyPrepared>().ok()).collect();
+    let mut parsed: Vec<Option<AnyConfig>> = Vec::with_capacity(configs.len());
+    for (i, (c, p)) in configs.iter().zip(&prepared).enumerate() {
+        parsed.push(if p.is_some() { None } else { Some(AnyConfig::parse(&c, &format!("configs[{i}]"))?) });
     }
+    let cfgs: Vec<&AnyConfig> = parsed
+        .iter()
+        .zip(&prepared)
+        .filter_map(|(c, p)| c.as_ref().or_else(|| p.as_ref().map(|p| &p.get().cfg)))
+        .collect();
     let results =
         interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
             .map_err(|e| core_error(py, &e))?;
@@ -316,6 +379,8 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // GIL-released run, where a pending Ctrl-C fired inside it and the binding panicked.
     drop(Vec::<f64>::new().into_pyarray(m.py()));
     m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(prepare, m)?)?;
+    m.add_class::<PyPrepared>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
