@@ -54,27 +54,32 @@ def reference(mixed: list[frsmc.Scenario]) -> list[frsmc.SimulationResult]:
 
 
 class Spy:
-    """Wraps the native simulate_batch, recording every call's size and record flags."""
+    """Wraps the native simulate_batch (or simulate_batch_metrics), recording every call's
+    size and record flags."""
 
     def __init__(self, inner):
         self.inner = inner
         self.calls: list[int] = []
         self.trajectory: list[bool] = []
 
-    def __call__(self, configs, workers=None):
+    def __call__(self, configs, *args):
         self.calls.append(len(configs))
         # a dict, or the core's PreparedRun of one (in-process batches)
         self.trajectory += [
             c.trajectory if isinstance(c, frsmc._frsmc.PreparedRun) else c["record"]["trajectory"]
             for c in configs
         ]
-        return self.inner(configs, workers)
+        return self.inner(configs, *args)
 
 
 @pytest.fixture
 def spy(monkeypatch: pytest.MonkeyPatch) -> Spy:
     s = Spy(frsmc._frsmc.simulate_batch)
     monkeypatch.setattr(batch_mod._frsmc, "simulate_batch", s)
+    # the metrics-only batch: the same records, in the same lists
+    m = Spy(frsmc._frsmc.simulate_batch_metrics)
+    m.calls, m.trajectory = s.calls, s.trajectory
+    monkeypatch.setattr(batch_mod._frsmc, "simulate_batch_metrics", m)
     return s
 
 

@@ -35,6 +35,9 @@ def counts(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
     monkeypatch.setattr(_frsmc, "prepare", counting("check", _frsmc.prepare))
     monkeypatch.setattr(_frsmc, "simulate_batch", counting("native batch", _frsmc.simulate_batch))
     monkeypatch.setattr(
+        _frsmc, "simulate_batch_metrics", counting("native batch", _frsmc.simulate_batch_metrics)
+    )
+    monkeypatch.setattr(
         fv.VehicleScenario, "to_config", counting("config", fv.VehicleScenario.to_config)
     )
     monkeypatch.setattr(frsmc.batch, "to_config", counting("config", frsmc.batch.to_config))

@@ -81,6 +81,13 @@ def simulate_batch(
     """Runs many configurations (either form, or ``PreparedRun``) in parallel; one result dict
     or exception instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
 
+def simulate_batch_metrics(
+    configs: list[Any], channels: int, workers: int | None = None
+) -> tuple[NDArray[np.float64], list[tuple[int, Exception]]]:
+    """As ``simulate_batch`` for the metrics alone: one array ``(channels x metrics, runs)``
+    (row ``c * len(metric_names()) + r`` is channel c's metric r; NaN for a failed run) built
+    once for the whole batch, and the ``(index, exception)`` of each failed run."""
+
 def default_tuner_config() -> dict[str, Any]:
     """The paper's tuner configuration (Table 2) as a plain dict."""
 

@@ -454,25 +454,33 @@ def _execute(task: _Task) -> _ChunkOut:
     kind = _KINDS[task.layout.kind]
     names = _frsmc.metric_names()
     n_ch = len(task.layout.channels)
-    values = np.full((n_ch * len(names), task.count), np.nan)
-    outs = _frsmc.simulate_batch(task.prepared or task.configs, task.workers)
+    runs = task.prepared or task.configs
+    outputs: list[dict[str, Any] | None] | None = None
+    failed: list[tuple[int, BaseException]]
+    if task.full:
+        values = np.full((n_ch * len(names), task.count), np.nan)
+        outputs = [None] * task.count
+        failed = []
+        for j, out in enumerate(_frsmc.simulate_batch(runs, task.workers)):
+            if isinstance(out, BaseException):
+                failed.append((j, out))
+                continue
+            for c, m in enumerate(kind.metrics(out, n_ch)):
+                for r, name in enumerate(names):
+                    values[c * len(names) + r, j] = m[name]
+            outputs[j] = out
+    else:
+        # The metrics come back as the chunk's one array, built by the core.
+        values, failed = _frsmc.simulate_batch_metrics(runs, n_ch, task.workers)
     errors: list[tuple[int, BaseException]] = []
-    outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
-    for j, out in enumerate(outs):
+    for j, out in failed:
         if isinstance(out, KeyboardInterrupt):
             raise out
         if isinstance(out, ConfigError):
             return _failed_chunk(task, j, kind.user_error(out))
         if isinstance(out, DivergenceError):
             out = kind.diverged(out, task.configs[j])
-        if isinstance(out, BaseException):
-            errors.append((j, out))
-            continue
-        for c, m in enumerate(kind.metrics(out, n_ch)):
-            for r, name in enumerate(names):
-                values[c * len(names) + r, j] = m[name]
-        if outputs is not None:
-            outputs[j] = out
+        errors.append((j, out))
     keep = (
         list(task.built) if task.built is not None and (task.keep_scenarios or task.full) else None
     )

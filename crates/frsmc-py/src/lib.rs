@@ -6,8 +6,7 @@
 
 use frsmc_core::{
     check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemChannel, SystemConfig,
-    TunerConfig,
-    CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
+    TunerConfig, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
@@ -256,9 +255,56 @@ fn simulate_batch<'py>(
     configs: &Bound<'py, PyList>,
     workers: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for r in run_batch(py, configs, workers)? {
+        match r {
+            Ok(o) => out.append(output_dict(py, o)?)?,
+            Err(e) => out.append(core_error(py, &e).value(py))?,
+        }
+    }
+    Ok(out)
+}
+
+/// As `simulate_batch` for the metrics alone: one array `(channels x metrics, runs)` (row
+/// `c * len(metric_names()) + r` is channel c's metric r; NaN for a failed run) built once for
+/// the whole batch, and the `(index, exception)` of each failed run.
+#[pyfunction]
+#[pyo3(signature = (configs, channels, workers=None))]
+#[allow(clippy::type_complexity)]
+fn simulate_batch_metrics<'py>(
+    py: Python<'py>,
+    configs: &Bound<'py, PyList>,
+    channels: usize,
+    workers: Option<usize>,
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyList>)> {
+    let results = run_batch(py, configs, workers)?;
+    let names = Metrics::NAMES.len();
+    let mut values = Array2::from_elem((channels * names, results.len()), f64::NAN);
+    let errors = PyList::empty(py);
+    for (j, r) in results.into_iter().enumerate() {
+        match r {
+            Ok(o) => {
+                for (c, m) in o.channel_metrics.iter().take(channels).enumerate() {
+                    for (r, v) in m.values().into_iter().enumerate() {
+                        values[(c * names + r, j)] = v;
+                    }
+                }
+            }
+            Err(e) => errors.append((j, core_error(py, &e).value(py)))?,
+        }
+    }
+    Ok((values.into_pyarray(py), errors))
+}
+
+/// Reads (unless prepared) and runs a batch's configurations, the GIL released.
+fn run_batch(
+    py: Python<'_>,
+    configs: &Bound<'_, PyList>,
+    workers: Option<usize>,
+) -> PyResult<Vec<frsmc_core::Result<RunOutput>>> {
     // Either form, mixed freely (a batch of vehicle runs is the general form); a prepared
     // run is read as it was prepared, not again.
-    let prepared: Vec<Option<Bound<'py, PyPrepared>>> =
+    let prepared: Vec<Option<Bound<'_, PyPrepared>>> =
         configs.iter().map(|c| c.cast_into::<PyPrepared>().ok()).collect();
     let mut parsed: Vec<Option<AnyConfig>> = Vec::with_capacity(configs.len());
     for (i, (c, p)) in configs.iter().zip(&prepared).enumerate() {
@@ -269,17 +315,8 @@ fn simulate_batch<'py>(
         .zip(&prepared)
         .filter_map(|(c, p)| c.as_ref().or_else(|| p.as_ref().map(|p| &p.get().cfg)))
         .collect();
-    let results =
-        interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
-            .map_err(|e| core_error(py, &e))?;
-    let out = PyList::empty(py);
-    for r in results {
-        match r {
-            Ok(o) => out.append(output_dict(py, o)?)?,
-            Err(e) => out.append(core_error(py, &e).value(py))?,
-        }
-    }
-    Ok(out)
+    interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
+        .map_err(|e| core_error(py, &e))
 }
 
 /// The paper's tuner configuration (Table 2, docs/paper.md "The fuzzy tuner") as a plain dict.
@@ -303,8 +340,12 @@ fn check_surface_gb(py: Python<'_>, g: Vec<f64>, b: Vec<f64>) -> PyResult<()> {
 fn reference_model_trajectory<'py>(
     py: Python<'py>,
     config: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>
-{
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+)> {
     let r: Reference = from_py(config, "reference")?;
     r.check("reference").map_err(|e| core_error(py, &e))?;
     let Some([t, y, v, a]) = py.detach(|| r.model_trajectory()) else {
@@ -383,6 +424,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPrepared>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_batch_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(check_surface_gb, m)?)?;
     m.add_function(wrap_pyfunction!(reference_model_trajectory, m)?)?;
