@@ -11,8 +11,7 @@ import frsmc
 import frsmc.vehicles as fv
 import numpy as np
 import pytest
-from frsmc import ConfigError, ReferenceModel
-from frsmc import _frsmc
+from frsmc import ConfigError, ReferenceModel, _frsmc
 from frsmc.paper import paper_steering
 
 

@@ -11,6 +11,10 @@ __all__ = [
     "simulate",
     "check_surface_gb",
     "simulate_batch",
+    "simulate_batch_metrics",
+    "prepare",
+    "PreparedRun",
+    "reference_model_trajectory",
     "default_tuner_config",
     "metric_names",
     "signal_names",
@@ -57,9 +61,7 @@ def prepare(config: Any) -> PreparedRun:
 
 def reference_model_trajectory(
     config: dict[str, Any],
-) -> tuple[
-    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
-]:
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """A reference model's ``(t, y_d, dy_d/dt, d^2y_d/dt^2)`` on its grid (the core's
     integration, which a run reads as its table); raises ``ConfigError`` naming
     ``reference.<field>``."""
@@ -83,7 +85,7 @@ def simulate_batch(
 
 def simulate_batch_metrics(
     configs: list[Any], channels: int, workers: int | None = None
-) -> tuple[NDArray[np.float64], list[tuple[int, Exception]]]:
+) -> tuple[NDArray[np.float64], list[tuple[int, BaseException]]]:
     """As ``simulate_batch`` for the metrics alone: one array ``(channels x metrics, runs)``
     (row ``c * len(metric_names()) + r`` is channel c's metric r; NaN for a failed run) built
     once for the whole batch, and the ``(index, exception)`` of each failed run."""

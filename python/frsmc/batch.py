@@ -461,14 +461,14 @@ def _execute(task: _Task) -> _ChunkOut:
         values = np.full((n_ch * len(names), task.count), np.nan)
         outputs = [None] * task.count
         failed = []
-        for j, out in enumerate(_frsmc.simulate_batch(runs, task.workers)):
-            if isinstance(out, BaseException):
-                failed.append((j, out))
+        for j, res in enumerate(_frsmc.simulate_batch(runs, task.workers)):
+            if isinstance(res, BaseException):
+                failed.append((j, res))
                 continue
-            for c, m in enumerate(kind.metrics(out, n_ch)):
+            for c, m in enumerate(kind.metrics(res, n_ch)):
                 for r, name in enumerate(names):
                     values[c * len(names) + r, j] = m[name]
-            outputs[j] = out
+            outputs[j] = res
     else:
         # The metrics come back as the chunk's one array, built by the core.
         values, failed = _frsmc.simulate_batch_metrics(runs, n_ch, task.workers)

@@ -56,7 +56,8 @@ impl Reference {
                 positive(&format!("{field}.t_final"), *t_final)?;
                 positive(&format!("{field}.dt"), *dt)?;
                 let rows = t_final / dt;
-                if !(rows <= MAX_MODEL_STEPS) {
+                // t_final and dt are finite and > 0 here: rows is not NaN (it may be inf).
+                if rows > MAX_MODEL_STEPS {
                     return Err(Error::invalid(
                         format!("{field}.dt"),
                         format!("{dt:e}"),
