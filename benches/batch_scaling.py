@@ -52,11 +52,15 @@ def main() -> None:
             ("simulate_batch, 2 workers", lambda: frsmc.simulate_batch(runs, workers=2)),
             ("native batch alone, 1 worker", lambda: _frsmc.simulate_batch(configs, 1)),
         ):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             fn()
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             best[label] = min(best.get(label, math.inf), wall)
-            print(f"round {r + 1}: {label}: {wall:.2f} s (load {os.getloadavg()[0]:.1f})")
+            # CPU / wall says how many cores the batch got (a shared machine gives less)
+            print(
+                f"round {r + 1}: {label}: {wall:.2f} s, CPU / wall {cpu / wall:.2f} "
+                f"(load {os.getloadavg()[0]:.1f})"
+            )
     w1, w2 = best["simulate_batch, 1 worker"], best["simulate_batch, 2 workers"]
     native = best["native batch alone, 1 worker"]
     per_run = native / args.n
