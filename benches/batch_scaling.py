@@ -61,11 +61,24 @@ def main() -> None:
                 f"round {r + 1}: {label}: {wall:.2f} s, CPU / wall {cpu / wall:.2f} "
                 f"(load {os.getloadavg()[0]:.1f})"
             )
+    # The serial part of simulate_batch, timed alone: each scenario's configuration built in
+    # Python and read and checked by the core (under the GIL, in the calling thread).
+    t0 = time.perf_counter()
+    again = [s.to_config(trajectory=False) for s in runs]
+    t1 = time.perf_counter()
+    check = getattr(_frsmc, "prepare", _frsmc.validate)
+    for c in again:
+        check(c)
+    t2 = time.perf_counter()
+    print(
+        f"serial part per run: to_config {(t1 - t0) / args.n * 1e3:.3f} ms, "
+        f"core {check.__name__} {(t2 - t1) / args.n * 1e3:.3f} ms"
+    )
     w1, w2 = best["simulate_batch, 1 worker"], best["simulate_batch, 2 workers"]
     native = best["native batch alone, 1 worker"]
     per_run = native / args.n
     py = (w1 - native) / args.n
-    print(f"scaling 1 -> 2 workers: {w1:.2f} / {w2:.2f} = {w1 / w2:.2f}x (min of {args.repeats})")
+    print(f"scaling 1 -> 2 workers: {w1:.2f} / {w2:.2f} = {w1 / w2:.2f}x (best of {args.repeats})")
     print(
         f"per run: native {per_run * 1e3:.2f} ms, Python side of simulate_batch "
         f"{py * 1e3:.3f} ms = {py / per_run:.1%} of it"

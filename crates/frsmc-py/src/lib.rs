@@ -4,9 +4,11 @@
 //! in one place ([`errors`]). Ctrl-C reaches a run through the core's interrupt hook
 //! ([`interrupt`]).
 
+use std::borrow::Cow;
+
 use frsmc_core::{
-    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemChannel, SystemConfig,
-    TunerConfig, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
+    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
+    CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
@@ -75,17 +77,28 @@ impl AnyConfig {
         }
     }
 
-    /// Its reference models replaced by the tables a run reads (integrated here, once).
-    fn tabulate(&mut self) {
-        let tabulate = |r: &mut Reference| {
-            if let Some(table) = r.tabulated() {
+    /// Its reference models replaced by the tables a run reads, each checked and integrated
+    /// here, once.
+    fn tabulate(&mut self) -> frsmc_core::Result<()> {
+        let tabulate = |r: &mut Reference, field: &str| {
+            let table = match r.for_run(field)? {
+                Cow::Owned(table) => Some(table),
+                Cow::Borrowed(_) => None,
+            };
+            if let Some(table) = table {
                 *r = table;
             }
+            Ok(())
         };
         match self {
-            AnyConfig::Single(c) => tabulate(&mut c.reference),
+            AnyConfig::Single(c) => tabulate(&mut c.reference, "reference"),
             AnyConfig::System(c) => {
-                c.channels.iter_mut().filter_map(SystemChannel::frsmc_mut).for_each(|ch| tabulate(&mut ch.reference));
+                for (i, ch) in c.channels.iter_mut().enumerate() {
+                    if let Some(ch) = ch.frsmc_mut() {
+                        tabulate(&mut ch.reference, &format!("channels[{i}].reference"))?;
+                    }
+                }
+                Ok(())
             }
         }
     }
@@ -222,8 +235,15 @@ impl PyPrepared {
 #[pyfunction]
 fn prepare(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<PyPrepared> {
     let mut cfg = AnyConfig::parse(config, "config")?;
-    let plan = cfg.validate().map_err(|e| core_error(py, &e))?;
-    cfg.tabulate();
+    // The reference models integrated once, then the whole run checked (their tables again,
+    // which allocates nothing). A bad reference model is reported by the check of the run as
+    // given, so that the first bad field named is the one `validate` names.
+    let tabulated = cfg.tabulate();
+    let plan = match tabulated {
+        Ok(()) => cfg.validate(),
+        Err(e) => Err(AnyConfig::parse(config, "config")?.validate().err().unwrap_or(e)),
+    }
+    .map_err(|e| core_error(py, &e))?;
     Ok(PyPrepared { cfg, plan })
 }
 

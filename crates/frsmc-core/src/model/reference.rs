@@ -72,7 +72,7 @@ impl Reference {
     /// The checked reference a run reads (`field` its path): itself, or a reference model's
     /// table, integrated here once and checked (its times increase and the model stayed
     /// finite: RK4 beyond its reach of the model's poles grows without bound).
-    pub(crate) fn for_run(&self, field: &str) -> Result<Cow<'_, Reference>> {
+    pub fn for_run(&self, field: &str) -> Result<Cow<'_, Reference>> {
         self.check(field)?;
         match (self.tabulated(), self) {
             (Some(Reference::Table { t, y }), Reference::ReferenceModel { dt, .. }) => {
