@@ -62,17 +62,22 @@ def main() -> None:
                 f"(load {os.getloadavg()[0]:.1f})"
             )
     # The serial part of simulate_batch, timed alone: each scenario's configuration built in
-    # Python and read and checked by the core (under the GIL, in the calling thread).
-    t0 = time.perf_counter()
+    # Python and read and checked by the core (under the GIL, in the calling thread). CPU
+    # time, as the native batch's below: on a shared machine the wall clock is the load's.
+    c0 = time.process_time()
     again = [s.to_config(trajectory=False) for s in runs]
-    t1 = time.perf_counter()
+    c1 = time.process_time()
     check = getattr(_frsmc, "prepare", _frsmc.validate)
     for c in again:
         check(c)
-    t2 = time.perf_counter()
+    c2 = time.process_time()
+    _frsmc.simulate_batch(configs, 1)
+    c3 = time.process_time()
+    serial, core = (c2 - c0) / args.n, (c3 - c2) / args.n
     print(
-        f"serial part per run: to_config {(t1 - t0) / args.n * 1e3:.3f} ms, "
-        f"core {check.__name__} {(t2 - t1) / args.n * 1e3:.3f} ms"
+        f"CPU per run: to_config {(c1 - c0) / args.n * 1e3:.3f} ms, core {check.__name__} "
+        f"{(c2 - c1) / args.n * 1e3:.3f} ms; the native batch's run {core * 1e3:.2f} ms: "
+        f"serial part {serial / core:.1%} of the run"
     )
     w1, w2 = best["simulate_batch, 1 worker"], best["simulate_batch, 2 workers"]
     native = best["native batch alone, 1 worker"]

@@ -165,7 +165,13 @@ class NumpyFrsmcChannel:
         self.delta_k = cmp.python_tuner(gain["tuner"])
         self.k, self.k_min, self.k_max = gain["k0"], gain["k_min"], gain["k_max"]
         self.max_abs = law["actuator"].get("max_abs", math.inf)
-        self.ref = np.array(ch["reference"]["y"])
+        ref = ch["reference"]
+        # a reference model travels as its parameters: its table is the core's integration
+        self.ref = (
+            np.array(ref["y"])
+            if ref["type"] == "table"
+            else _frsmc.reference_model_trajectory(ref)[1]
+        )
         self.x0 = x0_dev[self.states]
         self.z = self.dz = self.abs_prev = 0.0
         self.limited = False
