@@ -17,11 +17,19 @@ use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 /// Allocations made by building (and checking) `cfg`'s model.
+///
+/// The counts are the process's: the harness's own threads may allocate meanwhile (seen once
+/// in a loaded run, +2), which only adds, so the least of a few builds is the build's.
 fn build_allocations(cfg: &SimConfig) -> usize {
-    let region = Region::new(GLOBAL);
-    cfg.validate().unwrap();
-    let stats = region.change();
-    stats.allocations + stats.reallocations
+    (0..5)
+        .map(|_| {
+            let region = Region::new(GLOBAL);
+            cfg.validate().unwrap();
+            let stats = region.change();
+            stats.allocations + stats.reallocations
+        })
+        .min()
+        .unwrap()
 }
 
 fn with_table(points: u32) -> SimConfig {
