@@ -11,6 +11,10 @@ __all__ = [
     "simulate",
     "check_surface_gb",
     "simulate_batch",
+    "simulate_batch_metrics",
+    "prepare",
+    "PreparedRun",
+    "reference_model_trajectory",
     "default_tuner_config",
     "metric_names",
     "signal_names",
@@ -44,6 +48,29 @@ def validate(config: Any) -> dict[str, int]:
     without running it; returns the run's sizes (``n``, ``steps``, ``steps_per_sample``,
     ``samples``)."""
 
+@final
+class PreparedRun:
+    """A configuration read and checked once (``prepare``), its reference models integrated
+    into their tables, for ``simulate_batch`` to run without reading it again."""
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        """The run's sizes, as ``validate`` returns them."""
+    @property
+    def trajectory(self) -> bool:
+        """Whether the run records its trajectory (``record.trajectory``)."""
+
+def prepare(config: Any) -> PreparedRun:
+    """Reads and checks a configuration once (as ``validate``), keeping it for
+    ``simulate_batch``."""
+
+def reference_model_trajectory(
+    config: dict[str, Any],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """A reference model's ``(t, y_d, dy_d/dt, d^2y_d/dt^2)`` on its grid (the core's
+    integration, which a run reads as its table); raises ``ConfigError`` naming
+    ``reference.<field>``."""
+
 def check_surface_gb(g: list[float], b: list[float]) -> None:
     """Refuses a sliding surface whose ``g^T b`` is zero to within rounding, as a run does (the
     core's one check of it, for the design functions); raises ``ConfigError`` naming ``g``."""
@@ -58,8 +85,15 @@ def simulate(config: Any) -> dict[str, Any]:
 def simulate_batch(
     configs: list[Any], workers: int | None = None
 ) -> list[dict[str, Any] | Exception]:
-    """Runs many configurations (either form) in parallel; one result dict or exception
-    instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
+    """Runs many configurations (either form, or ``PreparedRun``) in parallel; one result dict
+    or exception instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
+
+def simulate_batch_metrics(
+    configs: list[Any], channels: int, workers: int | None = None
+) -> tuple[NDArray[np.float64], list[tuple[int, BaseException]]]:
+    """As ``simulate_batch`` for the metrics alone: one array ``(channels x metrics, runs)``
+    (row ``c * len(metric_names()) + r`` is channel c's metric r; NaN for a failed run) built
+    once for the whole batch, and the ``(index, exception)`` of each failed run."""
 
 def default_tuner_config() -> dict[str, Any]:
     """The paper's tuner configuration (Table 2) as a plain dict."""

@@ -389,6 +389,7 @@ class _Task:
     overrides: dict[str, Any] | None = None
     keep_scenarios: bool = False
     layout: _Layout | None = None  # known with configs; found by _prepare otherwise
+    prepared: list[Any] | None = None  # the core's PreparedRun of each config, in-process
     built: tuple[Any, ...] | None = None  # set by _prepare, with configs
 
 
@@ -459,25 +460,33 @@ def _execute(task: _Task) -> _ChunkOut:
     kind = _KINDS[task.layout.kind]
     names = _frsmc.metric_names()
     n_ch = len(task.layout.channels)
-    values = np.full((n_ch * len(names), task.count), np.nan)
-    outs = _frsmc.simulate_batch(task.configs, task.workers)
+    runs = task.prepared or task.configs
+    outputs: list[dict[str, Any] | None] | None = None
+    failed: list[tuple[int, BaseException]]
+    if task.full:
+        values = np.full((n_ch * len(names), task.count), np.nan)
+        outputs = [None] * task.count
+        failed = []
+        for j, res in enumerate(_frsmc.simulate_batch(runs, task.workers)):
+            if isinstance(res, BaseException):
+                failed.append((j, res))
+                continue
+            for c, m in enumerate(kind.metrics(res, n_ch)):
+                for r, name in enumerate(names):
+                    values[c * len(names) + r, j] = m[name]
+            outputs[j] = res
+    else:
+        # The metrics come back as the chunk's one array, built by the core.
+        values, failed = _frsmc.simulate_batch_metrics(runs, n_ch, task.workers)
     errors: list[tuple[int, BaseException]] = []
-    outputs: list[dict[str, Any] | None] | None = [None] * task.count if task.full else None
-    for j, out in enumerate(outs):
+    for j, out in failed:
         if isinstance(out, KeyboardInterrupt):
             raise out
         if isinstance(out, ConfigError):
             return _failed_chunk(task, j, kind.user_error(out))
         if isinstance(out, DivergenceError):
             out = kind.diverged(out, task.configs[j])
-        if isinstance(out, BaseException):
-            errors.append((j, out))
-            continue
-        for c, m in enumerate(kind.metrics(out, n_ch)):
-            for r, name in enumerate(names):
-                values[c * len(names) + r, j] = m[name]
-        if outputs is not None:
-            outputs[j] = out
+        errors.append((j, out))
     keep = (
         list(task.built) if task.built is not None and (task.keep_scenarios or task.full) else None
     )
@@ -831,12 +840,21 @@ def simulate_batch(
         layout = this
     kind = _KINDS[layout.kind if layout is not None else "linear"]
     # Every run is checked by the core before anything runs, so that a bad value raises
-    # (naming the run) instead of being reported as a failed run. The configurations are
-    # not kept (a few KB each): each chunk builds its own again.
+    # (naming the run) instead of being reported as a failed run. Each configuration is
+    # built and read once, here, and kept for its chunk: in this process as the core's
+    # prepared run (read and checked, its reference models integrated), for an executor as
+    # the dict its worker reads (a few KB: a reference model travels as its parameters).
     series = 0.0
+    configs: list[dict[str, Any]] = []
+    prepared: list[Any] = []
     for i, s in enumerate(runs):
         try:
-            sizes = _frsmc.validate(kind.config(s, full))
+            configs.append(kind.config(s, full))
+            if ex is None:
+                prepared.append(_frsmc.prepare(configs[-1]))
+                sizes = prepared[-1].sizes
+            else:
+                sizes = _frsmc.validate(configs[-1])
         except ConfigError as exc:
             raise _indexed(i, kind.user_error(exc)) from exc
         if full:
@@ -853,8 +871,9 @@ def simulate_batch(
     threads = workers if ex is None else (workers or 1)
 
     def make_task(start: int, count: int) -> _Task:
-        configs = [kind.config(s, full) for s in runs[start : start + count]]
-        return _Task(start, count, threads, full, configs=configs, layout=layout)
+        part = configs[start : start + count]
+        ready = prepared[start : start + count] if prepared else None
+        return _Task(start, count, threads, full, configs=part, prepared=ready, layout=layout)
 
     collector = _Collector(n, full, False, progress, layout)
     try:

@@ -4,8 +4,10 @@
 //! in one place ([`errors`]). Ctrl-C reaches a run through the core's interrupt hook
 //! ([`interrupt`]).
 
+use std::borrow::Cow;
+
 use frsmc_core::{
-    check_gb, FuzzyTuner, Metrics, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
+    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
     CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
@@ -72,6 +74,32 @@ impl AnyConfig {
             from_py(obj, what).map(AnyConfig::System)
         } else {
             from_py(obj, what).map(|c| AnyConfig::Single(Box::new(c)))
+        }
+    }
+
+    /// Its reference models replaced by the tables a run reads, each checked and integrated
+    /// here, once.
+    fn tabulate(&mut self) -> frsmc_core::Result<()> {
+        let tabulate = |r: &mut Reference, field: &str| {
+            let table = match r.for_run(field)? {
+                Cow::Owned(table) => Some(table),
+                Cow::Borrowed(_) => None,
+            };
+            if let Some(table) = table {
+                *r = table;
+            }
+            Ok(())
+        };
+        match self {
+            AnyConfig::Single(c) => tabulate(&mut c.reference, "reference"),
+            AnyConfig::System(c) => {
+                for (i, ch) in c.channels.iter_mut().enumerate() {
+                    if let Some(ch) = ch.frsmc_mut() {
+                        tabulate(&mut ch.reference, &format!("channels[{i}].reference"))?;
+                    }
+                }
+                Ok(())
+            }
         }
     }
 
@@ -210,6 +238,52 @@ fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDi
 fn validate<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let cfg = AnyConfig::parse(config, "config")?;
     let plan = cfg.validate().map_err(|e| core_error(py, &e))?;
+    plan_dict(py, &plan)
+}
+
+/// A configuration read and checked once, for a batch to run without reading it again: its
+/// reference models already integrated into their tables.
+#[pyclass(frozen, module = "frsmc._frsmc", name = "PreparedRun")]
+struct PyPrepared {
+    cfg: AnyConfig,
+    plan: RunPlan,
+}
+
+#[pymethods]
+impl PyPrepared {
+    /// The run's sizes, as `validate` returns them.
+    #[getter]
+    fn sizes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        plan_dict(py, &self.plan)
+    }
+
+    /// Whether the run records its trajectory (`record.trajectory`).
+    #[getter]
+    fn trajectory(&self) -> bool {
+        match &self.cfg {
+            AnyConfig::Single(c) => c.record.trajectory,
+            AnyConfig::System(c) => c.record.trajectory,
+        }
+    }
+}
+
+/// Reads and checks a configuration once (as `validate`), keeping it for `simulate_batch`.
+#[pyfunction]
+fn prepare(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<PyPrepared> {
+    let mut cfg = AnyConfig::parse(config, "config")?;
+    // The reference models integrated once, then the whole run checked (their tables again,
+    // which allocates nothing). A bad reference model is reported by the check of the run as
+    // given, so that the first bad field named is the one `validate` names.
+    let tabulated = cfg.tabulate();
+    let plan = match tabulated {
+        Ok(()) => cfg.validate(),
+        Err(e) => Err(AnyConfig::parse(config, "config")?.validate().err().unwrap_or(e)),
+    }
+    .map_err(|e| core_error(py, &e))?;
+    Ok(PyPrepared { cfg, plan })
+}
+
+fn plan_dict<'py>(py: Python<'py>, plan: &RunPlan) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", plan.n)?;
     d.set_item("steps", plan.steps)?;
@@ -238,22 +312,69 @@ fn simulate_batch<'py>(
     workers: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let workers = workers_arg(workers)?;
-    // Either form, mixed freely (a batch of vehicle runs is the general form).
-    let mut cfgs: Vec<AnyConfig> = Vec::with_capacity(configs.len());
-    for (i, c) in configs.iter().enumerate() {
-        cfgs.push(AnyConfig::parse(&c, &format!("configs[{i}]"))?);
-    }
-    let results =
-        interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
-            .map_err(|e| core_error(py, &e))?;
     let out = PyList::empty(py);
-    for r in results {
+    for r in run_batch(py, configs, workers)? {
         match r {
             Ok(o) => out.append(output_dict(py, o)?)?,
             Err(e) => out.append(core_error(py, &e).value(py))?,
         }
     }
     Ok(out)
+}
+
+/// As `simulate_batch` for the metrics alone: one array `(channels x metrics, runs)` (row
+/// `c * len(metric_names()) + r` is channel c's metric r; NaN for a failed run) built once for
+/// the whole batch, and the `(index, exception)` of each failed run.
+#[pyfunction]
+#[pyo3(signature = (configs, channels, workers=None))]
+#[allow(clippy::type_complexity)]
+fn simulate_batch_metrics<'py>(
+    py: Python<'py>,
+    configs: &Bound<'py, PyList>,
+    channels: usize,
+    workers: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyList>)> {
+    let workers = workers_arg(workers)?;
+    let results = run_batch(py, configs, workers)?;
+    let names = Metrics::NAMES.len();
+    let mut values = Array2::from_elem((channels * names, results.len()), f64::NAN);
+    let errors = PyList::empty(py);
+    for (j, r) in results.into_iter().enumerate() {
+        match r {
+            Ok(o) => {
+                for (c, m) in o.channel_metrics.iter().take(channels).enumerate() {
+                    for (r, v) in m.values().into_iter().enumerate() {
+                        values[(c * names + r, j)] = v;
+                    }
+                }
+            }
+            Err(e) => errors.append((j, core_error(py, &e).value(py)))?,
+        }
+    }
+    Ok((values.into_pyarray(py), errors))
+}
+
+/// Reads (unless prepared) and runs a batch's configurations, the GIL released.
+fn run_batch(
+    py: Python<'_>,
+    configs: &Bound<'_, PyList>,
+    workers: Option<usize>,
+) -> PyResult<Vec<frsmc_core::Result<RunOutput>>> {
+    // Either form, mixed freely (a batch of vehicle runs is the general form); a prepared
+    // run is read as it was prepared, not again.
+    let prepared: Vec<Option<Bound<'_, PyPrepared>>> =
+        configs.iter().map(|c| c.cast_into::<PyPrepared>().ok()).collect();
+    let mut parsed: Vec<Option<AnyConfig>> = Vec::with_capacity(configs.len());
+    for (i, (c, p)) in configs.iter().zip(&prepared).enumerate() {
+        parsed.push(if p.is_some() { None } else { Some(AnyConfig::parse(&c, &format!("configs[{i}]"))?) });
+    }
+    let cfgs: Vec<&AnyConfig> = parsed
+        .iter()
+        .zip(&prepared)
+        .filter_map(|(c, p)| c.as_ref().or_else(|| p.as_ref().map(|p| &p.get().cfg)))
+        .collect();
+    interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
+        .map_err(|e| core_error(py, &e))
 }
 
 /// The paper's tuner configuration (Table 2, docs/paper.md "The fuzzy tuner") as a plain dict.
@@ -268,6 +389,27 @@ fn default_tuner_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 #[pyfunction]
 fn check_surface_gb(py: Python<'_>, g: Vec<f64>, b: Vec<f64>) -> PyResult<()> {
     check_gb("g", &g, &b).map_err(|e| core_error(py, &e))
+}
+
+/// A reference model's `(t, y_d, dy_d/dt, d^2y_d/dt^2)` on its grid (the core's integration,
+/// which a run reads as its table); raises ``ConfigError`` naming ``reference.<field>``.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn reference_model_trajectory<'py>(
+    py: Python<'py>,
+    config: &Bound<'py, PyAny>,
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+)> {
+    let r: Reference = from_py(config, "reference")?;
+    r.check("reference").map_err(|e| core_error(py, &e))?;
+    let Some([t, y, v, a]) = py.detach(|| r.model_trajectory()) else {
+        return Err(config_error(py, "reference.type: expected \"reference_model\"", "reference.type"));
+    };
+    Ok((t.into_pyarray(py), y.into_pyarray(py), v.into_pyarray(py), a.into_pyarray(py)))
 }
 
 /// Metric names, in the core's order.
@@ -336,10 +478,14 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // GIL-released run, where a pending Ctrl-C fired inside it and the binding panicked.
     drop(Vec::<f64>::new().into_pyarray(m.py()));
     m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(prepare, m)?)?;
+    m.add_class::<PyPrepared>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_batch_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(check_surface_gb, m)?)?;
+    m.add_function(wrap_pyfunction!(reference_model_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(metric_names, m)?)?;
     m.add_function(wrap_pyfunction!(signal_names, m)?)?;
     m.add_function(wrap_pyfunction!(channel_signal_names, m)?)?;
