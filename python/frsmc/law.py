@@ -71,9 +71,11 @@ class BoundGain(Part):
 
 @dataclass(frozen=True)
 class FuzzyGain(Part):
-    """The fuzzy-tuned gain of eq. (17): ``k(mT) = clamp(k((m-1)T) + delta k, k_min, k_max)``.
+    """The fuzzy-tuned gain of eq. (17): ``k(mT) = clamp(k((m-1)T) + delta k, k_min, k_max)``,
+    not applied while ``|sigma(mT)| < dead_zone``.
 
-    The paper sets no initial value and no bounds; see ``docs/paper.md`` ("Open parameters").
+    The paper sets no initial value, no bounds and no dead zone; see ``docs/paper.md`` ("Open
+    parameters") and ``docs/guide/method.md`` ("The gain's dead zone").
 
     Parameters
     ----------
@@ -83,6 +85,10 @@ class FuzzyGain(Part):
         k at t = 0.
     k_min, k_max : float
         The clamp.
+    dead_zone : float
+        The adaptation dead zone, in sigma's units, ``>= 0``: the gain is held while
+        ``|sigma| < dead_zone``, so a steady sigma inside the boundary layer (a steady current
+        met by the switching part) stops its growth. ``0.0``, the paper's law: always tuned.
     """
 
     core_type: ClassVar[str] = "fuzzy"
@@ -92,6 +98,7 @@ class FuzzyGain(Part):
     k0: float = 0.0
     k_min: float = 0.0
     k_max: float = 50.0
+    dead_zone: float = 0.0
 
 
 Gain = FixedGain | BoundGain | FuzzyGain

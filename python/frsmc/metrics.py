@@ -112,6 +112,13 @@ _ROWS = (
         "vehicle's baseline autopilot, for which it equals iae)",
         "[y]*s",
     ),
+    Metric(
+        "settled_fin_rate",
+        "fin_total_variation from settling_time to the end, per second of that time: the "
+        "fin's travel once the output has settled, the chatter measure (0 if it never "
+        "settles)",
+        "[u]/s",
+    ),
 )
 
 #: Every metric of :meth:`frsmc.SimulationResult.metrics`, by name, in the core's order.

@@ -48,25 +48,26 @@ def run_check_messages(result: Any) -> list[str]:
     ----------
     result : SimulationResult or frsmc.vehicles.VehicleResult
         The run; a vehicle run is checked channel by channel (each channel's own
-        ``warning_flags``).
+        ``warning_flags``, its fin pinned or chattering: ``frsmc.vehicles.run_checks``).
 
     Returns
     -------
     list of str
         Each ``"run check: NAME: problem; problem"``; empty when every check passed.
     """
+    from .vehicles.run_checks import channel_problems
     from .vehicles.scenario import VehicleResult
 
     name = result.scenario.name
     if isinstance(result, VehicleResult):
-        loops = [(f"{name}, channel {c}", ch.metrics) for c, ch in result.channels.items()]
+        t_final = float(result.t[-1])
+        loops = [
+            (f"{name}, channel {c}", channel_problems(ch.metrics, t_final))
+            for c, ch in result.channels.items()
+        ]
     else:
-        loops = [(name, result.metrics())]
-    return [
-        f"run check: {label}: " + "; ".join(problems)
-        for label, metrics in loops
-        if (problems := run_warnings(metrics))
-    ]
+        loops = [(name, run_warnings(result.metrics()))]
+    return [f"run check: {label}: " + "; ".join(problems) for label, problems in loops if problems]
 
 
 def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
@@ -101,7 +102,9 @@ def simulate(scenario: Scenario, **overrides: Any) -> SimulationResult:
     FrsmcWarning
         The run ended with its actuator limited for most of the run, its fuzzy gain at its
         clamp, or its output outside the settling band (the ``warning_flags`` metric); for a
-        vehicle run, one warning per channel that failed a check. The message starts with
+        vehicle run, one warning per channel that failed a check, among them a fin at its stop
+        for more than 10 % of the run or chattering after settling
+        (``frsmc.vehicles.run_checks``). The message starts with
         ``run check:`` (``frsmc.simulate.run_check_messages``), so a filter can single these out.
     """
     from .vehicles.scenario import VehicleScenario, simulate_vehicle

@@ -75,6 +75,7 @@ fn core_runs() -> Vec<(String, SimConfig)> {
         k0: 1.0,
         k_min: 0.5,
         k_max: 20.0,
+        dead_zone: 0.0,
     };
     c.x0 = Some(vec![0.01, -0.02, 0.5]);
     runs.push(("diving centroid x0".into(), c));

@@ -307,6 +307,7 @@ fn diving_stiff_switching_makes_da11_invisible_in_the_depth() {
             k0: 10.0,
             k_min: 10.0,
             k_max: 25.0,
+            dead_zone: 0.0,
         };
         c.law.switching = frsmc_core::Switching::Saturation { boundary_layer: 0.01 };
         c.solver.t_final = 100.0;

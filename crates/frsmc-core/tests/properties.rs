@@ -135,7 +135,7 @@ fn apply_law(cfg: &mut SimConfig, p: &LawParams) -> (f64, f64) {
     };
     let k_min = p.k_min_frac * p.k_max;
     let k0 = k_min + p.k0_frac * (p.k_max - k_min);
-    cfg.law.gain = GainConfig::Fuzzy { tuner, k0, k_min, k_max: p.k_max };
+    cfg.law.gain = GainConfig::Fuzzy { tuner, k0, k_min, k_max: p.k_max, dead_zone: 0.0 };
     cfg.law.switching = if p.sign { Switching::Sign } else { Switching::Saturation { boundary_layer: p.phi } };
     cfg.law.sampled = p.sampled;
     cfg.law.actuator.max_abs = p.max_abs;
@@ -308,7 +308,7 @@ fn extreme_config(v: &[f64; 12], picks: (u8, bool, bool, bool)) -> SimConfig {
     cfg.law.gain = match gain % 3 {
         0 => GainConfig::Fixed { k: v[6] },
         1 => GainConfig::Bound { alpha: vec![v[6], v[7], v[8]], alpha_w: v[9], alpha_0: v[10] },
-        _ => GainConfig::Fuzzy { tuner, k0: 0.0, k_min: 0.0, k_max: v[6] },
+        _ => GainConfig::Fuzzy { tuner, k0: 0.0, k_min: 0.0, k_max: v[6], dead_zone: 0.0 },
     };
     cfg.law.switching = Switching::Saturation { boundary_layer: v[11] };
     cfg.law.sampled = sampled;

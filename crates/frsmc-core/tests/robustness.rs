@@ -140,7 +140,7 @@ fn gain() -> impl Strategy<Value = GainConfig> {
         (prop::array::uniform3(0.0..1.0f64), 0.0..1.0f64, 0.0..1.0f64)
             .prop_map(|(alpha, alpha_w, alpha_0)| { GainConfig::Bound { alpha: alpha.to_vec(), alpha_w, alpha_0 } }),
         (tuner_config(), 0.0..5.0f64, 0.0..15.0f64, 0.0..=1.0f64).prop_map(|(tuner, k_min, span, f)| {
-            GainConfig::Fuzzy { tuner, k0: k_min + f * span, k_min, k_max: k_min + span }
+            GainConfig::Fuzzy { tuner, k0: k_min + f * span, k_min, k_max: k_min + span, dead_zone: 0.0 }
         }),
     ]
 }
@@ -563,7 +563,7 @@ fn json_value() -> impl Strategy<Value = serde_json::Value> {
 fn paper_steering_short() -> SimConfig {
     let a = vec![vec![-0.54, 0.8, 0.0], vec![-0.1, -1.08, 0.0], vec![0.0, 1.0, 0.0]];
     let law = LawConfig {
-        gain: GainConfig::Fuzzy { tuner: TunerConfig::default(), k0: 0.0, k_min: 0.0, k_max: 50.0 },
+        gain: GainConfig::Fuzzy { tuner: TunerConfig::default(), k0: 0.0, k_min: 0.0, k_max: 50.0, dead_zone: 0.0 },
         switching: Switching::Saturation { boundary_layer: 0.05 },
         sample_time: 0.01,
         sampled: false,

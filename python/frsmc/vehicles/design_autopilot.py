@@ -189,6 +189,10 @@ class ChannelDesign:
         object.__setattr__(self, "switching", as_switching(self.switching))
 
 
+#: The depth channel's adaptation dead zone (rad*s): 4x the steady sigma the reference
+#: manoeuvre's 0.5 m/s current leaves, 1/200 of the boundary layer (docs/vehicles.md).
+DEPTH_DEAD_ZONE = 1e-3
+
 #: The heading channel's defaults: the turn is rate-limited to 0.02 rad/s (1.15 deg/s); that
 #: limit sets the rudder (peak about 1 deg) and so the fin travel, the bandwidth 0.5 rad/s
 #: the corners of the turn (docs/vehicles.md, "The two-channel autopilot").
@@ -197,9 +201,16 @@ HEADING_DESIGN = ChannelDesign(
 )
 #: The depth channel's defaults: descent limited to 0.6 m/s, a boundary layer of 0.2 rad*s
 #: (sigma's unit; the 0.05 of the heading channel doubles the stern plane's travel for the
-#: same settling).
+#: same settling), and the fuzzy gain held while |sigma| < 1e-3 rad*s: the current leaves a
+#: steady sigma the digital law cannot remove (2.3e-4 at 0.5 m/s), on which eq. (17) alone
+#: would grow the gain for ever (docs/vehicles.md, "The gain's dead zone").
 DEPTH_DESIGN = ChannelDesign(
-    zeta=0.9, wn=0.5, switching=BoundaryLayer(0.2), omega=0.5, max_rate=0.6
+    zeta=0.9,
+    wn=0.5,
+    gain=FuzzyGain(dead_zone=DEPTH_DEAD_ZONE),
+    switching=BoundaryLayer(0.2),
+    omega=0.5,
+    max_rate=0.6,
 )
 
 

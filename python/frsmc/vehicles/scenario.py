@@ -791,6 +791,30 @@ class VehicleResult:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)
         return reduce_frozen(self)
 
+    def __repr__(self) -> str:
+        from .._format import fmt_number
+        from .run_checks import channel_problems
+
+        t = self.t
+        lines = [
+            f"<VehicleResult {self.scenario.name!r}: {len(self)} samples, "
+            f"t = {fmt_number(t[0])}..{fmt_number(t[-1])} s, {self.steps} steps>"
+        ]
+        for name, ch in self.channels.items():
+            m = ch.metrics
+            lines.append(
+                f"  {name} ({ch.kind}): settling_time {fmt_number(m['settling_time'], 4)} s, "
+                f"final {ch.output} {fmt_number(m['final_value'], 6)} {ch.unit}, max |fin| "
+                f"{fmt_number(m['max_abs_fin'], 4)} rad, fin travel "
+                f"{fmt_number(m['fin_total_variation'], 4)} rad, fin limited "
+                f"{fmt_number(m['saturation_time'], 4)} s"
+            )
+            # warning_flags decoded, with the vehicle's own checks (as frsmc.simulate warns)
+            lines += [
+                f"  run check: {name}: {p}" for p in channel_problems(m, float(t[-1]))
+            ]
+        return "\n".join(lines)
+
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
         if name in self.state_names:

@@ -24,7 +24,8 @@ pub enum GainConfig {
         /// alpha_0 >= 0, the reaching margin.
         alpha_0: f64,
     },
-    /// eq. (17): `k(mT) = clamp(k((m-1)T) + delta k(mT), k_min, k_max)`, delta k from the tuner.
+    /// eq. (17): `k(mT) = clamp(k((m-1)T) + delta k(mT), k_min, k_max)`, delta k from the tuner;
+    /// held while `|sigma(mT)| < dead_zone` (docs/guide/method.md, "The gain's dead zone").
     Fuzzy {
         /// The tuner (the paper's by default).
         #[serde(default)]
@@ -38,6 +39,12 @@ pub enum GainConfig {
         /// Upper clamp; the paper sets none, but an unbounded gain is a defect.
         #[serde(default = "default_k_max")]
         k_max: f64,
+        /// The adaptation dead zone (sigma's units, >= 0): eq. (17) is not applied while
+        /// `|sigma(mT)| < dead_zone`, so that a steady sigma inside the boundary layer (a
+        /// steady disturbance met by `k sat(sigma / Phi)`) stops the gain's growth (Ioannou &
+        /// Sun 1996, sec. 8.5.4; Slotine & Li 1991, sec. 8.7). 0, the paper's law: always applied.
+        #[serde(default)]
+        dead_zone: f64,
     },
 }
 

@@ -79,7 +79,7 @@ pub(crate) struct ChannelSpec<'a, 's> {
 pub(crate) enum Gain<const NC: usize> {
     Fixed(f64),
     Bound { alpha: SVector<f64, NC>, offset: f64 },
-    Fuzzy { tuner: FuzzyTuner, k0: f64, k_min: f64, k_max: f64 },
+    Fuzzy { tuner: FuzzyTuner, k0: f64, k_min: f64, k_max: f64, dead_zone: f64 },
 }
 
 /// `s(sigma)`: sgn or sat(sigma / Phi), with 1/Phi precomputed.
@@ -333,7 +333,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 switching_coefficient(&format!("{lf}.gain.alpha_0"), offset, inv_gb)?;
                 Gain::Bound { alpha: vector::<NC>(alpha), offset }
             }
-            GainConfig::Fuzzy { tuner, k0, k_min, k_max } => {
+            GainConfig::Fuzzy { tuner, k0, k_min, k_max, dead_zone } => {
                 let tuner = FuzzyTuner::with_prefix(tuner, &format!("{lf}.gain.tuner"))?;
                 non_negative(&format!("{lf}.gain.k_min"), *k_min)?;
                 finite(&format!("{lf}.gain.k_max"), *k_max)?;
@@ -353,7 +353,8 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                     ));
                 }
                 switching_coefficient(&format!("{lf}.gain.k_max"), *k_max, inv_gb)?;
-                Gain::Fuzzy { tuner, k0: *k0, k_min: *k_min, k_max: *k_max }
+                non_negative(&format!("{lf}.gain.dead_zone"), *dead_zone)?;
+                Gain::Fuzzy { tuner, k0: *k0, k_min: *k_min, k_max: *k_max, dead_zone: *dead_zone }
             }
         };
         let switching = match law.switching {

@@ -54,6 +54,11 @@ pub struct Metrics {
     /// same for a shaped reference (FRSMC) and a set point held from the start (the baseline
     /// autopilot), so two autopilots on one manoeuvre compare on it.
     pub iae_final: f64,
+    /// The fin's travel per second after settling: the total variation of the actual actuator
+    /// position from `settling_time` to the end, over that time (input units / s); 0 when the
+    /// output never settles or settles only at the end (the unsettled check speaks then). A
+    /// settled loop whose fin keeps moving chatters.
+    pub settled_fin_rate: f64,
 }
 
 /// [`Metrics::warning_flags`]: the actuator limited for more than half the run.
@@ -65,7 +70,7 @@ pub const WARN_UNSETTLED: u32 = 4;
 
 impl Metrics {
     /// Metric names, in the order of [`Metrics::values`].
-    pub const NAMES: [&'static str; 18] = [
+    pub const NAMES: [&'static str; 19] = [
         "iae",
         "ise",
         "max_abs_error",
@@ -84,11 +89,12 @@ impl Metrics {
         "fin_total_variation",
         "final_value",
         "iae_final",
+        "settled_fin_rate",
     ];
 
     /// Values in the order of [`Metrics::NAMES`].
     #[must_use]
-    pub fn values(&self) -> [f64; 18] {
+    pub fn values(&self) -> [f64; 19] {
         [
             self.iae,
             self.ise,
@@ -108,6 +114,7 @@ impl Metrics {
             self.fin_total_variation,
             self.final_value,
             self.iae_final,
+            self.settled_fin_rate,
         ]
     }
 }
@@ -130,6 +137,11 @@ pub(crate) struct Accumulator {
     prev_u: f64,
     prev_fin: f64,
     last_outside: Option<f64>,
+    /// The fin travel up to the grid point after the last one outside the band: the travel
+    /// before `settling_time`.
+    fin_tv_unsettled: f64,
+    /// Whether the last grid point was outside the band.
+    was_outside: bool,
     m: Metrics,
 }
 
@@ -153,6 +165,8 @@ impl Accumulator {
             prev_u: 0.0,
             prev_fin: 0.0,
             last_outside: None,
+            fin_tv_unsettled: 0.0,
+            was_outside: false,
             m: Metrics {
                 iae: 0.0,
                 ise: 0.0,
@@ -172,6 +186,7 @@ impl Accumulator {
                 fin_total_variation: 0.0,
                 final_value: y0 + y_offset,
                 iae_final: 0.0,
+                settled_fin_rate: 0.0,
             },
         }
     }
@@ -196,6 +211,11 @@ impl Accumulator {
             m.total_variation += (u - self.prev_u).abs();
             m.fin_total_variation += (fin - self.prev_fin).abs();
         }
+        if self.was_outside {
+            // settling_time is the grid point after the last one outside: the travel from here
+            // on is the settled travel.
+            self.fin_tv_unsettled = m.fin_total_variation;
+        }
         if limited {
             if !last {
                 m.saturation_time += self.h;
@@ -212,7 +232,8 @@ impl Accumulator {
         m.max_abs_u = m.max_abs_u.max(u.abs());
         m.max_abs_sigma = m.max_abs_sigma.max(sigma.abs());
         m.overshoot = m.overshoot.max(self.direction * (y - self.r_final));
-        if (y - self.r_final).abs() > self.band {
+        self.was_outside = (y - self.r_final).abs() > self.band;
+        if self.was_outside {
             self.last_outside = Some(t);
         }
         if last {
@@ -230,6 +251,12 @@ impl Accumulator {
             Some(t) => t + self.h,
         };
         m.chattering_index = m.total_variation / t_final;
+        let settled_for = t_final - m.settling_time;
+        m.settled_fin_rate = if settled_for > 0.0 && m.settling_time.is_finite() {
+            (m.fin_total_variation - self.fin_tv_unsettled) / settled_for
+        } else {
+            0.0
+        };
         let mut flags = 0;
         if m.saturation_time > 0.5 * t_final {
             flags |= WARN_SATURATED;

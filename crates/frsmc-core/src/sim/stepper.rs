@@ -116,8 +116,9 @@ fn sample<const NC: usize>(
         None => xs,
     };
     let sigma = ch.sigma(xs, *z, yd.0);
-    if let Gain::Fuzzy { tuner, k_min, k_max, .. } = &ch.gain {
-        if step > 0 && !(st.limited && ch.holds_gain_when_limited()) {
+    if let Gain::Fuzzy { tuner, k_min, k_max, dead_zone, .. } = &ch.gain {
+        // Inside the dead zone eq. (17) is not applied (0: never, the paper's law).
+        if step > 0 && !(st.limited && ch.holds_gain_when_limited()) && sigma.abs() >= *dead_zone {
             let dk = tuner.delta_k(sigma.abs(), sigma.abs() - st.abs_sigma_prev);
             // k_min <= k_max, both finite (checked at construction): this clamp cannot panic.
             st.k = (st.k + dk).clamp(*k_min, *k_max);

@@ -72,7 +72,7 @@ pub fn current(eta: f64, vc: f64) -> Disturbance {
 /// T = 10 ms, boundary layer Phi = 0.05.
 pub fn fuzzy_law() -> LawConfig {
     LawConfig {
-        gain: GainConfig::Fuzzy { tuner: TunerConfig::default(), k0: 0.0, k_min: 0.0, k_max: 50.0 },
+        gain: GainConfig::Fuzzy { tuner: TunerConfig::default(), k0: 0.0, k_min: 0.0, k_max: 50.0, dead_zone: 0.0 },
         switching: Switching::Saturation { boundary_layer: 0.05 },
         sample_time: 0.01,
         sampled: false,
