@@ -193,7 +193,7 @@ def test_run_writes_series_metrics_and_plots(tmp_path, capsys) -> None:
         **{k: "rad" for k in ("total_variation", "max_abs_u")},
         **{k: "rad" for k in ("max_abs_fin", "fin_total_variation")},
         **{k: "s" for k in ("settling_time", "saturation_time")},
-        "chattering_index": "rad/s",
+        **{k: "rad/s" for k in ("chattering_index", "settled_fin_rate")},
         "max_abs_sigma_saturated": "rad*s",
         "warning_flags": "1",
     }

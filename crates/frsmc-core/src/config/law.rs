@@ -41,8 +41,9 @@ pub enum GainConfig {
         k_max: f64,
         /// The adaptation dead zone (sigma's units, >= 0): eq. (17) is not applied while
         /// `|sigma(mT)| < dead_zone`, so that a steady sigma inside the boundary layer (a
-        /// steady disturbance met by `k sat(sigma / Phi)`) stops the gain's growth (Ioannou &
-        /// Sun 1996, sec. 8.5.4; Slotine & Li 1991, sec. 8.7). 0, the paper's law: always applied.
+        /// steady disturbance the sampled law cannot remove) stops the gain's growth (a dead
+        /// zone on the adaptation: Peterson & Narendra 1982; Ioannou & Sun 1996, ch. 8). 0, the
+        /// paper's law: always applied.
         #[serde(default)]
         dead_zone: f64,
     },
