@@ -108,9 +108,7 @@ def test_settled_fin_rate_is_the_fin_travel_after_settling_per_second() -> None:
     after = fin[t >= ts - 1e-9]
     want = np.abs(np.diff(after)).sum() / (t[-1] - ts)
     assert ch.metrics["settled_fin_rate"] == pytest.approx(want, rel=1e-9)
-    assert ch.metrics["fin_total_variation"] == pytest.approx(
-        np.abs(np.diff(fin)).sum(), rel=1e-9
-    )
+    assert ch.metrics["fin_total_variation"] == pytest.approx(np.abs(np.diff(fin)).sum(), rel=1e-9)
 
 
 def test_an_unsettled_channel_has_no_settled_fin_rate() -> None:

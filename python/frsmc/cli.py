@@ -381,7 +381,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 f"{v['final_value']:.6g} {ch.unit}, settling time = {v['settling_time']:.4g} s, "
                 f"overshoot = {v['overshoot']:.3g} {ch.unit}, max |fin| = "
                 f"{v['max_abs_fin']:.4g} rad, fin travel = {v['fin_total_variation']:.4g} rad, "
-                f"fin limited for {v['saturation_time']:.4g} s"
+                f"fin limited for {v['saturation_time']:.4g} s, fin after settling = "
+                f"{v['settled_fin_rate']:.3g} rad/s"
             )
     else:
         m = result.metrics()  # type: ignore[union-attr]

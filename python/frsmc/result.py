@@ -86,9 +86,9 @@ class SimulationResult:
             ``control_energy``, ``total_variation``, ``max_abs_u``, ``max_abs_sigma``,
             ``saturation_time``, ``chattering_index``, ``max_abs_sigma_saturated``,
             ``warning_flags``, ``max_abs_fin``, ``fin_total_variation``, ``final_value``,
-            ``iae_final``, ``settled_fin_rate``), in the core's order. Their definitions and units are
-            ``frsmc.metrics.METRICS[name].definition`` and ``.unit``, in this scenario's
-            units :meth:`metrics_table`, and on the Metrics page of the user guide
+            ``iae_final``, ``settled_fin_rate``), in the core's order. Their definitions and
+            units are ``frsmc.metrics.METRICS[name].definition`` and ``.unit``, in this
+            scenario's units :meth:`metrics_table`, and on the Metrics page of the user guide
             (``docs/guide/metrics.md``).
         """
         return dict(self._metrics)

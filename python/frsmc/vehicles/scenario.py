@@ -810,9 +810,7 @@ class VehicleResult:
                 f"{fmt_number(m['saturation_time'], 4)} s"
             )
             # warning_flags decoded, with the vehicle's own checks (as frsmc.simulate warns)
-            lines += [
-                f"  run check: {name}: {p}" for p in channel_problems(m, float(t[-1]))
-            ]
+            lines += [f"  run check: {name}: {p}" for p in channel_problems(m, float(t[-1]))]
         return "\n".join(lines)
 
     def __getitem__(self, name: str) -> np.ndarray:
