@@ -159,6 +159,7 @@ def loop_from_scenario(s: frsmc.Scenario) -> Loop:
     assert law["gain"]["type"] == "fuzzy" and law["switching"]["type"] == "saturation"
     assert not law["sampled"] and cfg["surface"]["kind"] == "integral"
     assert law["actuator"]["max_abs"] is None and law["actuator"]["max_rate"] is None
+    assert law["gain"].get("dead_zone", 0.0) == 0.0  # the paper's eq. (17), no dead zone
     A = np.array(cfg["plant"]["a"])
     An = np.array(cfg["plant"]["a_nominal"])
     b = np.array(cfg["plant"]["b"])

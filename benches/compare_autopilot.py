@@ -164,6 +164,7 @@ class NumpyFrsmcChannel:
         gain = law["gain"]
         self.delta_k = cmp.python_tuner(gain["tuner"])
         self.k, self.k_min, self.k_max = gain["k0"], gain["k_min"], gain["k_max"]
+        self.dead_zone = gain.get("dead_zone", 0.0)
         self.max_abs = law["actuator"].get("max_abs", math.inf)
         self.ref = np.array(ch["reference"]["y"])
         self.x0 = x0_dev[self.states]
@@ -188,7 +189,8 @@ class NumpyFrsmcChannel:
         yd = self.ref[min(m, self.ref.size - 1)]
         y = float(self.c @ xs)
         sigma = float(self.g @ (xs - self.x0)) + self.lam * self.z
-        if m > 0 and not self.limited:
+        # eq. (17) held inside the dead zone (docs/guide/method.md, eq. 17')
+        if m > 0 and not self.limited and abs(sigma) >= self.dead_zone:
             dk = self.delta_k(abs(sigma), abs(sigma) - self.abs_prev)
             self.k = min(max(self.k + dk, self.k_min), self.k_max)
         self.abs_prev = abs(sigma)

@@ -271,3 +271,34 @@ impl Accumulator {
         self.m
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settled_fin_rate_counts_the_travel_from_the_settling_time_on() {
+        // Output 0 -> 1 (band 2 %): outside at t = 0 and 1, settled from t = 2.
+        let mut a = Accumulator::new(1.0, 1.0, 0.0, 0.02, 0.0);
+        let points = [(0.0, 0.0, 0.0), (1.0, 0.5, 0.1), (2.0, 1.0, 0.3), (3.0, 1.0, 0.2), (4.0, 1.0, 0.25)];
+        for (i, &(t, y, fin)) in points.iter().enumerate() {
+            a.push(t, y, 1.0, fin, fin, 0.0, false, i + 1 == points.len());
+        }
+        let m = a.finish(4.0, false);
+        assert_eq!(m.settling_time, 2.0);
+        assert!((m.fin_total_variation - 0.45).abs() < 1e-15);
+        // |0.2 - 0.3| + |0.25 - 0.2| over the 2 s from t = 2 to t = 4.
+        assert!((m.settled_fin_rate - 0.075).abs() < 1e-15, "{}", m.settled_fin_rate);
+    }
+
+    #[test]
+    fn an_unsettled_run_has_no_settled_fin_rate() {
+        let mut a = Accumulator::new(1.0, 1.0, 0.0, 0.02, 0.0);
+        a.push(0.0, 0.0, 1.0, 0.0, 0.0, 0.0, false, false);
+        a.push(1.0, 0.5, 1.0, 0.1, 0.1, 0.0, false, true);
+        let m = a.finish(1.0, false);
+        assert!(m.settling_time.is_infinite());
+        assert_eq!(m.settled_fin_rate, 0.0);
+        assert_ne!(m.warning_flags, 0.0);
+    }
+}
