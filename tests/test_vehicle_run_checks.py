@@ -116,3 +116,19 @@ def test_an_unsettled_channel_has_no_settled_fin_rate() -> None:
     for ch in result.channels.values():
         assert math.isinf(ch.metrics["settling_time"])
         assert ch.metrics["settled_fin_rate"] == 0.0
+
+
+def test_frsmc_run_prints_each_channels_fin_rate_after_settling(tmp_path, capsys) -> None:
+    from pathlib import Path
+
+    from frsmc import cli
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "remus100_reference_manoeuvre.toml"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", frsmc.FrsmcWarning)
+        rc = cli.main(["run", str(example), "--out", str(tmp_path / "out"), "--quiet"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    depth = next(ln for ln in out.splitlines() if ln.startswith("frsmc autopilot, depth "))
+    assert depth.endswith("fin after settling = 6.44e-05 rad/s"), depth
+    assert "warning:" not in out
