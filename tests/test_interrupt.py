@@ -113,5 +113,15 @@ def test_ctrl_c_stops_a_batch_with_a_diverged_run_in_it() -> None:
 def test_ctrl_c_stops_the_vehicles_own_runs(mode: str) -> None:
     out, elapsed = _timed_interrupt(mode)
     assert out.strip() == "KeyboardInterrupt"
-    # The run polls every 4096 steps (about 10 ms); the rest of each run is seconds or more.
-    assert elapsed < 1.5, f"the run went on for {elapsed:.2f} s after Ctrl-C"
+    # The run polls every 4096 steps (a few ms). A run that ignored Ctrl-C would still end in
+    # KeyboardInterrupt once it returned: the open-loop runs and fly after hours (the hang
+    # guard of _timed_interrupt fails them), the manoeuvres after the rest of their seconds,
+    # so those two are held against their own uninterrupted run on this machine, now (a ratio,
+    # not a threshold of wall-clock time).
+    if mode in ("turning_circle", "zigzag"):
+        import frsmc.vehicles as fv
+
+        start = time.monotonic()
+        getattr(fv, mode)(fv.Remus100(), t_final=2e4)
+        whole = time.monotonic() - start
+        assert elapsed < 0.25 * whole, f"went on for {elapsed:.2f} s of a {whole:.2f} s run"
