@@ -207,3 +207,19 @@ def test_a_held_rpm_beyond_the_limit_is_named_rpm(trim1000):
     with pytest.raises(frsmc.ConfigError) as e:
         frsmc.simulate(s)
     assert e.value.field == "rpm" and "1500" in str(e.value)
+
+
+def test_frsmc_run_on_an_nps_file_writes_its_own_states(tmp_path):
+    # The run's files name the NPS AUV II's 17 states and 5 commands (a REMUS-only writer
+    # failed on the state count).
+    from frsmc import cli
+
+    path = tmp_path / "nps.toml"
+    path.write_text(NPS_FILE, encoding="utf-8")
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    header = (tmp_path / "out" / "timeseries.csv").read_text(encoding="utf-8").splitlines()[0]
+    for name in (*fv.NpsAuv2.state_names, *fv.NpsAuv2.command_names):
+        assert f",{name} [" in header, name
+    arrays = np.load(tmp_path / "out" / "timeseries.npz")
+    assert tuple(arrays["state_names"]) == fv.NpsAuv2.state_names
+    assert arrays["x"].shape[0] == 17 and arrays["u"].shape[0] == 5

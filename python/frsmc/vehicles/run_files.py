@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS
+from .registry import VEHICLES
 
 __all__ = ["VEHICLE_RUN_FILES", "channel_units", "channel_metric_units", "write_vehicle_run"]
 
@@ -27,7 +27,15 @@ VEHICLE_RUN_FILES = (
 
 # A channel's recorded signals, in the order the CSV writes them.
 _SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command")
-_I = {name: i for i, name in enumerate(STATE_NAMES)}
+# Units by name, over every vehicle: a name means the same quantity on each (the REMUS 100's
+# delta_r and the NPS AUV II's are both rudder angles in rad).
+STATE_UNITS = {k: v for cls in VEHICLES.values() for k, v in cls.state_units.items()}
+COMMAND_UNITS = {k: v for cls in VEHICLES.values() for k, v in cls.command_units.items()}
+
+
+def _index(result: Any) -> dict[str, int]:
+    """The row of each state of the run's vehicle."""
+    return {name: i for i, name in enumerate(result.state_names)}
 
 
 def channel_units(channel: Any) -> dict[str, str]:
@@ -74,8 +82,8 @@ def channel_metric_units(output: str, fin: str) -> dict[str, str]:
     from ..metrics import metric_units
 
     class _Names:  # what metric_units reads of a scenario, for this channel
-        state_names = STATE_NAMES
-        state_units = tuple(STATE_UNITS[n] for n in STATE_NAMES)
+        state_names = tuple(STATE_UNITS)
+        state_units = tuple(STATE_UNITS.values())
         output_name = output
         input_unit = COMMAND_UNITS.get(fin, STATE_UNITS.get(fin, ""))
 
@@ -84,10 +92,9 @@ def channel_metric_units(output: str, fin: str) -> dict[str, str]:
 
 def _columns(result: Any) -> list[tuple[str, Any]]:
     cols: list[tuple[str, Any]] = [("t [s]", result.t)]
-    cols += [(f"{n} [{STATE_UNITS[n]}]", row) for n, row in zip(STATE_NAMES, result.x, strict=True)]
-    cols += [
-        (f"{n} [{COMMAND_UNITS[n]}]", row) for n, row in zip(COMMAND_NAMES, result.u, strict=True)
-    ]
+    names, commands = result.state_names, result.command_names
+    cols += [(f"{n} [{STATE_UNITS[n]}]", row) for n, row in zip(names, result.x, strict=True)]
+    cols += [(f"{n} [{COMMAND_UNITS[n]}]", row) for n, row in zip(commands, result.u, strict=True)]
     for name, ch in result.channels.items():
         units = channel_units(ch)
         for sig in _SIGNALS:
@@ -210,8 +217,8 @@ def write_vehicle_run(
         "t": result.t,
         "x": result.x,
         "u": result.u,
-        "state_names": np.array(STATE_NAMES),
-        "command_names": np.array(COMMAND_NAMES),
+        "state_names": np.array(result.state_names),
+        "command_names": np.array(result.command_names),
     }
     for name, ch in result.channels.items():
         arrays.update({f"{name}.{sig}": getattr(ch, sig) for sig in _SIGNALS})
@@ -257,6 +264,8 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
     for a in ax.flat[1:8]:  # every panel against time; the last is the path
         a.sharex(ax[0, 0])
     t, x, u = result.t, result.x, result.u
+    row = _index(result)
+    command = {name: k for k, name in enumerate(result.command_names)}
     panels = (
         (ax[0, 0], (("z", 1.0, "depth z"),), "depth (m, down)", True),
         (ax[0, 1], (("psi", deg, "heading psi"),), "heading (deg)", False),
@@ -272,23 +281,24 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
     )
     for a, series, label, invert in panels:
         for name, scale, text in series:
-            v = scale(x[_I[name]]) if callable(scale) else x[_I[name]]
+            v = scale(x[row[name]]) if callable(scale) else x[row[name]]
             a.plot(t, v, label=text)
         a.set_ylabel(label)
         if invert:
             a.invert_yaxis()
         a.legend(fontsize="small")
     a = ax[1, 2]
-    a.plot(t, u[2], "--", lw=0.8, label="command n_c")
+    a.plot(t, u[command["n_c"]], "--", lw=0.8, label="command n_c")
     a.legend(fontsize="small")
-    for col, (fin, k, text) in enumerate((("delta_r", 0, "rudder"), ("delta_s", 1, "stern plane"))):
+    for col, (fin, text) in enumerate((("delta_r", "rudder"), ("delta_s", "stern plane"))):
         a = ax[2, col]
-        a.plot(t, deg(u[k]), lw=0.8, alpha=0.7, label=f"command {COMMAND_NAMES[k]}")
-        a.plot(t, deg(x[_I[fin]]), label=f"actual {fin}")
+        k = command[f"{fin}_c"]
+        a.plot(t, deg(u[k]), lw=0.8, alpha=0.7, label=f"command {fin}_c")
+        a.plot(t, deg(x[row[fin]]), label=f"actual {fin}")
         a.set_ylabel(f"{text} (deg)")
         a.legend(fontsize="small")
     a = ax[2, 2]
-    a.plot(x[_I["y"]], x[_I["x"]])
+    a.plot(x[row["y"]], x[row["x"]])
     a.set_xlabel("east y (m)")
     a.set_ylabel("north x (m)")
     a.set_title("horizontal path", fontsize="small")
@@ -341,10 +351,10 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
 
 
 def _path_figure(result: Any, title: str, Figure: Any) -> Any:
-    x = result.x
+    x, row = result.x, _index(result)
     fig = Figure(figsize=(9.0, 7.0), layout="constrained")
     a = fig.add_subplot(projection="3d")
-    north, east, down = x[_I["x"]], x[_I["y"]], x[_I["z"]]
+    north, east, down = x[row["x"]], x[row["y"]], x[row["z"]]
     a.plot(east, north, down)
     a.plot(east[:1], north[:1], down[:1], "ks", label="start")
     a.plot(east[-1:], north[-1:], down[-1:], "o", label="end")
