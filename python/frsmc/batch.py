@@ -23,6 +23,7 @@ import os
 import pickle
 import queue
 import time
+import weakref
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -700,6 +701,8 @@ def _drive(
     # submit (after the task was sent, before the future came back) would otherwise leave a
     # task that nobody cancels. The set's members from before this batch are not ours.
     tracked = getattr(executor, "_futures", None)
+    if not isinstance(tracked, weakref.WeakSet):
+        tracked = None  # another executor's attribute of that name: not Dask's tasks
     before = set(tracked) if tracked is not None else set()
 
     def submit() -> None:
