@@ -320,6 +320,15 @@ class ChannelResult:
         What the law read of its measured states (deviations from the trim): the estimate of
         the channel's estimator, held between its samples, when the channel has ``sensors``
         (``None`` otherwise). The true states are ``VehicleResult.x``.
+    measurements : ndarray (m, S), optional
+        What the channel's m instruments delivered (deviations from the trim, as ``x_hat``):
+        at each sample the latest reading of each, held between its deliveries (before the
+        first, the initial state), when the channel has ``sensors`` (``None`` otherwise).
+    measured : ndarray of bool (m, S), optional
+        Whether each reading arrived (was delivered, not dropped) since the previous recorded
+        sample: with every step recorded, exactly at the samples an instrument delivered.
+    measurement_names : tuple of str
+        The rows of ``measurements``: the instrument and the state it reads (``compass.psi``).
     output_unit : str
         The unit of ``y`` (:attr:`unit`).
     """
@@ -340,6 +349,9 @@ class ChannelResult:
     kind: str = "frsmc"
     output_unit: str = ""
     x_hat: np.ndarray | None = None
+    measurements: np.ndarray | None = None
+    measured: np.ndarray | None = None
+    measurement_names: tuple[str, ...] = ()
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)

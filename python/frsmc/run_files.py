@@ -176,6 +176,14 @@ def _vehicle_columns(result: Any) -> list[tuple[str, Any]]:
             # The estimator's estimate of each measured state (docs/estimation.md).
             for state, row in zip(ch.states, ch.x_hat, strict=True):
                 cols.append((f"{name}.x_hat.{state} [{STATE_UNITS[state]}]", row))
+        if ch.measurements is not None:
+            # What the instruments delivered, held, and whether each arrived (1) at the sample.
+            for reading, row, got in zip(
+                ch.measurement_names, ch.measurements, ch.measured, strict=True
+            ):
+                unit = STATE_UNITS[reading.rsplit(".", 1)[-1]]
+                cols.append((f"{name}.measurements.{reading} [{unit}]", row))
+                cols.append((f"{name}.measured.{reading}", got.astype(float)))
     return cols
 
 
@@ -284,9 +292,12 @@ def write_vehicle_run(
     ``NAME.u``, ``NAME.u_nominal``, ``NAME.u_switch``, ``NAME.sigma``, ``NAME.k``,
     ``NAME.u_command`` (the channel's signals: deviations from the trim, as
     :class:`frsmc.vehicles.ChannelResult` has them) and, for a channel with sensors,
-    ``NAME.x_hat.STATE`` (its estimator's estimate), 17 significant digits. The NPZ has
-    every sample: ``t``, ``x`` (15, N), ``u`` (3, N), ``state_names``, ``command_names``
-    and the channels' signals as ``NAME.SIGNAL`` (``NAME.x_hat``, (3, N), with sensors).
+    ``NAME.x_hat.STATE`` (its estimator's estimate) and, per reading of its instruments,
+    ``NAME.measurements.READING`` (what it delivered, held) and ``NAME.measured.READING``
+    (1 where it arrived), 17 significant digits. The NPZ has every sample: ``t``, ``x``
+    (15, N), ``u`` (3, N), ``state_names``, ``command_names`` and the channels' signals as
+    ``NAME.SIGNAL`` (with sensors ``NAME.x_hat``, (3, N), ``NAME.measurements``, (m, N),
+    ``NAME.measured``, bool (m, N), and ``NAME.measurement_names``).
     ``metrics.json`` has, per channel, its kind, fin, output, metrics and their units.
     """
     from matplotlib.figure import Figure
@@ -312,6 +323,10 @@ def write_vehicle_run(
         arrays.update({f"{name}.{sig}": getattr(ch, sig) for sig in _SIGNALS})
         if ch.x_hat is not None:
             arrays[f"{name}.x_hat"] = ch.x_hat
+        if ch.measurements is not None:
+            arrays[f"{name}.measurements"] = ch.measurements
+            arrays[f"{name}.measured"] = ch.measured
+            arrays[f"{name}.measurement_names"] = np.array(ch.measurement_names)
     report = {
         "scenario": result.scenario.name,
         "steps": result.steps,

@@ -401,6 +401,18 @@ class SensorSuite:
         index = {s: i for i, s in enumerate(states)}
         return [r.to_config(index[r.state]) for r in self.readings(where) if r.state in index]
 
+    def reading_names(self, states: Sequence[str]) -> tuple[str, ...]:
+        """The names of a channel's readings, in the order of :meth:`for_states` (the rows of
+        :attr:`frsmc.vehicles.ChannelResult.measurements`): the instrument and the state,
+        ``compass.psi``, ``gyro.r``, ``others[0].x1``."""
+        index = set(states)
+        return tuple(
+            f"{name.split('.', 1)[-1]}.{r.state}"
+            for name, rs in self.instruments()
+            for r in rs
+            if r.state in index
+        )
+
     def check_states(
         self, plant_states: Iterable[str], read: Iterable[str], where: str = "sensors"
     ) -> None:

@@ -233,6 +233,22 @@ fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDi
                 d.set_item("x_hat", a.into_pyarray(py))?;
             }
         }
+        if !tr.measurement_counts.is_empty() {
+            // One (m_j, N) pair of arrays per channel (m_j its instruments, 0 without).
+            let (values, mask) = (std::mem::take(&mut tr.measurements), std::mem::take(&mut tr.measured));
+            let (vs, ms) = (PyList::empty(py), PyList::empty(py));
+            let mut first = 0;
+            for &m in &tr.measurement_counts {
+                let rows = first * len..(first + m) * len;
+                let v = Array2::from_shape_vec((m, len), values.get(rows.clone()).unwrap_or_default().to_vec());
+                let f = Array2::from_shape_vec((m, len), mask.get(rows).unwrap_or_default().to_vec());
+                vs.append(v.map_err(shape_error)?.into_pyarray(py))?;
+                ms.append(f.map_err(shape_error)?.into_pyarray(py))?;
+                first += m;
+            }
+            d.set_item("measurements", vs)?;
+            d.set_item("measured", ms)?;
+        }
         let (t_name, x_name) = (SIGNAL_NAMES[0], SIGNAL_NAMES[1]);
         d.set_item(t_name, t.into_pyarray(py))?;
         d.set_item(x_name, x.into_pyarray(py))?;

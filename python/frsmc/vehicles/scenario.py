@@ -950,8 +950,16 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
         if "x_hat" in out and getattr(c, "sensors", None) is not None:
             x_hat = out["x_hat"] if n_ch == 1 else out["x_hat"][j]
             x_hat.setflags(write=False)
+        readings: dict[str, Any] = {}
+        suite = getattr(c, "sensors", None)
+        if "measurements" in out and suite is not None:
+            for key in ("measurements", "measured"):
+                readings[key] = out[key][j]
+                readings[key].setflags(write=False)
+            readings["measurement_names"] = suite.reading_names(states)
         channels[name] = ChannelResult(
             x_hat=x_hat,
+            **readings,
             name=name,
             input=s.vehicle.command_names[k_in],
             states=tuple(map(str, states)),

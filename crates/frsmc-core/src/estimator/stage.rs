@@ -55,6 +55,11 @@ pub struct EstimatorStage<const NC: usize> {
     fin_steps: u32,
     /// Samples so far (0 at the first); the raw hold's phase in its pattern.
     k: usize,
+    /// Each instrument's latest delivered reading (what the recorder writes; the initial
+    /// estimate's state before the first delivery), and whether one was delivered since the
+    /// recorder last took them ([`Self::take_readings`]).
+    readings: Vec<f64>,
+    fresh: Vec<bool>,
 }
 
 fn name_of(names: &[String], j: usize) -> String {
@@ -168,7 +173,10 @@ impl<const NC: usize> EstimatorStage<NC> {
                 }
             }
         };
+        let m = instruments.len();
         Ok(Some(EstimatorStage {
+            readings: vec![0.0; m],
+            fresh: vec![false; m],
             instruments,
             filter,
             rng: Rng::from_seed(0),
@@ -186,6 +194,10 @@ impl<const NC: usize> EstimatorStage<NC> {
         self.fin_sum = 0.0;
         self.fin_steps = 0;
         self.k = 0;
+        for (r, ins) in self.readings.iter_mut().zip(&self.instruments) {
+            *r = x0[ins.state];
+        }
+        self.fresh.fill(false);
         match &mut self.filter {
             Filter::Raw(_) => {}
             Filter::Kalman(f) => f.reset(x0),
@@ -227,6 +239,9 @@ impl<const NC: usize> EstimatorStage<NC> {
             if ins.dropout > 0.0 && self.rng.uniform() < ins.dropout {
                 continue;
             }
+            if let (Some(r), Some(f)) = (self.readings.get_mut(i), self.fresh.get_mut(i)) {
+                (*r, *f) = (y, true);
+            }
             match &mut self.filter {
                 Filter::Raw(_) => self.x_hat[ins.state] = y,
                 Filter::Kalman(f) => f.update(i, y),
@@ -250,6 +265,22 @@ impl<const NC: usize> EstimatorStage<NC> {
     #[must_use]
     pub fn estimate(&self) -> &SVector<f64, NC> {
         &self.x_hat
+    }
+
+    /// The number of instruments (of readings recorded).
+    #[must_use]
+    pub fn instrument_count(&self) -> usize {
+        self.instruments.len()
+    }
+
+    /// Each instrument's latest delivered reading and whether it was delivered since the last
+    /// call (the recorder's sample mask); clears the flags.
+    #[inline]
+    pub fn take_readings(&mut self, mut each: impl FnMut(usize, f64, bool)) {
+        for (i, (r, f)) in self.readings.iter().zip(self.fresh.iter_mut()).enumerate() {
+            each(i, *r, *f);
+            *f = false;
+        }
     }
 
     /// The Kalman filter, if that is the estimator (its steady covariance for the design).

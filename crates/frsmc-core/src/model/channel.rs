@@ -312,6 +312,13 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         Estimator::recorded(&st.estimator)
     }
 
+    /// Its instruments' latest readings and whether each arrived since the last call (recorded
+    /// as `measurements`).
+    #[inline(always)]
+    pub(crate) fn take_readings(&self, st: &mut ChannelState<'_, NC>, each: impl FnMut(usize, f64, bool)) {
+        Estimator::take_readings(&mut st.estimator, each);
+    }
+
     /// The rate of the surface's integral at the grid point, from its signals `s`.
     #[inline(always)]
     pub(crate) fn grid_rate(&self, st: &ChannelState<'_, NC>, s: &Signals, yd: f64) -> f64 {

@@ -98,6 +98,23 @@ impl<const NC: usize> Estimator<NC> {
         }
     }
 
+    /// The number of instruments whose readings the run records (0 without).
+    pub(crate) fn instrument_count(&self) -> usize {
+        match self {
+            Estimator::Direct => 0,
+            Estimator::Instruments(s, _) => s.instrument_count(),
+        }
+    }
+
+    /// Hands each instrument's latest reading and whether it arrived since the last call to
+    /// `each` (the recorder).
+    #[inline(always)]
+    pub(crate) fn take_readings(st: &mut EstimatorState<NC>, each: impl FnMut(usize, f64, bool)) {
+        if let EstimatorState::Instruments(s) = st {
+            s.take_readings(each);
+        }
+    }
+
     /// Whether the run records an estimate of this channel.
     pub(crate) fn records(&self) -> bool {
         matches!(self, Estimator::Instruments(..))

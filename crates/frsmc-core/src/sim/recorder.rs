@@ -49,6 +49,17 @@ pub struct Trajectory {
     /// estimator's estimate, held between samples), `(channels, nc, len)` row-major; empty
     /// when no channel has an estimator.
     pub x_hat: Vec<f64>,
+    /// The number of instruments of each channel whose readings are recorded (empty when no
+    /// channel has instruments).
+    pub measurement_counts: Vec<usize>,
+    /// What each channel's instruments delivered: at each grid point the latest reading of
+    /// each instrument (deviations from the trim, as `x_hat`; held between its deliveries, the
+    /// initial estimate's state before the first), `(sum of counts, len)` row-major, the
+    /// channels' rows one after another in the order of their instruments.
+    pub measurements: Vec<f64>,
+    /// Whether the reading arrived (was delivered, not dropped) since the previous recorded
+    /// grid point, the same shape: every delivery when every step is recorded.
+    pub measured: Vec<bool>,
 }
 
 impl Trajectory {
@@ -101,6 +112,10 @@ pub(crate) struct Recorder {
     channels: Vec<ChannelRecord>,
     nc: usize,
     x_hat: Vec<f64>,
+    /// Each channel's first row of `measurements` and its count.
+    meas_rows: Vec<(usize, usize)>,
+    measurements: Vec<f64>,
+    measured: Vec<bool>,
 }
 
 impl Recorder {
@@ -117,7 +132,53 @@ impl Recorder {
             }
             recs.push(ChannelRecord { series });
         }
-        Ok(Recorder { len, j: 0, t, x, channels: recs, nc: 0, x_hat: Vec::new() })
+        Ok(Recorder {
+            len,
+            j: 0,
+            t,
+            x,
+            channels: recs,
+            nc: 0,
+            x_hat: Vec::new(),
+            meas_rows: Vec::new(),
+            measurements: Vec::new(),
+            measured: Vec::new(),
+        })
+    }
+
+    /// Reserves room for the readings of `counts[c]` instruments of each channel c.
+    pub(crate) fn reserve_measurements(&mut self, counts: &[usize], bytes_total: u64) -> Result<()> {
+        let mut first = 0;
+        self.meas_rows = counts
+            .iter()
+            .map(|&m| {
+                first += m;
+                (first - m, m)
+            })
+            .collect();
+        let total = first.saturating_mul(self.len);
+        self.measurements = reserve(total, bytes_total)?;
+        self.measurements.resize(total, 0.0);
+        let mut mask = Vec::new();
+        mask.try_reserve_exact(total)
+            .map_err(|_| Error::OutOfMemory { bytes: bytes_total, names: RecordFields::GENERAL })?;
+        mask.resize(total, false);
+        self.measured = mask;
+        Ok(())
+    }
+
+    /// Channel `c`'s instrument `i`'s reading at the sample about to be pushed, and whether it
+    /// arrived since the previous one (call before [`Self::push`]).
+    #[inline(always)]
+    pub(crate) fn push_measurement(&mut self, c: usize, i: usize, value: f64, arrived: bool) {
+        let Some(&(first, m)) = self.meas_rows.get(c) else { return };
+        if i >= m || self.j >= self.len {
+            return;
+        }
+        let at = (first + i) * self.len + self.j;
+        if let (Some(v), Some(f)) = (self.measurements.get_mut(at), self.measured.get_mut(at)) {
+            (*v, *f) = (value, arrived);
+        }
     }
 
     /// Reserves room for the channels' estimates of `nc` measured states.
@@ -192,6 +253,8 @@ impl Recorder {
         }
         let [y, y_ref, u, u_nominal, u_switch, sigma, k, u_command] = series;
         let (nc, x_hat) = (self.nc, self.x_hat);
+        let measurement_counts = self.meas_rows.iter().map(|r| r.1).collect();
+        let (measurements, measured) = (self.measurements, self.measured);
         Ok(Trajectory {
             n,
             channels,
@@ -207,6 +270,9 @@ impl Recorder {
             u_command,
             nc,
             x_hat,
+            measurement_counts,
+            measurements,
+            measured,
         })
     }
 }

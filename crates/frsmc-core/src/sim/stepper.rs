@@ -90,6 +90,11 @@ fn run_as<
     if let Some(r) = rec.as_mut().filter(|_| records_x_hat) {
         r.reserve_estimates(NC, bytes)?;
     }
+    let instrument_counts: [usize; C] = std::array::from_fn(|j| m.channels[j].estimator.instrument_count());
+    let records_readings = instrument_counts.iter().any(|&k| k > 0);
+    if let Some(r) = rec.as_mut().filter(|_| records_readings) {
+        r.reserve_measurements(&instrument_counts, bytes)?;
+    }
 
     let mut x = m.x0;
     let mut st: [ChannelState<'_, NC>; C] = std::array::from_fn(|j| m.channels[j].start(m.seed, j));
@@ -172,6 +177,9 @@ fn run_as<
                         Some(e) => r.push_estimate(j, e),
                         None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(&x)),
                     }
+                }
+                for (j, s) in st.iter_mut().enumerate().filter(|_| records_readings) {
+                    m.channels[j].take_readings(s, |i, v, arrived| r.push_measurement(j, i, v, arrived));
                 }
                 r.push(t, &x, &applied, &y_ref);
                 if let Some(g) = guided.as_mut() {
