@@ -111,23 +111,34 @@ def main() -> None:
     ap.add_argument("--study", type=int, default=0)
     ap.add_argument("--seed", type=int, default=2009)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument(
+        "--block",
+        choices=sorted(fv.DIVING_BLOCKS),
+        default=None,
+        help="the depth channel's diving block (default: the design's own)",
+    )
+    ap.add_argument("--no-table", action="store_true", help="the study only")
     args = ap.parse_args()
+    remus_depth = fv.DEPTH_DESIGN
+    nps_depth = fv.NPS_AUV2_DEPTH_DESIGN
+    if args.block is not None:
+        remus_depth = dataclasses.replace(remus_depth, block=args.block)
+        nps_depth = dataclasses.replace(nps_depth, block=args.block)
     if args.figures:
         import matplotlib
 
         matplotlib.use("Agg")
         from frsmc.vehicles.schedule import speed_schedule
 
-        sched = speed_schedule()
+        sched = speed_schedule(depth=remus_depth)
         print(sched.table())
         sched.plot().savefig(f"{args.figures}/speed_schedule.png", dpi=90)
     if args.study:
-        study_run(args)
-    remus = [fly(fv.Remus100(), fv.REFERENCE_MANOEUVRE, u) for u in REMUS_SPEEDS]
-    nps = [
-        fly(fv.NpsAuv2(), fv.NPS_AUV2_MANOEUVRE, u, depth=fv.NPS_AUV2_DEPTH_DESIGN)
-        for u in NPS_SPEEDS
-    ]
+        study_run(args, remus_depth)
+    if args.no_table:
+        return
+    remus = [fly(fv.Remus100(), fv.REFERENCE_MANOEUVRE, u, depth=remus_depth) for u in REMUS_SPEEDS]
+    nps = [fly(fv.NpsAuv2(), fv.NPS_AUV2_MANOEUVRE, u, depth=nps_depth) for u in NPS_SPEEDS]
     print(table(remus, "REMUS 100, the reference manoeuvre's set points (30 m, 50 deg)"))
     print()
     print(table(nps, "NPS AUV II, its manoeuvre's set points (10 m, 30 deg)"))
@@ -143,12 +154,12 @@ def main() -> None:
             json.dump({"remus100": remus, "nps_auv2": nps}, fh, indent=1, default=str)
 
 
-def study_run(args: argparse.Namespace) -> None:
+def study_run(args: argparse.Namespace, depth: fv.ChannelDesign) -> None:
     """The N-draw robustness study, its table and figures."""
     import frsmc.studies as studies
 
     t0 = time.perf_counter()
-    study = studies.robustness_study(args.study, args.seed, workers=args.workers)
+    study = studies.robustness_study(args.study, args.seed, workers=args.workers, depth=depth)
     wall = time.perf_counter() - t0
     print(f"\nrobustness study: {args.study} draws, seed {args.seed}, {wall:.0f} s")
     table = study.criteria_table()

@@ -39,6 +39,7 @@ from .design_autopilot import (
 )
 from .feasibility import Feasibility, feasibility
 from .linearize import (
+    DIVING_BLOCKS,
     SLOW_TIME_CONSTANT,
     Linearization,
     VehiclePlant,
@@ -93,6 +94,7 @@ __all__ = [
     "Trim",
     "trim",
     "Linearization",
+    "DIVING_BLOCKS",
     "VehiclePlant",
     "linearize",
     "slow_zeros",

@@ -17,13 +17,13 @@ from typing import Any
 import numpy as np
 
 from .. import _coerce
-from ..design import root_locus_design
+from ..design import place_surface, root_locus_design
 from ..errors import ConfigError, DesignError, FrsmcWarning
 from ..guidance import Mission
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..signals import ReferenceModel
 from .feasibility import shape_to_fins
-from .linearize import linearize
+from .linearize import Linearization, VehiclePlant, diving_states, linearize
 from .model import Remus100, VehicleModel
 from .scenario import VehicleChannel, VehicleScenario
 from .schedule import schedule_surfaces
@@ -178,6 +178,14 @@ class ChannelDesign:
         Bandwidth of the set point's reference model (rad/s), ``frsmc.ReferenceModel``.
     max_rate : float, optional
         The reference model's rate limit (rad/s for heading, m/s for depth); None: none.
+    block : {"q-theta-z", "w-q-theta-z"}, optional
+        Depth only: the diving block the surface is designed on (``Linearization.diving``).
+        None or ``"q-theta-z"``: the paper's block, the surface by ``root_locus_design``.
+        ``"w-q-theta-z"``: the block with the heave velocity; its four sliding poles are the
+        three Steps 1-6 give on the (q, theta, z) block (``zeta``, ``wn``) and the heave
+        mode's own pole, placed by ``place_surface`` (the block's zero in the right
+        half-plane rules out Step 1's cancellation). See docs/vehicles.md, "The diving block
+        with heave". The heading channel has one block: None.
     """
 
     zeta: float
@@ -186,10 +194,13 @@ class ChannelDesign:
     switching: Switching = BoundaryLayer(0.05)
     omega: float = 0.5
     max_rate: float | None = None
+    block: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "gain", as_gain(self.gain))
         object.__setattr__(self, "switching", as_switching(self.switching))
+        if self.block is not None:
+            diving_states(self.block)  # a ConfigError naming block for an unknown one
 
 
 #: The depth channel's adaptation dead zone (rad*s): 4x the steady sigma the reference
@@ -257,6 +268,32 @@ def _surface(plant: Any, d: ChannelDesign, name: str) -> Any:
         if sub and message.startswith(sub):
             message = message[len(sub) :].lstrip(": ")
         raise DesignError(f"{where}: {message}", field=where) from exc
+
+
+def depth_block_design(lin: Linearization, d: ChannelDesign) -> tuple[VehiclePlant, Any]:
+    """The depth channel's diving block and its surface (the one place both the autopilot
+    and the speed schedule design it, so each grid point is the channel's own design).
+
+    ``d.block`` None or ``"q-theta-z"``: ``root_locus_design`` on the paper's block.
+    ``"w-q-theta-z"``: the (w, q, theta, z) block, whose z output has a zero in the right
+    half-plane (the stern plane's heave force lifts the hull before the pitch takes it
+    down: +0.61 at 0.5 m/s, +9.3 at 2.55 m/s on the REMUS 100), so Step 1's cancellation
+    would make an unstable sliding mode; the four poles are assigned instead
+    (``place_surface``): the three ``root_locus_design`` gives on the (q, theta, z) block
+    with the channel's ``zeta`` and ``wn`` (the same Steps 1-6, so the pitch-depth motion is
+    shaped as before), and the heave mode's own pole ``a_w_w``, which the surface then leaves
+    where it is."""
+    block = "q-theta-z" if d.block is None else d.block
+    pitch = lin.diving(block="q-theta-z")
+    surface = _surface(pitch, d, "depth")
+    if block == "q-theta-z":
+        return pitch, surface
+    heave = lin.diving(block=block)
+    poles = np.concatenate([np.asarray(surface.poles, dtype=complex), [heave.A[0, 0]]])
+    try:
+        return heave, place_surface(heave, poles=poles)
+    except DesignError as exc:
+        raise DesignError(f"depth.block: {exc}", field="depth.block") from exc
 
 
 def _warn_replaced_current(vehicle: VehicleModel, manoeuvre: Manoeuvre) -> None:
@@ -392,6 +429,12 @@ def design_autopilot(
         )
     hd = _channel_design(heading, "heading")
     dd = _channel_design(depth, "depth")
+    if hd.block is not None:
+        raise ConfigError(
+            f"heading.block: the heading channel has one block (v, r, psi); block is the depth "
+            f"channel's, got {hd.block!r}",
+            field="heading.block",
+        )
     T = _positive(sample_time, "sample_time")
     for cname, d in (("heading", hd), ("depth", dd)):
         _positive(d.omega, f"{cname}.omega")
@@ -413,9 +456,9 @@ def design_autopilot(
     with warnings.catch_warnings():
         # The steering block's slow sway zero (docs/vehicles.md): cancelled on purpose.
         warnings.simplefilter("ignore", FrsmcWarning)
-        steering, diving = lin.steering(), lin.diving()
+        steering = lin.steering()
         h_surface = _surface(steering, hd, "heading")
-        d_surface = _surface(diving, dd, "depth")
+        diving, d_surface = depth_block_design(lin, dd)
     if schedule is not None:
         # the design across the envelope (vehicles/schedule.py), flown at the trim's speed
         h_surface, d_surface = schedule_surfaces(

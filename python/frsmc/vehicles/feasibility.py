@@ -236,7 +236,28 @@ def _fin_left(vehicle: VehicleModel, trim: Trim, role: str) -> float:
     return float(vehicle.limits[i]) - abs(float(trim.command[i]))
 
 
-def _diving_capacity(lin: Linearization) -> tuple[float, float, float]:
+def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float]:
+    """:func:`_diving_capacity` on the (w, q, theta, z) block the depth channel is designed
+    on: the steady descent solved on the block itself (q = 0; w' = q' = 0, z' = 1 m/s for
+    w, theta and the stern plane; the block has the heave force the (q, theta, z) block
+    lacks, so the whole linearisation is not needed: they differ by the surge coupling
+    only), the acceleration as the (q, theta, z) block's (the same rows)."""
+    d = lin.diving(warn=False, block=block)
+    a, b = np.asarray(d.A, dtype=float), np.asarray(d.b, dtype=float).ravel()
+    w, q, th, z = 0, 1, 2, 3
+    m = np.array([[a[w, w], a[w, th], b[w]], [a[q, w], a[q, th], b[q]], [a[z, w], a[z, th], b[z]]])
+    try:
+        x = np.linalg.solve(m, np.array([0.0, 0.0, 1.0]))
+    except np.linalg.LinAlgError:
+        return 0.0, 0.0, math.inf
+    fin_per_rate, pitch_per_rate = abs(float(x[2])), abs(float(x[1]))
+    a_qq, a_zt, b_q = a[q, q], a[z, th], b[q]
+    accel = abs(a_zt) * abs(b_q) / abs(a_qq) if a_qq != 0.0 else math.inf
+    rate = 1.0 / fin_per_rate if fin_per_rate > 0.0 else math.inf
+    return rate, accel, pitch_per_rate
+
+
+def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[float, float, float]:
     """Descent rate and acceleration per radian of stern plane, and pitch per m/s of descent.
 
     The steady descent is solved on the whole linearisation, not the (q, theta, z) block: the
@@ -248,7 +269,10 @@ def _diving_capacity(lin: Linearization) -> tuple[float, float, float]:
     plane (q = 0, every other state and command at the trim); equations u' = w' = q' = 0 and
     z' = 1 m/s. The
     acceleration, a transient, is the block's: z'' = a_z_theta q with q held against the
-    pitch damping by the fin, |b_q| delta / |a_q_q|."""
+    pitch damping by the fin, |b_q| delta / |a_q_q|. A channel designed on the block with
+    heave (``block="w-q-theta-z"``) is checked on that block (:func:`_heave_capacity`)."""
+    if block is not None and block != "q-theta-z":
+        return _heave_capacity(lin, block)
     idx = {n: i for i, n in enumerate(lin.state_names)}
     roles = _layout(lin.vehicle.name)
     fin_state = roles["actuators"][roles["command_roles"]["stern_plane"]]
@@ -415,7 +439,7 @@ def check_manoeuvre(
     """
     roles = _layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
-    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin)
+    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, depth.block)
     h_rate, h_accel = _steering_capacity(lin)
     common = {"t_final": manoeuvre.t_final, "dt": dt, "fin_share": fin_share}
     h = _check(

@@ -233,20 +233,53 @@ class Linearization:
         """
         return self.subsystem(("v", "r", "psi"), "delta_r", "psi", warn=warn, _stacklevel=3)
 
-    def diving(self, *, warn: bool = True) -> VehiclePlant:
-        """The diving block: states (q, theta, z), input delta_s, output z.
+    def diving(self, *, warn: bool = True, block: str = "q-theta-z") -> VehiclePlant:
+        """The diving block: states (q, theta, z), input delta_s, output z; or with the
+        heave velocity, (w, q, theta, z).
 
         Parameters
         ----------
         warn : bool, default True
             See :meth:`subsystem`.
+        block : {"q-theta-z", "w-q-theta-z"}, default "q-theta-z"
+            ``"q-theta-z"``: the paper's block. ``"w-q-theta-z"``: Fossen's 4-state diving
+            block, the heave velocity kept, so the stern plane's heave force (``Z_delta_s``)
+            and ``z' = w cos(theta) - U sin(theta)`` linearised are in it; at low speed the
+            hull's rise from the fin's own lift is a large part of the fin's effect on z
+            (docs/vehicles.md, "The diving block with heave").
 
         Returns
         -------
         VehiclePlant
-            The paper's diving form (eq. 2's structure at 1525 rpm).
+            The paper's diving form (eq. 2's structure at 1525 rpm), or the 4-state block.
+
+        Raises
+        ------
+        ConfigError
+            An unknown ``block``.
         """
-        return self.subsystem(("q", "theta", "z"), "delta_s", "z", warn=warn, _stacklevel=3)
+        return self.subsystem(
+            diving_states(block), "delta_s", "z", warn=warn, _stacklevel=3
+        )
+
+
+#: The diving blocks a depth channel can be designed on, by name, and their states.
+DIVING_BLOCKS: dict[str, tuple[str, ...]] = {
+    "q-theta-z": ("q", "theta", "z"),
+    "w-q-theta-z": ("w", "q", "theta", "z"),
+}
+
+
+def diving_states(block: str, field: str = "block") -> tuple[str, ...]:
+    """The states of a diving block named in :data:`DIVING_BLOCKS` (``ConfigError`` naming
+    ``field`` for another name)."""
+    try:
+        return DIVING_BLOCKS[block]
+    except (KeyError, TypeError):
+        raise ConfigError(
+            f"{field}: must be one of {', '.join(map(repr, DIVING_BLOCKS))}, got {block!r}",
+            field=field,
+        ) from None
 
 
 def linearize(vehicle: VehicleModel, trim: Trim, *, step: float = 1e-2) -> Linearization:

@@ -681,6 +681,7 @@ class VehicleScenario(System):
         channels = [
             c.to_config(f"channels[{i}]", self.trim, limits) for i, c in enumerate(self.channels)
         ]
+        channels = _padded(channels)
         from ..sensors import check_channel_sensors  # an instrument on no state: refused or warned
 
         check_channel_sensors(
@@ -745,6 +746,54 @@ class VehicleScenario(System):
             "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
             "seed": _seed(self.seed),
         }
+
+
+def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The FRSMC channels' configurations at one measured size, as the core runs them: a
+    channel on fewer states than another (the heading's (v, r, psi) beside a depth channel on
+    (w, q, theta, z)) gets further states with a zero surface coefficient and a zero row and
+    column of its model, so its sigma, equivalent control and command are its own."""
+    sizes = [len(c["states"]) for c in channels if "surface" in c]
+    size = max(sizes, default=0)
+    out = []
+    for i, c in enumerate(channels):
+        extra = size - len(c["states"]) if "surface" in c else 0
+        if extra <= 0:
+            out.append(c)
+            continue
+        if "estimator" in c["law"] or "sensor" in c["law"]:
+            raise ConfigError(
+                f"channels[{i}].sensors: a channel on {len(c['states'])} states beside one on "
+                f"{size} flies without sensors (its states are padded to {size}, the core's "
+                "one size per run)",
+                field=f"channels[{i}].sensors",
+            )
+        pad = [k for k in range(len(c["states"]) + size) if k not in c["states"]][:extra]
+
+        def grow(a: Any, square: bool = False) -> list[Any]:
+            a = np.asarray(a, dtype=float)
+            if square:
+                return np.pad(a, ((0, extra), (0, extra))).tolist()
+            return np.pad(a, (0, extra)).tolist()
+
+        n = {key: grow(v) for key, v in c["nominal"].items() if key != "a"}
+        c = {
+            **c,
+            "states": [*c["states"], *pad],
+            "nominal": {**n, "a": grow(c["nominal"]["a"], square=True)},
+            "surface": {**c["surface"], "g": grow(c["surface"]["g"])},
+        }
+        sched = c["law"].get("schedule")
+        if sched is not None:
+            sched = {
+                **sched,
+                "g": [grow(g) for g in sched["g"]],
+                "b": [grow(b) for b in sched["b"]],
+                "a": [grow(a, square=True) for a in sched["a"]],
+            }
+            c["law"] = {**c["law"], "schedule": sched}
+        out.append(c)
+    return out
 
 
 def _seed(value: Any) -> int:

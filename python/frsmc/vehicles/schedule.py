@@ -71,11 +71,12 @@ class ChannelSchedule:
         ``"heading"`` or ``"depth"``.
     speeds : ndarray (n,)
         The grid (m/s, through the water), increasing.
-    A : ndarray (n, 3, 3)
-        The block's nominal model at each speed (eq. 12).
-    b : ndarray (n, 3)
+    A : ndarray (n, k, k)
+        The block's nominal model at each speed (eq. 12), k its states (3; 4 for the depth
+        channel on ``"w-q-theta-z"``).
+    b : ndarray (n, k)
         Its input vector.
-    g : ndarray (n, 3)
+    g : ndarray (n, k)
         The surface's coefficients (eq. 5), Step 5.
     lam : ndarray (n,)
         lambda, Step 6.
@@ -233,7 +234,8 @@ class SpeedSchedule:
         and ``g^T b`` of each channel (what ``frsmc design`` prints)."""
         head = ["speed (m/s)", "rpm"]
         for ch in ("heading", "depth"):
-            head += [f"{ch} g[{k}]" for k in range(3)] + [f"{ch} lambda", f"{ch} g^T b"]
+            n = self.channel(ch).g.shape[1]
+            head += [f"{ch} g[{k}]" for k in range(n)] + [f"{ch} lambda", f"{ch} g^T b"]
         rows = [" | ".join(head)]
         for i, u in enumerate(self.speeds):
             cells = [f"{u:.4g}", f"{self.rpm[i]:.1f}"]
@@ -302,14 +304,14 @@ class SpeedSchedule:
             panels = (
                 (
                     "surface |g| (log-log)",
-                    [(f"g[{k}] ({ch.states[k]})", np.abs(ch.g[:, k])) for k in range(3)],
+                    [(f"g[{k}] ({s})", np.abs(ch.g[:, k])) for k, s in enumerate(ch.states)],
                 ),
                 ("|lambda| (log-log)", [("lambda", np.abs(ch.lam))]),
                 (
                     "command limits (deg, about the trim)",
                     [("low", ch.limits[:, 0] * deg), ("high", ch.limits[:, 1] * deg)],
                 ),
-                ("input vector b", [(f"b[{k}]", ch.b[:, k]) for k in range(3)]),
+                ("input vector b", [(f"b[{k}]", ch.b[:, k]) for k in range(ch.b.shape[1])]),
             )
             for ax, (title, series) in zip(axes[row], panels, strict=True):
                 for label, y in series:
@@ -403,10 +405,21 @@ def _trim_at(vehicle: VehicleModel, value: float, where: str, by: str = "speed")
         raise ConfigError(f"{where}: {value!r} {unit} has no trim: {exc}", field=where) from exc
 
 
+def _design_at(name: str, lin: Any, design: ChannelDesign) -> tuple[Any, SurfaceDesign]:
+    """One grid point's block and surface, by the channel's own design (the depth channel on
+    its ``design.block``: ``design_autopilot.depth_block_design``, the one place it is made)."""
+    if name == "depth":
+        from .design_autopilot import depth_block_design
+
+        return depth_block_design(lin, design)
+    plant = lin.steering()
+    return plant, root_locus_design(plant, zeta=design.zeta, wn=design.wn)
+
+
 def _channel(
     name: str, design: ChannelDesign, vehicle: VehicleModel, trims: Sequence[Trim], speeds: Any
 ) -> ChannelSchedule:
-    block, fin = _CHANNELS[name]
+    fin = _CHANNELS[name][1]
     limit = float(vehicle.limits[_layout(vehicle.name)["command_roles"][fin]])
     fin_i = _layout(vehicle.name)["command_roles"][fin]
     a_s, b_s, g_s, lam_s, gb_s, lim_s = [], [], [], [], [], []
@@ -416,9 +429,8 @@ def _channel(
         with warnings.catch_warnings():
             # the steering block's slow sway zero, cancelled on purpose (docs/vehicles.md)
             warnings.simplefilter("ignore", FrsmcWarning)
-            plant = getattr(lin, block)()
             try:
-                d = root_locus_design(plant, zeta=design.zeta, wn=design.wn)
+                plant, d = _design_at(name, lin, design)
             except DesignError as exc:
                 where = f"{name}[{i}]"
                 raise DesignError(
@@ -601,6 +613,12 @@ def schedule_surfaces(
                 f"({ch.speeds[0]:g} to {ch.speeds[-1]:g} m/s)",
                 field="schedule",
             ) from exc
+        if ch.g.shape[1] != np.asarray(fresh.g).shape[0]:
+            raise ConfigError(
+                f"schedule: its {name} channel is designed on ({', '.join(ch.states)}), the "
+                f"channel on a block of {np.asarray(fresh.g).shape[0]} states (depth.block)",
+                field="schedule",
+            )
         fields = {f.name: getattr(fresh, f.name) for f in dataclasses.fields(fresh) if f.init}
         g = np.array(at["g"], dtype=float)
         g.setflags(write=False)  # as a design's arrays are

@@ -128,8 +128,9 @@ fn measured(cfg: &SystemConfig, none: usize) -> usize {
 const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, or (6, 2, 3, 2)";
 
 /// The sizes a vehicle plant is compiled for, as `(nc, channels)`: one or two channels of
-/// three measured states each (heading on (v, r, psi), depth on (q, theta, z)).
-const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1) or (3, 2)";
+/// three measured states each (heading on (v, r, psi), depth on (q, theta, z)), or of four (the
+/// depth channel on (w, q, theta, z)).
+const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1), (3, 2), (4, 1) or (4, 2)";
 
 /// Builds a general-form model on an already built plant and runs it.
 fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
@@ -235,6 +236,10 @@ fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
     match (cfg.channels.len(), measured(cfg, 3)) {
         (2, 3) => run_on::<_, N, M, 3, 2>(plant, cfg, Some(&frame), ctx),
         (1, 3) => run_on::<_, N, M, 3, 1>(plant, cfg, Some(&frame), ctx),
+        // the depth channel on the diving block with heave (w, q, theta, z); a three-state
+        // heading channel beside it is padded to four by the scenario (a zero coefficient)
+        (2, 4) => run_on::<_, N, M, 4, 2>(plant, cfg, Some(&frame), ctx),
+        (1, 4) => run_on::<_, N, M, 4, 1>(plant, cfg, Some(&frame), ctx),
         (c, nc) => Err(Error::invalid(
             "channels",
             format!("{c} channels of {nc} states"),
