@@ -6,6 +6,7 @@ settling, fin travel and saturation time, and the run checks that fired.
 
     python scripts/speed_envelope.py [--json out.json] [--figures docs/figures]
     nice python scripts/speed_envelope.py --study 1000 --workers 2 --figures docs/figures
+    python scripts/speed_envelope.py --depth envelope   # ENVELOPE_DEPTH_DESIGN (issue 21)
 
 ``--figures``: the schedule's coefficients against speed (``speed_schedule.png``); with
 ``--study N`` also the N-draw robustness study of ``studies.robustness_study`` (speeds
@@ -117,10 +118,25 @@ def main() -> None:
         default=None,
         help="the depth channel's diving block (default: the design's own)",
     )
+    ap.add_argument(
+        "--depth",
+        choices=("default", "envelope"),
+        default="default",
+        help="the depth channel's design: DEPTH_DESIGN (NPS_AUV2_DEPTH_DESIGN), or "
+        "ENVELOPE_DEPTH_DESIGN (its block and gain clamp on the NPS AUV II's design)",
+    )
     ap.add_argument("--no-table", action="store_true", help="the study only")
     args = ap.parse_args()
     remus_depth = fv.DEPTH_DESIGN
     nps_depth = fv.NPS_AUV2_DEPTH_DESIGN
+    if args.depth == "envelope":
+        env = fv.ENVELOPE_DEPTH_DESIGN
+        remus_depth = env
+        nps_depth = dataclasses.replace(
+            nps_depth,
+            block=env.block,
+            gain=dataclasses.replace(nps_depth.gain, k_max=env.gain.k_max),
+        )
     if args.block is not None:
         remus_depth = dataclasses.replace(remus_depth, block=args.block)
         nps_depth = dataclasses.replace(nps_depth, block=args.block)
@@ -132,7 +148,8 @@ def main() -> None:
 
         sched = speed_schedule(depth=remus_depth)
         print(sched.table())
-        sched.plot().savefig(f"{args.figures}/speed_schedule.png", dpi=90)
+        suffix = "" if args.depth == "default" and args.block is None else "_envelope"
+        sched.plot().savefig(f"{args.figures}/speed_schedule{suffix}.png", dpi=90)
     if args.study:
         study_run(args, remus_depth)
     if args.no_table:

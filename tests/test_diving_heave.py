@@ -53,10 +53,12 @@ def test_the_block_equals_plain_central_differences_of_the_nonlinear_model(speed
     scale = np.max(np.abs(a))
     np.testing.assert_allclose(block.A, a, rtol=0, atol=1e-6 * scale)
     np.testing.assert_allclose(block.b, b, rtol=0, atol=1e-6 * np.max(np.abs(b)))
-    # z' = w cos(theta) - u sin(theta) (pitch only: phi = 0), linearised by hand
-    u, w, th = (x0[names.index(s)] for s in ("u", "w", "theta"))
-    np.testing.assert_allclose(block.A[3, 0], math.cos(th), rtol=1e-9)
-    np.testing.assert_allclose(block.A[3, 2], -(u * math.cos(th) + w * math.sin(th)), rtol=1e-9)
+    # z' = -u sin(theta) + v cos(theta) sin(phi) + w cos(theta) cos(phi) (Fossen's kinematics;
+    # the trim's roll is small, not zero), linearised by hand
+    u, v_, w, th, ph = (x0[names.index(s)] for s in ("u", "v", "w", "theta", "phi"))
+    np.testing.assert_allclose(block.A[3, 0], math.cos(th) * math.cos(ph), rtol=1e-9)
+    dz_dth = -u * math.cos(th) - v_ * math.sin(th) * math.sin(ph) - w * math.sin(th) * math.cos(ph)
+    np.testing.assert_allclose(block.A[3, 2], dz_dth, rtol=1e-9)
     # the heave force of the stern plane: what the (q, theta, z) block leaves out
     assert block.b[0] < 0.0 and abs(block.b[0]) > 0.1 * abs(block.b[1])
     np.testing.assert_array_equal(lin.diving().A, block.A[1:, 1:])
@@ -147,3 +149,32 @@ def test_the_autopilot_flies_the_heave_block_and_the_heading_channel_is_unchange
     # the heading loop sees the same dive to within the coupling: its own law is unchanged
     ha, hb = a.channel("heading").metrics, b.channel("heading").metrics
     assert hb["settling_time"] == pytest.approx(ha["settling_time"], abs=1.0)
+
+
+def _fly(speed: float, depth: fv.ChannelDesign) -> tuple[dict, float]:
+    v = fv.Remus100()
+    rpm = 1525.0 if speed == 2.55 else v.trim(speed=speed).rpm
+    m = dataclasses.replace(fv.REFERENCE_MANOEUVRE, rpm=rpm)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)  # shaped below 2.55 m/s
+        s = fv.design_autopilot(manoeuvre=m, depth=depth)
+        return frsmc.simulate(s).channel("depth").metrics, s.t_final
+
+
+def test_the_envelope_design_meets_the_stern_plane_travel_target_at_1_m_s() -> None:
+    # issue 21's target: the stern plane's travel at 1.0 m/s <= 3x its travel at 2.55 m/s
+    # (the reference manoeuvre's set points); the paper's block misses it (5.1x, measured)
+    env = fv.ENVELOPE_DEPTH_DESIGN
+    slow, _ = _fly(1.0, env)
+    top, _ = _fly(2.55, env)
+    assert slow["fin_total_variation"] <= 3.0 * top["fin_total_variation"]
+    paper, _ = _fly(1.0, fv.DEPTH_DESIGN)
+    assert paper["fin_total_variation"] > 3.0 * top["fin_total_variation"]
+
+
+def test_the_envelope_design_settles_at_0_75_m_s_without_the_stop() -> None:
+    m, t_final = _fly(0.75, fv.ENVELOPE_DEPTH_DESIGN)
+    assert math.isfinite(m["settling_time"])
+    assert m["saturation_time"] <= 0.01 * t_final
+    assert m["fin_total_variation"] < 2.0  # rad: the study's bound
+    assert fv.ENVELOPE_DEPTH_DESIGN.gain.k_max * 0.1 / fv.ENVELOPE_DEPTH_DESIGN.switching.phi <= 0.5

@@ -28,6 +28,7 @@ from .autopilot import (
 from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .design_autopilot import (
     DEPTH_DESIGN,
+    ENVELOPE_DEPTH_DESIGN,
     HEADING_DESIGN,
     NPS_AUV2_DEPTH_DESIGN,
     NPS_AUV2_MANOEUVRE,
@@ -148,6 +149,7 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "ENVELOPE_DEPTH_DESIGN",
     "NPS_AUV2_MANOEUVRE",
     "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",

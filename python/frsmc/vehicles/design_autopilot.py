@@ -36,6 +36,7 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "ENVELOPE_DEPTH_DESIGN",
     "NPS_AUV2_MANOEUVRE",
     "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",
@@ -225,6 +226,31 @@ DEPTH_DESIGN = ChannelDesign(
     switching=BoundaryLayer(0.2),
     omega=0.5,
     max_rate=0.6,
+)
+
+#: The switching gain's clamp of :data:`ENVELOPE_DEPTH_DESIGN`: inside the boundary layer the
+#: switching part is a proportional loop on sigma of gain ``k / phi`` (``g^T b = 1``), closed
+#: through the stern plane's 0.1 s servo, which the blocks leave out; ``k_max = 1`` with
+#: ``phi = 0.2`` keeps it at 5 rad/s, half the servo's 10 rad/s. The default clamp (50) lets
+#: the fuzzy rule climb there while a slow vehicle speeds up from rest, and the fin then
+#: switches between its stops for the rest of the run (605 rad at 0.75 m/s; 846 rad with
+#: k_max = 5, 25 rad/s; docs/vehicles.md, "The diving block with heave").
+ENVELOPE_K_MAX = 1.0
+
+#: The depth channel across the speed envelope (issue 21): :data:`DEPTH_DESIGN` on the diving
+#: block with heave (``block="w-q-theta-z"``), its gain clamped at :data:`ENVELOPE_K_MAX`. On
+#: the REMUS 100 it settles at every speed the fins can fly with no time at the stop, and at
+#: 1 m/s its stern plane travels 2.95x what it travels at 2.55 m/s (5.1x for DEPTH_DESIGN);
+#: the reference manoeuvre at 2.55 m/s settles 0.4 s later (55.3 s) with 0.139 rad of travel
+#: (0.130), so :data:`DEPTH_DESIGN` stays the default (docs/vehicles.md, "The speed envelope").
+ENVELOPE_DEPTH_DESIGN = ChannelDesign(
+    zeta=0.9,
+    wn=0.5,
+    gain=FuzzyGain(dead_zone=DEPTH_DEAD_ZONE, k_max=ENVELOPE_K_MAX),
+    switching=BoundaryLayer(0.2),
+    omega=0.5,
+    max_rate=0.6,
+    block="w-q-theta-z",
 )
 
 

@@ -761,11 +761,11 @@ def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
         if extra <= 0:
             out.append(c)
             continue
-        if "estimator" in c["law"] or "sensor" in c["law"]:
+        if "estimator" in c["law"]:
             raise ConfigError(
                 f"channels[{i}].sensors: a channel on {len(c['states'])} states beside one on "
-                f"{size} flies without sensors (its states are padded to {size}, the core's "
-                "one size per run)",
+                f"{size} flies without instruments (its states are padded to {size}, the "
+                "core's one size per run)",
                 field=f"channels[{i}].sensors",
             )
         pad = [k for k in range(len(c["states"]) + size) if k not in c["states"]][:extra]
@@ -783,6 +783,11 @@ def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
             "nominal": {**n, "a": grow(c["nominal"]["a"], square=True)},
             "surface": {**c["surface"], "g": grow(c["surface"]["g"])},
         }
+        sensor = c["law"].get("sensor")
+        if sensor is not None:
+            # per-state noise and quantum: none on the padded states
+            sensor = {k: grow(x) if isinstance(x, list) else x for k, x in sensor.items()}
+            c["law"] = {**c["law"], "sensor": sensor}
         sched = c["law"].get("schedule")
         if sched is not None:
             sched = {
