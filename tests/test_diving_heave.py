@@ -8,13 +8,11 @@ import dataclasses
 import math
 import warnings
 
-import numpy as np
-import pytest
-
 import frsmc
 import frsmc.vehicles as fv
+import numpy as np
+import pytest
 from frsmc.vehicles.design_autopilot import depth_block_design
-from frsmc.vehicles.feasibility import _diving_capacity
 from frsmc.vehicles.linearize import DIVING_BLOCKS, linearize
 
 HEAVE = "w-q-theta-z"
@@ -96,22 +94,29 @@ def test_the_surface_places_the_pitch_poles_and_the_heave_pole(speed: float) -> 
     assert np.max(zeros.real) > 0.5
 
 
+def _check(speed: float, block: str | None) -> fv.Feasibility:
+    rpm = fv.Remus100().trim(speed=speed).rpm
+    m = dataclasses.replace(fv.REFERENCE_MANOEUVRE, rpm=rpm)
+    return fv.feasibility(manoeuvre=m, depth=dataclasses.replace(fv.DEPTH_DESIGN, block=block))
+
+
 def test_the_feasibility_check_reads_the_channel_s_block() -> None:
     # the steady descent on the (w, q, theta, z) block is the whole linearisation's (the
     # surge coupling vanishes at the trim): the check says the same of either design
     for speed in (0.5, 1.0, 2.0):
-        lin = _lin(speed)
-        np.testing.assert_allclose(
-            _diving_capacity(lin, HEAVE), _diving_capacity(lin), rtol=1e-9
-        )
+        heave, paper = _check(speed, HEAVE).depth, _check(speed, None).depth
+        assert heave.rate_per_fin == pytest.approx(paper.rate_per_fin, rel=1e-9)
+        assert heave.pitch_needed == pytest.approx(paper.pitch_needed, rel=1e-9)
     # by hand at 0.5 m/s: w' = q' = 0, z' = 1 m/s on the block's numbers
     block = _lin(0.5).diving(block=HEAVE)
     a, b = block.A, block.b
     m = np.array([[a[0, 0], a[0, 2], b[0]], [a[1, 0], a[1, 2], b[1]], [a[3, 0], a[3, 2], 0.0]])
     fin_per_rate = abs(np.linalg.solve(m, [0.0, 0.0, 1.0])[2])
-    rate, _, _ = _diving_capacity(_lin(0.5), HEAVE)
-    assert rate == pytest.approx(1.0 / fin_per_rate, rel=1e-12)
-    assert rate == pytest.approx(0.02048, rel=1e-3)  # m/s of descent per rad of stern plane
+    f = _check(0.5, HEAVE)
+    assert f.depth.rate_per_fin == pytest.approx(1.0 / fin_per_rate, rel=1e-12)
+    assert f.depth.rate_per_fin == pytest.approx(0.02048, rel=1e-3)  # m/s per rad of fin
+    # half the stern plane's travel holds 2.7 mm/s of descent: 30 m in over 3 hours
+    assert f.depth.max_rate == pytest.approx(0.00268, rel=1e-2) and not f.flyable
 
 
 def test_the_schedule_designs_on_the_channel_s_block() -> None:
@@ -137,7 +142,9 @@ def test_the_autopilot_flies_the_heave_block_and_the_heading_channel_is_unchange
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", frsmc.FrsmcWarning)
         qtz = fv.design_autopilot(manoeuvre=m)
-        wqtz = fv.design_autopilot(manoeuvre=m, depth=dataclasses.replace(fv.DEPTH_DESIGN, block=HEAVE))
+        wqtz = fv.design_autopilot(
+            manoeuvre=m, depth=dataclasses.replace(fv.DEPTH_DESIGN, block=HEAVE)
+        )
         a, b = frsmc.simulate(qtz), frsmc.simulate(wqtz)
     cfg = wqtz.to_config()
     depth, heading = cfg["channels"][1], cfg["channels"][0]

@@ -258,9 +258,7 @@ class Linearization:
         ConfigError
             An unknown ``block``.
         """
-        return self.subsystem(
-            diving_states(block), "delta_s", "z", warn=warn, _stacklevel=3
-        )
+        return self.subsystem(diving_states(block), "delta_s", "z", warn=warn, _stacklevel=3)
 
 
 #: The diving blocks a depth channel can be designed on, by name, and their states.

@@ -15,6 +15,7 @@ a channel's ``u`` is a fin *command*.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -748,6 +749,13 @@ class VehicleScenario(System):
         }
 
 
+def _grow(a: Any, *, extra: int, square: bool = False) -> list[Any]:
+    """``a`` with ``extra`` zeros appended (to each axis of a square matrix)."""
+    arr = np.asarray(a, dtype=float)
+    width = ((0, extra), (0, extra)) if square else (0, extra)
+    return np.pad(arr, width).tolist()  # type: ignore[no-any-return]
+
+
 def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """The FRSMC channels' configurations at one measured size, as the core runs them: a
     channel on fewer states than another (the heading's (v, r, psi) beside a depth channel on
@@ -769,13 +777,7 @@ def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
                 field=f"channels[{i}].sensors",
             )
         pad = [k for k in range(len(c["states"]) + size) if k not in c["states"]][:extra]
-
-        def grow(a: Any, square: bool = False) -> list[Any]:
-            a = np.asarray(a, dtype=float)
-            if square:
-                return np.pad(a, ((0, extra), (0, extra))).tolist()
-            return np.pad(a, (0, extra)).tolist()
-
+        grow = functools.partial(_grow, extra=extra)
         n = {key: grow(v) for key, v in c["nominal"].items() if key != "a"}
         c = {
             **c,
