@@ -185,3 +185,17 @@ def test_the_envelope_design_settles_at_0_75_m_s_without_the_stop() -> None:
     assert m["saturation_time"] <= 0.01 * t_final
     assert m["fin_total_variation"] < 2.0  # rad: the study's bound
     assert fv.ENVELOPE_DEPTH_DESIGN.gain.k_max * 0.1 / fv.ENVELOPE_DEPTH_DESIGN.switching.phi <= 0.5
+
+
+def test_a_heave_block_scenario_survives_its_file_bit_for_bit() -> None:
+    import tomllib
+    from frsmc.vehicles.scenario_file import dumps_vehicle_scenario, vehicle_scenario_from_dict
+
+    m = fv.Manoeuvre(depth=5.0, heading=0.3, rpm=1525.0, t_final=40.0)
+    s = fv.design_autopilot(manoeuvre=m, depth=fv.ENVELOPE_DEPTH_DESIGN)
+    back = vehicle_scenario_from_dict(tomllib.loads(dumps_vehicle_scenario(s)))
+    assert back.to_config() == s.to_config()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)  # the gain at its clamp
+        a, b = frsmc.simulate(s), frsmc.simulate(back)
+    np.testing.assert_array_equal(a.channel("depth").u, b.channel("depth").u)
