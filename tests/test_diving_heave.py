@@ -199,3 +199,23 @@ def test_a_heave_block_scenario_survives_its_file_bit_for_bit() -> None:
         warnings.simplefilter("ignore", frsmc.FrsmcWarning)  # the gain at its clamp
         a, b = frsmc.simulate(s), frsmc.simulate(back)
     np.testing.assert_array_equal(a.channel("depth").u, b.channel("depth").u)
+
+
+def test_a_scheduled_heave_channel_flies_beside_a_padded_scheduled_heading() -> None:
+    m = fv.Manoeuvre(depth=5.0, heading=0.3, rpm=1525.0, t_final=60.0, start="trim")
+    runs = {}
+    for sched in (None, "speed"):
+        s = fv.design_autopilot(manoeuvre=m, depth=fv.ENVELOPE_DEPTH_DESIGN, schedule=sched)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", frsmc.FrsmcWarning)  # the gain at its clamp
+            runs[sched] = frsmc.simulate(s)
+        if sched is not None:
+            heading, depth = s.to_config()["channels"]
+            assert np.shape(depth["law"]["schedule"]["a"]) == (9, 4, 4)
+            assert np.shape(heading["law"]["schedule"]["a"]) == (9, 4, 4)
+            assert all(g[3] == 0.0 for g in heading["law"]["schedule"]["g"])
+    for ch in ("heading", "depth"):
+        a, b = runs[None].channel(ch).metrics, runs["speed"].channel(ch).metrics
+        # from the trim the measured speed stays near the top grid point: nearly the same run
+        assert b["settling_time"] == pytest.approx(a["settling_time"], abs=0.1)
+        assert b["fin_total_variation"] == pytest.approx(a["fin_total_variation"], rel=0.02)
