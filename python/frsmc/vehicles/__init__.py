@@ -28,6 +28,7 @@ from .autopilot import (
 from .baseline import BASELINE_KINDS, BaselineChannel, baseline_scenario
 from .design_autopilot import (
     DEPTH_DESIGN,
+    ENVELOPE_DEPTH_DESIGN,
     HEADING_DESIGN,
     NPS_AUV2_DEPTH_DESIGN,
     NPS_AUV2_MANOEUVRE,
@@ -39,6 +40,7 @@ from .design_autopilot import (
 )
 from .feasibility import Feasibility, feasibility
 from .linearize import (
+    DIVING_BLOCKS,
     SLOW_TIME_CONSTANT,
     Linearization,
     VehiclePlant,
@@ -93,6 +95,7 @@ __all__ = [
     "Trim",
     "trim",
     "Linearization",
+    "DIVING_BLOCKS",
     "VehiclePlant",
     "linearize",
     "slow_zeros",
@@ -146,6 +149,7 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "ENVELOPE_DEPTH_DESIGN",
     "NPS_AUV2_MANOEUVRE",
     "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",

@@ -17,13 +17,13 @@ from typing import Any
 import numpy as np
 
 from .. import _coerce
-from ..design import root_locus_design
+from ..design import place_surface, root_locus_design
 from ..errors import ConfigError, DesignError, FrsmcWarning
 from ..guidance import Mission
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..signals import ReferenceModel
 from .feasibility import shape_to_fins
-from .linearize import linearize
+from .linearize import Linearization, VehiclePlant, diving_states, linearize
 from .model import Remus100, VehicleModel
 from .scenario import VehicleChannel, VehicleScenario
 from .schedule import schedule_surfaces
@@ -36,6 +36,7 @@ __all__ = [
     "ChannelDesign",
     "HEADING_DESIGN",
     "DEPTH_DESIGN",
+    "ENVELOPE_DEPTH_DESIGN",
     "NPS_AUV2_MANOEUVRE",
     "NPS_AUV2_DEPTH_DESIGN",
     "design_autopilot",
@@ -178,6 +179,14 @@ class ChannelDesign:
         Bandwidth of the set point's reference model (rad/s), ``frsmc.ReferenceModel``.
     max_rate : float, optional
         The reference model's rate limit (rad/s for heading, m/s for depth); None: none.
+    block : {"q-theta-z", "w-q-theta-z"}, optional
+        Depth only: the diving block the surface is designed on (``Linearization.diving``).
+        None or ``"q-theta-z"``: the paper's block, the surface by ``root_locus_design``.
+        ``"w-q-theta-z"``: the block with the heave velocity; its four sliding poles are the
+        three Steps 1-6 give on the (q, theta, z) block (``zeta``, ``wn``) and the heave
+        mode's own pole, placed by ``place_surface`` (the block's zero in the right
+        half-plane rules out Step 1's cancellation). See docs/vehicles.md, "The diving block
+        with heave". The heading channel has one block: None.
     """
 
     zeta: float
@@ -186,10 +195,13 @@ class ChannelDesign:
     switching: Switching = BoundaryLayer(0.05)
     omega: float = 0.5
     max_rate: float | None = None
+    block: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "gain", as_gain(self.gain))
         object.__setattr__(self, "switching", as_switching(self.switching))
+        if self.block is not None:
+            diving_states(self.block)  # a ConfigError naming block for an unknown one
 
 
 #: The depth channel's adaptation dead zone (rad*s): 4x the steady sigma the reference
@@ -214,6 +226,31 @@ DEPTH_DESIGN = ChannelDesign(
     switching=BoundaryLayer(0.2),
     omega=0.5,
     max_rate=0.6,
+)
+
+#: The switching gain's clamp of :data:`ENVELOPE_DEPTH_DESIGN`: inside the boundary layer the
+#: switching part is a proportional loop on sigma of gain ``k / phi`` (``g^T b = 1``), closed
+#: through the stern plane's 0.1 s servo, which the blocks leave out; ``k_max = 1`` with
+#: ``phi = 0.2`` keeps it at 5 rad/s, half the servo's 10 rad/s. The default clamp (50) lets
+#: the fuzzy rule climb there while a slow vehicle speeds up from rest, and the fin then
+#: switches between its stops for the rest of the run (605 rad at 0.75 m/s; 846 rad with
+#: k_max = 5, 25 rad/s; docs/vehicles.md, "The diving block with heave").
+ENVELOPE_K_MAX = 1.0
+
+#: The depth channel across the speed envelope (issue 21): :data:`DEPTH_DESIGN` on the diving
+#: block with heave (``block="w-q-theta-z"``), its gain clamped at :data:`ENVELOPE_K_MAX`. On
+#: the REMUS 100 it settles at every speed the fins can fly with no time at the stop, and at
+#: 1 m/s its stern plane travels 2.95x what it travels at 2.55 m/s (5.1x for DEPTH_DESIGN);
+#: the reference manoeuvre at 2.55 m/s settles 0.4 s later (55.3 s) with 0.139 rad of travel
+#: (0.130), so :data:`DEPTH_DESIGN` stays the default (docs/vehicles.md, "The speed envelope").
+ENVELOPE_DEPTH_DESIGN = ChannelDesign(
+    zeta=0.9,
+    wn=0.5,
+    gain=FuzzyGain(dead_zone=DEPTH_DEAD_ZONE, k_max=ENVELOPE_K_MAX),
+    switching=BoundaryLayer(0.2),
+    omega=0.5,
+    max_rate=0.6,
+    block="w-q-theta-z",
 )
 
 
@@ -257,6 +294,32 @@ def _surface(plant: Any, d: ChannelDesign, name: str) -> Any:
         if sub and message.startswith(sub):
             message = message[len(sub) :].lstrip(": ")
         raise DesignError(f"{where}: {message}", field=where) from exc
+
+
+def depth_block_design(lin: Linearization, d: ChannelDesign) -> tuple[VehiclePlant, Any]:
+    """The depth channel's diving block and its surface (the one place both the autopilot
+    and the speed schedule design it, so each grid point is the channel's own design).
+
+    ``d.block`` None or ``"q-theta-z"``: ``root_locus_design`` on the paper's block.
+    ``"w-q-theta-z"``: the (w, q, theta, z) block, whose z output has a zero in the right
+    half-plane (the stern plane's heave force lifts the hull before the pitch takes it
+    down: +0.61 at 0.5 m/s, +9.3 at 2.55 m/s on the REMUS 100), so Step 1's cancellation
+    would make an unstable sliding mode; the four poles are assigned instead
+    (``place_surface``): the three ``root_locus_design`` gives on the (q, theta, z) block
+    with the channel's ``zeta`` and ``wn`` (the same Steps 1-6, so the pitch-depth motion is
+    shaped as before), and the heave mode's own pole ``a_w_w``, which the surface then leaves
+    where it is."""
+    block = "q-theta-z" if d.block is None else d.block
+    pitch = lin.diving(block="q-theta-z")
+    surface = _surface(pitch, d, "depth")
+    if block == "q-theta-z":
+        return pitch, surface
+    heave = lin.diving(block=block)
+    poles = np.concatenate([np.asarray(surface.poles, dtype=complex), [heave.A[0, 0]]])
+    try:
+        return heave, place_surface(heave, poles=poles)
+    except DesignError as exc:
+        raise DesignError(f"depth.block: {exc}", field="depth.block") from exc
 
 
 def _warn_replaced_current(vehicle: VehicleModel, manoeuvre: Manoeuvre) -> None:
@@ -392,6 +455,12 @@ def design_autopilot(
         )
     hd = _channel_design(heading, "heading")
     dd = _channel_design(depth, "depth")
+    if hd.block is not None:
+        raise ConfigError(
+            f"heading.block: the heading channel has one block (v, r, psi); block is the depth "
+            f"channel's, got {hd.block!r}",
+            field="heading.block",
+        )
     T = _positive(sample_time, "sample_time")
     for cname, d in (("heading", hd), ("depth", dd)):
         _positive(d.omega, f"{cname}.omega")
@@ -413,9 +482,9 @@ def design_autopilot(
     with warnings.catch_warnings():
         # The steering block's slow sway zero (docs/vehicles.md): cancelled on purpose.
         warnings.simplefilter("ignore", FrsmcWarning)
-        steering, diving = lin.steering(), lin.diving()
+        steering = lin.steering()
         h_surface = _surface(steering, hd, "heading")
-        d_surface = _surface(diving, dd, "depth")
+        diving, d_surface = depth_block_design(lin, dd)
     if schedule is not None:
         # the design across the envelope (vehicles/schedule.py), flown at the trim's speed
         h_surface, d_surface = schedule_surfaces(

@@ -15,6 +15,7 @@ a channel's ``u`` is a fin *command*.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -681,6 +682,7 @@ class VehicleScenario(System):
         channels = [
             c.to_config(f"channels[{i}]", self.trim, limits) for i, c in enumerate(self.channels)
         ]
+        channels = _padded(channels)
         from ..sensors import check_channel_sensors  # an instrument on no state: refused or warned
 
         check_channel_sensors(
@@ -745,6 +747,60 @@ class VehicleScenario(System):
             "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
             "seed": _seed(self.seed),
         }
+
+
+def _grow(a: Any, *, extra: int, square: bool = False) -> list[Any]:
+    """``a`` with ``extra`` zeros appended (to each axis of a square matrix)."""
+    arr = np.asarray(a, dtype=float)
+    width = ((0, extra), (0, extra)) if square else (0, extra)
+    return np.pad(arr, width).tolist()  # type: ignore[no-any-return]
+
+
+def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The FRSMC channels' configurations at one measured size, as the core runs them: a
+    channel on fewer states than another (the heading's (v, r, psi) beside a depth channel on
+    (w, q, theta, z)) gets further states with a zero surface coefficient and a zero row and
+    column of its model, so its sigma, equivalent control and command are its own."""
+    sizes = [len(c["states"]) for c in channels if "surface" in c]
+    size = max(sizes, default=0)
+    out = []
+    for i, c in enumerate(channels):
+        extra = size - len(c["states"]) if "surface" in c else 0
+        if extra <= 0:
+            out.append(c)
+            continue
+        if "estimator" in c["law"]:
+            raise ConfigError(
+                f"channels[{i}].sensors: a channel on {len(c['states'])} states beside one on "
+                f"{size} flies without instruments (its states are padded to {size}, the "
+                "core's one size per run)",
+                field=f"channels[{i}].sensors",
+            )
+        pad = [k for k in range(len(c["states"]) + size) if k not in c["states"]][:extra]
+        grow = functools.partial(_grow, extra=extra)
+        n = {key: grow(v) for key, v in c["nominal"].items() if key != "a"}
+        c = {
+            **c,
+            "states": [*c["states"], *pad],
+            "nominal": {**n, "a": grow(c["nominal"]["a"], square=True)},
+            "surface": {**c["surface"], "g": grow(c["surface"]["g"])},
+        }
+        sensor = c["law"].get("sensor")
+        if sensor is not None:
+            # per-state noise and quantum: none on the padded states
+            sensor = {k: grow(x) if isinstance(x, list) else x for k, x in sensor.items()}
+            c["law"] = {**c["law"], "sensor": sensor}
+        sched = c["law"].get("schedule")
+        if sched is not None:
+            sched = {
+                **sched,
+                "g": [grow(g) for g in sched["g"]],
+                "b": [grow(b) for b in sched["b"]],
+                "a": [grow(a, square=True) for a in sched["a"]],
+            }
+            c["law"] = {**c["law"], "schedule": sched}
+        out.append(c)
+    return out
 
 
 def _seed(value: Any) -> int:
