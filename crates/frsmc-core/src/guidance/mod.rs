@@ -1,5 +1,13 @@
 //! Waypoint guidance: the reference generator of a vehicle's heading and depth channels for a
-//! mission of straight legs (Fossen 2021, ch. 12, path following for straight-line paths).
+//! mission of straight legs (Fossen 2021, ch. 12, path following for straight-line paths: the
+//! errors eqs. 12.54-12.55 and the switching rule eq. 12.52 in [`path`], the laws eqs.
+//! 12.78-12.79, 12.106 and 12.108 in [`steering`], the smoothing in [`smoothing`]; the numbers
+//! and where they come from are in each module).
+//!
+//! Three departures from MSS's `ALOSpsi.m` / `LOSobserver.m`, each measured on the REMUS 100
+//! lawnmower (docs/guidance.md): the steering state at a switch ([`EstimateOnSwitch`], default
+//! projected, MSS keeps it), adaptation only within the acquisition band (`adapt_in_band`, MSS
+//! adapts everywhere) and the smoothing filter's first-order, rate-limited form.
 //!
 //! [`Guidance::new`] checks a [`GuidanceConfig`] once and derives the legs; at every sample,
 //! [`Guidance::update`] takes the vehicle's position and returns the smoothed heading and depth

@@ -2,9 +2,15 @@
 //! its depth profile and its propeller command, derived once when the mission is built.
 //!
 //! The errors are those of the path-tangential frame of Fossen (2021), ch. 12, "path
-//! following for straight-line paths": rotating the position relative to the leg's start by
-//! the leg's azimuth pi_p gives the along-track distance x_e and the cross-track error y_e
-//! (positive to starboard of the leg, as in the book).
+//! following for straight-line paths": the leg's azimuth pi_p = atan2(e_k+1 - e_k, n_k+1 -
+//! n_k) (eq. 12.54), and rotating the position relative to the leg's start by it gives the
+//! along-track distance x_e and the cross-track error y_e (eq. 12.55, positive to starboard of
+//! the leg, as in the book). The switching rules: the circle of acceptance (eq. 12.52), or
+//! MSS's `ALOSpsi.m` criterion `d - x_e < R_switch` (the normal plane; no book equation).
+//!
+//! Equation numbers: MSS's headers (`ALOSpsi.m`, `ILOSpsi.m`, `LOSchi.m`, `crosstrackWpt.m`)
+//! cite papers, not the book's equations; the chapter-12 numbers here are those of NTNU's
+//! TTK4190 course code written against Fossen (2021), to be checked against the book.
 
 use super::config::{GuidanceConfig, SwitchRule};
 use crate::error::{Error, Result};
@@ -43,7 +49,8 @@ pub struct TrackErrors {
 
 impl Leg {
     /// The along- and cross-track errors of (north, east, depth): the position relative to
-    /// the leg's start rotated into the path-tangential frame, R(pi_p)^T (p - p_k).
+    /// the leg's start rotated into the path-tangential frame, R(pi_p)^T (p - p_k) (Fossen
+    /// 2021, eq. 12.55 for y_e; x_e its first row, as MSS's `ALOSpsi.m`).
     #[inline]
     #[must_use]
     pub fn errors(&self, north: f64, east: f64, depth: f64) -> TrackErrors {
@@ -62,7 +69,9 @@ impl Leg {
         self.depth[0] + s * (self.depth[1] - self.depth[0])
     }
 
-    /// Whether the leg is done at (north, east) with along-track distance `along`.
+    /// Whether the leg is done at (north, east) with along-track distance `along`: inside the
+    /// circle of acceptance, (n_k+1 - n)^2 + (e_k+1 - e)^2 <= R^2 (Fossen 2021, eq. 12.52), or
+    /// past the normal plane, length - x_e <= R (MSS `ALOSpsi.m`).
     #[inline]
     #[must_use]
     pub fn reached(&self, rule: SwitchRule, radius: f64, north: f64, east: f64, along: f64) -> bool {

@@ -4,9 +4,12 @@
 //!
 //! The heading filter is the LOS observer of the reference toolbox (MSS `LOSobserver.m`,
 //! `psi_hat[k+1] = psi_hat[k] + h (r_hat[k] + K_f ssa(psi_los[k] - psi_hat[k]))`) in its
-//! first-order form, without the differentiated rate fed forward, and with the turn-rate limit
-//! that `SIMremus100.m` puts on its output (5 deg/s). The depth command gets the same filter
-//! with a limit on the vertical speed.
+//! first-order form, without the differentiated rate fed forward (MSS's differentiator, the
+//! exact discretisation of T_f s / (T_f s + 1), Fossen 2021 eqs. B.46-B.47, as `LOSobserver.m`
+//! cites them: the only book equation MSS gives for the smoothing), and with the turn-rate
+//! limit that `SIMremus100.m` puts on its output (5 deg/s). The depth command gets the same
+//! filter with a limit on the vertical speed. This first-order, rate-limited form is one of
+//! the three departures from MSS (docs/guidance.md).
 
 use std::f64::consts::{PI, TAU};
 

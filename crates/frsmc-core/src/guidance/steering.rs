@@ -1,8 +1,13 @@
 //! The steering laws of the horizontal plane: the desired heading from the cross-track error
 //! of the active leg. All three are lookahead-based (Fossen 2021, ch. 12, "lookahead-based
-//! steering": Kp = 1 / Delta); ILOS and ALOS add one state that removes the steady offset a
-//! current causes, each propagated by forward Euler at the guidance's sample time, as the
-//! reference toolbox (MSS `ILOSpsi.m`, `ALOSpsi.m`) does.
+//! steering": chi_d = pi_p - atan(Kp y_e), eq. 12.78, with Kp = 1 / Delta, eq. 12.79); the
+//! book writes them for the course, and a heading autopilot flies psi_d = chi_d - beta, the
+//! crab angle subtracted (eq. 12.106, crab-angle compensation). ILOS and ALOS add one state
+//! that removes the steady offset a current causes (the book's integral LOS is eq. 12.108, in
+//! course form), each propagated by forward Euler at the guidance's sample time, as the
+//! reference toolbox (MSS `ILOSpsi.m`, `ALOSpsi.m`) does. MSS's headers cite the papers for
+//! ILOS (Borhaug et al. 2008) and ALOS (Fossen 2023), no book equation; the chapter-12
+//! numbers are those of NTNU's TTK4190 course code written against Fossen (2021).
 
 use super::config::SteeringLaw;
 
@@ -53,12 +58,14 @@ impl Steering {
     /// The desired heading relative to the leg's azimuth, `psi_los - pi_p` (rad), for the
     /// cross-track error `y_e` (m); then the law's state advanced by `h` (s).
     ///
-    /// - LOS: `-atan(y_e / Delta)`.
-    /// - ILOS (Borhaug, Pavlov & Pettersen 2008, the book's integral LOS):
+    /// - LOS: `-atan(y_e / Delta)` (Fossen 2021, eqs. 12.78-12.79, as heading: no crab).
+    /// - ILOS (Borhaug, Pavlov & Pettersen 2008, as MSS `ILOSpsi.m`; the book's integral LOS,
+    ///   Fossen 2021 eq. 12.108, is its course form with Ki = kappa Kp):
     ///   `-atan((y_e + kappa y_int) / Delta)`, with
     ///   `y_int' = Delta y_e / (Delta^2 + (y_e + kappa y_int)^2)`, whose bounded rate keeps the
     ///   integral from winding up far from the path.
-    /// - ALOS (Fossen 2023, IEEE TCST 31(6)): `-beta_hat - atan(y_e / Delta)`, with
+    /// - ALOS (Fossen 2023, IEEE TCST 31(6), as MSS `ALOSpsi.m`; Fossen 2021 eq. 12.106's
+    ///   crab-angle compensation, the crab angle adapted): `-beta_hat - atan(y_e / Delta)`, with
     ///   `beta_hat' = gamma Delta y_e / sqrt(Delta^2 + y_e^2)`: the crab angle estimated from
     ///   the cross-track error alone, without measuring the sway velocity.
     ///
