@@ -142,6 +142,8 @@ class NativeGuidance:
         """The legs: start, end, azimuth, length, depth, rpm."""
     def start(self, t0: float, psi: float, depth: float) -> None:
         """Starts on the first leg, the commands at the vehicle's heading and depth."""
+    def measure_crab(self, beta: float) -> None:
+        """The crab angle (rad) the next update reads (the DVL-fed ALOS)."""
     def update(
         self, t: float, north: float, east: float, depth: float, h: float
     ) -> tuple[float, float, float, float, float, float, float, float, int, float, str]:

@@ -269,10 +269,36 @@ class ALOS(_Law):
         Lookahead distance Delta (m), > 0 (MSS's ``SIMremus100.m``: 20 m).
     gain : float, default 0.001
         Adaptation gain gamma (rad/(m s)), >= 0 (``SIMremus100.m``: 0.001).
+    crab : {"adaptive", "dvl"}, default "adaptive"
+        ``"dvl"``: the crab angle measured, ``beta = atan2(v, u)`` from the body velocities
+        over the ground a bottom-locked DVL gives (Fossen 2021, eq. 12.106), so that
+        ``psi_d = pi_p - beta - beta_hat - atan(y_e / lookahead)`` and ``beta_hat`` adapts
+        only what the measurement leaves (docs/guidance.md, "The DVL-fed ALOS"). The core's
+        law ``"alos_dvl"``.
     """
 
     gain: float = 0.001
+    crab: str = "adaptive"
     _kind = "alos"
+
+    def __post_init__(self) -> None:
+        if self.crab not in CRAB:
+            raise ConfigError(
+                f"guidance.crab: must be one of {', '.join(CRAB)}, got {self.crab!r}",
+                field="guidance.crab",
+            )
+        for name in ("lookahead", "gain"):
+            object.__setattr__(self, name, _coerce.real(getattr(self, name), f"guidance.{name}"))
+        _check({"waypoints": _TWO_POINTS, "rpm": 1.0, "guidance": self.to_config()})
+
+    def to_config(self) -> dict[str, Any]:
+        law = "alos_dvl" if self.crab == "dvl" else "alos"
+        return {"law": law, "lookahead": self.lookahead, "gain": self.gain}
+
+
+#: Where ALOS takes its crab angle from: adapted from the cross-track error, or measured by
+#: a bottom-locked DVL (and the adaptive estimate left the residual).
+CRAB = ("adaptive", "dvl")
 
 
 #: Any of the guidance laws.
@@ -301,7 +327,7 @@ class Mission:
         Direction the water flows to, in NED (rad).
     t_final : float, optional
         Length of the run (s), > 0; default: the path's length at 1 m/s, whole seconds.
-        The run ends earlier when the last waypoint is reached or a leg is not acquired.
+        The run ends earlier when the mission does (``stop_at_completion``).
     leg_rpm : sequence of float or None, optional
         A propeller command per leg (``len(waypoints) - 1`` entries; None: ``rpm``).
     switching : {"normal_plane", "circle"}, default "normal_plane"
@@ -326,6 +352,11 @@ class Mission:
         :data:`ESTIMATE_ON_SWITCH`.
     adapt_in_band : bool, default True
         Adapt ILOS's integral or ALOS's crab angle only within the acquisition band.
+    stop_at_completion : bool, default True
+        End the run when the mission ends: its last leg completed (status ``"completed"``)
+        or a leg not acquired within ``acquire_time`` (``"not_acquired"``); the result's
+        arrays then stop at that time. ``False`` flies on to ``t_final``, holding the last
+        leg's line.
 
     Raises
     ------
@@ -351,6 +382,7 @@ class Mission:
     metrics_from: float = 0.0
     estimate_on_switch: str = "project"
     adapt_in_band: bool = True
+    stop_at_completion: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.waypoints, Waypoints):
@@ -395,6 +427,11 @@ class Mission:
                 )
         object.__setattr__(
             self, "adapt_in_band", _coerce.flag(self.adapt_in_band, "guidance.adapt_in_band")
+        )
+        object.__setattr__(
+            self,
+            "stop_at_completion",
+            _coerce.flag(self.stop_at_completion, "stop_at_completion"),
         )
         object.__setattr__(self, "rpm", _coerce.real(self.rpm, "rpm"))
         for name in (
@@ -497,12 +534,22 @@ def guided_config(scenario: Any) -> dict[str, Any]:
     heading = outputs.index("psi")
     states = list(scenario.vehicle.state_names)
     sample_time = getattr(scenario.channels[heading], "sample_time", None) or scenario.dt
+    propeller: dict[str, Any] = {}
+    if mission.leg_rpm is not None:  # the guidance sets the propeller leg by leg
+        from .vehicles.trim import _layout
+
+        k = _layout(name)["command_roles"]["propeller"]
+        trim = float(np.asarray(scenario.trim.command, dtype=float)[k])
+        propeller = {"propeller_input": k, "propeller_trim": trim}
     return {
+        **propeller,
+        "velocity": [states.index("u"), states.index("v")],
         "mission": mission.to_config(RATED_DEPTH.get(name)),
         "heading_channel": heading,
         "depth_channel": outputs.index("z") if "z" in outputs else None,
         "states": [states.index(s) for s in ("x", "y", "z", "psi")],
         "sample_time": float(sample_time),
+        "stop_at_completion": mission.stop_at_completion,
     }
 
 
@@ -531,6 +578,8 @@ class GuidanceResult:
         acquired within ``acquire_time``.
     status_time : float
         When the status was reached (s); the run's end while running.
+    rpm : ndarray (S,)
+        The active leg's propeller command (rpm).
     """
 
     psi_d: np.ndarray
@@ -540,6 +589,7 @@ class GuidanceResult:
     vertical: np.ndarray
     leg: np.ndarray
     estimate: np.ndarray
+    rpm: np.ndarray
     metrics: dict[str, Any]
     status: str
     status_time: float
@@ -561,13 +611,13 @@ def guided_result(out: dict[str, Any]) -> GuidanceResult | None:
     )
 
 
-_SERIES = ("psi_d", "z_d", "along", "cross", "vertical", "leg", "estimate")
+_SERIES = ("psi_d", "z_d", "along", "cross", "vertical", "leg", "estimate", "rpm")
 
 
 # ---------------------------------------------------------------- mission files
 
 #: The ``[mission]`` table's keys (the Mission's own fields besides the path and the law).
-_MISSION_KEYS = ("rpm", "current_speed", "current_direction", "t_final")
+_MISSION_KEYS = ("rpm", "current_speed", "current_direction", "t_final", "stop_at_completion")
 #: The ``[guidance]`` table's keys besides ``law``, ``lookahead`` and ``gain``.
 _SETTING_KEYS = (
     "switching",
@@ -581,7 +631,12 @@ _SETTING_KEYS = (
     "estimate_on_switch",
     "adapt_in_band",
 )
-_LAWS: dict[str, type[LOS] | type[ILOS] | type[ALOS]] = {"los": LOS, "ilos": ILOS, "alos": ALOS}
+_LAWS: dict[str, type[LOS] | type[ILOS] | type[ALOS]] = {
+    "los": LOS,
+    "ilos": ILOS,
+    "alos": ALOS,
+    "alos_dvl": ALOS,  # ALOS(crab="dvl")
+}
 
 
 def is_mission_file(data: Any) -> bool:
@@ -634,8 +689,9 @@ def mission_from_dict(data: dict[str, Any]) -> tuple[Mission, str]:
             field="guidance.law",
         )
     law_cls = _LAWS[law_name]
-    law_keys = [f.name for f in dataclasses.fields(law_cls)]
-    law = law_cls(**{k: g.pop(k) for k in law_keys if k in g})
+    law_keys = [f.name for f in dataclasses.fields(law_cls) if f.name != "crab"]
+    extra = {"crab": "dvl"} if law_name == "alos_dvl" else {}
+    law = law_cls(**{k: g.pop(k) for k in law_keys if k in g}, **extra)
     if law_name == "los":
         g.pop("gain", None)  # written as 0 by dumps_mission
     for key in g:

@@ -58,6 +58,7 @@ pub(crate) fn output_dict(py: Python<'_>, g: GuidedOutput) -> PyResult<Bound<'_,
         ("vertical", r.vertical),
         ("leg", r.leg),
         ("estimate", r.estimate),
+        ("rpm", r.rpm),
     ] {
         d.set_item(name, series.into_pyarray(py))?;
     }
@@ -100,6 +101,12 @@ impl PyGuidance {
 
     fn start(&mut self, t0: f64, psi: f64, depth: f64) {
         self.inner.start(t0, psi, depth);
+    }
+
+    /// The crab angle (rad) the next update reads: atan2(v, u) over the ground, as a
+    /// bottom-locked DVL measures it (only the DVL-fed ALOS reads it).
+    fn measure_crab(&mut self, beta: f64) {
+        self.inner.measure_crab(beta);
     }
 
     /// One sample: (psi_d, r_d, psi_los, z_d, rpm, along, cross, vertical, leg, estimate,

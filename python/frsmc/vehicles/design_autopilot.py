@@ -491,12 +491,6 @@ def _mission_autopilot(
     """:func:`design_autopilot` for a mission: the channels designed as for a manoeuvre that
     starts at the trim, the vehicle placed at the first waypoint heading along the first leg,
     and the mission's guidance generating both channels' references (the core's)."""
-    if mission.leg_rpm is not None:
-        raise ConfigError(
-            "leg_rpm: a mission's per-leg propeller commands are not flown by design_autopilot "
-            "yet (the propeller is held at the mission's rpm)",
-            field="leg_rpm",
-        )
     n0, e0, d0 = (float(v) for v in mission.waypoints.points[0])
     assert mission.t_final is not None  # set by Mission
     start = Manoeuvre(

@@ -10,14 +10,20 @@ its own on top of the core's ``warning_flags`` (decoded by :func:`frsmc.simulate
 * **chattering fin**: the fin travel per second after settling (``settled_fin_rate``) above
   :data:`CHATTER_RATE`. A settled loop holds its fin nearly still; one that keeps moving it
   wears the servo for nothing (docs/vehicles.md, "Run checks", gives the numbers behind it).
+
+A channel whose reference is a mission's guidance (``guided``) is not judged on settling: its
+reference moves on every leg, so "outside the settling band at the end of the run" (measured
+against the last leg's heading) says nothing about the loop. Its tracking is the mission's
+cross-track error and status (:func:`mission_problems`); the fin checks above still apply.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from typing import Any
 
-__all__ = ["PINNED_SHARE", "CHATTER_RATE", "channel_problems"]
+__all__ = ["PINNED_SHARE", "CHATTER_RATE", "channel_problems", "mission_problems"]
 
 #: Largest share of the run a fin may spend with its command at the stop.
 PINNED_SHARE = 0.10
@@ -27,9 +33,12 @@ PINNED_SHARE = 0.10
 CHATTER_RATE = math.radians(1.0)
 
 _SATURATED = 1  # the core's bit: limited for more than half the run
+_UNSETTLED = 4  # the core's bit: outside the settling band at the end
 
 
-def channel_problems(metrics: Mapping[str, float], t_final: float) -> list[str]:
+def channel_problems(
+    metrics: Mapping[str, float], t_final: float, guided: bool = False
+) -> list[str]:
     """What a vehicle channel's metrics say is wrong, one sentence per problem.
 
     Parameters
@@ -38,6 +47,8 @@ def channel_problems(metrics: Mapping[str, float], t_final: float) -> list[str]:
         The channel's metrics (``ChannelResult.metrics``).
     t_final : float
         The run's length (s).
+    guided : bool, default False
+        Whether the channel's reference is a mission's guidance: no settling check.
 
     Returns
     -------
@@ -48,7 +59,8 @@ def channel_problems(metrics: Mapping[str, float], t_final: float) -> list[str]:
 
     flags = int(metrics.get("warning_flags", 0.0))
     # the core's half-run bit is implied by the share check below: not said twice
-    problems = run_warnings({**metrics, "warning_flags": float(flags & ~_SATURATED)})
+    drop = _SATURATED | (_UNSETTLED if guided else 0)
+    problems = run_warnings({**metrics, "warning_flags": float(flags & ~drop)})
     sat = float(metrics.get("saturation_time", 0.0))
     if t_final > 0.0 and sat > PINNED_SHARE * t_final:
         problems.insert(
@@ -63,3 +75,21 @@ def channel_problems(metrics: Mapping[str, float], t_final: float) -> list[str]:
             f"{CHATTER_RATE:.3g} rad/s, 1 deg/s)"
         )
     return problems
+
+
+def mission_problems(guidance: Any) -> list[str]:
+    """What a mission's guidance says is wrong: a leg not acquired, or the run over before
+    the mission (``frsmc.guidance.GuidanceResult``); empty for a completed mission."""
+    if guidance.status == "completed":
+        return []
+    legs = guidance.metrics["legs"]
+    k = int(guidance.leg[-1]) if len(guidance.leg) else 0
+    if guidance.status == "not_acquired":
+        return [
+            f"the mission ended at t = {guidance.status_time:.6g} s: leg {k} was not acquired "
+            "within guidance.acquire_time"
+        ]
+    return [
+        f"the mission did not complete: {guidance.metrics['legs_completed']} of {len(legs)} "
+        f"legs at the end of the run (t_final), on leg {k}"
+    ]

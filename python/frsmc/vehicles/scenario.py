@@ -830,8 +830,13 @@ class VehicleResult:
                 f"{fmt_number(m['saturation_time'], 4)} s"
             )
             # warning_flags decoded, with the vehicle's own checks (as frsmc.simulate warns)
-            lines += [f"  run check: {name}: {p}" for p in channel_problems(m, float(t[-1]))]
+            problems = channel_problems(m, float(t[-1]), self._guided(ch))
+            lines += [f"  run check: {name}: {p}" for p in problems]
         return "\n".join(lines)
+
+    def _guided(self, ch: ChannelResult) -> bool:
+        """Whether a channel's reference is the mission's guidance (heading, depth)."""
+        return self.guidance is not None and ch.output in ("psi", "z")
 
     def __getitem__(self, name: str) -> np.ndarray:
         """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
@@ -872,13 +877,19 @@ class VehicleResult:
         -------
         list of (str, list of str)
         """
-        from .run_checks import channel_problems
+        from .run_checks import channel_problems, mission_problems
 
         t_final = float(self.t[-1])
-        return [
-            (f"{self.scenario.name}, channel {c}", channel_problems(ch.metrics, t_final))
+        checks = [
+            (
+                f"{self.scenario.name}, channel {c}",
+                channel_problems(ch.metrics, t_final, self._guided(ch)),
+            )
             for c, ch in self.channels.items()
         ]
+        if self.guidance is not None:
+            checks.append((f"{self.scenario.name}, mission", mission_problems(self.guidance)))
+        return checks
 
     def __iter__(self) -> Iterator[np.ndarray]:
         """``t, y = result``: the time and the first channel's output, as a single loop's."""
@@ -961,10 +972,13 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
             output_unit=STATE_UNITS[output],
             **sig,
         )
-    for a in (out["t"], x, u):
-        a.setflags(write=False)
     from ..guidance import guided_result
 
+    guidance = guided_result(out)
+    if guidance is not None and s.guidance.leg_rpm is not None:  # the legs' propeller commands
+        u[_layout(s.vehicle.name)["command_roles"]["propeller"]] = guidance.rpm
+    for a in (out["t"], x, u):
+        a.setflags(write=False)
     return VehicleResult(
         t=out["t"],
         x=x,
@@ -972,7 +986,7 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
         channels=channels,
         scenario=s,
         steps=int(out["steps"]),
-        guidance=guided_result(out),
+        guidance=guidance,
     )
 
 

@@ -125,6 +125,12 @@ impl DepthPid {
         self.update_from(x[roles.depth], x[roles.pitch], x[roles.heave], x[roles.pitch_rate], dt)
     }
 
+    /// Follows a guidance's depth command `z_d` (m) from the next sample on, through the
+    /// autopilot's own depth filter (as `SIMremus100.m` takes the active waypoint's depth).
+    pub fn follow(&mut self, z_d: f64) {
+        self.z_ref = z_d;
+    }
+
     /// One sample from the measured depth `z` (m), pitch `theta` (rad), heave velocity `w`
     /// (m/s) and pitch rate `q` (rad/s).
     #[inline]

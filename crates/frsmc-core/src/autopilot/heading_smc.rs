@@ -142,6 +142,15 @@ impl HeadingSmc {
         self.update_from(x[roles.heading], x[roles.yaw_rate], dt)
     }
 
+    /// Follows a guidance's smoothed heading command `psi_d` and rate `r_d` (rad, rad/s) from
+    /// the next sample on: they replace the reference model's state (its acceleration 0), as
+    /// MSS's `SIMremus100.m` feeds the LOS observer's output to `integralSMCheading.m`.
+    pub fn follow(&mut self, psi_d: f64, r_d: f64) {
+        self.started = true;
+        self.psi_ref = psi_d;
+        self.model = ReferenceModel3 { x: psi_d, v: r_d, a: 0.0 };
+    }
+
     /// One sample from the measured heading `psi` (rad) and yaw rate `r` (rad/s).
     #[inline]
     pub fn update_from(&mut self, psi: f64, r: f64, dt: f64) -> f64 {

@@ -30,6 +30,11 @@ pub enum SteeringLaw {
     /// Adaptive LOS: the crab angle estimated on line (Fossen 2023).
     #[default]
     Alos,
+    /// ALOS fed by a bottom-locked DVL: the crab angle measured, `beta = atan2(v, u)` from the
+    /// body velocities over the ground (Fossen 2021, eq. 12.106's crab-angle compensation),
+    /// with ALOS's adaptive estimate left only the residual (a sensor bias, the sideslip the
+    /// measurement misses).
+    AlosDvl,
 }
 
 /// When the active leg ends.

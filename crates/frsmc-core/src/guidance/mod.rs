@@ -89,6 +89,8 @@ struct State {
     /// The current the estimate implies over the speed, (north, east): the sine of the crab
     /// angle across each leg flown ([`EstimateOnSwitch::Project`]).
     current: [f64; 2],
+    /// The crab angle measured (rad), read by the DVL-fed ALOS ([`Guidance::measure_crab`]).
+    measured_crab: f64,
 }
 
 /// A validated mission guidance with its state and metrics.
@@ -156,6 +158,19 @@ impl Guidance {
             state: State::default(),
             metrics,
         })
+    }
+
+    /// The crab angle the next [`Guidance::update`] reads (rad): atan2(v, u) of the body
+    /// velocities over the ground, as a bottom-locked DVL measures them. Only the DVL-fed
+    /// ALOS reads it.
+    pub fn measure_crab(&mut self, beta: f64) {
+        self.state.measured_crab = beta;
+    }
+
+    /// Whether the steering law reads a measured crab angle.
+    #[must_use]
+    pub fn reads_crab(&self) -> bool {
+        self.steering.law == SteeringLaw::AlosDvl
     }
 
     /// The depth command's rate over the last sample (m/s).
@@ -227,7 +242,8 @@ impl Guidance {
         }
         let estimate = self.state.steering.estimate;
         let adapt = !self.adapt_in_band || e.cross.abs() <= self.band;
-        let psi_los = ssa(leg.azimuth + self.steering.step(&mut self.state.steering, e.cross, h, adapt));
+        let beta_m = self.state.measured_crab;
+        let psi_los = ssa(leg.azimuth + self.steering.step(&mut self.state.steering, e.cross, h, adapt, beta_m));
         // The commands of this sample are the filters' values before they advance.
         let heading = &mut self.state.heading;
         let psi_d = heading.value;
@@ -256,6 +272,12 @@ impl Guidance {
         match self.on_switch {
             EstimateOnSwitch::Keep => {}
             EstimateOnSwitch::Reset => self.state.steering = SteeringState::default(),
+            // The DVL-fed ALOS measures the current's part of the crab angle: what its
+            // estimate holds is a residual of the leg flown (the turn's), not a current to
+            // carry over, and it starts each leg from zero.
+            EstimateOnSwitch::Project if self.steering.law == SteeringLaw::AlosDvl => {
+                self.state.steering = SteeringState::default();
+            }
             EstimateOnSwitch::Project => {
                 // Leg k - 1 observed the current across itself: sin(crab) along its normal
                 // (starboard of the leg, (-sin, cos) of its azimuth) replaces that component.

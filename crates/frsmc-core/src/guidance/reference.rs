@@ -24,6 +24,28 @@ pub struct GuidedChannels {
     pub states: [usize; 4],
     /// The guidance's sample time (s), a whole number of integration steps.
     pub sample_time: f64,
+    /// Whether the run ends when the mission does (its last leg completed, or a leg not
+    /// acquired within `acquire_time`); `false` flies on to the run's end, holding the last
+    /// leg's line.
+    #[serde(default = "default_true")]
+    pub stop_at_completion: bool,
+    /// The plant input whose command the guidance sets to each leg's propeller command (the
+    /// leg's rpm less `propeller_trim`, the input being a deviation from the trim): a run
+    /// with no channel on the propeller; none holds the propeller at the run's input. The
+    /// change reaches the propeller through the vehicle's own servo.
+    #[serde(default)]
+    pub propeller_input: Option<usize>,
+    /// The trim command of `propeller_input` (rpm).
+    #[serde(default)]
+    pub propeller_trim: f64,
+    /// The plant's state indices of the body velocities over the ground (u, v), what a
+    /// bottom-locked DVL measures: the DVL-fed ALOS's crab angle atan2(v, u).
+    #[serde(default)]
+    pub velocity: Option<[usize; 2]>,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// The recorded series of the guidance, one entry per recorded sample of the run.
@@ -43,6 +65,8 @@ pub struct GuidanceRecord {
     pub leg: Vec<f64>,
     /// The steering law's state (ALOS: beta_hat; ILOS: y_int).
     pub estimate: Vec<f64>,
+    /// The active leg's propeller command (rpm).
+    pub rpm: Vec<f64>,
 }
 
 /// What a guided run returns besides the channels'.
@@ -73,6 +97,9 @@ pub struct GuidedReference {
     record: GuidanceRecord,
     samples: usize,
     status_time: Option<f64>,
+    stop_at_completion: bool,
+    propeller: Option<(usize, f64)>,
+    velocity: Option<[usize; 2]>,
 }
 
 fn series(samples: usize) -> Result<Vec<f64>> {
@@ -83,14 +110,49 @@ fn series(samples: usize) -> Result<Vec<f64>> {
 }
 
 impl GuidedReference {
-    /// Checks `cfg` against a run of `channels` channels on a plant of `states` states with
-    /// integration step `h`, and sizes the record for `samples` samples.
+    /// Checks `cfg` against a run of `channels` channels on a plant of `states` states and
+    /// `inputs` inputs with integration step `h`, and sizes the record for `samples` samples.
     ///
     /// # Errors
     /// The mission's errors ([`Guidance::new`]), or `guidance.heading_channel`,
-    /// `guidance.depth_channel`, `guidance.states`, `guidance.sample_time` out of range.
-    pub fn new(cfg: &GuidedChannels, channels: usize, states: usize, h: f64, samples: usize) -> Result<Self> {
+    /// `guidance.depth_channel`, `guidance.states`, `guidance.sample_time`,
+    /// `guidance.propeller_input`, `guidance.velocity` out of range (or missing for the
+    /// DVL-fed ALOS).
+    pub fn new(
+        cfg: &GuidedChannels,
+        channels: usize,
+        states: usize,
+        inputs: usize,
+        h: f64,
+        samples: usize,
+    ) -> Result<Self> {
         let guidance = Guidance::new(&cfg.mission)?;
+        if let Some(i) = cfg.propeller_input.filter(|&i| i >= inputs) {
+            return Err(Error::invalid(
+                "guidance.propeller_input",
+                i,
+                &format!("must index one of the plant's {inputs} inputs"),
+            ));
+        }
+        match cfg.velocity {
+            Some(v) => {
+                if let Some(i) = v.iter().position(|&s| s >= states) {
+                    return Err(Error::invalid(
+                        format!("guidance.velocity[{i}]"),
+                        v[i],
+                        &format!("must index one of the plant's {states} states"),
+                    ));
+                }
+            }
+            None if guidance.reads_crab() => {
+                return Err(Error::invalid(
+                    "guidance.law",
+                    "alos_dvl",
+                    "reads the body velocities over the ground (u, v), and the run gives none (guidance.velocity)",
+                ));
+            }
+            None => {}
+        }
         if cfg.heading_channel >= channels {
             return Err(Error::invalid(
                 "guidance.heading_channel",
@@ -139,6 +201,9 @@ impl GuidedReference {
             record: GuidanceRecord::default(),
             samples,
             status_time: None,
+            stop_at_completion: cfg.stop_at_completion,
+            propeller: cfg.propeller_input.map(|i| (i, cfg.propeller_trim)),
+            velocity: cfg.velocity,
         })
     }
 
@@ -158,9 +223,27 @@ impl GuidedReference {
                 vertical: series(n)?,
                 leg: series(n)?,
                 estimate: series(n)?,
+                rpm: series(n)?,
             },
             ..self.clone()
         })
+    }
+
+    /// Whether the run ends here: the mission is over (completed, or a leg not acquired) and
+    /// `stop_at_completion` is set.
+    #[inline]
+    #[must_use]
+    pub fn ends_run(&self) -> bool {
+        self.stop_at_completion && self.status_time.is_some()
+    }
+
+    /// The propeller input and its held command (a deviation from the trim) for the active
+    /// leg, when the guidance sets the propeller.
+    #[inline]
+    #[must_use]
+    pub fn propeller(&self) -> Option<(usize, f64)> {
+        let (i, trim) = self.propeller?;
+        Some((i, self.last?.rpm - trim))
     }
 
     /// The channel fed the heading command, and the one fed the depth command.
@@ -175,17 +258,19 @@ impl GuidedReference {
     #[inline]
     pub fn step(&mut self, t: f64, x: &[f64]) -> ((f64, f64), (f64, f64)) {
         let [n, e, d, psi] = self.states;
-        self.step_at(t, [x[n], x[e], x[d], x[psi]])
+        let crab = self.velocity.map_or(0.0, |[u, v]| x[v].atan2(x[u]));
+        self.step_at(t, [x[n], x[e], x[d], x[psi]], crab)
     }
 
     /// [`GuidedReference::step`] from (north, east, depth, heading).
     #[inline]
-    fn step_at(&mut self, t: f64, [n, e, d, psi]: [f64; 4]) -> ((f64, f64), (f64, f64)) {
+    fn step_at(&mut self, t: f64, [n, e, d, psi]: [f64; 4], crab: f64) -> ((f64, f64), (f64, f64)) {
         if self.last.is_none() {
             self.guidance.start(t, psi, d);
         }
         if self.until_sample == 0 {
             self.until_sample = self.steps_per_sample;
+            self.guidance.measure_crab(crab);
             let o = self.guidance.update(t, n, e, d, self.sample_time);
             if o.status != MissionStatus::Running && self.status_time.is_none() {
                 self.status_time = Some(t);
@@ -207,8 +292,9 @@ impl GuidedReference {
     pub fn update(&mut self, t: f64, x: &[f64], offset: &[f64], refs: &mut [(f64, f64); 2]) {
         let off = |i: usize| offset.get(i).copied().unwrap_or(0.0);
         let [n, e, d, psi] = self.states;
+        let crab = self.velocity.map_or(0.0, |[u, v]| (x[v] + off(v)).atan2(x[u] + off(u)));
         let ((psi_d, r_d), (z_d, w_d)) =
-            self.step_at(t, [x[n] + off(n), x[e] + off(e), x[d] + off(d), x[psi] + off(psi)]);
+            self.step_at(t, [x[n] + off(n), x[e] + off(e), x[d] + off(d), x[psi] + off(psi)], crab);
         refs[0] = (psi_d - off(psi), r_d);
         refs[1] = (z_d - off(d), w_d);
     }
@@ -239,6 +325,7 @@ impl GuidedReference {
         #[allow(clippy::cast_precision_loss)]
         r.leg.push(o.leg as f64);
         r.estimate.push(o.estimate);
+        r.rpm.push(o.rpm);
     }
 
     /// The run's guidance output at its end time `t_end`.

@@ -38,7 +38,7 @@ impl Steering {
         match self.law {
             SteeringLaw::Los => 0.0,
             SteeringLaw::Ilos => (self.gain * state.estimate / self.lookahead).atan(),
-            SteeringLaw::Alos => state.estimate,
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => state.estimate,
         }
     }
 
@@ -50,7 +50,7 @@ impl Steering {
             SteeringLaw::Los => 0.0,
             SteeringLaw::Ilos if self.gain > 0.0 => self.lookahead * crab.tan() / self.gain,
             SteeringLaw::Ilos => 0.0,
-            SteeringLaw::Alos => crab,
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => crab,
         };
         SteeringState { estimate }
     }
@@ -68,10 +68,15 @@ impl Steering {
     ///   crab-angle compensation, the crab angle adapted): `-beta_hat - atan(y_e / Delta)`, with
     ///   `beta_hat' = gamma Delta y_e / sqrt(Delta^2 + y_e^2)`: the crab angle estimated from
     ///   the cross-track error alone, without measuring the sway velocity.
+    /// - DVL-fed ALOS: `-beta_m - beta_hat - atan(y_e / Delta)`, `beta_m` the crab angle
+    ///   measured (`measured`, rad: atan2(v, u) over the ground), beta_hat adapted as ALOS's on
+    ///   what the measurement leaves. Through the water a DVL would miss the current's part of
+    ///   the crab angle (the part that flips sign on a lawnmower's return legs); bottom-locked
+    ///   it measures the course over the ground less the heading, the whole crab angle.
     ///
     /// The state is held (not advanced) when `adapt` is false.
     #[inline]
-    pub fn step(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool) -> f64 {
+    pub fn step(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool, measured: f64) -> f64 {
         let d = self.lookahead;
         let h = if adapt { h } else { 0.0 };
         match self.law {
@@ -82,8 +87,9 @@ impl Steering {
                 state.estimate += h * d * y_e / (d * d + shifted * shifted);
                 out
             }
-            SteeringLaw::Alos => {
-                let out = -state.estimate - (y_e / d).atan();
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => {
+                let beta_m = if self.law == SteeringLaw::AlosDvl { measured } else { 0.0 };
+                let out = -beta_m - state.estimate - (y_e / d).atan();
                 state.estimate += h * self.gain * d * y_e / d.hypot(y_e);
                 out
             }

@@ -162,8 +162,16 @@ impl BaselineAutopilot {
     /// `u` is the command's deviation from the trim command, after the fin's stop;
     /// `u_nominal` the autopilot's command before the stop (also a deviation); `sigma` the
     /// heading autopilot's sliding variable (0 for depth); `u_switch` and `k` are 0.
+    /// `guided`: a system-level generator's reference and its rate (a mission's guidance, in
+    /// the plant's coordinates), which the autopilot then follows in place of its set point.
     #[inline]
-    pub(crate) fn grid<const N: usize>(&self, run: &mut BaselineRun, x: &SVector<f64, N>, at_sample: bool) -> Signals {
+    pub(crate) fn grid<const N: usize>(
+        &self,
+        run: &mut BaselineRun,
+        x: &SVector<f64, N>,
+        at_sample: bool,
+        guided: Option<(f64, f64)>,
+    ) -> Signals {
         let BaselineRun { ctl, held } = run;
         let y = x[self.output];
         match held {
@@ -171,6 +179,12 @@ impl BaselineAutopilot {
             _ => {
                 let a = |k: usize| x[self.reads[k]] + self.x_trim[k];
                 let t = self.sample_time;
+                if let Some((r, r_dot)) = guided {
+                    match ctl {
+                        BaselineState::Depth(d) => d.follow(r + self.output_trim),
+                        BaselineState::Heading(hd) => hd.follow(r + self.output_trim, r_dot),
+                    }
+                }
                 let (raw, sigma) = match ctl {
                     BaselineState::Depth(d) => (d.update_from(a(0), a(1), a(2), a(3), t), 0.0),
                     BaselineState::Heading(hd) => {

@@ -291,7 +291,11 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 }
                 law.grid(ls, &self.limits, &st.limits, &xs, yd)
             }
-            LawState::Baseline(b, run) => b.grid(run, x, at_sample),
+            LawState::Baseline(b, run) => {
+                // A mission's guidance drives the baseline through the same slot as FRSMC's.
+                let guided = matches!(self.reference, ReferenceSource::System { .. }).then_some(yd);
+                b.grid(run, x, at_sample, guided)
+            }
         };
         st.limits.limited = s.limited;
         s

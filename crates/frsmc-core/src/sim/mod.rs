@@ -142,7 +142,7 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     let mut model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?;
     if let Some(g) = &cfg.guidance {
         // The guided channels read their references from the generator's slots.
-        let guided = crate::guidance::GuidedReference::new(g, C, N, model.h, model.plan.samples)?;
+        let guided = crate::guidance::GuidedReference::new(g, C, N, M, model.h, model.plan.samples)?;
         let offset = model.plant.state_offset();
         for (slot, (j, final_value)) in guided.final_values(offset.as_slice()).into_iter().enumerate() {
             if let Some(j) = j {

@@ -173,7 +173,19 @@ impl Recorder {
     }
 
     /// The finished trajectory: for several channels each signal is their series end to end.
-    pub(crate) fn finish(self, n: usize, bytes_total: u64) -> Result<Trajectory> {
+    pub(crate) fn finish(mut self, n: usize, bytes_total: u64) -> Result<Trajectory> {
+        // A run that ended early (a guided run whose mission is over) recorded j < len samples:
+        // the rows of x and x_hat, laid out `len` apart, close up to `j` apart.
+        if self.j < self.len {
+            let (len, j) = (self.len, self.j);
+            for (v, r) in [(&mut self.x, n), (&mut self.x_hat, self.nc * self.channels.len())] {
+                for i in 0..r.min(v.len() / len.max(1)) {
+                    v.copy_within(i * len..i * len + j, i * j);
+                }
+                v.truncate(r * j);
+            }
+            self.len = j;
+        }
         let channels = self.channels.len();
         let mut series: [Vec<f64>; 8] = Default::default();
         let mut recs = self.channels.into_iter();

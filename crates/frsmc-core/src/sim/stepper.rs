@@ -100,6 +100,8 @@ fn run_as<
     // before the channels' grid; `refs` the references it holds (heading, depth).
     let mut guided = m.guided.as_ref().map(crate::guidance::GuidedReference::for_run).transpose()?;
     let mut refs = [(0.0, 0.0); 2];
+    // The held inputs; a guided run's propeller command follows its legs' rpm.
+    let mut inputs = m.inputs;
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
     // The mid-step y_d is read only by the channels whose law runs in every stage.
     let mid_reads: [bool; C] = std::array::from_fn(|j| m.channels[j].reads_reference_mid_step());
@@ -117,9 +119,12 @@ fn run_as<
 
     // An exclusive range: `0..=steps` iterates with an extra exhaustion flag (~10 instructions
     // a step); steps < 1e15, so `steps + 1` cannot overflow.
+    // A guided run ends when its mission does (`stop_at_completion`): then `t_end` and the
+    // steps taken are the mission's, and this step is the run's last.
+    let (mut t_end, mut taken) = (t_final, steps);
     for step in 0..steps + 1 {
         let t = grid_time(step, h);
-        let last = step == steps;
+        let mut last = step == steps;
         // check: the interrupt hook, every POLL_STEPS steps (a mask and a branch otherwise).
         if step % POLL_STEPS == 0 && ctx.interrupted() {
             return Err(Error::Interrupted { t });
@@ -127,12 +132,18 @@ fn run_as<
 
         if let Some(g) = guided.as_mut() {
             g.update(t, x.as_slice(), x_op.as_slice(), &mut refs);
+            if g.ends_run() {
+                (last, t_end, taken) = (true, t, step);
+            }
+            if let Some((i, v)) = g.propeller() {
+                set_input(&mut inputs, i, v);
+            }
             for j in 0..C {
                 yd[j] = m.channels[j].reference_at(t, &mut st[j], &refs);
             }
         }
         // grid: each channel's sample, then its grid point's signals, checked and recorded.
-        let mut u = m.inputs;
+        let mut u = inputs;
         let mut applied = [Signals::default(); C];
         for j in 0..C {
             let ch = &m.channels[j];
@@ -218,7 +229,7 @@ fn run_as<
                     StageAt::Mid => (t_mid, &yd_mid, Span::Half),
                     StageAt::End => (t_end, &yd_end, Span::Step),
                 };
-                let mut us = m.inputs;
+                let mut us = inputs;
                 let mut dz = SVector::<f64, C>::zeros();
                 let mut dservo = SVector::<f64, L>::zeros();
                 for j in 0..C {
@@ -273,7 +284,7 @@ fn run_as<
         .enumerate()
         .map(|(j, a)| {
             let at_clamp = m.channels[j].gain_at_clamp(&st[j]);
-            a.finish(t_final, at_clamp)
+            a.finish(t_end, at_clamp)
         })
         .collect();
     // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
@@ -294,6 +305,6 @@ fn run_as<
         Some(r) => Some(r.finish(N, bytes)?),
         None => None,
     };
-    let guidance = guided.map(|g| g.finish(t_final));
-    Ok(RunOutput { metrics: metrics[0], channel_metrics: metrics, trajectory, steps, guidance })
+    let guidance = guided.map(|g| g.finish(t_end));
+    Ok(RunOutput { metrics: metrics[0], channel_metrics: metrics, trajectory, steps: taken, guidance })
 }
