@@ -34,6 +34,8 @@ __all__ = [
     "SWITCHING",
     "ESTIMATE_ON_SWITCH",
     "RATED_DEPTH",
+    "CRAB",
+    "baseline_mission",
 ]
 
 #: The switching rules of the core: ``"normal_plane"`` (the leg ends ``acceptance_radius``
@@ -505,6 +507,65 @@ class Mission:
 
 
 # ---------------------------------------------------------------- a vehicle run's guidance
+
+
+def baseline_mission(
+    mission: Mission,
+    vehicle: Any = None,
+    *,
+    autopilot: Any = None,
+    sample_time: float = 0.02,
+    dt: float = 0.01,
+    **settings: Any,
+) -> Any:
+    """The baseline autopilot flying a mission: :func:`frsmc.vehicles.baseline_scenario`'s
+    heading (rudder) and depth (stern plane) channels, the mission's guidance generating their
+    references through the same slot as :func:`frsmc.vehicles.design_autopilot`'s FRSMC
+    channels. The heading autopilot takes the guidance's smoothed heading and rate in place of
+    its reference model's state (as MSS's ``SIMremus100.m`` feeds ``integralSMCheading.m``),
+    the depth autopilot the depth command through its own filter.
+
+    Parameters
+    ----------
+    mission : Mission
+        The mission; the vehicle starts at its first waypoint, heading along the first leg,
+        at the trim at ``mission.rpm``.
+    vehicle : Remus100 or NpsAuv2, optional
+        The vehicle (its current replaced by the mission's); default the REMUS 100.
+    autopilot : frsmc.vehicles.BaselineAutopilot, optional
+        The gains; the published ones when omitted.
+    sample_time, dt : float
+        The autopilot's sample time and the RK4 step (s).
+    **settings
+        Other :class:`frsmc.vehicles.VehicleScenario` fields (``record_every=``, ``name=``).
+
+    Returns
+    -------
+    frsmc.vehicles.VehicleScenario
+    """
+    from .vehicles.baseline import baseline_scenario
+    from .vehicles.trim import _layout
+
+    if not isinstance(mission, Mission):
+        raise ConfigError(
+            f"mission: expected a frsmc.guidance.Mission, got {type(mission).__name__}",
+            field="mission",
+        )
+    auv = mission.vehicle(vehicle)
+    trim = auv.trim(rpm=mission.rpm)
+    n0, e0, d0 = (float(v) for v in mission.waypoints.points[0])
+    names = list(auv.state_names)
+    roles = _layout(auv.name)["state_roles"]
+    x0 = np.array(trim.state, dtype=float)
+    x0[names.index("x")], x0[names.index("y")] = n0, e0
+    x0[roles["depth"]], x0[roles["heading"]] = d0, mission.heading
+    settings.setdefault("name", "baseline autopilot")
+    assert mission.t_final is not None  # set by Mission
+    scenario = baseline_scenario(
+        auv, trim, depth=d0, heading=mission.heading, t_final=mission.t_final, x0=x0,
+        rpm=mission.rpm, autopilot=autopilot, sample_time=sample_time, dt=dt, **settings,
+    )  # fmt: skip
+    return scenario.replace(guidance=mission)
 
 
 def guided_config(scenario: Any) -> dict[str, Any]:
