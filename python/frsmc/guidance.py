@@ -751,8 +751,10 @@ def mission_from_dict(data: dict[str, Any]) -> tuple[Mission, str]:
         )
     law_cls = _LAWS[law_name]
     law_keys = [f.name for f in dataclasses.fields(law_cls) if f.name != "crab"]
-    extra = {"crab": "dvl"} if law_name == "alos_dvl" else {}
-    law = law_cls(**{k: g.pop(k) for k in law_keys if k in g}, **extra)
+    kwargs: dict[str, Any] = {k: g.pop(k) for k in law_keys if k in g}
+    if law_name == "alos_dvl":
+        kwargs["crab"] = "dvl"
+    law = law_cls(**kwargs)
     if law_name == "los":
         g.pop("gain", None)  # written as 0 by dumps_mission
     for key in g:
