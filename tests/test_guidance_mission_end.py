@@ -257,3 +257,17 @@ def test_bad_crab_source_names_the_field() -> None:
     with pytest.raises(frsmc.ConfigError) as info:
         ALOS(crab="gps")
     assert info.value.field == "guidance.crab"
+
+
+# ---------------------------------------------------------------- the 2-hour benchmark
+
+
+def test_the_survey_benchmark_smoke() -> None:
+    import subprocess
+    import sys
+
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "benches" / "guidance_survey.py"), "--smoke"],
+        capture_output=True, text=True, check=True, timeout=300,
+    )  # fmt: skip
+    assert "smoke: core 2000 steps" in out.stdout
