@@ -271,3 +271,29 @@ def test_the_survey_benchmark_smoke() -> None:
         capture_output=True, text=True, check=True, timeout=300,
     )  # fmt: skip
     assert "smoke: core 2000 steps" in out.stdout
+
+
+# ---------------------------------------------------------------- frsmc sweep over missions
+
+
+def test_frsmc_sweep_over_a_mission_files_current_and_lookahead(tmp_path, capsys) -> None:
+    import csv
+
+    out = tmp_path / "sweep"
+    rc = cli.main([
+        "sweep", str(ROOT / "examples" / "remus100_lawnmower.toml"),
+        "--range", "mission.current_speed=0:1", "--range", "mission.current_direction=0:6.283",
+        "--range", "guidance.lookahead=10:30", "-n", "3", "--seed", "24", "--out", str(out),
+        "--quiet",
+    ])  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    with open(out / "sweep.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 3
+    for key in ("mission.current_speed", "mission.current_direction", "guidance.lookahead"):
+        values = [float(r[key]) for r in rows]
+        assert len(set(values)) == 3, key
+    assert 0.0 <= min(float(r["mission.current_speed"]) for r in rows)
+    assert all(10.0 <= float(r["guidance.lookahead"]) <= 30.0 for r in rows)
+    # every draw flew (the vehicle's two channels' metrics on each row)
+    assert all(r["heading.max_abs_fin"] not in ("", "nan") for r in rows)
