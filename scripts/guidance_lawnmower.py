@@ -142,7 +142,7 @@ def main() -> None:
         axis.axhline(0.0, color="0.6", lw=0.5)
         axis.set_xlabel("t (s)")
         axis.set_ylabel("cross-track error y_e (m)")
-        axis.set_title(f"{ap} autopilot: cross-track error (turns clipped; survey RMS)")
+        axis.set_title(f"{ap} autopilot: cross-track error\n(turns clipped; legend: survey RMS)")
         axis.legend(loc="lower right", fontsize=8)
     d = ax[1, 1]
     data = [[r for _, r in sweep[name]] for name in LAWS]
@@ -153,8 +153,8 @@ def main() -> None:
                    xytext=(0, 6), ha="center", fontsize=8)  # fmt: skip
     d.set_yscale("log")
     d.set_ylabel("survey RMS cross-track (m)")
-    d.set_title(f"current sweep, FRSMC channels: {args.draws} draws, 0-1 m/s, any direction "
-                "(completed above)")  # fmt: skip
+    d.set_title(f"current sweep, FRSMC channels: {args.draws} draws,\n0-1 m/s, any direction "
+                "(missions completed above each box)")  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / "guidance_lawnmower.png"
     fig.savefig(path, dpi=110)
