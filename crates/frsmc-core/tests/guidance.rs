@@ -93,6 +93,8 @@ impl Kinematic {
         let mut out = Vec::with_capacity(steps + 1);
         for k in 0..=steps {
             let t = k as f64 * h;
+            // what a bottom-locked DVL gives (read only by the DVL-fed ALOS)
+            g.measure_crab(self.crab(psi));
             let o = g.update(t, n, e, 0.0, h);
             out.push([t, o.errors.cross, o.errors.along, o.estimate, psi, o.leg as f64]);
             if o.status != MissionStatus::Running {
@@ -165,6 +167,36 @@ fn alos_estimates_the_true_crab_angle_in_a_constant_current() {
     let mut g = long_leg(SteeringLaw::Ilos, 0.4);
     let rec = v.fly(&mut g, (0.0, 0.0, 0.0), 0.02, 3000.0);
     assert!(rec.last().unwrap()[1].abs() < 1e-2, "ILOS cross-track error {} m", rec.last().unwrap()[1]);
+}
+
+#[test]
+fn dvl_fed_alos_removes_the_offset_with_the_measured_crab_angle_at_once() {
+    // The crab angle measured (atan2(v, u) over the ground), not adapted: the cross-track
+    // error is nearly gone after 100 s, where ALOS at gamma = 0.001 is still adapting, and the
+    // residual estimate (the heading lag's) stays small and decays to zero.
+    let v = Kinematic { u: 2.55, tau: 2.0, vc: 0.5, beta_c: std::f64::consts::FRAC_PI_2, raw: false };
+    let at = |law, t: f64| {
+        let mut g = long_leg(law, 0.001);
+        let rec = v.fly(&mut g, (0.0, 0.0, 0.0), 0.02, t);
+        *rec.last().unwrap()
+    };
+    let dvl = at(SteeringLaw::AlosDvl, 100.0);
+    let alos = at(SteeringLaw::Alos, 100.0);
+    assert!(dvl[1].abs() < 0.1, "DVL-fed ALOS cross-track error {} m at 100 s", dvl[1]);
+    // (measured: 0.045 m against ALOS's 0.49 m)
+    assert!(alos[1].abs() > 5.0 * dvl[1].abs(), "ALOS, adapting, {} m off at 100 s", alos[1]);
+    assert!(dvl[3].abs() < 0.01, "the residual estimate {} rad", dvl[3]);
+    let late = at(SteeringLaw::AlosDvl, 1500.0);
+    assert!(late[1].abs() < 1e-3 && late[3].abs() < 1e-4, "at 1500 s: {late:?}");
+    // Without the measurement (0 read), the DVL-fed law is ALOS.
+    let mut g = long_leg(SteeringLaw::AlosDvl, 0.001);
+    let mut a = long_leg(SteeringLaw::Alos, 0.001);
+    g.start(0.0, 0.0, 0.0);
+    a.start(0.0, 0.0, 0.0);
+    for k in 0..100 {
+        let t = f64::from(k) * 0.02;
+        assert_eq!(g.update(t, 10.0, 3.0, 0.0, 0.02), a.update(t, 10.0, 3.0, 0.0, 0.02));
+    }
 }
 
 #[test]

@@ -75,4 +75,34 @@ fn a_bad_guidance_entry_names_its_field() {
     assert_eq!(field(&|c| c.guidance.as_mut().unwrap().sample_time = 0.015), "guidance.sample_time");
     assert_eq!(field(&|c| c.guidance.as_mut().unwrap().mission.guidance.lookahead = -1.0), "guidance.lookahead");
     assert_eq!(field(&|c| c.guidance.as_mut().unwrap().mission.waypoints[2].depth = f64::NAN), "waypoints[2].depth");
+    assert_eq!(field(&|c| c.guidance.as_mut().unwrap().propeller_input = Some(3)), "guidance.propeller_input");
+    assert_eq!(field(&|c| c.guidance.as_mut().unwrap().velocity = Some([6, 15])), "guidance.velocity[1]");
+    let dvl = |c: &mut SystemConfig| {
+        let g = c.guidance.as_mut().unwrap();
+        g.velocity = None;
+        g.mission.guidance.law = frsmc_core::guidance::SteeringLaw::AlosDvl;
+    };
+    assert_eq!(field(&dvl), "guidance.law");
+}
+
+#[test]
+fn the_run_ends_with_the_mission_unless_told_to_fly_on() {
+    // 450 m of legs at 2.55 m/s: about 190 s, in a run of 300 s.
+    let mut cfg = config();
+    cfg.solver.t_final = 300.0;
+    let stop = simulate_system(&cfg, &RunContext::default()).unwrap();
+    let g = stop.guidance.as_ref().unwrap();
+    assert_eq!(g.status, frsmc_core::guidance::MissionStatus::Completed);
+    cfg.guidance.as_mut().unwrap().stop_at_completion = false;
+    let on = simulate_system(&cfg, &RunContext::default()).unwrap();
+    assert_eq!(on.steps, 30_000);
+    assert!(stop.steps < 25_000, "{} steps, flying on {}", stop.steps, on.steps);
+    let (ts, to) = (stop.trajectory.unwrap(), on.trajectory.unwrap());
+    assert!(ts.len() < to.len() && *ts.t.last().unwrap() <= g.status_time);
+    assert_eq!(ts.x.len(), ts.n * ts.len());
+    // the shortened rows are the first samples of the full ones, state by state
+    for i in 0..ts.n {
+        assert_eq!(ts.x[i * ts.len()..(i + 1) * ts.len()], to.x[i * to.len()..i * to.len() + ts.len()]);
+    }
+    assert_eq!(g.metrics, on.guidance.unwrap().metrics);
 }
