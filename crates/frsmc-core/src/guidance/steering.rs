@@ -1,8 +1,13 @@
 //! The steering laws of the horizontal plane: the desired heading from the cross-track error
 //! of the active leg. All three are lookahead-based (Fossen 2021, ch. 12, "lookahead-based
-//! steering": Kp = 1 / Delta); ILOS and ALOS add one state that removes the steady offset a
-//! current causes, each propagated by forward Euler at the guidance's sample time, as the
-//! reference toolbox (MSS `ILOSpsi.m`, `ALOSpsi.m`) does.
+//! steering": chi_d = pi_p - atan(Kp y_e), eq. 12.78, with Kp = 1 / Delta, eq. 12.79); the
+//! book writes them for the course, and a heading autopilot flies psi_d = chi_d - beta, the
+//! crab angle subtracted (eq. 12.106, crab-angle compensation). ILOS and ALOS add one state
+//! that removes the steady offset a current causes (the book's integral LOS is eq. 12.108, in
+//! course form), each propagated by forward Euler at the guidance's sample time, as the
+//! reference toolbox (MSS `ILOSpsi.m`, `ALOSpsi.m`) does. MSS's headers cite the papers for
+//! ILOS (Borhaug et al. 2008) and ALOS (Fossen 2023), no book equation; the chapter-12
+//! numbers are those of NTNU's TTK4190 course code written against Fossen (2021).
 
 use super::config::SteeringLaw;
 
@@ -33,7 +38,7 @@ impl Steering {
         match self.law {
             SteeringLaw::Los => 0.0,
             SteeringLaw::Ilos => (self.gain * state.estimate / self.lookahead).atan(),
-            SteeringLaw::Alos => state.estimate,
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => state.estimate,
         }
     }
 
@@ -45,7 +50,7 @@ impl Steering {
             SteeringLaw::Los => 0.0,
             SteeringLaw::Ilos if self.gain > 0.0 => self.lookahead * crab.tan() / self.gain,
             SteeringLaw::Ilos => 0.0,
-            SteeringLaw::Alos => crab,
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => crab,
         };
         SteeringState { estimate }
     }
@@ -53,18 +58,25 @@ impl Steering {
     /// The desired heading relative to the leg's azimuth, `psi_los - pi_p` (rad), for the
     /// cross-track error `y_e` (m); then the law's state advanced by `h` (s).
     ///
-    /// - LOS: `-atan(y_e / Delta)`.
-    /// - ILOS (Borhaug, Pavlov & Pettersen 2008, the book's integral LOS):
+    /// - LOS: `-atan(y_e / Delta)` (Fossen 2021, eqs. 12.78-12.79, as heading: no crab).
+    /// - ILOS (Borhaug, Pavlov & Pettersen 2008, as MSS `ILOSpsi.m`; the book's integral LOS,
+    ///   Fossen 2021 eq. 12.108, is its course form with Ki = kappa Kp):
     ///   `-atan((y_e + kappa y_int) / Delta)`, with
     ///   `y_int' = Delta y_e / (Delta^2 + (y_e + kappa y_int)^2)`, whose bounded rate keeps the
     ///   integral from winding up far from the path.
-    /// - ALOS (Fossen 2023, IEEE TCST 31(6)): `-beta_hat - atan(y_e / Delta)`, with
+    /// - ALOS (Fossen 2023, IEEE TCST 31(6), as MSS `ALOSpsi.m`; Fossen 2021 eq. 12.106's
+    ///   crab-angle compensation, the crab angle adapted): `-beta_hat - atan(y_e / Delta)`, with
     ///   `beta_hat' = gamma Delta y_e / sqrt(Delta^2 + y_e^2)`: the crab angle estimated from
     ///   the cross-track error alone, without measuring the sway velocity.
+    /// - DVL-fed ALOS: `-beta_m - beta_hat - atan(y_e / Delta)`, `beta_m` the crab angle
+    ///   measured (`measured`, rad: atan2(v, u) over the ground), beta_hat adapted as ALOS's on
+    ///   what the measurement leaves. Through the water a DVL would miss the current's part of
+    ///   the crab angle (the part that flips sign on a lawnmower's return legs); bottom-locked
+    ///   it measures the course over the ground less the heading, the whole crab angle.
     ///
     /// The state is held (not advanced) when `adapt` is false.
     #[inline]
-    pub fn step(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool) -> f64 {
+    pub fn step(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool, measured: f64) -> f64 {
         let d = self.lookahead;
         let h = if adapt { h } else { 0.0 };
         match self.law {
@@ -75,8 +87,9 @@ impl Steering {
                 state.estimate += h * d * y_e / (d * d + shifted * shifted);
                 out
             }
-            SteeringLaw::Alos => {
-                let out = -state.estimate - (y_e / d).atan();
+            SteeringLaw::Alos | SteeringLaw::AlosDvl => {
+                let beta_m = if self.law == SteeringLaw::AlosDvl { measured } else { 0.0 };
+                let out = -beta_m - state.estimate - (y_e / d).atan();
                 state.estimate += h * self.gain * d * y_e / d.hypot(y_e);
                 out
             }
