@@ -27,10 +27,10 @@ pub mod vehicle;
 
 pub use batch::{run_batch, run_batch_with, run_each, run_system_batch_with};
 pub use config::{
-    ActuatorConfig, AntiWindup, BaselineChannelConfig, BaselineLaw, ChannelConfig, Defuzzifier, Discretization,
-    Disturbance, EstimatorConfig, EstimatorKind, GainConfig, InstrumentConfig, LawConfig, MetricsConfig, NominalConfig,
-    PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SensorConfig, SimConfig, SolverConfig, SurfaceConfig,
-    SurfaceKind, Switching, SystemChannel, SystemConfig, TunerConfig, MAX_SETS,
+    ActuatorConfig, AntiWindup, BaselineChannelConfig, BaselineEstimation, BaselineLaw, ChannelConfig, Defuzzifier,
+    Discretization, Disturbance, EstimatorConfig, EstimatorKind, GainConfig, InstrumentConfig, LawConfig,
+    MetricsConfig, NominalConfig, PlantConfig, PlantSpec, Profile, RecordConfig, Reference, SensorConfig, SimConfig,
+    SolverConfig, SurfaceConfig, SurfaceKind, Switching, SystemChannel, SystemConfig, TunerConfig, MAX_SETS,
 };
 pub use dynamics::Dynamics;
 pub use error::{Error, RecordFields, Result, Segment};

@@ -53,6 +53,19 @@ class BaselineChannel:
         The autopilot's sample time T (s), a whole multiple of the run's ``dt``.
     name : str, optional
         Label of the channel (default: the kind).
+    sensors : frsmc.SensorSuite, optional
+        The instruments it reads, on the states of ``plant``, each at its own rate, as an
+        FRSMC :class:`VehicleChannel` reads them (docs/estimation.md). Without them the
+        autopilot reads the vehicle's states exactly, as the reference implementation does.
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
+        What the autopilot reads of ``sensors`` (default ``"raw"``: the latest readings).
+    plant : frsmc.vehicles.VehiclePlant, optional
+        The linear block the estimator works on (its design model), with the names of its
+        states: the steering block (v, r, psi) for heading, the diving block (q, theta, z)
+        for depth; required with ``sensors`` (:func:`baseline_scenario` fills it in from
+        the trim). The autopilot reads each of its states that the block holds (psi and r;
+        z, theta and q) from the estimate. The depth autopilot's heave velocity ``w`` is
+        not a state of the diving block and stays exact, which favours the baseline.
 
     Notes
     -----
@@ -69,6 +82,9 @@ class BaselineChannel:
     autopilot: BaselineAutopilot = field(default_factory=BaselineAutopilot)
     sample_time: float = 0.02
     name: str | None = None
+    sensors: Any = None
+    estimator: Any = None
+    plant: Any = None
 
     def __post_init__(self) -> None:
         if self.kind not in BASELINE_KINDS:
@@ -101,7 +117,20 @@ class BaselineChannel:
             ``(states, input, output, name)``.
         """
         k = BASELINE_KINDS[self.kind]
-        return k["states"], k["input"], k["output"], self.name or self.kind
+        states = k["states"] if self.sensors is None else self._block(where).states
+        return tuple(states), k["input"], k["output"], self.name or self.kind
+
+    def _block(self, where: str) -> Any:
+        """The estimator's block, checked to name its states."""
+        states = getattr(self.plant, "states", ())
+        if self.plant is None or isinstance(states, str) or not states:
+            raise ConfigError(
+                f"{where}.plant: the estimator of a baseline channel with sensors needs its "
+                f"linear block with the names of its states (linearize(vehicle, trim)."
+                f"{'steering' if self.kind == 'heading' else 'diving'}()), got {self.plant!r}",
+                field=f"{where}.plant",
+            )
+        return self.plant
 
     def to_config(self, where: str, trim: Trim, limits: np.ndarray) -> dict[str, Any]:
         """The core's ``channels[i]`` entry (``kind = "baseline_depth"`` or
@@ -126,11 +155,48 @@ class BaselineChannel:
         ConfigError
             A set point or sample time that is not a finite number.
         """
-        return {
+        out = {
             "kind": f"baseline_{self.kind}",
             "gains": self.autopilot.to_config()[self.kind],
             "setpoint": _is_finite(f"{where}.setpoint", self.setpoint),
             "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
+        }
+        return out | self._estimation_config(where, trim.vehicle)
+
+    def _estimation_config(self, where: str, vehicle: str) -> dict[str, Any]:
+        """The core's ``states``, ``nominal`` and ``estimator`` of a channel with sensors
+        (none without)."""
+        if self.sensors is None:
+            for key in ("estimator", "plant"):
+                if getattr(self, key) is not None:
+                    raise ConfigError(
+                        f"{where}.{key}: needs the instruments it reads ({where}.sensors), got "
+                        f"{getattr(self, key)!r} without them",
+                        field=f"{where}.{key}",
+                    )
+            return {}
+        from .. import _coerce
+        from ..estimators import estimator_config
+        from .scenario import _state_index
+
+        block = self._block(where)
+        a = _coerce.array(block.A_nominal, f"{where}.plant.A", ndim=2)
+        b = _coerce.array(block.b, f"{where}.plant.b", ndim=1)
+        c = _coerce.array(block.c, f"{where}.plant.c", ndim=1)
+        states = tuple(map(str, block.states))
+        return {
+            "states": [_state_index(s, f"{where}.plant.states", vehicle) for s in states],
+            "nominal": {"a": a.tolist(), "b": b.tolist(), "c": c.tolist()},
+            "estimator": estimator_config(
+                "raw" if self.estimator is None else self.estimator,
+                self.sensors,
+                states,
+                a,
+                b,
+                c,
+                f"{where}.estimator",
+                f"{where}.sensors",
+            ),
         }
 
 
@@ -146,6 +212,9 @@ def baseline_scenario(
     autopilot: BaselineAutopilot | None = None,
     sample_time: float = 0.02,
     dt: float = 0.01,
+    sensors: Any = None,
+    estimator: Any = None,
+    blocks: dict[str, Any] | None = None,
     **settings: Any,
 ) -> VehicleScenario:
     """A :class:`VehicleScenario` flown by the baseline autopilot: its heading channel
@@ -174,6 +243,15 @@ def baseline_scenario(
         Autopilot sample time (s).
     dt : float, default 0.01
         RK4 step (s).
+    sensors : frsmc.SensorSuite, optional
+        The instruments both channels read (:class:`BaselineChannel`); default none, the
+        states read exactly.
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
+        What they read of ``sensors`` (default ``"raw"``).
+    blocks : dict, optional
+        The estimators' blocks, ``{"heading": ..., "depth": ...}``; default the steering and
+        diving blocks linearised at ``trim`` (``vehicle`` without its current, as
+        :func:`frsmc.vehicles.design_autopilot` designs).
     **settings
         Other :class:`VehicleScenario` fields (``record_every=``, ``settling_band=``, ``name=``).
 
@@ -202,8 +280,18 @@ def baseline_scenario(
     from .scenario import VehicleScenario
 
     ap = BaselineAutopilot() if autopilot is None else autopilot
+    if sensors is not None and blocks is None:
+        blocks = _default_blocks(vehicle, trim)
     channels = [
-        BaselineChannel(kind, value, ap, sample_time)
+        BaselineChannel(
+            kind,
+            value,
+            ap,
+            sample_time,
+            sensors=sensors,
+            estimator=estimator,
+            plant=None if sensors is None else (blocks or {}).get(kind),
+        )
         for kind, value in (("heading", heading), ("depth", depth))
         if value is not None
     ]
@@ -212,3 +300,18 @@ def baseline_scenario(
     return VehicleScenario(
         vehicle, trim, channels, t_final=t_final, dt=dt, rpm=rpm, x0=x0, **settings
     )
+
+
+def _default_blocks(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
+    """The steering and diving blocks at ``trim``, of ``vehicle`` without its current."""
+    import warnings
+
+    from ..errors import FrsmcWarning
+    from .linearize import linearize
+
+    still = type(vehicle)(**{**vehicle.parameters(), "current_speed": 0.0})
+    lin = linearize(still, trim)
+    with warnings.catch_warnings():
+        # the steering block's slow sway zero (docs/vehicles.md) does not concern a filter
+        warnings.simplefilter("ignore", FrsmcWarning)
+        return {"heading": lin.steering(), "depth": lin.diving()}

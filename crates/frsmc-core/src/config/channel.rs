@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use serde::de::{value::MapDeserializer, Error as _};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use super::{ChannelConfig, LawConfig, NominalConfig, Reference, SurfaceConfig};
+use super::{ChannelConfig, EstimatorConfig, LawConfig, NominalConfig, Reference, SurfaceConfig};
 use crate::autopilot::{DepthPidConfig, HeadingSmcConfig};
 
 /// One channel of a [`super::SystemConfig`].
@@ -88,6 +88,23 @@ pub struct BaselineChannelConfig {
     pub setpoint: f64,
     /// Sample time T (s), a whole multiple of `solver.dt`.
     pub sample_time: f64,
+    /// What it reads the vehicle through: `None`, the plant's states themselves (as the
+    /// reference implementation does).
+    pub estimation: Option<BaselineEstimation>,
+}
+
+/// A baseline channel's instruments and estimator, on a linear block of the vehicle (the
+/// filter's design model, as an FRSMC channel's `nominal`): its law reads each state of the
+/// block from the estimate, and the states it reads outside the block from the plant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineEstimation {
+    /// The block's states (plant indices), in its model's order.
+    pub states: Vec<usize>,
+    /// The block's model about the trim (`c` is its output row, checked like an FRSMC
+    /// channel's; the filter does not read it).
+    pub nominal: NominalConfig,
+    /// The instruments and the estimator.
+    pub estimator: EstimatorConfig,
 }
 
 impl BaselineChannelConfig {
@@ -127,6 +144,7 @@ struct RawChannel {
     law: Option<LawConfig>,
     reference: Option<Reference>,
     gains: Option<BTreeMap<String, f64>>,
+    estimator: Option<EstimatorConfig>,
     setpoint: Option<f64>,
     sample_time: Option<f64>,
 }
@@ -148,6 +166,7 @@ impl<'de> Deserialize<'de> for SystemChannel {
             Kind::Frsmc => {
                 let foreign = [
                     ("gains", r.gains.is_some()),
+                    ("estimator", r.estimator.is_some()),
                     ("setpoint", r.setpoint.is_some()),
                     ("sample_time", r.sample_time.is_some()),
                 ];
@@ -169,18 +188,36 @@ impl<'de> Deserialize<'de> for SystemChannel {
             kind => {
                 let foreign = [
                     ("input", r.input.is_some()),
-                    ("states", r.states.is_some()),
-                    ("nominal", r.nominal.is_some()),
                     ("surface", r.surface.is_some()),
                     ("law", r.law.is_some()),
                     ("reference", r.reference.is_some()),
                 ];
                 if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
                     return Err(D::Error::custom(format!(
-                        "`{key}` is a key of an FRSMC channel; a baseline channel has gains, setpoint and \
-                         sample_time (its fin is given by its kind)"
+                        "`{key}` is a key of an FRSMC channel; a baseline channel has gains, setpoint, \
+                         sample_time and, to read instruments, states, nominal and estimator (its fin is \
+                         given by its kind)"
                     )));
                 }
+                let estimation = match (r.states, r.nominal, r.estimator) {
+                    (None, None, None) => None,
+                    (Some(states), Some(nominal), Some(estimator)) => {
+                        Some(BaselineEstimation { states, nominal, estimator })
+                    }
+                    (states, nominal, _) => {
+                        let missing = if states.is_none() {
+                            "states"
+                        } else if nominal.is_none() {
+                            "nominal"
+                        } else {
+                            "estimator"
+                        };
+                        return Err(D::Error::custom(format!(
+                            "a baseline channel reads instruments with states, nominal and estimator together: \
+                             `{missing}` is missing"
+                        )));
+                    }
+                };
                 let law = if kind == Kind::BaselineDepth {
                     BaselineLaw::Depth(gains(r.gains)?)
                 } else {
@@ -190,6 +227,7 @@ impl<'de> Deserialize<'de> for SystemChannel {
                     law,
                     setpoint: required(r.setpoint, "setpoint")?,
                     sample_time: r.sample_time.unwrap_or_else(default_sample_time),
+                    estimation,
                 }))
             }
         }
@@ -209,6 +247,12 @@ struct BaselineWire<'a> {
     gains: GainsRef<'a>,
     setpoint: f64,
     sample_time: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    states: Option<&'a [usize]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nominal: Option<&'a NominalConfig>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    estimator: Option<&'a EstimatorConfig>,
 }
 
 impl Serialize for SystemChannel {
@@ -220,7 +264,17 @@ impl Serialize for SystemChannel {
                     BaselineLaw::Depth(g) => (Kind::BaselineDepth, GainsRef::Depth(g)),
                     BaselineLaw::Heading(g) => (Kind::BaselineHeading, GainsRef::Heading(g)),
                 };
-                BaselineWire { kind, gains, setpoint: b.setpoint, sample_time: b.sample_time }.serialize(s)
+                let e = b.estimation.as_ref();
+                BaselineWire {
+                    kind,
+                    gains,
+                    setpoint: b.setpoint,
+                    sample_time: b.sample_time,
+                    states: e.map(|e| e.states.as_slice()),
+                    nominal: e.map(|e| &e.nominal),
+                    estimator: e.map(|e| &e.estimator),
+                }
+                .serialize(s)
             }
         }
     }

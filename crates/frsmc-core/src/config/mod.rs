@@ -21,7 +21,7 @@ mod reference;
 mod surface;
 mod tuner;
 
-pub use channel::{BaselineChannelConfig, BaselineLaw, SystemChannel};
+pub use channel::{BaselineChannelConfig, BaselineEstimation, BaselineLaw, SystemChannel};
 pub use disturbance::{Disturbance, Profile};
 pub use estimator::{EstimatorConfig, EstimatorKind, InstrumentConfig};
 pub use law::{

@@ -2,8 +2,12 @@
 //! plane) or the heading autopilot ([`HeadingSmc`], rudder) of [`crate::autopilot`], sampled
 //! every T with its command held in between (zero-order hold), next to FRSMC channels on the
 //! same vehicle plant, the same RK4, recording, metrics and checks. The states it reads are
-//! named by the vehicle's [`Roles`], read from the plant state directly (its four reads do not
-//! fit the channel's NC-state measurement stage, so it has no sensor or estimator yet).
+//! named by the vehicle's [`Roles`]. Without instruments it reads them from the plant state
+//! directly, as the reference implementation does. With them (`BaselineEstimation`: a linear
+//! block of the vehicle, its instruments and an estimator, the stages an FRSMC channel has) it
+//! reads each of its states that the block holds from the estimate, and the others from the
+//! plant: the depth autopilot's heave velocity `w` is not a state of the diving block
+//! `(q, theta, z)`, so it stays exact, which favours the baseline (docs/estimation.md).
 //!
 //! The plant is written about the trim (deviation coordinates, [`crate::vehicle::VehiclePlant`]);
 //! the autopilots work on the absolute state and give an absolute fin command, so the channel
@@ -59,6 +63,9 @@ pub(crate) struct BaselineAutopilot {
     initial: BaselineState,
     /// The states its law reads: depth (z, theta, w, q), heading (psi, r, unused, unused).
     reads: [usize; 4],
+    /// Where each of `reads` is in the estimate, when the channel has an estimator and its
+    /// block holds that state.
+    slots: [Option<usize>; 4],
     /// The trim state at `reads` (and at `output`), added to the plant's state to give the
     /// autopilot the absolute one.
     x_trim: [f64; 4],
@@ -120,6 +127,7 @@ impl BaselineAutopilot {
             output,
             initial,
             reads,
+            slots: [None; 4],
             x_trim: reads.map(|k| frame.state[k]),
             output_trim: frame.state[output],
             u_trim: frame.command[input],
@@ -127,6 +135,12 @@ impl BaselineAutopilot {
             setpoint: cfg.setpoint - frame.state[output],
             sample_time,
         })
+    }
+
+    /// Reads the states of the estimator's block (`states`, plant indices in the block's
+    /// order) from its estimate.
+    pub(crate) fn read_estimate_of(&mut self, states: &[usize]) {
+        self.slots = self.reads.map(|k| states.iter().position(|&s| s == k));
     }
 
     /// The sample period T.
@@ -162,14 +176,25 @@ impl BaselineAutopilot {
     /// `u` is the command's deviation from the trim command, after the fin's stop;
     /// `u_nominal` the autopilot's command before the stop (also a deviation); `sigma` the
     /// heading autopilot's sliding variable (0 for depth); `u_switch` and `k` are 0.
+    /// `estimate`: the estimator's estimate of its block at this sample, when the channel
+    /// has one.
     #[inline]
-    pub(crate) fn grid<const N: usize>(&self, run: &mut BaselineRun, x: &SVector<f64, N>, at_sample: bool) -> Signals {
+    pub(crate) fn grid<const N: usize, const NC: usize>(
+        &self,
+        run: &mut BaselineRun,
+        x: &SVector<f64, N>,
+        at_sample: bool,
+        estimate: Option<&SVector<f64, NC>>,
+    ) -> Signals {
         let BaselineRun { ctl, held } = run;
         let y = x[self.output];
         match held {
             Some(s) if !at_sample => Signals { y, ..*s },
             _ => {
-                let a = |k: usize| x[self.reads[k]] + self.x_trim[k];
+                let a = |k: usize| match (estimate, self.slots[k]) {
+                    (Some(e), Some(i)) => e[i] + self.x_trim[k],
+                    _ => x[self.reads[k]] + self.x_trim[k],
+                };
                 let t = self.sample_time;
                 let (raw, sigma) = match ctl {
                     BaselineState::Depth(d) => (d.update_from(a(0), a(1), a(2), a(3), t), 0.0),

@@ -11,7 +11,7 @@
 
 use nalgebra::SVector;
 
-use crate::config::{LawConfig, Reference, SurfaceConfig};
+use crate::config::{BaselineEstimation, LawConfig, Reference, SurfaceConfig};
 use crate::error::{finite_vec, positive, Error, Result};
 use crate::model::actuator::Actuator;
 use crate::model::baseline::BaselineAutopilot;
@@ -174,20 +174,43 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         })
     }
 
-    /// A channel of the baseline autopilot `channels[i]` (its law reads the plant by role and
-    /// clamps to the fin's travel itself; the vehicle's fin servo is a plant state).
-    pub(crate) fn baseline(law: BaselineAutopilot, i: usize) -> Self {
-        Channel {
+    /// A channel of the baseline autopilot `channels[i]` (its law clamps to the fin's travel
+    /// itself; the vehicle's fin servo is a plant state). Without `estimation` its law reads
+    /// the plant by role; with it, the block's states through the instruments and the
+    /// estimator (`channels[i].states`, `channels[i].nominal`, `channels[i].estimator`), on a
+    /// plant of n states.
+    pub(crate) fn baseline(
+        mut law: BaselineAutopilot,
+        i: usize,
+        estimation: Option<&BaselineEstimation>,
+        n: usize,
+    ) -> Result<Self> {
+        let p = format!("channels[{i}]");
+        let (measurement, estimator) = match estimation {
+            None => (Measurement::identity(), Estimator::Direct),
+            Some(e) => {
+                let measurement = Measurement::<NC>::try_new(&format!("{p}.states"), &e.states, n)?;
+                check_square(&format!("{p}.nominal.a"), &e.nominal.a, NC)?;
+                finite_vec(&format!("{p}.nominal.b"), &e.nominal.b, NC)?;
+                finite_vec(&format!("{p}.nominal.c"), &e.nominal.c, NC)?;
+                let a = nalgebra::SMatrix::<f64, NC, NC>::from_fn(|r, c| e.nominal.a[r][c]);
+                let estimator =
+                    Estimator::try_new(&e.estimator, &a, &vector::<NC>(&e.nominal.b), law.sample_time(), true, &p)?;
+                law.read_estimate_of(&measurement.states);
+                (measurement, estimator)
+            }
+        };
+        Ok(Channel {
             input: law.input,
-            measurement: Measurement::identity(),
+            measurement,
             sensor: None,
-            sampling: Sampling { period: law.sample_time(), steps: 1, field: format!("channels[{i}].sample_time") },
-            estimator: Estimator::Direct,
+            sampling: Sampling { period: law.sample_time(), steps: 1, field: format!("{p}.sample_time") },
+            estimator,
             reference: ReferenceSource::Setpoint(law.setpoint()),
             law: Law::Baseline(law),
             limits: Limits::none(),
             actuator: Actuator::DIRECT,
-        }
+        })
     }
 
     /// Ties the channel to the integration step h: its sample period in steps, and the rate
@@ -208,13 +231,10 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         self.estimator.set_start(&self.measurement.measure::<N, false>(x0));
     }
 
-    /// Whether the channel measures `0..NC` in order (a baseline law reads the plant by role,
-    /// so it does not stand in the way).
+    /// Whether the channel measures `0..NC` in order (a baseline law without an estimator
+    /// reads the plant by role, and its measurement is `0..NC`, so it does not stand in the way).
     pub(crate) fn is_identity(&self) -> bool {
-        match &self.law {
-            Law::Frsmc(_) => self.measurement.is_identity(),
-            Law::Baseline(_) => true,
-        }
+        self.measurement.is_identity()
     }
 
     /// Whether the law reads y_d at RK4's mid-step (the continuous and held FRSMC laws).
@@ -291,7 +311,12 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 }
                 law.grid(ls, &self.limits, &st.limits, &xs, yd)
             }
-            LawState::Baseline(b, run) => b.grid(run, x, at_sample),
+            LawState::Baseline(b, run) => {
+                // Only a channel with instruments has an estimate of its own to read.
+                let xe = (at_sample && self.estimator.records())
+                    .then(|| self.estimator.update(&mut st.estimator, &self.measurement.measure::<N, ID>(x)));
+                b.grid(run, x, at_sample, xe.as_ref())
+            }
         };
         st.limits.limited = s.limited;
         s

@@ -312,7 +312,7 @@ pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, 
                 Channel::<NC>::try_new(&spec, N, M)?
             }
             SystemChannel::Baseline(b) => match frame {
-                Some(f) => Channel::baseline(BaselineAutopilot::try_new(b, i, f)?, i),
+                Some(f) => Channel::baseline(BaselineAutopilot::try_new(b, i, f)?, i, b.estimation.as_ref(), N)?,
                 None => {
                     return Err(Error::invalid(
                         format!("channels[{i}].kind"),
