@@ -2,7 +2,10 @@
 """Issue 20's targets on the reference manoeuvre flown on what the REMUS 100 measures:
 ``design_autopilot(sensors=REMUS100_SENSORS, estimator="kalman", seed=s)`` over 20 seeds,
 against the noise-free FRSMC run (``design_autopilot()``), each measure's median and worst.
-Also the same design read raw (no filter), and the trade-off of fin travel against settling
+Also the same design read raw (no filter); the baseline autopilot on the same instruments
+through the same filter on the same blocks with the same seeds (the targets "<= the
+baseline's" and "sooner than the baseline"), and the three settings of ``compare_autopilots``
+(exact states, raw, Kalman) side by side; and the trade-off of fin travel against settling
 as the boundary layer of the heading channel varies (``--tradeoff``, a figure).
 
 Every measure is of the **true** states (the core's metrics of the plant's output and fin):
@@ -88,6 +91,13 @@ def main() -> None:
         for s in range(1, 4)
     ]
 
+    blocks = {c.name: c.plant for c in designed.channels}
+    base = {
+        est: [measures(baseline(est, seed, blocks))[0] for seed in range(1, args.seeds + 1)]
+        for est in ("kalman", "raw")
+    }
+    base_free, _ = measures(baseline(None, None, blocks))
+
     def stat(key: str, n: str, worst=max) -> tuple[float, float]:
         v = [r[n][key] for r in runs]
         return float(np.median(v)), float(worst(v))
@@ -126,6 +136,19 @@ def main() -> None:
             f"| true {n} error after settling, RMS ({unit}) | <= {lim} | {f(med):.3g} | "
             f"{f(worst):.3g} | {'yes' if f(worst) <= lim else 'no'} |"
         )
+    for n in NAMES:
+        # per seed: FRSMC against the baseline on the same noise
+        r = [f[n]["tv"] / b[n]["tv"] for f, b in zip(runs, base["kalman"], strict=True)]
+        print(
+            f"| {n} fin total variation / the baseline's (same suite, filter, seed) | <= 1 | "
+            f"{np.median(r):.3g} | {max(r):.3g} | {'yes' if max(r) <= 1 else 'no'} |"
+        )
+    for n in NAMES:
+        d = [f[n]["settle"] - b[n]["settle"] for f, b in zip(runs, base["kalman"], strict=True)]
+        print(
+            f"| {n} settling time - the baseline's (s) | < 0 | {np.median(d):.3g} | "
+            f"{max(d):.3g} | {'yes' if max(d) < 0 else 'no'} |"
+        )
     # Core run times (the native run of the configuration, unrecorded: what the filter
     # costs, not the Python around it): the fastest of 10 alternating runs each.
     plain = fv.design_autopilot().to_config(trajectory=False)
@@ -146,8 +169,60 @@ def main() -> None:
         tv = [r[n]["tv"] / free[n]["tv"] for r in raw]
         print(f"raw readings, same design, 3 seeds: {n} fin TV {np.median(tv):.3g}x noise-free")
 
+    print()
+    print("The three settings (medians over the seeds; exact states: one run):")
+    print()
+    print(
+        "| setting | autopilot | heading fin TV (rad) | heading settling (s) "
+        "| depth fin TV (rad) | depth settling (s) |"
+    )
+    print("|---|---|---|---|---|---|")
+    raw_frsmc = [
+        measures(
+            designed.replace(
+                seed=s,
+                channels=[dataclasses.replace(c, estimator="raw") for c in designed.channels],
+            )
+        )[0]
+        for s in range(1, args.seeds + 1)
+    ]
+    rows = (
+        ("exact states", "FRSMC", [free]),
+        ("exact states", "baseline", [base_free]),
+        ("suite, raw", "FRSMC", raw_frsmc),
+        ("suite, raw", "baseline", base["raw"]),
+        ("suite, Kalman", "FRSMC", runs),
+        ("suite, Kalman", "baseline", base["kalman"]),
+    )
+    for setting, who, rs in rows:
+        cells = [f"{np.median([r[n][k] for r in rs]):.3g}" for n in NAMES for k in ("tv", "settle")]
+        print(f"| {setting} | {who} | " + " | ".join(cells) + " |")
+
     if args.tradeoff:
         tradeoff(args.tradeoff, free)
+
+
+def baseline(estimator: str | None, seed: int | None, blocks: dict) -> object:
+    """The baseline autopilot on the reference manoeuvre (``compare_autopilots``' run), on
+    the suite through ``estimator`` on the FRSMC channels' ``blocks`` (None: exact states)."""
+    from frsmc.vehicles.design_autopilot import REFERENCE_MANOEUVRE as m
+
+    flying = m.vehicle(None)
+    trim = fv.Remus100().trim(rpm=m.rpm)
+    noise = (
+        {}
+        if estimator is None
+        else {
+            "sensors": fv.REMUS100_SENSORS,
+            "estimator": estimator,
+            "blocks": blocks,
+            "seed": seed,
+        }
+    )
+    return fv.baseline_scenario(
+        flying, trim, depth=m.depth, heading=m.heading, t_final=m.t_final, x0=m.x0(trim),
+        rpm=m.rpm, **noise,
+    )  # fmt: skip
 
 
 def tradeoff(path: str, free: dict[str, dict[str, float]]) -> None:

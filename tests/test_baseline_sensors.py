@@ -5,6 +5,7 @@ filter moves the fins less than the raw readings; bad channels are named by thei
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 
@@ -74,9 +75,10 @@ def test_noisy_instruments_reach_the_law_and_the_filter_smooths_them(exact):
         assert tv["kalman"] < tv["raw"] / 3, (ch, tv)
         c = kalman.channel(ch)
         k = c.states.index(psi_or_z)
-        truth = kalman.x[fv.Remus100().state_names.index(psi_or_z)] - kalman.x[
-            fv.Remus100().state_names.index(psi_or_z), 0
-        ]
+        truth = (
+            kalman.x[fv.Remus100().state_names.index(psi_or_z)]
+            - kalman.x[fv.Remus100().state_names.index(psi_or_z), 0]
+        )
         err = c.x_hat[k] - (truth - truth[0])
         assert 0 < np.abs(err).max() < (0.2 if ch == "heading" else 1.0), (ch, np.abs(err).max())
 
@@ -130,3 +132,45 @@ def test_bad_channels_are_named(kw, field):
     with pytest.raises(ConfigError) as e:
         frsmc.simulate(s)
     assert e.value.field == field, str(e.value)
+
+
+def test_compare_autopilots_gives_both_the_same_instruments_and_filter():
+    from frsmc.studies import compare_autopilots
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrsmcWarning)
+        c = compare_autopilots(sensors=fv.REMUS100_SENSORS, seed=2)
+    for run in (c.frsmc, c.baseline):
+        for ch in ("heading", "depth"):
+            assert run.channel(ch).x_hat is not None
+    # the same blocks, estimator and seed in both
+    assert c.baseline.scenario.seed == c.scenario.seed == 2
+    for f, b in zip(c.scenario.channels, c.baseline.scenario.channels, strict=True):
+        assert b.plant is f.plant and b.sensors is f.sensors
+        assert type(frsmc.estimators.as_estimator(b.estimator)) is type(f.estimator)
+    assert "through Kalman" in repr(c)
+    with pytest.raises(ConfigError, match="seed"):
+        compare_autopilots(seed=2)
+
+
+def test_the_comparison_figure_on_sensors_draws_true_and_estimated():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from frsmc.studies import compare_autopilots, plot_comparison_sensors
+
+    m = dataclasses.replace(fv.REFERENCE_MANOEUVRE, t_final=20.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrsmcWarning)
+        c = compare_autopilots(m, sensors=fv.REMUS100_SENSORS, seed=1)
+    fig = plot_comparison_sensors(c)
+    top = fig.axes[0]
+    labels = [line.get_label() for line in top.lines]
+    assert labels[:4] == ["FRSMC estimate", "FRSMC true", "baseline estimate", "baseline true"]
+    est = top.lines[0].get_ydata()
+    true = top.lines[1].get_ydata()
+    assert 0 < np.abs(est - true).max() < 1.0  # degrees: the estimate is close, not the truth
+    plt.close(fig)
+    with pytest.raises(ConfigError, match="exact states"):
+        plot_comparison_sensors(compare_autopilots(m))

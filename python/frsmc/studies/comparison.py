@@ -116,6 +116,10 @@ def fly_baseline(
     sample_time: float = 0.02,
     dt: float = 0.01,
     record_every: int = 2,
+    sensors: Any = None,
+    estimator: Any = None,
+    seed: Any = None,
+    blocks: dict[str, Any] | None = None,
 ) -> tuple[VehicleResult, dict[str, dict[str, float]]]:
     """The baseline autopilot on a manoeuvre, as channels of a :class:`VehicleScenario`
     (:func:`frsmc.vehicles.baseline_scenario`) run by :func:`frsmc.simulate`: RK4 at ``dt``,
@@ -139,6 +143,15 @@ def fly_baseline(
         RK4 step (s).
     record_every : int, default 2
         Recording decimation (2: at the autopilot's samples; the metrics use every step).
+    sensors : frsmc.SensorSuite, optional
+        The instruments the autopilots read (default: none, the states exactly).
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
+        What they read of ``sensors`` (default ``"raw"``).
+    seed : int, optional
+        Seed of the instruments' noise.
+    blocks : dict, optional
+        The estimators' blocks, ``{"heading": ..., "depth": ...}`` (default: the steering and
+        diving blocks at ``trim``, :func:`frsmc.vehicles.baseline_scenario`).
 
     Returns
     -------
@@ -161,6 +174,10 @@ def fly_baseline(
         dt=dt,
         record_every=record_every,
         name="baseline",
+        sensors=sensors,
+        estimator=estimator,
+        blocks=blocks,
+        **({} if seed is None else {"seed": seed}),
     )
     result = run_system(scenario, {})
     return result, comparison_metrics(result)
@@ -273,8 +290,19 @@ class AutopilotComparison:
         return (
             f"AutopilotComparison: {m.depth:g} m, {math.degrees(m.heading):g} deg at "
             f"{m.rpm:g} rpm, {m.t_final:g} s, current {m.current_speed:g} m/s towards "
-            f"{math.degrees(m.current_direction):g} deg, from {m.start}"
+            f"{math.degrees(m.current_direction):g} deg, from {m.start}, on {self.reading}"
         )
+
+    @property
+    def reading(self) -> str:
+        """What the autopilots read: ``"the exact states"``, or ``"instruments through
+        Kalman"`` (the FRSMC channels' estimator; the baseline's is the same in a
+        comparison made by :func:`compare_autopilots`)."""
+        if all(getattr(c, "sensors", None) is None for c in self.scenario.channels):
+            return "the exact states"
+        est = {getattr(c, "estimator", None) for c in self.scenario.channels}
+        names = {e if isinstance(e, str) else type(e).__name__ for e in est if e is not None}
+        return f"instruments through {', '.join(sorted(names)) or 'Raw'}"
 
     def __repr__(self) -> str:
         rows = self.table()
@@ -298,8 +326,21 @@ def compare_autopilots(
     frsmc: VehicleScenario | None = None,
     baseline: BaselineAutopilot | None = None,
     vehicle: Remus100 | None = None,
+    sensors: Any = None,
+    estimator: Any = "kalman",
+    seed: Any = None,
 ) -> AutopilotComparison:
-    """Flies the FRSMC autopilot and the baseline through one manoeuvre and scores both.
+    """Flies the FRSMC autopilot and the baseline through one manoeuvre and scores both,
+    like with like: both on the exact states (the default), or both on the same instruments
+    through the same estimator on the same blocks, with the same noise (``sensors=``).
+
+    The three settings of docs/estimation.md: ``compare_autopilots()`` (exact states),
+    ``compare_autopilots(sensors=REMUS100_SENSORS, estimator="raw", seed=1)`` (the
+    instruments' latest readings) and ``compare_autopilots(sensors=REMUS100_SENSORS,
+    seed=1)`` (the Kalman filter). FRSMC is then ``design_autopilot(sensors=...,
+    estimator=..., seed=...)``, the noise-aware design; the baseline keeps its published
+    gains and reads the same instruments through the same estimator, on the FRSMC
+    channels' blocks. Every metric is of the true states.
 
     Parameters
     ----------
@@ -311,6 +352,14 @@ def compare_autopilots(
         The baseline's gains (default: the published ones).
     vehicle : Remus100, optional
         The vehicle (default: the REMUS 100), carrying the manoeuvre's current.
+    sensors : frsmc.SensorSuite, optional
+        The instruments both read (``frsmc.vehicles.REMUS100_SENSORS``); default none.
+        With ``frsmc=`` given, that scenario flies as it is and only the baseline is given
+        these instruments: give the FRSMC channels the same ones for a like comparison.
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, default "kalman"
+        What both read of ``sensors`` (ignored without them).
+    seed : int, optional
+        Seed of the instruments' noise, the same for both runs.
 
     Returns
     -------
@@ -328,8 +377,14 @@ def compare_autopilots(
             f"manoeuvre: expected a frsmc.vehicles.Manoeuvre, got {type(manoeuvre).__name__}",
             field="manoeuvre",
         )
+    if sensors is None and seed is not None:
+        raise ConfigError(
+            f"seed: seeds the instruments' noise (sensors=), got seed={seed!r} without them",
+            field="seed",
+        )
     if frsmc is None:
-        frsmc = design_autopilot(vehicle, manoeuvre=manoeuvre)
+        noise = {"sensors": sensors, "estimator": estimator, "seed": seed}
+        frsmc = design_autopilot(vehicle, manoeuvre=manoeuvre, **({} if sensors is None else noise))
     elif not isinstance(frsmc, VehicleScenario):
         raise ConfigError(
             f"frsmc: expected a VehicleScenario (design_autopilot(...)), got "
@@ -359,6 +414,12 @@ def compare_autopilots(
         sample_time=frsmc.channels[0].sample_time,
         dt=frsmc.dt,
         record_every=frsmc.record_every,
+        sensors=sensors,
+        estimator=None if sensors is None else estimator,
+        seed=None if sensors is None else frsmc.seed if seed is None else seed,
+        blocks=None
+        if sensors is None
+        else {n: c.plant for n, c in zip(frsmc.channel_names, frsmc.channels, strict=True)},
     )
     return AutopilotComparison(
         manoeuvre=manoeuvre,

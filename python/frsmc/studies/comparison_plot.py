@@ -12,7 +12,7 @@ import numpy as np
 from .._optional import require
 from ..vehicles.model import STATE_NAMES
 
-__all__ = ["plot_comparison", "plot_comparison_path"]
+__all__ = ["plot_comparison", "plot_comparison_path", "plot_comparison_sensors"]
 
 _I = {name: i for i, name in enumerate(STATE_NAMES)}
 _FRSMC, _BASE = "C0", "C1"
@@ -197,5 +197,90 @@ def plot_comparison_path(comparison: Any, *, fig: Any = None) -> Any:
     a.set_title(
         f"paths over {m.t_final:g} s in the current ({m.current_speed:g} m/s towards "
         f"{np.degrees(m.current_direction):g} deg); dots: the ends"
+    )
+    return fig
+
+
+def _estimated(run: Any, channel: str, state: str) -> Any:
+    """The estimate of ``state`` that ``channel``'s law read, absolute (None without one)."""
+    ch = run.channel(channel)
+    if ch.x_hat is None or state not in ch.states:
+        return None
+    return ch.x_hat[ch.states.index(state)] + run.scenario.trim.state[_I[state]]
+
+
+def plot_comparison_sensors(comparison: Any, *, fig: Any = None) -> Any:
+    """FRSMC and the baseline on instruments: the true heading and depth with the estimate
+    each autopilot's law read, the errors of the estimates, and the fins, on a 3 x 2 grid.
+
+    Parameters
+    ----------
+    comparison : AutopilotComparison
+        From ``compare_autopilots(sensors=...)`` (both autopilots on the same instruments
+        and estimator).
+    fig : matplotlib.figure.Figure, optional
+        Where to draw (empty); a new pyplot figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ConfigError
+        A comparison on the exact states (there is no estimate to draw).
+    """
+    require("matplotlib", "plot_comparison_sensors()")
+    from ..errors import ConfigError
+
+    f, b = _runs(comparison)
+    if _estimated(f, "heading", "psi") is None or _estimated(b, "heading", "psi") is None:
+        raise ConfigError(
+            "comparison: plot_comparison_sensors() draws the estimates of a comparison on "
+            "instruments (compare_autopilots(sensors=...)), got one on the exact states",
+            field="comparison",
+        )
+    m = comparison.manoeuvre
+    fig = _figure(fig, (12.0, 9.0), "plot_comparison_sensors()")
+    ax = fig.subplots(3, 2, sharex=True)
+    panels: list[tuple[str, str, float, str, Any]] = [
+        ("heading", "psi", m.heading, "deg", _degrees),
+        ("depth", "z", m.depth, "m", _metres),
+    ]
+    for col, (ch, state, sp, unit, scale) in enumerate(panels):
+        top, err = ax[0, col], ax[1, col]
+        for run, who, color in ((f, "FRSMC", _FRSMC), (b, "baseline", _BASE)):
+            est = _estimated(run, ch, state)
+            top.plot(run.t, scale(est), lw=0.6, color=color, alpha=0.5, label=f"{who} estimate")
+            top.plot(run.t, scale(run.x[_I[state]]), color=color, label=f"{who} true")
+            err.plot(
+                run.t,
+                scale(est - run.x[_I[state]]),
+                lw=0.6,
+                color=color,
+                alpha=0.8,
+                label=f"{who}",
+            )
+        top.axhline(scale(sp), color="k", lw=0.6, ls=":", label="set point")
+        top.set_ylabel(f"{ch} {state} ({unit})")
+        err.set_ylabel(f"{state} estimate - true ({unit})")
+        if state == "z":
+            top.invert_yaxis()
+        top.legend(fontsize="small")
+        err.legend(fontsize="small")
+    for col, fin in enumerate(("delta_r", "delta_s")):
+        a = ax[2, col]
+        for run, who, style, color in ((b, "baseline", "-", _BASE), (f, "FRSMC", "-", _FRSMC)):
+            a.plot(run.t, np.degrees(run.x[_I[fin]]), style, lw=0.7, color=color, label=who)
+        a.set_ylabel(f"{'rudder' if fin == 'delta_r' else 'stern plane'} {fin} (deg)")
+        a.set_xlabel("time t (s)")
+        a.legend(fontsize="small")
+    for row in ax:
+        for a in row:
+            a.grid(True, alpha=0.3)
+    fig.suptitle(
+        f"FRSMC vs baseline, both on {comparison.reading}: "
+        f"{m.depth:g} m and {np.degrees(m.heading):g} deg at {m.rpm:g} rpm, seed "
+        f"{comparison.scenario.seed}"
     )
     return fig
