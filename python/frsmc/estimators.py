@@ -272,3 +272,60 @@ def estimator_config(
     if isinstance(est, Complementary):
         out["crossover"] = [est.frequency(states[i["state"]], where) for i in instruments]
     return out
+
+
+def loop_estimator_config(scenario: Any) -> dict[str, Any]:
+    """The single loop's ``law.estimator`` entry, from a :class:`frsmc.Scenario`'s
+    ``sensors`` and ``estimator``: the instruments on the plant's named states
+    (``state_names``) and the estimator on its nominal model (``A_nominal``, ``b``, ``c``),
+    as a vehicle channel's on its block. Empty without ``sensors``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The loop.
+
+    Returns
+    -------
+    dict
+        ``{"estimator": {...}}`` or ``{}``.
+
+    Raises
+    ------
+    ConfigError
+        An estimator without sensors, sensors together with ``noise_std``, or a bad suite
+        (an instrument on a state the plant does not have is refused, one it does not read
+        warned of).
+    """
+    s = scenario
+    if s.sensors is None:
+        if s.estimator is not None:
+            raise ConfigError(
+                f"estimator: needs the instruments it reads (sensors), got {s.estimator!r} "
+                "without them",
+                field="estimator",
+            )
+        return {}
+    if s.noise_std is not None:
+        raise ConfigError(
+            "noise_std: give the per-state noise or the sensors, not both", field="noise_std"
+        )
+    if not isinstance(s.sensors, SensorSuite):
+        raise ConfigError(
+            f"sensors: expected a frsmc.SensorSuite, got {type(s.sensors).__name__}",
+            field="sensors",
+        )
+    states = tuple(s.state_names)
+    s.sensors.check_states(states, states, "sensors")
+    p = s.plant
+    cfg = estimator_config(
+        "raw" if s.estimator is None else s.estimator,
+        s.sensors,
+        states,
+        p.A_nominal,
+        p.b,
+        p.c,
+        "estimator",
+        "sensors",
+    )
+    return {"estimator": cfg}

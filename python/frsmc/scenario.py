@@ -97,6 +97,12 @@ class Scenario(System):
         Labels for plots and tables.
     sources : mapping of str to str
         Where each default came from (the paper, or our choice and why).
+    sensors : frsmc.SensorSuite, optional
+        Instruments on the plant's named states (``frsmc.Sensor(state, ...)``, by
+        ``state_names``), each at its own rate (``sampled=True`` only; instead of
+        ``noise_std``; docs/estimation.md).
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
+        What the law reads of ``sensors`` (default ``"raw"``), on the nominal model.
     tuner, k0, k_min, k_max : optional
         The old spellings of ``gain=FuzzyGain(tuner=..., k0=..., k_min=..., k_max=...)``;
         refused when the gain is not fuzzy (they would be ignored).
@@ -166,6 +172,8 @@ class Scenario(System):
     input_unit: str = ""
     output_name: str = "y"
     sources: Mapping[str, str] = field(default_factory=dict)
+    sensors: Any = None
+    estimator: Any = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.plant, Plant) and _coerce.is_state_space(self.plant):
@@ -659,6 +667,9 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
     }
     for row in SETTINGS:
         _put(config, row.core, _value(row.kind, getattr(s, row.python), row.python))
+    from .estimators import loop_estimator_config  # instruments and estimator, if any
+
+    config["law"].update(loop_estimator_config(s))
     return config
 
 

@@ -119,6 +119,7 @@ PARTS: tuple[Row, ...] = (
     Row("gain", "law.gain", "controller.gain"),
     Row("switching.phi", "law.switching.boundary_layer", "controller.boundary_layer"),
     Row("switching", "law.switching", "controller.switching"),
+    Row("estimator", "law.estimator", "estimator"),
     Row("reference", "reference", "reference"),
     Row("disturbances", "disturbances", "disturbances"),
     # The memory-limit error names the whole record; the setting to change is the decimation.
@@ -141,6 +142,7 @@ CHANNEL_PARTS: tuple[Row, ...] = (
     Row("gain", "law.gain", "controller.gain"),
     Row("switching.phi", "law.switching.boundary_layer", "controller.boundary_layer"),
     Row("switching", "law.switching", "controller.switching"),
+    Row("estimator", "law.estimator", "estimator"),
     Row("autopilot", "gains", "gains"),
 )
 

@@ -94,21 +94,16 @@ def filter_statistics(
 ) -> dict[str, Any]:
     """The core's design of the channel's filter on its block (``p_post``, ``d``, ``phi``,
     ``gamma``); ``ConfigError`` when the block cannot be estimated from ``sensors``."""
-    cfg = estimator_config(
-        estimator, sensors, plant.states, plant.A, plant.b, plant.c, f"{where}.estimator"
-    )
+    field = f"{where}.estimator" if where else "estimator"
+    cfg = estimator_config(estimator, sensors, plant.states, plant.A, plant.b, plant.c, field)
     out = _frsmc.estimator_design(
-        cfg,
-        np.asarray(plant.A).tolist(),
-        np.asarray(plant.b).tolist(),
-        sample_time,
-        f"{where}.estimator",
+        cfg, np.asarray(plant.A).tolist(), np.asarray(plant.b).tolist(), sample_time, field
     )
     if out is None or "p_post" not in out:
         raise ConfigError(
-            f"{where}.estimator: the noise-aware design needs the Kalman filter's statistics, "
+            f"{field}: the noise-aware design needs the Kalman filter's statistics, "
             f"got {estimator!r}",
-            field=f"{where}.estimator",
+            field=field,
         )
     return out
 
@@ -153,7 +148,7 @@ def predict_noise(
     )
 
 
-def _reaching_step(stats: dict, g: Any, lam: float, c: Any, t: float) -> float:
+def reaching_step(stats: dict, g: Any, lam: float, c: Any, t: float) -> float:
     """Rule 2: the largest reaching step whose travel is at most REACHING_SHARE x a = 0's."""
     base = predict_noise(stats, g, lam, c, t, 0.0, 1.0).travel_rate
     # Steps up to 1 - e^{-1/2}, the largest a layer of at least 2 k T allows.
@@ -167,6 +162,36 @@ def _reaching_step(stats: dict, g: Any, lam: float, c: Any, t: float) -> float:
         else:
             lo = mid
     return lo
+
+
+def noise_knobs(
+    stats: dict, g: Any, lam: float, c: Any, t: float, switching: Any, gain: Any
+) -> tuple[BoundaryLayer, Any, NoisePrediction]:
+    """Rules 1 and 2 for one candidate surface: the boundary layer (at least ``switching``'s
+    own), the fuzzy gain's ``k_max`` of the reaching step, and the noise then predicted.
+
+    Parameters
+    ----------
+    stats : dict
+        The filter's statistics (:func:`filter_statistics`).
+    g, lam, c : array_like, float, array_like
+        The surface and the block's output row.
+    t : float
+        The law's period T (s).
+    switching, gain : Switching, Gain
+        The candidate's own (a ``FuzzyGain`` gets the new ``k_max``; another is kept).
+
+    Returns
+    -------
+    (BoundaryLayer, Gain, NoisePrediction)
+    """
+    a = reaching_step(stats, g, lam, c, t)
+    pred0 = predict_noise(stats, g, lam, c, t, 0.0, 1.0)
+    layer = max(getattr(switching, "phi", 0.0), LAYER_SIGMAS * pred0.sigma_std)
+    k_max = -layer * math.log(1.0 - a) / t if a > 0 else 0.0
+    if isinstance(gain, FuzzyGain):
+        gain = dataclasses.replace(gain, k_max=k_max, k0=min(gain.k0, k_max))
+    return BoundaryLayer(layer), gain, predict_noise(stats, g, lam, c, t, k_max, layer)
 
 
 def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, **kw: Any) -> Any:
@@ -199,15 +224,10 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
             trial = design(**{**kw, **chosen, name: cand})
             ch = next(c for c in trial.channels if c.name == name)
             g, lam, c = np.asarray(ch.design.g), float(ch.design.lam), np.asarray(ch.plant.c)
-            a = _reaching_step(stats[name], g, lam, c, t)
-            pred0 = predict_noise(stats[name], g, lam, c, t, 0.0, 1.0)
-            layer = max(getattr(base.switching, "phi", 0.0), LAYER_SIGMAS * pred0.sigma_std)
-            k_max = -layer * math.log(1.0 - a) / t if a > 0 else 0.0
-            gain = base.gain
-            if isinstance(gain, FuzzyGain):
-                gain = dataclasses.replace(gain, k_max=k_max, k0=min(gain.k0, k_max))
-            cand = dataclasses.replace(cand, switching=BoundaryLayer(layer), gain=gain)
-            pred = predict_noise(stats[name], g, lam, c, t, k_max, layer)
+            switching, gain, pred = noise_knobs(
+                stats[name], g, lam, c, t, base.switching, base.gain
+            )
+            cand = dataclasses.replace(cand, switching=switching, gain=gain)
             if noise_free is None:
                 from ..simulate import simulate
 
