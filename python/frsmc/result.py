@@ -46,6 +46,8 @@ class SimulationResult:
         What was run.
     steps : int
         Integration steps taken.
+    x_hat : ndarray (n, N), optional
+        The estimate the law read, with ``sensors`` (docs/estimation.md).
     """
 
     t: np.ndarray
@@ -61,6 +63,7 @@ class SimulationResult:
     scenario: Scenario
     steps: int
     _metrics: dict[str, float] = field(repr=False)
+    x_hat: np.ndarray | None = field(default=None, repr=False)
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)
@@ -71,8 +74,15 @@ class SimulationResult:
         arrays = {name: out[name] for name in ("t", "x", *SIGNALS)}
         for a in arrays.values():
             a.setflags(write=False)
+        x_hat = out.get("x_hat") if getattr(scenario, "sensors", None) is not None else None
+        if x_hat is not None:
+            x_hat.setflags(write=False)
         return cls(
-            **arrays, scenario=scenario, steps=int(out["steps"]), _metrics=dict(out["metrics"])
+            **arrays,
+            scenario=scenario,
+            steps=int(out["steps"]),
+            _metrics=dict(out["metrics"]),
+            x_hat=x_hat,
         )
 
     def metrics(self) -> dict[str, float]:
@@ -138,6 +148,7 @@ class SimulationResult:
             output=sc.output_name,
             metrics=self.metrics(),
             output_unit=output_unit(sc),
+            x_hat=self.x_hat,
             **{k: getattr(self, k) for k in SIGNALS},
         )
         return {ch.name: ch}

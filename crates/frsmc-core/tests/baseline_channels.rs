@@ -192,7 +192,8 @@ fn bad_baseline_channels_are_named_by_their_field() {
     assert_eq!(field_of(&lti), "channels[0].kind");
     // Keys of the other kind, unknown gains and a missing set point are parse errors.
     for (bad, needle) in [
-        (json!({"kind": "baseline_depth", "setpoint": 1.0, "states": [2]}), "`states` is a key of an FRSMC channel"),
+        (json!({"kind": "baseline_depth", "setpoint": 1.0, "input": 1}), "`input` is a key of an FRSMC channel"),
+        (json!({"kind": "baseline_depth", "setpoint": 1.0, "states": [2]}), "`nominal` is missing"),
         (json!({"kind": "baseline_depth", "setpoint": 1.0, "gains": {"lam": 0.1}}), "unknown field `lam`"),
         (json!({"kind": "baseline_heading"}), "missing field `setpoint`"),
         (json!({"kind": "frsmc", "setpoint": 1.0}), "`setpoint` is a key of a baseline channel"),
@@ -209,6 +210,13 @@ fn bad_baseline_channels_are_named_by_their_field() {
 fn a_configuration_with_baseline_channels_round_trips_through_serde() {
     let mut c = channel_run(10.0);
     c["channels"][1]["gains"] = json!({"kp_z": 0.2, "t_z": 50.0});
+    // The depth channel on instruments: a depth sensor on z of the block (q, theta, z).
+    c["channels"][1]["states"] = json!([10, 4, 2]);
+    c["channels"][1]["nominal"] = json!({"a": [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, -1.5, 0.0]], "b": [-1.0, 0.0, 0.0], "c": [0.0, 0.0, 1.0]});
+    c["channels"][1]["estimator"] = json!({"kind": "raw", "instruments": [
+        {"name": "sensors.q", "state": 0, "noise_std": 0.0, "rate": 50.0},
+        {"name": "sensors.theta", "state": 1, "noise_std": 0.0, "rate": 50.0},
+        {"name": "sensors.z", "state": 2, "noise_std": 0.0, "rate": 50.0}]});
     let cfg = config(&c);
     let back: SystemConfig = serde_json::from_str(&serde_json::to_string(&cfg).unwrap()).unwrap();
     assert_eq!(back, cfg);

@@ -1,7 +1,8 @@
 """Figures of the digital law and the anti-windup (issue 11, ``docs/digital.md``), drawn by
 ``frsmc reproduce`` and marked as not in the paper: the continuous law, the held law and the
 digital law at 20 Hz on the paper's steering and diving runs, a saturated step with and
-without anti-windup, and the digital law at the paper's T with realistic sensor noise."""
+without anti-windup, and the digital law at the paper's T on realistic instruments, read raw
+and through a Kalman filter with the noise-aware design (docs/estimation.md)."""
 
 from __future__ import annotations
 
@@ -12,11 +13,19 @@ from typing import Any
 import numpy as np
 
 from ..errors import FrsmcWarning
+from ..sensors import Sensor, SensorSuite
 from ..signals import StepReference
 from ..simulate import simulate
 from .scenarios import paper_diving, paper_steering
 
-__all__ = ["DIGITAL_FIGURES", "SAMPLE_TIME", "SENSOR_NOISE", "digital_figure_tasks"]
+__all__ = [
+    "DIGITAL_FIGURES",
+    "SAMPLE_TIME",
+    "SENSOR_NOISE",
+    "SENSOR_RATES",
+    "paper_sensors",
+    "digital_figure_tasks",
+]
 
 #: The digital figures' stems, in the order ``frsmc reproduce`` draws them.
 DIGITAL_FIGURES = ("digital_vs_held_20hz", "anti_windup_step", "sensor_noise")
@@ -32,6 +41,34 @@ SENSOR_NOISE = {
     "steering": (0.01, math.radians(0.1), math.radians(0.5)),
     "diving": (math.radians(0.1), math.radians(0.1), 0.02),
 }
+
+
+#: The instruments' sample rates (Hz), per state, as ``REMUS100_SENSORS``: the DVL at 5 Hz,
+#: the gyro at 50 Hz, the compass and attitude at 20 Hz, the depth sensor at 10 Hz.
+SENSOR_RATES = {"steering": (5.0, 50.0, 20.0), "diving": (50.0, 20.0, 10.0)}
+
+
+def paper_sensors(loop: str, states: tuple[str, ...]) -> SensorSuite:
+    """The instruments of the noise figure on a paper loop's named ``states``: one
+    :class:`frsmc.Sensor` per state, with the noise of ``SENSOR_NOISE`` at the rate of
+    ``SENSOR_RATES``.
+
+    Parameters
+    ----------
+    loop : {"steering", "diving"}
+    states : tuple of str
+        The loop's state names.
+
+    Returns
+    -------
+    SensorSuite
+    """
+    return SensorSuite(
+        others=[
+            Sensor(state, std, rate)
+            for state, std, rate in zip(states, SENSOR_NOISE[loop], SENSOR_RATES[loop], strict=True)
+        ]
+    )
 
 
 def _quiet(scenario: Any, **overrides: Any) -> Any:
@@ -116,42 +153,68 @@ def _anti_windup_step() -> Any:
 def _sensor_noise() -> Any:
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(11.0, 8.4), layout="constrained")
+    from ..noise_aware import noise_aware_scenario
+
+    fig = Figure(figsize=(12.0, 9.0), layout="constrained")
     axes = fig.subplots(3, 2, sharex="col")
     for col, (name, scenario, unit) in enumerate(
         (("steering", paper_steering(eta=2.0), "rad"), ("diving", paper_diving(eta=2.0), "m"))
     ):
         t_sample = scenario.sample_time
+        suite = paper_sensors(name, scenario.state_names or ())
         clean = _quiet(scenario, sampled=True)
-        noisy = _quiet(scenario, sampled=True, noise_std=SENSOR_NOISE[name], seed=1)
-        y_ax, u_ax, s_ax = axes[:, col]
+        raw = _quiet(scenario, sampled=True, sensors=suite, estimator="raw", seed=1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FrsmcWarning)
+            aware = noise_aware_scenario(scenario, suite, "kalman", seed=1)
+        filtered = _quiet(aware)
+        k = (scenario.state_names or ()).index(scenario.output_name)
+        y_ax, u_ax, e_ax = axes[:, col]
         y_ax.plot(clean.t, clean.y_ref, color="0.6", linestyle=":", label="y_d")
-        for r, label, style in (
-            (noisy, "with sensor noise", {"color": "tab:orange", "linewidth": 0.6}),
+        runs = (
+            (raw, "instruments read raw", {"color": "tab:orange", "linewidth": 0.6}),
+            (filtered, "Kalman filter, noise-aware design", {"color": "tab:green"}),
             (clean, "no noise", {"color": "tab:blue", "linestyle": "--"}),
-        ):
+        )
+        for r, label, style in runs:
             m = r.metrics()
             text = (
                 f"{label}: max|e| {m['max_abs_error']:.3g} {unit}, "
-                f"TV(u) {m['total_variation']:.3g}, chattering {m['chattering_index']:.3g}/s"
+                f"TV(u) {m['total_variation']:.3g} rad"
             )
             y_ax.plot(r.t, r.y, label=text, **style)
             u_ax.plot(r.t, r.u, label=label, **style)
-            s_ax.plot(r.t, r.sigma, label=label, **style)
+        for r, label, style in runs[:2]:
+            # what the law read of its output against the truth: the held reading, the estimate
+            seen = r.channel(0).x_hat[k]
+            e_ax.plot(r.t, seen - r.x[k], label=label, **{**style, "linewidth": 0.6})
+        lim = 3.0 * float(np.max(np.abs(clean.u)))
+        u_ax.set_ylim(-lim, lim)
+        peak = float(np.max(np.abs(raw.u)))
+        steps = aware.design.steps
         std = ", ".join(
-            f"{n} {v:.3g}"
-            for n, v in zip(scenario.state_names or (), SENSOR_NOISE[name], strict=True)
+            f"{n} {v:.3g} at {f:g} Hz"
+            for n, v, f in zip(
+                scenario.state_names or (), SENSOR_NOISE[name], SENSOR_RATES[name], strict=True
+            )
         )
-        y_ax.set_title(f"{name}, eta = 2, digital law at T = {t_sample:g} s\nnoise std: {std}")
-        y_ax.title.set_fontsize(9)
+        y_ax.set_title(
+            f"{name}, eta = 2, digital law at T = {t_sample:g} s\ninstruments: {std}\n"
+            f"noise-aware: wn {steps.wn:.3g} rad/s (paper {scenario.design.steps.wn:g}), "
+            f"layer {aware.switching.phi:.3g}, k_max {aware.gain.k_max:.3g}"
+        )
+        y_ax.title.set_fontsize(8)
         y_ax.set_ylabel(f"{scenario.output_name} ({unit})")
         y_ax.legend(loc="lower right", fontsize=7)
         u_ax.set_ylabel(f"{scenario.input_name} (rad)")
+        u_ax.set_title(f"raw readings: peaks of {peak:.3g} rad (clipped)", fontsize=8)
         u_ax.legend(loc="upper right", fontsize=7)
-        s_ax.set_ylabel("sigma")
-        s_ax.set_xlabel("t (s)")
-        s_ax.legend(loc="upper right", fontsize=7)
-    fig.suptitle("Not in the paper: the digital law with and without measurement noise")
+        e_ax.set_ylabel(f"{scenario.output_name} read - true ({unit})")
+        e_ax.set_xlabel("t (s)")
+        e_ax.legend(loc="upper right", fontsize=7)
+    fig.suptitle(
+        "Not in the paper: the digital law on instruments, read raw and through a Kalman filter"
+    )
     return fig
 
 

@@ -84,12 +84,12 @@ CAPTIONS = {
     "+-15 deg, without anti-windup (the integral winds up, the heading overshoots and stays "
     "off) and with conditional integration and back-calculation.",
     "sensor_noise": "Not in the paper: the steering and diving loops (eta = 2) with the digital "
-    "law at the paper's T = 0.01 s, without and with white measurement noise on every state "
-    "(a compass of 0.5 deg std, a gyro of 0.1 deg/s, a DVL of 1 cm/s; an attitude of 0.1 deg "
-    "and a depth sensor of 2 cm), with each run's peak error, total variation and "
-    "chattering index of u. The outputs barely move, but the paper's high-gain surfaces "
-    "(g_psi = -88.7, lambda = -327 on steering) turn the compass and depth noise into tens "
-    "of rad of fin demand: these designs need filtered measurements.",
+    "law at the paper's T = 0.01 s on instruments (a compass of 0.5 deg at 20 Hz, a gyro of "
+    "0.1 deg/s at 50 Hz, a DVL of 1 cm/s at 5 Hz; an attitude of 0.1 deg and a depth sensor of "
+    "2 cm): without noise, the paper's design reading them raw (its high-gain surfaces turn "
+    "the noise into tens of rad of fin demand), and the noise-aware design reading them "
+    "through a Kalman filter (frsmc.noise_aware), with each run's peak error and total "
+    "variation of u, and what the law read of its output against the truth.",
 }
 
 _ETA2_SPIKE = (
