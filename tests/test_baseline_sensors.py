@@ -166,11 +166,18 @@ def test_the_comparison_figure_on_sensors_draws_true_and_estimated():
         c = compare_autopilots(m, sensors=fv.REMUS100_SENSORS, seed=1)
     fig = plot_comparison_sensors(c)
     top = fig.axes[0]
-    labels = [line.get_label() for line in top.lines]
-    assert labels[:4] == ["FRSMC estimate", "FRSMC true", "baseline estimate", "baseline true"]
-    est = top.lines[0].get_ydata()
-    true = top.lines[1].get_ydata()
+    lines = {line.get_label(): line for line in top.lines}
+    for label in ("FRSMC estimate", "FRSMC true", "baseline estimate", "baseline true"):
+        assert label in lines, list(lines)
+    est = lines["FRSMC estimate"].get_ydata()
+    true = lines["FRSMC true"].get_ydata()
     assert 0 < np.abs(est - true).max() < 1.0  # degrees: the estimate is close, not the truth
+    # the compass's readings, at its 20 Hz (the run records every 0.02 s sample)
+    measured = lines["FRSMC measured (compass.psi)"]
+    t = np.asarray(measured.get_xdata())
+    assert np.allclose(np.diff(t), 0.05, atol=0.011)
+    reading_error = np.asarray(measured.get_ydata()) - np.interp(t, c.frsmc.t, true)
+    assert 0.5 * 0.5 < np.std(reading_error) < 2.0 * 0.5  # degrees: its 0.5 deg noise
     plt.close(fig)
     with pytest.raises(ConfigError, match="exact states"):
         plot_comparison_sensors(compare_autopilots(m))

@@ -31,8 +31,12 @@ def test_perfect_instruments_read_raw_at_every_sample_are_the_exact_loop_bit_for
     run = frsmc.simulate(_steering(t_final=10.0, sensors=perfect, estimator="raw"))
     assert np.array_equal(run.x, exact.x) and np.array_equal(run.u, exact.u)
     assert run.x_hat is not None and np.array_equal(run.channel(0).x_hat, run.x_hat)
-    # the estimate the law read is the true state at each sample
+    # the estimate the law read is the true state at each sample, and so is each reading
     assert np.array_equal(run.x_hat[:, ::10], run.x[:, ::10])
+    ch = run.channel(0)
+    assert ch.measurement_names == ("others[0].v", "others[1].r", "others[2].psi")
+    assert ch.measured[:, ::10].all()
+    assert np.array_equal(ch.measurements[:, ::10], run.x[:, ::10])
 
 
 def test_noisy_instruments_reach_the_law_and_the_filter_reads_them():

@@ -22,6 +22,10 @@ __all__ = ["SimulationResult", "ChannelResult"]
 SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command")
 
 
+#: What a loop with instruments records of them: the estimate and the readings.
+_SEEN = ("x_hat", "measurements", "measured")
+
+
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """Time series of a closed-loop run.
@@ -48,6 +52,9 @@ class SimulationResult:
         Integration steps taken.
     x_hat : ndarray (n, N), optional
         The estimate the law read, with ``sensors`` (docs/estimation.md).
+    measurements, measured : ndarray (m, N), optional
+        With ``sensors``: what its m readings delivered (held) and where each arrived, as
+        :class:`ChannelResult`'s (``channel(0).measurement_names`` names the rows).
     """
 
     t: np.ndarray
@@ -64,6 +71,8 @@ class SimulationResult:
     steps: int
     _metrics: dict[str, float] = field(repr=False)
     x_hat: np.ndarray | None = field(default=None, repr=False)
+    measurements: np.ndarray | None = field(default=None, repr=False)
+    measured: np.ndarray | None = field(default=None, repr=False)
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)
@@ -74,15 +83,18 @@ class SimulationResult:
         arrays = {name: out[name] for name in ("t", "x", *SIGNALS)}
         for a in arrays.values():
             a.setflags(write=False)
-        x_hat = out.get("x_hat") if getattr(scenario, "sensors", None) is not None else None
-        if x_hat is not None:
-            x_hat.setflags(write=False)
+        # with instruments: the estimate and the readings of the one channel
+        seen: dict[str, Any] = {}
+        if getattr(scenario, "sensors", None) is not None:
+            seen = {k: out[k] if k == "x_hat" else out[k][0] for k in _SEEN if k in out}
+        for a in seen.values():
+            a.setflags(write=False)
         return cls(
             **arrays,
             scenario=scenario,
             steps=int(out["steps"]),
             _metrics=dict(out["metrics"]),
-            x_hat=x_hat,
+            **seen,
         )
 
     def metrics(self) -> dict[str, float]:
@@ -149,6 +161,11 @@ class SimulationResult:
             metrics=self.metrics(),
             output_unit=output_unit(sc),
             x_hat=self.x_hat,
+            measurements=self.measurements,
+            measured=self.measured,
+            measurement_names=(
+                () if self.measurements is None else sc.sensors.reading_names(sc.state_names)
+            ),
             **{k: getattr(self, k) for k in SIGNALS},
         )
         return {ch.name: ch}

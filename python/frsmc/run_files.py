@@ -420,6 +420,18 @@ def _states_figure(result: Any, title: str, Figure: Any) -> Any:
     return fig
 
 
+def _readings_of(ch: Any, state: str) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """A channel's readings of ``state`` (name, value, where it arrived); none without
+    instruments."""
+    if ch.measurements is None:
+        return []
+    return [
+        (name, value, np.asarray(got, dtype=bool))
+        for name, value, got in zip(ch.measurement_names, ch.measurements, ch.measured, strict=True)
+        if name.rsplit(".", 1)[-1] == state
+    ]
+
+
 def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
     from .plot import tex_safe
 
@@ -434,6 +446,8 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
         yu = "deg" if angle else units["y"]
         a = ax[r, 0]
         a.plot(t, ys(ch.y), label=f"{ch.output} - trim (true)")
+        for reading, value, got in _readings_of(ch, ch.output):
+            a.plot(t[got], ys(value[got]), ".", ms=1.5, alpha=0.5, label=f"measured ({reading})")
         if ch.x_hat is not None:
             out = ch.states.index(ch.output)
             a.plot(t, ys(ch.x_hat[out]), lw=0.7, alpha=0.8, label="estimated")
@@ -627,8 +641,15 @@ def write_single_loop_run(
     n = result.x.shape[0]
     fig = Figure(figsize=(8, 2.4 * n), layout="constrained")
     axes = fig.subplots(n, 1, squeeze=False)
+    loop = result.channel(0)
     for i, state in enumerate(sc.state_names):
         plot_signal(result, state, axes[i, 0])
+        # with instruments: what they measured and what the law read (docs/estimation.md)
+        for reading, value, got in _readings_of(loop, state):
+            axes[i, 0].plot(result.t[got], value[got], ".", ms=1.5, label=f"measured ({reading})")
+        if loop.x_hat is not None:
+            axes[i, 0].plot(result.t, loop.x_hat[i], lw=0.7, label="estimated")
+            axes[i, 0].legend(fontsize="small")
         axes[i, 0].grid(True, alpha=0.3)
     axes[0, 0].set_title(f"{name}: states")
     states = figure_bytes(fig, fmt, dpi)

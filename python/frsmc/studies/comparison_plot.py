@@ -209,9 +209,25 @@ def _estimated(run: Any, channel: str, state: str) -> Any:
     return ch.x_hat[ch.states.index(state)] + run.scenario.trim.state[_I[state]]
 
 
+def _measured(run: Any, channel: str, state: str) -> list[tuple[str, Any, Any]]:
+    """The readings of ``state`` that ``channel``'s instruments delivered, absolute, and where
+    each arrived."""
+    ch = run.channel(channel)
+    if getattr(ch, "measurements", None) is None:
+        return []
+    trim = run.scenario.trim.state[_I[state]]
+    return [
+        (name, value + trim, np.asarray(got, dtype=bool))
+        for name, value, got in zip(ch.measurement_names, ch.measurements, ch.measured, strict=True)
+        if name.rsplit(".", 1)[-1] == state
+    ]
+
+
 def plot_comparison_sensors(comparison: Any, *, fig: Any = None) -> Any:
-    """FRSMC and the baseline on instruments: the true heading and depth with the estimate
-    each autopilot's law read, the errors of the estimates, and the fins, on a 3 x 2 grid.
+    """FRSMC and the baseline on instruments: the true heading and depth, what FRSMC's
+    instruments measured (the baseline's carry the same noise: the same instruments and
+    seed), the estimate each autopilot's law read, the errors of the estimates, and the fins,
+    on a 3 x 2 grid.
 
     Parameters
     ----------
@@ -251,6 +267,17 @@ def plot_comparison_sensors(comparison: Any, *, fig: Any = None) -> Any:
         top, err = ax[0, col], ax[1, col]
         for run, who, color in ((f, "FRSMC", _FRSMC), (b, "baseline", _BASE)):
             est = _estimated(run, ch, state)
+            if run is f:  # the baseline's readings carry the same noise, on its own path
+                for reading, value, got in _measured(run, ch, state):
+                    top.plot(
+                        run.t[got],
+                        scale(value[got]),
+                        ".",
+                        ms=1.0,
+                        color="0.5",
+                        alpha=0.4,
+                        label=f"FRSMC measured ({reading})",
+                    )
             top.plot(run.t, scale(est), lw=0.6, color=color, alpha=0.5, label=f"{who} estimate")
             top.plot(run.t, scale(run.x[_I[state]]), color=color, label=f"{who} true")
             err.plot(
