@@ -129,3 +129,19 @@ def test_the_sensor_noise_figure_draws_raw_and_filtered():
     err = fig.axes[4].lines
     raw_err, est_err = (np.asarray(line.get_ydata()) for line in err[:2])
     assert np.std(est_err) < np.std(raw_err)
+
+
+def test_a_scenario_file_is_not_written_without_its_instruments():
+    import frsmc.vehicles as fv
+
+    suite = paper_sensors("steering", ("v", "r", "psi"))
+    with pytest.raises(ConfigError) as e:
+        _steering(sensors=suite).to_toml()
+    assert e.value.field == "sensors"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FrsmcWarning)
+        vehicle = fv.design_autopilot(sensors=fv.REMUS100_SENSORS)
+    with pytest.raises(ConfigError) as e:
+        vehicle.to_toml()
+    assert e.value.field == "channels[0].sensors"
+    assert "[plant]" in _steering().to_toml()  # without instruments, as before

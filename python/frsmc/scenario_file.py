@@ -498,6 +498,9 @@ def dumps_single_loop(scenario: Scenario) -> str:
     -------
     str
     """
+    from .sensors import refuse_in_file  # not in the file format yet
+
+    refuse_in_file([("", scenario)])
     s = scenario
     top: dict[str, Any] = {"name": s.name}
     plant: dict[str, Any] = {

@@ -474,3 +474,29 @@ def check_channel_sensors(
     for where, suite, read in seen.values():
         if isinstance(suite, SensorSuite):
             suite.check_states(plant_states, read, where)
+
+
+def refuse_in_file(parts: Sequence[tuple[str, Any]]) -> None:
+    """Refuses to write a scenario file of a loop or channel with instruments: the file
+    format has no table for them yet, and a file that dropped them would run another
+    scenario.
+
+    Parameters
+    ----------
+    parts : sequence of (str, object)
+        Each part's field (``""`` for a single loop, ``channels[0]``) and the part (anything
+        with ``sensors``).
+
+    Raises
+    ------
+    ConfigError
+        Naming the first part's ``sensors``.
+    """
+    for where, part in parts:
+        if getattr(part, "sensors", None) is not None:
+            field = f"{where}.sensors" if where else "sensors"
+            raise ConfigError(
+                f"{field}: instruments and estimators are not written to scenario files yet "
+                "(the file would run without them); keep the scenario in Python or pickle it",
+                field=field,
+            )

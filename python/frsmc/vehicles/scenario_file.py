@@ -499,6 +499,9 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     ConfigError
         A part that has no file form (a reference of your own class).
     """
+    from ..sensors import refuse_in_file  # not in the file format yet
+
+    refuse_in_file([(f"channels[{i}]", c) for i, c in enumerate(scenario.channels)])
     s = scenario
     lines = [
         "# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md, "
