@@ -149,8 +149,10 @@ def test_compare_autopilots_gives_both_the_same_instruments_and_filter():
         assert b.plant is f.plant and b.sensors is f.sensors
         assert type(frsmc.estimators.as_estimator(b.estimator)) is type(f.estimator)
     assert "through Kalman" in repr(c)
-    with pytest.raises(ConfigError, match="seed"):
-        compare_autopilots(seed=2)
+    for key in ("seed", "estimator"):
+        with pytest.raises(ConfigError) as e:
+            compare_autopilots(**{key: 2 if key == "seed" else "raw"})
+        assert e.value.field == key
 
 
 def test_the_comparison_figure_on_sensors_draws_true_and_estimated():

@@ -327,7 +327,7 @@ def compare_autopilots(
     baseline: BaselineAutopilot | None = None,
     vehicle: Remus100 | None = None,
     sensors: Any = None,
-    estimator: Any = "kalman",
+    estimator: Any = None,
     seed: Any = None,
 ) -> AutopilotComparison:
     """Flies the FRSMC autopilot and the baseline through one manoeuvre and scores both,
@@ -356,8 +356,8 @@ def compare_autopilots(
         The instruments both read (``frsmc.vehicles.REMUS100_SENSORS``); default none.
         With ``frsmc=`` given, that scenario flies as it is and only the baseline is given
         these instruments: give the FRSMC channels the same ones for a like comparison.
-    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, default "kalman"
-        What both read of ``sensors`` (ignored without them).
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
+        What both read of ``sensors`` (default ``"kalman"``); refused without them.
     seed : int, optional
         Seed of the instruments' noise, the same for both runs.
 
@@ -377,11 +377,14 @@ def compare_autopilots(
             f"manoeuvre: expected a frsmc.vehicles.Manoeuvre, got {type(manoeuvre).__name__}",
             field="manoeuvre",
         )
-    if sensors is None and seed is not None:
-        raise ConfigError(
-            f"seed: seeds the instruments' noise (sensors=), got seed={seed!r} without them",
-            field="seed",
-        )
+    for key, value in (("estimator", estimator), ("seed", seed)):
+        if sensors is None and value is not None:
+            raise ConfigError(
+                f"{key}: needs the instruments (sensors=), got {key}={value!r} without them",
+                field=key,
+            )
+    if estimator is None:
+        estimator = "kalman"
     if frsmc is None:
         noise = {"sensors": sensors, "estimator": estimator, "seed": seed}
         frsmc = design_autopilot(vehicle, manoeuvre=manoeuvre, **({} if sensors is None else noise))
