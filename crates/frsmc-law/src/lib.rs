@@ -1,6 +1,7 @@
 //! # frsmc-law
 //!
 //! What runs on the vehicle at each sample of an FRSMC channel (Kuo, Huang & Yu 2009): the
+//! state estimator's runtime step (the Kalman and complementary filters, multi-rate), the
 //! law stage (the sliding surface with its integral, eq. 5; a gain schedule on the speed; the equivalent control, eq. 12;
 //! the switching part with its gain, eqs. 13, 17, 18; the digital law's exact discrete
 //! reaching target, docs/digital.md), the actuator limits and the anti-windup, the fuzzy
@@ -18,6 +19,7 @@
 
 pub mod controller;
 pub mod crc32;
+pub mod estimator;
 pub mod law;
 pub mod limits;
 pub mod math;

@@ -26,14 +26,8 @@ use crate::error::{positive, Error, Result};
 /// A validated complementary filter and its running estimate.
 #[derive(Debug, Clone)]
 pub struct Complementary<const N: usize> {
-    phi: SMatrix<f64, N, N>,
-    gamma: SVector<f64, N>,
-    /// Per measurement: the state it reads and its blending factor (1: taken as is).
-    blend: Vec<(usize, f64)>,
-    schedule: Schedule,
-    x: SVector<f64, N>,
-    /// The current sample's phase in the pattern.
-    phase: usize,
+    /// The runtime filter (`frsmc-law`), with the blending factors.
+    run: frsmc_law::estimator::Complementary<N>,
 }
 
 impl<const N: usize> Complementary<N> {
@@ -86,41 +80,47 @@ impl<const N: usize> Complementary<N> {
                 &format!("makes the block's zero-order hold overflow (the 1-norm of [A b] T is {norm:e})"),
             )
         })?;
-        Ok(Complementary { phi, gamma, blend, schedule, x: SVector::zeros(), phase: 0 })
+        let arrivals = schedule.arrivals(&format!("{field}.periods"))?;
+        let run = frsmc_law::estimator::Complementary::new(phi, gamma, &blend, arrivals)
+            .map_err(|e| super::runtime_error(field, e))?;
+        Ok(Complementary { run })
+    }
+
+    /// The runtime filter (`frsmc-law`), what the estimator stage steps.
+    #[must_use]
+    pub fn runtime(&self) -> &frsmc_law::estimator::Complementary<N> {
+        &self.run
     }
 
     /// Starts a run from the estimate `x0`.
     pub fn reset(&mut self, x0: &SVector<f64, N>) {
-        self.x = *x0;
-        self.phase = 0;
+        self.run.reset(x0);
     }
 
     /// Whether measurement `i` is due at the current sample.
     #[inline]
     #[must_use]
     pub fn due(&self, i: usize) -> bool {
-        self.schedule.at_phase(self.phase, i)
+        self.run.due(i)
     }
 
     /// Blends measurement `i`'s value `y` into the estimate.
     #[inline]
     pub fn update(&mut self, i: usize, y: f64) {
-        let (j, alpha) = self.blend[i];
-        self.x[j] += alpha * (y - self.x[j]);
+        self.run.update(i, y);
     }
 
     /// Predicts the next sample with the fin `u` applied over the period.
     #[inline]
     pub fn predict(&mut self, u: f64) {
-        self.x = self.phi * self.x + self.gamma * u;
-        self.phase = self.schedule.next_phase(self.phase);
+        self.run.predict(u);
     }
 
     /// The current estimate.
     #[inline]
     #[must_use]
     pub fn estimate(&self) -> &SVector<f64, N> {
-        &self.x
+        self.run.estimate()
     }
 }
 

@@ -19,8 +19,10 @@
 //! the filter's periodic steady state, computed once at construction. When every measurement
 //! arrives at every sample that is the DARE's solution ([`super::dare`]); with several rates the
 //! pattern of arrivals repeats every [`Schedule::len`] samples and the gains are the fixed
-//! point of the recursion over one pattern (iterated until `P` at the pattern's start moves
-//! by less than 1e-13 of its size). A measurement that drops out (a DVL without bottom
+//! point of the recursion over one pattern (found by Newton's method, `Kalman::newton`, until
+//! `P` at the pattern's start moves by less than 1e-13 of its size over one pattern; the plain
+//! recursion if Newton's steps do not settle). The runtime step is `frsmc-law`'s
+//! (`frsmc_law::estimator::Kalman`): this type designs it and steps it. A measurement that drops out (a DVL without bottom
 //! lock) is skipped; its gain is not re-derived. [`KalmanGain::TimeVarying`] propagates `P`.
 
 use nalgebra::{SMatrix, SVector};
@@ -43,6 +45,12 @@ pub enum KalmanGain {
 const MAX_SETTLING_SAMPLES: usize = 2_000_000;
 /// Relative change of `P` over one pattern at which the periodic steady state is taken.
 const PERIODIC_TOL: f64 = 1e-13;
+/// Plain patterns of the recursion before Newton's steps.
+const PLAIN_PATTERNS: usize = 20;
+/// Newton's steps before the plain recursion takes over.
+const MAX_NEWTON_STEPS: usize = 30;
+/// Smith's doublings of a Newton step (each doubles the horizon: 2^60 patterns).
+const MAX_DOUBLINGS: usize = 60;
 
 /// A validated Kalman filter of an `N`-state block and its running state.
 #[derive(Debug, Clone)]
@@ -57,29 +65,19 @@ pub struct Kalman<const N: usize> {
     /// The a-priori covariance at the pattern's first sample: the steady one, or the initial
     /// one of a time-varying filter.
     p0: SMatrix<f64, N, N>,
-    x: SVector<f64, N>,
-    p: SMatrix<f64, N, N>,
-    /// The current sample's phase in the pattern.
-    phase: usize,
+    /// The runtime filter (`frsmc-law`): what a run steps.
+    run: frsmc_law::estimator::Kalman<N>,
 }
 
 /// One sequential scalar update of `(x, P)` by measurement `m` (value `y`); returns the gain.
-#[inline]
+#[cfg(test)]
 fn scalar_update<const N: usize>(
     x: &mut SVector<f64, N>,
     p: &mut SMatrix<f64, N, N>,
     m: &Measurement<N>,
     y: Option<f64>,
 ) -> SVector<f64, N> {
-    let pc = *p * m.c;
-    let s = m.c.dot(&pc) + m.var;
-    let k = pc / s;
-    if let Some(y) = y {
-        *x += k * (y - m.c.dot(x));
-    }
-    let i_kc = SMatrix::<f64, N, N>::identity() - k * m.c.transpose();
-    *p = i_kc * *p * i_kc.transpose() + k * k.transpose() * m.var;
-    k
+    frsmc_law::estimator::scalar_update(x, p, &m.c, m.var, y)
 }
 
 impl<const N: usize> Kalman<N> {
@@ -129,46 +127,129 @@ impl<const N: usize> Kalman<N> {
             )
         })?;
         let (_, q) = van_loan(a, q_c, t);
-        let mut f = Kalman {
+        let arrivals = schedule.arrivals(&format!("{field}.periods"))?;
+        // The steady state is searched on the design's own fields; the runtime filter is
+        // made from its result, below.
+        let placeholder = frsmc_law::estimator::KalmanParts {
             phi,
             gamma,
             q,
-            meas: meas.to_vec(),
-            schedule,
-            gains: Vec::new(),
+            rows: &[],
+            vars: &[],
+            arrivals: frsmc_law::estimator::Arrivals::new(1, 0, |_, _| false)
+                .map_err(|e| super::runtime_error(field, e))?,
+            gains: None,
             p0: SMatrix::zeros(),
-            x: SVector::zeros(),
-            p: SMatrix::zeros(),
-            phase: 0,
         };
+        let run = frsmc_law::estimator::Kalman::new(&placeholder).map_err(|e| super::runtime_error(field, e))?;
+        let mut f =
+            Kalman { phi, gamma, q, meas: meas.to_vec(), schedule, gains: Vec::new(), p0: SMatrix::zeros(), run };
         match (gain, p0) {
             (KalmanGain::TimeVarying, Some(p0)) => f.p0 = p0,
             (KalmanGain::TimeVarying, None) => f.p0 = f.periodic_steady_state(field)?.0,
             (KalmanGain::Steady, _) => (f.p0, f.gains) = f.periodic_steady_state(field)?,
         }
-        f.p = f.p0;
+        let rows: Vec<SVector<f64, N>> = f.meas.iter().map(|m| m.c).collect();
+        let vars: Vec<f64> = f.meas.iter().map(|m| m.var).collect();
+        let m = f.meas.len();
+        // The runtime holds one gain per arrival, in order of phase and measurement.
+        let schedule = &f.schedule;
+        let compact: Vec<SVector<f64, N>> = (0..schedule.len())
+            .flat_map(|phase| (0..m).filter(move |&i| schedule.arrives(phase, i)).map(move |i| phase * m + i))
+            .filter_map(|k| f.gains.get(k).copied())
+            .collect();
+        let parts = frsmc_law::estimator::KalmanParts {
+            phi,
+            gamma,
+            q,
+            rows: &rows,
+            vars: &vars,
+            arrivals,
+            gains: (!f.gains.is_empty()).then_some(compact.as_slice()),
+            p0: f.p0,
+        };
+        f.run = frsmc_law::estimator::Kalman::new(&parts).map_err(|e| super::runtime_error(field, e))?;
         Ok(f)
     }
 
+    /// The runtime filter (`frsmc-law`), what the estimator stage steps.
+    #[must_use]
+    pub fn runtime(&self) -> &frsmc_law::estimator::Kalman<N> {
+        &self.run
+    }
+
     /// One pattern of the recursion from the a-priori `p` at its first sample: the gains of
-    /// each phase, and `p` at the next pattern's start.
-    fn pattern(&self, p: &mut SMatrix<f64, N, N>, gains: &mut [SVector<f64, N>]) {
+    /// each phase, and `p` at the next pattern's start. Returns the pattern's error
+    /// transition `A = Phi M_{L-1} ... Phi M_0` (`M` a phase's product of `I - k_i c_i^T`):
+    /// the recursion's derivative at `p` is `X -> A X A^T` (the gains are optimal, so their
+    /// own change is of second order).
+    fn pattern(&self, p: &mut SMatrix<f64, N, N>, gains: &mut [SVector<f64, N>]) -> SMatrix<f64, N, N> {
         let m = self.meas.len();
+        let eye = SMatrix::<f64, N, N>::identity();
+        let mut a = eye;
         for phase in 0..self.schedule.len() {
             for (i, meas) in self.meas.iter().enumerate() {
                 if self.schedule.arrives(phase, i) {
                     // The optimal gain's update in its short form, P - k (P c)^T (equal to
-                    // Joseph's for this gain; symmetrised below): a third of the work, and
-                    // the settling search runs it 10^5 times.
+                    // Joseph's for this gain; symmetrised below): a third of the work.
                     let pc = *p * meas.c;
                     let k = pc / (meas.c.dot(&pc) + meas.var);
                     *p -= k * pc.transpose();
                     gains[phase * m + i] = k;
+                    a = (eye - k * meas.c.transpose()) * a;
                 }
             }
             *p = self.phi * *p * self.phi.transpose() + self.q;
             *p = (*p + p.transpose()) * 0.5;
+            a = self.phi * a;
         }
+        a
+    }
+
+    /// The pattern's steady state by Newton's method on the fixed point of one pattern of the
+    /// recursion (Hewer 1971, "An iterative technique for the computation of the steady state
+    /// gains for the discrete optimal regulator", IEEE Trans. Autom. Control 16(4), here on
+    /// the filter's periodic form): from `P`, with `F(P)` one pattern on and `A` its error
+    /// transition, the step `S` solves the Stein equation `S - A S A^T = F(P) - P`, by
+    /// Smith's doubling `S = sum_j A^j (F(P) - P) A^{j T}`. The plain recursion converges
+    /// as `rho(A)^2` per pattern, slowly when the gains are small (10^4 patterns for the
+    /// REMUS 100's heading suite); Newton's in a few steps. `None` when a step does not
+    /// settle (the caller then runs the plain recursion).
+    fn newton(&self, p: &mut SMatrix<f64, N, N>, gains: &mut [SVector<f64, N>]) -> Option<()> {
+        for _ in 0..MAX_NEWTON_STEPS {
+            let start = *p;
+            let a = self.pattern(p, gains);
+            if !p.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            let d = *p - start;
+            if d.amax() <= PERIODIC_TOL * p.amax() {
+                return Some(());
+            }
+            let (mut s, mut ak) = (d, a);
+            let mut settled = false;
+            for _ in 0..MAX_DOUBLINGS {
+                let next = ak * s * ak.transpose();
+                s += next;
+                ak *= ak;
+                if !(s.iter().all(|v| v.is_finite()) && ak.iter().all(|v| v.is_finite())) {
+                    return None;
+                }
+                if next.amax() <= f64::EPSILON * 1e-2 * s.amax() && ak.amax() < 1.0 {
+                    settled = true;
+                    break;
+                }
+            }
+            if !settled {
+                return None;
+            }
+            let q = start + s;
+            *p = (q + q.transpose()) * 0.5;
+            if (0..N).any(|i| p[(i, i)].is_nan() || p[(i, i)] < 0.0) {
+                return None;
+            }
+        }
+        None
     }
 
     /// The a-priori covariance at the pattern's start and the gains of the periodic steady state.
@@ -177,6 +258,16 @@ impl<const N: usize> Kalman<N> {
         let len = self.schedule.len();
         let mut gains = vec![SVector::<f64, N>::zeros(); len * m];
         let mut p = if len == 1 { solve_filter_dare(&self.phi, &self.q, &self.meas, field)? } else { self.q };
+        if len > 1 {
+            // A few plain patterns first: Newton's steps need gains that stabilise the loop.
+            for _ in 0..PLAIN_PATTERNS {
+                self.pattern(&mut p, &mut gains);
+            }
+            let mut q = p;
+            if self.newton(&mut q, &mut gains).is_some() {
+                return Ok((q, gains));
+            }
+        }
         for _ in 0..MAX_SETTLING_SAMPLES / len {
             let start = p;
             self.pattern(&mut p, &mut gains);
@@ -249,55 +340,39 @@ impl<const N: usize> Kalman<N> {
 
     /// Starts a run from the estimate `x0` and the initial covariance.
     pub fn reset(&mut self, x0: &SVector<f64, N>) {
-        self.x = *x0;
-        self.p = self.p0;
-        self.phase = 0;
+        self.run.reset(x0);
     }
 
     /// Whether measurement `i` is due at the current sample (before a dropout).
     #[inline]
     #[must_use]
     pub fn due(&self, i: usize) -> bool {
-        self.schedule.at_phase(self.phase, i)
+        self.run.due(i)
     }
 
     /// Corrects the estimate with measurement `i`'s value `y` at the current sample.
     #[inline]
     pub fn update(&mut self, i: usize, y: f64) {
-        let m = &self.meas[i];
-        if self.gains.is_empty() {
-            scalar_update(&mut self.x, &mut self.p, m, Some(y));
-        } else {
-            let k = self.gains[self.phase * self.meas.len() + i];
-            self.x += k * (y - m.c.dot(&self.x));
-        }
+        self.run.update(i, y);
     }
 
     /// Predicts the next sample with the fin `u` applied over the period.
     #[inline]
     pub fn predict(&mut self, u: f64) {
-        self.x = self.phi * self.x + self.gamma * u;
-        if self.gains.is_empty() {
-            self.p = self.phi * self.p * self.phi.transpose() + self.q;
-        }
-        self.phase = self.schedule.next_phase(self.phase);
+        self.run.predict(u);
     }
 
     /// The current estimate.
     #[inline]
     #[must_use]
     pub fn estimate(&self) -> &SVector<f64, N> {
-        &self.x
+        self.run.estimate()
     }
 
     /// The current covariance (time-varying), or the steady prior at the pattern's start.
     #[must_use]
     pub fn covariance(&self) -> &SMatrix<f64, N, N> {
-        if self.gains.is_empty() {
-            &self.p
-        } else {
-            &self.p0
-        }
+        self.run.covariance()
     }
 
     /// The steady a-priori covariance at the pattern's first sample (or the initial one).
@@ -371,7 +446,7 @@ mod tests {
         for phase in 0..10 {
             for (i, m) in meas.iter().enumerate() {
                 if tv.due(i) {
-                    let pc = tv.p * m.c;
+                    let pc = *tv.covariance() * m.c;
                     let k = pc / (m.c.dot(&pc) + m.var);
                     let ks = steady.steady_gain(phase, i).unwrap();
                     assert!((k - ks).amax() <= 1e-9 * ks.amax(), "phase {phase} i {i}: {k} {ks}");
@@ -488,9 +563,27 @@ mod tests {
         meas[1].var = 0.0;
         let e = Kalman::try_new(&a, &b, &q_c(), &meas, 0.02, KalmanGain::Steady, None, "k").unwrap_err();
         assert_eq!(e.field(), Some("k.measurements[1].variance"));
-        // Without the DVL, v's mode (-2.5e-5 1/s) is seen by nothing and barely decays: the
-        // steady state exists only in a time of the order of 10^4 s, past the search.
-        let e = Kalman::try_new(&a, &b, &q_c(), &steering().2[..2], 0.02, KalmanGain::Steady, None, "k").unwrap_err();
+        // Without the DVL, v's mode (-2.5e-5 1/s) is seen by nothing and barely decays: its
+        // steady state is reached in some 10^5 s, which Newton's steps find (the plain
+        // recursion gave up); v's variance is then q_v / (2 * 2.5e-5) = 2 (m/s)^2. The stage's
+        // detectability check (`min_decay`) is what refuses such a suite.
+        let f = Kalman::try_new(&a, &b, &q_c(), &steering().2[..2], 0.02, KalmanGain::Steady, None, "k").unwrap();
+        assert!((f.prior_covariance()[(0, 0)] / 2.0 - 1.0).abs() < 0.05, "{}", f.prior_covariance());
+        // An unseen integrator has none.
+        let mut a0 = a;
+        a0[(0, 0)] = 0.0;
+        let e = Kalman::try_new(&a0, &b, &q_c(), &steering().2[..2], 0.02, KalmanGain::Steady, None, "k").unwrap_err();
         assert_eq!(e.field(), Some("k"));
+    }
+
+    #[test]
+    fn newtons_steady_state_is_a_fixed_point_of_the_pattern() {
+        // One more pattern of the recursion from the steady prior moves it by rounding only.
+        let (a, b, meas) = steering();
+        let f = Kalman::try_new(&a, &b, &q_c(), &meas, 0.02, KalmanGain::Steady, None, "e").unwrap();
+        let mut p = *f.prior_covariance();
+        let mut gains = vec![SVector::<f64, 3>::zeros(); 30];
+        f.pattern(&mut p, &mut gains);
+        assert!((p - f.prior_covariance()).amax() <= 1e-14 * p.amax(), "{}", p - f.prior_covariance());
     }
 }

@@ -45,8 +45,8 @@ pub struct Measurement<const N: usize> {
 }
 
 /// The longest pattern of arrivals, in filter samples, that [`Schedule::try_new`] accepts: the
-/// steady-state gain holds one gain per measurement and phase of the pattern.
-pub const MAX_HYPERPERIOD: usize = 10_000;
+/// runtime's fixed-size pattern (`frsmc_law::estimator::MAX_PHASES`).
+pub const MAX_HYPERPERIOD: usize = frsmc_law::estimator::MAX_PHASES;
 
 /// Which measurements arrive at which filter sample: the instrument's sample taken at `j
 /// period` is available at the first filter sample `k T >= j period` (within rounding), so
@@ -150,6 +150,37 @@ impl Schedule {
             phase + 1
         }
     }
+}
+
+impl Schedule {
+    /// The runtime's fixed-size form of the pattern; `field` names the instruments in errors.
+    ///
+    /// # Errors
+    /// More measurements than the runtime holds (`frsmc_law::estimator::MAX_INSTRUMENTS`).
+    pub fn arrivals(&self, field: &str) -> Result<frsmc_law::estimator::Arrivals> {
+        frsmc_law::estimator::Arrivals::new(self.len, self.m, |phase, i| self.at_phase(phase, i))
+            .map_err(|e| runtime_error(field, e))
+    }
+}
+
+/// A runtime estimator's refusal of a design, naming `field`.
+pub(crate) fn runtime_error(field: &str, e: frsmc_law::estimator::EstimatorError) -> Error {
+    use frsmc_law::estimator::{EstimatorError as E, MAX_GAINS, MAX_INSTRUMENTS, MAX_PHASES};
+    let (value, why) = match e {
+        E::Instruments { count } => {
+            (format!("{count} measurements"), format!("the runtime reads at most {MAX_INSTRUMENTS} per channel"))
+        }
+        E::Phases { len } => (format!("a pattern of {len} samples"), format!("the runtime holds at most {MAX_PHASES}")),
+        E::Gains { count } => (
+            format!("{count} arrivals in the pattern"),
+            format!("the steady Kalman filter holds at most {MAX_GAINS} gains (fewer or slower instruments, or a time-varying gain)"),
+        ),
+        E::State { instrument } => (format!("measurement {instrument}"), "reads no state of the block".into()),
+        E::GainCount { given, arrivals } => {
+            (format!("{given} gains"), format!("the pattern has {arrivals} arrivals (internal: one gain each)"))
+        }
+    };
+    Error::invalid(field, value, &why)
 }
 
 /// Checks that `q` (the continuous process noise's spectral density, `field`) is finite,

@@ -47,14 +47,11 @@ enum Filter<const NC: usize> {
 #[derive(Debug, Clone)]
 pub struct EstimatorStage<const NC: usize> {
     instruments: Vec<Instrument>,
+    /// The design (its covariances for the noise-aware design).
     filter: Filter<NC>,
+    /// The runtime estimator (`frsmc-law`): what a run steps, the code that flies.
+    run: frsmc_law::estimator::Estimator<NC>,
     rng: Rng,
-    /// The latest reading of each measured state (raw) and the estimate.
-    x_hat: SVector<f64, NC>,
-    fin_sum: f64,
-    fin_steps: u32,
-    /// Samples so far (0 at the first); the raw hold's phase in its pattern.
-    k: usize,
     /// Each instrument's latest delivered reading (what the recorder writes; the initial
     /// estimate's state before the first delivery), and whether one was delivered since the
     /// recorder last took them ([`Self::take_readings`]).
@@ -174,65 +171,47 @@ impl<const NC: usize> EstimatorStage<NC> {
             }
         };
         let m = instruments.len();
+        let runtime = match &filter {
+            Filter::Raw(s) => frsmc_law::estimator::Filter::Raw(s.arrivals(&format!("{field}.instruments"))?),
+            Filter::Kalman(f) => frsmc_law::estimator::Filter::Kalman(f.runtime().clone()),
+            Filter::Complementary(f) => frsmc_law::estimator::Filter::Complementary(f.runtime().clone()),
+        };
+        let states: Vec<usize> = instruments.iter().map(|i| i.state).collect();
+        let run = frsmc_law::estimator::Estimator::new(runtime, &states)
+            .map_err(|e| super::runtime_error(&format!("{field}.instruments"), e))?;
         Ok(Some(EstimatorStage {
             readings: vec![0.0; m],
             fresh: vec![false; m],
             instruments,
             filter,
+            run,
             rng: Rng::from_seed(0),
-            x_hat: SVector::zeros(),
-            fin_sum: 0.0,
-            fin_steps: 0,
-            k: 0,
         }))
     }
 
     /// Starts a run of channel `channel` with the run's `seed`, from the estimate `x0`.
     pub fn reset(&mut self, x0: &SVector<f64, NC>, seed: u64, channel: usize) {
         self.rng = Rng::for_channel(seed, INSTRUMENT_STREAMS + channel);
-        self.x_hat = *x0;
-        self.fin_sum = 0.0;
-        self.fin_steps = 0;
-        self.k = 0;
         for (r, ins) in self.readings.iter_mut().zip(&self.instruments) {
             *r = x0[ins.state];
         }
         self.fresh.fill(false);
-        match &mut self.filter {
-            Filter::Raw(_) => {}
-            Filter::Kalman(f) => f.reset(x0),
-            Filter::Complementary(f) => f.reset(x0),
-        }
+        self.run.reset(x0);
     }
 
     /// The fin applied at an integration step (for the next prediction).
     #[inline]
     pub fn applied(&mut self, fin: f64) {
-        self.fin_sum += fin;
-        self.fin_steps += 1;
+        self.run.applied(fin);
     }
 
     /// At a controller sample, with the true measured states `xs`: predicts over the last
     /// period, reads the instruments that are due and updates; returns the estimate.
     #[inline]
     pub fn sample(&mut self, xs: &SVector<f64, NC>) -> &SVector<f64, NC> {
-        if self.k > 0 {
-            let fin = if self.fin_steps > 0 { self.fin_sum / f64::from(self.fin_steps) } else { 0.0 };
-            match &mut self.filter {
-                Filter::Raw(_) => {}
-                Filter::Kalman(f) => f.predict(fin),
-                Filter::Complementary(f) => f.predict(fin),
-            }
-        }
-        self.fin_sum = 0.0;
-        self.fin_steps = 0;
+        self.run.begin();
         for (i, ins) in self.instruments.iter().enumerate() {
-            let due = match &self.filter {
-                Filter::Raw(s) => s.at_phase(self.k, i),
-                Filter::Kalman(f) => f.due(i),
-                Filter::Complementary(f) => f.due(i),
-            };
-            if !due {
+            if !self.run.due(i) {
                 continue;
             }
             let y = xs[ins.state] + ins.bias + ins.std * self.rng.normal();
@@ -242,29 +221,16 @@ impl<const NC: usize> EstimatorStage<NC> {
             if let (Some(r), Some(f)) = (self.readings.get_mut(i), self.fresh.get_mut(i)) {
                 (*r, *f) = (y, true);
             }
-            match &mut self.filter {
-                Filter::Raw(_) => self.x_hat[ins.state] = y,
-                Filter::Kalman(f) => f.update(i, y),
-                Filter::Complementary(f) => f.update(i, y),
-            }
+            self.run.update(i, y);
         }
-        match &self.filter {
-            Filter::Raw(_) => {}
-            Filter::Kalman(f) => self.x_hat = *f.estimate(),
-            Filter::Complementary(f) => self.x_hat = *f.estimate(),
-        }
-        self.k = match &self.filter {
-            Filter::Raw(s) => s.next_phase(self.k),
-            _ => self.k + 1,
-        };
-        &self.x_hat
+        self.run.finish()
     }
 
     /// The current estimate (the latest readings when raw).
     #[inline]
     #[must_use]
     pub fn estimate(&self) -> &SVector<f64, NC> {
-        &self.x_hat
+        self.run.estimate()
     }
 
     /// The number of instruments (of readings recorded).
