@@ -139,3 +139,64 @@ fn the_complementary_filter_blends_each_reading_into_its_state() {
     assert_eq!(*f.estimate(), V::new(2.0, 3.0));
     assert!(!f.update(2, 1.0));
 }
+
+/// The REMUS 100's heading suite at 50 Hz: compass at 20 Hz (phases 0, 3, 5, 8 of 10), gyro
+/// at every sample, DVL at 5 Hz (phase 0); a steady Kalman filter on a 3-state block.
+fn remus_heading() -> Estimator<3> {
+    let arrivals = Arrivals::new(10, 3, |phase, i| match i {
+        0 => [0, 3, 5, 8].contains(&phase),
+        1 => true,
+        _ => phase == 0,
+    })
+    .unwrap();
+    let unit = |j: usize| SVector::<f64, 3>::from_fn(|i, _| f64::from(u8::from(i == j)));
+    let gains: Vec<SVector<f64, 3>> = (0..arrivals.count()).map(|k| SVector::repeat(0.01 * k as f64)).collect();
+    let phi = SMatrix::<f64, 3, 3>::new(1.0, -0.025, 0.0, 0.0, 0.98, 0.0, 0.0, 0.0198, 1.0);
+    let f = Kalman::new(&KalmanParts {
+        phi,
+        gamma: SVector::<f64, 3>::new(-0.0077, 0.047, 0.0005),
+        q: SMatrix::identity() * 1e-6,
+        rows: &[unit(2), unit(1), unit(0)],
+        vars: &[7.6e-5, 3.0e-6, 1e-4],
+        arrivals,
+        gains: Some(&gains),
+        p0: SMatrix::identity(),
+    })
+    .unwrap();
+    Estimator::new(Filter::Kalman(f), &[2, 1, 0]).unwrap()
+}
+
+#[test]
+#[allow(clippy::cast_precision_loss)]
+fn the_estimator_fits_its_budget() {
+    // Printed with `-- --nocapture` (docs/deploy.md's budget); no time is asserted.
+    let bytes = std::mem::size_of::<Estimator<3>>();
+    println!("budget: one channel's estimator (3 states, steady Kalman, its maxima) {bytes} B");
+    assert!(bytes < 8 * 1024, "{bytes} B");
+    let mut channels = [remus_heading(), remus_heading()];
+    for c in &mut channels {
+        c.reset(&SVector::zeros());
+    }
+    let n = 200_000_u32;
+    let mut best = f64::INFINITY;
+    let mut sink = 0.0;
+    for _ in 0..5 {
+        let start = std::time::Instant::now();
+        for k in 0..n {
+            let y = 1e-3 * f64::from(k % 7);
+            for c in &mut channels {
+                c.applied(0.01);
+                c.begin();
+                for i in 0..3 {
+                    if c.due(i) {
+                        c.update(i, y);
+                    }
+                }
+                sink += c.finish()[2];
+            }
+        }
+        best = best.min(start.elapsed().as_secs_f64() / f64::from(n) * 1e9);
+    }
+    println!("budget: one sample of two channels' estimators, best of 5 x {n}: {best:.0} ns");
+    assert!(best.is_finite() && sink.is_finite());
+}
