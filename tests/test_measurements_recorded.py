@@ -130,3 +130,15 @@ def test_the_run_files_hold_the_measurements(result, tmp_path) -> None:
     np.testing.assert_array_equal(npz["depth.measurements"], ch.measurements)
     np.testing.assert_array_equal(npz["depth.measured"], ch.measured)
     assert tuple(npz["depth.measurement_names"]) == ch.measurement_names
+
+
+def test_the_measurements_pickle_with_the_result(result) -> None:
+    import pickle
+
+    again = pickle.loads(pickle.dumps(result))
+    for name, ch in result.channels.items():
+        other = again.channels[name]
+        np.testing.assert_array_equal(other.measurements, ch.measurements)
+        np.testing.assert_array_equal(other.measured, ch.measured)
+        assert other.measurement_names == ch.measurement_names
+        assert other.measurements is not None and not other.measurements.flags.writeable
