@@ -100,6 +100,7 @@ def _examples() -> list[Any]:
         frsmc.classic_surface(design.A, design.b, poles=[-1.0, -2.0]),
         steering.plant,
         frsmc.Plant(np.eye(2), [0.0, 1.0], [1.0, 0.0]),
+        frsmc.LtiPlant(np.eye(2), [[0.0], [1.0]], state_names=("p", "v")),
         frsmc.FuzzyTuner(defuzzifier="centroid", dk_scale=0.25),
         frsmc.BoundGain([1.0, 2.0, 3.0]),
         result,

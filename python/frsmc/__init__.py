@@ -22,7 +22,7 @@ from .design import (
 from .errors import ConfigError, DesignError, DivergenceError, FrsmcError, FrsmcWarning
 from .estimators import Complementary, Kalman, Raw
 from .law import BoundaryLayer, BoundGain, FixedGain, FuzzyGain, Sign
-from .plant import Plant
+from .plant import LtiPlant, Plant
 from .result import SimulationResult
 from .scenario import Scenario
 from .sensors import Compass, DepthSensor, Dvl, Gyro, RpmSensor, Sensor, SensorSuite
@@ -73,6 +73,7 @@ __all__ = [
     "SurfaceDesign",
     "DesignStep",
     "Plant",
+    "LtiPlant",
     "Scenario",
     "FixedGain",
     "BoundGain",

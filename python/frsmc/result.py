@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -24,43 +24,47 @@ SIGNALS = ("y", "y_ref", "u", "u_nominal", "u_switch", "sigma", "k", "u_command"
 
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
-    """Time series of a closed-loop run.
+    """A recorded closed-loop run: of the single loop (:class:`frsmc.Scenario`) or of channels
+    flying a plant (:class:`frsmc.vehicles.VehicleScenario`, a vehicle at a trim or an
+    :class:`frsmc.LtiPlant`): one class for every :class:`frsmc.System`
+    (``frsmc.vehicles.VehicleResult`` is this class).
+
+    Every run has its channels by name (:attr:`channels`, :meth:`channel`); the single loop
+    is channel 0, whose signals are also this result's attributes (``y``, ``sigma``, ...)
+    and ``t, y = result`` unpacks the time and channel 0's output for every kind.
 
     Attributes
     ----------
     t : ndarray (N,)
         Times (s).
     x : ndarray (n, N)
-        States; row i is state i.
-    y, y_ref : ndarray (N,)
-        Output and reference.
-    u, u_nominal, u_switch : ndarray (N,)
-        Applied input (after the actuator's limits and servo lag), nominal part (eq. 12),
-        switching part (13/18).
-    sigma, k : ndarray (N,)
-        Sliding function and the switching gain in effect.
-    u_command : ndarray (N,)
-        The command sent to the actuator (after its limits, before its servo lag); equal to
-        ``u`` without ``actuator_lag``.
-    scenario : Scenario
+        States; row i is state i (a vehicle's absolute, in its ``state_names`` order).
+    u : ndarray (N,) or (m, N)
+        The single loop's applied input (after the actuator's limits and servo lag); on a
+        plant with channels, every input the plant receives, in its ``command_names`` order:
+        a vehicle's trim command plus each channel's ``u``, clamped to the stops, held inputs
+        as given.
+    y, y_ref, u_nominal, u_switch, sigma, k, u_command : ndarray (N,)
+        Channel 0's output and reference, nominal part (eq. 12), switching part (13/18),
+        sliding function, switching gain in effect, and the command sent to the actuator
+        (after its limits, before its servo lag; ``u`` without ``actuator_lag``).
+    channels : dict of str to ChannelResult
+        Each channel's signals and metrics, by name, in order.
+    scenario : System
         What was run.
     steps : int
         Integration steps taken.
+    guidance : frsmc.guidance.GuidanceResult or None
+        The mission's guidance record, metrics and status, when the scenario flew one.
     """
 
     t: np.ndarray
     x: np.ndarray
-    y: np.ndarray
-    y_ref: np.ndarray
     u: np.ndarray
-    u_nominal: np.ndarray
-    u_switch: np.ndarray
-    sigma: np.ndarray
-    k: np.ndarray
-    u_command: np.ndarray
-    scenario: Scenario
+    channels: dict[str, ChannelResult]
+    scenario: Any
     steps: int
-    _metrics: dict[str, float] = field(repr=False)
+    guidance: Any = None  # a frsmc.guidance.GuidanceResult when the scenario flew a mission
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: the series read-only again (frsmc._pickle)
@@ -68,20 +72,85 @@ class SimulationResult:
 
     @classmethod
     def _from_native(cls, out: dict[str, Any], scenario: Scenario) -> SimulationResult:
+        """The single loop's result: its one channel, named by its output."""
+        from .metrics import output_unit
+
         arrays = {name: out[name] for name in ("t", "x", *SIGNALS)}
         for a in arrays.values():
             a.setflags(write=False)
+        sc = scenario
+        ch = ChannelResult(
+            name=sc.output_name,
+            input=sc.input_name,
+            states=tuple(sc.state_names or ()),
+            output=sc.output_name,
+            metrics=dict(out["metrics"]),
+            output_unit=output_unit(sc),
+            **{k: arrays[k] for k in SIGNALS},
+        )
         return cls(
-            **arrays, scenario=scenario, steps=int(out["steps"]), _metrics=dict(out["metrics"])
+            t=arrays["t"],
+            x=arrays["x"],
+            u=arrays["u"],
+            channels={ch.name: ch},
+            scenario=scenario,
+            steps=int(out["steps"]),
         )
 
-    def metrics(self) -> dict[str, float]:
+    @property
+    def _flat(self) -> bool:
+        """The single loop's result, whose metrics are one flat dict (as a batch keeps them)."""
+        return tuple(self.scenario.metric_channels) == ("",)
+
+    # channel 0's signals, the single loop's attributes
+    @property
+    def y(self) -> np.ndarray:
+        """Channel 0's output."""
+        return self.channel(0).y
+
+    @property
+    def y_ref(self) -> np.ndarray:
+        """Channel 0's reference."""
+        return self.channel(0).y_ref
+
+    @property
+    def u_nominal(self) -> np.ndarray:
+        """Channel 0's nominal part (eq. 12)."""
+        return self.channel(0).u_nominal
+
+    @property
+    def u_switch(self) -> np.ndarray:
+        """Channel 0's switching part (eqs. 13/18)."""
+        return self.channel(0).u_switch
+
+    @property
+    def sigma(self) -> np.ndarray:
+        """Channel 0's sliding function."""
+        return self.channel(0).sigma
+
+    @property
+    def k(self) -> np.ndarray:
+        """Channel 0's switching gain in effect."""
+        return self.channel(0).k
+
+    @property
+    def u_command(self) -> np.ndarray:
+        """Channel 0's command sent to its actuator."""
+        return self.channel(0).u_command
+
+    @property
+    def _metrics(self) -> dict[str, float]:
+        return self.channel(0).metrics
+
+    def metrics(self) -> Any:
         """Metrics computed by the core on every integration step (not only the recorded ones).
 
         Returns
         -------
         dict of str to float
-            Every metric of :data:`frsmc.metrics.METRICS` (``iae``, ``ise``,
+            The single loop's metrics; a run of channels on a plant gives each channel's,
+            by channel name (``{"heading": {...}, "depth": {...}}``). Every metric of
+            :data:`frsmc.metrics.METRICS` (``iae``, ``ise``,
             ``max_abs_error``, ``overshoot``, ``settling_time``, ``final_error``,
             ``control_energy``, ``total_variation``, ``max_abs_u``, ``max_abs_sigma``,
             ``saturation_time``, ``chattering_index``, ``max_abs_sigma_saturated``,
@@ -91,6 +160,8 @@ class SimulationResult:
             scenario's units :meth:`metrics_table`, and on the Metrics page of the user guide
             (``docs/guide/metrics.md``).
         """
+        if not self._flat:
+            return {n: dict(c.metrics) for n, c in self.channels.items()}
         return dict(self._metrics)
 
     @property
@@ -105,6 +176,8 @@ class SimulationResult:
         -------
         list of str
         """
+        if not self._flat:
+            return self._channel_summary_lines()
         m = self._metrics
         return [
             f"{self.scenario.name}: max |e| = {m['max_abs_error']:.4g}, final e = "
@@ -122,33 +195,110 @@ class SimulationResult:
         """
         from .simulate import run_warnings
 
+        if not self._flat:
+            return [
+                (f"{self.scenario.name}, channel {c}", self._problems(ch.metrics))
+                for c, ch in self.channels.items()
+            ]
         return [(self.scenario.name, run_warnings(self._metrics))]
 
-    @property
-    def channels(self) -> dict[str, ChannelResult]:
-        """The one channel, by name (the output's): the single loop as a vehicle run's
-        channels are (``result.channel(0)`` is the same)."""
-        from .metrics import output_unit
+    def _problems(self, metrics: dict[str, float]) -> list[str]:
+        """One channel's run checks: a vehicle's fin checks (``frsmc.vehicles.run_checks``),
+        or the single loop's on an LTI plant (no stops; the units are the caller's)."""
+        from .simulate import run_warnings
+        from .vehicles.run_checks import channel_problems
 
-        sc = self.scenario
-        ch = ChannelResult(
-            name=sc.output_name,
-            input=sc.input_name,
-            states=tuple(sc.state_names or ()),
-            output=sc.output_name,
-            metrics=self.metrics(),
-            output_unit=output_unit(sc),
-            **{k: getattr(self, k) for k in SIGNALS},
-        )
-        return {ch.name: ch}
+        if getattr(self.scenario.vehicle, "name", "lti") == "lti":
+            return run_warnings(metrics)
+        return channel_problems(metrics, float(self.t[-1]))
+
+    def _channel_summary_lines(self) -> list[str]:
+        lines = []
+        for name, ch in self.channels.items():
+            v = ch.metrics
+            if self.scenario.vehicle.name == "lti":  # no fins: the input in its own units
+                lines.append(
+                    f"{self.scenario.name}, {name}: final {ch.output} = "
+                    f"{v['final_value']:.6g}, settling time = {v['settling_time']:.4g} s, "
+                    f"overshoot = {v['overshoot']:.3g}, max |u| = {v['max_abs_u']:.4g}, "
+                    f"total variation = {v['total_variation']:.4g}"
+                )
+                continue
+            lines.append(
+                f"{self.scenario.name}, {name} ({ch.kind}): final {ch.output} = "
+                f"{v['final_value']:.6g} {ch.unit}, settling time = {v['settling_time']:.4g} s, "
+                f"overshoot = {v['overshoot']:.3g} {ch.unit}, max |fin| = "
+                f"{v['max_abs_fin']:.4g} rad, fin travel = {v['fin_total_variation']:.4g} rad, "
+                f"fin limited for {v['saturation_time']:.4g} s, fin after settling = "
+                f"{v['settled_fin_rate']:.3g} rad/s"
+            )
+        if self.guidance is not None:
+            from .guidance_files import mission_summary
+
+            lines.append(mission_summary(self))
+        return lines
+
+    # -- the plant's states and inputs by name
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The states' names (the rows of ``x``)."""
+        if self._flat:
+            return tuple(self.scenario.state_names or ())
+        return tuple(self.scenario.vehicle.state_names)
+
+    @property
+    def command_names(self) -> tuple[str, ...]:
+        """The inputs' names (the rows of ``u``; the single loop's one input)."""
+        if self._flat:
+            return (self.scenario.input_name,)
+        return tuple(self.scenario.vehicle.command_names)
+
+    @property
+    def state_units(self) -> dict[str, str]:
+        """Units of the states."""
+        if self._flat:
+            units = self.scenario.state_units or ("",) * len(self.state_names)
+            return dict(zip(self.state_names, units, strict=True))
+        return dict(self.scenario.vehicle.state_units)
+
+    @property
+    def command_units(self) -> dict[str, str]:
+        """Units of the inputs."""
+        if self._flat:
+            return {self.scenario.input_name: self.scenario.input_unit}
+        return dict(self.scenario.vehicle.command_units)
+
+    def unit(self, name: str) -> str:
+        """The unit of a state or input.
+
+        Parameters
+        ----------
+        name : str
+            A state or input name.
+
+        Returns
+        -------
+        str
+        """
+        return {**self.state_units, **self.command_units}[name]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """A state or input series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
+        if name in self.state_names:
+            return self.x[self.state_names.index(name)]
+        if name in self.command_names:
+            return self.u if self.u.ndim == 1 else self.u[self.command_names.index(name)]
+        raise KeyError(name)
 
     def channel(self, name: str | int = 0) -> ChannelResult:
-        """The loop's channel, by name or position (0).
+        """One channel's result, by name or position.
 
         Parameters
         ----------
         name : str or int
-            The output's name, or 0.
+            The channel's name (the single loop's is its output's: ``"psi"``; a vehicle's
+            ``"heading"``, ``"depth"``), or its position 0, 1.
 
         Returns
         -------
@@ -160,7 +310,7 @@ class SimulationResult:
         return channels[str(name)]
 
     def __iter__(self) -> Iterator[np.ndarray]:
-        """``t, y = result``, as python-control's responses."""
+        """``t, y = result``, as python-control's responses (channel 0's output)."""
         return iter((self.t, self.y))
 
     def __len__(self) -> int:
@@ -172,7 +322,9 @@ class SimulationResult:
         Returns
         -------
         pandas.DataFrame
-            One column per state (named as the scenario's states) and per signal.
+            One column per state (named as the scenario's states) and per signal; a run of
+            channels on a plant has one per state, per input and per channel's signal
+            (``heading.sigma``).
 
         Raises
         ------
@@ -184,11 +336,18 @@ class SimulationResult:
         pd = require("pandas", "SimulationResult.to_pandas()")
 
         cols: dict[str, np.ndarray] = {}
-        names = self.scenario.state_names or ()
+        names = self.state_names
         for i in range(self.x.shape[0]):
             cols[names[i] if i < len(names) else f"x{i + 1}"] = self.x[i]
-        for name in SIGNALS:
-            cols[name] = getattr(self, name)
+        if self._flat:
+            for name in SIGNALS:
+                cols[name] = getattr(self, name)
+        else:
+            for i, name in enumerate(self.command_names):
+                cols[name] = self.u[i]
+            for ch in self.channels.values():
+                for name in SIGNALS:
+                    cols[f"{ch.name}.{name}"] = getattr(ch, name)
         return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
@@ -259,6 +418,8 @@ class SimulationResult:
         from ._format import fmt_number
         from .simulate import run_warnings
 
+        if not self._flat:
+            return self._channels_repr()
         rows = self.metrics_table()
         w = max(len(r[0]) for r in rows) if rows else 0
         lines = [
@@ -270,10 +431,36 @@ class SimulationResult:
         lines += [f"  run check: {p}" for p in run_warnings(self._metrics)]
         return "\n".join(lines)
 
+    def _channels_repr(self) -> str:
+        from ._format import fmt_number
+
+        t = self.t
+        label = "SimulationResult" if self.scenario.vehicle.name == "lti" else "VehicleResult"
+        lines = [
+            f"<{label} {self.scenario.name!r}: {len(self)} samples, "
+            f"t = {fmt_number(t[0])}..{fmt_number(t[-1])} s, {self.steps} steps>"
+        ]
+        for name, ch in self.channels.items():
+            m = ch.metrics
+            lines.append(
+                f"  {name} ({ch.kind}): settling_time {fmt_number(m['settling_time'], 4)} s, "
+                f"final {ch.output} {fmt_number(m['final_value'], 6)} {ch.unit}, max |fin| "
+                f"{fmt_number(m['max_abs_fin'], 4)} rad, fin travel "
+                f"{fmt_number(m['fin_total_variation'], 4)} rad, fin limited "
+                f"{fmt_number(m['saturation_time'], 4)} s"
+            )
+            # warning_flags decoded, with the vehicle's own checks (as frsmc.simulate warns)
+            lines += [f"  run check: {name}: {p}" for p in self._problems(m)]
+        return "\n".join(lines)
+
     def _repr_html_(self) -> str:
         from ._format import fmt_number
         from ._html import table
 
+        if not self._flat:
+            import html
+
+            return f"<pre>{html.escape(repr(self))}</pre>"
         rows = [(n, fmt_number(v, 6), u, d) for n, v, u, d in self.metrics_table()]
         return table(
             f"SimulationResult {self.scenario.name}: {len(self)} samples, "

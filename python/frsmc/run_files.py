@@ -110,7 +110,18 @@ def _index(result: Any) -> dict[str, int]:
     return {name: i for i, name in enumerate(result.state_names)}
 
 
-def channel_units(channel: Any) -> dict[str, str]:
+#: The files :func:`write_vehicle_run` writes for channels on an LTI plant (no path).
+LTI_RUN_FILES = tuple(name for name in VEHICLE_RUN_FILES if not name.startswith("path."))
+
+
+def _units(result: Any) -> tuple[Any, Any]:
+    """The units of the run's states and inputs: a vehicle's, or an LTI plant's own."""
+    if result.scenario.vehicle.name == "lti":
+        return result.state_units, result.command_units
+    return STATE_UNITS, COMMAND_UNITS
+
+
+def channel_units(channel: Any, units: tuple[Any, Any] | None = None) -> dict[str, str]:
     """The unit of each signal of a :class:`frsmc.vehicles.ChannelResult`.
 
     Parameters
@@ -128,7 +139,8 @@ def channel_units(channel: Any) -> dict[str, str]:
     """
     from .plot import signal_units
 
-    out = signal_units(COMMAND_UNITS[channel.input], STATE_UNITS[channel.output])
+    states, commands = units or (STATE_UNITS, COMMAND_UNITS)
+    out = signal_units(commands[channel.input], states.get(channel.output, channel.unit))
     del out["error"]
     if channel.kind != "frsmc":
         # Fossen's heading SMC: its sliding variable is a rate error (rad/s); no gain k
@@ -136,7 +148,9 @@ def channel_units(channel: Any) -> dict[str, str]:
     return out
 
 
-def channel_metric_units(output: str, fin: str) -> dict[str, str]:
+def channel_metric_units(
+    output: str, fin: str, units: tuple[Any, Any] | None = None
+) -> dict[str, str]:
     """Each metric's unit for a channel of this output and fin (the linear scenario's units,
     :func:`frsmc.metrics.metric_units`, with the channel's).
 
@@ -153,11 +167,13 @@ def channel_metric_units(output: str, fin: str) -> dict[str, str]:
     """
     from .metrics import metric_units
 
+    states, commands = units or (STATE_UNITS, COMMAND_UNITS)
+
     class _Names:  # what metric_units reads of a scenario, for this channel
-        state_names = tuple(STATE_UNITS)
-        state_units = tuple(STATE_UNITS.values())
+        state_names = (*states, output) if output not in states else tuple(states)
+        state_units = (*states.values(), "") if output not in states else tuple(states.values())
         output_name = output
-        input_unit = COMMAND_UNITS.get(fin, STATE_UNITS.get(fin, ""))
+        input_unit = commands.get(fin, states.get(fin, ""))
 
     return metric_units(_Names())
 
@@ -165,17 +181,22 @@ def channel_metric_units(output: str, fin: str) -> dict[str, str]:
 def _vehicle_columns(result: Any) -> list[tuple[str, Any]]:
     cols: list[tuple[str, Any]] = [("t [s]", result.t)]
     names, commands = result.state_names, result.command_names
-    cols += [(f"{n} [{STATE_UNITS[n]}]", row) for n, row in zip(names, result.x, strict=True)]
-    cols += [(f"{n} [{COMMAND_UNITS[n]}]", row) for n, row in zip(commands, result.u, strict=True)]
+    plant_units = _units(result)
+
+    def head(n: str, unit: str) -> str:
+        return f"{n} [{unit}]" if unit else n
+
+    cols += [(head(n, plant_units[0][n]), row) for n, row in zip(names, result.x, strict=True)]
+    cols += [(head(n, plant_units[1][n]), row) for n, row in zip(commands, result.u, strict=True)]
     for name, ch in result.channels.items():
-        units = channel_units(ch)
+        units = channel_units(ch, plant_units)
         for sig in _SIGNALS:
             unit = units[sig]
             cols.append((f"{name}.{sig} [{unit}]" if unit else f"{name}.{sig}", getattr(ch, sig)))
         if ch.x_hat is not None:
             # The estimator's estimate of each measured state (docs/estimation.md).
             for state, row in zip(ch.states, ch.x_hat, strict=True):
-                cols.append((f"{name}.x_hat.{state} [{STATE_UNITS[state]}]", row))
+                cols.append((head(f"{name}.x_hat.{state}", plant_units[0][state]), row))
     return cols
 
 
@@ -197,7 +218,7 @@ def vehicle_design_text(scenario: Any) -> str:
 
     lines = [f"{scenario.name}: {len(scenario.channels)} channels", ""]
     for i, c in enumerate(scenario.channels):
-        states, fin, output, name = c.resolved(f"channels[{i}]")
+        states, fin, output, name = c.resolved(f"channels[{i}]", scenario.trim.vehicle)
         if not isinstance(c, VehicleChannel):
             gains = c.autopilot.to_config()[c.kind]
             lines.append(f"{name}: baseline {c.kind} autopilot on {fin}, set point {c.setpoint:g}")
@@ -298,7 +319,8 @@ def write_vehicle_run(
     from .plot import tex_safe
 
     out = Path(out)
-    paths = [out / name.format(fmt=fmt) for name in VEHICLE_RUN_FILES]
+    names = result.scenario.run_files
+    paths = [out / name.format(fmt=fmt) for name in names]
     refuse_existing(paths, force)
     csv_every = count(csv_every, "csv_every")
     arrays: dict[str, Any] = {
@@ -322,8 +344,8 @@ def write_vehicle_run(
                 "output": ch.output,
                 "states": list(ch.states),
                 "metrics": ch.metrics,
-                "units": channel_metric_units(ch.output, ch.input),
-                "signal_units": channel_units(ch),
+                "units": channel_metric_units(ch.output, ch.input, _units(result)),
+                "signal_units": channel_units(ch, _units(result)),
             }
             for name, ch in result.channels.items()
         },
@@ -333,10 +355,9 @@ def write_vehicle_run(
     # Every figure is drawn before the first file is written: a name matplotlib cannot
     # draw must not leave a half-written folder.
     title = tex_safe(result.scenario.name)
-    figures = [
-        figure_bytes(make(result, title, Figure), fmt, dpi)
-        for make in (_states_figure, _channels_figure, _path_figure)
-    ]
+    lti = names == LTI_RUN_FILES
+    makers = (_lti_states_figure, _channels_figure) if lti else _VEHICLE_FIGURES
+    figures = [figure_bytes(make(result, title, Figure), fmt, dpi) for make in makers]
     contents: list[bytes | str] = [
         csv_text(_vehicle_columns(result), _rows(len(result), csv_every)),
         npz_bytes(arrays),
@@ -350,6 +371,24 @@ def write_vehicle_run(
 
         files += mission_files(result, out, fmt, dpi)
     return write_files(files, force)
+
+
+def _lti_states_figure(result: Any, title: str, Figure: Any) -> Any:
+    """An LTI plant's states and inputs against time."""
+    fig = Figure(figsize=(10.0, 7.0), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    for name, row in zip(result.state_names, result.x, strict=True):
+        top.plot(result.t, row, label=name)
+    for name, row in zip(result.command_names, result.u, strict=True):
+        bottom.plot(result.t, row, label=name)
+    top.set_ylabel("states")
+    bottom.set_ylabel("inputs")
+    bottom.set_xlabel("time t (s)")
+    for a in (top, bottom):
+        a.legend(fontsize="small")
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"{title}: plant states and inputs")
+    return fig
 
 
 def _states_figure(result: Any, title: str, Figure: Any) -> Any:
@@ -412,13 +451,19 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
     fig = Figure(figsize=(14.0, 3.2 * len(chans) + 0.6), layout="constrained")
     ax = np.atleast_2d(fig.subplots(len(chans), 4, sharex=True, squeeze=False))
     t = result.t
+    lti = result.scenario.vehicle.name == "lti"  # no trim, no fins, the caller's units
+    trim = "" if lti else " - trim"
+
+    def scaled(unit: str) -> tuple[Any, str]:
+        """Angles in degrees; other units as they are."""
+        return (np.degrees, "deg") if unit == "rad" else ((lambda v: v), unit or "-")
+
     for r, ch in enumerate(chans):
-        units = channel_units(ch)
-        angle = units["y"] == "rad"
-        ys = np.degrees if angle else (lambda v: v)
-        yu = "deg" if angle else units["y"]
+        units = channel_units(ch, _units(result))
+        ys, yu = scaled(units["y"])
+        us, uu = scaled(units["u"])
         a = ax[r, 0]
-        a.plot(t, ys(ch.y), label=f"{ch.output} - trim (true)")
+        a.plot(t, ys(ch.y), label=f"{ch.output}{trim} (true)")
         if ch.x_hat is not None:
             out = ch.states.index(ch.output)
             a.plot(t, ys(ch.x_hat[out]), lw=0.7, alpha=0.8, label="estimated")
@@ -427,10 +472,10 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
         a.set_ylabel(f"{label}: y ({yu})")
         a.legend(fontsize="small")
         a = ax[r, 1]
-        a.plot(t, np.degrees(ch.u_command), lw=0.8, alpha=0.7, label="u command")
-        a.plot(t, np.degrees(ch.u), label="u (limited)")
-        a.plot(t, np.degrees(ch.u_nominal), ":", lw=0.8, label="u_nominal")
-        a.set_ylabel(f"{label}: fin {ch.input} - trim (deg)")
+        a.plot(t, us(ch.u_command), lw=0.8, alpha=0.7, label="u command")
+        a.plot(t, us(ch.u), label="u (limited)")
+        a.plot(t, us(ch.u_nominal), ":", lw=0.8, label="u_nominal")
+        a.set_ylabel(f"{label}: {'input' if lti else 'fin'} {ch.input}{trim} ({uu})")
         a.legend(fontsize="small")
         a = ax[r, 2]
         a.plot(t, ch.sigma)
@@ -444,7 +489,7 @@ def _channels_figure(result: Any, title: str, Figure: Any) -> Any:
         a.set_xlabel("time t (s)")
     for a in ax.flat:
         a.grid(True, alpha=0.3)
-    fig.suptitle(f"{title}: channels (deviations from the trim)")
+    fig.suptitle(f"{title}: channels" + ("" if lti else " (deviations from the trim)"))
     return fig
 
 
@@ -463,6 +508,9 @@ def _path_figure(result: Any, title: str, Figure: Any) -> Any:
     a.legend()
     a.set_title(f"{title}: path over {result.t[-1]:g} s")
     return fig
+
+
+_VEHICLE_FIGURES = (_states_figure, _channels_figure, _path_figure)
 
 
 # ---------------------------------------------------------------- a single loop

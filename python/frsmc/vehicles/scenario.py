@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -26,17 +26,16 @@ import numpy as np
 from .. import _coerce
 from .._format import show
 from .._parts import config_of
-from .._pickle import reduce_frozen
 from ..errors import ConfigError
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
-from ..plant import Plant
+from ..plant import LtiPlant, Plant
 from ..result import SIGNALS, ChannelResult, SimulationResult
 from ..scenario import Scenario, check_choices, put_setting
 from ..schema import law_setting, settings_of
 from ..signals import Reference
 from ..system import System, channel_metrics
 from .baseline import BaselineChannel
-from .model import STATE_UNITS, VehicleModel, _is_finite
+from .model import VehicleModel, _is_finite
 from .trim import Trim, _layout
 
 __all__ = [
@@ -52,27 +51,26 @@ _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_ra
 _HELD = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
 
 
-def _inputs(vehicle: str) -> dict[str, int]:
+def _inputs(vehicle: Any) -> dict[str, int]:
     """The command index of each name a channel's input may have on the vehicle: the
     actuator state (the linear block's view, the servo left out) or the command; either way
-    the channel drives the command."""
+    the channel drives the command. An LTI plant's inputs have no actuator state."""
     layout = _layout(vehicle)
     names = layout["state_names"]
     out: dict[str, int] = {}
-    for k, (state, command) in enumerate(
-        zip(layout["actuators"], layout["command_names"], strict=True)
-    ):
+    for k, state in enumerate(layout["actuators"]):
         out[names[state]] = k
+    for k, command in enumerate(layout["command_names"]):
         out[command] = k
     return out
 
 
-def _state_index(name: Any, where: str, vehicle: str = "remus100") -> int:
+def _state_index(name: Any, where: str, vehicle: Any = "remus100") -> int:
     names = tuple(_layout(vehicle)["state_names"])
     if isinstance(name, str):
         if name not in names:
             raise ConfigError(
-                f"{where}: unknown state {name!r} (the vehicle's states: {', '.join(names)})",
+                f"{where}: unknown state {name!r} (the plant's states: {', '.join(names)})",
                 field=where,
             )
         return names.index(name)
@@ -86,14 +84,15 @@ def _state_index(name: Any, where: str, vehicle: str = "remus100") -> int:
     raise ConfigError(f"{where}: expected a state name, got {name!r}", field=where)
 
 
-def _fins(vehicle: str) -> tuple[str, ...]:
+def _fins(vehicle: Any) -> tuple[str, ...]:
     """The names an FRSMC channel's input may have on the vehicle: every command but the
-    propeller's (it holds the speed), by actuator state or command name."""
-    propeller = _layout(vehicle)["command_roles"]["propeller"]
+    propeller's (it holds the speed), by actuator state or command name; every input of an
+    LTI plant."""
+    propeller = _layout(vehicle)["command_roles"].get("propeller")
     return tuple(name for name, k in _inputs(vehicle).items() if k != propeller)
 
 
-def channel_fin(name: Any, where: str, vehicle: str = "remus100") -> str:
+def channel_fin(name: Any, where: str, vehicle: Any = "remus100") -> str:
     """The input of an FRSMC channel: a fin, by its actuator state or its command name; the
     one check of it, for the Python channels and the scenario files (before a block is cut).
 
@@ -104,8 +103,8 @@ def channel_fin(name: Any, where: str, vehicle: str = "remus100") -> str:
         ``"delta_s"`` or ``"delta_s_c"``.
     where : str
         How errors name it (``channels[0].input``).
-    vehicle : str
-        The core's name of the vehicle (``"remus100"``, ``"nps_auv2"``).
+    vehicle : str or frsmc.LtiPlant
+        The core's name of the vehicle (``"remus100"``, ``"nps_auv2"``), or the LTI plant.
 
     Returns
     -------
@@ -121,14 +120,15 @@ def channel_fin(name: Any, where: str, vehicle: str = "remus100") -> str:
     if name in fins:
         return str(name)
     why = " (the propeller holds the speed: give rpm)" if name in _inputs(vehicle) else ""
+    what = "an input" if isinstance(vehicle, LtiPlant) else "a fin"
     raise ConfigError(
-        f"{where}: an FRSMC channel drives a fin, one of {', '.join(fins)}; got {show(name)}{why}",
+        f"{where}: an FRSMC channel drives {what}, one of {', '.join(fins)}; got {show(name)}{why}",
         field=where,
     )
 
 
 def _agrees_with_block(
-    plant: Plant, states: tuple[str, ...], fin: str, output: str, where: str, vehicle: str
+    plant: Plant, states: tuple[str, ...], fin: str, output: str, where: str, vehicle: Any
 ) -> None:
     """Refuses a channel whose states, input or output contradict the block it is designed on.
 
@@ -270,7 +270,7 @@ class VehicleChannel:
         check_choices(self)
 
     def resolved(
-        self, where: str = "channel", vehicle: str = "remus100"
+        self, where: str = "channel", vehicle: Any = "remus100"
     ) -> tuple[tuple[str, ...], str, str, str]:
         """The channel's states, input, output and name, defaults filled in from the block.
 
@@ -278,8 +278,9 @@ class VehicleChannel:
         ----------
         where : str
             How errors name this channel (``channels[0]``).
-        vehicle : str, default "remus100"
-            The core's name of the vehicle whose states and commands the names are.
+        vehicle : str or frsmc.LtiPlant, default "remus100"
+            The core's name of the vehicle whose states and commands the names are, or the
+            LTI plant.
 
         Returns
         -------
@@ -332,7 +333,8 @@ class VehicleChannel:
         else:
             nz = np.flatnonzero(self.plant.c)
             output = str(states[int(nz[0])]) if nz.size == 1 else ""
-        if output not in states:
+        outputs = tuple(getattr(vehicle, "output_names", ()) or ())
+        if output not in states and output not in outputs:
             raise ConfigError(
                 f"{where}.output: must be one of the states {states}, got {output!r}",
                 field=f"{where}.output",
@@ -386,15 +388,19 @@ class VehicleChannel:
                 f"({', '.join(map(str, states))})",
                 field=f"{where}.design",
             )
-        if self.output is not None:
+        if self.output is not None and output in states:
             c = np.zeros(n)
             c[states.index(output)] = 1.0
+        elif self.output is not None:  # an output of an LTI plant: its row of C
+            c = trim.vehicle.output_row(output, states)
         else:
             c = np.asarray(self.plant.c, dtype=float)
         k = _inputs(trim.vehicle)[fin]
         max_abs = self.max_abs_u
-        if max_abs is None and k != _layout(trim.vehicle)["command_roles"]["propeller"]:
-            max_abs = float(limits[k] - abs(trim.command[k]))
+        travel = float(limits[k] - abs(trim.command[k]))
+        propeller = _layout(trim.vehicle)["command_roles"].get("propeller")
+        if max_abs is None and k != propeller and np.isfinite(travel):
+            max_abs = travel
         from ..scenario import _signal  # the scenario's one reader of references
         from .schedule import schedule_config  # a speed schedule's law.schedule, if any
 
@@ -473,10 +479,12 @@ class VehicleScenario(System):
 
     Parameters
     ----------
-    vehicle : Remus100 or NpsAuv2
-        The vehicle (its parameters and current).
+    vehicle : Remus100, NpsAuv2 or frsmc.LtiPlant
+        The vehicle (its parameters and current), or a multi-input LTI plant whose states
+        and inputs the channels name.
     trim : Trim
-        The operating point the channels were designed about, and the start (``x0``).
+        The operating point the channels were designed about, and the start (``x0``); left
+        out for an LtiPlant (its origin).
     channels : sequence of VehicleChannel or BaselineChannel
         One or two channels on different fins: FRSMC loops (each of three states) and the
         baseline autopilot's depth or heading channel, mixed as wished (e.g. an FRSMC
@@ -508,9 +516,9 @@ class VehicleScenario(System):
         (:func:`frsmc.vehicles.design_autopilot` with a mission sets it).
     """
 
-    vehicle: VehicleModel
-    trim: Trim
-    channels: Sequence[VehicleChannel | BaselineChannel]
+    vehicle: Any  # a VehicleModel or an LtiPlant
+    trim: Trim = None  # type: ignore[assignment] # an LtiPlant's origin when left out
+    channels: Sequence[VehicleChannel | BaselineChannel] = ()
     t_final: float = 60.0
     dt: float = 0.01
     rpm: float | None = None
@@ -525,18 +533,27 @@ class VehicleScenario(System):
     guidance: Any = None  # a frsmc.guidance.Mission: its guidance makes the references
 
     def __post_init__(self) -> None:
-        if not isinstance(self.vehicle, VehicleModel):
+        if isinstance(self.vehicle, LtiPlant):
+            # its channels work about the origin (a copy of the scenario passes it back)
+            if self.trim is not None and getattr(self.trim, "vehicle", None) is not self.vehicle:
+                raise ConfigError(
+                    "trim: an LtiPlant's channels work about its origin; leave trim out",
+                    field="trim",
+                )
+            origin = LtiPlant.operating_point(self.vehicle)  # type: ignore[arg-type]
+            object.__setattr__(self, "trim", origin)
+        elif not isinstance(self.vehicle, VehicleModel):
             raise ConfigError(
-                "vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got "
-                f"{type(self.vehicle).__name__}",
+                "vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, or a frsmc.LtiPlant, "
+                f"got {type(self.vehicle).__name__}",
                 field="vehicle",
             )
-        if not isinstance(self.trim, Trim):
+        elif not isinstance(self.trim, Trim):
             raise ConfigError(
                 f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(self.trim).__name__}",
                 field="trim",
             )
-        if self.trim.vehicle != self.vehicle.name:
+        elif self.trim.vehicle != self.vehicle.name:
             raise ConfigError(
                 f"trim: a trim of the {self.trim.vehicle}, not of the {self.vehicle.name}",
                 field="trim",
@@ -586,7 +603,7 @@ class VehicleScenario(System):
     def channel_names(self) -> tuple[str, ...]:
         """The channels' labels, in order."""
         return tuple(
-            c.resolved(f"channels[{i}]", self.vehicle.name)[3] for i, c in enumerate(self.channels)
+            c.resolved(f"channels[{i}]", self.trim.vehicle)[3] for i, c in enumerate(self.channels)
         )
 
     def export_controller(self, path: str | os.PathLike[str], *, force: bool = False) -> Path:
@@ -601,9 +618,9 @@ class VehicleScenario(System):
     @property
     def run_files(self) -> tuple[str, ...]:
         """The files ``frsmc run`` writes for this scenario."""
-        from ..run_files import VEHICLE_RUN_FILES
+        from ..run_files import LTI_RUN_FILES, VEHICLE_RUN_FILES
 
-        return VEHICLE_RUN_FILES
+        return LTI_RUN_FILES if isinstance(self.vehicle, LtiPlant) else VEHICLE_RUN_FILES
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> VehicleScenario:
         """A copy with keyword overrides (:meth:`replace`).
@@ -688,7 +705,7 @@ class VehicleScenario(System):
                 (
                     f"channels[{i}]",
                     getattr(c, "sensors", None),
-                    c.resolved(f"channels[{i}]", self.vehicle.name)[0],
+                    c.resolved(f"channels[{i}]", self.trim.vehicle)[0],
                 )
                 for i, c in enumerate(self.channels)
                 if getattr(c, "sensors", None) is not None
@@ -703,11 +720,16 @@ class VehicleScenario(System):
                     f"channels[{names.index(name)}]; give the channels different names",
                     field=f"channels[{j}].name",
                 )
-        layout = _layout(self.vehicle.name)
+        layout = _layout(self.trim.vehicle)
         inputs = np.zeros(len(self.vehicle.command_names))
         for (name, role), value in zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True):
             if value is not None:
-                k = layout["command_roles"][role]
+                k = layout["command_roles"].get(role)
+                if k is None:
+                    raise ConfigError(
+                        f"{name}: the plant has no {role.replace('_', ' ')}, got {show(value)}",
+                        field=name,
+                    )
                 inputs[k] = _is_finite(name, value) - trim_u[k]
         x0 = np.asarray(self.trim.state, dtype=float)
         if self.x0 is not None:
@@ -722,14 +744,7 @@ class VehicleScenario(System):
             guided["guidance"] = guided_config(self)
         return {
             **guided,
-            "plant": {
-                "type": self.vehicle.name,
-                "vehicle": self.vehicle.to_config(),
-                "trim": {
-                    "state": np.asarray(self.trim.state, dtype=float).tolist(),
-                    "command": trim_u.tolist(),
-                },
-            },
+            "plant": _plant_config(self),
             "channels": channels,
             "inputs": inputs.tolist(),
             "solver": {
@@ -747,6 +762,20 @@ class VehicleScenario(System):
         }
 
 
+def _plant_config(s: VehicleScenario) -> dict[str, Any]:
+    """The core's ``plant``: the vehicle about the trim, or the LTI plant."""
+    if isinstance(s.vehicle, LtiPlant):
+        return s.vehicle.to_config()
+    return {
+        "type": s.vehicle.name,
+        "vehicle": s.vehicle.to_config(),
+        "trim": {
+            "state": np.asarray(s.trim.state, dtype=float).tolist(),
+            "command": np.asarray(s.trim.command, dtype=float).tolist(),
+        },
+    }
+
+
 def _seed(value: Any) -> int:
     """The run's noise seed: a whole number the core's u64 holds."""
     seed = _coerce.count(value, "seed", minimum=0)
@@ -755,177 +784,9 @@ def _seed(value: Any) -> int:
     return int(seed)
 
 
-@dataclass(frozen=True, eq=False)
-class VehicleResult:
-    """A recorded closed-loop run of the vehicle.
-
-    Attributes
-    ----------
-    t : ndarray (S,)
-        Times (s).
-    x : ndarray (n, S)
-        Every state (absolute), in the vehicle's ``state_names`` order; the actuator states
-        (``delta_r``, ``delta_s``, ..., ``n``) are the actuators' actual values.
-    u : ndarray (m, S)
-        The commands the servos receive, in the vehicle's ``command_names`` order: the trim command
-        plus each channel's ``u``, clamped to the stops; held inputs as given.
-    channels : dict of str to ChannelResult
-        Each channel's signals and metrics, by name, in order.
-    scenario : VehicleScenario
-        What was run.
-    steps : int
-        Integration steps taken.
-    guidance : frsmc.guidance.GuidanceResult or None
-        The mission's guidance record, metrics and status, when the scenario flew one.
-    """
-
-    t: np.ndarray
-    x: np.ndarray
-    u: np.ndarray
-    channels: dict[str, ChannelResult]
-    scenario: VehicleScenario
-    steps: int
-    guidance: Any = None  # a frsmc.guidance.GuidanceResult when the scenario flew a mission
-
-    @property
-    def state_names(self) -> tuple[str, ...]:
-        """The vehicle's state names (the rows of ``x``)."""
-        return self.scenario.vehicle.state_names
-
-    @property
-    def command_names(self) -> tuple[str, ...]:
-        """The vehicle's command names (the rows of ``u``)."""
-        return self.scenario.vehicle.command_names
-
-    @property
-    def state_units(self) -> dict[str, str]:
-        """Units of the states."""
-        return self.scenario.vehicle.state_units
-
-    @property
-    def command_units(self) -> dict[str, str]:
-        """Units of the commands."""
-        return self.scenario.vehicle.command_units
-
-    def __reduce__(self) -> tuple[Any, ...]:
-        # rebuilt through the constructor: the series read-only again (frsmc._pickle)
-        return reduce_frozen(self)
-
-    def __repr__(self) -> str:
-        from .._format import fmt_number
-        from .run_checks import channel_problems
-
-        t = self.t
-        lines = [
-            f"<VehicleResult {self.scenario.name!r}: {len(self)} samples, "
-            f"t = {fmt_number(t[0])}..{fmt_number(t[-1])} s, {self.steps} steps>"
-        ]
-        for name, ch in self.channels.items():
-            m = ch.metrics
-            lines.append(
-                f"  {name} ({ch.kind}): settling_time {fmt_number(m['settling_time'], 4)} s, "
-                f"final {ch.output} {fmt_number(m['final_value'], 6)} {ch.unit}, max |fin| "
-                f"{fmt_number(m['max_abs_fin'], 4)} rad, fin travel "
-                f"{fmt_number(m['fin_total_variation'], 4)} rad, fin limited "
-                f"{fmt_number(m['saturation_time'], 4)} s"
-            )
-            # warning_flags decoded, with the vehicle's own checks (as frsmc.simulate warns)
-            lines += [f"  run check: {name}: {p}" for p in channel_problems(m, float(t[-1]))]
-        return "\n".join(lines)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        """A state or command series by name (``result["psi"]``, ``result["delta_r_c"]``)."""
-        if name in self.state_names:
-            return self.x[self.state_names.index(name)]
-        if name in self.command_names:
-            return self.u[self.command_names.index(name)]
-        raise KeyError(name)
-
-    def summary_lines(self) -> list[str]:
-        """What ``frsmc run`` prints of the run: one line per channel.
-
-        Returns
-        -------
-        list of str
-        """
-        lines = []
-        for name, ch in self.channels.items():
-            v = ch.metrics
-            lines.append(
-                f"{self.scenario.name}, {name} ({ch.kind}): final {ch.output} = "
-                f"{v['final_value']:.6g} {ch.unit}, settling time = {v['settling_time']:.4g} s, "
-                f"overshoot = {v['overshoot']:.3g} {ch.unit}, max |fin| = "
-                f"{v['max_abs_fin']:.4g} rad, fin travel = {v['fin_total_variation']:.4g} rad, "
-                f"fin limited for {v['saturation_time']:.4g} s, fin after settling = "
-                f"{v['settled_fin_rate']:.3g} rad/s"
-            )
-        if self.guidance is not None:
-            from ..guidance_files import mission_summary
-
-            lines.append(mission_summary(self))
-        return lines
-
-    def run_checks(self) -> list[tuple[str, list[str]]]:
-        """Each channel's run checks: ``(label, problems)`` (``frsmc.vehicles.run_checks``).
-
-        Returns
-        -------
-        list of (str, list of str)
-        """
-        from .run_checks import channel_problems
-
-        t_final = float(self.t[-1])
-        return [
-            (f"{self.scenario.name}, channel {c}", channel_problems(ch.metrics, t_final))
-            for c, ch in self.channels.items()
-        ]
-
-    def __iter__(self) -> Iterator[np.ndarray]:
-        """``t, y = result``: the time and the first channel's output, as a single loop's."""
-        return iter((self.t, self.channel(0).y))
-
-    def channel(self, name: str | int) -> ChannelResult:
-        """One channel's result, by name or position.
-
-        Parameters
-        ----------
-        name : str or int
-            ``"heading"``, ``"depth"``, or 0, 1.
-
-        Returns
-        -------
-        ChannelResult
-        """
-        if isinstance(name, int):
-            return list(self.channels.values())[name]
-        return self.channels[name]
-
-    def metrics(self) -> dict[str, dict[str, float]]:
-        """Every channel's metrics, by channel name.
-
-        Returns
-        -------
-        dict
-            Channel name to the core's metrics dict.
-        """
-        return {n: dict(c.metrics) for n, c in self.channels.items()}
-
-    def unit(self, name: str) -> str:
-        """The unit of a state or command.
-
-        Parameters
-        ----------
-        name : str
-            A state or command name.
-
-        Returns
-        -------
-        str
-        """
-        return {**self.state_units, **self.command_units}[name]
-
-    def __len__(self) -> int:
-        return int(self.t.shape[0])
+#: The result of a run of channels on a plant: the one result class (issue 19), under its
+#: former name.
+VehicleResult = SimulationResult
 
 
 def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
@@ -938,9 +799,9 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
     u = np.repeat((held + trim_u)[:, None], x.shape[1], axis=1)
     metrics = channel_metrics(out, n_ch)
     channels: dict[str, ChannelResult] = {}
-    inputs = _inputs(s.vehicle.name)
+    inputs = _inputs(s.trim.vehicle)
     for j, c in enumerate(s.channels):
-        states, fin, output, name = c.resolved(f"channels[{j}]", s.vehicle.name)
+        states, fin, output, name = c.resolved(f"channels[{j}]", s.trim.vehicle)
         sig = {k: np.atleast_2d(out[k])[j] for k in SIGNALS}
         k_in = inputs[fin]
         u[k_in] = np.clip(sig["u"] + trim_u[k_in], -limits[k_in], limits[k_in])
@@ -958,7 +819,7 @@ def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
             output=output,
             metrics=metrics[j],
             kind="baseline" if isinstance(c, BaselineChannel) else "frsmc",
-            output_unit=STATE_UNITS[output],
+            output_unit=s.vehicle.state_units.get(output, ""),
             **sig,
         )
     for a in (out["t"], x, u):

@@ -36,7 +36,7 @@ from .._parts import field_kind, toml_type
 from ..design import RootLocusSteps
 from ..errors import ConfigError, FrsmcWarning
 from ..law import FuzzyGain, Sign
-from ..plant import Plant
+from ..plant import LtiPlant, Plant
 from ..scenario import SETTINGS
 from ..schema import renamed, user_error
 from ..tuner import FuzzyTuner
@@ -100,7 +100,11 @@ _BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
 #: keys of a channel of that kind); the FRSMC channel's law tables are the linear file's
 #: (:data:`frsmc.scenario_file.SCHEMA`).
 VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
-    "": frozenset({"name", "description", "vehicle", "trim", "simulation", "channels", "sources"}),
+    "": frozenset(
+        {"name", "description", "vehicle", "trim", "plant", "simulation", "channels", "sources"}
+    ),
+    # an LTI plant instead of a vehicle at a trim (frsmc.LtiPlant)
+    "plant": frozenset({"A", "B", "C", "A_nominal", "state_names", "input_names", "output_names"}),
     # ``model`` picks the vehicle (VEHICLES); the other keys are its parameters.
     "vehicle": frozenset({"model"}).union(*(cls.defaults() for cls in VEHICLES.values())),
     "trim": frozenset(_TRIM_KEYS),
@@ -175,9 +179,46 @@ def vehicle_scenario_from_dict(
     return scenario
 
 
+class _LtiCut:
+    """What the channels' blocks are cut from on an LTI plant, as a vehicle's
+    :class:`~frsmc.vehicles.Linearization` (its ``vehicle``, ``trim`` and ``subsystem``)."""
+
+    def __init__(self, plant: LtiPlant, trim: Trim) -> None:
+        self.vehicle = plant
+        self.trim = trim
+
+    def subsystem(self, states: Any, input: str, output: str, **_: Any) -> Plant:  # noqa: A002
+        return self.vehicle.subsystem(states, input, output)  # type: ignore[no-any-return]
+
+
+def _lti_plant(t: Mapping[str, Any]) -> LtiPlant:
+    _lin._check_keys(t, "plant", VEHICLE_SCHEMA["plant"])
+    for key in ("A", "B"):
+        _lin._need(t, key, "plant")
+    kw: dict[str, Any] = {}
+    for key in ("C", "A_nominal"):
+        if key in t:
+            kw[key] = _lin._matrix(t[key], f"plant.{key}")
+    for key in ("state_names", "input_names", "output_names"):
+        if key in t:
+            kw[key] = tuple(_lin._string_list(t[key], f"plant.{key}"))
+    with _lin._prefix("plant"):
+        return LtiPlant(_lin._matrix(t["A"], "plant.A"), _lin._matrix(t["B"], "plant.B"), **kw)
+
+
 def _build(data: Mapping[str, Any]) -> VehicleScenario:
     root = _lin._table(data, "")
     _lin._check_keys(root, "", VEHICLE_SCHEMA[""])
+    if "plant" in root:
+        both = sorted({"vehicle", "trim"} & set(root))
+        if both:
+            raise ConfigError(
+                f"{both[0]}: a file flies [plant] (an LTI plant) or a [vehicle] at a [trim], "
+                "not both",
+                field=both[0],
+            )
+        plant = _lti_plant(_lin._table(root["plant"], "plant"))
+        return _channels(root, plant, None, _LtiCut(plant, plant.operating_point()))
     vt = dict(_lin._table(root.get("vehicle", {}), "vehicle"))
     _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
     model = _lin._choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
@@ -197,14 +238,27 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
     with _lin._prefix("vehicle"):
         vehicle = cls(**params)
     trim, design_vehicle = _trim(_lin._table(root.get("trim", {}), "trim"), vehicle)
-    run = _run(_lin._table(root.get("simulation", {}), "simulation"), trim)
+    return _channels(root, vehicle, trim, None, design_vehicle)
+
+
+def _channels(
+    root: Mapping[str, Any],
+    vehicle: Any,
+    trim: Any,
+    lin: Any,
+    design_vehicle: Any = None,
+) -> VehicleScenario:
+    """The scenario of the file's channels and run on the plant (a vehicle at ``trim``, its
+    blocks cut from ``design_vehicle``'s linearisation; or ``lin``, an LTI plant's)."""
+    run = _run(
+        _lin._table(root.get("simulation", {}), "simulation"), lin.trim if trim is None else trim
+    )
     chans = root.get("channels")
     if not isinstance(chans, list) or not chans:
         raise ConfigError(
             f"channels: expected one or two [[channels]] tables, got {show(chans)}",
             field="channels",
         )
-    lin = None
     channels: list[VehicleChannel | BaselineChannel] = []
     fin_keys: list[str] = []  # the key that chose each channel's fin, for the error
     for i, item in enumerate(chans):
@@ -216,9 +270,15 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
             if lin is None:
                 lin = linearize(design_vehicle, trim)
             channels.append(_frsmc_channel(t, where, lin))
+        elif isinstance(vehicle, LtiPlant):
+            raise ConfigError(
+                f"{where}.kind: the baseline autopilot flies a vehicle, not an LTI plant; "
+                f"got {kind!r}",
+                field=f"{where}.kind",
+            )
         else:
             channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
-    _one_per_fin(channels, fin_keys)
+    _one_per_fin(channels, fin_keys, vehicle if trim is None else vehicle.name)
     if "name" in root:
         run["name"] = _lin._string(root["name"], "name")
     if "description" in root:
@@ -350,12 +410,11 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         for k, s in enumerate(states):
             if s not in known:
                 raise ConfigError(
-                    f"{where}.states[{k}]: {s!r} is not a state of the vehicle "
-                    f"({', '.join(known)})",
+                    f"{where}.states[{k}]: {s!r} is not a state of the plant ({', '.join(known)})",
                     field=f"{where}.states[{k}]",
                 )
         fin = channel_fin(
-            _lin._string(t["input"], f"{where}.input"), f"{where}.input", lin.vehicle.name
+            _lin._string(t["input"], f"{where}.input"), f"{where}.input", lin.trim.vehicle
         )
         output = _lin._string(t["output"], f"{where}.output")
     if "plant" in t:
@@ -453,10 +512,12 @@ def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineCh
     return BaselineChannel(kind, setpoint, autopilot, **kw)
 
 
-def _one_per_fin(channels: list[VehicleChannel | BaselineChannel], keys: list[str]) -> None:
+def _one_per_fin(
+    channels: list[VehicleChannel | BaselineChannel], keys: list[str], vehicle: Any
+) -> None:
     fins: dict[str, int] = {}
     for i, c in enumerate(channels):
-        _, fin, _, _ = c.resolved(f"channels[{i}]")
+        _, fin, _, _ = c.resolved(f"channels[{i}]", vehicle)
         fin = fin.removesuffix("_c")
         if fin in fins:
             key = keys[i]
@@ -505,19 +566,20 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
         '"Vehicle scenarios").',
         f"name = {_lin._toml(s.name)}",
     ]
-    defaults = type(s.vehicle).defaults()
-    vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
-    vehicle |= {
-        k: _lin._plain(v)
-        for k, v in s.vehicle.parameters().items()
-        if v is not None and v != defaults.get(k)
-    }
-    trim_t, lin = _trim_table(s)
-    tables: list[tuple[str, dict[str, Any]]] = [
-        ("vehicle", vehicle),
-        ("trim", trim_t),
-        ("simulation", _run_table(s)),
-    ]
+    tables: list[tuple[str, dict[str, Any]]]
+    if isinstance(s.vehicle, LtiPlant):
+        lin: Any = _LtiCut(s.vehicle, s.trim)
+        tables = [("plant", _plant_table(s.vehicle)), ("simulation", _run_table(s))]
+    else:
+        defaults = type(s.vehicle).defaults()
+        vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
+        vehicle |= {
+            k: _lin._plain(v)
+            for k, v in s.vehicle.parameters().items()
+            if v is not None and v != defaults.get(k)
+        }
+        trim_t, lin = _trim_table(s)
+        tables = [("vehicle", vehicle), ("trim", trim_t), ("simulation", _run_table(s))]
     for name, body in tables:
         lines += ["", f"[{name}]"] + [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
     for i, c in enumerate(s.channels):
@@ -528,6 +590,20 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
             lines += ["", f"[channels.{sub}]"]
             lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in st.items()]
     return "\n".join(lines) + "\n"
+
+
+def _plant_table(p: LtiPlant) -> dict[str, Any]:
+    """The ``[plant]`` of an LTI plant: what differs from its defaults."""
+    t: dict[str, Any] = {"A": _lin._plain(p.A), "B": _lin._plain(p.B)}
+    if not _same(p.C, np.eye(p.n)):
+        t["C"] = _lin._plain(p.C)
+    if not _same(p.A_nominal, p.A):
+        t["A_nominal"] = _lin._plain(p.A_nominal)
+    default = LtiPlant(p.A, p.B, p.C)
+    for key in ("state_names", "input_names", "output_names"):
+        if getattr(p, key) != getattr(default, key):
+            t[key] = list(getattr(p, key))
+    return t
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -600,14 +676,14 @@ def _channel_tables(
         published = BaselineAutopilot().to_config()[c.kind]
         gains = {k: v for k, v in mine.items() if v != published[k]}
         return body, ([("gains", gains)] if gains else [])
-    states, fin, output, _ = c.resolved(where)
+    states, fin, output, _ = c.resolved(where, lin.trim.vehicle)
     body = {"kind": "frsmc"}
     if c.name is not None:
         body["name"] = c.name
     subs: list[tuple[str, dict[str, Any]]] = []
     block = next((b for b, spec in BLOCKS.items() if spec == (states, fin, output)), None)
     cut = None
-    if fin in lin.vehicle.state_names or fin.endswith("_c"):
+    if fin in lin.vehicle.state_names or fin in lin.vehicle.command_names:
         try:
             cut = lin.subsystem(states, fin, output, warn=False)
         except ConfigError:

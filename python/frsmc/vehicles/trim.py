@@ -19,8 +19,11 @@ __all__ = ["Trim", "trim"]
 _SCALE_BY_UNIT = {"m/s": 1.0, "rad": 0.1, "rpm": 100.0}
 
 
-def _layout(vehicle: str) -> dict[str, Any]:
-    """The core's layout of the vehicle called ``vehicle`` (names, roles, trim unknowns)."""
+def _layout(vehicle: Any) -> dict[str, Any]:
+    """The core's layout of the vehicle called ``vehicle`` (names, roles, trim unknowns); a
+    plant that is no vehicle (a ``frsmc.LtiPlant``) gives its own, with no roles."""
+    if not isinstance(vehicle, str):
+        return vehicle.layout  # type: ignore[no-any-return]
     return _frsmc.VEHICLE_LAYOUTS[vehicle]  # type: ignore[no-any-return]
 
 
@@ -43,14 +46,15 @@ class Trim:
     iterations : int
         Newton iterations used.
     vehicle : str, default "remus100"
-        The core's name of the vehicle whose state it is (``VehicleModel.name``).
+        The core's name of the vehicle whose state it is (``VehicleModel.name``); for the
+        origin of a :class:`frsmc.LtiPlant` (``LtiPlant.operating_point``), the plant.
     """
 
     state: np.ndarray
     command: np.ndarray
     residual: float
     iterations: int
-    vehicle: str = "remus100"
+    vehicle: Any = "remus100"  # the core's name, or the LtiPlant whose origin this is
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor, its arrays read-only again (frsmc._pickle)
@@ -83,6 +87,8 @@ class Trim:
     def __repr__(self) -> str:
         from ._summary import trim_summary
 
+        if not isinstance(self.vehicle, str):  # an LtiPlant's origin: no vehicle to sum up
+            return f"Trim(origin of an LtiPlant of {len(self.state)} states)"
         return trim_summary(self).text()
 
     def _repr_html_(self) -> str:

@@ -123,9 +123,10 @@ fn measured(cfg: &SystemConfig, none: usize) -> usize {
 }
 
 /// The sizes the general form is compiled for, as `(n, m, nc, channels)`: the single loop's
-/// shapes (every state measured) and two three-state channels on a six-state, two-input plant
-/// (heading and depth together).
-const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, or (6, 2, 3, 2)";
+/// shapes (every state measured), two two-state channels on a four-state, two-input plant (two
+/// coupled second-order loops, `frsmc.LtiPlant`'s smallest MIMO case) and two three-state
+/// channels on a six-state, two-input plant (heading and depth together).
+const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12, (4, 2, 2, 2) or (6, 2, 3, 2)";
 
 /// The sizes a vehicle plant is compiled for, as `(nc, channels)`: one or two channels of
 /// three measured states each (heading on (v, r, psi), depth on (q, theta, z)).
@@ -179,7 +180,7 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
             }
             lti!((1, 1, 1, 1)(2, 1, 2, 1)(3, 1, 3, 1)(4, 1, 4, 1)(5, 1, 5, 1)(6, 1, 6, 1)(7, 1, 7, 1)(8, 1, 8, 1)(
                 9, 1, 9, 1
-            )(10, 1, 10, 1)(11, 1, 11, 1)(12, 1, 12, 1)(6, 2, 3, 2))
+            )(10, 1, 10, 1)(11, 1, 11, 1)(12, 1, 12, 1)(4, 2, 2, 2)(6, 2, 3, 2))
         }
         PlantSpec::Remus100(p) => vehicle::<Remus100, { remus100::STATES }, { remus100::COMMANDS }>(p, cfg, ctx),
         PlantSpec::NpsAuv2(p) => vehicle::<NpsAuv2, { nps_auv2::STATES }, { nps_auv2::COMMANDS }>(p, cfg, ctx),
