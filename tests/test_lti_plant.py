@@ -8,6 +8,8 @@ surface integral ``z`` advanced together, the reference read at RK4's stage time
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import frsmc
 import numpy as np
 import pytest
@@ -233,50 +235,8 @@ def test_batch_and_pickle():
 
 # ---------------------------------------------------------------- the TOML file of it
 
-FILE = """
-name = "two loops"
-
-[plant]
-A = [[0.0, 1.0, 0.0, 0.0], [-2.0, -3.0, 0.0, 0.5], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, -1.0, -2.0]]
-B = [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.2, 1.0]]
-state_names = ["p", "p_dot", "q", "q_dot"]
-input_names = ["f", "g"]
-
-[simulation]
-t_final = 4.0
-dt = 0.01
-
-[[channels]]
-kind = "frsmc"
-states = ["p", "p_dot"]
-input = "f"
-output = "p"
-[channels.design]
-method = "root_locus"
-zeta = 0.9
-wn = 1.5
-[channels.controller]
-boundary_layer = 0.05
-[channels.controller.gain]
-type = "fixed"
-k = 0.4
-[channels.reference]
-type = "step"
-value = 1.0
-
-[[channels]]
-kind = "frsmc"
-states = ["q", "q_dot"]
-input = "g"
-output = "q"
-[channels.design]
-method = "root_locus"
-zeta = 0.9
-wn = 2.0
-[channels.reference]
-type = "step"
-value = -0.5
-"""
+ROOT = Path(__file__).resolve().parents[1]
+FILE = (ROOT / "examples" / "two_loops_lti.toml").read_text()
 
 
 def test_a_file_of_an_lti_plant_runs_and_round_trips():
@@ -335,3 +295,18 @@ def test_frsmc_run_writes_the_lti_runs_files(tmp_path):
     assert list(report["channels"]) == ["p", "q"]
     header = (out / "timeseries.csv").read_text().splitlines()[0]
     assert header.startswith("t [s],p,p_dot,q,q_dot,f,g,p.y,")
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "examples").glob("*.toml")), ids=lambda p: p.stem)
+def test_every_example_file_round_trips_bit_for_bit(path):
+    from frsmc.guidance import is_mission_file
+    from frsmc.scenario_file import dumps_scenario, loads_scenario, parse_toml
+
+    text = path.read_text()
+    if is_mission_file(parse_toml(text)):
+        pytest.skip("a mission file is written by frsmc.guidance.dumps_mission")
+    s = loads_scenario(text)
+    written = dumps_scenario(s)
+    again = loads_scenario(written)
+    assert again.to_config() == s.to_config()
+    assert dumps_scenario(again) == written
