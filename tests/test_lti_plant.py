@@ -8,6 +8,7 @@ surface integral ``z`` advanced together, the reference read at RK4's stage time
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import frsmc
@@ -310,3 +311,64 @@ def test_every_example_file_round_trips_bit_for_bit(path):
     again = loads_scenario(written)
     assert again.to_config() == s.to_config()
     assert dumps_scenario(again) == written
+
+
+@pytest.mark.parametrize("name", ["paper_steering", "paper_diving"])
+def test_the_single_loop_is_the_one_channel_case_bit_for_bit(name):
+    # The paper's loop (a frsmc.Scenario, the core's single-loop form) and the same loop as
+    # one channel on an LtiPlant (the general form): the same run, bit for bit.
+    import frsmc.paper
+
+    s = getattr(frsmc.paper, name)()
+    plant = frsmc.LtiPlant(
+        s.plant.A,
+        s.plant.b,
+        state_names=s.state_names,
+        input_names=("u",),
+        A_nominal=s.plant.A_nominal,
+        disturbances=s.disturbances,
+    )
+    block = frsmc.Plant(s.plant.A, s.plant.b, s.plant.c, A_nominal=s.plant.A_nominal)
+    output = s.state_names[int(np.flatnonzero(s.plant.c)[0])]
+    channel = VehicleChannel(
+        block,
+        s.design,
+        s.reference,
+        gain=s.gain,
+        switching=s.switching,
+        sample_time=s.sample_time,
+        states=s.state_names,
+        input="u",
+        output=output,
+    )
+    general = VehicleScenario(plant, channels=[channel], t_final=s.t_final, dt=s.dt)
+    a, b = frsmc.simulate(s), frsmc.simulate(general)
+    assert np.array_equal(a.y, b.channel(0).y) and np.array_equal(a.u, b.u[0])
+    assert np.array_equal(a.x, b.x)
+    # the disturbance acts: without it the run differs
+    bare = general.replace(vehicle=dataclasses.replace(plant, disturbances=()))
+    assert not np.array_equal(frsmc.simulate(bare).x, a.x)
+
+
+def test_an_lti_files_disturbances_round_trip():
+    from frsmc.scenario_file import dumps_scenario, loads_scenario
+
+    text = (
+        FILE
+        + """
+[[disturbances]]
+type = "constant"
+vector = [0.0, 0.3, 0.0, 0.0]
+"""
+    )
+    s = loads_scenario(text)
+    assert len(s.vehicle.disturbances) == 1
+    written = dumps_scenario(s)
+    assert "[[disturbances]]" in written
+    assert loads_scenario(written).to_config() == s.to_config()
+    with pytest.raises(frsmc.ConfigError) as e:
+        loads_scenario(
+            (ROOT / "examples" / "remus100_baseline.toml").read_text()
+            + text[text.index("[[dist") :]
+        )
+    assert e.value.field == "disturbances"

@@ -168,6 +168,8 @@ class LtiPlant:
     A_nominal : array_like (n, n), optional
         The model the channels are designed on (``A = A_o + delta A``, eq. 3); ``A`` when
         omitted. A channel's block (:meth:`subsystem`) is cut from it.
+    disturbances : tuple of Disturbance, optional
+        Additive terms of ``w(t, x)`` (``x' = A x + B u + w``), as a :class:`frsmc.Scenario`'s.
 
     Raises
     ------
@@ -183,6 +185,7 @@ class LtiPlant:
     input_names: tuple[str, ...] = None  # type: ignore[assignment]
     output_names: tuple[str, ...] = None  # type: ignore[assignment]
     A_nominal: np.ndarray = field(default=None, kw_only=True)  # type: ignore[arg-type]
+    disturbances: tuple[Any, ...] = field(default=(), kw_only=True)
 
     #: The core's ``plant.type`` (``VehicleModel.name`` of a vehicle).
     name = "lti"
@@ -219,7 +222,16 @@ class LtiPlant:
             raise ConfigError(
                 f"input_names: {clash[0]!r} is also a state's name", field="input_names"
             )
-        for k, v in {"A": A, "B": B, "C": C, "A_nominal": An, **labels}.items():
+        dist = self.disturbances
+        if hasattr(dist, "to_config"):  # a single term
+            dist = (dist,)
+        if isinstance(dist, (str, bytes)) or not hasattr(dist, "__iter__"):
+            raise ConfigError(
+                f"disturbances: expected a tuple of disturbance terms, got {show(dist)}",
+                field="disturbances",
+            )
+        values = {"A": A, "B": B, "C": C, "A_nominal": An, "disturbances": tuple(dist), **labels}
+        for k, v in values.items():
             object.__setattr__(self, k, v)
 
     def __reduce__(self) -> tuple[Any, ...]:
@@ -268,7 +280,16 @@ class LtiPlant:
     def to_config(self) -> dict[str, Any]:
         """The core's general-form ``plant`` section (``type = "lti"``; the nominal models
         are the channels')."""
-        return {"type": "lti", "a": self.A.tolist(), "b": self.B.tolist()}
+        from .scenario import _signal  # the one reader of reference and disturbance terms
+
+        return {
+            "type": "lti",
+            "a": self.A.tolist(),
+            "b": self.B.tolist(),
+            "disturbances": [
+                _signal(d, f"disturbances[{i}]") for i, d in enumerate(self.disturbances)
+            ],
+        }
 
     def operating_point(self) -> Any:
         """The origin, as the trim a vehicle's channels are designed about (deviations are

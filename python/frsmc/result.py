@@ -30,8 +30,11 @@ class SimulationResult:
     (``frsmc.vehicles.VehicleResult`` is this class).
 
     Every run has its channels by name (:attr:`channels`, :meth:`channel`); the single loop
-    is channel 0, whose signals are also this result's attributes (``y``, ``sigma``, ...)
-    and ``t, y = result`` unpacks the time and channel 0's output for every kind.
+    is channel 0, and ``t, y = result`` unpacks the time and channel 0's output for every
+    kind. Channel 0's signals are also properties of the result: ``y`` and ``y_ref`` (output
+    and reference), ``u_nominal`` (eq. 12), ``u_switch`` (eqs. 13/18), ``sigma`` (the sliding
+    function), ``k`` (the switching gain in effect) and ``u_command`` (the command sent to
+    the actuator, after its limits, before its servo lag; ``u`` without ``actuator_lag``).
 
     Attributes
     ----------
@@ -44,10 +47,6 @@ class SimulationResult:
         plant with channels, every input the plant receives, in its ``command_names`` order:
         a vehicle's trim command plus each channel's ``u``, clamped to the stops, held inputs
         as given.
-    y, y_ref, u_nominal, u_switch, sigma, k, u_command : ndarray (N,)
-        Channel 0's output and reference, nominal part (eq. 12), switching part (13/18),
-        sliding function, switching gain in effect, and the command sent to the actuator
-        (after its limits, before its servo lag; ``u`` without ``actuator_lag``).
     channels : dict of str to ChannelResult
         Each channel's signals and metrics, by name, in order.
     scenario : System

@@ -128,6 +128,9 @@ def channel_units(channel: Any, units: tuple[Any, Any] | None = None) -> dict[st
     ----------
     channel : ChannelResult
         One channel of a :class:`frsmc.vehicles.VehicleResult`.
+    units : (mapping, mapping), optional
+        The units of the plant's states and inputs (a vehicle's by default; an LTI plant's
+        own, empty, for its channels).
 
     Returns
     -------
@@ -140,7 +143,8 @@ def channel_units(channel: Any, units: tuple[Any, Any] | None = None) -> dict[st
     from .plot import signal_units
 
     states, commands = units or (STATE_UNITS, COMMAND_UNITS)
-    out = signal_units(commands[channel.input], states.get(channel.output, channel.unit))
+    unit = states[channel.output] if channel.output in states else getattr(channel, "unit", "")
+    out = signal_units(commands[channel.input], unit)
     del out["error"]
     if channel.kind != "frsmc":
         # Fossen's heading SMC: its sliding variable is a rate error (rad/s); no gain k
@@ -160,6 +164,9 @@ def channel_metric_units(
         The channel's output state (``"psi"``, ``"z"``).
     fin : str
         The command it drives (``"delta_r_c"``, ``"delta_s_c"``) or the fin's name.
+
+    units : (mapping, mapping), optional
+        The units of the plant's states and inputs, as for :func:`channel_units`.
 
     Returns
     -------
@@ -356,7 +363,12 @@ def write_vehicle_run(
     # draw must not leave a half-written folder.
     title = tex_safe(result.scenario.name)
     lti = names == LTI_RUN_FILES
-    makers = (_lti_states_figure, _channels_figure) if lti else _VEHICLE_FIGURES
+    # looked up here, not bound at import (a test replaces one to see nothing is written)
+    makers = (
+        (_lti_states_figure, _channels_figure)
+        if lti
+        else (_states_figure, _channels_figure, _path_figure)
+    )
     figures = [figure_bytes(make(result, title, Figure), fmt, dpi) for make in makers]
     contents: list[bytes | str] = [
         csv_text(_vehicle_columns(result), _rows(len(result), csv_every)),
@@ -508,9 +520,6 @@ def _path_figure(result: Any, title: str, Figure: Any) -> Any:
     a.legend()
     a.set_title(f"{title}: path over {result.t[-1]:g} s")
     return fig
-
-
-_VEHICLE_FIGURES = (_states_figure, _channels_figure, _path_figure)
 
 
 # ---------------------------------------------------------------- a single loop

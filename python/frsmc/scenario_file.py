@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -245,27 +245,16 @@ def _build(data: Mapping[str, Any]) -> Scenario:
     plant = _plant(plant_t)
     labels = _labels(plant_t, plant.n)
 
-    fields: dict[str, Any] = {"plant": plant, **labels}
-    fields["design"] = _design(_table(root["design"], "design"), plant)
-    fields["reference"] = _variant(root["reference"], "reference", "reference", labels)
-    dist = root.get("disturbances", [])
-    if not isinstance(dist, list):
-        raise ConfigError(
-            f"disturbances: expected an array of tables ([[disturbances]]), got {show(dist)}",
-            field="disturbances",
-        )
-    fields["disturbances"] = tuple(
-        _variant(item, f"disturbances[{i}]", "disturbances[]", labels)
-        for i, item in enumerate(dist)
-    )
-    fields.update(_controller(root))
-    for table in ("actuator", "sensor", "simulation"):
-        if table in root:
-            _check_keys(_table(root[table], table), table, SCHEMA[table])
-    for row in SETTINGS:
-        table, key = row.toml.split(".", 1)
-        if table in root and key in root[table]:
-            fields[row.python] = _setting(row.kind, root[table][key], row.toml)
+    # the one channel's law, read as a channel file reads each of its channels'
+    fields: dict[str, Any] = {"plant": plant, **labels, **channel_law(root, "", plant, labels)}
+    fields["disturbances"] = disturbances(root, labels)
+    if "simulation" in root:
+        sim = _table(root["simulation"], "simulation")
+        _check_keys(sim, "simulation", SCHEMA["simulation"])
+        for row in SETTINGS:
+            table, key = row.toml.split(".", 1)
+            if table == "simulation" and key in sim:
+                fields[row.python] = _setting(row.kind, sim[key], row.toml)
     if "name" in root:
         fields["name"] = _string(root["name"], "name")
     if "description" in root:
@@ -274,6 +263,85 @@ def _build(data: Mapping[str, Any]) -> Scenario:
         src = _table(root["sources"], "sources")
         fields["sources"] = {str(k): _string(v, f"sources.{k}") for k, v in src.items()}
     return Scenario(**fields)
+
+
+def disturbances(root: Mapping[str, Any], labels: Mapping[str, Any]) -> tuple[Any, ...]:
+    """The ``[[disturbances]]`` of a file (the single loop's, or an LTI plant's in a channel
+    file): the one reader of them."""
+    dist = root.get("disturbances", [])
+    if not isinstance(dist, list):
+        raise ConfigError(
+            f"disturbances: expected an array of tables ([[disturbances]]), got {show(dist)}",
+            field="disturbances",
+        )
+    return tuple(
+        _variant(item, f"disturbances[{i}]", "disturbances[]", labels)
+        for i, item in enumerate(dist)
+    )
+
+
+def disturbance_lines(terms: Any) -> list[str]:
+    """The ``[[disturbances]]`` tables of ``terms``: the one writer of them."""
+    lines: list[str] = []
+    for d in terms:
+        lines += ["", "[[disturbances]]"]
+        lines += [f"{_key(k)} = {_toml(v)}" for k, v in _part_table(d).items()]
+    return lines
+
+
+#: The law's settings of a channel, by TOML table (rows of :data:`frsmc.schema.LAW` as a
+#: scenario declares them): what :func:`channel_law` reads.
+LAW_TABLES = ("controller", "actuator", "sensor")
+LAW_ROWS = tuple(row for row in SETTINGS if row.toml.split(".", 1)[0] in LAW_TABLES)
+
+
+def channel_law(
+    t: Mapping[str, Any],
+    prefix: str,
+    plant: Plant,
+    labels: Mapping[str, Any],
+    field: Callable[[Any, str], str] = lambda row, path: str(row.python),
+) -> dict[str, Any]:
+    """One channel's law from its tables: ``[design]``, ``[controller]`` (and ``[tuner]``),
+    ``[reference]`` and the law's settings (:data:`LAW_ROWS`, in ``[controller]``,
+    ``[actuator]``, ``[sensor]``). A single-loop file has them at its top (``prefix`` empty),
+    a channel file (``frsmc.vehicles.scenario_file``) under each ``[[channels]]`` (``prefix``
+    ``"channels[0]."``): the one reader of a channel for every kind of file.
+
+    Parameters
+    ----------
+    t : mapping
+        The tables (``design`` and ``reference`` required, checked by the caller).
+    prefix : str
+        The path of ``t`` with its dot, for errors.
+    plant : Plant
+        The block the design is made on.
+    labels : mapping
+        Names a reference may use (the single loop's state names).
+    field : callable
+        The channel's field of a setting's row (``(row, path) -> name``; it raises when the
+        channel has none).
+
+    Returns
+    -------
+    dict
+        Keyword arguments of the channel: ``design``, ``reference``, ``gain``,
+        ``switching`` when given, and the settings given.
+    """
+    kw: dict[str, Any] = {
+        "design": _design(_table(t["design"], f"{prefix}design"), plant, f"{prefix}design")
+    }
+    kw["reference"] = _variant(t["reference"], f"{prefix}reference", "reference", labels)
+    kw.update(_controller(t, prefix))
+    for table in LAW_TABLES[1:]:  # [controller]'s keys: checked by _controller
+        if table in t:
+            _check_keys(_table(t[table], f"{prefix}{table}"), f"{prefix}{table}", SCHEMA[table])
+    for row in LAW_ROWS:
+        table, key = row.toml.split(".", 1)
+        if table in t and key in t[table]:
+            path = f"{prefix}{row.toml}"
+            kw[field(row, path)] = _setting(row.kind, t[table][key], path)
+    return kw
 
 
 def _setting(kind: str, v: Any, path: str) -> Any:
@@ -551,9 +619,7 @@ def dumps_single_loop(scenario: Scenario) -> str:
     lines += [f"{k} = {_toml(v)}" for k, v in top.items()]
     for name, body in tables:
         lines += ["", f"[{name}]"] + [f"{_key(k)} = {_toml(v)}" for k, v in body.items()]
-    for d in s.disturbances:
-        lines += ["", "[[disturbances]]"]
-        lines += [f"{_key(k)} = {_toml(v)}" for k, v in _part_table(d).items()]
+    lines += disturbance_lines(s.disturbances)
     return "\n".join(lines) + "\n"
 
 

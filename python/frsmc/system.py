@@ -2,7 +2,9 @@
 
 Every scenario is a :class:`System`: the paper's single loop on an LTI plant
 (:class:`frsmc.Scenario`, the one-channel case with its flat keywords) and channels flying a
-vehicle from a trim (:class:`frsmc.vehicles.VehicleScenario`). :func:`frsmc.simulate`,
+vehicle from a trim or a multi-input :class:`frsmc.LtiPlant`
+(:class:`frsmc.vehicles.VehicleScenario`). Every run's result is one class,
+:class:`frsmc.SimulationResult`. :func:`frsmc.simulate`,
 :func:`frsmc.simulate_batch`, :func:`frsmc.monte_carlo`, ``frsmc run`` and ``frsmc sweep``
 and the scenario files reach a scenario through the methods below only, so that the data
 flow is one path whatever the plant::
@@ -113,7 +115,7 @@ class System:
 
         Returns
         -------
-        SimulationResult or frsmc.vehicles.VehicleResult
+        SimulationResult
         """
         raise NotImplementedError
 

@@ -597,6 +597,8 @@ class VehicleScenario(System):
                 f"{unknown[0]}: unknown field of a VehicleScenario; known: {sorted(known)}",
                 field=unknown[0],
             )
+        if isinstance(changes.get("vehicle"), LtiPlant) and "trim" not in changes:
+            changes["trim"] = None  # the new plant's origin
         return dataclasses.replace(self, **changes)
 
     @property

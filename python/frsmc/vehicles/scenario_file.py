@@ -69,8 +69,8 @@ _CHANNEL_NAME = {"actuator_lag": "lag"}
 _CHANNEL_FIELDS = {f.name for f in dataclasses.fields(VehicleChannel)}
 # The law's settings (rows of the linear scenario's table, frsmc.schema) by TOML table; a row
 # whose field a VehicleChannel lacks is refused with a message saying so.
-_LAW_TABLES = ("controller", "actuator", "sensor")
-_LAW_ROWS = tuple(row for row in SETTINGS if row.toml.split(".", 1)[0] in _LAW_TABLES)
+_LAW_TABLES = _lin.LAW_TABLES
+_LAW_ROWS = _lin.LAW_ROWS
 # The run's settings: the linear [simulation] rows that a VehicleScenario has, and the
 # vehicle's own (the held commands, where the run starts).
 _RUN_FIELDS = {f.name for f in dataclasses.fields(VehicleScenario)}
@@ -101,7 +101,17 @@ _BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
 #: (:data:`frsmc.scenario_file.SCHEMA`).
 VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
     "": frozenset(
-        {"name", "description", "vehicle", "trim", "plant", "simulation", "channels", "sources"}
+        {
+            "name",
+            "description",
+            "vehicle",
+            "trim",
+            "plant",
+            "disturbances",
+            "simulation",
+            "channels",
+            "sources",
+        }
     ),
     # an LTI plant instead of a vehicle at a trim (frsmc.LtiPlant)
     "plant": frozenset({"A", "B", "C", "A_nominal", "state_names", "input_names", "output_names"}),
@@ -191,11 +201,11 @@ class _LtiCut:
         return self.vehicle.subsystem(states, input, output)  # type: ignore[no-any-return]
 
 
-def _lti_plant(t: Mapping[str, Any]) -> LtiPlant:
+def _lti_plant(t: Mapping[str, Any], disturbances: tuple[Any, ...]) -> LtiPlant:
     _lin._check_keys(t, "plant", VEHICLE_SCHEMA["plant"])
     for key in ("A", "B"):
         _lin._need(t, key, "plant")
-    kw: dict[str, Any] = {}
+    kw: dict[str, Any] = {"disturbances": disturbances}
     for key in ("C", "A_nominal"):
         if key in t:
             kw[key] = _lin._matrix(t[key], f"plant.{key}")
@@ -217,8 +227,14 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
                 "not both",
                 field=both[0],
             )
-        plant = _lti_plant(_lin._table(root["plant"], "plant"))
+        plant = _lti_plant(_lin._table(root["plant"], "plant"), _lin.disturbances(root, {}))
         return _channels(root, plant, None, _LtiCut(plant, plant.operating_point()))
+    if "disturbances" in root:
+        raise ConfigError(
+            "disturbances: [[disturbances]] act on an LTI [plant]; a vehicle's disturbance is "
+            "its current (vehicle.current_speed, vehicle.current_direction)",
+            field="disturbances",
+        )
     vt = dict(_lin._table(root.get("vehicle", {}), "vehicle"))
     _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
     model = _lin._choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
@@ -429,49 +445,37 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
                 plant = lin.subsystem(states, fin, output, warn=False)
         except ConfigError as exc:
             raise _under(exc, where) from None
-    design_t = _lin._table(_lin._need(t, "design", where), f"{where}.design")
-    design = _lin._design(design_t, plant, f"{where}.design")
+    _lin._need(t, "design", where)
+    _lin._need(t, "reference", where)
+    try:
+        kw: dict[str, Any] = _lin.channel_law(t, f"{where}.", plant, {}, _channel_field)
+    except ConfigError as exc:  # a reference model names its own fields reference.<key>
+        if not (exc.field or "").startswith("reference"):
+            raise
+        raise _under(exc, where) from None
+    design = kw["design"]
     if design.g.shape != (len(states),):
         raise ConfigError(
             f"{where}.design: a design of order {design.g.shape[0]} for a channel on "
             f"{len(states)} states ({', '.join(states)})",
             field=f"{where}.design",
         )
-    kw: dict[str, Any] = _lin._controller(t, f"{where}.")
-    try:
-        kw["reference"] = _lin._variant(
-            _lin._need(t, "reference", where), f"{where}.reference", "reference", {}
-        )
-    except ConfigError as exc:  # a reference model names its own fields reference.<key>
-        if not (exc.field or "").startswith("reference"):
-            raise
-        raise _under(exc, where) from None
-    for table in _LAW_TABLES:
-        if table in t:
-            _lin._check_keys(
-                _lin._table(t[table], f"{where}.{table}"), f"{where}.{table}", _lin.SCHEMA[table]
-            )
-    for row in _LAW_ROWS:
-        table, key = row.toml.split(".", 1)
-        if table in t and key in t[table]:
-            name = _CHANNEL_NAME.get(row.python, row.python)
-            path = f"{where}.{row.toml}"
-            if name not in _CHANNEL_FIELDS:
-                raise ConfigError(
-                    f"{path}: not available on a vehicle channel (its law runs "
-                    f"{'the digital law' if key == 'discretization' else 'the default'}); "
-                    f"got {show(t[table][key])}",
-                    field=path,
-                )
-            kw[name] = _lin._setting(row.kind, t[table][key], path)
     if "name" in t:
         kw["name"] = _lin._string(t["name"], f"{where}.name")
     try:
-        return VehicleChannel(plant, design, **names, **kw)
+        return VehicleChannel(plant, **names, **kw)
     except ConfigError as exc:  # a channel's own check: its field as the file's key
         k = int(where.removeprefix("channels[").removesuffix("]"))
         inside = type(exc)(f"{where}.{exc}", field=f"{where}.{exc.field}")
         raise renamed(inside, "toml", [VehicleChannel] * (k + 1)) from None
+
+
+def _channel_field(row: Any, path: str) -> str:
+    """A channel's field of a law setting's row (refused if a channel has none)."""
+    name = _CHANNEL_NAME.get(row.python, row.python)
+    if name not in _CHANNEL_FIELDS:
+        raise ConfigError(f"{path}: not available on a channel", field=path)
+    return str(name)
 
 
 def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -> Any:
@@ -582,6 +586,7 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
         tables = [("vehicle", vehicle), ("trim", trim_t), ("simulation", _run_table(s))]
     for name, body in tables:
         lines += ["", f"[{name}]"] + [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+    lines += _lin.disturbance_lines(getattr(s.vehicle, "disturbances", ()))
     for i, c in enumerate(s.channels):
         lines += ["", "[[channels]]"]
         body, subs = _channel_tables(c, f"channels[{i}]", lin)
