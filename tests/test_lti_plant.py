@@ -198,6 +198,7 @@ def test_two_channels_on_one_input():
     with pytest.raises(frsmc.ConfigError) as e:
         frsmc.simulate(s.replace(channels=(s.channels[0], same)))
     assert e.value.field == "channels[1].input", e.value
+    assert "'f' is already driven by channels[0]" in str(e.value)
 
 
 def test_a_design_of_another_order():

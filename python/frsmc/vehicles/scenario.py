@@ -714,6 +714,18 @@ class VehicleScenario(System):
             ],
             self.vehicle.state_names,
         )
+        driven: dict[int, int] = {}  # input index -> the channel driving it
+        inputs_of = _inputs(self.trim.vehicle)
+        for j, c in enumerate(self.channels):
+            fin = c.resolved(f"channels[{j}]", self.trim.vehicle)[1]
+            k = inputs_of[fin]
+            if k in driven:
+                raise ConfigError(
+                    f"channels[{j}].input: {self.vehicle.command_names[k]!r} is already driven "
+                    f"by channels[{driven[k]}]; one channel per input",
+                    field=f"channels[{j}].input",
+                )
+            driven[k] = j
         names = self.channel_names
         for j, name in enumerate(names):
             if name in names[:j]:
