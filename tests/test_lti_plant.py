@@ -373,3 +373,14 @@ vector = [0.0, 0.3, 0.0, 0.0]
             + text[text.index("[[dist") :]
         )
     assert e.value.field == "disturbances"
+
+
+def test_frsmc_sweep_takes_the_lti_file(tmp_path):
+    from frsmc import cli
+
+    out = tmp_path / "sweep"
+    argv = ["sweep", str(ROOT / "examples" / "two_loops_lti.toml"), "-n", "2"]
+    argv += ["--range", "plant.A[1][0]=-2.5:-1.5", "--out", str(out), "--quiet"]
+    assert cli.main(argv) == 0
+    lines = (out / "sweep.csv").read_text().splitlines()
+    assert len(lines) == 3 and lines[0].startswith("run,plant.A[1][0],p.iae,")

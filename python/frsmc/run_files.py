@@ -114,11 +114,27 @@ def _index(result: Any) -> dict[str, int]:
 LTI_RUN_FILES = tuple(name for name in VEHICLE_RUN_FILES if not name.startswith("path."))
 
 
-def _units(result: Any) -> tuple[Any, Any]:
-    """The units of the run's states and inputs: a vehicle's, or an LTI plant's own."""
-    if result.scenario.vehicle.name == "lti":
-        return result.state_units, result.command_units
+def plant_units(scenario: Any) -> tuple[Any, Any]:
+    """The units of a channel scenario's states and inputs: a vehicle's, or an LTI plant's
+    own (none).
+
+    Parameters
+    ----------
+    scenario : frsmc.vehicles.VehicleScenario
+        The scenario.
+
+    Returns
+    -------
+    (dict, dict)
+        State name to unit, input name to unit.
+    """
+    if scenario.vehicle.name == "lti":
+        return scenario.vehicle.state_units, scenario.vehicle.command_units
     return STATE_UNITS, COMMAND_UNITS
+
+
+def _units(result: Any) -> tuple[Any, Any]:
+    return plant_units(result.scenario)
 
 
 def channel_units(channel: Any, units: tuple[Any, Any] | None = None) -> dict[str, str]:

@@ -790,13 +790,13 @@ def _write_vehicle_sweep(
     import csv as _csv
 
     from ._json import json_text
-    from .run_files import channel_metric_units
+    from .run_files import channel_metric_units, plant_units
     from .vehicles import RobustnessResult
 
     units: dict[str, dict[str, str]] = {}
     for i, c in enumerate(nominal.channels):
-        _, fin, output, name = c.resolved(f"channels[{i}]")
-        units[name] = channel_metric_units(output, fin)
+        _, fin, output, name = c.resolved(f"channels[{i}]", nominal.trim.vehicle)
+        units[name] = channel_metric_units(output, fin, plant_units(nominal))
 
     out = Path(args.out)
     csv_path, png, json_path = (out / n for n in SWEEP_FILES)
