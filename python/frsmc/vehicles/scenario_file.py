@@ -36,7 +36,7 @@ from .._parts import field_kind, toml_type
 from ..design import RootLocusSteps
 from ..errors import ConfigError, FrsmcWarning
 from ..law import FuzzyGain, Sign
-from ..plant import Plant
+from ..plant import LtiPlant, Plant
 from ..scenario import SETTINGS
 from ..schema import renamed, user_error
 from ..tuner import FuzzyTuner
@@ -69,8 +69,8 @@ _CHANNEL_NAME = {"actuator_lag": "lag"}
 _CHANNEL_FIELDS = {f.name for f in dataclasses.fields(VehicleChannel)}
 # The law's settings (rows of the linear scenario's table, frsmc.schema) by TOML table; a row
 # whose field a VehicleChannel lacks is refused with a message saying so.
-_LAW_TABLES = ("controller", "actuator", "sensor")
-_LAW_ROWS = tuple(row for row in SETTINGS if row.toml.split(".", 1)[0] in _LAW_TABLES)
+_LAW_TABLES = _lin.LAW_TABLES
+_LAW_ROWS = _lin.LAW_ROWS
 # The run's settings: the linear [simulation] rows that a VehicleScenario has, and the
 # vehicle's own (the held commands, where the run starts).
 _RUN_FIELDS = {f.name for f in dataclasses.fields(VehicleScenario)}
@@ -100,7 +100,21 @@ _BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
 #: keys of a channel of that kind); the FRSMC channel's law tables are the linear file's
 #: (:data:`frsmc.scenario_file.SCHEMA`).
 VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
-    "": frozenset({"name", "description", "vehicle", "trim", "simulation", "channels", "sources"}),
+    "": frozenset(
+        {
+            "name",
+            "description",
+            "vehicle",
+            "trim",
+            "plant",
+            "disturbances",
+            "simulation",
+            "channels",
+            "sources",
+        }
+    ),
+    # an LTI plant instead of a vehicle at a trim (frsmc.LtiPlant)
+    "plant": frozenset({"A", "B", "C", "A_nominal", "state_names", "input_names", "output_names"}),
     # ``model`` picks the vehicle (VEHICLES); the other keys are its parameters.
     "vehicle": frozenset({"model"}).union(*(cls.defaults() for cls in VEHICLES.values())),
     "trim": frozenset(_TRIM_KEYS),
@@ -175,9 +189,52 @@ def vehicle_scenario_from_dict(
     return scenario
 
 
+class _LtiCut:
+    """What the channels' blocks are cut from on an LTI plant, as a vehicle's
+    :class:`~frsmc.vehicles.Linearization` (its ``vehicle``, ``trim`` and ``subsystem``)."""
+
+    def __init__(self, plant: LtiPlant, trim: Trim) -> None:
+        self.vehicle = plant
+        self.trim = trim
+
+    def subsystem(self, states: Any, input: str, output: str, **_: Any) -> Plant:  # noqa: A002
+        return self.vehicle.subsystem(states, input, output)  # type: ignore[no-any-return]
+
+
+def _lti_plant(t: Mapping[str, Any], disturbances: tuple[Any, ...]) -> LtiPlant:
+    _lin._check_keys(t, "plant", VEHICLE_SCHEMA["plant"])
+    for key in ("A", "B"):
+        _lin._need(t, key, "plant")
+    kw: dict[str, Any] = {"disturbances": disturbances}
+    for key in ("C", "A_nominal"):
+        if key in t:
+            kw[key] = _lin._matrix(t[key], f"plant.{key}")
+    for key in ("state_names", "input_names", "output_names"):
+        if key in t:
+            kw[key] = tuple(_lin._string_list(t[key], f"plant.{key}"))
+    with _lin._prefix("plant"):
+        return LtiPlant(_lin._matrix(t["A"], "plant.A"), _lin._matrix(t["B"], "plant.B"), **kw)
+
+
 def _build(data: Mapping[str, Any]) -> VehicleScenario:
     root = _lin._table(data, "")
     _lin._check_keys(root, "", VEHICLE_SCHEMA[""])
+    if "plant" in root:
+        both = sorted({"vehicle", "trim"} & set(root))
+        if both:
+            raise ConfigError(
+                f"{both[0]}: a file flies [plant] (an LTI plant) or a [vehicle] at a [trim], "
+                "not both",
+                field=both[0],
+            )
+        plant = _lti_plant(_lin._table(root["plant"], "plant"), _lin.disturbances(root, {}))
+        return _channels(root, plant, None, _LtiCut(plant, plant.operating_point()))
+    if "disturbances" in root:
+        raise ConfigError(
+            "disturbances: [[disturbances]] act on an LTI [plant]; a vehicle's disturbance is "
+            "its current (vehicle.current_speed, vehicle.current_direction)",
+            field="disturbances",
+        )
     vt = dict(_lin._table(root.get("vehicle", {}), "vehicle"))
     _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
     model = _lin._choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
@@ -197,14 +254,27 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
     with _lin._prefix("vehicle"):
         vehicle = cls(**params)
     trim, design_vehicle = _trim(_lin._table(root.get("trim", {}), "trim"), vehicle)
-    run = _run(_lin._table(root.get("simulation", {}), "simulation"), trim)
+    return _channels(root, vehicle, trim, None, design_vehicle)
+
+
+def _channels(
+    root: Mapping[str, Any],
+    vehicle: Any,
+    trim: Any,
+    lin: Any,
+    design_vehicle: Any = None,
+) -> VehicleScenario:
+    """The scenario of the file's channels and run on the plant (a vehicle at ``trim``, its
+    blocks cut from ``design_vehicle``'s linearisation; or ``lin``, an LTI plant's)."""
+    run = _run(
+        _lin._table(root.get("simulation", {}), "simulation"), lin.trim if trim is None else trim
+    )
     chans = root.get("channels")
     if not isinstance(chans, list) or not chans:
         raise ConfigError(
             f"channels: expected one or two [[channels]] tables, got {show(chans)}",
             field="channels",
         )
-    lin = None
     channels: list[VehicleChannel | BaselineChannel] = []
     fin_keys: list[str] = []  # the key that chose each channel's fin, for the error
     for i, item in enumerate(chans):
@@ -216,9 +286,15 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
             if lin is None:
                 lin = linearize(design_vehicle, trim)
             channels.append(_frsmc_channel(t, where, lin))
+        elif isinstance(vehicle, LtiPlant):
+            raise ConfigError(
+                f"{where}.kind: the baseline autopilot flies a vehicle, not an LTI plant; "
+                f"got {kind!r}",
+                field=f"{where}.kind",
+            )
         else:
             channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
-    _one_per_fin(channels, fin_keys)
+    _one_per_fin(channels, fin_keys, vehicle if trim is None else vehicle.name)
     if "name" in root:
         run["name"] = _lin._string(root["name"], "name")
     if "description" in root:
@@ -350,12 +426,11 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         for k, s in enumerate(states):
             if s not in known:
                 raise ConfigError(
-                    f"{where}.states[{k}]: {s!r} is not a state of the vehicle "
-                    f"({', '.join(known)})",
+                    f"{where}.states[{k}]: {s!r} is not a state of the plant ({', '.join(known)})",
                     field=f"{where}.states[{k}]",
                 )
         fin = channel_fin(
-            _lin._string(t["input"], f"{where}.input"), f"{where}.input", lin.vehicle.name
+            _lin._string(t["input"], f"{where}.input"), f"{where}.input", lin.trim.vehicle
         )
         output = _lin._string(t["output"], f"{where}.output")
     if "plant" in t:
@@ -370,49 +445,37 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
                 plant = lin.subsystem(states, fin, output, warn=False)
         except ConfigError as exc:
             raise _under(exc, where) from None
-    design_t = _lin._table(_lin._need(t, "design", where), f"{where}.design")
-    design = _lin._design(design_t, plant, f"{where}.design")
+    _lin._need(t, "design", where)
+    _lin._need(t, "reference", where)
+    try:
+        kw: dict[str, Any] = _lin.channel_law(t, f"{where}.", plant, {}, _channel_field)
+    except ConfigError as exc:  # a reference model names its own fields reference.<key>
+        if not (exc.field or "").startswith("reference"):
+            raise
+        raise _under(exc, where) from None
+    design = kw["design"]
     if design.g.shape != (len(states),):
         raise ConfigError(
             f"{where}.design: a design of order {design.g.shape[0]} for a channel on "
             f"{len(states)} states ({', '.join(states)})",
             field=f"{where}.design",
         )
-    kw: dict[str, Any] = _lin._controller(t, f"{where}.")
-    try:
-        kw["reference"] = _lin._variant(
-            _lin._need(t, "reference", where), f"{where}.reference", "reference", {}
-        )
-    except ConfigError as exc:  # a reference model names its own fields reference.<key>
-        if not (exc.field or "").startswith("reference"):
-            raise
-        raise _under(exc, where) from None
-    for table in _LAW_TABLES:
-        if table in t:
-            _lin._check_keys(
-                _lin._table(t[table], f"{where}.{table}"), f"{where}.{table}", _lin.SCHEMA[table]
-            )
-    for row in _LAW_ROWS:
-        table, key = row.toml.split(".", 1)
-        if table in t and key in t[table]:
-            name = _CHANNEL_NAME.get(row.python, row.python)
-            path = f"{where}.{row.toml}"
-            if name not in _CHANNEL_FIELDS:
-                raise ConfigError(
-                    f"{path}: not available on a vehicle channel (its law runs "
-                    f"{'the digital law' if key == 'discretization' else 'the default'}); "
-                    f"got {show(t[table][key])}",
-                    field=path,
-                )
-            kw[name] = _lin._setting(row.kind, t[table][key], path)
     if "name" in t:
         kw["name"] = _lin._string(t["name"], f"{where}.name")
     try:
-        return VehicleChannel(plant, design, **names, **kw)
+        return VehicleChannel(plant, **names, **kw)
     except ConfigError as exc:  # a channel's own check: its field as the file's key
         k = int(where.removeprefix("channels[").removesuffix("]"))
         inside = type(exc)(f"{where}.{exc}", field=f"{where}.{exc.field}")
         raise renamed(inside, "toml", [VehicleChannel] * (k + 1)) from None
+
+
+def _channel_field(row: Any, path: str) -> str:
+    """A channel's field of a law setting's row (refused if a channel has none)."""
+    name = _CHANNEL_NAME.get(row.python, row.python)
+    if name not in _CHANNEL_FIELDS:
+        raise ConfigError(f"{path}: not available on a channel", field=path)
+    return str(name)
 
 
 def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -> Any:
@@ -453,10 +516,12 @@ def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineCh
     return BaselineChannel(kind, setpoint, autopilot, **kw)
 
 
-def _one_per_fin(channels: list[VehicleChannel | BaselineChannel], keys: list[str]) -> None:
+def _one_per_fin(
+    channels: list[VehicleChannel | BaselineChannel], keys: list[str], vehicle: Any
+) -> None:
     fins: dict[str, int] = {}
     for i, c in enumerate(channels):
-        _, fin, _, _ = c.resolved(f"channels[{i}]")
+        _, fin, _, _ = c.resolved(f"channels[{i}]", vehicle)
         fin = fin.removesuffix("_c")
         if fin in fins:
             key = keys[i]
@@ -508,21 +573,23 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
         '"Vehicle scenarios").',
         f"name = {_lin._toml(s.name)}",
     ]
-    defaults = type(s.vehicle).defaults()
-    vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
-    vehicle |= {
-        k: _lin._plain(v)
-        for k, v in s.vehicle.parameters().items()
-        if v is not None and v != defaults.get(k)
-    }
-    trim_t, lin = _trim_table(s)
-    tables: list[tuple[str, dict[str, Any]]] = [
-        ("vehicle", vehicle),
-        ("trim", trim_t),
-        ("simulation", _run_table(s)),
-    ]
+    tables: list[tuple[str, dict[str, Any]]]
+    if isinstance(s.vehicle, LtiPlant):
+        lin: Any = _LtiCut(s.vehicle, s.trim)
+        tables = [("plant", _plant_table(s.vehicle)), ("simulation", _run_table(s))]
+    else:
+        defaults = type(s.vehicle).defaults()
+        vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
+        vehicle |= {
+            k: _lin._plain(v)
+            for k, v in s.vehicle.parameters().items()
+            if v is not None and v != defaults.get(k)
+        }
+        trim_t, lin = _trim_table(s)
+        tables = [("vehicle", vehicle), ("trim", trim_t), ("simulation", _run_table(s))]
     for name, body in tables:
         lines += ["", f"[{name}]"] + [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+    lines += _lin.disturbance_lines(getattr(s.vehicle, "disturbances", ()))
     for i, c in enumerate(s.channels):
         lines += ["", "[[channels]]"]
         body, subs = _channel_tables(c, f"channels[{i}]", lin)
@@ -531,6 +598,20 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
             lines += ["", f"[channels.{sub}]"]
             lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in st.items()]
     return "\n".join(lines) + "\n"
+
+
+def _plant_table(p: LtiPlant) -> dict[str, Any]:
+    """The ``[plant]`` of an LTI plant: what differs from its defaults."""
+    t: dict[str, Any] = {"A": _lin._plain(p.A), "B": _lin._plain(p.B)}
+    if not _same(p.C, np.eye(p.n)):
+        t["C"] = _lin._plain(p.C)
+    if not _same(p.A_nominal, p.A):
+        t["A_nominal"] = _lin._plain(p.A_nominal)
+    default = LtiPlant(p.A, p.B, p.C)
+    for key in ("state_names", "input_names", "output_names"):
+        if getattr(p, key) != getattr(default, key):
+            t[key] = list(getattr(p, key))
+    return t
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -603,14 +684,14 @@ def _channel_tables(
         published = BaselineAutopilot().to_config()[c.kind]
         gains = {k: v for k, v in mine.items() if v != published[k]}
         return body, ([("gains", gains)] if gains else [])
-    states, fin, output, _ = c.resolved(where)
+    states, fin, output, _ = c.resolved(where, lin.trim.vehicle)
     body = {"kind": "frsmc"}
     if c.name is not None:
         body["name"] = c.name
     subs: list[tuple[str, dict[str, Any]]] = []
     block = next((b for b, spec in BLOCKS.items() if spec == (states, fin, output)), None)
     cut = None
-    if fin in lin.vehicle.state_names or fin.endswith("_c"):
+    if fin in lin.vehicle.state_names or fin in lin.vehicle.command_names:
         try:
             cut = lin.subsystem(states, fin, output, warn=False)
         except ConfigError:
