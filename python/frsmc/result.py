@@ -59,9 +59,6 @@ class SimulationResult:
         Integration steps taken.
     guidance : frsmc.guidance.GuidanceResult or None
         The mission's guidance record, metrics and status, when the scenario flew one.
-    x_hat, measurements, measured : ndarray or None
-        Channel 0's estimate and readings (:class:`ChannelResult`), with ``sensors``
-        (docs/estimation.md).
     """
 
     t: np.ndarray
