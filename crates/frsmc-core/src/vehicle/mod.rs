@@ -8,6 +8,7 @@
 pub mod command;
 pub mod nps_auv2;
 pub mod params;
+mod planes;
 pub mod plant;
 pub mod remus100;
 pub mod run;

@@ -7,6 +7,7 @@
 use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
+use super::planes::{SplitInverse, SplitMomentum};
 use super::traits::{Roles, Vehicle};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -29,6 +30,8 @@ pub struct Remus100 {
     d: Derived,
     // Precomputed so that the derivative does no redundant work.
     m_rb_blocks: [Matrix3<f64>; 4],
+    // The mass matrices on their longitudinal and lateral planes, when these decouple.
+    split: Option<(SplitMomentum, SplitInverse)>,
     // Prefix sums of [1, x, x^2, x^3] over the cross-flow strips (length strips + 2).
     moments: Vec<[f64; 4]>,
     half_rho_s: f64,
@@ -101,6 +104,7 @@ impl Remus100 {
             inv_t_fin: 1.0 / cfg.t_fin,
             inv_t_propeller: 1.0 / cfg.t_propeller,
             advance_k: cfg.advance_ratio / (cfg.propeller_diameter * cfg.ja_max),
+            split: SplitMomentum::of(&sym).zip(SplitInverse::of(&d.m_inv)),
             m_rb_blocks,
             d,
             cfg: cfg.clone(),
@@ -235,11 +239,15 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         // Coriolis and centripetal forces C(nu_r) nu_r, each C from its mass matrix in the
         // velocity-independent form of Fossen (2021, ch. 3 and 6); the rigid-body part from the
         // symmetrised MRB about the CO.
-        let [m11, m12, m21, m22] = &self.m_rb_blocks;
         let v1 = Vector3::new(ur, vr, wr);
         let v2 = Vector3::new(nu_r[3], nu_r[4], nu_r[5]);
-        let a1 = m11 * v1 + m12 * v2;
-        let a2 = m21 * v1 + m22 * v2;
+        let (a1, a2) = match &self.split {
+            Some((rb, _)) => rb.times(&v1, &v2),
+            None => {
+                let [m11, m12, m21, m22] = &self.m_rb_blocks;
+                (m11 * v1 + m12 * v2, m21 * v1 + m22 * v2)
+            }
+        };
         let top = v2.cross(&a1);
         let bottom = v1.cross(&a1) + v2.cross(&a2);
         // Added-mass part with the reference's zeroed entries [0][4], [0][5], [1][5], [2][4],
@@ -320,7 +328,12 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
             d.x_rudder * y_r + n_cf,
         );
         let coriolis = Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2]) + ca;
-        let nu_dot = Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + d.m_inv * (tau - coriolis - damp - g);
+        let f = tau - coriolis - damp - g;
+        let acc = match &self.split {
+            Some((_, inv)) => inv.times(&f),
+            None => d.m_inv * f,
+        };
+        let nu_dot = Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + acc;
 
         // Kinematics with zyx Euler angles (Fossen 2021, ch. 2): R_zyx nu_1 over ground, T_zyx nu_2.
         let (uu, vv, ww) = (nu[0], nu[1], nu[2]);
@@ -421,6 +434,39 @@ mod tests {
             n -= x * s.abs() * s;
         }
         (v.crossflow_k * v.dx * y, v.crossflow_k * v.dx * n)
+    }
+
+    #[test]
+    fn the_split_mass_products_give_the_dense_products_bits() {
+        let v = Remus100::new(&VehicleConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+        assert!(v.split.is_some(), "the default REMUS 100 is symmetric port to starboard");
+        let mut dense = v.clone();
+        dense.split = None;
+        // A pseudo-random walk over the states (every plane moving, both signs).
+        let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let x = SVector::<f64, STATES>::from_fn(|i, _| match i {
+                3..=5 => next(),
+                6 => 2.0 + next(),
+                12 | 13 => 0.3 * next(),
+                14 => 1500.0 + 200.0 * next(),
+                _ => next(),
+            });
+            let u = SVector::<f64, COMMANDS>::new(0.2 * next(), 0.2 * next(), 1500.0);
+            let (a, b) = (v.deriv(0.0, &x, &u), dense.deriv(0.0, &x, &u));
+            for i in 0..STATES {
+                assert_eq!(a[i].to_bits(), b[i].to_bits(), "state {i} at {x:?}");
+            }
+        }
+        // An offset centre of gravity couples the planes: the dense products then.
+        let skewed = VehicleConfig { r_g: [0.0, 0.01, 0.02], ..VehicleConfig::default() };
+        assert!(Remus100::new(&skewed).unwrap_or_else(|e| panic!("{e}")).split.is_none());
     }
 
     #[test]
