@@ -18,6 +18,7 @@
 
 pub mod controller;
 pub mod crc32;
+pub mod elementary;
 pub mod law;
 pub mod limits;
 pub mod math;
