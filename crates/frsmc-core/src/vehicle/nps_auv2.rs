@@ -11,6 +11,8 @@
 //! psi u v w p q r delta_r delta_s delta_bp delta_bs n`; the reference's is `u v w p q r x y z
 //! phi theta psi ...` with the same names.
 
+// frsmc-law's elementary functions, as the REMUS 100's (remus100.rs).
+use frsmc_law::elementary::{cos, sin_cos};
 use nalgebra::{Matrix6, SVector, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -260,7 +262,7 @@ impl NpsAuv2 {
             .ok_or_else(|| Error::invalid(name("mass"), MASS, "gives a mass matrix that is not positive definite"))?;
         let dx = L / 10.0;
         let strip_x = std::array::from_fn(|i| -L / 2.0 + dx * i as f64);
-        let (s, c) = cfg.current_direction.sin_cos();
+        let (s, c) = sin_cos(cfg.current_direction);
         Ok(NpsAuv2 {
             m_total,
             m_inv,
@@ -321,7 +323,7 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
         let (u, v, w, p, q, r) = (x[6], x[7], x[8], x[9], x[10], x[11]);
 
         // The current in body axes: Vc [cos(betaVc - psi), sin(betaVc - psi)], no vertical part.
-        let (spsi, cpsi) = psi.sin_cos();
+        let (spsi, cpsi) = sin_cos(psi);
         let u_c = self.current_n * cpsi + self.current_e * spsi;
         let v_c = -self.current_n * spsi + self.current_e * cpsi;
         let (u_r, v_r, w_r) = (u - u_c, v - v_c, w);
@@ -375,8 +377,8 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
         let half_rho = RHO / 2.0;
 
         // Q6: restoring forces, W = B, r_bb = 0: only the moment of zG remains (gvect, negated).
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
+        let (sphi, cphi) = sin_cos(phi);
+        let (sth, cth) = sin_cos(theta);
         let zw = Z_G * W;
         let g4 = zw * cth * sphi;
         let g5 = zw * sth;
@@ -489,7 +491,7 @@ impl Vehicle<STATES, COMMANDS> for NpsAuv2 {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Some((i, format!("state {} = {} is not finite", STATE_NAMES[i], x[i])));
         }
-        if x[4].cos() < PITCH_COS_MIN {
+        if cos(x[4]) < PITCH_COS_MIN {
             return Some((
                 4,
                 format!(

@@ -4,6 +4,9 @@
 //! Vehicle Simulator (`remus100.py`), quirks included, because that is the public model users
 //! compare against; each quirk is marked where it is reproduced.
 
+// The elementary functions of frsmc-law, not the platform's: the same bits in a lane of four
+// as alone (issue 22).
+use frsmc_law::elementary::{atan2, cos, exp, sin, sin_cos};
 use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
@@ -99,8 +102,8 @@ impl Remus100 {
             stern_k: 0.5 * cfg.rho * cfg.stern_area * cfg.stern_lift,
             thrust_k: cfg.rho * dprop.powi(4),
             torque_k: cfg.rho * dprop.powi(5),
-            current_n: cfg.current_speed * cfg.current_direction.cos(),
-            current_e: cfg.current_speed * cfg.current_direction.sin(),
+            current_n: cfg.current_speed * cos(cfg.current_direction),
+            current_e: cfg.current_speed * sin(cfg.current_direction),
             inv_t_fin: 1.0 / cfg.t_fin,
             inv_t_propeller: 1.0 / cfg.t_propeller,
             advance_k: cfg.advance_ratio / (cfg.propeller_diameter * cfg.ja_max),
@@ -218,13 +221,13 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let nu = Vector6::new(x[6], x[7], x[8], x[9], x[10], x[11]);
 
         // Current in body axes (the current is irrotational and constant in NED).
-        let (spsi, cpsi) = psi.sin_cos();
+        let (spsi, cpsi) = sin_cos(psi);
         let u_c = self.current_n * cpsi + self.current_e * spsi;
         let v_c = -self.current_n * spsi + self.current_e * cpsi;
         let r = nu[5];
         let nu_r = Vector6::new(nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]);
         let (ur, vr, wr) = (nu_r[0], nu_r[1], nu_r[2]);
-        let alpha = wr.atan2(ur);
+        let alpha = atan2(wr, ur);
         let speed = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
         let u_r2 = ur * ur + vr * vr + wr * wr;
         let speed_r = u_r2.sqrt();
@@ -264,7 +267,7 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         );
 
         // Linear damping; surge and sway fade with speed (quirk: exp(-3 U_r)).
-        let fade = (-c.damping_fade * speed_r).exp();
+        let fade = exp(-c.damping_fade * speed_r);
         let dd = &d.damping;
         let damp = Vector6::new(
             dd[0] * fade * nu_r[0],
@@ -294,8 +297,8 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let (y_cf, n_cf) = self.crossflow(vr, nu_r[5]);
 
         // Restoring forces g(eta) of a submerged body (Fossen 2021, ch. 4).
-        let (sphi, cphi) = phi.sin_cos();
-        let (sth, cth) = theta.sin_cos();
+        let (sphi, cphi) = sin_cos(phi);
+        let (sth, cth) = sin_cos(theta);
         let (w, b) = (d.weight, d.buoyancy);
         let (rg, rb) = (&c.r_g, &c.r_b);
         let wb = w - b;
@@ -403,7 +406,7 @@ impl Vehicle<STATES, COMMANDS> for Remus100 {
             return Some((i, format!("state {} = {} is not finite", STATE_NAMES[i], x[i])));
         }
         // The zyx Euler kinematics T_zyx divide by cos(theta).
-        if x[4].cos() < PITCH_COS_MIN {
+        if cos(x[4]) < PITCH_COS_MIN {
             return Some((
                 4,
                 format!(

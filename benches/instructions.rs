@@ -1,0 +1,69 @@
+//! Workloads whose instructions `valgrind --tool=callgrind` counts (benches/README.md,
+//! "Issue 22, items 4-5"): the count does not depend on the machine's load, so it compares
+//! builds and the C loop on a shared machine. No timing here.
+//!
+//! - `paper [runs]`: the paper's steering run (`tests/common`'s `steering(2.0)`: 60 s,
+//!   h = 1 ms, 60 000 steps, every metric, no trajectory), `runs` times (1 by default), then
+//!   its metrics printed; the C loop `benches/c_baseline/steering.c` does the same work.
+//! - `remus100 [evaluations]`: the REMUS 100 derivative at the vehicle bench's state,
+//!   `evaluations` times (100 000 by default), each at a state moved by the last result so
+//!   that no evaluation can be hoisted.
+//!
+//!     cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
+//!     valgrind --tool=callgrind target/release/deps/instructions-* paper 1
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../crates/frsmc-core/tests/common/mod.rs"]
+mod common;
+
+use std::hint::black_box;
+
+use frsmc_core::vehicle::{Remus100, VehicleConfig};
+use frsmc_core::Dynamics;
+use nalgebra::{SVector, Vector3};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_else(|| "paper".to_string());
+    let count: Option<usize> = args.next().and_then(|a| a.parse().ok());
+    match mode.as_str() {
+        "paper" => {
+            let mut cfg = common::steering(2.0);
+            cfg.record.trajectory = false;
+            let mut last = None;
+            for _ in 0..count.unwrap_or(1) {
+                last = Some(frsmc_core::simulate(black_box(&cfg)).unwrap());
+            }
+            let out = last.expect("at least one run");
+            for (name, v) in frsmc_core::Metrics::NAMES.iter().zip(out.metrics.values()) {
+                println!("{name} {v:.17e}");
+            }
+        }
+        "remus100" => {
+            let v = Remus100::new(&VehicleConfig {
+                current_speed: 0.5,
+                current_direction: 170f64.to_radians(),
+                ..Default::default()
+            })
+            .unwrap();
+            let x0 = SVector::<f64, 15>::from_column_slice(&[
+                3.0, -1.0, 20.0, 0.02, -0.05, 0.6, 2.3, 0.1, -0.05, 0.01, 0.02, 0.08, 0.05, -0.03, 1450.0,
+            ]);
+            let u = Vector3::new(0.1, -0.05, 1500.0);
+            let mut x = x0;
+            let mut sum = 0.0;
+            for _ in 0..count.unwrap_or(100_000) {
+                let d = v.deriv(0.0, black_box(&x), black_box(&u));
+                // A tiny dependent step keeps the states moving without drifting far.
+                x = x0 + d * 1e-9;
+                sum += d[6];
+            }
+            println!("sum {sum:.17e}");
+        }
+        other => {
+            eprintln!("unknown workload {other:?}: paper or remus100");
+            std::process::exit(2);
+        }
+    }
+}
