@@ -160,7 +160,7 @@ impl Neg for F64x4 {
     type Output = F64x4;
     #[inline(always)]
     fn neg(self) -> F64x4 {
-        F64x4(self.0.map(|v| -v))
+        self.each(|v| -v)
     }
 }
 
@@ -168,11 +168,24 @@ impl Not for Mask4 {
     type Output = Mask4;
     #[inline(always)]
     fn not(self) -> Mask4 {
-        Mask4(self.0.map(|v| !v))
+        let m = self.0;
+        Mask4([!m[0], !m[1], !m[2], !m[3]])
     }
 }
 
 impl F64x4 {
+    // Written out, not `array::map` or `array::from_fn`: those are not always inlined, and a
+    // call per lane costs more than the lane's arithmetic.
+    #[inline(always)]
+    fn each(self, f: impl Fn(f64) -> f64) -> F64x4 {
+        let a = self.0;
+        F64x4([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
+    }
+    #[inline(always)]
+    fn each2(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
+        let (a, b) = (self.0, o.0);
+        F64x4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+    }
     #[inline(always)]
     fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> bool) -> Mask4 {
         Mask4([f(self.0[0], o.0[0]), f(self.0[1], o.0[1]), f(self.0[2], o.0[2]), f(self.0[3], o.0[3])])
@@ -187,7 +200,7 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        F64x4(self.0.map(Real::abs))
+        self.each(Real::abs)
     }
     #[inline(always)]
     fn lt(self, o: Self) -> Mask4 {
@@ -200,27 +213,33 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn sign_negative(self) -> Mask4 {
-        Mask4(self.0.map(Real::sign_negative))
+        let a = self.0;
+        Mask4([a[0].sign_negative(), a[1].sign_negative(), a[2].sign_negative(), a[3].sign_negative()])
     }
     #[inline(always)]
     fn select(m: Mask4, a: Self, b: Self) -> Self {
-        F64x4(core::array::from_fn(|i| if m.0[i] { a.0[i] } else { b.0[i] }))
+        let (m, a, b) = (m.0, a.0, b.0);
+        let pick = |i: usize| if m[i] { a[i] } else { b[i] };
+        F64x4([pick(0), pick(1), pick(2), pick(3)])
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {
-        F64x4(core::array::from_fn(|i| Real::copysign(self.0[i], sign.0[i])))
+        self.each2(sign, Real::copysign)
     }
     #[inline(always)]
     fn pow2i(k: Self) -> Self {
-        F64x4(k.0.map(<f64 as Real>::pow2i))
+        k.each(<f64 as Real>::pow2i)
     }
     #[inline(always)]
     fn any(m: Mask4) -> bool {
-        m.0.iter().any(|&b| b)
+        let m = m.0;
+        m[0] | m[1] | m[2] | m[3]
     }
     #[inline(always)]
     fn map_where(self, m: Mask4, f: fn(f64) -> f64) -> Self {
-        F64x4(core::array::from_fn(|i| if m.0[i] { f(self.0[i]) } else { self.0[i] }))
+        let (m, a) = (m.0, self.0);
+        let pick = |i: usize| if m[i] { f(a[i]) } else { a[i] };
+        F64x4([pick(0), pick(1), pick(2), pick(3)])
     }
 }
 

@@ -12,7 +12,7 @@
 //! phi theta psi ...` with the same names.
 
 // frsmc-law's elementary functions, as the REMUS 100's (remus100.rs).
-use frsmc_law::elementary::{cos, sin_cos};
+use frsmc_law::elementary::{cos, sin_cos, F64x4};
 use nalgebra::{Matrix6, SVector, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -323,7 +323,11 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
         let (u, v, w, p, q, r) = (x[6], x[7], x[8], x[9], x[10], x[11]);
 
         // The current in body axes: Vc [cos(betaVc - psi), sin(betaVc - psi)], no vertical part.
-        let (spsi, cpsi) = sin_cos(psi);
+        // The three Euler angles' sines and cosines in one lane of four (each lane's bits are
+        // those of the scalar function; one evaluation instead of three).
+        let (sines, cosines) = sin_cos(F64x4([psi, phi, theta, 0.0]));
+        let [spsi, sphi, sth, _] = sines.0;
+        let [cpsi, cphi, cth, _] = cosines.0;
         let u_c = self.current_n * cpsi + self.current_e * spsi;
         let v_c = -self.current_n * spsi + self.current_e * cpsi;
         let (u_r, v_r, w_r) = (u - u_c, v - v_c, w);
@@ -377,8 +381,6 @@ impl Dynamics<STATES, COMMANDS> for NpsAuv2 {
         let half_rho = RHO / 2.0;
 
         // Q6: restoring forces, W = B, r_bb = 0: only the moment of zG remains (gvect, negated).
-        let (sphi, cphi) = sin_cos(phi);
-        let (sth, cth) = sin_cos(theta);
         let zw = Z_G * W;
         let g4 = zw * cth * sphi;
         let g5 = zw * sth;

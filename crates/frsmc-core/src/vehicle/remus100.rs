@@ -6,7 +6,7 @@
 
 // The elementary functions of frsmc-law, not the platform's: the same bits in a lane of four
 // as alone (issue 22).
-use frsmc_law::elementary::{atan2, cos, exp, sin, sin_cos};
+use frsmc_law::elementary::{atan2, cos, exp, sin, sin_cos, F64x4};
 use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::params::{Derived, VehicleConfig};
@@ -221,7 +221,11 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let nu = Vector6::new(x[6], x[7], x[8], x[9], x[10], x[11]);
 
         // Current in body axes (the current is irrotational and constant in NED).
-        let (spsi, cpsi) = sin_cos(psi);
+        // The three Euler angles' sines and cosines in one lane of four (each lane's bits are
+        // those of the scalar function; one evaluation instead of three).
+        let (sines, cosines) = sin_cos(F64x4([psi, phi, theta, 0.0]));
+        let [spsi, sphi, sth, _] = sines.0;
+        let [cpsi, cphi, cth, _] = cosines.0;
         let u_c = self.current_n * cpsi + self.current_e * spsi;
         let v_c = -self.current_n * spsi + self.current_e * cpsi;
         let r = nu[5];
@@ -297,8 +301,6 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         let (y_cf, n_cf) = self.crossflow(vr, nu_r[5]);
 
         // Restoring forces g(eta) of a submerged body (Fossen 2021, ch. 4).
-        let (sphi, cphi) = sin_cos(phi);
-        let (sth, cth) = sin_cos(theta);
         let (w, b) = (d.weight, d.buoyancy);
         let (rg, rb) = (&c.r_g, &c.r_b);
         let wb = w - b;
