@@ -435,6 +435,13 @@ def main(argv: list[str] | None = None) -> int:
             f"CPU ({cpu_s / args.batch * 1e3:.1f} ms a run), {ok} finished (scenarios built "
             f"beforehand in {build:.1f} s)."
         )
+        # Issue 22's Monte Carlo target: the batch against the reference simulator's own loop
+        # (the NumPy model stepped its way with its autopilots, timed above) run as many times.
+        lines.append(
+            f"Monte Carlo against the reference simulator's loop x {args.batch} "
+            f"({c_np * 1e3:.0f} ms a manoeuvre): **{c_np * args.batch / wall:.0f}x** "
+            f"(issue 22's target >= 300x)."
+        )
     cmd = "python3 benches/compare_autopilot.py " + " ".join(
         argv if argv is not None else sys.argv[1:]
     )
