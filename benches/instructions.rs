@@ -9,8 +9,10 @@
 //!   `evaluations` times (100 000 by default), each at a state moved by the last result so
 //!   that no evaluation can be hoisted.
 //!
-//!     cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
-//!     valgrind --tool=callgrind target/release/deps/instructions-* paper 1
+//! ```text
+//! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
+//! valgrind --tool=callgrind target/release/deps/instructions-* paper 1
+//! ```
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
