@@ -8,6 +8,8 @@
 //! - `remus100 [evaluations]`: the REMUS 100 derivative at the vehicle bench's state,
 //!   `evaluations` times (100 000 by default), each at a state moved by the last result so
 //!   that no evaluation can be hoisted.
+//! - `remus100_lanes [evaluations]`: the same in lanes of four (`Remus100::deriv_lanes` on
+//!   `F64x4`, four states a call), `evaluations / 4` calls.
 //!
 //! ```text
 //! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
@@ -23,6 +25,7 @@ use std::hint::black_box;
 
 use frsmc_core::vehicle::{Remus100, VehicleConfig};
 use frsmc_core::Dynamics;
+use frsmc_law::elementary::{F64x4, Real};
 use nalgebra::{SVector, Vector3};
 
 fn main() {
@@ -42,7 +45,7 @@ fn main() {
                 println!("{name} {v:.17e}");
             }
         }
-        "remus100" => {
+        "remus100" | "remus100_lanes" => {
             let v = Remus100::new(&VehicleConfig {
                 current_speed: 0.5,
                 current_direction: 170f64.to_radians(),
@@ -53,13 +56,25 @@ fn main() {
                 3.0, -1.0, 20.0, 0.02, -0.05, 0.6, 2.3, 0.1, -0.05, 0.01, 0.02, 0.08, 0.05, -0.03, 1450.0,
             ]);
             let u = Vector3::new(0.1, -0.05, 1500.0);
-            let mut x = x0;
+            let n = count.unwrap_or(100_000);
             let mut sum = 0.0;
-            for _ in 0..count.unwrap_or(100_000) {
-                let d = v.deriv(0.0, black_box(&x), black_box(&u));
-                // A tiny dependent step keeps the states moving without drifting far.
-                x = x0 + d * 1e-9;
-                sum += d[6];
+            if mode == "remus100" {
+                let mut x = x0;
+                for _ in 0..n {
+                    let d = v.deriv(0.0, black_box(&x), black_box(&u));
+                    // A tiny dependent step keeps the states moving without drifting far.
+                    x = x0 + d * 1e-9;
+                    sum += d[6];
+                }
+            } else {
+                let x0l: [F64x4; 15] = std::array::from_fn(|i| F64x4::splat(x0[i]));
+                let ul: [F64x4; 3] = std::array::from_fn(|i| F64x4::splat(u[i]));
+                let mut x = x0l;
+                for _ in 0..n / 4 {
+                    let d = v.deriv_lanes(black_box(&x), black_box(&ul));
+                    x = std::array::from_fn(|i| x0l[i] + d[i] * F64x4::splat(1e-9));
+                    sum += d[6].0[0];
+                }
             }
             println!("sum {sum:.17e}");
         }

@@ -52,8 +52,19 @@ pub trait Real:
     /// |self|.
     #[must_use]
     fn abs(self) -> Self;
+    /// The number of lanes.
+    const LANES: usize;
+    /// Lane `i` (`i < LANES`; lane 0 otherwise).
+    fn lane(self, i: usize) -> f64;
+    /// The value whose lane `i` is `f(i)`.
+    fn from_lanes(f: impl FnMut(usize) -> f64) -> Self;
+    /// The square root (IEEE's, correctly rounded).
+    #[must_use]
+    fn sqrt(self) -> Self;
     /// `self < o` per lane (false for NaN).
     fn lt(self, o: Self) -> Self::Mask;
+    /// `self <= o` per lane (false for NaN).
+    fn le(self, o: Self) -> Self::Mask;
     /// `self == o` per lane (false for NaN).
     fn eq(self, o: Self) -> Self::Mask;
     /// The sign bit set, per lane (true for -0).
@@ -75,6 +86,23 @@ pub trait Real:
 
 impl Real for f64 {
     type Mask = bool;
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn lane(self, _i: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        libm::sqrt(self)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> bool {
+        self <= o
+    }
     #[inline(always)]
     fn splat(v: f64) -> Self {
         v
@@ -194,6 +222,23 @@ impl F64x4 {
 
 impl Real for F64x4 {
     type Mask = Mask4;
+    const LANES: usize = 4;
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.0.get(i).copied().unwrap_or(self.0[0])
+    }
+    #[inline(always)]
+    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+        F64x4([f(0), f(1), f(2), f(3)])
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.each(libm::sqrt)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Mask4 {
+        self.zip(o, |a, b| a <= b)
+    }
     #[inline(always)]
     fn splat(v: f64) -> Self {
         F64x4([v; 4])

@@ -8,7 +8,8 @@
 //! MRB the first 3x3 block's terms summed before the second's), so they give the same bits:
 //! `s + 0 y` is `s`. A vehicle whose planes couple keeps the dense products (`of` is `None`).
 
-use nalgebra::{Matrix6, Vector3, Vector6};
+use frsmc_law::elementary::Real;
+use nalgebra::Matrix6;
 
 /// The longitudinal indices of nu.
 const LON: [usize; 3] = [0, 2, 4];
@@ -45,11 +46,12 @@ impl SplitInverse {
     /// `M^-1 f`: a longitudinal row reads f_0, f_2, f_4, a lateral one f_1, f_3, f_5, in
     /// column order.
     #[inline(always)]
-    pub(crate) fn times(&self, f: &Vector6<f64>) -> Vector6<f64> {
+    pub(crate) fn times<R: Real>(&self, f: &[R; 6]) -> [R; 6] {
         let m = &self.0;
-        let lon = |r: &[f64; 3]| r[0] * f[0] + r[1] * f[2] + r[2] * f[4];
-        let lat = |r: &[f64; 3]| r[0] * f[1] + r[1] * f[3] + r[2] * f[5];
-        Vector6::new(lon(&m[0]), lat(&m[1]), lon(&m[2]), lat(&m[3]), lon(&m[4]), lat(&m[5]))
+        let s = R::splat;
+        let lon = |r: &[f64; 3]| s(r[0]) * f[0] + s(r[1]) * f[2] + s(r[2]) * f[4];
+        let lat = |r: &[f64; 3]| s(r[0]) * f[1] + s(r[1]) * f[3] + s(r[2]) * f[5];
+        [lon(&m[0]), lat(&m[1]), lon(&m[2]), lat(&m[3]), lon(&m[4]), lat(&m[5])]
     }
 }
 
@@ -67,10 +69,25 @@ impl SplitMomentum {
     /// A longitudinal row reads u, w from v1 and q from v2; a lateral one v from v1 and p, r
     /// from v2 (each block's sum first, as `m11 * v1 + m12 * v2` adds them).
     #[inline(always)]
-    pub(crate) fn times(&self, v1: &Vector3<f64>, v2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn times<R: Real>(&self, v1: &[R; 3], v2: &[R; 3]) -> ([R; 3], [R; 3]) {
         let m = &self.0;
-        let lon = |r: &[f64; 3]| (r[0] * v1[0] + r[1] * v1[2]) + r[2] * v2[1];
-        let lat = |r: &[f64; 3]| r[0] * v1[1] + (r[1] * v2[0] + r[2] * v2[2]);
-        (Vector3::new(lon(&m[0]), lat(&m[1]), lon(&m[2])), Vector3::new(lat(&m[3]), lon(&m[4]), lat(&m[5])))
+        let s = R::splat;
+        let lon = |r: &[f64; 3]| (s(r[0]) * v1[0] + s(r[1]) * v1[2]) + s(r[2]) * v2[1];
+        let lat = |r: &[f64; 3]| s(r[0]) * v1[1] + (s(r[1]) * v2[0] + s(r[2]) * v2[2]);
+        ([lon(&m[0]), lat(&m[1]), lon(&m[2])], [lat(&m[3]), lon(&m[4]), lat(&m[5])])
     }
+}
+
+/// `m v` of a dense matrix in nalgebra's order (column by column), on lanes.
+#[inline(always)]
+pub(crate) fn dense_times<R: Real, const N: usize>(m: &nalgebra::SMatrix<f64, N, N>, v: &[R; N]) -> [R; N] {
+    let mut out = [R::splat(0.0); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut acc = R::splat(m[(i, 0)]) * v[0];
+        for (j, vj) in v.iter().enumerate().skip(1) {
+            acc = R::splat(m[(i, j)]) * *vj + acc;
+        }
+        *o = acc;
+    }
+    out
 }

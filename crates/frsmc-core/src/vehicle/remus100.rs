@@ -6,11 +6,11 @@
 
 // The elementary functions of frsmc-law, not the platform's: the same bits in a lane of four
 // as alone (issue 22).
-use frsmc_law::elementary::{atan2, cos, exp, sin, sin_cos, F64x4};
-use nalgebra::{Matrix3, SVector, Vector3, Vector6};
+use frsmc_law::elementary::{atan2, cos, exp, sin, sin_cos, Real};
+use nalgebra::{Matrix3, SVector};
 
 use super::params::{Derived, VehicleConfig};
-use super::planes::{SplitInverse, SplitMomentum};
+use super::planes::{dense_times, SplitInverse, SplitMomentum};
 use super::traits::{Roles, Vehicle};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -134,21 +134,27 @@ impl Remus100 {
 
     /// Propeller thrust X and roll moment K (before the roll-moment scale) at `n` rpm and
     /// speed `speed` (Allen et al. 2000: KT, KQ linear in the advance number up to ja_max).
-    #[inline]
-    fn propeller(&self, n: f64, speed: f64) -> (f64, f64) {
+    #[inline(always)]
+    fn propeller<R: Real>(&self, n: R, speed: R) -> (R, R) {
         let c = &self.cfg;
-        let n_rps = n * (1.0 / 60.0);
+        let s = R::splat;
+        let n_rps = n * s(1.0 / 60.0);
         let quad = n_rps.abs() * n_rps;
-        if n_rps > 0.0 {
-            let j_term = self.advance_k * speed * n_rps.abs();
-            (
-                self.thrust_k * (c.kt_0 * quad + (c.kt_max - c.kt_0) * j_term),
-                self.torque_k * (c.kq_0 * quad + (c.kq_max - c.kq_0) * j_term),
-            )
-        } else {
-            // Reverse thrust: the bollard-pull coefficients only, as in the reference.
-            (self.thrust_k * c.kt_0 * quad, self.torque_k * c.kq_0 * quad)
-        }
+        let j_term = s(self.advance_k) * speed * n_rps.abs();
+        let forward = s(0.0).lt(n_rps);
+        // Reverse thrust: the bollard-pull coefficients only, as in the reference.
+        (
+            R::select(
+                forward,
+                s(self.thrust_k) * (s(c.kt_0) * quad + s(c.kt_max - c.kt_0) * j_term),
+                s(self.thrust_k) * s(c.kt_0) * quad,
+            ),
+            R::select(
+                forward,
+                s(self.torque_k) * (s(c.kq_0) * quad + s(c.kq_max - c.kq_0) * j_term),
+                s(self.torque_k) * s(c.kq_0) * quad,
+            ),
+        )
     }
 
     /// Cross-flow drag in sway and yaw by strip theory (Fossen 2021, ch. 6: the cross-flow
@@ -201,35 +207,29 @@ impl Remus100 {
         let k = self.crossflow_k * self.dx;
         (-k * y, -k * n)
     }
-}
 
-#[inline]
-fn clamp_sym(v: f64, max: f64) -> f64 {
-    // The reference's `if |v| >= max: v = sign(v) max`.
-    if v.abs() >= max {
-        max.copysign(v)
-    } else {
-        v
-    }
-}
-
-impl Dynamics<STATES, COMMANDS> for Remus100 {
-    fn deriv(&self, _t: f64, x: &SVector<f64, STATES>, u: &SVector<f64, COMMANDS>) -> SVector<f64, STATES> {
+    /// The derivative on lanes: `R = f64` is one vehicle ([`Dynamics::deriv`]), `R = F64x4`
+    /// four vehicles of this model at four states (issue 22, item 4), each lane with the bits
+    /// of the scalar evaluation (`tests::four_lanes_give_the_scalar_derivatives_bits`). Every
+    /// branch of the model is a select; the cross-flow's strip split indexes a table, so it
+    /// runs lane by lane.
+    #[allow(clippy::too_many_lines)]
+    #[inline(always)]
+    pub fn deriv_lanes<R: Real>(&self, x: &[R; STATES], u: &[R; COMMANDS]) -> [R; STATES] {
         let c = &self.cfg;
         let d = &self.d;
+        let s = R::splat;
         let (phi, theta, psi) = (x[3], x[4], x[5]);
-        let nu = Vector6::new(x[6], x[7], x[8], x[9], x[10], x[11]);
+        let nu = [x[6], x[7], x[8], x[9], x[10], x[11]];
 
         // Current in body axes (the current is irrotational and constant in NED).
-        // The three Euler angles' sines and cosines in one lane of four (each lane's bits are
-        // those of the scalar function; one evaluation instead of three).
-        let (sines, cosines) = sin_cos(F64x4([psi, phi, theta, 0.0]));
-        let [spsi, sphi, sth, _] = sines.0;
-        let [cpsi, cphi, cth, _] = cosines.0;
-        let u_c = self.current_n * cpsi + self.current_e * spsi;
-        let v_c = -self.current_n * spsi + self.current_e * cpsi;
+        let (spsi, cpsi) = sin_cos(psi);
+        let (sphi, cphi) = sin_cos(phi);
+        let (sth, cth) = sin_cos(theta);
+        let u_c = s(self.current_n) * cpsi + s(self.current_e) * spsi;
+        let v_c = s(-self.current_n) * spsi + s(self.current_e) * cpsi;
         let r = nu[5];
-        let nu_r = Vector6::new(nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]);
+        let nu_r = [nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]];
         let (ur, vr, wr) = (nu_r[0], nu_r[1], nu_r[2]);
         let alpha = atan2(wr, ur);
         let speed = (nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2]).sqrt();
@@ -246,123 +246,151 @@ impl Dynamics<STATES, COMMANDS> for Remus100 {
         // Coriolis and centripetal forces C(nu_r) nu_r, each C from its mass matrix in the
         // velocity-independent form of Fossen (2021, ch. 3 and 6); the rigid-body part from the
         // symmetrised MRB about the CO.
-        let v1 = Vector3::new(ur, vr, wr);
-        let v2 = Vector3::new(nu_r[3], nu_r[4], nu_r[5]);
+        let v1 = [ur, vr, wr];
+        let v2 = [nu_r[3], nu_r[4], nu_r[5]];
         let (a1, a2) = match &self.split {
             Some((rb, _)) => rb.times(&v1, &v2),
             None => {
                 let [m11, m12, m21, m22] = &self.m_rb_blocks;
-                (m11 * v1 + m12 * v2, m21 * v1 + m22 * v2)
+                let add = |a: [R; 3], b: [R; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+                (add(dense_times(m11, &v1), dense_times(m12, &v2)), add(dense_times(m21, &v1), dense_times(m22, &v2)))
             }
         };
-        let top = v2.cross(&a1);
-        let bottom = v1.cross(&a1) + v2.cross(&a2);
+        let top = cross(&v2, &a1);
+        let (b1, b2) = (cross(&v1, &a1), cross(&v2, &a2));
+        let bottom = [b1[0] + b2[0], b1[1] + b2[1], b1[2] + b2[2]];
         // Added-mass part with the reference's zeroed entries [0][4], [0][5], [1][5], [2][4],
         // [4][0], [4][2], [5][0], [5][1] (no Munk moments: only linear damping counters them).
-        let am = &d.added_mass;
+        let a6 = |v: &nalgebra::Vector6<f64>| [s(v[0]), s(v[1]), s(v[2]), s(v[3]), s(v[4]), s(v[5])];
+        let am = a6(&d.added_mass);
         let (p, q) = (nu_r[3], nu_r[4]);
-        let ca = Vector6::new(
-            0.0,
+        let ca = [
+            s(0.0),
             -am[2] * wr * p,
             am[1] * vr * p,
             am[2] * wr * vr - am[1] * vr * wr + am[5] * r * q - am[4] * q * r,
             -am[5] * r * p + am[3] * p * r,
             am[4] * q * p - am[3] * p * q,
-        );
+        ];
 
         // Linear damping; surge and sway fade with speed (quirk: exp(-3 U_r)).
-        let fade = exp(-c.damping_fade * speed_r);
-        let dd = &d.damping;
-        let damp = Vector6::new(
+        let fade = exp(s(-c.damping_fade) * speed_r);
+        let dd = a6(&d.damping);
+        let damp = [
             dd[0] * fade * nu_r[0],
             dd[1] * fade * nu_r[1],
             dd[2] * nu_r[2],
             dd[3] * nu_r[3],
             dd[4] * nu_r[4],
             dd[5] * nu_r[5],
-        );
+        ];
 
         // Hull lift and drag, the hull seen as a low-aspect-ratio wing.
-        let cl = d.cl_alpha * alpha;
-        let cd = d.cd_0 + cl * cl * d.induced_drag;
-        let q_dyn = self.half_rho_s * u_r2;
+        let cl = s(d.cl_alpha) * alpha;
+        let cd = s(d.cd_0) + cl * cl * s(d.induced_drag);
+        let q_dyn = s(self.half_rho_s) * u_r2;
         let (f_drag, f_lift) = (q_dyn * cd, q_dyn * cl);
         // sin and cos of alpha = atan2(w_r, u_r) without evaluating them (atan2(0, 0) = 0).
         let u_rv2 = ur * ur + wr * wr;
-        let (sa, ca_) = if u_rv2 > 0.0 {
-            let inv = 1.0 / u_rv2.sqrt();
-            (wr * inv, ur * inv)
-        } else {
-            (0.0, 1.0)
-        };
+        let moving = s(0.0).lt(u_rv2);
+        let inv = s(1.0) / u_rv2.sqrt();
+        let (sa, ca_) = (R::select(moving, wr * inv, s(0.0)), R::select(moving, ur * inv, s(1.0)));
         let x_ld = ca_ * (-f_drag) - sa * (-f_lift);
         let z_ld = sa * (-f_drag) + ca_ * (-f_lift);
 
-        let (y_cf, n_cf) = self.crossflow(vr, nu_r[5]);
+        // The strip split indexes the prefix sums: lane by lane.
+        let mut cf = [(0.0, 0.0); 4];
+        for (i, slot) in cf.iter_mut().enumerate().take(R::LANES) {
+            *slot = self.crossflow(vr.lane(i), nu_r[5].lane(i));
+        }
+        let y_cf = R::from_lanes(|i| cf.get(i).map_or(0.0, |v| v.0));
+        let n_cf = R::from_lanes(|i| cf.get(i).map_or(0.0, |v| v.1));
 
         // Restoring forces g(eta) of a submerged body (Fossen 2021, ch. 4).
         let (w, b) = (d.weight, d.buoyancy);
         let (rg, rb) = (&c.r_g, &c.r_b);
-        let wb = w - b;
-        let gx = rg[0] * w - rb[0] * b;
-        let gy = rg[1] * w - rb[1] * b;
-        let gz = rg[2] * w - rb[2] * b;
-        let g = Vector6::new(
+        let wb = s(w - b);
+        let gx = s(rg[0] * w - rb[0] * b);
+        let gy = s(rg[1] * w - rb[1] * b);
+        let gz = s(rg[2] * w - rb[2] * b);
+        let g = [
             wb * sth,
             -wb * cth * sphi,
             -wb * cth * cphi,
             -gy * cth * cphi + gz * cth * sphi,
             gz * sth + gx * cth * cphi,
             -gx * cth * sphi - gy * sth,
-        );
+        ];
 
         // Fins: lift on the fin pair, drag quadratic in the angle.
         let u_rh2 = ur * ur + vr * vr;
-        let x_r = -self.rudder_k * u_rh2 * delta_r * delta_r;
-        let x_s = -self.stern_k * u_rv2 * delta_s * delta_s;
-        let y_r = -self.rudder_k * u_rh2 * delta_r;
-        let z_s = -self.stern_k * u_rv2 * delta_s;
+        let x_r = s(-self.rudder_k) * u_rh2 * delta_r * delta_r;
+        let x_s = s(-self.stern_k) * u_rv2 * delta_s * delta_s;
+        let y_r = s(-self.rudder_k) * u_rh2 * delta_r;
+        let z_s = s(-self.stern_k) * u_rv2 * delta_s;
 
-        let tau = Vector6::new(
-            (1.0 - c.thrust_deduction) * x_prop + x_r + x_s + x_ld,
+        let tau = [
+            s(1.0 - c.thrust_deduction) * x_prop + x_r + x_s + x_ld,
             y_r + y_cf,
             z_s + z_ld,
             // Quirk: the propeller's roll moment scaled (by 1/10 "to match experiments").
-            c.roll_moment_scale * k_prop,
-            -d.x_stern * z_s,
-            d.x_rudder * y_r + n_cf,
-        );
-        let coriolis = Vector6::new(top[0], top[1], top[2], bottom[0], bottom[1], bottom[2]) + ca;
-        let f = tau - coriolis - damp - g;
+            s(c.roll_moment_scale) * k_prop,
+            s(-d.x_stern) * z_s,
+            s(d.x_rudder) * y_r + n_cf,
+        ];
+        let coriolis =
+            [top[0] + ca[0], top[1] + ca[1], top[2] + ca[2], bottom[0] + ca[3], bottom[1] + ca[4], bottom[2] + ca[5]];
+        let fi = |i: usize| tau[i] - coriolis[i] - damp[i] - g[i];
+        let f = [fi(0), fi(1), fi(2), fi(3), fi(4), fi(5)];
         let acc = match &self.split {
             Some((_, inv)) => inv.times(&f),
-            None => d.m_inv * f,
+            None => dense_times(&d.m_inv, &f),
         };
-        let nu_dot = Vector6::new(r * v_c, -r * u_c, 0.0, 0.0, 0.0, 0.0) + acc;
+        let nu_dot =
+            [r * v_c + acc[0], -r * u_c + acc[1], s(0.0) + acc[2], s(0.0) + acc[3], s(0.0) + acc[4], s(0.0) + acc[5]];
 
         // Kinematics with zyx Euler angles (Fossen 2021, ch. 2): R_zyx nu_1 over ground, T_zyx nu_2.
         let (uu, vv, ww) = (nu[0], nu[1], nu[2]);
-        let pos = Vector3::new(
+        let (pp, qq, rr) = (nu[3], nu[4], nu[5]);
+        let inv_cth = s(1.0) / cth;
+        [
             cpsi * cth * uu + (-spsi * cphi + cpsi * sth * sphi) * vv + (spsi * sphi + cpsi * cphi * sth) * ww,
             spsi * cth * uu + (cpsi * cphi + sphi * sth * spsi) * vv + (-cpsi * sphi + sth * spsi * cphi) * ww,
             -sth * uu + cth * sphi * vv + cth * cphi * ww,
-        );
-        let (pp, qq, rr) = (nu[3], nu[4], nu[5]);
-        let inv_cth = 1.0 / cth;
-        let ang = Vector3::new(
             pp + sphi * sth * inv_cth * qq + cphi * sth * inv_cth * rr,
             cphi * qq - sphi * rr,
             sphi * inv_cth * qq + cphi * inv_cth * rr,
-        );
+            nu_dot[0],
+            nu_dot[1],
+            nu_dot[2],
+            nu_dot[3],
+            nu_dot[4],
+            nu_dot[5],
+            (u[0] - delta_r) * s(self.inv_t_fin),
+            (u[1] - delta_s) * s(self.inv_t_fin),
+            (u[2] - n) * s(self.inv_t_propeller),
+        ]
+    }
+}
 
-        let mut out = SVector::<f64, STATES>::zeros();
-        out.fixed_rows_mut::<3>(0).copy_from(&pos);
-        out.fixed_rows_mut::<3>(3).copy_from(&ang);
-        out.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
-        out[12] = (u[0] - delta_r) * self.inv_t_fin;
-        out[13] = (u[1] - delta_s) * self.inv_t_fin;
-        out[14] = (u[2] - n) * self.inv_t_propeller;
-        out
+/// `a x b` in nalgebra's order.
+#[inline(always)]
+fn cross<R: Real>(a: &[R; 3], b: &[R; 3]) -> [R; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+#[inline(always)]
+fn clamp_sym<R: Real>(v: R, max: f64) -> R {
+    // The reference's `if |v| >= max: v = sign(v) max`.
+    let m = R::splat(max);
+    R::select(m.le(v.abs()), m.copysign(v), v)
+}
+
+impl Dynamics<STATES, COMMANDS> for Remus100 {
+    fn deriv(&self, _t: f64, x: &SVector<f64, STATES>, u: &SVector<f64, COMMANDS>) -> SVector<f64, STATES> {
+        let xs: [f64; STATES] = x.data.0[0];
+        let us: [f64; COMMANDS] = u.data.0[0];
+        SVector::from(self.deriv_lanes(&xs, &us))
     }
 
     fn domain_error(&self, x: &SVector<f64, STATES>) -> Option<String> {
@@ -472,6 +500,60 @@ mod tests {
         // An offset centre of gravity couples the planes: the dense products then.
         let skewed = VehicleConfig { r_g: [0.0, 0.01, 0.02], ..VehicleConfig::default() };
         assert!(Remus100::new(&skewed).unwrap_or_else(|e| panic!("{e}")).split.is_none());
+    }
+
+    #[test]
+    fn four_lanes_give_the_scalar_derivatives_bits() {
+        use frsmc_law::elementary::F64x4;
+        // Lanes that take different branches of the model: reverse thrust, fins at their
+        // stops, no yaw rate, at rest in the water, a pitch beyond the medium range of the
+        // reduction; planes decoupled (the split products) and coupled (the dense ones).
+        for cfg in [
+            VehicleConfig { current_speed: 0.5, current_direction: 2.0, ..VehicleConfig::default() },
+            VehicleConfig { r_g: [0.0, 0.01, 0.02], ..VehicleConfig::default() },
+        ] {
+            let v = Remus100::new(&cfg).unwrap_or_else(|e| panic!("{e}"));
+            let mut seed = 0x5851_F42D_4C95_7F2D_u64;
+            let mut next = || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            for round in 0..500 {
+                let mut xs = [[0.0; STATES]; 4];
+                let mut us = [[0.0; COMMANDS]; 4];
+                for (l, (x, u)) in xs.iter_mut().zip(us.iter_mut()).enumerate() {
+                    for (i, xi) in x.iter_mut().enumerate() {
+                        *xi = match i {
+                            3..=5 => 4.0 * next(),
+                            6 => 3.0 * next(),
+                            12 | 13 => 0.8 * next(),
+                            14 => 3200.0 * next(),
+                            _ => next(),
+                        };
+                    }
+                    match (round + l) % 5 {
+                        0 => x[11] = 0.0,
+                        1 => (x[6], x[8]) = (0.0, 0.0),
+                        2 => x[4] = 2e6,
+                        _ => {}
+                    }
+                    *u = [0.3 * next(), 0.3 * next(), 3000.0 * next()];
+                }
+                let lane = |k: usize| F64x4([xs[0][k], xs[1][k], xs[2][k], xs[3][k]]);
+                let ulane = |k: usize| F64x4([us[0][k], us[1][k], us[2][k], us[3][k]]);
+                let xl: [F64x4; STATES] = core::array::from_fn(lane);
+                let ul: [F64x4; COMMANDS] = core::array::from_fn(ulane);
+                let dl = v.deriv_lanes(&xl, &ul);
+                for l in 0..4 {
+                    let d = v.deriv(0.0, &SVector::from(xs[l]), &SVector::from(us[l]));
+                    for i in 0..STATES {
+                        assert_eq!(dl[i].0[l].to_bits(), d[i].to_bits(), "lane {l}, state {i}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
