@@ -10,6 +10,9 @@
 //!   that no evaluation can be hoisted.
 //! - `remus100_lanes [evaluations]`: the same in lanes of four (`Remus100::deriv_lanes` on
 //!   `F64x4`, four states a call), `evaluations / 4` calls.
+//! - `rk4 [steps]`, `rk4_lanes [steps]`: RK4 steps of 10 ms of one vehicle
+//!   (`vehicle::run::rk4_step`, held commands), or of four at a time
+//!   (`vehicle::lanes::rk4_step_lanes`, `steps / 4` calls): the per-vehicle step of the two.
 //!
 //! ```text
 //! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
@@ -78,8 +81,29 @@ fn main() {
             }
             println!("sum {sum:.17e}");
         }
+        "rk4" | "rk4_lanes" => {
+            let v = Remus100::new(&VehicleConfig::default()).unwrap();
+            let mut x = SVector::<f64, 15>::from_column_slice(&[
+                0.0, 0.0, 5.0, 0.0, 0.0, 0.3, 1.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1200.0,
+            ]);
+            let u = Vector3::new(0.05, -0.05, 1525.0);
+            let n = count.unwrap_or(100_000);
+            if mode == "rk4" {
+                for k in 0..n {
+                    x = frsmc_core::vehicle::run::rk4_step(&v, k as f64 * 0.01, 0.01, black_box(&x), |_| u);
+                }
+                println!("x {:.17e}", x[2]);
+            } else {
+                let mut xl: [F64x4; 15] = std::array::from_fn(|i| F64x4::splat(x[i]));
+                let ul: [F64x4; 3] = std::array::from_fn(|i| F64x4::splat(u[i]));
+                for _ in 0..n / 4 {
+                    xl = frsmc_core::vehicle::lanes::rk4_step_lanes(&v, 0.01, black_box(&xl), &ul);
+                }
+                println!("x {:.17e}", xl[2].0[0]);
+            }
+        }
         other => {
-            eprintln!("unknown workload {other:?}: paper or remus100");
+            eprintln!("unknown workload {other:?}: paper, remus100, remus100_lanes, rk4 or rk4_lanes");
             std::process::exit(2);
         }
     }

@@ -6,6 +6,7 @@
 //! simulator about an operating point ([`VehiclePlant`]).
 
 pub mod command;
+pub mod lanes;
 pub mod nps_auv2;
 pub mod params;
 mod planes;

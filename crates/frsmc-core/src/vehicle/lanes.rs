@@ -1,0 +1,77 @@
+//! Four REMUS 100 runs stepped together (issue 22, item 4): the state of four vehicles in
+//! structure-of-arrays form, one `F64x4` per state, through the lane-generic derivative
+//! ([`Remus100::deriv_lanes`]) and classic RK4 written in the same order of operations as
+//! `sim/integrator.rs`, so that each lane follows the scalar step's bits
+//! (`tests::a_lane_steps_as_the_scalar_step`). The commands are held over the step, as a
+//! sampled channel holds them. *Planned:* the batch grouping scenarios of one structure into
+//! lanes, the channels sampled lane by lane at their samples, masks for runs that end early.
+
+use frsmc_law::elementary::F64x4;
+
+use super::remus100::{Remus100, COMMANDS, STATES};
+
+/// Four vehicles' states, state by state.
+pub type Lanes = [F64x4; STATES];
+
+/// `x + d k` state by state.
+#[inline(always)]
+fn axpy(x: &Lanes, d: &Lanes, k: F64x4) -> Lanes {
+    let mut out = *x;
+    for (o, di) in out.iter_mut().zip(d) {
+        *o = *o + *di * k;
+    }
+    out
+}
+
+/// One RK4 step of `h` for four vehicles at states `x` under held commands `u` (the scalar
+/// step of `vehicle::run::rk4_step` in each lane).
+#[must_use]
+#[inline(always)]
+pub fn rk4_step_lanes(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
+    let hh = F64x4([0.5 * h; 4]);
+    let hf = F64x4([h; 4]);
+    let d1 = v.deriv_lanes(x, u);
+    let d2 = v.deriv_lanes(&axpy(x, &d1, hh), u);
+    let d3 = v.deriv_lanes(&axpy(x, &d2, hh), u);
+    let d4 = v.deriv_lanes(&axpy(x, &d3, hf), u);
+    let h6 = F64x4([h / 6.0; 4]);
+    let two = F64x4([2.0; 4]);
+    let mut out = *x;
+    for i in 0..STATES {
+        out[i] = out[i] + (d1[i] + (d2[i] + d3[i]) * two + d4[i]) * h6;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::run::rk4_step;
+    use crate::vehicle::VehicleConfig;
+    use nalgebra::SVector;
+
+    #[test]
+    fn a_lane_steps_as_the_scalar_step() {
+        let v =
+            Remus100::new(&VehicleConfig { current_speed: 0.5, current_direction: 3.0, ..VehicleConfig::default() })
+                .unwrap_or_else(|e| panic!("{e}"));
+        // Four runs from different states with different held commands, 300 steps of 10 ms.
+        let start = |l: usize| {
+            let f = l as f64;
+            [0.0, 0.0, 5.0 * f, 0.01 * f, -0.02 * f, 0.3 * f, 1.5 + 0.3 * f, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1200.0]
+        };
+        let cmds = |l: usize| [0.1 - 0.08 * l as f64, 0.05 * l as f64 - 0.1, 1525.0 - 600.0 * l as f64];
+        let mut xs: [SVector<f64, STATES>; 4] = std::array::from_fn(|l| SVector::from(start(l)));
+        let mut xl: Lanes = std::array::from_fn(|i| F64x4([start(0)[i], start(1)[i], start(2)[i], start(3)[i]]));
+        let ul: [F64x4; COMMANDS] = std::array::from_fn(|k| F64x4([cmds(0)[k], cmds(1)[k], cmds(2)[k], cmds(3)[k]]));
+        for step in 0..300 {
+            xl = rk4_step_lanes(&v, 0.01, &xl, &ul);
+            for (l, x) in xs.iter_mut().enumerate() {
+                *x = rk4_step(&v, f64::from(step) * 0.01, 0.01, x, |_| SVector::from(cmds(l)));
+                for i in 0..STATES {
+                    assert_eq!(xl[i].0[l].to_bits(), x[i].to_bits(), "step {step}, lane {l}, state {i}");
+                }
+            }
+        }
+    }
+}
