@@ -20,6 +20,7 @@
 pub mod controller;
 pub mod crc32;
 pub mod estimator;
+pub mod elementary;
 pub mod law;
 pub mod limits;
 pub mod math;

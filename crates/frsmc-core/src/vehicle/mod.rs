@@ -6,8 +6,10 @@
 //! simulator about an operating point ([`VehiclePlant`]).
 
 pub mod command;
+pub mod lanes;
 pub mod nps_auv2;
 pub mod params;
+mod planes;
 pub mod plant;
 pub mod remus100;
 pub mod run;
