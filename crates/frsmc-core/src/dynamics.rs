@@ -34,4 +34,12 @@ pub trait Dynamics<const N: usize, const M: usize>: Sync {
     fn actuator_state(&self, _input: usize) -> Option<usize> {
         None
     }
+
+    /// One step of the reference implementation's forward Euler
+    /// ([`crate::sim::Stepping::Reference`]) from `x` under the input `u` held over the step,
+    /// or `None` (the default) when the plant has no such stepping (the stepper then refuses
+    /// `solver.stepping = "reference"` on it).
+    fn reference_step(&self, _t: f64, _h: f64, _x: &SVector<f64, N>, _u: &SVector<f64, M>) -> Option<SVector<f64, N>> {
+        None
+    }
 }

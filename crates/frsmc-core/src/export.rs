@@ -95,10 +95,10 @@ fn channel_spec<const N: usize, const M: usize>(
 ) -> Result<ChannelSpec<NC>> {
     let law = match &ch.law {
         Law::Frsmc(l) => l,
-        Law::Baseline(_) => {
+        Law::Baseline(_) | Law::Zigzag(_) => {
             return Err(Error::invalid(
                 format!("channels[{j}].kind"),
-                "baseline",
+                if matches!(ch.law, Law::Zigzag(_)) { "zigzag" } else { "baseline" },
                 "has no controller file: the file carries FRSMC channels",
             ))
         }

@@ -104,6 +104,7 @@ fn system(plant: PlantSpec, channels: Vec<ChannelConfig>, base: &SimConfig) -> S
         plant,
         channels: channels.into_iter().map(Into::into).collect(),
         inputs: None,
+        profiles: None,
         solver: base.solver.clone(),
         x0: None,
         record: RecordConfig::default(),

@@ -20,6 +20,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
+use frsmc_core::sim::Stepping;
 use frsmc_core::{
     simulate, ActuatorConfig, Defuzzifier, Disturbance, Error, FuzzyTuner, GainConfig, LawConfig, MetricsConfig,
     PlantConfig, Profile, RecordConfig, Reference, RunOutput, SimConfig, SolverConfig, SurfaceConfig, SurfaceKind,
@@ -244,7 +245,7 @@ fn sim_config(
         reference,
         disturbances,
         #[allow(clippy::cast_precision_loss)]
-        solver: SolverConfig { dt: DT, t_final: steps as f64 * DT, divergence_bound: 1e6 },
+        solver: SolverConfig { dt: DT, t_final: steps as f64 * DT, divergence_bound: 1e6, stepping: Stepping::Rk4 },
         x0,
         record: RecordConfig { every, ..RecordConfig::default() },
         metrics: MetricsConfig::default(),

@@ -35,7 +35,7 @@ fn recording(cfg: &SystemConfig, t_final: f64) -> (Vec<u8>, usize) {
         .iter()
         .map(|c| match c {
             SystemChannel::Frsmc(f) => f.states.clone(),
-            SystemChannel::Baseline(_) => unreachable!("the autopilot's channels are FRSMC"),
+            _ => unreachable!("the autopilot's channels are FRSMC"),
         })
         .collect();
     let c = states.len();

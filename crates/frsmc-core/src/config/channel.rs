@@ -2,7 +2,8 @@
 //! `"kind": "frsmc"`, so that every configuration written before kinds existed still reads)
 //! or a channel of the conventional baseline autopilot on the vehicle
 //! (`"kind": "baseline_depth"` on the stern plane, `"kind": "baseline_heading"` on the
-//! rudder; [`BaselineChannelConfig`]).
+//! rudder; [`BaselineChannelConfig`]), or the zigzag manoeuvre's relay on the heading
+//! (`"kind": "zigzag"` on the rudder; [`ZigzagConfig`]).
 //!
 //! A channel is read through one flat record of every kind's keys ([`RawChannel`]) and then
 //! sorted by its `kind`: serde's own tagged enums cannot default a missing tag, and its
@@ -26,6 +27,20 @@ pub enum SystemChannel {
     Frsmc(ChannelConfig),
     /// A channel of the baseline autopilot (vehicle plants only).
     Baseline(BaselineChannelConfig),
+    /// The zigzag manoeuvre's rudder (vehicle plants only).
+    Zigzag(ZigzagConfig),
+}
+
+/// The zigzag manoeuvre's rudder: `+rudder` first, switched to the other side whenever the
+/// heading change from the initial heading passes `+check` (rudder positive) or `-check`
+/// (rudder negative). The switch is decided at each integration step's grid point from the
+/// state there and held over the next step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ZigzagConfig {
+    /// Rudder angle (rad), > 0 and within the rudder's travel.
+    pub rudder: f64,
+    /// Check angle of heading change (rad), > 0.
+    pub check: f64,
 }
 
 impl From<ChannelConfig> for SystemChannel {
@@ -48,6 +63,7 @@ impl SystemChannel {
         match self {
             SystemChannel::Frsmc(c) => c.input,
             SystemChannel::Baseline(b) => b.input(),
+            SystemChannel::Zigzag(_) => 0,
         }
     }
 
@@ -55,7 +71,7 @@ impl SystemChannel {
     pub fn frsmc_mut(&mut self) -> Option<&mut ChannelConfig> {
         match self {
             SystemChannel::Frsmc(c) => Some(c),
-            SystemChannel::Baseline(_) => None,
+            SystemChannel::Baseline(_) | SystemChannel::Zigzag(_) => None,
         }
     }
 
@@ -64,7 +80,7 @@ impl SystemChannel {
     pub fn frsmc(&self) -> Option<&ChannelConfig> {
         match self {
             SystemChannel::Frsmc(c) => Some(c),
-            SystemChannel::Baseline(_) => None,
+            SystemChannel::Baseline(_) | SystemChannel::Zigzag(_) => None,
         }
     }
 }
@@ -108,6 +124,7 @@ enum Kind {
     Frsmc,
     BaselineDepth,
     BaselineHeading,
+    Zigzag,
 }
 
 fn default_sample_time() -> f64 {
@@ -129,6 +146,8 @@ struct RawChannel {
     gains: Option<BTreeMap<String, f64>>,
     setpoint: Option<f64>,
     sample_time: Option<f64>,
+    rudder: Option<f64>,
+    check: Option<f64>,
 }
 
 fn required<T, E: serde::de::Error>(v: Option<T>, name: &'static str) -> Result<T, E> {
@@ -150,10 +169,12 @@ impl<'de> Deserialize<'de> for SystemChannel {
                     ("gains", r.gains.is_some()),
                     ("setpoint", r.setpoint.is_some()),
                     ("sample_time", r.sample_time.is_some()),
+                    ("rudder", r.rudder.is_some()),
+                    ("check", r.check.is_some()),
                 ];
                 if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
                     return Err(D::Error::custom(format!(
-                        "`{key}` is a key of a baseline channel (kind = \"baseline_depth\" or \"baseline_heading\"); \
+                        "`{key}` is a key of a baseline or zigzag channel (kind = \"baseline_depth\" or \"baseline_heading\"); \
                          an FRSMC channel has its sample time in law.sample_time and its set point in reference"
                     )));
                 }
@@ -166,8 +187,33 @@ impl<'de> Deserialize<'de> for SystemChannel {
                     reference: required(r.reference, "reference")?,
                 }))
             }
+            Kind::Zigzag => {
+                let foreign = [
+                    ("input", r.input.is_some()),
+                    ("states", r.states.is_some()),
+                    ("nominal", r.nominal.is_some()),
+                    ("surface", r.surface.is_some()),
+                    ("law", r.law.is_some()),
+                    ("reference", r.reference.is_some()),
+                    ("gains", r.gains.is_some()),
+                    ("setpoint", r.setpoint.is_some()),
+                    ("sample_time", r.sample_time.is_some()),
+                ];
+                if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
+                    return Err(D::Error::custom(format!(
+                        "`{key}` is not a key of a zigzag channel, which has rudder and check (it drives the \
+                         rudder at every step)"
+                    )));
+                }
+                Ok(SystemChannel::Zigzag(ZigzagConfig {
+                    rudder: required(r.rudder, "rudder")?,
+                    check: required(r.check, "check")?,
+                }))
+            }
             kind => {
                 let foreign = [
+                    ("rudder", r.rudder.is_some()),
+                    ("check", r.check.is_some()),
                     ("input", r.input.is_some()),
                     ("states", r.states.is_some()),
                     ("nominal", r.nominal.is_some()),
@@ -211,6 +257,13 @@ struct BaselineWire<'a> {
     sample_time: f64,
 }
 
+#[derive(Serialize)]
+struct ZigzagWire {
+    kind: Kind,
+    rudder: f64,
+    check: f64,
+}
+
 impl Serialize for SystemChannel {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
@@ -221,6 +274,9 @@ impl Serialize for SystemChannel {
                     BaselineLaw::Heading(g) => (Kind::BaselineHeading, GainsRef::Heading(g)),
                 };
                 BaselineWire { kind, gains, setpoint: b.setpoint, sample_time: b.sample_time }.serialize(s)
+            }
+            SystemChannel::Zigzag(z) => {
+                ZigzagWire { kind: Kind::Zigzag, rudder: z.rudder, check: z.check }.serialize(s)
             }
         }
     }

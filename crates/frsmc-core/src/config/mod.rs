@@ -21,7 +21,7 @@ mod reference;
 mod surface;
 mod tuner;
 
-pub use channel::{BaselineChannelConfig, BaselineLaw, SystemChannel};
+pub use channel::{BaselineChannelConfig, BaselineLaw, SystemChannel, ZigzagConfig};
 pub use disturbance::{Disturbance, Profile};
 pub use estimator::{EstimatorConfig, EstimatorKind, InstrumentConfig};
 pub use law::{
@@ -46,6 +46,9 @@ pub struct SolverConfig {
     /// A state component beyond this magnitude stops the run as diverged.
     #[serde(default = "default_bound")]
     pub divergence_bound: f64,
+    /// The integrator: RK4 (the default) or the reference implementation's forward Euler.
+    #[serde(default)]
+    pub stepping: crate::sim::Stepping,
 }
 
 fn default_bound() -> f64 {
@@ -129,6 +132,11 @@ pub struct SystemConfig {
     /// omitted; the entries of driven inputs are ignored).
     #[serde(default)]
     pub inputs: Option<Vec<f64>>,
+    /// Command profiles of the inputs no channel drives (length m; a `null` entry holds its
+    /// `inputs` value): constant, steps or a table in time, evaluated at every stage. A run
+    /// with zero channels and profiles is an open-loop run.
+    #[serde(default)]
+    pub profiles: Option<Vec<Option<crate::vehicle::CommandProfile>>>,
     /// Integration settings.
     pub solver: SolverConfig,
     /// Initial plant state (zeros when omitted).

@@ -8,7 +8,7 @@
 //! The plant is written about the trim (deviation coordinates, [`crate::vehicle::VehiclePlant`]);
 //! the autopilots work on the absolute state and give an absolute fin command, so the channel
 //! adds the trim state back before its law and takes the trim command off after it. The
-//! command is clamped to the fin's travel first, as in [`crate::vehicle::run_closed_loop`].
+//! command is clamped to the fin's travel first (the plant clamps it again, to no effect).
 
 use nalgebra::SVector;
 
@@ -127,6 +127,15 @@ impl BaselineAutopilot {
             setpoint: cfg.setpoint - frame.state[output],
             sample_time,
         })
+    }
+
+    /// The autopilot's own signals of the last sample: depth `(z_d, theta_d)`, heading
+    /// `(psi_d, r_d)`.
+    pub(crate) fn internals(&self, run: &BaselineRun) -> [f64; 2] {
+        match &run.ctl {
+            BaselineState::Depth(d) => [d.z_filtered, d.theta_d],
+            BaselineState::Heading(h) => [h.psi_d, h.r_d],
+        }
     }
 
     /// The sample period T.

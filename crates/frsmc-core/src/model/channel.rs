@@ -25,6 +25,7 @@ use crate::model::measurement::Measurement;
 use crate::model::reference_source::{ReferenceSource, ReferenceState};
 use crate::model::sensor::Sensor;
 use crate::model::surface;
+use crate::model::zigzag::ZigzagLaw;
 use crate::model::{check_square, vector, Signals};
 use crate::rng::Rng;
 
@@ -89,12 +90,19 @@ pub(crate) struct ChannelSpec<'a, 's> {
 /// The channel's sample instants: every `steps` integration steps, from step 0.
 #[derive(Debug, Clone)]
 pub(crate) struct Sampling {
-    /// T.
+    /// T; 0 for a law sampled at every integration step, whatever its length (the zigzag).
     pub period: f64,
     /// Integration steps per sample (set when the channel is tied to the step).
     pub steps: usize,
     /// The field of T, for messages.
     field: String,
+}
+
+impl Sampling {
+    /// The field of T, for messages.
+    pub(crate) fn field(&self) -> &str {
+        &self.field
+    }
 }
 
 /// A validated channel.
@@ -190,10 +198,29 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         }
     }
 
+    /// The zigzag rudder of `channels[i]`, sampled at every integration step.
+    pub(crate) fn zigzag(law: ZigzagLaw, i: usize) -> Self {
+        Channel {
+            input: law.input,
+            measurement: Measurement::identity(),
+            sensor: None,
+            sampling: Sampling { period: 0.0, steps: 1, field: format!("channels[{i}]") },
+            estimator: Estimator::Direct,
+            reference: ReferenceSource::Setpoint(0.0),
+            law: Law::Zigzag(law),
+            limits: Limits::none(),
+            actuator: Actuator::DIRECT,
+        }
+    }
+
     /// Ties the channel to the integration step h: its sample period in steps, and the rate
     /// limit's products `max_rate * span`, each checked finite.
     pub(crate) fn bind_step(&mut self, h: f64, ratio: fn(f64, f64) -> Option<usize>) -> Result<()> {
         let s = &mut self.sampling;
+        if s.period == 0.0 {
+            s.steps = 1;
+            return Ok(());
+        }
         s.steps = ratio(s.period, h).ok_or_else(|| {
             Error::invalid(&s.field, s.period, &format!("must be a whole multiple (>= 1) of solver.dt = {h}"))
         })?;
@@ -202,8 +229,10 @@ impl<'a, const NC: usize> Channel<'a, NC> {
 
     /// Records the plant's initial state (the FRSMC surface's zero).
     pub(crate) fn set_start<const N: usize>(&mut self, x0: &SVector<f64, N>) {
-        if let Law::Frsmc(l) = &mut self.law {
-            l.surface.set_start(self.measurement.measure::<N, false>(x0));
+        match &mut self.law {
+            Law::Frsmc(l) => l.surface.set_start(self.measurement.measure::<N, false>(x0)),
+            Law::Zigzag(z) => z.set_start(x0),
+            Law::Baseline(_) => {}
         }
         self.estimator.set_start(&self.measurement.measure::<N, false>(x0));
     }
@@ -213,7 +242,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     pub(crate) fn is_identity(&self) -> bool {
         match &self.law {
             Law::Frsmc(_) => self.measurement.is_identity(),
-            Law::Baseline(_) => true,
+            Law::Baseline(_) | Law::Zigzag(_) => true,
         }
     }
 
@@ -227,6 +256,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         match &self.law {
             Law::Frsmc(l) => l.surface.output(&self.measurement.measure::<N, false>(x)),
             Law::Baseline(b) => b.output(x),
+            Law::Zigzag(z) => z.output(x),
         }
     }
 
@@ -235,6 +265,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         match &self.law {
             Law::Frsmc(_) => self.output_at(x_op),
             Law::Baseline(b) => b.output_offset(),
+            Law::Zigzag(z) => z.output_offset(),
         }
     }
 
@@ -292,6 +323,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 law.grid(ls, &self.limits, &st.limits, &xs, yd)
             }
             LawState::Baseline(b, run) => b.grid(run, x, at_sample),
+            LawState::Zigzag(z, run) => z.grid(run, x, step),
         };
         st.limits.limited = s.limited;
         s
@@ -317,7 +349,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     pub(crate) fn grid_rate(&self, st: &ChannelState<'_, NC>, s: &Signals, yd: f64) -> f64 {
         match &st.law {
             LawState::Frsmc(law, _) => law.grid_rate(s, yd),
-            LawState::Baseline(..) => 0.0,
+            LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
         }
     }
 
@@ -342,7 +374,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 let xm = self.measurement.measure::<N, ID>(xs);
                 law.stage(ls, &self.limits, &xm, z, r, u_grid, span)
             }
-            LawState::Baseline(..) => (u_grid, 0.0),
+            LawState::Baseline(..) | LawState::Zigzag(..) => (u_grid, 0.0),
         };
         let (ua, rate) = self.actuator.apply(servo, j, u);
         (ua, rate, dz)
@@ -353,7 +385,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     pub(crate) fn integral(&self, st: &ChannelState<'_, NC>) -> f64 {
         match &st.law {
             LawState::Frsmc(_, ls) => ls.integral.z,
-            LawState::Baseline(..) => 0.0,
+            LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
         }
     }
 
@@ -374,7 +406,28 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     pub(crate) fn gain_at_clamp(&self, st: &ChannelState<'_, NC>) -> bool {
         match &st.law {
             LawState::Frsmc(law, ls) => law.at_clamp(ls),
-            LawState::Baseline(..) => false,
+            LawState::Baseline(..) | LawState::Zigzag(..) => false,
         }
+    }
+
+    /// The law's own signals at the last grid point (see `LawState::internals`).
+    pub(crate) fn internals(&self, st: &ChannelState<'_, NC>) -> [f64; 2] {
+        st.law.internals()
+    }
+
+    /// Whether its law has signals of its own to record (the baseline autopilot's).
+    pub(crate) fn has_internals(&self) -> bool {
+        matches!(self.law, Law::Baseline(_))
+    }
+
+    /// Whether the last grid point switched its relay (the zigzag's rudder).
+    #[inline(always)]
+    pub(crate) fn switched(&self, st: &ChannelState<'_, NC>) -> bool {
+        st.law.switched()
+    }
+
+    /// Whether its law is a relay whose switch times the run reports.
+    pub(crate) fn is_relay(&self) -> bool {
+        matches!(self.law, Law::Zigzag(_))
     }
 }

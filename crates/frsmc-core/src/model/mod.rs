@@ -9,6 +9,8 @@ use nalgebra::{SMatrix, SVector};
 use crate::config::{MetricsConfig, RecordConfig, SimConfig, SolverConfig, SystemChannel, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{finite, finite_vec, positive, Error, RecordFields, Result};
+use crate::sim::Stepping;
+use crate::vehicle::CommandProfile;
 
 mod actuator;
 pub(crate) mod baseline;
@@ -29,6 +31,7 @@ mod sensor;
 mod signals;
 mod surface;
 mod tuner;
+mod zigzag;
 
 pub(crate) use baseline::{BaselineAutopilot, VehicleFrame};
 pub(crate) use channel::{Channel, ChannelNames, ChannelSpec, ChannelState};
@@ -151,6 +154,13 @@ pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C
     pub(crate) channels: [Channel<'a, NC>; C],
     /// The plant input between channel updates: held values, then each channel's own entry.
     pub(crate) inputs: SVector<f64, M>,
+    /// The command profiles of the inputs no channel drives, `(input, profile)`: the stage
+    /// before the channels, evaluated at every grid point and RK4 stage.
+    pub(crate) profiles: Vec<(usize, &'a CommandProfile)>,
+    /// Whether the plant input is recorded (`Trajectory::inputs`): with profiles or no channel.
+    pub(crate) record_inputs: bool,
+    /// The integrator.
+    pub(crate) stepping: Stepping,
     pub(crate) x0: SVector<f64, N>,
     pub(crate) plan: RunPlan,
     pub(crate) h: f64,
@@ -215,6 +225,31 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
                 names: RecordFields::GENERAL,
             });
         }
+        let stepping = run.solver.stepping;
+        if stepping == Stepping::Reference {
+            if let Some(ch) = channels.iter().find(|c| c.sampling.steps != 1) {
+                return Err(Error::invalid(
+                    "solver.dt",
+                    dt,
+                    &format!(
+                        "must equal {} = {} with solver.stepping = \"reference\" (forward Euler at the sample time)",
+                        ch.sampling.field(),
+                        ch.sampling.period
+                    ),
+                ));
+            }
+            if plant.reference_step(0.0, dt, &x0, &inputs).is_none() {
+                return Err(Error::invalid(
+                    "solver.stepping",
+                    "\"reference\"",
+                    &format!(
+                        "is the reference implementation's stepping of a vehicle (plant.type = {}); this plant \
+                         steps by \"rk4\"",
+                        crate::vehicle::vehicle_types()
+                    ),
+                ));
+            }
+        }
         for ch in &mut channels {
             ch.set_start(&x0);
         }
@@ -232,7 +267,56 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
             trajectory: run.record.trajectory,
             seed: run.seed,
             guided: None,
+            profiles: Vec::new(),
+            record_inputs: C == 0 && run.record.trajectory,
+            stepping,
         })
+    }
+
+    /// Puts the command profiles on the inputs, and records the plant input when there are
+    /// any, re-checking the records' size with its rows (`record.max_bytes`).
+    pub(crate) fn with_profiles(
+        mut self,
+        profiles: Vec<(usize, &'a CommandProfile)>,
+        record: &RecordConfig,
+    ) -> Result<Self> {
+        self.record_inputs = record.trajectory && (C == 0 || !profiles.is_empty());
+        self.profiles = profiles;
+        let bytes = self.record_bytes();
+        if bytes > record.max_bytes {
+            return Err(Error::TooLarge {
+                samples: self.plan.samples as u64,
+                bytes,
+                limit: record.max_bytes,
+                names: RecordFields::GENERAL,
+            });
+        }
+        Ok(self)
+    }
+
+    /// Bytes the records take: t, the n states, eight signals per channel, the m inputs and
+    /// the laws' own signals when they are recorded.
+    pub(crate) fn record_bytes(&self) -> u64 {
+        let inputs = if self.record_inputs { 8 * M as u64 } else { 0 };
+        let law = if self.records_law_signals() { 16 * C as u64 } else { 0 };
+        (self.plan.samples as u64).saturating_mul(sample_bytes(N, C) + inputs + law)
+    }
+
+    /// Whether some channel's law has signals of its own to record.
+    pub(crate) fn records_law_signals(&self) -> bool {
+        self.channels.iter().any(Channel::has_internals)
+    }
+
+    /// The plant input before the channels at time t: the held values, each profile's value.
+    #[inline(always)]
+    pub(crate) fn inputs_at(&self, t: f64) -> SVector<f64, M> {
+        let mut u = self.inputs;
+        for &(k, p) in &self.profiles {
+            if let Some(slot) = u.get_mut(k) {
+                *slot = p.eval(t);
+            }
+        }
+        u
     }
 
     /// Whether a channel has an actuator servo lag (a state the stepper then integrates).
@@ -321,6 +405,16 @@ pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, 
                     ))
                 }
             },
+            SystemChannel::Zigzag(z) => match frame {
+                Some(f) => Channel::zigzag(zigzag::ZigzagLaw::try_new(z, i, f)?, i),
+                None => {
+                    return Err(Error::invalid(
+                        format!("channels[{i}].kind"),
+                        "a zigzag channel",
+                        &format!("needs a vehicle: plant.type = {}", crate::vehicle::vehicle_types()),
+                    ))
+                }
+            },
         };
         if let Some(j) = cfg.channels[..i].iter().position(|o| o.input() == entry.input()) {
             return Err(Error::invalid(
@@ -343,6 +437,37 @@ pub(crate) fn system_parts<'a, const N: usize, const M: usize, const NC: usize, 
     };
     let x0 = initial_state::<N>(cfg.x0.as_deref())?;
     Ok((channels, inputs, x0))
+}
+
+/// The command profiles of the general form (`profiles[k]`, length m), each checked, its values
+/// within `limits[k]`, and on an input no channel drives.
+pub(crate) fn system_profiles<'a, const M: usize>(
+    cfg: &'a SystemConfig,
+    limits: &[f64; M],
+) -> Result<Vec<(usize, &'a CommandProfile)>> {
+    let Some(given) = &cfg.profiles else { return Ok(Vec::new()) };
+    if given.len() != M {
+        return Err(Error::shape(
+            "profiles",
+            format!("length {M} (one per plant input)"),
+            format!("length {}", given.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(M);
+    for (k, p) in given.iter().enumerate() {
+        let Some(p) = p else { continue };
+        let field = format!("profiles[{k}]");
+        if let Some(j) = cfg.channels.iter().position(|c| c.input() == k) {
+            return Err(Error::invalid(
+                &field,
+                "a profile",
+                &format!("leave it out (null): channels[{j}] drives input {k}"),
+            ));
+        }
+        p.validate(&field, limits[k])?;
+        out.push((k, p));
+    }
+    Ok(out)
 }
 
 /// The run-wide settings of the general form.

@@ -1,9 +1,48 @@
 //! Fixed-step classic Runge-Kutta (RK4) on the augmented state `(x, z, a)`: the plant state x,
 //! the channels' own states z (each channel's running integral of its tracking error, eq. 5)
 //! and the actuators' servo states a (L = 0 when no channel has a servo lag, so that part
-//! costs nothing), advanced together because the law couples them.
+//! costs nothing), advanced together because the law couples them. Or, as an option of the
+//! same stepper ([`Stepping::Reference`]), the reference implementation's forward Euler.
+//!
+//! Extend here: a new integrator is a variant of [`Stepping`] and its arm in the stepper's
+//! `advance` (`sim/stepper.rs`); a step that needs the plant's structure (which states are
+//! positions, which actuators) asks it through [`crate::Dynamics`].
 
 use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// How the stepper advances the augmented state over one step (`solver.stepping`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stepping {
+    /// Classic RK4 at `solver.dt`, the channels and the command profiles in every stage.
+    #[default]
+    Rk4,
+    /// Forward Euler at the sample time (`solver.dt` equal to every channel's sample time),
+    /// in the reference implementation's order (Fossen's Python Vehicle Simulator): the laws
+    /// from the state at t_k, then the velocities and actuators advanced (each actuator from
+    /// its value clamped to its travel), then the positions and angles with the new
+    /// velocities ([`crate::Dynamics::reference_step`]). For checking against that
+    /// implementation to round-off; the plant must offer the step (the vehicles do).
+    Reference,
+}
+
+/// One forward-Euler step of the channels' own states (the surfaces' integrals z and the servo
+/// states a) from their rates at the step's start: the reference stepping's part beside the
+/// plant's.
+#[inline(always)]
+pub(crate) fn euler_step<const C: usize, const L: usize>(
+    h: f64,
+    z: &mut SVector<f64, C>,
+    a: &mut SVector<f64, L>,
+    dz: &SVector<f64, C>,
+    da: &SVector<f64, L>,
+) {
+    *z += dz * h;
+    if L > 0 {
+        *a += da * h;
+    }
+}
 
 /// The augmented state's derivative at one stage.
 pub(crate) type Deriv<const N: usize, const C: usize, const L: usize> =

@@ -4,8 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Metrics of one run. Errors are `e = y - y_d`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Metrics of one run. Errors are `e = y - y_d`. (`Default`, all zeros: a run without a
+/// channel, which meters nothing.)
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Metrics {
     /// Integral of |e|.
     pub iae: f64,

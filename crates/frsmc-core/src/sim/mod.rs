@@ -6,7 +6,7 @@
 use crate::config::{PlantSpec, SimConfig, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::model::{system_parts, system_settings, LtiPlant, Model, RunPlan, VehicleFrame, MAX_ORDER};
+use crate::model::{system_parts, system_profiles, system_settings, LtiPlant, Model, RunPlan, VehicleFrame, MAX_ORDER};
 use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
 
 pub(crate) mod integrator;
@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod recorder;
 mod stepper;
 
+pub use integrator::Stepping;
 pub use metrics::{Metrics, WARN_GAIN_AT_CLAMP, WARN_SATURATED, WARN_UNSETTLED};
 pub use recorder::{Trajectory, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES};
 
@@ -56,6 +57,8 @@ pub struct RunOutput {
     pub steps: usize,
     /// The mission's guidance record and metrics, on a guided run.
     pub guidance: Option<crate::guidance::GuidedOutput>,
+    /// The times a relay law switched (the zigzag's rudder; s), in order.
+    pub switches: Vec<f64>,
 }
 
 /// The single loop's order n, dispatched to a const generic `$n` bound in `$body`.
@@ -136,10 +139,13 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     plant: P,
     cfg: &SystemConfig,
     frame: Option<&VehicleFrame<N, M>>,
+    limits: &[f64; M],
     ctx: Option<&RunContext<'_>>,
 ) -> Result<(RunPlan, Option<RunOutput>)> {
     let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg, frame)?;
-    let mut model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?;
+    let profiles = system_profiles(cfg, limits)?;
+    let mut model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?
+        .with_profiles(profiles, &cfg.record)?;
     if let Some(g) = &cfg.guidance {
         // The guided channels read their references from the generator's slots.
         let guided = crate::guidance::GuidedReference::new(g, C, N, model.h, model.plan.samples)?;
@@ -167,7 +173,7 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
                     match lti_sizes(a, b, cfg) {
                         $(($n, $m, $nc, $c) => {
                             let plant = LtiPlant::<'_, $n, $m>::try_new(a, b, disturbances)?;
-                            run_on::<_, $n, $m, $nc, $c>(plant, cfg, None, ctx)
+                            run_on::<_, $n, $m, $nc, $c>(plant, cfg, None, &[f64::INFINITY; $m], ctx)
                         })*
                         (n, m, nc, c) => Err(Error::invalid(
                             "channels",
@@ -232,9 +238,17 @@ fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
         }
     }
     let frame = VehicleFrame::of(&plant);
+    // A profile is in the plant's coordinates: about a trim a deviation, which the plant
+    // clamps to the travel with the trim added; without one it must lie within the travel.
+    let limits = match &p.trim {
+        None => plant.limits(),
+        Some(_) => [f64::INFINITY; M],
+    };
     match (cfg.channels.len(), measured(cfg, 3)) {
-        (2, 3) => run_on::<_, N, M, 3, 2>(plant, cfg, Some(&frame), ctx),
-        (1, 3) => run_on::<_, N, M, 3, 1>(plant, cfg, Some(&frame), ctx),
+        (2, 3) => run_on::<_, N, M, 3, 2>(plant, cfg, Some(&frame), &limits, ctx),
+        (1, 3) => run_on::<_, N, M, 3, 1>(plant, cfg, Some(&frame), &limits, ctx),
+        // An open-loop run: the inputs on their profiles and held values.
+        (0, _) => run_on::<_, N, M, 3, 0>(plant, cfg, Some(&frame), &limits, ctx),
         (c, nc) => Err(Error::invalid(
             "channels",
             format!("{c} channels of {nc} states"),
@@ -277,7 +291,7 @@ pub fn simulate_dynamics<P: Dynamics<N, M>, const N: usize, const M: usize, cons
     if cfg.channels.len() != C {
         return Err(Error::shape("channels", format!("{C} channels"), format!("{} channels", cfg.channels.len())));
     }
-    match run_on::<P, N, M, NC, C>(plant, cfg, None, Some(ctx))? {
+    match run_on::<P, N, M, NC, C>(plant, cfg, None, &[f64::INFINITY; M], Some(ctx))? {
         (_, Some(out)) => Ok(out),
         (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
     }

@@ -49,6 +49,15 @@ pub struct Trajectory {
     /// estimator's estimate, held between samples), `(channels, nc, len)` row-major; empty
     /// when no channel has an estimator.
     pub x_hat: Vec<f64>,
+    /// Plant inputs per sample when they are recorded (0 otherwise).
+    pub m: usize,
+    /// The plant input at each grid point, `(m, len)` row-major: what the command profiles
+    /// and the channels applied; recorded on runs with profiles or without a channel.
+    pub inputs: Vec<f64>,
+    /// Each channel's law's own two signals (the baseline autopilot's `(z_d, theta_d)` or
+    /// `(psi_d, r_d)`, zeros for other kinds), `(channels, 2, len)` row-major; empty when no
+    /// channel's law has any.
+    pub law_signals: Vec<f64>,
 }
 
 impl Trajectory {
@@ -101,6 +110,9 @@ pub(crate) struct Recorder {
     channels: Vec<ChannelRecord>,
     nc: usize,
     x_hat: Vec<f64>,
+    m: usize,
+    inputs: Vec<f64>,
+    law_signals: Vec<f64>,
 }
 
 impl Recorder {
@@ -117,7 +129,61 @@ impl Recorder {
             }
             recs.push(ChannelRecord { series });
         }
-        Ok(Recorder { len, j: 0, t, x, channels: recs, nc: 0, x_hat: Vec::new() })
+        Ok(Recorder {
+            len,
+            j: 0,
+            t,
+            x,
+            channels: recs,
+            nc: 0,
+            x_hat: Vec::new(),
+            m: 0,
+            inputs: Vec::new(),
+            law_signals: Vec::new(),
+        })
+    }
+
+    /// Reserves room for the m plant inputs.
+    pub(crate) fn reserve_inputs(&mut self, m: usize, bytes_total: u64) -> Result<()> {
+        let total = m.saturating_mul(self.len);
+        self.inputs = reserve(total, bytes_total)?;
+        self.inputs.resize(total, 0.0);
+        self.m = m;
+        Ok(())
+    }
+
+    /// Reserves room for the laws' own signals.
+    pub(crate) fn reserve_law_signals(&mut self, bytes_total: u64) -> Result<()> {
+        let total = self.channels.len().saturating_mul(2).saturating_mul(self.len);
+        self.law_signals = reserve(total, bytes_total)?;
+        self.law_signals.resize(total, 0.0);
+        Ok(())
+    }
+
+    /// The plant input at the sample about to be pushed (call before [`Self::push`]).
+    #[inline(always)]
+    pub(crate) fn push_inputs<const M: usize>(&mut self, u: &SVector<f64, M>) {
+        if self.j >= self.len || self.m != M {
+            return;
+        }
+        for i in 0..M {
+            if let Some(slot) = self.inputs.get_mut(i * self.len + self.j) {
+                *slot = u[i];
+            }
+        }
+    }
+
+    /// Channel `c`'s law signals at the sample about to be pushed (call before [`Self::push`]).
+    #[inline(always)]
+    pub(crate) fn push_law_signals(&mut self, c: usize, v: [f64; 2]) {
+        if self.j >= self.len {
+            return;
+        }
+        for (i, vi) in v.into_iter().enumerate() {
+            if let Some(slot) = self.law_signals.get_mut((c * 2 + i) * self.len + self.j) {
+                *slot = vi;
+            }
+        }
     }
 
     /// Reserves room for the channels' estimates of `nc` measured states.
@@ -191,7 +257,7 @@ impl Recorder {
             }
         }
         let [y, y_ref, u, u_nominal, u_switch, sigma, k, u_command] = series;
-        let (nc, x_hat) = (self.nc, self.x_hat);
+        let (nc, x_hat, m, inputs, law_signals) = (self.nc, self.x_hat, self.m, self.inputs, self.law_signals);
         Ok(Trajectory {
             n,
             channels,
@@ -207,6 +273,9 @@ impl Recorder {
             u_command,
             nc,
             x_hat,
+            m,
+            inputs,
+            law_signals,
         })
     }
 }

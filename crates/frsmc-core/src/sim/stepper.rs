@@ -1,9 +1,12 @@
-//! The closed-loop stepper: the true plant (any [`Dynamics`]) stepped by RK4 with every
-//! channel's pipeline ([`Channel`]: measurement, sensor, estimator, law, limits, actuator)
-//! evaluated in every stage. One step is four small parts: **grid** (each channel's sample,
-//! once per T, and its signals at the grid point), **stage** (the channels and the plant at a
-//! point of the step), **record** (metrics always, the trajectory when kept) and **check**
-//! (divergence, domain, non-finite signals, the interrupt hook). RK4 advances the augmented
+//! The one stepper: the true plant (any [`Dynamics`]) stepped with every channel's pipeline
+//! ([`Channel`]: measurement, sensor, estimator, law, limits, actuator) evaluated in every
+//! stage, the inputs no channel drives on their command profiles (`Model::inputs_at`, the
+//! stage before the channels). An open-loop run is the case of zero channels. One step is
+//! four small parts: **grid** (the profiles and each channel's sample, once per T, and its
+//! signals at the grid point), **stage** (the profiles, the channels and the plant at a point
+//! of the step), **record** (metrics always, the trajectory when kept) and **check**
+//! (divergence, domain, non-finite signals, the interrupt hook). The integrator is an option
+//! ([`Stepping`]): RK4, or the reference implementation's forward Euler. RK4 advances the augmented
 //! state: the plant's, the surfaces' integrals (gathered from the channels' states before
 //! the step and handed back after it) and the actuators' servo states (`L = 0` compiles them
 //! out when no channel has a lag). The sizes are const generics, so every vector of the loop
@@ -15,7 +18,7 @@ use nalgebra::SVector;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{Channel, ChannelState, Model, Signals, Span};
-use crate::sim::integrator::{rk4_step, Deriv, StageAt};
+use crate::sim::integrator::{euler_step, rk4_step, Deriv, StageAt, Stepping};
 use crate::sim::metrics::{Accumulator, Metrics};
 use crate::sim::recorder::Recorder;
 use crate::sim::{RunContext, RunOutput, POLL_STEPS};
@@ -84,12 +87,22 @@ fn run_as<
     let bound = m.bound;
     let every = m.every;
     let t_final = grid_time(steps, h);
-    let bytes = (m.plan.samples as u64).saturating_mul(crate::model::sample_bytes(N, C));
+    let bytes = m.record_bytes();
     let mut rec = if m.trajectory { Some(Recorder::try_new(N, C, m.plan.samples, bytes)?) } else { None };
     let records_x_hat = m.channels.iter().any(|c| c.estimator.records());
     if let Some(r) = rec.as_mut().filter(|_| records_x_hat) {
         r.reserve_estimates(NC, bytes)?;
     }
+    if let Some(r) = rec.as_mut().filter(|_| m.record_inputs) {
+        r.reserve_inputs(M, bytes)?;
+    }
+    let records_law = m.records_law_signals();
+    if let Some(r) = rec.as_mut().filter(|_| records_law) {
+        r.reserve_law_signals(bytes)?;
+    }
+    // The relay laws' switch times (the zigzag's), reported with the run.
+    let relays = m.channels.iter().any(Channel::is_relay);
+    let mut switches: Vec<f64> = Vec::new();
 
     let mut x = m.x0;
     let mut st: [ChannelState<'_, NC>; C] = std::array::from_fn(|j| m.channels[j].start(m.seed, j));
@@ -131,12 +144,20 @@ fn run_as<
                 yd[j] = m.channels[j].reference_at(t, &mut st[j], &refs);
             }
         }
-        // grid: each channel's sample, then its grid point's signals, checked and recorded.
-        let mut u = m.inputs;
+        // grid: the profiles, each channel's sample, then its grid point's signals, checked
+        // and recorded.
+        let mut u = m.inputs_at(t);
         let mut applied = [Signals::default(); C];
         for j in 0..C {
             let ch = &m.channels[j];
             let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step);
+            if relays && ch.switched(&st[j]) {
+                // Fallible: a tiny check angle can switch at every step of a long run.
+                switches
+                    .try_reserve(1)
+                    .map_err(|_| Error::OutOfMemory { bytes, names: crate::error::RecordFields::GENERAL })?;
+                switches.push(t);
+            }
             // actuator: what is applied (and recorded, and measured) is the servo's output.
             let (ua, rate) = ch.actuator.apply(&servo, j, s.u);
             if L > 0 {
@@ -173,6 +194,14 @@ fn run_as<
                         None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(&x)),
                     }
                 }
+                if m.record_inputs {
+                    r.push_inputs(&u);
+                }
+                if records_law {
+                    for (j, s) in st.iter().enumerate() {
+                        r.push_law_signals(j, m.channels[j].internals(s));
+                    }
+                }
                 r.push(t, &x, &applied, &y_ref);
                 if let Some(g) = guided.as_mut() {
                     g.record();
@@ -184,7 +213,7 @@ fn run_as<
             break;
         }
 
-        // stage: RK4 over [t, t + h], the channels in every stage.
+        // stage: the integrator over [t, t + h], the profiles and channels in every stage.
         let mut z = SVector::<f64, C>::zeros();
         let mut dz1 = SVector::<f64, C>::zeros();
         for j in 0..C {
@@ -204,35 +233,48 @@ fn run_as<
             }
             yd_end[j] = m.channels[j].reference_at(t_end, &mut st[j], &refs);
         }
-        rk4_step(
-            h,
-            &mut x,
-            &mut z,
-            &mut servo,
-            k1,
-            // Inlined: called out of line (three times a step), the stage returned its
-            // derivative through memory and the next stage stalled reloading it.
-            #[inline(always)]
-            |at, xs, zs, servo_s| {
-                let (ts, r, span) = match at {
-                    StageAt::Mid => (t_mid, &yd_mid, Span::Half),
-                    StageAt::End => (t_end, &yd_end, Span::Step),
-                };
-                let mut us = m.inputs;
-                let mut dz = SVector::<f64, C>::zeros();
-                let mut dservo = SVector::<f64, L>::zeros();
-                for j in 0..C {
-                    let ch = &m.channels[j];
-                    let (ua, rate, dzj) = ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
-                    if L > 0 {
-                        dservo[j] = rate;
+        let profiled = !m.profiles.is_empty();
+        let (u_mid, u_end) = if profiled { (m.inputs_at(t_mid), m.inputs_at(t_end)) } else { (m.inputs, m.inputs) };
+        match m.stepping {
+            Stepping::Rk4 => rk4_step(
+                h,
+                &mut x,
+                &mut z,
+                &mut servo,
+                k1,
+                // Inlined: called out of line (three times a step), the stage returned its
+                // derivative through memory and the next stage stalled reloading it.
+                #[inline(always)]
+                |at, xs, zs, servo_s| {
+                    let (ts, r, span, base) = match at {
+                        StageAt::Mid => (t_mid, &yd_mid, Span::Half, &u_mid),
+                        StageAt::End => (t_end, &yd_end, Span::Step, &u_end),
+                    };
+                    let mut us = *base;
+                    let mut dz = SVector::<f64, C>::zeros();
+                    let mut dservo = SVector::<f64, L>::zeros();
+                    for j in 0..C {
+                        let ch = &m.channels[j];
+                        let (ua, rate, dzj) = ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
+                        if L > 0 {
+                            dservo[j] = rate;
+                        }
+                        set_input(&mut us, ch.input, ua);
+                        dz[j] = dzj;
                     }
-                    set_input(&mut us, ch.input, ua);
-                    dz[j] = dzj;
+                    (m.plant.deriv(ts, xs, &us), dz, dservo)
+                },
+            ),
+            // Forward Euler with the grid point's input held over the step (every channel
+            // samples at every step here: checked when the model was built).
+            Stepping::Reference => {
+                let (_, dz1, dservo1) = k1;
+                if let Some(next) = m.plant.reference_step(t, h, &x, &u) {
+                    x = next;
                 }
-                (m.plant.deriv(ts, xs, &us), dz, dservo)
-            },
-        );
+                euler_step(h, &mut z, &mut servo, &dz1, &dservo1);
+            }
+        }
         for j in 0..C {
             m.channels[j].after_step(&mut st[j], z[j], s1[j].u);
         }
@@ -295,5 +337,12 @@ fn run_as<
         None => None,
     };
     let guidance = guided.map(|g| g.finish(t_final));
-    Ok(RunOutput { metrics: metrics[0], channel_metrics: metrics, trajectory, steps, guidance })
+    Ok(RunOutput {
+        metrics: metrics.first().copied().unwrap_or_default(),
+        channel_metrics: metrics,
+        trajectory,
+        steps,
+        guidance,
+        switches,
+    })
 }

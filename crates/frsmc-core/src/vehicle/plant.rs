@@ -9,8 +9,8 @@
 //! derivative itself is unchanged). Without a trim both shifts are zero and it is the vehicle.
 //!
 //! The commands reaching the vehicle are clamped to the actuators' travel (the fins' stops,
-//! the propeller's rpm limit), as in the closed-loop runs of [`super::run`]: the servo cannot
-//! be commanded beyond its stops whatever a channel asks for.
+//! the propeller's rpm limit): the servo cannot be commanded beyond its stops whatever a
+//! channel or a command profile asks for.
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -176,5 +176,33 @@ impl<V: Vehicle<N, M>, const N: usize, const M: usize> Dynamics<N, M> for Vehicl
     /// The servos' states, the vehicle's last M.
     fn actuator_state(&self, input: usize) -> Option<usize> {
         V::actuator_of(input)
+    }
+
+    /// The reference implementation's step, in absolute coordinates, on the 6-DOF layout
+    /// every [`Vehicle`] has: the position and Euler angles (eta, the first six states), the
+    /// velocities (nu, up to the actuators), the M actuators last.
+    fn reference_step(&self, t: f64, h: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> Option<SVector<f64, N>> {
+        const ETA: usize = 6;
+        let (xa, ua) = (self.absolute(x), self.command(u));
+        let d = self.vehicle.deriv(t, &xa, &ua);
+        let mut next = xa;
+        for i in ETA..N - M {
+            next[i] = xa[i] + h * d[i];
+        }
+        for k in 0..M {
+            // The reference adds the step to the clamped actuator value, not to the state.
+            next[N - M + k] = clamp_to(xa[N - M + k], self.limits[k]) + h * d[N - M + k];
+        }
+        // The kinematic rows of the derivative depend on the angles and the velocities only,
+        // so evaluated at (old angles, new velocities) they are the reference's R(eta) nu[k+1]
+        // and T(eta) nu[k+1].
+        let kin = self.vehicle.deriv(t, &next, &ua);
+        for i in 0..ETA {
+            next[i] = xa[i] + h * kin[i];
+        }
+        Some(match &self.trim {
+            Some((x_op, _)) => next - x_op,
+            None => next,
+        })
     }
 }

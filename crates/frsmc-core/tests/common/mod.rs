@@ -15,6 +15,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
+use frsmc_core::sim::Stepping;
 use frsmc_core::{
     ActuatorConfig, Disturbance, GainConfig, LawConfig, MetricsConfig, PlantConfig, Profile, RecordConfig, Reference,
     SimConfig, SolverConfig, SurfaceConfig, SurfaceKind, Switching, TunerConfig,
@@ -111,7 +112,7 @@ pub fn steering(eta: f64) -> SimConfig {
             offset: 0.0,
         },
         disturbances: vec![current(eta, 0.5)],
-        solver: SolverConfig { dt: 0.001, t_final: 60.0, divergence_bound: 1e6 },
+        solver: SolverConfig { dt: 0.001, t_final: 60.0, divergence_bound: 1e6, stepping: Stepping::Rk4 },
         x0: None,
         record: RecordConfig::default(),
         metrics: MetricsConfig::default(),
@@ -142,7 +143,7 @@ pub fn diving(eta: f64, da11: f64, disturbed: bool) -> SimConfig {
         law: fuzzy_law(),
         reference: Reference::RaisedSine { amplitude: 5.3, duration: 85.0, switch_time: None, hold: None, offset: 0.0 },
         disturbances,
-        solver: SolverConfig { dt: 0.001, t_final: 160.0, divergence_bound: 1e6 },
+        solver: SolverConfig { dt: 0.001, t_final: 160.0, divergence_bound: 1e6, stepping: Stepping::Rk4 },
         x0: None,
         record: RecordConfig::default(),
         metrics: MetricsConfig::default(),
