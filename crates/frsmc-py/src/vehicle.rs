@@ -1,13 +1,15 @@
 //! The vehicle half of `frsmc._frsmc`: the REMUS 100 and NPS AUV II derivatives (one state, or
-//! many at once) and layouts, open-loop runs and closed-loop runs with the baseline autopilot,
-//! the GIL released around every loop.
+//! many at once) and layouts, and the vehicle runs (open loop, the zigzag, the baseline
+//! autopilot's flight) as runs of the core's one stepper, the GIL released around every loop.
 
-use frsmc_core::autopilot::{run_baseline_with, BaselineConfig, BaselineRunConfig};
+use frsmc_core::autopilot::{BaselineConfig, BASELINE_SIGNALS};
+use frsmc_core::config::{BaselineLaw, SystemChannel};
 use frsmc_core::vehicle::{
-    nps_auv2, run_open_loop_batch_with, run_open_loop_with, NpsAuv2, NpsAuv2Config, OpenLoopConfig, OpenLoopOutput,
-    Remus100, Vehicle, VehicleConfig, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES,
+    check_run_length, nps_auv2, NpsAuv2, NpsAuv2Config, Remus100, Vehicle, VehicleConfig, COMMANDS, COMMAND_NAMES,
+    STATES, STATE_NAMES,
 };
 use frsmc_core::Dynamics;
+use frsmc_core::{run_each, simulate_system, Error, RecordFields, RunContext, RunOutput, SystemConfig, Trajectory};
 use nalgebra::SVector;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -219,35 +221,69 @@ fn default_nps_auv2_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     pythonize::pythonize(py, &NpsAuv2Config::default()).map_err(internal)
 }
 
-fn run_dict<'py>(py: Python<'py>, out: OpenLoopOutput) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let s = out.t.len();
-    d.set_item("t", out.t.into_pyarray(py))?;
-    d.set_item("x", Array2::from_shape_vec((STATES, s), out.x).map_err(internal)?.into_pyarray(py))?;
-    d.set_item("u", Array2::from_shape_vec((COMMANDS, s), out.u).map_err(internal)?.into_pyarray(py))?;
-    d.set_item("steps", out.steps)?;
-    d.set_item("switches", out.switches.into_pyarray(py))?;
-    Ok(d)
-}
-
 /// The REMUS 100 parameters (the core's defaults) as a plain dict.
 #[pyfunction]
 fn default_vehicle_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     pythonize::pythonize(py, &VehicleConfig::default()).map_err(internal)
 }
 
-/// One open-loop vehicle run (RK4), the GIL released: ``t`` (S,), ``x`` (15, S), ``u`` (3, S),
+/// A vehicle run's record limits named as the vehicle functions' settings (`record_every`,
+/// `max_record_bytes`): the run is the one stepper's, its settings the caller's.
+fn vehicle_error(e: Error) -> Error {
+    match e {
+        Error::TooLarge { samples, bytes, limit, .. } => {
+            Error::TooLarge { samples, bytes, limit, names: RecordFields::VEHICLE }
+        }
+        Error::OutOfMemory { bytes, .. } => Error::OutOfMemory { bytes, names: RecordFields::VEHICLE },
+        e => e,
+    }
+}
+
+/// The trajectory of a vehicle run, or an internal error (the runs always record).
+fn trajectory(out: &mut RunOutput) -> PyResult<Trajectory> {
+    out.trajectory.take().ok_or_else(|| internal("the vehicle run recorded nothing"))
+}
+
+/// A run's states and plant inputs: `t` (S,), `x` (N, S), `u` (M, S), `steps`.
+fn run_series<'py>(py: Python<'py>, out: &mut RunOutput) -> PyResult<(Bound<'py, PyDict>, Trajectory)> {
+    let mut tr = trajectory(out)?;
+    let d = PyDict::new(py);
+    let s = tr.len();
+    let (n, m) = (tr.n, tr.m);
+    d.set_item("t", std::mem::take(&mut tr.t).into_pyarray(py))?;
+    d.set_item("x", Array2::from_shape_vec((n, s), std::mem::take(&mut tr.x)).map_err(internal)?.into_pyarray(py))?;
+    d.set_item(
+        "u",
+        Array2::from_shape_vec((m, s), std::mem::take(&mut tr.inputs)).map_err(internal)?.into_pyarray(py),
+    )?;
+    d.set_item("steps", out.steps)?;
+    Ok((d, tr))
+}
+
+fn run_dict<'py>(py: Python<'py>, mut out: RunOutput) -> PyResult<Bound<'py, PyDict>> {
+    let (d, _) = run_series(py, &mut out)?;
+    d.set_item("switches", std::mem::take(&mut out.switches).into_pyarray(py))?;
+    Ok(d)
+}
+
+/// An open-loop (or zigzag) run of the one stepper, checked as a vehicle run first.
+fn vehicle_run(cfg: &SystemConfig, ctx: &RunContext<'_>) -> frsmc_core::Result<RunOutput> {
+    check_run_length(cfg.solver.t_final, cfg.solver.dt, "dt", cfg.solver.dt)?;
+    simulate_system(cfg, ctx).map_err(vehicle_error)
+}
+
+/// One vehicle run of the one stepper (a `SystemConfig` of zero channels and command
+/// profiles, or the zigzag channel), the GIL released: ``t`` (S,), ``x`` (N, S), ``u`` (M, S),
 /// ``steps``, ``switches`` (the zigzag's rudder switch times). Ctrl-C stops the run and
 /// raises `KeyboardInterrupt`.
 #[pyfunction]
 fn run_vehicle<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    // Bare names, as the run's own errors name them (`record_every`, `t_final`).
-    let cfg: OpenLoopConfig = from_py(config, "")?;
-    let out = interrupt::run_polling(py, |ctx| run_open_loop_with(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
+    let cfg: SystemConfig = from_py(config, "")?;
+    let out = interrupt::run_polling(py, |ctx| vehicle_run(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
     run_dict(py, out)
 }
 
-/// Many open-loop runs in parallel; one result dict or exception instance each.
+/// Many vehicle runs in parallel; one result dict or exception instance each.
 #[pyfunction]
 #[pyo3(signature = (configs, workers=None))]
 fn run_vehicle_batch<'py>(
@@ -256,11 +292,11 @@ fn run_vehicle_batch<'py>(
     workers: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let workers = workers_arg(workers)?;
-    let mut cfgs: Vec<OpenLoopConfig> = Vec::with_capacity(configs.len());
+    let mut cfgs: Vec<SystemConfig> = Vec::with_capacity(configs.len());
     for (i, c) in configs.iter().enumerate() {
         cfgs.push(from_py(&c, &format!("configs[{i}]"))?);
     }
-    let results = interrupt::run_watched(py, |ctx| run_open_loop_batch_with(&cfgs, workers, ctx))?
+    let results = interrupt::run_watched(py, |ctx| run_each(&cfgs, workers, ctx, vehicle_run))?
         .map_err(|e| core_error(py, &e))?;
     let out = PyList::empty(py);
     for r in results {
@@ -285,27 +321,70 @@ fn check_baseline_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<
     cfg.validate().map_err(|e| core_error(py, &e))
 }
 
-/// One closed-loop run with the baseline autopilot, the GIL released: ``t`` (S,), ``x``
-/// (15, S), ``u`` (3, S), ``signals`` (K, S), ``signal_names``, ``steps``, ``dt``, ``metrics``
-/// (``{channel: {metric: value}}``).
+/// One flight of the baseline autopilot's channels through the one stepper (a `SystemConfig`
+/// of `baseline_heading` and `baseline_depth` channels, the propeller on a profile, RK4 or
+/// the reference stepping), the GIL released: ``t`` (S,), ``x`` (N, S), ``u`` (M, S),
+/// ``signals`` (5, S) named ``signal_names`` (z_d, theta_d, psi_d, r_d, sigma_psi),
+/// ``steps``, ``dt``, ``metrics`` (``{channel: {metric: value}}``, the channels named
+/// ``heading`` and ``depth``).
 #[pyfunction]
 fn fly_baseline<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let cfg: BaselineRunConfig = from_py(config, "config")?;
-    let out = interrupt::run_polling(py, |ctx| run_baseline_with(&cfg, ctx))?.map_err(|e| core_error(py, &e))?;
-    let d = PyDict::new(py);
-    let s = out.t.len();
-    let k = out.signal_names.len();
-    d.set_item("t", out.t.into_pyarray(py))?;
-    d.set_item("x", Array2::from_shape_vec((STATES, s), out.x).map_err(internal)?.into_pyarray(py))?;
-    d.set_item("u", Array2::from_shape_vec((COMMANDS, s), out.u).map_err(internal)?.into_pyarray(py))?;
-    d.set_item("signals", Array2::from_shape_vec((k, s), out.signals).map_err(internal)?.into_pyarray(py))?;
-    d.set_item("signal_names", out.signal_names)?;
-    d.set_item("steps", out.steps)?;
-    d.set_item("dt", out.dt)?;
+    let cfg: SystemConfig = from_py(config, "")?;
+    let kinds: Vec<Option<&BaselineLaw>> = cfg
+        .channels
+        .iter()
+        .map(|c| match c {
+            SystemChannel::Baseline(b) => Some(&b.law),
+            _ => None,
+        })
+        .collect();
+    let sample_time = cfg.channels.iter().find_map(|c| match c {
+        SystemChannel::Baseline(b) => Some(b.sample_time),
+        _ => None,
+    });
+    let run = |ctx: &RunContext<'_>| -> frsmc_core::Result<RunOutput> {
+        check_run_length(cfg.solver.t_final, sample_time.unwrap_or(cfg.solver.dt), "sample_time", cfg.solver.dt)?;
+        simulate_system(&cfg, ctx).map_err(vehicle_error)
+    };
+    let mut out = interrupt::run_polling(py, run)?.map_err(|e| core_error(py, &e))?;
+    let (d, tr) = run_series(py, &mut out)?;
+    let s = tr.len();
+    // The autopilot's signals in BASELINE_SIGNALS order, from its channels' own signals
+    // (heading: psi_d, r_d; depth: z_d, theta_d) and the heading channel's sigma.
+    let mut signals = vec![0.0; BASELINE_SIGNALS.len() * s];
     let metrics = PyDict::new(py);
-    for (name, m) in &out.metrics {
-        metrics.set_item(*name, pythonize::pythonize(py, m).map_err(internal)?)?;
+    for (j, kind) in kinds.iter().enumerate() {
+        let row = |r: usize| &tr.law_signals[(2 * j + r) * s..(2 * j + r + 1) * s];
+        let (name, rows) = match kind {
+            Some(BaselineLaw::Depth(_)) => ("depth", [0, 1]),
+            Some(BaselineLaw::Heading(_)) => ("heading", [2, 3]),
+            None => continue,
+        };
+        for (r, dst) in rows.iter().enumerate() {
+            signals[dst * s..(dst + 1) * s].copy_from_slice(row(r));
+        }
+        if name == "heading" {
+            signals[4 * s..5 * s].copy_from_slice(&tr.sigma[j * s..(j + 1) * s]);
+        }
+        let m = &out.channel_metrics[j];
+        let md = PyDict::new(py);
+        for (k, v) in [
+            ("settling_time", m.settling_time),
+            ("overshoot", m.overshoot),
+            ("iae", m.iae),
+            ("max_abs_fin", m.max_abs_fin),
+            ("fin_total_variation", m.fin_total_variation),
+            ("saturation_time", m.saturation_time),
+            ("final_value", m.final_value),
+        ] {
+            md.set_item(k, v)?;
+        }
+        metrics.set_item(name, md)?;
     }
+    let k = BASELINE_SIGNALS.len();
+    d.set_item("signals", Array2::from_shape_vec((k, s), signals).map_err(internal)?.into_pyarray(py))?;
+    d.set_item("signal_names", BASELINE_SIGNALS.to_vec())?;
+    d.set_item("dt", cfg.solver.dt)?;
     d.set_item("metrics", metrics)?;
     Ok(d)
 }

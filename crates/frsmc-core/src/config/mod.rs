@@ -63,13 +63,17 @@ pub struct RecordConfig {
     pub every: usize,
     /// Keep the time series; `false` keeps only the metrics.
     pub trajectory: bool,
-    /// Refuse runs whose records would need more bytes than this.
+    /// Refuse runs whose records would need more bytes than this (4 GiB by default, every
+    /// run alike).
     pub max_bytes: u64,
+    /// Record the last step too when `every` does not divide the steps (the vehicle runs'
+    /// convention: a record that ends at `t_final`).
+    pub last: bool,
 }
 
 impl Default for RecordConfig {
     fn default() -> Self {
-        RecordConfig { every: 1, trajectory: true, max_bytes: 4 << 30 }
+        RecordConfig { every: 1, trajectory: true, max_bytes: 4 << 30, last: false }
     }
 }
 

@@ -166,6 +166,8 @@ pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C
     pub(crate) h: f64,
     pub(crate) bound: f64,
     pub(crate) every: usize,
+    /// Whether the last step is recorded whatever `every` (`record.last`).
+    pub(crate) record_last: bool,
     pub(crate) band: f64,
     pub(crate) trajectory: bool,
     /// The sensor noise's seed (channel j draws from `Rng::for_channel(seed, j)`).
@@ -215,7 +217,9 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
         if !(band.is_finite() && band > 0.0) {
             return Err(Error::invalid("metrics.settling_band", band, "must be a finite number > 0"));
         }
-        let samples = if run.record.trajectory { steps / run.record.every + 1 } else { 0 };
+        let every = run.record.every;
+        let tail = run.record.last && steps % every != 0;
+        let samples = if run.record.trajectory { steps / every + 1 + usize::from(tail) } else { 0 };
         let bytes = (samples as u64).saturating_mul(sample_bytes(N, C));
         if bytes > run.record.max_bytes {
             return Err(Error::TooLarge {
@@ -263,6 +267,7 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
             h: dt,
             bound: run.solver.divergence_bound,
             every: run.record.every,
+            record_last: run.record.last,
             band,
             trajectory: run.record.trajectory,
             seed: run.seed,

@@ -180,7 +180,7 @@ fn run_as<
             applied[j] = a;
         }
         if let Some(r) = rec.as_mut() {
-            if until_record == 0 {
+            if until_record == 0 || (last && m.record_last) {
                 until_record = every;
                 let mut y_ref = [0.0; C];
                 for j in 0..C {
@@ -220,7 +220,6 @@ fn run_as<
             z[j] = m.channels[j].integral(&st[j]);
             dz1[j] = m.channels[j].grid_rate(&st[j], &s1[j], yd[j].0);
         }
-        let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &u), dz1, dservo1);
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
         // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
@@ -236,39 +235,44 @@ fn run_as<
         let profiled = !m.profiles.is_empty();
         let (u_mid, u_end) = if profiled { (m.inputs_at(t_mid), m.inputs_at(t_end)) } else { (m.inputs, m.inputs) };
         match m.stepping {
-            Stepping::Rk4 => rk4_step(
-                h,
-                &mut x,
-                &mut z,
-                &mut servo,
-                k1,
-                // Inlined: called out of line (three times a step), the stage returned its
-                // derivative through memory and the next stage stalled reloading it.
-                #[inline(always)]
-                |at, xs, zs, servo_s| {
-                    let (ts, r, span, base) = match at {
-                        StageAt::Mid => (t_mid, &yd_mid, Span::Half, &u_mid),
-                        StageAt::End => (t_end, &yd_end, Span::Step, &u_end),
-                    };
-                    let mut us = *base;
-                    let mut dz = SVector::<f64, C>::zeros();
-                    let mut dservo = SVector::<f64, L>::zeros();
-                    for j in 0..C {
-                        let ch = &m.channels[j];
-                        let (ua, rate, dzj) = ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
-                        if L > 0 {
-                            dservo[j] = rate;
+            Stepping::Rk4 => {
+                // The plant's derivative at the grid point is RK4's alone (the reference
+                // stepping evaluates its own).
+                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &u), dz1, dservo1);
+                rk4_step(
+                    h,
+                    &mut x,
+                    &mut z,
+                    &mut servo,
+                    k1,
+                    // Inlined: called out of line (three times a step), the stage returned its
+                    // derivative through memory and the next stage stalled reloading it.
+                    #[inline(always)]
+                    |at, xs, zs, servo_s| {
+                        let (ts, r, span, base) = match at {
+                            StageAt::Mid => (t_mid, &yd_mid, Span::Half, &u_mid),
+                            StageAt::End => (t_end, &yd_end, Span::Step, &u_end),
+                        };
+                        let mut us = *base;
+                        let mut dz = SVector::<f64, C>::zeros();
+                        let mut dservo = SVector::<f64, L>::zeros();
+                        for j in 0..C {
+                            let ch = &m.channels[j];
+                            let (ua, rate, dzj) =
+                                ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
+                            if L > 0 {
+                                dservo[j] = rate;
+                            }
+                            set_input(&mut us, ch.input, ua);
+                            dz[j] = dzj;
                         }
-                        set_input(&mut us, ch.input, ua);
-                        dz[j] = dzj;
-                    }
-                    (m.plant.deriv(ts, xs, &us), dz, dservo)
-                },
-            ),
+                        (m.plant.deriv(ts, xs, &us), dz, dservo)
+                    },
+                );
+            }
             // Forward Euler with the grid point's input held over the step (every channel
             // samples at every step here: checked when the model was built).
             Stepping::Reference => {
-                let (_, dz1, dservo1) = k1;
                 if let Some(next) = m.plant.reference_step(t, h, &x, &u) {
                     x = next;
                 }

@@ -19,9 +19,9 @@ pub use params::{hoerner, Derived, VehicleConfig, MASS_RATIO_BOUND, MAX_CROSSFLO
 pub use plant::{OperatingPoint, VehiclePlant, VehiclePlantConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
 pub use run::{
-    run_closed_loop, run_closed_loop_with, run_open_loop, run_open_loop_batch, run_open_loop_batch_with,
-    run_open_loop_with, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig, OpenLoopOutput,
-    SampledController, Stepping, Zigzag, MAX_VEHICLE_STEPS,
+    check_run_length, run_closed_loop, run_closed_loop_with, run_open_loop, run_open_loop_batch,
+    run_open_loop_batch_with, run_open_loop_with, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,
+    OpenLoopOutput, SampledController, Stepping, Zigzag, MAX_VEHICLE_STEPS,
 };
 pub use traits::{Roles, Vehicle};
 

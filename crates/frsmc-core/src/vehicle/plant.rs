@@ -162,11 +162,18 @@ impl<V: Vehicle<N, M>, const N: usize, const M: usize> VehiclePlant<V, N, M> {
 impl<V: Vehicle<N, M>, const N: usize, const M: usize> Dynamics<N, M> for VehiclePlant<V, N, M> {
     #[inline]
     fn deriv(&self, t: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, N> {
-        self.vehicle.deriv(t, &self.absolute(x), &self.command(u))
+        // Without a trim the vehicle reads the state itself: no copy of it in the hot loop.
+        match &self.trim {
+            None => self.vehicle.deriv(t, x, &self.command(u)),
+            Some((x_op, _)) => self.vehicle.deriv(t, &(x + x_op), &self.command(u)),
+        }
     }
 
     fn domain_error(&self, x: &SVector<f64, N>) -> Option<String> {
-        self.vehicle.domain_error(&self.absolute(x))
+        match &self.trim {
+            None => self.vehicle.domain_error(x),
+            Some((x_op, _)) => self.vehicle.domain_error(&(x + x_op)),
+        }
     }
 
     fn state_offset(&self) -> SVector<f64, N> {

@@ -226,6 +226,30 @@ fn whole_steps(t_final: f64, step: f64, step_name: &str) -> Result<u64> {
     Ok(steps as u64)
 }
 
+/// Checks a vehicle run's length before it is built: `step` (named `step_name`) > 0, `t_final`
+/// a whole number of it, and at most [`MAX_VEHICLE_STEPS`] integration steps of `dt`. Errors
+/// name `t_final` (or `step_name`).
+pub fn check_run_length(t_final: f64, step: f64, step_name: &str, dt: f64) -> Result<()> {
+    positive(step_name, step)?;
+    let samples = whole_steps(t_final, step, step_name)?;
+    if dt > 0.0 && dt < step {
+        let total = t_final / dt;
+        #[allow(clippy::cast_precision_loss)]
+        if total > MAX_VEHICLE_STEPS as f64 {
+            return Err(Error::invalid(
+                "t_final",
+                t_final,
+                &format!(
+                    "needs {total:e} steps of dt = {dt}, more than the {MAX_VEHICLE_STEPS:e} a vehicle run takes \
+                     (about 20 minutes of computing); shorten t_final or lengthen dt"
+                ),
+            ));
+        }
+    }
+    let _ = samples;
+    Ok(())
+}
+
 /// Samples recorded when every `every`-th of `steps` steps and the last are kept, checked
 /// against the memory bound (`row_bytes` per sample).
 fn record_plan(steps: u64, every: u64, row_bytes: u64, max_bytes: u64) -> Result<(usize, u64)> {
