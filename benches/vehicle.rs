@@ -14,7 +14,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use frsmc_core::vehicle::run::rk4_step;
-use frsmc_core::vehicle::{run_open_loop, CommandProfile, Commands, OpenLoopConfig, Remus100, VehicleConfig, Zigzag};
+use frsmc_core::vehicle::{Remus100, VehicleConfig};
 use frsmc_core::Dynamics;
 use nalgebra::{SVector, Vector3};
 
@@ -43,23 +43,19 @@ fn derivative_and_step(c: &mut Criterion) {
 fn run_200s(c: &mut Criterion) {
     let mut group = c.benchmark_group("remus100_200s");
     group.sample_size(20).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
-    let cfg = OpenLoopConfig {
-        vehicle: VehicleConfig { current_speed: 0.5, current_direction: 170f64.to_radians(), ..Default::default() },
-        x0: Some(state().iter().copied().collect()),
-        commands: Commands {
-            delta_r: None,
-            delta_s: Some(CommandProfile::Constant { value: 0.0 }),
-            n: Some(CommandProfile::Constant { value: 1525.0 }),
-        },
-        zigzag: Some(Zigzag { rudder: 10f64.to_radians(), check: 10f64.to_radians() }),
-        dt: 0.01,
-        t_final: 200.0,
-        record_every: 1,
-        max_record_bytes: 1 << 30,
-    };
-    assert_eq!(run_open_loop(&cfg).unwrap().steps, 20_000);
+    // The zigzag on the one stepper: its relay channel on the rudder, the rest on profiles.
+    let cfg: frsmc_core::SystemConfig = serde_json::from_value(serde_json::json!({
+        "plant": {"type": "remus100", "vehicle": {"current_speed": 0.5, "current_direction": 170f64.to_radians()}},
+        "channels": [{"kind": "zigzag", "rudder": 10f64.to_radians(), "check": 10f64.to_radians()}],
+        "profiles": [null, {"type": "constant", "value": 0.0}, {"type": "constant", "value": 1525.0}],
+        "x0": state().iter().copied().collect::<Vec<f64>>(),
+        "solver": {"dt": 0.01, "t_final": 200.0, "divergence_bound": f64::MAX},
+    }))
+    .unwrap();
+    let run = |c: &frsmc_core::SystemConfig| frsmc_core::simulate_system(c, &frsmc_core::RunContext::default());
+    assert_eq!(run(&cfg).unwrap().steps, 20_000);
     group.throughput(Throughput::Elements(20_000));
-    group.bench_function("rk4_h0.01_recorded", |b| b.iter(|| run_open_loop(black_box(&cfg)).unwrap()));
+    group.bench_function("rk4_h0.01_recorded", |b| b.iter(|| run(black_box(&cfg)).unwrap()));
     let v = vehicle();
     group.bench_function("rk4_h0.01_unrecorded", |b| {
         b.iter(|| {

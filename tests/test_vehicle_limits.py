@@ -117,7 +117,8 @@ def test_an_open_loop_run_of_more_steps_than_the_bound_is_refused():
 
 def test_the_vehicle_record_limit_names_the_vehicle_runs_fields():
     auv = fv.Remus100()
-    exc = refused(lambda: fv.run_open_loop(auv, 1e5), "record_every", "max_record_bytes")
+    # 1e8 steps of 152 bytes: beyond the one record limit of every run (4 GiB).
+    exc = refused(lambda: fv.run_open_loop(auv, 1e6), "record_every", "max_record_bytes")
     assert "record.max_bytes" not in str(exc) and "record.every" not in str(exc)
 
 
@@ -139,7 +140,8 @@ def test_records_beyond_the_machine_are_a_config_error_not_an_abort():
     # With the record limit raised, the records were allocated infallibly and the process
     # aborted ("memory allocation of 800000000008 bytes failed").
     auv = fv.Remus100()
-    cfg = {**fv.run_config(auv, 1e7), "max_record_bytes": 2**64 - 1}  # 1e9 steps: 152 GB
+    cfg = fv.run_config(auv, 1e7)  # 1e9 steps: 152 GB
+    cfg["record"]["max_bytes"] = 2**64 - 1
     refused(lambda: _frsmc.run_vehicle(cfg), "record_every", "152000000152 bytes")
 
 

@@ -150,7 +150,8 @@ impl RecordFields {
     /// The general schema's `[record]` table.
     pub const GENERAL: RecordFields =
         RecordFields { field: "record", every: "record.every", max_bytes: "record.max_bytes" };
-    /// An open- or closed-loop vehicle run ([`crate::vehicle::OpenLoopConfig`]).
+    /// An open- or closed-loop vehicle run (the binding's vehicle functions, whose settings are `record_every` and
+    /// `max_record_bytes`).
     pub const VEHICLE: RecordFields =
         RecordFields { field: "record_every", every: "record_every", max_bytes: "max_record_bytes" };
 }

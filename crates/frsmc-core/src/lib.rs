@@ -39,4 +39,4 @@ pub use sim::{
     simulate, simulate_dynamics, simulate_system, simulate_with, Metrics, RunContext, RunOutput, Trajectory,
     CHANNEL_SIGNAL_NAMES, POLL_STEPS, SIGNAL_NAMES,
 };
-pub use vehicle::{CommandProfile, OpenLoopConfig, Remus100, VehicleConfig};
+pub use vehicle::{CommandProfile, Remus100, VehicleConfig};

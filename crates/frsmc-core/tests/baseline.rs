@@ -6,10 +6,9 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use frsmc_core::autopilot::{run_baseline, BaselineConfig, BaselineRunConfig, DepthPidConfig, HeadingSmcConfig};
-use frsmc_core::vehicle::{ClosedLoopConfig, ClosedLoopOutput, CommandProfile, Commands, Stepping, VehicleConfig};
-use frsmc_core::Error;
-use serde_json::Value;
+use frsmc_core::autopilot::BaselineConfig;
+use frsmc_core::{simulate_system, Error, Metrics, RunContext, RunOutput, SystemConfig};
+use serde_json::{json, Value};
 
 fn reference() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/remus100_reference.json");
@@ -20,41 +19,50 @@ fn floats(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-fn manoeuvre(stepping: Stepping, dt: Option<f64>, record_every: u64) -> BaselineRunConfig {
-    BaselineRunConfig {
-        run: ClosedLoopConfig {
-            vehicle: VehicleConfig {
-                current_speed: 0.5,
-                current_direction: 170.0_f64.to_radians(),
-                ..VehicleConfig::default()
-            },
-            x0: None,
-            commands: Commands { n: Some(CommandProfile::Constant { value: 1525.0 }), ..Commands::default() },
-            sample_time: 0.02,
-            dt,
-            t_final: 200.0,
-            stepping,
-            record_every,
-            max_record_bytes: 1 << 30,
-        },
-        autopilot: BaselineConfig::default(),
-        z_ref: 30.0,
-        psi_ref: 50.0_f64.to_radians(),
-    }
+/// The reference manoeuvre on the one stepper: the heading and depth channels of the baseline
+/// autopilot at 50 Hz, the propeller on a profile; `record_every` in samples.
+fn manoeuvre(stepping: &str, dt: Option<f64>, record_every: usize) -> Value {
+    let dt = dt.unwrap_or(if stepping == "rk4" { 0.01 } else { 0.02 });
+    let per = (0.02 / dt).round() as usize;
+    json!({
+        "plant": {"type": "remus100", "vehicle": {"current_speed": 0.5, "current_direction": 170.0_f64.to_radians()}},
+        "channels": [
+            {"kind": "baseline_heading", "setpoint": 50.0_f64.to_radians(), "sample_time": 0.02},
+            {"kind": "baseline_depth", "setpoint": 30.0, "sample_time": 0.02},
+        ],
+        "profiles": [null, null, {"type": "constant", "value": 1525.0}],
+        "solver": {"dt": dt, "t_final": 200.0, "stepping": stepping},
+        "record": {"every": record_every * per, "last": true},
+    })
 }
 
-fn series<'a>(out: &'a ClosedLoopOutput, name: &str) -> &'a [f64] {
-    let s = out.t.len();
+fn fly(v: &Value) -> Result<RunOutput, Error> {
+    let cfg: SystemConfig = serde_json::from_value(v.clone()).unwrap();
+    simulate_system(&cfg, &RunContext::default())
+}
+
+fn run_baseline(v: &Value) -> RunOutput {
+    fly(v).unwrap()
+}
+
+fn series(out: &RunOutput, name: &str) -> Vec<f64> {
+    let tr = out.trajectory.as_ref().unwrap();
+    let s = tr.len();
     let states = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "delta_r", "delta_s", "n"];
     if let Some(i) = states.iter().position(|n| *n == name) {
-        return &out.x[i * s..(i + 1) * s];
+        return tr.x[i * s..(i + 1) * s].to_vec();
     }
     let i = ["delta_r_c", "delta_s_c", "n_c"].iter().position(|n| *n == name).unwrap();
-    &out.u[i * s..(i + 1) * s]
+    tr.inputs[i * s..(i + 1) * s].to_vec()
 }
 
-fn metric(out: &ClosedLoopOutput, channel: &str) -> frsmc_core::autopilot::ChannelMetrics {
-    out.metrics.iter().find(|(n, _)| *n == channel).unwrap().1
+fn times(out: &RunOutput) -> Vec<f64> {
+    out.trajectory.as_ref().unwrap().t.clone()
+}
+
+/// Channel 0 flies the heading, channel 1 the depth.
+fn metric(out: &RunOutput, channel: &str) -> Metrics {
+    out.channel_metrics[usize::from(channel == "depth")]
 }
 
 #[test]
@@ -62,8 +70,8 @@ fn reference_stepping_matches_the_reference_series_to_round_off() {
     let data = reference();
     let m = &data["autopilot_manoeuvre"]["series"];
     // 1 Hz records of a 50 Hz run.
-    let out = run_baseline(&manoeuvre(Stepping::Reference, None, 50)).unwrap();
-    assert_eq!(out.t, floats(&m["t"]));
+    let out = run_baseline(&manoeuvre("reference", None, 50));
+    assert_eq!(times(&out), floats(&m["t"]));
     let names = ["z", "theta", "psi", "u", "delta_r_c", "delta_s_c", "delta_r", "delta_s", "n"];
     for name in names {
         let want = floats(&m[name]);
@@ -75,8 +83,8 @@ fn reference_stepping_matches_the_reference_series_to_round_off() {
         assert!(worst <= 1e-12, "{name}: {worst:e}");
     }
     // The clamp of the commands never acted, so the comparison is of the unclamped laws.
-    for (name, mm) in &out.metrics {
-        assert_eq!(mm.saturation_time, 0.0, "{name}");
+    for (j, mm) in out.channel_metrics.iter().enumerate() {
+        assert_eq!(mm.saturation_time, 0.0, "channel {j}");
     }
 }
 
@@ -84,7 +92,7 @@ fn reference_stepping_matches_the_reference_series_to_round_off() {
 fn end_values_overshoot_and_fin_peak_are_those_published() {
     let data = reference();
     let fin = &data["autopilot_manoeuvre"]["final"];
-    let out = run_baseline(&manoeuvre(Stepping::Reference, None, 1)).unwrap();
+    let out = run_baseline(&manoeuvre("reference", None, 1));
     let (depth, heading) = (metric(&out, "depth"), metric(&out, "heading"));
     // 29.73 m and 49.999 deg, as published, and the data's end values to round-off.
     assert!((depth.final_value - 29.73).abs() < 5e-3, "{}", depth.final_value);
@@ -110,7 +118,7 @@ fn end_values_overshoot_and_fin_peak_are_those_published() {
     // Both settle within the band of 2 % of the travel before the end.
     let band_z = 0.02 * 30.0;
     let settled = z.iter().rposition(|v| (v - 30.0).abs() > band_z).unwrap();
-    assert!((depth.settling_time - out.t[settled + 1]).abs() < 1e-9, "{}", depth.settling_time);
+    assert!((depth.settling_time - times(&out)[settled + 1]).abs() < 1e-9, "{}", depth.settling_time);
     assert!(heading.settling_time.is_finite() && heading.settling_time < 200.0);
 }
 
@@ -118,7 +126,7 @@ fn end_values_overshoot_and_fin_peak_are_those_published() {
 fn rk4_at_100_hz_ends_near_the_reference_euler_run() {
     let data = reference();
     let fin = &data["autopilot_manoeuvre"]["final"];
-    let out = run_baseline(&manoeuvre(Stepping::Rk4, Some(0.01), 50)).unwrap();
+    let out = run_baseline(&manoeuvre("rk4", Some(0.01), 50));
     assert_eq!(out.steps, 20_000);
     let (depth, heading) = (metric(&out, "depth"), metric(&out, "heading"));
     let dz = depth.final_value - fin["z"].as_f64().unwrap();
@@ -129,7 +137,7 @@ fn rk4_at_100_hz_ends_near_the_reference_euler_run() {
     assert!(dz.abs() < 1e-3, "{dz}");
     assert!(dpsi.to_degrees().abs() < 1e-4, "{dpsi}");
     // And the RK4 run is converged in its own step: halving it moves the end by far less.
-    let fine = run_baseline(&manoeuvre(Stepping::Rk4, Some(0.005), 100)).unwrap();
+    let fine = run_baseline(&manoeuvre("rk4", Some(0.005), 100));
     let dz_fine = metric(&fine, "depth").final_value - depth.final_value;
     eprintln!("RK4 200 Hz - RK4 100 Hz: depth {dz_fine:e} m");
     assert!(dz_fine.abs() < 1e-3 * dz.abs().max(1e-6), "{dz_fine}");
@@ -139,61 +147,56 @@ fn rk4_at_100_hz_ends_near_the_reference_euler_run() {
 
 #[test]
 fn runs_are_deterministic() {
-    let cfg = manoeuvre(Stepping::Rk4, None, 10);
-    let a = run_baseline(&cfg).unwrap();
-    let b = run_baseline(&cfg).unwrap();
+    let cfg = manoeuvre("rk4", None, 10);
+    let a = run_baseline(&cfg);
+    let b = run_baseline(&cfg);
     assert_eq!(a, b);
-    assert_eq!(a.dt, 0.01, "RK4 defaults to half the sample time");
+    assert_eq!(a.steps, 20_000, "RK4 at half the sample time");
 }
 
-fn invalid_field(r: Result<ClosedLoopOutput, Error>) -> String {
+fn invalid_field(r: Result<RunOutput, Error>) -> String {
     match r {
         Err(Error::Invalid { field, .. }) => field,
-        other => panic!("expected an Invalid error, got {other:?}"),
+        other => panic!("expected an Invalid error, got {:?}", other.map(|o| o.steps)),
     }
 }
 
 #[test]
 fn bad_gains_and_settings_are_errors_naming_the_field() {
-    let mut cfg = manoeuvre(Stepping::Rk4, None, 10);
-    cfg.run.t_final = 1.0;
+    let mut cfg = manoeuvre("rk4", None, 10);
+    cfg["solver"]["t_final"] = json!(1.0);
+    let with = |path: &[&str], v: Value| {
+        let mut c = cfg.clone();
+        let mut at = &mut c;
+        for p in &path[..path.len() - 1] {
+            at = match p.parse::<usize>() {
+                Ok(i) => &mut at[i],
+                Err(_) => &mut at[*p],
+            };
+        }
+        at[path[path.len() - 1]] = v;
+        invalid_field(fly(&c))
+    };
+    assert_eq!(with(&["channels", "1", "gains"], json!({"kp_theta": -1.0})), "channels[1].gains.kp_theta");
+    assert_eq!(with(&["channels", "1", "gains"], json!({"t_z": 0.0})), "channels[1].gains.t_z");
+    assert_eq!(with(&["channels", "0", "gains"], json!({"phi_b": 0.0})), "channels[0].gains.phi_b");
+    assert_eq!(with(&["channels", "1", "setpoint"], json!(-1.0)), "channels[1].setpoint");
+    assert_eq!(with(&["profiles", "0"], json!({"type": "constant", "value": 0.1})), "profiles[0]");
+    assert_eq!(with(&["solver", "dt"], json!(0.015)), "channels[0].sample_time");
     let mut c = cfg.clone();
-    c.autopilot.depth = DepthPidConfig { kp_theta: -1.0, ..DepthPidConfig::default() };
-    assert_eq!(invalid_field(run_baseline(&c)), "depth.kp_theta");
-    let mut c = cfg.clone();
-    c.autopilot.depth.t_z = 0.0;
-    assert_eq!(invalid_field(run_baseline(&c)), "depth.t_z");
-    let mut c = cfg.clone();
-    c.autopilot.heading = HeadingSmcConfig { phi_b: 0.0, ..HeadingSmcConfig::default() };
-    assert_eq!(invalid_field(run_baseline(&c)), "heading.phi_b");
-    let mut c = cfg.clone();
-    c.autopilot.heading.k_sigma = f64::NAN;
-    assert_eq!(invalid_field(run_baseline(&c)), "heading.k_sigma");
-    let mut c = cfg.clone();
-    c.z_ref = -1.0;
-    assert_eq!(invalid_field(run_baseline(&c)), "z_ref");
-    let mut c = cfg.clone();
-    c.psi_ref = f64::INFINITY;
-    assert_eq!(invalid_field(run_baseline(&c)), "psi_ref");
-    let mut c = cfg.clone();
-    c.run.commands.delta_r = Some(CommandProfile::Constant { value: 0.1 });
-    assert_eq!(invalid_field(run_baseline(&c)), "commands.delta_r");
-    let mut c = cfg.clone();
-    c.run.dt = Some(0.015);
-    assert_eq!(invalid_field(run_baseline(&c)), "dt");
-    let mut c = cfg.clone();
-    c.run.stepping = Stepping::Reference;
-    c.run.dt = Some(0.01);
-    assert_eq!(invalid_field(run_baseline(&c)), "dt");
-    let mut c = cfg.clone();
-    c.run.t_final = 1.01;
-    assert_eq!(invalid_field(run_baseline(&c)), "t_final");
-    let mut c = cfg.clone();
-    c.run.sample_time = -0.02;
-    assert_eq!(invalid_field(run_baseline(&c)), "sample_time");
-    let mut c = cfg;
-    c.run.commands.n = Some(CommandProfile::Constant { value: 2000.0 });
-    assert_eq!(invalid_field(run_baseline(&c)), "commands.n.value");
+    c["solver"]["stepping"] = json!("reference");
+    c["solver"]["dt"] = json!(0.01);
+    assert_eq!(invalid_field(fly(&c)), "solver.dt");
+    assert_eq!(with(&["solver", "t_final"], json!(1.005)), "solver.t_final");
+    assert_eq!(with(&["channels", "0", "sample_time"], json!(-0.02)), "channels[0].sample_time");
+    assert_eq!(with(&["profiles", "2"], json!({"type": "constant", "value": 2000.0})), "profiles[2].value");
+    // The run's length as the vehicle functions check it, before the run is built.
+    assert!(matches!(frsmc_core::vehicle::check_run_length(1.01, 0.02, "sample_time", 0.01),
+        Err(Error::Invalid { ref field, .. }) if field == "t_final"));
+    assert!(matches!(frsmc_core::vehicle::check_run_length(1.0, 0.02, "sample_time", 0.015),
+        Err(Error::Invalid { ref field, .. }) if field == "dt"));
+    assert!(matches!(frsmc_core::vehicle::check_run_length(1.0, -0.02, "sample_time", 0.01),
+        Err(Error::Invalid { ref field, .. }) if field == "sample_time"));
     // Unknown gains are refused by the schema.
     let err = serde_json::from_str::<BaselineConfig>(r#"{"depth": {"kp": 1.0}}"#).unwrap_err();
     assert!(err.to_string().contains("unknown field `kp`"), "{err}");
@@ -203,21 +206,18 @@ fn bad_gains_and_settings_are_errors_naming_the_field() {
 fn a_pitch_of_90_degrees_ends_the_run_as_diverged() {
     // Without the inner pitch loop and with almost no restoring moment, a start with a large
     // pitch rate pitches the vehicle over until the Euler kinematics are singular.
-    let mut cfg = manoeuvre(Stepping::Rk4, None, 10);
-    cfg.autopilot.depth =
-        DepthPidConfig { kp_theta: 0.0, kd_theta: 0.0, ki_theta: 0.0, k_w: 0.0, ..DepthPidConfig::default() };
-    cfg.run.x0 = Some({
-        let mut x = vec![0.0; 15];
-        x[6] = 2.0;
-        x[10] = 4.0; // a pitch rate that the unpowered pitch loop does not stop
-        x
-    });
-    cfg.run.vehicle.r_g = [0.0, 0.0, 1e-4];
-    match run_baseline(&cfg) {
+    let mut cfg = manoeuvre("rk4", None, 10);
+    cfg["channels"][1]["gains"] = json!({"kp_theta": 0.0, "kd_theta": 0.0, "ki_theta": 0.0, "k_w": 0.0});
+    let mut x = vec![0.0; 15];
+    x[6] = 2.0;
+    x[10] = 4.0; // a pitch rate that the unpowered pitch loop does not stop
+    cfg["x0"] = json!(x);
+    cfg["plant"]["vehicle"]["r_g"] = json!([0.0, 0.0, 1e-4]);
+    match fly(&cfg) {
         Err(Error::Diverged { t, reason, .. }) => {
             assert!(reason.contains("90 deg"), "{reason}");
             assert!(t > 0.0 && t < 200.0);
         }
-        other => panic!("expected divergence, got {:?}", other.map(|o| o.metrics)),
+        other => panic!("expected divergence, got {:?}", other.map(|o| o.steps)),
     }
 }

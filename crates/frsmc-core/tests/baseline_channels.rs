@@ -1,13 +1,12 @@
 //! The baseline autopilot's depth and heading channels as channel kinds of the general
 //! simulator (`"kind": "baseline_depth"`, `"baseline_heading"`) on the `remus100` plant:
-//! the same run as `run_closed_loop` with RK4 (same vehicle, T, h, start), the same in
+//! the same run with the propeller held as an input or on a command profile (the stage
+//! before the channels, as `fly` drives it), recorded at the samples, the same in
 //! deviation coordinates about an operating point, mixed with an FRSMC channel, and bad
 //! channels named by their field.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::needless_range_loop)]
 
-use frsmc_core::autopilot::{run_baseline, BaselineConfig, BaselineRunConfig};
-use frsmc_core::vehicle::{ClosedLoopConfig, CommandProfile, Commands, Stepping, VehicleConfig};
 use frsmc_core::{simulate_system, Metrics, RunContext, RunOutput, SystemConfig};
 use serde_json::{json, Value};
 
@@ -38,27 +37,14 @@ fn channel_run(t_final: f64) -> Value {
     })
 }
 
-fn fly_run(t_final: f64) -> BaselineRunConfig {
-    BaselineRunConfig {
-        run: ClosedLoopConfig {
-            vehicle: VehicleConfig {
-                current_speed: 0.5,
-                current_direction: 170.0_f64.to_radians(),
-                ..VehicleConfig::default()
-            },
-            x0: None,
-            commands: Commands { n: Some(CommandProfile::Constant { value: 1525.0 }), ..Commands::default() },
-            sample_time: 0.02,
-            dt: Some(0.01),
-            t_final,
-            stepping: Stepping::Rk4,
-            record_every: 1,
-            max_record_bytes: 1 << 30,
-        },
-        autopilot: BaselineConfig::default(),
-        z_ref: 30.0,
-        psi_ref: 50.0_f64.to_radians(),
-    }
+/// The same run with the propeller on a constant profile, recorded at the samples (every
+/// second step), as `frsmc.vehicles.fly` runs it.
+fn fly_run(t_final: f64) -> Value {
+    let mut v = channel_run(t_final);
+    v.as_object_mut().unwrap().remove("inputs");
+    v["profiles"] = json!([null, null, {"type": "constant", "value": 1525.0}]);
+    v["record"] = json!({"every": 2, "last": true});
+    v
 }
 
 /// The compared metrics of `Metrics` and `ChannelMetrics`, in the same order.
@@ -67,11 +53,12 @@ fn compared(m: &Metrics) -> [f64; 7] {
 }
 
 #[test]
-fn the_channel_path_is_run_closed_loop_with_rk4_to_the_bit() {
+fn the_propeller_held_or_on_a_profile_is_the_same_run_to_the_bit() {
     let out = run(&channel_run(200.0));
-    let fly = run_baseline(&fly_run(200.0)).unwrap();
+    let fly_out = run(&fly_run(200.0));
+    let fly = fly_out.trajectory.as_ref().unwrap();
     let tr = out.trajectory.unwrap();
-    let (len, samples) = (tr.len(), fly.t.len());
+    let (len, samples) = (tr.len(), fly.len());
     assert_eq!(len, 20_001);
     assert_eq!(samples, 10_001);
     // fly records at the samples (every second step).
@@ -82,18 +69,13 @@ fn the_channel_path_is_run_closed_loop_with_rk4_to_the_bit() {
         }
     }
     for (j, name) in ["heading", "depth"].iter().enumerate() {
-        let want = fly.metrics.iter().find(|(n, _)| n == name).unwrap().1;
-        let got = compared(&out.channel_metrics[j]);
-        let want = [
-            want.settling_time,
-            want.overshoot,
-            want.iae,
-            want.max_abs_fin,
-            want.fin_total_variation,
-            want.saturation_time,
-            want.final_value,
-        ];
-        assert_eq!(got, want, "{name}");
+        assert_eq!(compared(&out.channel_metrics[j]), compared(&fly_out.channel_metrics[j]), "{name}");
+    }
+    // The profile's input is recorded with the channels' commands.
+    assert_eq!(fly.m, 3);
+    for k in 0..samples {
+        assert_eq!(fly.inputs[2 * samples + k], 1525.0);
+        assert_eq!(fly.inputs[samples + k].to_bits(), fly.u[samples + k].to_bits());
     }
     // The published end values of the reference manoeuvre hold in the channel path.
     let (heading, depth) = (&out.channel_metrics[0], &out.channel_metrics[1]);

@@ -40,8 +40,7 @@ mod common;
 use std::f64::consts::FRAC_PI_2;
 use std::sync::OnceLock;
 
-use frsmc_core::autopilot::{run_baseline, BaselineRunConfig};
-use frsmc_core::vehicle::{run_open_loop, OpenLoopConfig, STATES};
+use frsmc_core::vehicle::STATES;
 use frsmc_core::{simulate, simulate_system, Error, RunContext, SimConfig, SystemConfig};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -424,13 +423,11 @@ fn check_vehicle_seeds(kind: &str, all: &Value) {
                 let cfg: SystemConfig = serde_json::from_str(&text).expect("seed deserialises");
                 cfg.validate().expect("seed is valid");
             }
-            "open_loop" => {
-                let cfg: OpenLoopConfig = serde_json::from_str(&text).expect("seed deserialises");
-                run_open_loop(&cfg).expect("seed runs");
-            }
             _ => {
-                let cfg: BaselineRunConfig = serde_json::from_str(&text).expect("seed deserialises");
-                run_baseline(&cfg).expect("seed runs");
+                // The vehicle runs are systems of the one stepper (zero channels or the
+                // zigzag's, or the baseline's channels).
+                let cfg: SystemConfig = serde_json::from_str(&text).expect("seed deserialises");
+                simulate_system(&cfg, &RunContext::default()).expect("seed runs");
             }
         }
     }
@@ -501,60 +498,44 @@ fn exercise_system(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// The open-loop run: parse, run (shortened).
-fn exercise_open_loop(text: &str) -> Result<(), TestCaseError> {
-    let Ok(mut cfg) = serde_json::from_str::<OpenLoopConfig>(text) else {
+/// A vehicle run of the one stepper (open loop, the zigzag, the baseline's flight): parse,
+/// run (shortened), every recorded value and metric finite.
+fn exercise_vehicle_run(text: &str) -> Result<(), TestCaseError> {
+    let Ok(mut cfg) = serde_json::from_str::<SystemConfig>(text) else {
         return Ok(());
     };
     #[allow(clippy::cast_precision_loss)]
-    let longest = cfg.dt * MAX_VEHICLE_STEPS as f64;
-    if cfg.dt.is_finite() && cfg.dt > 0.0 && cfg.t_final > longest {
-        cfg.t_final = longest;
+    let longest = cfg.solver.dt * MAX_VEHICLE_STEPS as f64;
+    if cfg.solver.dt.is_finite() && cfg.solver.dt > 0.0 && cfg.solver.t_final > longest {
+        cfg.solver.t_final = longest;
     }
-    match run_open_loop(&cfg) {
+    match simulate_system(&cfg, &RunContext::default()) {
         Ok(out) => {
-            all_finite("t", &out.t, text)?;
-            all_finite("x", &out.x, text)?;
-            all_finite("u", &out.u, text)?;
+            if let Some(tr) = &out.trajectory {
+                all_finite("t", &tr.t, text)?;
+                all_finite("x", &tr.x, text)?;
+                all_finite("inputs", &tr.inputs, text)?;
+                all_finite("law_signals", &tr.law_signals, text)?;
+                prop_assert_eq!(tr.x.len(), STATES * tr.t.len());
+            }
             all_finite("switches", &out.switches, text)?;
-            prop_assert_eq!(out.x.len(), STATES * out.t.len());
-        }
-        Err(e) => vehicle_error(&e)?,
-    }
-    Ok(())
-}
-
-/// The closed-loop run of the baseline autopilot: parse, run (shortened).
-fn exercise_closed_loop(text: &str) -> Result<(), TestCaseError> {
-    let Ok(mut cfg) = serde_json::from_str::<BaselineRunConfig>(text) else {
-        return Ok(());
-    };
-    let t_s = cfg.run.sample_time;
-    #[allow(clippy::cast_precision_loss)]
-    let longest = t_s * (MAX_VEHICLE_STEPS / 2) as f64;
-    if t_s.is_finite() && t_s > 0.0 && cfg.run.t_final > longest {
-        cfg.run.t_final = longest;
-    }
-    match run_baseline(&cfg) {
-        Ok(out) => {
-            all_finite("t", &out.t, text)?;
-            all_finite("x", &out.x, text)?;
-            all_finite("u", &out.u, text)?;
-            all_finite("signals", &out.signals, text)?;
-            for (name, m) in &out.metrics {
-                let values = serde_json::to_value(m).expect("metrics serialise");
-                for (metric, v) in values.as_object().expect("a struct") {
-                    // serde_json writes a non-finite float as null.
-                    prop_assert!(
-                        v.is_number() || metric == "settling_time",
-                        "{name}.{metric} is not finite in a finished run of {text}"
-                    );
+            for m in &out.channel_metrics {
+                for (name, v) in frsmc_core::Metrics::NAMES.iter().zip(m.values()) {
+                    prop_assert!(v.is_finite() || *name == "settling_time", "{name} = {v} in {text}");
                 }
             }
         }
         Err(e) => vehicle_error(&e)?,
     }
     Ok(())
+}
+
+fn exercise_open_loop(text: &str) -> Result<(), TestCaseError> {
+    exercise_vehicle_run(text)
+}
+
+fn exercise_closed_loop(text: &str) -> Result<(), TestCaseError> {
+    exercise_vehicle_run(text)
 }
 
 fn mutation() -> impl Strategy<Value = (usize, u8, Value, f64)> {

@@ -6,13 +6,16 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use frsmc_core::vehicle::run::rk4_step;
-use frsmc_core::vehicle::{
-    run_open_loop, run_open_loop_batch, CommandProfile, Commands, OpenLoopConfig, Remus100, VehicleConfig, Zigzag,
-    STATES,
-};
-use frsmc_core::{Dynamics, Error};
+use frsmc_core::vehicle::{Remus100, VehicleConfig, STATES};
+use frsmc_core::{run_system_batch_with, simulate_system, Dynamics, Error, RunContext, RunOutput, SystemConfig};
 use nalgebra::SVector;
-use serde_json::Value;
+use serde_json::{json, Value};
+
+/// An open-loop run of the one stepper (zero channels or the zigzag's, command profiles).
+fn run_open_loop(v: &Value) -> Result<RunOutput, Error> {
+    let cfg: SystemConfig = serde_json::from_value(v.clone()).unwrap();
+    simulate_system(&cfg, &RunContext::default())
+}
 
 fn reference() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/remus100_reference.json");
@@ -127,16 +130,12 @@ fn a_run_into_the_singularity_is_diverged_with_time_and_state() {
     x0[4] = -1.569;
     x0[6] = 1.0;
     x0[10] = -0.5;
-    let cfg = OpenLoopConfig {
-        vehicle: VehicleConfig::default(),
-        x0: Some(x0),
-        commands: Commands::default(),
-        zigzag: None,
-        dt: 0.01,
-        t_final: 5.0,
-        record_every: 1,
-        max_record_bytes: 1 << 30,
-    };
+    let cfg = json!({
+        "plant": {"type": "remus100"},
+        "channels": [],
+        "x0": x0,
+        "solver": {"dt": 0.01, "t_final": 5.0, "divergence_bound": f64::MAX},
+    });
     match run_open_loop(&cfg) {
         Err(Error::Diverged { t, state, reason }) => {
             assert!(t > 0.0 && t < 5.0, "t = {t}");
@@ -144,7 +143,7 @@ fn a_run_into_the_singularity_is_diverged_with_time_and_state() {
             assert!(state[4].cos() < 1e-6 || state.iter().any(|v| !v.is_finite()), "{state:?}");
             assert!(reason.contains("90") || reason.contains("finite"), "{reason}");
         }
-        other => panic!("expected Diverged, got {other:?}"),
+        other => panic!("expected Diverged, got {:?}", other.map(|o| o.steps)),
     }
 }
 
@@ -193,86 +192,87 @@ fn non_physical_parameters_name_the_field() {
     assert_eq!(Remus100::new(&own).unwrap().derived().mass, 80.0);
 }
 
-fn zigzag_config(workers_seed: f64) -> OpenLoopConfig {
+fn zigzag_config(workers_seed: f64) -> Value {
     let mut x0 = vec![0.0; 15];
     x0[6] = 2.0;
     x0[14] = 1400.0;
-    OpenLoopConfig {
-        vehicle: VehicleConfig { current_speed: 0.2 * workers_seed, ..VehicleConfig::default() },
-        x0: Some(x0),
-        commands: Commands {
-            delta_r: None,
-            delta_s: Some(CommandProfile::Steps { initial: 0.0, times: vec![5.0], values: vec![0.02] }),
-            n: Some(CommandProfile::Table { t: vec![0.0, 10.0], y: vec![1400.0, 1525.0] }),
-        },
-        zigzag: Some(Zigzag { rudder: 10f64.to_radians(), check: 10f64.to_radians() }),
-        dt: 0.01,
-        t_final: 40.0,
-        record_every: 10,
-        max_record_bytes: 1 << 30,
-    }
+    json!({
+        "plant": {"type": "remus100", "vehicle": {"current_speed": 0.2 * workers_seed}},
+        "channels": [{"kind": "zigzag", "rudder": 10f64.to_radians(), "check": 10f64.to_radians()}],
+        "profiles": [
+            null,
+            {"type": "steps", "initial": 0.0, "times": [5.0], "values": [0.02]},
+            {"type": "table", "t": [0.0, 10.0], "y": [1400.0, 1525.0]},
+        ],
+        "x0": x0,
+        "solver": {"dt": 0.01, "t_final": 40.0},
+        "record": {"every": 10, "last": true},
+    })
 }
 
 #[test]
 fn open_loop_zigzag_switches_and_records() {
     let out = run_open_loop(&zigzag_config(0.0)).unwrap();
     assert_eq!(out.steps, 4000);
-    let s = out.t.len();
+    let tr = out.trajectory.unwrap();
+    let s = tr.len();
     assert_eq!(s, 401);
-    assert_eq!(out.x.len(), 15 * s);
+    assert_eq!(tr.x.len(), 15 * s);
     assert!(out.switches.len() >= 3, "switches {:?}", out.switches);
     // the rudder command flips sign at each switch; the recorded rudder command is +-10 deg
-    let dr = &out.u[0..s];
+    let dr = &tr.inputs[0..s];
     assert!(dr.iter().all(|v| (v.abs() - 10f64.to_radians()).abs() < 1e-15));
     // the table command is interpolated: 1462.5 rpm at t = 5 s
-    assert!((out.u[2 * s + 50] - 1462.5).abs() < 1e-9);
+    assert!((tr.inputs[2 * s + 50] - 1462.5).abs() < 1e-9);
     // the heading at each switch is past the check angle
-    let psi = &out.x[5 * s..6 * s];
+    let psi = &tr.x[5 * s..6 * s];
     let max_psi = psi.iter().fold(f64::MIN, |m, v| m.max(*v));
     assert!(max_psi > 10f64.to_radians());
 }
 
 #[test]
 fn batch_is_bit_identical_on_one_and_two_workers() {
-    let cfgs: Vec<OpenLoopConfig> = (0..4).map(|i| zigzag_config(f64::from(i))).collect();
-    let one = run_open_loop_batch(&cfgs, Some(1)).unwrap();
-    let two = run_open_loop_batch(&cfgs, Some(2)).unwrap();
+    let cfgs: Vec<SystemConfig> =
+        (0..4).map(|i| serde_json::from_value(zigzag_config(f64::from(i))).unwrap()).collect();
+    let ctx = RunContext::default();
+    let one = run_system_batch_with(&cfgs, Some(1), &ctx).unwrap();
+    let two = run_system_batch_with(&cfgs, Some(2), &ctx).unwrap();
+    let x = |o: &Result<RunOutput, Error>| o.as_ref().unwrap().trajectory.as_ref().unwrap().x.clone();
     for (a, b) in one.iter().zip(&two) {
-        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
         assert_eq!(
-            a.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            b.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            x(a).iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            x(b).iter().map(|v| v.to_bits()).collect::<Vec<_>>()
         );
     }
-    assert!(one[0].as_ref().unwrap().x != one[1].as_ref().unwrap().x, "different currents, different runs");
-    assert!(matches!(run_open_loop_batch(&cfgs, Some(0)), Err(Error::Invalid { .. })));
+    assert!(x(&one[0]) != x(&one[1]), "different currents, different runs");
+    assert!(matches!(run_system_batch_with(&cfgs, Some(0), &ctx), Err(Error::Invalid { .. })));
 }
 
 #[test]
 fn bad_run_settings_name_the_field() {
-    let field = |cfg: OpenLoopConfig| match run_open_loop(&cfg) {
+    let field = |cfg: Value| match run_open_loop(&cfg) {
         Err(e) => e.field().unwrap_or("").to_string(),
         Ok(_) => "ok".into(),
     };
     let mut c = zigzag_config(0.0);
-    c.commands.n = Some(CommandProfile::Constant { value: 1600.0 });
-    assert_eq!(field(c), "commands.n.value");
+    c["profiles"][2] = json!({"type": "constant", "value": 1600.0});
+    assert_eq!(field(c), "profiles[2].value");
     let mut c = zigzag_config(0.0);
-    c.zigzag = Some(Zigzag { rudder: 20f64.to_radians(), check: 0.3 });
-    assert_eq!(field(c), "zigzag.rudder");
+    c["channels"][0]["rudder"] = json!(20f64.to_radians());
+    assert_eq!(field(c), "channels[0].rudder");
     let mut c = zigzag_config(0.0);
-    c.commands.delta_r = Some(CommandProfile::Constant { value: 0.1 });
-    assert_eq!(field(c), "commands.delta_r");
+    c["profiles"][0] = json!({"type": "constant", "value": 0.1});
+    assert_eq!(field(c), "profiles[0]");
     let mut c = zigzag_config(0.0);
-    c.t_final = 40.005;
-    assert_eq!(field(c), "t_final");
+    c["solver"]["t_final"] = json!(40.005);
+    assert_eq!(field(c), "solver.t_final");
     let mut c = zigzag_config(0.0);
-    c.x0 = Some(vec![0.0; 3]);
+    c["x0"] = json!([0.0; 3]);
     assert_eq!(field(c), "x0");
     let mut c = zigzag_config(0.0);
-    c.vehicle.mass = Some(-1.0);
-    assert_eq!(field(c), "vehicle.mass");
+    c["plant"]["vehicle"]["mass"] = json!(-1.0);
+    assert_eq!(field(c), "plant.vehicle.mass");
     let mut c = zigzag_config(0.0);
-    c.commands.delta_s = Some(CommandProfile::Steps { initial: 0.0, times: vec![2.0, 1.0], values: vec![0.0, 0.1] });
-    assert_eq!(field(c), "commands.delta_s.times[1]");
+    c["profiles"][1] = json!({"type": "steps", "initial": 0.0, "times": [2.0, 1.0], "values": [0.0, 0.1]});
+    assert_eq!(field(c), "profiles[1].times[1]");
 }

@@ -4,7 +4,6 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use frsmc_core::vehicle::{run_open_loop, CommandProfile, Commands, OpenLoopConfig};
 use frsmc_core::{run_system_batch_with, simulate_system, Error, RunContext, SystemConfig};
 use serde_json::{json, Value};
 
@@ -77,27 +76,23 @@ fn an_inert_channel_on_the_vehicle_is_the_open_loop_run_to_the_bit() {
     general["inputs"] = json!([0.0, 0.04, 1200.0]);
     let out = simulate_system(&config(&general), &RunContext::default()).unwrap();
     let tr = out.trajectory.unwrap();
-    let open = OpenLoopConfig {
-        vehicle: serde_json::from_value(general["plant"]["vehicle"].clone()).unwrap(),
-        x0: Some(X0.to_vec()),
-        commands: Commands {
-            delta_r: Some(CommandProfile::Constant { value: 0.0 }),
-            delta_s: Some(CommandProfile::Constant { value: 0.04 }),
-            n: Some(CommandProfile::Constant { value: 1200.0 }),
-        },
-        zigzag: None,
-        dt: 0.01,
-        t_final: 20.0,
-        record_every: 1,
-        max_record_bytes: 1 << 30,
-    };
-    let reference = run_open_loop(&open).unwrap();
+    // The same vehicle open loop: zero channels, the inputs on constant profiles.
+    let c = |v: f64| json!({"type": "constant", "value": v});
+    let open = json!({
+        "plant": general["plant"].clone(),
+        "channels": [],
+        "profiles": [c(0.0), c(0.04), c(1200.0)],
+        "x0": X0.to_vec(),
+        "solver": {"dt": 0.01, "t_final": 20.0},
+    });
+    let reference = simulate_system(&config(&open), &RunContext::default()).unwrap().trajectory.unwrap();
     assert_eq!(tr.t.len(), reference.t.len());
     assert_eq!(bits(&tr.t), bits(&reference.t));
     // Both are (15, S) row-major. A test that can fail: the vehicle moved.
     assert_eq!(bits(&tr.x), bits(&reference.x));
     let s = reference.t.len();
     assert!((reference.x[5 * s + s - 1] - X0[5]).abs() > 0.01, "the heading changed over the run");
+    assert_eq!(reference.inputs[s..2 * s].iter().filter(|v| **v == 0.04).count(), s);
     assert!(tr.u.iter().all(|u| *u == 0.0));
 }
 

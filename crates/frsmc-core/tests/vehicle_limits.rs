@@ -7,12 +7,17 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use frsmc_core::autopilot::{run_baseline, run_baseline_with, BaselineConfig, BaselineRunConfig};
-use frsmc_core::vehicle::{
-    run_open_loop, run_open_loop_batch_with, run_open_loop_with, ClosedLoopConfig, CommandProfile, Commands,
-    OpenLoopConfig, Remus100, Stepping, VehicleConfig, MAX_CROSSFLOW_STRIPS, MAX_VEHICLE_STEPS,
-};
-use frsmc_core::{Error, RunContext};
+use frsmc_core::vehicle::{check_run_length, Remus100, VehicleConfig, MAX_CROSSFLOW_STRIPS, MAX_VEHICLE_STEPS};
+use frsmc_core::{run_system_batch_with, simulate_system, Error, RunContext, RunOutput, SystemConfig};
+use serde_json::{json, Value};
+
+fn system(v: &Value) -> SystemConfig {
+    serde_json::from_value(v.clone()).unwrap()
+}
+
+fn run_with(v: &Value, ctx: &RunContext<'_>) -> Result<RunOutput, Error> {
+    simulate_system(&system(v), ctx)
+}
 
 fn refused_field(cfg: &VehicleConfig) -> String {
     match Remus100::new(cfg) {
@@ -44,42 +49,45 @@ fn a_mass_three_orders_from_the_hulls_water_is_refused() {
     }
 }
 
-fn open_loop(t_final: f64, record_every: u64) -> OpenLoopConfig {
+/// An open-loop run of the one stepper: zero channels, the propeller on a profile.
+fn open_loop(t_final: f64, record_every: u64) -> Value {
     let mut x0 = vec![0.0; 15];
     x0[6] = 2.0;
     x0[14] = 1400.0;
-    OpenLoopConfig {
-        vehicle: VehicleConfig::default(),
-        x0: Some(x0),
-        commands: Commands { n: Some(CommandProfile::Constant { value: 1400.0 }), ..Commands::default() },
-        zigzag: None,
-        dt: 0.01,
-        t_final,
-        record_every,
-        max_record_bytes: 1 << 30,
-    }
+    json!({
+        "plant": {"type": "remus100"},
+        "channels": [],
+        "profiles": [null, null, {"type": "constant", "value": 1400.0}],
+        "x0": x0,
+        "solver": {"dt": 0.01, "t_final": t_final},
+        "record": {"every": record_every, "last": true},
+    })
 }
 
 #[test]
 fn a_run_longer_than_the_step_bound_is_refused_by_t_final() {
     #[allow(clippy::cast_precision_loss)]
     let too_long = (MAX_VEHICLE_STEPS + 1000) as f64 * 0.01;
-    match run_open_loop(&open_loop(too_long, u64::MAX / 2)) {
+    match check_run_length(too_long, 0.01, "dt", 0.01) {
         Err(e @ Error::Invalid { .. }) => {
             assert_eq!(e.field(), Some("t_final"));
             assert!(e.to_string().contains("1e9"), "{e}");
         }
-        other => panic!("expected a refusal, got {:?}", other.map(|o| o.steps)),
+        other => panic!("expected a refusal, got {other:?}"),
     }
+    assert!(check_run_length(1000.0, 0.01, "dt", 0.01).is_ok());
 }
 
 #[test]
-fn the_record_limit_names_the_vehicle_runs_own_fields() {
-    let e = run_open_loop(&OpenLoopConfig { max_record_bytes: 1000, ..open_loop(1.0, 1) }).unwrap_err();
+fn the_record_limit_is_the_stepper_s_one_limit() {
+    let mut v = open_loop(1.0, 1);
+    v["record"]["max_bytes"] = json!(1000);
+    let e = run_with(&v, &RunContext::default()).unwrap_err();
     assert!(matches!(e, Error::TooLarge { .. }), "{e}");
-    assert_eq!(e.field(), Some("record_every"));
     let text = e.to_string();
-    assert!(text.contains("max_record_bytes = 1000") && !text.contains("record.max_bytes"), "{text}");
+    assert!(text.contains("record.max_bytes = 1000"), "{text}");
+    // 101 samples of t, 15 states and 3 inputs: 15352 bytes, under the default 4 GiB.
+    assert!(run_with(&open_loop(1.0, 1), &RunContext::default()).is_ok());
 }
 
 /// A hook that asks to stop from its `after`-th call on, counting its calls.
@@ -113,74 +121,57 @@ fn an_open_loop_run_stops_at_its_interrupt_hook() {
     let cfg = open_loop(1000.0, 1000);
     let stop = Stopper::new(3);
     let hook = || stop.ask();
-    let t = interrupted_at(run_open_loop_with(&cfg, &RunContext { interrupt: Some(&hook) }), 1000.0);
+    let t = interrupted_at(run_with(&cfg, &RunContext { interrupt: Some(&hook) }), 1000.0);
     // Polled at the first step and every POLL_STEPS (4096) steps of 0.01 s after it.
     assert!((t - 2.0 * 4096.0 * 0.01).abs() < 1e-9, "{t}");
 }
 
 #[test]
 fn every_run_of_an_open_loop_batch_stops_at_the_shared_hook() {
-    let configs = vec![open_loop(1000.0, 1000); 3];
+    let configs = vec![system(&open_loop(1000.0, 1000)); 3];
     let stop = Stopper::new(1);
     let hook = || stop.ask();
-    let out = run_open_loop_batch_with(&configs, Some(2), &RunContext { interrupt: Some(&hook) }).unwrap();
+    let out = run_system_batch_with(&configs, Some(2), &RunContext { interrupt: Some(&hook) }).unwrap();
     for r in out {
         assert!(matches!(r, Err(Error::Interrupted { .. })), "{:?}", r.map(|o| o.steps));
     }
 }
 
+/// The baseline autopilot's flight: its two channels, the propeller on a profile.
+fn baseline(z_ref: f64, psi_ref: f64, t_final: f64, stepping: &str) -> Value {
+    let dt = if stepping == "rk4" { 0.01 } else { 0.02 };
+    json!({
+        "plant": {"type": "remus100"},
+        "channels": [
+            {"kind": "baseline_heading", "setpoint": psi_ref, "sample_time": 0.02},
+            {"kind": "baseline_depth", "setpoint": z_ref, "sample_time": 0.02},
+        ],
+        "profiles": [null, null, {"type": "constant", "value": 1000.0}],
+        "solver": {"dt": dt, "t_final": t_final, "stepping": stepping},
+        "record": {"every": 1000, "last": true},
+    })
+}
+
 #[test]
 fn a_closed_loop_run_stops_at_its_interrupt_hook() {
-    let cfg = BaselineRunConfig {
-        run: ClosedLoopConfig {
-            vehicle: VehicleConfig::default(),
-            x0: None,
-            commands: Commands { n: Some(CommandProfile::Constant { value: 1000.0 }), ..Commands::default() },
-            sample_time: 0.02,
-            dt: None,
-            t_final: 1000.0,
-            stepping: Stepping::Rk4,
-            record_every: 1000,
-            max_record_bytes: 1 << 30,
-        },
-        autopilot: BaselineConfig::default(),
-        z_ref: 1.0,
-        psi_ref: 0.0,
-    };
+    let cfg = baseline(1.0, 0.0, 1000.0, "rk4");
     let stop = Stopper::new(2);
     let hook = || stop.ask();
-    interrupted_at(run_baseline_with(&cfg, &RunContext { interrupt: Some(&hook) }), 1000.0);
+    interrupted_at(run_with(&cfg, &RunContext { interrupt: Some(&hook) }), 1000.0);
     // Without a hook the same run finishes.
-    assert!(
-        run_baseline(&BaselineRunConfig { run: ClosedLoopConfig { t_final: 1.0, ..cfg.run.clone() }, ..cfg }).is_ok()
-    );
+    assert!(run_with(&baseline(1.0, 0.0, 1.0, "rk4"), &RunContext::default()).is_ok());
 }
 
 #[test]
 fn a_baseline_set_point_near_the_float_limit_is_refused_or_diverges_never_inf() {
     // Found by the vehicle fuzz harness: z_ref = 9e307 finished with depth.iae = inf.
-    let cfg = |z_ref: f64, psi_ref: f64| BaselineRunConfig {
-        run: ClosedLoopConfig {
-            vehicle: VehicleConfig::default(),
-            x0: None,
-            commands: Commands { n: Some(CommandProfile::Constant { value: 1000.0 }), ..Commands::default() },
-            sample_time: 0.02,
-            dt: None,
-            t_final: 0.2,
-            stepping: Stepping::Reference,
-            record_every: 1,
-            max_record_bytes: 1 << 30,
-        },
-        autopilot: BaselineConfig::default(),
-        z_ref,
-        psi_ref,
-    };
-    let e = run_baseline(&cfg(9e307, 0.3)).unwrap_err();
-    assert_eq!(e.field(), Some("z_ref"), "{e}");
-    assert!(run_baseline(&cfg(11_000.0, 0.3)).is_ok());
-    match run_baseline(&cfg(2.0, 1e308)) {
-        Err(Error::Diverged { reason, .. }) => assert!(reason.contains("heading"), "{reason}"),
+    let run = |z_ref: f64, psi_ref: f64| run_with(&baseline(z_ref, psi_ref, 0.2, "reference"), &RunContext::default());
+    let e = run(9e307, 0.3).unwrap_err();
+    assert_eq!(e.field(), Some("channels[1].setpoint"), "{e}");
+    assert!(run(11_000.0, 0.3).is_ok());
+    match run(2.0, 1e308) {
+        Err(Error::Diverged { .. } | Error::Invalid { .. }) => {}
         Err(e) => panic!("{e}"),
-        Ok(out) => panic!("finished with {:?}", out.metrics),
+        Ok(out) => panic!("finished with {:?}", out.channel_metrics),
     }
 }

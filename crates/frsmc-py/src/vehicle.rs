@@ -245,7 +245,7 @@ fn trajectory(out: &mut RunOutput) -> PyResult<Trajectory> {
 }
 
 /// A run's states and plant inputs: `t` (S,), `x` (N, S), `u` (M, S), `steps`.
-fn run_series<'py>(py: Python<'py>, out: &mut RunOutput) -> PyResult<(Bound<'py, PyDict>, Trajectory)> {
+fn run_series<'py>(py: Python<'py>, out: &mut RunOutput) -> PyResult<(Bound<'py, PyDict>, Trajectory, usize)> {
     let mut tr = trajectory(out)?;
     let d = PyDict::new(py);
     let s = tr.len();
@@ -257,11 +257,11 @@ fn run_series<'py>(py: Python<'py>, out: &mut RunOutput) -> PyResult<(Bound<'py,
         Array2::from_shape_vec((m, s), std::mem::take(&mut tr.inputs)).map_err(internal)?.into_pyarray(py),
     )?;
     d.set_item("steps", out.steps)?;
-    Ok((d, tr))
+    Ok((d, tr, s))
 }
 
 fn run_dict<'py>(py: Python<'py>, mut out: RunOutput) -> PyResult<Bound<'py, PyDict>> {
-    let (d, _) = run_series(py, &mut out)?;
+    let (d, _, _) = run_series(py, &mut out)?;
     d.set_item("switches", std::mem::take(&mut out.switches).into_pyarray(py))?;
     Ok(d)
 }
@@ -347,8 +347,7 @@ fn fly_baseline<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bo
         simulate_system(&cfg, ctx).map_err(vehicle_error)
     };
     let mut out = interrupt::run_polling(py, run)?.map_err(|e| core_error(py, &e))?;
-    let (d, tr) = run_series(py, &mut out)?;
-    let s = tr.len();
+    let (d, tr, s) = run_series(py, &mut out)?;
     // The autopilot's signals in BASELINE_SIGNALS order, from its channels' own signals
     // (heading: psi_d, r_d; depth: z_d, theta_d) and the heading channel's sigma.
     let mut signals = vec![0.0; BASELINE_SIGNALS.len() * s];

@@ -17,8 +17,15 @@ import numpy as np
 from .. import _coerce, _frsmc
 from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, Remus100, _is_finite
-from .run import Steps, Table, _profile
+from .model import (
+    COMMAND_NAMES,
+    COMMAND_UNITS,
+    STATE_NAMES,
+    STATE_UNITS,
+    VehicleModel,
+    _is_finite,
+)
+from .run import _NO_BOUND, Steps, Table, _profile, _roles
 
 __all__ = ["BaselineAutopilot", "AutopilotRun", "fly", "GAIN_UNITS", "SIGNAL_UNITS", "STEPPINGS"]
 
@@ -301,16 +308,34 @@ class AutopilotRun:
         raise KeyError(name)
 
 
-def _run_field(field_: str | None) -> str | None:
-    if field_ == "commands.n.value":
-        return "rpm"
-    if field_ is not None and field_.startswith("commands.n."):
-        return "rpm." + field_[len("commands.n.") :]
+def _fly_field(field_: str | None, dt_given: bool) -> str | None:
+    """The caller's name of a core field of ``fly``'s system: its channels are
+    ``[heading, depth]``, its propeller profile ``rpm``."""
+    if field_ is None:
+        return None
+    if field_.startswith("profiles["):
+        rest = field_.partition("]")[2].removeprefix(".")
+        return "rpm" if rest in ("", "value") else f"rpm.{rest}"
+    step = "dt" if dt_given else "sample_time"
+    named = {
+        "channels[0].setpoint": "psi_ref",
+        "channels[1].setpoint": "z_ref",
+        "channels[0].sample_time": step,
+        "channels[1].sample_time": step,
+        "solver.dt": step,
+        "solver.t_final": "t_final",
+        "record.every": "record_every",
+    }
+    if field_ in named:
+        return named[field_]
+    for ch in ("channels[0].gains.", "channels[1].gains."):
+        if field_.startswith(ch):
+            return field_[len(ch) :]
     return _caller_field(field_)
 
 
 def fly(
-    vehicle: Remus100,
+    vehicle: VehicleModel,
     autopilot: BaselineAutopilot | None = None,
     *,
     z_ref: float,
@@ -336,7 +361,7 @@ def fly(
 
     Parameters
     ----------
-    vehicle : Remus100
+    vehicle : VehicleModel
         The vehicle (with its current).
     autopilot : BaselineAutopilot, optional
         The autopilot; the published gains when omitted.
@@ -376,9 +401,10 @@ def fly(
     DivergenceError
         The state left the model's domain (pitch at +-90 deg), with the time and the state.
     """
-    if not isinstance(vehicle, Remus100):
+    if not isinstance(vehicle, VehicleModel):
         raise ConfigError(
-            f"vehicle: must be a Remus100, got {type(vehicle).__name__}", field="vehicle"
+            f"vehicle: must be a vehicle model (Remus100, NpsAuv2), got {type(vehicle).__name__}",
+            field="vehicle",
         )
     if autopilot is None:
         autopilot = BaselineAutopilot()
@@ -391,36 +417,57 @@ def fly(
         raise ConfigError(
             f"stepping: must be one of {', '.join(STEPPINGS)}, got {stepping!r}", field="stepping"
         )
-    run: dict[str, Any] = {
-        "vehicle": vehicle.to_config(),
-        "commands": {"n": _profile("rpm", rpm)},
-        "sample_time": _is_finite("sample_time", sample_time),
-        "t_final": _is_finite("t_final", t_final),
-        "stepping": stepping,
-        "record_every": _coerce.count(record_every, "record_every"),
+    t_s = _is_finite("sample_time", sample_time)
+    h = (0.5 * t_s if stepping == "rk4" else t_s) if dt is None else _is_finite("dt", dt)
+    # Recorded at the samples: every record_every-th sample is every (record_every * T/h)-th
+    # integration step (a T that h does not divide is refused by the core, naming dt).
+    per_sample = max(1, round(t_s / h)) if h > 0 else 1
+    every = _coerce.count(record_every, "record_every")
+    gains = autopilot.to_config()
+    roles = _roles(vehicle)
+    profiles: list[dict[str, Any] | None] = [None] * len(vehicle.command_names)
+    profiles[roles["propeller"]] = _profile("rpm", rpm)
+    # The other commands than the fins and the propeller (the NPS AUV II's bow planes) at 0.
+    for k in range(len(profiles)):
+        if k not in (roles["rudder"], roles["stern_plane"], roles["propeller"]):
+            profiles[k] = {"type": "constant", "value": 0.0}
+    config: dict[str, Any] = {
+        "plant": {"type": vehicle.name, "vehicle": vehicle.to_config()},
+        "channels": [
+            {
+                "kind": "baseline_heading",
+                "setpoint": _is_finite("psi_ref", psi_ref),
+                "sample_time": t_s,
+                "gains": gains["heading"],
+            },
+            {
+                "kind": "baseline_depth",
+                "setpoint": _is_finite("z_ref", z_ref),
+                "sample_time": t_s,
+                "gains": gains["depth"],
+            },
+        ],
+        "profiles": profiles,
+        "solver": {
+            "dt": h,
+            "t_final": _is_finite("t_final", t_final),
+            "stepping": stepping,
+            "divergence_bound": _NO_BOUND,
+        },
+        "record": {"every": every * per_sample, "last": True},
     }
-    if dt is not None:
-        run["dt"] = _is_finite("dt", dt)
     if x0 is not None:
         arr = _coerce.array(x0, "x0", ndim=1)
-        if arr.shape != (len(STATE_NAMES),):
-            raise ConfigError(f"x0: expected shape (15,), got {arr.shape}", field="x0")
-        run["x0"] = arr.tolist()
-    config = {
-        "run": run,
-        "autopilot": autopilot.to_config(),
-        "z_ref": _is_finite("z_ref", z_ref),
-        "psi_ref": _is_finite("psi_ref", psi_ref),
-    }
+        if arr.shape != (len(vehicle.state_names),):
+            raise ConfigError(
+                f"x0: expected shape ({len(vehicle.state_names)},), got {arr.shape}", field="x0"
+            )
+        config["x0"] = arr.tolist()
     try:
         out = _frsmc.fly_baseline(config)
     except ConfigError as exc:
-        field_ = exc.field
-        if field_ is not None and field_.startswith("config."):
-            field_ = field_[len("config.") :]
-        if field_ is not None and field_.startswith("run."):
-            field_ = field_[len("run.") :]
-        raise _renamed(exc, _run_field(field_)) from None
+        new = _fly_field(exc.field, dt is not None)
+        raise (exc if new == exc.field else _renamed(exc, new)) from None
     return AutopilotRun(
         t=out["t"],
         x=out["x"],

@@ -1,6 +1,8 @@
 """The standard manoeuvres of naval architecture on a vehicle: the turning circle (advance,
 transfer, tactical diameter) and the zigzag (overshoot angles), run open loop in the core
-from a straight-and-level trim."""
+from a straight-and-level trim, on any vehicle (the REMUS 100, the NPS AUV II): the turning
+circle is a run of the one stepper with a constant rudder, the zigzag a run with the relay
+channel on the rudder, the other commands held at the trim's."""
 
 from __future__ import annotations
 
@@ -12,8 +14,8 @@ import numpy as np
 
 from .._pickle import reduce_frozen
 from ..errors import ConfigError
-from .model import STATE_NAMES, Remus100, _is_finite
-from .run import VehicleRun, run_open_loop
+from .model import STATE_NAMES, VehicleModel, _is_finite
+from .run import VehicleRun, _roles, run_open_loop
 from .trim import Trim
 
 __all__ = [
@@ -203,17 +205,36 @@ def zigzag_metrics(run: VehicleRun, check: float) -> dict[str, float]:
     }
 
 
-def _start(vehicle: Remus100, rpm: float | None) -> tuple[Trim, float]:
-    if not isinstance(vehicle, Remus100):
+def _start(vehicle: VehicleModel, rpm: float | None) -> tuple[Trim, float]:
+    if not isinstance(vehicle, VehicleModel):
         raise ConfigError(
-            f"vehicle: must be a Remus100, got {type(vehicle).__name__}", field="vehicle"
+            f"vehicle: must be a vehicle model (Remus100, NpsAuv2), got {type(vehicle).__name__}",
+            field="vehicle",
         )
-    rpm = float(vehicle.limits[2]) if rpm is None else _is_finite("rpm", rpm)
+    limit = float(vehicle.limits[_roles(vehicle)["propeller"]])
+    rpm = limit if rpm is None else _is_finite("rpm", rpm)
     return vehicle.trim(rpm=rpm), rpm
 
 
+def _held(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
+    """The trim's commands for every input but the rudder and the propeller (the stern plane,
+    the NPS AUV II's bow planes), as ``run_open_loop``'s keywords."""
+    roles = _roles(vehicle)
+    names = vehicle.command_names
+    others = {
+        names[k]: float(trim.command[k])
+        for k in range(len(names))
+        if k not in (roles["rudder"], roles["propeller"], roles["stern_plane"])
+    }
+    return {"delta_s": float(trim.command[roles["stern_plane"]]), "commands": others}
+
+
+def _rudder_limit(vehicle: VehicleModel) -> float:
+    return float(vehicle.limits[_roles(vehicle)["rudder"]])
+
+
 def turning_circle(
-    vehicle: Remus100,
+    vehicle: VehicleModel,
     rudder: float | None = None,
     *,
     rpm: float | None = None,
@@ -224,8 +245,8 @@ def turning_circle(
 
     Parameters
     ----------
-    vehicle : Remus100
-        The vehicle.
+    vehicle : VehicleModel
+        The vehicle (``Remus100``, ``NpsAuv2``).
     rudder : float, optional
         Rudder command (rad, positive turns to starboard); the rudder limit by default.
     rpm : float, optional
@@ -246,15 +267,15 @@ def turning_circle(
         Bad settings (a rudder beyond its limit, ...).
     """
     trim, rpm = _start(vehicle, rpm)
-    rudder = float(vehicle.limits[0]) if rudder is None else _is_finite("rudder", rudder)
+    rudder = _rudder_limit(vehicle) if rudder is None else _is_finite("rudder", rudder)
     run = run_open_loop(
-        vehicle, t_final, x0=trim.state, delta_r=rudder, delta_s=trim["delta_s_c"], n=rpm, dt=dt
+        vehicle, t_final, x0=trim.state, delta_r=rudder, n=rpm, dt=dt, **_held(vehicle, trim)
     )
     return TurningCircle(run=run, trim=trim, rudder=rudder, metrics=turning_metrics(run))
 
 
 def zigzag(
-    vehicle: Remus100,
+    vehicle: VehicleModel,
     rudder: float | None = None,
     check: float | None = None,
     *,
@@ -270,8 +291,8 @@ def zigzag(
 
     Parameters
     ----------
-    vehicle : Remus100
-        The vehicle.
+    vehicle : VehicleModel
+        The vehicle (``Remus100``, ``NpsAuv2``).
     rudder : float, optional
         Rudder angle (rad); the rudder limit by default.
     check : float, optional
@@ -294,16 +315,16 @@ def zigzag(
         Bad settings (a rudder beyond its limit, ...).
     """
     trim, rpm = _start(vehicle, rpm)
-    rudder = float(vehicle.limits[0]) if rudder is None else _is_finite("rudder", rudder)
+    rudder = _rudder_limit(vehicle) if rudder is None else _is_finite("rudder", rudder)
     check = rudder if check is None else _is_finite("check", check)
     run = run_open_loop(
         vehicle,
         t_final,
         x0=trim.state,
         zigzag=(rudder, check),
-        delta_s=trim["delta_s_c"],
         n=rpm,
         dt=dt,
+        **_held(vehicle, trim),
     )
     return ZigzagTest(
         run=run, trim=trim, rudder=rudder, check=check, metrics=zigzag_metrics(run, check)

@@ -1,7 +1,6 @@
 //! Metrics of one autopilot channel (an output state driven by one fin) on a closed-loop
 //! vehicle run. They are the general simulator's metrics ([`crate::sim::metrics`]), from the
-//! same accumulator, so that a channel flown by [`crate::vehicle::run_closed_loop`] and the
-//! same channel in the general simulator are measured alike; [`ChannelMetrics`] is the subset
+//! same accumulator, so that every channel is measured alike; [`ChannelMetrics`] is the subset
 //! a vehicle autopilot is compared on. SI units and radians; integrals by the trapezoidal
 //! rule at every integration step.
 

@@ -8,8 +8,8 @@
 //! ([`DepthPid`]) on the stern plane, heading by the integral SMC of eq. (16.479)
 //! ([`HeadingSmc`]) on the rudder, the propeller on a command profile. It is the baseline
 //! that FRSMC autopilots are compared with. It names the vehicle's states and commands
-//! through the [`Vehicle`] trait's roles; the closed-loop run that flies it is
-//! [`crate::vehicle::run::run_baseline`].
+//! through the [`Vehicle`] trait's roles; it flies as the baseline channels of the one stepper
+//! (`model/baseline.rs`, `"kind": "baseline_depth"` and `"baseline_heading"`).
 
 pub mod depth_pid;
 pub mod heading_smc;
@@ -18,7 +18,6 @@ pub mod reference_model;
 
 use std::f64::consts::PI;
 
-use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 pub use depth_pid::{DepthPid, DepthPidConfig};
@@ -27,11 +26,7 @@ pub use metrics::{ChannelAccumulator, ChannelMetrics, ChannelSpec};
 pub use reference_model::ReferenceModel3;
 
 use crate::error::Result;
-use crate::vehicle::run::SampledController;
 use crate::vehicle::{Roles, Vehicle};
-
-// Kept here for the callers of `frsmc_core::autopilot::run_baseline`.
-pub use crate::vehicle::run::{run_baseline, run_baseline_with, BaselineRunConfig};
 
 /// The smallest signed angle: `angle` wrapped to [-pi, pi) (Fossen 2021; the `ssa` of
 /// his toolboxes, with the same floor-modulo arithmetic, so that the bits agree).
@@ -107,38 +102,6 @@ impl BaselineAutopilot {
             },
         ];
         Ok(BaselineAutopilot { depth, heading, channels, roles })
-    }
-}
-
-impl<const N: usize, const M: usize> SampledController<N, M> for BaselineAutopilot {
-    fn drives(&self) -> [bool; M] {
-        std::array::from_fn(|k| k == self.roles.rudder || k == self.roles.stern_plane)
-    }
-
-    fn channels(&self) -> &[ChannelSpec] {
-        &self.channels
-    }
-
-    #[inline]
-    fn update(&mut self, x: &SVector<f64, N>, dt: f64) -> SVector<f64, M> {
-        let delta_s = self.depth.update(x, &self.roles, dt);
-        let delta_r = self.heading.update(x, &self.roles, dt);
-        let mut u = SVector::<f64, M>::zeros();
-        u[self.roles.rudder] = delta_r;
-        u[self.roles.stern_plane] = delta_s;
-        u
-    }
-
-    fn signal_names(&self) -> &[&'static str] {
-        &BASELINE_SIGNALS
-    }
-
-    fn signals(&self, out: &mut [f64]) {
-        let values =
-            [self.depth.z_filtered, self.depth.theta_d, self.heading.psi_d, self.heading.r_d, self.heading.sigma];
-        for (o, v) in out.iter_mut().zip(values) {
-            *o = v;
-        }
     }
 }
 

@@ -121,8 +121,7 @@ impl Metrics {
 }
 
 /// On-line accumulator: the one definition of every metric, for the FRSMC channels and the
-/// baseline autopilot's alike (the closed-loop vehicle runs of [`crate::vehicle::run`] use it
-/// too).
+/// baseline autopilot's alike.
 #[derive(Debug, Clone)]
 pub(crate) struct Accumulator {
     h: f64,

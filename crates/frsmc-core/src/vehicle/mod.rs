@@ -1,9 +1,10 @@
 //! Vehicles as plants behind [`crate::Dynamics`] and the [`Vehicle`] trait: the REMUS 100 6-DOF
 //! model (Fossen 2021, section 8.4.2; Allen et al. 2000) with its actuators ([`Remus100`]) and
 //! parameters ([`VehicleConfig`]), the NPS AUV II of Healey & Lienard 1993 ([`NpsAuv2`]),
-//! time-profile commands ([`CommandProfile`]) and open-loop runs of the REMUS 100
-//! ([`run_open_loop`], [`run_open_loop_batch`]), and any vehicle as a plant of the general
-//! simulator about an operating point ([`VehiclePlant`]).
+//! time-profile commands ([`CommandProfile`], the stage of the one stepper before its
+//! channels), and any vehicle as a plant of the general simulator about an operating point
+//! ([`VehiclePlant`]). The vehicle runs (open loop, the zigzag, the baseline autopilot's
+//! flight) are runs of that stepper ([`crate::simulate_system`]).
 
 pub mod command;
 pub mod nps_auv2;
@@ -18,11 +19,7 @@ pub use nps_auv2::{NpsAuv2, NpsAuv2Config};
 pub use params::{hoerner, Derived, VehicleConfig, MASS_RATIO_BOUND, MAX_CROSSFLOW_STRIPS};
 pub use plant::{OperatingPoint, VehiclePlant, VehiclePlantConfig};
 pub use remus100::{Remus100, COMMANDS, COMMAND_NAMES, STATES, STATE_NAMES};
-pub use run::{
-    check_run_length, run_closed_loop, run_closed_loop_with, run_open_loop, run_open_loop_batch,
-    run_open_loop_batch_with, run_open_loop_with, ClosedLoopConfig, ClosedLoopOutput, Commands, OpenLoopConfig,
-    OpenLoopOutput, SampledController, Stepping, Zigzag, MAX_VEHICLE_STEPS,
-};
+pub use run::{check_run_length, MAX_VEHICLE_STEPS};
 pub use traits::{Roles, Vehicle};
 
 /// The core's names of the registered vehicles (their plants' `type` tags), in order.
