@@ -158,13 +158,14 @@ def default_vehicle_config() -> dict[str, Any]:
     """The REMUS 100 parameters (the core's defaults) as a plain dict."""
 
 def run_vehicle(config: Any) -> dict[str, Any]:
-    """One open-loop vehicle run (RK4), the GIL released: ``t`` (S,), ``x`` (15, S), ``u``
-    (3, S), ``steps``, ``switches`` (the zigzag's rudder switch times)."""
+    """One vehicle run of the one stepper (a system config of zero channels and command
+    profiles, or the zigzag channel), the GIL released: ``t`` (S,), ``x`` (N, S), ``u``
+    (M, S), ``steps``, ``switches`` (the zigzag's rudder switch times)."""
 
 def run_vehicle_batch(
     configs: list[Any], workers: int | None = None
 ) -> list[dict[str, Any] | Exception]:
-    """Many open-loop runs in parallel; one result dict or exception instance each."""
+    """Many vehicle runs in parallel; one result dict or exception instance each."""
 
 def default_baseline_config() -> dict[str, Any]:
     """The baseline autopilot's published gains as a plain dict ``{"depth": {...},
@@ -174,9 +175,9 @@ def check_baseline_config(config: Any) -> None:
     """Validates baseline gains; the `ConfigError` names `depth.<gain>` or `heading.<gain>`."""
 
 def fly_baseline(config: Any) -> dict[str, Any]:
-    """One closed-loop run with the baseline autopilot, the GIL released: ``t`` (S,), ``x``
-    (15, S), ``u`` (3, S), ``signals`` (K, S), ``signal_names``, ``steps``, ``dt``,
-    ``metrics`` (``{channel: {metric: value}}``)."""
+    """One flight of the baseline autopilot's channels on the one stepper (a system config),
+    the GIL released: ``t`` (S,), ``x`` (N, S), ``u`` (M, S), ``signals`` (5, S),
+    ``signal_names``, ``steps``, ``dt``, ``metrics`` (``{channel: {metric: value}}``)."""
 
 @final
 class NativeVehicle:

@@ -168,13 +168,13 @@ fn bad_gains_and_settings_are_errors_naming_the_field() {
     let with = |path: &[&str], v: Value| {
         let mut c = cfg.clone();
         let mut at = &mut c;
-        for p in &path[..path.len() - 1] {
+        for p in path {
             at = match p.parse::<usize>() {
                 Ok(i) => &mut at[i],
                 Err(_) => &mut at[*p],
             };
         }
-        at[path[path.len() - 1]] = v;
+        *at = v;
         invalid_field(fly(&c))
     };
     assert_eq!(with(&["channels", "1", "gains"], json!({"kp_theta": -1.0})), "channels[1].gains.kp_theta");
@@ -182,7 +182,7 @@ fn bad_gains_and_settings_are_errors_naming_the_field() {
     assert_eq!(with(&["channels", "0", "gains"], json!({"phi_b": 0.0})), "channels[0].gains.phi_b");
     assert_eq!(with(&["channels", "1", "setpoint"], json!(-1.0)), "channels[1].setpoint");
     assert_eq!(with(&["profiles", "0"], json!({"type": "constant", "value": 0.1})), "profiles[0]");
-    assert_eq!(with(&["solver", "dt"], json!(0.015)), "channels[0].sample_time");
+    assert_eq!(with(&["solver", "dt"], json!(0.008)), "channels[0].sample_time");
     let mut c = cfg.clone();
     c["solver"]["stepping"] = json!("reference");
     c["solver"]["dt"] = json!(0.01);

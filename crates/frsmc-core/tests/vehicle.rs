@@ -267,7 +267,7 @@ fn bad_run_settings_name_the_field() {
     c["solver"]["t_final"] = json!(40.005);
     assert_eq!(field(c), "solver.t_final");
     let mut c = zigzag_config(0.0);
-    c["x0"] = json!([0.0; 3]);
+    c["x0"] = json!([0.0, 0.0, 0.0]);
     assert_eq!(field(c), "x0");
     let mut c = zigzag_config(0.0);
     c["plant"]["vehicle"]["mass"] = json!(-1.0);

@@ -173,9 +173,11 @@ impl<'de> Deserialize<'de> for SystemChannel {
                     ("check", r.check.is_some()),
                 ];
                 if let Some((key, _)) = foreign.iter().find(|(_, given)| *given) {
+                    let owner = if matches!(*key, "rudder" | "check") { "zigzag" } else { "baseline" };
                     return Err(D::Error::custom(format!(
-                        "`{key}` is a key of a baseline or zigzag channel (kind = \"baseline_depth\" or \"baseline_heading\"); \
-                         an FRSMC channel has its sample time in law.sample_time and its set point in reference"
+                        "`{key}` is a key of a {owner} channel (kind = {}); an FRSMC channel has its sample time \
+                         in law.sample_time and its set point in reference",
+                        if owner == "zigzag" { "\"zigzag\"" } else { "\"baseline_depth\" or \"baseline_heading\"" }
                     )));
                 }
                 Ok(SystemChannel::Frsmc(ChannelConfig {

@@ -2,9 +2,9 @@
 //! `+rudder` first and switches to the other side whenever the heading change from the
 //! initial heading passes the check angle in the direction the rudder turns the vehicle,
 //! decided at each integration step's grid point from the state there and held over the
-//! step. The first switch is on whichever side the change reaches `check` first (a REMUS 100
-//! turns to starboard under a positive rudder, the NPS AUV II to port), each later one on the
-//! other side of the previous one. A zigzag is then a one-channel run of the one stepper, the
+//! step. The first switch is on whichever side the change reaches `check` first (vehicles
+//! differ in the side a positive rudder turns them to), each later one on the other side of
+//! the previous one. A zigzag is then a one-channel run of the one stepper, the
 //! other inputs on command profiles.
 
 use nalgebra::SVector;
