@@ -19,8 +19,8 @@
 
 pub mod controller;
 pub mod crc32;
-pub mod estimator;
 pub mod elementary;
+pub mod estimator;
 pub mod law;
 pub mod limits;
 pub mod math;

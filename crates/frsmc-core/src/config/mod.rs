@@ -21,7 +21,7 @@ mod reference;
 mod surface;
 mod tuner;
 
-pub use channel::{BaselineChannelConfig, BaselineEstimation, BaselineLaw, SystemChannel};
+pub use channel::{BaselineChannelConfig, BaselineEstimation, BaselineLaw, SystemChannel, ZigzagConfig};
 pub use disturbance::{Disturbance, Profile};
 pub use estimator::{EstimatorConfig, EstimatorKind, InstrumentConfig};
 pub use law::{
@@ -46,6 +46,9 @@ pub struct SolverConfig {
     /// A state component beyond this magnitude stops the run as diverged.
     #[serde(default = "default_bound")]
     pub divergence_bound: f64,
+    /// The integrator: RK4 (the default) or the reference implementation's forward Euler.
+    #[serde(default)]
+    pub stepping: crate::sim::Stepping,
 }
 
 fn default_bound() -> f64 {
@@ -60,13 +63,17 @@ pub struct RecordConfig {
     pub every: usize,
     /// Keep the time series; `false` keeps only the metrics.
     pub trajectory: bool,
-    /// Refuse runs whose records would need more bytes than this.
+    /// Refuse runs whose records would need more bytes than this (4 GiB by default, every
+    /// run alike).
     pub max_bytes: u64,
+    /// Record the last step too when `every` does not divide the steps (the vehicle runs'
+    /// convention: a record that ends at `t_final`).
+    pub last: bool,
 }
 
 impl Default for RecordConfig {
     fn default() -> Self {
-        RecordConfig { every: 1, trajectory: true, max_bytes: 4 << 30 }
+        RecordConfig { every: 1, trajectory: true, max_bytes: 4 << 30, last: false }
     }
 }
 
@@ -129,6 +136,11 @@ pub struct SystemConfig {
     /// omitted; the entries of driven inputs are ignored).
     #[serde(default)]
     pub inputs: Option<Vec<f64>>,
+    /// Command profiles of the inputs no channel drives (length m; a `null` entry holds its
+    /// `inputs` value): constant, steps or a table in time, evaluated at every stage. A run
+    /// with zero channels and profiles is an open-loop run.
+    #[serde(default)]
+    pub profiles: Option<Vec<Option<crate::vehicle::CommandProfile>>>,
     /// Integration settings.
     pub solver: SolverConfig,
     /// Initial plant state (zeros when omitted).

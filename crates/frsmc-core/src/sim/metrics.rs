@@ -4,8 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Metrics of one run. Errors are `e = y - y_d`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Metrics of one run. Errors are `e = y - y_d`. (`Default`, all zeros: a run without a
+/// channel, which meters nothing.)
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Metrics {
     /// Integral of |e|.
     pub iae: f64,
@@ -120,8 +121,7 @@ impl Metrics {
 }
 
 /// On-line accumulator: the one definition of every metric, for the FRSMC channels and the
-/// baseline autopilot's alike (the closed-loop vehicle runs of [`crate::vehicle::run`] use it
-/// too).
+/// baseline autopilot's alike.
 #[derive(Debug, Clone)]
 pub(crate) struct Accumulator {
     h: f64,
