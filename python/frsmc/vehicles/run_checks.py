@@ -79,7 +79,18 @@ def channel_problems(
 
 def mission_problems(guidance: Any) -> list[str]:
     """What a mission's guidance says is wrong: a leg not acquired, or the run over before
-    the mission (``frsmc.guidance.GuidanceResult``); empty for a completed mission."""
+    the mission; empty for a completed mission.
+
+    Parameters
+    ----------
+    guidance : frsmc.guidance.GuidanceResult
+        The mission's record, metrics and status.
+
+    Returns
+    -------
+    list of str
+        One sentence per problem.
+    """
     if guidance.status == "completed":
         return []
     legs = guidance.metrics["legs"]

@@ -126,7 +126,7 @@ impl DepthPid {
     }
 
     /// Follows a guidance's depth command `z_d` (m) from the next sample on, through the
-    /// autopilot's own depth filter (as `SIMremus100.m` takes the active waypoint's depth).
+    /// autopilot's own depth filter (as MSS's waypoint simulation takes the active waypoint's depth).
     pub fn follow(&mut self, z_d: f64) {
         self.z_ref = z_d;
     }

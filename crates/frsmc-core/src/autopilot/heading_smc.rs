@@ -144,7 +144,7 @@ impl HeadingSmc {
 
     /// Follows a guidance's smoothed heading command `psi_d` and rate `r_d` (rad, rad/s) from
     /// the next sample on: they replace the reference model's state (its acceleration 0), as
-    /// MSS's `SIMremus100.m` feeds the LOS observer's output to `integralSMCheading.m`.
+    /// MSS's waypoint simulation of its AUV feeds the LOS observer's output to `integralSMCheading.m`.
     pub fn follow(&mut self, psi_d: f64, r_d: f64) {
         self.started = true;
         self.psi_ref = psi_d;
