@@ -3,9 +3,11 @@
 (lookahead 20 m, ALOS gain 0.001 as MSS's SIMremus100.m) and the DVL-fed ALOS, on its two FRSMC
 channels (frsmc.vehicles.design_autopilot with a frsmc.guidance.Mission) and on the baseline
 autopilot (frsmc.guidance.baseline_mission), and a current sweep of every law on the FRSMC
-channels (speed 0-1 m/s, any direction); prints the tables docs/guidance.md quotes.
+channels (speed 0-1 m/s, any direction), and ALOS and the DVL-fed ALOS on what the vehicle
+measures (frsmc.vehicles.REMUS100_SENSORS through the channels' Kalman filters, 5 seeds); prints
+the tables docs/guidance.md quotes.
 Usage: python scripts/guidance_lawnmower.py [--out docs/figures] [--draws 100] [--smoke]
-(--smoke: two short runs, no figure)."""
+[--sensors] (--smoke: two short runs, no figure; --sensors: only the instrumented rows)."""
 
 from __future__ import annotations
 
@@ -38,18 +40,24 @@ def fly(
     t_final: float = 520.0,
     autopilot: str = "FRSMC",
     quiet: bool = False,
+    seed: int | None = None,
 ) -> frsmc.vehicles.VehicleResult:
     """One mission; ``quiet``: without the run checks' warnings (the sweep counts the
-    missions completed itself)."""
+    missions completed itself); ``seed``: on REMUS100_SENSORS through Kalman filters."""
     mission = fg.Mission(
         LAWN, guidance=law, current_speed=speed, current_direction=direction,
         t_final=t_final, metrics_from=80.0,
     )  # fmt: skip
-    scenario = (
-        fv.design_autopilot(manoeuvre=mission)
-        if autopilot == "FRSMC"
-        else fg.baseline_mission(mission)
-    )
+    if seed is not None:
+        with warnings.catch_warnings():  # the noise-aware design's trial runs warn
+            warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+            scenario = fv.design_autopilot(
+                manoeuvre=mission, sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=seed
+            )
+    elif autopilot == "FRSMC":
+        scenario = fv.design_autopilot(manoeuvre=mission)
+    else:
+        scenario = fg.baseline_mission(mission)
     with warnings.catch_warnings():
         if quiet:
             warnings.simplefilter("ignore", frsmc.FrsmcWarning)
@@ -67,12 +75,37 @@ def survey_rms(run: frsmc.vehicles.VehicleResult) -> float:
     return math.sqrt(sum(legs[k]["cross_track_rms"] ** 2 * legs[k]["samples"] for k in SURVEY) / n)
 
 
+def instrumented(seeds: range = range(1, 6)) -> None:
+    """ALOS and the DVL-fed ALOS on the FRSMC channels designed for and flown on
+    REMUS100_SENSORS (Kalman filters; the DVL-fed ALOS reads the DVL's v), over ``seeds``:
+    median and worst survey RMS."""
+    print("| FRSMC on REMUS100_SENSORS, Kalman | crab from | survey RMS median (m) | worst (m) "
+          "| survey max worst (m) | completed |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    for name in ("ALOS", "ALOS-DVL"):
+        rms, mx, done, source = [], [], 0, ""
+        for seed in seeds:
+            run = fly(LAWS[name], 0.5, math.pi / 2, t_final=700.0, quiet=True, seed=seed)
+            g = run.guidance
+            assert g is not None
+            rms.append(survey_rms(run))
+            mx.append(max(g.metrics["legs"][k]["cross_track_max"] for k in SURVEY))
+            done += g.status == "completed"
+            source = g.crab_source
+        print(f"| {name} | {source} | {np.median(rms):.2f} | {max(rms):.2f} | {max(mx):.2f} "
+              f"| {done}/{len(seeds)} |")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
     parser.add_argument("--draws", type=int, default=100)
     parser.add_argument("--smoke", action="store_true")
+    parser.add_argument("--sensors", action="store_true")
     args = parser.parse_args()
+    if args.sensors:
+        instrumented()
+        return
     if args.smoke:
         for name in ("LOS", "ALOS"):
             run = fly(LAWS[name], 0.5, math.pi / 2, t_final=60.0, quiet=True)
@@ -102,6 +135,7 @@ def main() -> None:
                   f"{g.status_time:.1f} s | {done}/7 | {wall:.2f} |")  # fmt: skip
     print(f"LOS's expected offset lookahead * tan(asin(0.5 / U)), U = 2.55 m/s: "
           f"{20 * math.tan(math.asin(0.5 / 2.55)):.2f} m")  # fmt: skip
+    instrumented()
 
     rng = np.random.default_rng(24)
     speeds = rng.uniform(0.0, 1.0, args.draws)

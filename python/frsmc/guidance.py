@@ -641,6 +641,13 @@ class GuidanceResult:
         When the status was reached (s); the run's end while running.
     rpm : ndarray (S,)
         The active leg's propeller command (rpm).
+    crab : ndarray (S,)
+        The crab angle ``atan2(v, u)`` the DVL-fed ALOS read (rad); 0 for the other laws.
+    crab_source : {"none", "true_states", "estimate", "dvl_reading"}
+        Where that crab angle came from: the law reads none; the plant's true ``u``, ``v``
+        (a run without instruments); the heading channel's filtered estimate of ``v`` (its
+        Kalman or complementary filter fed by the DVL); or the DVL's latest reading, held
+        between its samples (a raw estimator). With instruments ``u`` is the trim's.
     """
 
     psi_d: np.ndarray
@@ -654,6 +661,8 @@ class GuidanceResult:
     metrics: dict[str, Any]
     status: str
     status_time: float
+    crab: np.ndarray
+    crab_source: str = "none"
 
     __reduce__ = reduce_frozen
 
@@ -668,11 +677,15 @@ def guided_result(out: dict[str, Any]) -> GuidanceResult | None:
     for a in arrays.values():
         a.setflags(write=False)
     return GuidanceResult(
-        **arrays, metrics=g["metrics"], status=g["status"], status_time=float(g["status_time"])
+        **arrays,
+        metrics=g["metrics"],
+        status=g["status"],
+        status_time=float(g["status_time"]),
+        crab_source=str(g["crab_source"]),
     )
 
 
-_SERIES = ("psi_d", "z_d", "along", "cross", "vertical", "leg", "estimate", "rpm")
+_SERIES = ("psi_d", "z_d", "along", "cross", "vertical", "leg", "estimate", "rpm", "crab")
 
 
 # ---------------------------------------------------------------- mission files

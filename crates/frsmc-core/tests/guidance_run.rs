@@ -106,3 +106,34 @@ fn the_run_ends_with_the_mission_unless_told_to_fly_on() {
     }
     assert_eq!(g.metrics, on.guidance.unwrap().metrics);
 }
+
+#[test]
+fn the_dvl_fed_alos_reads_the_heading_channels_instruments_or_refuses_a_channel_without_a_dvl() {
+    use frsmc_core::guidance::{CrabFrom, CrabSource, GuidedReference, SteeringLaw};
+    let mut cfg = config();
+    let g = cfg.guidance.as_mut().unwrap();
+    g.mission.guidance.law = SteeringLaw::AlosDvl;
+    g.velocity = Some([6, 7]);
+    let build = |g: &frsmc_core::guidance::GuidedChannels| GuidedReference::new(g, 2, 15, 3, 0.01, 10).unwrap();
+    // Instruments, none on v: refused, not flown on the plant's true v.
+    let err = build(g).read_crab(None, true).unwrap_err();
+    assert_eq!(err.field(), Some("guidance.law"));
+    // No instruments: the true states.
+    let mut r = build(g);
+    r.read_crab(None, false).unwrap();
+    assert_eq!(r.clone().finish(0.0).crab_source, CrabSource::TrueStates);
+    // A DVL on v: its reading by default, the filter's estimate when asked.
+    r.read_crab(Some((0, false)), true).unwrap();
+    assert!(!r.reads_estimate());
+    assert_eq!(r.finish(0.0).crab_source, CrabSource::DvlReading);
+    g.crab_from = CrabFrom::Estimate;
+    let mut r = build(g);
+    r.read_crab(Some((0, false)), true).unwrap();
+    assert!(r.reads_estimate());
+    assert_eq!(r.finish(0.0).crab_source, CrabSource::Estimate);
+    // The other laws read no crab angle.
+    g.mission.guidance.law = SteeringLaw::Alos;
+    let mut r = build(g);
+    r.read_crab(None, true).unwrap();
+    assert_eq!(r.finish(0.0).crab_source, CrabSource::None);
+}

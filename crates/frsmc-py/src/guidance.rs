@@ -59,12 +59,14 @@ pub(crate) fn output_dict(py: Python<'_>, g: GuidedOutput) -> PyResult<Bound<'_,
         ("leg", r.leg),
         ("estimate", r.estimate),
         ("rpm", r.rpm),
+        ("crab", r.crab),
     ] {
         d.set_item(name, series.into_pyarray(py))?;
     }
     d.set_item("metrics", metrics_dict(py, &g.metrics)?)?;
     d.set_item("status", g.status.name())?;
     d.set_item("status_time", g.status_time)?;
+    d.set_item("crab_source", g.crab_source.name())?;
     Ok(d)
 }
 

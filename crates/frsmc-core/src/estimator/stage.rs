@@ -51,6 +51,9 @@ pub struct EstimatorStage<const NC: usize> {
     rng: Rng,
     /// The latest reading of each measured state (raw) and the estimate.
     x_hat: SVector<f64, NC>,
+    /// The latest reading of each measured state, held between its instrument's samples
+    /// (what a reference generator reading an instrument sees; the raw estimate).
+    reading: SVector<f64, NC>,
     fin_sum: f64,
     fin_steps: u32,
     /// Samples so far (0 at the first); the raw hold's phase in its pattern.
@@ -173,6 +176,7 @@ impl<const NC: usize> EstimatorStage<NC> {
             filter,
             rng: Rng::from_seed(0),
             x_hat: SVector::zeros(),
+            reading: SVector::zeros(),
             fin_sum: 0.0,
             fin_steps: 0,
             k: 0,
@@ -183,6 +187,7 @@ impl<const NC: usize> EstimatorStage<NC> {
     pub fn reset(&mut self, x0: &SVector<f64, NC>, seed: u64, channel: usize) {
         self.rng = Rng::for_channel(seed, INSTRUMENT_STREAMS + channel);
         self.x_hat = *x0;
+        self.reading = *x0;
         self.fin_sum = 0.0;
         self.fin_steps = 0;
         self.k = 0;
@@ -227,6 +232,7 @@ impl<const NC: usize> EstimatorStage<NC> {
             if ins.dropout > 0.0 && self.rng.uniform() < ins.dropout {
                 continue;
             }
+            self.reading[ins.state] = y;
             match &mut self.filter {
                 Filter::Raw(_) => self.x_hat[ins.state] = y,
                 Filter::Kalman(f) => f.update(i, y),
@@ -250,6 +256,25 @@ impl<const NC: usize> EstimatorStage<NC> {
     #[must_use]
     pub fn estimate(&self) -> &SVector<f64, NC> {
         &self.x_hat
+    }
+
+    /// The latest reading of each measured state, held (the initial estimate before any).
+    #[inline]
+    #[must_use]
+    pub fn reading(&self) -> &SVector<f64, NC> {
+        &self.reading
+    }
+
+    /// Whether an instrument reads the measured state `state`.
+    #[must_use]
+    pub fn reads(&self, state: usize) -> bool {
+        self.instruments.iter().any(|i| i.state == state)
+    }
+
+    /// Whether the estimate is the latest readings held (no filter).
+    #[must_use]
+    pub fn is_raw(&self) -> bool {
+        matches!(self.filter, Filter::Raw(_))
     }
 
     /// The Kalman filter, if that is the estimator (its steady covariance for the design).

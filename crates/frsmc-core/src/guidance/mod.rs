@@ -24,7 +24,7 @@ pub mod steering;
 pub use config::{EstimateOnSwitch, GuidanceConfig, GuidanceSettings, SteeringLaw, SwitchRule, WaypointConfig};
 pub use metrics::{LegMetrics, MissionMetrics};
 pub use path::{Leg, TrackErrors};
-pub use reference::{GuidanceRecord, GuidedChannels, GuidedOutput, GuidedReference};
+pub use reference::{CrabFrom, CrabSource, GuidanceRecord, GuidedChannels, GuidedOutput, GuidedReference};
 pub use smoothing::{ssa, RateLimited};
 pub use steering::{Steering, SteeringState};
 

@@ -42,6 +42,22 @@ pub struct GuidedChannels {
     /// bottom-locked DVL measures: the DVL-fed ALOS's crab angle atan2(v, u).
     #[serde(default)]
     pub velocity: Option<[usize; 2]>,
+    /// What the DVL-fed ALOS reads of the heading channel's instruments, when it has them.
+    #[serde(default)]
+    pub crab_from: CrabFrom,
+}
+
+/// What the DVL-fed ALOS reads of a heading channel with instruments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrabFrom {
+    /// The DVL's latest reading of v, held between its samples (the default: measured on the
+    /// REMUS 100 lawnmower, the channel's Kalman filter, whose model has no current, lags
+    /// the current's part of v through every turn; docs/guidance.md).
+    #[default]
+    Reading,
+    /// The channel's estimate of v (its filter's, or the raw hold's).
+    Estimate,
 }
 
 fn default_true() -> bool {
@@ -67,6 +83,39 @@ pub struct GuidanceRecord {
     pub estimate: Vec<f64>,
     /// The active leg's propeller command (rpm).
     pub rpm: Vec<f64>,
+    /// The crab angle the DVL-fed ALOS read, atan2(v, u) (rad; 0 for the other laws).
+    pub crab: Vec<f64>,
+}
+
+/// Where the DVL-fed ALOS takes the body velocities (u, v) of its crab angle from: what the
+/// heading channel knows of them when it has instruments, the plant's states only when the
+/// run has none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CrabSource {
+    /// The law reads no crab angle.
+    #[default]
+    None,
+    /// The plant's true u, v (a run without instruments: a perfect DVL at every sample).
+    TrueStates,
+    /// The heading channel's filtered estimate of v (its Kalman or complementary filter fed
+    /// by the DVL).
+    Estimate,
+    /// The heading channel's latest DVL reading of v, held between the DVL's samples (a raw
+    /// estimator).
+    DvlReading,
+}
+
+impl CrabSource {
+    /// The source as the Python layer names it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            CrabSource::None => "none",
+            CrabSource::TrueStates => "true_states",
+            CrabSource::Estimate => "estimate",
+            CrabSource::DvlReading => "dvl_reading",
+        }
+    }
 }
 
 /// What a guided run returns besides the channels'.
@@ -81,6 +130,8 @@ pub struct GuidedOutput {
     /// When it was reached (s): completion, or the end of the acquisition time; the run's end
     /// while still running.
     pub status_time: f64,
+    /// Where the crab angle came from.
+    pub crab_source: CrabSource,
 }
 
 /// A run's guidance: validated, with its state and record.
@@ -100,6 +151,12 @@ pub struct GuidedReference {
     stop_at_completion: bool,
     propeller: Option<(usize, f64)>,
     velocity: Option<[usize; 2]>,
+    /// The index of v in the heading channel's estimate, when the crab angle is read there.
+    crab_from: Option<usize>,
+    reads: CrabFrom,
+    crab_source: CrabSource,
+    /// The crab angle read at the last sample (rad).
+    crab: f64,
 }
 
 fn series(samples: usize) -> Result<Vec<f64>> {
@@ -127,6 +184,7 @@ impl GuidedReference {
         samples: usize,
     ) -> Result<Self> {
         let guidance = Guidance::new(&cfg.mission)?;
+        let crab_source = if guidance.reads_crab() { CrabSource::TrueStates } else { CrabSource::None };
         if let Some(i) = cfg.propeller_input.filter(|&i| i >= inputs) {
             return Err(Error::invalid(
                 "guidance.propeller_input",
@@ -204,6 +262,10 @@ impl GuidedReference {
             stop_at_completion: cfg.stop_at_completion,
             propeller: cfg.propeller_input.map(|i| (i, cfg.propeller_trim)),
             velocity: cfg.velocity,
+            crab_from: None,
+            reads: cfg.crab_from,
+            crab_source,
+            crab: 0.0,
         })
     }
 
@@ -224,6 +286,7 @@ impl GuidedReference {
                 leg: series(n)?,
                 estimate: series(n)?,
                 rpm: series(n)?,
+                crab: series(n)?,
             },
             ..self.clone()
         })
@@ -244,6 +307,52 @@ impl GuidedReference {
     pub fn propeller(&self) -> Option<(usize, f64)> {
         let (i, trim) = self.propeller?;
         Some((i, self.last?.rpm - trim))
+    }
+
+    /// The plant state of v whose value the DVL-fed ALOS reads (none for the other laws).
+    #[must_use]
+    pub fn crab_state(&self) -> Option<usize> {
+        self.velocity.filter(|_| self.guidance.reads_crab()).map(|[_, v]| v)
+    }
+
+    /// Where the crab angle comes from, given what the heading channel has: `reading`, the
+    /// index of v in its estimate and whether that estimate is the DVL's reading held (raw),
+    /// when an instrument reads v; `instruments`, whether it has instruments at all. With
+    /// instruments the guidance reads v from them (the DVL's latest reading, or with
+    /// [`CrabFrom::Estimate`] the channel's estimate, one sample old: the guidance samples
+    /// before the channels), and u, which no channel measures, at the trim (the design speed: over the ground it differs by the current's
+    /// along-body part, a few per cent of the crab angle's tangent, which the residual
+    /// adaptation takes up). Without, the plant's u, v.
+    ///
+    /// # Errors
+    /// `guidance.law` when the channel has instruments none of which reads v: it would fly on
+    /// a velocity the vehicle does not measure.
+    pub fn read_crab(&mut self, reading: Option<(usize, bool)>, instruments: bool) -> Result<()> {
+        if self.crab_state().is_none() {
+            return Ok(());
+        }
+        match reading {
+            Some((k, raw)) => {
+                self.crab_from = Some(k);
+                self.crab_source =
+                    if raw || self.reads == CrabFrom::Reading { CrabSource::DvlReading } else { CrabSource::Estimate };
+                Ok(())
+            }
+            None if instruments => Err(Error::invalid(
+                "guidance.law",
+                "alos_dvl",
+                "reads the sway velocity v from the heading channel's instruments, and none of them measures v \
+                 (add a DVL to the sensors, or fly crab=\"adaptive\")",
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether the guidance reads the heading channel's estimate rather than its readings.
+    #[inline]
+    #[must_use]
+    pub fn reads_estimate(&self) -> bool {
+        self.reads == CrabFrom::Estimate
     }
 
     /// The channel fed the heading command, and the one fed the depth command.
@@ -270,6 +379,7 @@ impl GuidedReference {
         }
         if self.until_sample == 0 {
             self.until_sample = self.steps_per_sample;
+            self.crab = crab;
             self.guidance.measure_crab(crab);
             let o = self.guidance.update(t, n, e, d, self.sample_time);
             if o.status != MissionStatus::Running && self.status_time.is_none() {
@@ -287,12 +397,17 @@ impl GuidedReference {
     /// One integration step of a run whose state `x` is the deviation from the operating
     /// point `offset`: at a guidance sample the guidance advances; `refs` gets the held
     /// heading and depth commands and their rates, as deviations (the guided channels' slots
-    /// 0 and 1).
+    /// 0 and 1). `estimate` is the heading channel's estimate (of its last sample, as
+    /// deviations), when it has one: the DVL-fed ALOS reads v there ([`GuidedReference::read_crab`]).
     #[inline]
-    pub fn update(&mut self, t: f64, x: &[f64], offset: &[f64], refs: &mut [(f64, f64); 2]) {
+    pub fn update(&mut self, t: f64, x: &[f64], offset: &[f64], estimate: Option<&[f64]>, refs: &mut [(f64, f64); 2]) {
         let off = |i: usize| offset.get(i).copied().unwrap_or(0.0);
         let [n, e, d, psi] = self.states;
-        let crab = self.velocity.map_or(0.0, |[u, v]| (x[v] + off(v)).atan2(x[u] + off(u)));
+        let crab = match (self.velocity, self.crab_from.zip(estimate)) {
+            (Some([u, v]), Some((k, xe))) => (xe[k] + off(v)).atan2(off(u)),
+            (Some([u, v]), None) => (x[v] + off(v)).atan2(x[u] + off(u)),
+            (None, _) => 0.0,
+        };
         let ((psi_d, r_d), (z_d, w_d)) =
             self.step_at(t, [x[n] + off(n), x[e] + off(e), x[d] + off(d), x[psi] + off(psi)], crab);
         refs[0] = (psi_d - off(psi), r_d);
@@ -326,6 +441,7 @@ impl GuidedReference {
         r.leg.push(o.leg as f64);
         r.estimate.push(o.estimate);
         r.rpm.push(o.rpm);
+        r.crab.push(self.crab);
     }
 
     /// The run's guidance output at its end time `t_end`.
@@ -337,6 +453,7 @@ impl GuidedReference {
             metrics: self.guidance.metrics(),
             status,
             status_time: self.status_time.unwrap_or(t_end),
+            crab_source: self.crab_source,
         }
     }
 }

@@ -316,6 +316,13 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         Estimator::recorded(&st.estimator)
     }
 
+    /// Its instruments' latest readings, held, when it has instruments (what a system-level
+    /// reference generator may read of the channel).
+    #[inline(always)]
+    pub(crate) fn reading<'s>(&self, st: &'s ChannelState<'_, NC>) -> Option<&'s SVector<f64, NC>> {
+        Estimator::reading(&st.estimator)
+    }
+
     /// The rate of the surface's integral at the grid point, from its signals `s`.
     #[inline(always)]
     pub(crate) fn grid_rate(&self, st: &ChannelState<'_, NC>, s: &Signals, yd: f64) -> f64 {

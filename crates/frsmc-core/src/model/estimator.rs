@@ -98,6 +98,25 @@ impl<const NC: usize> Estimator<NC> {
         }
     }
 
+    /// Whether an instrument reads measured state `state`: `Some(true)` when the estimate is
+    /// its latest reading held (raw), `Some(false)` when a filter's; `None` when no
+    /// instrument reads it (or the channel has none).
+    pub(crate) fn reading_of(&self, state: usize) -> Option<bool> {
+        match self {
+            Estimator::Instruments(s, _) if s.reads(state) => Some(s.is_raw()),
+            _ => None,
+        }
+    }
+
+    /// The instruments' latest readings, held between their samples, when it has instruments.
+    #[inline(always)]
+    pub(crate) fn reading(st: &EstimatorState<NC>) -> Option<&SVector<f64, NC>> {
+        match st {
+            EstimatorState::Direct => None,
+            EstimatorState::Instruments(s) => Some(s.reading()),
+        }
+    }
+
     /// Whether the run records an estimate of this channel.
     pub(crate) fn records(&self) -> bool {
         matches!(self, Estimator::Instruments(..))

@@ -142,7 +142,13 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     let mut model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?;
     if let Some(g) = &cfg.guidance {
         // The guided channels read their references from the generator's slots.
-        let guided = crate::guidance::GuidedReference::new(g, C, N, M, model.h, model.plan.samples)?;
+        let mut guided = crate::guidance::GuidedReference::new(g, C, N, M, model.h, model.plan.samples)?;
+        if let Some(v) = guided.crab_state() {
+            let ch = &model.channels[guided.channels().0];
+            let at = ch.measurement.states.iter().position(|&s| s == v);
+            guided
+                .read_crab(at.and_then(|k| ch.estimator.reading_of(k).map(|raw| (k, raw))), ch.estimator.records())?;
+        }
         let offset = model.plant.state_offset();
         for (slot, (j, final_value)) in guided.final_values(offset.as_slice()).into_iter().enumerate() {
             if let Some(j) = j {

@@ -131,7 +131,12 @@ fn run_as<
         }
 
         if let Some(g) = guided.as_mut() {
-            g.update(t, x.as_slice(), x_op.as_slice(), &mut refs);
+            // A read-only view of what the heading channel knows (its estimate, if any).
+            let hc = g.channels().0;
+            let ch = &m.channels[hc];
+            let est = if g.reads_estimate() { ch.estimate(&st[hc]) } else { ch.reading(&st[hc]) };
+            let est = est.map(|e| e.as_slice());
+            g.update(t, x.as_slice(), x_op.as_slice(), est, &mut refs);
             if g.ends_run() {
                 (last, t_end, taken) = (true, t, step);
             }
