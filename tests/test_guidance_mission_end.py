@@ -297,3 +297,62 @@ def test_frsmc_sweep_over_a_mission_files_current_and_lookahead(tmp_path, capsys
     assert all(10.0 <= float(r["guidance.lookahead"]) <= 30.0 for r in rows)
     # every draw flew (the vehicle's two channels' metrics on each row)
     assert all(r["heading.max_abs_fin"] not in ("", "nan") for r in rows)
+
+
+def test_frsmc_sweep_writes_each_missions_metrics_equal_to_its_single_run(tmp_path, capsys) -> None:
+    import csv
+
+    from frsmc.batch import MISSION_COLUMNS
+    from frsmc.sweep import ScenarioFileFactory
+
+    path = ROOT / "examples" / "remus100_lawnmower.toml"
+    out = tmp_path / "sweep"
+    rc = cli.main([
+        "sweep", str(path), "--range", "mission.current_speed=0:1",
+        "--range", "guidance.lookahead=10:30", "-n", "2", "--seed", "7", "--out", str(out),
+        "--quiet",
+    ])  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    with open(out / "sweep.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 2
+    # the mission's columns beside the channels'
+    assert [k for k in rows[0] if k.startswith("mission.c") or k.startswith("mission.v")] == [
+        "mission.current_speed", "mission.cross_track_rms", "mission.cross_track_max",
+        "mission.vertical_rms", "mission.vertical_max",
+    ]  # fmt: skip
+    assert all(f"mission.{c}" in rows[0] for c in MISSION_COLUMNS)
+    assert "heading.iae" in rows[0]
+    factory = ScenarioFileFactory.from_file(path)
+    for r in rows:
+        draw = {k: float(r[k]) for k in ("mission.current_speed", "guidance.lookahead")}
+        one = _quiet(factory(**draw)).guidance
+        assert one is not None
+        for c in ("cross_track_rms", "cross_track_max", "vertical_rms", "vertical_max"):
+            assert float(r[f"mission.{c}"]) == one.metrics[c], c
+        assert float(r["mission.legs_completed"]) == one.metrics["legs_completed"]
+        assert r["mission.status"] == one.status
+        assert float(r["mission.status_time"]) == one.status_time
+    # the draws differ, and so do their missions
+    assert rows[0]["mission.cross_track_rms"] != rows[1]["mission.cross_track_rms"]
+
+
+def test_a_batch_of_missions_returns_their_metrics_with_and_without_the_record() -> None:
+    from frsmc.batch import MISSION_COLUMNS
+
+    mission = Mission(LAWN, guidance=ALOS(), t_final=120.0, **CROSS_CURRENT)
+    scenarios = [vehicles.design_autopilot(manoeuvre=mission)] * 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        lean = frsmc.simulate_batch(scenarios)
+        full = frsmc.simulate_batch(scenarios, record="full")
+        one = frsmc.simulate(scenarios[0]).guidance
+    assert one is not None
+    for b in (lean, full):
+        assert list(b.mission) == list(MISSION_COLUMNS)
+        assert b.mission["cross_track_max"][1] == one.metrics["cross_track_max"]
+        assert b.mission["status"][0] == one.status == "running"
+        assert b.mission["status_time"][0] == one.status_time
+    from frsmc.paper import paper_steering
+
+    assert frsmc.simulate_batch([paper_steering(t_final=1.0)]).mission == {}

@@ -97,10 +97,13 @@ def simulate_batch(
 
 def simulate_batch_metrics(
     configs: list[Any], channels: int, workers: int | None = None
-) -> tuple[NDArray[np.float64], list[tuple[int, BaseException]]]:
+) -> tuple[NDArray[np.float64], list[tuple[int, BaseException]], dict[str, Any] | None]:
     """As ``simulate_batch`` for the metrics alone: one array ``(channels x metrics, runs)``
     (row ``c * len(metric_names()) + r`` is channel c's metric r; NaN for a failed run) built
-    once for the whole batch, and the ``(index, exception)`` of each failed run."""
+    once for the whole batch, the ``(index, exception)`` of each failed run, and the missions'
+    columns (``cross_track_rms``, ``cross_track_max``, ``vertical_rms``, ``vertical_max``,
+    ``legs_completed``, ``status_time`` arrays and a ``status`` list; None without a
+    mission)."""
 
 def default_tuner_config() -> dict[str, Any]:
     """The paper's tuner configuration (Table 2) as a plain dict."""

@@ -86,6 +86,13 @@ class BatchResult:
         is in :attr:`errors`). With ``record="metrics"``: None, nothing but the metrics is kept.
     parameters : dict of str to ndarray (runs,)
         The drawn parameters of :func:`monte_carlo` (empty for :func:`simulate_batch`).
+    mission : dict of str to ndarray (runs,)
+        For runs that fly a :class:`frsmc.guidance.Mission` (empty otherwise), the core's
+        mission metrics of each run, as ``run.guidance.metrics`` and ``run.guidance.status``
+        give them for one run: ``cross_track_rms``, ``cross_track_max``, ``vertical_rms``,
+        ``vertical_max`` (m; every leg's samples after acquisition from ``metrics_from``
+        along it, pooled), ``legs_completed``, ``status`` (str) and ``status_time`` (s: the
+        completion time of a completed mission). NaN and ``""`` for a failed run.
     """
 
     metrics: dict[str, Any]
@@ -93,6 +100,7 @@ class BatchResult:
     scenarios: tuple[Any, ...] | None
     results: tuple[Any, ...] | None = None
     parameters: dict[str, np.ndarray] = field(default_factory=dict)
+    mission: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __reduce__(self) -> tuple[Any, ...]:
         # rebuilt through the constructor: arrays read-only again (frsmc._pickle)
@@ -328,6 +336,7 @@ class _ChunkOut:
     scenarios: list[Any] | None
     config_error: tuple[int, ConfigError] | None = None
     layout: _Layout | None = None
+    mission: dict[str, Any] | None = None  # the missions' columns (BatchResult.mission)
 
 
 def _failed_chunk(task: _Task, j: int, exc: ConfigError) -> _ChunkOut:
@@ -381,6 +390,7 @@ def _execute(task: _Task) -> _ChunkOut:
     runs = task.prepared or task.configs
     outputs: list[dict[str, Any] | None] | None = None
     failed: list[tuple[int, BaseException]]
+    mission: dict[str, Any] | None = None
     if task.full:
         values = np.full((n_ch * len(names), task.count), np.nan)
         outputs = [None] * task.count
@@ -393,9 +403,10 @@ def _execute(task: _Task) -> _ChunkOut:
                 for r, name in enumerate(names):
                     values[c * len(names) + r, j] = m[name]
             outputs[j] = res
+        mission = _mission_columns(outputs)
     else:
         # The metrics come back as the chunk's one array, built by the core.
-        values, failed = _frsmc.simulate_batch_metrics(runs, n_ch, task.workers)
+        values, failed, mission = _frsmc.simulate_batch_metrics(runs, n_ch, task.workers)
     errors: list[tuple[int, BaseException]] = []
     for j, out in failed:
         if isinstance(out, KeyboardInterrupt):
@@ -408,7 +419,37 @@ def _execute(task: _Task) -> _ChunkOut:
     keep = (
         list(task.built) if task.built is not None and (task.keep_scenarios or task.full) else None
     )
-    return _ChunkOut(task.start, values, errors, outputs, keep, layout=task.layout)
+    return _ChunkOut(task.start, values, errors, outputs, keep, layout=task.layout, mission=mission)
+
+
+#: The columns of :attr:`BatchResult.mission`, in the core's order (simulate_batch_metrics).
+MISSION_COLUMNS = (
+    "cross_track_rms",
+    "cross_track_max",
+    "vertical_rms",
+    "vertical_max",
+    "legs_completed",
+    "status_time",
+    "status",
+)
+
+
+def _mission_columns(outputs: Sequence[dict[str, Any] | None]) -> dict[str, Any] | None:
+    """The missions' columns of full outputs, as the core's batch gives them."""
+    guided = [None if o is None else o.get("guidance") for o in outputs]
+    if all(g is None for g in guided):
+        return None
+    cols: dict[str, Any] = {}
+    for name in MISSION_COLUMNS:
+        if name == "status":
+            cols[name] = ["" if g is None else g["status"] for g in guided]
+        elif name == "status_time":
+            cols[name] = np.array([np.nan if g is None else g[name] for g in guided], dtype=float)
+        else:
+            cols[name] = np.array(
+                [np.nan if g is None else g["metrics"][name] for g in guided], dtype=float
+            )
+    return cols
 
 
 def _run_chunk(task: _Task) -> _ChunkOut:
@@ -444,6 +485,7 @@ class _Collector:
         self.errors: list[BaseException | None] = [None] * n
         self.results: list[Any] | None = [None] * n if full else None
         self.scenarios: list[Any] | None = [None] * n if keep else None
+        self.mission: dict[str, np.ndarray] = {}
         self.n, self.done = n, 0
         self.bar = _progress_bar(n, progress)
         self.callback = progress if callable(progress) else None
@@ -483,6 +525,11 @@ class _Collector:
     def add(self, out: _ChunkOut, runs: Sequence[Any] | None) -> None:
         s, k = out.start, out.values.shape[1]
         self.values[:, s : s + k] = out.values
+        for name, col in (out.mission or {}).items():
+            if name not in self.mission:  # allocated with the first chunk that flew a mission
+                blank: Any = "" if name == "status" else np.nan
+                self.mission[name] = np.full(self.n, blank, dtype=object if blank == "" else float)
+            self.mission[name][s : s + k] = col
         for j, err in out.errors:
             self.errors[s + j] = err
         for j in range(k) if self.scenarios is not None or self.results is not None else ():
@@ -524,7 +571,10 @@ class _Collector:
             "scenarios": scenarios,
             "results": None if self.results is None else tuple(self.results),
             "parameters": params,
+            "mission": self.mission,
         }
+        for col in self.mission.values():
+            col.setflags(write=False)
         single = self.layout is None or self.layout.single
         return BatchResult(metrics=per_channel[""] if single else per_channel, **common)
 

@@ -740,13 +740,17 @@ def _vehicle_table(
     parameters: Mapping[str, np.ndarray],
     metrics: Mapping[str, Mapping[str, np.ndarray]],
     errors: Sequence[BaseException | None],
+    mission: Mapping[str, np.ndarray] | None = None,
 ) -> tuple[list[str], list[list[Any]]]:
     names = list(parameters)
+    mission = mission or {}  # a mission file's metrics (BatchResult.mission), beside the channels'
     cols = [f"{ch}.{m}" for ch, ms in metrics.items() for m in ms]
+    cols += [f"mission.{m}" for m in mission]
     rows = []
     for i, e in enumerate(errors):
         row: list[Any] = [i, *(float(parameters[k][i]) for k in names)]
         row += [float(ms[m][i]) for ms in metrics.values() for m in ms]
+        row += [c[i] if isinstance(c[i], str) else float(c[i]) for c in mission.values()]
         row += [e is None, "" if e is None else f"{type(e).__name__}: {e}"]
         rows.append(row)
     return ["run", *names, *cols, "ok", "error"], rows
@@ -816,7 +820,7 @@ def _write_vehicle_sweep(
         )
         summary = vehicle_sweep_summary(metrics, ok)
         json_doc = json_text({"runs": len(result), "failed": result.n_failed, "channels": summary})
-    header, rows = _vehicle_table(params, metrics, errors)
+    header, rows = _vehicle_table(params, metrics, errors, getattr(result, "mission", {}))
 
     def write_csv(fh: Any) -> None:
         w = _csv.writer(fh)

@@ -46,6 +46,37 @@ pub(crate) fn metrics_dict<'py>(py: Python<'py>, m: &MissionMetrics) -> PyResult
     Ok(d)
 }
 
+/// The mission columns of a batch: per run (`None`: a failed run, NaN and ""), the pooled
+/// cross-track and vertical RMS and max (every leg's samples from `metrics_from` along it),
+/// the legs completed, the status and its time (the completion time of a completed mission).
+/// `None` when no run flew a mission.
+pub(crate) fn batch_columns<'py>(
+    py: Python<'py>,
+    runs: &[Option<&GuidedOutput>],
+) -> PyResult<Option<Bound<'py, PyDict>>> {
+    if runs.iter().all(Option::is_none) {
+        return Ok(None);
+    }
+    let d = PyDict::new(py);
+    let column =
+        |f: &dyn Fn(&GuidedOutput) -> f64| -> Vec<f64> { runs.iter().map(|r| r.map_or(f64::NAN, f)).collect() };
+    #[allow(clippy::cast_precision_loss)]
+    let columns: [(&str, Vec<f64>); 6] = [
+        ("cross_track_rms", column(&|g| g.metrics.cross_track_rms)),
+        ("cross_track_max", column(&|g| g.metrics.cross_track_max)),
+        ("vertical_rms", column(&|g| g.metrics.vertical_rms)),
+        ("vertical_max", column(&|g| g.metrics.vertical_max)),
+        ("legs_completed", column(&|g| g.metrics.legs_completed as f64)),
+        ("status_time", column(&|g| g.status_time)),
+    ];
+    for (name, values) in columns {
+        d.set_item(name, values.into_pyarray(py))?;
+    }
+    let status: Vec<&str> = runs.iter().map(|r| r.map_or("", |g| g.status.name())).collect();
+    d.set_item("status", status)?;
+    Ok(Some(d))
+}
+
 /// A guided run's guidance output: the record's series as arrays, the metrics, the status.
 pub(crate) fn output_dict(py: Python<'_>, g: GuidedOutput) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);

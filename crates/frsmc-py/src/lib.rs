@@ -339,7 +339,8 @@ fn simulate_batch<'py>(
 
 /// As `simulate_batch` for the metrics alone: one array `(channels x metrics, runs)` (row
 /// `c * len(metric_names()) + r` is channel c's metric r; NaN for a failed run) built once for
-/// the whole batch, and the `(index, exception)` of each failed run.
+/// the whole batch, the `(index, exception)` of each failed run, and the missions' columns
+/// (`guidance::batch_columns`; None without a mission).
 #[pyfunction]
 #[pyo3(signature = (configs, channels, workers=None))]
 #[allow(clippy::type_complexity)]
@@ -348,12 +349,15 @@ fn simulate_batch_metrics<'py>(
     configs: &Bound<'py, PyList>,
     channels: usize,
     workers: Option<&Bound<'py, PyAny>>,
-) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyList>)> {
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyList>, Option<Bound<'py, PyDict>>)> {
     let workers = workers_arg(workers)?;
     let results = run_batch(py, configs, workers)?;
     let names = Metrics::NAMES.len();
     let mut values = Array2::from_elem((channels * names, results.len()), f64::NAN);
     let errors = PyList::empty(py);
+    let guided: Vec<Option<&frsmc_core::guidance::GuidedOutput>> =
+        results.iter().map(|r| r.as_ref().ok().and_then(|o| o.guidance.as_ref())).collect();
+    let mission = guidance::batch_columns(py, &guided)?;
     for (j, r) in results.into_iter().enumerate() {
         match r {
             Ok(o) => {
@@ -366,7 +370,7 @@ fn simulate_batch_metrics<'py>(
             Err(e) => errors.append((j, core_error(py, &e).value(py)))?,
         }
     }
-    Ok((values.into_pyarray(py), errors))
+    Ok((values.into_pyarray(py), errors, mission))
 }
 
 /// Reads (unless prepared) and runs a batch's configurations, the GIL released.
