@@ -83,6 +83,10 @@ def test_the_remus_dvl_differs_from_the_truth_and_completes() -> None:
     assert np.count_nonzero(np.diff(g.crab)) < 0.2 * len(g.crab)
     assert g.status == "completed"
     assert g.metrics["legs_completed"] == 7
+    # the mission's summary (frsmc run's) says where the crab angle came from
+    from frsmc.guidance_files import mission_summary
+
+    assert "crab angle from: dvl_reading" in mission_summary(run)
 
 
 def test_instruments_without_a_dvl_do_not_fly_on_the_true_v() -> None:

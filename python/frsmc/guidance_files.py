@@ -61,6 +61,8 @@ def mission_summary(result: Any) -> str:
         f"{m['legs_completed']}/{len(m['legs'])}, cross-track max {m['cross_track_max']:.4g} m, "
         f"RMS {m['cross_track_rms']:.4g} m (after acquisition, from metrics_from along each leg)"
     ]
+    if g.crab_source != "none":  # the DVL-fed ALOS: where its crab angle came from
+        lines.append(f"  crab angle from: {g.crab_source}")
     for k, leg in enumerate(m["legs"]):
         acq = leg["time_to_acquire"]
         lines.append(
@@ -150,6 +152,7 @@ def mission_files(result: Any, out: Path, fmt: str, dpi: int) -> list[tuple[Path
     report = {
         "status": g.status,
         "status_time": g.status_time,
+        "crab_source": g.crab_source,
         "metrics": g.metrics,
         "units": "m and s; per leg: started, duration, time_to_acquire (s), cross-track and "
         "vertical max and RMS (m), after acquisition and from guidance.metrics_from",
