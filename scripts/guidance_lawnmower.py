@@ -12,6 +12,7 @@ Usage: python scripts/guidance_lawnmower.py [--out docs/figures] [--draws 100] [
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import time
 import warnings
@@ -41,9 +42,11 @@ def fly(
     autopilot: str = "FRSMC",
     quiet: bool = False,
     seed: int | None = None,
+    gain: object = None,
 ) -> frsmc.vehicles.VehicleResult:
     """One mission; ``quiet``: without the run checks' warnings (the sweep counts the
-    missions completed itself); ``seed``: on REMUS100_SENSORS through Kalman filters."""
+    missions completed itself); ``seed``: on REMUS100_SENSORS through Kalman filters;
+    ``gain``: the heading channel's switching gain in place of its design's."""
     mission = fg.Mission(
         LAWN, guidance=law, current_speed=speed, current_direction=direction,
         t_final=t_final, metrics_from=80.0,
@@ -54,6 +57,9 @@ def fly(
             scenario = fv.design_autopilot(
                 manoeuvre=mission, sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=seed
             )
+        if gain is not None:
+            heading = dataclasses.replace(scenario.channels[0], gain=gain)
+            scenario = scenario.replace(channels=(heading, *scenario.channels[1:]))
     elif autopilot == "FRSMC":
         scenario = fv.design_autopilot(manoeuvre=mission)
     else:
@@ -78,22 +84,28 @@ def survey_rms(run: frsmc.vehicles.VehicleResult) -> float:
 def instrumented(seeds: range = range(1, 6)) -> None:
     """ALOS and the DVL-fed ALOS on the FRSMC channels designed for and flown on
     REMUS100_SENSORS (Kalman filters; the DVL-fed ALOS reads the DVL's v), over ``seeds``:
-    median and worst survey RMS."""
-    print("| FRSMC on REMUS100_SENSORS, Kalman | crab from | survey RMS median (m) | worst (m) "
-          "| survey max worst (m) | completed |")  # fmt: skip
-    print("|---|---|---|---|---|---|")
-    for name in ("ALOS", "ALOS-DVL"):
-        rms, mx, done, source = [], [], 0, ""
+    median and worst survey RMS, and the heading fin's travel; then the same with the
+    heading channel's switching-gain clamp of the noise-free design (``"k_max"``)."""
+    print("| FRSMC on REMUS100_SENSORS, Kalman | heading gain | crab from | survey RMS median "
+          "(m) | worst (m) | survey max worst (m) | rudder travel (rad) | completed |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    plain_gain = (
+        fv.design_autopilot(manoeuvre=fg.Mission(LAWN, guidance=fg.ALOS())).channels[0].gain
+    )
+    for name, gain in (("ALOS", "noise-aware"), ("ALOS-DVL", "noise-aware"), ("ALOS-DVL", "k_max")):
+        rms, mx, travel, done, source = [], [], [], 0, ""
         for seed in seeds:
-            run = fly(LAWS[name], 0.5, math.pi / 2, t_final=700.0, quiet=True, seed=seed)
+            run = fly(LAWS[name], 0.5, math.pi / 2, t_final=700.0, quiet=True, seed=seed,
+                      gain=plain_gain if gain == "k_max" else None)  # fmt: skip
             g = run.guidance
             assert g is not None
             rms.append(survey_rms(run))
             mx.append(max(g.metrics["legs"][k]["cross_track_max"] for k in SURVEY))
+            travel.append(run.metrics()["heading"]["fin_total_variation"])
             done += g.status == "completed"
             source = g.crab_source
-        print(f"| {name} | {source} | {np.median(rms):.2f} | {max(rms):.2f} | {max(mx):.2f} "
-              f"| {done}/{len(seeds)} |")  # fmt: skip
+        print(f"| {name} | {gain} | {source} | {np.median(rms):.2f} | {max(rms):.2f} | "
+              f"{max(mx):.2f} | {np.median(travel):.1f} | {done}/{len(seeds)} |")  # fmt: skip
 
 
 def main() -> None:
