@@ -27,6 +27,18 @@ The rules, applied to each channel in turn:
 
 A design that still predicts sigma outside the layer or a travel over the budget is warned
 about with the numbers.
+
+4. **A mission's heading channel** (the manoeuvre a :class:`frsmc.guidance.Mission`): the
+   guidance moves the heading reference all the time and the current's yaw moment and sway,
+   which the equivalent control's model leaves out, are rejected by the reaching law alone.
+   Inside the layer that law is a first-order filter on sigma of bandwidth ``k / Phi``; rule 2
+   sets it from the noise (0.26 rad/s on the REMUS 100's instruments, 2.3 m survey RMS), the
+   survey needs about eight times the surface's ``wn``. So the heading channel is designed at
+   ``wn = MISSION_HEADING_WN`` (rule 3 not lowering it) and its clamp is raised to
+   ``k_max = max(rule 2's, MISSION_REACHING_RATE * Phi_layer)``; the layer stays rule 1's.
+   The values are the sweep's in docs/guidance.md ("On what the vehicle measures"): the least
+   rudder travel with the DVL-fed ALOS's survey RMS under 0.5 m on every seed. The depth
+   channel and set-point manoeuvres keep rules 1-3.
 """
 
 from __future__ import annotations
@@ -50,6 +62,8 @@ __all__ = [
     "REACHING_SHARE",
     "TRAVEL_BUDGET",
     "BANDWIDTHS",
+    "MISSION_HEADING_WN",
+    "MISSION_REACHING_RATE",
     "NoisePrediction",
     "predict_noise",
 ]
@@ -62,6 +76,10 @@ REACHING_SHARE = 2.0
 TRAVEL_BUDGET = 20.0
 #: Rule 3: the bandwidths tried, in rad/s (those below the design's).
 BANDWIDTHS = (0.5, 0.4, 0.3, 0.25, 0.2)
+#: Rule 4: a mission's heading surface bandwidth, in rad/s (docs/guidance.md's sweep).
+MISSION_HEADING_WN = 0.6
+#: Rule 4: a mission's least heading reaching rate ``k_max / Phi`` inside the layer, in rad/s.
+MISSION_REACHING_RATE = 5.0
 
 
 @dataclass(frozen=True)
@@ -191,10 +209,15 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
     stats = {
         n: filter_statistics(blocks[n], stats_est, sensors, t, n) for n in ("heading", "depth")
     }
+    from ..guidance import Mission
+
+    mission = isinstance(kw.get("manoeuvre"), Mission)
     for name in ("heading", "depth"):
         base = chosen[name]
         noise_free = None
-        for wn in [base.wn] + [w for w in BANDWIDTHS if w < base.wn]:
+        rule4 = mission and name == "heading"
+        wns = [MISSION_HEADING_WN] if rule4 else [base.wn] + [w for w in BANDWIDTHS if w < base.wn]
+        for wn in wns:
             cand = dataclasses.replace(base, wn=wn)
             trial = design(**{**kw, **chosen, name: cand})
             ch = next(c for c in trial.channels if c.name == name)
@@ -203,6 +226,8 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
             pred0 = predict_noise(stats[name], g, lam, c, t, 0.0, 1.0)
             layer = max(getattr(base.switching, "phi", 0.0), LAYER_SIGMAS * pred0.sigma_std)
             k_max = -layer * math.log(1.0 - a) / t if a > 0 else 0.0
+            if rule4:
+                k_max = max(k_max, MISSION_REACHING_RATE * layer)
             gain = base.gain
             if isinstance(gain, FuzzyGain):
                 gain = dataclasses.replace(gain, k_max=k_max, k0=min(gain.k0, k_max))
@@ -215,7 +240,7 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
                 noise_free = float(metrics[name]["fin_total_variation"])
             travel = pred.travel_rate * plain.t_final
             chosen[name] = cand
-            if travel <= TRAVEL_BUDGET * noise_free:
+            if rule4 or travel <= TRAVEL_BUDGET * noise_free:
                 break
         else:
             warnings.warn(
