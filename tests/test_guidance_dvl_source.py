@@ -58,8 +58,10 @@ def test_a_noise_free_dvl_gives_the_true_crab_angle_to_the_trim_speed(estimator:
     # A noise-free DVL (the Kalman filter needs some noise: 1e-6 m/s) at the law's rate: the
     # guidance's crab angle differs from atan2(v, u) of the run's true states only by u taken
     # at the trim (over the ground it is the speed through the water plus the current's
-    # along-body part: up to 0.5 m/s in the turns, about 0.1 m/s on the legs) and by the one
-    # sample the reading is late (the guidance samples before the channels).
+    # along-body part: up to 0.5 m/s in the turns, 0.1-0.25 m/s on the legs: 0.028 rad with
+    # the Kalman filter, whose mission design flies this near-noise-free DVL with more sideslip,
+    # v up to 0.7 m/s) and by the one sample the reading is late (the guidance samples before
+    # the channels).
     run = _run(Dvl(noise_std=1e-6, rate=50.0), estimator)
     g = run.guidance
     assert g is not None and g.crab_source == "dvl_reading"
@@ -67,7 +69,7 @@ def test_a_noise_free_dvl_gives_the_true_crab_angle_to_the_trim_speed(estimator:
     on_legs = g.along >= 80.0
     u, v = run["u"][: len(g.crab)], run["v"][: len(g.crab)]
     trim_only = np.arctan2(v, 2.5536) - np.arctan2(v, u)
-    assert np.max(np.abs(err[on_legs])) < 0.02
+    assert np.max(np.abs(err[on_legs])) < 0.035
     assert np.max(np.abs(err - trim_only)) < 0.01
     assert g.status == "completed"
 
@@ -97,3 +99,34 @@ def test_instruments_without_a_dvl_do_not_fly_on_the_true_v() -> None:
         warnings.simplefilter("ignore", frsmc.FrsmcWarning)
         with pytest.raises(frsmc.ConfigError, match="Measure v"):
             vehicles.design_autopilot(manoeuvre=_mission(), sensors=sensors, seed=3)
+
+
+def _survey_rms(run: vehicles.VehicleResult) -> float:
+    # The survey legs (0, 2, 4, 6) from 80 m along each, pooled: docs/guidance.md's measure.
+    assert run.guidance is not None
+    legs = [run.guidance.metrics["legs"][k] for k in (0, 2, 4, 6)]
+    n = sum(leg["samples"] for leg in legs)
+    return math.sqrt(sum(leg["cross_track_rms"] ** 2 * leg["samples"] for leg in legs) / n)
+
+
+def test_the_mission_design_on_the_remus_instruments_meets_half_a_metre() -> None:
+    # Rule 4 of noise_design (a mission's heading channel): 0.48 m on seed 3; rules 1-3 alone
+    # (a set-point manoeuvre's clamp, 0.013) gave 2.28 m, the noise-free clamp 0.45 m at four
+    # times the rudder travel (docs/guidance.md's sweep).
+    from frsmc.vehicles import noise_design
+
+    run = _run(vehicles.REMUS100_SENSORS.dvl)
+    assert run.guidance is not None and run.guidance.status == "completed"
+    assert _survey_rms(run) <= 0.5
+    assert run.metrics()["heading"]["fin_total_variation"] < 10.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        sc = vehicles.design_autopilot(manoeuvre=_mission(), sensors=vehicles.REMUS100_SENSORS)
+        setpoint = vehicles.design_autopilot(sensors=vehicles.REMUS100_SENSORS)
+    heading = sc.channels[0]
+    assert heading.gain.k_max == pytest.approx(
+        noise_design.MISSION_REACHING_RATE * heading.switching.phi
+    )
+    # A set-point manoeuvre keeps rule 2's clamp, far below the mission's reaching rate.
+    sp = setpoint.channels[0]
+    assert sp.gain.k_max < 0.1 * noise_design.MISSION_REACHING_RATE * sp.switching.phi
