@@ -84,8 +84,9 @@ def survey_rms(run: frsmc.vehicles.VehicleResult) -> float:
 def instrumented(seeds: range = range(1, 6)) -> None:
     """ALOS and the DVL-fed ALOS on the FRSMC channels designed for and flown on
     REMUS100_SENSORS (Kalman filters; the DVL-fed ALOS reads the DVL's v), over ``seeds``:
-    median and worst survey RMS, and the heading fin's travel; then the same with the
-    heading channel's switching-gain clamp of the noise-free design (``"k_max"``)."""
+    median and worst survey RMS, and the heading fin's travel (the noise-aware design's rule 4
+    for a mission's heading channel); then the same with the heading channel's switching-gain
+    clamp of the noise-free design (``"k_max"``, 50)."""
     print("| FRSMC on REMUS100_SENSORS, Kalman | heading gain | crab from | survey RMS median "
           "(m) | worst (m) | survey max worst (m) | rudder travel (rad) | completed |")  # fmt: skip
     print("|---|---|---|---|---|---|---|---|")
