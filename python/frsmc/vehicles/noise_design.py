@@ -27,6 +27,18 @@ The rules, applied to each channel in turn:
 
 A design that still predicts sigma outside the layer or a travel over the budget is warned
 about with the numbers.
+
+4. **A mission's heading channel** (the manoeuvre a :class:`frsmc.guidance.Mission`): the
+   guidance moves the heading reference all the time and the current's yaw moment and sway,
+   which the equivalent control's model leaves out, are rejected by the reaching law alone.
+   Inside the layer that law is a first-order filter on sigma of bandwidth ``k / Phi``; rule 2
+   sets it from the noise (0.26 rad/s on the REMUS 100's instruments, 2.3 m survey RMS), the
+   survey needs about eight times the surface's ``wn``. So the heading channel is designed at
+   ``wn = MISSION_HEADING_WN`` (rule 3 not lowering it) and its clamp is raised to
+   ``k_max = max(rule 2's, MISSION_REACHING_RATE * Phi_layer)``; the layer stays rule 1's.
+   The values are the sweep's in docs/guidance.md ("On what the vehicle measures"): the least
+   rudder travel with the DVL-fed ALOS's survey RMS under 0.5 m on every seed. The depth
+   channel and set-point manoeuvres keep rules 1-3.
 """
 
 from __future__ import annotations
@@ -50,6 +62,8 @@ __all__ = [
     "REACHING_SHARE",
     "TRAVEL_BUDGET",
     "BANDWIDTHS",
+    "MISSION_HEADING_WN",
+    "MISSION_REACHING_RATE",
     "NoisePrediction",
     "predict_noise",
 ]
@@ -62,6 +76,10 @@ REACHING_SHARE = 2.0
 TRAVEL_BUDGET = 20.0
 #: Rule 3: the bandwidths tried, in rad/s (those below the design's).
 BANDWIDTHS = (0.5, 0.4, 0.3, 0.25, 0.2)
+#: Rule 4: a mission's heading surface bandwidth, in rad/s (docs/guidance.md's sweep).
+MISSION_HEADING_WN = 0.6
+#: Rule 4: a mission's least heading reaching rate ``k_max / Phi`` inside the layer, in rad/s.
+MISSION_REACHING_RATE = 5.0
 
 
 @dataclass(frozen=True)
@@ -165,7 +183,14 @@ def reaching_step(stats: dict, g: Any, lam: float, c: Any, t: float) -> float:
 
 
 def noise_knobs(
-    stats: dict, g: Any, lam: float, c: Any, t: float, switching: Any, gain: Any
+    stats: dict,
+    g: Any,
+    lam: float,
+    c: Any,
+    t: float,
+    switching: Any,
+    gain: Any,
+    mission: bool = False,
 ) -> tuple[BoundaryLayer, Any, NoisePrediction]:
     """Rules 1 and 2 for one candidate surface: the boundary layer (at least ``switching``'s
     own), the fuzzy gain's ``k_max`` of the reaching step, and the noise then predicted.
@@ -180,6 +205,9 @@ def noise_knobs(
         The law's period T (s).
     switching, gain : Switching, Gain
         The candidate's own (a ``FuzzyGain`` gets the new ``k_max``; another is kept).
+    mission : bool, default False
+        A mission's heading channel: rule 4's floor on ``k_max`` (``MISSION_REACHING_RATE``
+        times the layer).
 
     Returns
     -------
@@ -189,6 +217,8 @@ def noise_knobs(
     pred0 = predict_noise(stats, g, lam, c, t, 0.0, 1.0)
     layer = max(getattr(switching, "phi", 0.0), LAYER_SIGMAS * pred0.sigma_std)
     k_max = -layer * math.log(1.0 - a) / t if a > 0 else 0.0
+    if mission:
+        k_max = max(k_max, MISSION_REACHING_RATE * layer)
     if isinstance(gain, FuzzyGain):
         gain = dataclasses.replace(gain, k_max=k_max, k0=min(gain.k0, k_max))
     return BoundaryLayer(layer), gain, predict_noise(stats, g, lam, c, t, k_max, layer)
@@ -216,16 +246,21 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
     stats = {
         n: filter_statistics(blocks[n], stats_est, sensors, t, n) for n in ("heading", "depth")
     }
+    from ..guidance import Mission
+
+    mission = isinstance(kw.get("manoeuvre"), Mission)
     for name in ("heading", "depth"):
         base = chosen[name]
         noise_free = None
-        for wn in [base.wn] + [w for w in BANDWIDTHS if w < base.wn]:
+        rule4 = mission and name == "heading"
+        wns = [MISSION_HEADING_WN] if rule4 else [base.wn] + [w for w in BANDWIDTHS if w < base.wn]
+        for wn in wns:
             cand = dataclasses.replace(base, wn=wn)
             trial = design(**{**kw, **chosen, name: cand})
             ch = next(c for c in trial.channels if c.name == name)
             g, lam, c = np.asarray(ch.design.g), float(ch.design.lam), np.asarray(ch.plant.c)
             switching, gain, pred = noise_knobs(
-                stats[name], g, lam, c, t, base.switching, base.gain
+                stats[name], g, lam, c, t, base.switching, base.gain, rule4
             )
             cand = dataclasses.replace(cand, switching=switching, gain=gain)
             if noise_free is None:
@@ -235,7 +270,7 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
                 noise_free = float(metrics[name]["fin_total_variation"])
             travel = pred.travel_rate * plain.t_final
             chosen[name] = cand
-            if travel <= TRAVEL_BUDGET * noise_free:
+            if rule4 or travel <= TRAVEL_BUDGET * noise_free:
                 break
         else:
             warnings.warn(

@@ -57,6 +57,9 @@ pub struct EstimatorStage<const NC: usize> {
     /// recorder last took them ([`Self::take_readings`]).
     readings: Vec<f64>,
     fresh: Vec<bool>,
+    /// The latest reading of each measured state, held between its instrument's samples
+    /// (what a reference generator reading an instrument sees).
+    reading: SVector<f64, NC>,
 }
 
 fn name_of(names: &[String], j: usize) -> String {
@@ -186,6 +189,7 @@ impl<const NC: usize> EstimatorStage<NC> {
             filter,
             run,
             rng: Rng::from_seed(0),
+            reading: SVector::zeros(),
         }))
     }
 
@@ -195,6 +199,7 @@ impl<const NC: usize> EstimatorStage<NC> {
         for (r, ins) in self.readings.iter_mut().zip(&self.instruments) {
             *r = x0[ins.state];
         }
+        self.reading = *x0;
         self.fresh.fill(false);
         self.run.reset(x0);
     }
@@ -218,6 +223,7 @@ impl<const NC: usize> EstimatorStage<NC> {
             if ins.dropout > 0.0 && self.rng.uniform() < ins.dropout {
                 continue;
             }
+            self.reading[ins.state] = y;
             if let (Some(r), Some(f)) = (self.readings.get_mut(i), self.fresh.get_mut(i)) {
                 (*r, *f) = (y, true);
             }
@@ -247,6 +253,25 @@ impl<const NC: usize> EstimatorStage<NC> {
             each(i, *r, *f);
             *f = false;
         }
+    }
+
+    /// The latest reading of each measured state, held (the initial estimate before any).
+    #[inline]
+    #[must_use]
+    pub fn reading(&self) -> &SVector<f64, NC> {
+        &self.reading
+    }
+
+    /// Whether an instrument reads the measured state `state`.
+    #[must_use]
+    pub fn reads(&self, state: usize) -> bool {
+        self.instruments.iter().any(|i| i.state == state)
+    }
+
+    /// Whether the estimate is the latest readings held (no filter).
+    #[must_use]
+    pub fn is_raw(&self) -> bool {
+        matches!(self.filter, Filter::Raw(_))
     }
 
     /// The Kalman filter, if that is the estimator (its steady covariance for the design).
