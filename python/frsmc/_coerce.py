@@ -78,6 +78,31 @@ def real(
     return out
 
 
+def positive(value: Any, field: str) -> float:
+    """``value`` as a finite Python float > 0 (a length, a gain, a time).
+
+    Parameters
+    ----------
+    value : object
+        As for :func:`real`.
+    field : str
+        The name of the field, for the message.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ConfigError
+        Not a finite real number, or not > 0.
+    """
+    v = real(value, field, finite=True)
+    if not v > 0.0:
+        raise ConfigError(f"{field}: must be > 0, got {value!r}", field=field)
+    return v
+
+
 def flag(value: Any, field: str, *, error: type[ConfigError] = ConfigError) -> bool:
     """``value`` as a bool: only ``True``/``False`` (or numpy's), never a string or a number.
 

@@ -176,8 +176,8 @@ def lawnmower(
         ``2 * legs`` waypoints.
     """
     n0, e0 = (_coerce.real(v, f"origin[{i}]", finite=True) for i, v in enumerate(origin))
-    length = _positive(leg_length, "leg_length")
-    gap = _positive(spacing, "spacing")
+    length = _coerce.positive(leg_length, "leg_length")
+    gap = _coerce.positive(spacing, "spacing")
     count = _coerce.count(legs, "legs")
     psi = _coerce.real(heading, "heading", finite=True)
     z = _coerce.real(depth, "depth", finite=True)
@@ -190,13 +190,6 @@ def lawnmower(
         for p in (start, end) if i % 2 == 0 else (end, start):
             points.append((p[0], p[1], z))
     return Waypoints(points)
-
-
-def _positive(value: Any, name: str) -> float:
-    v = _coerce.real(value, name, finite=True)
-    if not v > 0.0:
-        raise ConfigError(f"{name}: must be > 0, got {value!r}", field=name)
-    return v
 
 
 @dataclass(frozen=True)
@@ -404,7 +397,7 @@ class Mission:
         if self.t_final is None:
             object.__setattr__(self, "t_final", float(math.ceil(self.waypoints.length / 1.0)))
         else:
-            object.__setattr__(self, "t_final", _positive(self.t_final, "t_final"))
+            object.__setattr__(self, "t_final", _coerce.positive(self.t_final, "t_final"))
         if self.leg_rpm is not None:
             legs = len(self.waypoints) - 1
             rpm = tuple(

@@ -46,13 +46,6 @@ __all__ = [
 STARTS: tuple[str, ...] = ("rest", "trim")
 
 
-def _positive(value: Any, name: str) -> float:
-    v = _coerce.real(value, name, finite=True)
-    if not v > 0.0:
-        raise ConfigError(f"{name}: must be > 0, got {value!r}", field=name)
-    return v
-
-
 @dataclass(frozen=True)
 class Manoeuvre:
     """A depth-and-heading manoeuvre: from the start, dive to ``depth`` and turn to
@@ -95,7 +88,7 @@ class Manoeuvre:
         for name in ("depth", "heading", "current_speed", "current_direction"):
             object.__setattr__(self, name, _coerce.real(getattr(self, name), name, finite=True))
         for name in ("rpm", "t_final"):
-            object.__setattr__(self, name, _positive(getattr(self, name), name))
+            object.__setattr__(self, name, _coerce.positive(getattr(self, name), name))
         if self.depth < 0.0:
             raise ConfigError(f"depth: must be >= 0 (m, down), got {self.depth!r}", field="depth")
         if abs(self.heading) > math.pi:
@@ -461,11 +454,11 @@ def design_autopilot(
             f"channel's, got {hd.block!r}",
             field="heading.block",
         )
-    T = _positive(sample_time, "sample_time")
+    T = _coerce.positive(sample_time, "sample_time")
     for cname, d in (("heading", hd), ("depth", dd)):
-        _positive(d.omega, f"{cname}.omega")
+        _coerce.positive(d.omega, f"{cname}.omega")
         if d.max_rate is not None:
-            _positive(d.max_rate, f"{cname}.max_rate")
+            _coerce.positive(d.max_rate, f"{cname}.max_rate")
     if vehicle is not None:
         _warn_replaced_current(vehicle, manoeuvre)
     flying = manoeuvre.vehicle(vehicle)

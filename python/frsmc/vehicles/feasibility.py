@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .. import _coerce
 from ..errors import ConfigError, DesignError, FrsmcWarning
 from ..signals import ReferenceModel
 from .linearize import Linearization, linearize
@@ -547,7 +548,6 @@ def feasibility(
         REFERENCE_MANOEUVRE,
         Manoeuvre,
         _channel_design,
-        _positive,
     )
     from .model import Remus100
 
@@ -557,12 +557,12 @@ def feasibility(
             f"manoeuvre: expected a frsmc.vehicles.Manoeuvre, got {type(m).__name__}",
             field="manoeuvre",
         )
-    share = _positive(fin_share, "fin_share")
+    share = _coerce.positive(fin_share, "fin_share")
     if share > 1.0:
         raise ConfigError(f"fin_share: must be in (0, 1], got {fin_share!r}", field="fin_share")
     hd = _channel_design(HEADING_DESIGN if heading is None else heading, "heading")
     dd = _channel_design(DEPTH_DESIGN if depth is None else depth, "depth")
-    T = _positive(sample_time, "sample_time")
+    T = _coerce.positive(sample_time, "sample_time")
     v = Remus100() if vehicle is None else vehicle
     if not isinstance(v, VehicleModel):
         raise ConfigError(
