@@ -61,7 +61,7 @@ def main() -> None:
 
     def batch_rec(configs: list[Any], workers: int | None = None) -> Any:
         results = simulate_batch(configs, workers)
-        for c, r in zip(configs, results):
+        for c, r in zip(configs, results, strict=True):
             keep(c, r)
         return results
 
@@ -70,7 +70,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         frsmc.paper.reproduce.reproduce(tmp)
     doc = {
-        "about": "metrics of every run `frsmc reproduce` makes; written by scripts/record_golden.py",
+        "about": (
+            "metrics of every run `frsmc reproduce` makes; written by scripts/record_golden.py"
+        ),
         "runs": [{"name": f"reproduce[{i}]", **r} for i, r in enumerate(runs.values())],
     }
     out.write_text(json.dumps(doc, indent=1) + "\n")

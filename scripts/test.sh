@@ -22,8 +22,8 @@ cargo test -p frsmc-law -p frsmc-law-ffi --profile fasttest
 cargo test -p frsmc-core --profile fasttest --benches
 
 echo "== python: lint"
-"$PY" -m ruff check python tests benches docs/conf.py examples/gallery
-"$PY" -m ruff format --check python tests benches docs/conf.py examples/gallery
+"$PY" -m ruff check python tests benches scripts docs/conf.py examples/gallery
+"$PY" -m ruff format --check python tests benches scripts docs/conf.py examples/gallery
 "$PY" -m mypy  # the package, configured in pyproject.toml [tool.mypy]
 
 echo "== python: stubs of the native module"
