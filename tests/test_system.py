@@ -87,8 +87,89 @@ def test_every_scenario_is_a_system_and_takes_the_one_path(heading):
         t, y = r
         assert np.array_equal(y, r.channel(0).y) and np.array_equal(t, r.t)
         assert tuple(r.channels) == s.channel_names
-    with pytest.raises(TypeError, match="interface"):
-        frsmc.System()
+
+
+# ---------------------------------------------------------------- item 1: one concrete type
+
+
+def _single_loops():
+    """Single loops of every law timing and stage the flat keywords reach."""
+    import frsmc.paper
+
+    steering = frsmc.paper.paper_steering(t_final=3.0)
+    return {
+        "steering": steering,
+        "diving": frsmc.paper.paper_diving(t_final=3.0),
+        "digital, noise, delay": steering.replace(
+            sampled=True, noise_std=[1e-4, 1e-4, 1e-4], delay=1, seed=7
+        ),
+        "held, limits, lag": steering.replace(
+            sampled=True,
+            discretization="held",
+            max_abs_u=0.1,
+            max_rate_u=0.5,
+            actuator_lag=0.05,
+            anti_windup="back_calculation",
+        ),
+        "quantised, fixed gain, sgn": steering.replace(
+            sampled=True, quantization=[0.0, 1e-3, 1e-3], gain=2.0, switching=frsmc.Sign()
+        ),
+        "x0, record_every": steering.replace(x0=[0.1, 0.0, 0.2], record_every=3),
+    }
+
+
+@pytest.mark.parametrize("name", list(_single_loops()))
+def test_a_single_loop_is_the_one_system_with_one_channel_bit_for_bit(name, heading):
+    s = _single_loops()[name]
+    general = s.as_system()
+    vehicle, _ = heading
+    # one concrete class: the single loop's System is of the vehicle scenario's class
+    assert type(general) is type(vehicle) is frsmc.System is fv.VehicleScenario
+    assert isinstance(s, frsmc.System) and type(s) is frsmc.Scenario
+    a, b = frsmc.simulate(s), frsmc.simulate(general)
+    assert np.array_equal(a.t, b.t) and np.array_equal(a.x, b.x)
+    ch = b.channel(0)
+    assert ch.name == s.output_name
+    for key in ("y", "y_ref", "u", "sigma", "k", "u_command"):
+        assert np.array_equal(getattr(a, key), getattr(ch, key)), key
+    assert a.metrics() == ch.metrics
+    # the System fields of the single loop are read through the same one-channel System
+    assert s.channels[0].name == s.output_name and s.vehicle.state_names == s.state_names
+    assert s.rpm is None and s.guidance is None
+
+
+def test_the_bit_for_bit_check_can_fail():
+    s = _single_loops()["steering"]
+    other = s.as_system().replace(dt=s.dt / 2, t_final=s.t_final)
+    assert not np.array_equal(frsmc.simulate(other).channel(0).y[::2], frsmc.simulate(s).y)
+
+
+def _classes_with(method: str) -> set[str]:
+    """``module:Class`` of every class in the package that defines ``method``."""
+    out = set()
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ClassDef) and any(
+                isinstance(f, ast.FunctionDef) and f.name == method for f in node.body
+            ):
+                out.add(f"{path.relative_to(PACKAGE).as_posix()}:{node.name}")
+    return out
+
+
+def test_there_is_one_concrete_scenario_class():
+    # A class that turns a run's core output into a result is a scenario class: System, and
+    # Scenario, its subclass adding the single loop's flat keywords. A second one fails here.
+    assert _classes_with("result_of") == {"system.py:System", "scenario.py:Scenario"}
+    subs, todo = set(), [frsmc.System]
+    while todo:
+        for sub in todo.pop().__subclasses__():
+            subs.add(sub)
+            todo.append(sub)
+    assert subs == {frsmc.Scenario}
+    assert fv.VehicleScenario is frsmc.System
+    # the flat keywords are Scenario's additions: every System field is still a field there
+    system_fields = {f.name for f in dataclasses.fields(frsmc.System)}
+    assert system_fields <= {f.name for f in dataclasses.fields(frsmc.Scenario)}
 
 
 def test_the_single_loops_channel_is_its_signals_and_metrics():

@@ -386,7 +386,8 @@ def test_the_schema_lists_every_table_the_reader_checks() -> None:
     assert VEHICLE_SCHEMA["channels[].gains.heading"] == frozenset(defaults["heading"])
     # the run's settings are the linear file's [simulation] keys that a VehicleScenario has
     assert {"t_final", "dt", "x0", "record_every", "start", "rpm"} <= VEHICLE_SCHEMA["simulation"]
-    assert "max_record_bytes" not in VEHICLE_SCHEMA["simulation"]
+    # the record limit is every System's (issue 19), no longer the single loop's alone
+    assert "max_record_bytes" in VEHICLE_SCHEMA["simulation"]
 
 
 def test_every_vehicle_key_is_documented() -> None:

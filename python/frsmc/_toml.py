@@ -1,12 +1,20 @@
 """Reading a scenario file's TOML text with bounded time and memory: the size and dotted-key
-checks made before the parser sees the text, and TOML's 64-bit integers checked after."""
+checks made before the parser sees the text, and TOML's 64-bit integers checked after; the
+typed readers of its values, each naming the field as the file writes it, and the writers of
+TOML values (the single loop's and the channels' files share them)."""
 
 from __future__ import annotations
 
+import json
+import math
 import re
 import sys
+from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
+
+from ._format import show
 from .errors import ConfigError
 
 if sys.version_info >= (3, 11):
@@ -103,3 +111,177 @@ def _check_integers(node: Any, where: str, source: str) -> None:
             f"TOML's 64-bit integers (-2**63 to 2**63 - 1) (in {source})",
             field=where,
         )
+
+
+# ---------------------------------------------------------------- typed readers, writers
+
+
+def file_setting(kind: str, v: Any, path: str) -> Any:
+    if kind in ("real", "optional_real"):
+        return number(v, path)
+    if kind in ("count", "natural"):  # its range is checked once, where every scenario is
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ConfigError(f"{path}: expected a whole number, got {show(v)}", field=path)
+        return v
+    if kind == "flag":
+        if not isinstance(v, bool):
+            raise ConfigError(f"{path}: expected true or false, got {show(v)}", field=path)
+        return v
+    if kind == "optional_vector":
+        return tuple(vector(v, path))
+    if kind in ("text", "optional_text"):
+        return string(v, path)
+    raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
+
+
+def plain(v: Any) -> Any:
+    if isinstance(v, np.ndarray):
+        return [plain(x) for x in v.tolist()] if v.dtype.kind != "c" else [plain(x) for x in v]
+    if isinstance(v, (list, tuple)):
+        return [plain(x) for x in v]
+    if isinstance(v, Mapping):
+        return {k: plain(x) for k, x in v.items()}
+    if isinstance(v, (complex, np.complexfloating)):
+        z = complex(v)
+        return [z.real, z.imag] if z.imag else z.real
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
+    return v
+
+
+def toml_key(k: str) -> str:
+    return k if k and all(ch.isalnum() or ch in "_-" for ch in k) else json.dumps(k)
+
+
+def toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    if isinstance(v, Mapping):
+        return "{ " + ", ".join(f"{toml_key(k)} = {toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")  # pragma: no cover
+
+
+def table(value: Any, path: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        where = path or "the file"
+        raise ConfigError(f"{where}: expected a table, got {show(value)}", field=path or "file")
+    return value
+
+
+def check_keys(t: Mapping[str, Any], path: str, allowed: frozenset[str], note: str = "") -> None:
+    unknown = sorted(set(t) - allowed)
+    if unknown:
+        names = [f"{path}.{k}" if path else k for k in unknown]
+        extra = f" with {note}" if note else ""
+        raise ConfigError(
+            f"{names[0]}: unknown key{'s' if len(names) > 1 else ''} {', '.join(names)}"
+            f"{extra}; allowed in [{path or 'top level'}]: {', '.join(sorted(allowed))}",
+            field=names[0],
+        )
+
+
+def need(t: Mapping[str, Any], key: str, path: str) -> Any:
+    if key not in t:
+        full = f"{path}.{key}" if path else key
+        raise ConfigError(f"{full}: required", field=full)
+    return t[key]
+
+
+def number(v: Any, path: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(f"{path}: expected a number, got {show(v)}", field=path)
+    return float(v)
+
+
+def string(v: Any, path: str) -> str:
+    if not isinstance(v, str):
+        raise ConfigError(f"{path}: expected a string, got {show(v)}", field=path)
+    return v
+
+
+def string_list(v: Any, path: str) -> list[str]:
+    if not isinstance(v, list) or not all(isinstance(s, str) for s in v):
+        raise ConfigError(f"{path}: expected an array of strings, got {show(v)}", field=path)
+    return list(v)
+
+
+def choice(v: Any, path: str, options: tuple[str, ...]) -> str:
+    if not isinstance(v, str) or v not in options:
+        raise ConfigError(
+            f"{path}: expected one of {', '.join(map(repr, options))}, got {show(v)}", field=path
+        )
+    return v
+
+
+def vector(v: Any, path: str) -> np.ndarray:
+    if not isinstance(v, list) or not v:
+        raise ConfigError(
+            f"{path}: expected a non-empty array of numbers, got {show(v)}", field=path
+        )
+    for i, x in enumerate(v):
+        if not math.isfinite(number(x, f"{path}[{i}]")):
+            raise ConfigError(
+                f"{path}[{i}]: must be a finite number, got {show(x)}", field=f"{path}[{i}]"
+            )
+    return np.array(v, dtype=float)
+
+
+def matrix(v: Any, path: str) -> np.ndarray:
+    if not isinstance(v, list) or not v or not all(isinstance(row, list) for row in v):
+        raise ConfigError(
+            f"{path}: expected an array of rows (arrays of numbers), got {show(v)}", field=path
+        )
+    rows = [vector(row, f"{path}[{i}]") for i, row in enumerate(v)]
+    width = rows[0].size
+    for i, row in enumerate(rows):
+        if row.size != width:
+            raise ConfigError(
+                f"{path}[{i}]: expected {width} values like row 0, got {row.size}",
+                field=f"{path}[{i}]",
+            )
+    return np.array(rows)
+
+
+def assignments(body: Mapping[str, Any]) -> list[str]:
+    """The lines ``key = value`` of a TOML table's body."""
+    return [f"{toml_key(k)} = {toml_value(v)}" for k, v in body.items()]
+
+
+class section_errors:  # noqa: N801 - a context manager, named as a function
+    """Prefix a section to the field of the ConfigErrors raised inside (``zeta`` ->
+    ``design.zeta``): the design functions and :class:`Plant` name their own arguments."""
+
+    def __init__(self, section: str) -> None:
+        self.section = section
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, tp: Any, exc: Any, tb: Any) -> None:
+        if isinstance(exc, ConfigError):
+            field = exc.field or ""
+            if field.startswith(self.section + ".") or field == self.section:
+                return
+            new = f"{self.section}.{field}" if field else self.section
+            message = str(exc)
+            if field and message.startswith(field):
+                message = self.section + "." + message
+            else:
+                message = f"{self.section}: {message}"
+            raise type(exc)(message, field=new) from None

@@ -537,7 +537,7 @@ def baseline_mission(
     frsmc.vehicles.VehicleScenario
     """
     from .vehicles.baseline import baseline_scenario
-    from .vehicles.trim import _layout
+    from .vehicles.trim import plant_layout
 
     if not isinstance(mission, Mission):
         raise ConfigError(
@@ -548,7 +548,7 @@ def baseline_mission(
     trim = auv.trim(rpm=mission.rpm)
     n0, e0, d0 = (float(v) for v in mission.waypoints.points[0])
     names = list(auv.state_names)
-    roles = _layout(auv.name)["state_roles"]
+    roles = plant_layout(auv.name)["state_roles"]
     x0 = np.array(trim.state, dtype=float)
     x0[names.index("x")], x0[names.index("y")] = n0, e0
     x0[roles["depth"]], x0[roles["heading"]] = d0, mission.heading
@@ -590,9 +590,9 @@ def guided_config(scenario: Any) -> dict[str, Any]:
     sample_time = getattr(scenario.channels[heading], "sample_time", None) or scenario.dt
     propeller: dict[str, Any] = {}
     if mission.leg_rpm is not None:  # the guidance sets the propeller leg by leg
-        from .vehicles.trim import _layout
+        from .vehicles.trim import plant_layout
 
-        k = _layout(name)["command_roles"]["propeller"]
+        k = plant_layout(name)["command_roles"]["propeller"]
         trim = float(np.asarray(scenario.trim.command, dtype=float)[k])
         propeller = {"propeller_input": k, "propeller_trim": trim}
     return {

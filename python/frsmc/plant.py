@@ -280,14 +280,14 @@ class LtiPlant:
     def to_config(self) -> dict[str, Any]:
         """The core's general-form ``plant`` section (``type = "lti"``; the nominal models
         are the channels')."""
-        from .scenario import _signal  # the one reader of reference and disturbance terms
+        from .scenario import signal_config  # the one reader of reference and disturbance terms
 
         return {
             "type": "lti",
             "a": self.A.tolist(),
             "b": self.B.tolist(),
             "disturbances": [
-                _signal(d, f"disturbances[{i}]") for i, d in enumerate(self.disturbances)
+                signal_config(d, f"disturbances[{i}]") for i, d in enumerate(self.disturbances)
             ],
         }
 

@@ -74,7 +74,7 @@ class SimulationResult:
         return reduce_frozen(self)
 
     @classmethod
-    def _from_native(cls, out: dict[str, Any], scenario: Scenario) -> SimulationResult:
+    def of_single_loop(cls, out: dict[str, Any], scenario: Scenario) -> SimulationResult:
         """The single loop's result: its one channel, named by its output."""
         from .metrics import output_unit
 

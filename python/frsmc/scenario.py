@@ -33,10 +33,10 @@ from .law import (
     as_switching,
     with_fuzzy_keywords,
 )
-from .plant import Plant
-from .schema import Row, Vocabulary, law_setting, setting, settings_of, user_error
+from .plant import LtiPlant, Plant
+from .schema import LAW, Row, Vocabulary, law_setting, setting, settings_of, user_error
 from .signals import Disturbance, Reference
-from .system import System
+from .system import RUN_DOCS, System
 from .tuner import FuzzyTuner
 
 __all__ = [
@@ -66,10 +66,18 @@ _CHOICES = {
 }
 
 
+def _keyword(f: Any) -> Any:
+    """``f`` (a dataclass field) made keyword-only: the run settings :class:`Scenario`
+    shares with :class:`System`, whose place in the positional order is System's."""
+    f.kw_only = True
+    return f
+
+
 @dataclass(frozen=True, init=True)
 class Scenario(System):
     """One closed-loop experiment: the single loop on an LTI plant, the one-channel
-    :class:`frsmc.System`.
+    :class:`frsmc.System`, made from the paper's flat keywords (:meth:`as_system` is the same
+    loop as a plain :class:`frsmc.System`: an :class:`frsmc.LtiPlant` and one channel).
 
     Parameters
     ----------
@@ -127,53 +135,59 @@ class Scenario(System):
     noise_std: Sequence[float] | None = law_setting("noise_std")
     quantization: Sequence[float] | None = law_setting("quantization")
     delay: int = law_setting("delay")
-    seed: int = setting(
-        "seed",
-        "simulation.seed",
-        0,
-        "Seed of the sensor noise (the same seed, the same noise, bit for bit).",
-        kind="natural",
+    seed: int = _keyword(setting("seed", "simulation.seed", 0, RUN_DOCS["seed"], kind="natural"))
+    dt: float = _keyword(setting("solver.dt", "simulation.dt", 1e-3, RUN_DOCS["dt"]))
+    t_final: float = _keyword(
+        setting("solver.t_final", "simulation.t_final", 60.0, RUN_DOCS["t_final"])
     )
-    dt: float = setting("solver.dt", "simulation.dt", 1e-3, "RK4 step (s).")
-    t_final: float = setting(
-        "solver.t_final", "simulation.t_final", 60.0, "Run length (s), a multiple of ``dt``."
+    divergence_bound: float = _keyword(
+        setting(
+            "solver.divergence_bound",
+            "simulation.divergence_bound",
+            1e6,
+            RUN_DOCS["divergence_bound"],
+        )
     )
-    divergence_bound: float = setting(
-        "solver.divergence_bound",
-        "simulation.divergence_bound",
-        1e6,
-        "A state beyond this magnitude stops the run with :class:`DivergenceError`.",
+    x0: Sequence[float] | None = _keyword(
+        setting("x0", "simulation.x0", None, "Initial state (zeros when omitted).")
     )
-    x0: Sequence[float] | None = setting(
-        "x0", "simulation.x0", None, "Initial state (zeros when omitted)."
+    record_every: int = _keyword(
+        setting("record.every", "simulation.record_every", 1, RUN_DOCS["record_every"])
     )
-    record_every: int = setting(
-        "record.every",
-        "simulation.record_every",
-        1,
-        "Decimation of the recorded series (metrics use every step).",
+    max_record_bytes: int = _keyword(
+        setting(
+            "record.max_bytes",
+            "simulation.max_record_bytes",
+            4 * 2**30,
+            RUN_DOCS["max_record_bytes"],
+        )
     )
-    max_record_bytes: int = setting(
-        "record.max_bytes",
-        "simulation.max_record_bytes",
-        4 * 2**30,
-        "A run whose records would need more memory than this is refused before it starts.",
+    settling_band: float = _keyword(
+        setting(
+            "metrics.settling_band",
+            "simulation.settling_band",
+            0.02,
+            RUN_DOCS["settling_band"],
+        )
     )
-    settling_band: float = setting(
-        "metrics.settling_band",
-        "simulation.settling_band",
-        0.02,
-        "Settling band as a fraction of the output's travel.",
-    )
-    name: str = "scenario"
+    name: str = _keyword(field(default="scenario"))
     state_names: tuple[str, ...] | None = None
     state_units: tuple[str, ...] | None = None
     input_name: str = "u"
     input_unit: str = ""
     output_name: str = "y"
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, str] = _keyword(field(default_factory=dict))
     sensors: Any = None
     estimator: Any = None
+    # The System's own fields, which the flat keywords make: read-only properties (below),
+    # built by as_system() when read; not arguments.
+    vehicle: Any = field(init=False, repr=False, compare=False)
+    trim: Any = field(init=False, repr=False, compare=False)
+    channels: Any = field(init=False, repr=False, compare=False)
+    rpm: Any = field(init=False, repr=False, compare=False)
+    delta_s: Any = field(init=False, repr=False, compare=False)
+    delta_r: Any = field(init=False, repr=False, compare=False)
+    guidance: Any = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.plant, Plant) and _coerce.is_state_space(self.plant):
@@ -359,7 +373,7 @@ class Scenario(System):
         """
         from .result import SimulationResult
 
-        return SimulationResult._from_native(out, self)
+        return SimulationResult.of_single_loop(out, self)
 
     def design_text(self) -> str:
         """The design as ``frsmc design`` prints it and ``frsmc run`` writes it."""
@@ -378,6 +392,102 @@ class Scenario(System):
         from .scenario_file import dumps_single_loop
 
         return dumps_single_loop(self)
+
+    def as_system(self) -> System:
+        """The same loop as a plain :class:`frsmc.System`: an :class:`frsmc.LtiPlant` (this
+        plant with its names, its disturbances) flown by one channel on every state, driving
+        its one input; run, it gives this scenario's run bit for bit
+        (``tests/test_system.py``).
+
+        Returns
+        -------
+        System
+
+        Raises
+        ------
+        ConfigError
+            Labels an :class:`frsmc.LtiPlant` refuses (a state's name given twice, an input
+            named as a state).
+        """
+        from .vehicles.linearize import VehiclePlant
+        from .vehicles.scenario import VehicleChannel
+
+        p, states = self.plant, tuple(self.state_names or ())
+        plant = LtiPlant(
+            p.A,
+            p.b,
+            p.c,
+            state_names=states,
+            input_names=(self.input_name,),
+            output_names=(self.output_name,),
+            A_nominal=p.A_nominal,
+            disturbances=self.disturbances,
+        )
+        block = VehiclePlant(
+            p.A,
+            p.b,
+            p.c,
+            A_nominal=p.A_nominal,
+            states=states,
+            input=self.input_name,
+            output=self.output_name,
+        )
+        law = {row.python: getattr(self, row.python) for row in SETTINGS if row.python in LAW}
+        law["lag"] = law.pop("actuator_lag")
+        channel = VehicleChannel(
+            block,
+            self.design,
+            self.reference,
+            gain=self.gain,
+            switching=self.switching,
+            name=self.output_name,
+            sensors=self.sensors,
+            estimator=self.estimator,
+            **law,
+        )
+        run = {
+            row.python: getattr(self, row.python)
+            for row in SETTINGS
+            if row.python not in LAW and row.python != "x0"
+        }
+        return System(
+            plant,
+            channels=(channel,),
+            x0=self.x0,
+            name=self.name,
+            sources=self.sources,
+            **run,
+        )
+
+    def export_controller(self, path: Any, *, force: bool = False) -> Any:
+        """Refused: the controller file (docs/deploy.md) is written for a vehicle's channels.
+
+        Raises
+        ------
+        ConfigError
+            ``scenario``: a single loop has no controller file.
+        """
+        raise ConfigError(
+            "scenario: the controller file is written for a vehicle scenario ([vehicle]); "
+            "this file is a single-loop scenario",
+            field="scenario",
+        )
+
+
+def _derived(name: str, doc: str) -> property:
+    """A :class:`System` field that a :class:`Scenario` makes from its flat keywords."""
+
+    def get(self: Scenario) -> Any:
+        return getattr(self.as_system(), name)
+
+    return property(get, doc=doc)
+
+
+Scenario.vehicle = _derived("vehicle", "The loop's plant as an :class:`frsmc.LtiPlant`.")  # type: ignore[assignment]
+Scenario.trim = _derived("trim", "The origin, the operating point of an LtiPlant.")  # type: ignore[assignment]
+Scenario.channels = _derived("channels", "The one channel (a VehicleChannel).")  # type: ignore[assignment]
+for _name in ("rpm", "delta_s", "delta_r", "guidance"):  # no vehicle, no mission
+    setattr(Scenario, _name, None)
 
 
 def check_choices(loop: Any, where: str = "") -> None:
@@ -450,7 +560,7 @@ def _check_angle_reference(s: Scenario) -> None:
 
 #: The rows of the vocabulary that are plain settings of a scenario.
 SETTINGS = settings_of(Scenario)
-_FIELDS = frozenset(f.name for f in dataclasses.fields(Scenario))
+_FIELDS = frozenset(f.name for f in dataclasses.fields(Scenario) if f.init)
 
 
 def _fold_old_keywords(kwargs: dict[str, Any], gain: Gain | None = None) -> dict[str, Any]:
@@ -596,7 +706,7 @@ def _depth(v: Any, limit: int) -> int:
     return 0
 
 
-def _signal(v: Any, path: str) -> dict[str, Any]:
+def signal_config(v: Any, path: str) -> dict[str, Any]:
     """The core configuration of a reference or disturbance term."""
     if isinstance(v, Part):
         return config_of(v, path)
@@ -661,8 +771,10 @@ def to_config(scenario: Scenario, *, trajectory: bool = True) -> dict[str, Any]:
             "gain": config_of(s.gain, "gain"),
             "switching": config_of(s.switching, "switching"),
         },
-        "reference": _signal(s.reference, "reference"),
-        "disturbances": [_signal(d, f"disturbances[{i}]") for i, d in enumerate(s.disturbances)],
+        "reference": signal_config(s.reference, "reference"),
+        "disturbances": [
+            signal_config(d, f"disturbances[{i}]") for i, d in enumerate(s.disturbances)
+        ],
         "record": {"trajectory": bool(trajectory)},
     }
     for row in SETTINGS:

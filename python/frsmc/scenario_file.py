@@ -19,15 +19,13 @@ Example
 from __future__ import annotations
 
 import dataclasses
-import json
-import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _frsmc
+from . import _frsmc, _toml
 from ._format import show
 from ._parts import Part, by_toml_type, field_kind, toml_type
 from ._toml import MAX_FILE_BYTES, MAX_KEY_PARTS, parse_toml
@@ -234,14 +232,14 @@ def scenario_from_dict(
 
 
 def _build(data: Mapping[str, Any]) -> Scenario:
-    root = _table(data, "")
-    _check_keys(root, "", SCHEMA[""])
+    root = _toml.table(data, "")
+    _toml.check_keys(root, "", SCHEMA[""])
     for required in ("plant", "design", "reference"):
         if required not in root:
             raise ConfigError(f"{required}: the [{required}] table is required", field=required)
 
-    plant_t = _table(root["plant"], "plant")
-    _check_keys(plant_t, "plant", SCHEMA["plant"])
+    plant_t = _toml.table(root["plant"], "plant")
+    _toml.check_keys(plant_t, "plant", SCHEMA["plant"])
     plant = _plant(plant_t)
     labels = _labels(plant_t, plant.n)
 
@@ -249,19 +247,19 @@ def _build(data: Mapping[str, Any]) -> Scenario:
     fields: dict[str, Any] = {"plant": plant, **labels, **channel_law(root, "", plant, labels)}
     fields["disturbances"] = disturbances(root, labels)
     if "simulation" in root:
-        sim = _table(root["simulation"], "simulation")
-        _check_keys(sim, "simulation", SCHEMA["simulation"])
+        sim = _toml.table(root["simulation"], "simulation")
+        _toml.check_keys(sim, "simulation", SCHEMA["simulation"])
         for row in SETTINGS:
             table, key = row.toml.split(".", 1)
             if table == "simulation" and key in sim:
-                fields[row.python] = _setting(row.kind, sim[key], row.toml)
+                fields[row.python] = _toml.file_setting(row.kind, sim[key], row.toml)
     if "name" in root:
-        fields["name"] = _string(root["name"], "name")
+        fields["name"] = _toml.string(root["name"], "name")
     if "description" in root:
-        _string(root["description"], "description")
+        _toml.string(root["description"], "description")
     if "sources" in root:
-        src = _table(root["sources"], "sources")
-        fields["sources"] = {str(k): _string(v, f"sources.{k}") for k, v in src.items()}
+        src = _toml.table(root["sources"], "sources")
+        fields["sources"] = {str(k): _toml.string(v, f"sources.{k}") for k, v in src.items()}
     return Scenario(**fields)
 
 
@@ -285,7 +283,7 @@ def disturbance_lines(terms: Any) -> list[str]:
     lines: list[str] = []
     for d in terms:
         lines += ["", "[[disturbances]]"]
-        lines += [f"{_key(k)} = {_toml(v)}" for k, v in _part_table(d).items()]
+        lines += _toml.assignments(part_table(d))
     return lines
 
 
@@ -329,48 +327,34 @@ def channel_law(
         ``switching`` when given, and the settings given.
     """
     kw: dict[str, Any] = {
-        "design": _design(_table(t["design"], f"{prefix}design"), plant, f"{prefix}design")
+        "design": _design(_toml.table(t["design"], f"{prefix}design"), plant, f"{prefix}design")
     }
     kw["reference"] = _variant(t["reference"], f"{prefix}reference", "reference", labels)
     kw.update(_controller(t, prefix))
     for table in LAW_TABLES[1:]:  # [controller]'s keys: checked by _controller
         if table in t:
-            _check_keys(_table(t[table], f"{prefix}{table}"), f"{prefix}{table}", SCHEMA[table])
+            _toml.check_keys(
+                _toml.table(t[table], f"{prefix}{table}"), f"{prefix}{table}", SCHEMA[table]
+            )
     for row in LAW_ROWS:
         table, key = row.toml.split(".", 1)
         if table in t and key in t[table]:
             path = f"{prefix}{row.toml}"
-            kw[field(row, path)] = _setting(row.kind, t[table][key], path)
+            kw[field(row, path)] = _toml.file_setting(row.kind, t[table][key], path)
     return kw
-
-
-def _setting(kind: str, v: Any, path: str) -> Any:
-    if kind in ("real", "optional_real"):
-        return _number(v, path)
-    if kind in ("count", "natural"):  # its range is checked once, where every scenario is
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise ConfigError(f"{path}: expected a whole number, got {show(v)}", field=path)
-        return v
-    if kind == "flag":
-        if not isinstance(v, bool):
-            raise ConfigError(f"{path}: expected true or false, got {show(v)}", field=path)
-        return v
-    if kind == "optional_vector":
-        return tuple(_vector(v, path))
-    if kind in ("text", "optional_text"):
-        return _string(v, path)
-    raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 
 def _plant(t: Mapping[str, Any]) -> Plant:
     for key in ("A", "b", "c"):
         if key not in t:
             raise ConfigError(f"plant.{key}: required", field=f"plant.{key}")
-    A = _matrix(t["A"], "plant.A")
-    b = _vector(t["b"], "plant.b")
-    c = _vector(t["c"], "plant.c")
-    nominal = {"A_nominal": _matrix(t["A_nominal"], "plant.A_nominal")} if "A_nominal" in t else {}
-    with _prefix("plant"):
+    A = _toml.matrix(t["A"], "plant.A")
+    b = _toml.vector(t["b"], "plant.b")
+    c = _toml.vector(t["c"], "plant.c")
+    nominal = (
+        {"A_nominal": _toml.matrix(t["A_nominal"], "plant.A_nominal")} if "A_nominal" in t else {}
+    )
+    with _toml.section_errors("plant"):
         return Plant(A, b, c, **nominal)
 
 
@@ -378,7 +362,7 @@ def _labels(t: Mapping[str, Any], n: int) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key in ("state_names", "state_units"):
         if key in t:
-            names = _string_list(t[key], f"plant.{key}")
+            names = _toml.string_list(t[key], f"plant.{key}")
             if len(names) != n:
                 raise ConfigError(
                     f"plant.{key}: expected {n} names (one per state), got {len(names)}: "
@@ -388,7 +372,7 @@ def _labels(t: Mapping[str, Any], n: int) -> dict[str, Any]:
             out[key] = tuple(names)
     for key in ("input_name", "input_unit", "output_name"):
         if key in t:
-            out[key] = _string(t[key], f"plant.{key}")
+            out[key] = _toml.string(t[key], f"plant.{key}")
     return out
 
 
@@ -405,7 +389,7 @@ def _design(t: Mapping[str, Any], plant: Plant, path: str = "design") -> Any:
     ``path.<key>`` (``design.zeta``, ``channels[1].design.zeta``)."""
     method: str | None
     if "method" in t:
-        method = _choice(t["method"], f"{path}.method", tuple(_DESIGN_KEYS))
+        method = _toml.choice(t["method"], f"{path}.method", tuple(_DESIGN_KEYS))
     else:
         method = next((m for key, m in _METHOD_BY_KEY if key in t), None)
         if method is None:
@@ -414,21 +398,24 @@ def _design(t: Mapping[str, Any], plant: Plant, path: str = "design") -> Any:
                 "(poles) or 'explicit' (g, lambda); got none of zeta, wn, poles, g",
                 field=path,
             )
-    _check_keys(t, path, SCHEMA[f"design.{method}"], note=f"method = {method!r}")
+    _toml.check_keys(t, path, SCHEMA[f"design.{method}"], note=f"method = {method!r}")
     A, b, c = plant.A_nominal, plant.b, plant.c
-    with _prefix(path):
+    with _toml.section_errors(path):
         if method == "root_locus":
-            kw = {key: _number(_need(t, key, path), f"{path}.{key}") for key in ("zeta", "wn")}
+            kw = {
+                key: _toml.number(_toml.need(t, key, path), f"{path}.{key}")
+                for key in ("zeta", "wn")
+            }
             if "far_factor" in t:
-                kw["far_factor"] = _number(t["far_factor"], f"{path}.far_factor")
+                kw["far_factor"] = _toml.number(t["far_factor"], f"{path}.far_factor")
             return root_locus_design(A, b, c, **kw)
         if method == "place":
-            return place_surface(A, b, c, _poles(_need(t, "poles", path), f"{path}.poles"))
+            return place_surface(A, b, c, _poles(_toml.need(t, "poles", path), f"{path}.poles"))
         if method == "classic":
-            return classic_surface(A, b, _poles(_need(t, "poles", path), f"{path}.poles"))
-        g = _vector(_need(t, "g", path), f"{path}.g")
-        lam = _number(_need(t, "lambda", path), f"{path}.lambda")
-        kind = _choice(t.get("kind", "integral"), f"{path}.kind", ("integral", "classic"))
+            return classic_surface(A, b, _poles(_toml.need(t, "poles", path), f"{path}.poles"))
+        g = _toml.vector(_toml.need(t, "g", path), f"{path}.g")
+        lam = _toml.number(_toml.need(t, "lambda", path), f"{path}.lambda")
+        kind = _toml.choice(t.get("kind", "integral"), f"{path}.kind", ("integral", "classic"))
         if g.shape != (plant.n,):
             raise ConfigError(
                 f"{path}.g: expected {plant.n} values (one per state), got {g.size}",
@@ -442,14 +429,14 @@ def _controller(root: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     ``prefix`` is the path of ``root`` with its dot (``"channels[0]."``; empty at the top)."""
     out: dict[str, Any] = {}
     c = f"{prefix}controller"
-    ctl = _table(root.get("controller", {}), c)
-    _check_keys(ctl, c, SCHEMA["controller"])
-    gain_t = dict(_table(ctl.get("gain", {"type": "fuzzy"}), f"{c}.gain"))
+    ctl = _toml.table(root.get("controller", {}), c)
+    _toml.check_keys(ctl, c, SCHEMA["controller"])
+    gain_t = dict(_toml.table(ctl.get("gain", {"type": "fuzzy"}), f"{c}.gain"))
     gain_t.setdefault("type", "fuzzy")
     gain = _variant(gain_t, f"{c}.gain", "controller.gain", {})
     if isinstance(gain, FuzzyGain):
-        tuner_t = _table(root.get("tuner", {}), f"{prefix}tuner")
-        _check_keys(tuner_t, f"{prefix}tuner", SCHEMA["tuner"])
+        tuner_t = _toml.table(root.get("tuner", {}), f"{prefix}tuner")
+        _toml.check_keys(tuner_t, f"{prefix}tuner", SCHEMA["tuner"])
         gain = dataclasses.replace(gain, tuner=_tuner(tuner_t, f"{prefix}tuner"))
     elif "tuner" in root:
         raise ConfigError(
@@ -457,7 +444,7 @@ def _controller(root: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
             field=f"{prefix}tuner",
         )
     out["gain"] = gain
-    switching = _choice(
+    switching = _toml.choice(
         ctl.get("switching", "saturation"), f"{c}.switching", ("saturation", "sign")
     )
     if switching == "sign":
@@ -469,7 +456,7 @@ def _controller(root: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
             )
         out["switching"] = Sign()
     elif "boundary_layer" in ctl:
-        out["switching"] = BoundaryLayer(_number(ctl["boundary_layer"], f"{c}.boundary_layer"))
+        out["switching"] = BoundaryLayer(_toml.number(ctl["boundary_layer"], f"{c}.boundary_layer"))
     return out
 
 
@@ -478,15 +465,15 @@ def _tuner(t: Mapping[str, Any], where: str = "tuner") -> FuzzyTuner:
     for key, value in t.items():
         path = f"{where}.{key}"
         if key == "defuzzifier":
-            kw[key] = _choice(value, path, ("center_average", "centroid"))
+            kw[key] = _toml.choice(value, path, ("center_average", "centroid"))
         elif key in ("g_sets", "dg_sets", "dk_sets"):
-            kw[key] = _matrix(value, path)
+            kw[key] = _toml.matrix(value, path)
         elif key in ("g_universe", "dg_universe", "dk_universe"):
-            kw[key] = tuple(_vector(value, path))
+            kw[key] = tuple(_toml.vector(value, path))
         elif key == "rules":
             kw[key] = _int_matrix(value, path)
         else:
-            kw[key] = _number(value, path)
+            kw[key] = _toml.number(value, path)
     return FuzzyTuner(**kw)
 
 
@@ -502,10 +489,10 @@ def _variant(value: Any, path: str, schema: str, labels: Mapping[str, Any]) -> A
     """One variant of a tagged enum (a reference, disturbance, profile or gain) from its table:
     the ``type`` key picks the class (among ``_VARIANTS[schema]``), whose fields are the other
     keys."""
-    t = _table(value, path)
+    t = _toml.table(value, path)
     tags = by_toml_type(_VARIANTS[schema])
-    cls = tags[_choice(_need(t, "type", path), f"{path}.type", tuple(tags))]
-    _check_keys(t, path, SCHEMA[f"{schema}.{toml_type(cls)}"], note=f"type = {t['type']!r}")
+    cls = tags[_toml.choice(_toml.need(t, "type", path), f"{path}.type", tuple(tags))]
+    _toml.check_keys(t, path, SCHEMA[f"{schema}.{toml_type(cls)}"], note=f"type = {t['type']!r}")
     kwargs: dict[str, Any] = {}
     for f in dataclasses.fields(cls):  # type: ignore[arg-type]
         kind = field_kind(f)
@@ -518,9 +505,9 @@ def _variant(value: Any, path: str, schema: str, labels: Mapping[str, Any]) -> A
             continue
         v = t[f.name]
         if kind in ("real", "optional_real"):
-            kwargs[f.name] = _number(v, key)
+            kwargs[f.name] = _toml.number(v, key)
         elif kind in ("vector", "optional_vector"):
-            kwargs[f.name] = _vector(v, key).tolist()
+            kwargs[f.name] = _toml.vector(v, key).tolist()
         elif kind == "index":
             kwargs[f.name] = _state_index(v, key, labels)
         elif kind == "flag":
@@ -592,7 +579,7 @@ def dumps_single_loop(scenario: Scenario) -> str:
     gain = {"type": toml_type(type(s.gain))}
     for f in dataclasses.fields(s.gain):
         if field_kind(f) != "tuner":
-            gain[f.name] = _plain(getattr(s.gain, f.name))
+            gain[f.name] = _toml.plain(getattr(s.gain, f.name))
     settings: dict[str, dict[str, Any]] = {
         "controller": controller,
         "actuator": {},
@@ -603,25 +590,25 @@ def dumps_single_loop(scenario: Scenario) -> str:
         v = getattr(s, row.python)
         if v is not None and not (type(v) is type(row.default) and v == row.default):
             table, key = row.toml.split(".", 1)
-            settings[table][key] = _plain(v)
+            settings[table][key] = _toml.plain(v)
     tables.append(("controller", settings["controller"]))
     tables.append(("controller.gain", gain))
     if isinstance(s.gain, FuzzyGain):
-        tuner = _plain(s.gain.tuner.to_config())
+        tuner = _toml.plain(s.gain.tuner.to_config())
         default = FuzzyTuner().to_config()
         changed = {k: v for k, v in tuner.items() if v != default[k]}
         if changed:
             tables.append(("tuner", changed))
-    tables.append(("reference", _part_table(s.reference)))
+    tables.append(("reference", part_table(s.reference)))
     for table in ("actuator", "sensor", "simulation"):
         if settings[table]:
             tables.append((table, settings[table]))
     if s.sources:
         tables.append(("sources", {str(k): str(v) for k, v in s.sources.items()}))
     lines = ["# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md)."]
-    lines += [f"{k} = {_toml(v)}" for k, v in top.items()]
+    lines += [f"{k} = {_toml.toml_value(v)}" for k, v in top.items()]
     for name, body in tables:
-        lines += ["", f"[{name}]"] + [f"{_key(k)} = {_toml(v)}" for k, v in body.items()]
+        lines += ["", f"[{name}]", *_toml.assignments(body)]
     lines += disturbance_lines(s.disturbances)
     return "\n".join(lines) + "\n"
 
@@ -656,14 +643,14 @@ def _design_table(s: Scenario) -> dict[str, Any]:
             "far_factor": steps.far_factor,
         }
     if isinstance(steps, PlaceSteps):
-        return {"method": "place", "poles": _plain(steps.requested_poles)}
+        return {"method": "place", "poles": _toml.plain(steps.requested_poles)}
     if isinstance(steps, ClassicSteps):
-        return {"method": "classic", "poles": _plain(steps.requested_poles)}
+        return {"method": "classic", "poles": _toml.plain(steps.requested_poles)}
     cfg = to_config(s)["surface"]
     return {"method": "explicit", "g": cfg["g"], "lambda": cfg["lambda"], "kind": cfg["kind"]}
 
 
-def _part_table(part: Any) -> dict[str, Any]:
+def part_table(part: Any) -> dict[str, Any]:
     if not isinstance(part, (Part, ReferenceModel)):
         raise ConfigError(
             f"scenario: only frsmc's own references and disturbances can be written to a "
@@ -675,135 +662,11 @@ def _part_table(part: Any) -> dict[str, Any]:
         v = getattr(part, f.name)
         if v is None:
             continue
-        out[f.name] = _part_table(v) if isinstance(v, Part) else _plain(v)
+        out[f.name] = part_table(v) if isinstance(v, Part) else _toml.plain(v)
     return out
 
 
-def _plain(v: Any) -> Any:
-    if isinstance(v, np.ndarray):
-        return [_plain(x) for x in v.tolist()] if v.dtype.kind != "c" else [_plain(x) for x in v]
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    if isinstance(v, Mapping):
-        return {k: _plain(x) for k, x in v.items()}
-    if isinstance(v, (complex, np.complexfloating)):
-        z = complex(v)
-        return [z.real, z.imag] if z.imag else z.real
-    if isinstance(v, (bool, np.bool_)):
-        return bool(v)
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        return float(v)
-    return v
-
-
-def _key(k: str) -> str:
-    return k if k and all(ch.isalnum() or ch in "_-" for ch in k) else json.dumps(k)
-
-
-def _toml(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
-    if isinstance(v, Mapping):
-        return "{ " + ", ".join(f"{_key(k)} = {_toml(x)}" for k, x in v.items()) + " }"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")  # pragma: no cover
-
-
-# ---------------------------------------------------------------- typed getters
-
-
-def _table(value: Any, path: str) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        where = path or "the file"
-        raise ConfigError(f"{where}: expected a table, got {show(value)}", field=path or "file")
-    return value
-
-
-def _check_keys(t: Mapping[str, Any], path: str, allowed: frozenset[str], note: str = "") -> None:
-    unknown = sorted(set(t) - allowed)
-    if unknown:
-        names = [f"{path}.{k}" if path else k for k in unknown]
-        extra = f" with {note}" if note else ""
-        raise ConfigError(
-            f"{names[0]}: unknown key{'s' if len(names) > 1 else ''} {', '.join(names)}"
-            f"{extra}; allowed in [{path or 'top level'}]: {', '.join(sorted(allowed))}",
-            field=names[0],
-        )
-
-
-def _need(t: Mapping[str, Any], key: str, path: str) -> Any:
-    if key not in t:
-        full = f"{path}.{key}" if path else key
-        raise ConfigError(f"{full}: required", field=full)
-    return t[key]
-
-
-def _number(v: Any, path: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ConfigError(f"{path}: expected a number, got {show(v)}", field=path)
-    return float(v)
-
-
-def _string(v: Any, path: str) -> str:
-    if not isinstance(v, str):
-        raise ConfigError(f"{path}: expected a string, got {show(v)}", field=path)
-    return v
-
-
-def _string_list(v: Any, path: str) -> list[str]:
-    if not isinstance(v, list) or not all(isinstance(s, str) for s in v):
-        raise ConfigError(f"{path}: expected an array of strings, got {show(v)}", field=path)
-    return list(v)
-
-
-def _choice(v: Any, path: str, options: tuple[str, ...]) -> str:
-    if not isinstance(v, str) or v not in options:
-        raise ConfigError(
-            f"{path}: expected one of {', '.join(map(repr, options))}, got {show(v)}", field=path
-        )
-    return v
-
-
-def _vector(v: Any, path: str) -> np.ndarray:
-    if not isinstance(v, list) or not v:
-        raise ConfigError(
-            f"{path}: expected a non-empty array of numbers, got {show(v)}", field=path
-        )
-    for i, x in enumerate(v):
-        if not math.isfinite(_number(x, f"{path}[{i}]")):
-            raise ConfigError(
-                f"{path}[{i}]: must be a finite number, got {show(x)}", field=f"{path}[{i}]"
-            )
-    return np.array(v, dtype=float)
-
-
-def _matrix(v: Any, path: str) -> np.ndarray:
-    if not isinstance(v, list) or not v or not all(isinstance(row, list) for row in v):
-        raise ConfigError(
-            f"{path}: expected an array of rows (arrays of numbers), got {show(v)}", field=path
-        )
-    rows = [_vector(row, f"{path}[{i}]") for i, row in enumerate(v)]
-    width = rows[0].size
-    for i, row in enumerate(rows):
-        if row.size != width:
-            raise ConfigError(
-                f"{path}[{i}]: expected {width} values like row 0, got {row.size}",
-                field=f"{path}[{i}]",
-            )
-    return np.array(rows)
+# ---------------------------------------------------------------- typed getters (and _toml's)
 
 
 def _int_matrix(v: Any, path: str) -> tuple[tuple[int, ...], ...]:
@@ -841,9 +704,9 @@ def _poles(v: Any, path: str) -> np.ndarray:
         elif isinstance(p, list):
             if len(p) != 2:
                 raise ConfigError(f"{item}: expected [re, im], got {show(p)}", field=item)
-            out.append(complex(_number(p[0], f"{item}[0]"), _number(p[1], f"{item}[1]")))
+            out.append(complex(_toml.number(p[0], f"{item}[0]"), _toml.number(p[1], f"{item}[1]")))
         else:
-            out.append(complex(_number(p, item)))
+            out.append(complex(_toml.number(p, item)))
     return np.array(out, dtype=complex)
 
 
@@ -861,27 +724,3 @@ def _state_index(v: Any, path: str, labels: Mapping[str, Any]) -> int:
             field=path,
         )
     return v
-
-
-class _prefix:
-    """Prefix a section to the field of the ConfigErrors raised inside (``zeta`` ->
-    ``design.zeta``): the design functions and :class:`Plant` name their own arguments."""
-
-    def __init__(self, section: str) -> None:
-        self.section = section
-
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, tp: Any, exc: Any, tb: Any) -> None:
-        if isinstance(exc, ConfigError):
-            field = exc.field or ""
-            if field.startswith(self.section + ".") or field == self.section:
-                return
-            new = f"{self.section}.{field}" if field else self.section
-            message = str(exc)
-            if field and message.startswith(field):
-                message = self.section + "." + message
-            else:
-                message = f"{self.section}: {message}"
-            raise type(exc)(message, field=new) from None

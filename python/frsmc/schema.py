@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import inspect
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -298,7 +299,12 @@ def settings_of(cls: type) -> tuple[Row, ...]:
     tuple of Row
     """
     out = []
-    for f in dataclasses.fields(cls):
+    # in the order the class declares them (a subclass redeclaring its base's settings, as
+    # frsmc.Scenario does System's, lists them where it writes them)
+    own = list(inspect.get_annotations(cls))
+    fields = dataclasses.fields(cls)
+    ordered = sorted(fields, key=lambda f: own.index(f.name) if f.name in own else len(own))
+    for f in ordered:
         if not f.metadata.get("setting"):
             continue
         kind = f.metadata.get("kind") or _KINDS[str(f.type)]

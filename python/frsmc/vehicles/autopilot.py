@@ -23,9 +23,9 @@ from .model import (
     STATE_NAMES,
     STATE_UNITS,
     VehicleModel,
-    _is_finite,
+    finite_real,
 )
-from .run import _NO_BOUND, Steps, Table, _profile, _roles
+from .run import NO_BOUND, Steps, Table, command_profile, roles_of
 
 __all__ = ["BaselineAutopilot", "AutopilotRun", "fly", "GAIN_UNITS", "SIGNAL_UNITS", "STEPPINGS"]
 
@@ -161,7 +161,7 @@ class BaselineAutopilot:
                 )
             if isinstance(value, (bool, np.bool_)):
                 raise ConfigError(f"{name}: must be a number, got {value!r}", field=name)
-            config[_CHANNEL_OF[name]][name] = _is_finite(name, value)
+            config[_CHANNEL_OF[name]][name] = finite_real(name, value)
         try:
             _frsmc.check_baseline_config(config)
         except ConfigError as exc:
@@ -417,16 +417,16 @@ def fly(
         raise ConfigError(
             f"stepping: must be one of {', '.join(STEPPINGS)}, got {stepping!r}", field="stepping"
         )
-    t_s = _is_finite("sample_time", sample_time)
-    h = (0.5 * t_s if stepping == "rk4" else t_s) if dt is None else _is_finite("dt", dt)
+    t_s = finite_real("sample_time", sample_time)
+    h = (0.5 * t_s if stepping == "rk4" else t_s) if dt is None else finite_real("dt", dt)
     # Recorded at the samples: every record_every-th sample is every (record_every * T/h)-th
     # integration step (a T that h does not divide is refused by the core, naming dt).
     per_sample = max(1, round(t_s / h)) if h > 0 else 1
     every = _coerce.count(record_every, "record_every")
     gains = autopilot.to_config()
-    roles = _roles(vehicle)
+    roles = roles_of(vehicle)
     profiles: list[dict[str, Any] | None] = [None] * len(vehicle.command_names)
-    profiles[roles["propeller"]] = _profile("rpm", rpm)
+    profiles[roles["propeller"]] = command_profile("rpm", rpm)
     # The other commands than the fins and the propeller (the NPS AUV II's bow planes) at 0.
     for k in range(len(profiles)):
         if k not in (roles["rudder"], roles["stern_plane"], roles["propeller"]):
@@ -436,13 +436,13 @@ def fly(
         "channels": [
             {
                 "kind": "baseline_heading",
-                "setpoint": _is_finite("psi_ref", psi_ref),
+                "setpoint": finite_real("psi_ref", psi_ref),
                 "sample_time": t_s,
                 "gains": gains["heading"],
             },
             {
                 "kind": "baseline_depth",
-                "setpoint": _is_finite("z_ref", z_ref),
+                "setpoint": finite_real("z_ref", z_ref),
                 "sample_time": t_s,
                 "gains": gains["depth"],
             },
@@ -450,9 +450,9 @@ def fly(
         "profiles": profiles,
         "solver": {
             "dt": h,
-            "t_final": _is_finite("t_final", t_final),
+            "t_final": finite_real("t_final", t_final),
             "stepping": stepping,
-            "divergence_bound": _NO_BOUND,
+            "divergence_bound": NO_BOUND,
         },
         "record": {"every": every * per_sample, "last": True},
     }

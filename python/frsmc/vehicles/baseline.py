@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from .autopilot import BaselineAutopilot
-from .model import VehicleModel, _is_finite
+from .model import VehicleModel, finite_real
 from .trim import Trim
 
 if TYPE_CHECKING:
@@ -158,8 +158,8 @@ class BaselineChannel:
         out = {
             "kind": f"baseline_{self.kind}",
             "gains": self.autopilot.to_config()[self.kind],
-            "setpoint": _is_finite(f"{where}.setpoint", self.setpoint),
-            "sample_time": _is_finite(f"{where}.sample_time", self.sample_time),
+            "setpoint": finite_real(f"{where}.setpoint", self.setpoint),
+            "sample_time": finite_real(f"{where}.sample_time", self.sample_time),
         }
         return out | self._estimation_config(where, trim.vehicle)
 
@@ -177,7 +177,7 @@ class BaselineChannel:
             return {}
         from .. import _coerce
         from ..estimators import estimator_config
-        from .scenario import _state_index
+        from .scenario import state_index
 
         block = self._block(where)
         a = _coerce.array(block.A_nominal, f"{where}.plant.A", ndim=2)
@@ -185,7 +185,7 @@ class BaselineChannel:
         c = _coerce.array(block.c, f"{where}.plant.c", ndim=1)
         states = tuple(map(str, block.states))
         return {
-            "states": [_state_index(s, f"{where}.plant.states", vehicle) for s in states],
+            "states": [state_index(s, f"{where}.plant.states", vehicle) for s in states],
             "nominal": {"a": a.tolist(), "b": b.tolist(), "c": c.tolist()},
             "estimator": estimator_config(
                 "raw" if self.estimator is None else self.estimator,

@@ -27,7 +27,7 @@ from .linearize import Linearization, VehiclePlant, diving_states, linearize
 from .model import Remus100, VehicleModel
 from .scenario import VehicleChannel, VehicleScenario
 from .schedule import schedule_surfaces
-from .trim import Trim, _layout
+from .trim import Trim, plant_layout
 
 __all__ = [
     "Manoeuvre",
@@ -268,7 +268,7 @@ NPS_AUV2_DEPTH_DESIGN = ChannelDesign(
 )
 
 
-def _channel_design(value: Any, name: str) -> ChannelDesign:
+def channel_design(value: Any, name: str) -> ChannelDesign:
     if isinstance(value, ChannelDesign):
         return value
     raise ConfigError(
@@ -446,8 +446,8 @@ def design_autopilot(
             f"vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got {type(vehicle).__name__}",
             field="vehicle",
         )
-    hd = _channel_design(heading, "heading")
-    dd = _channel_design(depth, "depth")
+    hd = channel_design(heading, "heading")
+    dd = channel_design(depth, "depth")
     if hd.block is not None:
         raise ConfigError(
             f"heading.block: the heading channel has one block (v, r, psi); block is the depth "
@@ -488,7 +488,7 @@ def design_autopilot(
     if shape:
         # as asked where the fins can fly it (the reference manoeuvre), else as fast as they can
         hd, dd, t_final = shape_to_fins(design_vehicle, trim, lin, manoeuvre, hd, dd, x0=x0, dt=T)
-    roles = _layout(flying.name)["state_roles"]
+    roles = plant_layout(flying.name)["state_roles"]
     _PSI, _Z = roles["heading"], roles["depth"]  # noqa: N806 (indices, as constants read)
     # The channels work in deviations from the trim: the reference models start at the
     # deviation of the start and go to the deviation of the set point.
@@ -565,7 +565,7 @@ def _mission_autopilot(
         start="trim",
     )
     scenario = design_autopilot(vehicle, trim, start, **design)
-    roles = _layout(scenario.vehicle.name)["state_roles"]
+    roles = plant_layout(scenario.vehicle.name)["state_roles"]
     names = list(scenario.vehicle.state_names)
     x0 = np.array(scenario.x0, dtype=float)
     x0[names.index("x")], x0[names.index("y")] = n0, e0

@@ -45,7 +45,7 @@ from ..errors import ConfigError, DesignError, FrsmcWarning
 from ..signals import ReferenceModel
 from .linearize import Linearization, linearize
 from .model import VehicleModel
-from .trim import Trim, _layout
+from .trim import Trim, plant_layout
 
 if TYPE_CHECKING:
     from .design_autopilot import ChannelDesign, Manoeuvre
@@ -233,7 +233,7 @@ def _peaks(ref: ReferenceModel) -> tuple[float, float, float]:
 
 
 def _fin_left(vehicle: VehicleModel, trim: Trim, role: str) -> float:
-    i = _layout(vehicle.name)["command_roles"][role]
+    i = plant_layout(vehicle.name)["command_roles"][role]
     return float(vehicle.limits[i]) - abs(float(trim.command[i]))
 
 
@@ -275,7 +275,7 @@ def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[floa
     if block is not None and block != "q-theta-z":
         return _heave_capacity(lin, block)
     idx = {n: i for i, n in enumerate(lin.state_names)}
-    roles = _layout(lin.vehicle.name)
+    roles = plant_layout(lin.vehicle.name)
     fin_state = roles["actuators"][roles["command_roles"]["stern_plane"]]
     rows = [idx["u"], idx["w"], idx["q"], idx["z"]]
     cols = [idx["u"], idx["w"], idx["theta"], fin_state]
@@ -438,7 +438,7 @@ def check_manoeuvre(
     -------
     Feasibility
     """
-    roles = _layout(vehicle.name)["state_roles"]
+    roles = plant_layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
     d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, depth.block)
     h_rate, h_accel = _steering_capacity(lin)
@@ -547,7 +547,7 @@ def feasibility(
         HEADING_DESIGN,
         REFERENCE_MANOEUVRE,
         Manoeuvre,
-        _channel_design,
+        channel_design,
     )
     from .model import Remus100
 
@@ -560,8 +560,8 @@ def feasibility(
     share = _coerce.positive(fin_share, "fin_share")
     if share > 1.0:
         raise ConfigError(f"fin_share: must be in (0, 1], got {fin_share!r}", field="fin_share")
-    hd = _channel_design(HEADING_DESIGN if heading is None else heading, "heading")
-    dd = _channel_design(DEPTH_DESIGN if depth is None else depth, "depth")
+    hd = channel_design(HEADING_DESIGN if heading is None else heading, "heading")
+    dd = channel_design(DEPTH_DESIGN if depth is None else depth, "depth")
     T = _coerce.positive(sample_time, "sample_time")
     v = Remus100() if vehicle is None else vehicle
     if not isinstance(v, VehicleModel):

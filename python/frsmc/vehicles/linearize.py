@@ -15,7 +15,7 @@ from .._pickle import reduce_frozen
 from ..errors import ConfigError, FrsmcWarning
 from ..plant import Plant
 from .model import VehicleModel
-from .trim import Trim, _layout
+from .trim import Trim, plant_layout
 
 __all__ = ["Linearization", "VehiclePlant", "linearize", "slow_zeros", "design_check"]
 
@@ -326,7 +326,7 @@ def linearize(vehicle: VehicleModel, trim: Trim, *, step: float = 1e-2) -> Linea
     nx, nu = x0.size, u0.size
     state_scale = [_SCALE_BY_UNIT[vehicle.state_units[k]] for k in vehicle.state_names]
     command_scale = [_SCALE_BY_UNIT[vehicle.command_units[k]] for k in vehicle.command_names]
-    actuators = list(_layout(vehicle.name)["actuators"])
+    actuators = list(plant_layout(vehicle.name)["actuators"])
     # One batch of derivative evaluations for every column and step size.
     xs, us, meta = [], [], []
     for j in range(nx + nu):

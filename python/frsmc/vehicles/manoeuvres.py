@@ -14,8 +14,8 @@ import numpy as np
 
 from .._pickle import reduce_frozen
 from ..errors import ConfigError
-from .model import STATE_NAMES, VehicleModel, _is_finite
-from .run import VehicleRun, _roles, run_open_loop
+from .model import STATE_NAMES, VehicleModel, finite_real
+from .run import VehicleRun, roles_of, run_open_loop
 from .trim import Trim
 
 __all__ = [
@@ -211,15 +211,15 @@ def _start(vehicle: VehicleModel, rpm: float | None) -> tuple[Trim, float]:
             f"vehicle: must be a vehicle model (Remus100, NpsAuv2), got {type(vehicle).__name__}",
             field="vehicle",
         )
-    limit = float(vehicle.limits[_roles(vehicle)["propeller"]])
-    rpm = limit if rpm is None else _is_finite("rpm", rpm)
+    limit = float(vehicle.limits[roles_of(vehicle)["propeller"]])
+    rpm = limit if rpm is None else finite_real("rpm", rpm)
     return vehicle.trim(rpm=rpm), rpm
 
 
 def _held(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
     """The trim's commands for every input but the rudder and the propeller (the stern plane,
     the NPS AUV II's bow planes), as ``run_open_loop``'s keywords."""
-    roles = _roles(vehicle)
+    roles = roles_of(vehicle)
     names = vehicle.command_names
     others = {
         names[k]: float(trim.command[k])
@@ -230,7 +230,7 @@ def _held(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
 
 
 def _rudder_limit(vehicle: VehicleModel) -> float:
-    return float(vehicle.limits[_roles(vehicle)["rudder"]])
+    return float(vehicle.limits[roles_of(vehicle)["rudder"]])
 
 
 def turning_circle(
@@ -267,7 +267,7 @@ def turning_circle(
         Bad settings (a rudder beyond its limit, ...).
     """
     trim, rpm = _start(vehicle, rpm)
-    rudder = _rudder_limit(vehicle) if rudder is None else _is_finite("rudder", rudder)
+    rudder = _rudder_limit(vehicle) if rudder is None else finite_real("rudder", rudder)
     run = run_open_loop(
         vehicle, t_final, x0=trim.state, delta_r=rudder, n=rpm, dt=dt, **_held(vehicle, trim)
     )
@@ -315,8 +315,8 @@ def zigzag(
         Bad settings (a rudder beyond its limit, ...).
     """
     trim, rpm = _start(vehicle, rpm)
-    rudder = _rudder_limit(vehicle) if rudder is None else _is_finite("rudder", rudder)
-    check = rudder if check is None else _is_finite("check", check)
+    rudder = _rudder_limit(vehicle) if rudder is None else finite_real("rudder", rudder)
+    check = rudder if check is None else finite_real("check", check)
     run = run_open_loop(
         vehicle,
         t_final,

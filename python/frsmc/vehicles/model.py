@@ -298,6 +298,6 @@ def _rebuild(cls: Any, parameters: dict[str, Any]) -> VehicleModel:
     return cls(**parameters)
 
 
-def _is_finite(name: str, value: Any) -> float:
+def finite_real(name: str, value: Any) -> float:
     """A finite real number, by the one coercion layer (no strings, bools or complex)."""
     return _coerce.real(value, name, finite=True)

@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from .. import _frsmc
-from .model import VehicleModel, _is_finite
+from .model import VehicleModel, finite_real
 
 __all__ = ["NpsAuv2", "NPS_AUV2_STATE_NAMES", "NPS_AUV2_COMMAND_NAMES"]
 
@@ -58,8 +58,8 @@ class NpsAuv2(VehicleModel):
 
     def __init__(self, *, current_speed: float = 0.0, current_direction: float = 0.0) -> None:
         config = {
-            "current_speed": _is_finite("current_speed", current_speed),
-            "current_direction": _is_finite("current_direction", current_direction),
+            "current_speed": finite_real("current_speed", current_speed),
+            "current_direction": finite_real("current_direction", current_direction),
         }
         self._bind(_frsmc.NativeNpsAuv2(config))
 

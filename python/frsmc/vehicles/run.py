@@ -16,7 +16,7 @@ import numpy as np
 from .. import _coerce, _frsmc
 from .._pickle import freeze_arrays, reduce_frozen
 from ..errors import ConfigError
-from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, VehicleModel, _is_finite
+from .model import COMMAND_NAMES, COMMAND_UNITS, STATE_NAMES, STATE_UNITS, VehicleModel, finite_real
 
 __all__ = ["Steps", "Table", "VehicleRun", "run_config", "run_open_loop", "run_open_loop_batch"]
 
@@ -81,18 +81,18 @@ class Table:
         }
 
 
-def _profile(name: str, value: Any) -> dict[str, Any]:
+def command_profile(name: str, value: Any) -> dict[str, Any]:
     if isinstance(value, (Steps, Table)):
         return value.to_config(name)
-    return {"type": "constant", "value": _is_finite(name, value)}
+    return {"type": "constant", "value": finite_real(name, value)}
 
 
 #: The largest finite float: a vehicle run has no divergence bound of its own (the vehicle's
 #: domain check stops it), so the stepper's is set beyond any state.
-_NO_BOUND = float(np.finfo(float).max)
+NO_BOUND = float(np.finfo(float).max)
 
 
-def _roles(vehicle: VehicleModel) -> dict[str, int]:
+def roles_of(vehicle: VehicleModel) -> dict[str, int]:
     """The vehicle's commands by role (``rudder``, ``stern_plane``, ``propeller``)."""
     return dict(_frsmc.VEHICLE_LAYOUTS[vehicle.name]["command_roles"])
 
@@ -154,7 +154,7 @@ class VehicleRun:
         raise KeyError(name)
 
     @classmethod
-    def _from_native(cls, out: dict, config: dict) -> VehicleRun:
+    def of_single_loop(cls, out: dict, config: dict) -> VehicleRun:
         return cls(
             t=out["t"],
             x=out["x"],
@@ -217,7 +217,7 @@ def run_config(
             f"vehicle: must be a vehicle model (Remus100, NpsAuv2), got {type(vehicle).__name__}",
             field="vehicle",
         )
-    roles = _roles(vehicle)
+    roles = roles_of(vehicle)
     names = list(vehicle.command_names)
     profiles: list[dict[str, Any] | None] = [{"type": "constant", "value": 0.0} for _ in names]
     for name, value in (commands or {}).items():
@@ -226,12 +226,12 @@ def run_config(
                 f"commands: {name!r} is not a command of the vehicle ({', '.join(names)})",
                 field="commands",
             )
-        profiles[names.index(name)] = _profile(name, value)
-    profiles[roles["stern_plane"]] = _profile("delta_s", delta_s)
-    profiles[roles["propeller"]] = _profile("n", n)
+        profiles[names.index(name)] = command_profile(name, value)
+    profiles[roles["stern_plane"]] = command_profile("delta_s", delta_s)
+    profiles[roles["propeller"]] = command_profile("n", n)
     channels: list[dict[str, Any]] = []
     if zigzag is None:
-        profiles[roles["rudder"]] = _profile("delta_r", delta_r)
+        profiles[roles["rudder"]] = command_profile("delta_r", delta_r)
     else:
         if not (isinstance(delta_r, (int, float)) and delta_r == 0.0):
             raise ConfigError(
@@ -247,8 +247,8 @@ def run_config(
         channels.append(
             {
                 "kind": "zigzag",
-                "rudder": _is_finite("zigzag.rudder", rudder),
-                "check": _is_finite("zigzag.check", check),
+                "rudder": finite_real("zigzag.rudder", rudder),
+                "check": finite_real("zigzag.check", check),
             }
         )
     cfg: dict[str, Any] = {
@@ -256,9 +256,9 @@ def run_config(
         "channels": channels,
         "profiles": profiles,
         "solver": {
-            "dt": _is_finite("dt", dt),
-            "t_final": _is_finite("t_final", t_final),
-            "divergence_bound": _NO_BOUND,
+            "dt": finite_real("dt", dt),
+            "t_final": finite_real("t_final", t_final),
+            "divergence_bound": NO_BOUND,
         },
         "record": {"every": _coerce.count(record_every, "record_every"), "last": True},
     }
@@ -307,7 +307,7 @@ def run_open_loop(vehicle: VehicleModel, t_final: float, **kwargs: Any) -> Vehic
         out = _frsmc.run_vehicle(cfg)
     except ConfigError as exc:
         raise _as_caller_wrote_it(exc, cfg) from None
-    return VehicleRun._from_native(out, cfg)
+    return VehicleRun.of_single_loop(out, cfg)
 
 
 #: The one stepper's names of a vehicle run's settings, and the caller's.
@@ -381,6 +381,6 @@ def run_open_loop_batch(
     return [
         (_as_caller_wrote_it(o, c) if isinstance(o, ConfigError) else o)
         if isinstance(o, Exception)
-        else VehicleRun._from_native(o, c)
+        else VehicleRun.of_single_loop(o, c)
         for o, c in zip(outs, cfgs, strict=True)
     ]

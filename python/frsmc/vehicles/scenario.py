@@ -14,12 +14,8 @@ a channel's ``u`` is a fin *command*.
 
 from __future__ import annotations
 
-import dataclasses
-import functools
-import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -30,14 +26,12 @@ from .._parts import config_of
 from ..errors import ConfigError
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..plant import LtiPlant, Plant
-from ..result import SIGNALS, ChannelResult, SimulationResult
+from ..result import ChannelResult, SimulationResult
 from ..scenario import Scenario, check_choices, put_setting
 from ..schema import law_setting, settings_of
 from ..signals import Reference
-from ..system import System, channel_metrics
-from .baseline import BaselineChannel
-from .model import VehicleModel, _is_finite
-from .trim import Trim, _layout
+from ..system import System
+from .trim import Trim, plant_layout
 
 __all__ = [
     "VehicleChannel",
@@ -48,15 +42,25 @@ __all__ = [
 ]
 
 _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
-# The held commands a VehicleScenario names, by the core's command role.
-_HELD = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
+#: The held commands a System names (its field, the core's command role).
+HELD_COMMANDS = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
 
 
-def _inputs(vehicle: Any) -> dict[str, int]:
+def input_indices(vehicle: Any) -> dict[str, int]:
     """The command index of each name a channel's input may have on the vehicle: the
     actuator state (the linear block's view, the servo left out) or the command; either way
-    the channel drives the command. An LTI plant's inputs have no actuator state."""
-    layout = _layout(vehicle)
+    the channel drives the command. An LTI plant's inputs have no actuator state.
+
+    Parameters
+    ----------
+    vehicle : str or frsmc.LtiPlant
+        The core's name of the vehicle, or the LTI plant.
+
+    Returns
+    -------
+    dict of str to int
+    """
+    layout = plant_layout(vehicle)
     names = layout["state_names"]
     out: dict[str, int] = {}
     for k, state in enumerate(layout["actuators"]):
@@ -66,8 +70,8 @@ def _inputs(vehicle: Any) -> dict[str, int]:
     return out
 
 
-def _state_index(name: Any, where: str, vehicle: Any = "remus100") -> int:
-    names = tuple(_layout(vehicle)["state_names"])
+def state_index(name: Any, where: str, vehicle: Any = "remus100") -> int:
+    names = tuple(plant_layout(vehicle)["state_names"])
     if isinstance(name, str):
         if name not in names:
             raise ConfigError(
@@ -89,8 +93,8 @@ def _fins(vehicle: Any) -> tuple[str, ...]:
     """The names an FRSMC channel's input may have on the vehicle: every command but the
     propeller's (it holds the speed), by actuator state or command name; every input of an
     LTI plant."""
-    propeller = _layout(vehicle)["command_roles"].get("propeller")
-    return tuple(name for name, k in _inputs(vehicle).items() if k != propeller)
+    propeller = plant_layout(vehicle)["command_roles"].get("propeller")
+    return tuple(name for name, k in input_indices(vehicle).items() if k != propeller)
 
 
 def channel_fin(name: Any, where: str, vehicle: Any = "remus100") -> str:
@@ -120,7 +124,7 @@ def channel_fin(name: Any, where: str, vehicle: Any = "remus100") -> str:
     fins = _fins(vehicle)
     if name in fins:
         return str(name)
-    why = " (the propeller holds the speed: give rpm)" if name in _inputs(vehicle) else ""
+    why = " (the propeller holds the speed: give rpm)" if name in input_indices(vehicle) else ""
     what = "an input" if isinstance(vehicle, LtiPlant) else "a fin"
     raise ConfigError(
         f"{where}: an FRSMC channel drives {what}, one of {', '.join(fins)}; got {show(name)}{why}",
@@ -150,7 +154,7 @@ def _agrees_with_block(
             field=f"{where}.states",
         )
     block_input = getattr(plant, "input", "")
-    inputs = _inputs(vehicle)
+    inputs = input_indices(vehicle)
     if block_input in inputs and inputs[block_input] != inputs[fin]:
         raise ConfigError(
             f"{where}.input: the block is driven by {block_input!r}; got {fin!r}, another "
@@ -307,10 +311,10 @@ class VehicleChannel:
                 field=f"{where}.states",
             )
         # Indices are accepted too; from here on the states are names.
-        names = _layout(vehicle)["state_names"]
+        names = plant_layout(vehicle)["state_names"]
         states = tuple(
             names[
-                _state_index(
+                state_index(
                     s,
                     f"{where}.states" if isinstance(s, str) else f"{where}.states[{k}]",
                     vehicle,
@@ -396,19 +400,19 @@ class VehicleChannel:
             c = trim.vehicle.output_row(output, states)
         else:
             c = np.asarray(self.plant.c, dtype=float)
-        k = _inputs(trim.vehicle)[fin]
+        k = input_indices(trim.vehicle)[fin]
         max_abs = self.max_abs_u
         travel = float(limits[k] - abs(trim.command[k]))
-        propeller = _layout(trim.vehicle)["command_roles"].get("propeller")
+        propeller = plant_layout(trim.vehicle)["command_roles"].get("propeller")
         if max_abs is None and k != propeller and np.isfinite(travel):
             max_abs = travel
-        from ..scenario import _signal  # the scenario's one reader of references
+        from ..scenario import signal_config  # the scenario's one reader of references
         from .schedule import schedule_config  # a speed schedule's law.schedule, if any
 
         law_estimator = self._estimator_config(where, states, c)
         config: dict[str, Any] = {
             "input": k,
-            "states": [_state_index(s, f"{where}.states", trim.vehicle) for s in states],
+            "states": [state_index(s, f"{where}.states", trim.vehicle) for s in states],
             "nominal": {
                 "a": _coerce.array(self.plant.A_nominal, f"{where}.plant.A", ndim=2).tolist(),
                 "b": _coerce.array(self.plant.b, f"{where}.plant.b", ndim=1).tolist(),
@@ -424,7 +428,7 @@ class VehicleChannel:
                 "switching": config_of(self.switching, f"{where}.switching"),
                 **law_estimator,
             },
-            "reference": _signal(self.reference, f"{where}.reference"),
+            "reference": signal_config(self.reference, f"{where}.reference"),
         }
         # The law's options, from the one table (frsmc.schema.LAW); the vehicle's own
         # default is the magnitude limit, the fin's travel left at the trim.
@@ -473,449 +477,13 @@ class VehicleChannel:
 CHANNEL_SETTINGS = settings_of(VehicleChannel)
 
 
-@dataclass(frozen=True, eq=False)
-class VehicleScenario(System):
-    """FRSMC channels, and channels of the baseline autopilot, flying a vehicle from a trim,
-    for :func:`frsmc.simulate`: the :class:`frsmc.System` of a vehicle at a trim.
-
-    Parameters
-    ----------
-    vehicle : Remus100, NpsAuv2 or frsmc.LtiPlant
-        The vehicle (its parameters and current), or a multi-input LTI plant whose states
-        and inputs the channels name.
-    trim : Trim
-        The operating point the channels were designed about, and the start (``x0``); left
-        out for an LtiPlant (its origin).
-    channels : sequence of VehicleChannel or BaselineChannel
-        One or two channels on different fins: FRSMC loops (each of three states) and the
-        baseline autopilot's depth or heading channel, mixed as wished (e.g. an FRSMC
-        heading channel with the baseline depth channel).
-    t_final : float, default 60.0
-        Run length (s), a whole number of steps.
-    dt : float, default 0.01
-        RK4 step (s).
-    rpm : float, optional
-        Propeller command (rpm), held; default: the trim's.
-    delta_s, delta_r : float, optional
-        Fin commands (rad) held when no channel drives that fin; default: the trim's.
-    x0 : array_like (n,), optional
-        Initial state (absolute); default: the trim state.
-    record_every : int, default 1
-        Decimation of the recorded series (the metrics use every step).
-    divergence_bound : float, default 1e6
-        A state's deviation from the trim beyond this stops the run as diverged.
-    settling_band : float, default 0.02
-        Settling band of every channel, as a fraction of its travel.
-    name : str, default "vehicle"
-        Label.
-    seed : int, default 0
-        Seed of the channels' sensor noise (``VehicleChannel.noise_std``; each channel draws
-        its own stream from it): the same seed, the same noise, bit for bit.
-    guidance : frsmc.guidance.Mission, optional
-        A mission whose guidance (the core's) generates the references of the heading
-        channel and of the depth channel, if any, every sample
-        (:func:`frsmc.vehicles.design_autopilot` with a mission sets it).
-    """
-
-    vehicle: Any  # a VehicleModel or an LtiPlant
-    trim: Trim = None  # type: ignore[assignment] # an LtiPlant's origin when left out
-    channels: Sequence[VehicleChannel | BaselineChannel] = ()
-    t_final: float = 60.0
-    dt: float = 0.01
-    rpm: float | None = None
-    delta_s: float | None = None
-    delta_r: float | None = None
-    x0: Any = None
-    record_every: int = 1
-    divergence_bound: float = 1e6
-    settling_band: float = 0.02
-    name: str = "vehicle"
-    seed: int = 0
-    guidance: Any = None  # a frsmc.guidance.Mission: its guidance makes the references
-
-    def __post_init__(self) -> None:
-        if isinstance(self.vehicle, LtiPlant):
-            # its channels work about the origin (a copy of the scenario passes it back)
-            if self.trim is not None and getattr(self.trim, "vehicle", None) is not self.vehicle:
-                raise ConfigError(
-                    "trim: an LtiPlant's channels work about its origin; leave trim out",
-                    field="trim",
-                )
-            origin = LtiPlant.operating_point(self.vehicle)  # type: ignore[arg-type]
-            object.__setattr__(self, "trim", origin)
-        elif not isinstance(self.vehicle, VehicleModel):
-            raise ConfigError(
-                "vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, or a frsmc.LtiPlant, "
-                f"got {type(self.vehicle).__name__}",
-                field="vehicle",
-            )
-        elif not isinstance(self.trim, Trim):
-            raise ConfigError(
-                f"trim: expected a Trim (vehicle.trim(rpm=...)), got {type(self.trim).__name__}",
-                field="trim",
-            )
-        elif self.trim.vehicle != self.vehicle.name:
-            raise ConfigError(
-                f"trim: a trim of the {self.trim.vehicle}, not of the {self.vehicle.name}",
-                field="trim",
-            )
-        chans = self.channels
-        if isinstance(chans, (VehicleChannel, BaselineChannel)):
-            chans = (chans,)
-        chans = tuple(chans)
-        if not chans:
-            raise ConfigError("channels: at least one channel, got none", field="channels")
-        for i, c in enumerate(chans):
-            if not isinstance(c, (VehicleChannel, BaselineChannel)):
-                raise ConfigError(
-                    f"channels[{i}]: expected a VehicleChannel or a BaselineChannel, got "
-                    f"{type(c).__name__}",
-                    field=f"channels[{i}]",
-                )
-        object.__setattr__(self, "channels", chans)
-
-    def replace(self, **changes: Any) -> VehicleScenario:
-        """A copy with some fields changed.
-
-        Parameters
-        ----------
-        **changes
-            Fields of :class:`VehicleScenario`.
-
-        Returns
-        -------
-        VehicleScenario
-
-        Raises
-        ------
-        ConfigError
-            An unknown field.
-        """
-        known = {f.name for f in dataclasses.fields(self)}
-        unknown = sorted(set(changes) - known)
-        if unknown:
-            raise ConfigError(
-                f"{unknown[0]}: unknown field of a VehicleScenario; known: {sorted(known)}",
-                field=unknown[0],
-            )
-        if isinstance(changes.get("vehicle"), LtiPlant) and "trim" not in changes:
-            changes["trim"] = None  # the new plant's origin
-        return dataclasses.replace(self, **changes)
-
-    @property
-    def channel_names(self) -> tuple[str, ...]:
-        """The channels' labels, in order."""
-        return tuple(
-            c.resolved(f"channels[{i}]", self.trim.vehicle)[3] for i, c in enumerate(self.channels)
-        )
-
-    def export_controller(self, path: str | os.PathLike[str], *, force: bool = False) -> Path:
-        """Writes the controller file of its FRSMC channels (what the vehicle's computer
-        runs; ``frsmc.vehicles.controller_file.export_controller``) and returns its path."""
-        from .controller_file import export_controller
-
-        return export_controller(self, path, force=force)
-
-    # -- the System interface: what simulate, the batches, the CLI and the files call
-
-    @property
-    def run_files(self) -> tuple[str, ...]:
-        """The files ``frsmc run`` writes for this scenario."""
-        from ..run_files import LTI_RUN_FILES, VEHICLE_RUN_FILES
-
-        return LTI_RUN_FILES if isinstance(self.vehicle, LtiPlant) else VEHICLE_RUN_FILES
-
-    def with_overrides(self, overrides: Mapping[str, Any]) -> VehicleScenario:
-        """A copy with keyword overrides (:meth:`replace`).
-
-        Parameters
-        ----------
-        overrides : mapping
-            Fields of the scenario.
-
-        Returns
-        -------
-        VehicleScenario
-        """
-        return self.replace(**overrides) if overrides else self
-
-    def result_of(self, out: dict[str, Any]) -> VehicleResult:
-        """The :class:`VehicleResult` of the core's output of this scenario's run.
-
-        Parameters
-        ----------
-        out : dict
-            The core's output.
-
-        Returns
-        -------
-        VehicleResult
-        """
-        return _result(out, self)
-
-    def design_text(self) -> str:
-        """The channels' designs as ``frsmc design`` prints them and ``frsmc run`` writes them."""
-        from ..run_files import vehicle_design_text
-
-        return vehicle_design_text(self)
-
-    def write_run(self, result: Any, out: Any, **options: Any) -> list[Any]:
-        """Writes a run of this scenario (:func:`frsmc.run_files.write_run`)."""
-        from ..run_files import write_vehicle_run
-
-        return write_vehicle_run(result, out, **options)
-
-    def to_toml(self) -> str:
-        """The scenario as the text of a vehicle scenario file."""
-        from .scenario_file import dumps_vehicle_scenario
-
-        if self.guidance is not None:  # not silently dropped
-            raise ConfigError(
-                "guidance: a scenario flying a mission is written as its mission file "
-                "(frsmc.guidance.dumps_mission(scenario.guidance)), not as a vehicle file",
-                field="guidance",
-            )
-
-        return dumps_vehicle_scenario(self)
-
-    def to_config(self, *, trajectory: bool = True) -> dict[str, Any]:
-        """The core's general-form configuration (the vehicle's plant about the trim).
-
-        Parameters
-        ----------
-        trajectory : bool, default True
-            Record the time series (False keeps only the metrics).
-
-        Returns
-        -------
-        dict
-            Plain dicts, lists and floats.
-
-        Raises
-        ------
-        ConfigError
-            A bad channel or setting, named as written here (``channels[1].states``).
-        """
-        limits = self.vehicle.limits
-        trim_u = np.asarray(self.trim.command, dtype=float)
-        channels = [
-            c.to_config(f"channels[{i}]", self.trim, limits) for i, c in enumerate(self.channels)
-        ]
-        channels = _padded(channels)
-        from ..sensors import check_channel_sensors  # an instrument on no state: refused or warned
-
-        check_channel_sensors(
-            [
-                (
-                    f"channels[{i}]",
-                    getattr(c, "sensors", None),
-                    c.resolved(f"channels[{i}]", self.trim.vehicle)[0],
-                )
-                for i, c in enumerate(self.channels)
-                if getattr(c, "sensors", None) is not None
-            ],
-            self.vehicle.state_names,
-        )
-        driven: dict[int, int] = {}  # input index -> the channel driving it
-        inputs_of = _inputs(self.trim.vehicle)
-        for j, c in enumerate(self.channels):
-            fin = c.resolved(f"channels[{j}]", self.trim.vehicle)[1]
-            k = inputs_of[fin]
-            if k in driven:
-                raise ConfigError(
-                    f"channels[{j}].input: {self.vehicle.command_names[k]!r} is already driven "
-                    f"by channels[{driven[k]}]; one channel per input",
-                    field=f"channels[{j}].input",
-                )
-            driven[k] = j
-        names = self.channel_names
-        for j, name in enumerate(names):
-            if name in names[:j]:
-                raise ConfigError(
-                    f"channels[{j}].name: {name!r} is also the name of "
-                    f"channels[{names.index(name)}]; give the channels different names",
-                    field=f"channels[{j}].name",
-                )
-        layout = _layout(self.trim.vehicle)
-        inputs = np.zeros(len(self.vehicle.command_names))
-        for (name, role), value in zip(_HELD, (self.delta_r, self.delta_s, self.rpm), strict=True):
-            if value is not None:
-                k = layout["command_roles"].get(role)
-                if k is None:
-                    raise ConfigError(
-                        f"{name}: the plant has no {role.replace('_', ' ')}, got {show(value)}",
-                        field=name,
-                    )
-                inputs[k] = _is_finite(name, value) - trim_u[k]
-        x0 = np.asarray(self.trim.state, dtype=float)
-        if self.x0 is not None:
-            x0 = _coerce.array(self.x0, "x0", ndim=1)
-            n = len(self.vehicle.state_names)
-            if x0.shape != (n,):
-                raise ConfigError(f"x0: expected shape ({n},), got {x0.shape}", field="x0")
-        guided = {}
-        if self.guidance is not None:
-            from ..guidance import guided_config
-
-            guided["guidance"] = guided_config(self)
-        return {
-            **guided,
-            "plant": _plant_config(self),
-            "channels": channels,
-            "inputs": inputs.tolist(),
-            "solver": {
-                "dt": _is_finite("dt", self.dt),
-                "t_final": _is_finite("t_final", self.t_final),
-                "divergence_bound": _is_finite("divergence_bound", self.divergence_bound),
-            },
-            "x0": (x0 - np.asarray(self.trim.state, dtype=float)).tolist(),
-            "record": {
-                "every": _coerce.count(self.record_every, "record_every"),
-                "trajectory": trajectory,
-            },
-            "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
-            "seed": _seed(self.seed),
-        }
-
-
-def _grow(a: Any, *, extra: int, square: bool = False) -> list[Any]:
-    """``a`` with ``extra`` zeros appended (to each axis of a square matrix)."""
-    arr = np.asarray(a, dtype=float)
-    width = ((0, extra), (0, extra)) if square else (0, extra)
-    return np.pad(arr, width).tolist()  # type: ignore[no-any-return]
-
-
-def _padded(channels: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The FRSMC channels' configurations at one measured size, as the core runs them: a
-    channel on fewer states than another (the heading's (v, r, psi) beside a depth channel on
-    (w, q, theta, z)) gets further states with a zero surface coefficient and a zero row and
-    column of its model, so its sigma, equivalent control and command are its own."""
-    sizes = [len(c["states"]) for c in channels if "surface" in c]
-    size = max(sizes, default=0)
-    out = []
-    for i, c in enumerate(channels):
-        extra = size - len(c["states"]) if "surface" in c else 0
-        if extra <= 0:
-            out.append(c)
-            continue
-        if "estimator" in c["law"]:
-            raise ConfigError(
-                f"channels[{i}].sensors: a channel on {len(c['states'])} states beside one on "
-                f"{size} flies without instruments (its states are padded to {size}, the "
-                "core's one size per run)",
-                field=f"channels[{i}].sensors",
-            )
-        pad = [k for k in range(len(c["states"]) + size) if k not in c["states"]][:extra]
-        grow = functools.partial(_grow, extra=extra)
-        n = {key: grow(v) for key, v in c["nominal"].items() if key != "a"}
-        c = {
-            **c,
-            "states": [*c["states"], *pad],
-            "nominal": {**n, "a": grow(c["nominal"]["a"], square=True)},
-            "surface": {**c["surface"], "g": grow(c["surface"]["g"])},
-        }
-        sensor = c["law"].get("sensor")
-        if sensor is not None:
-            # per-state noise and quantum: none on the padded states
-            sensor = {k: grow(x) if isinstance(x, list) else x for k, x in sensor.items()}
-            c["law"] = {**c["law"], "sensor": sensor}
-        sched = c["law"].get("schedule")
-        if sched is not None:
-            sched = {
-                **sched,
-                "g": [grow(g) for g in sched["g"]],
-                "b": [grow(b) for b in sched["b"]],
-                "a": [grow(a, square=True) for a in sched["a"]],
-            }
-            c["law"] = {**c["law"], "schedule": sched}
-        out.append(c)
-    return out
-
-
-def _plant_config(s: VehicleScenario) -> dict[str, Any]:
-    """The core's ``plant``: the vehicle about the trim, or the LTI plant."""
-    if isinstance(s.vehicle, LtiPlant):
-        return s.vehicle.to_config()
-    return {
-        "type": s.vehicle.name,
-        "vehicle": s.vehicle.to_config(),
-        "trim": {
-            "state": np.asarray(s.trim.state, dtype=float).tolist(),
-            "command": np.asarray(s.trim.command, dtype=float).tolist(),
-        },
-    }
-
-
-def _seed(value: Any) -> int:
-    """The run's noise seed: a whole number the core's u64 holds."""
-    seed = _coerce.count(value, "seed", minimum=0)
-    if seed >= 2**64:
-        raise ConfigError(f"seed: must be < 2**64, got {seed}", field="seed")
-    return int(seed)
-
+#: The one concrete scenario class (issue 19), under its former name: channels on a vehicle at
+#: a trim or on an LtiPlant are a :class:`frsmc.System`.
+VehicleScenario = System
 
 #: The result of a run of channels on a plant: the one result class (issue 19), under its
 #: former name.
 VehicleResult = SimulationResult
-
-
-def _result(out: dict[str, Any], s: VehicleScenario) -> VehicleResult:
-    trim_x = np.asarray(s.trim.state, dtype=float)
-    trim_u = np.asarray(s.trim.command, dtype=float)
-    limits = s.vehicle.limits
-    x = out["x"] + trim_x[:, None]
-    n_ch = len(s.channels)
-    held = np.array(s.to_config(trajectory=False)["inputs"])
-    u = np.repeat((held + trim_u)[:, None], x.shape[1], axis=1)
-    metrics = channel_metrics(out, n_ch)
-    channels: dict[str, ChannelResult] = {}
-    inputs = _inputs(s.trim.vehicle)
-    for j, c in enumerate(s.channels):
-        states, fin, output, name = c.resolved(f"channels[{j}]", s.trim.vehicle)
-        sig = {k: np.atleast_2d(out[k])[j] for k in SIGNALS}
-        k_in = inputs[fin]
-        u[k_in] = np.clip(sig["u"] + trim_u[k_in], -limits[k_in], limits[k_in])
-        for a in sig.values():
-            a.setflags(write=False)
-        x_hat = None
-        if "x_hat" in out and getattr(c, "sensors", None) is not None:
-            x_hat = out["x_hat"] if n_ch == 1 else out["x_hat"][j]
-            x_hat.setflags(write=False)
-        readings: dict[str, Any] = {}
-        suite = getattr(c, "sensors", None)
-        if "measurements" in out and suite is not None:
-            for key in ("measurements", "measured"):
-                readings[key] = out[key][j]
-                readings[key].setflags(write=False)
-            readings["measurement_names"] = suite.reading_names(states)
-        channels[name] = ChannelResult(
-            x_hat=x_hat,
-            **readings,
-            name=name,
-            input=s.vehicle.command_names[k_in],
-            states=tuple(map(str, states)),
-            output=output,
-            metrics=metrics[j],
-            kind="baseline" if isinstance(c, BaselineChannel) else "frsmc",
-            output_unit=s.vehicle.state_units.get(output, ""),
-            **sig,
-        )
-    from ..guidance import guided_result
-
-    guidance = guided_result(out)
-    if guidance is not None and s.guidance.leg_rpm is not None:  # the legs' propeller commands
-        u[_layout(s.vehicle.name)["command_roles"]["propeller"]] = guidance.rpm
-    for a in (out["t"], x, u):
-        a.setflags(write=False)
-    return VehicleResult(
-        t=out["t"],
-        x=x,
-        u=u,
-        channels=channels,
-        scenario=s,
-        steps=int(out["steps"]),
-        guidance=guidance,
-    )
 
 
 def _simulate_vehicle(scenario: VehicleScenario, **overrides: Any) -> VehicleResult:

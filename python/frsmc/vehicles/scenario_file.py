@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _frsmc
+from .. import _frsmc, _toml
 from .. import scenario_file as _lin
 from .._format import show
 from .._parts import field_kind, toml_type
@@ -202,23 +202,23 @@ class _LtiCut:
 
 
 def _lti_plant(t: Mapping[str, Any], disturbances: tuple[Any, ...]) -> LtiPlant:
-    _lin._check_keys(t, "plant", VEHICLE_SCHEMA["plant"])
+    _toml.check_keys(t, "plant", VEHICLE_SCHEMA["plant"])
     for key in ("A", "B"):
-        _lin._need(t, key, "plant")
+        _toml.need(t, key, "plant")
     kw: dict[str, Any] = {"disturbances": disturbances}
     for key in ("C", "A_nominal"):
         if key in t:
-            kw[key] = _lin._matrix(t[key], f"plant.{key}")
+            kw[key] = _toml.matrix(t[key], f"plant.{key}")
     for key in ("state_names", "input_names", "output_names"):
         if key in t:
-            kw[key] = tuple(_lin._string_list(t[key], f"plant.{key}"))
-    with _lin._prefix("plant"):
-        return LtiPlant(_lin._matrix(t["A"], "plant.A"), _lin._matrix(t["B"], "plant.B"), **kw)
+            kw[key] = tuple(_toml.string_list(t[key], f"plant.{key}"))
+    with _toml.section_errors("plant"):
+        return LtiPlant(_toml.matrix(t["A"], "plant.A"), _toml.matrix(t["B"], "plant.B"), **kw)
 
 
 def _build(data: Mapping[str, Any]) -> VehicleScenario:
-    root = _lin._table(data, "")
-    _lin._check_keys(root, "", VEHICLE_SCHEMA[""])
+    root = _toml.table(data, "")
+    _toml.check_keys(root, "", VEHICLE_SCHEMA[""])
     if "plant" in root:
         both = sorted({"vehicle", "trim"} & set(root))
         if both:
@@ -227,7 +227,7 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
                 "not both",
                 field=both[0],
             )
-        plant = _lti_plant(_lin._table(root["plant"], "plant"), _lin.disturbances(root, {}))
+        plant = _lti_plant(_toml.table(root["plant"], "plant"), _lin.disturbances(root, {}))
         return _channels(root, plant, None, _LtiCut(plant, plant.operating_point()))
     if "disturbances" in root:
         raise ConfigError(
@@ -235,15 +235,15 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
             "its current (vehicle.current_speed, vehicle.current_direction)",
             field="disturbances",
         )
-    vt = dict(_lin._table(root.get("vehicle", {}), "vehicle"))
-    _lin._check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
-    model = _lin._choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
+    vt = dict(_toml.table(root.get("vehicle", {}), "vehicle"))
+    _toml.check_keys(vt, "vehicle", VEHICLE_SCHEMA["vehicle"])
+    model = _toml.choice(vt.pop("model", "remus100"), "vehicle.model", tuple(VEHICLES))
     cls = VEHICLES[model]
-    _lin._check_keys(vt, "vehicle", frozenset(cls.defaults()), note=f"model = {model!r}")
+    _toml.check_keys(vt, "vehicle", frozenset(cls.defaults()), note=f"model = {model!r}")
     params: dict[str, Any] = {}
     for key, value in vt.items():
         if isinstance(value, list):
-            params[key] = _lin._vector(value, f"vehicle.{key}").tolist()
+            params[key] = _toml.vector(value, f"vehicle.{key}").tolist()
         elif isinstance(value, (int, float)) and not isinstance(value, bool):
             params[key] = value
         else:
@@ -251,9 +251,9 @@ def _build(data: Mapping[str, Any]) -> VehicleScenario:
                 f"vehicle.{key}: expected a number or an array of numbers, got {show(value)}",
                 field=f"vehicle.{key}",
             )
-    with _lin._prefix("vehicle"):
+    with _toml.section_errors("vehicle"):
         vehicle = cls(**params)
-    trim, design_vehicle = _trim(_lin._table(root.get("trim", {}), "trim"), vehicle)
+    trim, design_vehicle = _trim(_toml.table(root.get("trim", {}), "trim"), vehicle)
     return _channels(root, vehicle, trim, None, design_vehicle)
 
 
@@ -267,7 +267,7 @@ def _channels(
     """The scenario of the file's channels and run on the plant (a vehicle at ``trim``, its
     blocks cut from ``design_vehicle``'s linearisation; or ``lin``, an LTI plant's)."""
     run = _run(
-        _lin._table(root.get("simulation", {}), "simulation"), lin.trim if trim is None else trim
+        _toml.table(root.get("simulation", {}), "simulation"), lin.trim if trim is None else trim
     )
     chans = root.get("channels")
     if not isinstance(chans, list) or not chans:
@@ -279,8 +279,8 @@ def _channels(
     fin_keys: list[str] = []  # the key that chose each channel's fin, for the error
     for i, item in enumerate(chans):
         where = f"channels[{i}]"
-        t = _lin._table(item, where)
-        kind = _lin._choice(_lin._need(t, "kind", where), f"{where}.kind", _KINDS)
+        t = _toml.table(item, where)
+        kind = _toml.choice(_toml.need(t, "kind", where), f"{where}.kind", _KINDS)
         fin_keys.append("kind" if kind != "frsmc" else "block" if "block" in t else "input")
         if kind == "frsmc":
             if lin is None:
@@ -296,18 +296,18 @@ def _channels(
             channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
     _one_per_fin(channels, fin_keys, vehicle if trim is None else vehicle.name)
     if "name" in root:
-        run["name"] = _lin._string(root["name"], "name")
+        run["name"] = _toml.string(root["name"], "name")
     if "description" in root:
-        _lin._string(root["description"], "description")
+        _toml.string(root["description"], "description")
     if "sources" in root:
-        for k, v in _lin._table(root["sources"], "sources").items():
-            _lin._string(v, f"sources.{k}")
+        for k, v in _toml.table(root["sources"], "sources").items():
+            _toml.string(v, f"sources.{k}")
     return VehicleScenario(vehicle, trim, channels, **run)
 
 
 def _trim(t: Mapping[str, Any], vehicle: VehicleModel) -> tuple[Trim, VehicleModel]:
     """The trim and the vehicle the channels' blocks are linearised on."""
-    _lin._check_keys(t, "trim", VEHICLE_SCHEMA["trim"])
+    _toml.check_keys(t, "trim", VEHICLE_SCHEMA["trim"])
     in_current = t.get("in_current", False)
     if not isinstance(in_current, bool):
         raise ConfigError(
@@ -328,8 +328,8 @@ def _trim(t: Mapping[str, Any], vehicle: VehicleModel) -> tuple[Trim, VehicleMod
                 f"depth; got {sorted(t)}",
                 field="trim",
             )
-        x = _lin._vector(t["state"], "trim.state")
-        u = _lin._vector(t["command"], "trim.command")
+        x = _toml.vector(t["state"], "trim.state")
+        u = _toml.vector(t["command"], "trim.command")
         sizes = (("state", x, len(vehicle.state_names)), ("command", u, len(vehicle.command_names)))
         for key, v, n in sizes:
             if v.shape != (n,):
@@ -344,13 +344,13 @@ def _trim(t: Mapping[str, Any], vehicle: VehicleModel) -> tuple[Trim, VehicleMod
     kw: dict[str, float] = {}
     for key in ("rpm", "speed", "heading", "depth"):
         if key in t:
-            kw[key] = _lin._number(t[key], f"trim.{key}")
+            kw[key] = _toml.number(t[key], f"trim.{key}")
     if ("rpm" in kw) == ("speed" in kw):
         raise ConfigError(
             "trim: give exactly one of trim.rpm and trim.speed (or state and command)",
             field="trim",
         )
-    with _lin._prefix("trim"):
+    with _toml.section_errors("trim"):
         return design_vehicle.trim(**kw), design_vehicle
 
 
@@ -383,17 +383,17 @@ def _check_equilibrium(
 
 
 def _run(t: Mapping[str, Any], trim: Trim) -> dict[str, Any]:
-    _lin._check_keys(t, "simulation", VEHICLE_SCHEMA["simulation"])
+    _toml.check_keys(t, "simulation", VEHICLE_SCHEMA["simulation"])
     out: dict[str, Any] = {}
     for row in _RUN_ROWS:
         key = row.toml.split(".", 1)[1]
         if key in t:
-            out[row.python] = _lin._setting(row.kind, t[key], row.toml)
+            out[row.python] = _toml.file_setting(row.kind, t[key], row.toml)
     for key in _HELD:
         if key in t:
-            out[key] = _lin._number(t[key], f"simulation.{key}")
+            out[key] = _toml.number(t[key], f"simulation.{key}")
     if "start" in t:
-        start = _lin._choice(t["start"], "simulation.start", STARTS)
+        start = _toml.choice(t["start"], "simulation.start", STARTS)
         if "x0" in t:
             raise ConfigError(
                 f"simulation.start: give start or x0, not both (start = {start!r})",
@@ -407,10 +407,10 @@ def _run(t: Mapping[str, Any], trim: Trim) -> dict[str, Any]:
 
 
 def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel:
-    _lin._check_keys(t, where, VEHICLE_SCHEMA["channels[].frsmc"], note="kind = 'frsmc'")
+    _toml.check_keys(t, where, VEHICLE_SCHEMA["channels[].frsmc"], note="kind = 'frsmc'")
     names: dict[str, Any] = {}
     if "block" in t:
-        block = _lin._choice(t["block"], f"{where}.block", tuple(BLOCKS))
+        block = _toml.choice(t["block"], f"{where}.block", tuple(BLOCKS))
         clash = sorted(set(t) & {"states", "input", "output"})
         if clash:
             raise ConfigError(
@@ -420,8 +420,8 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         states, fin, output = BLOCKS[block]
     else:
         for key in ("states", "input", "output"):
-            _lin._need(t, key, where)
-        states = tuple(_lin._string_list(t["states"], f"{where}.states"))
+            _toml.need(t, key, where)
+        states = tuple(_toml.string_list(t["states"], f"{where}.states"))
         known = lin.vehicle.state_names
         for k, s in enumerate(states):
             if s not in known:
@@ -430,11 +430,11 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
                     field=f"{where}.states[{k}]",
                 )
         fin = channel_fin(
-            _lin._string(t["input"], f"{where}.input"), f"{where}.input", lin.trim.vehicle
+            _toml.string(t["input"], f"{where}.input"), f"{where}.input", lin.trim.vehicle
         )
-        output = _lin._string(t["output"], f"{where}.output")
+        output = _toml.string(t["output"], f"{where}.output")
     if "plant" in t:
-        plant = _explicit_plant(_lin._table(t["plant"], f"{where}.plant"), where, states)
+        plant = _explicit_plant(_toml.table(t["plant"], f"{where}.plant"), where, states)
         names = {"states": states, "input": fin, "output": output}
     else:
         try:
@@ -445,8 +445,8 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
                 plant = lin.subsystem(states, fin, output, warn=False)
         except ConfigError as exc:
             raise _under(exc, where) from None
-    _lin._need(t, "design", where)
-    _lin._need(t, "reference", where)
+    _toml.need(t, "design", where)
+    _toml.need(t, "reference", where)
     try:
         kw: dict[str, Any] = _lin.channel_law(t, f"{where}.", plant, {}, _channel_field)
     except ConfigError as exc:  # a reference model names its own fields reference.<key>
@@ -461,7 +461,7 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             field=f"{where}.design",
         )
     if "name" in t:
-        kw["name"] = _lin._string(t["name"], f"{where}.name")
+        kw["name"] = _toml.string(t["name"], f"{where}.name")
     try:
         return VehicleChannel(plant, **names, **kw)
     except ConfigError as exc:  # a channel's own check: its field as the file's key
@@ -479,40 +479,40 @@ def _channel_field(row: Any, path: str) -> str:
 
 
 def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -> Any:
-    _lin._check_keys(t, f"{where}.plant", VEHICLE_SCHEMA["channels[].plant"])
+    _toml.check_keys(t, f"{where}.plant", VEHICLE_SCHEMA["channels[].plant"])
     for key in ("A", "b", "c"):
-        _lin._need(t, key, f"{where}.plant")
-    A = _lin._matrix(t["A"], f"{where}.plant.A")
-    b = _lin._vector(t["b"], f"{where}.plant.b")
-    c = _lin._vector(t["c"], f"{where}.plant.c")
+        _toml.need(t, key, f"{where}.plant")
+    A = _toml.matrix(t["A"], f"{where}.plant.A")
+    b = _toml.vector(t["b"], f"{where}.plant.b")
+    c = _toml.vector(t["c"], f"{where}.plant.c")
     extra = {}
     if "A_nominal" in t:
-        extra["A_nominal"] = _lin._matrix(t["A_nominal"], f"{where}.plant.A_nominal")
+        extra["A_nominal"] = _toml.matrix(t["A_nominal"], f"{where}.plant.A_nominal")
     if b.shape != (len(states),):
         raise ConfigError(
             f"{where}.plant.b: expected {len(states)} values (one per state of "
             f"{', '.join(states)}), got {b.size}",
             field=f"{where}.plant.b",
         )
-    with _lin._prefix(f"{where}.plant"):
+    with _toml.section_errors(f"{where}.plant"):
         return Plant(A, b, c, **extra)
 
 
 def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineChannel:
-    _lin._check_keys(
+    _toml.check_keys(
         t, where, VEHICLE_SCHEMA[f"channels[].baseline_{kind}"], note=f"kind = 'baseline_{kind}'"
     )
-    gains_t = _lin._table(t.get("gains", {}), f"{where}.gains")
-    _lin._check_keys(gains_t, f"{where}.gains", VEHICLE_SCHEMA[f"channels[].gains.{kind}"])
-    gains = {k: _lin._number(v, f"{where}.gains.{k}") for k, v in gains_t.items()}
-    with _lin._prefix(f"{where}.gains"):
+    gains_t = _toml.table(t.get("gains", {}), f"{where}.gains")
+    _toml.check_keys(gains_t, f"{where}.gains", VEHICLE_SCHEMA[f"channels[].gains.{kind}"])
+    gains = {k: _toml.number(v, f"{where}.gains.{k}") for k, v in gains_t.items()}
+    with _toml.section_errors(f"{where}.gains"):
         autopilot = BaselineAutopilot(**gains)
     kw: dict[str, Any] = {}
     if "sample_time" in t:
-        kw["sample_time"] = _lin._number(t["sample_time"], f"{where}.sample_time")
+        kw["sample_time"] = _toml.number(t["sample_time"], f"{where}.sample_time")
     if "name" in t:
-        kw["name"] = _lin._string(t["name"], f"{where}.name")
-    setpoint = _lin._number(_lin._need(t, "setpoint", where), f"{where}.setpoint")
+        kw["name"] = _toml.string(t["name"], f"{where}.name")
+    setpoint = _toml.number(_toml.need(t, "setpoint", where), f"{where}.setpoint")
     return BaselineChannel(kind, setpoint, autopilot, **kw)
 
 
@@ -571,7 +571,7 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     lines = [
         "# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md, "
         '"Vehicle scenarios").',
-        f"name = {_lin._toml(s.name)}",
+        f"name = {_toml.toml_value(s.name)}",
     ]
     tables: list[tuple[str, dict[str, Any]]]
     if isinstance(s.vehicle, LtiPlant):
@@ -581,32 +581,32 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
         defaults = type(s.vehicle).defaults()
         vehicle = {} if isinstance(s.vehicle, Remus100) else {"model": s.vehicle.name}
         vehicle |= {
-            k: _lin._plain(v)
+            k: _toml.plain(v)
             for k, v in s.vehicle.parameters().items()
             if v is not None and v != defaults.get(k)
         }
         trim_t, lin = _trim_table(s)
         tables = [("vehicle", vehicle), ("trim", trim_t), ("simulation", _run_table(s))]
     for name, body in tables:
-        lines += ["", f"[{name}]"] + [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+        lines += ["", f"[{name}]", *_toml.assignments(body)]
     lines += _lin.disturbance_lines(getattr(s.vehicle, "disturbances", ()))
     for i, c in enumerate(s.channels):
         lines += ["", "[[channels]]"]
         body, subs = _channel_tables(c, f"channels[{i}]", lin)
-        lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in body.items()]
+        lines += _toml.assignments(body)
         for sub, st in subs:
             lines += ["", f"[channels.{sub}]"]
-            lines += [f"{_lin._key(k)} = {_lin._toml(v)}" for k, v in st.items()]
+            lines += _toml.assignments(st)
     return "\n".join(lines) + "\n"
 
 
 def _plant_table(p: LtiPlant) -> dict[str, Any]:
     """The ``[plant]`` of an LTI plant: what differs from its defaults."""
-    t: dict[str, Any] = {"A": _lin._plain(p.A), "B": _lin._plain(p.B)}
+    t: dict[str, Any] = {"A": _toml.plain(p.A), "B": _toml.plain(p.B)}
     if not _same(p.C, np.eye(p.n)):
-        t["C"] = _lin._plain(p.C)
+        t["C"] = _toml.plain(p.C)
     if not _same(p.A_nominal, p.A):
-        t["A_nominal"] = _lin._plain(p.A_nominal)
+        t["A_nominal"] = _toml.plain(p.A_nominal)
     default = LtiPlant(p.A, p.B, p.C)
     for key in ("state_names", "input_names", "output_names"):
         if getattr(p, key) != getattr(default, key):
@@ -640,7 +640,7 @@ def _trim_table(s: VehicleScenario) -> tuple[dict[str, Any], Any]:
                 if in_current:
                     t["in_current"] = True
                 return t, linearize(v, found)
-    t = {"state": _lin._plain(tr.state), "command": _lin._plain(tr.command)}
+    t = {"state": _toml.plain(tr.state), "command": _toml.plain(tr.command)}
     x, u = np.asarray(tr.state, dtype=float), np.asarray(tr.command, dtype=float)
     if np.max(_residuals(still, x, u)) > np.max(_residuals(s.vehicle, x, u)):
         t["in_current"] = True  # a trim in the vehicle's current: checked in it when read
@@ -660,10 +660,10 @@ def _run_table(s: VehicleScenario) -> dict[str, Any]:
             if not x0.any() and not np.signbit(x0).any():
                 out["start"] = "rest"
             elif not _same(x0, s.trim.state):
-                out["x0"] = _lin._plain(x0)
+                out["x0"] = _toml.plain(x0)
             continue
         if not (type(v) is type(defaults[row.python]) and v == defaults[row.python]):
-            out[row.toml.split(".", 1)[1]] = _lin._plain(v)
+            out[row.toml.split(".", 1)[1]] = _toml.plain(v)
     for key in _HELD:
         v = getattr(s, key)
         if v is not None:
@@ -710,12 +710,12 @@ def _channel_tables(
         body.update({"states": list(states), "input": fin, "output": output})
     if not from_lin:
         p: dict[str, Any] = {
-            "A": _lin._plain(c.plant.A),
-            "b": _lin._plain(c.plant.b),
-            "c": _lin._plain(c.plant.c),
+            "A": _toml.plain(c.plant.A),
+            "b": _toml.plain(c.plant.b),
+            "c": _toml.plain(c.plant.c),
         }
         if not _same(c.plant.A_nominal, c.plant.A):
-            p["A_nominal"] = _lin._plain(c.plant.A_nominal)
+            p["A_nominal"] = _toml.plain(c.plant.A_nominal)
         subs.append(("plant", p))
     steps = getattr(c.design, "steps", None)
     if isinstance(steps, RootLocusSteps) and from_lin:
@@ -725,7 +725,7 @@ def _channel_tables(
         g = np.asarray(c.design.g, dtype=float)
         design = {
             "method": "explicit",
-            "g": _lin._plain(g),
+            "g": _toml.plain(g),
             "lambda": float(c.design.lam),
             "kind": getattr(c.design, "kind", "integral"),
         }
@@ -745,21 +745,21 @@ def _channel_tables(
         if v is None or (type(v) is type(channel_defaults[name]) and v == channel_defaults[name]):
             continue
         table, key = row.toml.split(".", 1)
-        law[table][key] = _lin._plain(v)
+        law[table][key] = _toml.plain(v)
     controller.update(law["controller"])
     subs.append(("controller", controller))
     gain = {"type": toml_type(type(c.gain))}
     for f in dataclasses.fields(c.gain):  # type: ignore[arg-type]
         if field_kind(f) != "tuner":
-            gain[f.name] = _lin._plain(getattr(c.gain, f.name))
+            gain[f.name] = _toml.plain(getattr(c.gain, f.name))
     subs.append(("controller.gain", gain))
     if isinstance(c.gain, FuzzyGain):
-        tuner = _lin._plain(c.gain.tuner.to_config())
+        tuner = _toml.plain(c.gain.tuner.to_config())
         default = FuzzyTuner().to_config()
         changed = {k: v for k, v in tuner.items() if v != default[k]}
         if changed:
             subs.append(("tuner", changed))
-    subs.append(("reference", _lin._part_table(c.reference)))
+    subs.append(("reference", _lin.part_table(c.reference)))
     for table in ("actuator", "sensor"):
         if law[table]:
             subs.append((table, law[table]))

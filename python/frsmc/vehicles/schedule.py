@@ -40,7 +40,7 @@ from ..design import SurfaceDesign, root_locus_design
 from ..errors import ConfigError, DesignError, FrsmcWarning
 from .linearize import linearize
 from .model import Remus100, VehicleModel
-from .trim import Trim, _layout
+from .trim import Trim, plant_layout
 
 if TYPE_CHECKING:
     from .design_autopilot import ChannelDesign
@@ -384,7 +384,7 @@ def envelope(vehicle: VehicleModel) -> tuple[float, float]:
         The lowest and the top speed (m/s).
     """
     still = type(vehicle)(**{**vehicle.parameters(), "current_speed": 0.0})
-    rpm_max = float(still.limits[_layout(still.name)["command_roles"]["propeller"]])
+    rpm_max = float(still.limits[plant_layout(still.name)["command_roles"]["propeller"]])
     return LOWEST_SPEED, float(still.trim(rpm=rpm_max).speed)
 
 
@@ -420,8 +420,8 @@ def _channel(
     name: str, design: ChannelDesign, vehicle: VehicleModel, trims: Sequence[Trim], speeds: Any
 ) -> ChannelSchedule:
     fin = _CHANNELS[name][1]
-    limit = float(vehicle.limits[_layout(vehicle.name)["command_roles"][fin]])
-    fin_i = _layout(vehicle.name)["command_roles"][fin]
+    limit = float(vehicle.limits[plant_layout(vehicle.name)["command_roles"][fin]])
+    fin_i = plant_layout(vehicle.name)["command_roles"][fin]
     a_s, b_s, g_s, lam_s, gb_s, lim_s = [], [], [], [], [], []
     states: tuple[str, ...] = ()
     for i, tr in enumerate(trims):
@@ -496,7 +496,7 @@ def speed_schedule(
     DesignError
         No surface at a grid speed (``heading[i]``, ``depth[i]``).
     """
-    from .design_autopilot import DEPTH_DESIGN, HEADING_DESIGN, _channel_design
+    from .design_autopilot import DEPTH_DESIGN, HEADING_DESIGN, channel_design
 
     v = Remus100() if vehicle is None else vehicle
     if not isinstance(v, VehicleModel):
@@ -504,8 +504,8 @@ def speed_schedule(
             f"vehicle: expected a frsmc.vehicles.Remus100 or NpsAuv2, got {type(v).__name__}",
             field="vehicle",
         )
-    hd = _channel_design(HEADING_DESIGN if heading is None else heading, "heading")
-    dd = _channel_design(DEPTH_DESIGN if depth is None else depth, "depth")
+    hd = channel_design(HEADING_DESIGN if heading is None else heading, "heading")
+    dd = channel_design(DEPTH_DESIGN if depth is None else depth, "depth")
     still = type(v)(**{**v.parameters(), "current_speed": 0.0})
     if speeds is not None and rpms is not None:
         raise ConfigError("rpms: give speeds or rpms, not both", field="rpms")
@@ -518,7 +518,7 @@ def speed_schedule(
         lo, hi = envelope(still)
         grid = np.linspace(lo, hi, DEFAULT_POINTS)
         grid[-1] = hi
-        rpm_max = float(still.limits[_layout(still.name)["command_roles"]["propeller"]])
+        rpm_max = float(still.limits[plant_layout(still.name)["command_roles"]["propeller"]])
         # the top speed's own trim: a speed trim there sits on the propeller's limit
         trims = [_trim_at(still, float(u), f"speeds[{i}]") for i, u in enumerate(grid[:-1])]
         trims.append(still.trim(rpm=rpm_max))
@@ -635,7 +635,7 @@ def schedule_config(design: Any, trim: Trim) -> dict[str, Any] | None:
     sched = getattr(design, "schedule", None)
     if not isinstance(sched, ChannelSchedule):
         return None
-    surge = _layout(trim.vehicle)["state_roles"]["surge"]
+    surge = plant_layout(trim.vehicle)["state_roles"]["surge"]
     return {
         "state": int(surge),
         "offset": float(trim.state[surge]),

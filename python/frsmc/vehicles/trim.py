@@ -11,24 +11,36 @@ import numpy as np
 from .. import _frsmc
 from .._pickle import reduce_frozen
 from ..errors import ConfigError
-from .model import VehicleModel, _is_finite
+from .model import VehicleModel, finite_real
 
-__all__ = ["Trim", "trim"]
+__all__ = ["Trim", "trim", "plant_layout"]
 
 # Steps of the Newton differences by unit: a "small" change of a state.
 _SCALE_BY_UNIT = {"m/s": 1.0, "rad": 0.1, "rpm": 100.0}
 
 
-def _layout(vehicle: Any) -> dict[str, Any]:
+def plant_layout(vehicle: Any) -> dict[str, Any]:
     """The core's layout of the vehicle called ``vehicle`` (names, roles, trim unknowns); a
-    plant that is no vehicle (a ``frsmc.LtiPlant``) gives its own, with no roles."""
+    plant that is no vehicle (a ``frsmc.LtiPlant``) gives its own, with no roles.
+
+    Parameters
+    ----------
+    vehicle : str or frsmc.LtiPlant
+        The core's name of a vehicle (``"remus100"``), or a plant with a ``layout``.
+
+    Returns
+    -------
+    dict
+        ``state_names``, ``command_names``, ``actuators``, ``command_roles``,
+        ``state_roles`` (and a vehicle's trim unknowns).
+    """
     if not isinstance(vehicle, str):
         return vehicle.layout  # type: ignore[no-any-return]
     return _frsmc.VEHICLE_LAYOUTS[vehicle]  # type: ignore[no-any-return]
 
 
 def _index(vehicle: str) -> dict[str, int]:
-    return {name: i for i, name in enumerate(_layout(vehicle)["state_names"])}
+    return {name: i for i, name in enumerate(plant_layout(vehicle)["state_names"])}
 
 
 @dataclass(frozen=True, repr=False)
@@ -99,12 +111,12 @@ class Trim:
     @property
     def speed(self) -> float:
         """Surge speed u (m/s)."""
-        return float(self.state[_layout(self.vehicle)["state_roles"]["surge"]])
+        return float(self.state[plant_layout(self.vehicle)["state_roles"]["surge"]])
 
     @property
     def rpm(self) -> float:
         """Propeller speed (rpm)."""
-        layout = _layout(self.vehicle)
+        layout = plant_layout(self.vehicle)
         return float(self.state[layout["actuators"][layout["command_roles"]["propeller"]]])
 
     def __getitem__(self, name: str) -> float:
@@ -112,7 +124,7 @@ class Trim:
         idx = _index(self.vehicle)
         if name in idx:
             return float(self.state[idx[name]])
-        commands = _layout(self.vehicle)["command_names"]
+        commands = plant_layout(self.vehicle)["command_names"]
         if name in commands:
             return float(self.command[commands.index(name)])
         raise KeyError(name)
@@ -170,10 +182,10 @@ def trim(
         raise ConfigError(
             "rpm: give exactly one of rpm and speed, got both or neither", field="rpm"
         )
-    heading = _is_finite("heading", heading)
-    depth = _is_finite("depth", depth)
+    heading = finite_real("heading", heading)
+    depth = finite_real("depth", depth)
     limits = vehicle.limits
-    layout = _layout(vehicle.name)
+    layout = plant_layout(vehicle.name)
     idx = _index(vehicle.name)
     actuators = list(layout["actuators"])
     propeller = layout["command_roles"]["propeller"]
@@ -190,7 +202,7 @@ def trim(
     u_c = vehicle.current_speed * np.cos(vehicle.current_direction - heading)
     v_c = vehicle.current_speed * np.sin(vehicle.current_direction - heading)
     if rpm is not None:
-        rpm = _is_finite("rpm", rpm)
+        rpm = finite_real("rpm", rpm)
         if not 0.0 < rpm <= limits[propeller]:
             raise ConfigError(
                 f"rpm: must lie in (0, rpm_max = {limits[propeller]}], got {rpm}", field="rpm"
@@ -199,7 +211,7 @@ def trim(
         base[idx[n_name]] = rpm
         z = np.array([u_c + 2.5 * rpm / 1525.0, v_c, 0.0, 0.0, 0.0, 0.0, 0.0])
     else:
-        speed = _is_finite("speed", speed)
+        speed = finite_real("speed", speed)
         if speed <= 0.0:
             raise ConfigError(f"speed: must be > 0, got {speed}", field="speed")
         unknowns = (n_name, *free)
@@ -286,7 +298,7 @@ def _beyond_top_speed(
     propeller speed beyond ``rpm_max``)."""
     if speed is None:
         return
-    rpm_max = float(vehicle.limits[_layout(vehicle.name)["command_roles"]["propeller"]])
+    rpm_max = float(vehicle.limits[plant_layout(vehicle.name)["command_roles"]["propeller"]])
     try:
         top = trim(vehicle, rpm=rpm_max, heading=heading, depth=depth)
     except ConfigError:

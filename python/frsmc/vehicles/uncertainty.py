@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _coerce
 from ..errors import ConfigError
-from .model import Remus100, _is_finite
+from .model import Remus100, finite_real
 from .trim import Trim, trim
 
 __all__ = ["VehicleUncertainty", "trim_at_speed", "trim_in_current"]
@@ -64,10 +64,10 @@ def trim_at_speed(
             f"vehicle: expected a frsmc.vehicles.Remus100, got {type(vehicle).__name__}",
             field="vehicle",
         )
-    speed = _is_finite("speed", speed)
+    speed = finite_real("speed", speed)
     if speed <= 0.0:
         raise ConfigError(f"speed: must be > 0, got {speed}", field="speed")
-    heading = _is_finite("heading", heading)
+    heading = finite_real("heading", heading)
     u_c = vehicle.current_speed * math.cos(vehicle.current_direction - heading)
     try:
         return trim(vehicle, speed=speed + u_c, heading=heading, depth=depth)
@@ -275,7 +275,7 @@ class VehicleUncertainty:
         for name in self.ranges():
             if name not in draw:
                 raise ConfigError(f"draw.{name}: missing from the draw", field=f"draw.{name}")
-            d[name] = _is_finite(f"draw.{name}", draw[name])
+            d[name] = finite_real(f"draw.{name}", draw[name])
         p = vehicle.parameters()
         derived = vehicle.derived
         scale = 1.0 + d["mass"]
