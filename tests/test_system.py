@@ -369,3 +369,20 @@ def test_bad_channels_and_vehicles_name_the_field_as_written(heading):
     with pytest.raises(frsmc.ConfigError) as err:
         frsmc.simulate(object())  # type: ignore[arg-type]
     assert err.value.field == "scenario"
+
+
+def test_pickles_of_the_old_scenario_classes_load_and_run_the_same():
+    # pickled by the release before the one concrete System (tests/data/README.md)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)  # the short runs' run checks
+        data = pickle.loads(
+            (ROOT / "tests" / "data" / "scenarios_pickled_at_93d9f83.pkl").read_bytes()
+        )
+        single, vehicle = data["single"], data["vehicle"]
+        assert type(single) is frsmc.Scenario and type(vehicle) is frsmc.System
+        assert np.array_equal(frsmc.simulate(single).y, data["y_single"])
+        assert np.array_equal(frsmc.simulate(vehicle).channel(0).y, data["y_vehicle"])
+        # a field added since (sources) takes its default; replace() works on the old copy
+        assert vehicle.sources == {} and vehicle.replace(t_final=0.5).t_final == 0.5
+        assert np.array_equal(data["result"].y, data["y_single"])
+        assert data["result"].scenario.k0 == single.k0

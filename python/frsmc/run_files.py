@@ -201,32 +201,47 @@ def channel_metric_units(
     return metric_units(_Names())
 
 
+def _files_to_write(
+    out: Path, names: Sequence[str], fmt: str, force: bool, csv_every: Any
+) -> tuple[list[Path], int]:
+    """A run's files (``names``, ``{fmt}`` the figures' format) in ``out``, refused when one
+    exists and not ``force``, before anything is drawn; and the CSV's decimation, checked."""
+    from ._coerce import count
+    from ._files import refuse_existing
+
+    paths = [out / name.format(fmt=fmt) for name in names]
+    refuse_existing(paths, force)
+    return paths, count(csv_every, "csv_every")
+
+
+def _head(name: str, unit: str) -> str:
+    """A CSV column's header: the name, then its unit in brackets where it has one."""
+    return f"{name} [{unit}]" if unit else name
+
+
 def _vehicle_columns(result: Any) -> list[tuple[str, Any]]:
-    cols: list[tuple[str, Any]] = [("t [s]", result.t)]
+    cols: list[tuple[str, Any]] = [(_head("t", "s"), result.t)]
     names, commands = result.state_names, result.command_names
     plant_units = _units(result)
 
-    def head(n: str, unit: str) -> str:
-        return f"{n} [{unit}]" if unit else n
-
-    cols += [(head(n, plant_units[0][n]), row) for n, row in zip(names, result.x, strict=True)]
-    cols += [(head(n, plant_units[1][n]), row) for n, row in zip(commands, result.u, strict=True)]
+    cols += [(_head(n, plant_units[0][n]), row) for n, row in zip(names, result.x, strict=True)]
+    cols += [(_head(n, plant_units[1][n]), row) for n, row in zip(commands, result.u, strict=True)]
     for name, ch in result.channels.items():
         units = channel_units(ch, plant_units)
         for sig in _SIGNALS:
             unit = units[sig]
-            cols.append((f"{name}.{sig} [{unit}]" if unit else f"{name}.{sig}", getattr(ch, sig)))
+            cols.append((_head(f"{name}.{sig}", unit), getattr(ch, sig)))
         if ch.x_hat is not None:
             # The estimator's estimate of each measured state (docs/estimation.md).
             for state, row in zip(ch.states, ch.x_hat, strict=True):
-                cols.append((head(f"{name}.x_hat.{state}", plant_units[0][state]), row))
+                cols.append((_head(f"{name}.x_hat.{state}", plant_units[0][state]), row))
         if ch.measurements is not None:
             # What the instruments delivered, held, and whether each arrived (1) at the sample.
             for reading, row, got in zip(
                 ch.measurement_names, ch.measurements, ch.measured, strict=True
             ):
                 unit = plant_units[0][reading.rsplit(".", 1)[-1]]
-                cols.append((head(f"{name}.measurements.{reading}", unit), row))
+                cols.append((_head(f"{name}.measurements.{reading}", unit), row))
                 cols.append((f"{name}.measured.{reading}", got.astype(float)))
     return cols
 
@@ -346,17 +361,14 @@ def write_vehicle_run(
     """
     from matplotlib.figure import Figure
 
-    from ._coerce import count
-    from ._files import figure_bytes, refuse_existing, write_files
+    from ._files import figure_bytes, write_files
     from ._json import json_text
     from .metrics import METRICS
     from .plot import tex_safe
 
     out = Path(out)
     names = result.scenario.run_files
-    paths = [out / name.format(fmt=fmt) for name in names]
-    refuse_existing(paths, force)
-    csv_every = count(csv_every, "csv_every")
+    paths, csv_every = _files_to_write(out, names, fmt, force, csv_every)
     arrays: dict[str, Any] = {
         "t": result.t,
         "x": result.x,
@@ -577,8 +589,7 @@ def _columns(result: Any) -> list[tuple[str, Any]]:
     sc = result.scenario
 
     def head(name: str, signal: str) -> str:
-        unit = signal_unit(sc, signal)
-        return f"{name} [{unit}]" if unit else name
+        return _head(name, signal_unit(sc, signal))
 
     cols: list[tuple[str, Any]] = [(head("t", "t"), result.t)]
     for name, row in zip(sc.state_names, result.x, strict=True):
@@ -676,18 +687,15 @@ def write_single_loop_run(
     import numpy as np
     from matplotlib.figure import Figure
 
-    from ._coerce import count
-    from ._files import figure_bytes, refuse_existing, write_files
+    from ._files import figure_bytes, write_files
     from ._json import json_text
     from .metrics import METRICS, metric_units
     from .plot import no_offset, plot_control, plot_response, plot_signal, tex_safe
     from .result import SIGNALS
 
     out = Path(out)
-    paths = [out / name.format(fmt=fmt) for name in RUN_FILES]
-    refuse_existing(paths, force)
+    paths, csv_every = _files_to_write(out, RUN_FILES, fmt, force, csv_every)
     sc = result.scenario
-    csv_every = count(csv_every, "csv_every")
     cols = _columns(result)
     arrays = {"t": result.t, "x": result.x, **{name: getattr(result, name) for name in SIGNALS}}
     report = {

@@ -13,7 +13,7 @@ import dataclasses
 import functools
 import inspect
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
 
 from . import _coerce
@@ -64,13 +64,6 @@ _CHOICES = {
     "discretization": ("digital", "held"),
     "anti_windup": ("none", "conditional", "back_calculation"),
 }
-
-
-def _keyword(f: Any) -> Any:
-    """``f`` (a dataclass field) made keyword-only: the run settings :class:`Scenario`
-    shares with :class:`System`, whose place in the positional order is System's."""
-    f.kw_only = True
-    return f
 
 
 @dataclass(frozen=True, init=True)
@@ -135,50 +128,34 @@ class Scenario(System):
     noise_std: Sequence[float] | None = law_setting("noise_std")
     quantization: Sequence[float] | None = law_setting("quantization")
     delay: int = law_setting("delay")
-    seed: int = _keyword(setting("seed", "simulation.seed", 0, RUN_DOCS["seed"], kind="natural"))
-    dt: float = _keyword(setting("solver.dt", "simulation.dt", 1e-3, RUN_DOCS["dt"]))
-    t_final: float = _keyword(
-        setting("solver.t_final", "simulation.t_final", 60.0, RUN_DOCS["t_final"])
-    )
-    divergence_bound: float = _keyword(
-        setting(
-            "solver.divergence_bound",
-            "simulation.divergence_bound",
-            1e6,
-            RUN_DOCS["divergence_bound"],
-        )
-    )
-    x0: Sequence[float] | None = _keyword(
-        setting("x0", "simulation.x0", None, "Initial state (zeros when omitted).")
-    )
-    record_every: int = _keyword(
-        setting("record.every", "simulation.record_every", 1, RUN_DOCS["record_every"])
-    )
-    max_record_bytes: int = _keyword(
-        setting(
-            "record.max_bytes",
-            "simulation.max_record_bytes",
-            4 * 2**30,
-            RUN_DOCS["max_record_bytes"],
-        )
-    )
-    settling_band: float = _keyword(
-        setting(
-            "metrics.settling_band",
-            "simulation.settling_band",
-            0.02,
-            RUN_DOCS["settling_band"],
-        )
-    )
-    name: str = _keyword(field(default="scenario"))
     state_names: tuple[str, ...] | None = None
     state_units: tuple[str, ...] | None = None
     input_name: str = "u"
     input_unit: str = ""
     output_name: str = "y"
-    sources: Mapping[str, str] = _keyword(field(default_factory=dict))
     sensors: Any = None
     estimator: Any = None
+    _: KW_ONLY  # the run settings Scenario shares with System: by keyword, as there
+    seed: int = setting("seed", "simulation.seed", 0, RUN_DOCS["seed"], kind="natural")
+    dt: float = setting("solver.dt", "simulation.dt", 1e-3, RUN_DOCS["dt"])
+    t_final: float = setting("solver.t_final", "simulation.t_final", 60.0, RUN_DOCS["t_final"])
+    divergence_bound: float = setting(
+        "solver.divergence_bound", "simulation.divergence_bound", 1e6, RUN_DOCS["divergence_bound"]
+    )
+    x0: Sequence[float] | None = setting(
+        "x0", "simulation.x0", None, "Initial state (zeros when omitted)."
+    )
+    record_every: int = setting(
+        "record.every", "simulation.record_every", 1, RUN_DOCS["record_every"]
+    )
+    max_record_bytes: int = setting(
+        "record.max_bytes", "simulation.max_record_bytes", 4 * 2**30, RUN_DOCS["max_record_bytes"]
+    )
+    settling_band: float = setting(
+        "metrics.settling_band", "simulation.settling_band", 0.02, RUN_DOCS["settling_band"]
+    )
+    name: str = "scenario"
+    sources: Mapping[str, str] = field(default_factory=dict)
     # The System's own fields, which the flat keywords make: read-only properties (below),
     # built by as_system() when read; not arguments.
     vehicle: Any = field(init=False, repr=False, compare=False)
@@ -235,7 +212,9 @@ class Scenario(System):
                 raise ConfigError(
                     f"{name}: expected a string, got {show(getattr(self, name))}", field=name
                 )
-        _check_angle_reference(self)
+        from .metrics import output_unit
+
+        warn_angle_reference(self.output_name, output_unit(self), self.reference, stacklevel=4)
 
     def _summary(self) -> list[tuple[str, str]]:
         from ._format import fmt_value
@@ -536,25 +515,37 @@ def _reference_peak(reference: Any) -> float:
     return max(num("value"), num("initial"), num("y"))
 
 
-def _check_angle_reference(s: Scenario) -> None:
+def warn_angle_reference(output: str, unit: str, reference: Any, *, stacklevel: int) -> None:
     """Warn when a reference on an output in radians goes beyond 2 pi: ``StepReference(30.0)``
-    for a heading is almost always 30 degrees written where radians are read."""
+    for a heading is almost always 30 degrees written where radians are read. Every
+    :class:`System` checks each channel's reference (the single loop's in the constructor).
+
+    Parameters
+    ----------
+    output : str
+        The output's name, as the warning says it.
+    unit : str
+        Its unit (``rad`` warns).
+    reference : Reference
+        Its reference.
+    stacklevel : int
+        For :func:`warnings.warn`: the caller's frame.
+    """
     import math
     import warnings
 
     from .errors import FrsmcWarning
-    from .metrics import output_unit
 
-    if output_unit(s).strip().lower() not in ("rad", "radian", "radians"):
+    if unit.strip().lower() not in ("rad", "radian", "radians"):
         return
-    peak = _reference_peak(s.reference)
+    peak = _reference_peak(reference)
     if peak > 2.0 * math.pi:
         warnings.warn(
-            f"reference: {s.output_name} is in rad but the reference reaches {peak:g} "
+            f"reference: {output} is in rad but the reference reaches {peak:g} "
             f"(more than 2 pi = 6.283 rad, {math.degrees(peak):.4g} degrees); if degrees were "
             f"meant, give {math.radians(peak):.6g} rad (math.radians)",
             FrsmcWarning,
-            stacklevel=5,
+            stacklevel=stacklevel + 1,
         )
 
 

@@ -23,7 +23,7 @@ import dataclasses
 import functools
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -114,6 +114,7 @@ class System:
     vehicle: Any  # a VehicleModel or an LtiPlant
     trim: Trim = None  # type: ignore[assignment] # an LtiPlant's origin when left out
     channels: Sequence[VehicleChannel | BaselineChannel] = ()
+    _: KW_ONLY  # the run's settings by keyword (their order is no API)
     t_final: float = setting("solver.t_final", "simulation.t_final", 60.0, RUN_DOCS["t_final"])
     dt: float = setting("solver.dt", "simulation.dt", 0.01, RUN_DOCS["dt"])
     rpm: float | None = None
@@ -189,6 +190,32 @@ class System:
                     field=f"channels[{i}]",
                 )
         object.__setattr__(self, "channels", chans)
+        self._warn_angle_references()
+
+    def _warn_angle_references(self) -> None:
+        """The angle warning of every channel (as the single loop's): a reference in rad
+        beyond 2 pi. A channel that does not resolve is refused later, where it always was
+        (when the run is configured)."""
+        from .scenario import warn_angle_reference
+
+        for i, c in enumerate(self.channels):
+            reference = getattr(c, "reference", None)
+            if reference is None:
+                continue
+            try:
+                output = c.resolved(f"channels[{i}]", self.trim.vehicle)[2]
+            except ConfigError:
+                continue
+            unit = self.vehicle.state_units.get(output, "")
+            warn_angle_reference(output, unit, reference, stacklevel=4)
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # A pickle of an older release lacks the fields added since (``sources``): their
+        # defaults. Frozen: the instance's dict is filled directly, as pickle does.
+        for f in dataclasses.fields(self):
+            if f.init and f.name not in state and f.default_factory is not dataclasses.MISSING:
+                state[f.name] = f.default_factory()
+        self.__dict__.update(state)
 
     def replace(self, **changes: Any) -> System:
         """A copy with some fields changed.
