@@ -122,10 +122,10 @@ def test_bad_input_is_named(trim1000):
         frsmc.simulate(fv.VehicleScenario(auv, trim1000, [bad], t_final=1.0))
     assert e.value.field == "channels[0].states" and "'chi'" in str(e.value)
     # The NPS AUV II's bow plane is a fin of its own (command 2) ...
-    from frsmc.vehicles.scenario import _inputs, channel_fin
+    from frsmc.vehicles.scenario import channel_fin, input_indices
 
     assert channel_fin("delta_bp", "channels[0].input", "nps_auv2") == "delta_bp"
-    assert _inputs("nps_auv2")["delta_bp"] == _inputs("nps_auv2")["delta_bp_c"] == 2
+    assert input_indices("nps_auv2")["delta_bp"] == input_indices("nps_auv2")["delta_bp_c"] == 2
     # ... but not the input of the rudder's block: the design would drive another actuator
     other = fv.VehicleChannel(steering, design, ref, input="delta_bp")
     with pytest.raises(frsmc.ConfigError) as e:

@@ -388,7 +388,7 @@ def compare_autopilots(
     if frsmc is None:
         noise = {"sensors": sensors, "estimator": estimator, "seed": seed}
         frsmc = design_autopilot(vehicle, manoeuvre=manoeuvre, **({} if sensors is None else noise))
-    elif not isinstance(frsmc, VehicleScenario):
+    elif type(frsmc) is not VehicleScenario:  # nor a single loop (a Scenario)
         raise ConfigError(
             f"frsmc: expected a VehicleScenario (design_autopilot(...)), got "
             f"{type(frsmc).__name__}",

@@ -155,7 +155,7 @@ class PerturbedFactory:
             rpm = trim_in_current(still, draw["speed"], heading=self.heading, depth=self.depth).rpm
             trim = still.trim(rpm=rpm, heading=self.heading, depth=self.depth)
         s = self.factory(vehicle, trim, dict(draw))
-        if not isinstance(s, VehicleScenario):
+        if type(s) is not VehicleScenario:  # a single loop (a Scenario) is no vehicle run
             raise ConfigError(
                 f"factory: expected f(vehicle, trim, draw) to return a VehicleScenario, got "
                 f"{type(s).__name__}",
