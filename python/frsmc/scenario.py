@@ -69,7 +69,7 @@ _CHOICES = {
 @dataclass(frozen=True, init=True)
 class Scenario(System):
     """One closed-loop experiment: the single loop on an LTI plant, the one-channel
-    :class:`frsmc.System`, made from the paper's flat keywords (:meth:`as_system` is the same
+    :class:`frsmc.System`, made from the paper's flat keywords (``as_system()`` is the same
     loop as a plain :class:`frsmc.System`: an :class:`frsmc.LtiPlant` and one channel).
 
     Parameters
