@@ -118,3 +118,78 @@ def test_an_rpm_with_no_trim_is_named() -> None:
     with pytest.raises(frsmc.ConfigError, match="2000") as info:
         feasibility(manoeuvre=m)
     assert info.value.field == "rpm"
+
+
+# Issue 21, item 2, in a current: ONE (1.0 m/s, 599.3 rpm), no turn, in a following current.
+FOLLOWING = dataclasses.replace(
+    ONE, heading=0.0, current_speed=0.5, current_direction=0.0, start="trim"
+)
+
+
+def test_the_check_in_a_following_current_against_hand_computed_numbers() -> None:
+    """The current is an input of the check: at 599.3 rpm in a 0.5 m/s current along the
+    course, the propeller (its advance speed is the speed over ground) gives u = 1.2570 m/s
+    over ground, u_r = 0.7570 m/s through the water. The fin's pitch moment goes with u_r^2,
+    and pitch turns into descent with the surge over ground (this model's current enters the
+    body axes through the heading only): z' = w - u theta."""
+    still = feasibility(manoeuvre=FOLLOWING)
+    wet = feasibility(manoeuvre=FOLLOWING, current=True)
+    u = fv.Remus100(current_speed=0.5).trim(rpm=ONE.rpm).speed
+    assert u == pytest.approx(1.257017, abs=1e-6)
+    u_r = u - 0.5
+    b_q = 0.512566 * u_r**2  # the still-water entry at 1 m/s, scaled by lift ~ u_r^2
+    assert b_q == pytest.approx(0.2937387, rel=1e-5)
+    # q' = 0: theta = -(b_q / 0.8167045) delta (a_q_theta, the restoring W z_G, is the same at
+    # any speed); w' = 0: w = -(0.0789857 u_r^2 / 0.4900207) delta (a_w_w = -0.4900207 there)
+    per_fin = u * b_q / 0.8167045 - 0.0789857 * u_r**2 / 0.4900207
+    assert per_fin == pytest.approx(0.359730, abs=2e-6)
+    d = wet.depth
+    assert d.rate_per_fin == pytest.approx(per_fin, rel=1e-4)  # 0.72x still water's 0.5025
+    assert still.depth.rate_per_fin == pytest.approx(0.502478, rel=1e-4)
+    assert d.max_rate == pytest.approx(per_fin * FIN, rel=1e-4)  # 0.0471 m/s, not 0.0658
+    assert d.design.max_rate == pytest.approx(d.max_rate, rel=1e-12)
+    assert wet.t_final > still.t_final > FOLLOWING.t_final
+    assert wet.current_speed == 0.5 and wet.trimmed_in_current and wet.flyable
+    assert "in the 0.5 m/s current towards 0 deg" in wet.message()
+
+
+def test_the_check_weighs_both_headings_and_the_worse_capacity() -> None:
+    turning = dataclasses.replace(FOLLOWING, heading=math.radians(90.0))
+    wet = feasibility(manoeuvre=turning, current=True)
+    ahead = feasibility(manoeuvre=FOLLOWING, current=True)
+    across = feasibility(
+        manoeuvre=dataclasses.replace(FOLLOWING, current_direction=math.radians(-90.0)),
+        current=True,
+    )
+    worse = min(ahead.depth.rate_per_fin, across.depth.rate_per_fin)
+    assert wet.depth.rate_per_fin == pytest.approx(worse, rel=1e-12)
+    assert wet.heading.rate_per_fin <= feasibility(manoeuvre=turning).heading.rate_per_fin
+
+
+def test_without_the_current_the_check_is_the_still_water_one() -> None:
+    # (repr: the heading's pitch_needed is NaN, which == would call different)
+    still = feasibility(manoeuvre=FOLLOWING)
+    assert repr(feasibility(manoeuvre=FOLLOWING, current=False)) == repr(still)
+    calm = dataclasses.replace(FOLLOWING, current_speed=0.0)
+    assert repr(feasibility(manoeuvre=calm, current=True)) == repr(feasibility(manoeuvre=calm))
+    assert still.current_speed == 0.0 and still.trimmed_in_current
+
+
+def test_a_current_with_no_trim_is_not_flyable() -> None:
+    # 0.7 m/s (its still-water rpm) in a 1 m/s current towards 30 deg: no straight-and-level
+    # trim (the solve ends with the stern plane at -0.31 rad, beyond its stop), though the
+    # still-water check flies it in 1823 s
+    m = dataclasses.replace(
+        FOLLOWING, rpm=fv.Remus100().trim(speed=0.7).rpm, current_speed=1.0,
+        current_direction=math.radians(30.0),
+    )  # fmt: skip
+    f = feasibility(manoeuvre=m, current=True)
+    assert not f.trimmed_in_current and not f.flyable
+    assert feasibility(manoeuvre=m).flyable
+
+
+@pytest.mark.parametrize("bad", [1, "yes", None])
+def test_a_bad_current_flag_is_named(bad: object) -> None:
+    with pytest.raises(frsmc.ConfigError) as info:
+        feasibility(current=bad)  # type: ignore[arg-type]
+    assert info.value.field == "current"

@@ -12,24 +12,25 @@ channels on the perturbed vehicle, written about the perturbed trim (:func:`trim
 at the draw's speed) and starting there, at that trim's rpm, in the draw's current. The
 baseline flies the same draws from the same trims with its published gains, for as long.
 
-**Each run is as long as its speed needs**: the feasibility rule at the draw's speed (the
-manoeuvre's length plus the extra time the shaped references take, docs/vehicles.md); a draw
-whose manoeuvre needs more than ``MAX_STRETCH`` times the manoeuvre's length, or whose
-perturbed vehicle has no straight-and-level trim in its current (a current stronger than a
-slow vehicle), is *infeasible*: flown anyway (the latter from its still-water trim) and
-counted apart.
+**Each run is as long as its speed needs**: the feasibility rule at the draw's speed, in the
+draw's current (``current=True``, the default: the current is measured, the perturbations of
+the hull are not; the manoeuvre's length plus the extra time the shaped references take,
+docs/vehicles.md); a draw whose manoeuvre needs more than ``MAX_STRETCH`` times the
+manoeuvre's length there, or whose perturbed vehicle has no straight-and-level trim in its
+current (a current stronger than a slow vehicle), is *infeasible*: flown anyway (the latter
+from its still-water trim) and counted apart.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-import warnings
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import ConfigError, FrsmcWarning
+from ..errors import ConfigError
 from ..vehicles.autopilot import BaselineAutopilot
 from ..vehicles.baseline import baseline_scenario
 from ..vehicles.design_autopilot import (
@@ -40,7 +41,7 @@ from ..vehicles.design_autopilot import (
     Manoeuvre,
     design_autopilot,
 )
-from ..vehicles.feasibility import Feasibility, feasibility
+from ..vehicles.feasibility import MAX_STRETCH, Feasibility, feasibility
 from ..vehicles.model import STATE_NAMES, Remus100
 from ..vehicles.robustness import RobustnessResult, has_trim, robustness
 from ..vehicles.scenario import VehicleScenario
@@ -75,31 +76,47 @@ class SpeedPlan:
         The study's manoeuvre (set points, length; its rpm the nominal design's).
     heading, depth : ChannelDesign
         The FRSMC channels' design parameters, as asked.
+    current : bool, default True
+        The check weighs each draw's current, as measured (``feasibility(...,
+        current=True)``): the references are shaped to the fins in that current and the draw
+        is infeasible when they need more than ``MAX_STRETCH`` times the manoeuvre's length
+        there. False: the still-water check at the draw's speed only (the study before it).
     """
 
     manoeuvre: Manoeuvre
     heading: ChannelDesign = HEADING_DESIGN
     depth: ChannelDesign = DEPTH_DESIGN
+    current: bool = True
 
-    def at(self, speed: float) -> tuple[Manoeuvre, Feasibility]:
-        """The manoeuvre at the cruise rpm of ``speed`` (still water, from the trim, no
-        current: the design's condition) and its feasibility check (computed once per speed
-        in a process)."""
-        return _plan(self, float(speed))
+    def at(
+        self, speed: float, current_speed: float = 0.0, current_direction: float = 0.0
+    ) -> tuple[Manoeuvre, Feasibility]:
+        """The manoeuvre at the cruise rpm of ``speed`` (from the trim, no current: the
+        design's condition; its length the check's) and the check there, in the current
+        given when :attr:`current` (computed once per speed and current in a process)."""
+        if not self.current:
+            current_speed, current_direction = 0.0, 0.0
+        return _plan(self, float(speed), float(current_speed), float(current_direction))
+
+    def check(self, draw: Mapping[str, float]) -> Feasibility:
+        """The check of a draw: at its speed, in its current when :attr:`current`."""
+        return self.at(draw["speed"], draw["current_speed"], draw["current_direction"])[1]
 
     def run_length(self, draw: Mapping[str, float]) -> float:
-        """The run's length at the draw's speed (s)."""
-        return self.at(draw["speed"])[1].t_final
+        """The run's length at the draw's speed (s): the check's ``t_final``, or
+        ``MAX_STRETCH`` times the manoeuvre's length when the shaped reference never
+        arrives (an infeasible draw)."""
+        return self.at(draw["speed"], draw["current_speed"], draw["current_direction"])[0].t_final
 
     def flyable(self, draw: Mapping[str, float]) -> bool:
-        """Whether the draw's speed lets the fins fly the manoeuvre (``Feasibility.flyable``)."""
-        return self.at(draw["speed"])[1].flyable
+        """Whether the fins can fly the manoeuvre at the draw's speed (``Feasibility.flyable``)."""
+        return self.check(draw).flyable
 
 
 @dataclass(frozen=True)
 class _Flyable:
     """A draw is feasible when its perturbed vehicle has a trim in its current and the fins
-    fly the manoeuvre at its speed within ``MAX_STRETCH`` times its length."""
+    fly the manoeuvre at its speed (in its current) within ``MAX_STRETCH`` times its length."""
 
     plan: SpeedPlan
     uncertainty: VehicleUncertainty
@@ -109,20 +126,30 @@ class _Flyable:
 
 
 @functools.lru_cache(maxsize=4096)
-def _plan(plan: SpeedPlan, speed: float) -> tuple[Manoeuvre, Feasibility]:
+def _plan(
+    plan: SpeedPlan, speed: float, current_speed: float, current_direction: float
+) -> tuple[Manoeuvre, Feasibility]:
     still = Remus100()
     rpm = trim_at_speed(still, speed).rpm
     m = dataclasses.replace(plan.manoeuvre, rpm=rpm, current_speed=0.0, start="trim")
-    return m, feasibility(still, m, heading=plan.heading, depth=plan.depth)
+    wet = dataclasses.replace(m, current_speed=current_speed, current_direction=current_direction)
+    f = feasibility(still, wet, heading=plan.heading, depth=plan.depth, current=plan.current)
+    # a shaped reference that never arrives within its table (an infeasible draw) is flown
+    # for MAX_STRETCH times the manoeuvre's length
+    length = f.t_final if math.isfinite(f.t_final) else MAX_STRETCH * m.t_final
+    return dataclasses.replace(m, t_final=length), f
 
 
 @functools.lru_cache(maxsize=4096)
-def _design_at(plan: SpeedPlan, speed: float) -> VehicleScenario:
-    m, _ = plan.at(speed)
-    with warnings.catch_warnings():
-        # the shaping's warning: the study reports the shaped draws itself
-        warnings.simplefilter("ignore", FrsmcWarning)
-        return design_autopilot(manoeuvre=m, heading=plan.heading, depth=plan.depth)
+def _design_at(
+    plan: SpeedPlan, speed: float, current_speed: float, current_direction: float
+) -> VehicleScenario:
+    # The check's references and length flown as they are (shape=False): in still water this
+    # is design_autopilot's own shaping, to the bit; in a current, the current's.
+    m, f = plan.at(speed, current_speed, current_direction)
+    return design_autopilot(
+        manoeuvre=m, heading=f.heading.design, depth=f.depth.design, shape=False
+    )
 
 
 _PSI, _Z = STATE_NAMES.index("psi"), STATE_NAMES.index("z")
@@ -204,7 +231,12 @@ class SpeedFrsmcFactory:
         -------
         VehicleScenario
         """
-        design = _design_at(self.plan, float(draw["speed"]))
+        design = _design_at(
+            self.plan,
+            float(draw["speed"]),
+            float(draw["current_speed"]) if self.plan.current else 0.0,
+            float(draw["current_direction"]) if self.plan.current else 0.0,
+        )
         _check_trim(trim, design.trim)
         return design.replace(vehicle=vehicle, trim=trim, x0=None, rpm=None)
 
@@ -276,6 +308,7 @@ def autopilot_factories(
     baseline: BaselineAutopilot | None = None,
     vehicle: Remus100 | None = None,
     design: str = "nominal",
+    current: bool = True,
 ) -> tuple[FrsmcFactory | SpeedFrsmcFactory, BaselineFactory]:
     """The FRSMC and baseline factories of the robustness study, for :func:`robustness`.
 
@@ -295,6 +328,9 @@ def autopilot_factories(
         One design at the manoeuvre's rpm kept for every run (:class:`FrsmcFactory`), or a
         design at each draw's speed with its shaped references and run length
         (:class:`SpeedFrsmcFactory`; the baseline then flies as long).
+    current : bool, default True
+        With ``design="at_speed"``: the check, the shaping and the run's length weigh each
+        draw's current (:class:`SpeedPlan`); False, the still-water check only.
 
     Returns
     -------
@@ -327,7 +363,9 @@ def autopilot_factories(
         raise ConfigError(
             f"baseline: expected a BaselineAutopilot, got {type(ap).__name__}", field="baseline"
         )
-    plan = SpeedPlan(manoeuvre, heading, depth) if design == "at_speed" else None
+    if not isinstance(current, bool):
+        raise ConfigError(f"current: expected True or False, got {current!r}", field="current")
+    plan = SpeedPlan(manoeuvre, heading, depth, current) if design == "at_speed" else None
     frsmc: FrsmcFactory | SpeedFrsmcFactory = (
         FrsmcFactory(made) if plan is None else SpeedFrsmcFactory(plan)
     )
@@ -351,6 +389,7 @@ def robustness_study(
     depth: ChannelDesign = DEPTH_DESIGN,
     baseline: BaselineAutopilot | None = None,
     design: str = "at_speed",
+    current: bool = True,
     **options: Any,
 ) -> RobustnessResult:
     """The robustness study of docs/vehicles.md: FRSMC (:func:`design_autopilot`) and the
@@ -374,6 +413,8 @@ def robustness_study(
     design : {"at_speed", "nominal"}, default "at_speed"
         See :func:`autopilot_factories`. With ``"at_speed"`` each run is as long as its speed
         needs and the infeasible draws are marked (:attr:`RobustnessResult.feasible`).
+    current : bool, default True
+        See :func:`autopilot_factories`: the check weighs each draw's current.
     **options
         Anything else :func:`robustness` takes (``workers=``, ``executor=``, ``progress=``).
 
@@ -388,12 +429,13 @@ def robustness_study(
         A bad argument (named).
     """
     f, b = autopilot_factories(
-        manoeuvre, heading=heading, depth=depth, baseline=baseline, design=design
+        manoeuvre, heading=heading, depth=depth, baseline=baseline, design=design, current=current
     )
     unc = VehicleUncertainty(speed=STUDY_SPEEDS) if uncertainty is None else uncertainty
     if isinstance(f, SpeedFrsmcFactory):
         # a draw with no trim in its current is flown from its still-water trim, and
-        # counted infeasible with the draws the fins cannot fly in ten times the manoeuvre
+        # counted infeasible with the draws the fins cannot fly (in their current) in ten
+        # times the manoeuvre's length
         options = {
             "run_length": f.plan.run_length,
             "feasible": _Flyable(f.plan, unc),

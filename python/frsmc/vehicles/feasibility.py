@@ -50,7 +50,15 @@ from .trim import Trim, _layout
 if TYPE_CHECKING:
     from .design_autopilot import ChannelDesign, Manoeuvre
 
-__all__ = ["FIN_SHARE", "MAX_STRETCH", "ChannelFeasibility", "Feasibility", "feasibility"]
+__all__ = [
+    "FIN_SHARE",
+    "MAX_STRETCH",
+    "ChannelFeasibility",
+    "Current",
+    "Feasibility",
+    "current_conditions",
+    "feasibility",
+]
 
 #: The share of a fin's travel (beyond the trim's command) a steady descent or turn may use:
 #: the rest is the feedback's (docs/vehicles.md, "Feasibility before flight").
@@ -165,6 +173,11 @@ class Feasibility:
         The share of the fins' travel the steady parts may use.
     asked_t_final : float
         The manoeuvre's own length (s).
+    current_speed, current_direction : float
+        The current the check weighed (m/s, rad; 0 for the still-water check, the default).
+    trimmed_in_current : bool
+        Whether the vehicle has a straight-and-level trim in that current at the manoeuvre's
+        rpm at both headings (always True in still water).
     """
 
     speed: float
@@ -174,11 +187,15 @@ class Feasibility:
     t_final: float
     fin_share: float = FIN_SHARE
     asked_t_final: float = math.nan
+    current_speed: float = 0.0
+    current_direction: float = 0.0
+    trimmed_in_current: bool = True
 
     @property
     def flyable(self) -> bool:
-        """The shaped manoeuvre fits in ``MAX_STRETCH`` times the manoeuvre's own length."""
-        return self.t_final <= MAX_STRETCH * self.asked_t_final
+        """The shaped manoeuvre fits in ``MAX_STRETCH`` times the manoeuvre's own length, and
+        the vehicle has a trim in the current the check weighed."""
+        return self.trimmed_in_current and self.t_final <= MAX_STRETCH * self.asked_t_final
 
     @property
     def feasible(self) -> bool:
@@ -190,9 +207,15 @@ class Feasibility:
         parts = [c.describe(self.speed) for c in (self.heading, self.depth) if not c.feasible]
         if not parts:
             return ""
+        where = (
+            f" in the {self.current_speed:.3g} m/s current towards "
+            f"{math.degrees(self.current_direction):.4g} deg"
+            if self.current_speed > 0.0
+            else ""
+        )
         return (
-            f"feasibility: at {self.speed:.4g} m/s ({self.rpm:.4g} rpm) the manoeuvre cannot be "
-            "flown as asked within the fins; it is flown as fast as they allow: "
+            f"feasibility: at {self.speed:.4g} m/s ({self.rpm:.4g} rpm){where} the manoeuvre "
+            "cannot be flown as asked within the fins; it is flown as fast as they allow: "
             + "; ".join(parts)
             + f"; the run lengthened to {self.t_final:.5g} s"
         )
@@ -401,6 +424,92 @@ def _check(
     )
 
 
+# A channel's capacity at one operating point: steady rate and acceleration per radian of
+# fin, steady pitch per unit of descent rate (NaN for heading), fin travel beyond the trim.
+_Capacity = tuple[float, float, float, float]
+
+
+def _capacity(
+    vehicle: VehicleModel, trim: Trim, lin: Linearization, block: str | None
+) -> dict[str, _Capacity]:
+    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, block)
+    h_rate, h_accel = _steering_capacity(lin)
+    return {
+        "heading": (h_rate, h_accel, math.nan, _fin_left(vehicle, trim, "rudder")),
+        "depth": (d_rate, d_accel, pitch_per_rate, _fin_left(vehicle, trim, "stern_plane")),
+    }
+
+
+def _least(a: _Capacity, b: _Capacity) -> _Capacity:
+    # the worse of two operating points, entry by entry (the steady pitch: the larger)
+    pitch = a[2] if math.isnan(b[2]) else max(a[2], b[2])
+    return min(a[0], b[0]), min(a[1], b[1]), pitch, min(a[3], b[3])
+
+
+@dataclass(frozen=True)
+class Current:
+    """The operating points of a manoeuvre in its current (:func:`current_conditions`).
+
+    Attributes
+    ----------
+    speed, direction : float
+        The current (m/s, rad: where it flows to, NED).
+    points : tuple of (vehicle, Trim, Linearization)
+        The vehicle in the current, its straight-and-level trim at the manoeuvre's rpm and
+        the linearisation there, at each heading the manoeuvre holds (start, set point) that
+        has a trim.
+    trimmed : bool
+        Whether every such heading has a trim (a current stronger than a slow vehicle's fins
+        can hold straight and level has none).
+    """
+
+    speed: float
+    direction: float
+    points: tuple[tuple[VehicleModel, Trim, Linearization], ...]
+    trimmed: bool
+
+
+def current_conditions(
+    vehicle: VehicleModel, manoeuvre: Manoeuvre, trim: Trim, x0: np.ndarray
+) -> Current:
+    """The manoeuvre's operating points in its current: the trims at its rpm, at the start's
+    heading and the set point's, of the vehicle carrying the manoeuvre's current.
+
+    Why both headings: in this model (as in Fossen's MSS ``remus100.m``) the current enters
+    the body axes through the heading only, ``nu_c = V_c [cos(beta_c - psi),
+    sin(beta_c - psi), 0]``, so the kinematics ``z' = -u sin(theta) + ...`` turn pitch into
+    descent with the surge over ground ``u = u_r + u_c``, and the propeller's advance speed is
+    the speed over ground: a current along the course changes both the fin's lift (``~ u_r^2``)
+    and what a pitch gives of descent (``~ u``), and both change as the vehicle turns
+    (docs/vehicles.md, "Why the current-driven draws fail")."""
+    roles = _layout(vehicle.name)["state_roles"]
+    psi, z = roles["heading"], roles["depth"]
+    wet = type(vehicle)(
+        **{
+            **vehicle.parameters(),
+            "current_speed": manoeuvre.current_speed,
+            "current_direction": manoeuvre.current_direction,
+        }
+    )
+    points = []
+    trimmed = True
+    for heading in dict.fromkeys((float(x0[psi]), float(manoeuvre.heading))):
+        try:
+            t = wet.trim(rpm=manoeuvre.rpm, heading=heading, depth=float(trim.state[z]))
+        except ConfigError as exc:
+            if exc.field != "rpm":
+                raise
+            trimmed = False
+            continue
+        points.append((wet, t, linearize(wet, t)))
+    return Current(
+        float(manoeuvre.current_speed),
+        float(manoeuvre.current_direction),
+        tuple(points),
+        trimmed,
+    )
+
+
 def check_manoeuvre(
     vehicle: VehicleModel,
     trim: Trim,
@@ -412,6 +521,7 @@ def check_manoeuvre(
     x0: np.ndarray,
     dt: float,
     fin_share: float = FIN_SHARE,
+    current: Current | None = None,
 ) -> Feasibility:
     """The check on a linearisation already made (what :func:`design_autopilot` calls).
 
@@ -433,6 +543,9 @@ def check_manoeuvre(
         The reference models' step (the law's sample time).
     fin_share : float, default FIN_SHARE
         Share of each fin's travel beyond the trim's command the steady parts may use.
+    current : Current, optional
+        The operating points in the current (:func:`current_conditions`): each channel's
+        capacity is then the least of the still-water one and theirs.
 
     Returns
     -------
@@ -440,8 +553,14 @@ def check_manoeuvre(
     """
     roles = _layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
-    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, depth.block)
-    h_rate, h_accel = _steering_capacity(lin)
+    cap = _capacity(vehicle, trim, lin, depth.block)
+    if current is not None:
+        for point in current.points:
+            cap = {c: _least(cap[c], other) for c, other in _capacity(*point, depth.block).items()}
+    (h_rate, h_accel, _, h_fin), (d_rate, d_accel, pitch_per_rate, d_fin) = (
+        cap["heading"],
+        cap["depth"],
+    )
     common = {"t_final": manoeuvre.t_final, "dt": dt, "fin_share": fin_share}
     h = _check(
         "heading",
@@ -449,7 +568,7 @@ def check_manoeuvre(
         manoeuvre.heading - trim.state[psi],
         x0[psi] - trim.state[psi],
         wrap=True,
-        fin=fin_share * _fin_left(vehicle, trim, "rudder"),
+        fin=fin_share * h_fin,
         rate_per_fin=h_rate,
         accel_per_fin=h_accel,
         pitch_per_rate=math.nan,
@@ -461,7 +580,7 @@ def check_manoeuvre(
         manoeuvre.depth - trim.state[z],
         x0[z] - trim.state[z],
         wrap=False,
-        fin=fin_share * _fin_left(vehicle, trim, "stern_plane"),
+        fin=fin_share * d_fin,
         rate_per_fin=d_rate,
         accel_per_fin=d_accel,
         pitch_per_rate=pitch_per_rate,
@@ -476,6 +595,9 @@ def check_manoeuvre(
         t_final=manoeuvre.t_final + extra if extra > 0.0 else manoeuvre.t_final,
         fin_share=fin_share,
         asked_t_final=manoeuvre.t_final,
+        current_speed=0.0 if current is None else current.speed,
+        current_direction=0.0 if current is None else current.direction,
+        trimmed_in_current=True if current is None else current.trimmed,
     )
 
 
@@ -508,12 +630,14 @@ def feasibility(
     depth: ChannelDesign | None = None,
     sample_time: float = 0.02,
     fin_share: float = FIN_SHARE,
+    current: bool = False,
 ) -> Feasibility:
     """Whether a manoeuvre can be flown as asked within the fins at the design's speed, and
     the references and run length that fly it as fast as the fins allow.
 
     The trim is :func:`design_autopilot`'s (the vehicle without current at the manoeuvre's
-    rpm), so this is the check ``design_autopilot`` makes before it builds the run.
+    rpm), so this is the check ``design_autopilot`` makes before it builds the run. With
+    ``current=True`` the manoeuvre's current is weighed too (:func:`current_conditions`).
 
     Parameters
     ----------
@@ -530,6 +654,11 @@ def feasibility(
     fin_share : float, default FIN_SHARE
         In (0, 1]: the share of each fin's travel beyond the trim's command the steady
         descent and turn may use.
+    current : bool, default False
+        Weigh the manoeuvre's current (a measured one): each channel's capacity is the least
+        of the still-water trim's and those of the trims in the current at the manoeuvre's
+        rpm at its start's heading and its set point's; a heading with no trim in the
+        current makes the manoeuvre not ``flyable``.
 
     Returns
     -------
@@ -570,6 +699,10 @@ def feasibility(
             field="vehicle",
         )
     still = type(v)(**{**v.parameters(), "current_speed": 0.0})
+    if not isinstance(current, bool):
+        raise ConfigError(f"current: expected True or False, got {current!r}", field="current")
     tr = still.trim(rpm=m.rpm) if trim is None else trim
     lin = linearize(still, tr)
-    return check_manoeuvre(still, tr, lin, m, hd, dd, x0=m.x0(tr), dt=T, fin_share=share)
+    x0 = m.x0(tr)
+    wet = current_conditions(still, m, tr, x0) if current and m.current_speed > 0.0 else None
+    return check_manoeuvre(still, tr, lin, m, hd, dd, x0=x0, dt=T, fin_share=share, current=wet)
