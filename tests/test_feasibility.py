@@ -149,7 +149,7 @@ def test_the_check_in_a_following_current_against_hand_computed_numbers() -> Non
     assert d.max_rate == pytest.approx(per_fin * FIN, rel=1e-4)  # 0.0471 m/s, not 0.0658
     assert d.design.max_rate == pytest.approx(d.max_rate, rel=1e-12)
     assert wet.t_final > still.t_final > FOLLOWING.t_final
-    assert wet.current_speed == 0.5 and wet.trimmed_in_current and wet.flyable
+    assert wet.current_speed == 0.5 and not wet.current_limit and wet.flyable
     assert "in the 0.5 m/s current towards 0 deg" in wet.message()
 
 
@@ -172,7 +172,7 @@ def test_without_the_current_the_check_is_the_still_water_one() -> None:
     assert repr(feasibility(manoeuvre=FOLLOWING, current=False)) == repr(still)
     calm = dataclasses.replace(FOLLOWING, current_speed=0.0)
     assert repr(feasibility(manoeuvre=calm, current=True)) == repr(feasibility(manoeuvre=calm))
-    assert still.current_speed == 0.0 and still.trimmed_in_current
+    assert still.current_speed == 0.0 and not still.current_limit
 
 
 def test_a_current_with_no_trim_is_not_flyable() -> None:
@@ -184,7 +184,7 @@ def test_a_current_with_no_trim_is_not_flyable() -> None:
         current_direction=math.radians(30.0),
     )  # fmt: skip
     f = feasibility(manoeuvre=m, current=True)
-    assert not f.trimmed_in_current and not f.flyable
+    assert f.current_limit == "no straight-and-level trim at heading 0 deg" and not f.flyable
     assert feasibility(manoeuvre=m).flyable
 
 
@@ -193,3 +193,28 @@ def test_a_bad_current_flag_is_named(bad: object) -> None:
     with pytest.raises(frsmc.ConfigError) as info:
         feasibility(current=bad)  # type: ignore[arg-type]
     assert info.value.field == "current"
+
+
+def test_a_head_current_that_reverses_the_stern_plane_is_not_flyable() -> None:
+    """0.7 m/s (its rpm) into a 1 m/s head current: 0.095 m/s over ground. Steady, the stern
+    plane's pitch gives u |b_q / a_q_theta| of descent per radian and its own heave force
+    |b_w / a_w_w| of climb (q' = w' = 0 on the Jacobian's rows): here the climb wins, so a
+    fin that dives the vehicle in still water climbs it, and no autopilot on it can dive."""
+    m = dataclasses.replace(
+        FOLLOWING, rpm=fv.Remus100().trim(speed=0.7).rpm, current_direction=math.pi,
+        current_speed=1.0,
+    )  # fmt: skip
+    wet = fv.Remus100(current_speed=1.0, current_direction=math.pi)
+    trim = wet.trim(rpm=m.rpm)
+    lin = fv.linearize(wet, trim)
+    n = list(lin.state_names)
+    a = np.asarray(lin.A)
+    w, q, th, ds = (n.index(k) for k in ("w", "q", "theta", "delta_s"))
+    u = trim.speed
+    assert 0.0 < u < 0.1
+    descent = u * abs(a[q, ds] / a[q, th])
+    climb = abs(a[w, ds] / a[w, w])
+    assert climb > descent  # the reversal, by hand
+    f = feasibility(manoeuvre=m, current=True)
+    assert not f.flyable and "acts the other way" in f.current_limit
+    assert "not flyable in the current" in f.message()

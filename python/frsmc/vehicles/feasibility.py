@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -175,9 +175,11 @@ class Feasibility:
         The manoeuvre's own length (s).
     current_speed, current_direction : float
         The current the check weighed (m/s, rad; 0 for the still-water check, the default).
-    trimmed_in_current : bool
-        Whether the vehicle has a straight-and-level trim in that current at the manoeuvre's
-        rpm at both headings (always True in still water).
+    current_limit : str
+        Why the manoeuvre cannot be flown at all in that current ("" when it can, and always
+        in still water): no straight-and-level trim at one of its headings, or a fin whose
+        steady effect is reversed there (the stern plane's heave force outweighing the descent
+        its pitch gives, in a head current as fast as the vehicle).
     """
 
     speed: float
@@ -189,13 +191,13 @@ class Feasibility:
     asked_t_final: float = math.nan
     current_speed: float = 0.0
     current_direction: float = 0.0
-    trimmed_in_current: bool = True
+    current_limit: str = ""
 
     @property
     def flyable(self) -> bool:
         """The shaped manoeuvre fits in ``MAX_STRETCH`` times the manoeuvre's own length, and
-        the vehicle has a trim in the current the check weighed."""
-        return self.trimmed_in_current and self.t_final <= MAX_STRETCH * self.asked_t_final
+        nothing in the current the check weighed forbids it (:attr:`current_limit`)."""
+        return not self.current_limit and self.t_final <= MAX_STRETCH * self.asked_t_final
 
     @property
     def feasible(self) -> bool:
@@ -205,6 +207,8 @@ class Feasibility:
     def message(self) -> str:
         """What cannot be flown as asked, with the numbers ("" when feasible)."""
         parts = [c.describe(self.speed) for c in (self.heading, self.depth) if not c.feasible]
+        if self.current_limit:
+            parts.append(f"not flyable in the current: {self.current_limit}")
         if not parts:
             return ""
         where = (
@@ -260,7 +264,7 @@ def _fin_left(vehicle: VehicleModel, trim: Trim, role: str) -> float:
     return float(vehicle.limits[i]) - abs(float(trim.command[i]))
 
 
-def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float]:
+def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float, float]:
     """:func:`_diving_capacity` on the (w, q, theta, z) block the depth channel is designed
     on: the steady descent solved on the block itself (q = 0; w' = q' = 0, z' = 1 m/s for
     w, theta and the stern plane; the block has the heave force the (q, theta, z) block
@@ -273,16 +277,19 @@ def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float
     try:
         x = np.linalg.solve(m, np.array([0.0, 0.0, 1.0]))
     except np.linalg.LinAlgError:
-        return 0.0, 0.0, math.inf
+        return 0.0, 0.0, math.inf, 1.0
     fin_per_rate, pitch_per_rate = abs(float(x[2])), abs(float(x[1]))
     a_qq, a_zt, b_q = a[q, q], a[z, th], b[q]
     accel = abs(a_zt) * abs(b_q) / abs(a_qq) if a_qq != 0.0 else math.inf
     rate = 1.0 / fin_per_rate if fin_per_rate > 0.0 else math.inf
-    return rate, accel, pitch_per_rate
+    return rate, accel, pitch_per_rate, math.copysign(1.0, float(x[2]))
 
 
-def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[float, float, float]:
-    """Descent rate and acceleration per radian of stern plane, and pitch per m/s of descent.
+def _diving_capacity(
+    lin: Linearization, block: str | None = None
+) -> tuple[float, float, float, float]:
+    """Descent rate and acceleration per radian of stern plane, pitch per m/s of descent, and
+    the sign of the stern plane a steady descent needs.
 
     The steady descent is solved on the whole linearisation, not the (q, theta, z) block: the
     stern plane's lift is a heave force as well as a pitch moment, so the hull rises at
@@ -306,8 +313,9 @@ def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[floa
     try:
         x = np.linalg.solve(a_full[np.ix_(rows, cols)], np.array([0.0, 0.0, 0.0, 1.0]))
     except np.linalg.LinAlgError:
-        return 0.0, 0.0, math.inf
+        return 0.0, 0.0, math.inf, 1.0
     fin_per_rate, pitch_per_rate = abs(float(x[3])), abs(float(x[2]))
+    sign = math.copysign(1.0, float(x[3]))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrsmcWarning)
         d = lin.diving(warn=False)
@@ -315,12 +323,13 @@ def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[floa
     a_qq, a_zt, b_q = a[0, 0], a[2, 1], b[0]
     accel = abs(a_zt) * abs(b_q) / abs(a_qq) if a_qq != 0.0 else math.inf
     rate = 1.0 / fin_per_rate if fin_per_rate > 0.0 else math.inf
-    return rate, accel, pitch_per_rate
+    return rate, accel, pitch_per_rate, sign
 
 
-def _steering_capacity(lin: Linearization) -> tuple[float, float]:
+def _steering_capacity(lin: Linearization) -> tuple[float, float, float]:
     """Steady turn rate and yaw acceleration per radian of rudder, from the (v, r) rows of the
-    (v, r, psi) block with v' = r' = 0 (the sway-yaw coupling of the NPS AUV II kept)."""
+    (v, r, psi) block with v' = r' = 0 (the sway-yaw coupling of the NPS AUV II kept), and the
+    sign of the turn rate per rudder."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrsmcWarning)
         s = lin.steering(warn=False)
@@ -328,8 +337,8 @@ def _steering_capacity(lin: Linearization) -> tuple[float, float]:
     try:
         v_r = np.linalg.solve(a[:2, :2], -b[:2])
     except np.linalg.LinAlgError:
-        return math.inf, abs(b[1])
-    return abs(float(v_r[1])), abs(float(b[1]))
+        return math.inf, abs(b[1]), math.copysign(1.0, float(b[1]))
+    return abs(float(v_r[1])), abs(float(b[1])), math.copysign(1.0, float(v_r[1]))
 
 
 def _horizon(t_final: float, travel: float, d: ChannelDesign, dt: float) -> float:
@@ -424,26 +433,33 @@ def _check(
     )
 
 
-# A channel's capacity at one operating point: steady rate and acceleration per radian of
-# fin, steady pitch per unit of descent rate (NaN for heading), fin travel beyond the trim.
-_Capacity = tuple[float, float, float, float]
+class _Capacity(NamedTuple):
+    """A channel's capacity at one operating point."""
+
+    rate: float  # steady rate per radian of fin (magnitude)
+    accel: float  # acceleration per radian of fin (magnitude)
+    pitch: float  # steady pitch per unit of descent rate (NaN for heading)
+    fin: float  # fin travel beyond the trim's command (rad)
+    sign: float  # the sign of the steady rate per fin
 
 
 def _capacity(
     vehicle: VehicleModel, trim: Trim, lin: Linearization, block: str | None
 ) -> dict[str, _Capacity]:
-    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, block)
-    h_rate, h_accel = _steering_capacity(lin)
+    d_rate, d_accel, pitch_per_rate, d_sign = _diving_capacity(lin, block)
+    h_rate, h_accel, h_sign = _steering_capacity(lin)
     return {
-        "heading": (h_rate, h_accel, math.nan, _fin_left(vehicle, trim, "rudder")),
-        "depth": (d_rate, d_accel, pitch_per_rate, _fin_left(vehicle, trim, "stern_plane")),
+        "heading": _Capacity(h_rate, h_accel, math.nan, _fin_left(vehicle, trim, "rudder"), h_sign),
+        "depth": _Capacity(
+            d_rate, d_accel, pitch_per_rate, _fin_left(vehicle, trim, "stern_plane"), d_sign
+        ),
     }
 
 
 def _least(a: _Capacity, b: _Capacity) -> _Capacity:
     # the worse of two operating points, entry by entry (the steady pitch: the larger)
-    pitch = a[2] if math.isnan(b[2]) else max(a[2], b[2])
-    return min(a[0], b[0]), min(a[1], b[1]), pitch, min(a[3], b[3])
+    pitch = a.pitch if math.isnan(b.pitch) else max(a.pitch, b.pitch)
+    return _Capacity(min(a.rate, b.rate), min(a.accel, b.accel), pitch, min(a.fin, b.fin), a.sign)
 
 
 @dataclass(frozen=True)
@@ -458,15 +474,15 @@ class Current:
         The vehicle in the current, its straight-and-level trim at the manoeuvre's rpm and
         the linearisation there, at each heading the manoeuvre holds (start, set point) that
         has a trim.
-    trimmed : bool
-        Whether every such heading has a trim (a current stronger than a slow vehicle's fins
-        can hold straight and level has none).
+    limit : str
+        "" when every such heading has a trim, else which has none (a current stronger than
+        a slow vehicle's fins can hold straight and level).
     """
 
     speed: float
     direction: float
     points: tuple[tuple[VehicleModel, Trim, Linearization], ...]
-    trimmed: bool
+    limit: str
 
 
 def current_conditions(
@@ -492,21 +508,20 @@ def current_conditions(
         }
     )
     points = []
-    trimmed = True
+    limit = ""
     for heading in dict.fromkeys((float(x0[psi]), float(manoeuvre.heading))):
         try:
             t = wet.trim(rpm=manoeuvre.rpm, heading=heading, depth=float(trim.state[z]))
         except ConfigError as exc:
             if exc.field != "rpm":
                 raise
-            trimmed = False
+            limit = (
+                limit or f"no straight-and-level trim at heading {math.degrees(heading):.4g} deg"
+            )
             continue
         points.append((wet, t, linearize(wet, t)))
     return Current(
-        float(manoeuvre.current_speed),
-        float(manoeuvre.current_direction),
-        tuple(points),
-        trimmed,
+        float(manoeuvre.current_speed), float(manoeuvre.current_direction), tuple(points), limit
     )
 
 
@@ -554,13 +569,21 @@ def check_manoeuvre(
     roles = _layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
     cap = _capacity(vehicle, trim, lin, depth.block)
+    limit = "" if current is None else current.limit
     if current is not None:
         for point in current.points:
-            cap = {c: _least(cap[c], other) for c, other in _capacity(*point, depth.block).items()}
-    (h_rate, h_accel, _, h_fin), (d_rate, d_accel, pitch_per_rate, d_fin) = (
-        cap["heading"],
-        cap["depth"],
-    )
+            for c, other in _capacity(*point, depth.block).items():
+                if other.sign != cap[c].sign and not limit:
+                    # the fin's steady effect reversed: the stern plane's own heave force
+                    # outweighs the descent its pitch gives over ground
+                    limit = (
+                        f"at heading {math.degrees(float(point[1].state[psi])):.4g} deg the "
+                        f"{c} channel's fin acts the other way in steady state ({other.rate:.3g} "
+                        "per rad, reversed)"
+                    )
+                cap[c] = _least(cap[c], other)
+    h_rate, h_accel, _, h_fin, _ = cap["heading"]
+    d_rate, d_accel, pitch_per_rate, d_fin, _ = cap["depth"]
     common = {"t_final": manoeuvre.t_final, "dt": dt, "fin_share": fin_share}
     h = _check(
         "heading",
@@ -597,7 +620,7 @@ def check_manoeuvre(
         asked_t_final=manoeuvre.t_final,
         current_speed=0.0 if current is None else current.speed,
         current_direction=0.0 if current is None else current.direction,
-        trimmed_in_current=True if current is None else current.trimmed,
+        current_limit=limit,
     )
 
 
