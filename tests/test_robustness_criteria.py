@@ -140,3 +140,20 @@ def test_a_bad_fin_travel_bound_is_named() -> None:
     with pytest.raises(frsmc.ConfigError) as info:
         fv.robustness(run, n=1, seed=0, fin_travel_bound=0.0)
     assert info.value.field == "fin_travel_bound"
+
+
+def test_the_plan_checks_each_draw_in_its_current() -> None:
+    """The study's check weighs the draw's current (measured), not its hull's perturbations;
+    ``current=False`` is the still-water check at the draw's speed."""
+    m = fv.Manoeuvre(depth=3.0, heading=math.radians(10.0), rpm=1525.0, t_final=30.0)
+    wet, dry = studies.SpeedPlan(m), studies.SpeedPlan(m, current=False)
+    draw = {k: 0.0 for k in fv.VehicleUncertainty().ranges()}
+    draw |= {"speed": 0.8, "current_speed": 0.6, "current_direction": 0.0}  # following
+    f = wet.check(draw)
+    assert f.current_speed == 0.6 and dry.check(draw).current_speed == 0.0
+    assert f.depth.rate_per_fin < dry.check(draw).depth.rate_per_fin
+    assert wet.run_length(draw) == f.t_final > dry.run_length(draw)
+    calm = draw | {"current_speed": 0.0}
+    assert repr(wet.check(calm)) == repr(dry.check(calm))
+    head = draw | {"current_speed": 1.0, "current_direction": math.pi, "speed": 0.7}
+    assert not wet.flyable(head) and dry.flyable(head)
