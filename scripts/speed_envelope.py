@@ -126,6 +126,11 @@ def main() -> None:
         "ENVELOPE_DEPTH_DESIGN (its block and gain clamp on the NPS AUV II's design)",
     )
     ap.add_argument("--no-table", action="store_true", help="the study only")
+    ap.add_argument(
+        "--mechanism",
+        help="draws of the 1000-draw study (e.g. 8,64) flown with the still-water check and "
+        "with the check in their current: speed_envelope_current.png in --figures",
+    )
     args = ap.parse_args()
     remus_depth = fv.DEPTH_DESIGN
     nps_depth = fv.NPS_AUV2_DEPTH_DESIGN
@@ -150,6 +155,8 @@ def main() -> None:
         print(sched.table())
         suffix = "" if args.depth == "default" and args.block is None else "_envelope"
         sched.plot().savefig(f"{args.figures}/speed_schedule{suffix}.png", dpi=90)
+    if args.mechanism:
+        mechanism(args, remus_depth)
     if args.study:
         study_run(args, remus_depth)
     if args.no_table:
@@ -171,6 +178,70 @@ def main() -> None:
             json.dump({"remus100": remus, "nps_auv2": nps}, fh, indent=1, default=str)
 
 
+def mechanism(args: argparse.Namespace, depth: fv.ChannelDesign) -> None:
+    """Draws of the 1000-draw study flown alone, designed by the still-water check (the study
+    before issue 21's current check) and by the check in their current: depth, pitch and stern
+    plane, and the surge through the water and over ground."""
+    import matplotlib.pyplot as plt
+    from frsmc.studies.robustness_study import STUDY_SPEEDS, SpeedFrsmcFactory, SpeedPlan
+
+    unc = fv.VehicleUncertainty(speed=STUDY_SPEEDS)
+    draws = unc.sample(args.seed, 1000)  # what monte_carlo draws for the study's seed
+    ids = [int(i) for i in args.mechanism.split(",")]
+    fig, axes = plt.subplots(3, 2 * len(ids), figsize=(4.0 * len(ids) * 2, 7.5), sharex="col")
+    col = 0
+    for i in ids:
+        draw = {k: float(v[i]) for k, v in draws.items()}
+        for wet in (False, True):
+            plan = SpeedPlan(fv.REFERENCE_MANOEUVRE, fv.HEADING_DESIGN, depth, current=wet)
+            f = plan.check(draw)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+                run = frsmc.simulate(
+                    fv.PerturbedFactory(
+                        SpeedFrsmcFactory(plan), unc, fv.Remus100(), untrimmed=True
+                    )(**draw)
+                )
+            t = run.t
+            psi = run["psi"]
+            u_c = draw["current_speed"] * np.cos(draw["current_direction"] - psi)
+            d = run.channel("depth")
+            ax = axes[:, col]
+            ax[0].plot(t, run["z"], label="z")
+            ax[0].plot(t, d.y_ref, "--", label="z reference")
+            ax[0].invert_yaxis()
+            ax[0].set_ylabel("depth (m)")
+            ax[0].set_title(
+                f"draw {i}: {draw['speed']:.2f} m/s, current {draw['current_speed']:.2f} m/s to "
+                f"{math.degrees(draw['current_direction']):.0f} deg\n"
+                + ("check in the current" if wet else "still-water check")
+                + f": descent {f.depth.design.max_rate:.3g} m/s"
+                + ("" if f.flyable else " (infeasible)"),
+                fontsize=8,
+            )
+            ax[1].plot(t, np.degrees(run["delta_s"]), label="stern plane")
+            ax[1].plot(t, np.degrees(run["theta"]), label="pitch")
+            ax[1].axhline(15.0, color="k", lw=0.5, ls=":")
+            ax[1].set_ylabel("deg")
+            ax[2].plot(t, run["u"], label="surge over ground u")
+            ax[2].plot(t, run["u"] - u_c, label="through the water u_r")
+            ax[2].set_ylabel("m/s")
+            ax[2].set_xlabel("t (s)")
+            m = d.metrics
+            ax[1].text(
+                0.02, 0.04,
+                f"at the stop {100 * m['saturation_time'] / t[-1]:.0f} % of the run, "
+                f"travel {m['fin_total_variation']:.3g} rad",
+                transform=ax[1].transAxes, fontsize=7,
+            )  # fmt: skip
+            for a in ax:
+                a.legend(fontsize=7, loc="upper right")
+                a.grid(alpha=0.3)
+            col += 1
+    fig.tight_layout()
+    fig.savefig(f"{args.figures}/speed_envelope_current.png", dpi=80)
+
+
 def study_run(args: argparse.Namespace, depth: fv.ChannelDesign) -> None:
     """The N-draw robustness study, its table and figures."""
     import frsmc.studies as studies
@@ -181,16 +252,37 @@ def study_run(args: argparse.Namespace, depth: fv.ChannelDesign) -> None:
     print(f"\nrobustness study: {args.study} draws, seed {args.seed}, {wall:.0f} s")
     table = study.criteria_table()
     print(json.dumps(table, indent=1))
+    keep = study._feasible()
+    speeds, ratio = study.draws["speed"], study.draws["current_speed"] / study.draws["speed"]
     for a in study.autopilots:
-        tv = study.metrics[a]["depth"]["fin_total_variation"][study._feasible()]
+        tv = study.metrics[a]["depth"]["fin_total_variation"][keep]
         tv = tv[np.isfinite(tv)]
         print(
             f"{a}: p95 stern-plane travel {np.percentile(tv, 95):.3g} rad, median "
             f"{np.median(tv):.3g}"
         )
-        speeds = study.draws["speed"]
-        bad = ~study.success(a) & study._feasible()
-        print(f"  failed draws' speeds: {np.round(np.sort(speeds[bad]), 2).tolist()}")
+        ok = study.success(a)
+        for lo, hi in zip(BANDS[:-1], BANDS[1:], strict=True):
+            band = (speeds >= lo) & (speeds < hi)
+            t = study.metrics[a]["depth"]["fin_total_variation"][band & keep]
+            n_in, n_out = int((band & keep).sum()), int((band & ~keep).sum())
+            print(
+                f"  {lo}-{hi} m/s: {n_in} feasible ({n_out} infeasible), success "
+                f"{100 * np.mean(ok[band & keep]):.1f} %, stern travel median "
+                f"{np.median(t):.3g} (p95 {np.percentile(t, 95):.3g}) rad"
+            )
+        for lo, hi in ((0.0, 0.5), (0.5, 1.0), (1.0, np.inf)):
+            band = (ratio >= lo) & (ratio < hi)
+            print(
+                f"  current / speed {lo}-{hi}: {int((band & keep).sum())} feasible, success "
+                f"{100 * np.mean(ok[band & keep]):.1f} %; {int((band & ~keep).sum())} infeasible"
+            )
+        crit = study.criteria(a)
+        print("  failed feasible draws (index, draw, failed criteria):")
+        for i in np.flatnonzero(~ok & keep):
+            draw = {k: round(float(v[i]), 3) for k, v in study.draws.items()}
+            failed = [c for c, v in crit.items() if not v[i]]
+            print(f"    {i} {draw} {failed}")
     if args.json:
         study.to_json(args.json.replace(".json", "_study.json"))
     if args.figures:
