@@ -39,6 +39,25 @@ def _figure(fig: Any, size: tuple[float, float], what: str) -> Any:
     return plt.figure(figsize=size, layout="constrained")
 
 
+def _grid(
+    fig: Any, size: tuple[float, float], what: str, shape: tuple[int, int]
+) -> tuple[Any, Any]:
+    """The figure (:func:`_figure`) and its grid of axes sharing the time axis."""
+    fig = _figure(fig, size, what)
+    return fig, fig.subplots(*shape, sharex=True)
+
+
+def _finish(fig: Any, ax: Any, comparison: Any, before: str, after: str) -> Any:
+    """Grid lines on every axis and the title: ``before``, the manoeuvre's set points and rpm,
+    ``after``."""
+    for row in ax:
+        for a in row:
+            a.grid(True, alpha=0.3)
+    m = comparison.manoeuvre
+    fig.suptitle(f"{before}{m.depth:g} m and {np.degrees(m.heading):g} deg at {m.rpm:g} rpm{after}")
+    return fig
+
+
 def plot_comparison(comparison: Any, *, fig: Any = None) -> Any:
     """FRSMC and the baseline autopilot against time, on a 4 x 3 grid.
 
@@ -59,8 +78,7 @@ def plot_comparison(comparison: Any, *, fig: Any = None) -> Any:
     f, b = _runs(comparison)
     m = comparison.manoeuvre
     deg = np.degrees
-    fig = _figure(fig, (13.0, 11.0), "plot_comparison()")
-    ax = fig.subplots(4, 3, sharex=True)
+    fig, ax = _grid(fig, (13.0, 11.0), "plot_comparison()", (4, 3))
     fs = dict(color=_FRSMC)
     bs = dict(color=_BASE)
 
@@ -154,15 +172,14 @@ def plot_comparison(comparison: Any, *, fig: Any = None) -> Any:
     a.set_ylabel("surge u (m/s)")
     a.set_xlabel("time t (s)")
     a.legend(fontsize="small")
-    for row in ax:
-        for a in row:
-            a.grid(True, alpha=0.3)
-    fig.suptitle(
-        f"FRSMC vs baseline autopilot, REMUS 100: {m.depth:g} m and "
-        f"{np.degrees(m.heading):g} deg at {m.rpm:g} rpm, current {m.current_speed:g} m/s "
-        f"towards {np.degrees(m.current_direction):g} deg, from {m.start}"
+    return _finish(
+        fig,
+        ax,
+        comparison,
+        "FRSMC vs baseline autopilot, REMUS 100: ",
+        f", current {m.current_speed:g} m/s towards {np.degrees(m.current_direction):g} deg, "
+        f"from {m.start}",
     )
-    return fig
 
 
 def plot_comparison_path(comparison: Any, *, fig: Any = None) -> Any:
@@ -257,8 +274,7 @@ def plot_comparison_sensors(comparison: Any, *, fig: Any = None) -> Any:
             field="comparison",
         )
     m = comparison.manoeuvre
-    fig = _figure(fig, (12.0, 9.0), "plot_comparison_sensors()")
-    ax = fig.subplots(3, 2, sharex=True)
+    fig, ax = _grid(fig, (12.0, 9.0), "plot_comparison_sensors()", (3, 2))
     panels: list[tuple[str, str, float, str, Any]] = [
         ("heading", "psi", m.heading, "deg", _degrees),
         ("depth", "z", m.depth, "m", _metres),
@@ -302,12 +318,10 @@ def plot_comparison_sensors(comparison: Any, *, fig: Any = None) -> Any:
         a.set_ylabel(f"{'rudder' if fin == 'delta_r' else 'stern plane'} {fin} (deg)")
         a.set_xlabel("time t (s)")
         a.legend(fontsize="small")
-    for row in ax:
-        for a in row:
-            a.grid(True, alpha=0.3)
-    fig.suptitle(
-        f"FRSMC vs baseline, both on {comparison.reading}: "
-        f"{m.depth:g} m and {np.degrees(m.heading):g} deg at {m.rpm:g} rpm, seed "
-        f"{comparison.scenario.seed}"
+    return _finish(
+        fig,
+        ax,
+        comparison,
+        f"FRSMC vs baseline, both on {comparison.reading}: ",
+        f", seed {comparison.scenario.seed}",
     )
-    return fig
