@@ -464,7 +464,7 @@ def _least(a: _Capacity, b: _Capacity) -> _Capacity:
 
 @dataclass(frozen=True)
 class Current:
-    """The operating points of a manoeuvre in its current (:func:`current_conditions`).
+    """The operating points of a manoeuvre in its current (``feasibility.current_conditions``).
 
     Attributes
     ----------
@@ -559,7 +559,7 @@ def check_manoeuvre(
     fin_share : float, default FIN_SHARE
         Share of each fin's travel beyond the trim's command the steady parts may use.
     current : Current, optional
-        The operating points in the current (:func:`current_conditions`): each channel's
+        The operating points in the current (``feasibility.current_conditions``): each channel's
         capacity is then the least of the still-water one and theirs.
 
     Returns
@@ -660,7 +660,7 @@ def feasibility(
 
     The trim is :func:`design_autopilot`'s (the vehicle without current at the manoeuvre's
     rpm), so this is the check ``design_autopilot`` makes before it builds the run. With
-    ``current=True`` the manoeuvre's current is weighed too (:func:`current_conditions`).
+    ``current=True`` the manoeuvre's current is weighed too (``feasibility.current_conditions``).
 
     Parameters
     ----------
