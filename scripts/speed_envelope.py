@@ -6,13 +6,18 @@ settling, fin travel and saturation time, and the run checks that fired.
 
     python scripts/speed_envelope.py [--json out.json] [--figures docs/figures]
     nice python scripts/speed_envelope.py --study 1000 --workers 2 --figures docs/figures
+    python scripts/speed_envelope.py --depth envelope --study 1000 --still-water  # checked in still water
+    python scripts/speed_envelope.py --depth envelope --mechanism 8,64 --figures docs/figures
     python scripts/speed_envelope.py --depth envelope   # ENVELOPE_DEPTH_DESIGN (issue 21)
 
 ``--figures``: the schedule's coefficients against speed (``speed_schedule.png``); with
 ``--study N`` also the N-draw robustness study of ``studies.robustness_study`` (speeds
-0.5-2.55 m/s, each run as long as its speed needs): its criteria table, the success per speed
-band (``speed_envelope_bands.png``), the fin travel per speed (``speed_envelope_fin_travel.png``)
-and the box plots (``speed_envelope_metrics.png``); outside CI, it takes minutes.
+0.5-2.55 m/s, each draw checked, shaped and as long as needed in its current, or in still water
+with ``--still-water``): its criteria table, the success per speed band
+(``speed_envelope_bands.png``), the fin travel per speed (``speed_envelope_fin_travel.png``)
+and the box plots (``speed_envelope_metrics.png``), and the failed feasible draws with their
+parameters and failed criteria; outside CI, it takes minutes. ``--mechanism 8,64``: those
+draws of the 1000-draw study flown with each check (``speed_envelope_current.png``).
 """
 
 from __future__ import annotations
@@ -126,6 +131,12 @@ def main() -> None:
         "ENVELOPE_DEPTH_DESIGN (its block and gain clamp on the NPS AUV II's design)",
     )
     ap.add_argument("--no-table", action="store_true", help="the study only")
+    ap.add_argument(
+        "--still-water",
+        action="store_true",
+        help="the study's check at each draw's speed in still water (current=False), not in "
+        "the draw's current",
+    )
     ap.add_argument(
         "--mechanism",
         help="draws of the 1000-draw study (e.g. 8,64) flown with the still-water check and "
@@ -247,7 +258,9 @@ def study_run(args: argparse.Namespace, depth: fv.ChannelDesign) -> None:
     import frsmc.studies as studies
 
     t0 = time.perf_counter()
-    study = studies.robustness_study(args.study, args.seed, workers=args.workers, depth=depth)
+    study = studies.robustness_study(
+        args.study, args.seed, workers=args.workers, depth=depth, current=not args.still_water
+    )
     wall = time.perf_counter() - t0
     print(f"\nrobustness study: {args.study} draws, seed {args.seed}, {wall:.0f} s")
     table = study.criteria_table()
