@@ -6,7 +6,7 @@ settling, fin travel and saturation time, and the run checks that fired.
 
     python scripts/speed_envelope.py [--json out.json] [--figures docs/figures]
     nice python scripts/speed_envelope.py --study 1000 --workers 2 --figures docs/figures
-    python scripts/speed_envelope.py --depth envelope --study 1000 --still-water  # checked in still water
+    python scripts/speed_envelope.py --depth envelope --study 1000 --still-water
     python scripts/speed_envelope.py --depth envelope --mechanism 8,64 --figures docs/figures
     python scripts/speed_envelope.py --depth envelope   # ENVELOPE_DEPTH_DESIGN (issue 21)
 
