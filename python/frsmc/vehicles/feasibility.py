@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -50,7 +50,15 @@ from .trim import Trim, plant_layout
 if TYPE_CHECKING:
     from .design_autopilot import ChannelDesign, Manoeuvre
 
-__all__ = ["FIN_SHARE", "MAX_STRETCH", "ChannelFeasibility", "Feasibility", "feasibility"]
+__all__ = [
+    "FIN_SHARE",
+    "MAX_STRETCH",
+    "ChannelFeasibility",
+    "Current",
+    "Feasibility",
+    "current_conditions",
+    "feasibility",
+]
 
 #: The share of a fin's travel (beyond the trim's command) a steady descent or turn may use:
 #: the rest is the feedback's (docs/vehicles.md, "Feasibility before flight").
@@ -165,6 +173,13 @@ class Feasibility:
         The share of the fins' travel the steady parts may use.
     asked_t_final : float
         The manoeuvre's own length (s).
+    current_speed, current_direction : float
+        The current the check weighed (m/s, rad; 0 for the still-water check, the default).
+    current_limit : str
+        Why the manoeuvre cannot be flown at all in that current ("" when it can, and always
+        in still water): no straight-and-level trim at one of its headings, or a fin whose
+        steady effect is reversed there (the stern plane's heave force outweighing the descent
+        its pitch gives, in a head current as fast as the vehicle).
     """
 
     speed: float
@@ -174,11 +189,15 @@ class Feasibility:
     t_final: float
     fin_share: float = FIN_SHARE
     asked_t_final: float = math.nan
+    current_speed: float = 0.0
+    current_direction: float = 0.0
+    current_limit: str = ""
 
     @property
     def flyable(self) -> bool:
-        """The shaped manoeuvre fits in ``MAX_STRETCH`` times the manoeuvre's own length."""
-        return self.t_final <= MAX_STRETCH * self.asked_t_final
+        """The shaped manoeuvre fits in ``MAX_STRETCH`` times the manoeuvre's own length, and
+        nothing in the current the check weighed forbids it (:attr:`current_limit`)."""
+        return not self.current_limit and self.t_final <= MAX_STRETCH * self.asked_t_final
 
     @property
     def feasible(self) -> bool:
@@ -188,11 +207,19 @@ class Feasibility:
     def message(self) -> str:
         """What cannot be flown as asked, with the numbers ("" when feasible)."""
         parts = [c.describe(self.speed) for c in (self.heading, self.depth) if not c.feasible]
+        if self.current_limit:
+            parts.append(f"not flyable in the current: {self.current_limit}")
         if not parts:
             return ""
+        where = (
+            f" in the {self.current_speed:.3g} m/s current towards "
+            f"{math.degrees(self.current_direction):.4g} deg"
+            if self.current_speed > 0.0
+            else ""
+        )
         return (
-            f"feasibility: at {self.speed:.4g} m/s ({self.rpm:.4g} rpm) the manoeuvre cannot be "
-            "flown as asked within the fins; it is flown as fast as they allow: "
+            f"feasibility: at {self.speed:.4g} m/s ({self.rpm:.4g} rpm){where} the manoeuvre "
+            "cannot be flown as asked within the fins; it is flown as fast as they allow: "
             + "; ".join(parts)
             + f"; the run lengthened to {self.t_final:.5g} s"
         )
@@ -237,7 +264,7 @@ def _fin_left(vehicle: VehicleModel, trim: Trim, role: str) -> float:
     return float(vehicle.limits[i]) - abs(float(trim.command[i]))
 
 
-def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float]:
+def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float, float]:
     """:func:`_diving_capacity` on the (w, q, theta, z) block the depth channel is designed
     on: the steady descent solved on the block itself (q = 0; w' = q' = 0, z' = 1 m/s for
     w, theta and the stern plane; the block has the heave force the (q, theta, z) block
@@ -250,16 +277,19 @@ def _heave_capacity(lin: Linearization, block: str) -> tuple[float, float, float
     try:
         x = np.linalg.solve(m, np.array([0.0, 0.0, 1.0]))
     except np.linalg.LinAlgError:
-        return 0.0, 0.0, math.inf
+        return 0.0, 0.0, math.inf, 1.0
     fin_per_rate, pitch_per_rate = abs(float(x[2])), abs(float(x[1]))
     a_qq, a_zt, b_q = a[q, q], a[z, th], b[q]
     accel = abs(a_zt) * abs(b_q) / abs(a_qq) if a_qq != 0.0 else math.inf
     rate = 1.0 / fin_per_rate if fin_per_rate > 0.0 else math.inf
-    return rate, accel, pitch_per_rate
+    return rate, accel, pitch_per_rate, math.copysign(1.0, float(x[2]))
 
 
-def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[float, float, float]:
-    """Descent rate and acceleration per radian of stern plane, and pitch per m/s of descent.
+def _diving_capacity(
+    lin: Linearization, block: str | None = None
+) -> tuple[float, float, float, float]:
+    """Descent rate and acceleration per radian of stern plane, pitch per m/s of descent, and
+    the sign of the stern plane a steady descent needs.
 
     The steady descent is solved on the whole linearisation, not the (q, theta, z) block: the
     stern plane's lift is a heave force as well as a pitch moment, so the hull rises at
@@ -283,8 +313,9 @@ def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[floa
     try:
         x = np.linalg.solve(a_full[np.ix_(rows, cols)], np.array([0.0, 0.0, 0.0, 1.0]))
     except np.linalg.LinAlgError:
-        return 0.0, 0.0, math.inf
+        return 0.0, 0.0, math.inf, 1.0
     fin_per_rate, pitch_per_rate = abs(float(x[3])), abs(float(x[2]))
+    sign = math.copysign(1.0, float(x[3]))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrsmcWarning)
         d = lin.diving(warn=False)
@@ -292,12 +323,13 @@ def _diving_capacity(lin: Linearization, block: str | None = None) -> tuple[floa
     a_qq, a_zt, b_q = a[0, 0], a[2, 1], b[0]
     accel = abs(a_zt) * abs(b_q) / abs(a_qq) if a_qq != 0.0 else math.inf
     rate = 1.0 / fin_per_rate if fin_per_rate > 0.0 else math.inf
-    return rate, accel, pitch_per_rate
+    return rate, accel, pitch_per_rate, sign
 
 
-def _steering_capacity(lin: Linearization) -> tuple[float, float]:
+def _steering_capacity(lin: Linearization) -> tuple[float, float, float]:
     """Steady turn rate and yaw acceleration per radian of rudder, from the (v, r) rows of the
-    (v, r, psi) block with v' = r' = 0 (the sway-yaw coupling of the NPS AUV II kept)."""
+    (v, r, psi) block with v' = r' = 0 (the sway-yaw coupling of the NPS AUV II kept), and the
+    sign of the turn rate per rudder."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FrsmcWarning)
         s = lin.steering(warn=False)
@@ -305,8 +337,8 @@ def _steering_capacity(lin: Linearization) -> tuple[float, float]:
     try:
         v_r = np.linalg.solve(a[:2, :2], -b[:2])
     except np.linalg.LinAlgError:
-        return math.inf, abs(b[1])
-    return abs(float(v_r[1])), abs(float(b[1]))
+        return math.inf, abs(b[1]), math.copysign(1.0, float(b[1]))
+    return abs(float(v_r[1])), abs(float(b[1])), math.copysign(1.0, float(v_r[1]))
 
 
 def _horizon(t_final: float, travel: float, d: ChannelDesign, dt: float) -> float:
@@ -401,6 +433,98 @@ def _check(
     )
 
 
+class _Capacity(NamedTuple):
+    """A channel's capacity at one operating point."""
+
+    rate: float  # steady rate per radian of fin (magnitude)
+    accel: float  # acceleration per radian of fin (magnitude)
+    pitch: float  # steady pitch per unit of descent rate (NaN for heading)
+    fin: float  # fin travel beyond the trim's command (rad)
+    sign: float  # the sign of the steady rate per fin
+
+
+def _capacity(
+    vehicle: VehicleModel, trim: Trim, lin: Linearization, block: str | None
+) -> dict[str, _Capacity]:
+    d_rate, d_accel, pitch_per_rate, d_sign = _diving_capacity(lin, block)
+    h_rate, h_accel, h_sign = _steering_capacity(lin)
+    return {
+        "heading": _Capacity(h_rate, h_accel, math.nan, _fin_left(vehicle, trim, "rudder"), h_sign),
+        "depth": _Capacity(
+            d_rate, d_accel, pitch_per_rate, _fin_left(vehicle, trim, "stern_plane"), d_sign
+        ),
+    }
+
+
+def _least(a: _Capacity, b: _Capacity) -> _Capacity:
+    # the worse of two operating points, entry by entry (the steady pitch: the larger)
+    pitch = a.pitch if math.isnan(b.pitch) else max(a.pitch, b.pitch)
+    return _Capacity(min(a.rate, b.rate), min(a.accel, b.accel), pitch, min(a.fin, b.fin), a.sign)
+
+
+@dataclass(frozen=True)
+class Current:
+    """The operating points of a manoeuvre in its current (``feasibility.current_conditions``).
+
+    Attributes
+    ----------
+    speed, direction : float
+        The current (m/s, rad: where it flows to, NED).
+    points : tuple of (vehicle, Trim, Linearization)
+        The vehicle in the current, its straight-and-level trim at the manoeuvre's rpm and
+        the linearisation there, at each heading the manoeuvre holds (start, set point) that
+        has a trim.
+    limit : str
+        "" when every such heading has a trim, else which has none (a current stronger than
+        a slow vehicle's fins can hold straight and level).
+    """
+
+    speed: float
+    direction: float
+    points: tuple[tuple[VehicleModel, Trim, Linearization], ...]
+    limit: str
+
+
+def current_conditions(
+    vehicle: VehicleModel, manoeuvre: Manoeuvre, trim: Trim, x0: np.ndarray
+) -> Current:
+    """The manoeuvre's operating points in its current: the trims at its rpm, at the start's
+    heading and the set point's, of the vehicle carrying the manoeuvre's current.
+
+    Why both headings: in this model (as in Fossen's MSS ``remus100.m``) the current enters
+    the body axes through the heading only, ``nu_c = V_c [cos(beta_c - psi),
+    sin(beta_c - psi), 0]``, so the kinematics ``z' = -u sin(theta) + ...`` turn pitch into
+    descent with the surge over ground ``u = u_r + u_c``, and the propeller's advance speed is
+    the speed over ground: a current along the course changes both the fin's lift (``~ u_r^2``)
+    and what a pitch gives of descent (``~ u``), and both change as the vehicle turns
+    (docs/vehicles.md, "Why the current-driven draws fail")."""
+    roles = _layout(vehicle.name)["state_roles"]
+    psi, z = roles["heading"], roles["depth"]
+    wet = type(vehicle)(
+        **{
+            **vehicle.parameters(),
+            "current_speed": manoeuvre.current_speed,
+            "current_direction": manoeuvre.current_direction,
+        }
+    )
+    points = []
+    limit = ""
+    for heading in dict.fromkeys((float(x0[psi]), float(manoeuvre.heading))):
+        try:
+            t = wet.trim(rpm=manoeuvre.rpm, heading=heading, depth=float(trim.state[z]))
+        except ConfigError as exc:
+            if exc.field != "rpm":
+                raise
+            limit = (
+                limit or f"no straight-and-level trim at heading {math.degrees(heading):.4g} deg"
+            )
+            continue
+        points.append((wet, t, linearize(wet, t)))
+    return Current(
+        float(manoeuvre.current_speed), float(manoeuvre.current_direction), tuple(points), limit
+    )
+
+
 def check_manoeuvre(
     vehicle: VehicleModel,
     trim: Trim,
@@ -412,6 +536,7 @@ def check_manoeuvre(
     x0: np.ndarray,
     dt: float,
     fin_share: float = FIN_SHARE,
+    current: Current | None = None,
 ) -> Feasibility:
     """The check on a linearisation already made (what :func:`design_autopilot` calls).
 
@@ -433,6 +558,9 @@ def check_manoeuvre(
         The reference models' step (the law's sample time).
     fin_share : float, default FIN_SHARE
         Share of each fin's travel beyond the trim's command the steady parts may use.
+    current : Current, optional
+        The operating points in the current (``feasibility.current_conditions``): each channel's
+        capacity is then the least of the still-water one and theirs.
 
     Returns
     -------
@@ -440,8 +568,22 @@ def check_manoeuvre(
     """
     roles = plant_layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
-    d_rate, d_accel, pitch_per_rate = _diving_capacity(lin, depth.block)
-    h_rate, h_accel = _steering_capacity(lin)
+    cap = _capacity(vehicle, trim, lin, depth.block)
+    limit = "" if current is None else current.limit
+    if current is not None:
+        for point in current.points:
+            for c, other in _capacity(*point, depth.block).items():
+                if other.sign != cap[c].sign and not limit:
+                    # the fin's steady effect reversed: the stern plane's own heave force
+                    # outweighs the descent its pitch gives over ground
+                    limit = (
+                        f"at heading {math.degrees(float(point[1].state[psi])):.4g} deg the "
+                        f"{c} channel's fin acts the other way in steady state ({other.rate:.3g} "
+                        "per rad, reversed)"
+                    )
+                cap[c] = _least(cap[c], other)
+    h_rate, h_accel, _, h_fin, _ = cap["heading"]
+    d_rate, d_accel, pitch_per_rate, d_fin, _ = cap["depth"]
     common = {"t_final": manoeuvre.t_final, "dt": dt, "fin_share": fin_share}
     h = _check(
         "heading",
@@ -449,7 +591,7 @@ def check_manoeuvre(
         manoeuvre.heading - trim.state[psi],
         x0[psi] - trim.state[psi],
         wrap=True,
-        fin=fin_share * _fin_left(vehicle, trim, "rudder"),
+        fin=fin_share * h_fin,
         rate_per_fin=h_rate,
         accel_per_fin=h_accel,
         pitch_per_rate=math.nan,
@@ -461,7 +603,7 @@ def check_manoeuvre(
         manoeuvre.depth - trim.state[z],
         x0[z] - trim.state[z],
         wrap=False,
-        fin=fin_share * _fin_left(vehicle, trim, "stern_plane"),
+        fin=fin_share * d_fin,
         rate_per_fin=d_rate,
         accel_per_fin=d_accel,
         pitch_per_rate=pitch_per_rate,
@@ -476,6 +618,9 @@ def check_manoeuvre(
         t_final=manoeuvre.t_final + extra if extra > 0.0 else manoeuvre.t_final,
         fin_share=fin_share,
         asked_t_final=manoeuvre.t_final,
+        current_speed=0.0 if current is None else current.speed,
+        current_direction=0.0 if current is None else current.direction,
+        current_limit=limit,
     )
 
 
@@ -508,12 +653,14 @@ def feasibility(
     depth: ChannelDesign | None = None,
     sample_time: float = 0.02,
     fin_share: float = FIN_SHARE,
+    current: bool = False,
 ) -> Feasibility:
     """Whether a manoeuvre can be flown as asked within the fins at the design's speed, and
     the references and run length that fly it as fast as the fins allow.
 
     The trim is :func:`design_autopilot`'s (the vehicle without current at the manoeuvre's
-    rpm), so this is the check ``design_autopilot`` makes before it builds the run.
+    rpm), so this is the check ``design_autopilot`` makes before it builds the run. With
+    ``current=True`` the manoeuvre's current is weighed too (``feasibility.current_conditions``).
 
     Parameters
     ----------
@@ -530,6 +677,11 @@ def feasibility(
     fin_share : float, default FIN_SHARE
         In (0, 1]: the share of each fin's travel beyond the trim's command the steady
         descent and turn may use.
+    current : bool, default False
+        Weigh the manoeuvre's current (a measured one): each channel's capacity is the least
+        of the still-water trim's and those of the trims in the current at the manoeuvre's
+        rpm at its start's heading and its set point's; a heading with no trim in the
+        current makes the manoeuvre not ``flyable``.
 
     Returns
     -------
@@ -570,6 +722,10 @@ def feasibility(
             field="vehicle",
         )
     still = type(v)(**{**v.parameters(), "current_speed": 0.0})
+    if not isinstance(current, bool):
+        raise ConfigError(f"current: expected True or False, got {current!r}", field="current")
     tr = still.trim(rpm=m.rpm) if trim is None else trim
     lin = linearize(still, tr)
-    return check_manoeuvre(still, tr, lin, m, hd, dd, x0=m.x0(tr), dt=T, fin_share=share)
+    x0 = m.x0(tr)
+    wet = current_conditions(still, m, tr, x0) if current and m.current_speed > 0.0 else None
+    return check_manoeuvre(still, tr, lin, m, hd, dd, x0=x0, dt=T, fin_share=share, current=wet)
