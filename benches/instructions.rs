@@ -13,6 +13,8 @@
 //! - `rk4 [steps]`, `rk4_lanes [steps]`: RK4 steps of 10 ms of one vehicle
 //!   (`vehicle::run::rk4_step`, held commands), or of four at a time
 //!   (`vehicle::lanes::rk4_step_lanes`, `steps / 4` calls): the per-vehicle step of the two.
+//!   `rk4_lanes` takes the AVX2 copy on a processor with AVX2, which valgrind 3.19 cannot
+//!   decode (time it with the criterion bench `vehicle`); `rk4_lanes_baseline` the SSE2 copy.
 //!
 //! ```text
 //! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
@@ -81,7 +83,7 @@ fn main() {
             }
             println!("sum {sum:.17e}");
         }
-        "rk4" | "rk4_lanes" => {
+        "rk4" | "rk4_lanes" | "rk4_lanes_baseline" => {
             let v = Remus100::new(&VehicleConfig::default()).unwrap();
             let mut x = SVector::<f64, 15>::from_column_slice(&[
                 0.0, 0.0, 5.0, 0.0, 0.0, 0.3, 1.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1200.0,
@@ -96,14 +98,21 @@ fn main() {
             } else {
                 let mut xl: [F64x4; 15] = std::array::from_fn(|i| F64x4::splat(x[i]));
                 let ul: [F64x4; 3] = std::array::from_fn(|i| F64x4::splat(u[i]));
+                let step = if mode == "rk4_lanes" {
+                    frsmc_core::vehicle::lanes::rk4_step_lanes
+                } else {
+                    frsmc_core::vehicle::lanes::rk4_step_lanes_baseline
+                };
                 for _ in 0..n / 4 {
-                    xl = frsmc_core::vehicle::lanes::rk4_step_lanes(&v, 0.01, black_box(&xl), &ul);
+                    xl = step(&v, 0.01, black_box(&xl), &ul);
                 }
                 println!("x {:.17e}", xl[2].0[0]);
             }
         }
         other => {
-            eprintln!("unknown workload {other:?}: paper, remus100, remus100_lanes, rk4 or rk4_lanes");
+            eprintln!(
+                "unknown workload {other:?}: paper, remus100, remus100_lanes, rk4, rk4_lanes or rk4_lanes_baseline"
+            );
             std::process::exit(2);
         }
     }

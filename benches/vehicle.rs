@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the REMUS 100 vehicle (run with `cargo bench -p frsmc-core --bench
-//! vehicle`): one derivative evaluation, one RK4 step (four evaluations), and a 200 s
+//! vehicle`): one derivative evaluation, one RK4 step (four evaluations), one RK4 step of four
+//! vehicles in lanes (the AVX2 copy where the processor has it, and the baseline copy), and a 200 s
 //! open-loop run at h = 0.01 s (20 000 steps, every state recorded) in a current with a zigzag
 //! rudder, and the same 20 000 dependent RK4 steps without recording (what the chain of steps
 //! costs; the single-step figure lets the CPU overlap independent iterations); and a 200 s
@@ -13,9 +14,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use frsmc_core::vehicle::lanes::{rk4_step_lanes, rk4_step_lanes_baseline};
 use frsmc_core::vehicle::run::rk4_step;
 use frsmc_core::vehicle::{Remus100, VehicleConfig};
 use frsmc_core::Dynamics;
+use frsmc_law::elementary::{F64x4, Real};
 use nalgebra::{SVector, Vector3};
 
 fn vehicle() -> Remus100 {
@@ -37,6 +40,13 @@ fn derivative_and_step(c: &mut Criterion) {
     let u = Vector3::new(0.1, -0.05, 1500.0);
     group.bench_function("derivative", |b| b.iter(|| v.deriv(0.0, black_box(&x), black_box(&u))));
     group.bench_function("rk4_step", |b| b.iter(|| rk4_step(&v, 0.0, 0.01, black_box(&x), |_| u)));
+    // Four vehicles a step (issue 22, item 4): the per-vehicle figure is a quarter of these.
+    let xl: [F64x4; 15] = std::array::from_fn(|i| F64x4::splat(x[i]));
+    let ul: [F64x4; 3] = std::array::from_fn(|i| F64x4::splat(u[i]));
+    group.bench_function("rk4_step_lanes4", |b| b.iter(|| rk4_step_lanes(&v, 0.01, black_box(&xl), &ul)));
+    group.bench_function("rk4_step_lanes4_baseline", |b| {
+        b.iter(|| rk4_step_lanes_baseline(&v, 0.01, black_box(&xl), &ul));
+    });
     group.finish();
 }
 

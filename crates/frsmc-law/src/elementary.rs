@@ -139,10 +139,14 @@ impl Real for f64 {
     #[inline(always)]
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     fn pow2i(k: Self) -> Self {
-        // `as` saturates (NaN -> 0): the exponent field stays within 11 bits for the callers'
-        // range, and some finite value comes out otherwise.
-        let e = (k as i64 + 1023).clamp(0, 2046) as u64;
-        f64::from_bits(e << 52)
+        // k + 1023 in the low bits of 2^52 + 1023 + k (exact for integer k in range), shifted
+        // into the exponent field: float and bit operations only, which vectorise (a float
+        // to integer conversion does not, before AVX-512). k is clamped to [-1023, 1023]
+        // first; NaN gives some finite value.
+        let k = if 1023.0 < k { 1023.0 } else { k };
+        let k = if k < -1023.0 { -1023.0 } else { k };
+        let t = k + (1023.0 + 4_503_599_627_370_496.0);
+        f64::from_bits((t.to_bits() & 0x7FF) << 52)
     }
     #[inline(always)]
     fn any(m: bool) -> bool {
@@ -162,9 +166,25 @@ impl Real for f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct F64x4(pub [f64; 4]);
 
-/// A mask of four lanes.
+/// A mask of four lanes, each all ones (set) or all zeros, as a vector comparison gives it:
+/// a select is then a blend of bits, not a branch or a conversion from `bool`s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Mask4(pub [bool; 4]);
+pub struct Mask4([u64; 4]);
+
+impl Mask4 {
+    /// The mask whose lane `i` is `set[i]`.
+    #[must_use]
+    pub fn new(set: [bool; 4]) -> Mask4 {
+        let bit = |b: bool| if b { u64::MAX } else { 0 };
+        Mask4([bit(set[0]), bit(set[1]), bit(set[2]), bit(set[3])])
+    }
+
+    /// Whether lane `i` is set (`i < 4`; false otherwise).
+    #[must_use]
+    pub fn test(self, i: usize) -> bool {
+        self.0.get(i).is_some_and(|&m| m != 0)
+    }
+}
 
 macro_rules! lanewise {
     ($tr:ident, $f:ident, $ty:ident, $op:tt) => {
@@ -216,7 +236,9 @@ impl F64x4 {
     }
     #[inline(always)]
     fn zip(self, o: F64x4, f: impl Fn(f64, f64) -> bool) -> Mask4 {
-        Mask4([f(self.0[0], o.0[0]), f(self.0[1], o.0[1]), f(self.0[2], o.0[2]), f(self.0[3], o.0[3])])
+        let bit = |b: bool| if b { u64::MAX } else { 0 };
+        let (a, b) = (self.0, o.0);
+        Mask4([bit(f(a[0], b[0])), bit(f(a[1], b[1])), bit(f(a[2], b[2])), bit(f(a[3], b[3]))])
     }
 }
 
@@ -233,6 +255,30 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
+        // Two lanes an SSE2 instruction (four in a copy compiled for AVX, which encodes it
+        // VEX): `libm::sqrt` is an `asm!` `sqrtsd`, which in an AVX copy is a legacy SSE
+        // instruction between AVX ones (a state transition each, which doubled the lane
+        // step's time). IEEE's square root either way, so the same bits.
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+            let a = self.0;
+            // SAFETY: SSE2 is enabled at compile time (the cfg above); these intrinsics only
+            // read and write registers.
+            #[allow(unsafe_code)]
+            let out = unsafe {
+                let lo = _mm_sqrt_pd(_mm_set_pd(a[1], a[0]));
+                let hi = _mm_sqrt_pd(_mm_set_pd(a[3], a[2]));
+                [
+                    _mm_cvtsd_f64(lo),
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo)),
+                    _mm_cvtsd_f64(hi),
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi)),
+                ]
+            };
+            F64x4(out)
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
         self.each(libm::sqrt)
     }
     #[inline(always)]
@@ -258,13 +304,17 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn sign_negative(self) -> Mask4 {
+        // The sign bit spread over the lane (a comparison of the bits as an integer, which
+        // vectorises where a 64-bit arithmetic shift does not).
+        #[allow(clippy::cast_possible_wrap)]
+        let spread = |v: f64| if (v.to_bits() as i64) < 0 { u64::MAX } else { 0 };
         let a = self.0;
-        Mask4([a[0].sign_negative(), a[1].sign_negative(), a[2].sign_negative(), a[3].sign_negative()])
+        Mask4([spread(a[0]), spread(a[1]), spread(a[2]), spread(a[3])])
     }
     #[inline(always)]
     fn select(m: Mask4, a: Self, b: Self) -> Self {
         let (m, a, b) = (m.0, a.0, b.0);
-        let pick = |i: usize| if m[i] { a[i] } else { b[i] };
+        let pick = |i: usize| f64::from_bits((a[i].to_bits() & m[i]) | (b[i].to_bits() & !m[i]));
         F64x4([pick(0), pick(1), pick(2), pick(3)])
     }
     #[inline(always)]
@@ -278,12 +328,12 @@ impl Real for F64x4 {
     #[inline(always)]
     fn any(m: Mask4) -> bool {
         let m = m.0;
-        m[0] | m[1] | m[2] | m[3]
+        (m[0] | m[1] | m[2] | m[3]) != 0
     }
     #[inline(always)]
     fn map_where(self, m: Mask4, f: fn(f64) -> f64) -> Self {
         let (m, a) = (m.0, self.0);
-        let pick = |i: usize| if m[i] { f(a[i]) } else { a[i] };
+        let pick = |i: usize| if m[i] != 0 { f(a[i]) } else { a[i] };
         F64x4([pick(0), pick(1), pick(2), pick(3)])
     }
 }

@@ -24,10 +24,58 @@ fn axpy(x: &Lanes, d: &Lanes, k: F64x4) -> Lanes {
 }
 
 /// One RK4 step of `h` for four vehicles at states `x` under held commands `u` (the scalar
-/// step of `vehicle::run::rk4_step` in each lane).
+/// step of `vehicle::run::rk4_step` in each lane). On an x86-64 with AVX2 (checked once, at
+/// run time: a wheel runs on any x86-64) the copy compiled for AVX2, four lanes an
+/// instruction; elsewhere the baseline copy (SSE2: two lanes an instruction). Neither uses
+/// FMA, so both give the same bits (`tests::the_avx2_step_is_the_baseline_steps_bits`).
 #[must_use]
-#[inline(always)]
+#[inline]
 pub fn rk4_step_lanes(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(next) = avx2::try_rk4_step_lanes(v, h, x, u) {
+        return next;
+    }
+    rk4_step_lanes_baseline(v, h, x, u)
+}
+
+/// [`rk4_step_lanes`] in the build's baseline instructions, whatever the processor.
+#[must_use]
+#[inline(never)]
+pub fn rk4_step_lanes_baseline(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
+    step(v, h, x, u)
+}
+
+#[cfg(target_arch = "x86_64")]
+pub mod avx2 {
+    //! The lane step compiled for AVX2 (not FMA: a fused multiply-add rounds once where the
+    //! scalar step rounds twice).
+    use super::{step, Lanes, Remus100, COMMANDS};
+    use frsmc_law::elementary::F64x4;
+
+    /// [`super::rk4_step_lanes`] in AVX2 instructions; `None` on a processor without them
+    /// (the check is one load of a cached flag).
+    #[must_use]
+    #[inline]
+    pub fn try_rk4_step_lanes(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Option<Lanes> {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return None;
+        }
+        // SAFETY: the processor has AVX2 (checked above), the only feature `compiled` assumes.
+        #[allow(unsafe_code)]
+        let next = unsafe { compiled(v, h, x, u) };
+        Some(next)
+    }
+
+    /// Everything below is `#[inline(always)]`, so LLVM compiles it here, for AVX2.
+    #[target_feature(enable = "avx2")]
+    fn compiled(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
+        step(v, h, x, u)
+    }
+}
+
+/// The RK4 step itself, in the same order of operations as `sim/integrator.rs`.
+#[inline(always)]
+fn step(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
     let hh = F64x4([0.5 * h; 4]);
     let hf = F64x4([h; 4]);
     let d1 = v.deriv_lanes(x, u);
@@ -71,6 +119,42 @@ mod tests {
                 for i in 0..STATES {
                     assert_eq!(xl[i].0[l].to_bits(), x[i].to_bits(), "step {step}, lane {l}, state {i}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_avx2_step_is_the_baseline_steps_bits() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let v = Remus100::new(&VehicleConfig {
+                current_speed: 0.4,
+                current_direction: -2.0,
+                ..VehicleConfig::default()
+            })
+            .unwrap_or_else(|e| panic!("{e}"));
+            // Lanes on different branches: reverse thrust, a fin at its stop, at rest, turning.
+            let starts = [
+                [0.0, 0.0, 5.0, 0.01, -0.02, 0.3, 1.5, 0.1, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 1200.0],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                [1.0, 2.0, 30.0, -0.1, 0.2, -3.0, 2.0, -0.2, 0.1, 0.05, -0.03, -0.1, 0.5, -0.5, -800.0],
+                [0.0, 0.0, 10.0, 0.0, 0.0, 1e6, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1525.0],
+            ];
+            let mut x: Lanes = std::array::from_fn(|i| F64x4(std::array::from_fn(|l| starts[l][i])));
+            let u = [F64x4([0.1, -0.3, 0.5, 0.0]), F64x4([-0.05, 0.3, 0.0, 0.1]), F64x4([1525.0, -900.0, 0.0, 3000.0])];
+            let Some(_) = avx2::try_rk4_step_lanes(&v, 0.01, &x, &u) else {
+                eprintln!("no AVX2 on this processor: nothing to compare");
+                return;
+            };
+            for step in 0..500 {
+                let fast = avx2::try_rk4_step_lanes(&v, 0.01, &x, &u).unwrap_or_else(|| unreachable!());
+                let base = rk4_step_lanes_baseline(&v, 0.01, &x, &u);
+                for i in 0..STATES {
+                    for l in 0..4 {
+                        assert_eq!(fast[i].0[l].to_bits(), base[i].0[l].to_bits(), "step {step}, lane {l}, state {i}");
+                    }
+                }
+                x = base;
             }
         }
     }

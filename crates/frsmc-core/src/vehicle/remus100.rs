@@ -15,6 +15,10 @@ use super::traits::{Roles, Vehicle};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 
+/// 1.5 / epsilon: added and subtracted, it rounds a float of magnitude below 2^51 to an
+/// integer.
+const TO_INT: f64 = 1.5 / f64::EPSILON;
+
 /// Number of states: x, y, z, phi, theta, psi, u, v, w, p, q, r, delta_r, delta_s, n.
 pub const STATES: usize = 15;
 /// Number of commands: delta_r_c, delta_s_c, n_c.
@@ -163,7 +167,8 @@ impl Remus100 {
     /// The strip velocity `s_i = v_r + x_i r` is linear in `x_i`, so it changes sign at most
     /// once along the hull. On each side `|s| s = +-s^2`, and the sums of `s^2` and `x s^2`
     /// follow from prefix sums of `1, x, x^2, x^3` over the strips: O(1) instead of a loop.
-    #[inline]
+    /// (The oracle of [`Remus100::crossflow_lanes`], which the derivative runs.)
+    #[cfg(test)]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
         let last = self.moments.len() - 1; // = number of strips summed
                                            // Strips [0, split) have s < 0 when r > 0 (the other way round when r < 0).
@@ -208,11 +213,47 @@ impl Remus100 {
         (-k * y, -k * n)
     }
 
+    /// [`Remus100::crossflow`] on lanes, with its bits: the strip split a select, only the
+    /// four loads of the prefix sums at the split lane by lane (a gather).
+    #[inline(always)]
+    fn crossflow_lanes<R: Real>(&self, v_r: R, r: R) -> (R, R) {
+        let s = R::splat;
+        let last = self.moments.len() - 1;
+        // Bounded by MAX_CROSSFLOW_STRIPS: exact as a float.
+        #[allow(clippy::cast_precision_loss)]
+        let lastf = last as f64;
+        let k = (-v_r / r - s(self.x_first)) / s(self.dx);
+        let inside = s(0.0).lt(k) & k.lt(s(lastf));
+        // ceil(k) on (0, last): round to the nearest integer, up one where that fell below.
+        let kin = R::select(inside, k, s(0.0));
+        let near = (kin + s(TO_INT)) - s(TO_INT);
+        let ceil = R::select(near.lt(kin), near + s(1.0), near);
+        let moving = R::select(s(lastf).le(k), s(lastf), ceil);
+        let at_rest = R::select(v_r.lt(s(0.0)), s(lastf), s(0.0));
+        let split = R::select(r.eq(s(0.0)), at_rest, moving);
+        // An integer in [0, last] in every lane, so the conversion is exact and in bounds.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let at = |i: usize| self.moments.get(split.lane(i) as usize).copied().unwrap_or([0.0; 4]);
+        let rows = [at(0), at(1), at(2), at(3)];
+        let (first, end) = (self.moments[0], self.moments[last]);
+        let mid = |j: usize| R::from_lanes(|i| rows.get(i).map_or(0.0, |m| m[j]));
+        let mids = [mid(0), mid(1), mid(2), mid(3)];
+        let (vv, vr2, rr) = (v_r * v_r, s(2.0) * v_r * r, r * r);
+        let range = |m: [R; 4]| (vv * m[0] + vr2 * m[1] + rr * m[2], vv * m[1] + vr2 * m[2] + rr * m[3]);
+        let (lo_y, lo_n) = range(std::array::from_fn(|j| mids[j] - s(first[j])));
+        let (hi_y, hi_n) = range(std::array::from_fn(|j| s(end[j]) - mids[j]));
+        let lower_negative = s(0.0).le(r);
+        let y = R::select(lower_negative, hi_y - lo_y, lo_y - hi_y);
+        let n = R::select(lower_negative, hi_n - lo_n, lo_n - hi_n);
+        let kk = s(-(self.crossflow_k * self.dx));
+        (kk * y, kk * n)
+    }
+
     /// The derivative on lanes: `R = f64` is one vehicle ([`Dynamics::deriv`]), `R = F64x4`
     /// four vehicles of this model at four states (issue 22, item 4), each lane with the bits
     /// of the scalar evaluation (`tests::four_lanes_give_the_scalar_derivatives_bits`). Every
-    /// branch of the model is a select; the cross-flow's strip split indexes a table, so it
-    /// runs lane by lane.
+    /// branch of the model is a select; only the cross-flow's loads of its prefix sums at the
+    /// strip split go lane by lane.
     #[allow(clippy::too_many_lines)]
     #[inline(always)]
     pub fn deriv_lanes<R: Real>(&self, x: &[R; STATES], u: &[R; COMMANDS]) -> [R; STATES] {
@@ -298,13 +339,7 @@ impl Remus100 {
         let x_ld = ca_ * (-f_drag) - sa * (-f_lift);
         let z_ld = sa * (-f_drag) + ca_ * (-f_lift);
 
-        // The strip split indexes the prefix sums: lane by lane.
-        let mut cf = [(0.0, 0.0); 4];
-        for (i, slot) in cf.iter_mut().enumerate().take(R::LANES) {
-            *slot = self.crossflow(vr.lane(i), nu_r[5].lane(i));
-        }
-        let y_cf = R::from_lanes(|i| cf.get(i).map_or(0.0, |v| v.0));
-        let n_cf = R::from_lanes(|i| cf.get(i).map_or(0.0, |v| v.1));
+        let (y_cf, n_cf) = self.crossflow_lanes(vr, nu_r[5]);
 
         // Restoring forces g(eta) of a submerged body (Fossen 2021, ch. 4).
         let (w, b) = (d.weight, d.buoyancy);
@@ -577,6 +612,35 @@ mod tests {
                 assert!((y1 - y2).abs() <= 1e-14 * scale + 1e-300, "Y at v {vr} r {r}: {y1} vs {y2}");
                 assert!((n1 - n2).abs() <= 1e-14 * scale + 1e-300, "N at v {vr} r {r}: {n1} vs {n2}");
             }
+        }
+    }
+
+    #[test]
+    fn the_crossflow_on_lanes_is_the_scalar_crossflows_bits() {
+        use frsmc_law::elementary::F64x4;
+        let v = Remus100::new(&VehicleConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+        let dx = v.dx;
+        let mut cases = vec![(0.0, 0.0), (0.3, 0.0), (-0.3, 0.0), (0.0, 0.4), (0.0, -0.4), (-0.0, -0.0), (1.0, 1e-300)];
+        // Roots on a strip, between strips, beyond both ends, each r sign.
+        for i in -30..260 {
+            let x_root = -0.8 + f64::from(i) * dx * 0.25;
+            for r in [0.37, -0.21, 1e-9, -3.0] {
+                cases.push((-x_root * r, r));
+            }
+        }
+        for (vr, r) in cases {
+            let (y, n) = v.crossflow(vr, r);
+            let (yl, nl) = v.crossflow_lanes(vr, r);
+            assert_eq!((y.to_bits(), n.to_bits()), (yl.to_bits(), nl.to_bits()), "v {vr} r {r}");
+            let (y4, n4) = v.crossflow_lanes(F64x4([0.1, vr, -0.2, vr]), F64x4([r, r, 0.0, -r]));
+            assert_eq!((y4.0[1].to_bits(), n4.0[1].to_bits()), (y.to_bits(), n.to_bits()), "lanes at v {vr} r {r}");
+            let (ym, nm) = v.crossflow(vr, -r);
+            assert_eq!(
+                (y4.0[3].to_bits(), n4.0[3].to_bits()),
+                (ym.to_bits(), nm.to_bits()),
+                "lanes at v {vr} r {}",
+                -r
+            );
         }
     }
 }
