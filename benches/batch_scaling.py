@@ -62,22 +62,25 @@ def main() -> None:
                 f"(load {os.getloadavg()[0]:.1f})"
             )
     # The serial part of simulate_batch, timed alone: each scenario's configuration built in
-    # Python and read and checked by the core (under the GIL, in the calling thread). CPU
-    # time, as the native batch's below: on a shared machine the wall clock is the load's.
-    c0 = time.process_time()
+    # Python and read by the core (under the GIL, in the calling thread), its check on the
+    # batch's threads (`prepare_batch`, the GIL released). CPU time, as the native batch's
+    # below: on a shared machine the wall clock is the load's. `thread_time` is the calling
+    # thread's alone: what no second worker can share.
+    c0, m0 = time.process_time(), time.thread_time()
     again = [s.to_config(trajectory=False) for s in runs]
     c1 = time.process_time()
-    check = getattr(_frsmc, "prepare", _frsmc.validate)
-    for c in again:
-        check(c)
-    c2 = time.process_time()
+    for first in range(0, len(again), 32):
+        _frsmc.prepare_batch(again[first : first + 32], 2)
+    c2, m2 = time.process_time(), time.thread_time()
     _frsmc.simulate_batch(configs, 1)
     c3 = time.process_time()
-    serial, core = (c2 - c0) / args.n, (c3 - c2) / args.n
+    serial, core = (m2 - m0) / args.n, (c3 - c2) / args.n
     print(
-        f"CPU per run: to_config {(c1 - c0) / args.n * 1e3:.3f} ms, core {check.__name__} "
-        f"{(c2 - c1) / args.n * 1e3:.3f} ms; the native batch's run {core * 1e3:.2f} ms: "
-        f"serial part {serial / core:.1%} of the run"
+        f"CPU per run: to_config {(c1 - c0) / args.n * 1e3:.3f} ms, prepare_batch (read and check) "
+        f"{(c2 - c1) / args.n * 1e3:.3f} ms, of which in the calling thread "
+        f"{serial * 1e3 - (c1 - c0) / args.n * 1e3:.3f} ms; "
+        f"the native batch's run {core * 1e3:.2f} ms: "
+        f"serial part (the calling thread) {serial / core:.1%} of the run"
     )
     w1, w2 = best["simulate_batch, 1 worker"], best["simulate_batch, 2 workers"]
     native = best["native batch alone, 1 worker"]

@@ -21,7 +21,9 @@ def counts(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
 
     def counting(name: str, fn: Any) -> Any:
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            if name == "native batch":
+            if name == "checks":
+                seen["check"] += len(args[0])
+            elif name == "native batch":
                 # every entry already read by the core: nothing is parsed again
                 assert all(isinstance(c, _frsmc.PreparedRun) for c in args[0])
                 seen[name] += len(args[0])
@@ -33,6 +35,7 @@ def counts(monkeypatch: pytest.MonkeyPatch) -> Counter[str]:
 
     monkeypatch.setattr(_frsmc, "validate", counting("check", _frsmc.validate))
     monkeypatch.setattr(_frsmc, "prepare", counting("check", _frsmc.prepare))
+    monkeypatch.setattr(_frsmc, "prepare_batch", counting("checks", _frsmc.prepare_batch))
     monkeypatch.setattr(_frsmc, "simulate_batch", counting("native batch", _frsmc.simulate_batch))
     monkeypatch.setattr(
         _frsmc, "simulate_batch_metrics", counting("native batch", _frsmc.simulate_batch_metrics)
@@ -60,3 +63,15 @@ def test_each_linear_scenario_is_converted_and_checked_once(counts: Counter[str]
     out = frsmc.simulate_batch(runs, workers=1, chunk_size=3)
     assert out.ok.all()
     assert counts == {"config": 4, "check": 4, "native batch": 4}
+
+
+def test_a_bad_run_past_the_first_slice_of_checks_is_named(counts: Counter[str]) -> None:
+    # The core checks the runs in slices (frsmc.batch._PREPARE_SLICE) on the batch's threads:
+    # a bad run in a later slice is still named by its index, and nothing runs.
+    runs = [paper_steering().replace(t_final=1.0) for _ in range(40)]
+    runs[35] = runs[35].replace(dt=-1e-3)
+    with pytest.raises(frsmc.ConfigError) as info:
+        frsmc.simulate_batch(runs, workers=2)
+    assert info.value.field is not None and info.value.field.startswith("scenarios[35]")
+    assert counts["native batch"] == 0
+    assert counts["check"] == 40  # each once: the bad one's slice is checked whole

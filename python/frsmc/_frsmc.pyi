@@ -13,6 +13,7 @@ __all__ = [
     "simulate_batch",
     "simulate_batch_metrics",
     "prepare",
+    "prepare_batch",
     "PreparedRun",
     "reference_model_trajectory",
     "default_tuner_config",
@@ -70,6 +71,12 @@ class PreparedRun:
 def prepare(config: Any) -> PreparedRun:
     """Reads and checks a configuration once (as ``validate``), keeping it for
     ``simulate_batch``."""
+
+def prepare_batch(configs: list[Any], workers: int | None = None) -> list[PreparedRun | Exception]:
+    """``prepare`` of every configuration: each read under the GIL, then checked on
+    ``workers`` threads with the GIL released. One entry per configuration, a
+    ``PreparedRun`` or the ``ConfigError`` that ``prepare`` raises (reading stops at the first
+    configuration that cannot be read, the last entry)."""
 
 def reference_model_trajectory(
     config: dict[str, Any],

@@ -52,6 +52,10 @@ _RECORDS = ("metrics", "full")
 #: scheduler (~1 ms per task) keeps up with ~250 worker slots (docs/distributed.md).
 DEFAULT_CHUNK_SIZE = 32
 
+# Runs checked by the core in one call before an in-process batch (on the batch's threads):
+# about 30 ms of work on one core, so that Ctrl-C between two is seen at once.
+_PREPARE_SLICE = 32
+
 # In-process chunks are sized to last about this long, so that Ctrl-C (seen between two
 # calls into the core) stops a batch within ~0.2 s whatever the length of the runs.
 _LOCAL_CHUNK_SECONDS = 0.1
@@ -786,19 +790,34 @@ def simulate_batch(
     series = 0.0
     configs: list[dict[str, Any]] = []
     prepared: list[Any] = []
-    for i, s in enumerate(runs):
-        try:
-            configs.append(s.to_config(trajectory=full))
+    # In this process the core checks a slice of runs at a time on the batch's threads (the
+    # GIL released; the slices keep Ctrl-C responsive): otherwise the check, done before any
+    # run, would be the serial part of the batch.
+    step = 1 if ex is not None else _PREPARE_SLICE
+    for first in range(0, len(runs), step):
+        part = runs[first : first + step]
+        ready: list[Any] = []
+        for i, s in enumerate(part, first):
+            try:
+                configs.append(s.to_config(trajectory=full))
+                if ex is not None:
+                    ready.append(_frsmc.validate(configs[-1]))
+            except ConfigError as exc:
+                raise _indexed(i, user_error(exc)) from exc
+        if ex is None:
+            ready = _frsmc.prepare_batch(configs[first:], workers)
+        # Reading stops at the first configuration the core cannot read: fewer entries then.
+        for i, (s, r) in enumerate(zip(part, ready, strict=False), first):
+            if isinstance(r, ConfigError):
+                raise _indexed(i, user_error(r)) from r
+            if isinstance(r, BaseException):
+                raise r
             if ex is None:
-                prepared.append(_frsmc.prepare(configs[-1]))
-                sizes = prepared[-1].sizes
-            else:
-                sizes = _frsmc.validate(configs[-1])
-        except ConfigError as exc:
-            raise _indexed(i, user_error(exc)) from exc
-        if full:
-            signals = sizes["n"] + 9 * len(layout.channels if layout is not None else "x")
-            series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * signals * 8
+                prepared.append(r)
+            if full:
+                sizes: dict[str, int] = r.sizes if ex is None else r
+                signals = sizes["n"] + 9 * len(layout.channels if layout is not None else "x")
+                series += (sizes["steps"] // max(int(s.record_every), 1) + 1) * signals * 8
     n = len(runs)
     n_ch = len(layout.channels) if layout is not None else 1
     _check_fits(

@@ -33,6 +33,34 @@ pub fn run_system_batch_with(
     run_each(configs, workers, ctx, simulate_system)
 }
 
+/// `f` of every item, in order, on `workers` threads (`None`: one per core): the
+/// bindings' check of a batch's configurations (`prepare_batch`), which would otherwise be the
+/// serial part of a parallel batch. The outer error is a bad worker count.
+pub fn map_each<T: Send, R: Send>(
+    items: &mut [T],
+    workers: Option<usize>,
+    f: impl Fn(&mut T) -> R + Sync,
+) -> Result<Vec<R>> {
+    let pool = pool(workers, items.len())?;
+    Ok(pool.install(|| items.par_iter_mut().map(&f).collect()))
+}
+
+/// A pool of `workers` threads, never more than `items` (`None`: one per core).
+fn pool(workers: Option<usize>, items: usize) -> Result<rayon::ThreadPool> {
+    if workers == Some(0) {
+        return Err(Error::invalid("workers", 0, "must be >= 1"));
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(w) = workers {
+        // More threads than runs would do nothing but cost their start-up (a huge count would
+        // take minutes to spawn); every run's numbers are the same on any thread.
+        builder = builder.num_threads(w.min(items.max(1)));
+    }
+    builder.build().map_err(|e| {
+        Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
+    })
+}
+
 /// Runs `run` on every item on `workers` threads (`None`: one per core), for callers holding
 /// runs of mixed forms.
 pub fn run_each<T: Sync>(
@@ -41,17 +69,6 @@ pub fn run_each<T: Sync>(
     ctx: &RunContext<'_>,
     run: impl Fn(&T, &RunContext<'_>) -> Result<RunOutput> + Sync,
 ) -> Result<Vec<Result<RunOutput>>> {
-    if workers == Some(0) {
-        return Err(Error::invalid("workers", 0, "must be >= 1"));
-    }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(w) = workers {
-        // More threads than runs would do nothing but cost their start-up (a huge count would
-        // take minutes to spawn); every run's numbers are the same on any thread.
-        builder = builder.num_threads(w.min(items.len().max(1)));
-    }
-    let pool = builder.build().map_err(|e| {
-        Error::invalid("workers", format!("{workers:?}"), &format!("could not start the thread pool: {e}"))
-    })?;
+    let pool = pool(workers, items.len())?;
     Ok(pool.install(|| items.par_iter().map(|c| run(c, ctx)).collect()))
 }

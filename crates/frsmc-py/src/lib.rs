@@ -314,6 +314,58 @@ fn prepare(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<PyPrepared> {
     Ok(PyPrepared { cfg, plan })
 }
 
+/// `prepare` of every configuration of a batch: each read under the GIL, then their reference
+/// models integrated and the runs checked on `workers` threads with the GIL released (the part
+/// of a batch that runs before its runs, so serial otherwise). One entry per configuration, a
+/// `PreparedRun` or the `ConfigError` that `prepare` raises (reading stops at the first
+/// configuration that cannot be read, which is the last entry). Callers pass slices of a few
+/// dozen, so that Ctrl-C is seen between two.
+#[pyfunction]
+#[pyo3(signature = (configs, workers=None))]
+fn prepare_batch<'py>(
+    py: Python<'py>,
+    configs: &Bound<'py, PyList>,
+    workers: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyList>> {
+    let workers = workers_arg(workers)?;
+    let mut parsed = Vec::with_capacity(configs.len());
+    let mut unread = None;
+    for c in configs.iter() {
+        match AnyConfig::parse(&c, "config") {
+            Ok(cfg) => parsed.push(cfg),
+            Err(e) => {
+                unread = Some(e);
+                break;
+            }
+        }
+    }
+    let checked = py
+        .detach(|| {
+            frsmc_core::batch::map_each(&mut parsed, workers, |cfg| match cfg.tabulate() {
+                Ok(()) => cfg.validate().map_err(|e| (e, false)),
+                Err(e) => Err((e, true)),
+            })
+        })
+        .map_err(|e| core_error(py, &e))?;
+    let out = PyList::empty(py);
+    for (i, (cfg, plan)) in parsed.into_iter().zip(checked).enumerate() {
+        match plan {
+            Ok(plan) => out.append(Bound::new(py, PyPrepared { cfg, plan })?)?,
+            // A bad reference model is named as `prepare` names it: by the check of the run
+            // as given.
+            Err((e, true)) => {
+                let given = AnyConfig::parse(&configs.get_item(i)?, "config")?.validate();
+                out.append(core_error(py, &given.err().unwrap_or(e)).value(py))?;
+            }
+            Err((e, false)) => out.append(core_error(py, &e).value(py))?,
+        }
+    }
+    if let Some(e) = unread {
+        out.append(e.value(py))?;
+    }
+    Ok(out)
+}
+
 fn plan_dict<'py>(py: Python<'py>, plan: &RunPlan) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("n", plan.n)?;
@@ -548,6 +600,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::init(m.py())?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(prepare, m)?)?;
+    m.add_function(wrap_pyfunction!(prepare_batch, m)?)?;
     m.add_class::<PyPrepared>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
