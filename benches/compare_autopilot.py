@@ -442,6 +442,12 @@ def main(argv: list[str] | None = None) -> int:
             f"({c_np * 1e3:.0f} ms a manoeuvre): **{c_np * args.batch / wall:.0f}x** "
             f"(issue 22's target >= 300x)."
         )
+        # The same in CPU time, the batch's spread over its workers: what a machine that gives
+        # the batch its cores would show (on a shared one the wall clock is the load's).
+        lines.append(
+            f"The same in CPU time (the reference loop's CPU x {args.batch} against the batch's "
+            f"CPU / {args.workers} workers): **{c_np * args.batch / (cpu_s / args.workers):.0f}x**."
+        )
     cmd = "python3 benches/compare_autopilot.py " + " ".join(
         argv if argv is not None else sys.argv[1:]
     )

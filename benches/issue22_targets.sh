@@ -23,16 +23,28 @@ valgrind --tool=callgrind --callgrind-out-file="$OUT/cg.paper" "$BIN" paper 1 2>
 for n in 10000 20000; do
     valgrind --tool=callgrind --callgrind-out-file="$OUT/cg.remus100.$n" "$BIN" remus100 $n 2>&1 | grep Collected
 done
+# The RK4 step, scalar and in lanes (SSE2 copy; valgrind 3.19 cannot decode the AVX2 copy):
+# the count of 8000 vehicle steps less that of 4000, over 4000.
+for w in rk4 rk4_lanes_baseline; do
+    for n in 4000 8000; do
+        valgrind --tool=callgrind --callgrind-out-file="$OUT/cg.$w.$n" "$BIN" $w $n 2>&1 | grep Collected
+    done
+done
 "$OUT/steering_o2" 51 | head -1
 "$OUT/steering_native" 51 | head -1
 cargo bench -p frsmc-core --bench core -- --quick steering_60s
+# remus100/rk4_step against remus100/rk4_step_lanes4 / 4 (the AVX2 copy where the processor
+# has AVX2) and rk4_step_lanes4_baseline / 4 (the SSE2 copy): the lane step's target <= 0.5x.
 cargo bench -p frsmc-core --bench vehicle -- --quick remus100
 "$OUT/steering_o2" 51 | head -1
 load
-# 2. Scaling 1 -> 2 workers on 1000 manoeuvres (target >= 1.8x).
+# 2. Scaling 1 -> 2 workers on 1000 manoeuvres (target >= 1.8x); it also prints the serial
+#    part (the calling thread's CPU per run against the run's) and the Python side per run
+#    against the core's run (target <= 5 %).
 "$PY" benches/batch_scaling.py --n 1000 --repeats 3
 load
 # 3. The Monte Carlo of 1000 manoeuvres on 2 workers against the reference simulator's own
-#    loop run 1000 times, timed in the same process (target >= 300x).
+#    loop run 1000 times, timed in the same process (target >= 300x; wall clock, and the same
+#    in CPU time over the workers).
 "$PY" benches/compare_autopilot.py --repeats 3 --batch 1000
 load

@@ -332,10 +332,17 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn map_where(self, m: Mask4, f: fn(f64) -> f64) -> Self {
-        let (m, a) = (m.0, self.0);
-        let pick = |i: usize| if m[i] != 0 { f(a[i]) } else { a[i] };
-        F64x4([pick(0), pick(1), pick(2), pick(3)])
+        F64x4(map_lanes_where(self.0, m.0, f))
     }
+}
+
+/// The rare fallback of [`Real::map_where`] out of line: its calls and branches kept out of
+/// the lanes' straight-line code, which the compiler then vectorises whole.
+#[cold]
+#[inline(never)]
+fn map_lanes_where(a: [f64; 4], m: [u64; 4], f: fn(f64) -> f64) -> [f64; 4] {
+    let pick = |i: usize| if m[i] != 0 { f(a[i]) } else { a[i] };
+    [pick(0), pick(1), pick(2), pick(3)]
 }
 
 /// 1.5 / epsilon: added and subtracted, it rounds a float of magnitude below 2^51 to an
