@@ -213,8 +213,9 @@ impl Remus100 {
         (-k * y, -k * n)
     }
 
-    /// [`Remus100::crossflow`] on lanes, with its bits: the strip split a select, only the
-    /// four loads of the prefix sums at the split lane by lane (a gather).
+    /// The cross-flow drag (`crossflow`, kept as the tests' oracle) on lanes, with its bits:
+    /// the strip split a select, only the four loads of the prefix sums at the split lane by
+    /// lane (a gather).
     #[inline(always)]
     fn crossflow_lanes<R: Real>(&self, v_r: R, r: R) -> (R, R) {
         let s = R::splat;
