@@ -95,7 +95,7 @@ fn channel_spec<const N: usize, const M: usize>(
 ) -> Result<ChannelSpec<NC>> {
     let law = match &ch.law {
         Law::Frsmc(l) => l,
-        Law::Baseline(_) | Law::Zigzag(_) => {
+        Law::Baseline(_) | Law::Zigzag(_) | Law::Linked(_) => {
             return Err(Error::invalid(
                 format!("channels[{j}].kind"),
                 if matches!(ch.law, Law::Zigzag(_)) { "zigzag" } else { "baseline" },

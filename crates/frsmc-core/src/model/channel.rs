@@ -20,6 +20,7 @@ use crate::model::estimator::{Estimator, EstimatorState};
 use crate::model::frsmc_law::{self, LawParts};
 use crate::model::gain;
 use crate::model::law::{Law, LawState};
+use crate::model::link::LinkedLaw;
 use crate::model::limits::{Limits, LimitsState, Span};
 use crate::model::measurement::Measurement;
 use crate::model::reference_source::{ReferenceSource, ReferenceState};
@@ -253,7 +254,9 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// Records the plant's initial state (the FRSMC surface's zero).
     pub(crate) fn set_start<const N: usize>(&mut self, x0: &SVector<f64, N>) {
         match &mut self.law {
-            Law::Frsmc(l) => l.surface.set_start(self.measurement.measure::<N, false>(x0)),
+            Law::Frsmc(l) | Law::Linked(LinkedLaw { law: l, .. }) => {
+                l.surface.set_start(self.measurement.measure::<N, false>(x0));
+            }
             Law::Zigzag(z) => z.set_start(x0),
             Law::Baseline(_) => {}
         }
@@ -264,20 +267,22 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// reads the plant by role, and its measurement is `0..NC`, so it does not stand in the way).
     pub(crate) fn is_identity(&self) -> bool {
         match &self.law {
-            Law::Frsmc(_) | Law::Baseline(_) => self.measurement.is_identity(),
+            Law::Frsmc(_) | Law::Linked(_) | Law::Baseline(_) => self.measurement.is_identity(),
             Law::Zigzag(_) => true,
         }
     }
 
     /// Whether the law reads y_d at RK4's mid-step (the continuous and held FRSMC laws).
     pub(crate) fn reads_reference_mid_step(&self) -> bool {
-        matches!(&self.law, Law::Frsmc(l) if !l.digital())
+        matches!(&self.law, Law::Frsmc(l) | Law::Linked(LinkedLaw { law: l, .. }) if !l.digital())
     }
 
     /// Its output at the plant state x.
     pub(crate) fn output_at<const N: usize>(&self, x: &SVector<f64, N>) -> f64 {
         match &self.law {
-            Law::Frsmc(l) => l.surface.output(&self.measurement.measure::<N, false>(x)),
+            Law::Frsmc(l) | Law::Linked(LinkedLaw { law: l, .. }) => {
+                l.surface.output(&self.measurement.measure::<N, false>(x))
+            }
             Law::Baseline(b) => b.output(x),
             Law::Zigzag(z) => z.output(x),
         }
@@ -286,7 +291,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// What makes its output absolute, for a plant about the operating point `x_op`.
     pub(crate) fn output_offset<const N: usize>(&self, x_op: &SVector<f64, N>) -> f64 {
         match &self.law {
-            Law::Frsmc(_) => self.output_at(x_op),
+            Law::Frsmc(_) | Law::Linked(_) => self.output_at(x_op),
             Law::Baseline(b) => b.output_offset(),
             Law::Zigzag(z) => z.output_offset(),
         }
@@ -345,6 +350,19 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                 }
                 law.grid(ls, &self.limits, &st.limits, &xs, yd)
             }
+            // SIL: the sample is the controller's, over the link (model/link.rs)
+            LawState::Linked(law, ls, link) => {
+                let xs = self.measurement.measure::<N, ID>(x);
+                if at_sample {
+                    let seen = match &self.sensor {
+                        Some(sensor) => sensor.read(&xs, &mut st.rng),
+                        None => xs,
+                    };
+                    let speed = law.schedule.as_ref().map_or(0.0, |s| x[s.state] + s.offset);
+                    link.sample(ls, &seen, yd.0, speed);
+                }
+                law.grid(ls, &self.limits, &st.limits, &xs, yd)
+            }
             LawState::Baseline(b, run) => {
                 // A mission's guidance drives the baseline through the same slot as FRSMC's.
                 let guided = matches!(self.reference, ReferenceSource::System { .. }).then_some(yd);
@@ -392,7 +410,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     #[inline(always)]
     pub(crate) fn grid_rate(&self, st: &ChannelState<'_, NC>, s: &Signals, yd: f64) -> f64 {
         match &st.law {
-            LawState::Frsmc(law, _) => law.grid_rate(s, yd),
+            LawState::Frsmc(law, _) | LawState::Linked(law, _, _) => law.grid_rate(s, yd),
             LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
         }
     }
@@ -414,7 +432,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         j: usize,
     ) -> (f64, f64, f64) {
         let (u, dz) = match &st.law {
-            LawState::Frsmc(law, ls) => {
+            LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => {
                 let xm = self.measurement.measure::<N, ID>(xs);
                 law.stage(ls, &self.limits, &xm, z, r, u_grid, span)
             }
@@ -428,7 +446,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     #[inline(always)]
     pub(crate) fn integral(&self, st: &ChannelState<'_, NC>) -> f64 {
         match &st.law {
-            LawState::Frsmc(_, ls) => ls.integral.z,
+            LawState::Frsmc(_, ls) | LawState::Linked(_, ls, _) => ls.integral.z,
             LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
         }
     }
@@ -437,7 +455,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// point's command `u_grid`.
     #[inline(always)]
     pub(crate) fn after_step(&self, st: &mut ChannelState<'_, NC>, z: f64, u_grid: f64) {
-        if let LawState::Frsmc(_, ls) = &mut st.law {
+        if let LawState::Frsmc(_, ls) | LawState::Linked(_, ls, _) = &mut st.law {
             ls.integral.z = z;
         }
         // A limit only binds once there is a previous value; the first grid point is free.
@@ -449,7 +467,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// Whether the fuzzy gain ended the run at its upper clamp.
     pub(crate) fn gain_at_clamp(&self, st: &ChannelState<'_, NC>) -> bool {
         match &st.law {
-            LawState::Frsmc(law, ls) => law.at_clamp(ls),
+            LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => law.at_clamp(ls),
             LawState::Baseline(..) | LawState::Zigzag(..) => false,
         }
     }

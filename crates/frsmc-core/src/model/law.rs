@@ -7,6 +7,7 @@
 
 use crate::model::baseline::{BaselineAutopilot, BaselineRun};
 use crate::model::frsmc_law::{FrsmcLaw, FrsmcState};
+use crate::model::link::LinkedLaw;
 use crate::model::zigzag::{ZigzagLaw, ZigzagRun};
 
 /// A channel's validated law.
@@ -16,6 +17,8 @@ pub(crate) enum Law<const NC: usize> {
     Frsmc(FrsmcLaw<NC>),
     Baseline(BaselineAutopilot),
     Zigzag(ZigzagLaw),
+    /// SIL: an FRSMC law whose samples come from a controller over a link (`model/link.rs`).
+    Linked(LinkedLaw<NC>),
 }
 
 /// A law's state during a run, with the law it belongs to.
@@ -24,6 +27,7 @@ pub(crate) enum LawState<'m, const NC: usize> {
     Frsmc(&'m FrsmcLaw<NC>, FrsmcState),
     Baseline(&'m BaselineAutopilot, BaselineRun),
     Zigzag(&'m ZigzagLaw, ZigzagRun),
+    Linked(&'m FrsmcLaw<NC>, FrsmcState, &'m LinkedLaw<NC>),
 }
 
 impl<const NC: usize> Law<NC> {
@@ -33,6 +37,7 @@ impl<const NC: usize> Law<NC> {
             Law::Frsmc(l) => LawState::Frsmc(l, l.start()),
             Law::Baseline(b) => LawState::Baseline(b, b.start()),
             Law::Zigzag(z) => LawState::Zigzag(z, z.start()),
+            Law::Linked(k) => LawState::Linked(&k.law, k.law.start(), k),
         }
     }
 }
@@ -44,7 +49,7 @@ impl<const NC: usize> LawState<'_, NC> {
     pub(crate) fn internals(&self) -> [f64; 2] {
         match self {
             LawState::Baseline(b, run) => b.internals(run),
-            LawState::Frsmc(..) | LawState::Zigzag(..) => [0.0; 2],
+            LawState::Frsmc(..) | LawState::Zigzag(..) | LawState::Linked(..) => [0.0; 2],
         }
     }
 

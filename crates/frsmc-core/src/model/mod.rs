@@ -22,6 +22,7 @@ mod frsmc_law;
 mod gain;
 mod law;
 mod limits;
+pub mod link;
 mod measurement;
 mod plant;
 pub(crate) mod reference;

@@ -6,6 +6,7 @@
 use crate::config::{PlantSpec, SimConfig, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
+use crate::model::link::SharedLink;
 use crate::model::{system_parts, system_profiles, system_settings, LtiPlant, Model, RunPlan, VehicleFrame, MAX_ORDER};
 use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
 
@@ -41,6 +42,31 @@ impl RunContext<'_> {
     #[must_use]
     pub fn interrupted(&self) -> bool {
         self.interrupt.is_some_and(|f| f())
+    }
+}
+
+/// A run's context and, in software-in-the-loop, the link its FRSMC channels sample over.
+#[derive(Clone, Copy)]
+struct Run<'r, 'a> {
+    ctx: &'r RunContext<'a>,
+    link: Option<&'r SharedLink>,
+}
+
+/// Runs a general-form configuration with its FRSMC channels' samples taken by a controller
+/// over `link` (software-in-the-loop, `model/link.rs`); the link's report is the caller's.
+///
+/// # Errors
+/// As [`simulate_system`]; a channel the link cannot carry (not a sampled FRSMC law, an
+/// estimator); the link's failure, named with the channel and the sample, in place of the
+/// run's own error.
+pub fn simulate_linked(cfg: &SystemConfig, ctx: &RunContext<'_>, link: &SharedLink) -> Result<RunOutput> {
+    let out = system(cfg, Some(Run { ctx, link: Some(link) }));
+    if let Some(e) = link.error() {
+        return Err(Error::invalid("sil", "the controller", &e));
+    }
+    match out? {
+        (_, Some(out)) => Ok(out),
+        (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
     }
 }
 
@@ -142,7 +168,7 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
     cfg: &SystemConfig,
     frame: Option<&VehicleFrame<N, M>>,
     limits: &[f64; M],
-    ctx: Option<&RunContext<'_>>,
+    ctx: Option<Run<'_, '_>>,
 ) -> Result<(RunPlan, Option<RunOutput>)> {
     let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg, frame)?;
     let profiles = system_profiles(cfg, limits)?;
@@ -166,13 +192,18 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         model.guided = Some(guided);
     }
     match ctx {
-        Some(ctx) => stepper::run(&model, ctx).map(|o| (model.plan(), Some(o))),
+        Some(run) => {
+            if let Some(link) = run.link {
+                crate::model::link::attach(&mut model.channels, link, model.plan.steps)?;
+            }
+            stepper::run(&model, run.ctx).map(|o| (model.plan(), Some(o)))
+        }
         None => Ok((model.plan(), None)),
     }
 }
 
 /// Builds (and, with `ctx`, runs) a general-form configuration: one arm per plant type.
-fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, Option<RunOutput>)> {
+fn system(cfg: &SystemConfig, ctx: Option<Run<'_, '_>>) -> Result<(RunPlan, Option<RunOutput>)> {
     match &cfg.plant {
         PlantSpec::Lti { a, b, disturbances } => {
             refuse_baseline(cfg, "lti")?;
@@ -210,7 +241,7 @@ fn system(cfg: &SystemConfig, ctx: Option<&RunContext<'_>>) -> Result<(RunPlan, 
 fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
     p: &VehiclePlantConfig<V::Config>,
     cfg: &SystemConfig,
-    ctx: Option<&RunContext<'_>>,
+    ctx: Option<Run<'_, '_>>,
 ) -> Result<(RunPlan, Option<RunOutput>)> {
     let plant = VehiclePlant::<V, N, M>::try_new(p)?;
     // The fins' servo is the vehicle's own first-order state: a channel lag on top would
@@ -282,7 +313,7 @@ impl SystemConfig {
 
 /// Builds and runs a general-form configuration.
 pub fn simulate_system(cfg: &SystemConfig, ctx: &RunContext<'_>) -> Result<RunOutput> {
-    match system(cfg, Some(ctx))? {
+    match system(cfg, Some(Run { ctx, link: None }))? {
         (_, Some(out)) => Ok(out),
         (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
     }
@@ -303,7 +334,7 @@ pub fn simulate_dynamics<P: Dynamics<N, M>, const N: usize, const M: usize, cons
     if cfg.channels.len() != C {
         return Err(Error::shape("channels", format!("{C} channels"), format!("{} channels", cfg.channels.len())));
     }
-    match run_on::<P, N, M, NC, C>(plant, cfg, None, &[f64::INFINITY; M], Some(ctx))? {
+    match run_on::<P, N, M, NC, C>(plant, cfg, None, &[f64::INFINITY; M], Some(Run { ctx, link: None }))? {
         (_, Some(out)) => Ok(out),
         (_, None) => Err(Error::invalid("channels", "none", "internal: the run did not run")),
     }

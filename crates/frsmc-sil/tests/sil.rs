@@ -1,0 +1,151 @@
+//! Software-in-the-loop (issue 23, item 5) on the reference manoeuvre of `design_autopilot()`
+//! (its configuration in frsmc-law-ffi's tests/data/autopilot.json), cut to 20 s: lossless and
+//! in lock-step, the SIL run equals the in-process run bit for bit, in process and over UDP;
+//! loss and latency degrade it by the counts they drew; a controller that dies or stalls ends
+//! the run with an error naming it, within the bound.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::cast_precision_loss)]
+
+use std::ffi::OsString;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use frsmc_core::model::link::{Degradation, SharedLink, LOSS_STREAM};
+use frsmc_core::rng::Rng;
+use frsmc_core::sim::simulate_linked;
+use frsmc_core::{simulate_system, Error, RunContext, SystemConfig};
+use frsmc_sil::run::identical;
+use frsmc_sil::{run, InProcess, SilOptions};
+
+fn config(t_final: f64) -> SystemConfig {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data/autopilot.json");
+    let mut cfg: SystemConfig = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    cfg.solver.t_final = t_final;
+    cfg
+}
+
+fn options(extra: &[&str], degradation: Degradation) -> SilOptions {
+    let mut controller = vec![OsString::from(env!("CARGO_BIN_EXE_frsmc-sil-controller"))];
+    controller.extend(extra.iter().map(OsString::from));
+    SilOptions {
+        controller,
+        degradation,
+        timeout: Duration::from_secs(2),
+        startup: Duration::from_secs(10),
+        compare: true,
+    }
+}
+
+#[test]
+fn the_in_process_link_equals_the_in_process_run_bit_for_bit() {
+    let cfg = config(20.0);
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let link = SharedLink::new(Box::new(InProcess::new(&bytes).unwrap()), Degradation::default()).unwrap();
+    let sil = simulate_linked(&cfg, &RunContext::default(), &link).unwrap();
+    let plain = simulate_system(&cfg, &RunContext::default()).unwrap();
+    assert!(identical(&sil, &plain));
+    let r = link.report();
+    assert_eq!(r.samples, vec![1001, 1001]);
+    assert_eq!(r.missed, vec![0, 0]);
+    // the comparison can fail: one command one ulp off is seen
+    let mut off = sil.clone();
+    let tr = off.trajectory.as_mut().unwrap();
+    tr.u[500] = f64::from_bits(tr.u[500].to_bits() + 1);
+    assert!(!identical(&off, &plain));
+}
+
+#[test]
+fn lossless_sil_over_udp_equals_the_in_process_run_bit_for_bit() {
+    let cfg = config(20.0);
+    let out = run(&cfg, &RunContext::default(), &options(&[], Degradation::default())).unwrap();
+    assert_eq!(out.identical, Some(true));
+    assert_eq!(out.report.missed, vec![0, 0]);
+    assert_eq!(out.report.samples, vec![1001, 1001]);
+}
+
+#[test]
+fn a_ten_percent_loss_reports_the_losses_it_drew_and_holds_the_fins() {
+    let cfg = config(20.0);
+    let deg = Degradation { latency: 0, loss: 0.1, seed: 7 };
+    let out = run(&cfg, &RunContext::default(), &options(&[], deg)).unwrap();
+    let r = &out.report;
+    assert_eq!(out.identical, Some(false));
+    let tr = out.output.trajectory.as_ref().unwrap();
+    let len = tr.len();
+    assert_eq!(len, 1001, "recorded at every sample");
+    for j in 0..2 {
+        // the draws, made again from the documented stream
+        let mut rng = Rng::for_channel(7 ^ LOSS_STREAM, j);
+        let drawn: Vec<u64> = (0..1001u64).filter(|_| rng.uniform() < 0.1).collect();
+        assert_eq!(r.lost[j], drawn.len() as u64);
+        assert_eq!(r.missed[j], r.lost[j]);
+        assert_eq!(r.held[j], drawn);
+        // about 10 %: 100 +- 5 sigma (sigma = 9.5)
+        assert!((52..=148).contains(&drawn.len()), "{}", drawn.len());
+        for &k in &drawn {
+            let k = k as usize;
+            let u = |i: usize| tr.u[j * len + i].to_bits();
+            assert_eq!(u(k), if k == 0 { 0.0f64.to_bits() } else { u(k - 1) }, "channel {j} sample {k} held");
+        }
+    }
+}
+
+#[test]
+fn a_latency_holds_the_first_samples_then_applies_each_answer_late() {
+    let cfg = config(2.0);
+    let deg = Degradation { latency: 3, loss: 0.0, seed: 0 };
+    let out = run(&cfg, &RunContext::default(), &options(&[], deg)).unwrap();
+    assert_eq!(out.report.missed, vec![3, 3]);
+    assert_eq!(out.report.held, vec![vec![0, 1, 2], vec![0, 1, 2]]);
+    let tr = out.output.trajectory.as_ref().unwrap();
+    assert!(tr.u[..3].iter().all(|u| *u == 0.0));
+    assert_ne!(tr.u[3], 0.0);
+}
+
+fn sil_error(extra: &[&str], timeout: Duration) -> (String, Duration) {
+    let cfg = config(20.0);
+    let mut opts = options(extra, Degradation::default());
+    opts.timeout = timeout;
+    let start = Instant::now();
+    let e = run(&cfg, &RunContext::default(), &opts).unwrap_err();
+    let Error::Invalid { field, reason, .. } = &e else { panic!("{e}") };
+    assert_eq!(field, "sil");
+    (reason.clone(), start.elapsed())
+}
+
+#[test]
+fn a_controller_that_dies_mid_run_ends_the_run_with_a_clear_error() {
+    let (reason, took) = sil_error(&["--exit-after", "100"], Duration::from_secs(5));
+    // 100 answers: channels 0 and 1 of samples 0..49; the first unanswered is channel 0's 50th
+    assert!(reason.starts_with("channels[0], sample 50 (t = 1 s): the controller"), "{reason}");
+    assert!(reason.contains("exited") || reason.contains("not listening"), "{reason}");
+    assert!(took < Duration::from_secs(5), "{took:?}");
+}
+
+#[test]
+fn a_controller_that_stops_answering_times_out() {
+    let (reason, took) = sil_error(&["--stall-after", "10"], Duration::from_millis(300));
+    assert_eq!(reason, "channels[0], sample 5 (t = 0.1 s): the controller did not answer within 0.3 s");
+    assert!(took < Duration::from_secs(5), "{took:?}");
+}
+
+#[test]
+fn a_controller_that_never_starts_is_named() {
+    let cfg = config(1.0);
+    let mut opts = options(&[], Degradation::default());
+    opts.controller = vec!["sh".into(), "-c".into(), "sleep 5".into(), "sh".into()];
+    opts.startup = Duration::from_millis(300);
+    let e = run(&cfg, &RunContext::default(), &opts).unwrap_err();
+    let Error::Invalid { field, reason, .. } = &e else { panic!("{e}") };
+    assert_eq!(field, "sil.controller");
+    assert_eq!(reason, "the controller did not say hello within 0.3 s");
+}
+
+#[test]
+fn bad_degradations_are_refused_naming_the_field() {
+    let link = || Box::new(InProcess::new(&frsmc_core::export::export_controller(&config(1.0)).unwrap()).unwrap());
+    for loss in [1.0, -0.1, f64::NAN] {
+        let e = SharedLink::new(link(), Degradation { loss, ..Degradation::default() }).unwrap_err();
+        assert!(e.to_string().contains("sil.loss"), "{e}");
+    }
+}
