@@ -16,8 +16,8 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test -p frsmc-core --profile fasttest
 # the law that flies: no_std (its own test reads cargo's features), the controller file, the
-# C ABI from C under the sanitizers, and the committed header against cbindgen
-cargo test -p frsmc-law -p frsmc-law-ffi --profile fasttest
+# C ABI from C under the sanitizers, the committed header against cbindgen, and SIL over UDP
+cargo test -p frsmc-law -p frsmc-law-ffi -p frsmc-sil --profile fasttest
 # the criterion benches once each, as a smoke run (no timing in CI)
 cargo test -p frsmc-core --profile fasttest --benches
 

@@ -18,6 +18,8 @@ __all__ = [
     "default_tuner_config",
     "export_controller",
     "read_controller",
+    "sil_run",
+    "sil_serve",
     "metric_names",
     "signal_names",
     "channel_signal_names",
@@ -113,6 +115,20 @@ def export_controller(config: dict[str, Any]) -> bytes:
 
 def read_controller(data: bytes) -> dict[str, Any]:
     """A controller file's summary, read as the vehicle's runtime reads it."""
+
+def sil_run(
+    config: dict[str, Any],
+    controller: list[str],
+    latency: int = 0,
+    loss: float = 0.0,
+    seed: int = 0,
+    timeout: float = 2.0,
+    startup: float = 60.0,
+) -> dict[str, Any]:
+    """A SIL run over UDP with the controller process ``controller``, and the in-process run."""
+
+def sil_serve(args: list[str]) -> str:
+    """The SIL controller process's loop; why it ended."""
 
 def metric_names() -> list[str]:
     """Metric names, in the core's order."""

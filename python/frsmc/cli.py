@@ -14,6 +14,10 @@ Subcommands:
     never through a link; existing ones are replaced only with ``--force``.
 ``frsmc design SCENARIO.toml``
     Print the design table (Steps 1-6) and the resulting surface and control law.
+``frsmc sil SCENARIO.toml [--latency N] [--loss P] [--seed S] [--timeout S] [--controller CMD]``
+    Software-in-the-loop: the scenario's autopilot in a controller process over UDP
+    (:mod:`frsmc.sil`); prints the missed samples per channel and whether the run equals the
+    in-process one.
 ``frsmc sweep [FILE.toml | --scenario FILE.toml|steering|diving] [--range KEY=LO:HI ...] ...``
     Monte Carlo robustness sweep of any scenario file (:mod:`frsmc.sweep`), in process, on
     ``--dask-local N`` processes or a Dask cluster at ``--scheduler tcp://HOST:8786``.
@@ -230,6 +234,36 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------- sil
+
+
+def _cmd_sil(args: argparse.Namespace) -> int:
+    import shlex
+
+    from . import sil
+    from .scenario_file import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    controller = shlex.split(args.controller) if args.controller else None
+    out = sil.run(
+        scenario,
+        latency=args.latency,
+        loss=args.loss,
+        seed=args.seed,
+        timeout=args.timeout,
+        controller=controller,
+    )
+    print(f"SIL over UDP on the loopback: latency {args.latency} samples, loss {args.loss:g}")
+    for name in out.samples:
+        print(
+            f"  {name}: {out.samples[name]} samples, {out.lost[name]} lost, "
+            f"{out.missed[name]} missed (the last command held)"
+        )
+    same = "yes, bit for bit" if out.identical else "no"
+    print(f"equals the in-process run: {same}")
+    return 0
+
+
 # ---------------------------------------------------------------- parser
 
 
@@ -333,6 +367,34 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", help="the controller file (default: the scenario's name, .frsmc)")
     p.add_argument("--force", action="store_true", help="replace the file if it exists")
     p.set_defaults(func=_cmd_export)
+
+    p = sub.add_parser(
+        "sil",
+        help="software-in-the-loop: a vehicle scenario with its autopilot in a controller "
+        "process over UDP",
+        description="Run SCENARIO.toml with its autopilot's controller file in a separate "
+        "controller process, exchanging measurements and commands over UDP on the loopback "
+        "(docs/deploy.md); print the missed samples and whether the run equals the "
+        "in-process one.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.toml")
+    p.add_argument(
+        "--latency", type=int, default=0, metavar="N", help="samples of latency (default: 0)"
+    )
+    p.add_argument(
+        "--loss", type=float, default=0.0, metavar="P", help="packet loss probability (default: 0)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="the losses' seed (default: 0)")
+    p.add_argument(
+        "--timeout", type=float, default=2.0, metavar="S", help="longest wait for an answer (s)"
+    )
+    p.add_argument(
+        "--controller",
+        metavar="CMD",
+        help="the controller process's command line (default: python -m frsmc.sil; e.g. "
+        "target/release/frsmc-sil-controller)",
+    )
+    p.set_defaults(func=_cmd_sil)
 
     if _sweep_available():
         if command == "sweep":

@@ -20,6 +20,7 @@ mod errors;
 mod estimator;
 mod guidance;
 mod interrupt;
+mod sil;
 mod vehicle;
 
 use errors::{config_error, core_error};
@@ -564,6 +565,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     vehicle::register(m)?;
     estimator::register(m)?;
     guidance::register(m)?;
+    sil::register(m)?;
     m.add("MAX_ORDER", frsmc_core::MAX_ORDER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

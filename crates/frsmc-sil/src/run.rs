@@ -45,9 +45,8 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
 /// every metric.
 #[must_use]
 pub fn identical(a: &RunOutput, b: &RunOutput) -> bool {
-    let metrics =
-        a.channel_metrics.len() == b.channel_metrics.len()
-            && a.channel_metrics.iter().zip(&b.channel_metrics).all(|(x, y)| same_bits(&x.values(), &y.values()));
+    let metrics = a.channel_metrics.len() == b.channel_metrics.len()
+        && a.channel_metrics.iter().zip(&b.channel_metrics).all(|(x, y)| same_bits(&x.values(), &y.values()));
     let trajectories = match (&a.trajectory, &b.trajectory) {
         (Some(x), Some(y)) => [
             (&x.t, &y.t),

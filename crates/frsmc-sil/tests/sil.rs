@@ -56,11 +56,12 @@ fn the_in_process_link_equals_the_in_process_run_bit_for_bit() {
 
 #[test]
 fn lossless_sil_over_udp_equals_the_in_process_run_bit_for_bit() {
-    let cfg = config(20.0);
+    // the whole 200 s manoeuvre: 10 001 samples of both channels, 20 002 round trips
+    let cfg = config(200.0);
     let out = run(&cfg, &RunContext::default(), &options(&[], Degradation::default())).unwrap();
     assert_eq!(out.identical, Some(true));
     assert_eq!(out.report.missed, vec![0, 0]);
-    assert_eq!(out.report.samples, vec![1001, 1001]);
+    assert_eq!(out.report.samples, vec![10_001, 10_001]);
 }
 
 #[test]

@@ -264,7 +264,13 @@ pub(crate) fn attach<const NC: usize>(
                     "must be true in a SIL run: the controller runs at the samples",
                 ))
             }
-            _ => return Err(Error::invalid(format!("channels[{j}].kind"), "not frsmc", "a SIL run links FRSMC channels")),
+            _ => {
+                return Err(Error::invalid(
+                    format!("channels[{j}].kind"),
+                    "not frsmc",
+                    "a SIL run links FRSMC channels",
+                ))
+            }
         };
         if !matches!(ch.estimator, Estimator::Direct) {
             return Err(Error::invalid(
