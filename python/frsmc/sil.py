@@ -114,12 +114,23 @@ def run(
     """
     s = as_system(scenario, "scenario")
     if isinstance(latency, bool) or not isinstance(latency, int) or latency < 0:
-        raise ConfigError(f"latency: must be a whole number of samples >= 0, got {latency!r}", field="latency")
+        raise ConfigError(
+            f"latency: must be a whole number of samples >= 0, got {latency!r}", field="latency"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ConfigError(f"seed: must be a whole number in [0, 2**64), got {seed!r}", field="seed")
+    if isinstance(loss, bool) or not isinstance(loss, (int, float)):
+        raise ConfigError(f"loss: must be a probability in [0, 1), got {loss!r}", field="loss")
     command = list(default_controller() if controller is None else controller)
     config = s.to_config()
     try:
         raw = _frsmc.sil_run(
-            config, command, latency=latency, loss=float(loss), seed=int(seed), timeout=float(timeout)
+            config,
+            command,
+            latency=latency,
+            loss=float(loss),
+            seed=int(seed),
+            timeout=float(timeout),
         )
     except ConfigError as exc:
         raise user_error(exc) from exc

@@ -85,8 +85,9 @@ pub struct Answer {
     pub values: [f64; 7],
 }
 
-/// A decoded packet.
+/// A decoded packet. (Unboxed: a sample's fixed arrays keep decoding free of the heap.)
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)]
 pub enum Packet {
     Sample(Sample),
     Stop,
