@@ -143,6 +143,23 @@ fn a_controller_that_never_starts_is_named() {
 }
 
 #[test]
+fn a_held_law_is_refused_naming_its_discretization() {
+    // the runtime advances eq. (5)'s integral at the samples only: a held law would run
+    // without it, and the SIL run would differ from the in-process one
+    let mut cfg = config(1.0);
+    for ch in &mut cfg.channels {
+        if let frsmc_core::SystemChannel::Frsmc(f) = ch {
+            f.law.discretization = frsmc_core::config::Discretization::Held;
+        }
+    }
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let link = SharedLink::new(Box::new(InProcess::new(&bytes).unwrap()), Degradation::default()).unwrap();
+    let e = simulate_linked(&cfg, &RunContext::default(), &link).unwrap_err();
+    let Error::Invalid { field, value, .. } = &e else { panic!("{e}") };
+    assert_eq!((field.as_str(), value.as_str()), ("channels[0].law.discretization", "held"), "{e}");
+}
+
+#[test]
 fn bad_degradations_are_refused_naming_the_field() {
     let link = || Box::new(InProcess::new(&frsmc_core::export::export_controller(&config(1.0)).unwrap()).unwrap());
     for loss in [1.0, -0.1, f64::NAN] {

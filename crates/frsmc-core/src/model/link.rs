@@ -245,8 +245,8 @@ impl<const NC: usize> LinkedLaw<NC> {
     }
 }
 
-/// Puts the FRSMC channels of a built model on the link: each must be a sampled law reading
-/// its states themselves (what the controller file carries). `steps`: the run's integration
+/// Puts the FRSMC channels of a built model on the link: each must be a digital law reading
+/// its states themselves (what the controller's runtime runs as the simulator does). `steps`: the run's integration
 /// steps (bounds each channel's samples).
 pub(crate) fn attach<const NC: usize>(
     channels: &mut [crate::model::Channel<'_, NC>],
@@ -256,7 +256,17 @@ pub(crate) fn attach<const NC: usize>(
     use crate::model::{Estimator, Law};
     for (j, ch) in channels.iter_mut().enumerate() {
         let law = match &ch.law {
-            Law::Frsmc(l) if l.sampled() => *l,
+            Law::Frsmc(l) if l.digital() => *l,
+            Law::Frsmc(l) if l.sampled() => {
+                // The runtime advances eq. (5)'s integral at the samples (the digital law's
+                // way); the held law's is integrated with the plant, which the controller is not.
+                return Err(Error::invalid(
+                    format!("channels[{j}].law.discretization"),
+                    "held",
+                    "must be \"digital\" in a SIL run: the controller's runtime advances the surface's \
+                     integral at the samples, and the held law's integral is integrated with the plant",
+                ));
+            }
             Law::Frsmc(_) => {
                 return Err(Error::invalid(
                     format!("channels[{j}].law.sampled"),
