@@ -253,12 +253,16 @@ def kalman_filter(
     u: Any = None,
     y: Any = None,
     arrived: Any = None,
+    disturbance: Any = None,
     field: str = "estimator",
 ) -> dict[str, Any]:
     """The core's Kalman filter of a block: ``phi``, ``gamma``, ``q_d``, the a-priori
     covariance ``p`` at the pattern's first sample, the steady ``gains`` (phase, i, n; NaN
     where measurement i does not arrive), ``due`` (phase, i); with a record ``u`` (K,),
-    ``y`` and ``arrived`` (K, m), also ``x_hat`` (K, n). ``ConfigError`` naming ``field``."""
+    ``y`` and ``arrived`` (K, m), also ``x_hat`` (K, n). With ``disturbance=(g, c_d,
+    noise)`` a disturbance state ``d`` (``x' = A x + b u + g d``, ``y_i = c_i x + c_d[i] d``,
+    ``d`` a random walk of density ``noise``): every output is the augmented block's (order
+    n + 1, ``d`` last). ``ConfigError`` naming ``field``."""
 
 def complementary_filter(
     a: Any,

@@ -36,6 +36,8 @@ __all__ = [
     "PROCESS_NOISE_INPUT",
     "PROCESS_NOISE_OUTPUT",
     "PROCESS_NOISE_OUTPUT_OTHER",
+    "DISTURBANCES",
+    "DISTURBANCE_NOISE",
     "DEFAULT_CROSSOVER",
     "HINTS",
     "as_estimator",
@@ -58,6 +60,15 @@ PROCESS_NOISE_INPUT = 1e-6
 #: 40 times the noise-free run). Any other output: 1e-4.
 PROCESS_NOISE_OUTPUT: dict[str, float] = {"psi": 1e-6, "z": 1e-4}
 PROCESS_NOISE_OUTPUT_OTHER = 1e-4
+#: The disturbance states of :class:`Kalman` (``disturbance=``): ``"input"``, a constant
+#: disturbance on the channel's command, ``x' = A x + b (u + d)``, ``d' = w_d``.
+DISTURBANCES = ("input",)
+#: The default spectral density of the input disturbance's random walk (rad^2/s of fin): a
+#: trim that wanders by 0.01 rad (0.6 deg) of fin in 100 s (0.01^2 / 100). The disturbances it
+#: stands for (a current's drag on the hull, a buoyancy or trim error) change on the scale of
+#: a manoeuvre (tens of seconds), not of a sample; a larger density makes ``d`` follow the
+#: instruments' noise into the estimate (docs/estimation.md, "The disturbance state").
+DISTURBANCE_NOISE = 1e-6
 #: The complementary filter's default crossover (rad/s) for an angle, depth or velocity
 #: reading; a rate reading (p, q, r) is taken as it is.
 DEFAULT_CROSSOVER = 0.1
@@ -105,11 +116,21 @@ class Kalman:
         periodic steady-state gain computed once.
     min_decay : float, default 0.01
         The slowest decay (1/s) a mode the readings do not observe may have.
+    disturbance : {None, "input"}, default None
+        A disturbance state in the filter: ``"input"``, a constant disturbance on the
+        channel's command (the fin), estimated beside the block's states so that a steady
+        force (a current, a trim error) does not bias the estimate. The law reads the
+        block's states only.
+    disturbance_noise : float, optional
+        Spectral density of the disturbance's random walk (rad^2/s for a fin). Default
+        ``frsmc.estimators.DISTURBANCE_NOISE``.
     """
 
     process_noise: Any = None
     time_varying: bool = False
     min_decay: float = 0.01
+    disturbance: str | None = None
+    disturbance_noise: float | None = None
 
     def config(
         self, n: int, a: np.ndarray, b: np.ndarray, c: np.ndarray, where: str, output: str = ""
@@ -125,12 +146,29 @@ class Kalman:
                     f"got {q.shape}",
                     field=f"{where}.process_noise",
                 )
-        return {
+        out = {
             "kind": "kalman",
             "process_noise": q.tolist(),
             "time_varying": _coerce.flag(self.time_varying, f"{where}.time_varying"),
             "min_decay": _coerce.real(self.min_decay, f"{where}.min_decay"),
         }
+        if self.disturbance is not None:
+            if self.disturbance not in DISTURBANCES:
+                raise ConfigError(
+                    f"{where}.disturbance: expected one of {list(DISTURBANCES)} or None, "
+                    f"got {self.disturbance!r}",
+                    field=f"{where}.disturbance",
+                )
+            noise = DISTURBANCE_NOISE if self.disturbance_noise is None else self.disturbance_noise
+            out["disturbance"] = self.disturbance
+            out["disturbance_noise"] = _coerce.real(noise, f"{where}.disturbance_noise")
+        elif self.disturbance_noise is not None:
+            raise ConfigError(
+                f"{where}.disturbance_noise: given ({self.disturbance_noise!r}) without a "
+                "disturbance state (disturbance='input')",
+                field=f"{where}.disturbance_noise",
+            )
+        return out
 
 
 @dataclass(frozen=True)

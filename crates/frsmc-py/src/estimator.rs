@@ -2,7 +2,9 @@
 //! `check_observability`): the design functions call them to design and check a filter, and
 //! the tests compare them with independent computations (python-control, SciPy, NumPy).
 
-use frsmc_core::estimator::{check_detectable, Complementary, EstimatorStage, Kalman, KalmanGain, Measurement};
+use frsmc_core::estimator::{
+    check_detectable, Complementary, DisturbanceModel, EstimatorStage, Kalman, KalmanGain, Measurement,
+};
 use frsmc_core::EstimatorConfig;
 use nalgebra::{SMatrix, SVector};
 use numpy::ndarray::{Array2, Array3};
@@ -92,10 +94,14 @@ impl Record {
 /// steady one, or ``initial_covariance``), the steady gains ``gains[phase, i, :]`` (NaN where
 /// measurement ``i`` does not arrive at that phase; all NaN when time-varying) and
 /// ``due[phase, i]``. With ``u``, ``y`` and ``arrived`` (a record of ``K`` samples), also
-/// ``x_hat`` (K, n): the estimate after each sample's updates, before its prediction.
+/// ``x_hat`` (K, n): the estimate after each sample's updates, before its prediction. With
+/// ``disturbance=(g, c_d, noise)`` (a disturbance state, ``x' = A x + b u + g d``, ``y_i = c_i
+/// x + c_d[i] d``, ``d`` a random walk of density ``noise``), every output is the augmented
+/// block's (order n + 1, ``d`` last).
 #[pyfunction]
 #[pyo3(signature = (a, b, process_noise, c, variances, periods, sample_time, *, time_varying=false,
-                    initial_covariance=None, x0=None, u=None, y=None, arrived=None, field="estimator"))]
+                    initial_covariance=None, x0=None, u=None, y=None, arrived=None, disturbance=None,
+                    field="estimator"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn kalman_filter<'py>(
     py: Python<'py>,
@@ -112,8 +118,16 @@ pub(crate) fn kalman_filter<'py>(
     u: Option<Vec<f64>>,
     y: Option<Vec<Vec<f64>>>,
     arrived: Option<Vec<Vec<bool>>>,
+    disturbance: Option<(Vec<f64>, Vec<f64>, f64)>,
     field: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if disturbance.is_some() && initial_covariance.is_some() {
+        return Err(config_error(
+            py,
+            "initial_covariance: not with a disturbance state (its filter starts from the steady covariance)",
+            "initial_covariance",
+        ));
+    }
     let record = match (u, y, arrived) {
         (Some(u), Some(y), Some(arrived)) => Some(Record { u, y, arrived }),
         (None, None, None) => None,
@@ -127,6 +141,12 @@ pub(crate) fn kalman_filter<'py>(
         let meas = measurements::<N>(py, &c, &variances, &periods)?;
         let p0 = initial_covariance.map(|p| matrix::<N>(py, "initial_covariance", &p)).transpose()?;
         let gain = if time_varying { KalmanGain::TimeVarying } else { KalmanGain::Steady };
+        if let Some((g, c_d, noise)) = disturbance {
+            let dist = DisturbanceModel { g: vector::<N>(py, "disturbance[0]", &g)?, c: c_d, noise };
+            let f = Kalman::try_new_with_disturbance(&a, &b, &q, &meas, sample_time, gain, &dist, None, field)
+                .map_err(|e| core_error(py, &e))?;
+            return augmented_outputs::<N>(py, &out, f, meas.len(), record, x0).map(|()| out);
+        }
         let mut f = Kalman::try_new(&a, &b, &q, &meas, sample_time, gain, p0, field).map_err(|e| core_error(py, &e))?;
         let (phi, gamma, qd) = f.discrete();
         let to2 = |m: &SMatrix<f64, N, N>| Array2::from_shape_fn((N, N), |(i, j)| m[(i, j)]);
@@ -163,6 +183,66 @@ pub(crate) fn kalman_filter<'py>(
         Ok(())
     })?;
     Ok(out)
+}
+
+/// [`kalman_filter`]'s outputs for a filter with a disturbance state: the augmented block's.
+fn augmented_outputs<const N: usize>(
+    py: Python<'_>,
+    out: &Bound<'_, PyDict>,
+    mut f: Kalman<N>,
+    m: usize,
+    record: Option<Record>,
+    x0: Option<Vec<f64>>,
+) -> PyResult<()> {
+    let Some(d) = f.disturbance().cloned() else { return Ok(()) };
+    let (phi, gamma, qd) = f.discrete();
+    let aug = |top: &SMatrix<f64, N, N>, col: &SVector<f64, N>, corner: f64| {
+        Array2::from_shape_fn((N + 1, N + 1), |(i, j)| match (i < N, j < N) {
+            (true, true) => top[(i, j)],
+            (true, false) => col[i],
+            (false, true) => col[j],
+            (false, false) => corner,
+        })
+    };
+    let mut phi_a = aug(phi, &d.g_d, 1.0);
+    for j in 0..N {
+        phi_a[(N, j)] = 0.0;
+    }
+    out.set_item("phi", phi_a.into_pyarray(py))?;
+    out.set_item("gamma", gamma.iter().copied().chain([0.0]).collect::<Vec<_>>().into_pyarray(py))?;
+    out.set_item("q_d", aug(qd, &d.q_xd, d.q_dd).into_pyarray(py))?;
+    out.set_item("p", aug(f.prior_covariance(), &d.p0_xd, d.p0_dd).into_pyarray(py))?;
+    let h = f.schedule().len();
+    let gains = Array3::from_shape_fn((h, m, N + 1), |(p, i, j)| match f.steady_gain(p, i) {
+        Some(k) if j < N => k[j],
+        Some(_) => d.gains[p * m + i],
+        None => f64::NAN,
+    });
+    out.set_item("gains", gains.into_pyarray(py))?;
+    out.set_item("due", Array2::from_shape_fn((h, m), |(p, i)| f.schedule().arrives(p, i)).into_pyarray(py))?;
+    if let Some(r) = record {
+        r.check(py, m)?;
+        let x0 = x0.map(|x| vector::<N>(py, "x0", &x)).transpose()?.unwrap_or_else(SVector::zeros);
+        let x_hat = py.detach(|| {
+            f.reset(&x0);
+            let mut x_hat = Array2::<f64>::zeros((r.u.len(), N + 1));
+            for (k, u) in r.u.iter().enumerate() {
+                for i in 0..m {
+                    if r.arrived[k][i] {
+                        f.update(i, r.y[k][i]);
+                    }
+                }
+                for j in 0..N {
+                    x_hat[(k, j)] = f.estimate()[j];
+                }
+                x_hat[(k, N)] = f.disturbance_estimate().unwrap_or(f64::NAN);
+                f.predict(*u);
+            }
+            x_hat
+        });
+        out.set_item("x_hat", x_hat.into_pyarray(py))?;
+    }
+    Ok(())
 }
 
 /// The complementary filter run on a record: ``x_hat`` (K, n) as in :func:`kalman_filter`,

@@ -41,6 +41,14 @@ pub enum EstimatorKind {
     Complementary,
 }
 
+/// The Kalman filter's disturbance state (module `crate::estimator::disturbance`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DisturbanceKind {
+    /// A constant disturbance on the channel's command (the fin): `x' = A x + b (u + d)`, `d' = 0`.
+    Input,
+}
+
 /// A channel's instruments and estimator.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
@@ -57,6 +65,11 @@ pub struct EstimatorConfig {
     /// Crossover frequency per instrument (rad/s, `inf`: the reading taken as the state); the
     /// complementary filter's only.
     pub crossover: Option<Vec<f64>>,
+    /// A disturbance state in the Kalman filter (default none).
+    pub disturbance: Option<DisturbanceKind>,
+    /// The spectral density of the disturbance state's random walk (its unit^2 / s, >= 0);
+    /// needed with `disturbance`.
+    pub disturbance_noise: Option<f64>,
     /// The slowest decay (1/s) an unobservable mode may have; default 0.01 (a 100 s time
     /// constant: slower, the initial error stays for the run).
     pub min_decay: Option<f64>,

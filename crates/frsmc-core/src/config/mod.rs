@@ -23,7 +23,7 @@ mod tuner;
 
 pub use channel::{BaselineChannelConfig, BaselineEstimation, BaselineLaw, SystemChannel, ZigzagConfig};
 pub use disturbance::{Disturbance, Profile};
-pub use estimator::{EstimatorConfig, EstimatorKind, InstrumentConfig};
+pub use estimator::{DisturbanceKind, EstimatorConfig, EstimatorKind, InstrumentConfig};
 pub use law::{
     ActuatorConfig, AntiWindup, Discretization, GainConfig, LawConfig, ScheduleConfig, SensorConfig, Switching,
 };

@@ -55,18 +55,21 @@ const MAX_DOUBLINGS: usize = 60;
 /// A validated Kalman filter of an `N`-state block and its running state.
 #[derive(Debug, Clone)]
 pub struct Kalman<const N: usize> {
-    phi: SMatrix<f64, N, N>,
-    gamma: SVector<f64, N>,
-    q: SMatrix<f64, N, N>,
-    meas: Vec<Measurement<N>>,
-    schedule: Schedule,
-    /// Steady gains, `gains[phase * m + i]` (empty when time-varying).
-    gains: Vec<SVector<f64, N>>,
+    pub(super) phi: SMatrix<f64, N, N>,
+    pub(super) gamma: SVector<f64, N>,
+    pub(super) q: SMatrix<f64, N, N>,
+    pub(super) meas: Vec<Measurement<N>>,
+    pub(super) schedule: Schedule,
+    /// Steady gains, `gains[phase * m + i]` (empty when time-varying); with a disturbance
+    /// state, their block part.
+    pub(super) gains: Vec<SVector<f64, N>>,
     /// The a-priori covariance at the pattern's first sample: the steady one, or the initial
-    /// one of a time-varying filter.
-    p0: SMatrix<f64, N, N>,
+    /// one of a time-varying filter (with a disturbance state, its block part).
+    pub(super) p0: SMatrix<f64, N, N>,
     /// The runtime filter (`frsmc-law`): what a run steps.
-    run: frsmc_law::estimator::Kalman<N>,
+    pub(super) run: frsmc_law::estimator::Kalman<N>,
+    /// The disturbance state's design, when the filter has one ([`super::disturbance`]).
+    pub(super) dist: Option<Box<super::disturbance::DisturbanceDesign<N>>>,
 }
 
 /// One sequential scalar update of `(x, P)` by measurement `m` (value `y`); returns the gain.
@@ -142,8 +145,17 @@ impl<const N: usize> Kalman<N> {
             p0: SMatrix::zeros(),
         };
         let run = frsmc_law::estimator::Kalman::new(&placeholder).map_err(|e| super::runtime_error(field, e))?;
-        let mut f =
-            Kalman { phi, gamma, q, meas: meas.to_vec(), schedule, gains: Vec::new(), p0: SMatrix::zeros(), run };
+        let mut f = Kalman {
+            phi,
+            gamma,
+            q,
+            meas: meas.to_vec(),
+            schedule,
+            gains: Vec::new(),
+            p0: SMatrix::zeros(),
+            run,
+            dist: None,
+        };
         match (gain, p0) {
             (KalmanGain::TimeVarying, Some(p0)) => f.p0 = p0,
             (KalmanGain::TimeVarying, None) => f.p0 = f.periodic_steady_state(field)?.0,
@@ -299,6 +311,10 @@ impl<const N: usize> Kalman<N> {
     /// so `D_k = P+_{k+1} + P+_k - M_{k+1} Phi P+_k - (M_{k+1} Phi P+_k)^T`.
     #[must_use]
     pub fn error_statistics(&self) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        if let Some(d) = &self.dist {
+            // The augmented filter's statistics, computed at its design: their block part.
+            return d.statistics;
+        }
         let len = self.schedule.len();
         let eye = SMatrix::<f64, N, N>::identity();
         let m = self.meas.len();

@@ -14,11 +14,13 @@
 //!   or time-varying;
 //! - [`complementary`]: the first-order complementary filter (a gyro integrated through the
 //!   block, a compass or depth sensor pulling it back at a crossover frequency);
+//! - [`disturbance`]: the Kalman filter's block augmented by a constant disturbance state;
 //! - [`observability`]: which states the measurements can estimate, refused with the state's
 //!   name when an unobservable mode does not decay.
 
 pub mod complementary;
 pub mod dare;
+pub mod disturbance;
 pub mod kalman;
 pub mod observability;
 pub mod stage;
@@ -29,6 +31,7 @@ use crate::error::{Error, Result};
 
 pub use complementary::Complementary;
 pub use dare::solve_filter_dare;
+pub use disturbance::{AugmentedNames, DisturbanceDesign, DisturbanceModel};
 pub use kalman::{Kalman, KalmanGain};
 pub use observability::check_detectable;
 pub use stage::EstimatorStage;

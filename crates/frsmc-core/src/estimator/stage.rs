@@ -16,8 +16,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::{check_detectable, Complementary, Kalman, KalmanGain, Measurement, Schedule};
-use crate::config::{EstimatorConfig, EstimatorKind};
+use super::{
+    check_detectable, AugmentedNames, Complementary, DisturbanceModel, Kalman, KalmanGain, Measurement, Schedule,
+};
+use crate::config::{DisturbanceKind, EstimatorConfig, EstimatorKind};
 use crate::error::{non_negative, positive, Error, Result};
 use crate::rng::Rng;
 
@@ -91,6 +93,13 @@ impl<const NC: usize> EstimatorStage<NC> {
                 ));
             }
             return Ok(None);
+        }
+        if cfg.disturbance.is_some() && cfg.kind != EstimatorKind::Kalman {
+            return Err(Error::invalid(
+                format!("{field}.disturbance"),
+                "input",
+                &format!("is a state of the Kalman filter only (the estimator is {:?})", cfg.kind).to_lowercase(),
+            ));
         }
         let names = cfg.state_names.clone().unwrap_or_default();
         let mut instruments = Vec::with_capacity(cfg.instruments.len());
@@ -166,7 +175,33 @@ impl<const NC: usize> EstimatorStage<NC> {
                         ));
                     }
                     let gain = if cfg.time_varying { KalmanGain::TimeVarying } else { KalmanGain::Steady };
-                    Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?)
+                    match cfg.disturbance {
+                        None => Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?),
+                        Some(DisturbanceKind::Input) => {
+                            let dn = format!("{field}.disturbance_noise");
+                            let Some(noise) = cfg.disturbance_noise else {
+                                return Err(Error::invalid(
+                                    dn,
+                                    "none",
+                                    "the disturbance state needs the spectral density of its random walk",
+                                ));
+                            };
+                            let dist = DisturbanceModel::input(b, meas.len(), noise);
+                            let names =
+                                AugmentedNames { names: &refs, measured: &measured_refs, hints: &hints, min_decay };
+                            Filter::Kalman(Kalman::try_new_with_disturbance(
+                                a,
+                                b,
+                                &q,
+                                &meas,
+                                t,
+                                gain,
+                                &dist,
+                                Some(&names),
+                                field,
+                            )?)
+                        }
+                    }
                 } else {
                     let w = cfg.crossover.clone().unwrap_or_else(|| vec![f64::INFINITY; meas.len()]);
                     Filter::Complementary(Complementary::try_new(a, b, &meas, &w, t, field)?)

@@ -17,7 +17,7 @@ mod complementary;
 mod kalman;
 
 pub use complementary::Complementary;
-pub use kalman::{scalar_update, Kalman, KalmanParts};
+pub use kalman::{scalar_update, DisturbanceParts, Kalman, KalmanParts};
 
 use nalgebra::SVector;
 

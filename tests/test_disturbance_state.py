@@ -1,0 +1,144 @@
+"""The Kalman filter's disturbance state (docs/estimation.md, "The disturbance state") against
+independent computations on the augmented block: its steady gain against python-control's
+``dlqe`` and SciPy's DARE (1e-9), its estimate against a NumPy Kalman filter on the same
+measurements (1e-12), and its refusals."""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg
+from frsmc import ConfigError, Kalman, _frsmc
+from test_estimator import STD, A, B, C, T, joint_gain, numpy_kalman, van_loan
+
+QC = np.diag([1e-4, 1e-4, 1e-8])
+#: The input disturbance's random-walk density (rad^2/s of fin).
+QD = 1e-6
+PERIODS = [0.2, 0.02, 0.05]  # DVL 5 Hz, gyro 50 Hz, compass 20 Hz
+
+
+def augmented() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The block with the input disturbance ``d`` as a fourth state: ``x' = A x + b (u + d)``,
+    ``d' = w_d``, the instruments blind to ``d`` directly."""
+    a = np.zeros((4, 4))
+    a[:3, :3] = A
+    a[:3, 3] = B
+    b = np.append(B, 0.0)
+    q = np.zeros((4, 4))
+    q[:3, :3] = QC
+    q[3, 3] = QD
+    c = np.hstack([C, np.zeros((3, 1))])
+    return a, b, q, c
+
+
+def design(**kw: object) -> dict:
+    return _frsmc.kalman_filter(
+        A, B, QC, C, STD**2, kw.pop("periods", [T] * 3), T, disturbance=(B, [0.0] * 3, QD), **kw
+    )  # type: ignore[arg-type]
+
+
+def test_steady_gain_of_the_augmented_block_matches_dlqe_and_scipy_dare() -> None:
+    out = design()
+    a, _, q, c = augmented()
+    phi, qd = van_loan(a, q, T)
+    np.testing.assert_allclose(out["phi"], phi, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(out["q_d"], qd, rtol=1e-12, atol=1e-22)
+    r = np.diag(STD**2)
+    l_dlqe, p_dlqe, _ = control.dlqe(phi, np.eye(4), c, qd, r)
+    p_scipy = scipy.linalg.solve_discrete_are(phi.T, c.T, qd, r)
+    scale = np.abs(p_dlqe).max()
+    assert out["p"].shape == (4, 4)
+    assert np.abs(out["p"] - p_dlqe).max() <= 1e-9 * scale
+    assert np.abs(out["p"] - p_scipy).max() <= 1e-9 * scale
+    l_core = phi @ joint_gain(out["gains"][0], c)
+    assert np.abs(l_core - l_dlqe).max() <= 1e-9 * np.abs(l_dlqe).max()
+    # The disturbance is estimated: its steady variance is far below its prior's growth
+    # over the run (an unobserved random walk's variance grows without bound).
+    assert 0.0 < out["p"][3, 3] < 1e-4
+
+
+def plant_record(due: np.ndarray, n: int, seed: int, d: float) -> tuple[np.ndarray, ...]:
+    """The augmented block run with its process noise and a disturbance starting at ``d``."""
+    rng = np.random.default_rng(seed)
+    a, b, q, c = augmented()
+    phi, qd = van_loan(a, q, T)
+    gamma = scipy.linalg.expm(np.block([[a, b[:, None]], [np.zeros((1, 5))]]) * T)[:4, 4]
+    lq = np.linalg.cholesky(qd)
+    x = np.array([0.0, 0.0, 0.0, d])
+    u = 0.05 * np.sin(0.05 * T * np.arange(n))
+    y = np.zeros((n, 3))
+    arrived = np.zeros((n, 3), dtype=bool)
+    truth = np.zeros((n, 4))
+    for k in range(n):
+        truth[k] = x
+        y[k] = c @ x + STD * rng.standard_normal(3)
+        arrived[k] = due[k % len(due)]
+        arrived[k, 0] &= rng.uniform() > 0.2
+        x = phi @ x + gamma * u[k] + lq @ rng.standard_normal(4)
+    return u, y, arrived, truth
+
+
+@pytest.mark.parametrize("time_varying", [False, True])
+def test_estimate_matches_a_numpy_kalman_filter_on_the_augmented_block(time_varying: bool) -> None:
+    steady = design(periods=PERIODS)
+    assert steady["gains"].shape == (10, 3, 4)
+    u, y, arrived, truth = plant_record(steady["due"], 5000, seed=2, d=0.02)
+    out = design(periods=PERIODS, u=u, y=y, arrived=arrived, time_varying=time_varying)
+    a, _, q, c = augmented()
+    phi, qd = van_loan(a, q, T)
+    want = numpy_kalman(
+        phi,
+        out["gamma"],
+        qd,
+        c,
+        STD**2,
+        steady["p"],
+        u,
+        y,
+        arrived,
+        gains=None if time_varying else steady["gains"],
+    )
+    scale = np.abs(want).max(axis=0)
+    assert (np.abs(out["x_hat"] - want) <= 1e-12 * scale).all()
+    # And it finds the disturbance: 0.02 rad of fin, within a few of its steady deviations.
+    tail = slice(len(u) // 2, None)
+    err = out["x_hat"][tail, 3] - truth[tail, 3]
+    assert abs(err.mean()) < 3 * np.sqrt(steady["p"][3, 3]) + 1e-3
+
+
+def test_a_disturbance_no_measurement_sees_is_refused_naming_the_field() -> None:
+    # y = x2 of G(s) = s / (s + 1)^2: a zero at s = 0, so a constant input never shows.
+    a = [[-1.0, 0.0], [-1.0, -1.0]]
+    b = [1.0, 1.0]
+    cfg = {
+        "kind": "kalman",
+        "instruments": [{"name": "sensors.y", "state": 1, "noise_std": 0.01, "rate": 50.0}],
+        "process_noise": [[1e-4, 0.0], [0.0, 1e-4]],
+        "disturbance": "input",
+        "disturbance_noise": 1e-6,
+        "state_names": ["x1", "x2"],
+    }
+    _frsmc.estimator_design({**cfg, "disturbance": None}, a, b, 0.02, "channels[0].estimator")
+    with pytest.raises(ConfigError) as e:
+        _frsmc.estimator_design(cfg, a, b, 0.02, "channels[0].estimator")
+    assert e.value.field == "channels[0].estimator.disturbance"
+    assert "input disturbance" in str(e.value)
+    with pytest.raises(ConfigError) as e:
+        _frsmc.estimator_design({**cfg, "disturbance_noise": -1.0}, a, b, 0.02, "est")
+    assert e.value.field == "est.disturbance_noise"
+    with pytest.raises(ConfigError) as e:
+        _frsmc.estimator_design({**cfg, "kind": "complementary"}, a, b, 0.02, "est")
+    assert e.value.field == "est.disturbance"
+
+
+def test_the_python_option_names_its_fields() -> None:
+    n, a, b, c = 3, A, B, np.array([0.0, 0.0, 1.0])
+    cfg = Kalman(disturbance="input").config(n, a, b, c, "estimator", "psi")
+    assert cfg["disturbance"] == "input" and cfg["disturbance_noise"] == pytest.approx(1e-6)
+    with pytest.raises(ConfigError) as e:
+        Kalman(disturbance="output").config(n, a, b, c, "estimator")
+    assert e.value.field == "estimator.disturbance"
+    with pytest.raises(ConfigError) as e:
+        Kalman(disturbance_noise=1e-3).config(n, a, b, c, "estimator")
+    assert e.value.field == "estimator.disturbance_noise"
