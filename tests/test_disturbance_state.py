@@ -5,7 +5,12 @@ measurements (1e-12), and its refusals."""
 
 from __future__ import annotations
 
+import contextlib
+import warnings
+from collections.abc import Iterator
+
 import control
+import frsmc
 import numpy as np
 import pytest
 import scipy.linalg
@@ -13,6 +18,16 @@ from frsmc import ConfigError, Kalman, _frsmc
 from test_estimator import STD, A, B, C, T, joint_gain, numpy_kalman, van_loan
 
 QC = np.diag([1e-4, 1e-4, 1e-8])
+
+
+@contextlib.contextmanager
+def _quiet() -> Iterator[None]:
+    # The noise-aware design warns when no bandwidth meets its travel budget: not tested here.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+        yield
+
+
 #: The input disturbance's random-walk density (rad^2/s of fin).
 QD = 1e-6
 PERIODS = [0.2, 0.02, 0.05]  # DVL 5 Hz, gyro 50 Hz, compass 20 Hz
@@ -123,7 +138,7 @@ def test_a_disturbance_no_measurement_sees_is_refused_naming_the_field() -> None
     with pytest.raises(ConfigError) as e:
         _frsmc.estimator_design(cfg, a, b, 0.02, "channels[0].estimator")
     assert e.value.field == "channels[0].estimator.disturbance"
-    assert "input disturbance" in str(e.value)
+    assert "disturbance state" in str(e.value)
     with pytest.raises(ConfigError) as e:
         _frsmc.estimator_design({**cfg, "disturbance_noise": -1.0}, a, b, 0.02, "est")
     assert e.value.field == "est.disturbance_noise"
@@ -135,10 +150,52 @@ def test_a_disturbance_no_measurement_sees_is_refused_naming_the_field() -> None
 def test_the_python_option_names_its_fields() -> None:
     n, a, b, c = 3, A, B, np.array([0.0, 0.0, 1.0])
     cfg = Kalman(disturbance="input").config(n, a, b, c, "estimator", "psi")
-    assert cfg["disturbance"] == "input" and cfg["disturbance_noise"] == pytest.approx(1e-6)
+    assert cfg["disturbance"] == ("input",) and cfg["disturbance_noise"] == pytest.approx(1e-6)
     with pytest.raises(ConfigError) as e:
-        Kalman(disturbance="output").config(n, a, b, c, "estimator")
+        Kalman(disturbance=3).config(n, a, b, c, "estimator")
     assert e.value.field == "estimator.disturbance"
     with pytest.raises(ConfigError) as e:
         Kalman(disturbance_noise=1e-3).config(n, a, b, c, "estimator")
     assert e.value.field == "estimator.disturbance_noise"
+
+
+def test_a_force_on_sway_removes_the_turns_v_error() -> None:
+    # The reference manoeuvre on the REMUS 100's instruments: the linear block's sway
+    # equation is wrong far from the trim (the turn, the current), so the plain filter's v
+    # runs 0.46 m/s off the truth; a disturbance state on v' (and on z' for the depth
+    # channel) takes up the force the block lacks (seed 1: 0.019 m/s and 0.078 m).
+    import frsmc.vehicles as fv
+
+    def errors(est: object) -> tuple[float, float]:
+        with _quiet():
+            s = fv.design_autopilot(sensors=fv.REMUS100_SENSORS, estimator=est, seed=1)
+            r = frsmc.simulate(s)
+        v = np.abs(r.channel("heading").x_hat[0] - r["v"]).max()
+        z = np.abs(r.channel("depth").x_hat[2] - r["z"]).max()
+        return float(v), float(z)
+
+    v0, z0 = errors("kalman")
+    v1, z1 = errors(Kalman(disturbance=("v", "z")))
+    assert v0 > 0.3 and v1 < 0.1 * v0
+    assert z1 < 0.6 * z0
+
+
+def test_a_force_on_pitch_removes_the_diving_loops_depth_error() -> None:
+    # The paper's diving loop with its pitch disturbance (0.05 on q', 100 s to 120 s),
+    # noise-aware, on the noise figure's instruments: the plain filter's depth runs 0.43 m
+    # off, the filter with a disturbance on q' 0.02 m.
+    from frsmc.noise_aware import noise_aware_scenario
+    from frsmc.paper.digital_figures import paper_sensors
+    from frsmc.paper.scenarios import paper_diving
+
+    sc = paper_diving(eta=2.0)
+    suite = paper_sensors("diving", sc.state_names)
+    k = sc.state_names.index("z")
+
+    def error(est: object) -> float:
+        with _quiet():
+            r = frsmc.simulate(noise_aware_scenario(sc, suite, est, seed=1))
+        return float(np.abs(r.channel(0).x_hat[k] - r.x[k]).max())
+
+    plain, with_d = error("kalman"), error(Kalman(disturbance="q"))
+    assert plain > 0.3 and with_d < 0.1 * plain

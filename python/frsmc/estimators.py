@@ -60,14 +60,15 @@ PROCESS_NOISE_INPUT = 1e-6
 #: 40 times the noise-free run). Any other output: 1e-4.
 PROCESS_NOISE_OUTPUT: dict[str, float] = {"psi": 1e-6, "z": 1e-4}
 PROCESS_NOISE_OUTPUT_OTHER = 1e-4
-#: The disturbance states of :class:`Kalman` (``disturbance=``): ``"input"``, a constant
-#: disturbance on the channel's command, ``x' = A x + b (u + d)``, ``d' = w_d``.
+#: The disturbance states of :class:`Kalman` (``disturbance=``) other than a state's name:
+#: ``"input"``, a constant disturbance on the channel's command, ``x' = A x + b (u + d)``.
 DISTURBANCES = ("input",)
-#: The default spectral density of the input disturbance's random walk (rad^2/s of fin): a
-#: trim that wanders by 0.01 rad (0.6 deg) of fin in 100 s (0.01^2 / 100). The disturbances it
-#: stands for (a current's drag on the hull, a buoyancy or trim error) change on the scale of
-#: a manoeuvre (tens of seconds), not of a sample; a larger density makes ``d`` follow the
-#: instruments' noise into the estimate (docs/estimation.md, "The disturbance state").
+#: The default spectral density of the disturbance's random walk: a disturbance that wanders
+#: by 0.01 (rad of fin for ``"input"``, the state's unit per second for a state's) in 100 s,
+#: 0.01^2 / 100. What it stands for (a current's force on the hull, a buoyancy or trim
+#: error) changes on the scale of a manoeuvre (tens of seconds), not of a sample. On the
+#: reference manoeuvre 1e-4 gives the same estimate and moves the stern plane 20 % more
+#: (docs/estimation.md, "The disturbance state").
 DISTURBANCE_NOISE = 1e-6
 #: The complementary filter's default crossover (rad/s) for an angle, depth or velocity
 #: reading; a rate reading (p, q, r) is taken as it is.
@@ -116,11 +117,14 @@ class Kalman:
         periodic steady-state gain computed once.
     min_decay : float, default 0.01
         The slowest decay (1/s) a mode the readings do not observe may have.
-    disturbance : {None, "input"}, default None
-        A disturbance state in the filter: ``"input"``, a constant disturbance on the
-        channel's command (the fin), estimated beside the block's states so that a steady
-        force (a current, a trim error) does not bias the estimate. The law reads the
-        block's states only.
+    disturbance : None, "input", str or tuple of str, default None
+        A disturbance state in the filter, estimated beside the block's states so that a
+        steady force the model lacks does not bias the estimate: ``"input"``, a constant
+        disturbance on the channel's command (the fin, ``x' = A x + b (u + d)``), or a
+        state's name (``"v"``), a constant force on that state's equation (``v' = ... + d``).
+        With several names (``("v", "z")``) each channel takes the one among its states
+        (a channel with none of them has no disturbance state). The law reads the block's
+        states only.
     disturbance_noise : float, optional
         Spectral density of the disturbance's random walk (rad^2/s for a fin). Default
         ``frsmc.estimators.DISTURBANCE_NOISE``.
@@ -153,14 +157,17 @@ class Kalman:
             "min_decay": _coerce.real(self.min_decay, f"{where}.min_decay"),
         }
         if self.disturbance is not None:
-            if self.disturbance not in DISTURBANCES:
+            names = (self.disturbance,) if isinstance(self.disturbance, str) else self.disturbance
+            if not (
+                isinstance(names, tuple | list) and names and all(isinstance(x, str) for x in names)
+            ):
                 raise ConfigError(
-                    f"{where}.disturbance: expected one of {list(DISTURBANCES)} or None, "
-                    f"got {self.disturbance!r}",
+                    f"{where}.disturbance: expected 'input', a state's name, a tuple of "
+                    f"states' names or None, got {self.disturbance!r}",
                     field=f"{where}.disturbance",
                 )
             noise = DISTURBANCE_NOISE if self.disturbance_noise is None else self.disturbance_noise
-            out["disturbance"] = self.disturbance
+            out["disturbance"] = tuple(names)
             out["disturbance_noise"] = _coerce.real(noise, f"{where}.disturbance_noise")
         elif self.disturbance_noise is not None:
             raise ConfigError(
@@ -307,9 +314,39 @@ def estimator_config(
     out["instruments"] = instruments
     out["state_names"] = list(states)
     out["hints"] = [HINTS.get(s, f"an instrument on {s}") for s in states]
+    if "disturbance" in out:
+        out.update(
+            _disturbance(out.pop("disturbance"), out.pop("disturbance_noise"), states, where)
+        )
     if isinstance(est, Complementary):
         out["crossover"] = [est.frequency(states[i["state"]], where) for i in instruments]
     return out
+
+
+def _disturbance(
+    names: tuple[str, ...], noise: float, states: Sequence[str], where: str
+) -> dict[str, Any]:
+    """The core's disturbance fields of a channel on ``states``: ``"input"``, or the one of
+    ``names`` that is among its states (none of them: no disturbance state here)."""
+    if names == ("input",):
+        return {"disturbance": "input", "disturbance_noise": noise}
+    unknown = [x for x in names if x not in states and (x == "input" or x not in HINTS)]
+    if unknown:
+        raise ConfigError(
+            f"{where}.disturbance: expected 'input' or states' names (this channel's: "
+            f"{list(states)}), got {unknown[0]!r}",
+            field=f"{where}.disturbance",
+        )
+    mine = [x for x in names if x in states]
+    if len(mine) > 1:
+        raise ConfigError(
+            f"{where}.disturbance: one disturbance state per channel, got {mine} on its "
+            f"states {list(states)}",
+            field=f"{where}.disturbance",
+        )
+    if not mine:
+        return {}
+    return {"disturbance": {"state": list(states).index(mine[0])}, "disturbance_noise": noise}
 
 
 def loop_estimator_config(scenario: Any) -> dict[str, Any]:

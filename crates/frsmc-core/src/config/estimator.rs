@@ -47,6 +47,9 @@ pub enum EstimatorKind {
 pub enum DisturbanceKind {
     /// A constant disturbance on the channel's command (the fin): `x' = A x + b (u + d)`, `d' = 0`.
     Input,
+    /// A constant disturbance on one measured state's equation (`{"state": j}`): `x_j' = (A x +
+    /// b u)_j + d`, a force the block does not model (a current's on the sway equation).
+    State(usize),
 }
 
 /// A channel's instruments and estimator.

@@ -121,7 +121,7 @@ fn design<const N: usize, const M: usize>(
         let rows: Vec<SVector<f64, M>> = meas_m.iter().map(|m| m.c).collect();
         let mut all: Vec<&str> = n.names.to_vec();
         all.resize(N, "?");
-        all.push("d (the input disturbance)");
+        all.push("d (the disturbance state)");
         let mut hints: Vec<&str> = n.hints.to_vec();
         hints.resize(N, "");
         hints.push("");

@@ -97,7 +97,7 @@ impl<const NC: usize> EstimatorStage<NC> {
         if cfg.disturbance.is_some() && cfg.kind != EstimatorKind::Kalman {
             return Err(Error::invalid(
                 format!("{field}.disturbance"),
-                "input",
+                format!("{:?}", cfg.disturbance),
                 &format!("is a state of the Kalman filter only (the estimator is {:?})", cfg.kind).to_lowercase(),
             ));
         }
@@ -177,7 +177,7 @@ impl<const NC: usize> EstimatorStage<NC> {
                     let gain = if cfg.time_varying { KalmanGain::TimeVarying } else { KalmanGain::Steady };
                     match cfg.disturbance {
                         None => Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?),
-                        Some(DisturbanceKind::Input) => {
+                        Some(kind) => {
                             let dn = format!("{field}.disturbance_noise");
                             let Some(noise) = cfg.disturbance_noise else {
                                 return Err(Error::invalid(
@@ -186,7 +186,20 @@ impl<const NC: usize> EstimatorStage<NC> {
                                     "the disturbance state needs the spectral density of its random walk",
                                 ));
                             };
-                            let dist = DisturbanceModel::input(b, meas.len(), noise);
+                            let g = match kind {
+                                DisturbanceKind::Input => *b,
+                                DisturbanceKind::State(j) if j < NC => {
+                                    SVector::<f64, NC>::from_fn(|i, _| f64::from(u8::from(i == j)))
+                                }
+                                DisturbanceKind::State(j) => {
+                                    return Err(Error::invalid(
+                                        format!("{field}.disturbance.state"),
+                                        j,
+                                        &format!("must index one of the channel's {NC} measured states"),
+                                    ))
+                                }
+                            };
+                            let dist = DisturbanceModel { g, c: vec![0.0; meas.len()], noise };
                             let names =
                                 AugmentedNames { names: &refs, measured: &measured_refs, hints: &hints, min_decay };
                             Filter::Kalman(Kalman::try_new_with_disturbance(
