@@ -121,8 +121,9 @@ class Kalman:
         A disturbance state in the filter, estimated beside the block's states so that a
         steady force the model lacks does not bias the estimate: ``"input"``, a constant
         disturbance on the channel's command (the fin, ``x' = A x + b (u + d)``), or a
-        state's name (``"v"``), a constant force on that state's equation (``v' = ... + d``).
-        With several names (``("v", "z")``) each channel takes the one among its states
+        state's name (``"v"``), a constant force on that state's equation (``v' = ... + d``),
+        or a direction ``g`` of the block (n numbers: ``x' = A x + b u + g d``). With
+        several names (``("v", "z")``) each channel takes the one among its states
         (a channel with none of them has no disturbance state). The law reads the block's
         states only.
     disturbance_noise : float, optional
@@ -157,6 +158,24 @@ class Kalman:
             "min_decay": _coerce.real(self.min_decay, f"{where}.min_decay"),
         }
         if self.disturbance is not None:
+            is_names = isinstance(self.disturbance, str) or (
+                isinstance(self.disturbance, tuple | list)
+                and any(isinstance(x, str) for x in self.disturbance)
+            )
+            if not is_names:
+                g = _coerce.array(self.disturbance, f"{where}.disturbance")
+                if g.shape != (n,):
+                    raise ConfigError(
+                        f"{where}.disturbance: a direction needs {n} entries (the block's "
+                        f"order), got shape {g.shape}",
+                        field=f"{where}.disturbance",
+                    )
+                noise = (
+                    DISTURBANCE_NOISE if self.disturbance_noise is None else self.disturbance_noise
+                )
+                out["disturbance"] = {"direction": g.tolist()}
+                out["disturbance_noise"] = _coerce.real(noise, f"{where}.disturbance_noise")
+                return out
             names = (self.disturbance,) if isinstance(self.disturbance, str) else self.disturbance
             if not (
                 isinstance(names, tuple | list) and names and all(isinstance(x, str) for x in names)
@@ -314,7 +333,7 @@ def estimator_config(
     out["instruments"] = instruments
     out["state_names"] = list(states)
     out["hints"] = [HINTS.get(s, f"an instrument on {s}") for s in states]
-    if "disturbance" in out:
+    if isinstance(out.get("disturbance"), tuple):
         out.update(
             _disturbance(out.pop("disturbance"), out.pop("disturbance_noise"), states, where)
         )

@@ -13,6 +13,10 @@ filter's steady statistics predict that noise, and the design then takes, in tur
    ``wn`` lowered through ``LOOP_BANDWIDTH_FACTORS`` of the design's until the predicted
    noise travel is at most ``TRAVEL_BUDGET`` times the loop's noise-free fin travel (one
    noise-free run of the first candidate). A design of another kind keeps its surface.
+
+The filter itself follows the loop's model (:func:`model_kalman`): a :class:`Kalman` left at
+its defaults gets the process noise the model's declared uncertainty justifies and a
+disturbance state where the scenario declares a disturbance.
 """
 
 from __future__ import annotations
@@ -25,14 +29,69 @@ import numpy as np
 
 from .design import RootLocusSteps, root_locus_design
 from .errors import ConfigError, FrsmcWarning
-from .estimators import Kalman, as_estimator
+from .estimators import Kalman, as_estimator, default_process_noise
 from .sensors import SensorSuite
 from .vehicles.noise_design import TRAVEL_BUDGET, filter_statistics, noise_knobs
 
-__all__ = ["LOOP_BANDWIDTH_FACTORS", "noise_aware_scenario"]
+__all__ = ["EXACT_MODEL_FACTOR", "LOOP_BANDWIDTH_FACTORS", "model_kalman", "noise_aware_scenario"]
 
 #: Rule 3 on a single loop: the dominant poles' ``wn`` tried, as factors of the design's.
 LOOP_BANDWIDTH_FACTORS = (1.0, 0.7, 0.5, 0.35, 0.25, 0.15)
+#: The block's process noise, as a factor of ``frsmc.estimators.default_process_noise``, when
+#: the plant is its nominal model exactly (``A == A_nominal``: no model error for the process
+#: noise to stand for). Not zero: a filter with no process noise stops listening to its
+#: instruments. On the paper's steering loop 1e-6 and 1e-4 give the same claims' numbers to
+#: two digits (docs/estimation.md, "The paper's loops on instruments").
+EXACT_MODEL_FACTOR = 1e-4
+
+
+def model_kalman(scenario: Any, estimator: Any) -> Any:
+    """The Kalman filter a single loop's model justifies, for an estimator left at its
+    defaults (``"kalman"`` or ``Kalman()``; any other is returned as it is):
+
+    - the block's process noise ``default_process_noise`` times ``EXACT_MODEL_FACTOR`` when
+      the plant is exactly its nominal model, else the default;
+    - a disturbance state along the scenario's first declared disturbance's ``vector`` (a
+      current, a pulse on ``q'``; made of unit length), at the default
+      ``DISTURBANCE_NOISE``, when it declares one.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    estimator : str or Kalman, Complementary, Raw
+
+    Returns
+    -------
+    Kalman, Complementary or Raw
+    """
+    est = as_estimator(estimator, "estimator")
+    defaults = (None, False, 0.01, None, None)
+    if (
+        not isinstance(est, Kalman)
+        or (
+            est.process_noise,
+            est.time_varying,
+            est.min_decay,
+            est.disturbance,
+            est.disturbance_noise,
+        )
+        != defaults
+    ):
+        return est
+    p = scenario.plant
+    q = None
+    if np.array_equal(np.asarray(p.A, dtype=float), np.asarray(p.A_nominal, dtype=float)):
+        c = np.asarray(p.c, dtype=float)
+        nz = np.flatnonzero(c)
+        names = tuple(scenario.state_names or ())
+        output = str(names[int(nz[0])]) if nz.size == 1 and names else ""
+        q = EXACT_MODEL_FACTOR * default_process_noise(p.b, c, output)
+    vectors = [getattr(d, "vector", None) for d in scenario.disturbances or ()]
+    g = next((np.asarray(v, dtype=float) for v in vectors if v is not None), None)
+    # Unit length: d is then in the states' units per second along g, as a state's own
+    # disturbance, and DISTURBANCE_NOISE means the same for both.
+    g = None if g is None or not g.any() else g / float(np.linalg.norm(g))
+    return Kalman(process_noise=q, disturbance=None if g is None else tuple(g.tolist()))
 
 
 def noise_aware_scenario(
@@ -49,6 +108,7 @@ def noise_aware_scenario(
         Instruments on the plant's named states (``frsmc.Sensor(state, ...)``).
     estimator : str or Kalman, Complementary, Raw, default "kalman"
         What the law reads; the rules use the Kalman filter's statistics whatever it is.
+        A Kalman filter left at its defaults is the one of :func:`model_kalman`.
     seed : int, optional
         Seed of the instruments' noise (the scenario's when omitted).
 
@@ -79,7 +139,7 @@ def noise_aware_scenario(
             f"sensors: expected a frsmc.SensorSuite, got {type(sensors).__name__}",
             field="sensors",
         )
-    est = as_estimator(estimator, "estimator")
+    est = model_kalman(scenario, estimator)
     s = scenario.replace(sampled=True)
     p, t = s.plant, float(s.sample_time)
     block = types.SimpleNamespace(states=s.state_names, A=p.A_nominal, b=p.b, c=p.c)

@@ -42,7 +42,7 @@ pub enum EstimatorKind {
 }
 
 /// The Kalman filter's disturbance state (module `crate::estimator::disturbance`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DisturbanceKind {
     /// A constant disturbance on the channel's command (the fin): `x' = A x + b (u + d)`, `d' = 0`.
@@ -50,6 +50,10 @@ pub enum DisturbanceKind {
     /// A constant disturbance on one measured state's equation (`{"state": j}`): `x_j' = (A x +
     /// b u)_j + d`, a force the block does not model (a current's on the sway equation).
     State(usize),
+    /// A constant disturbance along a direction of the block (`{"direction": g}`, one entry per
+    /// measured state): `x' = A x + b u + g d` (a disturbance the scenario declares, e.g. the
+    /// paper's ocean current on `v'` and `r'`).
+    Direction(Vec<f64>),
 }
 
 /// A channel's instruments and estimator.

@@ -38,6 +38,8 @@ struct Instrument {
     dropout: f64,
 }
 
+// The design sits beside the runtime it made, once per channel: no need to box it.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum Filter<const NC: usize> {
     Raw(Schedule),
@@ -175,7 +177,7 @@ impl<const NC: usize> EstimatorStage<NC> {
                         ));
                     }
                     let gain = if cfg.time_varying { KalmanGain::TimeVarying } else { KalmanGain::Steady };
-                    match cfg.disturbance {
+                    match &cfg.disturbance {
                         None => Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?),
                         Some(kind) => {
                             let dn = format!("{field}.disturbance_noise");
@@ -188,8 +190,18 @@ impl<const NC: usize> EstimatorStage<NC> {
                             };
                             let g = match kind {
                                 DisturbanceKind::Input => *b,
-                                DisturbanceKind::State(j) if j < NC => {
-                                    SVector::<f64, NC>::from_fn(|i, _| f64::from(u8::from(i == j)))
+                                DisturbanceKind::State(j) if *j < NC => {
+                                    SVector::<f64, NC>::from_fn(|i, _| f64::from(u8::from(i == *j)))
+                                }
+                                DisturbanceKind::Direction(g) => {
+                                    let gf = format!("{field}.disturbance.direction");
+                                    if g.len() != NC {
+                                        return Err(Error::shape(gf, format!("{NC} entries"), g.len().to_string()));
+                                    }
+                                    if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+                                        return Err(Error::invalid(format!("{gf}[{i}]"), g[i], "must be finite"));
+                                    }
+                                    SVector::<f64, NC>::from_column_slice(g)
                                 }
                                 DisturbanceKind::State(j) => {
                                     return Err(Error::invalid(

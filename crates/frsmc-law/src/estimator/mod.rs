@@ -130,6 +130,8 @@ impl Arrivals {
 }
 
 /// What turns the measurements into the estimate.
+// No Box in a no_std crate without alloc; the filter is built once per run, not per sample.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Filter<const N: usize> {
     /// The latest reading of each measured state, held (each instrument reads one state).
