@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 from frsmc import ConfigError, Kalman, _frsmc
+from frsmc.estimators import default_process_noise
 from test_estimator import STD, A, B, C, T, joint_gain, numpy_kalman, van_loan
 
 QC = np.diag([1e-4, 1e-4, 1e-8])
@@ -183,7 +184,7 @@ def test_a_force_on_sway_removes_the_turns_v_error() -> None:
 def test_a_force_on_pitch_removes_the_diving_loops_depth_error() -> None:
     # The paper's diving loop with its pitch disturbance (0.05 on q', 100 s to 120 s),
     # noise-aware, on the noise figure's instruments: the plain filter's depth runs 0.43 m
-    # off, the filter with a disturbance on q' 0.02 m.
+    # off, the model's filter 0.009 m, one with a disturbance on q' 0.02 m.
     from frsmc.noise_aware import noise_aware_scenario
     from frsmc.paper.digital_figures import paper_sensors
     from frsmc.paper.scenarios import paper_diving
@@ -197,5 +198,35 @@ def test_a_force_on_pitch_removes_the_diving_loops_depth_error() -> None:
             r = frsmc.simulate(noise_aware_scenario(sc, suite, est, seed=1))
         return float(np.abs(r.channel(0).x_hat[k] - r.x[k]).max())
 
-    plain, with_d = error("kalman"), error(Kalman(disturbance="q"))
-    assert plain > 0.3 and with_d < 0.1 * plain
+    # The filter of the block's default process noise and none of its own; then the model's
+    # (frsmc.noise_aware.model_kalman: a disturbance along the declared pulse's vector) and
+    # one on q' named by hand.
+    p = sc.plant
+    plain = error(Kalman(process_noise=default_process_noise(p.b, p.c, "z")))
+    assert plain > 0.3
+    assert error("kalman") < 0.05 * plain
+    assert error(Kalman(disturbance="q")) < 0.1 * plain
+
+
+def test_the_paper_steering_loop_on_instruments_meets_its_travel_and_turn_claims() -> None:
+    # The noise-aware loop with the model's filter (an exact plant: 1e-4 of the default
+    # process noise; a disturbance state along the current's vector), on a seed the rule was
+    # not chosen on: the rudder within 100 times its noise-free travel, the 35 s turn, no
+    # overshoot, v settled (docs/estimation.md; the steady-state error and r's 1 % settling
+    # are not met, see there).
+    from frsmc.noise_aware import noise_aware_scenario
+    from frsmc.paper.claims import steering_claims
+    from frsmc.paper.digital_figures import paper_sensors
+    from frsmc.paper.scenarios import paper_steering
+
+    sc = paper_steering(eta=2.0)
+    clean = frsmc.simulate(sc, sampled=True).metrics()["total_variation"]
+    with _quiet():
+        r = frsmc.simulate(
+            noise_aware_scenario(sc, paper_sensors("steering", sc.state_names), seed=8)
+        )
+    claims = {c.name: c.passed for c in steering_claims({2.0: r})}
+    assert r.metrics()["total_variation"] < 100 * clean
+    assert claims["steering.turn_in_35s"] and claims["steering.no_overshoot"]
+    tail = r.t >= r.t[-1] - 10.0
+    assert np.abs(r.x[0][tail]).max() <= 0.01 * np.abs(r.x[0]).max()

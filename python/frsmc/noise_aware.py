@@ -65,18 +65,11 @@ def model_kalman(scenario: Any, estimator: Any) -> Any:
     Kalman, Complementary or Raw
     """
     est = as_estimator(estimator, "estimator")
-    defaults = (None, False, 0.01, None, None)
-    if (
-        not isinstance(est, Kalman)
-        or (
-            est.process_noise,
-            est.time_varying,
-            est.min_decay,
-            est.disturbance,
-            est.disturbance_noise,
-        )
-        != defaults
+    if not isinstance(est, Kalman) or any(
+        v is not None for v in (est.process_noise, est.disturbance, est.disturbance_noise)
     ):
+        return est
+    if (est.time_varying, est.min_decay) != (False, 0.01):
         return est
     p = scenario.plant
     q = None
