@@ -16,6 +16,12 @@ Usage::
 
     python3 benches/estimation_targets.py [--seeds 20] \
         [--tradeoff docs/figures/estimation_tradeoff.png]
+    python3 benches/estimation_targets.py --steering docs/figures/steering_process_noise.png
+
+``--steering`` is the paper's steering loop study instead (docs/estimation.md, "The paper's
+loops on instruments"): its tracking claims on instruments against the filter's process
+noise (factors of the default), with and without the disturbance state, seeds 1-5 and the
+held-out seeds 6-10 (median, worst), and the figure.
 
 Prints the Markdown table of docs/estimation.md.
 """
@@ -71,8 +77,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--tradeoff", default=None)
+    ap.add_argument("--steering", default=None)
     args = ap.parse_args()
     warnings.simplefilter("ignore", frsmc.FrsmcWarning)
+    if args.steering:
+        steering_study(args.steering)
+        return
 
     free, _ = measures(fv.design_autopilot())
     SETTLED_FROM.update({n: 1.5 * free[n]["settle"] for n in NAMES})
@@ -271,6 +281,92 @@ def tradeoff(path: str, free: dict[str, dict[str, float]]) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     print(f"trade-off figure: {path}")
+
+
+#: The claims' measures of the steering study, with their bounds (docs/estimation.md).
+STEERING_MEASURES = (
+    ("turn", "|psi(35 s) - pi/2| (rad)", 0.0314),
+    ("overshoot", "overshoot (rad)", 1e-3),
+    ("final", "steady-state error (rad)", 1e-4),
+    ("v", "v last 10 s / peak", 0.01),
+    ("r", "r last 10 s / peak", 0.01),
+    ("tv", "rudder travel / noise-free", 100.0),
+)
+#: The process noise on the block, as factors of ``default_process_noise``.
+STEERING_FACTORS = (1e-6, 1e-4, 1e-2, 1.0, 100.0)
+
+
+def steering_run(scenario: object, suite: object, est: object, seed: int, clean: float) -> dict:
+    """The claims' measures of one noise-aware run of the paper's steering loop (true states)."""
+    from frsmc.noise_aware import noise_aware_scenario
+
+    r = frsmc.simulate(noise_aware_scenario(scenario, suite, est, seed=seed))
+    m = r.metrics()
+    tail = r.t >= r.t[-1] - 10.0
+    return {
+        "turn": abs(float(np.interp(35.0, r.t, r.y)) - math.pi / 2),
+        "overshoot": m["overshoot"],
+        "final": abs(m["final_error"]),
+        "v": np.abs(r.x[0][tail]).max() / np.abs(r.x[0]).max(),
+        "r": np.abs(r.x[1][tail]).max() / np.abs(r.x[1]).max(),
+        "tv": m["total_variation"] / clean,
+    }
+
+
+def steering_study(path: str) -> None:
+    """The paper's steering claims on instruments against the filter's process noise, with
+    and without the disturbance state of ``frsmc.noise_aware.model_kalman``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from frsmc.estimators import default_process_noise
+    from frsmc.noise_aware import model_kalman
+    from frsmc.paper.digital_figures import paper_sensors
+    from frsmc.paper.scenarios import paper_steering
+
+    sc = paper_steering(eta=2.0)
+    suite = paper_sensors("steering", sc.state_names)
+    clean = frsmc.simulate(sc, sampled=True).metrics()["total_variation"]
+    q0 = default_process_noise(sc.plant.b, sc.plant.c, "psi")
+    g = model_kalman(sc, "kalman").disturbance
+    series: dict[tuple[str, str], list[dict]] = {}
+    for label, dist in (("no disturbance state", None), ("disturbance state", g)):
+        for f in STEERING_FACTORS:
+            est = frsmc.Kalman(process_noise=q0 * f, disturbance=dist)
+            for seeds, name in ((range(1, 6), "1-5"), (range(6, 11), "6-10")):
+                runs = [steering_run(sc, suite, est, s, clean) for s in seeds]
+                series.setdefault((label, name), []).append(
+                    {k: (np.median([r[k] for r in runs]), max(r[k] for r in runs)) for k in runs[0]}
+                )
+    print("| filter | factor | seeds | " + " | ".join(t for _, t, _ in STEERING_MEASURES) + " |")
+    print("|---" * (3 + len(STEERING_MEASURES)) + "|")
+    for (label, seeds), rows in series.items():
+        for f, row in zip(STEERING_FACTORS, rows, strict=True):
+            cells = [f"{row[k][0]:.2g} ({row[k][1]:.2g})" for k, _, _ in STEERING_MEASURES]
+            print(f"| {label} | {f:g} | {seeds} | " + " | ".join(cells) + " |")
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True)
+    for ax, (k, title, bound) in zip(axes.flat, STEERING_MEASURES, strict=True):
+        for (label, seeds), rows in series.items():
+            style = "-" if seeds == "1-5" else ":"
+            color = "tab:green" if label == "disturbance state" else "tab:orange"
+            ax.plot(STEERING_FACTORS, [r[k][1] for r in rows], style, color=color, marker="o",
+                    label=f"{label}, worst of seeds {seeds}")  # fmt: skip
+        ax.axhline(bound, color="grey", lw=0.8, ls="--")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(title, fontsize=9)
+    for ax in axes[1]:
+        ax.set_xlabel("process noise / default")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(
+        "Paper steering loop (eta = 2) on instruments, noise-aware: worst of 5 seeds; "
+        "dashed: the claim's bound",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"steering figure: {path}")
 
 
 if __name__ == "__main__":
