@@ -134,7 +134,7 @@ class Kalman:
     process_noise: Any = None
     time_varying: bool = False
     min_decay: float = 0.01
-    disturbance: str | None = None
+    disturbance: Any = None
     disturbance_noise: float | None = None
 
     def config(
