@@ -268,3 +268,99 @@ impl<const N: usize> Kalman<N> {
         self.run.disturbance()
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    /// The REMUS 100 steering block (v, r, psi) with a DVL, gyro and compass at three rates.
+    fn steering() -> (SMatrix<f64, 3, 3>, SVector<f64, 3>, Vec<Measurement<3>>) {
+        let a = SMatrix::<f64, 3, 3>::new(-2.4532e-5, -1.2582, 0.0, 0.0, -1.0, 0.0, 0.0, 0.99984, 0.0);
+        let b = SVector::<f64, 3>::new(-0.3834, 2.3876, 0.0);
+        let e = |j: usize| SVector::<f64, 3>::from_fn(|i, _| f64::from(u8::from(i == j)));
+        let meas = vec![
+            Measurement { c: e(2), var: 0.5f64.to_radians().powi(2), period: 0.05 },
+            Measurement { c: e(1), var: 0.1f64.to_radians().powi(2), period: 0.02 },
+            Measurement { c: e(0), var: 0.01f64.powi(2), period: 0.2 },
+        ];
+        (a, b, meas)
+    }
+
+    #[test]
+    fn the_partitioned_runtime_steps_as_the_augmented_filter() {
+        // The same record through the partitioned runtime (order 3 + d) and through the
+        // order-4 filter of the augmented block: the same estimate to rounding, steady and
+        // time-varying (the runtime's block-wise Joseph update and prediction).
+        let (a, b, meas) = steering();
+        let q = SMatrix::<f64, 3, 3>::from_diagonal(&SVector::<f64, 3>::new(1e-4, 1e-4, 1e-8));
+        let g = SVector::<f64, 3>::new(1.0, 0.2, 0.0);
+        let dist = DisturbanceModel { g, c: vec![0.0; 3], noise: 1e-5 };
+        let a4 = SMatrix::<f64, 4, 4>::from_fn(|i, j| match (i < 3, j < 3) {
+            (true, true) => a[(i, j)],
+            (true, false) => g[i],
+            _ => 0.0,
+        });
+        let b4 = SVector::<f64, 4>::new(b[0], b[1], b[2], 0.0);
+        let q4 = SMatrix::<f64, 4, 4>::from_fn(|i, j| match (i < 3, j < 3) {
+            (true, true) => q[(i, j)],
+            (false, false) => 1e-5,
+            _ => 0.0,
+        });
+        let meas4: Vec<Measurement<4>> = meas
+            .iter()
+            .map(|m| Measurement {
+                c: SVector::<f64, 4>::new(m.c[0], m.c[1], m.c[2], 0.0),
+                var: m.var,
+                period: m.period,
+            })
+            .collect();
+        for gain in [KalmanGain::Steady, KalmanGain::TimeVarying] {
+            let mut f = Kalman::try_new_with_disturbance(&a, &b, &q, &meas, 0.02, gain, &dist, None, "e").unwrap();
+            let mut f4 = Kalman::<4>::try_new(&a4, &b4, &q4, &meas4, 0.02, gain, None, "e").unwrap();
+            f.reset(&SVector::zeros());
+            f4.reset(&SVector::zeros());
+            let mut rng = Rng::for_channel(5, 0);
+            for k in 0..3000 {
+                for i in 0..3 {
+                    assert_eq!(f.due(i), f4.due(i));
+                    if f.due(i) {
+                        let y = 0.01 * rng.normal() + 0.3;
+                        f.update(i, y);
+                        f4.update(i, y);
+                    }
+                }
+                let (x, x4) = (f.estimate(), f4.estimate());
+                let d = f.disturbance_estimate().unwrap();
+                let err = (0..3).map(|j| (x[j] - x4[j]).abs()).fold((d - x4[3]).abs(), f64::max);
+                assert!(err <= 1e-12 * x4.amax().max(1.0), "{gain:?} sample {k}: {x} {d} vs {x4}");
+                let u = 0.05 * (f64::from(k) * 0.01).sin();
+                f.predict(u);
+                f4.predict(u);
+            }
+        }
+    }
+
+    #[test]
+    fn a_disturbance_that_the_instruments_cannot_see_is_refused() {
+        // y = x2 of s / (s + 1)^2: a constant input never shows in it.
+        let a = SMatrix::<f64, 2, 2>::new(-1.0, 0.0, -1.0, -1.0);
+        let b = SVector::<f64, 2>::new(1.0, 1.0);
+        let meas = [Measurement { c: SVector::<f64, 2>::new(0.0, 1.0), var: 1e-4, period: 0.02 }];
+        let q = SMatrix::<f64, 2, 2>::identity() * 1e-4;
+        let names = AugmentedNames { names: &["x1", "x2"], measured: &["x2"], hints: &[], min_decay: 0.01 };
+        let dist = DisturbanceModel::input(&b, 1, 1e-6);
+        let e = Kalman::try_new_with_disturbance(&a, &b, &q, &meas, 0.02, KalmanGain::Steady, &dist, Some(&names), "k")
+            .unwrap_err();
+        assert_eq!(e.field(), Some("k.disturbance"));
+        let bad = DisturbanceModel { noise: -1.0, ..dist.clone() };
+        let e =
+            Kalman::try_new_with_disturbance(&a, &b, &q, &meas, 0.02, KalmanGain::Steady, &bad, None, "k").unwrap_err();
+        assert_eq!(e.field(), Some("k.disturbance_noise"));
+        let bad = DisturbanceModel { c: vec![], ..dist };
+        let e =
+            Kalman::try_new_with_disturbance(&a, &b, &q, &meas, 0.02, KalmanGain::Steady, &bad, None, "k").unwrap_err();
+        assert_eq!(e.field(), Some("k.disturbance"));
+    }
+}
