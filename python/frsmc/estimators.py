@@ -36,6 +36,8 @@ __all__ = [
     "PROCESS_NOISE_INPUT",
     "PROCESS_NOISE_OUTPUT",
     "PROCESS_NOISE_OUTPUT_OTHER",
+    "DISTURBANCES",
+    "DISTURBANCE_NOISE",
     "DEFAULT_CROSSOVER",
     "HINTS",
     "as_estimator",
@@ -58,6 +60,16 @@ PROCESS_NOISE_INPUT = 1e-6
 #: 40 times the noise-free run). Any other output: 1e-4.
 PROCESS_NOISE_OUTPUT: dict[str, float] = {"psi": 1e-6, "z": 1e-4}
 PROCESS_NOISE_OUTPUT_OTHER = 1e-4
+#: The disturbance states of :class:`Kalman` (``disturbance=``) other than a state's name:
+#: ``"input"``, a constant disturbance on the channel's command, ``x' = A x + b (u + d)``.
+DISTURBANCES = ("input",)
+#: The default spectral density of the disturbance's random walk: a disturbance that wanders
+#: by 0.01 (rad of fin for ``"input"``, the state's unit per second for a state's) in 100 s,
+#: 0.01^2 / 100. What it stands for (a current's force on the hull, a buoyancy or trim
+#: error) changes on the scale of a manoeuvre (tens of seconds), not of a sample. On the
+#: reference manoeuvre 1e-4 gives the same estimate and moves the stern plane 20 % more
+#: (docs/estimation.md, "The disturbance state").
+DISTURBANCE_NOISE = 1e-6
 #: The complementary filter's default crossover (rad/s) for an angle, depth or velocity
 #: reading; a rate reading (p, q, r) is taken as it is.
 DEFAULT_CROSSOVER = 0.1
@@ -105,11 +117,25 @@ class Kalman:
         periodic steady-state gain computed once.
     min_decay : float, default 0.01
         The slowest decay (1/s) a mode the readings do not observe may have.
+    disturbance : None, "input", str or tuple of str, default None
+        A disturbance state in the filter, estimated beside the block's states so that a
+        steady force the model lacks does not bias the estimate: ``"input"``, a constant
+        disturbance on the channel's command (the fin, ``x' = A x + b (u + d)``), or a
+        state's name (``"v"``), a constant force on that state's equation (``v' = ... + d``),
+        or a direction ``g`` of the block (n numbers: ``x' = A x + b u + g d``). With
+        several names (``("v", "z")``) each channel takes the one among its states
+        (a channel with none of them has no disturbance state). The law reads the block's
+        states only.
+    disturbance_noise : float, optional
+        Spectral density of the disturbance's random walk (rad^2/s for a fin). Default
+        ``frsmc.estimators.DISTURBANCE_NOISE``.
     """
 
     process_noise: Any = None
     time_varying: bool = False
     min_decay: float = 0.01
+    disturbance: Any = None
+    disturbance_noise: float | None = None
 
     def config(
         self, n: int, a: np.ndarray, b: np.ndarray, c: np.ndarray, where: str, output: str = ""
@@ -125,12 +151,50 @@ class Kalman:
                     f"got {q.shape}",
                     field=f"{where}.process_noise",
                 )
-        return {
+        out = {
             "kind": "kalman",
             "process_noise": q.tolist(),
             "time_varying": _coerce.flag(self.time_varying, f"{where}.time_varying"),
             "min_decay": _coerce.real(self.min_decay, f"{where}.min_decay"),
         }
+        if self.disturbance is not None:
+            is_names = isinstance(self.disturbance, str) or (
+                isinstance(self.disturbance, tuple | list)
+                and any(isinstance(x, str) for x in self.disturbance)
+            )
+            if not is_names:
+                g = _coerce.array(self.disturbance, f"{where}.disturbance")
+                if g.shape != (n,):
+                    raise ConfigError(
+                        f"{where}.disturbance: a direction needs {n} entries (the block's "
+                        f"order), got shape {g.shape}",
+                        field=f"{where}.disturbance",
+                    )
+                noise = (
+                    DISTURBANCE_NOISE if self.disturbance_noise is None else self.disturbance_noise
+                )
+                out["disturbance"] = {"direction": g.tolist()}
+                out["disturbance_noise"] = _coerce.real(noise, f"{where}.disturbance_noise")
+                return out
+            names = (self.disturbance,) if isinstance(self.disturbance, str) else self.disturbance
+            if not (
+                isinstance(names, tuple | list) and names and all(isinstance(x, str) for x in names)
+            ):
+                raise ConfigError(
+                    f"{where}.disturbance: expected 'input', a state's name, a tuple of "
+                    f"states' names or None, got {self.disturbance!r}",
+                    field=f"{where}.disturbance",
+                )
+            noise = DISTURBANCE_NOISE if self.disturbance_noise is None else self.disturbance_noise
+            out["disturbance"] = tuple(names)
+            out["disturbance_noise"] = _coerce.real(noise, f"{where}.disturbance_noise")
+        elif self.disturbance_noise is not None:
+            raise ConfigError(
+                f"{where}.disturbance_noise: given ({self.disturbance_noise!r}) without a "
+                "disturbance state (disturbance='input')",
+                field=f"{where}.disturbance_noise",
+            )
+        return out
 
 
 @dataclass(frozen=True)
@@ -269,9 +333,39 @@ def estimator_config(
     out["instruments"] = instruments
     out["state_names"] = list(states)
     out["hints"] = [HINTS.get(s, f"an instrument on {s}") for s in states]
+    if isinstance(out.get("disturbance"), tuple):
+        out.update(
+            _disturbance(out.pop("disturbance"), out.pop("disturbance_noise"), states, where)
+        )
     if isinstance(est, Complementary):
         out["crossover"] = [est.frequency(states[i["state"]], where) for i in instruments]
     return out
+
+
+def _disturbance(
+    names: tuple[str, ...], noise: float, states: Sequence[str], where: str
+) -> dict[str, Any]:
+    """The core's disturbance fields of a channel on ``states``: ``"input"``, or the one of
+    ``names`` that is among its states (none of them: no disturbance state here)."""
+    if names == ("input",):
+        return {"disturbance": "input", "disturbance_noise": noise}
+    unknown = [x for x in names if x not in states and (x == "input" or x not in HINTS)]
+    if unknown:
+        raise ConfigError(
+            f"{where}.disturbance: expected 'input' or states' names (this channel's: "
+            f"{list(states)}), got {unknown[0]!r}",
+            field=f"{where}.disturbance",
+        )
+    mine = [x for x in names if x in states]
+    if len(mine) > 1:
+        raise ConfigError(
+            f"{where}.disturbance: one disturbance state per channel, got {mine} on its "
+            f"states {list(states)}",
+            field=f"{where}.disturbance",
+        )
+    if not mine:
+        return {}
+    return {"disturbance": {"state": list(states).index(mine[0])}, "disturbance_noise": noise}
 
 
 def loop_estimator_config(scenario: Any) -> dict[str, Any]:

@@ -16,8 +16,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::{check_detectable, Complementary, Kalman, KalmanGain, Measurement, Schedule};
-use crate::config::{EstimatorConfig, EstimatorKind};
+use super::{
+    check_detectable, AugmentedNames, Complementary, DisturbanceModel, Kalman, KalmanGain, Measurement, Schedule,
+};
+use crate::config::{DisturbanceKind, EstimatorConfig, EstimatorKind};
 use crate::error::{non_negative, positive, Error, Result};
 use crate::rng::Rng;
 
@@ -36,6 +38,8 @@ struct Instrument {
     dropout: f64,
 }
 
+// The design sits beside the runtime it made, once per channel: no need to box it.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum Filter<const NC: usize> {
     Raw(Schedule),
@@ -91,6 +95,13 @@ impl<const NC: usize> EstimatorStage<NC> {
                 ));
             }
             return Ok(None);
+        }
+        if cfg.disturbance.is_some() && cfg.kind != EstimatorKind::Kalman {
+            return Err(Error::invalid(
+                format!("{field}.disturbance"),
+                format!("{:?}", cfg.disturbance),
+                &format!("is a state of the Kalman filter only (the estimator is {:?})", cfg.kind).to_lowercase(),
+            ));
         }
         let names = cfg.state_names.clone().unwrap_or_default();
         let mut instruments = Vec::with_capacity(cfg.instruments.len());
@@ -166,7 +177,56 @@ impl<const NC: usize> EstimatorStage<NC> {
                         ));
                     }
                     let gain = if cfg.time_varying { KalmanGain::TimeVarying } else { KalmanGain::Steady };
-                    Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?)
+                    match &cfg.disturbance {
+                        None => Filter::Kalman(Kalman::try_new(a, b, &q, &meas, t, gain, None, field)?),
+                        Some(kind) => {
+                            let dn = format!("{field}.disturbance_noise");
+                            let Some(noise) = cfg.disturbance_noise else {
+                                return Err(Error::invalid(
+                                    dn,
+                                    "none",
+                                    "the disturbance state needs the spectral density of its random walk",
+                                ));
+                            };
+                            let g = match kind {
+                                DisturbanceKind::Input => *b,
+                                DisturbanceKind::State(j) if *j < NC => {
+                                    SVector::<f64, NC>::from_fn(|i, _| f64::from(u8::from(i == *j)))
+                                }
+                                DisturbanceKind::Direction(g) => {
+                                    let gf = format!("{field}.disturbance.direction");
+                                    if g.len() != NC {
+                                        return Err(Error::shape(gf, format!("{NC} entries"), g.len().to_string()));
+                                    }
+                                    if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+                                        return Err(Error::invalid(format!("{gf}[{i}]"), g[i], "must be finite"));
+                                    }
+                                    SVector::<f64, NC>::from_column_slice(g)
+                                }
+                                DisturbanceKind::State(j) => {
+                                    return Err(Error::invalid(
+                                        format!("{field}.disturbance.state"),
+                                        j,
+                                        &format!("must index one of the channel's {NC} measured states"),
+                                    ))
+                                }
+                            };
+                            let dist = DisturbanceModel { g, c: vec![0.0; meas.len()], noise };
+                            let names =
+                                AugmentedNames { names: &refs, measured: &measured_refs, hints: &hints, min_decay };
+                            Filter::Kalman(Kalman::try_new_with_disturbance(
+                                a,
+                                b,
+                                &q,
+                                &meas,
+                                t,
+                                gain,
+                                &dist,
+                                Some(&names),
+                                field,
+                            )?)
+                        }
+                    }
                 } else {
                     let w = cfg.crossover.clone().unwrap_or_else(|| vec![f64::INFINITY; meas.len()]);
                     Filter::Complementary(Complementary::try_new(a, b, &meas, &w, t, field)?)
