@@ -16,6 +16,10 @@
 //! flies.
 
 #![no_std]
+// On a vehicle's computer (any target but x86-64) the crate has no unsafe code at all; on
+// x86-64 one block has it, the SSE2 square root of the simulator's lanes of four
+// (`elementary.rs`), which Cargo.toml's `deny` lets through with its own `allow`.
+#![cfg_attr(not(target_arch = "x86_64"), forbid(unsafe_code))]
 
 pub mod controller;
 pub mod crc32;

@@ -31,3 +31,30 @@ fn no_dependency_enables_std() {
         tree.lines().filter(|l| l.contains("feature \"std\"") || l.contains("feature \"alloc\"")).collect();
     assert!(std_features.is_empty(), "dependencies of frsmc-law enable std or alloc:\n{}", std_features.join("\n"));
 }
+
+/// The crate's one `unsafe` block is the SSE2 square root of a lane of four (x86-64 only, the
+/// simulator's lanes); a second one, anywhere, must be argued for here.
+#[test]
+fn one_unsafe_block_only() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut blocks = Vec::new();
+    let mut dirs = vec![src];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                for (i, line) in text.lines().enumerate() {
+                    let code = line.split("//").next().unwrap_or("");
+                    if code.contains("unsafe {") || code.contains("unsafe fn") || code.contains("unsafe impl") {
+                        blocks.push(format!("{}:{}", path.display(), i + 1));
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(blocks.len(), 1, "unsafe code in frsmc-law: {blocks:?}");
+    assert!(blocks[0].contains("elementary.rs"), "unsafe code in frsmc-law: {blocks:?}");
+}
