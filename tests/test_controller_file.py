@@ -32,7 +32,7 @@ def exported(autopilot: v.VehicleScenario, tmp_path: Path) -> Path:
 
 def test_the_file_is_read_back_as_designed(autopilot: v.VehicleScenario, exported: Path) -> None:
     info = read_controller(exported)
-    assert info["version"] == 1
+    assert info["version"] == 2
     assert info["sample_time"] == 0.02
     assert [c["input"] for c in info["channels"]] == [0, 1]
     # heading on (v, r, psi), depth on (q, theta, z): the vehicle's state indices
@@ -43,12 +43,14 @@ def test_the_file_is_read_back_as_designed(autopilot: v.VehicleScenario, exporte
     for ch in info["channels"]:
         assert ch["x_trim"] == [float(trim.state[i]) for i in ch["states"]]
         assert ch["u_trim"] == float(trim.command[ch["input"]])
+        # noise-free and unscheduled: the law reads its three states
+        assert (ch["estimator"], ch["measurements"], ch["schedule_speeds"]) == (None, 3, None)
 
 
 def test_header_and_checksum_by_independent_readers(exported: Path) -> None:
     data = exported.read_bytes()
     magic, version, length = struct.unpack_from("<8sII", data)
-    assert magic == b"FRSMCLAW" and version == 1
+    assert magic == b"FRSMCLAW" and version == 2
     assert len(data) == 16 + length + 4
     (stored,) = struct.unpack_from("<I", data, 16 + length)
     assert stored == zlib.crc32(data[: 16 + length])
@@ -69,11 +71,14 @@ def test_damaged_files_are_refused_naming_what_is_wrong(exported: Path, tmp_path
     bad.write_bytes(bytes(flipped))
     with pytest.raises(ConfigError, match="corrupted: its checksum is"):
         read_controller(bad)
-    other = bytearray(data)
-    other[8:12] = struct.pack("<I", 2)
-    bad.write_bytes(_with_crc(bytes(other)))
-    with pytest.raises(ConfigError, match="format version 2; this runtime reads version 1"):
-        read_controller(bad)
+    for version in (1, 3):
+        other = bytearray(data)
+        other[8:12] = struct.pack("<I", version)
+        bad.write_bytes(_with_crc(bytes(other)))
+        with pytest.raises(
+            ConfigError, match=f"format version {version}; this runtime reads version 2"
+        ):
+            read_controller(bad)
     bad.write_bytes(data[: len(data) // 2])
     with pytest.raises(ConfigError, match="truncated"):
         read_controller(bad)
@@ -94,32 +99,29 @@ def test_a_continuous_law_is_not_exported(autopilot: v.VehicleScenario, tmp_path
     assert not (tmp_path / "c.frsmc").exists()
 
 
-def test_a_scheduled_law_is_not_exported(tmp_path: Path) -> None:
-    # version 1 carries one design per channel: a speed schedule is refused, not dropped
+def test_a_scheduled_law_is_exported_with_its_grid(tmp_path: Path) -> None:
     scheduled = v.design_autopilot(schedule="speed")
-    with pytest.raises(ConfigError, match="is not carried by the controller file") as e:
-        scheduled.export_controller(tmp_path / "s.frsmc")
-    assert "schedule" in (e.value.field or "")
-    assert e.value.field.startswith("channels[0].")
-    assert not (tmp_path / "s.frsmc").exists()
+    info = read_controller(scheduled.export_controller(tmp_path / "s.frsmc"))
+    for ch in info["channels"]:
+        assert ch["schedule_speeds"] is not None and len(ch["schedule_speeds"]) > 1
+        assert ch["schedule_speeds"] == sorted(ch["schedule_speeds"])
+        assert ch["estimator"] is None
 
 
-def test_a_channel_with_an_estimator_is_not_exported(
+def test_a_channel_with_an_estimator_is_exported_with_its_instruments(
     autopilot: v.VehicleScenario, tmp_path: Path
 ) -> None:
-    # the runtime reads the states themselves: the file carries no estimator
     filtered = autopilot.replace(
         channels=[
             dataclasses.replace(c, sensors=v.REMUS100_SENSORS, estimator="kalman")
             for c in autopilot.channels
         ]
     )
-    with pytest.raises(ConfigError, match="is not carried by the controller file") as e:
-        filtered.export_controller(tmp_path / "e.frsmc")
-    assert (e.value.field or "").startswith("channels[0].")
-    assert not (tmp_path / "e.frsmc").exists()
-
-
+    info = read_controller(filtered.export_controller(tmp_path / "e.frsmc"))
+    # heading: compass, gyro, DVL; depth: its instruments of (q, theta, z)
+    for ch in info["channels"]:
+        assert ch["estimator"] == "kalman"
+        assert ch["measurements"] >= 2
 def test_an_existing_file_is_kept_without_force(
     autopilot: v.VehicleScenario, exported: Path
 ) -> None:

@@ -2,7 +2,7 @@
 //! channels, as the law crate's [`Controller`], written in its binary format. One writer,
 //! from the numbers the simulation multiplies by: nothing is derived a second time here.
 
-use frsmc_law::controller::{ChannelSpec, Controller, LoadError, MAX_FILE_BYTES};
+use frsmc_law::controller::{ChannelSpec, Controller, EstimatorSpec, LoadError, MAX_FILE_BYTES};
 
 use crate::config::{PlantSpec, SystemConfig};
 use crate::dynamics::Dynamics;
@@ -18,8 +18,8 @@ const NC: usize = 3;
 ///
 /// # Errors
 /// Any error of the configuration, named as a run names it; or a channel the file cannot
-/// carry (a baseline channel, a continuous law, the classic surface, a gain schedule, channels
-/// of different sample times), named by its field.
+/// carry (a baseline channel, a continuous law, the classic surface, channels of different
+/// sample times, schedules on different speeds), named by its field.
 pub fn export_controller(cfg: &SystemConfig) -> Result<Vec<u8>> {
     cfg.validate()?;
     match &cfg.plant {
@@ -76,6 +76,21 @@ fn write<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
             ),
         ));
     }
+    // The step takes one speed: every scheduled channel must read the same one.
+    let speed_of = |c: &ChannelSpec<NC>| c.law.schedule.as_ref().map(|s| (s.state, s.offset));
+    if let Some(first) = specs.iter().find_map(speed_of) {
+        if let Some(j) = specs.iter().position(|c| speed_of(c).is_some_and(|s| s != first)) {
+            return Err(Error::invalid(
+                format!("channels[{j}].law.schedule.state"),
+                speed_of(&specs[j]).map_or(0, |s| s.0),
+                &format!(
+                    "must read the speed the other scheduled channels read (state {}, offset {}): the controller \
+                     takes one speed",
+                    first.0, first.1
+                ),
+            ));
+        }
+    }
     let controller = Controller::new(sample_time, &specs)
         .ok_or_else(|| Error::shape("channels", "1 to 4 channels", format!("{C} channels")))?;
     let mut buf = vec![0u8; MAX_FILE_BYTES];
@@ -119,27 +134,14 @@ fn channel_spec<const N: usize, const M: usize>(
              receive",
         ));
     }
-    if law.schedule.is_some() {
-        return Err(Error::invalid(
-            format!("channels[{j}].law.schedule"),
-            "a schedule",
-            "is not carried by the controller file (version 1 holds one design per channel): export the \
-             channel without law.schedule",
-        ));
-    }
-    // The file carries no estimator's state: a new estimator kind stops this match compiling,
+    // The file carries each estimator kind's runtime: a new kind stops this match compiling,
     // on purpose, until the file (a new VERSION) carries it or export refuses it.
-    match ch.estimator {
-        Estimator::Direct => {}
-        Estimator::Instruments(..) => {
-            return Err(Error::invalid(
-                format!("channels[{j}].law.estimator"),
-                "an estimator",
-                "is not carried by the controller file (version 1 reads the states themselves): export the \
-                 channel without sensors and estimator",
-            ))
+    let estimator = match &ch.estimator {
+        Estimator::Direct => None,
+        Estimator::Instruments(stage, initial) => {
+            Some(EstimatorSpec { estimator: *stage.runtime(), initial: *initial })
         }
-    }
+    };
     let states = ch.measurement.states;
     let reference = match cfg.channels.get(j) {
         Some(crate::config::SystemChannel::Frsmc(c)) => c.reference.reference_model(),
@@ -155,5 +157,6 @@ fn channel_spec<const N: usize, const M: usize>(
         x_trim: nalgebra::SVector::from_fn(|i, _| frame.state[states[i]]),
         u_trim: frame.command[ch.input],
         reference,
+        estimator,
     })
 }

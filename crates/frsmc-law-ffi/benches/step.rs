@@ -17,12 +17,28 @@ fn step(c: &mut Criterion) {
     let mut t = 0.0f64;
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
+    let f = [0.0, 0.0];
     c.bench_function("frsmc_law_step, two fuzzy digital channels", |b| {
         b.iter(|| {
             t += 0.02;
             let x = [0.1 * t.sin(), -0.05, 0.02, 0.01, -0.03, 0.4];
             // SAFETY: a live controller and arrays of the lengths given.
-            let s = unsafe { frsmc_law_step(law, t, x.as_ptr(), 6, r.as_ptr(), 2, u.as_mut_ptr(), 2) };
+            let s = unsafe {
+                frsmc_law_step(
+                    law,
+                    t,
+                    x.as_ptr(),
+                    example::ALL.as_ptr(),
+                    6,
+                    r.as_ptr(),
+                    2,
+                    f.as_ptr(),
+                    2,
+                    1.5,
+                    u.as_mut_ptr(),
+                    2,
+                )
+            };
             std::hint::black_box((s, u))
         });
     });

@@ -23,6 +23,11 @@
 #define FRSMC_LAW_MAX_CHANNELS 4
 
 /**
+ * Most measured quantities (instruments) of one channel.
+ */
+#define FRSMC_LAW_MAX_QUANTITIES 8
+
+/**
  * What a call did.
  */
 typedef enum FrsmcLawStatus {
@@ -76,6 +81,16 @@ typedef enum FrsmcLawStatus {
    * An internal error (a bug: please report it); the controller is unchanged.
    */
   FRSMC_LAW_STATUS_INTERNAL = 11,
+  /**
+   * An arrived flag is not 0 or 1, says arrived for an instrument the file's pattern has
+   * not due at this sample, or says missing for a state of a channel without an
+   * estimator: the step is refused.
+   */
+  FRSMC_LAW_STATUS_ARRIVAL = 12,
+  /**
+   * A NaN or infinite reading flagged arrived was dropped; the step ran on the others.
+   */
+  FRSMC_LAW_STATUS_READING_DROPPED = 13,
 } FrsmcLawStatus;
 
 /**
@@ -107,6 +122,29 @@ typedef struct FrsmcLawChannelInfo {
    * Its sample period T (s).
    */
   double sample_time;
+  /**
+   * Its estimator: 0 none (it takes its states), 1 the latest readings held, 2 a Kalman
+   * filter, 3 a complementary filter.
+   */
+  uint32_t estimator;
+  /**
+   * The measured quantities `frsmc_law_step` takes for it (instruments, or its states).
+   */
+  uint32_t quantities;
+  /**
+   * The channel state (index into `states`) each quantity reads.
+   */
+  uint32_t quantity_states[FRSMC_LAW_MAX_QUANTITIES];
+  /**
+   * 1 when a speed schedule gives its design.
+   */
+  uint8_t scheduled;
+  /**
+   * The plant state the simulator read the speed from, and its offset (speed = state +
+   * offset), when scheduled.
+   */
+  uint32_t speed_state;
+  double speed_offset;
 } FrsmcLawChannelInfo;
 
 /**
@@ -146,6 +184,11 @@ typedef struct FrsmcLawChannelState {
    */
   uint8_t limited;
   /**
+   * What the law read of the measured states at the last sample: the estimate (or the
+   * states themselves without an estimator).
+   */
+  double x_hat[FRSMC_LAW_STATES_PER_CHANNEL];
+  /**
    * Samples accepted since the creation or the last reset.
    */
   uint64_t samples;
@@ -179,15 +222,17 @@ enum FrsmcLawStatus frsmc_law_explain(const uint8_t *bytes,
                                       size_t capacity);
 
 /**
- * One sample at time `t` (s): `n_measurements` measured states (each channel's
- * `FRSMC_LAW_STATES_PER_CHANNEL` in turn, deviations from the trim), `n_references`
- * references (one per channel, deviations); writes one command per channel (deviations)
- * into `commands` (room for `n_commands`).
+ * One sample at time `t` (s): `n_measurements` measurements with their arrived flags (each
+ * channel's quantities in turn, see the module's documentation; `frsmc_law_measurement_count`
+ * gives the total), `n_references` references (one per channel), `n_fins` fins applied over
+ * the period (one per channel), the vehicle's `speed` (m/s); writes one command per channel
+ * (deviations) into `commands` (room for `n_commands`).
  *
- * On `FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT`, `..._TIME_BACKWARDS` or `..._WRONG_COUNT`
- * the step is refused and the state unchanged; `commands` then holds the last accepted
- * commands when it has room for them. On `..._NON_FINITE_COMMAND` the other channels moved
- * on and that one holds its last command.
+ * On `FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT`, `..._TIME_BACKWARDS`, `..._ARRIVAL` or
+ * `..._WRONG_COUNT` the step is refused and the state unchanged; `commands` then holds the
+ * last accepted commands when it has room for them. On `..._READING_DROPPED` the step ran
+ * without the non-finite readings. On `..._NON_FINITE_COMMAND` the other channels moved on
+ * and that one holds its last command.
  *
  * # Safety
  * Each pointer must point to as many values as its count says (null pointers are refused).
@@ -195,11 +240,23 @@ enum FrsmcLawStatus frsmc_law_explain(const uint8_t *bytes,
 enum FrsmcLawStatus frsmc_law_step(struct FrsmcLaw *law,
                                    double t,
                                    const double *measurements,
+                                   const uint8_t *arrived,
                                    size_t n_measurements,
                                    const double *references,
                                    size_t n_references,
+                                   const double *fins,
+                                   size_t n_fins,
+                                   double speed,
                                    double *commands,
                                    size_t n_commands);
+
+/**
+ * The number of measurements (and flags) `frsmc_law_step` takes into `*count`.
+ *
+ * # Safety
+ * `law` a live controller, `count` writable (null pointers are refused).
+ */
+enum FrsmcLawStatus frsmc_law_measurement_count(const struct FrsmcLaw *law, size_t *count);
 
 /**
  * Back to the state after [`frsmc_law_create`]: integrals 0, gains at k0, commands 0, no

@@ -45,7 +45,7 @@ fn bad_input_from_c_is_each_a_documented_status() {
     let dir = common::scratch("bad_input");
     let bytes = example::example_bytes();
     std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
-    std::fs::write(dir.join("other.frsmc"), example::with_version(&bytes, 2)).unwrap();
+    std::fs::write(dir.join("other.frsmc"), example::with_version(&bytes, 1)).unwrap();
     let exe = common::build_c("bad_input", &dir);
     let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("other.frsmc")).output().unwrap();
     assert!(
@@ -65,12 +65,28 @@ fn a_step_allocates_nothing() {
     assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
+    let f = [0.0, 0.0];
     let before = allocations();
     for i in 0..10_000 {
         let t = f64::from(i) * 0.02;
         let x = [0.1 * t.sin(), -0.05, 0.02 * t.cos(), 0.01, -0.03 * t.sin(), 0.4];
         // SAFETY: a live controller and arrays of the lengths given.
-        let s = unsafe { frsmc_law_step(law, t, x.as_ptr(), 6, r.as_ptr(), 2, u.as_mut_ptr(), 2) };
+        let s = unsafe {
+            frsmc_law_step(
+                law,
+                t,
+                x.as_ptr(),
+                example::ALL.as_ptr(),
+                6,
+                r.as_ptr(),
+                2,
+                f.as_ptr(),
+                2,
+                1.5,
+                u.as_mut_ptr(),
+                2,
+            )
+        };
         assert_eq!(s, FrsmcLawStatus::Ok);
     }
     let during = allocations() - before;

@@ -64,10 +64,10 @@ pub struct Schedule<const NC: usize> {
     pub state: usize,
     /// The speed at that state's zero (the trim's, for a plant about a trim).
     pub offset: f64,
-    len: usize,
-    speeds: [f64; MAX_SCHEDULE_POINTS],
-    points: [Coefficients<NC>; MAX_SCHEDULE_POINTS],
-    exponents: [Coefficients<NC>; MAX_SCHEDULE_POINTS],
+    pub(crate) len: usize,
+    pub(crate) speeds: [f64; MAX_SCHEDULE_POINTS],
+    pub(crate) points: [Coefficients<NC>; MAX_SCHEDULE_POINTS],
+    pub(crate) exponents: [Coefficients<NC>; MAX_SCHEDULE_POINTS],
 }
 
 /// The exponent of the power law through `a` at `u0` and `b` at `u1`, NaN where the entry is
@@ -128,6 +128,62 @@ impl<const NC: usize> Schedule<NC> {
             }
         }
         Ok(s)
+    }
+
+    /// The schedule of a controller file: the grid, its points and each interval's exponents
+    /// as [`Schedule::new`] computed them (read back verbatim, so the vehicle multiplies by
+    /// the simulator's numbers whatever its `ln`).
+    ///
+    /// # Errors
+    /// [`ScheduleError`] as [`Schedule::new`]; `exponents` must hold one set per interval.
+    pub fn from_parts(
+        state: usize,
+        offset: f64,
+        speeds: &[f64],
+        points: &[Coefficients<NC>],
+        exponents: &[Coefficients<NC>],
+    ) -> Result<Self, ScheduleError> {
+        let m = speeds.len();
+        if m == 0 || m > MAX_SCHEDULE_POINTS || points.len() != m || exponents.len() + 1 != m {
+            return Err(ScheduleError::Count { speeds: m, points: points.len() });
+        }
+        let mut s = Schedule {
+            state,
+            offset,
+            len: m,
+            speeds: [0.0; MAX_SCHEDULE_POINTS],
+            points: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
+            exponents: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
+        };
+        let mut prev = 0.0;
+        for (i, &u) in speeds.iter().enumerate() {
+            if !(u.is_finite() && u > prev) {
+                return Err(ScheduleError::Speed { index: i });
+            }
+            prev = u;
+        }
+        s.speeds[..m].copy_from_slice(speeds);
+        s.points[..m].copy_from_slice(points);
+        s.exponents[..m - 1].copy_from_slice(exponents);
+        Ok(s)
+    }
+
+    /// The grid's speeds.
+    #[must_use]
+    pub fn speeds(&self) -> &[f64] {
+        &self.speeds[..self.len.min(MAX_SCHEDULE_POINTS)]
+    }
+
+    /// Each grid point's coefficients.
+    #[must_use]
+    pub fn points(&self) -> &[Coefficients<NC>] {
+        &self.points[..self.len.min(MAX_SCHEDULE_POINTS)]
+    }
+
+    /// Each interval's exponents (NaN: linear).
+    #[must_use]
+    pub fn exponents(&self) -> &[Coefficients<NC>] {
+        &self.exponents[..self.len.clamp(1, MAX_SCHEDULE_POINTS) - 1]
     }
 
     /// The coefficients at `speed` (a NaN speed: the lowest design, never a NaN law).

@@ -474,6 +474,14 @@ fn read_controller<'py>(py: Python<'py>, data: &[u8]) -> PyResult<Bound<'py, PyD
         e.set_item("states", ch.states.to_vec())?;
         e.set_item("x_trim", ch.x_trim.iter().copied().collect::<Vec<f64>>())?;
         e.set_item("u_trim", ch.u_trim)?;
+        let estimator = ch.estimator.as_ref().map(|s| match s.estimator.filter() {
+            frsmc_law::estimator::Filter::Raw(_) => "raw",
+            frsmc_law::estimator::Filter::Kalman(_) => "kalman",
+            frsmc_law::estimator::Filter::Complementary(_) => "complementary",
+        });
+        e.set_item("estimator", estimator)?;
+        e.set_item("measurements", ch.quantities())?;
+        e.set_item("schedule_speeds", ch.law.schedule.as_ref().map(|s| s.speeds().to_vec()))?;
         channels.append(e)?;
     }
     d.set_item("channels", channels)?;

@@ -3,7 +3,8 @@
 :func:`export_controller` writes the file of a :class:`VehicleScenario` (each channel's
 digital FRSMC law: the surface, the discretised equivalent control, the gain law and the
 fuzzy tuner's tables, the boundary layer, the limits, the anti-windup, the sample time, the
-trim and the reference model), in the versioned binary with a CRC-32 that the core writes
+trim and the reference model; its estimator with its instruments' pattern of arrivals, and
+its speed schedule), in the versioned binary (format version 2) with a CRC-32 that the core writes
 and ``frsmc-law`` reads (``crates/frsmc-law/src/controller.rs`` documents the layout). The C
 runtime (``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs the simulator's
 own law, bit for bit. :func:`read_controller` reads a file back as that runtime does and
@@ -49,7 +50,7 @@ def export_controller(
     ------
     ConfigError
         A setting the file cannot carry (a continuous law, the classic surface, a baseline
-        channel), named as the core names it (``channels[0].law.sampled``); or ``path``
+        channel, schedules on different speeds), named as the core names it (``channels[0].law.sampled``); or ``path``
         exists (field ``out``) and ``force`` is not given.
     """
     out = Path(path)
@@ -74,14 +75,17 @@ def read_controller(path: str | os.PathLike[str]) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``version``, ``sample_time`` (s) and ``channels``: per channel its plant ``input``,
-        the vehicle ``states`` it measures, their trim ``x_trim`` and the trim command
-        ``u_trim``.
+        ``version`` (2), ``sample_time`` (s) and ``channels``: per channel its plant
+        ``input``, the vehicle ``states`` it measures, their trim ``x_trim``, the trim
+        command ``u_trim``, its ``estimator`` (``"kalman"``, ``"complementary"``,
+        ``"raw"`` or None: the law reads the states), the ``measurements`` a step takes for
+        it (its instruments, or its states) and its ``schedule_speeds`` (None unscheduled).
 
     Raises
     ------
     ConfigError
-        The file is truncated, corrupted (its checksum), of another format version, or not
-        a controller file: the message says which.
+        The file is truncated, corrupted (its checksum), of another format version (a
+        version 1 file is refused: the message names both versions), or not a controller
+        file: the message says which.
     """
     return _frsmc.read_controller(Path(path).read_bytes())

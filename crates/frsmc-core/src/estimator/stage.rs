@@ -176,8 +176,8 @@ impl<const NC: usize> EstimatorStage<NC> {
         let m = instruments.len();
         let runtime = match &filter {
             Filter::Raw(s) => frsmc_law::estimator::Filter::Raw(s.arrivals(&format!("{field}.instruments"))?),
-            Filter::Kalman(f) => frsmc_law::estimator::Filter::Kalman(f.runtime().clone()),
-            Filter::Complementary(f) => frsmc_law::estimator::Filter::Complementary(f.runtime().clone()),
+            Filter::Kalman(f) => frsmc_law::estimator::Filter::Kalman(*f.runtime()),
+            Filter::Complementary(f) => frsmc_law::estimator::Filter::Complementary(*f.runtime()),
         };
         let states: Vec<usize> = instruments.iter().map(|i| i.state).collect();
         let run = frsmc_law::estimator::Estimator::new(runtime, &states)
@@ -230,6 +230,12 @@ impl<const NC: usize> EstimatorStage<NC> {
             self.run.update(i, y);
         }
         self.run.finish()
+    }
+
+    /// The runtime estimator as built, before any sample (what a controller file carries).
+    #[must_use]
+    pub fn runtime(&self) -> &frsmc_law::estimator::Estimator<NC> {
+        &self.run
     }
 
     /// The current estimate (the latest readings when raw).

@@ -81,7 +81,8 @@ int main(int argc, char **argv) {
     /* another version */
     EXPECT(frsmc_law_create(other, other_len, &law) == FRSMC_LAW_STATUS_VERSION);
     EXPECT(frsmc_law_explain(other, other_len, (uint8_t *)msg, sizeof msg) == FRSMC_LAW_STATUS_VERSION);
-    EXPECT(strstr(msg, "version") != NULL);
+    /* a version 1 file (before the estimator and the schedule): both versions named */
+    EXPECT(strstr(msg, "format version 1; this runtime reads version 2") != NULL);
 
     /* a good file */
     EXPECT(frsmc_law_create(bytes, len, &law) == FRSMC_LAW_STATUS_OK);
@@ -95,9 +96,11 @@ int main(int argc, char **argv) {
     EXPECT(frsmc_law_channel_info(law, 2, &info) == FRSMC_LAW_STATUS_NO_SUCH_CHANNEL);
 
     double x[6] = {0.01, -0.02, 0.1, 0.0, 0.03, -0.5};
+    const uint8_t ok[6] = {1, 1, 1, 1, 1, 1};
+    const double fins[2] = {0.0, 0.0};
     double r[2] = {0.2, -0.1};
     double u[2] = {0.0, 0.0};
-    EXPECT(frsmc_law_step(law, 0.0, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_step(law, 0.0, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
     double u0[2] = {u[0], u[1]};
     EXPECT(isfinite(u0[0]) && isfinite(u0[1]));
 
@@ -106,28 +109,28 @@ int main(int argc, char **argv) {
     memcpy(y, x, sizeof y);
     y[3] = NAN;
     u[0] = u[1] = 99.0;
-    EXPECT(frsmc_law_step(law, 0.02, y, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(frsmc_law_step(law, 0.02, y, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
     EXPECT(u[0] == u0[0] && u[1] == u0[1]);
     y[3] = INFINITY;
-    EXPECT(frsmc_law_step(law, 0.02, y, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(frsmc_law_step(law, 0.02, y, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
     double rn[2] = {0.2, -INFINITY};
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, rn, 2, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, rn, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
 
     /* wrong counts */
-    EXPECT(frsmc_law_step(law, 0.02, x, 5, r, 2, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, r, 1, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, r, 2, u, 1) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 5, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, r, 1, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, r, 2, fins, 2, 1.5, u, 1) == FRSMC_LAW_STATUS_WRONG_COUNT);
 
     /* time going backwards, standing still, or not a number */
-    EXPECT(frsmc_law_step(law, -0.02, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
-    EXPECT(frsmc_law_step(law, 0.0, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
-    EXPECT(frsmc_law_step(law, NAN, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(frsmc_law_step(law, -0.02, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(frsmc_law_step(law, 0.0, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(frsmc_law_step(law, NAN, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
 
     /* null pointers on a step */
-    EXPECT(frsmc_law_step(NULL, 0.02, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
-    EXPECT(frsmc_law_step(law, 0.02, NULL, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, NULL, 2, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, r, 2, NULL, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_step(NULL, 0.02, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_step(law, 0.02, NULL, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, NULL, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, r, 2, fins, 2, 1.5, NULL, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
 
     /* none of the refused steps moved the state: one sample taken */
     FrsmcLawChannelState st;
@@ -138,10 +141,10 @@ int main(int argc, char **argv) {
     EXPECT(frsmc_law_state(law, 0, NULL) == FRSMC_LAW_STATUS_NULL_POINTER);
 
     /* a reset replays the first step exactly */
-    EXPECT(frsmc_law_step(law, 0.02, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_step(law, 0.02, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
     EXPECT(frsmc_law_reset(law) == FRSMC_LAW_STATUS_OK);
     EXPECT(frsmc_law_reset(NULL) == FRSMC_LAW_STATUS_NULL_POINTER);
-    EXPECT(frsmc_law_step(law, 0.0, x, 6, r, 2, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_step(law, 0.0, x, ok, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
     EXPECT(u[0] == u0[0] && u[1] == u0[1]);
 
     EXPECT(strcmp(frsmc_law_status_message(FRSMC_LAW_STATUS_TIME_BACKWARDS),

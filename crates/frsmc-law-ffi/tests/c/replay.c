@@ -4,9 +4,11 @@
  * Usage: replay CONTROLLER_FILE RECORDING
  *
  * The recording (written by tests/replay.rs from a `frsmc` run) is little-endian binary64:
- * the sample count S, the channel count C (both as doubles), then S records of
- * t, 3 C measurements (each channel's three states in turn), C references and the C
- * commands the simulator applied. All in the law's coordinates (deviations from the trim). */
+ * the sample count S, the channel count C and the measurement count M (as doubles), then S
+ * records of t, M measurements (each channel's quantities in turn: its instruments' readings
+ * with an estimator, its three states without), M arrived flags (0 or 1), C references, C
+ * fins applied over the period, the speed, and the C commands the simulator applied. All in
+ * the law's coordinates (deviations from the trim). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,7 +49,7 @@ int main(int argc, char **argv) {
     size_t len, rec_len;
     unsigned char *bytes = read_file(argv[1], &len);
     unsigned char *rec_bytes = read_file(argv[2], &rec_len);
-    if (rec_len < 2 * sizeof(double) || rec_len % sizeof(double) != 0) {
+    if (rec_len < 3 * sizeof(double) || rec_len % sizeof(double) != 0) {
         fprintf(stderr, "%s: not a recording\n", argv[2]);
         return 2;
     }
@@ -58,10 +60,10 @@ int main(int argc, char **argv) {
         fprintf(stderr, "this replay reads little-endian recordings on a little-endian host\n");
         return 2;
     }
-    size_t samples = (size_t)rec[0], channels = (size_t)rec[1];
-    size_t nm = FRSMC_LAW_STATES_PER_CHANNEL * channels;
-    size_t width = 1 + nm + 2 * channels;
-    if (channels == 0 || channels > FRSMC_LAW_MAX_CHANNELS || rec_len / sizeof(double) != 2 + samples * width) {
+    size_t samples = (size_t)rec[0], channels = (size_t)rec[1], nm = (size_t)rec[2];
+    size_t width = 1 + 2 * nm + 3 * channels + 1;
+    if (channels == 0 || channels > FRSMC_LAW_MAX_CHANNELS || nm > FRSMC_LAW_MAX_CHANNELS * FRSMC_LAW_MAX_QUANTITIES ||
+        rec_len / sizeof(double) != 3 + samples * width) {
         fprintf(stderr, "%s: %zu samples of %zu channels do not fit its %zu bytes\n", argv[2], samples, channels,
                 rec_len);
         return 2;
@@ -81,12 +83,23 @@ int main(int argc, char **argv) {
         fprintf(stderr, "the controller has %zu channels, the recording %zu\n", n_channels, channels);
         return 1;
     }
+    size_t n_measurements = 0;
+    frsmc_law_measurement_count(law, &n_measurements);
+    if (n_measurements != nm) {
+        fprintf(stderr, "the controller takes %zu measurements, the recording has %zu\n", n_measurements, nm);
+        return 1;
+    }
     double u[FRSMC_LAW_MAX_CHANNELS];
+    uint8_t arrived[FRSMC_LAW_MAX_CHANNELS * FRSMC_LAW_MAX_QUANTITIES];
     size_t mismatches = 0;
     for (size_t i = 0; i < samples; i++) {
-        const double *r = rec + 2 + i * width;
-        const double *xs = r + 1, *yd = r + 1 + nm, *expected = r + 1 + nm + channels;
-        s = frsmc_law_step(law, r[0], xs, nm, yd, channels, u, channels);
+        const double *r = rec + 3 + i * width;
+        const double *ys = r + 1, *flags = ys + nm, *yd = flags + nm, *fins = yd + channels;
+        const double speed = fins[channels], *expected = fins + channels + 1;
+        for (size_t k = 0; k < nm; k++) {
+            arrived[k] = (uint8_t)(flags[k] != 0.0);
+        }
+        s = frsmc_law_step(law, r[0], ys, arrived, nm, yd, channels, fins, channels, speed, u, channels);
         if (s != FRSMC_LAW_STATUS_OK) {
             fprintf(stderr, "sample %zu (t = %.17g): %s\n", i, r[0], frsmc_law_status_message((int32_t)s));
             return 1;

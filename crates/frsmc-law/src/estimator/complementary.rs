@@ -9,16 +9,16 @@ use nalgebra::{SMatrix, SVector};
 use super::{Arrivals, EstimatorError, MAX_INSTRUMENTS};
 
 /// The runtime complementary filter of an `N`-state block.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Complementary<const N: usize> {
-    phi: SMatrix<f64, N, N>,
-    gamma: SVector<f64, N>,
+    pub(crate) phi: SMatrix<f64, N, N>,
+    pub(crate) gamma: SVector<f64, N>,
     /// Per measurement: the state it reads and its blending factor.
-    blend: [(usize, f64); MAX_INSTRUMENTS],
-    m: usize,
-    arrivals: Arrivals,
-    x: SVector<f64, N>,
-    phase: usize,
+    pub(crate) blend: [(usize, f64); MAX_INSTRUMENTS],
+    pub(crate) m: usize,
+    pub(crate) arrivals: Arrivals,
+    pub(crate) x: SVector<f64, N>,
+    pub(crate) phase: usize,
 }
 
 impl<const N: usize> Complementary<N> {

@@ -57,20 +57,20 @@ pub struct KalmanParts<'a, const N: usize> {
 }
 
 /// The runtime Kalman filter of an `N`-state block.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kalman<const N: usize> {
-    phi: SMatrix<f64, N, N>,
-    gamma: SVector<f64, N>,
-    q: SMatrix<f64, N, N>,
-    c: [SVector<f64, N>; MAX_INSTRUMENTS],
-    var: [f64; MAX_INSTRUMENTS],
-    arrivals: Arrivals,
-    steady: bool,
-    gains: [SVector<f64, N>; MAX_GAINS],
-    p0: SMatrix<f64, N, N>,
-    x: SVector<f64, N>,
-    p: SMatrix<f64, N, N>,
-    phase: usize,
+    pub(crate) phi: SMatrix<f64, N, N>,
+    pub(crate) gamma: SVector<f64, N>,
+    pub(crate) q: SMatrix<f64, N, N>,
+    pub(crate) c: [SVector<f64, N>; MAX_INSTRUMENTS],
+    pub(crate) var: [f64; MAX_INSTRUMENTS],
+    pub(crate) arrivals: Arrivals,
+    pub(crate) steady: bool,
+    pub(crate) gains: [SVector<f64, N>; MAX_GAINS],
+    pub(crate) p0: SMatrix<f64, N, N>,
+    pub(crate) x: SVector<f64, N>,
+    pub(crate) p: SMatrix<f64, N, N>,
+    pub(crate) phase: usize,
 }
 
 impl<const N: usize> Kalman<N> {

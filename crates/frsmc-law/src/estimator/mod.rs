@@ -46,11 +46,11 @@ pub enum EstimatorError {
 /// Which measurements arrive at which sample of the pattern: bit `i` of `mask[phase]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arrivals {
-    mask: [u16; MAX_PHASES],
+    pub(crate) mask: [u16; MAX_PHASES],
     /// Arrivals before each phase (the steady gains' index).
-    first: [u16; MAX_PHASES],
-    len: usize,
-    m: usize,
+    pub(crate) first: [u16; MAX_PHASES],
+    pub(crate) len: usize,
+    pub(crate) m: usize,
 }
 
 impl Arrivals {
@@ -130,7 +130,7 @@ impl Arrivals {
 }
 
 /// What turns the measurements into the estimate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Filter<const N: usize> {
     /// The latest reading of each measured state, held (each instrument reads one state).
     Raw(Arrivals),
@@ -142,16 +142,16 @@ pub enum Filter<const N: usize> {
 
 /// A channel's runtime estimator: its filter, the state each instrument reads (for the raw
 /// hold), the estimate, and the fin applied over the current period.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimator<const N: usize> {
-    filter: Filter<N>,
-    states: [usize; MAX_INSTRUMENTS],
-    m: usize,
-    x_hat: SVector<f64, N>,
-    fin_sum: f64,
-    fin_steps: u32,
+    pub(crate) filter: Filter<N>,
+    pub(crate) states: [usize; MAX_INSTRUMENTS],
+    pub(crate) m: usize,
+    pub(crate) x_hat: SVector<f64, N>,
+    pub(crate) fin_sum: f64,
+    pub(crate) fin_steps: u32,
     /// Samples so far (0 at the first); the raw hold's phase in its pattern.
-    k: usize,
+    pub(crate) k: usize,
 }
 
 impl<const N: usize> Estimator<N> {
@@ -218,6 +218,27 @@ impl<const N: usize> Estimator<N> {
             Filter::Kalman(f) => f.due(i),
             Filter::Complementary(f) => f.due(i),
         }
+    }
+
+    /// Whether instrument `i` is due at the sample the next [`Estimator::begin`] opens (what
+    /// the controller's step checks a caller's arrival flags against before it changes
+    /// anything).
+    #[inline]
+    #[must_use]
+    pub fn due_next(&self, i: usize) -> bool {
+        // begin() predicts, and so moves a filter's phase on, from the second sample on
+        let after = |a: &Arrivals, phase: usize| if self.k > 0 { a.next(phase) } else { phase };
+        match &self.filter {
+            Filter::Raw(s) => s.at(self.k, i),
+            Filter::Kalman(f) => f.arrivals.at(after(&f.arrivals, f.phase), i),
+            Filter::Complementary(f) => f.arrivals.at(after(&f.arrivals, f.phase), i),
+        }
+    }
+
+    /// The state each instrument reads.
+    #[must_use]
+    pub fn instrument_states(&self) -> &[usize] {
+        &self.states[..self.m.min(MAX_INSTRUMENTS)]
     }
 
     /// Corrects the estimate with instrument `i`'s reading `y`. Ignored (false) for an

@@ -4,13 +4,14 @@
 
 #![allow(dead_code, clippy::unwrap_used)]
 
-use frsmc_law::controller::{ChannelSpec, Controller, ReferenceSpec};
+use frsmc_law::controller::{ChannelSpec, Controller, EstimatorSpec, ReferenceSpec};
+use frsmc_law::estimator::{Arrivals, Estimator, Filter, Kalman, KalmanParts};
 use frsmc_law::reference_model::ReferenceModel;
 use frsmc_law::{
-    Defuzzifier, DigitalLaw, FrsmcLaw, FuzzyTuner, Gain, Limits, RateSteps, Surface, SwitchFn, Timing, TunerSpec,
-    TunerTable, Windup, MAX_SETS,
+    Coefficients, Defuzzifier, DigitalLaw, FrsmcLaw, FuzzyTuner, Gain, Libm, Limits, RateSteps, Schedule, Surface,
+    SwitchFn, Timing, TunerSpec, TunerTable, Windup, MAX_SETS,
 };
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 fn grid(lo: f64, hi: f64, n: usize) -> TunerTable {
     let step = (hi - lo) / (n - 1) as f64;
@@ -80,6 +81,7 @@ fn channel(input: u32, states: [u32; 3], windup: Windup, defuzzifier: Defuzzifie
             time: 1.0,
             dt: 0.02,
         }),
+        estimator: None,
     }
 }
 
@@ -109,4 +111,84 @@ pub fn with_version(bytes: &[u8], v: u32) -> Vec<u8> {
     let sum = frsmc_law::crc32::crc32(&b[..end]);
     b[end..].copy_from_slice(&sum.to_le_bytes());
     b
+}
+
+/// The REMUS 100 suite's pattern at 50 Hz over 10 samples: the gyro (r) at every sample, the
+/// compass (psi) at 20 Hz, the DVL (v) at 5 Hz: 15 arrivals.
+pub fn remus_arrivals() -> Arrivals {
+    Arrivals::new(10, 3, |p, i| match i {
+        0 => p == 0,
+        1 => true,
+        _ => [0, 3, 5, 8].contains(&p),
+    })
+    .unwrap()
+}
+
+/// A steady Kalman filter on a (v, r, psi)-like block with the REMUS pattern.
+pub fn kalman() -> EstimatorSpec<3> {
+    let phi = SMatrix::<f64, 3, 3>::new(0.99, -0.02, 0.0, 0.001, 0.98, 0.0, 0.0, 0.02, 1.0);
+    let gamma = SVector::<f64, 3>::new(-0.0077, 0.0477, 0.0005);
+    let rows = [SVector::from([1.0, 0.0, 0.0]), SVector::from([0.0, 1.0, 0.0]), SVector::from([0.0, 0.0, 1.0])];
+    let arrivals = remus_arrivals();
+    let gains: Vec<SVector<f64, 3>> =
+        (0..arrivals.count()).map(|k| SVector::from([0.05 + 0.001 * k as f64, 0.2, 0.1 - 0.002 * k as f64])).collect();
+    let parts = KalmanParts {
+        phi,
+        gamma,
+        q: SMatrix::identity() * 1e-6,
+        rows: &rows,
+        vars: &[1e-4, 3e-6, 7.6e-5],
+        arrivals,
+        gains: Some(&gains),
+        p0: SMatrix::identity() * 1e-3,
+    };
+    let f = Kalman::new(&parts).unwrap();
+    EstimatorSpec {
+        estimator: Estimator::new(Filter::Kalman(f), &[0, 1, 2]).unwrap(),
+        initial: SVector::from([0.0, 0.01, -0.02]),
+    }
+}
+
+/// A three-point speed schedule about the example's digital law.
+pub fn schedule() -> Schedule<3> {
+    let at = |s: f64| Coefficients {
+        g: SVector::from([0.8 * s, 2.1 * s, 1.0]),
+        lambda: 0.3,
+        g_phi_i: SVector::from([-0.01 * s, 0.002, 0.0]),
+        inv_g_gamma: -8.5 / (s * s),
+    };
+    Schedule::new::<Libm>(0, 1.5, &[1.0, 1.5, 2.0], &[at(0.8), at(1.0), at(1.3)]).unwrap()
+}
+
+/// The example with a steady Kalman filter and a speed schedule on both channels (the
+/// budget's case).
+pub fn example_v2() -> Controller<3> {
+    let mut c = example();
+    for ch in &mut c.channels[..2] {
+        ch.estimator = Some(kalman());
+        ch.law.schedule = Some(schedule());
+    }
+    c
+}
+
+pub fn bytes_of(c: &Controller<3>) -> Vec<u8> {
+    let mut buf = vec![0u8; frsmc_law::controller::MAX_FILE_BYTES];
+    let n = c.write(&mut buf).unwrap();
+    buf.truncate(n);
+    buf
+}
+
+pub fn example_v2_bytes() -> Vec<u8> {
+    bytes_of(&example_v2())
+}
+
+/// Measurements of the example's direct channels, all arrived.
+pub const ALL: [u8; 6] = [1; 6];
+
+/// The arrival flags of the REMUS pattern at sample `k`, for both channels of [`example_v2`].
+pub fn remus_flags(k: usize) -> [u8; 6] {
+    let a = remus_arrivals();
+    let p = k % 10;
+    let one: [u8; 3] = core::array::from_fn(|i| u8::from(a.at(p, i)));
+    [one[0], one[1], one[2], one[0], one[1], one[2]]
 }

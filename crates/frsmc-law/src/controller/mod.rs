@@ -23,22 +23,38 @@
 //! limits (u8 flag + f64 max |u|; u8 flag + f64 max_rate x h, x h/2, x T); u8 the one-sample
 //! computational delay; the reference model (u8 flag + f64 value, initial, time, omega^3,
 //! (2 zeta + 1) omega^2, (2 zeta + 1) omega, max rate, max acceleration, dt; inf for no
-//! limit). A tuner: for G, DG and DK each u32 n, 2 x f64 universe, n x 3 x f64 triangles;
+//! limit); then version 2's blocks: the speed schedule (u8 flag; u32 the plant state the
+//! host reads the speed from, f64 its offset, u32 m grid points, m x f64 speeds, m
+//! coefficient sets, m - 1 sets of each interval's exponents (NaN: linear); a set is NC x f64
+//! g, f64 lambda, NC x f64 `(Phi - I)^T g`, f64 `1 / (g^T Gamma)`), and the estimator (u8 0
+//! none: the law reads the measured states, 1 the latest readings held, 2 Kalman, 3
+//! complementary; then u32 m instruments, m x u32 the measured state each reads, NC x f64
+//! the initial estimate, u32 P samples of the arrival pattern, P x u16 the instruments due at
+//! each (bit i: instrument i); Kalman: NC x NC f64 Phi row by row, NC x f64 Gamma, NC x NC Q_d,
+//! m x NC measurement rows, m x f64 variances, NC x NC P0, u8 steady + (steady) u32 arrivals
+//! and one NC x f64 gain each, in order of sample and instrument; complementary: Phi, Gamma,
+//! m x (u32 state, f64 blending factor)). A tuner: for G, DG and DK each u32 n, 2 x f64 universe, n x 3 x f64 triangles;
 //! then u8 rules row by row (n_G x n_DG), u8 defuzzifier (0 centre average, 1 centroid), f64
 //! sigma scale, dsigma scale, dk scale.
 //!
 //! A flag is a u8 0 or 1, and an absent option's f64 is written as 0.
 
+mod blocks;
+mod codec;
+mod runtime;
+
 use core::fmt;
 
 use nalgebra::SVector;
 
+pub use blocks::EstimatorSpec;
+use codec::{Load, Reader, Writer};
+pub use runtime::{Inputs, Runtime, StepError, Stepped};
+
 use crate::crc32::crc32;
-use crate::law::{DigitalLaw, FrsmcLaw, FrsmcState, Gain, Timing, Windup};
-use crate::limits::{Limits, LimitsState, RateSteps};
-use crate::math::Elementary;
+use crate::law::{DigitalLaw, FrsmcLaw, Gain, Timing, Windup};
+use crate::limits::{Limits, RateSteps};
 use crate::reference_model::ReferenceModel;
-use crate::signals::Signals;
 use crate::surface::Surface;
 use crate::switching::SwitchFn;
 use crate::tuner::{Defuzzifier, FuzzyTuner, TunerSpec, TunerTable, MAX_SETS};
@@ -46,11 +62,12 @@ use crate::tuner::{Defuzzifier, FuzzyTuner, TunerSpec, TunerTable, MAX_SETS};
 /// The file's first bytes.
 pub const MAGIC: [u8; 8] = *b"FRSMCLAW";
 /// The format version this build reads and writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Most channels in one controller.
 pub const MAX_CHANNELS: usize = 4;
-/// The largest file (4 channels of 12 states with full tuners stay well below it).
-pub const MAX_FILE_BYTES: usize = 32 * 1024;
+/// The largest file (4 channels of 3 states with full tuners, the largest steady Kalman
+/// filters and schedules stay below it).
+pub const MAX_FILE_BYTES: usize = 64 * 1024;
 const HEADER: usize = 16;
 
 /// A reference model's parameters as a channel's set points are shaped (eq. 12.12 of Fossen
@@ -82,6 +99,18 @@ pub struct ChannelSpec<const NC: usize> {
     pub x_trim: SVector<f64, NC>,
     pub u_trim: f64,
     pub reference: Option<ReferenceSpec>,
+    /// The estimator between the instruments and the law (None: the law reads the measured
+    /// states themselves).
+    pub estimator: Option<EstimatorSpec<NC>>,
+}
+
+impl<const NC: usize> ChannelSpec<NC> {
+    /// The quantities a step gives this channel: its instruments' readings, or its NC measured
+    /// states without an estimator.
+    #[must_use]
+    pub fn quantities(&self) -> usize {
+        self.estimator.as_ref().map_or(NC, |e| e.estimator.instruments())
+    }
 }
 
 /// A whole controller: T and its channels.
@@ -141,99 +170,6 @@ impl fmt::Display for LoadError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BufferTooSmall {
     pub need: usize,
-}
-
-struct Writer<'a> {
-    buf: &'a mut [u8],
-    at: usize,
-}
-
-impl Writer<'_> {
-    fn bytes(&mut self, b: &[u8]) {
-        // Past the end only counts: the caller compares `at` with the buffer's length.
-        if let Some(dst) = self.buf.get_mut(self.at..self.at + b.len()) {
-            dst.copy_from_slice(b);
-        }
-        self.at += b.len();
-    }
-    fn u8(&mut self, v: u8) {
-        self.bytes(&[v]);
-    }
-    fn u32(&mut self, v: u32) {
-        self.bytes(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.bytes(&v.to_bits().to_le_bytes());
-    }
-    fn opt(&mut self, v: Option<f64>) {
-        self.u8(u8::from(v.is_some()));
-        self.f64(v.unwrap_or(0.0));
-    }
-    fn vec<const NC: usize>(&mut self, v: &SVector<f64, NC>) {
-        for x in v.iter() {
-            self.f64(*x);
-        }
-    }
-}
-
-struct Reader<'a> {
-    buf: &'a [u8],
-    at: usize,
-}
-
-type Load<T> = Result<T, LoadError>;
-
-impl Reader<'_> {
-    fn take<const K: usize>(&mut self) -> Load<[u8; K]> {
-        let end = self.at + K;
-        let b = self.buf.get(self.at..end).ok_or(LoadError::Truncated { len: self.buf.len(), need: end })?;
-        let mut out = [0u8; K];
-        out.copy_from_slice(b);
-        self.at = end;
-        Ok(out)
-    }
-    fn u8(&mut self) -> Load<u8> {
-        Ok(self.take::<1>()?[0])
-    }
-    fn u32(&mut self) -> Load<u32> {
-        Ok(u32::from_le_bytes(self.take()?))
-    }
-    fn f64(&mut self) -> Load<f64> {
-        Ok(f64::from_bits(u64::from_le_bytes(self.take()?)))
-    }
-    fn flag(&mut self, field: &'static str) -> Load<bool> {
-        match self.u8()? {
-            0 => Ok(false),
-            1 => Ok(true),
-            v => Err(LoadError::Invalid { field, value: u64::from(v) }),
-        }
-    }
-    fn opt(&mut self, field: &'static str) -> Load<Option<f64>> {
-        let has = self.flag(field)?;
-        let v = self.f64()?;
-        Ok(has.then_some(v))
-    }
-    fn vec<const NC: usize>(&mut self) -> Load<SVector<f64, NC>> {
-        let mut v = SVector::<f64, NC>::zeros();
-        for x in v.iter_mut() {
-            *x = self.f64()?;
-        }
-        Ok(v)
-    }
-    fn table(&mut self, field: &'static str) -> Load<TunerTable> {
-        let n = self.u32()? as usize;
-        if n == 0 || n > MAX_SETS {
-            return Err(LoadError::Invalid { field, value: n as u64 });
-        }
-        let universe = [self.f64()?, self.f64()?];
-        let mut sets = [[0.0; 3]; MAX_SETS];
-        for t in sets.iter_mut().take(n) {
-            for v in t.iter_mut() {
-                *v = self.f64()?;
-            }
-        }
-        Ok(TunerTable { sets, n, universe })
-    }
 }
 
 fn write_table(w: &mut Writer<'_>, t: &TunerTable) {
@@ -314,6 +250,7 @@ fn idle<const NC: usize>() -> ChannelSpec<NC> {
         x_trim: zero,
         u_trim: 0.0,
         reference: None,
+        estimator: None,
     }
 }
 
@@ -429,6 +366,8 @@ impl<const NC: usize> Controller<NC> {
                     w.f64(v);
                 }
             }
+            blocks::write_schedule(&mut w, l.schedule.as_ref());
+            blocks::write_estimator(&mut w, ch.estimator.as_ref());
         }
         let end = w.at;
         let need = end + 4;
@@ -554,8 +493,13 @@ impl<const NC: usize> Controller<NC> {
             } else {
                 None
             };
+            let schedule = blocks::read_schedule(&mut r)?;
+            if schedule.is_some() && !matches!(timing, Timing::Digital(_)) {
+                // the schedule holds the digital law's coefficients
+                return Err(LoadError::Invalid { field: "schedule", value: 1 });
+            }
+            let estimator = blocks::read_estimator(&mut r)?;
             *ch = ChannelSpec {
-                // version 1 carries no schedule (the exporter refuses a scheduled channel)
                 law: FrsmcLaw {
                     surface,
                     g_a_nominal,
@@ -565,7 +509,7 @@ impl<const NC: usize> Controller<NC> {
                     timing,
                     windup,
                     windup_direction,
-                    schedule: None,
+                    schedule,
                 },
                 limits: Limits { max_abs, rate: has_rate.then_some(rate) },
                 delay,
@@ -574,137 +518,12 @@ impl<const NC: usize> Controller<NC> {
                 x_trim,
                 u_trim,
                 reference,
+                estimator,
             };
         }
         if r.at != end {
             return Err(LoadError::Trailing { extra: end - r.at });
         }
         Ok(Controller { sample_time, n_channels: n, channels })
-    }
-}
-
-/// What one step of the runtime did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepError {
-    /// Not one measurement per measured state, or one reference per channel.
-    Count { measurements: usize, references: usize },
-    /// A measurement or a reference is NaN or infinite (its index in its array).
-    NonFinite { index: usize },
-    /// The time is not after the previous step's (or is not finite).
-    TimeBackwards,
-    /// The law's command is not finite (the previous command is held).
-    NonFiniteCommand { channel: usize },
-    /// The output arrays are shorter than one value per channel.
-    OutputCount { len: usize },
-}
-
-/// A controller running: its state between samples. No heap; a step is a fixed amount of
-/// work.
-#[derive(Debug, Clone, Copy)]
-pub struct Runtime<const NC: usize> {
-    pub controller: Controller<NC>,
-    pub states: [FrsmcState; MAX_CHANNELS],
-    pub limits: [LimitsState; MAX_CHANNELS],
-    /// The last accepted signals of each channel (their command is held when a step is
-    /// refused).
-    pub held: [Signals; MAX_CHANNELS],
-    pub t_prev: Option<f64>,
-    /// Samples taken since the reset.
-    pub samples: u64,
-}
-
-impl<const NC: usize> Runtime<NC> {
-    /// The runtime at rest: every integral 0, every gain at its k0, every command 0.
-    #[must_use]
-    pub fn new(controller: Controller<NC>) -> Self {
-        let mut rt = Runtime {
-            controller,
-            states: [controller.channels[0].law.start(); MAX_CHANNELS],
-            limits: [LimitsState::default(); MAX_CHANNELS],
-            held: [Signals::default(); MAX_CHANNELS],
-            t_prev: None,
-            samples: 0,
-        };
-        rt.reset();
-        rt
-    }
-
-    /// Back to the state of [`Runtime::new`].
-    pub fn reset(&mut self) {
-        for (st, ch) in self.states.iter_mut().zip(&self.controller.channels) {
-            *st = ch.law.start();
-        }
-        self.limits = [LimitsState::default(); MAX_CHANNELS];
-        for (h, st) in self.held.iter_mut().zip(&self.states) {
-            *h = Signals { k: st.k, ..Signals::default() };
-        }
-        self.t_prev = None;
-        self.samples = 0;
-    }
-
-    /// Measurements a step takes: NC per channel.
-    #[must_use]
-    pub fn measurement_count(&self) -> usize {
-        NC * self.controller.channels().len()
-    }
-
-    /// One sample at time `t`: the measured states of every channel in turn (NC each, as
-    /// deviations from the trim, the law's coordinates), one reference per channel (its
-    /// deviation too); the commands (deviations; add `u_trim` for the absolute fin angle) into
-    /// `u`. Each channel runs the simulator's own sample and grid point (`FrsmcLaw::sample`,
-    /// `FrsmcLaw::grid`). Refused inputs change nothing: the state and the held commands stay.
-    ///
-    /// # Errors
-    /// [`StepError`]; on [`StepError::NonFiniteCommand`] the other channels' commands are
-    /// written and that channel's state and previous command are kept.
-    pub fn step<E: Elementary>(
-        &mut self,
-        t: f64,
-        measurements: &[f64],
-        references: &[f64],
-        u: &mut [f64],
-    ) -> Result<(), StepError> {
-        let n = self.controller.channels().len();
-        if measurements.len() != NC * n || references.len() != n {
-            return Err(StepError::Count { measurements: measurements.len(), references: references.len() });
-        }
-        if u.len() < n {
-            return Err(StepError::OutputCount { len: u.len() });
-        }
-        if let Some(index) = measurements.iter().chain(references).position(|v| !v.is_finite()) {
-            return Err(StepError::NonFinite { index });
-        }
-        if !t.is_finite() || self.t_prev.is_some_and(|p| t <= p) {
-            return Err(StepError::TimeBackwards);
-        }
-        let first = self.samples == 0;
-        self.t_prev = Some(t);
-        self.samples += 1;
-        let mut bad = None;
-        for (j, ch) in self.controller.channels[..n].iter().enumerate() {
-            let xs = SVector::<f64, NC>::from_fn(|i, _| measurements.get(j * NC + i).copied().unwrap_or(0.0));
-            let yd = (references.get(j).copied().unwrap_or(0.0), 0.0);
-            let (Some(st), Some(lim), Some(held), Some(out)) =
-                (self.states.get_mut(j), self.limits.get_mut(j), self.held.get_mut(j), u.get_mut(j))
-            else {
-                continue;
-            };
-            let before = (*st, *lim);
-            ch.law.sample::<E>(st, &ch.limits, lim, &xs, yd, first, ch.delay, 0.0);
-            let s = ch.law.grid(st, &ch.limits, lim, &xs, yd);
-            lim.limited = s.limited;
-            if s.non_finite().is_none() {
-                *held = s;
-            } else {
-                // Keep the state a finite command came from.
-                (*st, *lim) = before;
-                bad.get_or_insert(j);
-            }
-            *out = held.u;
-        }
-        match bad {
-            Some(channel) => Err(StepError::NonFiniteCommand { channel }),
-            None => Ok(()),
-        }
     }
 }
