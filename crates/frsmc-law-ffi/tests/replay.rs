@@ -1,12 +1,19 @@
-//! Proof of identity (issue 23): the autopilot `design_autopilot()` builds for the REMUS 100
-//! (its configuration in tests/data/autopilot.json, written by `VehicleScenario.to_config`)
-//! is run by the simulator for the whole 200 s reference manoeuvre, exported, and replayed
-//! through the C ABI by tests/c/replay.c from the run's recorded measurements and references:
-//! every fin command of both channels equals the simulator's, bit for bit.
+//! Proof of identity (issue 23): an autopilot `design_autopilot` builds for the REMUS 100 (its
+//! configuration in tests/data, written by `VehicleScenario.to_config`) is run by the
+//! simulator for the whole 200 s reference manoeuvre, exported, and replayed through the C ABI
+//! by tests/c/replay.c from the run's records: every fin command of both channels equals the
+//! simulator's, bit for bit. Three autopilots: noise-free reading the states
+//! (`autopilot.json`), on the REMUS 100's sensors with the Kalman filter
+//! (`autopilot_kalman.json`: `sensors=REMUS100_SENSORS, estimator="kalman", seed=7`), and
+//! scheduled on the speed (`autopilot_scheduled.json`: `schedule="speed"`).
 //!
-//! The recorded measurements are the plant states the law read at each sample: the run has
-//! no sensor model (noise, quantisation, delay), so the law's input at a sample is the state
-//! itself, and the run records at every sample (`record.every` steps = T).
+//! What the replay feeds, all from the run's records at every integration step
+//! (`record.every = 1`), taken at the samples: a channel without an estimator reads its plant
+//! states (the run has no sensor model); a channel with one reads its instruments' recorded
+//! readings (`Trajectory::measurements`) with their arrived flags (`Trajectory::measured`);
+//! the fin over a period is the mean of the fin servo's recorded positions (plant states) at
+//! the period's integration steps, summed in their order as the simulator sums them; the
+//! speed is the recorded surge state plus the schedule's offset.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::cast_precision_loss)]
 
@@ -16,82 +23,174 @@ use std::path::Path;
 use std::process::Command;
 
 use frsmc_core::{simulate_system, RunContext, SystemChannel, SystemConfig};
+use frsmc_law::controller::Controller;
 
-fn config() -> SystemConfig {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/autopilot.json");
+fn config(name: &str) -> SystemConfig {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }
 
-/// The recording replay.c reads: S, C, then per sample t, 3 C measurements, C references and
-/// the C commands the simulator applied (little-endian binary64).
-fn recording(cfg: &SystemConfig, t_final: f64) -> (Vec<u8>, usize) {
+/// The recording replay.c reads (its header says the layout), and the number of samples.
+fn recording(cfg: &SystemConfig, bytes: &[u8], t_final: f64) -> (Vec<u8>, usize) {
     let mut cfg = cfg.clone();
     cfg.solver.t_final = t_final;
+    cfg.record.every = 1;
+    let controller = Controller::<3>::read(bytes).unwrap();
     let out = simulate_system(&cfg, &RunContext::default()).unwrap();
     let tr = out.trajectory.unwrap();
     let len = tr.len();
-    let states: Vec<Vec<usize>> = cfg
+    let sps = (controller.sample_time / cfg.solver.dt).round() as usize;
+    assert!(sps >= 1 && (sps as f64 * cfg.solver.dt - controller.sample_time).abs() < 1e-12);
+    let channels: Vec<(Vec<usize>, usize)> = cfg
         .channels
         .iter()
         .map(|c| match c {
-            SystemChannel::Frsmc(f) => f.states.clone(),
+            SystemChannel::Frsmc(f) => (f.states.clone(), f.input),
             _ => unreachable!("the autopilot's channels are FRSMC"),
         })
         .collect();
-    let c = states.len();
-    let mut v = vec![len as f64, c as f64];
-    for i in 0..len {
+    let c = channels.len();
+    let specs = controller.channels();
+    // each channel's first row of the recorded readings
+    let mut first_row = Vec::new();
+    let mut row = 0;
+    for (j, spec) in specs.iter().enumerate() {
+        first_row.push(row);
+        if spec.estimator.is_some() {
+            assert_eq!(tr.measurement_counts[j], spec.quantities());
+            row += tr.measurement_counts[j];
+        }
+    }
+    // the REMUS 100's fin servos are its last three states, in the order of its commands
+    let fin_state = |input: usize| tr.n - frsmc_core::vehicle::remus100::COMMANDS + input;
+    let nm: usize = specs.iter().map(|s| s.quantities()).sum();
+    let mut v = vec![0.0, c as f64, nm as f64];
+    let mut samples = 0;
+    for i in (0..len).step_by(sps) {
+        samples += 1;
         v.push(tr.t[i]);
-        for s in &states {
-            for &k in s {
-                v.push(tr.x[k * len + i]);
+        let mut flags = Vec::new();
+        for (j, spec) in specs.iter().enumerate() {
+            if spec.estimator.is_some() {
+                for q in 0..spec.quantities() {
+                    let at = (first_row[j] + q) * len + i;
+                    v.push(tr.measurements[at]);
+                    flags.push(f64::from(u8::from(tr.measured[at])));
+                }
+            } else {
+                for &k in &channels[j].0 {
+                    v.push(tr.x[k * len + i]);
+                    flags.push(1.0);
+                }
             }
         }
+        v.extend(flags);
         for j in 0..c {
             v.push(tr.y_ref[j * len + i]);
         }
+        for (_, input) in &channels {
+            // the fin over the period that ends at this sample (none before the first)
+            let mut sum = 0.0;
+            let mut n = 0u32;
+            for s in i.saturating_sub(sps)..i {
+                sum += tr.x[fin_state(*input) * len + s];
+                n += 1;
+            }
+
+            v.push(if n > 0 { sum / f64::from(n) } else { 0.0 });
+        }
+        let speed =
+            specs.iter().find_map(|s| s.law.schedule.as_ref()).map_or(0.0, |s| tr.x[s.state * len + i] + s.offset);
+        v.push(speed);
         for j in 0..c {
             v.push(tr.u[j * len + i]);
         }
     }
-    (v.iter().flat_map(|x| x.to_le_bytes()).collect(), len)
+    v[0] = samples as f64;
+    (v.iter().flat_map(|x| x.to_le_bytes()).collect(), samples)
+}
+
+fn replay(name: &str, t_final: f64) -> (std::process::Output, usize) {
+    let cfg = config(name);
+    assert_eq!(cfg.solver.t_final, 200.0, "the reference manoeuvre is 200 s");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let (rec, samples) = recording(&cfg, &bytes, t_final);
+    let dir = common::scratch(&format!("replay_{}", name.trim_end_matches(".json")));
+    std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
+    std::fs::write(dir.join("run.rec"), &rec).unwrap();
+    let exe = common::build_c("replay", &dir);
+    let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("run.rec")).output().unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    (out, samples)
+}
+
+fn assert_bit_identical(name: &str) {
+    let (out, samples) = replay(name, 200.0);
+    assert_eq!(samples, 10_001);
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "replay of {name} failed:\n{text}");
+    assert!(text.contains("replayed 10001 samples of 2 channels: every command bit-identical"), "{text}");
 }
 
 #[test]
 fn the_c_replay_of_the_reference_manoeuvre_is_bit_identical() {
-    let cfg = config();
-    assert_eq!(cfg.solver.t_final, 200.0, "the reference manoeuvre is 200 s");
-    assert_eq!(cfg.record.every, 2, "recorded at every sample");
-    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
-    let (rec, samples) = recording(&cfg, cfg.solver.t_final);
-    assert_eq!(samples, 10_001);
-    let dir = common::scratch("replay");
-    std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
-    std::fs::write(dir.join("run.rec"), &rec).unwrap();
-    let exe = common::build_c("replay", &dir);
-    let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("run.rec")).output().unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "replay failed:\n{text}");
-    assert!(text.contains("replayed 10001 samples of 2 channels: every command bit-identical"), "{text}");
-    std::fs::remove_dir_all(&dir).ok();
+    assert_bit_identical("autopilot.json");
 }
 
 #[test]
-fn a_changed_command_is_caught_by_the_replay() {
-    // The replay's comparison can fail: one recorded command moved by one ulp is reported.
-    let cfg = config();
+fn the_c_replay_on_the_remus_sensors_with_the_kalman_filter_is_bit_identical() {
+    let cfg = config("autopilot_kalman.json");
     let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
-    let (mut rec, samples) = recording(&cfg, 2.0);
-    let width = 1 + 6 + 2 + 2;
-    let at = 8 * (2 + (samples / 2) * width + width - 1);
-    let v = f64::from_le_bytes(rec[at..at + 8].try_into().unwrap());
-    rec[at..at + 8].copy_from_slice(&f64::from_bits(v.to_bits() + 1).to_le_bytes());
-    let dir = common::scratch("replay_bad");
-    std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
-    std::fs::write(dir.join("run.rec"), &rec).unwrap();
+    let c = Controller::<3>::read(&bytes).unwrap();
+    // both channels filter their instruments (what this test is about)
+    assert!(c.channels().iter().all(|ch| ch.estimator.is_some()));
+    assert_bit_identical("autopilot_kalman.json");
+}
+
+#[test]
+fn the_c_replay_of_the_scheduled_autopilot_is_bit_identical() {
+    let cfg = config("autopilot_scheduled.json");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let c = Controller::<3>::read(&bytes).unwrap();
+    assert!(c.channels().iter().all(|ch| ch.law.schedule.is_some()));
+    assert_bit_identical("autopilot_scheduled.json");
+}
+
+fn run_replay(bytes: &[u8], rec: &[u8], name: &str) -> std::process::Output {
+    let dir = common::scratch(name);
+    std::fs::write(dir.join("autopilot.frsmc"), bytes).unwrap();
+    std::fs::write(dir.join("run.rec"), rec).unwrap();
     let exe = common::build_c("replay", &dir);
     let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("run.rec")).output().unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    out
+}
+
+#[test]
+fn a_changed_command_or_fin_is_caught_by_the_replay() {
+    // The replay's comparison can fail: one recorded command moved by one ulp is reported; and
+    // the fin fed back matters: one period's fin off by 1 % moves the filtered channel's
+    // commands from there on.
+    let cfg = config("autopilot_kalman.json");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let (rec, samples) = recording(&cfg, &bytes, 2.0);
+    let c = Controller::<3>::read(&bytes).unwrap();
+    let m: usize = c.channels().iter().map(|s| s.quantities()).sum();
+    let width = 1 + 2 * m + 3 * 2 + 1;
+    let value = |rec: &mut Vec<u8>, k: usize, f: &dyn Fn(f64) -> f64| {
+        let at = 8 * k;
+        let v = f64::from_le_bytes(rec[at..at + 8].try_into().unwrap());
+        rec[at..at + 8].copy_from_slice(&f(v).to_le_bytes());
+    };
+    let record = 3 + (samples / 2) * width;
+    let mut bad = rec.clone();
+    value(&mut bad, record + width - 1, &|v| f64::from_bits(v.to_bits() + 1));
+    let out = run_replay(&bytes, &bad, "replay_bad");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 202 commands differ"), "{out:?}");
-    std::fs::remove_dir_all(&dir).ok();
+    let mut bad = rec.clone();
+    value(&mut bad, record + 1 + 2 * m + 2, &|v| v * 1.01 + 1e-6);
+    let out = run_replay(&bytes, &bad, "replay_bad_fin");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("commands differ"), "{out:?}");
 }
