@@ -1,7 +1,7 @@
 //! The C ABI from C: bad input of every documented kind (tests/c/bad_input.c, under the
 //! sanitizers), and zero heap allocations in a step after construction.
 
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::cast_precision_loss)]
 
 mod common;
 #[path = "../../frsmc-law/tests/common/mod.rs"]
@@ -46,8 +46,14 @@ fn bad_input_from_c_is_each_a_documented_status() {
     let bytes = example::example_bytes();
     std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
     std::fs::write(dir.join("other.frsmc"), example::with_version(&bytes, 1)).unwrap();
+    std::fs::write(dir.join("filtered.frsmc"), example::example_v2_bytes()).unwrap();
     let exe = common::build_c("bad_input", &dir);
-    let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("other.frsmc")).output().unwrap();
+    let out = Command::new(&exe)
+        .arg(dir.join("autopilot.frsmc"))
+        .arg(dir.join("other.frsmc"))
+        .arg(dir.join("filtered.frsmc"))
+        .output()
+        .unwrap();
     assert!(
         out.status.success(),
         "bad_input failed:\n{}{}",
@@ -55,6 +61,48 @@ fn bad_input_from_c_is_each_a_documented_status() {
         String::from_utf8_lossy(&out.stderr)
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_filtered_scheduled_step_allocates_nothing() {
+    // the v2 runtime: two channels, each a steady Kalman filter on three instruments at their
+    // own rates and a speed schedule
+    let bytes = example::example_v2_bytes();
+    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
+    // SAFETY: a live slice and a writable pointer.
+    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    let mut u = [0.0f64; 2];
+    let r = [0.2, -0.1];
+    let before = allocations();
+    for i in 0..10_000usize {
+        let t = i as f64 * 0.02;
+        let x = [0.1 * t.sin(), -0.05, 0.02 * t.cos(), 0.01, -0.03 * t.sin(), 0.4];
+        let flags = example::remus_flags(i);
+        let f = [0.01 * t.cos(), -0.01];
+        let speed = 1.0 + 0.5 * (0.01 * t).sin();
+        // SAFETY: a live controller and arrays of the lengths given.
+        let s = unsafe {
+            frsmc_law_step(
+                law,
+                t,
+                x.as_ptr(),
+                flags.as_ptr(),
+                6,
+                r.as_ptr(),
+                2,
+                f.as_ptr(),
+                2,
+                speed,
+                u.as_mut_ptr(),
+                2,
+            )
+        };
+        assert_eq!(s, FrsmcLawStatus::Ok);
+    }
+    let during = allocations() - before;
+    // SAFETY: made by frsmc_law_create, freed once.
+    unsafe { frsmc_law_destroy(law) };
+    assert_eq!(during, 0, "heap allocations in 10 000 filtered, scheduled steps");
 }
 
 #[test]

@@ -1,6 +1,9 @@
 /* Bad input to the C ABI: each a documented status, no crash, no undefined behaviour (run
  * under -fsanitize=address,undefined by tests/c_abi.rs).
- * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE */
+ * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE
+ * FILTERED_FILE: two channels, each with a steady Kalman filter on three instruments
+ * (instrument 0 due at sample 0 of 10, 1 at every sample, 2 at samples 0, 3, 5, 8) and a
+ * speed schedule. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,13 +41,14 @@ static unsigned char *read_file(const char *path, size_t *len) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 3) {
-        fprintf(stderr, "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE\n", argv[0]);
+    if (argc != 4) {
+        fprintf(stderr, "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE\n", argv[0]);
         return 2;
     }
-    size_t len, other_len;
+    size_t len, other_len, filtered_len;
     unsigned char *bytes = read_file(argv[1], &len);
     unsigned char *other = read_file(argv[2], &other_len);
+    unsigned char *filtered = read_file(argv[3], &filtered_len);
     FrsmcLaw *law = NULL;
 
     /* null pointers */
@@ -153,8 +157,65 @@ int main(int argc, char **argv) {
 
     frsmc_law_destroy(law);
     frsmc_law_destroy(NULL);
+
+    /* ---- a filtered, scheduled controller (version 2's blocks) ---- */
+    law = NULL;
+    EXPECT(frsmc_law_create(filtered, filtered_len, &law) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_channel_info(law, 0, &info) == FRSMC_LAW_STATUS_OK);
+    EXPECT(info.estimator == 2 && info.quantities == 3 && info.scheduled == 1);
+    EXPECT(info.quantity_states[0] == 0 && info.quantity_states[2] == 2);
+    size_t nm = 0;
+    EXPECT(frsmc_law_measurement_count(law, &nm) == FRSMC_LAW_STATUS_OK && nm == 6);
+    EXPECT(frsmc_law_measurement_count(law, NULL) == FRSMC_LAW_STATUS_NULL_POINTER);
+    uint8_t due0[6] = {1, 1, 1, 1, 1, 1};   /* sample 0: every instrument */
+    uint8_t due1[6] = {0, 1, 0, 0, 1, 0};   /* sample 1: the gyros only */
+    double ys[6] = {0.01, -0.02, 0.1, 0.0, 0.03, -0.5};
+    double fin[2] = {0.01, -0.02};
+    EXPECT(frsmc_law_step(law, 0.0, ys, due0, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(isfinite(u[0]) && isfinite(u[1]));
+    FrsmcLawChannelState before;
+    EXPECT(frsmc_law_state(law, 1, &before) == FRSMC_LAW_STATUS_OK);
+
+    /* measurements of the wrong count, fins of the wrong count */
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 5, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 7, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 6, r, 2, fin, 1, 1.2, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    /* a flag saying arrived where the file's pattern has nothing due, or not 0 or 1 */
+    uint8_t early[6] = {1, 1, 0, 0, 1, 0};  /* the DVL-like instrument 0 is due at sample 0 only */
+    EXPECT(frsmc_law_step(law, 0.02, ys, early, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_ARRIVAL);
+    uint8_t two[6] = {0, 2, 0, 0, 1, 0};
+    EXPECT(frsmc_law_step(law, 0.02, ys, two, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_ARRIVAL);
+    /* a non-finite fin or speed refuses the step; time going backwards too */
+    double fin_bad[2] = {0.01, INFINITY};
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 6, r, 2, fin_bad, 2, 1.2, u, 2) ==
+           FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 6, r, 2, fin, 2, NAN, u, 2) == FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(frsmc_law_step(law, -1.0, ys, due1, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(frsmc_law_step(law, 0.02, ys, NULL, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_step(law, 0.02, ys, due1, 6, r, 2, NULL, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_NULL_POINTER);
+    /* none of them moved the state */
+    FrsmcLawChannelState after;
+    EXPECT(frsmc_law_state(law, 1, &after) == FRSMC_LAW_STATUS_OK);
+    EXPECT(after.samples == 1 && memcmp(after.x_hat, before.x_hat, sizeof after.x_hat) == 0);
+
+    /* NaN and inf readings (the documented rule): flagged arrived, dropped as a dropout and
+     * the step runs on the others; flagged not arrived, ignored */
+    double yn[6] = {NAN, -0.02, 0.1, 0.0, INFINITY, -0.5};
+    EXPECT(frsmc_law_step(law, 0.02, yn, due1, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_READING_DROPPED);
+    EXPECT(isfinite(u[0]) && isfinite(u[1]));
+    EXPECT(frsmc_law_state(law, 1, &after) == FRSMC_LAW_STATUS_OK);
+    EXPECT(after.samples == 2 && isfinite(after.x_hat[0]) && isfinite(after.x_hat[1]) && isfinite(after.x_hat[2]));
+    uint8_t gyro0[6] = {0, 0, 0, 0, 1, 0}; /* sample 2: channel 0's gyro missing, NaN value unread */
+    double yg[6] = {NAN, NAN, NAN, 0.0, 0.03, NAN};
+    EXPECT(frsmc_law_step(law, 0.04, yg, gyro0, 6, r, 2, fin, 2, 1.2, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(isfinite(u[0]) && isfinite(u[1]));
+    EXPECT(strcmp(frsmc_law_status_message(FRSMC_LAW_STATUS_READING_DROPPED),
+                  "a non-finite reading was dropped; the step ran on the others") == 0);
+    frsmc_law_destroy(law);
+
     free(bytes);
     free(other);
+    free(filtered);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
         return 1;
