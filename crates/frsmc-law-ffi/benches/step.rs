@@ -1,19 +1,32 @@
 //! One step of the two-channel autopilot's controller through the C ABI (issue 23's budget:
 //! <= 2 us on the development machine). Not run in CI: `cargo bench -p frsmc-law-ffi`.
+//!
+//! Two cases: the noise-free autopilot's shape (the law crate's test example: fuzzy digital
+//! channels reading their states), and `design_autopilot(sensors=REMUS100_SENSORS,
+//! estimator="kalman", schedule="speed")` exported and stepped on the first 20 s of its own
+//! run's samples (tests/data/autopilot_kalman_scheduled.json; each channel a steady Kalman
+//! filter on its instruments at their own rates and a 9-point speed schedule), cycled with a
+//! reset at the end.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[path = "../../frsmc-law/tests/common/mod.rs"]
 mod example;
+#[path = "../tests/common/recording.rs"]
+mod recording;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use frsmc_law_ffi::{frsmc_law_create, frsmc_law_destroy, frsmc_law_step, FrsmcLaw, FrsmcLawStatus};
+use frsmc_law_ffi::{frsmc_law_create, frsmc_law_destroy, frsmc_law_reset, frsmc_law_step, FrsmcLaw, FrsmcLawStatus};
 
-fn step(c: &mut Criterion) {
-    let bytes = example::example_bytes();
+fn create(bytes: &[u8]) -> *mut FrsmcLaw {
     let mut law: *mut FrsmcLaw = std::ptr::null_mut();
     // SAFETY: a live slice and a writable pointer.
     assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    law
+}
+
+fn step(c: &mut Criterion) {
+    let law = create(&example::example_bytes());
     let mut t = 0.0f64;
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
@@ -44,7 +57,48 @@ fn step(c: &mut Criterion) {
     });
     // SAFETY: made by frsmc_law_create, freed once.
     unsafe { frsmc_law_destroy(law) };
+
+    let cfg = recording::config("autopilot_kalman_scheduled.json");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let samples = recording::samples(&cfg, &bytes, 20.0);
+    let law = create(&bytes);
+    let mut k = 0;
+    c.bench_function("frsmc_law_step, two channels with the Kalman filter and the speed schedule", |b| {
+        b.iter(|| {
+            if k == samples.len() {
+                k = 0;
+                // SAFETY: a live controller.
+                unsafe { frsmc_law_reset(law) };
+            }
+            let s = &samples[k];
+            k += 1;
+            // SAFETY: a live controller and arrays of the lengths given.
+            let status = unsafe {
+                frsmc_law_step(
+                    law,
+                    s.t,
+                    s.measurements.as_ptr(),
+                    s.arrived.as_ptr(),
+                    s.measurements.len(),
+                    s.references.as_ptr(),
+                    s.references.len(),
+                    s.fins.as_ptr(),
+                    s.fins.len(),
+                    s.speed,
+                    u.as_mut_ptr(),
+                    2,
+                )
+            };
+            std::hint::black_box((status, u))
+        });
+    });
+    // SAFETY: made by frsmc_law_create, freed once.
+    unsafe { frsmc_law_destroy(law) };
 }
 
-criterion_group!(benches, step);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
+    targets = step
+}
 criterion_main!(benches);

@@ -19,96 +19,10 @@
 
 mod common;
 
-use std::path::Path;
 use std::process::Command;
 
-use frsmc_core::{simulate_system, RunContext, SystemChannel, SystemConfig};
+use common::recording::{config, recording};
 use frsmc_law::controller::Controller;
-
-fn config(name: &str) -> SystemConfig {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
-    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
-}
-
-/// The recording replay.c reads (its header says the layout), and the number of samples.
-fn recording(cfg: &SystemConfig, bytes: &[u8], t_final: f64) -> (Vec<u8>, usize) {
-    let mut cfg = cfg.clone();
-    cfg.solver.t_final = t_final;
-    cfg.record.every = 1;
-    let controller = Controller::<3>::read(bytes).unwrap();
-    let out = simulate_system(&cfg, &RunContext::default()).unwrap();
-    let tr = out.trajectory.unwrap();
-    let len = tr.len();
-    let sps = (controller.sample_time / cfg.solver.dt).round() as usize;
-    assert!(sps >= 1 && (sps as f64 * cfg.solver.dt - controller.sample_time).abs() < 1e-12);
-    let channels: Vec<(Vec<usize>, usize)> = cfg
-        .channels
-        .iter()
-        .map(|c| match c {
-            SystemChannel::Frsmc(f) => (f.states.clone(), f.input),
-            _ => unreachable!("the autopilot's channels are FRSMC"),
-        })
-        .collect();
-    let c = channels.len();
-    let specs = controller.channels();
-    // each channel's first row of the recorded readings
-    let mut first_row = Vec::new();
-    let mut row = 0;
-    for (j, spec) in specs.iter().enumerate() {
-        first_row.push(row);
-        if spec.estimator.is_some() {
-            assert_eq!(tr.measurement_counts[j], spec.quantities());
-            row += tr.measurement_counts[j];
-        }
-    }
-    // the REMUS 100's fin servos are its last three states, in the order of its commands
-    let fin_state = |input: usize| tr.n - frsmc_core::vehicle::remus100::COMMANDS + input;
-    let nm: usize = specs.iter().map(|s| s.quantities()).sum();
-    let mut v = vec![0.0, c as f64, nm as f64];
-    let mut samples = 0;
-    for i in (0..len).step_by(sps) {
-        samples += 1;
-        v.push(tr.t[i]);
-        let mut flags = Vec::new();
-        for (j, spec) in specs.iter().enumerate() {
-            if spec.estimator.is_some() {
-                for q in 0..spec.quantities() {
-                    let at = (first_row[j] + q) * len + i;
-                    v.push(tr.measurements[at]);
-                    flags.push(f64::from(u8::from(tr.measured[at])));
-                }
-            } else {
-                for &k in &channels[j].0 {
-                    v.push(tr.x[k * len + i]);
-                    flags.push(1.0);
-                }
-            }
-        }
-        v.extend(flags);
-        for j in 0..c {
-            v.push(tr.y_ref[j * len + i]);
-        }
-        for (_, input) in &channels {
-            // the fin over the period that ends at this sample (none before the first)
-            let mut sum = 0.0;
-            let mut n = 0u32;
-            for s in i.saturating_sub(sps)..i {
-                sum += tr.x[fin_state(*input) * len + s];
-                n += 1;
-            }
-
-            v.push(if n > 0 { sum / f64::from(n) } else { 0.0 });
-        }
-        let speed =
-            specs.iter().find_map(|s| s.law.schedule.as_ref()).map_or(0.0, |s| tr.x[s.state * len + i] + s.offset);
-        v.push(speed);
-        for j in 0..c {
-            v.push(tr.u[j * len + i]);
-        }
-    }
-    v[0] = samples as f64;
-    (v.iter().flat_map(|x| x.to_le_bytes()).collect(), samples)
-}
 
 fn replay(name: &str, t_final: f64) -> (std::process::Output, usize) {
     let cfg = config(name);
@@ -164,6 +78,16 @@ fn run_replay(bytes: &[u8], rec: &[u8], name: &str) -> std::process::Output {
     let out = Command::new(&exe).arg(dir.join("autopilot.frsmc")).arg(dir.join("run.rec")).output().unwrap();
     std::fs::remove_dir_all(&dir).ok();
     out
+}
+
+#[test]
+fn the_c_replay_of_the_filtered_scheduled_autopilot_is_bit_identical() {
+    // both at once: REMUS100_SENSORS, the Kalman filter and schedule="speed" (the budget's case)
+    let cfg = config("autopilot_kalman_scheduled.json");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let c = Controller::<3>::read(&bytes).unwrap();
+    assert!(c.channels().iter().all(|ch| ch.estimator.is_some() && ch.law.schedule.is_some()));
+    assert_bit_identical("autopilot_kalman_scheduled.json");
 }
 
 #[test]
