@@ -122,6 +122,8 @@ def test_a_channel_with_an_estimator_is_exported_with_its_instruments(
     for ch in info["channels"]:
         assert ch["estimator"] == "kalman"
         assert ch["measurements"] >= 2
+
+
 def test_an_existing_file_is_kept_without_force(
     autopilot: v.VehicleScenario, exported: Path
 ) -> None:

@@ -4,11 +4,12 @@
 digital FRSMC law: the surface, the discretised equivalent control, the gain law and the
 fuzzy tuner's tables, the boundary layer, the limits, the anti-windup, the sample time, the
 trim and the reference model; its estimator with its instruments' pattern of arrivals, and
-its speed schedule), in the versioned binary (format version 2) with a CRC-32 that the core writes
-and ``frsmc-law`` reads (``crates/frsmc-law/src/controller.rs`` documents the layout). The C
-runtime (``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs the simulator's
-own law, bit for bit. :func:`read_controller` reads a file back as that runtime does and
-refuses another version, a bad checksum or a truncated file, naming what is wrong.
+its speed schedule), in the versioned binary (format version 2) with a CRC-32 that the core
+writes and ``frsmc-law`` reads (``crates/frsmc-law/src/controller/mod.rs`` documents the
+layout). The C runtime (``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs
+the simulator's own law, bit for bit. :func:`read_controller` reads a file back as that
+runtime does and refuses another version, a bad checksum or a truncated file, naming what is
+wrong.
 """
 
 from __future__ import annotations
@@ -50,8 +51,9 @@ def export_controller(
     ------
     ConfigError
         A setting the file cannot carry (a continuous law, the classic surface, a baseline
-        channel, schedules on different speeds), named as the core names it (``channels[0].law.sampled``); or ``path``
-        exists (field ``out``) and ``force`` is not given.
+        channel, schedules on different speeds), named as the core names it
+        (``channels[0].law.sampled``); or ``path`` exists (field ``out``) and ``force`` is
+        not given.
     """
     out = Path(path)
     refuse_existing([out], force)
