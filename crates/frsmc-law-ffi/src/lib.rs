@@ -33,14 +33,15 @@
 //! (`..._TIME_BACKWARDS`) refuses the step: the law keeps its state and the caller keeps
 //! applying the commands of the last accepted step (written again into `commands`).
 //!
-//! **Elementary functions.** The law's `exp` is the platform's C library's (`f64::exp`), the
-//! one the simulator uses: the replay then equals the simulation bit for bit.
+//! **Elementary functions.** The law's `exp` and `ln` are the platform's C library's
+//! (`frsmc_law::Host`, `f64::exp`), the ones the simulator uses: the replay then equals the
+//! simulation bit for bit.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use frsmc_law::controller::{Controller, Inputs, LoadError, Runtime, StepError, MAX_CHANNELS};
 use frsmc_law::estimator::{Filter, MAX_INSTRUMENTS};
-use frsmc_law::Elementary;
+use frsmc_law::Host;
 
 /// States each channel of this build measures (the autopilot's blocks: (v, r, psi) and
 /// (q, theta, z)).
@@ -151,20 +152,6 @@ pub struct FrsmcLawChannelState {
     pub x_hat: [f64; FRSMC_LAW_STATES_PER_CHANNEL],
     /// Samples accepted since the creation or the last reset.
     pub samples: u64,
-}
-
-/// The platform's `exp` (see the module's documentation).
-struct Host;
-
-impl Elementary for Host {
-    #[inline]
-    fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-    #[inline]
-    fn ln(x: f64) -> f64 {
-        x.ln()
-    }
 }
 
 fn load_status(e: LoadError) -> FrsmcLawStatus {

@@ -33,6 +33,8 @@ pub mod tuner;
 
 pub use law::{DigitalLaw, FrsmcLaw, FrsmcState, Gain, Timing, Windup};
 pub use limits::{Limits, LimitsState, RateSteps, Span};
+#[cfg(feature = "std")]
+pub use math::Host;
 pub use math::{Elementary, Libm};
 pub use schedule::{Coefficients, Schedule, ScheduleError, MAX_SCHEDULE_POINTS};
 pub use signals::Signals;

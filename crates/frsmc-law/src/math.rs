@@ -31,3 +31,24 @@ impl Elementary for Libm {
         libm::log(x)
     }
 }
+
+#[cfg(feature = "std")]
+extern crate std;
+
+/// The platform's functions (`f64::exp`, `f64::ln`: glibc's on Linux), with the `std` feature:
+/// what the simulator and the C ABI use, and what the golden runs were recorded with.
+#[cfg(feature = "std")]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Host;
+
+#[cfg(feature = "std")]
+impl Elementary for Host {
+    #[inline]
+    fn exp(x: f64) -> f64 {
+        x.exp()
+    }
+    #[inline]
+    fn ln(x: f64) -> f64 {
+        x.ln()
+    }
+}

@@ -50,20 +50,8 @@ pub(crate) fn zoh<const NC: usize>(
 }
 
 /// The platform's elementary functions (glibc's `exp` here): what the golden runs were
-/// recorded with (see `frsmc_law::math`).
-#[derive(Debug, Clone, Copy)]
-pub struct StdMath;
-
-impl frsmc_law::Elementary for StdMath {
-    #[inline]
-    fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-    #[inline]
-    fn ln(x: f64) -> f64 {
-        x.ln()
-    }
-}
+/// recorded with; one home, `frsmc-law`'s `std` feature (`frsmc_law::math`).
+pub use frsmc_law::Host as StdMath;
 
 /// `frsmc-law`'s exact T-sample of the reaching law (`frsmc_law::reaching_target`), with the
 /// platform's `exp`.

@@ -1,7 +1,13 @@
 //! The replay's recording of a run (tests/replay.rs documents what it feeds), and the
 //! per-sample inputs it is made of (the bench steps them too).
 
-#![allow(dead_code, clippy::unwrap_used, clippy::cast_precision_loss, clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+#![allow(
+    dead_code,
+    clippy::unwrap_used,
+    clippy::cast_precision_loss,
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss
+)]
 
 use std::path::Path;
 
