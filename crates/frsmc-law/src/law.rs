@@ -82,6 +82,17 @@ pub struct FrsmcLaw<const NC: usize> {
     pub schedule: Option<Schedule<NC>>,
 }
 
+/// The parts of a law its timing does not change: the surface, the equivalent control's
+/// coefficients, the gain and the switching function.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawParts<const NC: usize> {
+    pub surface: Surface<NC>,
+    pub g_a_nominal: SVector<f64, NC>,
+    pub inv_gb: f64,
+    pub gain: Gain<NC>,
+    pub switching: SwitchFn,
+}
+
 /// The law's state during a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrsmcState {
@@ -98,6 +109,25 @@ pub struct FrsmcState {
 }
 
 impl<const NC: usize> FrsmcLaw<NC> {
+    /// The law of its parts, its timing, anti-windup and schedule: the one constructor (the
+    /// simulator's builder and the controller file's reader), which derives the anti-windup's
+    /// direction `-lambda / (g^T b)`.
+    #[must_use]
+    pub fn new(parts: LawParts<NC>, timing: Timing<NC>, windup: Windup, schedule: Option<Schedule<NC>>) -> Self {
+        let LawParts { surface, g_a_nominal, inv_gb, gain, switching } = parts;
+        FrsmcLaw {
+            windup_direction: -surface.lambda * inv_gb,
+            surface,
+            g_a_nominal,
+            inv_gb,
+            switching,
+            gain,
+            timing,
+            windup,
+            schedule,
+        }
+    }
+
     /// The law's state at the start of a run.
     #[must_use]
     pub fn start(&self) -> FrsmcState {

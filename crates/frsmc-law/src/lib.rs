@@ -31,7 +31,7 @@ pub mod surface;
 pub mod switching;
 pub mod tuner;
 
-pub use law::{DigitalLaw, FrsmcLaw, FrsmcState, Gain, Timing, Windup};
+pub use law::{DigitalLaw, FrsmcLaw, FrsmcState, Gain, LawParts, Timing, Windup};
 pub use limits::{Limits, LimitsState, RateSteps, Span};
 #[cfg(feature = "std")]
 pub use math::Host;

@@ -13,7 +13,6 @@ use nalgebra::{SMatrix, SVector};
 use crate::config::{AntiWindup, Discretization, LawConfig};
 use crate::error::{positive, Error, Result};
 use crate::model::digital::{zoh, ZOH_MAX_NORM};
-use crate::model::gain::{Gain, SwitchFn};
 use crate::model::schedule;
 use crate::model::surface::Surface;
 use crate::model::MAX_LAW_GAIN;
@@ -52,13 +51,7 @@ pub(crate) fn nominal<const NC: usize>(
 
 /// The parts of a law checked before the other stages (the order of the checks is the
 /// order of the messages a caller sees).
-pub(crate) struct LawParts<const NC: usize> {
-    pub surface: Surface<NC>,
-    pub g_a_nominal: SVector<f64, NC>,
-    pub inv_gb: f64,
-    pub gain: Gain<NC>,
-    pub switching: SwitchFn,
-}
+pub(crate) use frsmc_law::LawParts;
 
 /// Completes the law: its timing (the digital law's zero-order hold on `(A_o, b)` over T)
 /// and its anti-windup (`limited`: whether the channel has an actuator limit); a gain
@@ -148,15 +141,5 @@ pub(crate) fn try_new<const NC: usize>(
             Some(schedule::try_new(cfg, law.sample_time, n, &field)?)
         }
     };
-    Ok(FrsmcLaw {
-        schedule,
-        windup_direction: -surface.lambda * inv_gb,
-        surface,
-        g_a_nominal,
-        inv_gb,
-        switching,
-        gain,
-        timing,
-        windup,
-    })
+    Ok(FrsmcLaw::new(LawParts { surface, g_a_nominal, inv_gb, gain, switching }, timing, windup, schedule))
 }

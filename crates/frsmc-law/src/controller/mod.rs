@@ -19,7 +19,8 @@
 //! (u8 0 fixed + f64 k; 1 bound + NC x f64 alpha + f64 offset; 2 fuzzy + f64 k0, k_min,
 //! k_max, dead_zone + the tuner); the timing (u8 1 held, 2 digital + NC x f64
 //! `(Phi - I)^T g`, f64 `1 / (g^T Gamma)`, f64 T); the anti-windup (u8 0 none, 1
-//! conditional, 2 back-calculation + f64 gain; then f64 its direction `-lambda / g^T b`); the
+//! conditional, 2 back-calculation + f64 gain; its direction `-lambda / g^T b` is derived by
+//! `FrsmcLaw::new`, not carried); the
 //! limits (u8 flag + f64 max |u|; u8 flag + f64 max_rate x h, x h/2, x T); u8 the one-sample
 //! computational delay; the reference model (u8 flag + f64 value, initial, time, omega^3,
 //! (2 zeta + 1) omega^2, (2 zeta + 1) omega, max rate, max acceleration, dt; inf for no
@@ -52,7 +53,7 @@ use codec::{Load, Reader, Writer};
 pub use runtime::{Inputs, Runtime, StepError, Stepped};
 
 use crate::crc32::crc32;
-use crate::law::{DigitalLaw, FrsmcLaw, Gain, Timing, Windup};
+use crate::law::{DigitalLaw, FrsmcLaw, Gain, LawParts, Timing, Windup};
 use crate::limits::{Limits, RateSteps};
 use crate::reference_model::ReferenceModel;
 use crate::surface::Surface;
@@ -232,17 +233,18 @@ fn read_tuner(r: &mut Reader<'_>) -> Load<FuzzyTuner> {
 fn idle<const NC: usize>() -> ChannelSpec<NC> {
     let zero = SVector::<f64, NC>::zeros();
     ChannelSpec {
-        law: FrsmcLaw {
-            surface: Surface::new(zero, zero, 0.0, false),
-            g_a_nominal: zero,
-            inv_gb: 0.0,
-            switching: SwitchFn::Sign,
-            gain: Gain::Fixed(0.0),
-            timing: Timing::Held,
-            windup: Windup::None,
-            windup_direction: 0.0,
-            schedule: None,
-        },
+        law: FrsmcLaw::new(
+            LawParts {
+                surface: Surface::new(zero, zero, 0.0, false),
+                g_a_nominal: zero,
+                inv_gb: 0.0,
+                gain: Gain::Fixed(0.0),
+                switching: SwitchFn::Sign,
+            },
+            Timing::Held,
+            Windup::None,
+            None,
+        ),
         limits: Limits::default(),
         delay: false,
         input: 0,
@@ -351,7 +353,6 @@ impl<const NC: usize> Controller<NC> {
                     w.f64(gain);
                 }
             }
-            w.f64(l.windup_direction);
             w.opt(ch.limits.max_abs);
             w.u8(u8::from(ch.limits.rate.is_some()));
             let r = ch.limits.rate.unwrap_or(RateSteps { step: 0.0, half: 0.0, sample: 0.0 });
@@ -473,7 +474,6 @@ impl<const NC: usize> Controller<NC> {
                 2 => Windup::Back { gain: r.f64()? },
                 v => return Err(LoadError::Invalid { field: "anti_windup", value: u64::from(v) }),
             };
-            let windup_direction = r.f64()?;
             let max_abs = r.opt("max_abs")?;
             let has_rate = r.flag("max_rate")?;
             let rate = RateSteps { step: r.f64()?, half: r.f64()?, sample: r.f64()? };
@@ -500,17 +500,12 @@ impl<const NC: usize> Controller<NC> {
             }
             let estimator = blocks::read_estimator(&mut r)?;
             *ch = ChannelSpec {
-                law: FrsmcLaw {
-                    surface,
-                    g_a_nominal,
-                    inv_gb,
-                    switching,
-                    gain,
+                law: FrsmcLaw::new(
+                    LawParts { surface, g_a_nominal, inv_gb, gain, switching },
                     timing,
                     windup,
-                    windup_direction,
                     schedule,
-                },
+                ),
                 limits: Limits { max_abs, rate: has_rate.then_some(rate) },
                 delay,
                 input,

@@ -59,7 +59,8 @@ fn channel(input: u32, states: [u32; 3], windup: Windup, defuzzifier: Defuzzifie
                 t: 0.02,
             }),
             windup,
-            windup_direction: 0.035,
+            // -lambda / (g^T b), as FrsmcLaw::new derives it (the file does not carry it)
+            windup_direction: -0.3 * -0.42,
             schedule: None,
         },
         limits: Limits { max_abs: Some(0.26), rate: Some(RateSteps::new(2.5, 0.01, 0.02)) },
