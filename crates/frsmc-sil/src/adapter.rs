@@ -1,32 +1,20 @@
 //! The controller file's runtime as the controller process steps it: the one place that
-//! knows the law crate's controller API (version 1 of the file: the measured states
-//! themselves, every one needed at every step), so that the controller file's next version
-//! (the estimator's readings with their arrived flags, the schedule's speed) changes this
-//! file only.
+//! knows the law crate's controller API (version 2 of the file: the measurements with their
+//! arrived flags, the schedule's speed). The sample packet carries no fin position yet, so
+//! a channel with a filter (which predicts with the fin applied) is refused on the
+//! simulator's side (`attach`); the runtime ignores the fin on every other channel.
 //!
 //! Each channel runs in a runtime of its own (a one-channel controller of the file's
 //! channel), stepped by its own packets: the runtime's channels are independent, so this is
 //! the file's controller, and a lost packet of one channel leaves the others' steps alone.
 
-use frsmc_law::controller::{Controller, Runtime, StepError};
-use frsmc_law::Elementary;
+use frsmc_law::controller::{Controller, Inputs, Runtime, StepError};
+use frsmc_law::Host;
 
-use crate::packet::{Answer, Sample, Status};
+use crate::packet::{Answer, Sample, Status, MAX_VALUES};
 
 /// States per channel of the version 1 file (the vehicles' steering and diving blocks).
 pub const NC: usize = 3;
-
-/// The platform's elementary functions, the simulator's own (bit for bit).
-struct Host;
-
-impl Elementary for Host {
-    fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-    fn ln(x: f64) -> f64 {
-        x.ln()
-    }
-}
 
 /// A loaded controller, one runtime per channel.
 pub struct Adapter {
@@ -63,18 +51,27 @@ impl Adapter {
             a.status = Status::UnknownChannel as u32;
             return a;
         };
-        let values = &s.values[..s.n.min(s.values.len())];
-        let status = if s.arrived[..values.len()].iter().any(|a| !a) {
-            Status::NotArrived
-        } else {
-            let mut u = [0.0];
-            match rt.step::<Host>(s.t, values, &[s.reference], &mut u) {
-                Ok(()) => Status::Ok,
-                Err(StepError::Count { .. } | StepError::OutputCount { .. }) => Status::WrongCount,
-                Err(StepError::NonFinite { .. }) => Status::NonFinite,
-                Err(StepError::TimeBackwards) => Status::TimeBackwards,
-                Err(StepError::NonFiniteCommand { .. }) => Status::NonFiniteCommand,
-            }
+        let n = s.n.min(s.values.len());
+        let mut arrived = [0u8; MAX_VALUES];
+        for (flag, &a) in arrived.iter_mut().zip(&s.arrived[..n]) {
+            *flag = u8::from(a);
+        }
+        let inputs = Inputs {
+            t: s.t,
+            measurements: &s.values[..n],
+            arrived: &arrived[..n],
+            references: &[s.reference],
+            fins: &[0.0],
+            speed: s.speed,
+        };
+        let mut u = [0.0];
+        let status = match rt.step::<Host>(&inputs, &mut u) {
+            Ok(_) => Status::Ok,
+            Err(StepError::Count { .. } | StepError::OutputCount { .. }) => Status::WrongCount,
+            Err(StepError::NonFinite { .. }) => Status::NonFinite,
+            Err(StepError::Arrival { .. }) => Status::NotArrived,
+            Err(StepError::TimeBackwards) => Status::TimeBackwards,
+            Err(StepError::NonFiniteCommand { .. }) => Status::NonFiniteCommand,
         };
         let h = rt.held[0];
         a.status = status as u32;

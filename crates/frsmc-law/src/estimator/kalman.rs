@@ -65,22 +65,22 @@ pub struct KalmanParts<'a, const N: usize> {
 }
 
 /// The runtime Kalman filter of an `N`-state block.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kalman<const N: usize> {
-    phi: SMatrix<f64, N, N>,
-    gamma: SVector<f64, N>,
-    q: SMatrix<f64, N, N>,
-    c: [SVector<f64, N>; MAX_INSTRUMENTS],
-    var: [f64; MAX_INSTRUMENTS],
-    arrivals: Arrivals,
-    steady: bool,
-    gains: [SVector<f64, N>; MAX_GAINS],
-    p0: SMatrix<f64, N, N>,
-    x: SVector<f64, N>,
-    p: SMatrix<f64, N, N>,
-    phase: usize,
+    pub(crate) phi: SMatrix<f64, N, N>,
+    pub(crate) gamma: SVector<f64, N>,
+    pub(crate) q: SMatrix<f64, N, N>,
+    pub(crate) c: [SVector<f64, N>; MAX_INSTRUMENTS],
+    pub(crate) var: [f64; MAX_INSTRUMENTS],
+    pub(crate) arrivals: Arrivals,
+    pub(crate) steady: bool,
+    pub(crate) gains: [SVector<f64, N>; MAX_GAINS],
+    pub(crate) p0: SMatrix<f64, N, N>,
+    pub(crate) x: SVector<f64, N>,
+    pub(crate) p: SMatrix<f64, N, N>,
+    pub(crate) phase: usize,
     /// The disturbance state, when the filter has one.
-    dist: Option<Disturbance<N>>,
+    pub(crate) dist: Option<Disturbance<N>>,
 }
 
 /// What the design hands the runtime filter for its disturbance state `d` (the augmented
@@ -104,18 +104,18 @@ pub struct DisturbanceParts<'a, const N: usize> {
 }
 
 /// The runtime disturbance state: its parts, estimate and (time-varying) covariance.
-#[derive(Debug, Clone, PartialEq)]
-struct Disturbance<const N: usize> {
-    g: SVector<f64, N>,
-    c: [f64; MAX_INSTRUMENTS],
-    q_xd: SVector<f64, N>,
-    q_dd: f64,
-    gains: [f64; MAX_GAINS],
-    p0_xd: SVector<f64, N>,
-    p0_dd: f64,
-    d: f64,
-    p_xd: SVector<f64, N>,
-    p_dd: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Disturbance<const N: usize> {
+    pub(crate) g: SVector<f64, N>,
+    pub(crate) c: [f64; MAX_INSTRUMENTS],
+    pub(crate) q_xd: SVector<f64, N>,
+    pub(crate) q_dd: f64,
+    pub(crate) gains: [f64; MAX_GAINS],
+    pub(crate) p0_xd: SVector<f64, N>,
+    pub(crate) p0_dd: f64,
+    pub(crate) d: f64,
+    pub(crate) p_xd: SVector<f64, N>,
+    pub(crate) p_dd: f64,
 }
 
 impl<const N: usize> Kalman<N> {
