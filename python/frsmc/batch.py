@@ -401,7 +401,7 @@ def _execute(task: _Task) -> _ChunkOut:
                 continue
             for c, m in enumerate(channel_metrics(res, n_ch)):
                 for r, name in enumerate(names):
-                    values[c * len(names) + r, j] = m[name]
+                    values[c * len(names) + r, j] = m.get(name, np.nan)  # unselected: NaN
             outputs[j] = res
         mission = _mission_columns(outputs)
     else:

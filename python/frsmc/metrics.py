@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["Metric", "METRICS", "metric_units", "output_unit"]
+__all__ = ["Metric", "METRICS", "RunMetrics", "metric_units", "output_unit"]
 
 
 @dataclass(frozen=True)
@@ -161,3 +161,19 @@ def metric_units(scenario: Any) -> dict[str, str]:
     y = output_unit(scenario) or "[y]"
     u = str(scenario.input_unit) or "[u]"
     return {m.name: m.unit.replace("[y]", y).replace("[u]", u) for m in _ROWS}
+
+
+class RunMetrics(dict):  # type: ignore[type-arg]
+    """The metrics of one channel of a run, by name (a dict): the ones it accumulated.
+
+    A run given ``metrics=`` (a selection) accumulates only those; asking for another is a
+    :class:`KeyError` that names the setting, not a NaN.
+    """
+
+    def __missing__(self, key: str) -> float:
+        if key in METRICS:
+            raise KeyError(
+                f"{key!r}: not accumulated by this run: its metrics= selection leaves it out "
+                f"(it has {', '.join(self) or 'none'}); add {key!r} to metrics="
+            )
+        raise KeyError(key)

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._pickle import reduce_frozen
+from .metrics import RunMetrics
 from .scenario import Scenario
 
 if TYPE_CHECKING:
@@ -95,7 +96,7 @@ class SimulationResult:
             input=sc.input_name,
             states=tuple(sc.state_names or ()),
             output=sc.output_name,
-            metrics=dict(out["metrics"]),
+            metrics=RunMetrics(out["metrics"]),
             output_unit=output_unit(sc),
             **seen,
             **{k: arrays[k] for k in SIGNALS},
@@ -173,8 +174,8 @@ class SimulationResult:
             (``docs/guide/metrics.md``).
         """
         if not self._flat:
-            return {n: dict(c.metrics) for n, c in self.channels.items()}
-        return dict(self._metrics)
+            return {n: RunMetrics(c.metrics) for n, c in self.channels.items()}
+        return RunMetrics(self._metrics)
 
     @property
     def error(self) -> np.ndarray:

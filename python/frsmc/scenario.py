@@ -165,6 +165,13 @@ class Scenario(System):
         0.02,
         "Settling band as a fraction of the output's travel.",
     )
+    metrics: Sequence[str] | None = setting(
+        "metrics.select",
+        "simulation.metrics",
+        None,
+        "The metrics to accumulate, by name (``frsmc.metrics.METRICS``); None: every one. "
+        "The others cost nothing in the run and are absent from its result.",
+    )
     name: str = "scenario"
     state_names: tuple[str, ...] | None = None
     state_units: tuple[str, ...] | None = None
@@ -480,6 +487,7 @@ def _document_settings(cls: type) -> None:
         "optional_vector": "sequence of float, optional",
         "text": "str",
         "optional_text": "str, optional",
+        "optional_names": "sequence of str, optional",
     }
     lines = "".join(
         f"    {row.python} : {types[row.kind]}\n        {row.doc}\n" for row in settings_of(cls)
@@ -549,6 +557,14 @@ def _value(kind: str, value: Any, name: str, finite: bool = False) -> Any:
         return None if value is None else _coerce.array(value, name, ndim=1).tolist()
     if kind in ("text", "optional_text"):
         return value  # checked against its choices when the scenario was made
+    if kind == "optional_names":  # the names are checked by the core, which knows them
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+            raise ConfigError(
+                f"{name}: expected a sequence of names, got {show(value)}", field=name
+            )
+        return list(value)
     raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 

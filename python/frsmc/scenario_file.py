@@ -359,6 +359,10 @@ def _setting(kind: str, v: Any, path: str) -> Any:
         return tuple(_vector(v, path))
     if kind in ("text", "optional_text"):
         return _string(v, path)
+    if kind == "optional_names":
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise ConfigError(f"{path}: expected a list of names, got {show(v)}", field=path)
+        return tuple(v)
     raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 

@@ -57,6 +57,7 @@ _KINDS = {
     "Sequence[float] | None": "optional_vector",
     "str": "text",
     "str | None": "optional_text",
+    "Sequence[str] | None": "optional_names",
 }
 
 
@@ -75,7 +76,8 @@ class Row:
         The key path in a scenario file (``simulation.dt``).
     kind : str
         How a setting's value is coerced (``real``, ``optional_real``, ``count``,
-        ``natural``, ``flag``, ``optional_vector``); ``part`` for a structured member.
+        ``natural``, ``flag``, ``optional_vector``, ``optional_names``); ``part`` for a
+        structured member.
     default : object
         A setting's default (None for parts).
     doc : str

@@ -199,9 +199,11 @@ def channel_metrics(out: Mapping[str, Any], count: int) -> list[dict[str, float]
     -------
     list of dict
     """
+    from .metrics import RunMetrics
+
     if count == 1:
-        return [dict(out["metrics"])]
-    return [dict(m) for m in out["channel_metrics"]]
+        return [RunMetrics(out["metrics"])]
+    return [RunMetrics(m) for m in out["channel_metrics"]]
 
 
 def user_divergence(exc: DivergenceError, config: Mapping[str, Any]) -> DivergenceError:

@@ -36,7 +36,7 @@ pub use dynamics::Dynamics;
 pub use error::{Error, RecordFields, Result, Segment};
 pub use model::{check_gb, FuzzyTuner, LtiPlant, Model, RunPlan, GB_ULPS, MAX_ORDER};
 pub use sim::{
-    simulate, simulate_dynamics, simulate_system, simulate_with, Metrics, RunContext, RunOutput, Trajectory,
+    simulate, simulate_dynamics, simulate_system, simulate_with, MetricSet, Metrics, RunContext, RunOutput, Trajectory,
     CHANNEL_SIGNAL_NAMES, POLL_STEPS, SIGNAL_NAMES,
 };
 pub use vehicle::{CommandProfile, Remus100, VehicleConfig};

@@ -7,8 +7,8 @@
 use std::borrow::Cow;
 
 use frsmc_core::{
-    check_gb, FuzzyTuner, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig, TunerConfig,
-    CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
+    check_gb, FuzzyTuner, MetricSet, Metrics, Reference, RunContext, RunOutput, RunPlan, SimConfig, SystemConfig,
+    TunerConfig, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES,
 };
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyUntypedArrayMethods};
@@ -189,10 +189,13 @@ pub(crate) fn workers_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usi
     }
 }
 
-fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+/// The metrics the run accumulated (`selected`): the others are absent, not NaN.
+fn metrics_dict<'py>(py: Python<'py>, m: &Metrics, selected: MetricSet) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for (name, value) in Metrics::NAMES.iter().zip(m.values()) {
-        d.set_item(name, value)?;
+    for (i, (name, value)) in Metrics::NAMES.iter().zip(m.values()).enumerate() {
+        if selected.contains(i) {
+            d.set_item(name, value)?;
+        }
     }
     Ok(d)
 }
@@ -206,12 +209,12 @@ fn shape_error(e: impl std::fmt::Display) -> PyErr {
 /// with `channel_metrics` then listing every channel's metrics).
 fn output_dict<'py>(py: Python<'py>, out: RunOutput) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("metrics", metrics_dict(py, &out.metrics)?)?;
+    d.set_item("metrics", metrics_dict(py, &out.metrics, out.selected)?)?;
     d.set_item("steps", out.steps)?;
     if out.channel_metrics.len() > 1 {
         let all = PyList::empty(py);
         for m in &out.channel_metrics {
-            all.append(metrics_dict(py, m)?)?;
+            all.append(metrics_dict(py, m, out.selected)?)?;
         }
         d.set_item("channel_metrics", all)?;
     }
@@ -377,8 +380,9 @@ fn simulate_batch_metrics<'py>(
     for (j, r) in results.into_iter().enumerate() {
         match r {
             Ok(o) => {
+                // An unselected metric keeps its NaN: the batch drops its column.
                 for (c, m) in o.channel_metrics.iter().take(channels).enumerate() {
-                    for (r, v) in m.values().into_iter().enumerate() {
+                    for (r, v) in m.values().into_iter().enumerate().filter(|(r, _)| o.selected.contains(*r)) {
                         values[(c * names + r, j)] = v;
                     }
                 }

@@ -334,6 +334,18 @@ def _fly_field(field_: str | None, dt_given: bool) -> str | None:
     return _caller_field(field_)
 
 
+#: The metrics of each channel that :func:`fly` reports (``AutopilotRun.metrics``).
+_FLY_METRICS = (
+    "settling_time",
+    "overshoot",
+    "iae",
+    "max_abs_fin",
+    "fin_total_variation",
+    "saturation_time",
+    "final_value",
+)
+
+
 def fly(
     vehicle: VehicleModel,
     autopilot: BaselineAutopilot | None = None,
@@ -455,6 +467,8 @@ def fly(
             "divergence_bound": _NO_BOUND,
         },
         "record": {"every": every * per_sample, "last": True},
+        # What AutopilotRun reports: the run accumulates these only.
+        "metrics": {"select": list(_FLY_METRICS)},
     }
     if x0 is not None:
         arr = _coerce.array(x0, "x0", ndim=1)

@@ -31,7 +31,7 @@ from ..errors import ConfigError
 from ..law import BoundaryLayer, FuzzyGain, Gain, Switching, as_gain, as_switching
 from ..plant import LtiPlant, Plant
 from ..result import SIGNALS, ChannelResult, SimulationResult
-from ..scenario import Scenario, check_choices, put_setting
+from ..scenario import SETTINGS, Scenario, check_choices, put_setting
 from ..schema import law_setting, settings_of
 from ..signals import Reference
 from ..system import System, channel_metrics
@@ -50,6 +50,8 @@ __all__ = [
 _DEFAULT_NAMES = {"psi": "heading", "z": "depth", "theta": "pitch", "r": "yaw_rate"}
 # The held commands a VehicleScenario names, by the core's command role.
 _HELD = (("delta_r", "rudder"), ("delta_s", "stern_plane"), ("rpm", "propeller"))
+# The run's metric selection, the single loop's row (the one schema of the setting).
+_METRICS_ROW = next(row for row in SETTINGS if row.python == "metrics")
 
 
 def _inputs(vehicle: Any) -> dict[str, int]:
@@ -506,6 +508,8 @@ class VehicleScenario(System):
         A state's deviation from the trim beyond this stops the run as diverged.
     settling_band : float, default 0.02
         Settling band of every channel, as a fraction of its travel.
+    metrics : sequence of str, optional
+        The metrics every channel accumulates (``frsmc.metrics.METRICS``); None: every one.
     name : str, default "vehicle"
         Label.
     seed : int, default 0
@@ -529,6 +533,7 @@ class VehicleScenario(System):
     record_every: int = 1
     divergence_bound: float = 1e6
     settling_band: float = 0.02
+    metrics: Sequence[str] | None = None
     name: str = "vehicle"
     seed: int = 0
     guidance: Any = None  # a frsmc.guidance.Mission: its guidance makes the references
@@ -758,7 +763,7 @@ class VehicleScenario(System):
             from ..guidance import guided_config
 
             guided["guidance"] = guided_config(self)
-        return {
+        config = {
             **guided,
             "plant": _plant_config(self),
             "channels": channels,
@@ -776,6 +781,8 @@ class VehicleScenario(System):
             "metrics": {"settling_band": _is_finite("settling_band", self.settling_band)},
             "seed": _seed(self.seed),
         }
+        put_setting(config, _METRICS_ROW, self.metrics, "metrics")
+        return config
 
 
 def _grow(a: Any, *, extra: int, square: bool = False) -> list[Any]:

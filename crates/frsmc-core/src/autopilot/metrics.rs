@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::sim::metrics::{Accumulator, Metrics};
+use crate::sim::metrics::{Accumulator, MetricSet, Metrics};
 
 /// What a channel is: the state it controls, the command it drives, its set point and band.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,7 +72,7 @@ impl ChannelAccumulator {
     #[must_use]
     pub fn new(spec: ChannelSpec, h: f64, y0: f64) -> Self {
         // Without travel, the band is 2 % of one output unit (as for the linear runs).
-        ChannelAccumulator { spec, acc: Accumulator::new(h, spec.reference, y0, SETTLING_BAND, 0.0) }
+        ChannelAccumulator { spec, acc: Accumulator::new(h, spec.reference, y0, SETTLING_BAND, 0.0, MetricSet::ALL) }
     }
 
     /// The channel.

@@ -84,11 +84,13 @@ pub struct MetricsConfig {
     /// Settling band as a fraction of the output's travel `|y_d(t_final) - y(0)|` (as an
     /// absolute band when the travel is zero).
     pub settling_band: f64,
+    /// The metrics to accumulate, by name (`Metrics::NAMES`); every one when omitted.
+    pub select: Option<Vec<String>>,
 }
 
 impl Default for MetricsConfig {
     fn default() -> Self {
-        MetricsConfig { settling_band: 0.02 }
+        MetricsConfig { settling_band: 0.02, select: None }
     }
 }
 

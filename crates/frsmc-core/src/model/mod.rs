@@ -169,6 +169,8 @@ pub struct Model<'a, P, const N: usize, const M: usize, const NC: usize, const C
     /// Whether the last step is recorded whatever `every` (`record.last`).
     pub(crate) record_last: bool,
     pub(crate) band: f64,
+    /// The metrics the run accumulates (`metrics.select`).
+    pub(crate) metrics: crate::sim::metrics::MetricSet,
     pub(crate) trajectory: bool,
     /// The sensor noise's seed (channel j draws from `Rng::for_channel(seed, j)`).
     pub(crate) seed: u64,
@@ -217,6 +219,7 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
         if !(band.is_finite() && band > 0.0) {
             return Err(Error::invalid("metrics.settling_band", band, "must be a finite number > 0"));
         }
+        let metrics = crate::sim::metrics::MetricSet::from_names(run.metrics.select.as_deref())?;
         let every = run.record.every;
         let tail = run.record.last && steps % every != 0;
         let samples = if run.record.trajectory { steps / every + 1 + usize::from(tail) } else { 0 };
@@ -269,6 +272,7 @@ impl<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, con
             every: run.record.every,
             record_last: run.record.last,
             band,
+            metrics,
             trajectory: run.record.trajectory,
             seed: run.seed,
             guided: None,

@@ -15,7 +15,7 @@ pub mod recorder;
 mod stepper;
 
 pub use integrator::Stepping;
-pub use metrics::{Metrics, WARN_GAIN_AT_CLAMP, WARN_SATURATED, WARN_UNSETTLED};
+pub use metrics::{MetricSet, Metrics, WARN_GAIN_AT_CLAMP, WARN_SATURATED, WARN_UNSETTLED};
 pub use recorder::{Trajectory, CHANNEL_SIGNAL_NAMES, SIGNAL_NAMES};
 
 /// The interrupt hook is polled every this many steps (a fraction of a millisecond of run).
@@ -51,6 +51,9 @@ pub struct RunOutput {
     pub metrics: Metrics,
     /// The metrics of every channel, in order.
     pub channel_metrics: Vec<Metrics>,
+    /// The metrics the run accumulated (`metrics.select`): the others' values are not
+    /// metrics of the run.
+    pub selected: MetricSet,
     /// The time series, when `record.trajectory` is set.
     pub trajectory: Option<Trajectory>,
     /// Integration steps taken.

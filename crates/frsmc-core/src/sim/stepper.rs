@@ -131,7 +131,14 @@ fn run_as<
     let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
         let ch = &m.channels[j];
-        Accumulator::new(h, ch.reference.final_value(t_final), ch.output_at(&x), m.band, ch.output_offset(&x_op))
+        Accumulator::new(
+            h,
+            ch.reference.final_value(t_final),
+            ch.output_at(&x),
+            m.band,
+            ch.output_offset(&x_op),
+            m.metrics,
+        )
     });
     let mut s1 = [Signals::default(); C];
 
@@ -357,8 +364,11 @@ fn run_as<
     // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
     // run did not succeed either (settling_time alone is infinite by definition when unsettled).
     for (j, mj) in metrics.iter().enumerate() {
-        if let Some((name, value)) =
-            Metrics::NAMES.iter().zip(mj.values()).find(|(name, v)| **name != "settling_time" && !v.is_finite())
+        if let Some((_, (name, value))) = Metrics::NAMES
+            .iter()
+            .zip(mj.values())
+            .enumerate()
+            .find(|(i, (name, v))| m.metrics.contains(*i) && **name != "settling_time" && !v.is_finite())
         {
             let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
             return Err(Error::Diverged {
@@ -376,6 +386,7 @@ fn run_as<
     Ok(RunOutput {
         metrics: metrics.first().copied().unwrap_or_default(),
         channel_metrics: metrics,
+        selected: m.metrics,
         trajectory,
         steps: taken,
         guidance,
