@@ -13,6 +13,12 @@
 //! - `rk4 [steps]`, `rk4_lanes [steps]`: RK4 steps of 10 ms of one vehicle
 //!   (`vehicle::run::rk4_step`, held commands), or of four at a time
 //!   (`vehicle::lanes::rk4_step_lanes`, `steps / 4` calls): the per-vehicle step of the two.
+//! - `fly [runs]`, `fly_all [runs]`: the reference manoeuvre as `vehicles.fly` configures it
+//!   with `stepping = "reference"` (the baseline autopilot's two channels, forward Euler at
+//!   50 Hz, 200 s, every sample recorded) through `simulate_system`, `runs` times (1 by
+//!   default): `fly` with the seven metrics `fly` reports (`metrics.select`), `fly_all` with
+//!   every metric. The count of `runs = 5` less that of `runs = 0` is five runs' work (the
+//!   old runner's 347.7 M, benches/README.md).
 //!
 //! ```text
 //! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
@@ -102,8 +108,34 @@ fn main() {
                 println!("x {:.17e}", xl[2].0[0]);
             }
         }
+        "fly" | "fly_all" => {
+            let mut v = serde_json::json!({
+                "plant": {"type": "remus100", "vehicle": {"current_speed": 0.5, "current_direction": 170.0_f64.to_radians()}},
+                "channels": [
+                    {"kind": "baseline_heading", "setpoint": 50.0_f64.to_radians(), "sample_time": 0.02},
+                    {"kind": "baseline_depth", "setpoint": 30.0, "sample_time": 0.02},
+                ],
+                "profiles": [null, null, {"type": "constant", "value": 1525.0}],
+                "solver": {"dt": 0.02, "t_final": 200.0, "stepping": "reference", "divergence_bound": f64::MAX},
+                "record": {"every": 1, "last": true},
+            });
+            if mode == "fly" {
+                v["metrics"] = serde_json::json!({"select": [
+                    "settling_time", "overshoot", "iae", "max_abs_fin", "fin_total_variation", "saturation_time",
+                    "final_value",
+                ]});
+            }
+            let cfg: frsmc_core::SystemConfig = serde_json::from_value(v).unwrap();
+            let ctx = frsmc_core::RunContext::default();
+            let mut sum = 0.0;
+            for _ in 0..count.unwrap_or(1) {
+                let out = frsmc_core::simulate_system(black_box(&cfg), &ctx).unwrap();
+                sum += out.channel_metrics[1].final_value;
+            }
+            println!("final depth sum {sum:.17e}");
+        }
         other => {
-            eprintln!("unknown workload {other:?}: paper, remus100, remus100_lanes, rk4 or rk4_lanes");
+            eprintln!("unknown workload {other:?}: paper, remus100, remus100_lanes, rk4, rk4_lanes, fly or fly_all");
             std::process::exit(2);
         }
     }

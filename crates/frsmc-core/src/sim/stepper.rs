@@ -85,6 +85,8 @@ fn run_as<
     let h = m.h;
     let steps = m.plan.steps;
     let bound = m.bound;
+    // The bound as a finite limit: an infinite bound still refuses an infinite state.
+    let limit = bound.min(f64::MAX);
     let every = m.every;
     let t_final = grid_time(steps, h);
     let bytes = m.record_bytes();
@@ -323,9 +325,13 @@ fn run_as<
         }
         yd = yd_end;
 
-        // check: the state within bounds and inside the plant's domain.
-        let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
-        if bad.is_some() || !z.iter().all(|v| v.is_finite()) {
+        // check: the state within bounds and inside the plant's domain, after every step (a
+        // run that diverges says so at the step it does). One branch a step: `|v| <= limit`
+        // is false for NaN and for inf, and `0 z` is NaN exactly when some z is not finite;
+        // which value failed is looked for only then.
+        let within = x.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
+        if !(within && z.iter().fold(0.0, |p, v| p + v * 0.0) == 0.0) {
+            let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
             let bad_z = z.iter().position(|v| !v.is_finite());
             let reason = match (bad, bad_z) {
                 (Some(i), _) if x[i].is_finite() => {
