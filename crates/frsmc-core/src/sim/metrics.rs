@@ -288,7 +288,9 @@ impl Accumulator {
 
     /// Adds the grid point at time t: output y, reference yd, applied input u (in force from
     /// t on), the actual actuator position `fin` (absolute), sigma, whether a limit changed u.
-    #[inline]
+    // Always inlined: with its two monomorphised bodies, the inliner left it out of line in
+    // the fat-LTO build of the paper loop (a call and the arguments spilled at every step).
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn push(&mut self, t: f64, y: f64, yd: f64, u: f64, fin: f64, sigma: f64, limited: bool, last: bool) {
         // One predictable branch a step: the full set (the default) runs without a test per
@@ -419,6 +421,7 @@ impl Accumulator {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
