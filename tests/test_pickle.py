@@ -211,6 +211,25 @@ def _examples() -> list[Any]:
     out.append(vehicles.design_autopilot(manoeuvre=short, schedule=sched).channels[1].design)
     speed_f, _ = studies.autopilot_factories(short, design="at_speed")
     out += [speed_f, speed_f.plan]
+    # the manoeuvre's operating points in a current (the feasibility check's)
+    drift = vehicles.Remus100(current_speed=0.3, current_direction=1.0)
+    trim = drift.trim(rpm=1200.0)
+    checks = importlib.import_module("frsmc.vehicles.feasibility")  # the function shadows it
+    out.append(checks.current_conditions(drift, short, trim, trim.state))
+    # a SIL run's result (built from an in-process run: the process link is tested in test_sil)
+    from frsmc import sil
+
+    out.append(
+        sil.SilResult(
+            result=result,
+            in_process=result,
+            identical=True,
+            samples={"psi": 10},
+            lost={"psi": 1},
+            missed={"psi": 2},
+            held={"psi": np.array([3, 4])},
+        )
+    )
     return out
 
 

@@ -131,6 +131,10 @@ def file_setting(kind: str, v: Any, path: str) -> Any:
         return tuple(vector(v, path))
     if kind in ("text", "optional_text"):
         return string(v, path)
+    if kind == "optional_names":  # the names are checked by the core, which knows them
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise ConfigError(f"{path}: expected a list of names, got {show(v)}", field=path)
+        return tuple(v)
     raise AssertionError(kind)  # pragma: no cover - settings_of lists every kind
 
 

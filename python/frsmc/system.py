@@ -54,6 +54,8 @@ RUN_DOCS = {
     "max_record_bytes": "A run whose records would need more memory than this is refused "
     "before it starts.",
     "settling_band": "Settling band as a fraction of the output's travel.",
+    "metrics": "The metrics to accumulate, by name (``frsmc.metrics.METRICS``); None: every "
+    "one. The others cost nothing in the run and are absent from its result.",
 }
 
 
@@ -103,6 +105,9 @@ class System:
         its own stream from it): the same seed, the same noise, bit for bit.
     max_record_bytes : int, default 4 GiB
         A run whose records would need more memory than this is refused before it starts.
+    metrics : sequence of str, optional
+        The metrics every channel accumulates (``frsmc.metrics.METRICS``); None: every one.
+        The others cost nothing in the run and are absent from its result.
     sources : mapping of str to str
         Where each default came from (our choice and why).
     guidance : frsmc.guidance.Mission, optional
@@ -141,6 +146,9 @@ class System:
         "simulation.max_record_bytes",
         4 * 2**30,
         RUN_DOCS["max_record_bytes"],
+    )
+    metrics: Sequence[str] | None = setting(
+        "metrics.select", "simulation.metrics", None, RUN_DOCS["metrics"]
     )
     sources: Mapping[str, str] = field(default_factory=dict)
 
@@ -628,9 +636,11 @@ def channel_metrics(out: Mapping[str, Any], count: int) -> list[dict[str, float]
     -------
     list of dict
     """
+    from .metrics import RunMetrics
+
     if count == 1:
-        return [dict(out["metrics"])]
-    return [dict(m) for m in out["channel_metrics"]]
+        return [RunMetrics(out["metrics"])]
+    return [RunMetrics(m) for m in out["channel_metrics"]]
 
 
 def user_divergence(exc: DivergenceError, config: Mapping[str, Any]) -> DivergenceError:

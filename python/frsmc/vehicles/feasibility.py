@@ -498,7 +498,7 @@ def current_conditions(
     the speed over ground: a current along the course changes both the fin's lift (``~ u_r^2``)
     and what a pitch gives of descent (``~ u``), and both change as the vehicle turns
     (docs/vehicles.md, "Why the current-driven draws fail")."""
-    roles = _layout(vehicle.name)["state_roles"]
+    roles = plant_layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
     wet = type(vehicle)(
         **{

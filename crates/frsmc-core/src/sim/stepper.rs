@@ -85,6 +85,8 @@ fn run_as<
     let h = m.h;
     let steps = m.plan.steps;
     let bound = m.bound;
+    // The bound as a finite limit: an infinite bound still refuses an infinite state.
+    let limit = bound.min(f64::MAX);
     let every = m.every;
     let t_final = grid_time(steps, h);
     let bytes = m.record_bytes();
@@ -131,7 +133,14 @@ fn run_as<
     let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input));
     let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
         let ch = &m.channels[j];
-        Accumulator::new(h, ch.reference.final_value(t_final), ch.output_at(&x), m.band, ch.output_offset(&x_op))
+        Accumulator::new(
+            h,
+            ch.reference.final_value(t_final),
+            ch.output_at(&x),
+            m.band,
+            ch.output_offset(&x_op),
+            m.metrics,
+        )
     });
     let mut s1 = [Signals::default(); C];
 
@@ -316,9 +325,13 @@ fn run_as<
         }
         yd = yd_end;
 
-        // check: the state within bounds and inside the plant's domain.
-        let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
-        if bad.is_some() || !z.iter().all(|v| v.is_finite()) {
+        // check: the state within bounds and inside the plant's domain, after every step (a
+        // run that diverges says so at the step it does). One branch a step: `|v| <= limit`
+        // is false for NaN and for inf, and `0 z` is NaN exactly when some z is not finite;
+        // which value failed is looked for only then.
+        let within = x.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
+        if !(within && z.iter().fold(0.0, |p, v| p + v * 0.0) == 0.0) {
+            let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
             let bad_z = z.iter().position(|v| !v.is_finite());
             let reason = match (bad, bad_z) {
                 (Some(i), _) if x[i].is_finite() => {
@@ -357,8 +370,11 @@ fn run_as<
     // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
     // run did not succeed either (settling_time alone is infinite by definition when unsettled).
     for (j, mj) in metrics.iter().enumerate() {
-        if let Some((name, value)) =
-            Metrics::NAMES.iter().zip(mj.values()).find(|(name, v)| **name != "settling_time" && !v.is_finite())
+        if let Some((_, (name, value))) = Metrics::NAMES
+            .iter()
+            .zip(mj.values())
+            .enumerate()
+            .find(|(i, (name, v))| m.metrics.contains(*i) && **name != "settling_time" && !v.is_finite())
         {
             let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
             return Err(Error::Diverged {
@@ -376,6 +392,7 @@ fn run_as<
     Ok(RunOutput {
         metrics: metrics.first().copied().unwrap_or_default(),
         channel_metrics: metrics,
+        selected: m.metrics,
         trajectory,
         steps: taken,
         guidance,
