@@ -152,9 +152,8 @@ fn a_held_law_is_refused_naming_its_discretization() {
             f.law.discretization = frsmc_core::config::Discretization::Held;
         }
     }
-    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
-    let link = SharedLink::new(Box::new(InProcess::new(&bytes).unwrap()), Degradation::default()).unwrap();
-    let e = simulate_linked(&cfg, &RunContext::default(), &link).unwrap_err();
+    // (the export refuses it first, for every use of the controller file, SIL's included)
+    let e = frsmc_core::export::export_controller(&cfg).unwrap_err();
     let Error::Invalid { field, value, .. } = &e else { panic!("{e}") };
     assert_eq!((field.as_str(), value.as_str()), ("channels[0].law.discretization", "held"), "{e}");
 }

@@ -497,7 +497,25 @@ def current_conditions(
     descent with the surge over ground ``u = u_r + u_c``, and the propeller's advance speed is
     the speed over ground: a current along the course changes both the fin's lift (``~ u_r^2``)
     and what a pitch gives of descent (``~ u``), and both change as the vehicle turns
-    (docs/vehicles.md, "Why the current-driven draws fail")."""
+    (docs/vehicles.md, "Why the current-driven draws fail").
+
+    Parameters
+    ----------
+    vehicle : VehicleModel
+        The vehicle (its parameters; the current is the manoeuvre's).
+    manoeuvre : Manoeuvre
+        The manoeuvre: its current, its rpm and its set-point heading.
+    trim : Trim
+        The still-water trim the design was made at (the trims in the current are at its
+        depth).
+    x0 : numpy.ndarray
+        The run's initial state (its heading is the start's).
+
+    Returns
+    -------
+    Current
+        The operating points at each heading that has a trim, and which has none.
+    """
     roles = plant_layout(vehicle.name)["state_roles"]
     psi, z = roles["heading"], roles["depth"]
     wet = type(vehicle)(

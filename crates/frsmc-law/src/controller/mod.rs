@@ -34,8 +34,8 @@
 //! each (bit i: instrument i); Kalman: NC x NC f64 Phi row by row, NC x f64 Gamma, NC x NC Q_d,
 //! m x NC measurement rows, m x f64 variances, NC x NC P0, u8 steady + (steady) u32 arrivals
 //! and one NC x f64 gain each, in order of sample and instrument, then u8 a disturbance state
-//! + (flag) NC x f64 g_d, m x f64 c_d, NC x f64 Q_xd, f64 Q_dd, NC x f64 P0_xd, f64 P0_dd,
-//! (steady) one f64 d gain per arrival; complementary: Phi, Gamma,
+//! flag and, when set, NC x f64 g_d, m x f64 c_d, NC x f64 Q_xd, f64 Q_dd, NC x f64 P0_xd,
+//! f64 P0_dd and (steady) one f64 d gain per arrival; complementary: Phi, Gamma,
 //! m x (u32 state, f64 blending factor)). A tuner: for G, DG and DK each u32 n, 2 x f64 universe, n x 3 x f64 triangles;
 //! then u8 rules row by row (n_G x n_DG), u8 defuzzifier (0 centre average, 1 centroid), f64
 //! sigma scale, dsigma scale, dk scale.
