@@ -21,7 +21,7 @@ from typing import Any
 from .._json import json_value
 from ..errors import ConfigError
 from ..simulate import run as run_system
-from ..vehicles.autopilot import BaselineAutopilot
+from ..vehicles.autopilot import FLY_METRICS, BaselineAutopilot
 from ..vehicles.baseline import baseline_scenario
 from ..vehicles.design_autopilot import REFERENCE_MANOEUVRE, Manoeuvre, design_autopilot
 from ..vehicles.model import STATE_NAMES, Remus100
@@ -40,16 +40,8 @@ __all__ = [
     "compare_autopilots",
 ]
 
-#: The per-channel metrics of a comparison, in order.
-METRIC_NAMES: tuple[str, ...] = (
-    "settling_time",
-    "overshoot",
-    "iae",
-    "max_abs_fin",
-    "fin_total_variation",
-    "saturation_time",
-    "final_value",
-)
+#: The per-channel metrics of a comparison, in order: those :func:`frsmc.vehicles.fly` reports.
+METRIC_NAMES: tuple[str, ...] = FLY_METRICS
 #: The core metric (``frsmc.metrics.METRICS``) each comparison metric is: all the same name
 #: but ``iae``, which is the error against the set point (``iae_final``).
 CORE_METRIC: dict[str, str] = {name: name for name in METRIC_NAMES} | {"iae": "iae_final"}

@@ -335,7 +335,7 @@ def _fly_field(field_: str | None, dt_given: bool) -> str | None:
 
 
 #: The metrics of each channel that :func:`fly` reports (``AutopilotRun.metrics``).
-_FLY_METRICS = (
+FLY_METRICS: tuple[str, ...] = (
     "settling_time",
     "overshoot",
     "iae",
@@ -468,7 +468,7 @@ def fly(
         },
         "record": {"every": every * per_sample, "last": True},
         # What AutopilotRun reports: the run accumulates these only.
-        "metrics": {"select": list(_FLY_METRICS)},
+        "metrics": {"select": list(FLY_METRICS)},
     }
     if x0 is not None:
         arr = _coerce.array(x0, "x0", ndim=1)

@@ -275,18 +275,7 @@ mod tests {
     use super::*;
     use crate::rng::Rng;
 
-    /// The REMUS 100 steering block (v, r, psi) with a DVL, gyro and compass at three rates.
-    fn steering() -> (SMatrix<f64, 3, 3>, SVector<f64, 3>, Vec<Measurement<3>>) {
-        let a = SMatrix::<f64, 3, 3>::new(-2.4532e-5, -1.2582, 0.0, 0.0, -1.0, 0.0, 0.0, 0.99984, 0.0);
-        let b = SVector::<f64, 3>::new(-0.3834, 2.3876, 0.0);
-        let e = |j: usize| SVector::<f64, 3>::from_fn(|i, _| f64::from(u8::from(i == j)));
-        let meas = vec![
-            Measurement { c: e(2), var: 0.5f64.to_radians().powi(2), period: 0.05 },
-            Measurement { c: e(1), var: 0.1f64.to_radians().powi(2), period: 0.02 },
-            Measurement { c: e(0), var: 0.01f64.powi(2), period: 0.2 },
-        ];
-        (a, b, meas)
-    }
+    use crate::estimator::kalman::tests::steering;
 
     #[test]
     fn the_partitioned_runtime_steps_as_the_augmented_filter() {

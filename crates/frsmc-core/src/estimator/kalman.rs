@@ -419,12 +419,12 @@ impl<const N: usize> Kalman<N> {
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::rng::Rng;
 
     /// The REMUS 100 steering block at 1525 rpm (v, r, psi) with a DVL, gyro and compass.
-    fn steering() -> (SMatrix<f64, 3, 3>, SVector<f64, 3>, Vec<Measurement<3>>) {
+    pub(crate) fn steering() -> (SMatrix<f64, 3, 3>, SVector<f64, 3>, Vec<Measurement<3>>) {
         let a = SMatrix::<f64, 3, 3>::new(-2.4532e-5, -1.2582, 0.0, 0.0, -1.0, 0.0, 0.0, 0.99984, 0.0);
         let b = SVector::<f64, 3>::new(-0.3834, 2.3876, 0.0);
         let e = |j: usize| SVector::<f64, 3>::from_fn(|i, _| f64::from(u8::from(i == j)));
