@@ -180,3 +180,56 @@ def test_moved_names_warn_and_forward() -> None:
         import frsmc.paper  # the supported spelling says nothing
 
         assert frsmc.paper.paper_steering is not None
+
+
+def _private_uses(source: str) -> list[str]:
+    """``from X import _name`` and ``module._name`` of another frsmc module in ``source``.
+
+    The package's private modules (``_coerce``, ``_toml``, the native ``_frsmc``, ...) are
+    shared by design and named as modules, so importing one is not a private use; a name with
+    a leading underscore taken from any module is.
+    """
+    private_modules = {p.stem for p in PACKAGE.rglob("_*.py")} | {"_frsmc"}
+    tree = ast.parse(source)
+    modules: set[str] = set()
+    uses = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level == 0 and not (node.module or "").startswith("frsmc"):
+                continue
+            for alias in node.names:
+                name = alias.name
+                if name.startswith("_") and not name.startswith("__"):
+                    if name not in private_modules:
+                        uses.append(f"from {'.' * node.level}{node.module or ''} import {name}")
+                elif name not in private_modules:
+                    modules.add(alias.asname or name)
+        elif isinstance(node, ast.Import):
+            modules |= {
+                (a.asname or a.name).split(".")[0] for a in node.names if a.name.startswith("frsmc")
+            }
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Name)
+            and node.value.id in modules
+            and node.attr.startswith("_")
+            and not node.attr.startswith("__")
+        ):
+            uses.append(f"{node.value.id}.{node.attr}")
+    return uses
+
+
+def test_the_walk_finds_a_private_use() -> None:
+    source = "from ..batch import _range\nfrom . import _coerce, system\nsystem._helper()\n"
+    assert _private_uses(source) == ["from ..batch import _range", "system._helper"]
+    assert _private_uses("from . import _coerce\n_coerce.real(1, 'x')\n") == []
+
+
+def test_no_module_uses_another_modules_private_names() -> None:
+    found = {
+        str(p.relative_to(PACKAGE)): uses
+        for p in sorted(PACKAGE.rglob("*.py"))
+        if (uses := _private_uses(p.read_text(encoding="utf-8")))
+    }
+    assert found == {}, "give these names a public spelling (docs/architecture.md)"

@@ -32,6 +32,7 @@ __all__ = [
     "transfer_function_parts",
     "is_state_space",
     "is_transfer_function",
+    "interval",
 ]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
@@ -101,6 +102,43 @@ def positive(value: Any, field: str) -> float:
     if not v > 0.0:
         raise ConfigError(f"{field}: must be > 0, got {value!r}", field=field)
     return v
+
+
+def interval(value: Any, field: str) -> tuple[float, float]:
+    """``value`` as a finite range ``(lo, hi)`` with ``lo <= hi`` and a finite width (the range
+    a uniform draw is made from: :func:`frsmc.monte_carlo`'s ``ranges`` and the vehicle
+    uncertainties).
+
+    Parameters
+    ----------
+    value : object
+        Two numbers.
+    field : str
+        The name of the field, for the message.
+
+    Returns
+    -------
+    tuple of float
+
+    Raises
+    ------
+    ConfigError
+        Not two numbers, not finite, ``lo > hi``, or ``hi - lo`` overflows a float.
+    """
+    try:
+        lo, hi = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"{field}: expected a range (lo, hi) of two numbers, got {value!r}", field=field
+        ) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        raise ConfigError(f"{field}: expected finite lo <= hi, got ({lo!r}, {hi!r})", field=field)
+    if not math.isfinite(hi - lo):
+        # A uniform draw needs its width as a float (NumPy raises OverflowError otherwise).
+        raise ConfigError(
+            f"{field}: the width hi - lo overflows a float, got ({lo!r}, {hi!r})", field=field
+        )
+    return lo, hi
 
 
 def flag(value: Any, field: str, *, error: type[ConfigError] = ConfigError) -> bool:

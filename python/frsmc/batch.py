@@ -31,6 +31,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from . import _frsmc
+from ._coerce import interval
 from ._pickle import reduce_frozen
 from .errors import ConfigError, DivergenceError
 from .executors import as_executor, slots
@@ -853,23 +854,6 @@ def simulate_batch(
 # ------------------------------------------------------------------------- monte_carlo
 
 
-def _range(value: Any, name: str) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ConfigError(
-            f"{name}: expected a range (lo, hi) of two numbers, got {value!r}", field=name
-        ) from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-        raise ConfigError(f"{name}: expected finite lo <= hi, got ({lo!r}, {hi!r})", field=name)
-    if not math.isfinite(hi - lo):
-        # A uniform draw needs its width as a float (NumPy raises OverflowError otherwise).
-        raise ConfigError(
-            f"{name}: the width hi - lo overflows a float, got ({lo!r}, {hi!r})", field=name
-        )
-    return lo, hi
-
-
 def _keywords(factory: Callable[..., Any]) -> set[str] | None:
     """Keyword parameters of ``factory`` (None when it cannot be inspected or takes
     ``**kwargs``: then any name may be right)."""
@@ -977,7 +961,7 @@ def monte_carlo(
             f"ranges: expected a mapping of parameter names to (lo, hi), got {ranges!r}",
             field="ranges",
         )
-    spec = {str(k): _range(v, f"ranges.{k}") for k, v in (ranges or {}).items()}
+    spec = {str(k): interval(v, f"ranges.{k}") for k, v in (ranges or {}).items()}
     accepted = _keywords(factory)
     label = _label(factory)
     if accepted is not None:

@@ -10,7 +10,6 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -118,14 +117,6 @@ def trim_in_current(
     return vehicle.trim(rpm=rpm, heading=heading, depth=depth)
 
 
-def _range(name: str, value: Any) -> tuple[float, float]:
-    # The one range check of frsmc.monte_carlo's ranges (imported here: batch imports the
-    # vehicles package).
-    from ..batch import _range as check
-
-    return check(value, name)
-
-
 @dataclass(frozen=True)
 class VehicleUncertainty:
     """Uniform ranges of what a robustness study varies, with the defaults of a REMUS 100
@@ -182,7 +173,7 @@ class VehicleUncertainty:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            lo, hi = _range(f.name, getattr(self, f.name))
+            lo, hi = _coerce.interval(getattr(self, f.name), f.name)
             if f.name in _RELATIVE and lo <= -1.0:
                 raise ConfigError(
                     f"{f.name}: a relative error must stay above -1 (the quantity keeps its "
