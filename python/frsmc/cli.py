@@ -18,6 +18,10 @@ Subcommands:
     Software-in-the-loop: the scenario's autopilot in a controller process over UDP
     (:mod:`frsmc.sil`); prints the missed samples per channel and whether the run equals the
     in-process one.
+``frsmc replay CONTROLLER RUN_DIR``
+    Step a controller file on a run's records (``frsmc run ... --out RUN_DIR``) and print per
+    channel whether its commands equal the recorded ones bit for bit (:func:`frsmc.sil.replay`);
+    exit status 1 when they differ.
 ``frsmc sweep [FILE.toml | --scenario FILE.toml|steering|diving] [--range KEY=LO:HI ...] ...``
     Monte Carlo robustness sweep of any scenario file (:mod:`frsmc.sweep`), in process, on
     ``--dask-local N`` processes or a Dask cluster at ``--scheduler tcp://HOST:8786``.
@@ -264,6 +268,24 @@ def _cmd_sil(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from . import sil
+
+    out = sil.replay(args.controller, args.run)
+    print(f"replay of {args.run} through {args.controller} (T = {out.sample_time:g} s)")
+    for name, c in out.channels.items():
+        if c.identical:
+            print(f"  {name}: {c.samples} samples, every command bit-identical")
+        else:
+            print(
+                f"  {name}: {c.samples} samples, differs from sample {c.first_difference} "
+                f"(t = {c.first_difference * out.sample_time:g} s), "
+                f"largest difference {c.max_difference:.3g}"
+            )
+    print(f"equals the recorded commands: {'yes, bit for bit' if out.identical else 'no'}")
+    return 0 if out.identical else 1
+
+
 # ---------------------------------------------------------------- parser
 
 
@@ -395,6 +417,18 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "target/release/frsmc-sil-controller)",
     )
     p.set_defaults(func=_cmd_sil)
+
+    p = sub.add_parser(
+        "replay",
+        help="step a controller file on a recorded run and compare its commands, bit for bit",
+        description="Step CONTROLLER (a controller file) on the records of RUN_DIR (written by "
+        "`frsmc run SCENARIO.toml --out RUN_DIR` with record_every = 1) and print, per channel, "
+        "the samples and whether the commands equal the recorded ones bit for bit (else the "
+        "first differing sample and the largest difference); exit 1 when they differ.",
+    )
+    p.add_argument("controller", metavar="CONTROLLER", help="a controller file (frsmc export)")
+    p.add_argument("run", metavar="RUN_DIR", help="a run folder (frsmc run --out)")
+    p.set_defaults(func=_cmd_replay)
 
     if _sweep_available():
         if command == "sweep":

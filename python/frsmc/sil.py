@@ -4,7 +4,9 @@ loopback interface.
 
 :func:`run` exports the scenario's controller file, spawns the controller process, runs the
 scenario with every sample's command taken from it (the core's one stepper; latency and loss
-simulated on the simulator's side) and runs it in process too, to compare. Run as
+simulated on the simulator's side) and runs it in process too, to compare. :func:`replay`
+steps a controller file on the records of a run (``frsmc run ... --out DIR``, or its
+result) and compares its commands with the recorded ones, bit for bit. Run as
 ``python -m frsmc.sil --controller FILE --parent ADDR`` this module *is* a controller
 process (the default one): the loop of ``frsmc-sil-controller`` (``crates/frsmc-sil``).
 """
@@ -14,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,7 +26,7 @@ from .errors import ConfigError, DivergenceError
 from .schema import user_error
 from .system import System, as_system, user_divergence
 
-__all__ = ["SilResult", "run", "default_controller"]
+__all__ = ["SilResult", "run", "default_controller", "ChannelReplay", "ReplayResult", "replay"]
 
 
 def default_controller() -> list[str]:
@@ -149,6 +152,173 @@ def run(
         lost=per_channel("lost"),
         missed=per_channel("missed"),
         held={n: np.asarray(v, dtype=np.int64) for n, v in zip(names, raw["held"], strict=True)},
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class ChannelReplay:
+    """How one channel's recorded commands compare with the controller file's.
+
+    Attributes
+    ----------
+    samples : int
+        Samples stepped.
+    identical : bool
+        Every command equals the recorded one, bit for bit.
+    first_difference : int or None
+        The first sample (its number, from 0) whose command differs, if any.
+    max_difference : float
+        The largest |replayed - recorded| command (0.0 when identical).
+    """
+
+    samples: int
+    identical: bool
+    first_difference: int | None
+    max_difference: float
+
+
+@dataclasses.dataclass(frozen=True)
+class ReplayResult:
+    """A replay of a recorded run through a controller file.
+
+    Attributes
+    ----------
+    channels : dict of str to ChannelReplay
+        Per channel, by name.
+    sample_time : float
+        The controller's sample time T (s).
+    """
+
+    channels: dict[str, ChannelReplay]
+    sample_time: float
+
+    @property
+    def identical(self) -> bool:
+        """Whether every channel's commands equal the recorded ones, bit for bit."""
+        return all(c.identical for c in self.channels.values())
+
+
+def _recording(run: Any) -> tuple[System, dict[str, Any], str]:
+    """The scenario, the recorded arrays and the name of the record's decimation field, of a
+    run folder or a run's result."""
+    from .scenario_file import load_scenario
+
+    if isinstance(run, (str, Path)):
+        folder = Path(run)
+        for name in ("timeseries.npz", "scenario.toml"):
+            if not (folder / name).is_file():
+                raise ConfigError(
+                    f"run: {folder} has no {name} (the folder `frsmc run SCENARIO --out DIR` "
+                    "writes)",
+                    field="run",
+                )
+        scenario = as_system(load_scenario(folder / "scenario.toml"), "run")
+        with np.load(folder / "timeseries.npz") as npz:
+            arrays = {k: npz[k] for k in npz.files}
+        return scenario, arrays, "simulation.record_every"
+    scenario = getattr(run, "scenario", None)
+    if not isinstance(scenario, System) or not hasattr(run, "channels"):
+        raise ConfigError(
+            f"run: must be a run folder or a vehicle run's result, got {type(run).__name__}",
+            field="run",
+        )
+    arrays = {"t": run.t, "x": run.x, "u": run.u}
+    for name, ch in run.channels.items():
+        arrays[f"{name}.y_ref"] = ch.y_ref
+        arrays[f"{name}.u"] = ch.u
+        if ch.measurements is not None:
+            arrays[f"{name}.measurements"] = ch.measurements
+            arrays[f"{name}.measured"] = ch.measured
+    return scenario, arrays, "record_every"
+
+
+def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
+    """Steps a controller file on the records of a run and compares its commands with the
+    simulator's, bit for bit.
+
+    The controller file's runtime (``frsmc-law``, the code the C ABI and the SIL controller
+    step) reads, at each sample, what the run recorded at that integration step: the
+    channel's measured states, or its instruments' readings with their arrived flags; its
+    reference; the fin its servo applied over the period (the mean of the servo's recorded
+    positions at the period's steps); the speed, for a schedule (docs/deploy.md, "Replay of
+    a run").
+
+    Parameters
+    ----------
+    controller : str, Path or bytes
+        A controller file (``frsmc export``, ``export_controller``), or its bytes.
+    run : str, Path or VehicleResult
+        A run folder (``frsmc run SCENARIO --out DIR``: its ``timeseries.npz`` and
+        ``scenario.toml``), or a vehicle run's result.
+
+    Returns
+    -------
+    ReplayResult
+
+    Raises
+    ------
+    ConfigError
+        A controller file that does not load (its reason), a run recorded with
+        ``record_every != 1`` (``simulation.record_every`` of the run's scenario file), a
+        channel with an estimator whose readings the run did not record
+        (``NAME.measurements``), records that do not fit the controller (their name), a
+        sample the controller refuses (its time and reason).
+    """
+    data = controller if isinstance(controller, bytes) else Path(controller).read_bytes()
+    scenario, arrays, every_field = _recording(run)
+    every = int(scenario.record_every)
+    if every != 1:
+        raise ConfigError(
+            f"{every_field}: the replay needs every integration step recorded "
+            f"(record_every = 1), got {every}",
+            field=every_field,
+        )
+    summary = _frsmc.read_controller(data)
+    t = np.ascontiguousarray(arrays["t"], dtype=np.float64)
+    dt = float(scenario.dt)
+    if len(t) > 1 and abs((t[1] - t[0]) - dt) > 1e-9 * dt:
+        raise ConfigError(
+            f"{every_field}: the run's records are {t[1] - t[0]} s apart, not its dt = {dt} s",
+            field=every_field,
+        )
+    steps = round(summary["sample_time"] / dt)
+    names = list(scenario.channel_names)
+    channels = []
+    for name in names:
+        m = arrays.get(f"{name}.measurements")
+        a = arrays.get(f"{name}.measured")
+        channels.append(
+            (
+                np.ascontiguousarray(arrays[f"{name}.y_ref"], dtype=np.float64),
+                np.ascontiguousarray(arrays[f"{name}.u"], dtype=np.float64),
+                None if m is None else np.ascontiguousarray(m, dtype=np.float64),
+                None if a is None else np.ascontiguousarray(a, dtype=np.bool_),
+            )
+        )
+    x = np.ascontiguousarray(arrays["x"], dtype=np.float64)
+    trim = np.ascontiguousarray(scenario.trim.state, dtype=np.float64)
+    try:
+        raw = _frsmc.replay_controller(
+            data, t, x, trim, int(np.shape(arrays["u"])[0]), int(steps), channels
+        )
+    except ConfigError as exc:
+        # the native replay names a channel by its index; the caller knows it by name
+        message, field = str(exc), getattr(exc, "field", None) or "controller"
+        for j, name in enumerate(names):
+            message = message.replace(f"channels[{j}]", name)
+            field = field.replace(f"channels[{j}]", name)
+        raise ConfigError(message, field=field) from exc
+    return ReplayResult(
+        channels={
+            name: ChannelReplay(
+                samples=int(r["samples"]),
+                identical=bool(r["identical"]),
+                first_difference=r["first_difference"],
+                max_difference=float(r["max_difference"]),
+            )
+            for name, r in zip(names, raw, strict=True)
+        },
+        sample_time=float(summary["sample_time"]),
     )
 
 

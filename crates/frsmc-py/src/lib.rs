@@ -20,6 +20,7 @@ mod errors;
 mod estimator;
 mod guidance;
 mod interrupt;
+mod replay;
 mod sil;
 mod vehicle;
 
@@ -631,6 +632,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estimator::register(m)?;
     guidance::register(m)?;
     sil::register(m)?;
+    replay::register(m)?;
     m.add("MAX_ORDER", frsmc_core::MAX_ORDER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

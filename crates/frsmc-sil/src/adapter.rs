@@ -1,24 +1,38 @@
 //! The controller file's runtime as the controller process steps it: the one place that
 //! knows the law crate's controller API (version 2 of the file: the measurements with their
-//! arrived flags, the schedule's speed). The sample packet carries no fin position yet, so
-//! a channel with a filter (which predicts with the fin applied) is refused on the
-//! simulator's side (`attach`); the runtime ignores the fin on every other channel.
+//! arrived flags, the fin applied over the period, the schedule's speed). The same runtime
+//! the C ABI steps (`frsmc_law::controller::Runtime`): a channel's estimator, its schedule
+//! and its law, as the simulator runs them.
 //!
 //! Each channel runs in a runtime of its own (a one-channel controller of the file's
 //! channel), stepped by its own packets: the runtime's channels are independent, so this is
 //! the file's controller, and a lost packet of one channel leaves the others' steps alone.
+//!
+//! **Lost samples.** A channel reading its states cannot step without them: it skips a
+//! sample whose packet was lost (its integral does not advance). A channel with an estimator
+//! runs on its clock, as it would on the vehicle: when a sample's sequence number shows that
+//! samples it has not stepped came before it (lost, or refused), it first steps each of them
+//! with no reading arrived (the filter predicts, with this packet's fin, reference and
+//! speed; the law samples the prediction; those commands go nowhere), at most
+//! [`MAX_CATCH_UP`] of them. Without it the filter's arrival pattern (which instruments are
+//! due at which sample, and the steady gains that go with them) would stay out of step with
+//! the instruments after a loss, and the runtime would refuse their readings.
 
 use frsmc_law::controller::{Controller, Inputs, Runtime, StepError};
 use frsmc_law::Host;
 
 use crate::packet::{Answer, Sample, Status, MAX_VALUES};
 
-/// States per channel of the version 1 file (the vehicles' steering and diving blocks).
+/// States per channel of the controller file (the vehicles' steering and diving blocks).
 pub const NC: usize = 3;
+
+/// Most samples a channel with an estimator steps without readings before a sample.
+pub const MAX_CATCH_UP: u64 = 1000;
 
 /// A loaded controller, one runtime per channel.
 pub struct Adapter {
     runtimes: Vec<Runtime<NC>>,
+    sample_time: f64,
 }
 
 impl Adapter {
@@ -34,7 +48,7 @@ impl Adapter {
             .map(|ch| Controller::new(c.sample_time, std::slice::from_ref(ch)).map(Runtime::new))
             .collect::<Option<Vec<_>>>()
             .ok_or("the controller file has no channel")?;
-        Ok(Adapter { runtimes })
+        Ok(Adapter { runtimes, sample_time: c.sample_time })
     }
 
     /// The controller's channels.
@@ -52,6 +66,24 @@ impl Adapter {
             return a;
         };
         let n = s.n.min(s.values.len());
+        if rt.controller.channels[0].estimator.is_some() {
+            let missed = s.seq.saturating_sub(rt.samples).min(MAX_CATCH_UP);
+            let none = [0u8; MAX_VALUES];
+            for m in s.seq - missed..s.seq {
+                #[allow(clippy::cast_precision_loss)] // the simulator's own `seq * T`
+                let t = m as f64 * self.sample_time;
+                let inputs = Inputs {
+                    t,
+                    measurements: &s.values[..n],
+                    arrived: &none[..n],
+                    references: &[s.reference],
+                    fins: &[s.fin],
+                    speed: s.speed,
+                };
+                // a refused catch-up step changes nothing; the sample itself says why
+                rt.step::<Host>(&inputs, &mut [0.0]).ok();
+            }
+        }
         let mut arrived = [0u8; MAX_VALUES];
         for (flag, &a) in arrived.iter_mut().zip(&s.arrived[..n]) {
             *flag = u8::from(a);
@@ -61,7 +93,7 @@ impl Adapter {
             measurements: &s.values[..n],
             arrived: &arrived[..n],
             references: &[s.reference],
-            fins: &[0.0],
+            fins: &[s.fin],
             speed: s.speed,
         };
         let mut u = [0.0];

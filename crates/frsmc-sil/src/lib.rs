@@ -10,10 +10,13 @@
 //! - [`link`]: the simulator's side, the core's `Link` over UDP to a spawned controller, and
 //!   the in-process controller behind the same trait.
 //! - [`run`]: a SIL run of a configuration, and its comparison with the in-process run.
+//! - [`replay`]: a recorded run's samples stepped through a controller file, its commands
+//!   compared with the recorded ones.
 
 pub mod adapter;
 pub mod link;
 pub mod packet;
+pub mod replay;
 pub mod run;
 pub mod serve;
 

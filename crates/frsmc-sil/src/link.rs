@@ -47,9 +47,12 @@ fn sample_of(s: &LinkSample<'_>) -> Result<Sample, String> {
     let mut values = [0.0; MAX_VALUES];
     values[..n].copy_from_slice(s.measurements);
     let channel = u8::try_from(s.channel).map_err(|_| format!("channel {} beyond a packet's 255", s.channel))?;
+    if s.arrived.len() != n {
+        return Err(format!("{n} measurements with {} arrived flags", s.arrived.len()));
+    }
     let mut arrived = [false; MAX_VALUES];
-    arrived[..n].fill(true);
-    Ok(Sample { channel, seq: s.seq, t: s.t, reference: s.reference, speed: s.speed, n, values, arrived })
+    arrived[..n].copy_from_slice(s.arrived);
+    Ok(Sample { channel, seq: s.seq, t: s.t, reference: s.reference, speed: s.speed, fin: s.fin, n, values, arrived })
 }
 
 impl Link for InProcess {
@@ -111,6 +114,12 @@ impl UdpLink {
         loop {
             match link.sock.recv_from(&mut link.buf) {
                 Ok((len, from)) => {
+                    if let Some(v) = packet::foreign_hello(&link.buf[..len]) {
+                        return Err(format!(
+                            "the controller speaks SIL packet layout version {v}; this simulator speaks {}",
+                            packet::VERSION
+                        ));
+                    }
                     if let Ok(Packet::Hello { .. }) = packet::read(&link.buf[..len]) {
                         link.sock.connect(from).map_err(|e| format!("connect to the controller at {from}: {e}"))?;
                         return Ok(link);
@@ -150,6 +159,7 @@ impl Link for UdpLink {
             s.t,
             s.reference,
             s.speed,
+            s.fin,
             s.measurements,
             &sample.arrived[..sample.n],
         );

@@ -83,6 +83,13 @@ pub fn serve(opts: &ServeOptions) -> Result<(Ended, u64), String> {
                     return Ok((Ended::ExitAfter, answered));
                 }
             }
+            // a sample of another layout: refused, naming its version (packet.rs)
+            Err(packet::BadPacket::Version(_)) => {
+                if let Some(a) = packet::version_refusal(&buf[..len]) {
+                    let n = packet::write_answer(&mut out, &a);
+                    sock.send(&out[..n]).map_err(|e| format!("send: {e}"))?;
+                }
+            }
             // not for a controller, or not a packet: ignored (the simulator times out)
             Ok(_) | Err(_) => {}
         }

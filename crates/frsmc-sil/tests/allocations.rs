@@ -17,8 +17,8 @@ use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-fn allocations(t_final: f64) -> usize {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data/autopilot.json");
+fn allocations(name: &str, t_final: f64) -> usize {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data").join(name);
     let mut cfg: SystemConfig = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
     cfg.solver.t_final = t_final;
     let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
@@ -39,8 +39,11 @@ fn allocations(t_final: f64) -> usize {
 
 #[test]
 fn a_sil_run_allocates_nothing_a_sample() {
-    let short = allocations(2.0);
-    let long = allocations(20.0);
-    // 101 against 1001 samples of two channels, with losses and a latency
-    assert_eq!(short, long, "{short} allocations in 2 s, {long} in 20 s");
+    // 101 against 1001 samples of two channels, with losses and a latency; reading the
+    // states, and filtering the instruments on a schedule
+    for name in ["autopilot.json", "autopilot_kalman_scheduled.json"] {
+        let short = allocations(name, 2.0);
+        let long = allocations(name, 20.0);
+        assert_eq!(short, long, "{name}: {short} allocations in 2 s, {long} in 20 s");
+    }
 }

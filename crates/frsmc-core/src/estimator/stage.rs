@@ -61,6 +61,9 @@ pub struct EstimatorStage<const NC: usize> {
     /// recorder last took them ([`Self::take_readings`]).
     readings: Vec<f64>,
     fresh: Vec<bool>,
+    /// Whether each instrument delivered at the last sample (what a SIL sample sends with the
+    /// readings: the controller's runtime reads exactly these).
+    arrived: Vec<bool>,
     /// The latest reading of each measured state, held between its instrument's samples
     /// (what a reference generator reading an instrument sees).
     reading: SVector<f64, NC>,
@@ -245,6 +248,7 @@ impl<const NC: usize> EstimatorStage<NC> {
         Ok(Some(EstimatorStage {
             readings: vec![0.0; m],
             fresh: vec![false; m],
+            arrived: vec![false; m],
             instruments,
             filter,
             run,
@@ -261,6 +265,7 @@ impl<const NC: usize> EstimatorStage<NC> {
         }
         self.reading = *x0;
         self.fresh.fill(false);
+        self.arrived.fill(false);
         self.run.reset(x0);
     }
 
@@ -275,6 +280,7 @@ impl<const NC: usize> EstimatorStage<NC> {
     #[inline]
     pub fn sample(&mut self, xs: &SVector<f64, NC>) -> &SVector<f64, NC> {
         self.run.begin();
+        self.arrived.fill(false);
         for (i, ins) in self.instruments.iter().enumerate() {
             if !self.run.due(i) {
                 continue;
@@ -284,12 +290,30 @@ impl<const NC: usize> EstimatorStage<NC> {
                 continue;
             }
             self.reading[ins.state] = y;
-            if let (Some(r), Some(f)) = (self.readings.get_mut(i), self.fresh.get_mut(i)) {
-                (*r, *f) = (y, true);
+            if let (Some(r), Some(f), Some(a)) =
+                (self.readings.get_mut(i), self.fresh.get_mut(i), self.arrived.get_mut(i))
+            {
+                (*r, *f, *a) = (y, true, true);
             }
             self.run.update(i, y);
         }
         self.run.finish()
+    }
+
+    /// The fin over the period that ends at the coming sample (the mean of the fins applied
+    /// since the last one; read it before [`Self::sample`], which starts a new period).
+    #[inline]
+    #[must_use]
+    pub fn fin_over_period(&self) -> f64 {
+        self.run.fin_over_period()
+    }
+
+    /// The last sample's readings, as a controller's runtime steps them: each instrument's
+    /// latest delivered reading and whether it arrived at that sample.
+    #[inline]
+    #[must_use]
+    pub fn sample_readings(&self) -> (&[f64], &[bool]) {
+        (&self.readings, &self.arrived)
     }
 
     /// The runtime estimator as built, before any sample (what a controller file carries).

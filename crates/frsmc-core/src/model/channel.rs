@@ -359,7 +359,16 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                         None => xs,
                     };
                     let speed = law.schedule.as_ref().map_or(0.0, |s| x[s.state] + s.offset);
-                    link.sample(ls, &seen, yd.0, speed);
+                    // read before the estimator opens the next period
+                    let fin = Estimator::fin_over_period(&st.estimator);
+                    // The simulator's instruments draw the readings (its own filter's estimate
+                    // is what the run records as x_hat); the controller filters the same
+                    // readings with the same fin.
+                    self.estimator.update(&mut st.estimator, &seen);
+                    match Estimator::sample_readings(&st.estimator) {
+                        Some((readings, arrived)) => link.sample(ls, readings, arrived, yd.0, fin, speed),
+                        None => link.sample(ls, seen.as_slice(), &[true; NC], yd.0, fin, speed),
+                    }
                 }
                 law.grid(ls, &self.limits, &st.limits, &xs, yd)
             }

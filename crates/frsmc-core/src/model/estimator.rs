@@ -90,6 +90,26 @@ impl<const NC: usize> Estimator<NC> {
         }
     }
 
+    /// The fin over the period that ends at the coming sample (read before [`Self::update`]);
+    /// 0 without instruments.
+    #[inline(always)]
+    pub(crate) fn fin_over_period(st: &EstimatorState<NC>) -> f64 {
+        match st {
+            EstimatorState::Direct => 0.0,
+            EstimatorState::Instruments(s) => s.fin_over_period(),
+        }
+    }
+
+    /// The last sample's readings and which arrived at it, when it has instruments (what a SIL
+    /// sample carries).
+    #[inline(always)]
+    pub(crate) fn sample_readings(st: &EstimatorState<NC>) -> Option<(&[f64], &[bool])> {
+        match st {
+            EstimatorState::Direct => None,
+            EstimatorState::Instruments(s) => Some(s.sample_readings()),
+        }
+    }
+
     /// The fin applied at an integration step (the prediction's input).
     #[inline(always)]
     pub(crate) fn applied(st: &mut EstimatorState<NC>, fin: f64) {

@@ -1,8 +1,10 @@
 //! Software-in-the-loop's law kind (issue 23): an FRSMC channel whose sample comes from a
 //! [`Link`] to a controller that runs the law elsewhere (in this process, or in another one
 //! over UDP: the crate `frsmc-sil`), not from the law evaluated here. The stepper knows no
-//! link: the channel's grid point (`model/channel.rs`) hands the sample's measured states, its
-//! reference and the speed to the link and applies the answer as the law's held signals, so
+//! link: the channel's grid point (`model/channel.rs`) hands the sample's measurements (its
+//! measured states, or its instruments' readings with their arrived flags and the fin over the
+//! period for a channel with an estimator), its reference and the speed to the link and
+//! applies the answer as the law's held signals, so
 //! the grid point's and the RK4 stages' arithmetic is the in-process law's own, and a
 //! lossless lock-step run equals the in-process one bit for bit.
 //!
@@ -29,10 +31,17 @@ pub struct LinkSample<'a> {
     pub seq: u64,
     /// The sample's time, `seq * T` (s).
     pub t: f64,
-    /// The measured states, as deviations from the trim (the law's coordinates).
+    /// The measured states, or with an estimator its instruments' latest readings, as
+    /// deviations from the trim (the law's coordinates).
     pub measurements: &'a [f64],
+    /// Per measurement: whether it arrived at this sample (always, for measured states).
+    pub arrived: &'a [bool],
     /// The reference y_d (a deviation too).
     pub reference: f64,
+    /// The fin the servo applied over the period that ends at this sample (the mean of its
+    /// positions at the period's integration steps; 0 at the first sample and without an
+    /// estimator, which ignores it).
+    pub fin: f64,
     /// The scheduling speed (0 without a schedule).
     pub speed: f64,
 }
@@ -176,7 +185,8 @@ impl SharedLink {
 
     /// Channel j's sample: the answer to apply (a fresh one, or the last one held), or None
     /// when the link failed (its error kept for [`SharedLink::error`]).
-    fn sample(&self, j: usize, measurements: &[f64], reference: f64, speed: f64) -> Option<LinkAnswer> {
+    fn sample(&self, j: usize, inputs: SampleInputs<'_>) -> Option<LinkAnswer> {
+        let SampleInputs { measurements, arrived, reference, fin, speed } = inputs;
         let mut guard = self.0.lock().ok()?;
         let d = &mut *guard;
         if d.error.is_some() || j >= d.periods.len() {
@@ -191,7 +201,7 @@ impl SharedLink {
         } else {
             #[allow(clippy::cast_precision_loss)]
             let t = seq as f64 * d.periods[j];
-            let s = LinkSample { channel: j, seq, t, measurements, reference, speed };
+            let s = LinkSample { channel: j, seq, t, measurements, arrived, reference, fin, speed };
             match d.link.exchange(&s) {
                 Ok(a) => Some(a),
                 Err(e) => {
@@ -220,6 +230,16 @@ impl SharedLink {
     }
 }
 
+/// What a channel gives the link at a sample ([`LinkSample`]'s fields but the numbering).
+#[derive(Clone, Copy)]
+struct SampleInputs<'a> {
+    measurements: &'a [f64],
+    arrived: &'a [bool],
+    reference: f64,
+    fin: f64,
+    speed: f64,
+}
+
 /// An FRSMC law whose samples come from a link: the law itself is kept for the grid point's
 /// output and sigma and the RK4 stages' held command.
 #[derive(Debug, Clone)]
@@ -233,8 +253,17 @@ impl<const NC: usize> LinkedLaw<NC> {
     /// The sample: the link's answer becomes the law's held signals and its integral; a failed
     /// link holds a non-finite command, which stops the run at this grid point (the caller
     /// reports the link's error in its place).
-    pub(crate) fn sample(&self, st: &mut FrsmcState, xe: &nalgebra::SVector<f64, NC>, yd: f64, speed: f64) {
-        match self.link.sample(self.channel, xe.as_slice(), yd, speed) {
+    pub(crate) fn sample(
+        &self,
+        st: &mut FrsmcState,
+        measurements: &[f64],
+        arrived: &[bool],
+        yd: f64,
+        fin: f64,
+        speed: f64,
+    ) {
+        let inputs = SampleInputs { measurements, arrived, reference: yd, fin, speed };
+        match self.link.sample(self.channel, inputs) {
             Some(a) => {
                 st.held = Some(a.signals);
                 st.integral.z = a.z;
@@ -245,15 +274,15 @@ impl<const NC: usize> LinkedLaw<NC> {
     }
 }
 
-/// Puts the FRSMC channels of a built model on the link: each must be a digital law reading
-/// its states themselves (what the controller's runtime runs as the simulator does). `steps`: the run's integration
-/// steps (bounds each channel's samples).
+/// Puts the FRSMC channels of a built model on the link: each must be a digital law (what the
+/// controller's runtime runs as the simulator does), reading its states or filtering its
+/// instruments. `steps`: the run's integration steps (bounds each channel's samples).
 pub(crate) fn attach<const NC: usize>(
     channels: &mut [crate::model::Channel<'_, NC>],
     link: &SharedLink,
     steps: usize,
 ) -> Result<()> {
-    use crate::model::{Estimator, Law};
+    use crate::model::Law;
     for (j, ch) in channels.iter_mut().enumerate() {
         let law = match &ch.law {
             Law::Frsmc(l) if l.digital() => *l,
@@ -282,13 +311,6 @@ pub(crate) fn attach<const NC: usize>(
                 ))
             }
         };
-        if !matches!(ch.estimator, Estimator::Direct) {
-            return Err(Error::invalid(
-                format!("channels[{j}].law.estimator"),
-                "an estimator",
-                "is not linked yet: the controller file (version 1) reads the states themselves",
-            ));
-        }
         link.register(j, ch.sampling.period, steps / ch.sampling.steps.max(1) + 1)?;
         ch.law = Law::Linked(LinkedLaw { law, channel: j, link: link.clone() });
     }

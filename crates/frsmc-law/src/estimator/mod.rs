@@ -196,11 +196,24 @@ impl<const N: usize> Estimator<N> {
         self.fin_steps += 1;
     }
 
+    /// The fin over the period so far: the mean of the fins [`Estimator::applied`] since the
+    /// last [`Estimator::begin`] (0 before any), what the next prediction reads. (A SIL
+    /// simulator sends it to a controller that runs this estimator elsewhere.)
+    #[inline]
+    #[must_use]
+    pub fn fin_over_period(&self) -> f64 {
+        if self.fin_steps > 0 {
+            self.fin_sum / f64::from(self.fin_steps)
+        } else {
+            0.0
+        }
+    }
+
     /// Opens a sample: predicts over the last period (not at the first sample).
     #[inline]
     pub fn begin(&mut self) {
         if self.k > 0 {
-            let fin = if self.fin_steps > 0 { self.fin_sum / f64::from(self.fin_steps) } else { 0.0 };
+            let fin = self.fin_over_period();
             match &mut self.filter {
                 Filter::Raw(_) => {}
                 Filter::Kalman(f) => f.predict(fin),
