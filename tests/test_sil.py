@@ -1,7 +1,9 @@
 """Software-in-the-loop (issue 23, item 5): ``frsmc.sil.run`` and ``frsmc sil`` with the
 default controller process (``python -m frsmc.sil``) on the reference manoeuvre of
-``design_autopilot()``. Lossless and in lock-step the run equals the in-process one bit for
-bit (checked here on the arrays, independently of the run's own ``identical``); a 10 % loss
+``design_autopilot()``, and of the autopilot on the REMUS 100's sensors with the Kalman
+filter (seed 7), plain and scheduled on the speed. Lossless and in lock-step the run equals
+the in-process one bit for bit (checked here on the arrays, independently of the run's own
+``identical``); a 10 % loss
 reports the losses it drew and holds the fins at each; a controller that dies mid-run is an
 error naming the sample. The Rust side (packets, the in-process link, timeouts, latency, the
 whole 200 s over UDP) is ``crates/frsmc-sil/tests/sil.rs``."""
@@ -37,6 +39,30 @@ def test_lossless_sil_equals_the_in_process_run_bit_for_bit(autopilot: v.Vehicle
     a, b = out.result, out.in_process
     for field in ("t", "x", "u"):
         assert _bits(getattr(a, field)) == _bits(getattr(b, field)), field
+
+
+@pytest.mark.parametrize("schedule", [None, "speed"])
+def test_lossless_sil_of_the_kalman_autopilot_equals_the_in_process_run(
+    schedule: str | None,
+) -> None:
+    kalman = v.design_autopilot(
+        sensors=v.REMUS100_SENSORS, estimator="kalman", seed=7, schedule=schedule
+    ).with_overrides({"t_final": 10.0})
+    out = sil.run(kalman)
+    assert out.identical
+    assert out.missed == {"heading": 0, "depth": 0}
+    a, b = out.result, out.in_process
+    for field in ("t", "x", "u"):
+        assert _bits(getattr(a, field)) == _bits(getattr(b, field)), field
+    for name in ("heading", "depth"):
+        # the channels filter their instruments: the readings went over the link
+        assert a.channels[name].measurements is not None
+        assert _bits(a.channels[name].x_hat) == _bits(b.channels[name].x_hat)
+    # a loss degrades it, and the report counts the losses it drew, no more
+    lossy = sil.run(kalman, loss=0.1, seed=2)
+    assert not lossy.identical
+    assert lossy.missed == lossy.lost
+    assert all(len(lossy.held[n]) == lossy.lost[n] > 0 for n in lossy.held)
 
 
 def test_a_ten_percent_loss_reports_the_losses_it_drew(autopilot: v.VehicleScenario) -> None:

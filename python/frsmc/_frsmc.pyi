@@ -21,6 +21,7 @@ __all__ = [
     "read_controller",
     "sil_run",
     "sil_serve",
+    "replay_controller",
     "metric_names",
     "signal_names",
     "channel_signal_names",
@@ -136,6 +137,24 @@ def sil_run(
 
 def sil_serve(args: list[str]) -> str:
     """The SIL controller process's loop; why it ended."""
+
+def replay_controller(
+    controller: bytes,
+    t: NDArray[np.float64],
+    x: NDArray[np.float64],
+    x_trim: NDArray[np.float64],
+    n_commands: int,
+    steps_per_sample: int,
+    channels: list[
+        tuple[
+            NDArray[np.float64],
+            NDArray[np.float64],
+            NDArray[np.float64] | None,
+            NDArray[np.bool_] | None,
+        ]
+    ],
+) -> list[dict[str, Any]]:
+    """A controller file stepped on a run's records; per channel how its commands compare."""
 
 def metric_names() -> list[str]:
     """Metric names, in the core's order."""

@@ -30,7 +30,8 @@ Subcommands:
 existing one only with ``--force`` and never write through a link (``frsmc._files``).
 
 Exit status: 0 on success (also when some claims of ``reproduce`` fail: they are reported),
-2 on a bad input or an unwritable output, 3 when a run diverges, 130 on Ctrl-C.
+1 when ``replay``'s commands differ from the recorded ones, 2 on a bad input or an
+unwritable output, 3 when a run diverges, 130 on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -455,7 +456,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 success, 2 bad input or unwritable output, 3 divergence.
+        Exit status: 0 success, 1 a replay that differs, 2 bad input or unwritable output,
+        3 divergence.
     """
     import matplotlib
 

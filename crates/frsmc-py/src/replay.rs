@@ -2,7 +2,7 @@
 //! crate's runtime): the records in, per channel the samples and how the commands compare
 //! out. `frsmc.sil.replay` reads the run's files and names the channels.
 
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
