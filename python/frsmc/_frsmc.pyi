@@ -142,7 +142,6 @@ def replay_controller(
     controller: bytes,
     t: NDArray[np.float64],
     x: NDArray[np.float64],
-    x_trim: NDArray[np.float64],
     n_commands: int,
     steps_per_sample: int,
     channels: list[

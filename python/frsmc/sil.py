@@ -198,24 +198,26 @@ class ReplayResult:
         return all(c.identical for c in self.channels.values())
 
 
-def _recording(run: Any) -> tuple[System, dict[str, Any], str]:
-    """The scenario, the recorded arrays and the name of the record's decimation field, of a
-    run folder or a run's result."""
-    from .scenario_file import load_scenario
+def _recording(run: Any) -> tuple[dict[str, Any], list[str], int, str]:
+    """The recorded arrays, the channels' names in order, the run's integration steps and the
+    name of the record's decimation field, of a run folder or a run's result."""
+    import json
 
     if isinstance(run, (str, Path)):
         folder = Path(run)
-        for name in ("timeseries.npz", "scenario.toml"):
+        for name in ("timeseries.npz", "metrics.json"):
             if not (folder / name).is_file():
                 raise ConfigError(
-                    f"run: {folder} has no {name} (the folder `frsmc run SCENARIO --out DIR` "
-                    "writes)",
+                    f"run: {folder} has no {name} (a vehicle run's folder, as `frsmc run "
+                    "SCENARIO --out DIR` or VehicleScenario.write_run writes it)",
                     field="run",
                 )
-        scenario = as_system(load_scenario(folder / "scenario.toml"), "run")
+        report = json.loads((folder / "metrics.json").read_text())
         with np.load(folder / "timeseries.npz") as npz:
             arrays = {k: npz[k] for k in npz.files}
-        return scenario, arrays, "simulation.record_every"
+        if not isinstance(report.get("channels"), dict) or "x" not in arrays:
+            raise ConfigError(f"run: {folder} is not a vehicle run's folder", field="run")
+        return arrays, list(report["channels"]), int(report["steps"]), "record_every"
     scenario = getattr(run, "scenario", None)
     if not isinstance(scenario, System) or not hasattr(run, "channels"):
         raise ConfigError(
@@ -229,7 +231,7 @@ def _recording(run: Any) -> tuple[System, dict[str, Any], str]:
         if ch.measurements is not None:
             arrays[f"{name}.measurements"] = ch.measurements
             arrays[f"{name}.measured"] = ch.measured
-    return scenario, arrays, "record_every"
+    return arrays, list(run.channels), int(run.steps), "record_every"
 
 
 def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
@@ -240,16 +242,17 @@ def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
     step) reads, at each sample, what the run recorded at that integration step: the
     channel's measured states, or its instruments' readings with their arrived flags; its
     reference; the fin its servo applied over the period (the mean of the servo's recorded
-    positions at the period's steps); the speed, for a schedule (docs/deploy.md, "Replay of
-    a run").
+    positions at the period's steps); the speed, for a schedule. The trims that make the
+    recorded absolute states deviations are the controller file's (docs/deploy.md, "Replay
+    of a run").
 
     Parameters
     ----------
     controller : str, Path or bytes
         A controller file (``frsmc export``, ``export_controller``), or its bytes.
     run : str, Path or VehicleResult
-        A run folder (``frsmc run SCENARIO --out DIR``: its ``timeseries.npz`` and
-        ``scenario.toml``), or a vehicle run's result.
+        A vehicle run's folder (``frsmc run SCENARIO --out DIR``, ``write_run``: its
+        ``timeseries.npz`` and ``metrics.json``), or a vehicle run's result.
 
     Returns
     -------
@@ -258,31 +261,24 @@ def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
     Raises
     ------
     ConfigError
-        A controller file that does not load (its reason), a run recorded with
-        ``record_every != 1`` (``simulation.record_every`` of the run's scenario file), a
-        channel with an estimator whose readings the run did not record
-        (``NAME.measurements``), records that do not fit the controller (their name), a
-        sample the controller refuses (its time and reason).
+        A controller file that does not load (its reason), a run not recorded at every
+        integration step (``record_every``), a channel with an estimator whose readings the
+        run did not record (``NAME.measurements``), records that do not fit the controller
+        (their name), a sample the controller refuses (its time and reason).
     """
     data = controller if isinstance(controller, bytes) else Path(controller).read_bytes()
-    scenario, arrays, every_field = _recording(run)
-    every = int(scenario.record_every)
-    if every != 1:
+    arrays, names, steps, every_field = _recording(run)
+    t = np.ascontiguousarray(arrays["t"], dtype=np.float64)
+    if len(t) != steps + 1:
+        every = round(steps / max(len(t) - 1, 1))
         raise ConfigError(
             f"{every_field}: the replay needs every integration step recorded "
-            f"(record_every = 1), got {every}",
+            f"(record_every = 1); the run recorded {len(t)} of its {steps + 1} steps "
+            f"(record_every = {every})",
             field=every_field,
         )
     summary = _frsmc.read_controller(data)
-    t = np.ascontiguousarray(arrays["t"], dtype=np.float64)
-    dt = float(scenario.dt)
-    if len(t) > 1 and abs((t[1] - t[0]) - dt) > 1e-9 * dt:
-        raise ConfigError(
-            f"{every_field}: the run's records are {t[1] - t[0]} s apart, not its dt = {dt} s",
-            field=every_field,
-        )
-    steps = round(summary["sample_time"] / dt)
-    names = list(scenario.channel_names)
+    per_sample = round(summary["sample_time"] / (t[1] - t[0])) if len(t) > 1 else 1
     channels = []
     for name in names:
         m = arrays.get(f"{name}.measurements")
@@ -296,10 +292,9 @@ def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
             )
         )
     x = np.ascontiguousarray(arrays["x"], dtype=np.float64)
-    trim = np.ascontiguousarray(scenario.trim.state, dtype=np.float64)
     try:
         raw = _frsmc.replay_controller(
-            data, t, x, trim, int(np.shape(arrays["u"])[0]), int(steps), channels
+            data, t, x, int(np.shape(arrays["u"])[0]), int(per_sample), channels
         )
     except ConfigError as exc:
         # the native replay names a channel by its index; the caller knows it by name

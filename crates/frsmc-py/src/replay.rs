@@ -26,8 +26,7 @@ type Channel<'py> = (
 );
 
 /// Steps the controller file `controller` on a run's records at every integration step:
-/// `t` (N,), the absolute states `x` (n, N), the plant's trim `x_trim` (n,), its command
-/// count, the integration steps per sample, and per channel in the file's order `(y_ref, u,
+/// `t` (N,), the absolute states `x` (n, N), the plant's command count, the integration steps per sample, and per channel in the file's order `(y_ref, u,
 /// measurements, measured)`. Returns per channel ``samples``, ``identical``,
 /// ``first_difference`` (a sample number or None) and ``max_difference``.
 #[pyfunction]
@@ -37,7 +36,6 @@ fn replay_controller<'py>(
     controller: &[u8],
     t: PyReadonlyArray1<'py, f64>,
     x: PyReadonlyArray2<'py, f64>,
-    x_trim: PyReadonlyArray1<'py, f64>,
     n_commands: usize,
     steps_per_sample: usize,
     channels: Vec<Channel<'py>>,
@@ -61,7 +59,6 @@ fn replay_controller<'py>(
         t: slice(py, &t, "t")?,
         x: slice2(py, &x, "x")?,
         n_states: x.shape()[0],
-        x_trim: slice(py, &x_trim, "x_trim")?,
         n_commands,
         steps_per_sample,
         channels: recorded,

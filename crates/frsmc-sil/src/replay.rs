@@ -8,17 +8,19 @@
 //! `steps_per_sample`-th, from 0):
 //! - a channel with an estimator: its instruments' readings as recorded (deviations from the
 //!   trim) with their arrived flags; a channel without: its measured states, the recorded
-//!   absolute states less the plant's trim (the deviation's bits back where it is not much
-//!   smaller than the trim: adding the trim rounded those away);
+//!   absolute states less the file's trim `x_trim` (the deviation's bits back where it is
+//!   not much smaller than the trim: adding the trim rounded those away);
 //! - the channel's recorded reference;
 //! - the fin over the period that ends at the sample: the mean of the fin servo's recorded
 //!   positions (the plant's state of the channel's input; the vehicles keep their M servos
 //!   as their last M states, in the order of the commands) at the period's integration steps,
-//!   less their trim, summed in their order as the simulator sums them (0 at the first
-//!   sample);
-//! - the speed: the recorded absolute state the schedule reads when the schedule's offset is
-//!   that state's trim (the simulator's `deviation + offset`, the same bits), else the
-//!   deviation plus the offset.
+//!   less the file's `u_trim` (a servo's trim is its command's), summed in their order as the
+//!   simulator sums them (0 at the first sample);
+//! - the speed: the recorded absolute state the schedule reads (the simulator's `deviation +
+//!   offset`, the same bits: the schedule's offset is that state's trim).
+//!
+//! The trims are the controller file's: a file exported from another trim than the run's
+//! differs, and the replay says where.
 
 use frsmc_law::controller::{Controller, Inputs, Runtime, StepError, MAX_CHANNELS};
 use frsmc_law::Host;
@@ -45,8 +47,6 @@ pub struct Recording<'a> {
     /// The absolute plant states, `n_states` rows of N (row-major).
     pub x: &'a [f64],
     pub n_states: usize,
-    /// The plant's trim, which the absolute states add to the simulator's deviations.
-    pub x_trim: &'a [f64],
     /// The plant's commands (its last `n_commands` states are their servos).
     pub n_commands: usize,
     /// Integration steps per controller sample (T / dt).
@@ -110,14 +110,10 @@ pub fn replay(controller: &[u8], rec: &Recording<'_>) -> Result<Vec<ChannelRepla
     if rec.x.len() != rec.n_states * n || rec.n_commands > rec.n_states {
         return Err(format!("x: {} values for {} states of {n} steps", rec.x.len(), rec.n_states));
     }
-    if rec.x_trim.len() != rec.n_states {
-        return Err(format!("x_trim: {} values for {} states", rec.x_trim.len(), rec.n_states));
-    }
     if rec.steps_per_sample == 0 {
         return Err("steps_per_sample: must be at least 1".into());
     }
     let at = |state: usize, i: usize| rec.x[state * n + i];
-    let dev = |state: usize, i: usize| at(state, i) - rec.x_trim[state];
     let mut quantities = 0;
     for (j, (spec, ch)) in specs.iter().zip(&rec.channels).enumerate() {
         if ch.y_ref.len() != n || ch.u.len() != n {
@@ -155,8 +151,8 @@ pub fn replay(controller: &[u8], rec: &Recording<'_>) -> Result<Vec<ChannelRepla
     let mut arrived = vec![0u8; quantities];
     let (mut refs, mut fins, mut u) = ([0.0; MAX_CHANNELS], [0.0; MAX_CHANNELS], [0.0; MAX_CHANNELS]);
     let sps = rec.steps_per_sample;
-    let schedule = specs.iter().find_map(|s| s.law.schedule.as_ref()).map(|s| (s.state, s.offset));
-    if let Some((s, _)) = schedule.filter(|(s, _)| *s >= rec.n_states) {
+    let schedule = specs.iter().find_map(|s| s.law.schedule.as_ref()).map(|s| s.state);
+    if let Some(s) = schedule.filter(|s| *s >= rec.n_states) {
         return Err(format!("the schedule's state {s} is beyond the run's {} states", rec.n_states));
     }
     for (k, i) in (0..n).step_by(sps).enumerate() {
@@ -171,7 +167,7 @@ pub fn replay(controller: &[u8], rec: &Recording<'_>) -> Result<Vec<ChannelRepla
                 }
                 _ => {
                     for (q, &s) in spec.states.iter().enumerate() {
-                        meas[row + q] = dev(s as usize, i);
+                        meas[row + q] = at(s as usize, i) - spec.x_trim[q];
                         arrived[row + q] = 1;
                     }
                 }
@@ -182,18 +178,12 @@ pub fn replay(controller: &[u8], rec: &Recording<'_>) -> Result<Vec<ChannelRepla
             let fin = rec.n_states - rec.n_commands + spec.input as usize;
             let (mut sum, mut steps) = (0.0, 0u32);
             for s in i.saturating_sub(sps)..i {
-                sum += dev(fin, s);
+                sum += at(fin, s) - spec.u_trim;
                 steps += 1;
             }
             fins[j] = if steps > 0 { sum / f64::from(steps) } else { 0.0 };
         }
-        let speed = schedule.map_or(0.0, |(s, offset)| {
-            if offset.to_bits() == rec.x_trim[s].to_bits() {
-                at(s, i)
-            } else {
-                dev(s, i) + offset
-            }
-        });
+        let speed = schedule.map_or(0.0, |s| at(s, i));
         let inputs = Inputs {
             t: rec.t[i],
             measurements: &meas,

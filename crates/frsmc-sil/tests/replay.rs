@@ -1,5 +1,6 @@
-//! The replay (`frsmc_sil::replay`) of runs recorded in process at every integration step,
-//! for the three autopilots of frsmc-law-ffi's tests/data (noise-free, Kalman on the REMUS
+//! The replay (`frsmc_sil::replay`) of runs recorded in process at every integration step
+//! (their states made absolute, the trim added as `frsmc run`'s files have them), for the
+//! three autopilots of frsmc-law-ffi's tests/data (noise-free, Kalman on the REMUS
 //! 100's sensors, and that one scheduled on the speed): every command bit-identical over the
 //! whole 200 s; a command or a reading one ulp off is caught at its sample; records that do
 //! not fit the controller are named. (The Python path from `frsmc run`'s files is
@@ -12,16 +13,26 @@ use std::path::Path;
 use frsmc_core::{simulate_system, RunContext, SystemConfig, Trajectory};
 use frsmc_sil::replay::{replay, ChannelReplay, RecordedChannel, Recording};
 
-fn config(name: &str, t_final: f64) -> SystemConfig {
+/// A configuration and its plant's trim state.
+fn config(name: &str, t_final: f64) -> (SystemConfig, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data").join(name);
-    let mut cfg: SystemConfig = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    let bytes = std::fs::read(path).unwrap();
+    let mut cfg: SystemConfig = serde_json::from_slice(&bytes).unwrap();
     cfg.solver.t_final = t_final;
     cfg.record.every = 1;
-    cfg
+    let v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+    let trim = v["plant"]["trim"]["state"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    (cfg, trim)
 }
 
-/// The recording of a trajectory (its states are deviations: no trim to take off).
-fn recording<'a>(tr: &'a Trajectory, zeros: &'a [f64], sps: usize) -> Recording<'a> {
+/// The absolute states of a trajectory (the core records deviations from the trim).
+fn absolute(tr: &Trajectory, trim: &[f64]) -> Vec<f64> {
+    let len = tr.len();
+    tr.x.iter().enumerate().map(|(at, x)| x + trim[at / len]).collect()
+}
+
+/// The recording of a trajectory with its absolute states `x`.
+fn recording<'a>(tr: &'a Trajectory, x: &'a [f64], sps: usize) -> Recording<'a> {
     let len = tr.len();
     let mut row = 0;
     let channels = (0..tr.channels)
@@ -37,24 +48,23 @@ fn recording<'a>(tr: &'a Trajectory, zeros: &'a [f64], sps: usize) -> Recording<
         .collect();
     Recording {
         t: &tr.t,
-        x: &tr.x,
+        x,
         n_states: tr.n,
-        x_trim: zeros,
         n_commands: frsmc_core::vehicle::remus100::COMMANDS,
         steps_per_sample: sps,
         channels,
     }
 }
 
-fn replayed(name: &str, t_final: f64) -> (Vec<ChannelReplay>, Trajectory, Vec<u8>, usize) {
-    let cfg = config(name, t_final);
+fn replayed(name: &str, t_final: f64) -> (Vec<ChannelReplay>, Trajectory, Vec<f64>, Vec<u8>, usize) {
+    let (cfg, trim) = config(name, t_final);
     let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
     let tr = simulate_system(&cfg, &RunContext::default()).unwrap().trajectory.unwrap();
     let sps = 2;
     assert!((tr.t[sps] - 0.02).abs() < 1e-12, "the autopilots sample every 2 steps of 0.01 s");
-    let zeros = vec![0.0; tr.n];
-    let out = replay(&bytes, &recording(&tr, &zeros, sps)).unwrap();
-    (out, tr, bytes, sps)
+    let x = absolute(&tr, &trim);
+    let out = replay(&bytes, &recording(&tr, &x, sps)).unwrap();
+    (out, tr, x, bytes, sps)
 }
 
 fn bit_identical(name: &str) {
@@ -83,14 +93,13 @@ fn the_replay_of_the_scheduled_kalman_autopilot_is_bit_identical() {
 
 #[test]
 fn a_command_or_a_reading_one_ulp_off_is_caught() {
-    let (_, tr, bytes, sps) = replayed("autopilot_kalman.json", 10.0);
+    let (_, tr, x, bytes, sps) = replayed("autopilot_kalman.json", 10.0);
     let len = tr.len();
-    let zeros = vec![0.0; tr.n];
     // the depth channel's command at sample 100
     let mut off = tr.clone();
     let at = len + 100 * sps;
     off.u[at] = f64::from_bits(off.u[at].to_bits() + 1);
-    let out = replay(&bytes, &recording(&off, &zeros, sps)).unwrap();
+    let out = replay(&bytes, &recording(&off, &x, sps)).unwrap();
     assert!(out[0].identical());
     assert_eq!(out[1].first_difference, Some(100));
     assert_eq!(out[1].max_difference, (off.u[at] - tr.u[at]).abs());
@@ -98,28 +107,27 @@ fn a_command_or_a_reading_one_ulp_off_is_caught() {
     let mut off = tr.clone();
     let k = (100 * sps..len).step_by(sps).find(|&i| off.measured[i]).unwrap();
     off.measurements[k] += 1e-3;
-    let out = replay(&bytes, &recording(&off, &zeros, sps)).unwrap();
+    let out = replay(&bytes, &recording(&off, &x, sps)).unwrap();
     assert!(out[1].identical());
     assert_eq!(out[0].first_difference, Some(k / sps));
 }
 
 #[test]
 fn records_that_do_not_fit_are_named() {
-    let (_, tr, bytes, sps) = replayed("autopilot_kalman.json", 1.0);
-    let zeros = vec![0.0; tr.n];
-    let mut rec = recording(&tr, &zeros, sps);
+    let (_, tr, x, bytes, sps) = replayed("autopilot_kalman.json", 1.0);
+    let mut rec = recording(&tr, &x, sps);
     rec.channels[1].measurements = None;
     let e = replay(&bytes, &rec).unwrap_err();
     assert!(e.starts_with("channels[1].measurements: the controller's channel filters 3 readings"), "{e}");
-    let mut rec = recording(&tr, &zeros, sps);
+    let mut rec = recording(&tr, &x, sps);
     rec.channels.pop();
     assert_eq!(replay(&bytes, &rec).unwrap_err(), "channels: the run records 1 channels, the controller file has 2");
-    let rec = recording(&tr, &zeros, sps);
+    let rec = recording(&tr, &x, sps);
     let e = replay(&bytes[..bytes.len() - 1], &rec).unwrap_err();
     assert!(e.contains("controller file"), "{e}");
     // every other step recorded, read as every step: the readings' arrivals fall where the
     // controller's instruments are not due, and the runtime refuses them
-    let rec = Recording { steps_per_sample: 1, ..recording(&tr, &zeros, sps) };
+    let rec = Recording { steps_per_sample: 1, ..recording(&tr, &x, sps) };
     let e = replay(&bytes, &rec).unwrap_err();
     assert!(e.contains("(t = 0.06 s): the controller refused it: measurement 0 is flagged arrived at a sample"), "{e}");
 }
