@@ -275,13 +275,13 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     out = sil.replay(args.controller, args.run)
     print(f"replay of {args.run} through {args.controller} (T = {out.sample_time:g} s)")
     for name, c in out.channels.items():
-        if c.identical:
+        k = c.first_difference
+        if k is None:
             print(f"  {name}: {c.samples} samples, every command bit-identical")
         else:
             print(
-                f"  {name}: {c.samples} samples, differs from sample {c.first_difference} "
-                f"(t = {c.first_difference * out.sample_time:g} s), "
-                f"largest difference {c.max_difference:.3g}"
+                f"  {name}: {c.samples} samples, differs from sample {k} "
+                f"(t = {k * out.sample_time:g} s), largest difference {c.max_difference:.3g}"
             )
     print(f"equals the recorded commands: {'yes, bit for bit' if out.identical else 'no'}")
     return 0 if out.identical else 1
