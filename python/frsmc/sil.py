@@ -281,6 +281,12 @@ def replay(controller: str | Path | bytes, run: Any) -> ReplayResult:
     per_sample = round(summary["sample_time"] / (t[1] - t[0])) if len(t) > 1 else 1
     channels = []
     for name in names:
+        missing = [k for k in (f"{name}.y_ref", f"{name}.u") if k not in arrays]
+        if missing:
+            raise ConfigError(
+                f"run: the records have no {missing[0]} (not a vehicle run's records)",
+                field="run",
+            )
         m = arrays.get(f"{name}.measurements")
         a = arrays.get(f"{name}.measured")
         channels.append(
