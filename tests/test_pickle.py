@@ -230,6 +230,11 @@ def _examples() -> list[Any]:
             held={"psi": np.array([3, 4])},
         )
     )
+    # a replay's result (frsmc.sil.replay; the replay itself is tested in test_replay)
+    channel = sil.ChannelReplay(
+        samples=10, identical=False, first_difference=3, max_difference=1e-9
+    )
+    out += [channel, sil.ReplayResult(channels={"psi": channel}, sample_time=0.02)]
     return out
 
 
