@@ -6,7 +6,8 @@
 //! the switching part with its gain, eqs. 13, 17, 18; the digital law's exact discrete
 //! reaching target, docs/digital.md), the actuator limits and the anti-windup, the fuzzy
 //! tuner (Table 2, eqs. 14-17), the third-order reference model's step (Fossen 2021, eq.
-//! 12.12), and the controller file that carries every number of a designed autopilot to the
+//! 12.12), the waypoint guidance (LOS, ILOS, ALOS over a table of straight legs, Fossen 2021
+//! ch. 12: `guidance`), and the controller file that carries every number of a designed autopilot to the
 //! vehicle.
 //!
 //! `#![no_std]`, no heap (every table is a fixed-size array bounded by a documented
@@ -25,6 +26,7 @@ pub mod controller;
 pub mod crc32;
 pub mod elementary;
 pub mod estimator;
+pub mod guidance;
 pub mod law;
 pub mod limits;
 pub mod math;

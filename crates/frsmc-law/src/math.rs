@@ -1,6 +1,6 @@
 //! The elementary functions the law needs (`exp` in the digital reaching law, `ln` and `exp`
-//! in a gain schedule's power-law interpolation), behind a
-//! trait so that each build uses the one its platform has.
+//! in a gain schedule's power-law interpolation; the guidance's `atan`, `atan2`, `hypot`,
+//! `sin`, `asin` and `tan`), behind a trait so that each build uses the one its platform has.
 //!
 //! The simulator and the C ABI on a hosted target pass the platform's `f64::exp` (glibc's
 //! here): that is what the golden runs were recorded with, and the replay through the C ABI
@@ -15,6 +15,38 @@ pub trait Elementary {
     fn exp(x: f64) -> f64;
     /// The natural logarithm.
     fn ln(x: f64) -> f64;
+    /// The arc tangent (rad). The guidance's functions default to `libm`'s, so that a type
+    /// that only overrides `exp` and `ln` (a probe) still builds; [`Host`] takes the
+    /// platform's for all of them.
+    #[inline]
+    fn atan(x: f64) -> f64 {
+        libm::atan(x)
+    }
+    /// The four-quadrant arc tangent of `y / x` (rad).
+    #[inline]
+    fn atan2(y: f64, x: f64) -> f64 {
+        libm::atan2(y, x)
+    }
+    /// sqrt(x^2 + y^2) without undue overflow.
+    #[inline]
+    fn hypot(x: f64, y: f64) -> f64 {
+        libm::hypot(x, y)
+    }
+    /// The sine.
+    #[inline]
+    fn sin(x: f64) -> f64 {
+        libm::sin(x)
+    }
+    /// The arc sine (rad).
+    #[inline]
+    fn asin(x: f64) -> f64 {
+        libm::asin(x)
+    }
+    /// The tangent.
+    #[inline]
+    fn tan(x: f64) -> f64 {
+        libm::tan(x)
+    }
 }
 
 /// `libm`'s functions: for targets without `std`.
@@ -50,5 +82,29 @@ impl Elementary for Host {
     #[inline]
     fn ln(x: f64) -> f64 {
         x.ln()
+    }
+    #[inline]
+    fn atan(x: f64) -> f64 {
+        x.atan()
+    }
+    #[inline]
+    fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    #[inline]
+    fn hypot(x: f64, y: f64) -> f64 {
+        x.hypot(y)
+    }
+    #[inline]
+    fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+    #[inline]
+    fn asin(x: f64) -> f64 {
+        x.asin()
+    }
+    #[inline]
+    fn tan(x: f64) -> f64 {
+        x.tan()
     }
 }

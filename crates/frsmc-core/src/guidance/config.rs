@@ -186,3 +186,33 @@ pub struct GuidanceConfig {
     /// The propeller command of legs without their own (rpm), > 0.
     pub rpm: f64,
 }
+
+impl From<SteeringLaw> for frsmc_law::guidance::SteeringLaw {
+    fn from(law: SteeringLaw) -> Self {
+        match law {
+            SteeringLaw::Los => Self::Los,
+            SteeringLaw::Ilos => Self::Ilos,
+            SteeringLaw::Alos => Self::Alos,
+            SteeringLaw::AlosDvl => Self::AlosDvl,
+        }
+    }
+}
+
+impl From<SwitchRule> for frsmc_law::guidance::SwitchRule {
+    fn from(rule: SwitchRule) -> Self {
+        match rule {
+            SwitchRule::Circle => Self::Circle,
+            SwitchRule::NormalPlane => Self::NormalPlane,
+        }
+    }
+}
+
+impl From<EstimateOnSwitch> for frsmc_law::guidance::EstimateOnSwitch {
+    fn from(mode: EstimateOnSwitch) -> Self {
+        match mode {
+            EstimateOnSwitch::Keep => Self::Keep,
+            EstimateOnSwitch::Reset => Self::Reset,
+            EstimateOnSwitch::Project => Self::Project,
+        }
+    }
+}

@@ -11,13 +11,17 @@
 //! filter with a limit on the vertical speed. This first-order, rate-limited form is one of
 //! the three departures from MSS (docs/guidance.md).
 
-use std::f64::consts::{PI, TAU};
+use core::f64::consts::{PI, TAU};
 
-/// The smallest signed angle of `a` (rad), in [-pi, pi).
+/// The smallest signed angle of `a` (rad), in [-pi, pi): `(a + pi) mod 2 pi - pi` with the
+/// floor modulo of Fossen's toolboxes. Written out as std's `rem_euclid` is (the remainder,
+/// then one addition of 2 pi when negative), which `core` does not have: the bits agree.
 #[inline]
 #[must_use]
 pub fn ssa(a: f64) -> f64 {
-    (a + PI).rem_euclid(TAU) - PI
+    let r = (a + PI) % TAU;
+    let wrapped = if r < 0.0 { r + TAU } else { r };
+    wrapped - PI
 }
 
 /// A first-order filter with a rate limit: the command and its rate.

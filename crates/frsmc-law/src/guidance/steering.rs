@@ -9,7 +9,35 @@
 //! ILOS (Borhaug et al. 2008) and ALOS (Fossen 2023), no book equation; the chapter-12
 //! numbers are those of NTNU's TTK4190 course code written against Fossen (2021).
 
-use super::config::SteeringLaw;
+use crate::math::Elementary;
+
+/// The steering law of the horizontal plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SteeringLaw {
+    /// Proportional lookahead LOS.
+    Los,
+    /// Integral LOS (Borhaug, Pavlov & Pettersen 2008).
+    Ilos,
+    /// Adaptive LOS: the crab angle estimated on line (Fossen 2023).
+    #[default]
+    Alos,
+    /// ALOS fed by a bottom-locked DVL: the crab angle measured, `beta = atan2(v, u)` from the
+    /// body velocities over the ground (Fossen 2021, eq. 12.106's crab-angle compensation),
+    /// with ALOS's adaptive estimate left only the residual.
+    AlosDvl,
+}
+
+/// What becomes of the steering law's state at a waypoint switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EstimateOnSwitch {
+    /// Carried over unchanged (MSS `ALOSpsi.m`).
+    Keep,
+    /// Back to zero: every leg adapts from scratch.
+    Reset,
+    /// Carried over as the current it implies, projected on the next leg's normal.
+    #[default]
+    Project,
+}
 
 /// The one state of a steering law: ILOS's integral of the cross-track error, ALOS's crab-angle
 /// estimate beta_hat (rad); unused (0) by LOS.
@@ -34,10 +62,10 @@ impl Steering {
     /// The crab angle the state compensates in steady state (rad): ALOS's beta_hat; for
     /// ILOS, `atan(kappa y_int / Delta)` (the heading offset its integral holds); 0 for LOS.
     #[must_use]
-    pub fn crab(&self, state: &SteeringState) -> f64 {
+    pub fn crab<E: Elementary>(&self, state: &SteeringState) -> f64 {
         match self.law {
             SteeringLaw::Los => 0.0,
-            SteeringLaw::Ilos => (self.gain * state.estimate / self.lookahead).atan(),
+            SteeringLaw::Ilos => E::atan(self.gain * state.estimate / self.lookahead),
             SteeringLaw::Alos | SteeringLaw::AlosDvl => state.estimate,
         }
     }
@@ -45,10 +73,10 @@ impl Steering {
     /// The state that compensates the crab angle `crab` (rad, within +-pi/2): the inverse of
     /// [`Steering::crab`] (ILOS with kappa = 0 holds no offset: 0).
     #[must_use]
-    pub fn state_for(&self, crab: f64) -> SteeringState {
+    pub fn state_for<E: Elementary>(&self, crab: f64) -> SteeringState {
         let estimate = match self.law {
             SteeringLaw::Los => 0.0,
-            SteeringLaw::Ilos if self.gain > 0.0 => self.lookahead * crab.tan() / self.gain,
+            SteeringLaw::Ilos if self.gain > 0.0 => self.lookahead * E::tan(crab) / self.gain,
             SteeringLaw::Ilos => 0.0,
             SteeringLaw::Alos | SteeringLaw::AlosDvl => crab,
         };
@@ -70,27 +98,25 @@ impl Steering {
     ///   the cross-track error alone, without measuring the sway velocity.
     /// - DVL-fed ALOS: `-beta_m - beta_hat - atan(y_e / Delta)`, `beta_m` the crab angle
     ///   measured (`measured`, rad: atan2(v, u) over the ground), beta_hat adapted as ALOS's on
-    ///   what the measurement leaves. Through the water a DVL would miss the current's part of
-    ///   the crab angle (the part that flips sign on a lawnmower's return legs); bottom-locked
-    ///   it measures the course over the ground less the heading, the whole crab angle.
+    ///   what the measurement leaves.
     ///
     /// The state is held (not advanced) when `adapt` is false.
     #[inline]
-    pub fn step(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool, measured: f64) -> f64 {
+    pub fn step<E: Elementary>(&self, state: &mut SteeringState, y_e: f64, h: f64, adapt: bool, measured: f64) -> f64 {
         let d = self.lookahead;
         let h = if adapt { h } else { 0.0 };
         match self.law {
-            SteeringLaw::Los => -(y_e / d).atan(),
+            SteeringLaw::Los => -E::atan(y_e / d),
             SteeringLaw::Ilos => {
                 let shifted = y_e + self.gain * state.estimate;
-                let out = -(shifted / d).atan();
+                let out = -E::atan(shifted / d);
                 state.estimate += h * d * y_e / (d * d + shifted * shifted);
                 out
             }
             SteeringLaw::Alos | SteeringLaw::AlosDvl => {
                 let beta_m = if self.law == SteeringLaw::AlosDvl { measured } else { 0.0 };
-                let out = -beta_m - state.estimate - (y_e / d).atan();
-                state.estimate += h * self.gain * d * y_e / d.hypot(y_e);
+                let out = -beta_m - state.estimate - E::atan(y_e / d);
+                state.estimate += h * self.gain * d * y_e / E::hypot(d, y_e);
                 out
             }
         }
