@@ -288,6 +288,7 @@ impl Guidance {
     }
 
     /// The legs.
+    #[inline]
     #[must_use]
     pub fn legs(&self) -> &[Leg] {
         self.path.legs()

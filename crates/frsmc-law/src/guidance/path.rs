@@ -192,16 +192,17 @@ impl Path {
     }
 
     /// The legs.
+    #[inline]
     #[must_use]
     pub fn legs(&self) -> &[Leg] {
         self.legs.get(..self.len).unwrap_or(&[])
     }
 
-    /// Leg `k` (the last one for `k` past it).
+    /// Leg `k` (`k` below [`Path::len`]; the table's last entry past it).
     #[inline]
     #[must_use]
-    pub fn leg(&self, k: usize) -> Leg {
-        self.legs[k.min(self.len.saturating_sub(1)).min(MAX_LEGS - 1)]
+    pub fn leg(&self, k: usize) -> &Leg {
+        &self.legs[k.min(MAX_LEGS - 1)]
     }
 
     /// The number of legs (>= 1).
