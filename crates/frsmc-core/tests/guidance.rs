@@ -329,3 +329,20 @@ fn bad_input_names_the_field() {
     };
     assert!(msg.contains("deeper") && msg.contains("20"), "{msg}");
 }
+
+/// The vehicle's guidance (`frsmc-law`) holds its legs in a fixed table: a mission of more
+/// waypoints is refused, naming `waypoints` and the count; one of exactly the table's size flies.
+#[test]
+fn more_waypoints_than_the_runtime_holds_are_refused() {
+    use frsmc_core::guidance::MAX_WAYPOINTS;
+    let line = |n: usize| {
+        #[allow(clippy::cast_precision_loss)]
+        let pts: Vec<(f64, f64, f64)> = (0..n).map(|k| (100.0 * k as f64, 0.0, 10.0)).collect();
+        mission(&pts, GuidanceSettings::default())
+    };
+    assert_eq!(Guidance::new(&line(MAX_WAYPOINTS)).unwrap().legs().len(), MAX_WAYPOINTS - 1);
+    let err = Guidance::new(&line(MAX_WAYPOINTS + 1)).unwrap_err();
+    let msg = err.to_string();
+    assert_eq!(field(err), "waypoints");
+    assert!(msg.contains(&format!("{} waypoints", MAX_WAYPOINTS + 1)) && msg.contains("128"), "{msg}");
+}
