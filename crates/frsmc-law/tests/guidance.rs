@@ -7,8 +7,8 @@
 #![allow(clippy::unwrap_used, clippy::cast_precision_loss)]
 
 use frsmc_law::guidance::{
-    EstimateOnSwitch, Guidance, GuidanceError, GuidanceSpec, MissionStatus, Setting, SteeringLaw, SwitchRule,
-    Waypoint, WaypointField, MAX_WAYPOINTS,
+    EstimateOnSwitch, Guidance, GuidanceError, GuidanceSpec, MissionStatus, Setting, SteeringLaw, SwitchRule, Waypoint,
+    WaypointField, MAX_WAYPOINTS,
 };
 use frsmc_law::Libm;
 
@@ -46,7 +46,9 @@ fn a_bad_mission_is_refused_with_what_is_wrong() {
     assert_eq!(err(&lawnmower(MAX_WAYPOINTS + 1), &s), GuidanceError::WaypointCount { count: MAX_WAYPOINTS + 1 });
     let mut w = lawnmower(4);
     w[2].east = f64::NAN;
-    assert!(matches!(err(&w, &s), GuidanceError::Waypoint { index: 2, field: WaypointField::East, value } if value.is_nan()));
+    assert!(
+        matches!(err(&w, &s), GuidanceError::Waypoint { index: 2, field: WaypointField::East, value } if value.is_nan())
+    );
     let mut w = lawnmower(4);
     w[3].depth = -1.0;
     assert_eq!(err(&w, &s), GuidanceError::Waypoint { index: 3, field: WaypointField::Depth, value: -1.0 });
