@@ -345,6 +345,7 @@ impl Guidance {
 
     /// One guidance sample at time `t` (s) from the position (north, east, depth) (m); the
     /// states advance over the sample time `h` (s).
+    #[inline]
     pub fn update<E: Elementary>(&mut self, t: f64, north: f64, east: f64, depth: f64, h: f64) -> GuidanceOutput {
         let crab_ok = !self.reads_crab() || self.state.measured_crab.is_finite();
         if !(north.is_finite() && east.is_finite() && depth.is_finite() && h.is_finite() && h >= 0.0 && crab_ok) {
