@@ -262,6 +262,39 @@ impl<const NC: usize> FrsmcLaw<NC> {
         (sj.u, dz)
     }
 
+    /// Whether an RK4 stage inside the step needs only u and the integral's rate at the stage's
+    /// states, with nothing to decide: the continuous law on the integral surface, its gain
+    /// not a function of the state (fixed or fuzzy), no actuator limit and no anti-windup.
+    /// [`FrsmcLaw::stage_plain`] then gives [`FrsmcLaw::stage`]'s numbers without its branches
+    /// on the timing, the held signals, the surface's kind, the limits and the anti-windup.
+    /// Decided once a run (the paper's loop is this case).
+    #[must_use]
+    pub fn plain_stage(&self, limits: &Limits) -> bool {
+        matches!(self.timing, Timing::Continuous)
+            && !self.surface.classic
+            && self.windup == Windup::None
+            && limits.max_abs.is_none()
+            && limits.rate.is_none()
+            && !matches!(self.gain, Gain::Bound { .. })
+    }
+
+    /// [`FrsmcLaw::stage`] of a law with a plain stage ([`FrsmcLaw::plain_stage`]): u of eqs.
+    /// (11), (12), (18) at the stage's measured states `xm` and integral `z`, and the
+    /// integrand `y - y_d` of eq. (5). The same operations in the same order as
+    /// [`FrsmcLaw::stage`] there, so the same bits; no [`Signals`] record is built.
+    #[inline(always)]
+    #[must_use]
+    pub fn stage_plain(&self, st: &FrsmcState, xm: &SVector<f64, NC>, z: f64, yd: f64) -> (f64, f64) {
+        let sf = &self.surface;
+        let y = sf.output(xm);
+        let sigma = sf.g.dot(&(xm - sf.x0)) + sf.lambda * z;
+        let u_nominal = -self.inv_gb * (self.g_a_nominal.dot(xm) + sf.lambda * (y - yd));
+        // the fixed gain, or the fuzzy gain held since the last sample (eq. 17)
+        let k = if let Gain::Fixed(k) = self.gain { k } else { st.k };
+        let u_switch = -self.inv_gb * k * self.switching.eval(sigma);
+        (u_nominal + u_switch, y - yd)
+    }
+
     /// The integral's rate at the grid point (0 for the digital law, which adds it at the
     /// samples).
     #[inline(always)]

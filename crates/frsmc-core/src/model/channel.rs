@@ -415,9 +415,16 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         }
     }
 
+    /// Whether its RK4 stages need only the law's u and integral rate, with nothing to decide
+    /// (`FrsmcLaw::plain_stage`: the paper's continuous law without limits or anti-windup).
+    pub(crate) fn plain_stage(&self) -> bool {
+        matches!(&self.law, Law::Frsmc(l) if l.plain_stage(&self.limits))
+    }
+
     /// An RK4 stage inside the step at the plant state `xs`, the integral `z` and the servo
     /// states `servo`: what the actuator applies, the servo's rate and the integral's rate.
     /// `u_grid` is the grid point's command (a baseline law's is held over the step).
+    /// `plain`: [`Channel::plain_stage`], decided once a run.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn stage<const N: usize, const ID: bool, const L: usize>(
@@ -430,8 +437,10 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         span: Span,
         servo: &SVector<f64, L>,
         j: usize,
+        plain: bool,
     ) -> (f64, f64, f64) {
         let (u, dz) = match &st.law {
+            LawState::Frsmc(law, ls) if plain => law.stage_plain(ls, &self.measurement.measure::<N, ID>(xs), z, r.0),
             LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => {
                 let xm = self.measurement.measure::<N, ID>(xs);
                 law.stage(ls, &self.limits, &xm, z, r, u_grid, span)

@@ -125,6 +125,8 @@ fn run_as<
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
     // The mid-step y_d is read only by the channels whose law runs in every stage.
     let mid_reads: [bool; C] = std::array::from_fn(|j| m.channels[j].reads_reference_mid_step());
+    // The channels whose RK4 stages are the plain law (u and the integral's rate, no branch).
+    let plain: [bool; C] = std::array::from_fn(|j| m.channels[j].plain_stage());
     // Steps to the next recorded sample (`step % every == 0`).
     let mut until_record = 0;
     // Metrics report the output and the actual actuator absolute: the plant's operating point
@@ -300,7 +302,7 @@ fn run_as<
                         for j in 0..C {
                             let ch = &m.channels[j];
                             let (ua, rate, dzj) =
-                                ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
+                                ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j, plain[j]);
                             if L > 0 {
                                 dservo[j] = rate;
                             }
