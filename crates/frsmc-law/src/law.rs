@@ -278,19 +278,31 @@ impl<const NC: usize> FrsmcLaw<NC> {
             && !matches!(self.gain, Gain::Bound { .. })
     }
 
-    /// [`FrsmcLaw::stage`] of a law with a plain stage ([`FrsmcLaw::plain_stage`]): u of eqs.
-    /// (11), (12), (18) at the stage's measured states `xm` and integral `z`, and the
-    /// integrand `y - y_d` of eq. (5). The same operations in the same order as
-    /// [`FrsmcLaw::stage`] there, so the same bits; no [`Signals`] record is built.
+    /// The switching gain in force over a step of a law with a plain stage: the fixed gain,
+    /// or the fuzzy gain held since the last sample (eq. 17). (Not the state-dependent bound
+    /// of eq. 13, which [`FrsmcLaw::plain_stage`] excludes.)
     #[inline(always)]
     #[must_use]
-    pub fn stage_plain(&self, st: &FrsmcState, xm: &SVector<f64, NC>, z: f64, yd: f64) -> (f64, f64) {
+    pub fn stage_gain(&self, st: &FrsmcState) -> f64 {
+        if let Gain::Fixed(k) = self.gain {
+            k
+        } else {
+            st.k
+        }
+    }
+
+    /// [`FrsmcLaw::stage`] of a law with a plain stage ([`FrsmcLaw::plain_stage`]): u of eqs.
+    /// (11), (12), (18) at the stage's measured states `xm` and integral `z` under the gain
+    /// `k` ([`FrsmcLaw::stage_gain`]), and the integrand `y - y_d` of eq. (5). The same
+    /// operations in the same order as [`FrsmcLaw::stage`] there, so the same bits; no
+    /// [`Signals`] record is built.
+    #[inline(always)]
+    #[must_use]
+    pub fn stage_plain(&self, xm: &SVector<f64, NC>, z: f64, yd: f64, k: f64) -> (f64, f64) {
         let sf = &self.surface;
         let y = sf.output(xm);
         let sigma = sf.g.dot(&(xm - sf.x0)) + sf.lambda * z;
         let u_nominal = -self.inv_gb * (self.g_a_nominal.dot(xm) + sf.lambda * (y - yd));
-        // the fixed gain, or the fuzzy gain held since the last sample (eq. 17)
-        let k = if let Gain::Fixed(k) = self.gain { k } else { st.k };
         let u_switch = -self.inv_gb * k * self.switching.eval(sigma);
         (u_nominal + u_switch, y - yd)
     }

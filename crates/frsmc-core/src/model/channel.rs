@@ -17,7 +17,7 @@ use crate::model::actuator::Actuator;
 use crate::model::baseline::BaselineAutopilot;
 use crate::model::digital::StdMath;
 use crate::model::estimator::{Estimator, EstimatorState};
-use crate::model::frsmc_law::{self, LawParts};
+use crate::model::frsmc_law::{self, FrsmcLaw, LawParts};
 use crate::model::gain;
 use crate::model::law::{Law, LawState};
 use crate::model::limits::{Limits, LimitsState, Span};
@@ -415,16 +415,47 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         }
     }
 
-    /// Whether its RK4 stages need only the law's u and integral rate, with nothing to decide
-    /// (`FrsmcLaw::plain_stage`: the paper's continuous law without limits or anti-windup).
-    pub(crate) fn plain_stage(&self) -> bool {
-        matches!(&self.law, Law::Frsmc(l) if l.plain_stage(&self.limits))
+    /// Its law when its RK4 stages need only the law's u and integral rate, with nothing to
+    /// decide (`FrsmcLaw::plain_stage`: the paper's continuous law without limits or
+    /// anti-windup): the stepper then calls [`Channel::stage_plain`] with it.
+    pub(crate) fn plain_law(&self) -> Option<&FrsmcLaw<NC>> {
+        match &self.law {
+            Law::Frsmc(l) if l.plain_stage(&self.limits) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// The switching gain in force over the step, for [`Channel::stage_plain`].
+    #[inline(always)]
+    pub(crate) fn stage_gain(&self, st: &ChannelState<'_, NC>) -> f64 {
+        match &st.law {
+            LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => law.stage_gain(ls),
+            LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
+        }
+    }
+
+    /// [`Channel::stage`] of a channel whose law is `law` = [`Channel::plain_law`], under the
+    /// gain `k` = [`Channel::stage_gain`]: the same numbers, with no dispatch on the law's kind.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn stage_plain<const N: usize, const ID: bool, const L: usize>(
+        &self,
+        law: &FrsmcLaw<NC>,
+        xs: &SVector<f64, N>,
+        z: f64,
+        yd: f64,
+        k: f64,
+        servo: &SVector<f64, L>,
+        j: usize,
+    ) -> (f64, f64, f64) {
+        let (u, dz) = law.stage_plain(&self.measurement.measure::<N, ID>(xs), z, yd, k);
+        let (ua, rate) = self.actuator.apply(servo, j, u);
+        (ua, rate, dz)
     }
 
     /// An RK4 stage inside the step at the plant state `xs`, the integral `z` and the servo
     /// states `servo`: what the actuator applies, the servo's rate and the integral's rate.
     /// `u_grid` is the grid point's command (a baseline law's is held over the step).
-    /// `plain`: [`Channel::plain_stage`], decided once a run.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn stage<const N: usize, const ID: bool, const L: usize>(
@@ -437,10 +468,8 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         span: Span,
         servo: &SVector<f64, L>,
         j: usize,
-        plain: bool,
     ) -> (f64, f64, f64) {
         let (u, dz) = match &st.law {
-            LawState::Frsmc(law, ls) if plain => law.stage_plain(ls, &self.measurement.measure::<N, ID>(xs), z, r.0),
             LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => {
                 let xm = self.measurement.measure::<N, ID>(xs);
                 law.stage(ls, &self.limits, &xm, z, r, u_grid, span)

@@ -14,15 +14,35 @@ use crate::model::{check_square, matrix, vector};
 pub struct LtiPlant<'a, const N: usize, const M: usize> {
     a: SMatrix<f64, N, N>,
     b: SMatrix<f64, N, M>,
+    /// The first term of w(t, x) when it is the ocean current (the paper's only term), kept
+    /// out of the list: evaluated in every stage, it then costs no loop and no dispatch.
+    current: Option<StateSine<N>>,
+    /// The terms after it, in order (all of them when the first is not the current).
     terms: Vec<Term<'a, N>>,
+}
+
+/// The ocean current's term of eq. (1), `v * amplitude * sin(phase - x[state])`.
+#[derive(Debug, Clone, Copy)]
+struct StateSine<const N: usize> {
+    v: SVector<f64, N>,
+    amplitude: f64,
+    phase: f64,
+    state: usize,
+}
+
+impl<const N: usize> StateSine<N> {
+    /// The same expression as `Disturbance::scale`, so the sums are bit-identical.
+    #[inline(always)]
+    fn add_to(&self, dx: &mut SVector<f64, N>, x: &SVector<f64, N>) {
+        *dx += self.v * (self.amplitude * (self.phase - x[self.state]).sin());
+    }
 }
 
 /// A disturbance term of w(t, x) in the loop's form: the ocean current of eq. (1) with its
 /// numbers inline (it is evaluated in every stage), the other terms through their config.
 #[derive(Debug, Clone, Copy)]
 enum Term<'a, const N: usize> {
-    /// `v * amplitude * sin(phase - x[state])`.
-    StateSine { v: SVector<f64, N>, amplitude: f64, phase: f64, state: usize },
+    StateSine(StateSine<N>),
     /// `v * d.scale(t, x)`.
     Other { v: SVector<f64, N>, d: &'a Disturbance },
 }
@@ -31,9 +51,24 @@ impl<'a, const N: usize> Term<'a, N> {
     fn new(d: &'a Disturbance) -> Self {
         let v = vector::<N>(d.vector());
         match *d {
-            Disturbance::StateSine { amplitude, phase, state, .. } => Term::StateSine { v, amplitude, phase, state },
+            Disturbance::StateSine { amplitude, phase, state, .. } => {
+                Term::StateSine(StateSine { v, amplitude, phase, state })
+            }
             _ => Term::Other { v, d },
         }
+    }
+}
+
+/// The terms of w(t, x) in the loop's form: the leading current apart, then the others.
+fn terms<const N: usize>(disturbances: &[Disturbance]) -> (Option<StateSine<N>>, Vec<Term<'_, N>>) {
+    let mut terms: Vec<Term<'_, N>> = disturbances.iter().map(Term::new).collect();
+    match terms.first() {
+        Some(Term::StateSine(s)) => {
+            let s = *s;
+            terms.remove(0);
+            (Some(s), terms)
+        }
+        _ => (None, terms),
     }
 }
 
@@ -63,11 +98,8 @@ pub(crate) fn check_single_loop_plant(p: &PlantConfig, n: usize) -> Result<()> {
 impl<'a, const N: usize, const M: usize> LtiPlant<'a, N, M> {
     /// The plant from checked rows of A and of B; `disturbances` must have been checked.
     pub(crate) fn from_rows(a: &[Vec<f64>], b: &[Vec<f64>], disturbances: &'a [Disturbance]) -> Self {
-        LtiPlant {
-            a: matrix::<N>(a),
-            b: SMatrix::from_fn(|i, j| b[i][j]),
-            terms: disturbances.iter().map(Term::new).collect(),
-        }
+        let (current, terms) = terms(disturbances);
+        LtiPlant { a: matrix::<N>(a), b: SMatrix::from_fn(|i, j| b[i][j]), current, terms }
     }
 
     /// Checks and builds the general form's plant (`plant.a`, `plant.b` of n x m).
@@ -88,11 +120,8 @@ impl<'a, const N: usize> LtiPlant<'a, N, 1> {
     /// The single loop's plant: A and the input vector b (checked by
     /// [`check_single_loop_plant`]).
     pub(crate) fn single_input(a: &[Vec<f64>], b: &[f64], disturbances: &'a [Disturbance]) -> Self {
-        LtiPlant {
-            a: matrix::<N>(a),
-            b: SMatrix::from_fn(|i, _| b[i]),
-            terms: disturbances.iter().map(Term::new).collect(),
-        }
+        let (current, terms) = terms(disturbances);
+        LtiPlant { a: matrix::<N>(a), b: SMatrix::from_fn(|i, _| b[i]), current, terms }
     }
 }
 
@@ -105,10 +134,12 @@ impl<const N: usize, const M: usize> Dynamics<N, M> for LtiPlant<'_, N, M> {
         for j in 0..M {
             dx += self.b.column(j) * u[j];
         }
+        if let Some(c) = &self.current {
+            c.add_to(&mut dx, x);
+        }
         for term in &self.terms {
             match term {
-                // The same expression as `Disturbance::scale`, so the sums are bit-identical.
-                Term::StateSine { v, amplitude, phase, state } => dx += v * (amplitude * (phase - x[*state]).sin()),
+                Term::StateSine(s) => s.add_to(&mut dx, x),
                 Term::Other { v, d } => dx += v * d.scale(t, x.as_slice()),
             }
         }

@@ -125,8 +125,10 @@ fn run_as<
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
     // The mid-step y_d is read only by the channels whose law runs in every stage.
     let mid_reads: [bool; C] = std::array::from_fn(|j| m.channels[j].reads_reference_mid_step());
-    // The channels whose RK4 stages are the plain law (u and the integral's rate, no branch).
-    let plain: [bool; C] = std::array::from_fn(|j| m.channels[j].plain_stage());
+    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
+    // nothing to decide), found once; their gain in force is read once a step.
+    let plain: [_; C] = std::array::from_fn(|j| m.channels[j].plain_law());
+    let mut k_plain = [0.0; C];
     // Steps to the next recorded sample (`step % every == 0`).
     let mut until_record = 0;
     // Metrics report the output and the actual actuator absolute: the plant's operating point
@@ -257,6 +259,9 @@ fn run_as<
         for j in 0..C {
             z[j] = m.channels[j].integral(&st[j]);
             dz1[j] = m.channels[j].grid_rate(&st[j], &s1[j], yd[j].0);
+            if plain[j].is_some() {
+                k_plain[j] = m.channels[j].stage_gain(&st[j]);
+            }
         }
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
@@ -301,8 +306,10 @@ fn run_as<
                         let mut dservo = SVector::<f64, L>::zeros();
                         for j in 0..C {
                             let ch = &m.channels[j];
-                            let (ua, rate, dzj) =
-                                ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j, plain[j]);
+                            let (ua, rate, dzj) = match plain[j] {
+                                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, k_plain[j], servo_s, j),
+                                None => ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j),
+                            };
                             if L > 0 {
                                 dservo[j] = rate;
                             }
