@@ -291,20 +291,33 @@ impl<const NC: usize> FrsmcLaw<NC> {
         }
     }
 
-    /// [`FrsmcLaw::stage`] of a law with a plain stage ([`FrsmcLaw::plain_stage`]): u of eqs.
-    /// (11), (12), (18) at the stage's measured states `xm` and integral `z` under the gain
-    /// `k` ([`FrsmcLaw::stage_gain`]), and the integrand `y - y_d` of eq. (5). The same
-    /// operations in the same order as [`FrsmcLaw::stage`] there, so the same bits; no
-    /// [`Signals`] record is built.
+    /// The signals of a law with a plain stage ([`FrsmcLaw::plain_stage`]) at the measured
+    /// states `xm` and integral `z` under the gain `k` ([`FrsmcLaw::stage_gain`]): eqs. (11),
+    /// (12), (18) with the same operations in the same order as the general law, so the same
+    /// bits as [`FrsmcLaw::grid`] of a continuous law (no limit: u is the demand), without its
+    /// branches on the timing, the held signals, the surface's kind and the limits.
     #[inline(always)]
     #[must_use]
-    pub fn stage_plain(&self, xm: &SVector<f64, NC>, z: f64, yd: f64, k: f64) -> (f64, f64) {
+    pub fn plain(&self, xm: &SVector<f64, NC>, z: f64, yd: f64, k: f64) -> Signals {
         let sf = &self.surface;
         let y = sf.output(xm);
         let sigma = sf.g.dot(&(xm - sf.x0)) + sf.lambda * z;
         let u_nominal = -self.inv_gb * (self.g_a_nominal.dot(xm) + sf.lambda * (y - yd));
         let u_switch = -self.inv_gb * k * self.switching.eval(sigma);
-        (u_nominal + u_switch, y - yd)
+        let u = u_nominal + u_switch;
+        // (`u != u` is the general law's `u != u_cmd`: true only for NaN)
+        #[allow(clippy::eq_op)]
+        let limited = u != u;
+        Signals { y, sigma, u, u_nominal, u_switch, k, limited, u_command: u }
+    }
+
+    /// [`FrsmcLaw::stage`] of a law with a plain stage: u ([`FrsmcLaw::plain`]) and the
+    /// integrand `y - y_d` of eq. (5) (no anti-windup), with no [`Signals`] record built.
+    #[inline(always)]
+    #[must_use]
+    pub fn stage_plain(&self, xm: &SVector<f64, NC>, z: f64, yd: f64, k: f64) -> (f64, f64) {
+        let s = self.plain(xm, z, yd, k);
+        (s.u, s.y - yd)
     }
 
     /// The integral's rate at the grid point (0 for the digital law, which adds it at the

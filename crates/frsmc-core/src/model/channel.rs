@@ -319,6 +319,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
 
     /// The grid point at step `step`: at a sample instant, the sensor's reading, the
     /// estimate and the law's sample; then the signals at the grid point (RK4's first stage).
+    /// `plain`: its law is [`Channel::plain_law`] (decided once a run).
     #[inline(always)]
     pub(crate) fn grid<const N: usize, const ID: bool>(
         &self,
@@ -326,6 +327,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         x: &SVector<f64, N>,
         yd: (f64, f64),
         step: usize,
+        plain: bool,
     ) -> Signals {
         // The samples fall on the steps 0, sps, 2 sps, ... (`step % sps == 0`).
         let at_sample = st.until_sample == 0;
@@ -348,7 +350,11 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                     let speed = law.schedule.as_ref().map_or(0.0, |s| x[s.state] + s.offset);
                     law.sample::<StdMath>(ls, &self.limits, &st.limits, &xe, yd, step == 0, delay, speed);
                 }
-                law.grid(ls, &self.limits, &st.limits, &xs, yd)
+                if plain {
+                    law.plain(&xs, ls.integral.z, yd.0, law.stage_gain(ls))
+                } else {
+                    law.grid(ls, &self.limits, &st.limits, &xs, yd)
+                }
             }
             // SIL: the sample is the controller's, over the link (model/link.rs)
             LawState::Linked(law, ls, link) => {

@@ -187,7 +187,7 @@ fn run_as<
         let mut applied = [Signals::default(); C];
         for j in 0..C {
             let ch = &m.channels[j];
-            let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step);
+            let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step, plain[j].is_some());
             if relays && ch.switched(&st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
                 switches
