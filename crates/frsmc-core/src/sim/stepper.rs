@@ -184,7 +184,8 @@ fn run_as<
         if let Some((i, v)) = propeller {
             set_input(&mut u, i, v);
         }
-        let mut applied = [Signals::default(); C];
+        // What each actuator applies at the grid point (the recorded signals are s1's with it).
+        let mut u_applied = [0.0; C];
         for j in 0..C {
             let ch = &m.channels[j];
             let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step, plain[j].is_some());
@@ -214,7 +215,7 @@ fn run_as<
             acc[j].push(t, a.y, yd[j].0, a.u, fin, a.sigma, a.limited, last);
             set_input(&mut u, ch.input, a.u);
             s1[j] = s;
-            applied[j] = a;
+            u_applied[j] = a.u;
         }
         if let Some(r) = rec.as_mut() {
             if until_record == 0 || (last && m.record_last) {
@@ -241,6 +242,10 @@ fn run_as<
                     for (j, s) in st.iter().enumerate() {
                         r.push_law_signals(j, m.channels[j].internals(s));
                     }
+                }
+                let mut applied = [Signals::default(); C];
+                for j in 0..C {
+                    applied[j] = Signals { u: u_applied[j], ..s1[j] };
                 }
                 r.push(t, &x, &applied, &y_ref);
                 if let Some(g) = guided.as_mut() {
