@@ -61,7 +61,16 @@ mod tests {
     use super::*;
 
     fn with(i: usize, v: f64) -> Signals {
-        let mut s = Signals { y: 0.3, sigma: -0.2, u: 1.5, u_nominal: 1.0, u_switch: 0.5, k: 2.0, limited: false, u_command: 1.5 };
+        let mut s = Signals {
+            y: 0.3,
+            sigma: -0.2,
+            u: 1.5,
+            u_nominal: 1.0,
+            u_switch: 0.5,
+            k: 2.0,
+            limited: false,
+            u_command: 1.5,
+        };
         let f = [&mut s.u, &mut s.u_nominal, &mut s.u_switch, &mut s.sigma, &mut s.k, &mut s.y, &mut s.u_command];
         *f.into_iter().nth(i).unwrap() = v;
         s

@@ -8,8 +8,8 @@ mod common;
 
 use common::paper_tuner;
 use frsmc_law::{
-    Defuzzifier, DigitalLaw, FrsmcLaw, Gain, LawParts, Limits, LimitsState, RateSteps, Span, Surface, SwitchFn,
-    Timing, Windup,
+    Defuzzifier, DigitalLaw, FrsmcLaw, Gain, LawParts, Limits, LimitsState, RateSteps, Span, Surface, SwitchFn, Timing,
+    Windup,
 };
 use nalgebra::SVector;
 
@@ -17,8 +17,12 @@ use nalgebra::SVector;
 /// drawn put sigma inside the boundary layer as well as outside it), of the given gain and
 /// switching function.
 fn law(gain: Gain<3>, switching: SwitchFn) -> FrsmcLaw<3> {
-    let mut surface =
-        Surface::new(SVector::from([0.0, -20.0 / 3.0, -266.0 / 3.0]), SVector::from([0.0, 0.0, 1.0]), -980.0 / 3.0, false);
+    let mut surface = Surface::new(
+        SVector::from([0.0, -20.0 / 3.0, -266.0 / 3.0]),
+        SVector::from([0.0, 0.0, 1.0]),
+        -980.0 / 3.0,
+        false,
+    );
     surface.set_start(SVector::from([1e-5, -2e-5, 3e-5]));
     let parts = LawParts { surface, g_a_nominal: SVector::from([0.1, -0.4, 0.0]), inv_gb: -0.42, gain, switching };
     FrsmcLaw::new(parts, Timing::Continuous, Windup::None, None)
@@ -46,8 +50,13 @@ fn bits(s: &frsmc_law::Signals) -> [u64; 8] {
 }
 
 fn laws() -> Vec<FrsmcLaw<3>> {
-    let fuzzy =
-        Gain::Fuzzy { tuner: paper_tuner(Defuzzifier::CenterAverage), k0: 0.7, k_min: 0.0, k_max: 50.0, dead_zone: 0.0 };
+    let fuzzy = Gain::Fuzzy {
+        tuner: paper_tuner(Defuzzifier::CenterAverage),
+        k0: 0.7,
+        k_min: 0.0,
+        k_max: 50.0,
+        dead_zone: 0.0,
+    };
     vec![
         law(fuzzy, SwitchFn::Sat { inv_phi: 1.0 / 0.05 }),
         law(fuzzy, SwitchFn::Sign),
@@ -125,9 +134,14 @@ fn only_the_continuous_unlimited_law_without_anti_windup_is_plain() {
     let bound = FrsmcLaw { gain: Gain::Bound { alpha: SVector::from([0.1, 0.2, 0.3]), offset: 0.5 }, ..base };
     let mut classic = base;
     classic.surface.classic = true;
-    for (name, l) in
-        [("held", held), ("digital", digital), ("conditional", conditional), ("back", back), ("bound", bound), ("classic", classic)]
-    {
+    for (name, l) in [
+        ("held", held),
+        ("digital", digital),
+        ("conditional", conditional),
+        ("back", back),
+        ("bound", bound),
+        ("classic", classic),
+    ] {
         assert!(!l.plain_stage(&none), "{name}");
     }
 }

@@ -44,7 +44,10 @@ impl<const N: usize> StateSine<N> {
 enum Term<'a, const N: usize> {
     StateSine(StateSine<N>),
     /// `v * d.scale(t, x)`.
-    Other { v: SVector<f64, N>, d: &'a Disturbance },
+    Other {
+        v: SVector<f64, N>,
+        d: &'a Disturbance,
+    },
 }
 
 impl<'a, const N: usize> Term<'a, N> {
