@@ -17,7 +17,7 @@ use crate::model::actuator::Actuator;
 use crate::model::baseline::BaselineAutopilot;
 use crate::model::digital::StdMath;
 use crate::model::estimator::{Estimator, EstimatorState};
-use crate::model::frsmc_law::{self, LawParts};
+use crate::model::frsmc_law::{self, FrsmcLaw, LawParts};
 use crate::model::gain;
 use crate::model::law::{Law, LawState};
 use crate::model::limits::{Limits, LimitsState, Span};
@@ -319,6 +319,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
 
     /// The grid point at step `step`: at a sample instant, the sensor's reading, the
     /// estimate and the law's sample; then the signals at the grid point (RK4's first stage).
+    /// `plain`: its law is [`Channel::plain_law`] (decided once a run).
     #[inline(always)]
     pub(crate) fn grid<const N: usize, const ID: bool>(
         &self,
@@ -326,6 +327,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         x: &SVector<f64, N>,
         yd: (f64, f64),
         step: usize,
+        plain: bool,
     ) -> Signals {
         // The samples fall on the steps 0, sps, 2 sps, ... (`step % sps == 0`).
         let at_sample = st.until_sample == 0;
@@ -348,7 +350,11 @@ impl<'a, const NC: usize> Channel<'a, NC> {
                     let speed = law.schedule.as_ref().map_or(0.0, |s| x[s.state] + s.offset);
                     law.sample::<StdMath>(ls, &self.limits, &st.limits, &xe, yd, step == 0, delay, speed);
                 }
-                law.grid(ls, &self.limits, &st.limits, &xs, yd)
+                if plain {
+                    law.plain(&xs, ls.integral.z, yd.0, law.stage_gain(ls))
+                } else {
+                    law.grid(ls, &self.limits, &st.limits, &xs, yd)
+                }
             }
             // SIL: the sample is the controller's, over the link (model/link.rs)
             LawState::Linked(law, ls, link) => {
@@ -422,6 +428,44 @@ impl<'a, const NC: usize> Channel<'a, NC> {
             LawState::Frsmc(law, _) | LawState::Linked(law, _, _) => law.grid_rate(s, yd),
             LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
         }
+    }
+
+    /// Its law when its RK4 stages need only the law's u and integral rate, with nothing to
+    /// decide (`FrsmcLaw::plain_stage`: the paper's continuous law without limits or
+    /// anti-windup): the stepper then calls [`Channel::stage_plain`] with it.
+    pub(crate) fn plain_law(&self) -> Option<&FrsmcLaw<NC>> {
+        match &self.law {
+            Law::Frsmc(l) if l.plain_stage(&self.limits) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// The switching gain in force over the step, for [`Channel::stage_plain`].
+    #[inline(always)]
+    pub(crate) fn stage_gain(&self, st: &ChannelState<'_, NC>) -> f64 {
+        match &st.law {
+            LawState::Frsmc(law, ls) | LawState::Linked(law, ls, _) => law.stage_gain(ls),
+            LawState::Baseline(..) | LawState::Zigzag(..) => 0.0,
+        }
+    }
+
+    /// [`Channel::stage`] of a channel whose law is `law` = [`Channel::plain_law`], under the
+    /// gain `k` = [`Channel::stage_gain`]: the same numbers, with no dispatch on the law's kind.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn stage_plain<const N: usize, const ID: bool, const L: usize>(
+        &self,
+        law: &FrsmcLaw<NC>,
+        xs: &SVector<f64, N>,
+        z: f64,
+        yd: f64,
+        k: f64,
+        servo: &SVector<f64, L>,
+        j: usize,
+    ) -> (f64, f64, f64) {
+        let (u, dz) = law.stage_plain(&self.measurement.measure::<N, ID>(xs), z, yd, k);
+        let (ua, rate) = self.actuator.apply(servo, j, u);
+        (ua, rate, dz)
     }
 
     /// An RK4 stage inside the step at the plant state `xs`, the integral `z` and the servo

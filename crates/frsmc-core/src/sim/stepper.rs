@@ -125,6 +125,10 @@ fn run_as<
     let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
     // The mid-step y_d is read only by the channels whose law runs in every stage.
     let mid_reads: [bool; C] = std::array::from_fn(|j| m.channels[j].reads_reference_mid_step());
+    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
+    // nothing to decide), found once; their gain in force is read once a step.
+    let plain: [_; C] = std::array::from_fn(|j| m.channels[j].plain_law());
+    let mut k_plain = [0.0; C];
     // Steps to the next recorded sample (`step % every == 0`).
     let mut until_record = 0;
     // Metrics report the output and the actual actuator absolute: the plant's operating point
@@ -180,10 +184,11 @@ fn run_as<
         if let Some((i, v)) = propeller {
             set_input(&mut u, i, v);
         }
-        let mut applied = [Signals::default(); C];
+        // What each actuator applies at the grid point (the recorded signals are s1's with it).
+        let mut u_applied = [0.0; C];
         for j in 0..C {
             let ch = &m.channels[j];
-            let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step);
+            let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step, plain[j].is_some());
             if relays && ch.switched(&st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
                 switches
@@ -210,7 +215,7 @@ fn run_as<
             acc[j].push(t, a.y, yd[j].0, a.u, fin, a.sigma, a.limited, last);
             set_input(&mut u, ch.input, a.u);
             s1[j] = s;
-            applied[j] = a;
+            u_applied[j] = a.u;
         }
         if let Some(r) = rec.as_mut() {
             if until_record == 0 || (last && m.record_last) {
@@ -238,6 +243,10 @@ fn run_as<
                         r.push_law_signals(j, m.channels[j].internals(s));
                     }
                 }
+                let mut applied = [Signals::default(); C];
+                for j in 0..C {
+                    applied[j] = Signals { u: u_applied[j], ..s1[j] };
+                }
                 r.push(t, &x, &applied, &y_ref);
                 if let Some(g) = guided.as_mut() {
                     g.record();
@@ -255,6 +264,9 @@ fn run_as<
         for j in 0..C {
             z[j] = m.channels[j].integral(&st[j]);
             dz1[j] = m.channels[j].grid_rate(&st[j], &s1[j], yd[j].0);
+            if plain[j].is_some() {
+                k_plain[j] = m.channels[j].stage_gain(&st[j]);
+            }
         }
         let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
         let t_end = grid_time(step + 1, h);
@@ -299,8 +311,10 @@ fn run_as<
                         let mut dservo = SVector::<f64, L>::zeros();
                         for j in 0..C {
                             let ch = &m.channels[j];
-                            let (ua, rate, dzj) =
-                                ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j);
+                            let (ua, rate, dzj) = match plain[j] {
+                                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, k_plain[j], servo_s, j),
+                                None => ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j),
+                            };
                             if L > 0 {
                                 dservo[j] = rate;
                             }
