@@ -32,7 +32,8 @@ def exported(autopilot: v.VehicleScenario, tmp_path: Path) -> Path:
 
 def test_the_file_is_read_back_as_designed(autopilot: v.VehicleScenario, exported: Path) -> None:
     info = read_controller(exported)
-    assert info["version"] == 2
+    assert info["version"] == 3
+    assert info["guidance"] is None
     assert info["sample_time"] == 0.02
     assert [c["input"] for c in info["channels"]] == [0, 1]
     # heading on (v, r, psi), depth on (q, theta, z): the vehicle's state indices
@@ -50,7 +51,7 @@ def test_the_file_is_read_back_as_designed(autopilot: v.VehicleScenario, exporte
 def test_header_and_checksum_by_independent_readers(exported: Path) -> None:
     data = exported.read_bytes()
     magic, version, length = struct.unpack_from("<8sII", data)
-    assert magic == b"FRSMCLAW" and version == 2
+    assert magic == b"FRSMCLAW" and version == 3
     assert len(data) == 16 + length + 4
     (stored,) = struct.unpack_from("<I", data, 16 + length)
     assert stored == zlib.crc32(data[: 16 + length])
@@ -71,12 +72,12 @@ def test_damaged_files_are_refused_naming_what_is_wrong(exported: Path, tmp_path
     bad.write_bytes(bytes(flipped))
     with pytest.raises(ConfigError, match="corrupted: its checksum is"):
         read_controller(bad)
-    for version in (1, 3):
+    for version in (1, 2, 4):
         other = bytearray(data)
         other[8:12] = struct.pack("<I", version)
         bad.write_bytes(_with_crc(bytes(other)))
         with pytest.raises(
-            ConfigError, match=f"format version {version}; this runtime reads version 2"
+            ConfigError, match=f"format version {version}; this runtime reads version 3"
         ):
             read_controller(bad)
     bad.write_bytes(data[: len(data) // 2])
@@ -162,3 +163,24 @@ def test_frsmc_export_writes_the_designed_autopilot(
         cli.main(["export", str(EXAMPLES / "paper_steering.toml"), "-o", str(out), "--force"]) == 2
     )
     assert "vehicle scenario" in capsys.readouterr().err
+
+
+def test_a_mission_is_exported_with_its_guidance(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # frsmc export of a mission scenario: its autopilot and its waypoint guidance, checked
+    # against the scenario file as tomllib reads it
+    import tomllib
+
+    src = EXAMPLES / "remus100_lawnmower.toml"
+    out = tmp_path / "mission.frsmc"
+    assert cli.main(["export", str(src), "-o", str(out)]) == 0
+    capsys.readouterr()
+    info = read_controller(out)
+    g = info["guidance"]
+    assert g is not None
+    spec = tomllib.loads(src.read_text())
+    assert (g["heading_channel"], g["depth_channel"]) == (0, 1)
+    assert g["lookahead"] == spec["guidance"]["lookahead"]
+    rpm = spec["mission"]["rpm"]
+    assert g["waypoints"] == [[w["north"], w["east"], w["depth"], rpm] for w in spec["waypoints"]]

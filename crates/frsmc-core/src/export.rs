@@ -2,7 +2,7 @@
 //! channels, as the law crate's [`Controller`], written in its binary format. One writer,
 //! from the numbers the simulation multiplies by: nothing is derived a second time here.
 
-use frsmc_law::controller::{ChannelSpec, Controller, EstimatorSpec, LoadError, MAX_FILE_BYTES};
+use frsmc_law::controller::{ChannelSpec, Controller, EstimatorSpec, GuidanceBlock, LoadError, MAX_FILE_BYTES};
 
 use crate::config::{PlantSpec, SystemConfig};
 use crate::dynamics::Dynamics;
@@ -91,14 +91,46 @@ fn write<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
             ));
         }
     }
-    let controller = Controller::new(sample_time, &specs)
+    let mut controller = Controller::new(sample_time, &specs)
         .ok_or_else(|| Error::shape("channels", "1 to 4 channels", format!("{C} channels")))?;
+    if let Some(g) = &cfg.guidance {
+        controller = with_guidance(controller, g, &model)?;
+    }
     let mut buf = vec![0u8; MAX_FILE_BYTES];
     let n = controller
         .write(&mut buf)
         .map_err(|e| Error::invalid("channels", format!("{} bytes", e.need), "do not fit a controller file"))?;
     buf.truncate(n);
     Ok(buf)
+}
+
+/// The controller with a mission's guidance: the run's own checks of it (those of a guided
+/// run, against this model), the runtime's waypoints and settings, and the plant's operating
+/// point the references are taken about; the guided channels take their references from it
+/// (no reference model of their own).
+fn with_guidance<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
+    mut controller: Controller<NC>,
+    g: &crate::guidance::GuidedChannels,
+    model: &Model<P, N, M, NC, C>,
+) -> Result<Controller<NC>> {
+    let guided = crate::guidance::GuidedReference::new(g, C, N, M, model.h, 0)?;
+    let offset = model.plant.state_offset();
+    let [_, _, depth, psi] = g.states;
+    let (heading, depth_channel) = guided.channels();
+    for j in core::iter::once(heading).chain(depth_channel) {
+        controller.channels[j].reference = None;
+    }
+    #[allow(clippy::cast_possible_truncation)] // channel indices < MAX_CHANNELS
+    let block = GuidanceBlock::of(
+        guided.guidance().runtime(),
+        g.sample_time,
+        (heading as u32, depth_channel.map(|d| d as u32)),
+        (offset[psi], offset[depth]),
+        g.propeller_input.is_some(),
+    );
+    controller
+        .with_guidance(block)
+        .ok_or_else(|| Error::invalid("guidance.heading_channel", heading, "must name one of the file's channels"))
 }
 
 /// One channel of the file: the law as the model holds it.

@@ -16,7 +16,10 @@ mod example;
 mod recording;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use frsmc_law_ffi::{frsmc_law_create, frsmc_law_destroy, frsmc_law_reset, frsmc_law_step, FrsmcLaw, FrsmcLawStatus};
+use frsmc_law_ffi::{
+    frsmc_law_create, frsmc_law_destroy, frsmc_law_guide, frsmc_law_reset, frsmc_law_step, FrsmcLaw, FrsmcLawGuidance,
+    FrsmcLawStatus,
+};
 
 fn create(bytes: &[u8]) -> *mut FrsmcLaw {
     let mut law: *mut FrsmcLaw = std::ptr::null_mut();
@@ -90,6 +93,44 @@ fn step(c: &mut Criterion) {
                 )
             };
             std::hint::black_box((status, u))
+        });
+    });
+    // SAFETY: made by frsmc_law_create, freed once.
+    unsafe { frsmc_law_destroy(law) };
+
+    // One guidance sample: the guided REMUS 100 lawnmower's file (ALOS, 4 waypoints), fed
+    // the first 20 s of its own run's positions, cycled with a reset at the end.
+    let cfg: frsmc_core::SystemConfig =
+        serde_json::from_str(include_str!("../../frsmc-core/tests/data/guided_lawnmower.json")).unwrap();
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let (cfg, out) = recording::run(&cfg, 20.0);
+    let tr = out.trajectory.unwrap();
+    let [n, e, d, psi] = cfg.guidance.as_ref().unwrap().states;
+    let len = tr.len();
+    // the plant's operating point of depth and heading added back (north and east trim at 0)
+    let gb = frsmc_law::controller::Controller::<3>::read(&bytes).unwrap().guidance.unwrap();
+    let fixes: Vec<[f64; 5]> = (0..len)
+        .step_by(2)
+        .map(|i| {
+            let x = |k: usize| tr.x[k * len + i];
+            [tr.t[i], x(n), x(e), x(d) + gb.depth_trim, x(psi) + gb.heading_trim]
+        })
+        .collect();
+    let law = create(&bytes);
+    let mut k = 0;
+    let mut g = FrsmcLawGuidance::default();
+    c.bench_function("frsmc_law_guide, ALOS over the lawnmower's legs", |b| {
+        b.iter(|| {
+            if k == fixes.len() {
+                k = 0;
+                // SAFETY: a live controller.
+                unsafe { frsmc_law_reset(law) };
+            }
+            let [t, north, east, depth, heading] = fixes[k];
+            k += 1;
+            // SAFETY: a live controller and a writable output.
+            let status = unsafe { frsmc_law_guide(law, t, north, east, depth, heading, f64::NAN, &mut g) };
+            std::hint::black_box((status, g.heading))
         });
     });
     // SAFETY: made by frsmc_law_create, freed once.

@@ -91,12 +91,57 @@ typedef enum FrsmcLawStatus {
    * A NaN or infinite reading flagged arrived was dropped; the step ran on the others.
    */
   FRSMC_LAW_STATUS_READING_DROPPED = 13,
+  /**
+   * The controller file carries no guidance (`frsmc_law_guide`).
+   */
+  FRSMC_LAW_STATUS_NO_GUIDANCE = 14,
+  /**
+   * The navigation fix (or the heading, or the DVL-fed ALOS's crab angle) is NaN or
+   * infinite: the guidance's state is held and its held references are written.
+   */
+  FRSMC_LAW_STATUS_NON_FINITE_FIX = 15,
 } FrsmcLawStatus;
 
 /**
  * A controller, opaque to C.
  */
 typedef struct FrsmcLaw FrsmcLaw;
+
+/**
+ * What one guidance sample commands ([`frsmc_law_guide`]).
+ */
+typedef struct FrsmcLawGuidance {
+  /**
+   * The channel whose reference is the heading command, and that reference (rad, the
+   * deviation from the heading's trim, as `frsmc_law_step` takes it).
+   */
+  uint32_t heading_channel;
+  double heading;
+  /**
+   * The channel whose reference is the depth command (`UINT32_MAX`: none), and that
+   * reference (m, the deviation from the depth's trim).
+   */
+  uint32_t depth_channel;
+  double depth;
+  /**
+   * The active leg's propeller command (rpm, absolute); NaN when the file's guidance does
+   * not set the propeller.
+   */
+  double rpm;
+  /**
+   * The mission's status: 0 running, 1 completed (the last waypoint reached), 2 a leg not
+   * acquired within the acquisition time.
+   */
+  uint32_t mission;
+  /**
+   * The active leg (0 from the first waypoint to the second).
+   */
+  uint32_t leg;
+  /**
+   * The guidance's sample time (s): the period of the calls.
+   */
+  double sample_time;
+} FrsmcLawGuidance;
 
 /**
  * One channel's description, from its controller file.
@@ -266,6 +311,34 @@ enum FrsmcLawStatus frsmc_law_measurement_count(const struct FrsmcLaw *law, size
  * `law` must be a live controller or null.
  */
 enum FrsmcLawStatus frsmc_law_reset(struct FrsmcLaw *law);
+
+/**
+ * One guidance sample at time `t` (s), every `sample_time` of [`FrsmcLawGuidance`], before
+ * the law's step of that time: from the navigation fix (`north`, `east`, `depth`, m,
+ * absolute NED), the vehicle's `heading` (rad; read at the first call only, where the
+ * smoothed commands start) and, for the DVL-fed ALOS, the measured crab angle `crab` =
+ * atan2(v, u) of the velocities over the ground (rad; NaN when the file's law reads none);
+ * writes the references of the heading and depth channels, the leg's rpm and the mission's
+ * status into `*out`.
+ *
+ * `FRSMC_LAW_STATUS_NO_GUIDANCE`: the file carries none. `..._TIME_BACKWARDS`: `t` is not
+ * after the last call's (or not finite); refused, nothing changes, `*out` not written.
+ * `..._NON_FINITE_FIX`: a non-finite fix (or heading at the first call, or crab angle read
+ * by the DVL-fed ALOS): the guidance's state is held and its held references (the smoothing
+ * filters' values) are written (before the first accepted fix, `*out` is not written); the
+ * time is taken.
+ *
+ * # Safety
+ * `law` a live controller, `out` writable (null pointers are refused).
+ */
+enum FrsmcLawStatus frsmc_law_guide(struct FrsmcLaw *law,
+                                    double t,
+                                    double north,
+                                    double east,
+                                    double depth,
+                                    double heading,
+                                    double crab,
+                                    struct FrsmcLawGuidance *out);
 
 /**
  * The number of channels into `*channels`.

@@ -45,13 +45,17 @@ fn bad_input_from_c_is_each_a_documented_status() {
     let dir = common::scratch("bad_input");
     let bytes = example::example_bytes();
     std::fs::write(dir.join("autopilot.frsmc"), &bytes).unwrap();
-    std::fs::write(dir.join("other.frsmc"), example::with_version(&bytes, 1)).unwrap();
+    std::fs::write(dir.join("other.frsmc"), example::with_version(&bytes, 2)).unwrap();
     std::fs::write(dir.join("filtered.frsmc"), example::example_v2_bytes()).unwrap();
+    let guided: frsmc_core::SystemConfig =
+        serde_json::from_str(include_str!("../../frsmc-core/tests/data/guided_lawnmower.json")).unwrap();
+    std::fs::write(dir.join("guided.frsmc"), frsmc_core::export::export_controller(&guided).unwrap()).unwrap();
     let exe = common::build_c("bad_input", &dir);
     let out = Command::new(&exe)
         .arg(dir.join("autopilot.frsmc"))
         .arg(dir.join("other.frsmc"))
         .arg(dir.join("filtered.frsmc"))
+        .arg(dir.join("guided.frsmc"))
         .output()
         .unwrap();
     assert!(

@@ -14,6 +14,12 @@
 //! the fin over a period is the mean of the fin servo's recorded positions (plant states) at
 //! the period's integration steps, summed in their order as the simulator sums them; the
 //! speed is the recorded surge state plus the schedule's offset.
+//!
+//! A guided run (the REMUS 100 lawnmower of frsmc-core's `tests/data/guided_lawnmower.json`)
+//! is replayed through the C ABI's functions: `frsmc_law_guide` at every guidance sample from
+//! the recorded position and heading (the plant's operating point added back: the vehicle's
+//! navigation fix), then `frsmc_law_step` with the references it returned; every reference
+//! and every fin command equals the simulator's, bit for bit.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::cast_precision_loss)]
 
@@ -21,8 +27,14 @@ mod common;
 
 use std::process::Command;
 
-use common::recording::{config, recording};
+use common::recording::{config, recording, run, samples_of};
+use frsmc_core::dynamics::Dynamics;
+use frsmc_core::vehicle::{remus100, Remus100, VehiclePlant};
+use frsmc_core::{PlantSpec, SystemConfig};
 use frsmc_law::controller::Controller;
+use frsmc_law_ffi::{
+    frsmc_law_create, frsmc_law_destroy, frsmc_law_guide, frsmc_law_step, FrsmcLawGuidance, FrsmcLawStatus,
+};
 
 fn replay(name: &str, t_final: f64) -> (std::process::Output, usize) {
     let cfg = config(name);
@@ -117,4 +129,116 @@ fn a_changed_command_or_fin_is_caught_by_the_replay() {
     let out = run_replay(&bytes, &bad, "replay_bad_fin");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("commands differ"), "{out:?}");
+}
+
+fn guided_lawnmower() -> SystemConfig {
+    serde_json::from_str(include_str!("../../frsmc-core/tests/data/guided_lawnmower.json")).unwrap()
+}
+
+/// What the guided replay compared: samples, references and commands differing (by bits).
+struct GuidedReplay {
+    samples: usize,
+    guide_calls: usize,
+    references_differ: usize,
+    commands_differ: usize,
+    rpm_differ: usize,
+    completed: bool,
+}
+
+fn replay_guided(cfg: &SystemConfig, t_final: f64, bytes: &[u8]) -> GuidedReplay {
+    let c = Controller::<3>::read(bytes).unwrap();
+    let g = c.guidance.expect("a mission's file carries its guidance");
+    let (cfg, out) = run(cfg, t_final);
+    let tr = out.trajectory.as_ref().unwrap();
+    let record = &out.guidance.as_ref().unwrap().record;
+    let samples = samples_of(&cfg, bytes, tr);
+    let PlantSpec::Remus100(p) = &cfg.plant else { unreachable!("a REMUS 100 mission") };
+    let off =
+        VehiclePlant::<Remus100, { remus100::STATES }, { remus100::COMMANDS }>::try_new(p).unwrap().state_offset();
+    let gc = cfg.guidance.as_ref().unwrap();
+    let [n, e, d, psi] = gc.states;
+    let len = tr.len();
+    let every = |period: f64| (period / cfg.solver.dt).round() as usize;
+    let (gsps, sps) = (every(g.sample_time), every(c.sample_time));
+    let mut law = std::ptr::null_mut();
+    // SAFETY: the file's bytes and a writable pointer.
+    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    let mut o = FrsmcLawGuidance::default();
+    let channels = c.channels().len();
+    let mut refs = vec![0.0; channels];
+    let mut u = vec![0.0; channels];
+    let mut r = GuidedReplay {
+        samples: 0,
+        guide_calls: 0,
+        references_differ: 0,
+        commands_differ: 0,
+        rpm_differ: 0,
+        completed: false,
+    };
+    for i in 0..len {
+        if i % gsps == 0 {
+            let x = |k: usize| tr.x[k * len + i] + off[k];
+            let crab = gc.velocity.map_or(f64::NAN, |[su, sv]| x(sv).atan2(x(su)));
+            // SAFETY: a live controller and a writable output.
+            let st = unsafe { frsmc_law_guide(law, tr.t[i], x(n), x(e), x(d), x(psi), crab, &mut o) };
+            assert_eq!(st, FrsmcLawStatus::Ok, "at t = {}", tr.t[i]);
+            r.guide_calls += 1;
+            refs[o.heading_channel as usize] = o.heading;
+            if let Some(dc) = refs.get_mut(o.depth_channel as usize) {
+                *dc = o.depth;
+            }
+            r.completed |= o.mission == 1;
+            r.rpm_differ += usize::from(o.rpm.to_bits() != record.rpm[i].to_bits() && gc.propeller_input.is_some());
+        }
+        if i % sps == 0 {
+            let s = &samples[i / sps];
+            r.references_differ += refs.iter().zip(&s.references).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            // SAFETY: arrays of the lengths given, a live controller.
+            let st = unsafe {
+                frsmc_law_step(
+                    law,
+                    s.t,
+                    s.measurements.as_ptr(),
+                    s.arrived.as_ptr(),
+                    s.measurements.len(),
+                    refs.as_ptr(),
+                    refs.len(),
+                    s.fins.as_ptr(),
+                    s.fins.len(),
+                    s.speed,
+                    u.as_mut_ptr(),
+                    u.len(),
+                )
+            };
+            assert_eq!(st, FrsmcLawStatus::Ok, "at t = {}", s.t);
+            r.commands_differ += u.iter().zip(&s.commands).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            r.samples += 1;
+        }
+    }
+    // SAFETY: created above, freed once.
+    unsafe { frsmc_law_destroy(law) };
+    r
+}
+
+#[test]
+fn the_c_abi_replay_of_the_guided_lawnmower_is_bit_identical() {
+    let cfg = guided_lawnmower();
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let r = replay_guided(&cfg, cfg.solver.t_final, &bytes);
+    assert_eq!(r.samples, 6001);
+    assert_eq!(r.guide_calls, 6001);
+    assert_eq!((r.references_differ, r.commands_differ, r.rpm_differ), (0, 0, 0));
+}
+
+#[test]
+fn a_changed_guidance_setting_is_caught_by_the_guided_replay() {
+    // The comparison can fail: the file's lookahead moved by one ulp moves the references.
+    let cfg = guided_lawnmower();
+    let mut c = Controller::<3>::read(&frsmc_core::export::export_controller(&cfg).unwrap()).unwrap();
+    let g = c.guidance.as_mut().unwrap();
+    g.spec.lookahead = f64::from_bits(g.spec.lookahead.to_bits() + 1);
+    let mut buf = vec![0u8; frsmc_law::controller::MAX_FILE_BYTES];
+    let len = c.write(&mut buf).unwrap();
+    let r = replay_guided(&cfg, 20.0, &buf[..len]);
+    assert!(r.references_differ > 0 && r.commands_differ > 0, "{} {}", r.references_differ, r.commands_differ);
 }

@@ -60,10 +60,13 @@ fn another_version_and_a_bad_checksum_are_named() {
     let bytes = common::example_bytes();
     let e = Controller::<3>::read(&common::with_version(&bytes, VERSION + 1)).unwrap_err();
     assert_eq!(e, LoadError::Version { found: VERSION + 1, expected: VERSION });
-    assert!(e.to_string().contains("format version 3; this runtime reads version 2"), "{e}");
-    // a version 1 file (the format before the estimator and the schedule) is named as such
-    let e = Controller::<3>::read(&common::with_version(&bytes, 1)).unwrap_err();
-    assert!(e.to_string().contains("format version 1; this runtime reads version 2"), "{e}");
+    assert!(e.to_string().contains("format version 4; this runtime reads version 3"), "{e}");
+    // version 1 (before the estimator and the schedule) and version 2 (before the guidance)
+    // are named as such
+    for v in [1, 2] {
+        let e = Controller::<3>::read(&common::with_version(&bytes, v)).unwrap_err();
+        assert!(e.to_string().contains(&format!("format version {v}; this runtime reads version 3")), "{e}");
+    }
     let mut b = bytes.clone();
     b[40] ^= 4;
     let e = Controller::<3>::read(&b).unwrap_err();

@@ -515,8 +515,10 @@ fn export_controller<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResu
 }
 
 /// Reads a controller file's bytes as the vehicle's runtime does (magic, version, length,
-/// checksum, every field) and returns its summary: ``version``, ``sample_time`` and per
-/// channel ``input``, ``states``, ``x_trim``, ``u_trim``; raises ``ConfigError`` naming what
+/// checksum, every field) and returns its summary: ``version``, ``sample_time``, per
+/// channel ``input``, ``states``, ``x_trim``, ``u_trim``, and ``guidance`` (None, or its
+/// ``sample_time``, ``heading_channel``, ``depth_channel``, ``waypoints`` as (north, east,
+/// depth, rpm), ``lookahead``, ``sets_rpm``); raises ``ConfigError`` naming what
 /// is wrong.
 #[pyfunction]
 fn read_controller<'py>(py: Python<'py>, data: &[u8]) -> PyResult<Bound<'py, PyDict>> {
@@ -542,6 +544,23 @@ fn read_controller<'py>(py: Python<'py>, data: &[u8]) -> PyResult<Bound<'py, PyD
         channels.append(e)?;
     }
     d.set_item("channels", channels)?;
+    let guidance = match &c.guidance {
+        None => None,
+        Some(g) => {
+            let e = PyDict::new(py);
+            e.set_item("sample_time", g.sample_time)?;
+            e.set_item("heading_channel", g.heading_channel)?;
+            e.set_item("depth_channel", g.depth_channel)?;
+            e.set_item(
+                "waypoints",
+                g.waypoints().iter().map(|w| [w.north, w.east, w.depth, w.rpm]).collect::<Vec<_>>(),
+            )?;
+            e.set_item("lookahead", g.spec.lookahead)?;
+            e.set_item("sets_rpm", g.sets_rpm)?;
+            Some(e)
+        }
+    };
+    d.set_item("guidance", guidance)?;
     Ok(d)
 }
 

@@ -4,7 +4,8 @@
 digital FRSMC law: the surface, the discretised equivalent control, the gain law and the
 fuzzy tuner's tables, the boundary layer, the limits, the anti-windup, the sample time, the
 trim and the reference model; its estimator with its instruments' pattern of arrivals, and
-its speed schedule), in the versioned binary (format version 2) with a CRC-32 that the core
+its speed schedule; a mission scenario's waypoint guidance: the waypoints, every guidance
+setting and the channels it feeds), in the versioned binary (format version 3) with a CRC-32 that the core
 writes and ``frsmc-law`` reads (``crates/frsmc-law/src/controller/mod.rs`` documents the
 layout). The C runtime (``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs
 the simulator's own law, bit for bit. :func:`read_controller` reads a file back as that
@@ -77,17 +78,20 @@ def read_controller(path: str | os.PathLike[str]) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``version`` (2), ``sample_time`` (s) and ``channels``: per channel its plant
+        ``version`` (3), ``sample_time`` (s) and ``channels``: per channel its plant
         ``input``, the vehicle ``states`` it measures, their trim ``x_trim``, the trim
         command ``u_trim``, its ``estimator`` (``"kalman"``, ``"complementary"``,
         ``"raw"`` or None: the law reads the states), the ``measurements`` a step takes for
-        it (its instruments, or its states) and its ``schedule_speeds`` (None unscheduled).
+        it (its instruments, or its states) and its ``schedule_speeds`` (None unscheduled);
+        ``guidance``: None, or a mission's ``sample_time``, ``heading_channel``,
+        ``depth_channel``, ``waypoints`` as (north, east, depth, rpm), ``lookahead`` and
+        ``sets_rpm``.
 
     Raises
     ------
     ConfigError
         The file is truncated, corrupted (its checksum), of another format version (a
-        version 1 file is refused: the message names both versions), or not a controller
+        version 1 or 2 file is refused: the message names both versions), or not a controller
         file: the message says which.
     """
     return _frsmc.read_controller(Path(path).read_bytes())

@@ -355,6 +355,12 @@ impl GuidedReference {
         self.reads == CrabFrom::Estimate
     }
 
+    /// The mission's guidance.
+    #[must_use]
+    pub fn guidance(&self) -> &Guidance {
+        &self.guidance
+    }
+
     /// The channel fed the heading command, and the one fed the depth command.
     #[must_use]
     pub fn channels(&self) -> (usize, Option<usize>) {

@@ -1,6 +1,9 @@
 /* Bad input to the C ABI: each a documented status, no crash, no undefined behaviour (run
  * under -fsanitize=address,undefined by tests/c_abi.rs).
- * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE
+ * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE
+ * OTHER_VERSION_FILE: CONTROLLER_FILE marked version 2 (before the guidance block).
+ * GUIDED_FILE: the REMUS 100 lawnmower's autopilot with its guidance (heading channel 0,
+ * depth channel 1).
  * FILTERED_FILE: two channels, each with a steady Kalman filter on three instruments
  * (instrument 0 due at sample 0 of 10, 1 at every sample, 2 at samples 0, 3, 5, 8) and a
  * speed schedule. */
@@ -41,14 +44,16 @@ static unsigned char *read_file(const char *path, size_t *len) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 4) {
-        fprintf(stderr, "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE\n", argv[0]);
+    if (argc != 5) {
+        fprintf(stderr, "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE\n", argv[0]);
         return 2;
     }
     size_t len, other_len, filtered_len;
     unsigned char *bytes = read_file(argv[1], &len);
     unsigned char *other = read_file(argv[2], &other_len);
     unsigned char *filtered = read_file(argv[3], &filtered_len);
+    size_t guided_len;
+    unsigned char *guided = read_file(argv[4], &guided_len);
     FrsmcLaw *law = NULL;
 
     /* null pointers */
@@ -85,8 +90,8 @@ int main(int argc, char **argv) {
     /* another version */
     EXPECT(frsmc_law_create(other, other_len, &law) == FRSMC_LAW_STATUS_VERSION);
     EXPECT(frsmc_law_explain(other, other_len, (uint8_t *)msg, sizeof msg) == FRSMC_LAW_STATUS_VERSION);
-    /* a version 1 file (before the estimator and the schedule): both versions named */
-    EXPECT(strstr(msg, "format version 1; this runtime reads version 2") != NULL);
+    /* a version 2 file (before the guidance): both versions named */
+    EXPECT(strstr(msg, "format version 2; this runtime reads version 3") != NULL);
 
     /* a good file */
     EXPECT(frsmc_law_create(bytes, len, &law) == FRSMC_LAW_STATUS_OK);
@@ -213,9 +218,47 @@ int main(int argc, char **argv) {
                   "a non-finite reading was dropped; the step ran on the others") == 0);
     frsmc_law_destroy(law);
 
+    /* ---- the guidance (version 3's block) ---- */
+    FrsmcLawGuidance g;
+    memset(&g, 0, sizeof g);
+    EXPECT(frsmc_law_create(bytes, len, &law) == FRSMC_LAW_STATUS_OK);
+    /* a file without guidance */
+    EXPECT(frsmc_law_guide(law, 0.0, 0.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_NO_GUIDANCE);
+    frsmc_law_destroy(law);
+    law = NULL;
+    EXPECT(frsmc_law_create(guided, guided_len, &law) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_guide(NULL, 0.0, 0.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_NULL_POINTER);
+    EXPECT(frsmc_law_guide(law, 0.0, 0.0, 0.0, 20.0, 0.0, NAN, NULL) == FRSMC_LAW_STATUS_NULL_POINTER);
+    /* no fix yet: nothing written, the mission not started */
+    EXPECT(frsmc_law_guide(law, 0.0, NAN, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_NON_FINITE_FIX);
+    EXPECT(g.sample_time == 0.0);
+    EXPECT(frsmc_law_guide(law, 0.02, 0.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_OK);
+    EXPECT(g.heading_channel == 0 && g.depth_channel == 1 && g.sample_time == 0.02 && g.mission == 0);
+    EXPECT(isfinite(g.heading) && isfinite(g.depth) && g.leg == 0);
+    FrsmcLawGuidance g0 = g;
+    /* time backwards or not finite: refused, nothing written */
+    g.heading = 99.0;
+    EXPECT(frsmc_law_guide(law, 0.02, 1.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(frsmc_law_guide(law, NAN, 1.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_TIME_BACKWARDS);
+    EXPECT(g.heading == 99.0);
+    /* a dropped fix: the state held, the held references written (the same at each) */
+    EXPECT(frsmc_law_guide(law, 0.04, INFINITY, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_NON_FINITE_FIX);
+    FrsmcLawGuidance gh = g;
+    EXPECT(isfinite(gh.heading) && isfinite(gh.depth) && gh.leg == g0.leg);
+    EXPECT(frsmc_law_guide(law, 0.06, 1.0, NAN, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_NON_FINITE_FIX);
+    EXPECT(g.heading == gh.heading && g.depth == gh.depth && g.mission == 0);
+    EXPECT(frsmc_law_guide(law, 0.08, 0.1, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_OK);
+    EXPECT(isfinite(g.heading) && isfinite(g.depth));
+    EXPECT(strcmp(frsmc_law_status_message(FRSMC_LAW_STATUS_NO_GUIDANCE), "the controller file carries no guidance") == 0);
+    /* a reset starts the mission again (time from scratch) */
+    EXPECT(frsmc_law_reset(law) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_guide(law, 0.0, 0.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_OK);
+    frsmc_law_destroy(law);
+
     free(bytes);
     free(other);
     free(filtered);
+    free(guided);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
         return 1;

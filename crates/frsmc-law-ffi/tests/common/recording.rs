@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use frsmc_core::{simulate_system, RunContext, SystemChannel, SystemConfig};
+use frsmc_core::{simulate_system, RunContext, RunOutput, SystemChannel, SystemConfig, Trajectory};
 use frsmc_law::controller::Controller;
 
 /// A configuration of tests/data.
@@ -31,14 +31,24 @@ pub struct Sample {
     pub commands: Vec<f64>,
 }
 
-/// The samples of a run of `cfg` over `t_final`, for the controller file `bytes`.
-pub fn samples(cfg: &SystemConfig, bytes: &[u8], t_final: f64) -> Vec<Sample> {
+/// A run of `cfg` over `t_final`, every integration step recorded.
+pub fn run(cfg: &SystemConfig, t_final: f64) -> (SystemConfig, RunOutput) {
     let mut cfg = cfg.clone();
     cfg.solver.t_final = t_final;
     cfg.record.every = 1;
-    let controller = Controller::<3>::read(bytes).unwrap();
     let out = simulate_system(&cfg, &RunContext::default()).unwrap();
-    let tr = out.trajectory.unwrap();
+    (cfg, out)
+}
+
+/// The samples of a run of `cfg` over `t_final`, for the controller file `bytes`.
+pub fn samples(cfg: &SystemConfig, bytes: &[u8], t_final: f64) -> Vec<Sample> {
+    let (cfg, out) = run(cfg, t_final);
+    samples_of(&cfg, bytes, out.trajectory.as_ref().unwrap())
+}
+
+/// The samples of a recorded run `tr` of `cfg` (every step recorded), for the file `bytes`.
+pub fn samples_of(cfg: &SystemConfig, bytes: &[u8], tr: &Trajectory) -> Vec<Sample> {
+    let controller = Controller::<3>::read(bytes).unwrap();
     let len = tr.len();
     let sps = (controller.sample_time / cfg.solver.dt).round() as usize;
     assert!(sps >= 1 && (sps as f64 * cfg.solver.dt - controller.sample_time).abs() < 1e-12);

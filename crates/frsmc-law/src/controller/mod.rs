@@ -40,10 +40,25 @@
 //! then u8 rules row by row (n_G x n_DG), u8 defuzzifier (0 centre average, 1 centroid), f64
 //! sigma scale, dsigma scale, dk scale.
 //!
+//! After the channels, version 3's guidance block (a mission's waypoint guidance,
+//! [`GuidanceBlock`]): u8 0 absent, 1 present; then f64 the guidance's sample time (s, the
+//! period the host calls it at); u32 the channel fed the heading command; u32 the channel fed
+//! the depth command (`u32::MAX`: none); f64 the heading's trim and f64 the depth's (the
+//! plant's operating point: a command minus its trim is the reference a step takes); u8 the
+//! guidance sets the propeller (the leg's rpm); u8 the steering law (0 LOS, 1 ILOS, 2 ALOS,
+//! 3 DVL-fed ALOS); f64 lookahead Delta (m); f64 gain (ILOS kappa, ALOS gamma); u8 the
+//! switching rule (0 circle of acceptance, 1 normal plane); f64 acceptance radius (m), f64
+//! observer gain (1/s), f64 max heading rate (rad/s), f64 max depth rate (m/s); u8 the
+//! steering state at a switch (0 keep, 1 reset, 2 project); u8 adapt only in the band; f64
+//! acquisition band (m), f64 acquisition time (s); u32 n waypoints (2 to
+//! [`crate::guidance::MAX_WAYPOINTS`]), n x (f64 north, east, depth (m), rpm of the leg from
+//! it). The reader rebuilds the legs with `Guidance::new`, which checks them again.
+//!
 //! A flag is a u8 0 or 1, and an absent option's f64 is written as 0.
 
 mod blocks;
 mod codec;
+mod guidance;
 mod runtime;
 
 use core::fmt;
@@ -52,6 +67,7 @@ use nalgebra::SVector;
 
 pub use blocks::EstimatorSpec;
 use codec::{Load, Reader, Writer};
+pub use guidance::GuidanceBlock;
 pub use runtime::{Inputs, Runtime, StepError, Stepped};
 
 use crate::crc32::crc32;
@@ -65,7 +81,7 @@ use crate::tuner::{Defuzzifier, FuzzyTuner, TunerSpec, TunerTable, MAX_SETS};
 /// The file's first bytes.
 pub const MAGIC: [u8; 8] = *b"FRSMCLAW";
 /// The format version this build reads and writes.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// Most channels in one controller.
 pub const MAX_CHANNELS: usize = 4;
 /// The largest file (4 channels of 3 states with full tuners, the largest steady Kalman
@@ -123,6 +139,8 @@ pub struct Controller<const NC: usize> {
     pub n_channels: usize,
     /// `channels[..n_channels]` are used.
     pub channels: [ChannelSpec<NC>; MAX_CHANNELS],
+    /// The mission's guidance generating the heading and depth references, if any.
+    pub guidance: Option<GuidanceBlock>,
 }
 
 /// Why bytes are not a controller, naming what is wrong.
@@ -267,7 +285,20 @@ impl<const NC: usize> Controller<NC> {
         }
         let mut all = [idle::<NC>(); MAX_CHANNELS];
         all[..channels.len()].copy_from_slice(channels);
-        Some(Controller { sample_time, n_channels: channels.len(), channels: all })
+        Some(Controller { sample_time, n_channels: channels.len(), channels: all, guidance: None })
+    }
+
+    /// The controller with a mission's guidance (`None` when it names a channel it does not
+    /// have).
+    #[must_use]
+    pub fn with_guidance(mut self, g: GuidanceBlock) -> Option<Self> {
+        let n = self.n_channels;
+        if g.heading_channel as usize >= n || g.depth_channel.is_some_and(|d| d as usize >= n || d == g.heading_channel)
+        {
+            return None;
+        }
+        self.guidance = Some(g);
+        Some(self)
     }
 
     /// The used channels.
@@ -372,6 +403,7 @@ impl<const NC: usize> Controller<NC> {
             blocks::write_schedule(&mut w, l.schedule.as_ref());
             blocks::write_estimator(&mut w, ch.estimator.as_ref());
         }
+        guidance::write_guidance(&mut w, self.guidance.as_ref());
         let end = w.at;
         let need = end + 4;
         let buf = w.buf;
@@ -518,9 +550,10 @@ impl<const NC: usize> Controller<NC> {
                 estimator,
             };
         }
+        let guidance = guidance::read_guidance(&mut r, n)?;
         if r.at != end {
             return Err(LoadError::Trailing { extra: end - r.at });
         }
-        Ok(Controller { sample_time, n_channels: n, channels })
+        Ok(Controller { sample_time, n_channels: n, channels, guidance })
     }
 }

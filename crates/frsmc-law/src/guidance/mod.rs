@@ -294,6 +294,16 @@ impl Guidance {
         self.path.legs()
     }
 
+    /// The waypoints the legs were built from (the last one with the last leg's rpm, which no
+    /// leg flies): what the controller file carries, rebuilt by [`Guidance::new`] to the same
+    /// legs.
+    pub fn waypoints(&self) -> impl Iterator<Item = Waypoint> + '_ {
+        let legs = self.path.legs();
+        let start = |l: &Leg| Waypoint { north: l.start[0], east: l.start[1], depth: l.depth[0], rpm: l.rpm };
+        let end = |l: &Leg| Waypoint { north: l.end[0], east: l.end[1], depth: l.depth[1], rpm: l.rpm };
+        legs.iter().map(start).chain(legs.last().map(end))
+    }
+
     /// The settings.
     #[must_use]
     pub fn spec(&self) -> &GuidanceSpec {
