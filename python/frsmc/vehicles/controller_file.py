@@ -7,8 +7,9 @@ trim and the reference model; its estimator with its instruments' pattern of arr
 its speed schedule; a mission scenario's waypoint guidance: the waypoints, every guidance
 setting and the channels it feeds), in the versioned binary (format version 3) with a
 CRC-32 that the core writes and ``frsmc-law`` reads
-(``crates/frsmc-law/src/controller/mod.rs`` documents the layout). The C runtime (``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs
-the simulator's own law, bit for bit. :func:`read_controller` reads a file back as that
+(``crates/frsmc-law/src/controller/mod.rs`` documents the layout). The C runtime
+(``crates/frsmc-law-ffi``, header ``frsmc_law.h``) loads it and runs the simulator's own
+law (and guidance), bit for bit. :func:`read_controller` reads a file back as that
 runtime does and refuses another version, a bad checksum or a truncated file, naming what is
 wrong.
 """
