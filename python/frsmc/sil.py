@@ -168,7 +168,7 @@ class ChannelReplay:
     first_difference : int or None
         The first sample (its number, from 0) whose command differs, if any.
     max_difference : float
-        The largest |replayed - recorded| command (0.0 when identical).
+        The largest ``abs(replayed - recorded)`` of the commands (0.0 when identical).
     """
 
     samples: int
