@@ -4,6 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
+// One definition of each, in the law crate that flies them (its `serde` feature spells them
+// as the scenario files do).
+pub use frsmc_law::guidance::{EstimateOnSwitch, SteeringLaw, SwitchRule};
+
 /// One waypoint in NED (m): north, east, depth (positive down).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -17,54 +21,6 @@ pub struct WaypointConfig {
     /// Propeller command (rpm) on the leg that starts here; the mission's rpm when omitted.
     #[serde(default)]
     pub rpm: Option<f64>,
-}
-
-/// The steering law of the horizontal plane.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum SteeringLaw {
-    /// Proportional lookahead LOS.
-    Los,
-    /// Integral LOS (Borhaug, Pavlov & Pettersen 2008).
-    Ilos,
-    /// Adaptive LOS: the crab angle estimated on line (Fossen 2023).
-    #[default]
-    Alos,
-    /// ALOS fed by a bottom-locked DVL: the crab angle measured, `beta = atan2(v, u)` from the
-    /// body velocities over the ground (Fossen 2021, eq. 12.106's crab-angle compensation),
-    /// with ALOS's adaptive estimate left only the residual (a sensor bias, the sideslip the
-    /// measurement misses).
-    AlosDvl,
-}
-
-/// When the active leg ends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum SwitchRule {
-    /// Inside the circle of acceptance (radius `acceptance_radius`) of the next waypoint. A
-    /// vehicle that turns wider than the circle misses it and circles back.
-    Circle,
-    /// Past the plane normal to the leg at `acceptance_radius` before the next waypoint: the
-    /// along-track distance still to go is below the radius (MSS `ALOSpsi.m`'s criterion). It
-    /// cannot be missed.
-    #[default]
-    NormalPlane,
-}
-
-/// What becomes of the steering law's state at a waypoint switch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum EstimateOnSwitch {
-    /// Carried over unchanged (MSS `ALOSpsi.m`): right when the next leg is parallel, twice
-    /// wrong on a lawnmower's return leg, where the crab angle flips sign.
-    Keep,
-    /// Back to zero: every leg adapts from scratch.
-    Reset,
-    /// Carried over as the current it implies: the crab angle's sine is the cross-leg current
-    /// over the speed, kept as a horizontal vector (each leg updates the component across
-    /// itself) and projected on the next leg's normal.
-    #[default]
-    Project,
 }
 
 fn default_true() -> bool {
@@ -185,34 +141,4 @@ pub struct GuidanceConfig {
     pub guidance: GuidanceSettings,
     /// The propeller command of legs without their own (rpm), > 0.
     pub rpm: f64,
-}
-
-impl From<SteeringLaw> for frsmc_law::guidance::SteeringLaw {
-    fn from(law: SteeringLaw) -> Self {
-        match law {
-            SteeringLaw::Los => Self::Los,
-            SteeringLaw::Ilos => Self::Ilos,
-            SteeringLaw::Alos => Self::Alos,
-            SteeringLaw::AlosDvl => Self::AlosDvl,
-        }
-    }
-}
-
-impl From<SwitchRule> for frsmc_law::guidance::SwitchRule {
-    fn from(rule: SwitchRule) -> Self {
-        match rule {
-            SwitchRule::Circle => Self::Circle,
-            SwitchRule::NormalPlane => Self::NormalPlane,
-        }
-    }
-}
-
-impl From<EstimateOnSwitch> for frsmc_law::guidance::EstimateOnSwitch {
-    fn from(mode: EstimateOnSwitch) -> Self {
-        match mode {
-            EstimateOnSwitch::Keep => Self::Keep,
-            EstimateOnSwitch::Reset => Self::Reset,
-            EstimateOnSwitch::Project => Self::Project,
-        }
-    }
 }

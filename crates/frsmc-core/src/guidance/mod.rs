@@ -73,15 +73,15 @@ impl Guidance {
         let max_depth = g.max_depth.map(|d| non_negative("guidance.max_depth", d)).transpose()?;
         let waypoints = path::waypoints(cfg, max_depth)?;
         let spec = runtime::GuidanceSpec {
-            law: g.law.into(),
+            law: g.law,
             lookahead,
             gain,
-            switching: g.switching.into(),
+            switching: g.switching,
             acceptance_radius: radius,
             observer_gain,
             max_rate,
             max_depth_rate,
-            estimate_on_switch: g.estimate_on_switch.into(),
+            estimate_on_switch: g.estimate_on_switch,
             adapt_in_band: g.adapt_in_band,
             acquire_band,
             acquire_time,

@@ -38,11 +38,14 @@ pub struct Waypoint {
 
 /// When the active leg ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "snake_case"))]
 pub enum SwitchRule {
-    /// Inside the circle of acceptance of the next waypoint (Fossen 2021, eq. 12.52).
+    /// Inside the circle of acceptance (radius `acceptance_radius`) of the next waypoint. A
+    /// vehicle that turns wider than the circle misses it and circles back.
     Circle,
-    /// Past the plane normal to the leg at the acceptance radius before the next waypoint
-    /// (MSS `ALOSpsi.m`). It cannot be missed.
+    /// Past the plane normal to the leg at `acceptance_radius` before the next waypoint: the
+    /// along-track distance still to go is below the radius (MSS `ALOSpsi.m`'s criterion). It
+    /// cannot be missed.
     #[default]
     NormalPlane,
 }

@@ -13,6 +13,7 @@ use crate::math::Elementary;
 
 /// The steering law of the horizontal plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "snake_case"))]
 pub enum SteeringLaw {
     /// Proportional lookahead LOS.
     Los,
@@ -23,18 +24,23 @@ pub enum SteeringLaw {
     Alos,
     /// ALOS fed by a bottom-locked DVL: the crab angle measured, `beta = atan2(v, u)` from the
     /// body velocities over the ground (Fossen 2021, eq. 12.106's crab-angle compensation),
-    /// with ALOS's adaptive estimate left only the residual.
+    /// with ALOS's adaptive estimate left only the residual (a sensor bias, the sideslip the
+    /// measurement misses).
     AlosDvl,
 }
 
 /// What becomes of the steering law's state at a waypoint switch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "snake_case"))]
 pub enum EstimateOnSwitch {
-    /// Carried over unchanged (MSS `ALOSpsi.m`).
+    /// Carried over unchanged (MSS `ALOSpsi.m`): right when the next leg is parallel, twice
+    /// wrong on a lawnmower's return leg, where the crab angle flips sign.
     Keep,
     /// Back to zero: every leg adapts from scratch.
     Reset,
-    /// Carried over as the current it implies, projected on the next leg's normal.
+    /// Carried over as the current it implies: the crab angle's sine is the cross-leg current
+    /// over the speed, kept as a horizontal vector (each leg updates the component across
+    /// itself) and projected on the next leg's normal.
     #[default]
     Project,
 }
