@@ -117,8 +117,16 @@ fn step(c: &mut Criterion) {
         })
         .collect();
     let law = create(&bytes);
-    let mut k = 0;
     let mut g = FrsmcLawGuidance::default();
+    // every fix is accepted, so the loop below times the guidance, not a refusal
+    for &[t, north, east, depth, heading] in &fixes {
+        // SAFETY: a live controller and a writable output.
+        let status = unsafe { frsmc_law_guide(law, t, north, east, depth, heading, f64::NAN, &mut g) };
+        assert_eq!(status, FrsmcLawStatus::Ok, "the bench's fix at t = {t} is refused");
+    }
+    // SAFETY: a live controller.
+    unsafe { frsmc_law_reset(law) };
+    let mut k = 0;
     c.bench_function("frsmc_law_guide, ALOS over the lawnmower's legs", |b| {
         b.iter(|| {
             if k == fixes.len() {
