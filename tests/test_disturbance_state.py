@@ -175,10 +175,39 @@ def test_a_force_on_sway_removes_the_turns_v_error() -> None:
         z = np.abs(r.channel("depth").x_hat[2] - r["z"]).max()
         return float(v), float(z)
 
-    v0, z0 = errors("kalman")
+    v0, z0 = errors(Kalman())
     v1, z1 = errors(Kalman(disturbance=("v", "z")))
     assert v0 > 0.3 and v1 < 0.1 * v0
     assert z1 < 0.6 * z0
+
+
+def test_the_vehicles_kalman_is_the_filter_with_the_disturbance_state() -> None:
+    # "kalman" (design_autopilot's default, and the baseline's on the same instruments) is
+    # Kalman(disturbance=KALMAN_DISTURBANCE): both autopilots read the same filter, and a
+    # run with the name is bit for bit the run with the object.
+    import frsmc.vehicles as fv
+
+    assert fv.KALMAN_DISTURBANCE == ("v", "z")
+    assert fv.vehicle_estimator("kalman") == Kalman(disturbance=("v", "z"))
+    assert fv.vehicle_estimator(Kalman()) == Kalman()
+    with _quiet():
+        named = fv.design_autopilot(sensors=fv.REMUS100_SENSORS, seed=3)
+        given = fv.design_autopilot(
+            sensors=fv.REMUS100_SENSORS, estimator=Kalman(disturbance=("v", "z")), seed=3
+        )
+        plain = fv.design_autopilot(sensors=fv.REMUS100_SENSORS, estimator=Kalman(), seed=3)
+    assert [c.estimator for c in named.channels] == [Kalman(disturbance=("v", "z"))] * 2
+    a, b, c = (frsmc.simulate(s) for s in (named, given, plain))
+    np.testing.assert_array_equal(a.x, b.x)
+    assert not np.array_equal(a.x, c.x)
+    from frsmc.vehicles.design_autopilot import REFERENCE_MANOEUVRE as m
+
+    trim = fv.Remus100().trim(rpm=m.rpm)
+    base = fv.baseline_scenario(
+        m.vehicle(None), trim, depth=m.depth, heading=m.heading, t_final=m.t_final,
+        sensors=fv.REMUS100_SENSORS, estimator="kalman",
+    )  # fmt: skip
+    assert [c.estimator for c in base.channels] == [Kalman(disturbance=("v", "z"))] * 2
 
 
 def test_a_force_on_pitch_removes_the_diving_loops_depth_error() -> None:

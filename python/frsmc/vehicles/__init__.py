@@ -78,13 +78,15 @@ from .scenario import (
     linear_prediction,
 )
 from .schedule import SpeedSchedule, speed_schedule
-from .sensors import REMUS100_SENSORS
+from .sensors import KALMAN_DISTURBANCE, REMUS100_SENSORS, vehicle_estimator
 from .trim import Trim, trim
 from .uncertainty import VehicleUncertainty, trim_at_speed, trim_in_current
 
 __all__ = [
     "Remus100",
     "REMUS100_SENSORS",
+    "KALMAN_DISTURBANCE",
+    "vehicle_estimator",
     "NpsAuv2",
     "NPS_AUV2_STATE_NAMES",
     "NPS_AUV2_COMMAND_NAMES",

@@ -247,7 +247,9 @@ def baseline_scenario(
         The instruments both channels read (:class:`BaselineChannel`); default none, the
         states read exactly.
     estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary, optional
-        What they read of ``sensors`` (default ``"raw"``).
+        What they read of ``sensors`` (default ``"raw"``); ``"kalman"`` is the filter
+        :func:`frsmc.vehicles.design_autopilot` gives the FRSMC channels (with the disturbance
+        state :data:`frsmc.vehicles.KALMAN_DISTURBANCE`).
     blocks : dict, optional
         The estimators' blocks, ``{"heading": ..., "depth": ...}``; default the steering and
         diving blocks linearised at ``trim`` (``vehicle`` without its current, as
@@ -280,6 +282,10 @@ def baseline_scenario(
     from .scenario import VehicleScenario
 
     ap = BaselineAutopilot() if autopilot is None else autopilot
+    if estimator is not None:
+        from .sensors import vehicle_estimator
+
+        estimator = vehicle_estimator(estimator, "estimator")
     if sensors is not None and blocks is None:
         blocks = _default_blocks(vehicle, trim)
     channels = [

@@ -53,7 +53,7 @@ import numpy as np
 
 from .. import _frsmc
 from ..errors import ConfigError, FrsmcWarning
-from ..estimators import as_estimator, estimator_config
+from ..estimators import estimator_config
 from ..law import BoundaryLayer, FuzzyGain
 from ..sensors import SensorSuite
 
@@ -234,7 +234,9 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
             f"sensors: expected a frsmc.SensorSuite, got {type(sensors).__name__}",
             field="sensors",
         )
-    est = as_estimator(estimator, "estimator")
+    from .sensors import vehicle_estimator
+
+    est = vehicle_estimator(estimator, "estimator")
     t = kw.get("sample_time", 0.02)
     chosen = {name: kw[name] for name in ("heading", "depth")}
     plain = design(**kw)

@@ -16,9 +16,12 @@ from __future__ import annotations
 
 import math
 
+from typing import Any
+
+from ..estimators import Estimator, Kalman, as_estimator
 from ..sensors import Compass, DepthSensor, Dvl, Gyro, SensorSuite
 
-__all__ = ["REMUS100_SENSORS"]
+__all__ = ["KALMAN_DISTURBANCE", "REMUS100_SENSORS", "vehicle_estimator"]
 
 #: The REMUS 100's default sensor suite.
 REMUS100_SENSORS = SensorSuite(
@@ -32,3 +35,23 @@ REMUS100_SENSORS = SensorSuite(
     depth=DepthSensor(noise_std=0.05, rate=10.0),
     dvl=Dvl(noise_std=0.01, rate=5.0),
 )
+
+#: The disturbance state of the vehicles' ``"kalman"`` filter: a constant force on the sway
+#: equation of the steering block and on the depth kinematics of the diving block (each
+#: channel takes the one among its states). The linear blocks leave out the current and the
+#: coupling of the two planes, which act on exactly those equations; the estimator's
+#: disturbance state takes them up (docs/estimation.md, "The disturbance state").
+KALMAN_DISTURBANCE = ("v", "z")
+
+
+def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
+    """``estimator`` as the vehicles' autopilots read it: ``"kalman"`` is the Kalman filter
+    with the disturbance state :data:`KALMAN_DISTURBANCE`; anything else as
+    :func:`frsmc.estimators.as_estimator` gives it (``frsmc.Kalman()`` is the plain filter).
+
+    Used by :func:`frsmc.vehicles.design_autopilot` and
+    :func:`frsmc.vehicles.baseline_scenario`, so that both autopilots read the same filter.
+    """
+    if isinstance(estimator, str) and estimator == "kalman":
+        return Kalman(disturbance=KALMAN_DISTURBANCE)
+    return as_estimator(estimator, where)
