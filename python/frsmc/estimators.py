@@ -11,7 +11,8 @@
 
 Each checks at build time that its measurements can estimate the block, and a
 :class:`frsmc.ConfigError` names the state that cannot be estimated and what would measure it.
-``estimator="kalman"`` (a string) means ``Kalman()``.
+``estimator="kalman"`` (a string) means ``Kalman()``; the vehicles' autopilots read it as
+the filter with a disturbance state (:func:`frsmc.vehicles.vehicle_estimator`).
 """
 
 from __future__ import annotations
