@@ -5,6 +5,7 @@ TOML values (the single loop's and the channels' files share them)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import re
@@ -289,3 +290,75 @@ class section_errors:  # noqa: N801 - a context manager, named as a function
             else:
                 message = f"{self.section}: {message}"
             raise type(exc)(message, field=new) from None
+
+
+# ---------------------------------------------------------------- frozen dataclasses as tables
+
+
+def _writable(v: Any, path: str) -> Any:
+    """A field's value in TOML's types: numbers, strings, booleans, arrays, tables."""
+    out = plain(v)
+    stack = [out]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, list):
+            stack += x
+        elif isinstance(x, Mapping):
+            stack += list(x.values())
+        elif x is None or not isinstance(x, (bool, int, float, str)):
+            raise ConfigError(
+                f"{path}: {show(v)} has no form in a scenario file (numbers, strings, "
+                "booleans and arrays of them)",
+                field=path,
+            )
+    return out
+
+
+def fields_table(obj: Any, path: str) -> dict[str, Any]:
+    """A frozen dataclass's fields as a TOML table's body, each keyed by its Python name and
+    every one written but those left None (TOML has no null; None is their default): the one
+    writer of an instrument's or an estimator's settings, so a new field is written without a
+    line here, and a file says each instrument's rate whatever the defaults become."""
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if v is None and f.default is not None:  # left out, it would read as its default
+            raise ConfigError(
+                f"{path}.{f.name}: None has no form in a scenario file (its default is "
+                f"{show(f.default)})",
+                field=f"{path}.{f.name}",
+            )
+        if v is not None:
+            out[f.name] = _writable(v, f"{path}.{f.name}")
+    return out
+
+
+def _field_value(v: Any, path: str) -> Any:
+    """A TOML value as the Python value a constructor takes: numbers as floats, arrays as
+    tuples (an array of rows as a tuple of tuples), an inline table as a dict. Whether the
+    value suits the field is the constructor's check (and the core's), named ``path``."""
+    if isinstance(v, bool) or isinstance(v, str):
+        return v
+    if isinstance(v, (int, float)):
+        return float(v)
+    if isinstance(v, list):
+        return tuple(_field_value(x, f"{path}[{i}]") for i, x in enumerate(v))
+    if isinstance(v, Mapping):
+        return {str(k): _field_value(x, f"{path}.{k}") for k, x in v.items()}
+    raise ConfigError(f"{path}: expected a number, a string or an array, got {show(v)}", field=path)
+
+
+def fields_from_table(
+    cls: type, t: Mapping[str, Any], path: str, skip: frozenset[str] = frozenset()
+) -> Any:
+    """The frozen dataclass ``cls`` from its table (the inverse of :func:`fields_table`): each
+    key a field (an unknown key is refused, naming it), a field without a default required.
+    The keys in ``skip`` (a tag such as ``kind``) are the caller's."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    check_keys(t, path, frozenset(names | skip))
+    for f in dataclasses.fields(cls):
+        missing = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        if missing:
+            need(t, f.name, path)
+    kw = {k: _field_value(v, f"{path}.{k}") for k, v in t.items() if k not in skip}
+    return cls(**kw)

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _coerce
+from . import _coerce, _toml
 from .errors import ConfigError
 from .sensors import SensorSuite
 
@@ -43,6 +43,8 @@ __all__ = [
     "as_estimator",
     "default_process_noise",
     "estimator_config",
+    "estimator_entry",
+    "estimator_from_file",
 ]
 
 #: The default process noise's spectral density on the block's input (rad^2 s): an unknown
@@ -263,6 +265,54 @@ def as_estimator(value: Any, where: str = "estimator") -> Estimator:
         f"frsmc.Complementary(...), frsmc.Raw(), got {value!r}",
         field=where,
     )
+
+
+def estimator_entry(value: Any, where: str = "estimator") -> str | dict[str, Any]:
+    """An estimator as a scenario file writes it: its name as given (``estimator =
+    "kalman"``), or the ``[estimator]`` table of an estimator object, ``kind`` and the
+    settings that differ from the constructor's defaults, keyed as it spells them.
+
+    Parameters
+    ----------
+    value : Raw, Kalman, Complementary or str
+        The estimator.
+    where : str, default "estimator"
+        Its field, for errors.
+
+    Returns
+    -------
+    str or dict
+    """
+    est = as_estimator(value, where)  # a name it does not know is refused here
+    if isinstance(value, str):
+        return value
+    kind = next(k for k, cls in ESTIMATORS.items() if type(est) is cls)
+    return {"kind": kind, **_toml.fields_table(est, where)}
+
+
+def estimator_from_file(value: Any, where: str = "estimator") -> Estimator | str:
+    """The estimator of a scenario file: a name (``"kalman"``) as it is, or an
+    ``[estimator]`` table (``kind`` and the estimator's settings) as the estimator
+    (:func:`estimator_entry`'s inverse). Its values are checked where every estimator's are.
+
+    Parameters
+    ----------
+    value : str or mapping
+        The parsed value.
+    where : str, default "estimator"
+        Its path in the file.
+
+    Returns
+    -------
+    str, Raw, Kalman or Complementary
+    """
+    if isinstance(value, str):
+        as_estimator(value, where)  # a name it does not know: refused, naming the key
+        return value
+    t = _toml.table(value, where)
+    kind = _toml.choice(_toml.need(t, "kind", where), f"{where}.kind", tuple(ESTIMATORS))
+    est: Estimator = _toml.fields_from_table(ESTIMATORS[kind], t, where, frozenset({"kind"}))
+    return est
 
 
 def default_process_noise(b: Any, c: Any, output: str = "") -> np.ndarray:

@@ -104,6 +104,8 @@ SCHEMA: dict[str, frozenset[str]] = {
             "disturbances",
             "actuator",
             "sensor",
+            "sensors",
+            "estimator",
             "simulation",
             "sources",
         }
@@ -246,6 +248,7 @@ def _build(data: Mapping[str, Any]) -> Scenario:
     # the one channel's law, read as a channel file reads each of its channels'
     fields: dict[str, Any] = {"plant": plant, **labels, **channel_law(root, "", plant, labels)}
     fields["disturbances"] = disturbances(root, labels)
+    fields.update(estimation(root, ""))
     if "simulation" in root:
         sim = _toml.table(root["simulation"], "simulation")
         _toml.check_keys(sim, "simulation", SCHEMA["simulation"])
@@ -285,6 +288,52 @@ def disturbance_lines(terms: Any) -> list[str]:
         lines += ["", "[[disturbances]]"]
         lines += _toml.assignments(part_table(d))
     return lines
+
+
+def estimation(t: Mapping[str, Any], prefix: str) -> dict[str, Any]:
+    """A channel's ``sensors`` and ``estimator`` (``[sensors]``, ``[sensors.<kind>]``,
+    ``estimator = "kalman"`` or ``[estimator]``; docs/scenario-files.md, "Sensors and
+    estimators"): the one reader of them for every kind of file. ``prefix`` is the path of
+    ``t`` with its dot (``"channels[0]."``; empty at the top).
+
+    Returns
+    -------
+    dict
+        The keyword arguments ``sensors`` and ``estimator``, those given.
+    """
+    from .estimators import estimator_from_file
+    from .sensors import suite_from_table
+
+    out: dict[str, Any] = {}
+    if "sensors" in t:
+        out["sensors"] = suite_from_table(t["sensors"], f"{prefix}sensors")
+    if "estimator" in t:
+        out["estimator"] = estimator_from_file(t["estimator"], f"{prefix}estimator")
+    return out
+
+
+def estimation_tables(part: Any, where: str) -> tuple[dict[str, Any], list[tuple[str, Any]]]:
+    """What a file writes of a part's (a loop's, a channel's) ``sensors`` and ``estimator``
+    (:func:`estimation`'s inverse): the keys of its own table (``estimator = "kalman"``, an
+    estimator given by its name) and its sub-tables (``sensors``, ``sensors.compass``, ...,
+    ``estimator``). ``where`` is the part's field (``channels[0]``; empty for a loop)."""
+    from .estimators import estimator_entry
+    from .sensors import suite_tables
+
+    dot = f"{where}." if where else ""
+    keys: dict[str, Any] = {}
+    tables: list[tuple[str, Any]] = []
+    sensors = getattr(part, "sensors", None)
+    if sensors is not None:
+        tables += suite_tables(sensors, f"{dot}sensors")
+    estimator = getattr(part, "estimator", None)
+    if estimator is not None:
+        entry = estimator_entry(estimator, f"{dot}estimator")
+        if isinstance(entry, str):
+            keys["estimator"] = entry
+        else:
+            tables.append(("estimator", entry))
+    return keys, tables
 
 
 #: The law's settings of a channel, by TOML table (rows of :data:`frsmc.schema.LAW` as a
@@ -553,11 +602,10 @@ def dumps_single_loop(scenario: Scenario) -> str:
     -------
     str
     """
-    from .sensors import refuse_in_file  # not in the file format yet
-
-    refuse_in_file([("", scenario)])
     s = scenario
     top: dict[str, Any] = {"name": s.name}
+    estimator_key, estimation_subs = estimation_tables(s, "")
+    top.update(estimator_key)
     plant: dict[str, Any] = {
         "A": s.plant.A.tolist(),
         "b": s.plant.b.tolist(),
@@ -603,6 +651,7 @@ def dumps_single_loop(scenario: Scenario) -> str:
     for table in ("actuator", "sensor", "simulation"):
         if settings[table]:
             tables.append((table, settings[table]))
+    tables += estimation_subs
     if s.sources:
         tables.append(("sources", {str(k): str(v) for k, v in s.sources.items()}))
     lines = ["# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md)."]

@@ -27,7 +27,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-from . import _coerce
+from . import _coerce, _toml
+from ._format import show
 from .errors import ConfigError, FrsmcWarning
 
 __all__ = [
@@ -40,6 +41,8 @@ __all__ = [
     "Sensor",
     "SensorSuite",
     "check_channel_sensors",
+    "suite_tables",
+    "suite_from_table",
 ]
 
 
@@ -476,27 +479,77 @@ def check_channel_sensors(
             suite.check_states(plant_states, read, where)
 
 
-def refuse_in_file(parts: Sequence[tuple[str, Any]]) -> None:
-    """Refuses to write a scenario file of a loop or channel with instruments: the file
-    format has no table for them yet, and a file that dropped them would run another
-    scenario.
+def suite_tables(suite: SensorSuite, where: str = "sensors") -> list[tuple[str, dict[str, Any]]]:
+    """A suite as the tables of a scenario file (docs/scenario-files.md, "Sensors and
+    estimators"): ``[sensors]`` (its generic instruments, ``others``, an array of inline
+    tables) and one ``[sensors.<kind>]`` per instrument, each with the parameters that differ
+    from the constructor's defaults, keyed as the constructor spells them.
 
     Parameters
     ----------
-    parts : sequence of (str, object)
-        Each part's field (``""`` for a single loop, ``channels[0]``) and the part (anything
-        with ``sensors``).
+    suite : SensorSuite
+        The instruments.
+    where : str, default "sensors"
+        The suite's field, for errors (``channels[0].sensors``).
 
-    Raises
-    ------
-    ConfigError
-        Naming the first part's ``sensors``.
+    Returns
+    -------
+    list of (str, dict)
+        Each table's name under the scenario's (``sensors``, ``sensors.compass``) and body.
     """
-    for where, part in parts:
-        if getattr(part, "sensors", None) is not None:
-            field = f"{where}.sensors" if where else "sensors"
+    if not isinstance(suite, SensorSuite):
+        raise ConfigError(
+            f"{where}: expected a frsmc.SensorSuite, got {type(suite).__name__}", field=where
+        )
+    top: dict[str, Any] = {}
+    if suite.others:
+        top["others"] = [
+            _toml.fields_table(s, f"{where}.others[{i}]") for i, s in enumerate(suite.others)
+        ]
+    out = [("sensors", top)]
+    for name in _KINDS:
+        instrument = getattr(suite, name)
+        if instrument is not None:
+            out.append((f"sensors.{name}", _toml.fields_table(instrument, f"{where}.{name}")))
+    return out
+
+
+def suite_from_table(value: Any, where: str = "sensors") -> SensorSuite:
+    """The suite of a scenario file's ``[sensors]`` table (:func:`suite_tables`' inverse).
+    Types and keys are checked here; the values' ranges where every suite's are (when the
+    channel is built), with the errors naming the file's keys
+    (``channels[0].sensors.gyro.noise_std``).
+
+    Parameters
+    ----------
+    value : mapping
+        The parsed table.
+    where : str, default "sensors"
+        Its path in the file.
+
+    Returns
+    -------
+    SensorSuite
+    """
+    t = _toml.table(value, where)
+    _toml.check_keys(t, where, frozenset(f.name for f in fields(SensorSuite)))
+    kw: dict[str, Any] = {}
+    for name, kind in _KINDS.items():
+        if name in t:
+            path = f"{where}.{name}"
+            kw[name] = _toml.fields_from_table(kind, _toml.table(t[name], path), path)
+    if "others" in t:
+        others = t["others"]
+        if not isinstance(others, list):
             raise ConfigError(
-                f"{field}: instruments and estimators are not written to scenario files yet "
-                "(the file would run without them); keep the scenario in Python or pickle it",
-                field=field,
+                f"{where}.others: expected an array of tables (one per instrument), got "
+                f"{show(others)}",
+                field=f"{where}.others",
             )
+        kw["others"] = tuple(
+            _toml.fields_from_table(
+                Sensor, _toml.table(s, f"{where}.others[{i}]"), f"{where}.others[{i}]"
+            )
+            for i, s in enumerate(others)
+        )
+    return SensorSuite(**kw)

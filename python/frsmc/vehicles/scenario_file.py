@@ -93,8 +93,21 @@ _FRSMC_KEYS = (
     "reference",
     "actuator",
     "sensor",
+    "sensors",
+    "estimator",
 )
-_BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
+_BASELINE_KEYS = (
+    "kind",
+    "name",
+    "setpoint",
+    "sample_time",
+    "gains",
+    "sensors",
+    "estimator",
+    "plant",
+)
+# The estimator's block of a baseline channel with sensors (BaselineChannel.plant).
+_BASELINE_PLANT_KEYS = ("A", "b", "c", "A_nominal", "states", "input", "output")
 
 #: Allowed keys of every table of a vehicle file, by table path (``channels[].<kind>`` the
 #: keys of a channel of that kind); the FRSMC channel's law tables are the linear file's
@@ -121,6 +134,7 @@ VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
     "simulation": frozenset({*(row.toml.split(".", 1)[1] for row in _RUN_ROWS), *_HELD, "start"}),
     "channels[].frsmc": frozenset(_FRSMC_KEYS),
     "channels[].plant": frozenset({"A", "b", "c", "A_nominal"}),
+    "channels[].baseline_plant": frozenset(_BASELINE_PLANT_KEYS),
     **{
         f"channels[].baseline_{k}": frozenset(_BASELINE_KEYS)
         for k in BASELINE_KINDS  # the gains: those of BaselineAutopilot's channel
@@ -293,8 +307,11 @@ def _channels(
                 field=f"{where}.kind",
             )
         else:
-            channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
+            channels.append(
+                _baseline_channel(t, where, kind.removeprefix("baseline_"), vehicle, trim)
+            )
     _one_per_fin(channels, fin_keys, vehicle if trim is None else vehicle.name)
+    channels = _shared_suites(channels)
     if "name" in root:
         run["name"] = _toml.string(root["name"], "name")
     if "description" in root:
@@ -462,6 +479,7 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         )
     if "name" in t:
         kw["name"] = _toml.string(t["name"], f"{where}.name")
+    kw.update(_lin.estimation(t, f"{where}."))
     try:
         return VehicleChannel(plant, **names, **kw)
     except ConfigError as exc:  # a channel's own check: its field as the file's key
@@ -498,7 +516,29 @@ def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -
         return Plant(A, b, c, **extra)
 
 
-def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineChannel:
+def _shared_suites(
+    channels: list[VehicleChannel | BaselineChannel],
+) -> list[VehicleChannel | BaselineChannel]:
+    """The channels with equal suites sharing one: a suite is checked once, against the
+    states of every channel that reads it (frsmc.sensors.check_channel_sensors), as the
+    scenario that was written had it (design_autopilot's channels share their suite)."""
+    seen: list[Any] = []
+    out: list[VehicleChannel | BaselineChannel] = []
+    for c in channels:
+        suite = c.sensors
+        if suite is not None:
+            same = next((x for x in seen if x == suite), None)
+            if same is None:
+                seen.append(suite)
+            else:
+                c = dataclasses.replace(c, sensors=same)
+        out.append(c)
+    return out
+
+
+def _baseline_channel(
+    t: Mapping[str, Any], where: str, kind: str, vehicle: Any, trim: Trim
+) -> BaselineChannel:
     _toml.check_keys(
         t, where, VEHICLE_SCHEMA[f"channels[].baseline_{kind}"], note=f"kind = 'baseline_{kind}'"
     )
@@ -513,7 +553,41 @@ def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineCh
     if "name" in t:
         kw["name"] = _toml.string(t["name"], f"{where}.name")
     setpoint = _toml.number(_toml.need(t, "setpoint", where), f"{where}.setpoint")
+    kw.update(_lin.estimation(t, f"{where}."))
+    if "plant" in t:
+        kw["plant"] = _baseline_plant(_toml.table(t["plant"], f"{where}.plant"), where)
+    elif "sensors" in t:  # the estimator's block: as baseline_scenario cuts it by default
+        kw["plant"] = _baseline_blocks(vehicle, trim)[kind]
     return BaselineChannel(kind, setpoint, autopilot, **kw)
+
+
+def _baseline_blocks(vehicle: Any, trim: Trim) -> dict[str, Any]:
+    from .baseline import _default_blocks
+
+    return _default_blocks(vehicle, trim)
+
+
+def _baseline_plant(t: Mapping[str, Any], where: str) -> Any:
+    """A baseline channel's estimator block given explicitly (``[channels.plant]``)."""
+    from .linearize import VehiclePlant
+
+    path = f"{where}.plant"
+    _toml.check_keys(t, path, VEHICLE_SCHEMA["channels[].baseline_plant"])
+    for key in ("A", "b", "c", "states"):
+        _toml.need(t, key, path)
+    extra: dict[str, Any] = {"states": tuple(_toml.string_list(t["states"], f"{path}.states"))}
+    if "A_nominal" in t:
+        extra["A_nominal"] = _toml.matrix(t["A_nominal"], f"{path}.A_nominal")
+    for key in ("input", "output"):
+        if key in t:
+            extra[key] = _toml.string(t[key], f"{path}.{key}")
+    with _toml.section_errors(path):
+        return VehiclePlant(
+            _toml.matrix(t["A"], f"{path}.A"),
+            _toml.vector(t["b"], f"{path}.b"),
+            _toml.vector(t["c"], f"{path}.c"),
+            **extra,
+        )
 
 
 def _one_per_fin(
@@ -564,9 +638,6 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     ConfigError
         A part that has no file form (a reference of your own class).
     """
-    from ..sensors import refuse_in_file  # not in the file format yet
-
-    refuse_in_file([(f"channels[{i}]", c) for i, c in enumerate(scenario.channels)])
     s = scenario
     lines = [
         "# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md, "
@@ -592,7 +663,10 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     lines += _lin.disturbance_lines(getattr(s.vehicle, "disturbances", ()))
     for i, c in enumerate(s.channels):
         lines += ["", "[[channels]]"]
-        body, subs = _channel_tables(c, f"channels[{i}]", lin)
+        body, subs = _channel_tables(c, f"channels[{i}]", lin, s)
+        keys, estimation = _lin.estimation_tables(c, f"channels[{i}]")
+        body |= keys
+        subs += estimation
         lines += _toml.assignments(body)
         for sub, st in subs:
             lines += ["", f"[channels.{sub}]"]
@@ -672,7 +746,7 @@ def _run_table(s: VehicleScenario) -> dict[str, Any]:
 
 
 def _channel_tables(
-    c: VehicleChannel | BaselineChannel, where: str, lin: Any
+    c: VehicleChannel | BaselineChannel, where: str, lin: Any, s: VehicleScenario
 ) -> tuple[dict[str, Any], list[tuple[str, dict[str, Any]]]]:
     if isinstance(c, BaselineChannel):
         body: dict[str, Any] = {"kind": f"baseline_{c.kind}", "setpoint": float(c.setpoint)}
@@ -683,7 +757,23 @@ def _channel_tables(
         mine = c.autopilot.to_config()[c.kind]
         published = BaselineAutopilot().to_config()[c.kind]
         gains = {k: v for k, v in mine.items() if v != published[k]}
-        return body, ([("gains", gains)] if gains else [])
+        subs_b: list[tuple[str, dict[str, Any]]] = [("gains", gains)] if gains else []
+        if c.plant is not None:
+            p = c.plant
+            default = _baseline_blocks(s.vehicle, s.trim)[c.kind] if c.sensors else None
+            same = default is not None and all(
+                _same(getattr(p, k), getattr(default, k)) for k in _BASELINE_PLANT_KEYS
+            )
+            if not same:
+                block = {k: _toml.plain(getattr(p, k)) for k in ("A", "b", "c")}
+                if not _same(p.A_nominal, p.A):
+                    block["A_nominal"] = _toml.plain(p.A_nominal)
+                block["states"] = [str(x) for x in getattr(p, "states", ())]
+                for key in ("input", "output"):
+                    if getattr(p, key, ""):
+                        block[key] = str(getattr(p, key))
+                subs_b.append(("plant", block))
+        return body, subs_b
     states, fin, output, _ = c.resolved(where, lin.trim.vehicle)
     body = {"kind": "frsmc"}
     if c.name is not None:
