@@ -131,17 +131,12 @@ def test_the_sensor_noise_figure_draws_raw_and_filtered():
     assert np.std(est_err) < np.std(raw_err)
 
 
-def test_a_scenario_file_is_not_written_without_its_instruments():
-    import frsmc.vehicles as fv
+def test_a_scenario_file_is_written_with_its_instruments():
+    # (the refusal of issue 20's first cut is gone: tests/test_scenario_file_sensors.py)
+    from frsmc.scenario_file import loads_scenario
 
     suite = paper_sensors("steering", ("v", "r", "psi"))
-    with pytest.raises(ConfigError) as e:
-        _steering(sensors=suite).to_toml()
-    assert e.value.field == "sensors"
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FrsmcWarning)
-        vehicle = fv.design_autopilot(sensors=fv.REMUS100_SENSORS)
-    with pytest.raises(ConfigError) as e:
-        vehicle.to_toml()
-    assert e.value.field == "channels[0].sensors"
+    s = _steering(sensors=suite, estimator="kalman", seed=4)
+    back = loads_scenario(s.to_toml())
+    assert back.sensors == suite and back.estimator == "kalman" and back.seed == 4
     assert "[plant]" in _steering().to_toml()  # without instruments, as before

@@ -506,12 +506,14 @@ def suite_tables(suite: SensorSuite, where: str = "sensors") -> list[tuple[str, 
         top["others"] = [
             _toml.fields_table(s, f"{where}.others[{i}]") for i, s in enumerate(suite.others)
         ]
-    out = [("sensors", top)]
+    # [sensors] itself only when it holds something or the suite is empty (a sub-table
+    # makes its parent table)
+    out: list[tuple[str, dict[str, Any]]] = []
     for name in _KINDS:
         instrument = getattr(suite, name)
         if instrument is not None:
             out.append((f"sensors.{name}", _toml.fields_table(instrument, f"{where}.{name}")))
-    return out
+    return [("sensors", top), *out] if top or not out else out
 
 
 def suite_from_table(value: Any, where: str = "sensors") -> SensorSuite:
