@@ -116,7 +116,11 @@ def _off_default(cls: type, skip: tuple[str, ...] = (), **kw: Any) -> Any:
         default = f.default if f.default is not dataclasses.MISSING else dataclasses.MISSING
         if f.default_factory is not dataclasses.MISSING:
             default = f.default_factory()
-        assert getattr(obj, f.name) != default, f"{cls.__name__}.{f.name} left at its default"
+        value = getattr(obj, f.name)
+        at_default = value is default or (
+            type(value) is type(default) and bool(np.all(np.asarray(value == default)))
+        )
+        assert not at_default, f"{cls.__name__}.{f.name} left at its default"
     return obj
 
 
@@ -238,7 +242,7 @@ def test_the_baseline_with_instruments_and_a_kalman_filter_round_trips() -> None
     same_run(frsmc.simulate(back), frsmc.simulate(s))
     # a block of its own choosing is written, and read back
     lin = fv.linearize(auv, trim)
-    own = {"heading": lin.steering(), "depth": quiet(lin.diving)}
+    own = {"heading": quiet(lin.steering), "depth": quiet(lin.diving)}
     s2 = fv.baseline_scenario(auv, trim, sensors=fv.REMUS100_SENSORS, blocks=own, **kw)
     assert "[channels.plant]" in dumps_scenario(s2)
     back2 = round_trip(s2)
@@ -339,7 +343,10 @@ BAD_VEHICLE = [
     ("time_varying = false", "time_varying = false\nprocess_noise = [[1.0, 2.0, 0.0], "
      "[2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]", "channels[0].estimator.process_noise", ""),
     ("time_varying = false", "time_varying = 1", "channels[0].estimator.time_varying", "1"),
-    ("dropout = 0.0", "dropout = 1.5", "channels[0].sensors.dvl.dropout", "1.5"),
+    ("rate = 5.0\ndropout = 0.0", "rate = 5.0\ndropout = 1.5", "channels[0].sensors.dvl.dropout",
+     "1.5"),
+    ("rate = 50.0\ndropout = 0.0", "rate = 50.0\ndropout = 0.1",
+     "channels[0].sensors.gyro.dropout", "0.1"),
 ]
 
 
