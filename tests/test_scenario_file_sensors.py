@@ -418,3 +418,48 @@ def test_an_instrument_with_no_file_form_is_refused_by_name() -> None:
     with pytest.raises(ConfigError) as e:
         dumps_scenario(s)
     assert e.value.field == "sensors.others[0].rate"
+
+
+# ---------------------------------------------------------------- a speed-scheduled autopilot
+
+
+def test_a_scheduled_kalman_autopilot_round_trips_bit_for_bit() -> None:
+    s = quiet(
+        fv.design_autopilot,
+        schedule="speed",
+        sensors=fv.REMUS100_SENSORS,
+        estimator="kalman",
+        seed=3,
+    )
+    assert "[channels.design.schedule]" in dumps_scenario(s)
+    back = round_trip(s)
+    same_estimation(s, back)
+    for a, b in zip(s.channels, back.channels, strict=True):
+        assert type(b.design).__name__ == "ScheduledSurface"
+        assert b.design.speed == a.design.speed
+        same_value(a.design.schedule.to_dict(), b.design.schedule.to_dict(), "schedule")
+        np.testing.assert_array_equal(a.design.g, b.design.g)
+        assert a.design.lam == b.design.lam
+    same_run(quiet(frsmc.simulate, back, t_final=3.0), quiet(frsmc.simulate, s, t_final=3.0))
+
+
+def test_a_bad_schedule_in_a_file_names_the_key() -> None:
+    s = quiet(fv.design_autopilot, schedule="speed")
+    data = tomllib.loads(dumps_scenario(s))
+    sched = data["channels"][0]["design"]["schedule"]
+    speeds = list(sched["speeds"])
+    speeds[1] = speeds[0]
+    for change, field in (
+        ({"speeds": speeds}, "channels[0].design.schedule.speeds[1]"),
+        ({"lam": sched["lam"][:-1]}, "channels[0].design.schedule.lam"),
+        ({"g": "fast"}, "channels[0].design.schedule.g"),
+        ({"speed": 99.0}, "channels[0].design.schedule"),
+        ({"gains": 1.0}, "channels[0].design.schedule.gains"),
+    ):
+        bad = {**data, "channels": [dict(c) for c in data["channels"]]}
+        design = dict(bad["channels"][0]["design"])
+        design["schedule"] = {**sched, **change}
+        bad["channels"][0]["design"] = design
+        with pytest.raises(ConfigError) as e:
+            quiet(scenario_from_dict, bad)
+        assert e.value.field == field, str(e.value)

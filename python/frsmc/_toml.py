@@ -333,7 +333,7 @@ def fields_table(obj: Any, path: str) -> dict[str, Any]:
     return out
 
 
-def _field_value(v: Any, path: str) -> Any:
+def field_value(v: Any, path: str) -> Any:
     """A TOML value as the Python value a constructor takes: numbers as floats, arrays as
     tuples (an array of rows as a tuple of tuples), an inline table as a dict. Whether the
     value suits the field is the constructor's check (and the core's), named ``path``."""
@@ -342,9 +342,9 @@ def _field_value(v: Any, path: str) -> Any:
     if isinstance(v, (int, float)):
         return float(v)
     if isinstance(v, list):
-        return tuple(_field_value(x, f"{path}[{i}]") for i, x in enumerate(v))
+        return tuple(field_value(x, f"{path}[{i}]") for i, x in enumerate(v))
     if isinstance(v, Mapping):
-        return {str(k): _field_value(x, f"{path}.{k}") for k, x in v.items()}
+        return {str(k): field_value(x, f"{path}.{k}") for k, x in v.items()}
     raise ConfigError(f"{path}: expected a number, a string or an array, got {show(v)}", field=path)
 
 
@@ -360,5 +360,5 @@ def fields_from_table(
         missing = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
         if missing:
             need(t, f.name, path)
-    kw = {k: _field_value(v, f"{path}.{k}") for k, v in t.items() if k not in skip}
+    kw = {k: field_value(v, f"{path}.{k}") for k, v in t.items() if k not in skip}
     return cls(**kw)

@@ -106,6 +106,9 @@ _BASELINE_KEYS = (
     "estimator",
     "plant",
 )
+# The keys of [channels.design.schedule]: a ChannelSchedule's (its to_dict) and the speed
+# the surface is the schedule at.
+_SCHEDULE_KEYS = ("name", "speeds", "A", "b", "g", "lam", "gb", "limits", "states", "speed")
 # The estimator's block of a baseline channel with sensors (BaselineChannel.plant).
 _BASELINE_PLANT_KEYS = ("A", "b", "c", "A_nominal", "states", "input", "output")
 
@@ -135,6 +138,7 @@ VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
     "channels[].frsmc": frozenset(_FRSMC_KEYS),
     "channels[].plant": frozenset({"A", "b", "c", "A_nominal"}),
     "channels[].baseline_plant": frozenset(_BASELINE_PLANT_KEYS),
+    "channels[].design.schedule": frozenset(_SCHEDULE_KEYS),
     **{
         f"channels[].baseline_{k}": frozenset(_BASELINE_KEYS)
         for k in BASELINE_KINDS  # the gains: those of BaselineAutopilot's channel
@@ -464,6 +468,11 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             raise _under(exc, where) from None
     _toml.need(t, "design", where)
     _toml.need(t, "reference", where)
+    schedule_t = None
+    design_t = _toml.table(t["design"], f"{where}.design")
+    if "schedule" in design_t:  # the speed schedule the surface is taken from (below)
+        schedule_t = _toml.table(design_t["schedule"], f"{where}.design.schedule")
+        t = {**t, "design": {k: v for k, v in design_t.items() if k != "schedule"}}
     try:
         kw: dict[str, Any] = _lin.channel_law(t, f"{where}.", plant, {}, _channel_field)
     except ConfigError as exc:  # a reference model names its own fields reference.<key>
@@ -477,6 +486,8 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             f"{len(states)} states ({', '.join(states)})",
             field=f"{where}.design",
         )
+    if schedule_t is not None:
+        kw["design"] = _scheduled(design, schedule_t, f"{where}.design.schedule")
     if "name" in t:
         kw["name"] = _toml.string(t["name"], f"{where}.name")
     kw.update(_lin.estimation(t, f"{where}."))
@@ -486,6 +497,44 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
         k = int(where.removeprefix("channels[").removesuffix("]"))
         inside = type(exc)(f"{where}.{exc}", field=f"{where}.{exc.field}")
         raise renamed(inside, "toml", [VehicleChannel] * (k + 1)) from None
+
+
+def _scheduled(fresh: Any, t: Mapping[str, Any], path: str) -> Any:
+    """The surface of a channel designed across the speed envelope
+    (``design_autopilot(schedule="speed")``): the file's design at the trim, its ``g`` and
+    ``lambda`` the schedule's at ``speed``, carrying the schedule (its grid, each point's
+    model and surface) as the core's law reads it."""
+    from .schedule import ChannelSchedule, _check_grid, scheduled_surface
+
+    _toml.check_keys(t, path, VEHICLE_SCHEMA["channels[].design.schedule"])
+    for key in _SCHEDULE_KEYS:
+        _toml.need(t, key, path)
+    arrays: dict[str, Any] = {}
+    for key in ("speeds", "A", "b", "g", "lam", "gb", "limits"):
+        a = np.asarray(_toml.field_value(t[key], f"{path}.{key}"), dtype=object)
+        if not all(isinstance(x, float) for x in a.ravel()):
+            raise ConfigError(
+                f"{path}.{key}: expected an array of numbers (of equal rows), got {show(t[key])}",
+                field=f"{path}.{key}",
+            )
+        arrays[key] = a.astype(float)
+    n = arrays["speeds"].shape
+    k = fresh.g.shape[0]
+    shapes = {"A": (*n, k, k), "b": (*n, k), "g": (*n, k), "lam": n, "gb": n, "limits": (*n, 2)}
+    _check_grid(arrays["speeds"], f"{path}.speeds")
+    for key, shape in shapes.items():
+        if arrays[key].shape != shape:
+            raise ConfigError(
+                f"{path}.{key}: expected shape {shape} (one per grid speed), got "
+                f"{arrays[key].shape}",
+                field=f"{path}.{key}",
+            )
+    ch = ChannelSchedule(
+        name=_toml.string(t["name"], f"{path}.name"),
+        states=tuple(_toml.string_list(t["states"], f"{path}.states")),
+        **arrays,
+    )
+    return scheduled_surface(fresh, ch, _toml.number(t["speed"], f"{path}.speed"), path)
 
 
 def _channel_field(row: Any, path: str) -> str:
@@ -820,6 +869,11 @@ def _channel_tables(
             "kind": getattr(c.design, "kind", "integral"),
         }
     subs.append(("design", design))
+    schedule = getattr(c.design, "schedule", None)
+    if schedule is not None:  # a surface taken from a speed schedule, carrying it
+        subs.append(
+            ("design.schedule", {**schedule.to_dict(), "speed": float(c.design.speed)})  # type: ignore[attr-defined]
+        )
     controller: dict[str, Any] = {}
     if isinstance(c.switching, Sign):
         controller["switching"] = "sign"

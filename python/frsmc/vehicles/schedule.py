@@ -602,29 +602,44 @@ def schedule_surfaces(
             field="schedule",
         )
     speed = float(trim.speed)
-    out = []
-    for name, fresh in zip(("heading", "depth"), surfaces, strict=True):
-        ch = sched.channel(name)
-        try:
-            at = ch.at(speed)
-        except ConfigError as exc:
-            raise ConfigError(
-                f"schedule: the design's speed {speed:.6g} m/s is outside the grid "
-                f"({ch.speeds[0]:g} to {ch.speeds[-1]:g} m/s)",
-                field="schedule",
-            ) from exc
-        if ch.g.shape[1] != np.asarray(fresh.g).shape[0]:
-            raise ConfigError(
-                f"schedule: its {name} channel is designed on ({', '.join(ch.states)}), the "
-                f"channel on a block of {np.asarray(fresh.g).shape[0]} states (depth.block)",
-                field="schedule",
-            )
-        fields = {f.name: getattr(fresh, f.name) for f in dataclasses.fields(fresh) if f.init}
-        g = np.array(at["g"], dtype=float)
-        g.setflags(write=False)  # as a design's arrays are
-        fields.update(g=g, lam=at["lam"], schedule=ch, speed=speed)
-        out.append(ScheduledSurface(**fields))
+    out = [
+        scheduled_surface(fresh, sched.channel(name), speed)
+        for name, fresh in zip(("heading", "depth"), surfaces, strict=True)
+    ]
     return out[0], out[1]
+
+
+def scheduled_surface(
+    fresh: SurfaceDesign, ch: ChannelSchedule, speed: float, where: str = "schedule"
+) -> ScheduledSurface:
+    """The channel's surface ``fresh`` (designed at the trim) with ``g`` and ``lam`` the
+    schedule's at ``speed``, carrying the schedule: what :func:`schedule_surfaces` makes of
+    each channel, and a scenario file's ``[channels.design.schedule]`` reads back to.
+
+    Raises
+    ------
+    ConfigError
+        ``speed`` outside the grid, or a schedule of another block's order (``where``).
+    """
+    try:
+        at = ch.at(speed)
+    except ConfigError as exc:
+        raise ConfigError(
+            f"{where}: the design's speed {speed:.6g} m/s is outside the grid "
+            f"({ch.speeds[0]:g} to {ch.speeds[-1]:g} m/s)",
+            field=where,
+        ) from exc
+    if ch.g.shape[1] != np.asarray(fresh.g).shape[0]:
+        raise ConfigError(
+            f"{where}: its {ch.name} channel is designed on ({', '.join(ch.states)}), the "
+            f"channel on a block of {np.asarray(fresh.g).shape[0]} states (depth.block)",
+            field=where,
+        )
+    fields = {f.name: getattr(fresh, f.name) for f in dataclasses.fields(fresh) if f.init}
+    g = np.array(at["g"], dtype=float)
+    g.setflags(write=False)  # as a design's arrays are
+    fields.update(g=g, lam=at["lam"], schedule=ch, speed=speed)
+    return ScheduledSurface(**fields)
 
 
 def schedule_config(design: Any, trim: Trim) -> dict[str, Any] | None:
