@@ -139,7 +139,11 @@ def every_parameter_suite() -> SensorSuite:
         ),
         # a gyro does not drop out: its dropout is refused unless 0
         gyro=_off_default(
-            Gyro, ("dropout",), noise_std=(0.001, 0.002, 0.0015), bias=(1e-4, -2e-4, 3e-4), rate=40.0
+            Gyro,
+            ("dropout",),
+            noise_std=(0.001, 0.002, 0.0015),
+            bias=(1e-4, -2e-4, 3e-4),
+            rate=40.0,
         ),
         depth=_off_default(DepthSensor, noise_std=0.04, bias=0.02, rate=8.0),
         dvl=_off_default(Dvl, noise_std=(0.012, 0.011, 0.013), bias=0.001, rate=4.0, dropout=0.1),
@@ -151,9 +155,7 @@ def every_parameter_suite() -> SensorSuite:
 def test_every_parameter_of_every_instrument_is_written_and_read_back() -> None:
     suite = every_parameter_suite()
     tables = suite_tables(suite, "sensors")
-    text = "\n".join(
-        "\n".join([f"[{name}]", *_toml.assignments(body)]) for name, body in tables
-    )
+    text = "\n".join("\n".join([f"[{name}]", *_toml.assignments(body)]) for name, body in tables)
     data = tomllib.loads(text)
     back = suite_from_table(data["sensors"], "sensors")
     same_value(suite, back, "sensors")
@@ -185,15 +187,13 @@ def test_every_parameter_of_each_estimator_round_trips_through_a_vehicle_file() 
         "complementary",
     ]
     assert block.A.shape == (3, 3)
-    suite = dataclasses.replace(every_parameter_suite(), others=(), rpm=None)
+    suite = every_parameter_suite()  # its rpm sensor and its sensor on w: unread, warned of
     for est in estimators:
         s = quiet(fv.design_autopilot, sensors=suite, estimator=est, seed=7)
         back = round_trip(s)
         same_estimation(s, back)
         assert back.channels[0].sensors is back.channels[1].sensors  # shared, as written
-        same_run(
-            quiet(frsmc.simulate, back, t_final=2.0), quiet(frsmc.simulate, s, t_final=2.0)
-        )
+        same_run(quiet(frsmc.simulate, back, t_final=2.0), quiet(frsmc.simulate, s, t_final=2.0))
 
 
 # ---------------------------------------------------------------- the loops and channels
@@ -251,9 +251,7 @@ def test_the_baseline_with_instruments_and_a_kalman_filter_round_trips() -> None
 
 def test_the_kalman_example_is_design_autopilot_with_the_remus100_suite() -> None:
     from_file = quiet(load_scenario, KALMAN_EXAMPLE)
-    built = quiet(
-        fv.design_autopilot, sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=1
-    )
+    built = quiet(fv.design_autopilot, sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=1)
     same_estimation(built, from_file)
     for c in from_file.channels:
         same_value(c.sensors, fv.REMUS100_SENSORS, "sensors")
@@ -311,7 +309,9 @@ def test_run_and_export_from_a_file_with_a_kalman_filter(tmp_path: Path, capsys:
     info = read_controller(ctl)
     direct = tmp_path / "direct.frsmc"
     quiet(
-        fv.design_autopilot(sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=1).export_controller,
+        fv.design_autopilot(
+            sensors=fv.REMUS100_SENSORS, estimator="kalman", seed=1
+        ).export_controller,
         direct,
     )
     assert ctl.read_bytes() == direct.read_bytes()
@@ -332,21 +332,45 @@ def _first_channel(text: str, old: str, new: str) -> str:
 
 BAD_VEHICLE = [
     # (old, new, field, the value in the message)
-    ("heading_std = 0.008726646259971648", "heading_std = -0.01",
-     "channels[0].sensors.compass.heading_std", "-0.01"),
+    (
+        "heading_std = 0.008726646259971648",
+        "heading_std = -0.01",
+        "channels[0].sensors.compass.heading_std",
+        "-0.01",
+    ),
     ("rate = 50.0", "rate = 0.0", "channels[0].sensors.gyro.rate", "0"),
-    ("[channels.sensors.gyro]", "[channels.sensors.sonar]\nrange = 1.0\n\n[channels.sensors.gyro]",
-     "channels[0].sensors.sonar", "sonar"),
-    ("noise_std = 0.01\n", "noise_std = 0.01\nnoise = 0.02\n",
-     "channels[0].sensors.dvl.noise", "noise"),
+    (
+        "[channels.sensors.gyro]",
+        "[channels.sensors.sonar]\nrange = 1.0\n\n[channels.sensors.gyro]",
+        "channels[0].sensors.sonar",
+        "sonar",
+    ),
+    (
+        "noise_std = 0.01\n",
+        "noise_std = 0.01\nnoise = 0.02\n",
+        "channels[0].sensors.dvl.noise",
+        "noise",
+    ),
     ('kind = "kalman"', 'kind = "ekf"', "channels[0].estimator.kind", "ekf"),
-    ("time_varying = false", "time_varying = false\nprocess_noise = [[1.0, 2.0, 0.0], "
-     "[2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]", "channels[0].estimator.process_noise", ""),
+    (
+        "time_varying = false",
+        "time_varying = false\nprocess_noise = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]",
+        "channels[0].estimator.process_noise",
+        "",
+    ),
     ("time_varying = false", "time_varying = 1", "channels[0].estimator.time_varying", "1"),
-    ("rate = 5.0\ndropout = 0.0", "rate = 5.0\ndropout = 1.5", "channels[0].sensors.dvl.dropout",
-     "1.5"),
-    ("rate = 50.0\ndropout = 0.0", "rate = 50.0\ndropout = 0.1",
-     "channels[0].sensors.gyro.dropout", "0.1"),
+    (
+        "rate = 5.0\ndropout = 0.0",
+        "rate = 5.0\ndropout = 1.5",
+        "channels[0].sensors.dvl.dropout",
+        "1.5",
+    ),
+    (
+        "rate = 50.0\ndropout = 0.0",
+        "rate = 50.0\ndropout = 0.1",
+        "channels[0].sensors.gyro.dropout",
+        "0.1",
+    ),
 ]
 
 
@@ -413,7 +437,8 @@ def test_an_unobservable_loop_in_a_file_names_the_estimator() -> None:
 
 def test_an_instrument_with_no_file_form_is_refused_by_name() -> None:
     s = paper_steering(eta=2.0).replace(
-        sampled=True, sensors=SensorSuite(others=[Sensor("psi", 0.01, None)])  # type: ignore[arg-type]
+        sampled=True,
+        sensors=SensorSuite(others=[Sensor("psi", 0.01, None)]),  # type: ignore[arg-type]
     )
     with pytest.raises(ConfigError) as e:
         dumps_scenario(s)

@@ -794,6 +794,28 @@ def _run_table(s: VehicleScenario) -> dict[str, Any]:
     return out
 
 
+def _baseline_block(c: BaselineChannel, s: VehicleScenario) -> dict[str, Any] | None:
+    """The ``[channels.plant]`` of a baseline channel's estimator block; None when it has
+    none or it is the block the reader cuts by default (the steering or diving block at the
+    trim in still water, as baseline_scenario cuts it)."""
+    p = c.plant
+    if p is None:
+        return None
+    default = _baseline_blocks(s.vehicle, s.trim)[c.kind] if c.sensors is not None else None
+    if default is not None and all(
+        _same(getattr(p, k), getattr(default, k)) for k in _BASELINE_PLANT_KEYS
+    ):
+        return None
+    block = {k: _toml.plain(getattr(p, k)) for k in ("A", "b", "c")}
+    if not _same(p.A_nominal, p.A):
+        block["A_nominal"] = _toml.plain(p.A_nominal)
+    block["states"] = [str(x) for x in getattr(p, "states", ())]
+    for key in ("input", "output"):
+        if getattr(p, key, ""):
+            block[key] = str(getattr(p, key))
+    return block
+
+
 def _channel_tables(
     c: VehicleChannel | BaselineChannel, where: str, lin: Any, s: VehicleScenario
 ) -> tuple[dict[str, Any], list[tuple[str, dict[str, Any]]]]:
@@ -807,21 +829,9 @@ def _channel_tables(
         published = BaselineAutopilot().to_config()[c.kind]
         gains = {k: v for k, v in mine.items() if v != published[k]}
         subs_b: list[tuple[str, dict[str, Any]]] = [("gains", gains)] if gains else []
-        if c.plant is not None:
-            p = c.plant
-            default = _baseline_blocks(s.vehicle, s.trim)[c.kind] if c.sensors else None
-            same = default is not None and all(
-                _same(getattr(p, k), getattr(default, k)) for k in _BASELINE_PLANT_KEYS
-            )
-            if not same:
-                block = {k: _toml.plain(getattr(p, k)) for k in ("A", "b", "c")}
-                if not _same(p.A_nominal, p.A):
-                    block["A_nominal"] = _toml.plain(p.A_nominal)
-                block["states"] = [str(x) for x in getattr(p, "states", ())]
-                for key in ("input", "output"):
-                    if getattr(p, key, ""):
-                        block[key] = str(getattr(p, key))
-                subs_b.append(("plant", block))
+        estimator_block = _baseline_block(c, s)
+        if estimator_block is not None:
+            subs_b.append(("plant", estimator_block))
         return body, subs_b
     states, fin, output, _ = c.resolved(where, lin.trim.vehicle)
     body = {"kind": "frsmc"}
