@@ -281,7 +281,7 @@ def baseline_scenario(
 
     ap = BaselineAutopilot() if autopilot is None else autopilot
     if sensors is not None and blocks is None:
-        blocks = _default_blocks(vehicle, trim)
+        blocks = default_blocks(vehicle, trim)
     channels = [
         BaselineChannel(
             kind,
@@ -302,8 +302,10 @@ def baseline_scenario(
     )
 
 
-def _default_blocks(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
-    """The steering and diving blocks at ``trim``, of ``vehicle`` without its current."""
+def default_blocks(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
+    """The steering and diving blocks at ``trim``, of ``vehicle`` without its current: the
+    estimator's blocks of :func:`baseline_scenario`'s channels, and of a vehicle file's
+    baseline channel with sensors and no ``[channels.plant]``."""
     import warnings
 
     from ..errors import FrsmcWarning

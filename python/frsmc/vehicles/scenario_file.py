@@ -41,7 +41,7 @@ from ..scenario import SETTINGS
 from ..schema import renamed, user_error
 from ..tuner import FuzzyTuner
 from .autopilot import BaselineAutopilot
-from .baseline import BASELINE_KINDS, BaselineChannel
+from .baseline import BASELINE_KINDS, BaselineChannel, default_blocks
 from .design_autopilot import STARTS
 from .linearize import linearize
 from .model import Remus100, VehicleModel
@@ -504,7 +504,7 @@ def _scheduled(fresh: Any, t: Mapping[str, Any], path: str) -> Any:
     (``design_autopilot(schedule="speed")``): the file's design at the trim, its ``g`` and
     ``lambda`` the schedule's at ``speed``, carrying the schedule (its grid, each point's
     model and surface) as the core's law reads it."""
-    from .schedule import ChannelSchedule, _check_grid, scheduled_surface
+    from .schedule import ChannelSchedule, check_grid, scheduled_surface
 
     _toml.check_keys(t, path, VEHICLE_SCHEMA["channels[].design.schedule"])
     for key in _SCHEDULE_KEYS:
@@ -521,7 +521,7 @@ def _scheduled(fresh: Any, t: Mapping[str, Any], path: str) -> Any:
     n = arrays["speeds"].shape
     k = fresh.g.shape[0]
     shapes = {"A": (*n, k, k), "b": (*n, k), "g": (*n, k), "lam": n, "gb": n, "limits": (*n, 2)}
-    _check_grid(arrays["speeds"], f"{path}.speeds")
+    check_grid(arrays["speeds"], f"{path}.speeds")
     for key, shape in shapes.items():
         if arrays[key].shape != shape:
             raise ConfigError(
@@ -606,14 +606,8 @@ def _baseline_channel(
     if "plant" in t:
         kw["plant"] = _baseline_plant(_toml.table(t["plant"], f"{where}.plant"), where)
     elif "sensors" in t:  # the estimator's block: as baseline_scenario cuts it by default
-        kw["plant"] = _baseline_blocks(vehicle, trim)[kind]
+        kw["plant"] = default_blocks(vehicle, trim)[kind]
     return BaselineChannel(kind, setpoint, autopilot, **kw)
-
-
-def _baseline_blocks(vehicle: Any, trim: Trim) -> dict[str, Any]:
-    from .baseline import _default_blocks
-
-    return _default_blocks(vehicle, trim)
 
 
 def _baseline_plant(t: Mapping[str, Any], where: str) -> Any:
@@ -801,7 +795,7 @@ def _baseline_block(c: BaselineChannel, s: VehicleScenario) -> dict[str, Any] | 
     p = c.plant
     if p is None:
         return None
-    default = _baseline_blocks(s.vehicle, s.trim)[c.kind] if c.sensors is not None else None
+    default = default_blocks(s.vehicle, s.trim)[c.kind] if c.sensors is not None else None
     if default is not None and all(
         _same(getattr(p, k), getattr(default, k)) for k in _BASELINE_PLANT_KEYS
     ):

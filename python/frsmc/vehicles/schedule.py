@@ -278,7 +278,7 @@ class SpeedSchedule:
             )
         except (KeyError, TypeError) as exc:
             raise ConfigError(f"schedule: not a speed schedule ({exc})", field="schedule") from exc
-        _check_grid(out.speeds, "schedule.speeds")
+        check_grid(out.speeds, "schedule.speeds")
         return out
 
     def plot(self, fig: Any = None) -> Any:
@@ -351,7 +351,9 @@ def _power_interp(a: Any, b: Any, u0: float, u1: float, u: float) -> np.ndarray:
     return np.asarray(out)
 
 
-def _check_grid(speeds: np.ndarray, name: str) -> None:
+def check_grid(speeds: np.ndarray, name: str) -> None:
+    """Refuses a grid that is not 1-D, finite, positive and increasing (naming ``name[i]``):
+    a schedule's, whether made or read from a file."""
     if speeds.ndim != 1 or speeds.size < 1:
         raise ConfigError(f"{name}: expected a 1-D grid of speeds, got {speeds!r}", field=name)
     for i in range(speeds.size):
@@ -393,7 +395,7 @@ def _grid(values: Any, name: str) -> np.ndarray:
         grid = np.array(values, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{name}: expected numbers, got {values!r}", field=name) from exc
-    _check_grid(grid, name)
+    check_grid(grid, name)
     return grid
 
 
@@ -513,7 +515,7 @@ def speed_schedule(
         rgrid = _grid(rpms, "rpms")
         trims = [_trim_at(still, float(r), f"rpms[{i}]", "rpm") for i, r in enumerate(rgrid)]
         grid = np.array([t.speed for t in trims])
-        _check_grid(grid, "rpms")  # a higher rpm is a higher speed; said if not
+        check_grid(grid, "rpms")  # a higher rpm is a higher speed; said if not
     elif speeds is None:
         lo, hi = envelope(still)
         grid = np.linspace(lo, hi, DEFAULT_POINTS)
