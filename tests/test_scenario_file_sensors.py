@@ -488,3 +488,12 @@ def test_a_bad_schedule_in_a_file_names_the_key() -> None:
         with pytest.raises(ConfigError) as e:
             quiet(scenario_from_dict, bad)
         assert e.value.field == field, str(e.value)
+
+
+def test_a_scenario_read_from_a_file_with_instruments_pickles() -> None:
+    import pickle
+
+    s = quiet(load_scenario, KALMAN_EXAMPLE)
+    back = pickle.loads(pickle.dumps(s))
+    same_estimation(s, back)
+    assert dumps_scenario(back) == dumps_scenario(s)
