@@ -287,7 +287,7 @@ def baseline_scenario(
 
         estimator = vehicle_estimator(estimator, "estimator")
     if sensors is not None and blocks is None:
-        blocks = _default_blocks(vehicle, trim)
+        blocks = default_blocks(vehicle, trim)
     channels = [
         BaselineChannel(
             kind,
@@ -308,8 +308,10 @@ def baseline_scenario(
     )
 
 
-def _default_blocks(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
-    """The steering and diving blocks at ``trim``, of ``vehicle`` without its current."""
+def default_blocks(vehicle: VehicleModel, trim: Trim) -> dict[str, Any]:
+    """The steering and diving blocks at ``trim``, of ``vehicle`` without its current: the
+    estimator's blocks of :func:`baseline_scenario`'s channels, and of a vehicle file's
+    baseline channel with sensors and no ``[channels.plant]``."""
     import warnings
 
     from ..errors import FrsmcWarning

@@ -41,7 +41,7 @@ from ..scenario import SETTINGS
 from ..schema import renamed, user_error
 from ..tuner import FuzzyTuner
 from .autopilot import BaselineAutopilot
-from .baseline import BASELINE_KINDS, BaselineChannel
+from .baseline import BASELINE_KINDS, BaselineChannel, default_blocks
 from .design_autopilot import STARTS
 from .linearize import linearize
 from .model import Remus100, VehicleModel
@@ -93,8 +93,24 @@ _FRSMC_KEYS = (
     "reference",
     "actuator",
     "sensor",
+    "sensors",
+    "estimator",
 )
-_BASELINE_KEYS = ("kind", "name", "setpoint", "sample_time", "gains")
+_BASELINE_KEYS = (
+    "kind",
+    "name",
+    "setpoint",
+    "sample_time",
+    "gains",
+    "sensors",
+    "estimator",
+    "plant",
+)
+# The keys of [channels.design.schedule]: a ChannelSchedule's (its to_dict) and the speed
+# the surface is the schedule at.
+_SCHEDULE_KEYS = ("name", "speeds", "A", "b", "g", "lam", "gb", "limits", "states", "speed")
+# The estimator's block of a baseline channel with sensors (BaselineChannel.plant).
+_BASELINE_PLANT_KEYS = ("A", "b", "c", "A_nominal", "states", "input", "output")
 
 #: Allowed keys of every table of a vehicle file, by table path (``channels[].<kind>`` the
 #: keys of a channel of that kind); the FRSMC channel's law tables are the linear file's
@@ -121,6 +137,8 @@ VEHICLE_SCHEMA: dict[str, frozenset[str]] = {
     "simulation": frozenset({*(row.toml.split(".", 1)[1] for row in _RUN_ROWS), *_HELD, "start"}),
     "channels[].frsmc": frozenset(_FRSMC_KEYS),
     "channels[].plant": frozenset({"A", "b", "c", "A_nominal"}),
+    "channels[].baseline_plant": frozenset(_BASELINE_PLANT_KEYS),
+    "channels[].design.schedule": frozenset(_SCHEDULE_KEYS),
     **{
         f"channels[].baseline_{k}": frozenset(_BASELINE_KEYS)
         for k in BASELINE_KINDS  # the gains: those of BaselineAutopilot's channel
@@ -293,8 +311,11 @@ def _channels(
                 field=f"{where}.kind",
             )
         else:
-            channels.append(_baseline_channel(t, where, kind.removeprefix("baseline_")))
+            channels.append(
+                _baseline_channel(t, where, kind.removeprefix("baseline_"), vehicle, trim)
+            )
     _one_per_fin(channels, fin_keys, vehicle if trim is None else vehicle.name)
+    channels = _shared_suites(channels)
     if "name" in root:
         run["name"] = _toml.string(root["name"], "name")
     if "description" in root:
@@ -447,6 +468,11 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             raise _under(exc, where) from None
     _toml.need(t, "design", where)
     _toml.need(t, "reference", where)
+    schedule_t = None
+    design_t = _toml.table(t["design"], f"{where}.design")
+    if "schedule" in design_t:  # the speed schedule the surface is taken from (below)
+        schedule_t = _toml.table(design_t["schedule"], f"{where}.design.schedule")
+        t = {**t, "design": {k: v for k, v in design_t.items() if k != "schedule"}}
     try:
         kw: dict[str, Any] = _lin.channel_law(t, f"{where}.", plant, {}, _channel_field)
     except ConfigError as exc:  # a reference model names its own fields reference.<key>
@@ -460,14 +486,55 @@ def _frsmc_channel(t: Mapping[str, Any], where: str, lin: Any) -> VehicleChannel
             f"{len(states)} states ({', '.join(states)})",
             field=f"{where}.design",
         )
+    if schedule_t is not None:
+        kw["design"] = _scheduled(design, schedule_t, f"{where}.design.schedule")
     if "name" in t:
         kw["name"] = _toml.string(t["name"], f"{where}.name")
+    kw.update(_lin.estimation(t, f"{where}."))
     try:
         return VehicleChannel(plant, **names, **kw)
     except ConfigError as exc:  # a channel's own check: its field as the file's key
         k = int(where.removeprefix("channels[").removesuffix("]"))
         inside = type(exc)(f"{where}.{exc}", field=f"{where}.{exc.field}")
         raise renamed(inside, "toml", [VehicleChannel] * (k + 1)) from None
+
+
+def _scheduled(fresh: Any, t: Mapping[str, Any], path: str) -> Any:
+    """The surface of a channel designed across the speed envelope
+    (``design_autopilot(schedule="speed")``): the file's design at the trim, its ``g`` and
+    ``lambda`` the schedule's at ``speed``, carrying the schedule (its grid, each point's
+    model and surface) as the core's law reads it."""
+    from .schedule import ChannelSchedule, check_grid, scheduled_surface
+
+    _toml.check_keys(t, path, VEHICLE_SCHEMA["channels[].design.schedule"])
+    for key in _SCHEDULE_KEYS:
+        _toml.need(t, key, path)
+    arrays: dict[str, Any] = {}
+    for key in ("speeds", "A", "b", "g", "lam", "gb", "limits"):
+        a = np.asarray(_toml.field_value(t[key], f"{path}.{key}"), dtype=object)
+        if not all(isinstance(x, float) for x in a.ravel()):
+            raise ConfigError(
+                f"{path}.{key}: expected an array of numbers (of equal rows), got {show(t[key])}",
+                field=f"{path}.{key}",
+            )
+        arrays[key] = a.astype(float)
+    n = arrays["speeds"].shape
+    k = fresh.g.shape[0]
+    shapes = {"A": (*n, k, k), "b": (*n, k), "g": (*n, k), "lam": n, "gb": n, "limits": (*n, 2)}
+    check_grid(arrays["speeds"], f"{path}.speeds")
+    for key, shape in shapes.items():
+        if arrays[key].shape != shape:
+            raise ConfigError(
+                f"{path}.{key}: expected shape {shape} (one per grid speed), got "
+                f"{arrays[key].shape}",
+                field=f"{path}.{key}",
+            )
+    ch = ChannelSchedule(
+        name=_toml.string(t["name"], f"{path}.name"),
+        states=tuple(_toml.string_list(t["states"], f"{path}.states")),
+        **arrays,
+    )
+    return scheduled_surface(fresh, ch, _toml.number(t["speed"], f"{path}.speed"), path)
 
 
 def _channel_field(row: Any, path: str) -> str:
@@ -498,7 +565,29 @@ def _explicit_plant(t: Mapping[str, Any], where: str, states: tuple[str, ...]) -
         return Plant(A, b, c, **extra)
 
 
-def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineChannel:
+def _shared_suites(
+    channels: list[VehicleChannel | BaselineChannel],
+) -> list[VehicleChannel | BaselineChannel]:
+    """The channels with equal suites sharing one: a suite is checked once, against the
+    states of every channel that reads it (frsmc.sensors.check_channel_sensors), as the
+    scenario that was written had it (design_autopilot's channels share their suite)."""
+    seen: list[Any] = []
+    out: list[VehicleChannel | BaselineChannel] = []
+    for c in channels:
+        suite = c.sensors
+        if suite is not None:
+            same = next((x for x in seen if x == suite), None)
+            if same is None:
+                seen.append(suite)
+            else:
+                c = dataclasses.replace(c, sensors=same)
+        out.append(c)
+    return out
+
+
+def _baseline_channel(
+    t: Mapping[str, Any], where: str, kind: str, vehicle: Any, trim: Trim
+) -> BaselineChannel:
     _toml.check_keys(
         t, where, VEHICLE_SCHEMA[f"channels[].baseline_{kind}"], note=f"kind = 'baseline_{kind}'"
     )
@@ -513,7 +602,35 @@ def _baseline_channel(t: Mapping[str, Any], where: str, kind: str) -> BaselineCh
     if "name" in t:
         kw["name"] = _toml.string(t["name"], f"{where}.name")
     setpoint = _toml.number(_toml.need(t, "setpoint", where), f"{where}.setpoint")
+    kw.update(_lin.estimation(t, f"{where}."))
+    if "plant" in t:
+        kw["plant"] = _baseline_plant(_toml.table(t["plant"], f"{where}.plant"), where)
+    elif "sensors" in t:  # the estimator's block: as baseline_scenario cuts it by default
+        kw["plant"] = default_blocks(vehicle, trim)[kind]
     return BaselineChannel(kind, setpoint, autopilot, **kw)
+
+
+def _baseline_plant(t: Mapping[str, Any], where: str) -> Any:
+    """A baseline channel's estimator block given explicitly (``[channels.plant]``)."""
+    from .linearize import VehiclePlant
+
+    path = f"{where}.plant"
+    _toml.check_keys(t, path, VEHICLE_SCHEMA["channels[].baseline_plant"])
+    for key in ("A", "b", "c", "states"):
+        _toml.need(t, key, path)
+    extra: dict[str, Any] = {"states": tuple(_toml.string_list(t["states"], f"{path}.states"))}
+    if "A_nominal" in t:
+        extra["A_nominal"] = _toml.matrix(t["A_nominal"], f"{path}.A_nominal")
+    for key in ("input", "output"):
+        if key in t:
+            extra[key] = _toml.string(t[key], f"{path}.{key}")
+    with _toml.section_errors(path):
+        return VehiclePlant(
+            _toml.matrix(t["A"], f"{path}.A"),
+            _toml.vector(t["b"], f"{path}.b"),
+            _toml.vector(t["c"], f"{path}.c"),
+            **extra,
+        )
 
 
 def _one_per_fin(
@@ -564,9 +681,6 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     ConfigError
         A part that has no file form (a reference of your own class).
     """
-    from ..sensors import refuse_in_file  # not in the file format yet
-
-    refuse_in_file([(f"channels[{i}]", c) for i, c in enumerate(scenario.channels)])
     s = scenario
     lines = [
         "# Written by frsmc.scenario_file.dumps_scenario (schema: docs/scenario-files.md, "
@@ -592,7 +706,10 @@ def dumps_vehicle_scenario(scenario: VehicleScenario) -> str:
     lines += _lin.disturbance_lines(getattr(s.vehicle, "disturbances", ()))
     for i, c in enumerate(s.channels):
         lines += ["", "[[channels]]"]
-        body, subs = _channel_tables(c, f"channels[{i}]", lin)
+        body, subs = _channel_tables(c, f"channels[{i}]", lin, s)
+        keys, estimation = _lin.estimation_tables(c, f"channels[{i}]")
+        body |= keys
+        subs += estimation
         lines += _toml.assignments(body)
         for sub, st in subs:
             lines += ["", f"[channels.{sub}]"]
@@ -671,8 +788,30 @@ def _run_table(s: VehicleScenario) -> dict[str, Any]:
     return out
 
 
+def _baseline_block(c: BaselineChannel, s: VehicleScenario) -> dict[str, Any] | None:
+    """The ``[channels.plant]`` of a baseline channel's estimator block; None when it has
+    none or it is the block the reader cuts by default (the steering or diving block at the
+    trim in still water, as baseline_scenario cuts it)."""
+    p = c.plant
+    if p is None:
+        return None
+    default = default_blocks(s.vehicle, s.trim)[c.kind] if c.sensors is not None else None
+    if default is not None and all(
+        _same(getattr(p, k), getattr(default, k)) for k in _BASELINE_PLANT_KEYS
+    ):
+        return None
+    block = {k: _toml.plain(getattr(p, k)) for k in ("A", "b", "c")}
+    if not _same(p.A_nominal, p.A):
+        block["A_nominal"] = _toml.plain(p.A_nominal)
+    block["states"] = [str(x) for x in getattr(p, "states", ())]
+    for key in ("input", "output"):
+        if getattr(p, key, ""):
+            block[key] = str(getattr(p, key))
+    return block
+
+
 def _channel_tables(
-    c: VehicleChannel | BaselineChannel, where: str, lin: Any
+    c: VehicleChannel | BaselineChannel, where: str, lin: Any, s: VehicleScenario
 ) -> tuple[dict[str, Any], list[tuple[str, dict[str, Any]]]]:
     if isinstance(c, BaselineChannel):
         body: dict[str, Any] = {"kind": f"baseline_{c.kind}", "setpoint": float(c.setpoint)}
@@ -683,7 +822,11 @@ def _channel_tables(
         mine = c.autopilot.to_config()[c.kind]
         published = BaselineAutopilot().to_config()[c.kind]
         gains = {k: v for k, v in mine.items() if v != published[k]}
-        return body, ([("gains", gains)] if gains else [])
+        subs_b: list[tuple[str, dict[str, Any]]] = [("gains", gains)] if gains else []
+        estimator_block = _baseline_block(c, s)
+        if estimator_block is not None:
+            subs_b.append(("plant", estimator_block))
+        return body, subs_b
     states, fin, output, _ = c.resolved(where, lin.trim.vehicle)
     body = {"kind": "frsmc"}
     if c.name is not None:
@@ -730,6 +873,11 @@ def _channel_tables(
             "kind": getattr(c.design, "kind", "integral"),
         }
     subs.append(("design", design))
+    schedule = getattr(c.design, "schedule", None)
+    if schedule is not None:  # a surface taken from a speed schedule, carrying it
+        subs.append(
+            ("design.schedule", {**schedule.to_dict(), "speed": float(c.design.speed)})  # type: ignore[attr-defined]
+        )
     controller: dict[str, Any] = {}
     if isinstance(c.switching, Sign):
         controller["switching"] = "sign"

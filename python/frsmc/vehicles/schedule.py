@@ -278,7 +278,7 @@ class SpeedSchedule:
             )
         except (KeyError, TypeError) as exc:
             raise ConfigError(f"schedule: not a speed schedule ({exc})", field="schedule") from exc
-        _check_grid(out.speeds, "schedule.speeds")
+        check_grid(out.speeds, "schedule.speeds")
         return out
 
     def plot(self, fig: Any = None) -> Any:
@@ -351,7 +351,9 @@ def _power_interp(a: Any, b: Any, u0: float, u1: float, u: float) -> np.ndarray:
     return np.asarray(out)
 
 
-def _check_grid(speeds: np.ndarray, name: str) -> None:
+def check_grid(speeds: np.ndarray, name: str) -> None:
+    """Refuses a grid that is not 1-D, finite, positive and increasing (naming ``name[i]``):
+    a schedule's, whether made or read from a file."""
     if speeds.ndim != 1 or speeds.size < 1:
         raise ConfigError(f"{name}: expected a 1-D grid of speeds, got {speeds!r}", field=name)
     for i in range(speeds.size):
@@ -393,7 +395,7 @@ def _grid(values: Any, name: str) -> np.ndarray:
         grid = np.array(values, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{name}: expected numbers, got {values!r}", field=name) from exc
-    _check_grid(grid, name)
+    check_grid(grid, name)
     return grid
 
 
@@ -513,7 +515,7 @@ def speed_schedule(
         rgrid = _grid(rpms, "rpms")
         trims = [_trim_at(still, float(r), f"rpms[{i}]", "rpm") for i, r in enumerate(rgrid)]
         grid = np.array([t.speed for t in trims])
-        _check_grid(grid, "rpms")  # a higher rpm is a higher speed; said if not
+        check_grid(grid, "rpms")  # a higher rpm is a higher speed; said if not
     elif speeds is None:
         lo, hi = envelope(still)
         grid = np.linspace(lo, hi, DEFAULT_POINTS)
@@ -602,29 +604,44 @@ def schedule_surfaces(
             field="schedule",
         )
     speed = float(trim.speed)
-    out = []
-    for name, fresh in zip(("heading", "depth"), surfaces, strict=True):
-        ch = sched.channel(name)
-        try:
-            at = ch.at(speed)
-        except ConfigError as exc:
-            raise ConfigError(
-                f"schedule: the design's speed {speed:.6g} m/s is outside the grid "
-                f"({ch.speeds[0]:g} to {ch.speeds[-1]:g} m/s)",
-                field="schedule",
-            ) from exc
-        if ch.g.shape[1] != np.asarray(fresh.g).shape[0]:
-            raise ConfigError(
-                f"schedule: its {name} channel is designed on ({', '.join(ch.states)}), the "
-                f"channel on a block of {np.asarray(fresh.g).shape[0]} states (depth.block)",
-                field="schedule",
-            )
-        fields = {f.name: getattr(fresh, f.name) for f in dataclasses.fields(fresh) if f.init}
-        g = np.array(at["g"], dtype=float)
-        g.setflags(write=False)  # as a design's arrays are
-        fields.update(g=g, lam=at["lam"], schedule=ch, speed=speed)
-        out.append(ScheduledSurface(**fields))
+    out = [
+        scheduled_surface(fresh, sched.channel(name), speed)
+        for name, fresh in zip(("heading", "depth"), surfaces, strict=True)
+    ]
     return out[0], out[1]
+
+
+def scheduled_surface(
+    fresh: SurfaceDesign, ch: ChannelSchedule, speed: float, where: str = "schedule"
+) -> ScheduledSurface:
+    """The channel's surface ``fresh`` (designed at the trim) with ``g`` and ``lam`` the
+    schedule's at ``speed``, carrying the schedule: what :func:`schedule_surfaces` makes of
+    each channel, and a scenario file's ``[channels.design.schedule]`` reads back to.
+
+    Raises
+    ------
+    ConfigError
+        ``speed`` outside the grid, or a schedule of another block's order (``where``).
+    """
+    try:
+        at = ch.at(speed)
+    except ConfigError as exc:
+        raise ConfigError(
+            f"{where}: the design's speed {speed:.6g} m/s is outside the grid "
+            f"({ch.speeds[0]:g} to {ch.speeds[-1]:g} m/s)",
+            field=where,
+        ) from exc
+    if ch.g.shape[1] != np.asarray(fresh.g).shape[0]:
+        raise ConfigError(
+            f"{where}: its {ch.name} channel is designed on ({', '.join(ch.states)}), the "
+            f"channel on a block of {np.asarray(fresh.g).shape[0]} states (depth.block)",
+            field=where,
+        )
+    fields = {f.name: getattr(fresh, f.name) for f in dataclasses.fields(fresh) if f.init}
+    g = np.array(at["g"], dtype=float)
+    g.setflags(write=False)  # as a design's arrays are
+    fields.update(g=g, lam=at["lam"], schedule=ch, speed=speed)
+    return ScheduledSurface(**fields)
 
 
 def schedule_config(design: Any, trim: Trim) -> dict[str, Any] | None:
