@@ -15,7 +15,6 @@ vehicle; none is a datasheet figure checked here:
 from __future__ import annotations
 
 import math
-
 from typing import Any
 
 from ..estimators import Estimator, Kalman, as_estimator
