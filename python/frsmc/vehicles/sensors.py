@@ -50,6 +50,22 @@ def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
 
     Used by :func:`frsmc.vehicles.design_autopilot` and
     :func:`frsmc.vehicles.baseline_scenario`, so that both autopilots read the same filter.
+
+    Parameters
+    ----------
+    estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary
+        The estimator, or ``"raw"``, ``"kalman"``, ``"complementary"``.
+    where : str, default "estimator"
+        The field, for errors.
+
+    Returns
+    -------
+    frsmc.Raw, frsmc.Kalman or frsmc.Complementary
+
+    Raises
+    ------
+    ConfigError
+        Neither an estimator nor one of their names.
     """
     if isinstance(estimator, str) and estimator == "kalman":
         return Kalman(disturbance=KALMAN_DISTURBANCE)
