@@ -46,7 +46,7 @@ KALMAN_DISTURBANCE = ("v", "z")
 def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
     """``estimator`` as the vehicles' autopilots read it: ``"kalman"`` is the Kalman filter
     with the disturbance state :data:`KALMAN_DISTURBANCE`; anything else as
-    :func:`frsmc.estimators.as_estimator` gives it (``frsmc.Kalman()`` is the plain filter).
+    ``frsmc.estimators.as_estimator`` gives it (``frsmc.Kalman()`` is the plain filter).
 
     Used by :func:`frsmc.vehicles.design_autopilot` and
     :func:`frsmc.vehicles.baseline_scenario`, so that both autopilots read the same filter.
