@@ -482,8 +482,8 @@ def check_channel_sensors(
 def suite_tables(suite: SensorSuite, where: str = "sensors") -> list[tuple[str, dict[str, Any]]]:
     """A suite as the tables of a scenario file (docs/scenario-files.md, "Sensors and
     estimators"): ``[sensors]`` (its generic instruments, ``others``, an array of inline
-    tables) and one ``[sensors.<kind>]`` per instrument, each with the parameters that differ
-    from the constructor's defaults, keyed as the constructor spells them.
+    tables) and one ``[sensors.<kind>]`` per instrument, each with every parameter (those left
+    None excepted), keyed as the constructor spells them.
 
     Parameters
     ----------
