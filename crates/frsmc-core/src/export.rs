@@ -2,16 +2,13 @@
 //! channels, as the law crate's [`Controller`], written in its binary format. One writer,
 //! from the numbers the simulation multiplies by: nothing is derived a second time here.
 
-use frsmc_law::controller::{ChannelSpec, Controller, EstimatorSpec, GuidanceBlock, LoadError, MAX_FILE_BYTES};
+use frsmc_law::controller::{AnyController, ChannelSpec, Controller, EstimatorSpec, GuidanceBlock, LoadError, MAX_FILE_BYTES};
 
 use crate::config::{PlantSpec, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{system_parts, system_settings, Channel, Estimator, Law, Model, VehicleFrame};
 use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
-
-/// States each exported channel measures (the vehicles' steering and diving blocks).
-const NC: usize = 3;
 
 /// The controller file of a general-form vehicle configuration: every check of a run first,
 /// then each channel's law, limits, delay, trim and reference model.
@@ -37,8 +34,8 @@ pub fn export_controller(cfg: &SystemConfig) -> Result<Vec<u8>> {
 ///
 /// # Errors
 /// [`Error::Invalid`] on `controller`, with the reason (truncated, corrupted, another version).
-pub fn read_controller(bytes: &[u8]) -> Result<Controller<NC>> {
-    Controller::<NC>::read(bytes)
+pub fn read_controller(bytes: &[u8]) -> Result<AnyController> {
+    AnyController::read(bytes)
         .map_err(|e: LoadError| Error::invalid("controller", format!("{} bytes", bytes.len()), &e.to_string()))
 }
 
@@ -48,14 +45,20 @@ fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
 ) -> Result<Vec<u8>> {
     let plant = VehiclePlant::<V, N, M>::try_new(p)?;
     let frame = VehicleFrame::of(&plant);
-    // validate() has refused every other count
-    match cfg.channels.len() {
-        1 => write::<_, N, M, 1>(plant, cfg, &frame),
-        _ => write::<_, N, M, 2>(plant, cfg, &frame),
+    // The file's channel size is the run's: every channel at the size the core runs them (a
+    // 3-state channel beside the 4-state diving block with heave comes padded to 4 by the
+    // scenario, a zero coefficient), so the file holds what the simulation multiplied by.
+    let nc = cfg.channels.iter().find_map(|c| c.frsmc()).map_or(3, |c| c.states.len());
+    // validate() has refused every other count and size
+    match (cfg.channels.len(), nc) {
+        (1, 4) => write::<_, N, M, 4, 1>(plant, cfg, &frame),
+        (_, 4) => write::<_, N, M, 4, 2>(plant, cfg, &frame),
+        (1, _) => write::<_, N, M, 3, 1>(plant, cfg, &frame),
+        _ => write::<_, N, M, 3, 2>(plant, cfg, &frame),
     }
 }
 
-fn write<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
+fn write<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     plant: P,
     cfg: &SystemConfig,
     frame: &VehicleFrame<N, M>,
@@ -108,7 +111,7 @@ fn write<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
 /// run, against this model), the runtime's waypoints and settings, and the plant's operating
 /// point the references are taken about; the guided channels take their references from it
 /// (no reference model of their own).
-fn with_guidance<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usize>(
+fn with_guidance<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     mut controller: Controller<NC>,
     g: &crate::guidance::GuidedChannels,
     model: &Model<P, N, M, NC, C>,
@@ -134,7 +137,7 @@ fn with_guidance<P: Dynamics<N, M>, const N: usize, const M: usize, const C: usi
 }
 
 /// One channel of the file: the law as the model holds it.
-fn channel_spec<const N: usize, const M: usize>(
+fn channel_spec<const N: usize, const M: usize, const NC: usize>(
     ch: &Channel<'_, NC>,
     j: usize,
     frame: &VehicleFrame<N, M>,

@@ -10,7 +10,8 @@
 //! **Measurements.** Each channel's measured quantities in turn
 //! ([`FrsmcLawChannelInfo::quantities`]): a channel with an estimator takes its instruments'
 //! readings in the file's order (`quantity_states[i]`: the channel state instrument i reads),
-//! one without takes its `FRSMC_LAW_STATES_PER_CHANNEL` states. Beside each value a flag: 1
+//! one without takes its states (`FrsmcLawChannelInfo::n_states` of them: 3, or 4 in a file
+//! of the diving block with heave). Beside each value a flag: 1
 //! the reading arrived at this sample, 0 it did not (the value is then ignored). An instrument
 //! arrives at the samples of the file's pattern (its own rate), or not at all (a dropout); a
 //! channel without an estimator reads every state at every sample.
@@ -38,20 +39,31 @@
 //! time ([`frsmc_law_guide`]): it returns the heading and depth channels' references, in the
 //! coordinates `frsmc_law_step` takes them, the leg's rpm and the mission's status.
 //!
+//! **Channel sizes.** A file's channels all measure 3 states (the steering block (v, r, psi)
+//! and the paper's diving block (q, theta, z)) or all 4 (the diving block with heave
+//! (w, q, theta, z); a 3-state channel beside it comes padded to 4 as the simulator runs it:
+//! a fourth state with a zero surface coefficient and a zero row and column of its model, so
+//! its commands are its own). Each size runs its own monomorphised runtime, so a 3-state
+//! file's step is the code it was before 4-state files.
+//!
 //! **Elementary functions.** The law's `exp` and `ln` are the platform's C library's
 //! (`frsmc_law::Host`, `f64::exp`), the ones the simulator uses: the replay then equals the
 //! simulation bit for bit.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use frsmc_law::controller::{Controller, GuidanceBlock, Inputs, LoadError, Runtime, StepError, MAX_CHANNELS};
+use frsmc_law::controller::{
+    AnyController, ChannelSpec, GuidanceBlock, Inputs, LoadError, Runtime, StepError, MAX_CHANNELS,
+    MAX_STATES_PER_CHANNEL,
+};
 use frsmc_law::estimator::{Filter, MAX_INSTRUMENTS};
 use frsmc_law::guidance::{Guidance, MissionStatus};
 use frsmc_law::Host;
 
-/// States each channel of this build measures (the autopilot's blocks: (v, r, psi) and
-/// (q, theta, z)).
-pub const FRSMC_LAW_STATES_PER_CHANNEL: usize = 3;
+/// Most states a channel measures (the diving block with heave, (w, q, theta, z)); a file's
+/// channels measure 3 or 4 (`FrsmcLawChannelInfo::n_states`).
+pub const FRSMC_LAW_MAX_STATES_PER_CHANNEL: usize = 4;
+const _: () = assert!(FRSMC_LAW_MAX_STATES_PER_CHANNEL == MAX_STATES_PER_CHANNEL);
 
 /// Most channels of one controller.
 pub const FRSMC_LAW_MAX_CHANNELS: usize = 4;
@@ -59,7 +71,7 @@ const _: () = assert!(FRSMC_LAW_MAX_CHANNELS == MAX_CHANNELS);
 
 /// Most measured quantities (instruments) of one channel.
 pub const FRSMC_LAW_MAX_QUANTITIES: usize = 8;
-const _: () = assert!(FRSMC_LAW_MAX_QUANTITIES == MAX_INSTRUMENTS && MAX_INSTRUMENTS >= FRSMC_LAW_STATES_PER_CHANNEL);
+const _: () = assert!(FRSMC_LAW_MAX_QUANTITIES == MAX_INSTRUMENTS && MAX_INSTRUMENTS >= FRSMC_LAW_MAX_STATES_PER_CHANNEL);
 
 /// What a call did.
 #[repr(C)]
@@ -76,8 +88,7 @@ pub enum FrsmcLawStatus {
     Corrupted = 3,
     /// The controller file is another format version.
     Version = 4,
-    /// The file's channels measure another number of states than this build's
-    /// (`FRSMC_LAW_STATES_PER_CHANNEL`).
+    /// The file's channels measure another number of states than 3 or 4.
     Unsupported = 5,
     /// A measurement or a reference is NaN or infinite: the step is refused.
     NonFiniteMeasurement = 6,
@@ -143,9 +154,26 @@ impl Guided {
     }
 }
 
+/// The runtime at the file's channel size, each size on the heap at its own size (a 3-state
+/// controller takes no more memory than before 4-state files).
+enum AnyRuntime {
+    States3(Box<Runtime<3>>),
+    States4(Box<Runtime<4>>),
+}
+
+/// `$body` with `$rt` the runtime of `$sized` at its size (each arm monomorphised).
+macro_rules! on_runtime {
+    ($sized:expr, $rt:ident => $body:expr) => {
+        match $sized {
+            AnyRuntime::States3($rt) => $body,
+            AnyRuntime::States4($rt) => $body,
+        }
+    };
+}
+
 /// A controller, opaque to C.
 pub struct FrsmcLaw {
-    runtime: Runtime<FRSMC_LAW_STATES_PER_CHANNEL>,
+    runtime: AnyRuntime,
     guided: Option<Guided>,
 }
 
@@ -155,10 +183,14 @@ pub struct FrsmcLaw {
 pub struct FrsmcLawChannelInfo {
     /// The plant input it drives.
     pub input: u32,
-    /// The vehicle states it measures, in the order `frsmc_law_step` takes them.
-    pub states: [u32; FRSMC_LAW_STATES_PER_CHANNEL],
-    /// The trim of those states (absolute = deviation + trim).
-    pub x_trim: [f64; FRSMC_LAW_STATES_PER_CHANNEL],
+    /// The states it measures: 3, or 4 (the file's channel size: a 3-state channel beside a
+    /// 4-state one is padded with a state of zero coefficient, which it still takes).
+    pub n_states: u32,
+    /// The vehicle states it measures, in the order `frsmc_law_step` takes them (the first
+    /// `n_states`; 0 beyond).
+    pub states: [u32; FRSMC_LAW_MAX_STATES_PER_CHANNEL],
+    /// The trim of those states (absolute = deviation + trim; 0 beyond `n_states`).
+    pub x_trim: [f64; FRSMC_LAW_MAX_STATES_PER_CHANNEL],
     /// The trim command (absolute command = command + u_trim).
     pub u_trim: f64,
     /// Its sample period T (s).
@@ -199,8 +231,9 @@ pub struct FrsmcLawChannelState {
     /// 1 when the actuator limits cut the command.
     pub limited: u8,
     /// What the law read of the measured states at the last sample: the estimate (or the
-    /// states themselves without an estimator).
-    pub x_hat: [f64; FRSMC_LAW_STATES_PER_CHANNEL],
+    /// states themselves without an estimator); the first `n_states` of
+    /// [`FrsmcLawChannelInfo`], 0 beyond.
+    pub x_hat: [f64; FRSMC_LAW_MAX_STATES_PER_CHANNEL],
     /// Samples accepted since the creation or the last reset.
     pub samples: u64,
 }
@@ -236,14 +269,18 @@ pub unsafe extern "C" fn frsmc_law_create(bytes: *const u8, len: usize, out: *mu
     guard(|| {
         // SAFETY: non-null, and the caller promises `len` readable bytes.
         let data = unsafe { std::slice::from_raw_parts(bytes, len) };
-        match Controller::read(data) {
+        match AnyController::read(data) {
             Ok(c) => {
                 // The reader has built this guidance once (with libm): it builds again.
-                let guided = match c.guidance.map(|b| b.build::<Host>().map(|g| (b, g))).transpose() {
+                let guided = match c.guidance().map(|b| b.build::<Host>().map(|g| (*b, g))).transpose() {
                     Ok(g) => g.map(|(block, runtime)| Guided { block, runtime, started: false, t_prev: None }),
                     Err(_) => return FrsmcLawStatus::Corrupted,
                 };
-                let law = Box::new(FrsmcLaw { runtime: Runtime::new(c), guided });
+                let runtime = match c {
+                    AnyController::States3(c) => AnyRuntime::States3(Box::new(Runtime::new(c))),
+                    AnyController::States4(c) => AnyRuntime::States4(Box::new(Runtime::new(c))),
+                };
+                let law = Box::new(FrsmcLaw { runtime, guided });
                 // SAFETY: non-null and writable, as the caller promises.
                 unsafe { *out = Box::into_raw(law) };
                 FrsmcLawStatus::Ok
@@ -271,7 +308,7 @@ pub unsafe extern "C" fn frsmc_law_explain(
     guard(|| {
         // SAFETY: non-null, and the caller promises `len` readable bytes.
         let data = unsafe { std::slice::from_raw_parts(bytes, len) };
-        let (status, text) = match Controller::<FRSMC_LAW_STATES_PER_CHANNEL>::read(data) {
+        let (status, text) = match AnyController::read(data) {
             Ok(_) => (FrsmcLawStatus::Ok, "a usable controller file".to_string()),
             Err(e) => (load_status(e), e.to_string()),
         };
@@ -325,7 +362,7 @@ pub unsafe extern "C" fn frsmc_law_step(
     }
     guard(|| {
         // SAFETY: non-null; the caller promises a live controller and arrays of these lengths.
-        let (rt, inputs, u) = unsafe {
+        let (sized, inputs, u) = unsafe {
             (
                 &mut (*law).runtime,
                 Inputs {
@@ -339,23 +376,28 @@ pub unsafe extern "C" fn frsmc_law_step(
                 std::slice::from_raw_parts_mut(commands, n_commands),
             )
         };
-        let status = match rt.step::<Host>(&inputs, u) {
-            Ok(s) if s.dropped > 0 => return FrsmcLawStatus::ReadingDropped,
-            Ok(_) => return FrsmcLawStatus::Ok,
-            Err(StepError::Count { .. } | StepError::OutputCount { .. }) => FrsmcLawStatus::WrongCount,
-            Err(StepError::NonFinite { .. }) => FrsmcLawStatus::NonFiniteMeasurement,
-            Err(StepError::Arrival { .. }) => FrsmcLawStatus::Arrival,
-            Err(StepError::TimeBackwards) => FrsmcLawStatus::TimeBackwards,
-            Err(StepError::NonFiniteCommand { .. }) => return FrsmcLawStatus::NonFiniteCommand,
-        };
-        let n = rt.controller.channels().len();
-        if u.len() >= n {
-            for (dst, held) in u.iter_mut().zip(&rt.held[..n]) {
-                *dst = held.u;
-            }
-        }
-        status
+        on_runtime!(sized, rt => step(rt, &inputs, u))
     })
+}
+
+/// One step of `rt` (`frsmc_law_step`'s statuses; a refused step writes the held commands).
+fn step<const NC: usize>(rt: &mut Runtime<NC>, inputs: &Inputs<'_>, u: &mut [f64]) -> FrsmcLawStatus {
+    let status = match rt.step::<Host>(inputs, u) {
+        Ok(s) if s.dropped > 0 => return FrsmcLawStatus::ReadingDropped,
+        Ok(_) => return FrsmcLawStatus::Ok,
+        Err(StepError::Count { .. } | StepError::OutputCount { .. }) => FrsmcLawStatus::WrongCount,
+        Err(StepError::NonFinite { .. }) => FrsmcLawStatus::NonFiniteMeasurement,
+        Err(StepError::Arrival { .. }) => FrsmcLawStatus::Arrival,
+        Err(StepError::TimeBackwards) => FrsmcLawStatus::TimeBackwards,
+        Err(StepError::NonFiniteCommand { .. }) => return FrsmcLawStatus::NonFiniteCommand,
+    };
+    let n = rt.controller.channels().len();
+    if u.len() >= n {
+        for (dst, held) in u.iter_mut().zip(&rt.held[..n]) {
+            *dst = held.u;
+        }
+    }
+    status
 }
 
 /// The number of measurements (and flags) `frsmc_law_step` takes into `*count`.
@@ -368,7 +410,7 @@ pub unsafe extern "C" fn frsmc_law_measurement_count(law: *const FrsmcLaw, count
         return FrsmcLawStatus::NullPointer;
     }
     // SAFETY: non-null; the caller promises a live controller and a writable count.
-    unsafe { *count = (*law).runtime.measurement_count() };
+    unsafe { *count = on_runtime!(&(*law).runtime, rt => rt.measurement_count()) };
     FrsmcLawStatus::Ok
 }
 
@@ -384,7 +426,7 @@ pub unsafe extern "C" fn frsmc_law_reset(law: *mut FrsmcLaw) -> FrsmcLawStatus {
     }
     // SAFETY: non-null; the caller promises a live controller.
     let law = unsafe { &mut *law };
-    law.runtime.reset();
+    on_runtime!(&mut law.runtime, rt => rt.reset());
     if let Some(g) = &mut law.guided {
         g.reset();
     }
@@ -477,7 +519,7 @@ pub unsafe extern "C" fn frsmc_law_channel_count(law: *const FrsmcLaw, channels:
         return FrsmcLawStatus::NullPointer;
     }
     // SAFETY: non-null; the caller promises a live controller and a writable count.
-    unsafe { *channels = (*law).runtime.controller.channels().len() };
+    unsafe { *channels = on_runtime!(&(*law).runtime, rt => rt.controller.channels().len()) };
     FrsmcLawStatus::Ok
 }
 
@@ -495,12 +537,29 @@ pub unsafe extern "C" fn frsmc_law_channel_info(
         return FrsmcLawStatus::NullPointer;
     }
     // SAFETY: non-null; the caller promises a live controller.
-    let c = unsafe { &(*law).runtime.controller };
-    let Some(ch) = c.channels().get(channel) else { return FrsmcLawStatus::NoSuchChannel };
+    let sized = unsafe { &(*law).runtime };
+    let info = on_runtime!(sized, rt => rt.controller.channels().get(channel).map(|ch| info(ch, rt.controller.sample_time)));
+    let Some(info) = info else { return FrsmcLawStatus::NoSuchChannel };
+    // SAFETY: non-null and writable, as the caller promises.
+    unsafe { *out = info };
+    FrsmcLawStatus::Ok
+}
+
+/// The first `NC` of a 4-slot array, the rest 0.
+fn widened<T: Copy + Default, const NC: usize>(v: [T; NC]) -> [T; FRSMC_LAW_MAX_STATES_PER_CHANNEL] {
+    let mut out = [T::default(); FRSMC_LAW_MAX_STATES_PER_CHANNEL];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = x;
+    }
+    out
+}
+
+/// One channel's description (`frsmc_law_channel_info`).
+fn info<const NC: usize>(ch: &ChannelSpec<NC>, sample_time: f64) -> FrsmcLawChannelInfo {
     let mut quantity_states = [0u32; FRSMC_LAW_MAX_QUANTITIES];
     let estimator = match &ch.estimator {
         None => {
-            for (i, q) in quantity_states.iter_mut().take(FRSMC_LAW_STATES_PER_CHANNEL).enumerate() {
+            for (i, q) in quantity_states.iter_mut().take(NC).enumerate() {
                 *q = i as u32;
             }
             0
@@ -518,22 +577,20 @@ pub unsafe extern "C" fn frsmc_law_channel_info(
     };
     let schedule = ch.law.schedule.as_ref();
     #[allow(clippy::cast_possible_truncation)] // counts and indices below 2^32
-    let info = FrsmcLawChannelInfo {
+    FrsmcLawChannelInfo {
         input: ch.input,
-        states: ch.states,
-        x_trim: ch.x_trim.into(),
+        n_states: NC as u32,
+        states: widened(ch.states),
+        x_trim: widened(ch.x_trim.into()),
         u_trim: ch.u_trim,
-        sample_time: c.sample_time,
+        sample_time,
         estimator,
         quantities: ch.quantities() as u32,
         quantity_states,
         scheduled: u8::from(schedule.is_some()),
         speed_state: schedule.map_or(0, |s| s.state as u32),
         speed_offset: schedule.map_or(0.0, |s| s.offset),
-    };
-    // SAFETY: non-null and writable, as the caller promises.
-    unsafe { *out = info };
-    FrsmcLawStatus::Ok
+    }
 }
 
 /// Channel `channel`'s internal state after the last accepted step into `*out`.
@@ -550,14 +607,20 @@ pub unsafe extern "C" fn frsmc_law_state(
         return FrsmcLawStatus::NullPointer;
     }
     // SAFETY: non-null; the caller promises a live controller.
-    let rt = unsafe { &(*law).runtime };
+    let sized = unsafe { &(*law).runtime };
+    let Some(state) = on_runtime!(sized, rt => state(rt, channel)) else { return FrsmcLawStatus::NoSuchChannel };
+    // SAFETY: non-null and writable, as the caller promises.
+    unsafe { *out = state };
+    FrsmcLawStatus::Ok
+}
+
+/// Channel `channel`'s state in `rt` (`frsmc_law_state`), None beyond its channels.
+fn state<const NC: usize>(rt: &Runtime<NC>, channel: usize) -> Option<FrsmcLawChannelState> {
     if channel >= rt.controller.channels().len() {
-        return FrsmcLawStatus::NoSuchChannel;
+        return None;
     }
-    let (Some(st), Some(s), Some(x)) = (rt.states.get(channel), rt.held.get(channel), rt.x_hat.get(channel)) else {
-        return FrsmcLawStatus::NoSuchChannel;
-    };
-    let state = FrsmcLawChannelState {
+    let (st, s, x) = (rt.states.get(channel)?, rt.held.get(channel)?, rt.x_hat.get(channel)?);
+    Some(FrsmcLawChannelState {
         z: st.integral.z,
         k: st.k,
         sigma: s.sigma,
@@ -566,12 +629,9 @@ pub unsafe extern "C" fn frsmc_law_state(
         u_nominal: s.u_nominal,
         u_switch: s.u_switch,
         limited: u8::from(s.limited),
-        x_hat: (*x).into(),
+        x_hat: widened((*x).into()),
         samples: rt.samples,
-    };
-    // SAFETY: non-null and writable, as the caller promises.
-    unsafe { *out = state };
-    FrsmcLawStatus::Ok
+    })
 }
 
 /// Frees a controller (null: nothing).
@@ -595,7 +655,7 @@ pub extern "C" fn frsmc_law_status_message(status: i32) -> *const std::ffi::c_ch
         2 => c"the controller file is truncated",
         3 => c"the controller file is corrupted (magic, checksum or a field)",
         4 => c"the controller file is another format version",
-        5 => c"the controller file's channels measure another number of states than this build",
+        5 => c"the controller file's channels measure another number of states than 3 or 4",
         6 => c"a measurement or reference is NaN or infinite: step refused, last commands held",
         7 => c"wrong number of measurements, references or commands",
         8 => c"time is not after the last accepted step's: step refused",

@@ -73,7 +73,7 @@ fn another_version_and_a_bad_checksum_are_named() {
     assert!(e.to_string().contains("corrupted: its checksum is"), "{e}");
     // a file of another channel size is named as such, not read as garbage
     let e = Controller::<2>::read(&bytes).unwrap_err();
-    assert_eq!(e, LoadError::StatesPerChannel { found: 3, expected: 2 });
+    assert_eq!(e, LoadError::StatesPerChannel { found: 3, min: 2, max: 2 });
 }
 
 fn direct<'a>(t: f64, x: &'a [f64], yd: &'a [f64]) -> Inputs<'a> {

@@ -516,36 +516,26 @@ fn export_controller<'py>(py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResu
 }
 
 /// Reads a controller file's bytes as the vehicle's runtime does (magic, version, length,
-/// checksum, every field) and returns its summary: ``version``, ``sample_time``, per
-/// channel ``input``, ``states``, ``x_trim``, ``u_trim``, and ``guidance`` (None, or its
+/// checksum, every field) and returns its summary: ``version``, ``sample_time``,
+/// ``states_per_channel`` (3 or 4), per channel ``input``, ``states``, ``x_trim``, ``u_trim``,
+/// and ``guidance`` (None, or its
 /// ``sample_time``, ``heading_channel``, ``depth_channel``, ``waypoints`` as (north, east,
 /// depth, rpm), ``lookahead``, ``sets_rpm``); raises ``ConfigError`` naming what
 /// is wrong.
 #[pyfunction]
 fn read_controller<'py>(py: Python<'py>, data: &[u8]) -> PyResult<Bound<'py, PyDict>> {
+    use frsmc_law::controller::AnyController;
     let c = frsmc_core::export::read_controller(data).map_err(|e| core_error(py, &e))?;
     let d = PyDict::new(py);
     d.set_item("version", frsmc_law::controller::VERSION)?;
-    d.set_item("sample_time", c.sample_time)?;
-    let channels = PyList::empty(py);
-    for ch in c.channels() {
-        let e = PyDict::new(py);
-        e.set_item("input", ch.input)?;
-        e.set_item("states", ch.states.to_vec())?;
-        e.set_item("x_trim", ch.x_trim.iter().copied().collect::<Vec<f64>>())?;
-        e.set_item("u_trim", ch.u_trim)?;
-        let estimator = ch.estimator.as_ref().map(|s| match s.estimator.filter() {
-            frsmc_law::estimator::Filter::Raw(_) => "raw",
-            frsmc_law::estimator::Filter::Kalman(_) => "kalman",
-            frsmc_law::estimator::Filter::Complementary(_) => "complementary",
-        });
-        e.set_item("estimator", estimator)?;
-        e.set_item("measurements", ch.quantities())?;
-        e.set_item("schedule_speeds", ch.law.schedule.as_ref().map(|s| s.speeds().to_vec()))?;
-        channels.append(e)?;
-    }
+    d.set_item("sample_time", c.sample_time())?;
+    d.set_item("states_per_channel", c.states_per_channel())?;
+    let channels = match &c {
+        AnyController::States3(c) => channel_summaries(py, c.channels())?,
+        AnyController::States4(c) => channel_summaries(py, c.channels())?,
+    };
     d.set_item("channels", channels)?;
-    let guidance = match &c.guidance {
+    let guidance = match c.guidance() {
         None => None,
         Some(g) => {
             let e = PyDict::new(py);
@@ -563,6 +553,31 @@ fn read_controller<'py>(py: Python<'py>, data: &[u8]) -> PyResult<Bound<'py, PyD
     };
     d.set_item("guidance", guidance)?;
     Ok(d)
+}
+
+/// Each channel of a controller file, as [`read_controller`] summarises it.
+fn channel_summaries<'py, const NC: usize>(
+    py: Python<'py>,
+    specs: &[frsmc_law::controller::ChannelSpec<NC>],
+) -> PyResult<Bound<'py, PyList>> {
+    let channels = PyList::empty(py);
+    for ch in specs {
+        let e = PyDict::new(py);
+        e.set_item("input", ch.input)?;
+        e.set_item("states", ch.states.to_vec())?;
+        e.set_item("x_trim", ch.x_trim.iter().copied().collect::<Vec<f64>>())?;
+        e.set_item("u_trim", ch.u_trim)?;
+        let estimator = ch.estimator.as_ref().map(|s| match s.estimator.filter() {
+            frsmc_law::estimator::Filter::Raw(_) => "raw",
+            frsmc_law::estimator::Filter::Kalman(_) => "kalman",
+            frsmc_law::estimator::Filter::Complementary(_) => "complementary",
+        });
+        e.set_item("estimator", estimator)?;
+        e.set_item("measurements", ch.quantities())?;
+        e.set_item("schedule_speeds", ch.law.schedule.as_ref().map(|s| s.speeds().to_vec()))?;
+        channels.append(e)?;
+    }
+    Ok(channels)
 }
 
 /// Metric names, in the core's order.

@@ -18,21 +18,33 @@
 //! due at which sample, and the steady gains that go with them) would stay out of step with
 //! the instruments after a loss, and the runtime would refuse their readings.
 
-use frsmc_law::controller::{Controller, Inputs, Runtime, StepError};
+use frsmc_law::controller::{AnyController, Controller, Inputs, Runtime, StepError};
 use frsmc_law::Host;
 
 use crate::packet::{Answer, Sample, Status, MAX_VALUES};
 
-/// States per channel of the controller file (the vehicles' steering and diving blocks).
-pub const NC: usize = 3;
-
 /// Most samples a channel with an estimator steps without readings before a sample.
 pub const MAX_CATCH_UP: u64 = 1000;
 
+/// The channels' runtimes, at the file's channel size (3 or 4 states, `AnyController`).
+enum Runtimes {
+    States3(Vec<Runtime<3>>),
+    States4(Vec<Runtime<4>>),
+}
+
 /// A loaded controller, one runtime per channel.
 pub struct Adapter {
-    runtimes: Vec<Runtime<NC>>,
+    runtimes: Runtimes,
     sample_time: f64,
+}
+
+/// One runtime per channel of `c`: a one-channel controller of each.
+fn per_channel<const NC: usize>(c: &Controller<NC>) -> Result<Vec<Runtime<NC>>, String> {
+    c.channels()
+        .iter()
+        .map(|ch| Controller::new(c.sample_time, std::slice::from_ref(ch)).map(Runtime::new))
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(|| "the controller file has no channel".into())
 }
 
 impl Adapter {
@@ -41,37 +53,50 @@ impl Adapter {
     /// # Errors
     /// The file's reason (truncated, corrupted, another version, ...).
     pub fn load(bytes: &[u8]) -> Result<Self, String> {
-        let c = Controller::<NC>::read(bytes).map_err(|e| e.to_string())?;
-        let runtimes = c
-            .channels()
-            .iter()
-            .map(|ch| Controller::new(c.sample_time, std::slice::from_ref(ch)).map(Runtime::new))
-            .collect::<Option<Vec<_>>>()
-            .ok_or("the controller file has no channel")?;
-        Ok(Adapter { runtimes, sample_time: c.sample_time })
+        let c = AnyController::read(bytes).map_err(|e| e.to_string())?;
+        let runtimes = match &c {
+            AnyController::States3(c) => Runtimes::States3(per_channel(c)?),
+            AnyController::States4(c) => Runtimes::States4(per_channel(c)?),
+        };
+        Ok(Adapter { runtimes, sample_time: c.sample_time() })
     }
 
     /// The controller's channels.
     #[must_use]
     pub fn channels(&self) -> usize {
-        self.runtimes.len()
+        match &self.runtimes {
+            Runtimes::States3(r) => r.len(),
+            Runtimes::States4(r) => r.len(),
+        }
     }
 
     /// One sample of one channel: the answer (on a refused sample, the status and the last
     /// command, the runtime's state unchanged).
     pub fn step(&mut self, s: &Sample) -> Answer {
-        let mut a = Answer { channel: s.channel, seq: s.seq, ..Answer::default() };
-        let Some(rt) = self.runtimes.get_mut(usize::from(s.channel)) else {
-            a.status = Status::UnknownChannel as u32;
-            return a;
+        let channel = usize::from(s.channel);
+        let rt = match &mut self.runtimes {
+            Runtimes::States3(r) => r.get_mut(channel).map(|rt| step(rt, s, self.sample_time)),
+            Runtimes::States4(r) => r.get_mut(channel).map(|rt| step(rt, s, self.sample_time)),
         };
+        rt.unwrap_or(Answer {
+            channel: s.channel,
+            seq: s.seq,
+            status: Status::UnknownChannel as u32,
+            ..Answer::default()
+        })
+    }
+}
+
+/// One sample of one channel's runtime `rt` (the channel's sample period `sample_time`).
+fn step<const NC: usize>(rt: &mut Runtime<NC>, s: &Sample, sample_time: f64) -> Answer {
+        let mut a = Answer { channel: s.channel, seq: s.seq, ..Answer::default() };
         let n = s.n.min(s.values.len());
         if rt.controller.channels[0].estimator.is_some() {
             let missed = s.seq.saturating_sub(rt.samples).min(MAX_CATCH_UP);
             let none = [0u8; MAX_VALUES];
             for m in s.seq - missed..s.seq {
                 #[allow(clippy::cast_precision_loss)] // the simulator's own `seq * T`
-                let t = m as f64 * self.sample_time;
+                let t = m as f64 * sample_time;
                 let inputs = Inputs {
                     t,
                     measurements: &s.values[..n],
@@ -111,4 +136,3 @@ impl Adapter {
         a.values = [h.u, h.u_command, h.u_nominal, h.u_switch, h.sigma, h.k, rt.states[0].integral.z];
         a
     }
-}

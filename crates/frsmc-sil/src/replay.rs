@@ -22,10 +22,8 @@
 //! The trims are the controller file's: a file exported from another trim than the run's
 //! differs, and the replay says where.
 
-use frsmc_law::controller::{Controller, Inputs, Runtime, StepError, MAX_CHANNELS};
+use frsmc_law::controller::{AnyController, Controller, Inputs, Runtime, StepError, MAX_CHANNELS};
 use frsmc_law::Host;
-
-use crate::adapter::NC;
 
 /// One channel's records (each of the run's length N).
 #[derive(Debug, Clone, Copy)]
@@ -97,7 +95,14 @@ fn step_error(e: StepError) -> String {
 /// The controller file's reason; records that do not fit it (named: `channels`, `x`,
 /// `channels[j].measurements`, ...); a sample the runtime refuses (its time and reason).
 pub fn replay(controller: &[u8], rec: &Recording<'_>) -> Result<Vec<ChannelReplay>, String> {
-    let c = Controller::<NC>::read(controller).map_err(|e| e.to_string())?;
+    match AnyController::read(controller).map_err(|e| e.to_string())? {
+        AnyController::States3(c) => replay_on(c, rec),
+        AnyController::States4(c) => replay_on(c, rec),
+    }
+}
+
+/// [`replay`] on the file's controller, at its channel size.
+fn replay_on<const NC: usize>(c: Controller<NC>, rec: &Recording<'_>) -> Result<Vec<ChannelReplay>, String> {
     let specs = c.channels();
     let n = rec.t.len();
     if rec.channels.len() != specs.len() {

@@ -12,7 +12,7 @@
 use std::path::Path;
 
 use frsmc_core::{simulate_system, RunContext, RunOutput, SystemChannel, SystemConfig, Trajectory};
-use frsmc_law::controller::Controller;
+use frsmc_law::controller::{AnyController, Controller};
 
 /// A configuration of tests/data.
 pub fn config(name: &str) -> SystemConfig {
@@ -48,7 +48,13 @@ pub fn samples(cfg: &SystemConfig, bytes: &[u8], t_final: f64) -> Vec<Sample> {
 
 /// The samples of a recorded run `tr` of `cfg` (every step recorded), for the file `bytes`.
 pub fn samples_of(cfg: &SystemConfig, bytes: &[u8], tr: &Trajectory) -> Vec<Sample> {
-    let controller = Controller::<3>::read(bytes).unwrap();
+    match AnyController::read(bytes).unwrap() {
+        AnyController::States3(c) => samples_on(cfg, &c, tr),
+        AnyController::States4(c) => samples_on(cfg, &c, tr),
+    }
+}
+
+fn samples_on<const NC: usize>(cfg: &SystemConfig, controller: &Controller<NC>, tr: &Trajectory) -> Vec<Sample> {
     let len = tr.len();
     let sps = (controller.sample_time / cfg.solver.dt).round() as usize;
     assert!(sps >= 1 && (sps as f64 * cfg.solver.dt - controller.sample_time).abs() < 1e-12);

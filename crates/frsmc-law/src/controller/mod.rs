@@ -84,6 +84,12 @@ pub const MAGIC: [u8; 8] = *b"FRSMCLAW";
 pub const VERSION: u32 = 3;
 /// Most channels in one controller.
 pub const MAX_CHANNELS: usize = 4;
+/// Fewest and most states per channel [`AnyController`] reads: the vehicles' steering and
+/// diving blocks, (v, r, psi) and (q, theta, z), and the diving block with heave
+/// (w, q, theta, z), beside which a 3-state channel is padded to 4 as the simulator pads it.
+pub const MIN_STATES_PER_CHANNEL: usize = 3;
+/// See [`MIN_STATES_PER_CHANNEL`].
+pub const MAX_STATES_PER_CHANNEL: usize = 4;
 /// The largest file (4 channels of 3 states with full tuners, the largest steady Kalman
 /// filters and schedules stay below it).
 pub const MAX_FILE_BYTES: usize = 64 * 1024;
@@ -143,6 +149,67 @@ pub struct Controller<const NC: usize> {
     pub guidance: Option<GuidanceBlock>,
 }
 
+/// A controller of any channel size a file carries (its payload's NC, one per file: every
+/// channel of a controller measures as many states, as every channel of a simulation does).
+/// Each size is its own monomorphised [`Controller`], so a 3-state file runs the very code it
+/// ran before 4-state files existed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyController {
+    /// Channels of 3 states (the steering and the paper's diving block).
+    States3(Controller<3>),
+    /// Channels of 4 states (the diving block with heave; a 3-state channel beside it padded
+    /// with a zero surface coefficient and a zero row and column of its model).
+    States4(Controller<4>),
+}
+
+impl AnyController {
+    /// Reads a file of [`MIN_STATES_PER_CHANNEL`] to [`MAX_STATES_PER_CHANNEL`] states per
+    /// channel, as [`Controller::read`] reads one of its own size.
+    ///
+    /// # Errors
+    /// [`LoadError`], naming what is wrong; another size is [`LoadError::StatesPerChannel`].
+    pub fn read(bytes: &[u8]) -> Result<Self, LoadError> {
+        match Controller::<3>::read(bytes) {
+            Ok(c) => Ok(AnyController::States3(c)),
+            Err(LoadError::StatesPerChannel { found: 4, .. }) => Controller::<4>::read(bytes).map(AnyController::States4),
+            #[allow(clippy::cast_possible_truncation)]
+            Err(LoadError::StatesPerChannel { found, .. }) => Err(LoadError::StatesPerChannel {
+                found,
+                min: MIN_STATES_PER_CHANNEL as u32,
+                max: MAX_STATES_PER_CHANNEL as u32,
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The states each channel measures.
+    #[must_use]
+    pub fn states_per_channel(&self) -> usize {
+        match self {
+            AnyController::States3(_) => 3,
+            AnyController::States4(_) => 4,
+        }
+    }
+
+    /// The sample time T (s).
+    #[must_use]
+    pub fn sample_time(&self) -> f64 {
+        match self {
+            AnyController::States3(c) => c.sample_time,
+            AnyController::States4(c) => c.sample_time,
+        }
+    }
+
+    /// The mission's guidance, if the file carries one.
+    #[must_use]
+    pub fn guidance(&self) -> Option<&GuidanceBlock> {
+        match self {
+            AnyController::States3(c) => c.guidance.as_ref(),
+            AnyController::States4(c) => c.guidance.as_ref(),
+        }
+    }
+}
+
 /// Why bytes are not a controller, naming what is wrong.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoadError {
@@ -156,8 +223,8 @@ pub enum LoadError {
     Checksum { stored: u32, computed: u32 },
     /// A field's value cannot be (named, with the value as read).
     Invalid { field: &'static str, value: u64 },
-    /// Another channel size than this build's.
-    StatesPerChannel { found: u32, expected: u32 },
+    /// Another channel size than the reader's (`min` to `max` states per channel).
+    StatesPerChannel { found: u32, min: u32, max: u32 },
     /// Bytes left after the payload's last field.
     Trailing { extra: usize },
 }
@@ -179,9 +246,13 @@ impl fmt::Display for LoadError {
             LoadError::Invalid { field, value } => {
                 write!(f, "the controller file's {field} = {value} is not usable")
             }
-            LoadError::StatesPerChannel { found, expected } => {
-                write!(f, "the controller file's channels measure {found} states; this runtime is built for {expected}")
+            LoadError::StatesPerChannel { found, min, max } if min == max => {
+                write!(f, "the controller file's channels measure {found} states; this reader is built for {min}")
             }
+            LoadError::StatesPerChannel { found, min, max } => write!(
+                f,
+                "the controller file's channels measure {found} states; this runtime reads channels of {min} to {max}"
+            ),
             LoadError::Trailing { extra } => write!(f, "the controller file has {extra} bytes past its last field"),
         }
     }
@@ -455,7 +526,7 @@ impl<const NC: usize> Controller<NC> {
         let nc = r.u32()?;
         #[allow(clippy::cast_possible_truncation)]
         if nc as usize != NC {
-            return Err(LoadError::StatesPerChannel { found: nc, expected: NC as u32 });
+            return Err(LoadError::StatesPerChannel { found: nc, min: NC as u32, max: NC as u32 });
         }
         let n = r.u32()? as usize;
         if n == 0 || n > MAX_CHANNELS {

@@ -171,9 +171,13 @@ impl<const NC: usize> Runtime<NC> {
             }
             at += ch.quantities();
         }
+        // A plain loop, not `position` on a chain: the closure it takes is not always inlined
+        // once the runtime is built at two channel sizes (71 instructions a step, callgrind).
         let rest = i.references.iter().chain(i.fins).chain(core::iter::once(&i.speed));
-        if let Some(k) = rest.into_iter().position(|v| !v.is_finite()) {
-            return Err(StepError::NonFinite { index: nm + k });
+        for (k, v) in rest.enumerate() {
+            if !v.is_finite() {
+                return Err(StepError::NonFinite { index: nm + k });
+            }
         }
         if !i.t.is_finite() || self.t_prev.is_some_and(|p| i.t <= p) {
             return Err(StepError::TimeBackwards);
