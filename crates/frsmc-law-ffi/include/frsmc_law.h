@@ -12,10 +12,10 @@
 #include <stdlib.h>
 
 /**
- * States each channel of this build measures (the autopilot's blocks: (v, r, psi) and
- * (q, theta, z)).
+ * Most states a channel measures (the diving block with heave, (w, q, theta, z)); a file's
+ * channels measure 3 or 4 (`FrsmcLawChannelInfo::n_states`).
  */
-#define FRSMC_LAW_STATES_PER_CHANNEL 3
+#define FRSMC_LAW_MAX_STATES_PER_CHANNEL 4
 
 /**
  * Most channels of one controller.
@@ -53,8 +53,7 @@ typedef enum FrsmcLawStatus {
    */
   FRSMC_LAW_STATUS_VERSION = 4,
   /**
-   * The file's channels measure another number of states than this build's
-   * (`FRSMC_LAW_STATES_PER_CHANNEL`).
+   * The file's channels measure another number of states than 3 or 4.
    */
   FRSMC_LAW_STATUS_UNSUPPORTED = 5,
   /**
@@ -152,13 +151,19 @@ typedef struct FrsmcLawChannelInfo {
    */
   uint32_t input;
   /**
-   * The vehicle states it measures, in the order `frsmc_law_step` takes them.
+   * The states it measures: 3, or 4 (the file's channel size: a 3-state channel beside a
+   * 4-state one is padded with a state of zero coefficient, which it still takes).
    */
-  uint32_t states[FRSMC_LAW_STATES_PER_CHANNEL];
+  uint32_t n_states;
   /**
-   * The trim of those states (absolute = deviation + trim).
+   * The vehicle states it measures, in the order `frsmc_law_step` takes them (the first
+   * `n_states`; 0 beyond).
    */
-  double x_trim[FRSMC_LAW_STATES_PER_CHANNEL];
+  uint32_t states[FRSMC_LAW_MAX_STATES_PER_CHANNEL];
+  /**
+   * The trim of those states (absolute = deviation + trim; 0 beyond `n_states`).
+   */
+  double x_trim[FRSMC_LAW_MAX_STATES_PER_CHANNEL];
   /**
    * The trim command (absolute command = command + u_trim).
    */
@@ -230,9 +235,10 @@ typedef struct FrsmcLawChannelState {
   uint8_t limited;
   /**
    * What the law read of the measured states at the last sample: the estimate (or the
-   * states themselves without an estimator).
+   * states themselves without an estimator); the first `n_states` of
+   * [`FrsmcLawChannelInfo`], 0 beyond.
    */
-  double x_hat[FRSMC_LAW_STATES_PER_CHANNEL];
+  double x_hat[FRSMC_LAW_MAX_STATES_PER_CHANNEL];
   /**
    * Samples accepted since the creation or the last reset.
    */

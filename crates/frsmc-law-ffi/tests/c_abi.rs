@@ -40,6 +40,17 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// A controller file with its payload's states-per-channel field (after the header and T) set
+/// to `nc`, its checksum mended.
+fn with_states_per_channel(bytes: &[u8], nc: u32) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    b[24..28].copy_from_slice(&nc.to_le_bytes());
+    let end = b.len() - 4;
+    let sum = frsmc_law::crc32::crc32(&b[..end]);
+    b[end..].copy_from_slice(&sum.to_le_bytes());
+    b
+}
+
 #[test]
 fn bad_input_from_c_is_each_a_documented_status() {
     let dir = common::scratch("bad_input");
@@ -50,12 +61,17 @@ fn bad_input_from_c_is_each_a_documented_status() {
     let guided: frsmc_core::SystemConfig =
         serde_json::from_str(include_str!("../../frsmc-core/tests/data/guided_lawnmower.json")).unwrap();
     std::fs::write(dir.join("guided.frsmc"), frsmc_core::export::export_controller(&guided).unwrap()).unwrap();
+    let envelope = common::recording::config("autopilot_envelope.json");
+    std::fs::write(dir.join("envelope.frsmc"), frsmc_core::export::export_controller(&envelope).unwrap()).unwrap();
+    std::fs::write(dir.join("five.frsmc"), with_states_per_channel(&bytes, 5)).unwrap();
     let exe = common::build_c("bad_input", &dir);
     let out = Command::new(&exe)
         .arg(dir.join("autopilot.frsmc"))
         .arg(dir.join("other.frsmc"))
         .arg(dir.join("filtered.frsmc"))
         .arg(dir.join("guided.frsmc"))
+        .arg(dir.join("envelope.frsmc"))
+        .arg(dir.join("five.frsmc"))
         .output()
         .unwrap();
     assert!(

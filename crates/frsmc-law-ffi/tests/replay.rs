@@ -31,7 +31,7 @@ use common::recording::{config, recording, run, samples_of};
 use frsmc_core::dynamics::Dynamics;
 use frsmc_core::vehicle::{remus100, Remus100, VehiclePlant};
 use frsmc_core::{PlantSpec, SystemConfig};
-use frsmc_law::controller::Controller;
+use frsmc_law::controller::{Controller, LoadError};
 use frsmc_law_ffi::{
     frsmc_law_create, frsmc_law_destroy, frsmc_law_guide, frsmc_law_step, FrsmcLawGuidance, FrsmcLawStatus,
 };
@@ -80,6 +80,56 @@ fn the_c_replay_of_the_scheduled_autopilot_is_bit_identical() {
     let c = Controller::<3>::read(&bytes).unwrap();
     assert!(c.channels().iter().all(|ch| ch.law.schedule.is_some()));
     assert_bit_identical("autopilot_scheduled.json");
+}
+
+/// The file of `design_autopilot(depth=ENVELOPE_DEPTH_DESIGN)` (`name`): 4 states per
+/// channel, the depth channel on the heave block and the heading channel padded as the core
+/// runs it (its fourth state the surge u, with a zero coefficient).
+fn envelope_controller(name: &str) -> Controller<4> {
+    let cfg = config(name);
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    assert!(matches!(Controller::<3>::read(&bytes), Err(LoadError::StatesPerChannel { found: 4, .. })));
+    let c = Controller::<4>::read(&bytes).unwrap();
+    let [heading, depth] = c.channels() else { panic!("two channels") };
+    // depth on (w, q, theta, z); heading on (v, r, psi) and u, its coefficient 0
+    assert_eq!(depth.states, [8, 10, 4, 2]);
+    assert_eq!(heading.states, [7, 11, 5, 0]);
+    assert_eq!(heading.law.surface.g[3], 0.0);
+    assert!(depth.law.surface.g.iter().all(|g| *g != 0.0));
+    c
+}
+
+#[test]
+fn the_c_replay_of_the_envelope_autopilot_is_bit_identical() {
+    envelope_controller("autopilot_envelope.json");
+    assert_bit_identical("autopilot_envelope.json");
+}
+
+#[test]
+fn the_c_replay_of_the_scheduled_envelope_autopilot_is_bit_identical() {
+    // schedule="speed" on both channels: the heave block's 4-state coefficients per grid point
+    let c = envelope_controller("autopilot_envelope_scheduled.json");
+    assert!(c.channels().iter().all(|ch| ch.law.schedule.is_some()));
+    assert_bit_identical("autopilot_envelope_scheduled.json");
+}
+
+#[test]
+fn a_changed_command_of_the_envelope_autopilot_is_caught_by_the_replay() {
+    // the 4-state replay's comparison can fail too: one recorded command of the depth
+    // channel moved by one ulp is reported
+    let cfg = config("autopilot_envelope.json");
+    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
+    let (mut rec, samples) = recording(&cfg, &bytes, 2.0);
+    let (m, c) = (8, 2);
+    let width = 1 + 2 * m + 3 * c + 1;
+    let at = 8 * (3 + 50 * width + width - 1);
+    let v = f64::from_le_bytes(rec[at..at + 8].try_into().unwrap());
+    rec[at..at + 8].copy_from_slice(&f64::from_bits(v.to_bits() + 1).to_le_bytes());
+    assert!(samples > 50);
+    let out = run_replay(&bytes, &rec, "replay_envelope_ulp");
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "a changed command passed the replay");
+    assert!(text.contains("sample 50 (t = 1") && text.contains("channel 1"), "{text}");
 }
 
 fn run_replay(bytes: &[u8], rec: &[u8], name: &str) -> std::process::Output {

@@ -1,6 +1,11 @@
 /* Bad input to the C ABI: each a documented status, no crash, no undefined behaviour (run
  * under -fsanitize=address,undefined by tests/c_abi.rs).
- * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE
+ * Usage: bad_input CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE ENVELOPE_FILE
+ *        FIVE_STATES_FILE
+ * ENVELOPE_FILE: design_autopilot(depth=ENVELOPE_DEPTH_DESIGN): the depth channel on the
+ * diving block with heave (w, q, theta, z), the heading channel (v, r, psi) beside it padded
+ * to 4 states with the surge u (state 0, a zero coefficient).
+ * FIVE_STATES_FILE: CONTROLLER_FILE with its channel size field set to 5 (checksum mended).
  * OTHER_VERSION_FILE: CONTROLLER_FILE marked version 2 (before the guidance block).
  * GUIDED_FILE: the REMUS 100 lawnmower's autopilot with its guidance (heading channel 0,
  * depth channel 1).
@@ -44,16 +49,21 @@ static unsigned char *read_file(const char *path, size_t *len) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 5) {
-        fprintf(stderr, "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE\n", argv[0]);
+    if (argc != 7) {
+        fprintf(stderr,
+                "usage: %s CONTROLLER_FILE OTHER_VERSION_FILE FILTERED_FILE GUIDED_FILE ENVELOPE_FILE "
+                "FIVE_STATES_FILE\n",
+                argv[0]);
         return 2;
     }
     size_t len, other_len, filtered_len;
     unsigned char *bytes = read_file(argv[1], &len);
     unsigned char *other = read_file(argv[2], &other_len);
     unsigned char *filtered = read_file(argv[3], &filtered_len);
-    size_t guided_len;
+    size_t guided_len, envelope_len, five_len;
     unsigned char *guided = read_file(argv[4], &guided_len);
+    unsigned char *envelope = read_file(argv[5], &envelope_len);
+    unsigned char *five = read_file(argv[6], &five_len);
     FrsmcLaw *law = NULL;
 
     /* null pointers */
@@ -102,6 +112,8 @@ int main(int argc, char **argv) {
     FrsmcLawChannelInfo info;
     EXPECT(frsmc_law_channel_info(law, 1, &info) == FRSMC_LAW_STATUS_OK);
     EXPECT(info.sample_time == 0.02 && info.states[0] == 4);
+    /* a 3-state file: three states, the fourth slot 0 */
+    EXPECT(info.n_states == 3 && info.states[3] == 0 && info.x_trim[3] == 0.0);
     EXPECT(frsmc_law_channel_info(law, 2, &info) == FRSMC_LAW_STATUS_NO_SUCH_CHANNEL);
 
     double x[6] = {0.01, -0.02, 0.1, 0.0, 0.03, -0.5};
@@ -255,10 +267,61 @@ int main(int argc, char **argv) {
     EXPECT(frsmc_law_guide(law, 0.0, 0.0, 0.0, 20.0, 0.0, NAN, &g) == FRSMC_LAW_STATUS_OK);
     frsmc_law_destroy(law);
 
+    /* ---- channels of 4 states: the heave block beside the padded heading channel ---- */
+    law = NULL;
+    EXPECT(frsmc_law_create(envelope, envelope_len, &law) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_explain(envelope, envelope_len, (uint8_t *)msg, sizeof msg) == FRSMC_LAW_STATUS_OK);
+    EXPECT(frsmc_law_channel_info(law, 0, &info) == FRSMC_LAW_STATUS_OK);
+    /* heading: (v, r, psi) and the surge u padded on */
+    EXPECT(info.n_states == 4 && info.states[0] == 7 && info.states[2] == 5 && info.states[3] == 0);
+    EXPECT(info.estimator == 0 && info.quantities == 4 && info.quantity_states[3] == 3);
+    EXPECT(frsmc_law_channel_info(law, 1, &info) == FRSMC_LAW_STATUS_OK);
+    /* depth: (w, q, theta, z) */
+    EXPECT(info.n_states == 4 && info.states[0] == 8 && info.states[3] == 2 && info.quantities == 4);
+    EXPECT(frsmc_law_measurement_count(law, &nm) == FRSMC_LAW_STATUS_OK && nm == 8);
+    double x4[8] = {0.01, -0.02, 0.1, 0.0, 0.0, 0.03, -0.05, -0.5};
+    const uint8_t ok4[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+    EXPECT(frsmc_law_step(law, 0.0, x4, ok4, 8, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(isfinite(u[0]) && isfinite(u[1]));
+    double u4[2] = {u[0], u[1]};
+    /* the 3-state count is refused; so is a padded state that is not finite (it is still read,
+     * as every state of a channel without an estimator) or missing */
+    EXPECT(frsmc_law_step(law, 0.02, x4, ok4, 6, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_WRONG_COUNT);
+    double x4n[8];
+    memcpy(x4n, x4, sizeof x4n);
+    x4n[3] = NAN;
+    u[0] = u[1] = 99.0;
+    EXPECT(frsmc_law_step(law, 0.02, x4n, ok4, 8, r, 2, fins, 2, 1.5, u, 2) ==
+           FRSMC_LAW_STATUS_NON_FINITE_MEASUREMENT);
+    EXPECT(u[0] == u4[0] && u[1] == u4[1]);
+    const uint8_t miss4[8] = {1, 1, 1, 0, 1, 1, 1, 1};
+    EXPECT(frsmc_law_step(law, 0.02, x4, miss4, 8, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_ARRIVAL);
+    /* the padded state's value does not move the heading command (its coefficient is 0) */
+    FrsmcLawChannelState s4;
+    EXPECT(frsmc_law_step(law, 0.02, x4, ok4, 8, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
+    double u_step2 = u[0];
+    EXPECT(frsmc_law_state(law, 1, &s4) == FRSMC_LAW_STATUS_OK);
+    EXPECT(s4.samples == 2 && s4.x_hat[0] == x4[4] && s4.x_hat[3] == x4[7]);
+    EXPECT(frsmc_law_reset(law) == FRSMC_LAW_STATUS_OK);
+    x4n[3] = 1.0e3;
+    EXPECT(frsmc_law_step(law, 0.0, x4n, ok4, 8, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(u[0] == u4[0]);
+    EXPECT(frsmc_law_step(law, 0.02, x4n, ok4, 8, r, 2, fins, 2, 1.5, u, 2) == FRSMC_LAW_STATUS_OK);
+    EXPECT(u[0] == u_step2);
+    frsmc_law_destroy(law);
+
+    /* a file of 5 states per channel: unsupported, named */
+    law = NULL;
+    EXPECT(frsmc_law_create(five, five_len, &law) == FRSMC_LAW_STATUS_UNSUPPORTED && law == NULL);
+    EXPECT(frsmc_law_explain(five, five_len, (uint8_t *)msg, sizeof msg) == FRSMC_LAW_STATUS_UNSUPPORTED);
+    EXPECT(strstr(msg, "measure 5 states; this runtime reads channels of 3 to 4") != NULL);
+
     free(bytes);
     free(other);
     free(filtered);
     free(guided);
+    free(envelope);
+    free(five);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
         return 1;
