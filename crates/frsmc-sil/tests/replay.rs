@@ -92,6 +92,14 @@ fn the_replay_of_the_scheduled_kalman_autopilot_is_bit_identical() {
 }
 
 #[test]
+fn the_replay_of_the_envelope_autopilots_is_bit_identical() {
+    // design_autopilot(depth=ENVELOPE_DEPTH_DESIGN), plain and schedule="speed": 4 states per
+    // channel, the heading channel padded
+    bit_identical("autopilot_envelope.json");
+    bit_identical("autopilot_envelope_scheduled.json");
+}
+
+#[test]
 fn a_command_or_a_reading_one_ulp_off_is_caught() {
     let (_, tr, x, bytes, sps) = replayed("autopilot_kalman.json", 10.0);
     let len = tr.len();

@@ -24,6 +24,9 @@ use frsmc_sil::{run, InProcess, SilOptions};
 const PLAIN: &str = "autopilot.json";
 const KALMAN: &str = "autopilot_kalman.json";
 const KALMAN_SCHEDULED: &str = "autopilot_kalman_scheduled.json";
+/// `design_autopilot(depth=ENVELOPE_DEPTH_DESIGN, schedule="speed")`: 4 states per channel
+/// (the depth channel on the heave block, the heading channel padded to 4 as the core runs it).
+const ENVELOPE_SCHEDULED: &str = "autopilot_envelope_scheduled.json";
 
 fn config_of(name: &str, t_final: f64) -> SystemConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data").join(name);
@@ -40,8 +43,13 @@ fn config(t_final: f64) -> SystemConfig {
 /// scheduled on the speed).
 fn carried(cfg: &SystemConfig) -> (bool, bool) {
     let bytes = frsmc_core::export::export_controller(cfg).unwrap();
-    let c = frsmc_law::controller::Controller::<3>::read(&bytes).unwrap();
-    let ch = c.channels();
+    match frsmc_law::controller::AnyController::read(&bytes).unwrap() {
+        frsmc_law::controller::AnyController::States3(c) => carries(c.channels()),
+        frsmc_law::controller::AnyController::States4(c) => carries(c.channels()),
+    }
+}
+
+fn carries<const NC: usize>(ch: &[frsmc_law::controller::ChannelSpec<NC>]) -> (bool, bool) {
     (ch.iter().all(|c| c.estimator.is_some()), ch.iter().all(|c| c.law.schedule.is_some()))
 }
 
@@ -62,6 +70,10 @@ fn the_autopilots_carry_what_their_names_say() {
     assert_eq!(carried(&config_of(PLAIN, 1.0)), (false, false));
     assert_eq!(carried(&config_of(KALMAN, 1.0)), (true, false));
     assert_eq!(carried(&config_of(KALMAN_SCHEDULED, 1.0)), (true, true));
+    assert_eq!(carried(&config_of(ENVELOPE_SCHEDULED, 1.0)), (false, true));
+    let bytes = frsmc_core::export::export_controller(&config_of(ENVELOPE_SCHEDULED, 1.0)).unwrap();
+    let c = frsmc_law::controller::AnyController::read(&bytes).unwrap();
+    assert_eq!(c.states_per_channel(), 4);
 }
 
 fn in_process_link_is_the_in_process_run(name: &str) {
@@ -94,6 +106,11 @@ fn the_in_process_link_of_the_kalman_autopilot_equals_the_in_process_run_bit_for
 #[test]
 fn the_in_process_link_of_the_scheduled_kalman_autopilot_equals_the_in_process_run_bit_for_bit() {
     in_process_link_is_the_in_process_run(KALMAN_SCHEDULED);
+}
+
+#[test]
+fn the_in_process_link_of_the_scheduled_envelope_autopilot_equals_the_in_process_run_bit_for_bit() {
+    in_process_link_is_the_in_process_run(ENVELOPE_SCHEDULED);
 }
 
 #[test]
@@ -139,6 +156,11 @@ fn lossless_sil_of_the_kalman_autopilot_over_udp_equals_the_in_process_run_bit_f
 #[test]
 fn lossless_sil_of_the_scheduled_kalman_autopilot_over_udp_equals_the_in_process_run_bit_for_bit() {
     lossless_over_udp(KALMAN_SCHEDULED);
+}
+
+#[test]
+fn lossless_sil_of_the_scheduled_envelope_autopilot_over_udp_equals_the_in_process_run_bit_for_bit() {
+    lossless_over_udp(ENVELOPE_SCHEDULED);
 }
 
 fn ten_percent_loss(name: &str) {
