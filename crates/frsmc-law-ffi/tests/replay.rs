@@ -5,7 +5,13 @@
 //! simulator's, bit for bit. Three autopilots: noise-free reading the states
 //! (`autopilot.json`), on the REMUS 100's sensors with the Kalman filter
 //! (`autopilot_kalman.json`: `sensors=REMUS100_SENSORS, estimator="kalman", seed=7`), and
-//! scheduled on the speed (`autopilot_scheduled.json`: `schedule="speed"`).
+//! scheduled on the speed (`autopilot_scheduled.json`: `schedule="speed"`). And the envelope
+//! design, 4 states per channel: `design_autopilot(depth=ENVELOPE_DEPTH_DESIGN)`
+//! (`autopilot_envelope.json`), with `schedule="speed"` (`autopilot_envelope_scheduled.json`),
+//! and that one's heading channel beside the depth channel of the same design on
+//! `REMUS100_SENSORS` with the Kalman filter (`autopilot_envelope_kalman_scheduled.json`; the
+//! scenario refuses instruments on a 3-state channel padded beside a 4-state one, so the
+//! heading reads its states).
 //!
 //! What the replay feeds, all from the run's records at every integration step
 //! (`record.every = 1`), taken at the samples: a channel without an estimator reads its plant
@@ -111,6 +117,19 @@ fn the_c_replay_of_the_scheduled_envelope_autopilot_is_bit_identical() {
     let c = envelope_controller("autopilot_envelope_scheduled.json");
     assert!(c.channels().iter().all(|ch| ch.law.schedule.is_some()));
     assert_bit_identical("autopilot_envelope_scheduled.json");
+}
+
+#[test]
+fn the_c_replay_of_the_envelope_autopilot_with_a_kalman_depth_channel_is_bit_identical() {
+    // the heading channel of design_autopilot(depth=ENVELOPE_DEPTH_DESIGN, schedule="speed")
+    // (reading its states: a 3-state channel beside a 4-state one flies without instruments)
+    // and the depth channel of the same design with sensors=REMUS100_SENSORS,
+    // estimator="kalman", seed=7: a Kalman filter on the heave block's 4 states, scheduled
+    let c = envelope_controller("autopilot_envelope_kalman_scheduled.json");
+    let [heading, depth] = c.channels() else { panic!("two channels") };
+    assert!(heading.estimator.is_none() && depth.estimator.is_some());
+    assert!(c.channels().iter().all(|ch| ch.law.schedule.is_some()));
+    assert_bit_identical("autopilot_envelope_kalman_scheduled.json");
 }
 
 #[test]

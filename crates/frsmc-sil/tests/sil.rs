@@ -27,6 +27,9 @@ const KALMAN_SCHEDULED: &str = "autopilot_kalman_scheduled.json";
 /// `design_autopilot(depth=ENVELOPE_DEPTH_DESIGN, schedule="speed")`: 4 states per channel
 /// (the depth channel on the heave block, the heading channel padded to 4 as the core runs it).
 const ENVELOPE_SCHEDULED: &str = "autopilot_envelope_scheduled.json";
+/// Its heading channel beside the depth channel of the same design with the Kalman filter on
+/// `REMUS100_SENSORS` (seed 7): a filter on the heave block's 4 states.
+const ENVELOPE_KALMAN: &str = "autopilot_envelope_kalman_scheduled.json";
 
 fn config_of(name: &str, t_final: f64) -> SystemConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../frsmc-law-ffi/tests/data").join(name);
@@ -71,6 +74,7 @@ fn the_autopilots_carry_what_their_names_say() {
     assert_eq!(carried(&config_of(KALMAN, 1.0)), (true, false));
     assert_eq!(carried(&config_of(KALMAN_SCHEDULED, 1.0)), (true, true));
     assert_eq!(carried(&config_of(ENVELOPE_SCHEDULED, 1.0)), (false, true));
+    assert_eq!(carried(&config_of(ENVELOPE_KALMAN, 1.0)), (false, true));
     let bytes = frsmc_core::export::export_controller(&config_of(ENVELOPE_SCHEDULED, 1.0)).unwrap();
     let c = frsmc_law::controller::AnyController::read(&bytes).unwrap();
     assert_eq!(c.states_per_channel(), 4);
@@ -161,6 +165,11 @@ fn lossless_sil_of_the_scheduled_kalman_autopilot_over_udp_equals_the_in_process
 #[test]
 fn lossless_sil_of_the_scheduled_envelope_autopilot_over_udp_equals_the_in_process_run_bit_for_bit() {
     lossless_over_udp(ENVELOPE_SCHEDULED);
+}
+
+#[test]
+fn lossless_sil_of_the_envelope_autopilot_with_a_kalman_depth_channel_equals_the_in_process_run() {
+    lossless_over_udp(ENVELOPE_KALMAN);
 }
 
 fn ten_percent_loss(name: &str) {
