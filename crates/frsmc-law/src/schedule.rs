@@ -91,6 +91,33 @@ fn between<E: Elementary>(a: f64, b: f64, p: f64, ln_r: f64, w: f64) -> f64 {
 }
 
 impl<const NC: usize> Schedule<NC> {
+    /// The grid and its points, checked (the count, the table's room, an increasing grid of
+    /// finite speeds > 0); the exponents left to the caller.
+    fn grid(state: usize, offset: f64, speeds: &[f64], points: &[Coefficients<NC>]) -> Result<Self, ScheduleError> {
+        let m = speeds.len();
+        if m == 0 || m > MAX_SCHEDULE_POINTS || points.len() != m {
+            return Err(ScheduleError::Count { speeds: m, points: points.len() });
+        }
+        let mut prev = 0.0;
+        for (i, &u) in speeds.iter().enumerate() {
+            if !(u.is_finite() && u > prev) {
+                return Err(ScheduleError::Speed { index: i });
+            }
+            prev = u;
+        }
+        let mut s = Schedule {
+            state,
+            offset,
+            len: m,
+            speeds: [0.0; MAX_SCHEDULE_POINTS],
+            points: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
+            exponents: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
+        };
+        s.speeds[..m].copy_from_slice(speeds);
+        s.points[..m].copy_from_slice(points);
+        Ok(s)
+    }
+
     /// The schedule through `points[i]` at `speeds[i]` (increasing, > 0), the speed read from
     /// plant state `state` plus `offset`.
     ///
@@ -102,30 +129,10 @@ impl<const NC: usize> Schedule<NC> {
         speeds: &[f64],
         points: &[Coefficients<NC>],
     ) -> Result<Self, ScheduleError> {
-        let m = speeds.len();
-        if m == 0 || m > MAX_SCHEDULE_POINTS || points.len() != m {
-            return Err(ScheduleError::Count { speeds: m, points: points.len() });
-        }
-        let mut s = Schedule {
-            state,
-            offset,
-            len: m,
-            speeds: [0.0; MAX_SCHEDULE_POINTS],
-            points: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
-            exponents: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
-        };
-        let mut prev = 0.0;
-        for (i, (&u, p)) in speeds.iter().zip(points).enumerate() {
-            if !(u.is_finite() && u > prev) {
-                return Err(ScheduleError::Speed { index: i });
-            }
-            prev = u;
-            s.speeds[i] = u;
-            s.points[i] = *p;
-            if i > 0 {
-                let u0 = s.speeds[i - 1];
-                s.exponents[i - 1] = s.points[i - 1].zip(p, |a, b| exponent::<E>(a, b, u0, u));
-            }
+        let mut s = Self::grid(state, offset, speeds, points)?;
+        for i in 1..s.len {
+            let (u0, u) = (s.speeds[i - 1], s.speeds[i]);
+            s.exponents[i - 1] = s.points[i - 1].zip(&s.points[i], |a, b| exponent::<E>(a, b, u0, u));
         }
         Ok(s)
     }
@@ -143,28 +150,11 @@ impl<const NC: usize> Schedule<NC> {
         points: &[Coefficients<NC>],
         exponents: &[Coefficients<NC>],
     ) -> Result<Self, ScheduleError> {
-        let m = speeds.len();
-        if m == 0 || m > MAX_SCHEDULE_POINTS || points.len() != m || exponents.len() + 1 != m {
-            return Err(ScheduleError::Count { speeds: m, points: points.len() });
+        if exponents.len() + 1 != speeds.len() {
+            return Err(ScheduleError::Count { speeds: speeds.len(), points: points.len() });
         }
-        let mut s = Schedule {
-            state,
-            offset,
-            len: m,
-            speeds: [0.0; MAX_SCHEDULE_POINTS],
-            points: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
-            exponents: [Coefficients::zero(); MAX_SCHEDULE_POINTS],
-        };
-        let mut prev = 0.0;
-        for (i, &u) in speeds.iter().enumerate() {
-            if !(u.is_finite() && u > prev) {
-                return Err(ScheduleError::Speed { index: i });
-            }
-            prev = u;
-        }
-        s.speeds[..m].copy_from_slice(speeds);
-        s.points[..m].copy_from_slice(points);
-        s.exponents[..m - 1].copy_from_slice(exponents);
+        let mut s = Self::grid(state, offset, speeds, points)?;
+        s.exponents[..exponents.len()].copy_from_slice(exponents);
         Ok(s)
     }
 
