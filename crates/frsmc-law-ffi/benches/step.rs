@@ -14,19 +14,14 @@
 mod example;
 #[path = "../tests/common/recording.rs"]
 mod recording;
+#[path = "../tests/common/stepping.rs"]
+mod stepping;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use frsmc_law_ffi::{
-    frsmc_law_create, frsmc_law_destroy, frsmc_law_guide, frsmc_law_reset, frsmc_law_step, FrsmcLaw, FrsmcLawGuidance,
-    FrsmcLawStatus,
+    frsmc_law_destroy, frsmc_law_guide, frsmc_law_reset, frsmc_law_step, FrsmcLawGuidance, FrsmcLawStatus,
 };
-
-fn create(bytes: &[u8]) -> *mut FrsmcLaw {
-    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
-    // SAFETY: a live slice and a writable pointer.
-    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
-    law
-}
+use stepping::create;
 
 fn step(c: &mut Criterion) {
     let law = create(&example::example_bytes());
@@ -61,9 +56,7 @@ fn step(c: &mut Criterion) {
     // SAFETY: made by frsmc_law_create, freed once.
     unsafe { frsmc_law_destroy(law) };
 
-    let cfg = recording::config("autopilot_kalman_scheduled.json");
-    let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
-    let samples = recording::samples(&cfg, &bytes, 20.0);
+    let (bytes, samples) = stepping::kalman_scheduled(20.0);
     let law = create(&bytes);
     let mut k = 0;
     c.bench_function("frsmc_law_step, two channels with the Kalman filter and the speed schedule", |b| {
@@ -73,25 +66,8 @@ fn step(c: &mut Criterion) {
                 // SAFETY: a live controller.
                 unsafe { frsmc_law_reset(law) };
             }
-            let s = &samples[k];
+            let status = stepping::step(law, &samples[k], &mut u);
             k += 1;
-            // SAFETY: a live controller and arrays of the lengths given.
-            let status = unsafe {
-                frsmc_law_step(
-                    law,
-                    s.t,
-                    s.measurements.as_ptr(),
-                    s.arrived.as_ptr(),
-                    s.measurements.len(),
-                    s.references.as_ptr(),
-                    s.references.len(),
-                    s.fins.as_ptr(),
-                    s.fins.len(),
-                    s.speed,
-                    u.as_mut_ptr(),
-                    2,
-                )
-            };
             std::hint::black_box((status, u))
         });
     });

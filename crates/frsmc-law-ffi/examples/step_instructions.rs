@@ -2,11 +2,10 @@
 //! `valgrind --tool=callgrind --toggle-collect=frsmc_law_step` and divide `frsmc_law_step`'s
 //! inclusive count by the steps printed (the machine's load does not move the figure, as it
 //! moves a time). `cargo run --profile fasttest -p frsmc-law-ffi --example step_instructions
-//! -- CASE` with CASE one of `plain` (the law crate's two fuzzy digital channels reading their
-//! states), `kalman` (`tests/data/autopilot_kalman_scheduled.json`: two channels with the
-//! Kalman filter and the speed schedule, on its own run's first 20 s of samples) or
-//! `envelope` (`tests/data/autopilot_envelope.json`: the heading channel beside the 4-state
-//! depth channel of `ENVELOPE_DEPTH_DESIGN`, on its own run's samples).
+//! -- CASE` with CASE `plain` (the law crate's two fuzzy digital channels reading their
+//! states) or the name of a configuration in `tests/data` (`autopilot_kalman_scheduled.json`,
+//! `autopilot_envelope.json`, ...): its controller file stepped on its own run's first 20 s
+//! of samples, cycled with a reset.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -15,17 +14,13 @@
 mod example;
 #[path = "../tests/common/recording.rs"]
 mod recording;
+#[path = "../tests/common/stepping.rs"]
+mod stepping;
 
-use frsmc_law_ffi::{frsmc_law_create, frsmc_law_destroy, frsmc_law_reset, frsmc_law_step, FrsmcLaw, FrsmcLawStatus};
+use frsmc_law_ffi::{frsmc_law_destroy, frsmc_law_reset, frsmc_law_step, FrsmcLawStatus};
+use stepping::create;
 
 const STEPS: usize = 10_000;
-
-fn create(bytes: &[u8]) -> *mut FrsmcLaw {
-    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
-    // SAFETY: a live slice and a writable pointer.
-    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
-    law
-}
 
 fn main() {
     let case = std::env::args().nth(1).unwrap_or_else(|| "plain".into());
@@ -46,14 +41,7 @@ fn main() {
         unsafe { frsmc_law_destroy(law) };
         STEPS
     } else {
-        let file = match case.as_str() {
-            "kalman" => "autopilot_kalman_scheduled.json",
-            "envelope" => "autopilot_envelope.json",
-            other => panic!("unknown case {other}: plain, kalman or envelope"),
-        };
-        let cfg = recording::config(file);
-        let bytes = frsmc_core::export::export_controller(&cfg).unwrap();
-        let samples = recording::samples(&cfg, &bytes, 20.0);
+        let (bytes, samples) = stepping::exported_with_samples(&case, 20.0);
         let law = create(&bytes);
         let mut k = 0;
         for _ in 0..STEPS {
@@ -62,26 +50,8 @@ fn main() {
                 // SAFETY: a live controller.
                 unsafe { frsmc_law_reset(law) };
             }
-            let s = &samples[k];
+            assert_eq!(stepping::step(law, &samples[k], &mut u), FrsmcLawStatus::Ok);
             k += 1;
-            // SAFETY: a live controller and arrays of the lengths given.
-            let status = unsafe {
-                frsmc_law_step(
-                    law,
-                    s.t,
-                    s.measurements.as_ptr(),
-                    s.arrived.as_ptr(),
-                    s.measurements.len(),
-                    s.references.as_ptr(),
-                    s.references.len(),
-                    s.fins.as_ptr(),
-                    s.fins.len(),
-                    s.speed,
-                    u.as_mut_ptr(),
-                    2,
-                )
-            };
-            assert_eq!(status, FrsmcLawStatus::Ok);
             std::hint::black_box(u);
         }
         // SAFETY: made by frsmc_law_create, freed once.

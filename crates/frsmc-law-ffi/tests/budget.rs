@@ -4,13 +4,14 @@
 
 #![allow(clippy::unwrap_used, clippy::cast_precision_loss)]
 
+mod common;
 #[path = "../../frsmc-law/tests/common/mod.rs"]
 mod example;
 
 use std::time::Instant;
 
 use frsmc_law::controller::{Controller, Runtime};
-use frsmc_law_ffi::{frsmc_law_create, frsmc_law_destroy, frsmc_law_step, FrsmcLaw, FrsmcLawStatus};
+use frsmc_law_ffi::{frsmc_law_destroy, frsmc_law_step, FrsmcLawStatus};
 
 #[test]
 fn the_controller_fits_its_budget() {
@@ -23,12 +24,21 @@ fn the_controller_fits_its_budget() {
     );
     assert!(runtime < 48 * 1024, "{runtime} B");
     assert!(state < 2048, "{state} B");
+    // A file of 4 states per channel runs in a runtime of its own size (the C ABI allocates
+    // the file's size only): a 3-state controller takes what it took before.
+    let runtime4 = std::mem::size_of::<Runtime<4>>();
+    let state4 = runtime4 - std::mem::size_of::<Controller<4>>();
+    let spec4 = std::mem::size_of::<frsmc_law::controller::EstimatorSpec<4>>();
+    println!(
+        "budget: runtime of 4 states per channel {runtime4} B, its running state {state4} B, one channel's \
+         estimator {spec4} B"
+    );
+    assert!(runtime4 < 64 * 1024, "{runtime4} B");
+    assert!(state4 < 2048, "{state4} B");
 
     let bytes = example::example_bytes();
     println!("budget: controller file of the two-channel example {} B", bytes.len());
-    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
-    // SAFETY: a live slice and a writable pointer.
-    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    let law = common::stepping::create(&bytes);
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
     let f = [0.0, 0.0];
@@ -150,6 +160,10 @@ fn the_filtered_scheduled_controller_fits_its_budget() {
     let bytes = example::example_v2_bytes();
     let spec = std::mem::size_of::<frsmc_law::controller::EstimatorSpec<3>>();
     println!("budget: controller file of the filtered, scheduled two-channel example {} B", bytes.len());
+    for name in ["autopilot_envelope.json", "autopilot_envelope_kalman_scheduled.json"] {
+        let file = frsmc_core::export::export_controller(&common::recording::config(name)).unwrap();
+        println!("budget: controller file of {name} (4 states per channel) {} B", file.len());
+    }
     println!("budget: one channel's estimator (constants and state, 128 steady gains of room) {spec} B");
     let mut rt = Box::new(Runtime::new(Controller::<3>::read(&bytes).unwrap()));
     let n = 100_000;

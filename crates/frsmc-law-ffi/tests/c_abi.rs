@@ -87,10 +87,7 @@ fn bad_input_from_c_is_each_a_documented_status() {
 fn a_filtered_scheduled_step_allocates_nothing() {
     // the v2 runtime: two channels, each a steady Kalman filter on three instruments at their
     // own rates and a speed schedule
-    let bytes = example::example_v2_bytes();
-    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
-    // SAFETY: a live slice and a writable pointer.
-    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    let law = common::stepping::create(&example::example_v2_bytes());
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
     let before = allocations();
@@ -123,6 +120,25 @@ fn a_filtered_scheduled_step_allocates_nothing() {
     // SAFETY: made by frsmc_law_create, freed once.
     unsafe { frsmc_law_destroy(law) };
     assert_eq!(during, 0, "heap allocations in 10 000 filtered, scheduled steps");
+}
+
+#[test]
+fn a_step_of_an_exported_autopilot_on_its_own_run_allocates_nothing() {
+    // the Kalman, scheduled autopilot (3 states per channel) and the envelope autopilot with
+    // a Kalman depth channel (4 states per channel), each on its run's first 20 s
+    for name in ["autopilot_kalman_scheduled.json", "autopilot_envelope_kalman_scheduled.json"] {
+        let (bytes, samples) = common::stepping::exported_with_samples(name, 20.0);
+        let law = common::stepping::create(&bytes);
+        let mut u = [0.0f64; 2];
+        let before = allocations();
+        for s in &samples {
+            assert_eq!(common::stepping::step(law, s, &mut u), FrsmcLawStatus::Ok, "{name}");
+        }
+        let during = allocations() - before;
+        // SAFETY: made by frsmc_law_create, freed once.
+        unsafe { frsmc_law_destroy(law) };
+        assert_eq!(during, 0, "heap allocations in {} steps of {name}", samples.len());
+    }
 }
 
 #[test]
