@@ -184,3 +184,62 @@ def test_a_mission_is_exported_with_its_guidance(
     assert g["lookahead"] == spec["guidance"]["lookahead"]
     rpm = spec["mission"]["rpm"]
     assert g["waypoints"] == [[w["north"], w["east"], w["depth"], rpm] for w in spec["waypoints"]]
+
+
+@pytest.fixture(scope="module")
+def envelope() -> v.VehicleScenario:
+    return v.design_autopilot(depth=v.ENVELOPE_DEPTH_DESIGN)
+
+
+def test_the_envelope_design_is_exported_at_four_states(
+    envelope: v.VehicleScenario, tmp_path: Path
+) -> None:
+    # the depth channel on the diving block with heave (w, q, theta, z); the heading channel
+    # beside it padded to four states as the core runs it (the surge u, a zero coefficient)
+    path = envelope.export_controller(tmp_path / "envelope.frsmc")
+    info = read_controller(path)
+    assert info["states_per_channel"] == 4
+    names = envelope.vehicle.state_names
+    assert [names[i] for i in info["channels"][1]["states"]] == ["w", "q", "theta", "z"]
+    heading = [names[i] for i in info["channels"][0]["states"]]
+    assert heading[:3] == ["v", "r", "psi"] and len(heading) == 4
+    assert [c["measurements"] for c in info["channels"]] == [4, 4]
+    trim = envelope.trim
+    for ch in info["channels"]:
+        assert ch["x_trim"] == [float(trim.state[i]) for i in ch["states"]]
+    # the payload's size field, read independently
+    data = path.read_bytes()
+    assert struct.unpack_from("<dII", data, 16) == (0.02, 4, 2)
+    # the padded coefficient is zero in the file: the heading channel's g, after its input,
+    # 4 states, 4 trims and the trim command
+    g = struct.unpack_from("<4d", data, 16 + 16 + 4 + 16 + 32 + 8)
+    assert g[3] == 0.0 and all(x != 0.0 for x in g[1:3])
+    # a 3-state file says 3
+    assert read_controller(v.design_autopilot().export_controller(tmp_path / "p.frsmc"))[
+        "states_per_channel"
+    ] == 3
+
+
+def test_a_file_of_another_channel_size_is_refused_naming_the_sizes(
+    exported: Path, tmp_path: Path
+) -> None:
+    other = bytearray(exported.read_bytes())
+    other[24:28] = struct.pack("<I", 5)
+    bad = tmp_path / "five.frsmc"
+    bad.write_bytes(_with_crc(bytes(other)))
+    with pytest.raises(ConfigError, match="measure 5 states; this runtime reads channels of 3 to 4"):
+        read_controller(bad)
+
+
+def test_the_envelope_design_replays_bit_for_bit(
+    envelope: v.VehicleScenario, tmp_path: Path
+) -> None:
+    import frsmc
+    from frsmc import sil
+
+    scenario = envelope.replace(record_every=1).with_overrides({"t_final": 10.0})
+    controller = scenario.export_controller(tmp_path / "envelope.frsmc")
+    scenario.write_run(frsmc.simulate(scenario), tmp_path / "run")
+    out = sil.replay(controller, tmp_path / "run")
+    assert out.identical
+    assert [c.samples for c in out.channels.values()] == [501, 501]

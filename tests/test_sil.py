@@ -65,6 +65,27 @@ def test_lossless_sil_of_the_kalman_autopilot_equals_the_in_process_run(
     assert all(len(lossy.held[n]) == lossy.lost[n] > 0 for n in lossy.held)
 
 
+def test_lossless_sil_of_the_envelope_autopilot_equals_the_in_process_run() -> None:
+    # 4 states per channel: the depth channel on the heave block (w, q, theta, z), the heading
+    # channel padded, both scheduled, the depth channel's heave block filtered (Kalman)
+    plain = v.design_autopilot(depth=v.ENVELOPE_DEPTH_DESIGN, schedule="speed")
+    kalman = v.design_autopilot(
+        depth=v.ENVELOPE_DEPTH_DESIGN,
+        sensors=v.REMUS100_SENSORS,
+        estimator="kalman",
+        seed=7,
+        schedule="speed",
+    )
+    mixed = kalman.replace(channels=(plain.channels[0], kalman.channels[1])).with_overrides(
+        {"t_final": 10.0}
+    )
+    out = sil.run(mixed)
+    assert out.identical
+    assert out.missed == {"heading": 0, "depth": 0}
+    assert out.result.channels["depth"].measurements is not None
+    assert _bits(out.result.channels["depth"].x_hat) == _bits(out.in_process.channels["depth"].x_hat)
+
+
 def test_a_ten_percent_loss_reports_the_losses_it_drew(autopilot: v.VehicleScenario) -> None:
     out = sil.run(autopilot, loss=0.1, seed=3)
     assert not out.identical
