@@ -215,9 +215,8 @@ def test_the_envelope_design_is_exported_at_four_states(
     g = struct.unpack_from("<4d", data, 16 + 16 + 4 + 16 + 32 + 8)
     assert g[3] == 0.0 and all(x != 0.0 for x in g[1:3])
     # a 3-state file says 3
-    assert read_controller(v.design_autopilot().export_controller(tmp_path / "p.frsmc"))[
-        "states_per_channel"
-    ] == 3
+    plain = read_controller(v.design_autopilot().export_controller(tmp_path / "p.frsmc"))
+    assert plain["states_per_channel"] == 3
 
 
 def test_a_file_of_another_channel_size_is_refused_naming_the_sizes(
@@ -227,7 +226,9 @@ def test_a_file_of_another_channel_size_is_refused_naming_the_sizes(
     other[24:28] = struct.pack("<I", 5)
     bad = tmp_path / "five.frsmc"
     bad.write_bytes(_with_crc(bytes(other)))
-    with pytest.raises(ConfigError, match="measure 5 states; this runtime reads channels of 3 to 4"):
+    with pytest.raises(
+        ConfigError, match="measure 5 states; this runtime reads channels of 3 to 4"
+    ):
         read_controller(bad)
 
 

@@ -82,8 +82,9 @@ def test_lossless_sil_of_the_envelope_autopilot_equals_the_in_process_run() -> N
     out = sil.run(mixed)
     assert out.identical
     assert out.missed == {"heading": 0, "depth": 0}
-    assert out.result.channels["depth"].measurements is not None
-    assert _bits(out.result.channels["depth"].x_hat) == _bits(out.in_process.channels["depth"].x_hat)
+    depth, depth_in_process = out.result.channels["depth"], out.in_process.channels["depth"]
+    assert depth.measurements is not None
+    assert _bits(depth.x_hat) == _bits(depth_in_process.x_hat)
 
 
 def test_a_ten_percent_loss_reports_the_losses_it_drew(autopilot: v.VehicleScenario) -> None:

@@ -2,7 +2,9 @@
 //! channels, as the law crate's [`Controller`], written in its binary format. One writer,
 //! from the numbers the simulation multiplies by: nothing is derived a second time here.
 
-use frsmc_law::controller::{AnyController, ChannelSpec, Controller, EstimatorSpec, GuidanceBlock, LoadError, MAX_FILE_BYTES};
+use frsmc_law::controller::{
+    AnyController, ChannelSpec, Controller, EstimatorSpec, GuidanceBlock, LoadError, MAX_FILE_BYTES,
+};
 
 use crate::config::{PlantSpec, SystemConfig};
 use crate::dynamics::Dynamics;

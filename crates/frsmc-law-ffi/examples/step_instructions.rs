@@ -10,7 +10,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 #[path = "../../frsmc-law/tests/common/mod.rs"]
-#[allow(dead_code)]
 mod example;
 #[path = "../tests/common/recording.rs"]
 mod recording;
@@ -33,7 +32,20 @@ fn main() {
             let x = [0.1 * t.sin(), -0.05, 0.02, 0.01, -0.03, 0.4];
             // SAFETY: a live controller and arrays of the lengths given.
             let s = unsafe {
-                frsmc_law_step(law, t, x.as_ptr(), example::ALL.as_ptr(), 6, r.as_ptr(), 2, f.as_ptr(), 2, 1.5, u.as_mut_ptr(), 2)
+                frsmc_law_step(
+                    law,
+                    t,
+                    x.as_ptr(),
+                    example::ALL.as_ptr(),
+                    6,
+                    r.as_ptr(),
+                    2,
+                    f.as_ptr(),
+                    2,
+                    1.5,
+                    u.as_mut_ptr(),
+                    2,
+                )
             };
             std::hint::black_box((s, u));
         }

@@ -71,7 +71,8 @@ const _: () = assert!(FRSMC_LAW_MAX_CHANNELS == MAX_CHANNELS);
 
 /// Most measured quantities (instruments) of one channel.
 pub const FRSMC_LAW_MAX_QUANTITIES: usize = 8;
-const _: () = assert!(FRSMC_LAW_MAX_QUANTITIES == MAX_INSTRUMENTS && MAX_INSTRUMENTS >= FRSMC_LAW_MAX_STATES_PER_CHANNEL);
+const _: () =
+    assert!(FRSMC_LAW_MAX_QUANTITIES == MAX_INSTRUMENTS && MAX_INSTRUMENTS >= FRSMC_LAW_MAX_STATES_PER_CHANNEL);
 
 /// What a call did.
 #[repr(C)]
@@ -538,7 +539,8 @@ pub unsafe extern "C" fn frsmc_law_channel_info(
     }
     // SAFETY: non-null; the caller promises a live controller.
     let sized = unsafe { &(*law).runtime };
-    let info = on_runtime!(sized, rt => rt.controller.channels().get(channel).map(|ch| info(ch, rt.controller.sample_time)));
+    let info =
+        on_runtime!(sized, rt => rt.controller.channels().get(channel).map(|ch| info(ch, rt.controller.sample_time)));
     let Some(info) = info else { return FrsmcLawStatus::NoSuchChannel };
     // SAFETY: non-null and writable, as the caller promises.
     unsafe { *out = info };

@@ -89,50 +89,50 @@ impl Adapter {
 
 /// One sample of one channel's runtime `rt` (the channel's sample period `sample_time`).
 fn step<const NC: usize>(rt: &mut Runtime<NC>, s: &Sample, sample_time: f64) -> Answer {
-        let mut a = Answer { channel: s.channel, seq: s.seq, ..Answer::default() };
-        let n = s.n.min(s.values.len());
-        if rt.controller.channels[0].estimator.is_some() {
-            let missed = s.seq.saturating_sub(rt.samples).min(MAX_CATCH_UP);
-            let none = [0u8; MAX_VALUES];
-            for m in s.seq - missed..s.seq {
-                #[allow(clippy::cast_precision_loss)] // the simulator's own `seq * T`
-                let t = m as f64 * sample_time;
-                let inputs = Inputs {
-                    t,
-                    measurements: &s.values[..n],
-                    arrived: &none[..n],
-                    references: &[s.reference],
-                    fins: &[s.fin],
-                    speed: s.speed,
-                };
-                // a refused catch-up step changes nothing; the sample itself says why
-                rt.step::<Host>(&inputs, &mut [0.0]).ok();
-            }
+    let mut a = Answer { channel: s.channel, seq: s.seq, ..Answer::default() };
+    let n = s.n.min(s.values.len());
+    if rt.controller.channels[0].estimator.is_some() {
+        let missed = s.seq.saturating_sub(rt.samples).min(MAX_CATCH_UP);
+        let none = [0u8; MAX_VALUES];
+        for m in s.seq - missed..s.seq {
+            #[allow(clippy::cast_precision_loss)] // the simulator's own `seq * T`
+            let t = m as f64 * sample_time;
+            let inputs = Inputs {
+                t,
+                measurements: &s.values[..n],
+                arrived: &none[..n],
+                references: &[s.reference],
+                fins: &[s.fin],
+                speed: s.speed,
+            };
+            // a refused catch-up step changes nothing; the sample itself says why
+            rt.step::<Host>(&inputs, &mut [0.0]).ok();
         }
-        let mut arrived = [0u8; MAX_VALUES];
-        for (flag, &a) in arrived.iter_mut().zip(&s.arrived[..n]) {
-            *flag = u8::from(a);
-        }
-        let inputs = Inputs {
-            t: s.t,
-            measurements: &s.values[..n],
-            arrived: &arrived[..n],
-            references: &[s.reference],
-            fins: &[s.fin],
-            speed: s.speed,
-        };
-        let mut u = [0.0];
-        let status = match rt.step::<Host>(&inputs, &mut u) {
-            Ok(_) => Status::Ok,
-            Err(StepError::Count { .. } | StepError::OutputCount { .. }) => Status::WrongCount,
-            Err(StepError::NonFinite { .. }) => Status::NonFinite,
-            Err(StepError::Arrival { .. }) => Status::NotArrived,
-            Err(StepError::TimeBackwards) => Status::TimeBackwards,
-            Err(StepError::NonFiniteCommand { .. }) => Status::NonFiniteCommand,
-        };
-        let h = rt.held[0];
-        a.status = status as u32;
-        a.limited = h.limited;
-        a.values = [h.u, h.u_command, h.u_nominal, h.u_switch, h.sigma, h.k, rt.states[0].integral.z];
-        a
     }
+    let mut arrived = [0u8; MAX_VALUES];
+    for (flag, &a) in arrived.iter_mut().zip(&s.arrived[..n]) {
+        *flag = u8::from(a);
+    }
+    let inputs = Inputs {
+        t: s.t,
+        measurements: &s.values[..n],
+        arrived: &arrived[..n],
+        references: &[s.reference],
+        fins: &[s.fin],
+        speed: s.speed,
+    };
+    let mut u = [0.0];
+    let status = match rt.step::<Host>(&inputs, &mut u) {
+        Ok(_) => Status::Ok,
+        Err(StepError::Count { .. } | StepError::OutputCount { .. }) => Status::WrongCount,
+        Err(StepError::NonFinite { .. }) => Status::NonFinite,
+        Err(StepError::Arrival { .. }) => Status::NotArrived,
+        Err(StepError::TimeBackwards) => Status::TimeBackwards,
+        Err(StepError::NonFiniteCommand { .. }) => Status::NonFiniteCommand,
+    };
+    let h = rt.held[0];
+    a.status = status as u32;
+    a.limited = h.limited;
+    a.values = [h.u, h.u_command, h.u_nominal, h.u_switch, h.sigma, h.k, rt.states[0].integral.z];
+    a
+}

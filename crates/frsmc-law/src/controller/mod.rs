@@ -154,6 +154,9 @@ pub struct Controller<const NC: usize> {
 /// Each size is its own monomorphised [`Controller`], so a 3-state file runs the very code it
 /// ran before 4-state files existed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// The reader's value, moved at once into a runtime of its own size (no heap in this crate to
+// box the larger variant in).
+#[allow(clippy::large_enum_variant)]
 pub enum AnyController {
     /// Channels of 3 states (the steering and the paper's diving block).
     States3(Controller<3>),
@@ -171,7 +174,9 @@ impl AnyController {
     pub fn read(bytes: &[u8]) -> Result<Self, LoadError> {
         match Controller::<3>::read(bytes) {
             Ok(c) => Ok(AnyController::States3(c)),
-            Err(LoadError::StatesPerChannel { found: 4, .. }) => Controller::<4>::read(bytes).map(AnyController::States4),
+            Err(LoadError::StatesPerChannel { found: 4, .. }) => {
+                Controller::<4>::read(bytes).map(AnyController::States4)
+            }
             #[allow(clippy::cast_possible_truncation)]
             Err(LoadError::StatesPerChannel { found, .. }) => Err(LoadError::StatesPerChannel {
                 found,
