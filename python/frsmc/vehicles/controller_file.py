@@ -79,7 +79,9 @@ def read_controller(path: str | os.PathLike[str]) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``version`` (3), ``sample_time`` (s) and ``channels``: per channel its plant
+        ``version`` (3), ``sample_time`` (s), ``states_per_channel`` (3, or 4 for the
+        diving block with heave: a 3-state channel beside it is padded to 4 as the core runs
+        it) and ``channels``: per channel its plant
         ``input``, the vehicle ``states`` it measures, their trim ``x_trim``, the trim
         command ``u_trim``, its ``estimator`` (``"kalman"``, ``"complementary"``,
         ``"raw"`` or None: the law reads the states), the ``measurements`` a step takes for
@@ -92,7 +94,7 @@ def read_controller(path: str | os.PathLike[str]) -> dict[str, Any]:
     ------
     ConfigError
         The file is truncated, corrupted (its checksum), of another format version (a
-        version 1 or 2 file is refused: the message names both versions), or not a controller
-        file: the message says which.
+        version 1 or 2 file is refused: the message names both versions), of channels of
+        another size than 3 or 4 states, or not a controller file: the message says which.
     """
     return _frsmc.read_controller(Path(path).read_bytes())
