@@ -11,7 +11,8 @@
 //! | L | payload |
 //! | 4 | u32 CRC-32 (IEEE) of everything before it |
 //!
-//! The payload: f64 sample time T; u32 states per channel (NC); u32 channels (1 to
+//! The payload: f64 sample time T; u32 states per channel (NC: 3, or 4 for the diving block
+//! with heave, one size per file, [`AnyController`]); u32 channels (1 to
 //! [`MAX_CHANNELS`]); then per channel: u32 plant input, NC x u32 measured state indices,
 //! NC x f64 trim state, f64 trim command; the surface (NC x f64 g, NC x f64 c, f64 g^T c,
 //! f64 lambda, u8 0 integral (eq. 5) / 1 classic (eq. 4), NC x f64 x0); NC x f64 `A_o^T g`,
@@ -90,7 +91,7 @@ pub const MAX_CHANNELS: usize = 4;
 pub const MIN_STATES_PER_CHANNEL: usize = 3;
 /// See [`MIN_STATES_PER_CHANNEL`].
 pub const MAX_STATES_PER_CHANNEL: usize = 4;
-/// The largest file (4 channels of 3 states with full tuners, the largest steady Kalman
+/// The largest file (4 channels of 4 states with full tuners, the largest steady Kalman
 /// filters and schedules stay below it).
 pub const MAX_FILE_BYTES: usize = 64 * 1024;
 const HEADER: usize = 16;
