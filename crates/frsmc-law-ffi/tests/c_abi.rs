@@ -40,6 +40,17 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// A controller file with its payload's states-per-channel field (after the header and T) set
+/// to `nc`, its checksum mended.
+fn with_states_per_channel(bytes: &[u8], nc: u32) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    b[24..28].copy_from_slice(&nc.to_le_bytes());
+    let end = b.len() - 4;
+    let sum = frsmc_law::crc32::crc32(&b[..end]);
+    b[end..].copy_from_slice(&sum.to_le_bytes());
+    b
+}
+
 #[test]
 fn bad_input_from_c_is_each_a_documented_status() {
     let dir = common::scratch("bad_input");
@@ -50,12 +61,17 @@ fn bad_input_from_c_is_each_a_documented_status() {
     let guided: frsmc_core::SystemConfig =
         serde_json::from_str(include_str!("../../frsmc-core/tests/data/guided_lawnmower.json")).unwrap();
     std::fs::write(dir.join("guided.frsmc"), frsmc_core::export::export_controller(&guided).unwrap()).unwrap();
+    let envelope = common::recording::config("autopilot_envelope.json");
+    std::fs::write(dir.join("envelope.frsmc"), frsmc_core::export::export_controller(&envelope).unwrap()).unwrap();
+    std::fs::write(dir.join("five.frsmc"), with_states_per_channel(&bytes, 5)).unwrap();
     let exe = common::build_c("bad_input", &dir);
     let out = Command::new(&exe)
         .arg(dir.join("autopilot.frsmc"))
         .arg(dir.join("other.frsmc"))
         .arg(dir.join("filtered.frsmc"))
         .arg(dir.join("guided.frsmc"))
+        .arg(dir.join("envelope.frsmc"))
+        .arg(dir.join("five.frsmc"))
         .output()
         .unwrap();
     assert!(
@@ -71,10 +87,7 @@ fn bad_input_from_c_is_each_a_documented_status() {
 fn a_filtered_scheduled_step_allocates_nothing() {
     // the v2 runtime: two channels, each a steady Kalman filter on three instruments at their
     // own rates and a speed schedule
-    let bytes = example::example_v2_bytes();
-    let mut law: *mut FrsmcLaw = std::ptr::null_mut();
-    // SAFETY: a live slice and a writable pointer.
-    assert_eq!(unsafe { frsmc_law_create(bytes.as_ptr(), bytes.len(), &mut law) }, FrsmcLawStatus::Ok);
+    let law = common::stepping::create(&example::example_v2_bytes());
     let mut u = [0.0f64; 2];
     let r = [0.2, -0.1];
     let before = allocations();
@@ -107,6 +120,25 @@ fn a_filtered_scheduled_step_allocates_nothing() {
     // SAFETY: made by frsmc_law_create, freed once.
     unsafe { frsmc_law_destroy(law) };
     assert_eq!(during, 0, "heap allocations in 10 000 filtered, scheduled steps");
+}
+
+#[test]
+fn a_step_of_an_exported_autopilot_on_its_own_run_allocates_nothing() {
+    // the Kalman, scheduled autopilot (3 states per channel) and the envelope autopilot with
+    // a Kalman depth channel (4 states per channel), each on its run's first 20 s
+    for name in ["autopilot_kalman_scheduled.json", "autopilot_envelope_kalman_scheduled.json"] {
+        let (bytes, samples) = common::stepping::exported_with_samples(name, 20.0);
+        let law = common::stepping::create(&bytes);
+        let mut u = [0.0f64; 2];
+        let before = allocations();
+        for s in &samples {
+            assert_eq!(common::stepping::step(law, s, &mut u), FrsmcLawStatus::Ok, "{name}");
+        }
+        let during = allocations() - before;
+        // SAFETY: made by frsmc_law_create, freed once.
+        unsafe { frsmc_law_destroy(law) };
+        assert_eq!(during, 0, "heap allocations in {} steps of {name}", samples.len());
+    }
 }
 
 #[test]
