@@ -21,6 +21,13 @@
 //!   default): `fly` with the seven metrics `fly` reports (`metrics.select`), `fly_all` with
 //!   every metric. The count of `runs = 5` less that of `runs = 0` is five runs' work (the
 //!   old runner's 347.7 M, benches/README.md).
+//! - `manoeuvre [runs]`: the reference manoeuvre (`benches/data/reference_manoeuvre.json`,
+//!   `frsmc.vehicles.design_autopilot().to_config(trajectory=False)`: 200 s, two digital FRSMC
+//!   channels at 50 Hz, RK4 at h = 0.01 s, 0.5 m/s current) through `simulate_system`, `runs`
+//!   times (1 by default); `runs = 0` counts the parse alone.
+//! - `manoeuvre_batch [runs]`, `manoeuvre_batch_scalar [runs]`: `runs` copies of it (4 by
+//!   default), each in its own current, through the batch (`run_system_batch_with`, one
+//!   worker): in lanes of four, or with the lanes off (`FRSMC_LANES=0`'s path).
 //!
 //! ```text
 //! cargo bench -p frsmc-core --bench instructions --no-run     # fat LTO, as shipped
@@ -141,12 +148,57 @@ fn main() {
             }
             println!("final depth sum {sum:.17e}");
         }
+        "manoeuvre" => {
+            let cfg = manoeuvre();
+            let ctx = frsmc_core::RunContext::default();
+            let mut sum = 0.0;
+            for _ in 0..count.unwrap_or(1) {
+                let out = frsmc_core::simulate_system(black_box(&cfg), &ctx).unwrap();
+                sum += out.channel_metrics[1].iae;
+            }
+            println!("depth iae sum {sum:.17e}");
+        }
+        "manoeuvre_batch" | "manoeuvre_batch_scalar" => {
+            let cfgs: Vec<frsmc_core::SystemConfig> = (0..count.unwrap_or(4))
+                .map(|i| {
+                    let mut cfg = manoeuvre();
+                    #[allow(clippy::cast_precision_loss)]
+                    let f = i as f64;
+                    cfg_current(&mut cfg, 0.1 + 0.05 * (f % 10.0), 0.3 * f);
+                    cfg
+                })
+                .collect();
+            let ctx = frsmc_core::RunContext::default();
+            let run = if mode == "manoeuvre_batch" {
+                frsmc_core::batch::run_system_batch_with
+            } else {
+                frsmc_core::batch::run_system_batch_scalar
+            };
+            let out = run(black_box(&cfgs), Some(1), &ctx).unwrap();
+            let sum: f64 = out.iter().map(|o| o.as_ref().unwrap().channel_metrics[1].iae).sum();
+            println!("depth iae sum {sum:.17e}");
+        }
         other => {
             eprintln!(
-                "unknown workload {other:?}: paper, remus100, remus100_lanes, rk4, rk4_lanes, rk4_lanes_baseline, fly \
-                 or fly_all"
+                "unknown workload {other:?}: paper, remus100, remus100_lanes, rk4, rk4_lanes, rk4_lanes_baseline, fly, \
+                 fly_all, manoeuvre, manoeuvre_batch or manoeuvre_batch_scalar"
             );
             std::process::exit(2);
         }
     }
+}
+
+/// The reference manoeuvre's configuration.
+fn manoeuvre() -> frsmc_core::SystemConfig {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/data/reference_manoeuvre.json");
+    let text = std::fs::read_to_string(path).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Sets the manoeuvre's current (m/s, rad).
+fn cfg_current(cfg: &mut frsmc_core::SystemConfig, speed: f64, direction: f64) {
+    let mut v = serde_json::to_value(&*cfg).unwrap();
+    v["plant"]["vehicle"]["current_speed"] = serde_json::json!(speed);
+    v["plant"]["vehicle"]["current_direction"] = serde_json::json!(direction);
+    *cfg = serde_json::from_value(v).unwrap();
 }

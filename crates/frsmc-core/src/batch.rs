@@ -1,10 +1,14 @@
 //! Many independent runs in parallel. Each run is computed by the same sequential code on one
-//! thread, so its numbers are bit-identical whatever the thread count.
+//! thread, so its numbers are bit-identical whatever the thread count. Runs of one structure
+//! (`sim::lanes`: REMUS 100 runs of one hull and channel layout) go four at a time through
+//! the lane driver, each result bit for bit the run's alone; the environment variable
+//! `FRSMC_LANES=0` turns the grouping off.
 
 use rayon::prelude::*;
 
 use crate::config::{SimConfig, SystemConfig};
 use crate::error::{Error, Result};
+use crate::sim::lanes::{lane_key, simulate_lanes, LaneKey, LANES};
 use crate::sim::{simulate_system, simulate_with, RunContext, RunOutput};
 
 /// Runs every configuration, on `workers` threads (`None`: one per core). The outer error is a
@@ -30,7 +34,95 @@ pub fn run_system_batch_with(
     workers: Option<usize>,
     ctx: &RunContext<'_>,
 ) -> Result<Vec<Result<RunOutput>>> {
+    run_each_in_lanes(configs, workers, ctx, |c| Some(c), simulate_system)
+}
+
+/// [`run_system_batch_with`] with every run alone (no lanes), for comparison.
+pub fn run_system_batch_scalar(
+    configs: &[SystemConfig],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+) -> Result<Vec<Result<RunOutput>>> {
     run_each(configs, workers, ctx, simulate_system)
+}
+
+/// Whether batches group runs into lanes: yes unless the environment variable `FRSMC_LANES`
+/// is `0` (read at each batch).
+#[must_use]
+pub fn lanes_enabled() -> bool {
+    std::env::var_os("FRSMC_LANES").is_none_or(|v| v != "0")
+}
+
+/// The batch's work items, in order: groups of [`LANES`] runs of one structure (each key's
+/// runs taken four at a time as they come), then every other run alone (the other plants, and
+/// the fewer than four left of a structure).
+fn lane_groups(keys: &[Option<LaneKey>]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut open: Vec<(&LaneKey, Vec<usize>)> = Vec::new();
+    let mut alone: Vec<usize> = Vec::new();
+    for (i, key) in keys.iter().enumerate() {
+        let Some(key) = key else {
+            alone.push(i);
+            continue;
+        };
+        let at = match open.iter().position(|(k, _)| *k == key) {
+            Some(at) => at,
+            None => {
+                open.push((key, Vec::with_capacity(LANES)));
+                open.len() - 1
+            }
+        };
+        open[at].1.push(i);
+        if open[at].1.len() == LANES {
+            groups.push(std::mem::take(&mut open[at].1));
+        }
+    }
+    alone.extend(open.into_iter().flat_map(|(_, rest)| rest));
+    alone.sort_unstable();
+    groups.extend(alone.into_iter().map(|i| vec![i]));
+    groups
+}
+
+/// As [`run_each`], the items that are general-form configurations (`system`) grouped into
+/// lanes of four where they share a structure ([`crate::sim::lanes`]): every result is the
+/// item's alone, to the bit.
+pub fn run_each_in_lanes<T: Sync>(
+    items: &[T],
+    workers: Option<usize>,
+    ctx: &RunContext<'_>,
+    system: impl Fn(&T) -> Option<&SystemConfig> + Sync,
+    run: impl Fn(&T, &RunContext<'_>) -> Result<RunOutput> + Sync,
+) -> Result<Vec<Result<RunOutput>>> {
+    if !lanes_enabled() {
+        return run_each(items, workers, ctx, run);
+    }
+    let keys: Vec<Option<LaneKey>> = items.iter().map(|c| system(c).and_then(lane_key)).collect();
+    let groups = lane_groups(&keys);
+    let pool = pool(workers, groups.len())?;
+    let done: Vec<Vec<(usize, Result<RunOutput>)>> = pool.install(|| {
+        groups
+            .par_iter()
+            .map(|g| {
+                let four: Option<[usize; LANES]> = g.as_slice().try_into().ok();
+                let cfgs = four.and_then(|f| {
+                    let [a, b, c, d] = f.map(|i| system(&items[i]));
+                    Some([a?, b?, c?, d?])
+                });
+                match (four, cfgs) {
+                    (Some(f), Some(cfgs)) => f.into_iter().zip(simulate_lanes(cfgs, ctx)).collect(),
+                    _ => g.iter().map(|&i| (i, run(&items[i], ctx))).collect(),
+                }
+            })
+            .collect()
+    });
+    let mut out: Vec<Option<Result<RunOutput>>> = (0..items.len()).map(|_| None).collect();
+    for (i, r) in done.into_iter().flatten() {
+        out[i] = Some(r);
+    }
+    Ok(out
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(Error::invalid("configs", "a batch", "internal: a run was not run"))))
+        .collect())
 }
 
 /// `f` of every item, in order, on `workers` threads (`None`: one per core): the

@@ -25,7 +25,7 @@ pub mod rng;
 pub mod sim;
 pub mod vehicle;
 
-pub use batch::{run_batch, run_batch_with, run_each, run_system_batch_with};
+pub use batch::{run_batch, run_batch_with, run_each, run_each_in_lanes, run_system_batch_with};
 pub use config::{
     ActuatorConfig, AntiWindup, BaselineChannelConfig, BaselineEstimation, BaselineLaw, ChannelConfig, Defuzzifier,
     Discretization, Disturbance, EstimatorConfig, EstimatorKind, GainConfig, InstrumentConfig, LawConfig,

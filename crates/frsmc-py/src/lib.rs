@@ -466,7 +466,14 @@ fn run_batch(
         .zip(&prepared)
         .filter_map(|(c, p)| c.as_ref().or_else(|| p.as_ref().map(|p| &p.get().cfg)))
         .collect();
-    interrupt::run_watched(py, |ctx| frsmc_core::run_each(&cfgs, workers, ctx, |c, ctx| c.simulate(ctx)))?
+    // General-form runs of one structure run four at a time in lanes (`FRSMC_LANES=0`: off).
+    let system = |c: &&AnyConfig| match c {
+        AnyConfig::System(s) => Some(&**s),
+        AnyConfig::Single(_) => None,
+    };
+    interrupt::run_watched(py, |ctx| {
+        frsmc_core::run_each_in_lanes(&cfgs, workers, ctx, system, |c, ctx| c.simulate(ctx))
+    })?
         .map_err(|e| core_error(py, &e))
 }
 

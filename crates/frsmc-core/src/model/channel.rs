@@ -495,6 +495,20 @@ impl<'a, const NC: usize> Channel<'a, NC> {
         (ua, rate, dz)
     }
 
+    /// Whether its stages hold the grid point's command whatever the stage's state, with no
+    /// integral rate: the digital FRSMC law once it has sampled, the baseline autopilot, the
+    /// zigzag; no servo lag. A step in which every channel holds may step the plant alone
+    /// under held inputs (the lane step, `sim/lanes.rs`).
+    #[inline(always)]
+    pub(crate) fn holds(&self, st: &ChannelState<'_, NC>) -> bool {
+        let law = match &st.law {
+            LawState::Frsmc(law, ls) => law.digital() && ls.held.is_some(),
+            LawState::Baseline(..) | LawState::Zigzag(..) => true,
+            LawState::Linked(..) => false,
+        };
+        law && !self.actuator.lagged()
+    }
+
     /// The surface's integral (0 for a law without one).
     #[inline(always)]
     pub(crate) fn integral(&self, st: &ChannelState<'_, NC>) -> f64 {

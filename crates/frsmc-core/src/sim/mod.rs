@@ -11,6 +11,7 @@ use crate::model::{system_parts, system_profiles, system_settings, LtiPlant, Mod
 use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
 
 pub(crate) mod integrator;
+pub mod lanes;
 pub mod metrics;
 pub mod recorder;
 mod stepper;
@@ -150,7 +151,7 @@ fn refuse_baseline(cfg: &SystemConfig, plant: &str) -> Result<()> {
 
 /// The number of states the FRSMC channels measure (the first one's; `none` when there is no
 /// FRSMC channel: then any compiled size serves).
-fn measured(cfg: &SystemConfig, none: usize) -> usize {
+pub(crate) fn measured(cfg: &SystemConfig, none: usize) -> usize {
     cfg.channels.iter().find_map(|c| c.frsmc()).map_or(none, |c| c.states.len())
 }
 
@@ -165,14 +166,13 @@ const SYSTEM_SIZES: &str = "(n, m, nc, channels) = (n, 1, n, 1) for 1 <= n <= 12
 /// depth channel on (w, q, theta, z)).
 const VEHICLE_SIZES: &str = "(nc, channels) = (3, 1), (3, 2), (4, 1) or (4, 2)";
 
-/// Builds a general-form model on an already built plant and runs it.
-fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+/// Builds a general-form model on an already built plant.
+pub(crate) fn build_on<'a, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
     plant: P,
-    cfg: &SystemConfig,
+    cfg: &'a SystemConfig,
     frame: Option<&VehicleFrame<N, M>>,
     limits: &[f64; M],
-    ctx: Option<Run<'_, '_>>,
-) -> Result<(RunPlan, Option<RunOutput>)> {
+) -> Result<Model<'a, P, N, M, NC, C>> {
     let (channels, inputs, x0) = system_parts::<N, M, NC, C>(cfg, frame)?;
     let profiles = system_profiles(cfg, limits)?;
     let mut model = Model::<P, N, M, NC, C>::assemble(plant, channels, inputs, x0, system_settings(cfg))?
@@ -194,6 +194,18 @@ fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, co
         }
         model.guided = Some(guided);
     }
+    Ok(model)
+}
+
+/// Builds a general-form model on an already built plant and runs it.
+fn run_on<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>(
+    plant: P,
+    cfg: &SystemConfig,
+    frame: Option<&VehicleFrame<N, M>>,
+    limits: &[f64; M],
+    ctx: Option<Run<'_, '_>>,
+) -> Result<(RunPlan, Option<RunOutput>)> {
+    let mut model = build_on::<P, N, M, NC, C>(plant, cfg, frame, limits)?;
     match ctx {
         Some(run) => {
             if let Some(link) = run.link {
@@ -239,13 +251,15 @@ fn system(cfg: &SystemConfig, ctx: Option<Run<'_, '_>>) -> Result<(RunPlan, Opti
     }
 }
 
-/// Builds (and, with `ctx`, runs) a general-form configuration on a vehicle plant: the one arm
-/// every vehicle shares, naming the vehicle's states through [`Vehicle`].
-fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
+/// A vehicle plant of a general-form configuration, checked against its channels and inputs,
+/// with its frame and the limits of its command profiles.
+pub(crate) type VehicleParts<V, const N: usize, const M: usize> = (VehiclePlant<V, N, M>, VehicleFrame<N, M>, [f64; M]);
+
+/// The vehicle plant of a general-form configuration (the checks every vehicle shares).
+pub(crate) fn vehicle_plant<V: Vehicle<N, M>, const N: usize, const M: usize>(
     p: &VehiclePlantConfig<V::Config>,
     cfg: &SystemConfig,
-    ctx: Option<Run<'_, '_>>,
-) -> Result<(RunPlan, Option<RunOutput>)> {
+) -> Result<VehicleParts<V, N, M>> {
     let plant = VehiclePlant::<V, N, M>::try_new(p)?;
     // The fins' servo is the vehicle's own first-order state: a channel lag on top would
     // be a second servo nobody fitted.
@@ -286,6 +300,17 @@ fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
         None => plant.limits(),
         Some(_) => [f64::INFINITY; M],
     };
+    Ok((plant, frame, limits))
+}
+
+/// Builds (and, with `ctx`, runs) a general-form configuration on a vehicle plant: the one arm
+/// every vehicle shares, naming the vehicle's states through [`Vehicle`].
+fn vehicle<V: Vehicle<N, M>, const N: usize, const M: usize>(
+    p: &VehiclePlantConfig<V::Config>,
+    cfg: &SystemConfig,
+    ctx: Option<Run<'_, '_>>,
+) -> Result<(RunPlan, Option<RunOutput>)> {
+    let (plant, frame, limits) = vehicle_plant::<V, N, M>(p, cfg)?;
     match (cfg.channels.len(), measured(cfg, 3)) {
         (2, 3) => run_on::<_, N, M, 3, 2>(plant, cfg, Some(&frame), &limits, ctx),
         (1, 3) => run_on::<_, N, M, 3, 1>(plant, cfg, Some(&frame), &limits, ctx),

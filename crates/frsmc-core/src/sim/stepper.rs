@@ -18,6 +18,7 @@ use nalgebra::SVector;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{Channel, ChannelState, Model, Signals, Span};
+use frsmc_law::law::FrsmcLaw;
 use crate::sim::integrator::{euler_step, rk4_step, Deriv, StageAt, Stepping};
 use crate::sim::metrics::{Accumulator, Metrics};
 use crate::sim::recorder::Recorder;
@@ -68,8 +69,7 @@ pub(crate) fn run_identity<P: Dynamics<N, M>, const N: usize, const M: usize, co
 }
 
 /// The loop, with `ID` telling whether every channel measures `0..NC`, and `L` (0 or C) the
-/// size of the actuators' servo state.
-#[allow(clippy::too_many_lines)]
+/// size of the actuators' servo state: the scalar driver of [`RunState`]'s parts.
 fn run_as<
     P: Dynamics<N, M>,
     const N: usize,
@@ -82,126 +82,246 @@ fn run_as<
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    let h = m.h;
-    let steps = m.plan.steps;
-    let bound = m.bound;
-    // The bound as a finite limit: an infinite bound still refuses an infinite state.
-    let limit = bound.min(f64::MAX);
-    let every = m.every;
-    let t_final = grid_time(steps, h);
-    let bytes = m.record_bytes();
-    let mut rec = if m.trajectory { Some(Recorder::try_new(N, C, m.plan.samples, bytes)?) } else { None };
-    let records_x_hat = m.channels.iter().any(|c| c.estimator.records());
-    if let Some(r) = rec.as_mut().filter(|_| records_x_hat) {
-        r.reserve_estimates(NC, bytes)?;
-    }
-    let instrument_counts: [usize; C] = std::array::from_fn(|j| m.channels[j].estimator.instrument_count());
-    let records_readings = instrument_counts.iter().any(|&k| k > 0);
-    if let Some(r) = rec.as_mut().filter(|_| records_readings) {
-        r.reserve_measurements(&instrument_counts, bytes)?;
-    }
-    if let Some(r) = rec.as_mut().filter(|_| m.record_inputs) {
-        r.reserve_inputs(M, bytes)?;
-    }
-    let records_law = m.records_law_signals();
-    if let Some(r) = rec.as_mut().filter(|_| records_law) {
-        r.reserve_law_signals(bytes)?;
-    }
-    // The relay laws' switch times (the zigzag's), reported with the run.
-    let relays = m.channels.iter().any(Channel::is_relay);
-    let mut switches: Vec<f64> = Vec::new();
-
-    let mut x = m.x0;
-    let mut st: [ChannelState<'_, NC>; C] = std::array::from_fn(|j| m.channels[j].start(m.seed, j));
-    // The servos start at rest (u = 0).
-    let mut servo = SVector::<f64, L>::zeros();
-    let mut dservo1 = SVector::<f64, L>::zeros();
-    // A mission's guidance: the system-level reference generator, updated at its samples
-    // before the channels' grid; `refs` the references it holds (heading, depth).
-    let mut guided = m.guided.as_ref().map(crate::guidance::GuidedReference::for_run).transpose()?;
-    let mut refs = [(0.0, 0.0); 2];
-    // A guided run's propeller command follows its legs' rpm, held until the next leg's.
-    let mut propeller: Option<(usize, f64)> = None;
-    let mut yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
-    // The mid-step y_d is read only by the channels whose law runs in every stage.
-    let mid_reads: [bool; C] = std::array::from_fn(|j| m.channels[j].reads_reference_mid_step());
-    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
-    // nothing to decide), found once; their gain in force is read once a step.
-    let plain: [_; C] = std::array::from_fn(|j| m.channels[j].plain_law());
-    let mut k_plain = [0.0; C];
-    // Steps to the next recorded sample (`step % every == 0`).
-    let mut until_record = 0;
-    // Metrics report the output and the actual actuator absolute: the plant's operating point
-    // added back, the actuator's state where the plant has one (else the input itself).
-    let x_op = m.plant.state_offset();
-    let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input));
-    let mut acc: [Accumulator; C] = std::array::from_fn(|j| {
-        let ch = &m.channels[j];
-        Accumulator::new(
-            h,
-            ch.reference.final_value(t_final),
-            ch.output_at(&x),
-            m.band,
-            ch.output_offset(&x_op),
-            m.metrics,
-        )
-    });
-    let mut s1 = [Signals::default(); C];
-
+    let mut run = RunState::<P, N, M, NC, C, ID, L>::new(m, ctx)?;
     // An exclusive range: `0..=steps` iterates with an extra exhaustion flag (~10 instructions
     // a step); steps < 1e15, so `steps + 1` cannot overflow.
+    for step in 0..m.plan.steps + 1 {
+        if run.grid(step)? {
+            break;
+        }
+        run.prepare_step(step);
+        run.integrate(step);
+        run.end_step()?;
+    }
+    run.finish()
+}
+
+/// One run in progress: everything a step reads and writes, so that a driver steps it in four
+/// parts ([`RunState::grid`], [`RunState::prepare_step`], [`RunState::integrate`] or a lane
+/// step of the plant, [`RunState::end_step`]) and ends it ([`RunState::finish`]). The scalar
+/// driver is `run_as`; the lane driver (`sim/lanes.rs`) steps four of them together.
+pub(crate) struct RunState<
+    'r,
+    'm,
+    P: Dynamics<N, M>,
+    const N: usize,
+    const M: usize,
+    const NC: usize,
+    const C: usize,
+    const ID: bool,
+    const L: usize,
+> {
+    pub(crate) m: &'r Model<'m, P, N, M, NC, C>,
+    ctx: &'r RunContext<'r>,
+    limit: f64,
+    t_final: f64,
+    bytes: u64,
+    rec: Option<Recorder>,
+    records_x_hat: bool,
+    records_readings: bool,
+    records_law: bool,
+    // The relay laws' switch times (the zigzag's), reported with the run.
+    relays: bool,
+    switches: Vec<f64>,
+    pub(crate) x: SVector<f64, N>,
+    st: [ChannelState<'r, NC>; C],
+    servo: SVector<f64, L>,
+    dservo1: SVector<f64, L>,
+    // A mission's guidance: the system-level reference generator, updated at its samples
+    // before the channels' grid; `refs` the references it holds (heading, depth).
+    guided: Option<crate::guidance::GuidedReference>,
+    refs: [(f64, f64); 2],
+    // A guided run's propeller command follows its legs' rpm, held until the next leg's.
+    propeller: Option<(usize, f64)>,
+    yd: [(f64, f64); C],
+    // The mid-step y_d is read only by the channels whose law runs in every stage.
+    mid_reads: [bool; C],
+    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
+    // nothing to decide), found once; their gain in force is read once a step.
+    plain: [Option<&'r FrsmcLaw<NC>>; C],
+    k_plain: [f64; C],
+    // Steps to the next recorded sample (`step % every == 0`).
+    until_record: usize,
+    // Metrics report the output and the actual actuator absolute: the plant's operating point
+    // added back, the actuator's state where the plant has one (else the input itself).
+    x_op: SVector<f64, N>,
+    fin_at: [Option<usize>; C],
+    acc: [Accumulator; C],
+    s1: [Signals; C],
     // A guided run ends when its mission does (`stop_at_completion`): then `t_end` and the
     // steps taken are the mission's, and this step is the run's last.
-    let (mut t_stop, mut taken) = (t_final, steps);
-    for step in 0..steps + 1 {
-        let t = grid_time(step, h);
-        let mut last = step == steps;
+    t_stop: f64,
+    taken: usize,
+    // The step in progress: its grid time and input, the channels' integrals and their rates
+    // at the grid point, the stages' times, references and inputs.
+    t: f64,
+    pub(crate) u: SVector<f64, M>,
+    pub(crate) z: SVector<f64, C>,
+    pub(crate) dz1: SVector<f64, C>,
+    t_mid: f64,
+    t_end: f64,
+    yd_mid: [(f64, f64); C],
+    yd_end: [(f64, f64); C],
+    u_mid: SVector<f64, M>,
+    u_end: SVector<f64, M>,
+}
+
+impl<
+        'r,
+        'm,
+        P: Dynamics<N, M>,
+        const N: usize,
+        const M: usize,
+        const NC: usize,
+        const C: usize,
+        const ID: bool,
+        const L: usize,
+    > RunState<'r, 'm, P, N, M, NC, C, ID, L>
+{
+    /// A run at its start (its recorder reserved: the one fallible allocation before the loop).
+    #[inline(always)]
+    pub(crate) fn new(m: &'r Model<'m, P, N, M, NC, C>, ctx: &'r RunContext<'r>) -> Result<Self> {
+        let h = m.h;
+        let steps = m.plan.steps;
+        let t_final = grid_time(steps, h);
+        let bytes = m.record_bytes();
+        let mut rec = if m.trajectory { Some(Recorder::try_new(N, C, m.plan.samples, bytes)?) } else { None };
+        let records_x_hat = m.channels.iter().any(|c| c.estimator.records());
+        if let Some(r) = rec.as_mut().filter(|_| records_x_hat) {
+            r.reserve_estimates(NC, bytes)?;
+        }
+        let instrument_counts: [usize; C] = std::array::from_fn(|j| m.channels[j].estimator.instrument_count());
+        let records_readings = instrument_counts.iter().any(|&k| k > 0);
+        if let Some(r) = rec.as_mut().filter(|_| records_readings) {
+            r.reserve_measurements(&instrument_counts, bytes)?;
+        }
+        if let Some(r) = rec.as_mut().filter(|_| m.record_inputs) {
+            r.reserve_inputs(M, bytes)?;
+        }
+        let records_law = m.records_law_signals();
+        if let Some(r) = rec.as_mut().filter(|_| records_law) {
+            r.reserve_law_signals(bytes)?;
+        }
+        let x = m.x0;
+        let mut st: [ChannelState<'r, NC>; C] = std::array::from_fn(|j| m.channels[j].start(m.seed, j));
+        let guided = m.guided.as_ref().map(crate::guidance::GuidedReference::for_run).transpose()?;
+        let refs = [(0.0, 0.0); 2];
+        let yd: [(f64, f64); C] = std::array::from_fn(|j| m.channels[j].reference_at(0.0, &mut st[j], &refs));
+        let x_op = m.plant.state_offset();
+        let fin_at: [Option<usize>; C] = std::array::from_fn(|j| m.plant.actuator_state(m.channels[j].input));
+        let acc: [Accumulator; C] = std::array::from_fn(|j| {
+            let ch = &m.channels[j];
+            Accumulator::new(
+                h,
+                ch.reference.final_value(t_final),
+                ch.output_at(&x),
+                m.band,
+                ch.output_offset(&x_op),
+                m.metrics,
+            )
+        });
+        Ok(RunState {
+            m,
+            ctx,
+            // The bound as a finite limit: an infinite bound still refuses an infinite state.
+            limit: m.bound.min(f64::MAX),
+            t_final,
+            bytes,
+            rec,
+            records_x_hat,
+            records_readings,
+            records_law,
+            relays: m.channels.iter().any(Channel::is_relay),
+            switches: Vec::new(),
+            x,
+            st,
+            // The servos start at rest (u = 0).
+            servo: SVector::zeros(),
+            dservo1: SVector::zeros(),
+            guided,
+            refs,
+            propeller: None,
+            yd,
+            mid_reads: std::array::from_fn(|j| m.channels[j].reads_reference_mid_step()),
+            plain: std::array::from_fn(|j| m.channels[j].plain_law()),
+            k_plain: [0.0; C],
+            until_record: 0,
+            x_op,
+            fin_at,
+            acc,
+            s1: [Signals::default(); C],
+            t_stop: t_final,
+            taken: steps,
+            t: 0.0,
+            u: SVector::zeros(),
+            z: SVector::zeros(),
+            dz1: SVector::zeros(),
+            t_mid: 0.0,
+            t_end: 0.0,
+            yd_mid: [(0.0, 0.0); C],
+            yd_end: [(0.0, 0.0); C],
+            u_mid: SVector::zeros(),
+            u_end: SVector::zeros(),
+        })
+    }
+
+    /// The grid point of `step`: the interrupt hook, the guidance, the profiles, each
+    /// channel's sample and its grid point's signals (checked, into the metrics), the record.
+    /// `Ok(true)`: this was the run's last grid point.
+    #[inline(always)]
+    #[allow(clippy::too_many_lines)]
+    pub(crate) fn grid(&mut self, step: usize) -> Result<bool> {
+        let m = self.m;
+        let t = grid_time(step, m.h);
+        self.t = t;
+        let mut last = step == m.plan.steps;
         // check: the interrupt hook, every POLL_STEPS steps (a mask and a branch otherwise).
-        if step % POLL_STEPS == 0 && ctx.interrupted() {
+        if step % POLL_STEPS == 0 && self.ctx.interrupted() {
             return Err(Error::Interrupted { t });
         }
 
-        if let Some(g) = guided.as_mut() {
+        if let Some(g) = self.guided.as_mut() {
             // A read-only view of what the heading channel knows (its estimate, if any).
             let hc = g.channels().0;
             let ch = &m.channels[hc];
-            let est = if g.reads_estimate() { ch.estimate(&st[hc]) } else { ch.reading(&st[hc]) };
+            let est = if g.reads_estimate() { ch.estimate(&self.st[hc]) } else { ch.reading(&self.st[hc]) };
             let est = est.map(|e| e.as_slice());
-            g.update(t, x.as_slice(), x_op.as_slice(), est, &mut refs);
+            g.update(t, self.x.as_slice(), self.x_op.as_slice(), est, &mut self.refs);
             if g.ends_run() {
-                (last, t_stop, taken) = (true, t, step);
+                (last, self.t_stop, self.taken) = (true, t, step);
             }
             if let Some(p) = g.propeller() {
-                propeller = Some(p);
+                self.propeller = Some(p);
             }
             for j in 0..C {
-                yd[j] = m.channels[j].reference_at(t, &mut st[j], &refs);
+                self.yd[j] = m.channels[j].reference_at(t, &mut self.st[j], &self.refs);
             }
         }
         // grid: the profiles, each channel's sample, then its grid point's signals, checked
         // and recorded.
         let mut u = m.inputs_at(t);
-        if let Some((i, v)) = propeller {
+        if let Some((i, v)) = self.propeller {
             set_input(&mut u, i, v);
         }
+        let x = self.x;
         // What each actuator applies at the grid point (the recorded signals are s1's with it).
         let mut u_applied = [0.0; C];
         for j in 0..C {
             let ch = &m.channels[j];
-            let s = ch.grid::<N, ID>(&mut st[j], &x, yd[j], step, plain[j].is_some());
-            if relays && ch.switched(&st[j]) {
+            let s = ch.grid::<N, ID>(&mut self.st[j], &x, self.yd[j], step, self.plain[j].is_some());
+            if self.relays && ch.switched(&self.st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
-                switches
+                self.switches
                     .try_reserve(1)
-                    .map_err(|_| Error::OutOfMemory { bytes, names: crate::error::RecordFields::GENERAL })?;
-                switches.push(t);
+                    .map_err(|_| Error::OutOfMemory { bytes: self.bytes, names: crate::error::RecordFields::GENERAL })?;
+                self.switches.push(t);
             }
             // actuator: what is applied (and recorded, and measured) is the servo's output.
-            let (ua, rate) = ch.actuator.apply(&servo, j, s.u);
+            let (ua, rate) = ch.actuator.apply(&self.servo, j, s.u);
             if L > 0 {
-                dservo1[j] = rate;
+                self.dservo1[j] = rate;
             }
-            ch.applied(&mut st[j], ua, fin_at[j].and_then(|i| x.get(i).copied()).unwrap_or(ua));
+            ch.applied(&mut self.st[j], ua, self.fin_at[j].and_then(|i| x.get(i).copied()).unwrap_or(ua));
             let a = Signals { u: ua, ..s };
             if let Some((name, value)) = a.non_finite() {
                 let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
@@ -211,87 +331,143 @@ fn run_as<
                     reason: format!("{name} = {value} is not finite{at}"),
                 });
             }
-            let fin = fin_at[j].and_then(|i| Some(x.get(i)? + x_op.get(i)?)).unwrap_or(a.u);
-            acc[j].push(t, a.y, yd[j].0, a.u, fin, a.sigma, a.limited, last);
+            let fin = self.fin_at[j].and_then(|i| Some(x.get(i)? + self.x_op.get(i)?)).unwrap_or(a.u);
+            self.acc[j].push(t, a.y, self.yd[j].0, a.u, fin, a.sigma, a.limited, last);
             set_input(&mut u, ch.input, a.u);
-            s1[j] = s;
+            self.s1[j] = s;
             u_applied[j] = a.u;
         }
-        if let Some(r) = rec.as_mut() {
-            if until_record == 0 || (last && m.record_last) {
-                until_record = every;
+        self.u = u;
+        if let Some(r) = self.rec.as_mut() {
+            if self.until_record == 0 || (last && m.record_last) {
+                self.until_record = m.every;
                 let mut y_ref = [0.0; C];
                 for j in 0..C {
-                    y_ref[j] = yd[j].0;
+                    y_ref[j] = self.yd[j].0;
                 }
                 // A channel without an estimator of its own read the measured states.
-                for (j, s) in st.iter().enumerate().filter(|_| records_x_hat) {
+                for (j, s) in self.st.iter().enumerate().filter(|_| self.records_x_hat) {
                     let ch = &m.channels[j];
                     match ch.estimate(s) {
                         Some(e) => r.push_estimate(j, e),
                         None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(&x)),
                     }
                 }
-                for (j, s) in st.iter_mut().enumerate().filter(|_| records_readings) {
+                for (j, s) in self.st.iter_mut().enumerate().filter(|_| self.records_readings) {
                     m.channels[j].take_readings(s, |i, v, arrived| r.push_measurement(j, i, v, arrived));
                 }
                 if m.record_inputs {
                     r.push_inputs(&u);
                 }
-                if records_law {
-                    for (j, s) in st.iter().enumerate() {
+                if self.records_law {
+                    for (j, s) in self.st.iter().enumerate() {
                         r.push_law_signals(j, m.channels[j].internals(s));
                     }
                 }
                 let mut applied = [Signals::default(); C];
                 for j in 0..C {
-                    applied[j] = Signals { u: u_applied[j], ..s1[j] };
+                    applied[j] = Signals { u: u_applied[j], ..self.s1[j] };
                 }
                 r.push(t, &x, &applied, &y_ref);
-                if let Some(g) = guided.as_mut() {
+                if let Some(g) = self.guided.as_mut() {
                     g.record();
                 }
             }
-            until_record -= 1;
+            self.until_record -= 1;
         }
-        if last {
-            break;
-        }
+        Ok(last)
+    }
 
-        // stage: the integrator over [t, t + h], the profiles and channels in every stage.
-        let mut z = SVector::<f64, C>::zeros();
-        let mut dz1 = SVector::<f64, C>::zeros();
+    /// Before the step from `step`: the channels' integrals and their rates at the grid point,
+    /// the stages' times, references and inputs (the profiles').
+    #[inline(always)]
+    pub(crate) fn prepare_step(&mut self, step: usize) {
+        let m = self.m;
+        let h = m.h;
         for j in 0..C {
-            z[j] = m.channels[j].integral(&st[j]);
-            dz1[j] = m.channels[j].grid_rate(&st[j], &s1[j], yd[j].0);
-            if plain[j].is_some() {
-                k_plain[j] = m.channels[j].stage_gain(&st[j]);
+            self.z[j] = m.channels[j].integral(&self.st[j]);
+            self.dz1[j] = m.channels[j].grid_rate(&self.st[j], &self.s1[j], self.yd[j].0);
+            if self.plain[j].is_some() {
+                self.k_plain[j] = m.channels[j].stage_gain(&self.st[j]);
             }
         }
-        let t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
-        let t_end = grid_time(step + 1, h);
+        self.t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
+        self.t_end = grid_time(step + 1, h);
         // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
         // away for one channel and cost ~15 instructions a step.
-        let mut yd_mid = [(0.0, 0.0); C];
-        let mut yd_end = [(0.0, 0.0); C];
         for j in 0..C {
-            if mid_reads[j] {
-                yd_mid[j] = m.channels[j].reference_at(t_mid, &mut st[j], &refs);
+            if self.mid_reads[j] {
+                self.yd_mid[j] = m.channels[j].reference_at(self.t_mid, &mut self.st[j], &self.refs);
             }
-            yd_end[j] = m.channels[j].reference_at(t_end, &mut st[j], &refs);
+            self.yd_end[j] = m.channels[j].reference_at(self.t_end, &mut self.st[j], &self.refs);
         }
         let profiled = !m.profiles.is_empty();
-        let (mut u_mid, mut u_end) =
-            if profiled { (m.inputs_at(t_mid), m.inputs_at(t_end)) } else { (m.inputs, m.inputs) };
-        if let Some((i, v)) = propeller {
-            set_input(&mut u_mid, i, v);
-            set_input(&mut u_end, i, v);
+        (self.u_mid, self.u_end) =
+            if profiled { (m.inputs_at(self.t_mid), m.inputs_at(self.t_end)) } else { (m.inputs, m.inputs) };
+        if let Some((i, v)) = self.propeller {
+            set_input(&mut self.u_mid, i, v);
+            set_input(&mut self.u_end, i, v);
         }
+    }
+
+    /// The plant's input and the channels' rates at an RK4 stage inside the step, at the
+    /// stage's plant state `xs`, integrals `zs` and servo states `servo_s`.
+    #[inline(always)]
+    fn stage_inputs(
+        &self,
+        at: StageAt,
+        xs: &SVector<f64, N>,
+        zs: &SVector<f64, C>,
+        servo_s: &SVector<f64, L>,
+    ) -> (SVector<f64, M>, SVector<f64, C>, SVector<f64, L>) {
+        let (r, span, base) = match at {
+            StageAt::Mid => (&self.yd_mid, Span::Half, &self.u_mid),
+            StageAt::End => (&self.yd_end, Span::Step, &self.u_end),
+        };
+        let mut us = *base;
+        let mut dz = SVector::<f64, C>::zeros();
+        let mut dservo = SVector::<f64, L>::zeros();
+        for j in 0..C {
+            let ch = &self.m.channels[j];
+            let (ua, rate, dzj) = match self.plain[j] {
+                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, self.k_plain[j], servo_s, j),
+                None => ch.stage::<N, ID, L>(&self.st[j], xs, zs[j], r[j], self.s1[j].u, span, servo_s, j),
+            };
+            if L > 0 {
+                dservo[j] = rate;
+            }
+            set_input(&mut us, ch.input, ua);
+            dz[j] = dzj;
+        }
+        (us, dz, dservo)
+    }
+
+    /// Whether every channel holds its command over the step ([`Channel::holds`]).
+    #[inline(always)]
+    pub(crate) fn holds(&self) -> bool {
+        L == 0 && (0..C).all(|j| self.m.channels[j].holds(&self.st[j]))
+    }
+
+    /// The plant's input and the integrals' rates at an RK4 stage of a run that
+    /// [`RunState::holds`]: the stage's state does not enter them, so they are those at
+    /// the grid point's.
+    #[inline(always)]
+    pub(crate) fn stage_inputs_held(&self, at: StageAt) -> (SVector<f64, M>, SVector<f64, C>) {
+        let (us, dz, _) = self.stage_inputs(at, &self.x, &self.z, &self.servo);
+        (us, dz)
+    }
+
+    /// The integrator over [t, t + h], the profiles and channels in every stage.
+    #[inline(always)]
+    pub(crate) fn integrate(&mut self, _step: usize) {
+        let m = self.m;
+        let (t, h) = (self.t, m.h);
+        let (mut x, mut z, mut servo) = (self.x, self.z, self.servo);
         match m.stepping {
             Stepping::Rk4 => {
                 // The plant's derivative at the grid point is RK4's alone (the reference
                 // stepping evaluates its own).
-                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &u), dz1, dservo1);
+                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &self.u), self.dz1, self.dservo1);
                 rk4_step(
                     h,
                     &mut x,
@@ -302,25 +478,11 @@ fn run_as<
                     // derivative through memory and the next stage stalled reloading it.
                     #[inline(always)]
                     |at, xs, zs, servo_s| {
-                        let (ts, r, span, base) = match at {
-                            StageAt::Mid => (t_mid, &yd_mid, Span::Half, &u_mid),
-                            StageAt::End => (t_end, &yd_end, Span::Step, &u_end),
+                        let ts = match at {
+                            StageAt::Mid => self.t_mid,
+                            StageAt::End => self.t_end,
                         };
-                        let mut us = *base;
-                        let mut dz = SVector::<f64, C>::zeros();
-                        let mut dservo = SVector::<f64, L>::zeros();
-                        for j in 0..C {
-                            let ch = &m.channels[j];
-                            let (ua, rate, dzj) = match plain[j] {
-                                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, k_plain[j], servo_s, j),
-                                None => ch.stage::<N, ID, L>(&st[j], xs, zs[j], r[j], s1[j].u, span, servo_s, j),
-                            };
-                            if L > 0 {
-                                dservo[j] = rate;
-                            }
-                            set_input(&mut us, ch.input, ua);
-                            dz[j] = dzj;
-                        }
+                        let (us, dz, dservo) = self.stage_inputs(at, xs, zs, servo_s);
                         (m.plant.deriv(ts, xs, &us), dz, dservo)
                     },
                 );
@@ -328,16 +490,25 @@ fn run_as<
             // Forward Euler with the grid point's input held over the step (every channel
             // samples at every step here: checked when the model was built).
             Stepping::Reference => {
-                if let Some(next) = m.plant.reference_step(t, h, &x, &u) {
+                if let Some(next) = m.plant.reference_step(t, h, &x, &self.u) {
                     x = next;
                 }
-                euler_step(h, &mut z, &mut servo, &dz1, &dservo1);
+                euler_step(h, &mut z, &mut servo, &self.dz1, &self.dservo1);
             }
         }
+        (self.x, self.z, self.servo) = (x, z, servo);
+    }
+
+    /// After the step: the channels' integrals handed back, and the checks (the state within
+    /// bounds, inside the plant's domain, the integrals finite).
+    #[inline(always)]
+    pub(crate) fn end_step(&mut self) -> Result<()> {
+        let m = self.m;
         for j in 0..C {
-            m.channels[j].after_step(&mut st[j], z[j], s1[j].u);
+            m.channels[j].after_step(&mut self.st[j], self.z[j], self.s1[j].u);
         }
-        yd = yd_end;
+        self.yd = self.yd_end;
+        let (x, z, limit) = (&self.x, &self.z, self.limit);
 
         // check: the state within bounds and inside the plant's domain, after every step (a
         // run that diverges says so at the step it does). One branch a step: `|v| <= limit`
@@ -345,71 +516,88 @@ fn run_as<
         // which value failed is looked for only then.
         let within = x.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
         if !(within && z.iter().fold(0.0, |p, v| p + v * 0.0) == 0.0) {
-            let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
-            let bad_z = z.iter().position(|v| !v.is_finite());
-            let reason = match (bad, bad_z) {
-                (Some(i), _) if x[i].is_finite() => {
-                    format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
-                }
-                (Some(i), _) => format!("x[{i}] is not finite"),
-                // x is finite and bounded, so the error y - y_d is too: only the anti-windup
-                // term of the integrand can have overflowed, from a switching gain so large
-                // that the unlimited command's excess over the limit is beyond f64.
-                (None, Some(j)) => {
-                    let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
-                    format!(
-                        "the integral of eq. (5){at} is not finite: its anti-windup term (u_cmd - u) / \
-                         law.tracking_time overflowed, the unlimited command u_cmd being beyond f64 with the \
-                         switching gain k = {:e}; lower the gain or raise law.tracking_time",
-                        s1[j].k
-                    )
-                }
-                (None, None) => "the integral of eq. (5) is not finite".to_string(),
-            };
-            return Err(Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason });
+            return Err(self.diverged());
         }
-        if let Some(reason) = m.plant.domain_error(&x) {
-            return Err(Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason });
+        if let Some(reason) = m.plant.domain_error(x) {
+            return Err(Error::Diverged { t: self.t_end, state: x.iter().copied().collect(), reason });
         }
+        Ok(())
     }
 
-    let metrics: Vec<Metrics> = acc
-        .into_iter()
-        .enumerate()
-        .map(|(j, a)| {
-            let at_clamp = m.channels[j].gain_at_clamp(&st[j]);
-            a.finish(t_stop, at_clamp)
-        })
-        .collect();
-    // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
-    // run did not succeed either (settling_time alone is infinite by definition when unsettled).
-    for (j, mj) in metrics.iter().enumerate() {
-        if let Some((_, (name, value))) = Metrics::NAMES
-            .iter()
-            .zip(mj.values())
-            .enumerate()
-            .find(|(i, (name, v))| m.metrics.contains(*i) && **name != "settling_time" && !v.is_finite())
-        {
-            let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
-            return Err(Error::Diverged {
-                t: t_final,
-                state: x.iter().copied().collect(),
-                reason: format!("metric {name}{at} = {value} overflowed; lower solver.divergence_bound"),
-            });
-        }
+    /// The error of a step whose state or integral failed the bound check.
+    #[cold]
+    #[inline(never)]
+    fn diverged(&self) -> Error {
+        let (x, z, bound) = (&self.x, &self.z, self.m.bound);
+        let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
+        let bad_z = z.iter().position(|v| !v.is_finite());
+        let reason = match (bad, bad_z) {
+            (Some(i), _) if x[i].is_finite() => {
+                format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
+            }
+            (Some(i), _) => format!("x[{i}] is not finite"),
+            // x is finite and bounded, so the error y - y_d is too: only the anti-windup
+            // term of the integrand can have overflowed, from a switching gain so large
+            // that the unlimited command's excess over the limit is beyond f64.
+            (None, Some(j)) => {
+                let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
+                format!(
+                    "the integral of eq. (5){at} is not finite: its anti-windup term (u_cmd - u) / \
+                     law.tracking_time overflowed, the unlimited command u_cmd being beyond f64 with the \
+                     switching gain k = {:e}; lower the gain or raise law.tracking_time",
+                    self.s1[j].k
+                )
+            }
+            (None, None) => "the integral of eq. (5) is not finite".to_string(),
+        };
+        Error::Diverged { t: self.t_end, state: x.iter().copied().collect(), reason }
     }
-    let trajectory = match rec {
-        Some(r) => Some(r.finish(N, bytes)?),
-        None => None,
-    };
-    let guidance = guided.map(|g| g.finish(t_stop));
-    Ok(RunOutput {
-        metrics: metrics.first().copied().unwrap_or_default(),
-        channel_metrics: metrics,
-        selected: m.metrics,
-        trajectory,
-        steps: taken,
-        guidance,
-        switches,
-    })
+
+    /// The run's output: the metrics (refused when one overflowed), the trajectory, the
+    /// guidance's record.
+    pub(crate) fn finish(self) -> Result<RunOutput> {
+        let m = self.m;
+        let st = &self.st;
+        let t_stop = self.t_stop;
+        let metrics: Vec<Metrics> = self
+            .acc
+            .into_iter()
+            .enumerate()
+            .map(|(j, a)| {
+                let at_clamp = m.channels[j].gain_at_clamp(&st[j]);
+                a.finish(t_stop, at_clamp)
+            })
+            .collect();
+        // A state can stay under a huge divergence_bound while u^2 or an integral overflows: that
+        // run did not succeed either (settling_time alone is infinite by definition when unsettled).
+        for (j, mj) in metrics.iter().enumerate() {
+            if let Some((_, (name, value))) = Metrics::NAMES
+                .iter()
+                .zip(mj.values())
+                .enumerate()
+                .find(|(i, (name, v))| m.metrics.contains(*i) && **name != "settling_time" && !v.is_finite())
+            {
+                let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
+                return Err(Error::Diverged {
+                    t: self.t_final,
+                    state: self.x.iter().copied().collect(),
+                    reason: format!("metric {name}{at} = {value} overflowed; lower solver.divergence_bound"),
+                });
+            }
+        }
+        let trajectory = match self.rec {
+            Some(r) => Some(r.finish(N, self.bytes)?),
+            None => None,
+        };
+        let guidance = self.guided.map(|g| g.finish(t_stop));
+        Ok(RunOutput {
+            metrics: metrics.first().copied().unwrap_or_default(),
+            channel_metrics: metrics,
+            selected: m.metrics,
+            trajectory,
+            steps: self.taken,
+            guidance,
+            switches: self.switches,
+        })
+    }
 }

@@ -3,8 +3,9 @@
 //! ([`Remus100::deriv_lanes`]) and classic RK4 written in the same order of operations as
 //! `sim/integrator.rs`, so that each lane follows the scalar step's bits
 //! (`tests::a_lane_steps_as_the_scalar_step`). The commands are held over the step, as a
-//! sampled channel holds them. *Planned:* the batch grouping scenarios of one structure into
-//! lanes, the channels sampled lane by lane at their samples, masks for runs that end early.
+//! sampled channel holds them. [`rk4_step_lanes_about`] is the step the batch's lane driver
+//! takes (`sim/lanes.rs`): four runs of one hull, each in its own current, each about its own
+//! operating point (the deviation coordinates of `vehicle/plant.rs`).
 
 use frsmc_law::elementary::F64x4;
 
@@ -23,6 +24,16 @@ fn axpy(x: &Lanes, d: &Lanes, k: F64x4) -> Lanes {
     out
 }
 
+/// The lanes' own parts of a step: each lane's current `(north, east)` (m/s, NED) and, for
+/// runs written about an operating point, each lane's trim state (`None`: absolute states).
+#[derive(Debug, Clone, Copy)]
+pub struct LaneFrame<'a> {
+    /// The current of each lane.
+    pub current: (F64x4, F64x4),
+    /// The state each lane's deviation is taken from (`VehiclePlant`'s trim state).
+    pub offset: Option<&'a Lanes>,
+}
+
 /// One RK4 step of `h` for four vehicles at states `x` under held commands `u` (the scalar
 /// step of `vehicle::run::rk4_step` in each lane). On an x86-64 with AVX2 (checked once, at
 /// run time: a wheel runs on any x86-64) the copy compiled for AVX2, four lanes an
@@ -31,25 +42,41 @@ fn axpy(x: &Lanes, d: &Lanes, k: F64x4) -> Lanes {
 #[must_use]
 #[inline]
 pub fn rk4_step_lanes(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
-    #[cfg(target_arch = "x86_64")]
-    if let Some(next) = avx2::try_rk4_step_lanes(v, h, x, u) {
-        return next;
-    }
-    rk4_step_lanes_baseline(v, h, x, u)
+    rk4_step_lanes_about(v, h, x, u, &own_frame(v))
 }
 
 /// [`rk4_step_lanes`] in the build's baseline instructions, whatever the processor.
 #[must_use]
 #[inline(never)]
 pub fn rk4_step_lanes_baseline(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
-    step(v, h, x, u)
+    step(v, h, x, u, &own_frame(v))
+}
+
+/// The frame of four vehicles in `v`'s own current, in absolute states.
+fn own_frame(v: &Remus100) -> LaneFrame<'static> {
+    let (n, e) = v.current();
+    LaneFrame { current: (F64x4([n; 4]), F64x4([e; 4])), offset: None }
+}
+
+/// [`rk4_step_lanes`] for four runs of the hull `v`, each in its lane's current and, with an
+/// offset, in deviation coordinates (`VehiclePlant`: the derivative at `offset + x`): each
+/// lane the scalar step of `VehiclePlant::deriv` under commands `u` already clamped with the
+/// trim's command added (`VehiclePlant::command`).
+#[must_use]
+#[inline]
+pub fn rk4_step_lanes_about(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS], frame: &LaneFrame<'_>) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(next) = avx2::try_step(v, h, x, u, frame) {
+        return next;
+    }
+    step(v, h, x, u, frame)
 }
 
 #[cfg(target_arch = "x86_64")]
 pub mod avx2 {
     //! The lane step compiled for AVX2 (not FMA: a fused multiply-add rounds once where the
     //! scalar step rounds twice).
-    use super::{step, Lanes, Remus100, COMMANDS};
+    use super::{own_frame, step, LaneFrame, Lanes, Remus100, COMMANDS};
     use frsmc_law::elementary::F64x4;
 
     /// [`super::rk4_step_lanes`] in AVX2 instructions; `None` on a processor without them
@@ -57,31 +84,55 @@ pub mod avx2 {
     #[must_use]
     #[inline]
     pub fn try_rk4_step_lanes(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Option<Lanes> {
+        try_step(v, h, x, u, &own_frame(v))
+    }
+
+    /// [`super::rk4_step_lanes_about`] in AVX2 instructions, or `None`.
+    #[must_use]
+    #[inline]
+    pub(super) fn try_step(
+        v: &Remus100,
+        h: f64,
+        x: &Lanes,
+        u: &[F64x4; COMMANDS],
+        frame: &LaneFrame<'_>,
+    ) -> Option<Lanes> {
         if !std::arch::is_x86_feature_detected!("avx2") {
             return None;
         }
         // SAFETY: the processor has AVX2 (checked above), the only feature `compiled` assumes.
         #[allow(unsafe_code)]
-        let next = unsafe { compiled(v, h, x, u) };
+        let next = unsafe { compiled(v, h, x, u, frame) };
         Some(next)
     }
 
     /// Everything below is `#[inline(always)]`, so LLVM compiles it here, for AVX2.
     #[target_feature(enable = "avx2")]
-    fn compiled(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
-        step(v, h, x, u)
+    fn compiled(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS], frame: &LaneFrame<'_>) -> Lanes {
+        step(v, h, x, u, frame)
     }
 }
 
-/// The RK4 step itself, in the same order of operations as `sim/integrator.rs`.
+/// The RK4 step itself, in the same order of operations as `sim/integrator.rs`; the
+/// derivative taken at `offset + x` as `VehiclePlant::deriv` takes it.
 #[inline(always)]
-fn step(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS]) -> Lanes {
+fn step(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS], frame: &LaneFrame<'_>) -> Lanes {
     let hh = F64x4([0.5 * h; 4]);
     let hf = F64x4([h; 4]);
-    let d1 = v.deriv_lanes(x, u);
-    let d2 = v.deriv_lanes(&axpy(x, &d1, hh), u);
-    let d3 = v.deriv_lanes(&axpy(x, &d2, hh), u);
-    let d4 = v.deriv_lanes(&axpy(x, &d3, hf), u);
+    let f = |xs: &Lanes| match frame.offset {
+        None => v.deriv_lanes_in(xs, u, frame.current),
+        Some(o) => {
+            let mut abs = *xs;
+            for (a, oi) in abs.iter_mut().zip(o) {
+                *a = *a + *oi;
+            }
+            v.deriv_lanes_in(&abs, u, frame.current)
+        }
+    };
+    let d1 = f(x);
+    let d2 = f(&axpy(x, &d1, hh));
+    let d3 = f(&axpy(x, &d2, hh));
+    let d4 = f(&axpy(x, &d3, hf));
     let h6 = F64x4([h / 6.0; 4]);
     let two = F64x4([2.0; 4]);
     let mut out = *x;

@@ -130,6 +130,12 @@ impl<V: Vehicle<N, M>, const N: usize, const M: usize> VehiclePlant<V, N, M> {
         SVector::<f64, M>::from_fn(|k, _| clamp_to(u[k], self.limits[k]))
     }
 
+    /// Whether it is written about an operating point (its states deviations from the trim).
+    #[must_use]
+    pub fn trimmed(&self) -> bool {
+        self.trim.is_some()
+    }
+
     /// The trim command (zeros without an operating point).
     #[must_use]
     pub fn command_offset(&self) -> SVector<f64, M> {

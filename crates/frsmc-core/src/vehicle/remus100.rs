@@ -118,6 +118,23 @@ impl Remus100 {
         })
     }
 
+    /// The current in NED, `(north, east)` (m/s).
+    #[must_use]
+    pub fn current(&self) -> (f64, f64) {
+        (self.current_n, self.current_e)
+    }
+
+    /// Whether `other` is this vehicle in another current (every other parameter the same):
+    /// then four such runs step together ([`Remus100::deriv_lanes_in`]).
+    #[must_use]
+    pub fn same_hull(&self, other: &Remus100) -> bool {
+        let mut a = self.clone();
+        a.cfg.current_speed = other.cfg.current_speed;
+        a.cfg.current_direction = other.cfg.current_direction;
+        (a.current_n, a.current_e) = (other.current_n, other.current_e);
+        a == *other
+    }
+
     /// The configuration.
     #[must_use]
     pub fn config(&self) -> &VehicleConfig {
@@ -255,9 +272,17 @@ impl Remus100 {
     /// of the scalar evaluation (`tests::four_lanes_give_the_scalar_derivatives_bits`). Every
     /// branch of the model is a select; only the cross-flow's loads of its prefix sums at the
     /// strip split go lane by lane.
-    #[allow(clippy::too_many_lines)]
     #[inline(always)]
     pub fn deriv_lanes<R: Real>(&self, x: &[R; STATES], u: &[R; COMMANDS]) -> [R; STATES] {
+        self.deriv_lanes_in(x, u, (R::splat(self.current_n), R::splat(self.current_e)))
+    }
+
+    /// [`Remus100::deriv_lanes`] in the current `(north, east)` (m/s, NED) of each lane in
+    /// place of this vehicle's: four runs of one hull in four currents
+    /// ([`Remus100::same_hull`]).
+    #[allow(clippy::too_many_lines)]
+    #[inline(always)]
+    pub fn deriv_lanes_in<R: Real>(&self, x: &[R; STATES], u: &[R; COMMANDS], current: (R, R)) -> [R; STATES] {
         let c = &self.cfg;
         let d = &self.d;
         let s = R::splat;
@@ -268,8 +293,9 @@ impl Remus100 {
         let (spsi, cpsi) = sin_cos(psi);
         let (sphi, cphi) = sin_cos(phi);
         let (sth, cth) = sin_cos(theta);
-        let u_c = s(self.current_n) * cpsi + s(self.current_e) * spsi;
-        let v_c = s(-self.current_n) * spsi + s(self.current_e) * cpsi;
+        let (current_n, current_e) = current;
+        let u_c = current_n * cpsi + current_e * spsi;
+        let v_c = -current_n * spsi + current_e * cpsi;
         let r = nu[5];
         let nu_r = [nu[0] - u_c, nu[1] - v_c, nu[2], nu[3], nu[4], nu[5]];
         let (ur, vr, wr) = (nu_r[0], nu_r[1], nu_r[2]);

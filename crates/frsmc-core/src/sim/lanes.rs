@@ -1,0 +1,291 @@
+//! The lane driver (issue 22, item 4): four REMUS 100 runs of one structure stepped together.
+//!
+//! Each run is a [`RunState`] of the one stepper; the driver calls its parts as the scalar
+//! driver does (the grid point, the step's preparation, the step's end and the checks), and
+//! replaces only the integration: over a step in which every run's channels hold their
+//! commands ([`Channel::holds`]: the digital FRSMC law, the baseline autopilot, the zigzag; no
+//! servo lag) and the stages' inputs are the grid point's to the bit, the four plants take one
+//! RK4 step in lanes ([`rk4_step_lanes_about`]), each lane the scalar step's bits. Any other
+//! step takes each run's scalar step. So each run's result is bit for bit its result alone
+//! (`tests/test_batch_lanes.py`, `tests::four_runs_in_lanes_are_each_run_alone`).
+//!
+//! A structure is: the same hull (every vehicle parameter but the current,
+//! [`Remus100::same_hull`]), the same channel sizes and measurement layout, all about a trim or
+//! none, the same step `solver.dt`, RK4. Parameters of the laws, currents, seeds, references,
+//! sensors and durations are free. A run that ends (its duration, a mission's end, a
+//! divergence) leaves its lane: the lane is then filled with a copy of a running lane (a mask,
+//! not a branch in the step), its result kept.
+
+use frsmc_law::elementary::F64x4;
+use nalgebra::SVector;
+
+use crate::config::{PlantSpec, SystemConfig};
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::sim::integrator::{StageAt, Stepping};
+use crate::sim::stepper::RunState;
+use crate::sim::{measured, RunContext, RunOutput};
+use crate::vehicle::lanes::{rk4_step_lanes_about, LaneFrame, Lanes};
+use crate::vehicle::remus100::{COMMANDS, STATES};
+use crate::vehicle::{Remus100, VehiclePlant};
+
+/// The number of runs a lane step advances.
+pub const LANES: usize = 4;
+
+/// The REMUS 100 plant of the general form.
+type Plant = VehiclePlant<Remus100, STATES, COMMANDS>;
+
+/// A REMUS 100 model of `C` channels measuring `NC` states each.
+type RemusModel<'a, const NC: usize, const C: usize> = Model<'a, Plant, STATES, COMMANDS, NC, C>;
+
+/// What makes runs able to share lanes, read from their configurations before any is built:
+/// runs of equal keys are grouped four at a time (the build then checks the rest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaneKey {
+    channels: usize,
+    measured: usize,
+    trimmed: bool,
+    dt: u64,
+    // The hull's parameters, the current left out.
+    hull: crate::vehicle::VehicleConfig,
+}
+
+/// The key of a configuration that may run in lanes, `None` for one that cannot (another
+/// plant, the reference stepping, no channel).
+#[must_use]
+pub fn lane_key(cfg: &SystemConfig) -> Option<LaneKey> {
+    let PlantSpec::Remus100(p) = &cfg.plant else { return None };
+    if cfg.solver.stepping != Stepping::Rk4 || cfg.channels.is_empty() {
+        return None;
+    }
+    let mut hull = p.vehicle.clone();
+    hull.current_speed = 0.0;
+    hull.current_direction = 0.0;
+    Some(LaneKey {
+        channels: cfg.channels.len(),
+        measured: measured(cfg, 3),
+        trimmed: p.trim.is_some(),
+        dt: cfg.solver.dt.to_bits(),
+        hull,
+    })
+}
+
+/// Runs four configurations, in lanes when they share a structure (each result then bit for
+/// bit the run's alone), else each alone ([`crate::simulate_system`]).
+#[must_use]
+pub fn simulate_lanes(cfgs: [&SystemConfig; LANES], ctx: &RunContext<'_>) -> [Result<RunOutput>; LANES] {
+    match try_lanes(cfgs, ctx) {
+        Some((out, _)) => out,
+        None => cfgs.map(|c| crate::sim::simulate_system(c, ctx)),
+    }
+}
+
+/// Four runs' results, and how many steps their plants took in lanes.
+type LanesOutput = ([Result<RunOutput>; LANES], usize);
+
+/// [`simulate_lanes`] when the four share a structure.
+fn try_lanes(cfgs: [&SystemConfig; LANES], ctx: &RunContext<'_>) -> Option<LanesOutput> {
+    let key = lane_key(cfgs[0])?;
+    if cfgs.iter().any(|c| lane_key(c).as_ref() != Some(&key)) {
+        return None;
+    }
+    match (key.channels, key.measured) {
+        (2, 3) => lanes_of::<3, 2>(cfgs, ctx),
+        (1, 3) => lanes_of::<3, 1>(cfgs, ctx),
+        (2, 4) => lanes_of::<4, 2>(cfgs, ctx),
+        (1, 4) => lanes_of::<4, 1>(cfgs, ctx),
+        _ => None,
+    }
+}
+
+/// Builds the four models and runs them in lanes, or `None` (each then runs alone, and reports
+/// its own error) when one does not build or they do not share a structure.
+fn lanes_of<'c, const NC: usize, const C: usize>(
+    cfgs: [&'c SystemConfig; LANES],
+    ctx: &RunContext<'_>,
+) -> Option<LanesOutput> {
+    let build = |cfg: &'c SystemConfig| -> Option<RemusModel<'c, NC, C>> {
+        let PlantSpec::Remus100(p) = &cfg.plant else { return None };
+        let (plant, frame, limits) = crate::sim::vehicle_plant::<Remus100, STATES, COMMANDS>(p, cfg).ok()?;
+        crate::sim::build_on::<Plant, STATES, COMMANDS, NC, C>(plant, cfg, Some(&frame), &limits).ok()
+    };
+    let [a, b, c, d] = cfgs.map(build);
+    let models = [a?, b?, c?, d?];
+    let first = &models[0];
+    let identity = first.channels.iter().all(crate::model::Channel::is_identity);
+    let shared = models.iter().all(|m| {
+        m.stepping == Stepping::Rk4
+            && !m.lagged()
+            && m.h.to_bits() == first.h.to_bits()
+            && m.plant.trimmed() == first.plant.trimmed()
+            && m.plant.vehicle().same_hull(first.plant.vehicle())
+            && m.channels.iter().all(crate::model::Channel::is_identity) == identity
+    });
+    if !shared {
+        return None;
+    }
+    let refs = [&models[0], &models[1], &models[2], &models[3]];
+    Some(if identity { run_lanes::<NC, C, true>(refs, ctx) } else { run_lanes::<NC, C, false>(refs, ctx) })
+}
+
+/// A run in its lane: running, or ended with its result.
+enum Lane<'r, 'm, const NC: usize, const C: usize, const ID: bool> {
+    Running(Box<RunState<'r, 'm, Plant, STATES, COMMANDS, NC, C, ID, 0>>),
+    Ended(Result<RunOutput>),
+}
+
+/// The driver: the four runs' grid work run by run, their plants stepped together when every
+/// running run holds its inputs over the step.
+fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
+    models: [&'r RemusModel<'m, NC, C>; LANES],
+    ctx: &'r RunContext<'r>,
+) -> LanesOutput {
+    let mut lane_steps = 0;
+    let mut lanes: [Lane<'r, 'm, NC, C, ID>; LANES] = models.map(|m| match RunState::new(m, ctx) {
+        Ok(r) => Lane::Running(Box::new(r)),
+        Err(e) => Lane::Ended(Err(e)),
+    });
+    let hull = models[0].plant.vehicle();
+    let h = models[0].h;
+    let trimmed = models[0].plant.trimmed();
+    let current = (lane_of(|l| models[l].plant.vehicle().current().0), lane_of(|l| models[l].plant.vehicle().current().1));
+    let offsets: Lanes = std::array::from_fn(|i| lane_of(|l| models[l].plant.state_offset()[i]));
+    let frame = LaneFrame { current, offset: trimmed.then_some(&offsets) };
+    let h6 = h / 6.0;
+    let steps = models.iter().map(|m| m.plan.steps).max().unwrap_or(0);
+    for step in 0..steps + 1 {
+        for lane in &mut lanes {
+            if let Lane::Running(run) = lane {
+                match run.grid(step) {
+                    Ok(false) => run.prepare_step(step),
+                    Ok(true) => end(lane),
+                    Err(e) => *lane = Lane::Ended(Err(e)),
+                }
+            }
+        }
+        // Each running lane's held inputs and its integrals' rates in the stages, or None.
+        let held: [Option<Held<C>>; LANES] = std::array::from_fn(|l| match &lanes[l] {
+            Lane::Running(run) => held_inputs(run),
+            Lane::Ended(_) => None,
+        });
+        let running: [bool; LANES] = std::array::from_fn(|l| matches!(lanes[l], Lane::Running(_)));
+        let Some(fill) = running.iter().position(|&r| r) else { break };
+        if (0..LANES).all(|l| !running[l] || held[l].is_some()) {
+            // An ended lane steps a copy of a running one (its result is not read).
+            let src: [usize; LANES] = std::array::from_fn(|l| if running[l] { l } else { fill });
+            let state = |l: usize| match &lanes[src[l]] {
+                Lane::Running(run) => run.x,
+                Lane::Ended(_) => SVector::zeros(),
+            };
+            let xs = [state(0), state(1), state(2), state(3)];
+            let x: Lanes = std::array::from_fn(|i| lane_of(|l| xs[l][i]));
+            let commands: [SVector<f64, COMMANDS>; LANES] = std::array::from_fn(|l| match (&lanes[src[l]], &held[src[l]]) {
+                (Lane::Running(run), Some(hd)) => run.m.plant.command(&hd.u),
+                _ => SVector::zeros(),
+            });
+            let u: [F64x4; COMMANDS] = std::array::from_fn(|k| lane_of(|l| commands[l][k]));
+            let next = rk4_step_lanes_about(hull, h, &x, &u, &frame);
+            lane_steps += 1;
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                if let (Lane::Running(run), Some(hd)) = (lane, &held[l]) {
+                    run.x = SVector::from_fn(|i, _| next[i].0[l]);
+                    // RK4's update of the integrals (`sim/integrator.rs`), their rates fixed.
+                    run.z += (hd.dz1 + (hd.dz_mid + hd.dz_mid) * 2.0 + hd.dz_end) * h6;
+                }
+            }
+        } else {
+            for lane in &mut lanes {
+                if let Lane::Running(run) = lane {
+                    run.integrate(step);
+                }
+            }
+        }
+        for lane in &mut lanes {
+            if let Lane::Running(run) = lane {
+                if let Err(e) = run.end_step() {
+                    *lane = Lane::Ended(Err(e));
+                }
+            }
+        }
+    }
+    let out = lanes.map(|lane| match lane {
+        Lane::Ended(out) => out,
+        // Every run reaches its last grid point within the longest run's steps.
+        Lane::Running(_) => Err(Error::invalid("channels", "lanes", "internal: a run in lanes did not end")),
+    });
+    (out, lane_steps)
+}
+
+/// Ends a running lane at its last grid point.
+fn end<const NC: usize, const C: usize, const ID: bool>(lane: &mut Lane<'_, '_, NC, C, ID>) {
+    // (The placeholder is replaced at once; an `Interrupted` error allocates nothing.)
+    if let Lane::Running(run) = std::mem::replace(lane, Lane::Ended(Err(Error::Interrupted { t: 0.0 }))) {
+        *lane = Lane::Ended(run.finish());
+    }
+}
+
+/// Four lanes of `f(lane)`.
+#[inline(always)]
+fn lane_of(f: impl Fn(usize) -> f64) -> F64x4 {
+    F64x4([f(0), f(1), f(2), f(3)])
+}
+
+/// A run's inputs held over a step, and its integrals' rates at the grid point and in the
+/// stages (constant: the holding laws' rates do not depend on the stage's state).
+struct Held<const C: usize> {
+    u: SVector<f64, COMMANDS>,
+    dz1: SVector<f64, C>,
+    dz_mid: SVector<f64, C>,
+    dz_end: SVector<f64, C>,
+}
+
+/// The run's held inputs over the step it is about to take, when every channel holds its
+/// command and the stages' inputs are the grid point's to the bit.
+#[inline(always)]
+fn held_inputs<const NC: usize, const C: usize, const ID: bool>(
+    run: &RunState<'_, '_, Plant, STATES, COMMANDS, NC, C, ID, 0>,
+) -> Option<Held<C>> {
+    if !run.holds() {
+        return None;
+    }
+    let same = |a: &SVector<f64, COMMANDS>| a.iter().zip(run.u.iter()).all(|(p, q)| p.to_bits() == q.to_bits());
+    let (u_mid, dz_mid) = run.stage_inputs_held(StageAt::Mid);
+    let (u_end, dz_end) = run.stage_inputs_held(StageAt::End);
+    (same(&u_mid) && same(&u_end)).then(|| Held { u: run.u, dz1: run.dz1, dz_mid, dz_end })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference manoeuvre's shape: two digital channels about a trim (a short run).
+    fn manoeuvre(current: f64, seed: u64, t_final: f64) -> SystemConfig {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../benches/data/reference_manoeuvre.json");
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{e}"));
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+        v["plant"]["vehicle"]["current_speed"] = serde_json::json!(current);
+        v["seed"] = serde_json::json!(seed);
+        v["solver"]["t_final"] = serde_json::json!(t_final);
+        v["record"] = serde_json::json!({"trajectory": true, "every": 7});
+        serde_json::from_value(v).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn four_runs_in_lanes_are_each_run_alone() {
+        let cfgs = [manoeuvre(0.5, 1, 20.0), manoeuvre(0.1, 2, 13.37), manoeuvre(0.9, 3, 20.0), manoeuvre(0.0, 4, 7.0)];
+        let ctx = RunContext::default();
+        let (_, lane_steps) = try_lanes([&cfgs[0], &cfgs[1], &cfgs[2], &cfgs[3]], &ctx).unwrap_or_else(|| panic!("no lanes"));
+        // The longest run's 2000 steps, all but those before the channels' first sample.
+        assert!(lane_steps >= 1990, "{lane_steps} steps in lanes");
+        let lanes = simulate_lanes([&cfgs[0], &cfgs[1], &cfgs[2], &cfgs[3]], &ctx);
+        for (cfg, out) in cfgs.iter().zip(lanes) {
+            let alone = crate::sim::simulate_system(cfg, &ctx).unwrap_or_else(|e| panic!("{e}"));
+            let out = out.unwrap_or_else(|e| panic!("{e}"));
+            // Bit for bit: PartialEq on f64 would pass -0.0 against 0.0, so compare the debug
+            // prints (every digit of every number) as well.
+            assert_eq!(format!("{out:?}"), format!("{alone:?}"));
+            assert_eq!(out.steps, alone.steps);
+        }
+    }
+}
