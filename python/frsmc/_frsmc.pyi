@@ -105,6 +105,10 @@ def simulate_batch(
     """Runs many configurations (either form, or ``PreparedRun``) in parallel; one result dict
     or exception instance each. Ctrl-C stops every run and raises ``KeyboardInterrupt``."""
 
+def lane_steps() -> int:
+    """The lane steps this process has taken (each advancing four REMUS 100 runs' plants
+    together): the tests' evidence that a batch ran its runs in lanes."""
+
 def simulate_batch_metrics(
     configs: list[Any], channels: int, workers: int | None = None
 ) -> tuple[NDArray[np.float64], list[tuple[int, BaseException]], dict[str, Any] | None]:

@@ -114,6 +114,14 @@ impl AnyConfig {
         }
     }
 
+    /// The general form's configuration (what may run in lanes), `None` for the single loop.
+    fn system(&self) -> Option<&SystemConfig> {
+        match self {
+            AnyConfig::System(c) => Some(c),
+            AnyConfig::Single(_) => None,
+        }
+    }
+
     fn simulate(&self, ctx: &RunContext<'_>) -> frsmc_core::Result<RunOutput> {
         match self {
             AnyConfig::Single(c) => frsmc_core::simulate_with(c, ctx),
@@ -467,14 +475,17 @@ fn run_batch(
         .filter_map(|(c, p)| c.as_ref().or_else(|| p.as_ref().map(|p| &p.get().cfg)))
         .collect();
     // General-form runs of one structure run four at a time in lanes (`FRSMC_LANES=0`: off).
-    let system = |c: &&AnyConfig| match c {
-        AnyConfig::System(s) => Some(&**s),
-        AnyConfig::Single(_) => None,
-    };
     interrupt::run_watched(py, |ctx| {
-        frsmc_core::run_each_in_lanes(&cfgs, workers, ctx, system, |c, ctx| c.simulate(ctx))
+        frsmc_core::run_each_in_lanes(&cfgs, workers, ctx, |c| c.system(), |c, ctx| c.simulate(ctx))
     })?
         .map_err(|e| core_error(py, &e))
+}
+
+/// The lane steps this process has taken (each advancing four runs' plants together): the
+/// tests' evidence that a batch ran its runs in lanes.
+#[pyfunction]
+fn lane_steps() -> u64 {
+    frsmc_core::sim::lanes::lane_steps()
 }
 
 /// The paper's tuner configuration (Table 2, docs/paper.md "The fuzzy tuner") as a plain dict.
@@ -644,6 +655,7 @@ fn _frsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPrepared>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(lane_steps, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_batch_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(default_tuner_config, m)?)?;
     m.add_function(wrap_pyfunction!(check_surface_gb, m)?)?;

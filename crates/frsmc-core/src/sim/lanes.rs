@@ -16,6 +16,8 @@
 //! divergence) leaves its lane: the lane is then filled with a copy of a running lane (a mask,
 //! not a branch in the step), its result kept.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use frsmc_law::elementary::F64x4;
 use nalgebra::SVector;
 
@@ -32,6 +34,16 @@ use crate::vehicle::{Remus100, VehiclePlant};
 
 /// The number of runs a lane step advances.
 pub const LANES: usize = 4;
+
+/// Lane steps taken by this process so far (each advancing four plants), for the tests to see
+/// that a batch used its lanes.
+static LANE_STEPS: AtomicU64 = AtomicU64::new(0);
+
+/// The lane steps this process has taken (all threads).
+#[must_use]
+pub fn lane_steps() -> u64 {
+    LANE_STEPS.load(Ordering::Relaxed)
+}
 
 /// The REMUS 100 plant of the general form.
 type Plant = VehiclePlant<Remus100, STATES, COMMANDS>;
@@ -214,6 +226,7 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
         // Every run reaches its last grid point within the longest run's steps.
         Lane::Running(_) => Err(Error::invalid("channels", "lanes", "internal: a run in lanes did not end")),
     });
+    LANE_STEPS.fetch_add(lane_steps as u64, Ordering::Relaxed);
     (out, lane_steps)
 }
 
