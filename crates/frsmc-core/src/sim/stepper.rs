@@ -303,12 +303,12 @@ impl<
         if let Some((i, v)) = self.propeller {
             set_input(&mut u, i, v);
         }
-        let x = self.x;
+        let x = &self.x;
         // What each actuator applies at the grid point (the recorded signals are s1's with it).
         let mut u_applied = [0.0; C];
         for j in 0..C {
             let ch = &m.channels[j];
-            let s = ch.grid::<N, ID>(&mut self.st[j], &x, self.yd[j], step, self.plain[j].is_some());
+            let s = ch.grid::<N, ID>(&mut self.st[j], x, self.yd[j], step, self.plain[j].is_some());
             if self.relays && ch.switched(&self.st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
                 self.switches
@@ -350,7 +350,7 @@ impl<
                     let ch = &m.channels[j];
                     match ch.estimate(s) {
                         Some(e) => r.push_estimate(j, e),
-                        None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(&x)),
+                        None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(x)),
                     }
                 }
                 for (j, s) in self.st.iter_mut().enumerate().filter(|_| self.records_readings) {
@@ -368,7 +368,7 @@ impl<
                 for j in 0..C {
                     applied[j] = Signals { u: u_applied[j], ..self.s1[j] };
                 }
-                r.push(t, &x, &applied, &y_ref);
+                r.push(t, x, &applied, &y_ref);
                 if let Some(g) = self.guided.as_mut() {
                     g.record();
                 }
@@ -410,38 +410,6 @@ impl<
         }
     }
 
-    /// The plant's input and the channels' rates at an RK4 stage inside the step, at the
-    /// stage's plant state `xs`, integrals `zs` and servo states `servo_s`.
-    #[inline(always)]
-    fn stage_inputs(
-        &self,
-        at: StageAt,
-        xs: &SVector<f64, N>,
-        zs: &SVector<f64, C>,
-        servo_s: &SVector<f64, L>,
-    ) -> (SVector<f64, M>, SVector<f64, C>, SVector<f64, L>) {
-        let (r, span, base) = match at {
-            StageAt::Mid => (&self.yd_mid, Span::Half, &self.u_mid),
-            StageAt::End => (&self.yd_end, Span::Step, &self.u_end),
-        };
-        let mut us = *base;
-        let mut dz = SVector::<f64, C>::zeros();
-        let mut dservo = SVector::<f64, L>::zeros();
-        for j in 0..C {
-            let ch = &self.m.channels[j];
-            let (ua, rate, dzj) = match self.plain[j] {
-                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, self.k_plain[j], servo_s, j),
-                None => ch.stage::<N, ID, L>(&self.st[j], xs, zs[j], r[j], self.s1[j].u, span, servo_s, j),
-            };
-            if L > 0 {
-                dservo[j] = rate;
-            }
-            set_input(&mut us, ch.input, ua);
-            dz[j] = dzj;
-        }
-        (us, dz, dservo)
-    }
-
     /// Whether every channel holds its command over the step ([`Channel::holds`]).
     #[inline(always)]
     pub(crate) fn holds(&self) -> bool {
@@ -453,7 +421,16 @@ impl<
     /// the grid point's.
     #[inline(always)]
     pub(crate) fn stage_inputs_held(&self, at: StageAt) -> (SVector<f64, M>, SVector<f64, C>) {
-        let (us, dz, _) = self.stage_inputs(at, &self.x, &self.z, &self.servo);
+        let stages = Stages {
+            m: self.m,
+            st: &self.st,
+            s1: &self.s1,
+            plain: &self.plain,
+            k_plain: &self.k_plain,
+            yd: (&self.yd_mid, &self.yd_end),
+            u: (&self.u_mid, &self.u_end),
+        };
+        let (us, dz, _) = stages.inputs::<ID, L>(at, &self.x, &self.z, &self.servo);
         (us, dz)
     }
 
@@ -462,27 +439,37 @@ impl<
     pub(crate) fn integrate(&mut self, _step: usize) {
         let m = self.m;
         let (t, h) = (self.t, m.h);
-        let (mut x, mut z, mut servo) = (self.x, self.z, self.servo);
+        // The fields the stages read, borrowed apart from the state the step advances.
+        let stages = Stages {
+            m,
+            st: &self.st,
+            s1: &self.s1,
+            plain: &self.plain,
+            k_plain: &self.k_plain,
+            yd: (&self.yd_mid, &self.yd_end),
+            u: (&self.u_mid, &self.u_end),
+        };
         match m.stepping {
             Stepping::Rk4 => {
                 // The plant's derivative at the grid point is RK4's alone (the reference
                 // stepping evaluates its own).
-                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &x, &self.u), self.dz1, self.dservo1);
+                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &self.x, &self.u), self.dz1, self.dservo1);
+                let (t_mid, t_end) = (self.t_mid, self.t_end);
                 rk4_step(
                     h,
-                    &mut x,
-                    &mut z,
-                    &mut servo,
+                    &mut self.x,
+                    &mut self.z,
+                    &mut self.servo,
                     k1,
                     // Inlined: called out of line (three times a step), the stage returned its
                     // derivative through memory and the next stage stalled reloading it.
                     #[inline(always)]
                     |at, xs, zs, servo_s| {
                         let ts = match at {
-                            StageAt::Mid => self.t_mid,
-                            StageAt::End => self.t_end,
+                            StageAt::Mid => t_mid,
+                            StageAt::End => t_end,
                         };
-                        let (us, dz, dservo) = self.stage_inputs(at, xs, zs, servo_s);
+                        let (us, dz, dservo) = stages.inputs::<ID, L>(at, xs, zs, servo_s);
                         (m.plant.deriv(ts, xs, &us), dz, dservo)
                     },
                 );
@@ -490,13 +477,12 @@ impl<
             // Forward Euler with the grid point's input held over the step (every channel
             // samples at every step here: checked when the model was built).
             Stepping::Reference => {
-                if let Some(next) = m.plant.reference_step(t, h, &x, &self.u) {
-                    x = next;
+                if let Some(next) = m.plant.reference_step(t, h, &self.x, &self.u) {
+                    self.x = next;
                 }
-                euler_step(h, &mut z, &mut servo, &self.dz1, &self.dservo1);
+                euler_step(h, &mut self.z, &mut self.servo, &self.dz1, &self.dservo1);
             }
         }
-        (self.x, self.z, self.servo) = (x, z, servo);
     }
 
     /// After the step: the channels' integrals handed back, and the checks (the state within
@@ -516,41 +502,14 @@ impl<
         // which value failed is looked for only then.
         let within = x.iter().fold(true, |ok, v| ok & (v.abs() <= limit));
         if !(within && z.iter().fold(0.0, |p, v| p + v * 0.0) == 0.0) {
-            return Err(self.diverged());
+            // By value: a reference to the run state would keep all of it in memory.
+            let k: [f64; C] = std::array::from_fn(|j| self.s1[j].k);
+            return Err(diverged(self.x, self.z, k, m.bound, self.t_end));
         }
         if let Some(reason) = m.plant.domain_error(x) {
             return Err(Error::Diverged { t: self.t_end, state: x.iter().copied().collect(), reason });
         }
         Ok(())
-    }
-
-    /// The error of a step whose state or integral failed the bound check.
-    #[cold]
-    #[inline(never)]
-    fn diverged(&self) -> Error {
-        let (x, z, bound) = (&self.x, &self.z, self.m.bound);
-        let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
-        let bad_z = z.iter().position(|v| !v.is_finite());
-        let reason = match (bad, bad_z) {
-            (Some(i), _) if x[i].is_finite() => {
-                format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
-            }
-            (Some(i), _) => format!("x[{i}] is not finite"),
-            // x is finite and bounded, so the error y - y_d is too: only the anti-windup
-            // term of the integrand can have overflowed, from a switching gain so large
-            // that the unlimited command's excess over the limit is beyond f64.
-            (None, Some(j)) => {
-                let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
-                format!(
-                    "the integral of eq. (5){at} is not finite: its anti-windup term (u_cmd - u) / \
-                     law.tracking_time overflowed, the unlimited command u_cmd being beyond f64 with the \
-                     switching gain k = {:e}; lower the gain or raise law.tracking_time",
-                    self.s1[j].k
-                )
-            }
-            (None, None) => "the integral of eq. (5) is not finite".to_string(),
-        };
-        Error::Diverged { t: self.t_end, state: x.iter().copied().collect(), reason }
     }
 
     /// The run's output: the metrics (refused when one overflowed), the trajectory, the
@@ -600,4 +559,85 @@ impl<
             switches: self.switches,
         })
     }
+}
+
+/// What an RK4 stage inside the step reads of a run: the channels' states and grid signals,
+/// the plain laws and their gains, the stages' references and inputs `(mid, end)`.
+struct Stages<'s, 'r, 'm, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> {
+    m: &'r Model<'m, P, N, M, NC, C>,
+    st: &'s [ChannelState<'r, NC>; C],
+    s1: &'s [Signals; C],
+    plain: &'s [Option<&'r FrsmcLaw<NC>>; C],
+    k_plain: &'s [f64; C],
+    yd: (&'s [(f64, f64); C], &'s [(f64, f64); C]),
+    u: (&'s SVector<f64, M>, &'s SVector<f64, M>),
+}
+
+impl<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> Stages<'_, '_, '_, P, N, M, NC, C> {
+    /// The plant's input and the channels' rates at an RK4 stage inside the step, at the
+    /// stage's plant state `xs`, integrals `zs` and servo states `servo_s`.
+    #[inline(always)]
+    fn inputs<const ID: bool, const L: usize>(
+        &self,
+        at: StageAt,
+        xs: &SVector<f64, N>,
+        zs: &SVector<f64, C>,
+        servo_s: &SVector<f64, L>,
+    ) -> (SVector<f64, M>, SVector<f64, C>, SVector<f64, L>) {
+        let (r, span, base) = match at {
+            StageAt::Mid => (self.yd.0, Span::Half, self.u.0),
+            StageAt::End => (self.yd.1, Span::Step, self.u.1),
+        };
+        let mut us = *base;
+        let mut dz = SVector::<f64, C>::zeros();
+        let mut dservo = SVector::<f64, L>::zeros();
+        for j in 0..C {
+            let ch = &self.m.channels[j];
+            let (ua, rate, dzj) = match self.plain[j] {
+                Some(law) => ch.stage_plain::<N, ID, L>(law, xs, zs[j], r[j].0, self.k_plain[j], servo_s, j),
+                None => ch.stage::<N, ID, L>(&self.st[j], xs, zs[j], r[j], self.s1[j].u, span, servo_s, j),
+            };
+            if L > 0 {
+                dservo[j] = rate;
+            }
+            set_input(&mut us, ch.input, ua);
+            dz[j] = dzj;
+        }
+        (us, dz, dservo)
+    }
+}
+
+/// The error of a step whose state `x` or integral `z` failed the bound check at `t_end`
+/// (`k`: each channel's switching gain).
+#[cold]
+#[inline(never)]
+fn diverged<const N: usize, const C: usize>(
+    x: SVector<f64, N>,
+    z: SVector<f64, C>,
+    k: [f64; C],
+    bound: f64,
+    t_end: f64,
+) -> Error {
+    let bad = x.iter().position(|v| !v.is_finite() || v.abs() > bound);
+    let bad_z = z.iter().position(|v| !v.is_finite());
+    let reason = match (bad, bad_z) {
+        (Some(i), _) if x[i].is_finite() => {
+            format!("|x[{i}]| = {:e} exceeds solver.divergence_bound = {bound:e}", x[i].abs())
+        }
+        (Some(i), _) => format!("x[{i}] is not finite"),
+        // x is finite and bounded, so the error y - y_d is too: only the anti-windup
+        // term of the integrand can have overflowed, from a switching gain so large
+        // that the unlimited command's excess over the limit is beyond f64.
+        (None, Some(j)) => {
+            let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
+            format!(
+                "the integral of eq. (5){at} is not finite: its anti-windup term (u_cmd - u) / \
+                 law.tracking_time overflowed, the unlimited command u_cmd being beyond f64 with the \
+                 switching gain k = {:e}; lower the gain or raise law.tracking_time",
+                k[j]
+            )
+        }
+        (None, None) => "the integral of eq. (5) is not finite".to_string(),
+    };
+    Error::Diverged { t: t_end, state: x.iter().copied().collect(), reason }
 }

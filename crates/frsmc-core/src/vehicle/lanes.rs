@@ -113,26 +113,32 @@ pub mod avx2 {
     }
 }
 
+/// The derivative at `offset + x` in each lane's current.
+#[inline(always)]
+fn deriv_about(v: &Remus100, x: &Lanes, u: &[F64x4; COMMANDS], frame: &LaneFrame<'_>) -> Lanes {
+    match frame.offset {
+        None => v.deriv_lanes_in(x, u, frame.current),
+        Some(o) => {
+            let mut abs = *x;
+            for (a, oi) in abs.iter_mut().zip(o) {
+                *a = *a + *oi;
+            }
+            v.deriv_lanes_in(&abs, u, frame.current)
+        }
+    }
+}
+
 /// The RK4 step itself, in the same order of operations as `sim/integrator.rs`; the
 /// derivative taken at `offset + x` as `VehiclePlant::deriv` takes it.
 #[inline(always)]
 fn step(v: &Remus100, h: f64, x: &Lanes, u: &[F64x4; COMMANDS], frame: &LaneFrame<'_>) -> Lanes {
     let hh = F64x4([0.5 * h; 4]);
     let hf = F64x4([h; 4]);
-    let f = |xs: &Lanes| match frame.offset {
-        None => v.deriv_lanes_in(xs, u, frame.current),
-        Some(o) => {
-            let mut abs = *xs;
-            for (a, oi) in abs.iter_mut().zip(o) {
-                *a = *a + *oi;
-            }
-            v.deriv_lanes_in(&abs, u, frame.current)
-        }
-    };
-    let d1 = f(x);
-    let d2 = f(&axpy(x, &d1, hh));
-    let d3 = f(&axpy(x, &d2, hh));
-    let d4 = f(&axpy(x, &d3, hf));
+    // No closure: one called out of line is compiled for the baseline, even in the AVX2 copy.
+    let d1 = deriv_about(v, x, u, frame);
+    let d2 = deriv_about(v, &axpy(x, &d1, hh), u, frame);
+    let d3 = deriv_about(v, &axpy(x, &d2, hh), u, frame);
+    let d4 = deriv_about(v, &axpy(x, &d3, hf), u, frame);
     let h6 = F64x4([h / 6.0; 4]);
     let two = F64x4([2.0; 4]);
     let mut out = *x;
