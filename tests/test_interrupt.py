@@ -49,6 +49,13 @@ VEHICLE_RUNS = {
     "turning_circle": lambda: fv.turning_circle(auv, t_final=2e4),
     "zigzag": lambda: fv.zigzag(auv, t_final=2e4),
 }
+if mode == "lanes_batch":
+    # four REMUS 100 runs of one structure: the batch steps them in lanes (2e6 steps each)
+    sys.path.insert(0, sys.argv[2])
+    from lanes_scenarios import remus
+
+    LANES = [remus(0.2 * i, t_final=2e4).to_config(trajectory=False) for i in range(4)]
+    VEHICLE_RUNS["lanes_batch"] = lambda: _frsmc.simulate_batch(LANES, workers=1)
 print("ready", flush=True)
 try:
     if mode == "simulate":
@@ -77,7 +84,7 @@ def _interrupt(mode: str) -> str:
 def _timed_interrupt(mode: str) -> tuple[str, float]:
     """The child's output and the seconds from the interrupt to its end."""
     child = subprocess.Popen(
-        [sys.executable, "-c", CHILD, mode],
+        [sys.executable, "-c", CHILD, mode, os.path.dirname(__file__)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -108,7 +115,8 @@ def test_ctrl_c_stops_a_batch_with_a_diverged_run_in_it() -> None:
 
 
 @pytest.mark.parametrize(
-    "mode", ["run_open_loop", "run_open_loop_batch", "fly", "turning_circle", "zigzag"]
+    "mode",
+    ["run_open_loop", "run_open_loop_batch", "fly", "turning_circle", "zigzag", "lanes_batch"],
 )
 def test_ctrl_c_stops_the_vehicles_own_runs(mode: str) -> None:
     out, elapsed = _timed_interrupt(mode)
@@ -125,3 +133,14 @@ def test_ctrl_c_stops_the_vehicles_own_runs(mode: str) -> None:
         getattr(fv, mode)(fv.Remus100(), t_final=2e4)
         whole = time.monotonic() - start
         assert elapsed < 0.25 * whole, f"went on for {elapsed:.2f} s of a {whole:.2f} s run"
+    if mode == "lanes_batch":
+        from frsmc import _frsmc
+        from lanes_scenarios import remus
+
+        before = _frsmc.lane_steps()
+        runs = [remus(0.2 * i, t_final=2e4).to_config(trajectory=False) for i in range(4)]
+        start = time.monotonic()
+        _frsmc.simulate_batch(runs, workers=1)
+        whole = time.monotonic() - start
+        assert _frsmc.lane_steps() - before == 2_000_000  # the batch ran in lanes
+        assert elapsed < 0.25 * whole, f"went on for {elapsed:.2f} s of a {whole:.2f} s batch"
