@@ -478,7 +478,7 @@ fn run_batch(
     interrupt::run_watched(py, |ctx| {
         frsmc_core::run_each_in_lanes(&cfgs, workers, ctx, |c| c.system(), |c, ctx| c.simulate(ctx))
     })?
-        .map_err(|e| core_error(py, &e))
+    .map_err(|e| core_error(py, &e))
 }
 
 /// The lane steps this process has taken (each advancing four runs' plants together): the

@@ -85,7 +85,6 @@ pub fn lane_key(cfg: &SystemConfig) -> Option<LaneKey> {
 
 /// Runs four configurations, in lanes when they share a structure (each result then bit for
 /// bit the run's alone), else each alone ([`crate::simulate_system`]).
-#[must_use]
 pub fn simulate_lanes(cfgs: [&SystemConfig; LANES], ctx: &RunContext<'_>) -> [Result<RunOutput>; LANES] {
     match try_lanes(cfgs, ctx) {
         Some((out, _)) => out,
@@ -141,7 +140,9 @@ fn lanes_of<'c, const NC: usize, const C: usize>(
     Some(if identity { run_lanes::<NC, C, true>(refs, ctx) } else { run_lanes::<NC, C, false>(refs, ctx) })
 }
 
-/// A run in its lane: running, or ended with its result.
+/// A run in its lane: running, or ended with its result (four of them: the size of the
+/// larger variant does not matter).
+#[allow(clippy::large_enum_variant)]
 enum Lane<'r, 'm, const NC: usize, const C: usize, const ID: bool> {
     Running(Box<RunState<'r, 'm, Plant, STATES, COMMANDS, NC, C, ID, 0>>),
     Ended(Result<RunOutput>),
@@ -161,7 +162,8 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
     let hull = models[0].plant.vehicle();
     let h = models[0].h;
     let trimmed = models[0].plant.trimmed();
-    let current = (lane_of(|l| models[l].plant.vehicle().current().0), lane_of(|l| models[l].plant.vehicle().current().1));
+    let current =
+        (lane_of(|l| models[l].plant.vehicle().current().0), lane_of(|l| models[l].plant.vehicle().current().1));
     let offsets: Lanes = std::array::from_fn(|i| lane_of(|l| models[l].plant.state_offset()[i]));
     let frame = LaneFrame { current, offset: trimmed.then_some(&offsets) };
     let h6 = h / 6.0;
@@ -192,10 +194,11 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
             };
             let xs = [state(0), state(1), state(2), state(3)];
             let x: Lanes = std::array::from_fn(|i| lane_of(|l| xs[l][i]));
-            let commands: [SVector<f64, COMMANDS>; LANES] = std::array::from_fn(|l| match (&lanes[src[l]], &held[src[l]]) {
-                (Lane::Running(run), Some(hd)) => run.m.plant.command(&hd.u),
-                _ => SVector::zeros(),
-            });
+            let commands: [SVector<f64, COMMANDS>; LANES] =
+                std::array::from_fn(|l| match (&lanes[src[l]], &held[src[l]]) {
+                    (Lane::Running(run), Some(hd)) => run.m.plant.command(&hd.u),
+                    _ => SVector::zeros(),
+                });
             let u: [F64x4; COMMANDS] = std::array::from_fn(|k| lane_of(|l| commands[l][k]));
             let next = rk4_step_lanes_about(hull, h, &x, &u, &frame);
             lane_steps += 1;
@@ -265,7 +268,7 @@ fn held_inputs<const NC: usize, const C: usize, const ID: bool>(
     let same = |a: &SVector<f64, COMMANDS>| a.iter().zip(run.u.iter()).all(|(p, q)| p.to_bits() == q.to_bits());
     let (u_mid, dz_mid) = run.stage_inputs_held(StageAt::Mid);
     let (u_end, dz_end) = run.stage_inputs_held(StageAt::End);
-    (same(&u_mid) && same(&u_end)).then(|| Held { u: run.u, dz1: run.dz1, dz_mid, dz_end })
+    (same(&u_mid) && same(&u_end)).then_some(Held { u: run.u, dz1: run.dz1, dz_mid, dz_end })
 }
 
 #[cfg(test)]
@@ -288,7 +291,8 @@ mod tests {
     fn four_runs_in_lanes_are_each_run_alone() {
         let cfgs = [manoeuvre(0.5, 1, 20.0), manoeuvre(0.1, 2, 13.37), manoeuvre(0.9, 3, 20.0), manoeuvre(0.0, 4, 7.0)];
         let ctx = RunContext::default();
-        let (_, lane_steps) = try_lanes([&cfgs[0], &cfgs[1], &cfgs[2], &cfgs[3]], &ctx).unwrap_or_else(|| panic!("no lanes"));
+        let (_, lane_steps) =
+            try_lanes([&cfgs[0], &cfgs[1], &cfgs[2], &cfgs[3]], &ctx).unwrap_or_else(|| panic!("no lanes"));
         // The longest run's 2000 steps, all but those before the channels' first sample.
         assert!(lane_steps >= 1990, "{lane_steps} steps in lanes");
         let lanes = simulate_lanes([&cfgs[0], &cfgs[1], &cfgs[2], &cfgs[3]], &ctx);

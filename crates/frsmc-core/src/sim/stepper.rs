@@ -18,11 +18,11 @@ use nalgebra::SVector;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::{Channel, ChannelState, Model, Signals, Span};
-use frsmc_law::law::FrsmcLaw;
 use crate::sim::integrator::{euler_step, rk4_step, Deriv, StageAt, Stepping};
 use crate::sim::metrics::{Accumulator, Metrics};
 use crate::sim::recorder::Recorder;
 use crate::sim::{RunContext, RunOutput, POLL_STEPS};
+use frsmc_law::law::FrsmcLaw;
 
 /// The grid time of step i (computed the same way everywhere, so the end of one step is
 /// bit-for-bit the start of the next).
@@ -269,7 +269,7 @@ impl<
     /// channel's sample and its grid point's signals (checked, into the metrics), the record.
     /// `Ok(true)`: this was the run's last grid point.
     #[inline(always)]
-    #[allow(clippy::too_many_lines)]
+    #[allow(clippy::too_many_lines, clippy::needless_range_loop)]
     pub(crate) fn grid(&mut self, step: usize) -> Result<bool> {
         let m = self.m;
         let t = grid_time(step, m.h);
@@ -311,9 +311,10 @@ impl<
             let s = ch.grid::<N, ID>(&mut self.st[j], x, self.yd[j], step, self.plain[j].is_some());
             if self.relays && ch.switched(&self.st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
-                self.switches
-                    .try_reserve(1)
-                    .map_err(|_| Error::OutOfMemory { bytes: self.bytes, names: crate::error::RecordFields::GENERAL })?;
+                self.switches.try_reserve(1).map_err(|_| Error::OutOfMemory {
+                    bytes: self.bytes,
+                    names: crate::error::RecordFields::GENERAL,
+                })?;
                 self.switches.push(t);
             }
             // actuator: what is applied (and recorded, and measured) is the servo's output.
@@ -561,6 +562,9 @@ impl<
     }
 }
 
+/// Each channel's `(y_d, dy_d/dt)`.
+type References<const C: usize> = [(f64, f64); C];
+
 /// What an RK4 stage inside the step reads of a run: the channels' states and grid signals,
 /// the plain laws and their gains, the stages' references and inputs `(mid, end)`.
 struct Stages<'s, 'r, 'm, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> {
@@ -569,11 +573,13 @@ struct Stages<'s, 'r, 'm, P: Dynamics<N, M>, const N: usize, const M: usize, con
     s1: &'s [Signals; C],
     plain: &'s [Option<&'r FrsmcLaw<NC>>; C],
     k_plain: &'s [f64; C],
-    yd: (&'s [(f64, f64); C], &'s [(f64, f64); C]),
+    yd: (&'s References<C>, &'s References<C>),
     u: (&'s SVector<f64, M>, &'s SVector<f64, M>),
 }
 
-impl<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> Stages<'_, '_, '_, P, N, M, NC, C> {
+impl<P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize>
+    Stages<'_, '_, '_, P, N, M, NC, C>
+{
     /// The plant's input and the channels' rates at an RK4 stage inside the step, at the
     /// stage's plant state `xs`, integrals `zs` and servo states `servo_s`.
     #[inline(always)]
