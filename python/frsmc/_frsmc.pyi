@@ -12,6 +12,7 @@ __all__ = [
     "check_surface_gb",
     "simulate_batch",
     "simulate_batch_metrics",
+    "lane_steps",
     "prepare",
     "prepare_batch",
     "PreparedRun",
