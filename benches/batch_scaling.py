@@ -6,7 +6,9 @@ any direction, as ``compare_autopilot.py`` draws them), metrics only, run by
 same configurations run by the native batch alone (``frsmc._frsmc.simulate_batch`` on 1
 worker, the configurations built beforehand), so that what ``simulate_batch`` adds in Python
 per run (building each configuration, the pre-run check, chunking, collecting) is the
-difference. Wall-clock ratios measured in one process; no thresholds.
+difference; and the native batch with its lanes off (``FRSMC_LANES=0``: every run alone),
+whose CPU time against the lanes' is what the lanes of four save. Wall-clock ratios measured
+in one process; no thresholds.
 
     python3 benches/batch_scaling.py [--n 1000] [--repeats 2]
 """
@@ -38,6 +40,15 @@ def scenarios(n: int) -> list[fv.VehicleScenario]:
     ]
 
 
+def scalar(configs: list[dict]) -> None:
+    """The native batch with every run alone (its lanes off)."""
+    os.environ["FRSMC_LANES"] = "0"
+    try:
+        _frsmc.simulate_batch(configs, 1)
+    finally:
+        del os.environ["FRSMC_LANES"]
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--n", type=int, default=1000)
@@ -46,16 +57,19 @@ def main() -> None:
     runs = scenarios(args.n)
     configs = [s.to_config(trajectory=False) for s in runs]
     best: dict[str, float] = {}
+    cpu_best: dict[str, float] = {}
     for r in range(args.repeats):
         for label, fn in (
             ("simulate_batch, 1 worker", lambda: frsmc.simulate_batch(runs, workers=1)),
             ("simulate_batch, 2 workers", lambda: frsmc.simulate_batch(runs, workers=2)),
             ("native batch alone, 1 worker", lambda: _frsmc.simulate_batch(configs, 1)),
+            ("native batch alone, 1 worker, lanes off", lambda: scalar(configs)),
         ):
             t0, c0 = time.perf_counter(), time.process_time()
             fn()
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             best[label] = min(best.get(label, math.inf), wall)
+            cpu_best[label] = min(cpu_best.get(label, math.inf), cpu)
             # CPU / wall says how many cores the batch got (a shared machine gives less)
             print(
                 f"round {r + 1}: {label}: {wall:.2f} s, CPU / wall {cpu / wall:.2f} "
@@ -90,6 +104,13 @@ def main() -> None:
     print(
         f"per run: native {per_run * 1e3:.2f} ms, Python side of simulate_batch "
         f"{py * 1e3:.3f} ms = {py / per_run:.1%} of it"
+    )
+    lanes = cpu_best["native batch alone, 1 worker"]
+    alone = cpu_best["native batch alone, 1 worker, lanes off"]
+    print(
+        f"native batch, 1 worker, CPU per run: in lanes {lanes / args.n * 1e3:.2f} ms, every run "
+        f"alone {alone / args.n * 1e3:.2f} ms: lanes / alone = {lanes / alone:.3f} "
+        f"(best of {args.repeats})"
     )
 
 

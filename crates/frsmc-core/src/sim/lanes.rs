@@ -179,32 +179,45 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
             }
         }
         // Each running lane's held inputs and its integrals' rates in the stages, or None.
-        let held: [Option<Held<C>>; LANES] = std::array::from_fn(|l| match &lanes[l] {
-            Lane::Running(run) => held_inputs(run),
-            Lane::Ended(_) => None,
-        });
-        let running: [bool; LANES] = std::array::from_fn(|l| matches!(lanes[l], Lane::Running(_)));
+        let mut held: [Option<Held<C>>; LANES] = [None; LANES];
+        let mut running = [false; LANES];
+        for (l, lane) in lanes.iter().enumerate() {
+            if let Lane::Running(run) = lane {
+                running[l] = true;
+                held[l] = held_inputs(run);
+            }
+        }
         let Some(fill) = running.iter().position(|&r| r) else { break };
         if (0..LANES).all(|l| !running[l] || held[l].is_some()) {
             // An ended lane steps a copy of a running one (its result is not read).
-            let src: [usize; LANES] = std::array::from_fn(|l| if running[l] { l } else { fill });
-            let state = |l: usize| match &lanes[src[l]] {
-                Lane::Running(run) => run.x,
-                Lane::Ended(_) => SVector::zeros(),
-            };
-            let xs = [state(0), state(1), state(2), state(3)];
-            let x: Lanes = std::array::from_fn(|i| lane_of(|l| xs[l][i]));
-            let commands: [SVector<f64, COMMANDS>; LANES] =
-                std::array::from_fn(|l| match (&lanes[src[l]], &held[src[l]]) {
-                    (Lane::Running(run), Some(hd)) => run.m.plant.command(&hd.u),
-                    _ => SVector::zeros(),
-                });
-            let u: [F64x4; COMMANDS] = std::array::from_fn(|k| lane_of(|l| commands[l][k]));
+            let mut src = [fill; LANES];
+            for (l, from) in src.iter_mut().enumerate() {
+                if running[l] {
+                    *from = l;
+                }
+            }
+            // Plain loops: `std::array::from_fn`'s drop-guarded loops are not unrolled, and
+            // cost more than the copies themselves.
+            let mut x: Lanes = [F64x4([0.0; LANES]); STATES];
+            let mut u = [F64x4([0.0; LANES]); COMMANDS];
+            for (l, &from) in src.iter().enumerate() {
+                if let (Lane::Running(run), Some(hd)) = (&lanes[from], &held[from]) {
+                    for i in 0..STATES {
+                        x[i].0[l] = run.x[i];
+                    }
+                    let command = run.m.plant.command(&hd.u);
+                    for k in 0..COMMANDS {
+                        u[k].0[l] = command[k];
+                    }
+                }
+            }
             let next = rk4_step_lanes_about(hull, h, &x, &u, &frame);
             lane_steps += 1;
             for (l, lane) in lanes.iter_mut().enumerate() {
                 if let (Lane::Running(run), Some(hd)) = (lane, &held[l]) {
-                    run.x = SVector::from_fn(|i, _| next[i].0[l]);
+                    for i in 0..STATES {
+                        run.x[i] = next[i].0[l];
+                    }
                     // RK4's update of the integrals (`sim/integrator.rs`), their rates fixed.
                     run.z += (hd.dz1 + (hd.dz_mid + hd.dz_mid) * 2.0 + hd.dz_end) * h6;
                 }
@@ -249,6 +262,7 @@ fn lane_of(f: impl Fn(usize) -> f64) -> F64x4 {
 
 /// A run's inputs held over a step, and its integrals' rates at the grid point and in the
 /// stages (constant: the holding laws' rates do not depend on the stage's state).
+#[derive(Clone, Copy)]
 struct Held<const C: usize> {
     u: SVector<f64, COMMANDS>,
     dz1: SVector<f64, C>,
@@ -265,10 +279,17 @@ fn held_inputs<const NC: usize, const C: usize, const ID: bool>(
     if !run.holds() {
         return None;
     }
-    let same = |a: &SVector<f64, COMMANDS>| a.iter().zip(run.u.iter()).all(|(p, q)| p.to_bits() == q.to_bits());
+    let same = |a: &SVector<f64, COMMANDS>, b: &SVector<f64, COMMANDS>| {
+        a.iter().zip(b.iter()).all(|(p, q)| p.to_bits() == q.to_bits())
+    };
+    // Holding, a channel's stage input and rate are the same at mid-step and at the step's
+    // end (the span enters only the rate limit of a law evaluated in the stage): with the
+    // same profile inputs at both, the end's stage is the mid-step's.
+    if !same(&run.u_mid, &run.u_end) {
+        return None;
+    }
     let (u_mid, dz_mid) = run.stage_inputs_held(StageAt::Mid);
-    let (u_end, dz_end) = run.stage_inputs_held(StageAt::End);
-    (same(&u_mid) && same(&u_end)).then_some(Held { u: run.u, dz1: run.dz1, dz_mid, dz_end })
+    same(&u_mid, &run.u).then_some(Held { u: run.u, dz1: run.dz1, dz_mid, dz_end: dz_mid })
 }
 
 #[cfg(test)]

@@ -162,8 +162,8 @@ pub(crate) struct RunState<
     t_end: f64,
     yd_mid: [(f64, f64); C],
     yd_end: [(f64, f64); C],
-    u_mid: SVector<f64, M>,
-    u_end: SVector<f64, M>,
+    pub(crate) u_mid: SVector<f64, M>,
+    pub(crate) u_end: SVector<f64, M>,
 }
 
 impl<
