@@ -1,6 +1,6 @@
 //! Many independent runs in parallel. Each run is computed by the same sequential code on one
 //! thread, so its numbers are bit-identical whatever the thread count. Runs of one structure
-//! (`sim::lanes`: REMUS 100 runs of one hull and channel layout) go four at a time through
+//! (`vehicle::lane_runs`: REMUS 100 runs of one hull and channel layout) go four at a time through
 //! the lane driver, each result bit for bit the run's alone; the environment variable
 //! `FRSMC_LANES=0` turns the grouping off.
 
@@ -8,8 +8,8 @@ use rayon::prelude::*;
 
 use crate::config::{SimConfig, SystemConfig};
 use crate::error::{Error, Result};
-use crate::sim::lanes::{lane_key, simulate_lanes, LaneKey, LANES};
 use crate::sim::{simulate_system, simulate_with, RunContext, RunOutput};
+use crate::vehicle::lane_runs::{lane_key, simulate_lanes, LaneKey, LANES};
 
 /// Runs every configuration, on `workers` threads (`None`: one per core). The outer error is a
 /// bad worker count; each run has its own result, so a diverging run does not stop the others.
@@ -84,7 +84,7 @@ fn lane_groups(keys: &[Option<LaneKey>]) -> Vec<Vec<usize>> {
 }
 
 /// As [`run_each`], the items that are general-form configurations (`system`) grouped into
-/// lanes of four where they share a structure ([`crate::sim::lanes`]): every result is the
+/// lanes of four where they share a structure ([`crate::vehicle::lane_runs`]): every result is the
 /// item's alone, to the bit.
 pub fn run_each_in_lanes<T: Sync>(
     items: &[T],

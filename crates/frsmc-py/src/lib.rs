@@ -485,7 +485,7 @@ fn run_batch(
 /// tests' evidence that a batch ran its runs in lanes.
 #[pyfunction]
 fn lane_steps() -> u64 {
-    frsmc_core::sim::lanes::lane_steps()
+    frsmc_core::vehicle::lane_runs::lane_steps()
 }
 
 /// The paper's tuner configuration (Table 2, docs/paper.md "The fuzzy tuner") as a plain dict.

@@ -498,7 +498,7 @@ impl<'a, const NC: usize> Channel<'a, NC> {
     /// Whether its stages hold the grid point's command whatever the stage's state, with no
     /// integral rate: the digital FRSMC law once it has sampled, the baseline autopilot, the
     /// zigzag; no servo lag. A step in which every channel holds may step the plant alone
-    /// under held inputs (the lane step, `sim/lanes.rs`).
+    /// under held inputs (the lane step, `vehicle/lane_runs.rs`).
     #[inline(always)]
     pub(crate) fn holds(&self, st: &ChannelState<'_, NC>) -> bool {
         let law = match &st.law {

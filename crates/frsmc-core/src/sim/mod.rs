@@ -11,10 +11,9 @@ use crate::model::{system_parts, system_profiles, system_settings, LtiPlant, Mod
 use crate::vehicle::{nps_auv2, remus100, NpsAuv2, Remus100, Vehicle, VehiclePlant, VehiclePlantConfig};
 
 pub(crate) mod integrator;
-pub mod lanes;
 pub mod metrics;
 pub mod recorder;
-mod stepper;
+pub(crate) mod stepper;
 
 pub use integrator::Stepping;
 pub use metrics::{MetricSet, Metrics, WARN_GAIN_AT_CLAMP, WARN_SATURATED, WARN_UNSETTLED};

@@ -99,7 +99,7 @@ fn run_as<
 /// One run in progress: everything a step reads and writes, so that a driver steps it in four
 /// parts ([`RunState::grid`], [`RunState::prepare_step`], [`RunState::integrate`] or a lane
 /// step of the plant, [`RunState::end_step`]) and ends it ([`RunState::finish`]). The scalar
-/// driver is `run_as`; the lane driver (`sim/lanes.rs`) steps four of them together.
+/// driver is `run_as`; the lane driver (`vehicle/lane_runs.rs`) steps four of them together.
 pub(crate) struct RunState<
     'r,
     'm,

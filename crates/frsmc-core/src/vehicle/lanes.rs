@@ -4,7 +4,7 @@
 //! `sim/integrator.rs`, so that each lane follows the scalar step's bits
 //! (`tests::a_lane_steps_as_the_scalar_step`). The commands are held over the step, as a
 //! sampled channel holds them. [`rk4_step_lanes_about`] is the step the batch's lane driver
-//! takes (`sim/lanes.rs`): four runs of one hull, each in its own current, each about its own
+//! takes (`vehicle/lane_runs.rs`): four runs of one hull, each in its own current, each about its own
 //! operating point (the deviation coordinates of `vehicle/plant.rs`).
 
 use frsmc_law::elementary::F64x4;

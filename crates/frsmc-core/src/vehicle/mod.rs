@@ -7,6 +7,7 @@
 //! flight) are runs of that stepper ([`crate::simulate_system`]).
 
 pub mod command;
+pub mod lane_runs;
 pub mod lanes;
 pub mod nps_auv2;
 pub mod params;

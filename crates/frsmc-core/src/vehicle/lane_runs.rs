@@ -1,4 +1,5 @@
-//! The lane driver (issue 22, item 4): four REMUS 100 runs of one structure stepped together.
+//! The lane driver (issue 22, item 4): four REMUS 100 runs of one structure stepped together
+//! (here, beside the vehicle, because the generic stepper names no vehicle).
 //!
 //! Each run is a [`RunState`] of the one stepper; the driver calls its parts as the scalar
 //! driver does (the grid point, the step's preparation, the step's end and the checks), and
@@ -21,6 +22,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use frsmc_law::elementary::F64x4;
 use nalgebra::SVector;
 
+use super::lanes::{rk4_step_lanes_about, LaneFrame, Lanes};
+use super::remus100::{COMMANDS, STATES};
+use super::{Remus100, VehiclePlant};
 use crate::config::{PlantSpec, SystemConfig};
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -28,9 +32,6 @@ use crate::model::Model;
 use crate::sim::integrator::{StageAt, Stepping};
 use crate::sim::stepper::RunState;
 use crate::sim::{measured, RunContext, RunOutput};
-use crate::vehicle::lanes::{rk4_step_lanes_about, LaneFrame, Lanes};
-use crate::vehicle::remus100::{COMMANDS, STATES};
-use crate::vehicle::{Remus100, VehiclePlant};
 
 /// The number of runs a lane step advances.
 pub const LANES: usize = 4;
