@@ -151,6 +151,8 @@ enum Lane<'r, 'm, const NC: usize, const C: usize, const ID: bool> {
 
 /// The driver: the four runs' grid work run by run, their plants stepped together when every
 /// running run holds its inputs over the step.
+// Plain index loops for the lanes' gather and scatter (see there).
+#[allow(clippy::needless_range_loop)]
 fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
     models: [&'r RemusModel<'m, NC, C>; LANES],
     ctx: &'r RunContext<'r>,
