@@ -82,27 +82,51 @@ fn run_as<
     m: &Model<'_, P, N, M, NC, C>,
     ctx: &RunContext<'_>,
 ) -> Result<RunOutput> {
-    let mut run = RunState::<P, N, M, NC, C, ID, L>::new(m, ctx)?;
+    let (setup, mut run) = RunState::<P, N, M, NC, C, ID, L>::new(m, ctx)?;
     // An exclusive range: `0..=steps` iterates with an extra exhaustion flag (~10 instructions
     // a step); steps < 1e15, so `steps + 1` cannot overflow.
     for step in 0..m.plan.steps + 1 {
-        if run.grid(step)? {
-            break;
-        }
-        run.prepare_step(step);
-        run.integrate(step);
-        run.end_step()?;
+        let Some(u) = run.grid(&setup, step)? else { break };
+        let mut s = Step::zeros();
+        run.prepare_step(&setup, step, u, &mut s);
+        run.integrate(&setup, &mut s);
+        run.end_step(&setup, &s)?;
     }
-    run.finish()
+    run.finish(&setup)
 }
 
-/// One run in progress: everything a step reads and writes, so that a driver steps it in four
-/// parts ([`RunState::grid`], [`RunState::prepare_step`], [`RunState::integrate`] or a lane
-/// step of the plant, [`RunState::end_step`]) and ends it ([`RunState::finish`]). The scalar
-/// driver is `run_as`; the lane driver (`vehicle/lane_runs.rs`) steps four of them together.
+/// What a run reads and never changes, found when it starts ([`RunState::new`]) and handed to
+/// each of its parts. Apart from the [`RunState`] on purpose: the run state's channel states
+/// and accumulators are lent to calls that are not inlined, so the compiler must reload every
+/// field of it after each; these, a local of the driver that nothing outside borrows (and the
+/// model a reference it knows is not written), stay in registers or are loaded once a run (as
+/// fields of the run state: +4 % instructions on the paper loop in the fat-LTO build).
+pub(crate) struct Setup<'r, 'm, P: Dynamics<N, M>, const N: usize, const M: usize, const NC: usize, const C: usize> {
+    pub(crate) m: &'r Model<'m, P, N, M, NC, C>,
+    ctx: &'r RunContext<'r>,
+    limit: f64,
+    t_final: f64,
+    bytes: u64,
+    records_x_hat: bool,
+    records_readings: bool,
+    records_law: bool,
+    relays: bool,
+    // The mid-step y_d is read only by the channels whose law runs in every stage.
+    mid_reads: [bool; C],
+    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
+    // nothing to decide), found once; their gain in force is read once a step.
+    plain: [Option<&'r FrsmcLaw<NC>>; C],
+    fin_at: [Option<usize>; C],
+}
+
+/// One run in progress: everything that lives from step to step, so that a driver steps it in
+/// four parts ([`RunState::grid`], [`RunState::prepare_step`], [`RunState::integrate`] or a
+/// lane step of the plant, [`RunState::end_step`]) and ends it ([`RunState::finish`]), each
+/// given the run's [`Setup`]. The scalar driver is `run_as`; the lane driver
+/// (`vehicle/lane_runs.rs`) steps four of them together. What lives for one step only is the
+/// driver's [`Step`], by value.
 pub(crate) struct RunState<
     'r,
-    'm,
     P: Dynamics<N, M>,
     const N: usize,
     const M: usize,
@@ -111,17 +135,9 @@ pub(crate) struct RunState<
     const ID: bool,
     const L: usize,
 > {
-    pub(crate) m: &'r Model<'m, P, N, M, NC, C>,
-    ctx: &'r RunContext<'r>,
-    limit: f64,
-    t_final: f64,
-    bytes: u64,
+    _plant: std::marker::PhantomData<P>,
     rec: Option<Recorder>,
-    records_x_hat: bool,
-    records_readings: bool,
-    records_law: bool,
     // The relay laws' switch times (the zigzag's), reported with the run.
-    relays: bool,
     switches: Vec<f64>,
     pub(crate) x: SVector<f64, N>,
     st: [ChannelState<'r, NC>; C],
@@ -134,30 +150,32 @@ pub(crate) struct RunState<
     // A guided run's propeller command follows its legs' rpm, held until the next leg's.
     propeller: Option<(usize, f64)>,
     yd: [(f64, f64); C],
-    // The mid-step y_d is read only by the channels whose law runs in every stage.
-    mid_reads: [bool; C],
-    // The laws of the channels whose RK4 stages are the plain law (u and the integral's rate,
-    // nothing to decide), found once; their gain in force is read once a step.
-    plain: [Option<&'r FrsmcLaw<NC>>; C],
-    k_plain: [f64; C],
     // Steps to the next recorded sample (`step % every == 0`).
     until_record: usize,
     // Metrics report the output and the actual actuator absolute: the plant's operating point
     // added back, the actuator's state where the plant has one (else the input itself).
     x_op: SVector<f64, N>,
-    fin_at: [Option<usize>; C],
     acc: [Accumulator; C],
     s1: [Signals; C],
     // A guided run ends when its mission does (`stop_at_completion`): then `t_end` and the
     // steps taken are the mission's, and this step is the run's last.
     t_stop: f64,
     taken: usize,
-    // The step in progress: its grid time and input, the channels' integrals and their rates
-    // at the grid point, the stages' times, references and inputs.
+}
+
+/// The step in progress, from [`RunState::prepare_step`] to [`RunState::end_step`]: its grid
+/// time and input, the channels' integrals (advanced by the step) and their rates at the grid
+/// point, the plain laws' gains, the stages' times, references and inputs. The driver holds it
+/// by value, a local of its loop as in the loop before the run state: as fields of the run
+/// state, kept from step to step, these cost a store and a load each (+7 % instructions on the
+/// paper loop in the fat-LTO build).
+#[derive(Clone, Copy)]
+pub(crate) struct Step<const M: usize, const C: usize> {
     t: f64,
     pub(crate) u: SVector<f64, M>,
     pub(crate) z: SVector<f64, C>,
     pub(crate) dz1: SVector<f64, C>,
+    k_plain: [f64; C],
     t_mid: f64,
     t_end: f64,
     yd_mid: [(f64, f64); C],
@@ -166,9 +184,26 @@ pub(crate) struct RunState<
     pub(crate) u_end: SVector<f64, M>,
 }
 
+impl<const M: usize, const C: usize> Step<M, C> {
+    /// A step not yet prepared.
+    pub(crate) fn zeros() -> Self {
+        Step {
+            t: 0.0,
+            u: SVector::zeros(),
+            z: SVector::zeros(),
+            dz1: SVector::zeros(),
+            k_plain: [0.0; C],
+            t_mid: 0.0,
+            t_end: 0.0,
+            yd_mid: [(0.0, 0.0); C],
+            yd_end: [(0.0, 0.0); C],
+            u_mid: SVector::zeros(),
+            u_end: SVector::zeros(),
+        }
+    }
+}
+
 impl<
-        'r,
-        'm,
         P: Dynamics<N, M>,
         const N: usize,
         const M: usize,
@@ -176,11 +211,16 @@ impl<
         const C: usize,
         const ID: bool,
         const L: usize,
-    > RunState<'r, 'm, P, N, M, NC, C, ID, L>
+    > RunState<'_, P, N, M, NC, C, ID, L>
 {
-    /// A run at its start (its recorder reserved: the one fallible allocation before the loop).
+    /// A run at its start, and its setup (its recorder reserved: the one fallible allocation
+    /// before the loop).
     #[inline(always)]
-    pub(crate) fn new(m: &'r Model<'m, P, N, M, NC, C>, ctx: &'r RunContext<'r>) -> Result<Self> {
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn new<'r, 'm>(
+        m: &'r Model<'m, P, N, M, NC, C>,
+        ctx: &'r RunContext<'r>,
+    ) -> Result<(Setup<'r, 'm, P, N, M, NC, C>, RunState<'r, P, N, M, NC, C, ID, L>)> {
         let h = m.h;
         let steps = m.plan.steps;
         let t_final = grid_time(steps, h);
@@ -220,63 +260,62 @@ impl<
                 m.metrics,
             )
         });
-        Ok(RunState {
+        let setup = Setup {
             m,
             ctx,
             // The bound as a finite limit: an infinite bound still refuses an infinite state.
             limit: m.bound.min(f64::MAX),
             t_final,
             bytes,
-            rec,
             records_x_hat,
             records_readings,
             records_law,
             relays: m.channels.iter().any(Channel::is_relay),
-            switches: Vec::new(),
-            x,
-            st,
-            // The servos start at rest (u = 0).
-            servo: SVector::zeros(),
-            dservo1: SVector::zeros(),
-            guided,
-            refs,
-            propeller: None,
-            yd,
             mid_reads: std::array::from_fn(|j| m.channels[j].reads_reference_mid_step()),
             plain: std::array::from_fn(|j| m.channels[j].plain_law()),
-            k_plain: [0.0; C],
-            until_record: 0,
-            x_op,
             fin_at,
-            acc,
-            s1: [Signals::default(); C],
-            t_stop: t_final,
-            taken: steps,
-            t: 0.0,
-            u: SVector::zeros(),
-            z: SVector::zeros(),
-            dz1: SVector::zeros(),
-            t_mid: 0.0,
-            t_end: 0.0,
-            yd_mid: [(0.0, 0.0); C],
-            yd_end: [(0.0, 0.0); C],
-            u_mid: SVector::zeros(),
-            u_end: SVector::zeros(),
-        })
+        };
+        Ok((
+            setup,
+            RunState {
+                _plant: std::marker::PhantomData,
+                rec,
+                switches: Vec::new(),
+                x,
+                st,
+                // The servos start at rest (u = 0).
+                servo: SVector::zeros(),
+                dservo1: SVector::zeros(),
+                guided,
+                refs,
+                propeller: None,
+                yd,
+                until_record: 0,
+                x_op,
+                acc,
+                s1: [Signals::default(); C],
+                t_stop: t_final,
+                taken: steps,
+            },
+        ))
     }
 
     /// The grid point of `step`: the interrupt hook, the guidance, the profiles, each
     /// channel's sample and its grid point's signals (checked, into the metrics), the record.
-    /// `Ok(true)`: this was the run's last grid point.
+    /// `Ok(Some(u))`: the plant's input over the step from here; `Ok(None)`: this was the
+    /// run's last grid point.
     #[inline(always)]
     #[allow(clippy::too_many_lines, clippy::needless_range_loop)]
-    pub(crate) fn grid(&mut self, step: usize) -> Result<bool> {
-        let m = self.m;
+    pub(crate) fn grid(
+        &mut self,
+        setup: &Setup<'_, '_, P, N, M, NC, C>,
+        step: usize,
+    ) -> Result<Option<SVector<f64, M>>> {
+        let m = setup.m;
         let t = grid_time(step, m.h);
-        self.t = t;
         let mut last = step == m.plan.steps;
         // check: the interrupt hook, every POLL_STEPS steps (a mask and a branch otherwise).
-        if step % POLL_STEPS == 0 && self.ctx.interrupted() {
+        if step % POLL_STEPS == 0 && setup.ctx.interrupted() {
             return Err(Error::Interrupted { t });
         }
 
@@ -308,11 +347,11 @@ impl<
         let mut u_applied = [0.0; C];
         for j in 0..C {
             let ch = &m.channels[j];
-            let s = ch.grid::<N, ID>(&mut self.st[j], x, self.yd[j], step, self.plain[j].is_some());
-            if self.relays && ch.switched(&self.st[j]) {
+            let s = ch.grid::<N, ID>(&mut self.st[j], x, self.yd[j], step, setup.plain[j].is_some());
+            if setup.relays && ch.switched(&self.st[j]) {
                 // Fallible: a tiny check angle can switch at every step of a long run.
                 self.switches.try_reserve(1).map_err(|_| Error::OutOfMemory {
-                    bytes: self.bytes,
+                    bytes: setup.bytes,
                     names: crate::error::RecordFields::GENERAL,
                 })?;
                 self.switches.push(t);
@@ -322,7 +361,7 @@ impl<
             if L > 0 {
                 self.dservo1[j] = rate;
             }
-            ch.applied(&mut self.st[j], ua, self.fin_at[j].and_then(|i| x.get(i).copied()).unwrap_or(ua));
+            ch.applied(&mut self.st[j], ua, setup.fin_at[j].and_then(|i| x.get(i).copied()).unwrap_or(ua));
             let a = Signals { u: ua, ..s };
             if let Some((name, value)) = a.non_finite() {
                 let at = if C > 1 { format!(" on channels[{j}]") } else { String::new() };
@@ -332,13 +371,12 @@ impl<
                     reason: format!("{name} = {value} is not finite{at}"),
                 });
             }
-            let fin = self.fin_at[j].and_then(|i| Some(x.get(i)? + self.x_op.get(i)?)).unwrap_or(a.u);
+            let fin = setup.fin_at[j].and_then(|i| Some(x.get(i)? + self.x_op.get(i)?)).unwrap_or(a.u);
             self.acc[j].push(t, a.y, self.yd[j].0, a.u, fin, a.sigma, a.limited, last);
             set_input(&mut u, ch.input, a.u);
             self.s1[j] = s;
             u_applied[j] = a.u;
         }
-        self.u = u;
         if let Some(r) = self.rec.as_mut() {
             if self.until_record == 0 || (last && m.record_last) {
                 self.until_record = m.every;
@@ -347,20 +385,20 @@ impl<
                     y_ref[j] = self.yd[j].0;
                 }
                 // A channel without an estimator of its own read the measured states.
-                for (j, s) in self.st.iter().enumerate().filter(|_| self.records_x_hat) {
+                for (j, s) in self.st.iter().enumerate().filter(|_| setup.records_x_hat) {
                     let ch = &m.channels[j];
                     match ch.estimate(s) {
                         Some(e) => r.push_estimate(j, e),
                         None => r.push_estimate(j, &ch.measurement.measure::<N, ID>(x)),
                     }
                 }
-                for (j, s) in self.st.iter_mut().enumerate().filter(|_| self.records_readings) {
+                for (j, s) in self.st.iter_mut().enumerate().filter(|_| setup.records_readings) {
                     m.channels[j].take_readings(s, |i, v, arrived| r.push_measurement(j, i, v, arrived));
                 }
                 if m.record_inputs {
                     r.push_inputs(&u);
                 }
-                if self.records_law {
+                if setup.records_law {
                     for (j, s) in self.st.iter().enumerate() {
                         r.push_law_signals(j, m.channels[j].internals(s));
                     }
@@ -376,90 +414,108 @@ impl<
             }
             self.until_record -= 1;
         }
-        Ok(last)
+        Ok((!last).then_some(u))
     }
 
-    /// Before the step from `step`: the channels' integrals and their rates at the grid point,
-    /// the stages' times, references and inputs (the profiles').
+    /// Before the step from `step` with the grid point's input `u`: the channels' integrals
+    /// and their rates at the grid point, the stages' times, references and inputs (the
+    /// profiles'), into `s` (written in place: a lane driver keeps each run's step beside its
+    /// state, and a step returned by value and copied there cost ~70 instructions a lane step).
+    /// The fields a run's channels do not read (a plain law's gain, a mid-step reference) are
+    /// left as they were.
     #[inline(always)]
-    pub(crate) fn prepare_step(&mut self, step: usize) {
-        let m = self.m;
+    pub(crate) fn prepare_step(
+        &mut self,
+        setup: &Setup<'_, '_, P, N, M, NC, C>,
+        step: usize,
+        u: SVector<f64, M>,
+        s: &mut Step<M, C>,
+    ) {
+        let m = setup.m;
         let h = m.h;
+        s.t = grid_time(step, h);
+        s.u = u;
         for j in 0..C {
-            self.z[j] = m.channels[j].integral(&self.st[j]);
-            self.dz1[j] = m.channels[j].grid_rate(&self.st[j], &self.s1[j], self.yd[j].0);
-            if self.plain[j].is_some() {
-                self.k_plain[j] = m.channels[j].stage_gain(&self.st[j]);
+            s.z[j] = m.channels[j].integral(&self.st[j]);
+            s.dz1[j] = m.channels[j].grid_rate(&self.st[j], &self.s1[j], self.yd[j].0);
+            if setup.plain[j].is_some() {
+                s.k_plain[j] = m.channels[j].stage_gain(&self.st[j]);
             }
         }
-        self.t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
-        self.t_end = grid_time(step + 1, h);
+        s.t_mid = (grid_time(step, h) + grid_time(step + 1, h)) * 0.5;
+        s.t_end = grid_time(step + 1, h);
         // Plain loops, not `std::array::from_fn`: its generic drop-guarded loop is not unrolled
         // away for one channel and cost ~15 instructions a step.
         for j in 0..C {
-            if self.mid_reads[j] {
-                self.yd_mid[j] = m.channels[j].reference_at(self.t_mid, &mut self.st[j], &self.refs);
+            if setup.mid_reads[j] {
+                s.yd_mid[j] = m.channels[j].reference_at(s.t_mid, &mut self.st[j], &self.refs);
             }
-            self.yd_end[j] = m.channels[j].reference_at(self.t_end, &mut self.st[j], &self.refs);
+            s.yd_end[j] = m.channels[j].reference_at(s.t_end, &mut self.st[j], &self.refs);
         }
         let profiled = !m.profiles.is_empty();
-        (self.u_mid, self.u_end) =
-            if profiled { (m.inputs_at(self.t_mid), m.inputs_at(self.t_end)) } else { (m.inputs, m.inputs) };
+        (s.u_mid, s.u_end) = if profiled { (m.inputs_at(s.t_mid), m.inputs_at(s.t_end)) } else { (m.inputs, m.inputs) };
         if let Some((i, v)) = self.propeller {
-            set_input(&mut self.u_mid, i, v);
-            set_input(&mut self.u_end, i, v);
+            set_input(&mut s.u_mid, i, v);
+            set_input(&mut s.u_end, i, v);
         }
     }
 
     /// Whether every channel holds its command over the step ([`Channel::holds`]).
     #[inline(always)]
-    pub(crate) fn holds(&self) -> bool {
-        L == 0 && (0..C).all(|j| self.m.channels[j].holds(&self.st[j]))
+    pub(crate) fn holds(&self, setup: &Setup<'_, '_, P, N, M, NC, C>) -> bool {
+        L == 0 && (0..C).all(|j| setup.m.channels[j].holds(&self.st[j]))
     }
 
     /// The plant's input and the integrals' rates at an RK4 stage of a run that
     /// [`RunState::holds`]: the stage's state does not enter them, so they are those at
     /// the grid point's.
     #[inline(always)]
-    pub(crate) fn stage_inputs_held(&self, at: StageAt) -> (SVector<f64, M>, SVector<f64, C>) {
+    pub(crate) fn stage_inputs_held(
+        &self,
+        setup: &Setup<'_, '_, P, N, M, NC, C>,
+        s: &Step<M, C>,
+        at: StageAt,
+    ) -> (SVector<f64, M>, SVector<f64, C>) {
         let stages = Stages {
-            m: self.m,
+            m: setup.m,
             st: &self.st,
             s1: &self.s1,
-            plain: &self.plain,
-            k_plain: &self.k_plain,
-            yd: (&self.yd_mid, &self.yd_end),
-            u: (&self.u_mid, &self.u_end),
+            plain: &setup.plain,
+            k_plain: &s.k_plain,
+            yd: (&s.yd_mid, &s.yd_end),
+            u: (&s.u_mid, &s.u_end),
         };
-        let (us, dz, _) = stages.inputs::<ID, L>(at, &self.x, &self.z, &self.servo);
+        let (us, dz, _) = stages.inputs::<ID, L>(at, &self.x, &s.z, &self.servo);
         (us, dz)
     }
 
-    /// The integrator over [t, t + h], the profiles and channels in every stage.
+    /// The integrator over [t, t + h], the profiles and channels in every stage: the plant's
+    /// state and the servos' advanced here, the integrals in `s`.
     #[inline(always)]
-    pub(crate) fn integrate(&mut self, _step: usize) {
-        let m = self.m;
-        let (t, h) = (self.t, m.h);
+    pub(crate) fn integrate(&mut self, setup: &Setup<'_, '_, P, N, M, NC, C>, s: &mut Step<M, C>) {
+        let m = setup.m;
+        let (t, h) = (s.t, m.h);
+        let Step { u, z, dz1, k_plain, t_mid, t_end, yd_mid, yd_end, u_mid, u_end, .. } = s;
         // The fields the stages read, borrowed apart from the state the step advances.
         let stages = Stages {
             m,
             st: &self.st,
             s1: &self.s1,
-            plain: &self.plain,
-            k_plain: &self.k_plain,
-            yd: (&self.yd_mid, &self.yd_end),
-            u: (&self.u_mid, &self.u_end),
+            plain: &setup.plain,
+            k_plain,
+            yd: (yd_mid, yd_end),
+            u: (u_mid, u_end),
         };
         match m.stepping {
             Stepping::Rk4 => {
                 // The plant's derivative at the grid point is RK4's alone (the reference
                 // stepping evaluates its own).
-                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &self.x, &self.u), self.dz1, self.dservo1);
-                let (t_mid, t_end) = (self.t_mid, self.t_end);
+                let k1: Deriv<N, C, L> = (m.plant.deriv(t, &self.x, u), *dz1, self.dservo1);
+                let (t_mid, t_end) = (*t_mid, *t_end);
                 rk4_step(
                     h,
                     &mut self.x,
-                    &mut self.z,
+                    z,
                     &mut self.servo,
                     k1,
                     // Inlined: called out of line (three times a step), the stage returned its
@@ -478,10 +534,10 @@ impl<
             // Forward Euler with the grid point's input held over the step (every channel
             // samples at every step here: checked when the model was built).
             Stepping::Reference => {
-                if let Some(next) = m.plant.reference_step(t, h, &self.x, &self.u) {
+                if let Some(next) = m.plant.reference_step(t, h, &self.x, u) {
                     self.x = next;
                 }
-                euler_step(h, &mut self.z, &mut self.servo, &self.dz1, &self.dservo1);
+                euler_step(h, z, &mut self.servo, dz1, &self.dservo1);
             }
         }
     }
@@ -489,13 +545,13 @@ impl<
     /// After the step: the channels' integrals handed back, and the checks (the state within
     /// bounds, inside the plant's domain, the integrals finite).
     #[inline(always)]
-    pub(crate) fn end_step(&mut self) -> Result<()> {
-        let m = self.m;
+    pub(crate) fn end_step(&mut self, setup: &Setup<'_, '_, P, N, M, NC, C>, s: &Step<M, C>) -> Result<()> {
+        let m = setup.m;
         for j in 0..C {
-            m.channels[j].after_step(&mut self.st[j], self.z[j], self.s1[j].u);
+            m.channels[j].after_step(&mut self.st[j], s.z[j], self.s1[j].u);
         }
-        self.yd = self.yd_end;
-        let (x, z, limit) = (&self.x, &self.z, self.limit);
+        self.yd = s.yd_end;
+        let (x, z, limit) = (&self.x, &s.z, setup.limit);
 
         // check: the state within bounds and inside the plant's domain, after every step (a
         // run that diverges says so at the step it does). One branch a step: `|v| <= limit`
@@ -505,18 +561,18 @@ impl<
         if !(within && z.iter().fold(0.0, |p, v| p + v * 0.0) == 0.0) {
             // By value: a reference to the run state would keep all of it in memory.
             let k: [f64; C] = std::array::from_fn(|j| self.s1[j].k);
-            return Err(diverged(self.x, self.z, k, m.bound, self.t_end));
+            return Err(diverged(self.x, s.z, k, m.bound, s.t_end));
         }
         if let Some(reason) = m.plant.domain_error(x) {
-            return Err(Error::Diverged { t: self.t_end, state: x.iter().copied().collect(), reason });
+            return Err(Error::Diverged { t: s.t_end, state: x.iter().copied().collect(), reason });
         }
         Ok(())
     }
 
     /// The run's output: the metrics (refused when one overflowed), the trajectory, the
     /// guidance's record.
-    pub(crate) fn finish(self) -> Result<RunOutput> {
-        let m = self.m;
+    pub(crate) fn finish(self, setup: &Setup<'_, '_, P, N, M, NC, C>) -> Result<RunOutput> {
+        let m = setup.m;
         let st = &self.st;
         let t_stop = self.t_stop;
         let metrics: Vec<Metrics> = self
@@ -539,14 +595,14 @@ impl<
             {
                 let at = if C > 1 { format!(" of channels[{j}]") } else { String::new() };
                 return Err(Error::Diverged {
-                    t: self.t_final,
+                    t: setup.t_final,
                     state: self.x.iter().copied().collect(),
                     reason: format!("metric {name}{at} = {value} overflowed; lower solver.divergence_bound"),
                 });
             }
         }
         let trajectory = match self.rec {
-            Some(r) => Some(r.finish(N, self.bytes)?),
+            Some(r) => Some(r.finish(N, setup.bytes)?),
             None => None,
         };
         let guidance = self.guided.map(|g| g.finish(t_stop));

@@ -30,7 +30,7 @@ use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::sim::integrator::{StageAt, Stepping};
-use crate::sim::stepper::RunState;
+use crate::sim::stepper::{RunState, Setup, Step};
 use crate::sim::{measured, RunContext, RunOutput};
 
 /// The number of runs a lane step advances.
@@ -141,11 +141,19 @@ fn lanes_of<'c, const NC: usize, const C: usize>(
     Some(if identity { run_lanes::<NC, C, true>(refs, ctx) } else { run_lanes::<NC, C, false>(refs, ctx) })
 }
 
+/// A run of a lane: its setup, its state and its step in progress (written in place,
+/// [`RunState::prepare_step`]).
+type LaneRun<'r, 'm, const NC: usize, const C: usize, const ID: bool> = (
+    Setup<'r, 'm, Plant, STATES, COMMANDS, NC, C>,
+    RunState<'r, Plant, STATES, COMMANDS, NC, C, ID, 0>,
+    Step<COMMANDS, C>,
+);
+
 /// A run in its lane: running, or ended with its result (four of them: the size of the
 /// larger variant does not matter).
 #[allow(clippy::large_enum_variant)]
 enum Lane<'r, 'm, const NC: usize, const C: usize, const ID: bool> {
-    Running(Box<RunState<'r, 'm, Plant, STATES, COMMANDS, NC, C, ID, 0>>),
+    Running(Box<LaneRun<'r, 'm, NC, C, ID>>),
     Ended(Result<RunOutput>),
 }
 
@@ -159,7 +167,7 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
 ) -> LanesOutput {
     let mut lane_steps = 0;
     let mut lanes: [Lane<'r, 'm, NC, C, ID>; LANES] = models.map(|m| match RunState::new(m, ctx) {
-        Ok(r) => Lane::Running(Box::new(r)),
+        Ok((setup, run)) => Lane::Running(Box::new((setup, run, Step::zeros()))),
         Err(e) => Lane::Ended(Err(e)),
     });
     let hull = models[0].plant.vehicle();
@@ -173,10 +181,11 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
     let steps = models.iter().map(|m| m.plan.steps).max().unwrap_or(0);
     for step in 0..steps + 1 {
         for lane in &mut lanes {
-            if let Lane::Running(run) = lane {
-                match run.grid(step) {
-                    Ok(false) => run.prepare_step(step),
-                    Ok(true) => end(lane),
+            if let Lane::Running(b) = lane {
+                let (setup, run, s) = &mut **b;
+                match run.grid(setup, step) {
+                    Ok(Some(u)) => run.prepare_step(setup, step, u, s),
+                    Ok(None) => end(lane),
                     Err(e) => *lane = Lane::Ended(Err(e)),
                 }
             }
@@ -185,9 +194,9 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
         let mut held: [Option<Held<C>>; LANES] = [None; LANES];
         let mut running = [false; LANES];
         for (l, lane) in lanes.iter().enumerate() {
-            if let Lane::Running(run) = lane {
+            if let Lane::Running(b) = lane {
                 running[l] = true;
-                held[l] = held_inputs(run);
+                held[l] = held_inputs(&b.0, &b.1, &b.2);
             }
         }
         let Some(fill) = running.iter().position(|&r| r) else { break };
@@ -204,11 +213,11 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
             let mut x: Lanes = [F64x4([0.0; LANES]); STATES];
             let mut u = [F64x4([0.0; LANES]); COMMANDS];
             for (l, &from) in src.iter().enumerate() {
-                if let (Lane::Running(run), Some(hd)) = (&lanes[from], &held[from]) {
+                if let (Lane::Running(b), Some(hd)) = (&lanes[from], &held[from]) {
                     for i in 0..STATES {
-                        x[i].0[l] = run.x[i];
+                        x[i].0[l] = b.1.x[i];
                     }
-                    let command = run.m.plant.command(&hd.u);
+                    let command = b.0.m.plant.command(&hd.u);
                     for k in 0..COMMANDS {
                         u[k].0[l] = command[k];
                     }
@@ -217,24 +226,26 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
             let next = rk4_step_lanes_about(hull, h, &x, &u, &frame);
             lane_steps += 1;
             for (l, lane) in lanes.iter_mut().enumerate() {
-                if let (Lane::Running(run), Some(hd)) = (lane, &held[l]) {
+                if let (Lane::Running(b), Some(hd)) = (lane, &held[l]) {
                     for i in 0..STATES {
-                        run.x[i] = next[i].0[l];
+                        b.1.x[i] = next[i].0[l];
                     }
                     // RK4's update of the integrals (`sim/integrator.rs`), their rates fixed.
-                    run.z += (hd.dz1 + (hd.dz_mid + hd.dz_mid) * 2.0 + hd.dz_end) * h6;
+                    b.2.z += (hd.dz1 + (hd.dz_mid + hd.dz_mid) * 2.0 + hd.dz_end) * h6;
                 }
             }
         } else {
             for lane in &mut lanes {
-                if let Lane::Running(run) = lane {
-                    run.integrate(step);
+                if let Lane::Running(b) = lane {
+                    let (setup, run, s) = &mut **b;
+                    run.integrate(setup, s);
                 }
             }
         }
         for lane in &mut lanes {
-            if let Lane::Running(run) = lane {
-                if let Err(e) = run.end_step() {
+            if let Lane::Running(b) = lane {
+                let (setup, run, s) = &mut **b;
+                if let Err(e) = run.end_step(setup, s) {
                     *lane = Lane::Ended(Err(e));
                 }
             }
@@ -252,8 +263,9 @@ fn run_lanes<'r, 'm, const NC: usize, const C: usize, const ID: bool>(
 /// Ends a running lane at its last grid point.
 fn end<const NC: usize, const C: usize, const ID: bool>(lane: &mut Lane<'_, '_, NC, C, ID>) {
     // (The placeholder is replaced at once; an `Interrupted` error allocates nothing.)
-    if let Lane::Running(run) = std::mem::replace(lane, Lane::Ended(Err(Error::Interrupted { t: 0.0 }))) {
-        *lane = Lane::Ended(run.finish());
+    if let Lane::Running(b) = std::mem::replace(lane, Lane::Ended(Err(Error::Interrupted { t: 0.0 }))) {
+        let (setup, run, _) = *b;
+        *lane = Lane::Ended(run.finish(&setup));
     }
 }
 
@@ -273,13 +285,15 @@ struct Held<const C: usize> {
     dz_end: SVector<f64, C>,
 }
 
-/// The run's held inputs over the step it is about to take, when every channel holds its
+/// The run's held inputs over the step `s` it is about to take, when every channel holds its
 /// command and the stages' inputs are the grid point's to the bit.
 #[inline(always)]
 fn held_inputs<const NC: usize, const C: usize, const ID: bool>(
-    run: &RunState<'_, '_, Plant, STATES, COMMANDS, NC, C, ID, 0>,
+    setup: &Setup<'_, '_, Plant, STATES, COMMANDS, NC, C>,
+    run: &RunState<'_, Plant, STATES, COMMANDS, NC, C, ID, 0>,
+    s: &Step<COMMANDS, C>,
 ) -> Option<Held<C>> {
-    if !run.holds() {
+    if !run.holds(setup) {
         return None;
     }
     let same = |a: &SVector<f64, COMMANDS>, b: &SVector<f64, COMMANDS>| {
@@ -288,11 +302,11 @@ fn held_inputs<const NC: usize, const C: usize, const ID: bool>(
     // Holding, a channel's stage input and rate are the same at mid-step and at the step's
     // end (the span enters only the rate limit of a law evaluated in the stage): with the
     // same profile inputs at both, the end's stage is the mid-step's.
-    if !same(&run.u_mid, &run.u_end) {
+    if !same(&s.u_mid, &s.u_end) {
         return None;
     }
-    let (u_mid, dz_mid) = run.stage_inputs_held(StageAt::Mid);
-    same(&u_mid, &run.u).then_some(Held { u: run.u, dz1: run.dz1, dz_mid, dz_end: dz_mid })
+    let (u_mid, dz_mid) = run.stage_inputs_held(setup, s, StageAt::Mid);
+    same(&u_mid, &s.u).then_some(Held { u: s.u, dz1: s.dz1, dz_mid, dz_end: dz_mid })
 }
 
 #[cfg(test)]
