@@ -185,7 +185,9 @@ pub(crate) struct Step<const M: usize, const C: usize> {
 }
 
 impl<const M: usize, const C: usize> Step<M, C> {
-    /// A step not yet prepared.
+    /// A step not yet prepared (inlined: called out of line in the `fasttest` build, it cost
+    /// 50 instructions a step).
+    #[inline(always)]
     pub(crate) fn zeros() -> Self {
         Step {
             t: 0.0,
