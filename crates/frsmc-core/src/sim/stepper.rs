@@ -167,7 +167,7 @@ pub(crate) struct RunState<
 /// time and input, the channels' integrals (advanced by the step) and their rates at the grid
 /// point, the plain laws' gains, the stages' times, references and inputs. The driver holds it
 /// by value, a local of its loop as in the loop before the run state: as fields of the run
-/// state, kept from step to step, these cost a store and a load each (+7 % instructions on the
+/// state, kept from step to step, these cost a store and a load each (+2.5 % instructions on the
 /// paper loop in the fat-LTO build).
 #[derive(Clone, Copy)]
 pub(crate) struct Step<const M: usize, const C: usize> {
