@@ -285,7 +285,7 @@ def baseline_scenario(
     if estimator is not None:
         from .sensors import vehicle_estimator
 
-        estimator = vehicle_estimator(estimator, "estimator")
+        estimator = vehicle_estimator(estimator, vehicle, "estimator")
     if sensors is not None and blocks is None:
         blocks = default_blocks(vehicle, trim)
     channels = [

@@ -236,7 +236,7 @@ def noise_aware_autopilot(design: Any, sensors: Any, estimator: Any, seed: Any, 
         )
     from .sensors import vehicle_estimator
 
-    est = vehicle_estimator(estimator, "estimator")
+    est = vehicle_estimator(estimator, kw.get("vehicle"), "estimator")
     t = kw.get("sample_time", 0.02)
     chosen = {name: kw[name] for name in ("heading", "depth")}
     plain = design(**kw)

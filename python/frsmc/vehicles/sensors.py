@@ -35,17 +35,20 @@ REMUS100_SENSORS = SensorSuite(
     dvl=Dvl(noise_std=0.01, rate=5.0),
 )
 
-#: The disturbance state of the vehicles' ``"kalman"`` filter: a constant force on the sway
+#: The disturbance state of the REMUS 100's ``"kalman"`` filter: a constant force on the sway
 #: equation of the steering block and on the depth kinematics of the diving block (each
 #: channel takes the one among its states). The linear blocks leave out the current and the
 #: coupling of the two planes, which act on exactly those equations; the estimator's
-#: disturbance state takes them up (docs/estimation.md, "The disturbance state").
+#: disturbance state takes them up (docs/estimation.md, "The disturbance state"). The NPS AUV
+#: II keeps the plain filter: on its steering block the same state leaves the heading 4.6 deg
+#: off its set point on its manoeuvre (the plain filter: 0.06 deg).
 KALMAN_DISTURBANCE = ("v", "z")
 
 
-def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
-    """``estimator`` as the vehicles' autopilots read it: ``"kalman"`` is the Kalman filter
-    with the disturbance state :data:`KALMAN_DISTURBANCE`; anything else as
+def vehicle_estimator(estimator: Any, vehicle: Any = None, where: str = "estimator") -> Estimator:
+    """``estimator`` as a vehicle's autopilots read it: for the REMUS 100 (``vehicle`` one, or
+    None: the default vehicle) ``"kalman"`` is the Kalman filter with the disturbance state
+    :data:`KALMAN_DISTURBANCE`; anything else, and any other vehicle's ``"kalman"``, as
     ``frsmc.estimators.as_estimator`` gives it (``frsmc.Kalman()`` is the plain filter).
 
     Used by :func:`frsmc.vehicles.design_autopilot` and
@@ -55,6 +58,8 @@ def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
     ----------
     estimator : str or frsmc.Raw, frsmc.Kalman, frsmc.Complementary
         The estimator, or ``"raw"``, ``"kalman"``, ``"complementary"``.
+    vehicle : Remus100, NpsAuv2 or None, default None
+        The vehicle flown (None: the REMUS 100).
     where : str, default "estimator"
         The field, for errors.
 
@@ -67,6 +72,9 @@ def vehicle_estimator(estimator: Any, where: str = "estimator") -> Estimator:
     ConfigError
         Neither an estimator nor one of their names.
     """
-    if isinstance(estimator, str) and estimator == "kalman":
+    from .model import Remus100
+
+    remus = vehicle is None or isinstance(vehicle, Remus100)
+    if remus and isinstance(estimator, str) and estimator == "kalman":
         return Kalman(disturbance=KALMAN_DISTURBANCE)
     return as_estimator(estimator, where)
